@@ -1,0 +1,73 @@
+## Makefile.am - the one non-recursive makefile of spurdyn.
+ACLOCAL_AMFLAGS = -I m4
+AM_CFLAGS = -std=gnu99 $(OPENMP_CFLAGS) $(WARN_CFLAGS)
+AM_CPPFLAGS = -I$(top_srcdir)/src -I$(top_srcdir)/src/core
+if IS_DEBUG
+AM_CFLAGS += -g -O0 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+	-Wwrite-strings -Wpointer-arith
+endif
+ARFLAGS = cr
+
+# ===================== The core: GSL and libm only =====================
+noinst_LIBRARIES = src/core/libspurdyn.a
+src_core_libspurdyn_a_CPPFLAGS = $(AM_CPPFLAGS) $(GSL_CFLAGS)
+CORE_SOURCES = src/core/sd.h src/core/sd.c \
+	src/core/params.h src/core/params.c \
+	src/core/geometry.h src/core/geometry.c
+# Mesh physics (stiffness, load sharing, friction, impact, meshing cycle).
+CORE_MESH_SOURCES =
+# Dynamics (model, integrator, trajectory, analyses).
+CORE_DYN_SOURCES =
+# Sweeps and caches.
+CORE_SWEEP_SOURCES =
+src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
+	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
+
+# ===================== The program =====================
+bin_PROGRAMS = src/spurdyn
+src_spurdyn_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
+	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"'
+UI_SOURCES = src/ui/main.c
+# Commands: one file per command.
+UI_CMD_SOURCES =
+src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES)
+src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)
+
+man_MANS = man/spurdyn.1
+pkgdata_DATA = data/gears/reference.gear
+
+# ===================== Tests =====================
+UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params
+check_PROGRAMS = $(UNIT_TESTS)
+UNIT_CPPFLAGS = $(AM_CPPFLAGS) $(GSL_CFLAGS) -I$(top_srcdir)/tests
+# No UI libraries: the core's independence is checked at link time.
+UNIT_LDADD = src/core/libspurdyn.a $(GSL_LIBS)
+tests_unit_test_geometry_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_geometry_LDADD = $(UNIT_LDADD)
+tests_unit_test_params_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_params_LDADD = $(UNIT_LDADD)
+
+CLI_TESTS =
+SH_TESTS = tests/check-layering.sh
+TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
+TEST_EXTENSIONS = .sd .sh
+LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
+SD_LOG_DRIVER = $(LOG_DRIVER)
+SD_LOG_COMPILER = $(SHELL) $(top_srcdir)/tests/cli/run-cli.sh
+SH_LOG_DRIVER = $(LOG_DRIVER)
+SH_LOG_COMPILER = $(SHELL)
+AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
+	SD_SRCDIR=$(abs_top_srcdir); SD_DATA=$(abs_top_srcdir)/data; \
+	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; \
+	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT;
+
+EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h \
+	tests/cli/run-cli.sh tests/cli tests/tui $(SH_TESTS) bench .ci/run
+CLEANFILES =
+clean-local:
+	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out
+
+# ===================== Benchmarks (not tests) =====================
+bench: all
+	@echo "no benchmarks yet"
+.PHONY: bench

@@ -1,0 +1,78 @@
+dnl configure.ac for spurdyn -- see README.md for the two commands that build
+dnl and test everything.  GSL is required; readline and ncurses are optional.
+AC_PREREQ([2.69])
+AC_INIT([spurdyn], [0.1.0], [], [spurdyn])
+AC_CONFIG_SRCDIR([src/ui/main.c])
+AC_CONFIG_AUX_DIR([build-aux])
+AC_CONFIG_MACRO_DIR([m4])
+AC_CONFIG_HEADERS([config.h])
+AM_INIT_AUTOMAKE([1.14 foreign subdir-objects color-tests parallel-tests -Wall])
+AC_REQUIRE_AUX_FILE([tap-driver.sh])
+AC_PROG_CC
+AC_PROG_RANLIB
+AM_PROG_AR
+PKG_PROG_PKG_CONFIG
+AC_SEARCH_LIBS([cos], [m])
+AC_OPENMP
+
+dnl GSL: pkg-config first, else the link test (cblas before gsl).
+PKG_CHECK_MODULES([GSL], [gsl >= 2.5], [],
+  [AC_CHECK_LIB([gsl], [gsl_integration_qag], [GSL_LIBS="-lgsl -lgslcblas"],
+     [AC_MSG_ERROR([GSL >= 2.5 not found (Debian: libgsl-dev)])], [-lgslcblas -lm])])
+
+dnl GNU Readline: optional, --with-readline=yes|no|check.
+AC_ARG_WITH([readline],
+  [AS_HELP_STRING([--with-readline], [line editing at the prompt @<:@default=check@:>@])],
+  [], [with_readline=check])
+have_readline=no
+AS_IF([test "x$with_readline" != xno], [
+  PKG_CHECK_MODULES([READLINE], [readline], [have_readline=yes],
+    [save_LIBS=$LIBS
+     AC_SEARCH_LIBS([readline], [readline], [have_readline=yes
+       AS_IF([test "x$ac_cv_search_readline" != "xnone required"],
+             [READLINE_LIBS=$ac_cv_search_readline])])
+     LIBS=$save_LIBS])
+  AS_IF([test "x$have_readline" = xyes],
+        [AC_CHECK_HEADERS([readline/readline.h], [], [have_readline=no])])
+  AS_IF([test "x$with_readline$have_readline" = xyesno],
+        [AC_MSG_ERROR([readline requested but not found])])])
+AS_IF([test "x$have_readline" = xyes], [AC_DEFINE([HAVE_READLINE], [1], [Use GNU Readline.])])
+AM_CONDITIONAL([HAVE_READLINE], [test "x$have_readline" = xyes])
+
+dnl ncurses: ncursesw, then ncurses, then a bare library search.
+AC_ARG_WITH([ncurses],
+  [AS_HELP_STRING([--without-ncurses], [no full-screen view])], [], [with_ncurses=check])
+have_ncurses=no
+AS_IF([test "x$with_ncurses" != xno], [
+  PKG_CHECK_MODULES([NCURSESW], [ncursesw],
+    [have_ncurses=yes; NCURSES_CFLAGS=$NCURSESW_CFLAGS; NCURSES_LIBS=$NCURSESW_LIBS],
+    [PKG_CHECK_MODULES([NCURSES], [ncurses], [have_ncurses=yes],
+      [save_LIBS=$LIBS
+       AC_SEARCH_LIBS([initscr], [ncursesw ncurses],
+         [have_ncurses=yes; NCURSES_LIBS=$ac_cv_search_initscr])
+       LIBS=$save_LIBS])])
+  AS_IF([test "x$with_ncurses$have_ncurses" = xyesno],
+        [AC_MSG_ERROR([ncurses requested but not found])])])
+AC_SUBST([NCURSES_CFLAGS])
+AC_SUBST([NCURSES_LIBS])
+AS_IF([test "x$have_ncurses" = xyes], [AC_DEFINE([HAVE_NCURSES], [1], [Full-screen ncurses view.])])
+AM_CONDITIONAL([HAVE_NCURSES], [test "x$have_ncurses" = xyes])
+
+dnl gnuplot is needed at run time only: record a default, $GNUPLOT overrides.
+AC_PATH_PROG([GNUPLOT], [gnuplot], [gnuplot])
+AC_DEFINE_UNQUOTED([GNUPLOT_DEFAULT], ["$GNUPLOT"], [Default gnuplot program.])
+AC_PATH_PROG([TMUX], [tmux], [])
+AC_SUBST([TMUX])
+
+AC_ARG_ENABLE([debug], [AS_HELP_STRING([--enable-debug], [-g -O0 and many warnings])])
+AM_CONDITIONAL([IS_DEBUG], [test "x$enable_debug" = xyes])
+
+AC_CONFIG_FILES([Makefile man/spurdyn.1])
+AC_OUTPUT
+AS_ECHO(["
+spurdyn $PACKAGE_VERSION configured:
+  readline   $have_readline
+  ncurses    $have_ncurses
+  OpenMP     ${OPENMP_CFLAGS:-no}
+  gnuplot    $GNUPLOT
+"])

@@ -1,0 +1,713 @@
+/* params.c - the parameter registry, defaults, unit parsing (see params.h). */
+#include <config.h>
+#include "params.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DEG (M_PI / 180.0)
+#define OFF(f) offsetof(sd_params, f)
+
+/* ===================== Units ===================== */
+
+typedef struct unit_def {
+    int dim;
+    const char *name;
+    double factor;            /* SI per unit */
+} unit_def;
+
+/* The first unit listed for a dimension is the display unit only where a
+ * parameter does not name its own. */
+static const unit_def units[] = {
+    {SD_DIM_LENGTH, "m", 1.0},
+    {SD_DIM_LENGTH, "mm", 1e-3},
+    {SD_DIM_LENGTH, "um", 1e-6},
+    {SD_DIM_LENGTH, "\xc2\xb5m", 1e-6},
+    {SD_DIM_LENGTH, "nm", 1e-9},
+    {SD_DIM_LENGTH, "cm", 1e-2},
+    {SD_DIM_ANGLE, "rad", 1.0},
+    {SD_DIM_ANGLE, "deg", DEG},
+    {SD_DIM_PRESSURE, "Pa", 1.0},
+    {SD_DIM_PRESSURE, "kPa", 1e3},
+    {SD_DIM_PRESSURE, "MPa", 1e6},
+    {SD_DIM_PRESSURE, "GPa", 1e9},
+    {SD_DIM_SPEED, "rpm", 1.0},
+    {SD_DIM_SPEED, "r/min", 1.0},
+    {SD_DIM_SPEED, "rad/s", 60.0 / (2.0 * M_PI)},
+    {SD_DIM_SPEED, "Hz", 60.0},
+    {SD_DIM_POWER, "W", 1.0},
+    {SD_DIM_POWER, "kW", 1e3},
+    {SD_DIM_POWER, "MW", 1e6},
+    {SD_DIM_VISCOSITY, "Pas", 1.0},
+    {SD_DIM_VISCOSITY, "Pa.s", 1.0},
+    {SD_DIM_VISCOSITY, "mPas", 1e-3},
+    {SD_DIM_VISCOSITY, "mPa.s", 1e-3},
+    {SD_DIM_VISCOSITY, "cP", 1e-3},
+    {SD_DIM_INERTIA, "kgm2", 1.0},
+    {SD_DIM_INERTIA, "kg.m2", 1.0},
+    {SD_DIM_INERTIA, "kgmm2", 1e-6},
+    {SD_DIM_INERTIA, "kg.mm2", 1e-6},
+    {SD_DIM_INERTIA, "gmm2", 1e-9},
+    {SD_DIM_STIFFNESS, "N/m", 1.0},
+    {SD_DIM_STIFFNESS, "N/um", 1e6},
+    {SD_DIM_STIFFNESS, "MN/m", 1e6},
+    {SD_DIM_STIFFNESS, "GN/m", 1e9},
+};
+#define N_UNITS (sizeof units / sizeof units[0])
+
+int
+params_unit_factor(int dim, const char *u, double *factor)
+{
+    for (size_t i = 0; i < N_UNITS; i++)
+        if (units[i].dim == dim && strcmp(units[i].name, u) == 0) {
+            *factor = units[i].factor;
+            return 0;
+        }
+    return -1;
+}
+
+const char *
+params_units(int dim)
+{
+    static const char *const lists[SD_DIM_COUNT] = {
+        [SD_DIM_NONE] = "",
+        [SD_DIM_LENGTH] = "m mm um nm cm",
+        [SD_DIM_ANGLE] = "rad deg",
+        [SD_DIM_PRESSURE] = "Pa kPa MPa GPa",
+        [SD_DIM_SPEED] = "rpm r/min rad/s Hz",
+        [SD_DIM_POWER] = "W kW MW",
+        [SD_DIM_VISCOSITY] = "Pas Pa.s mPas cP",
+        [SD_DIM_INERTIA] = "kgm2 kgmm2 gmm2",
+        [SD_DIM_STIFFNESS] = "N/m N/um MN/m GN/m",
+    };
+    return (dim >= 0 && dim < SD_DIM_COUNT) ? lists[dim] : "";
+}
+
+/* ===================== The registry ===================== */
+
+static const char *const w_onoff[] = {"off", "on", NULL};
+static const char *const w_impacts[] = {"off", "boundary", "full", NULL};
+static const char *const w_dlaw[] = {"paper", "hc", "ln", "flores", "huguo", NULL};
+static const char *const w_lsr[] = {"linear", "stiffness", "coupled", NULL};
+static const char *const w_backside[] = {"dynamic", "literal", NULL};
+static const char *const w_bsphase[] = {"derived", "zero", NULL};
+static const char *const w_kwave[] = {"table", "constant", "sine", "square", NULL};
+static const char *const w_method[] = {"rk4", "rkf45", "rk8pd", NULL};
+static const char *const w_charset[] = {"auto", "braille", "ascii", NULL};
+static const char *const w_tip[] = {"derived", NULL};
+static const char *const w_backlash[] = {"unset", NULL};
+static const char *const w_impk[] = {"event", "mi", NULL};
+
+#define G SD_ST_GEOM
+#define M SD_ST_MESH
+#define C SD_ST_CONTACT
+#define MO SD_ST_MODEL
+#define T SD_ST_TRAJ
+#define A SD_ST_ANALYSIS
+#define S SD_ST_STUDY
+#define DI SD_ST_DISPLAY
+
+#define P_INT(n, g, f, u, lo, hi, d, st, h) \
+    {n, g, SD_PT_INT, OFF(f), 0, SD_DIM_NONE, u, lo, hi, NULL, d, 0, st, h}
+#define P_REAL(n, g, f, dim, u, lo, hi, d, st, h) \
+    {n, g, SD_PT_REAL, OFF(f), 0, dim, u, lo, hi, NULL, d, 0, st, h}
+#define P_ENUM(n, g, f, w, d, st, h) \
+    {n, g, SD_PT_ENUM, OFF(f), 0, SD_DIM_NONE, "", 0, 0, w, d, 0, st, h}
+#define P_RENUM(n, g, f, fm, w, dim, u, lo, hi, d, dm, st, h) \
+    {n, g, SD_PT_REALENUM, OFF(f), OFF(fm), dim, u, lo, hi, w, d, dm, st, h}
+
+const param_desc params_table[] = {
+    /* gear */
+    P_INT("z1", "gear", z1, "teeth", 12, 400, 21, G, "pinion (driver) tooth number"),
+    P_INT("z2", "gear", z2, "teeth", 12, 400, 26, G, "gear tooth number"),
+    P_REAL("module", "gear", module, SD_DIM_LENGTH, "mm", 0.1e-3, 100e-3, 5e-3, G,
+           "module m"),
+    P_REAL("alpha", "gear", alpha, SD_DIM_ANGLE, "deg", 10 * DEG, 35 * DEG, 20 * DEG, G,
+           "pressure angle alpha0"),
+    P_REAL("face1", "gear", face1, SD_DIM_LENGTH, "mm", 0.1e-3, 2.0, 50e-3, M,
+           "pinion face width B1"),
+    P_REAL("face2", "gear", face2, SD_DIM_LENGTH, "mm", 0.1e-3, 2.0, 45e-3, M,
+           "gear face width B2"),
+    P_REAL("E1", "gear", E1, SD_DIM_PRESSURE, "GPa", 1e9, 1500e9, 163e9, M,
+           "pinion Young's modulus"),
+    P_REAL("E2", "gear", E2, SD_DIM_PRESSURE, "GPa", 1e9, 1500e9, 211e9, M,
+           "gear Young's modulus"),
+    P_REAL("nu1", "gear", nu1, SD_DIM_NONE, "", 0.0, 0.49, 0.277, M,
+           "pinion Poisson's ratio"),
+    P_REAL("nu2", "gear", nu2, SD_DIM_NONE, "", 0.0, 0.49, 0.33, M,
+           "gear Poisson's ratio"),
+    P_REAL("I1", "gear", I1, SD_DIM_INERTIA, "kgmm2", 1e-12, 1e4, 0.21e-6, MO | S,
+           "pinion polar moment of inertia"),
+    P_REAL("I2", "gear", I2, SD_DIM_INERTIA, "kgmm2", 1e-12, 1e4, 0.26e-6, MO | S,
+           "gear polar moment of inertia"),
+    P_REAL("addendum_coef", "gear", addendum_coef, SD_DIM_NONE, "module", 0.5, 1.5, 1.0, G,
+           "addendum coefficient ha* (addendum ha* m)"),
+    P_REAL("clearance_coef", "gear", clearance_coef, SD_DIM_NONE, "module", 0.05, 0.6, 0.25, G,
+           "clearance coefficient c* (dedendum (ha*+c*) m)"),
+    P_RENUM("tip_radius", "gear", tip_radius, tip_mode, w_tip, SD_DIM_NONE, "module", 0.0, 0.6,
+            0.0, SD_TIP_DERIVED, G | M,
+            "rack tip radius rho* (derived: c*/(1-sin alpha0))"),
+    P_REAL("hub_ratio", "gear", hub_ratio, SD_DIM_NONE, "", 0.05, 0.95, 0.5, M,
+           "hub bore radius over root radius r_int/r_f (Sainsot term)"),
+    P_REAL("coupling", "gear", coupling, SD_DIM_NONE, "", 0.0, 1.0, 1.0, M,
+           "adjacent-tooth foundation coupling kappa"),
+    P_RENUM("backlash", "gear", backlash, backlash_mode, w_backlash, SD_DIM_LENGTH, "um",
+            0.0, 10e-3, 0.0, SD_BACKLASH_UNSET, DI,
+            "total backlash along the LOA (dimensional meaning only)"),
+    /* operating point */
+    P_REAL("speed", "operating", speed, SD_DIM_SPEED, "rpm", 1.0, 1e6, 1000.0, C | S,
+           "pinion speed n_p"),
+    P_REAL("power", "operating", power, SD_DIM_POWER, "W", 1e-3, 1e9, 800.0, C | S,
+           "transmitted power"),
+    /* lubricant */
+    P_REAL("viscosity", "lubricant", viscosity, SD_DIM_VISCOSITY, "cP", 0.1e-3, 10.0, 30e-3,
+           C, "inlet dynamic viscosity nu0"),
+    P_REAL("roughness", "lubricant", roughness, SD_DIM_LENGTH, "um", 0.01e-6, 10e-6, 0.4e-6,
+           C, "composite RMS surface roughness S"),
+    P_ENUM("friction", "lubricant", friction, w_onoff, SD_ON, C,
+           "time-varying friction (Xu et al.) in the equation of motion"),
+    /* model */
+    P_REAL("Fm", "model", Fm, SD_DIM_NONE, "", 0.0, 100.0, 0.5, T, "mean load coefficient"),
+    P_REAL("omega", "model", omega, SD_DIM_NONE, "", 1e-3, 100.0, 1.2, T,
+           "mesh frequency over natural frequency"),
+    P_REAL("xi", "model", xi, SD_DIM_NONE, "", 0.0, 10.0, 0.05, T, "mesh damping ratio"),
+    P_REAL("eps", "model", eps, SD_DIM_NONE, "", 0.0, 100.0, 0.12, T,
+           "transmission error amplitude"),
+    P_REAL("D", "model", D, SD_DIM_NONE, "", 0.0, 100.0, 1.0, T, "dimensionless half backlash"),
+    P_REAL("phase0", "model", phase0, SD_DIM_NONE, "", 0.0, 0.999999, 0.0, T,
+           "mesh phase at tau = 0"),
+    P_ENUM("impacts", "model", impacts, w_impacts, SD_IMPACTS_BOUNDARY, T,
+           "tooth impacts: off, boundary (with S0 diagnostics), full (S1 pulses)"),
+    P_REAL("restitution", "model", restitution, SD_DIM_NONE, "", 0.01, 1.0, 0.8, T | S,
+           "coefficient of restitution e"),
+    P_ENUM("damping_law", "model", damping_law, w_dlaw, SD_DL_PAPER, T | S,
+           "hysteresis damping law of the impact contact"),
+    P_REAL("contact_index", "model", contact_index, SD_DIM_NONE, "", 1.0, 2.0, 10.0 / 9.0,
+           T | S, "exponent n of the contact law"),
+    P_REAL("impact_damping", "model", impact_damping, SD_DIM_NONE, "", 0.0, 1.0, 1.0, T,
+           "c_v, viscous mesh damping kept during impacts"),
+    P_REAL("pulse_scale", "model", pulse_scale, SD_DIM_NONE, "", 0.0, 10.0, 1.0, T,
+           "a_S1, switching-impact pulse scale (impacts full)"),
+    P_ENUM("lsr", "model", lsr, w_lsr, SD_LSR_LINEAR, C, "load sharing law"),
+    P_INT("xi_factor", "model", xi_factor, "", 1, 2, 1, T,
+          "damping convention c_xi: 1 (as printed) or 2 (textbook 2 xi)"),
+    P_ENUM("backside", "model", backside, w_backside, SD_BACKSIDE_DYNAMIC, T,
+           "back-side rule: dynamic, or the paper's literal F_ik < F_k rule"),
+    P_ENUM("backside_phase", "model", backside_phase, w_bsphase, SD_BSPHASE_DERIVED, C,
+           "back-side phase offset: derived from geometry, or zero"),
+    P_ENUM("mesh_stiffness", "model", mesh_stiffness, w_kwave, SD_KW_TABLE, MO,
+           "stiffness waveform: geometric table or a validation waveform"),
+    P_REAL("kratio", "model", kratio, SD_DIM_NONE, "", 1.0, 10.0, 1.5, MO,
+           "square wave: double over single zone stiffness"),
+    P_REAL("kamp", "model", kamp, SD_DIM_NONE, "", 0.0, 0.9, 0.2, MO,
+           "sine wave: relative amplitude"),
+    /* impact studies */
+    P_RENUM("impact_k", "study", impact_k, impact_k_mode, w_impk, SD_DIM_STIFFNESS, "N/m",
+            1e3, 1e14, 0.0, SD_IMPK_EVENT, S,
+            "stiffness of the impact studies: event, mi or a value"),
+    P_ENUM("preload", "study", preload, w_onoff, SD_ON, S,
+           "switching-impact preload in the meshing-cycle study"),
+    /* numerics */
+    P_INT("steps", "numerics", steps, "", 16, 1 << 20, 512, T,
+          "RK4 steps per forcing period"),
+    P_INT("transient", "numerics", transient, "periods", 0, 10000000, 500, A,
+          "forcing periods discarded before analysis"),
+    P_INT("keep", "numerics", keep, "periods", 1, 1000000, 200, A,
+          "forcing periods kept for analysis"),
+    P_REAL("tol", "numerics", tol, SD_DIM_NONE, "", 1e-14, 1.0, 1e-6, T | A,
+           "period detection tolerance (units of D); rkf45/rk8pd tolerance"),
+    P_REAL("lyap_tol", "numerics", lyap_tol, SD_DIM_NONE, "", 0.0, 10.0, 0.01, A,
+           "exponent threshold between quasi-periodic and chaos, per unit tau"),
+    P_ENUM("method", "numerics", method, w_method, SD_METHOD_RK4, T,
+           "integrator (all end steps at events)"),
+    P_REAL("x0", "numerics", x0, SD_DIM_NONE, "", -1e6, 1e6, 0.0, T, "initial displacement"),
+    P_REAL("v0", "numerics", v0, SD_DIM_NONE, "", -1e6, 1e6, 0.0, T, "initial velocity"),
+    P_INT("table_size", "numerics", table_size, "", 400, 20000, 500, M,
+          "mesh-phase table nodes per mesh period"),
+    /* display */
+    P_ENUM("charset", "display", charset, w_charset, SD_CHARSET_AUTO, DI,
+           "text plot cells: auto (braille when UTF-8), braille, ascii"),
+};
+const size_t params_count = sizeof params_table / sizeof params_table[0];
+
+#undef G
+#undef M
+#undef C
+#undef MO
+#undef T
+#undef A
+#undef S
+#undef DI
+
+/* ===================== Access ===================== */
+
+static int *
+iptr(sd_params *p, size_t off)
+{
+    return (int *)((char *)p + off);
+}
+
+static double *
+dptr(sd_params *p, size_t off)
+{
+    return (double *)((char *)p + off);
+}
+
+static const int *
+ciptr(const sd_params *p, size_t off)
+{
+    return (const int *)((const char *)p + off);
+}
+
+static const double *
+cdptr(const sd_params *p, size_t off)
+{
+    return (const double *)((const char *)p + off);
+}
+
+static void
+default_value(const param_desc *d, param_value *v)
+{
+    v->x = 0.0;
+    v->mode = 0;
+    switch (d->type) {
+    case SD_PT_INT:
+    case SD_PT_REAL:
+        v->x = d->def;
+        break;
+    case SD_PT_ENUM:
+        v->mode = (int)d->def;
+        break;
+    case SD_PT_REALENUM:
+        v->x = d->def;
+        v->mode = d->def_mode;
+        break;
+    }
+}
+
+void
+params_store(sd_params *p, const param_desc *d, const param_value *v)
+{
+    switch (d->type) {
+    case SD_PT_INT:
+        *iptr(p, d->off) = (int)v->x;
+        break;
+    case SD_PT_REAL:
+        *dptr(p, d->off) = v->x;
+        break;
+    case SD_PT_ENUM:
+        *iptr(p, d->off) = v->mode;
+        break;
+    case SD_PT_REALENUM:
+        *dptr(p, d->off) = v->x;
+        *iptr(p, d->off_mode) = v->mode;
+        break;
+    }
+}
+
+void
+params_load(const sd_params *p, const param_desc *d, param_value *v)
+{
+    v->x = 0.0;
+    v->mode = 0;
+    switch (d->type) {
+    case SD_PT_INT:
+        v->x = *ciptr(p, d->off);
+        break;
+    case SD_PT_REAL:
+        v->x = *cdptr(p, d->off);
+        break;
+    case SD_PT_ENUM:
+        v->mode = *ciptr(p, d->off);
+        break;
+    case SD_PT_REALENUM:
+        v->x = *cdptr(p, d->off);
+        v->mode = *ciptr(p, d->off_mode);
+        break;
+    }
+}
+
+void
+params_reset_one(sd_params *p, const param_desc *d)
+{
+    param_value v;
+    default_value(d, &v);
+    params_store(p, d, &v);
+}
+
+void
+params_default(sd_params *p)
+{
+    memset(p, 0, sizeof *p);
+    for (size_t i = 0; i < params_count; i++)
+        params_reset_one(p, &params_table[i]);
+}
+
+static int
+nwords(const char *const *w)
+{
+    int n = 0;
+    while (w != NULL && w[n] != NULL)
+        n++;
+    return n;
+}
+
+/* A REALENUM holds a value when its mode is past the named words. */
+static int
+realenum_is_value(const param_desc *d, int mode)
+{
+    return mode >= nwords(d->words);
+}
+
+int
+params_is_changed(const sd_params *p, const param_desc *d)
+{
+    param_value v, def;
+    params_load(p, d, &v);
+    default_value(d, &def);
+    switch (d->type) {
+    case SD_PT_INT:
+    case SD_PT_REAL:
+        return v.x != def.x;
+    case SD_PT_ENUM:
+        return v.mode != def.mode;
+    default:
+        if (v.mode != def.mode)
+            return 1;
+        return realenum_is_value(d, v.mode) && v.x != def.x;
+    }
+}
+
+/* ===================== Lookup ===================== */
+
+int
+sd_edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63)
+        return 64;
+    int dmat[64][64];
+    for (size_t i = 0; i <= la; i++)
+        dmat[i][0] = (int)i;
+    for (size_t j = 0; j <= lb; j++)
+        dmat[0][j] = (int)j;
+    for (size_t i = 1; i <= la; i++)
+        for (size_t j = 1; j <= lb; j++) {
+            int cost = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+            int best = dmat[i - 1][j] + 1;
+            if (dmat[i][j - 1] + 1 < best)
+                best = dmat[i][j - 1] + 1;
+            if (dmat[i - 1][j - 1] + cost < best)
+                best = dmat[i - 1][j - 1] + cost;
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]
+                && dmat[i - 2][j - 2] + 1 < best)
+                best = dmat[i - 2][j - 2] + 1;
+            dmat[i][j] = best;
+        }
+    return dmat[la][lb];
+}
+
+const char *
+params_suggest(const char *name)
+{
+    const char *best = NULL;
+    int bestd = 1 << 30;
+    for (size_t i = 0; i < params_count; i++) {
+        int dd = sd_edit_distance(name, params_table[i].name);
+        if (dd < bestd) {
+            bestd = dd;
+            best = params_table[i].name;
+        }
+    }
+    /* Close enough: at most a third of the name, and at least one edit. */
+    size_t len = strlen(name);
+    int limit = (int)(len / 3 + 1);
+    return (best != NULL && bestd <= limit) ? best : NULL;
+}
+
+const param_desc *
+params_lookup(const char *name, sd_err *err)
+{
+    size_t len = strlen(name);
+    const param_desc *hit = NULL;
+    int nhits = 0;
+    char cands[200] = "";
+
+    for (size_t i = 0; i < params_count; i++)
+        if (strcmp(params_table[i].name, name) == 0)
+            return &params_table[i];
+    if (len > 0)
+        for (size_t i = 0; i < params_count; i++)
+            if (strncmp(params_table[i].name, name, len) == 0) {
+                hit = &params_table[i];
+                if (nhits++ > 0)
+                    strncat(cands, ", ", sizeof cands - strlen(cands) - 1);
+                strncat(cands, params_table[i].name, sizeof cands - strlen(cands) - 1);
+            }
+    if (nhits == 1)
+        return hit;
+    if (nhits > 1) {
+        sd_err_set(err, SD_EAMBIG, "ambiguous parameter '%s', could be: %s", name, cands);
+        return NULL;
+    }
+    const char *s = params_suggest(name);
+    if (s != NULL)
+        sd_err_set(err, SD_ENOTFOUND, "unknown parameter '%s'; did you mean '%s'?", name, s);
+    else
+        sd_err_set(err, SD_ENOTFOUND, "unknown parameter '%s' (see 'show')", name);
+    return NULL;
+}
+
+/* ===================== Formatting ===================== */
+
+static double
+display_factor(const param_desc *d)
+{
+    double f = 1.0;
+    if (d->dim != SD_DIM_NONE && d->unit[0] != '\0')
+        params_unit_factor(d->dim, d->unit, &f);
+    return f;
+}
+
+static void
+fmt_num(double x, char *buf, size_t n)
+{
+    /* Round-off from unit conversion (0.4e-6/1e-6) must not show. */
+    snprintf(buf, n, "%.10g", x);
+}
+
+void
+params_format_value(const param_desc *d, const param_value *v, char *buf, size_t n)
+{
+    switch (d->type) {
+    case SD_PT_INT:
+        snprintf(buf, n, "%d", (int)v->x);
+        break;
+    case SD_PT_REAL:
+        fmt_num(v->x / display_factor(d), buf, n);
+        break;
+    case SD_PT_ENUM:
+        snprintf(buf, n, "%s", d->words[v->mode]);
+        break;
+    case SD_PT_REALENUM:
+        if (realenum_is_value(d, v->mode))
+            fmt_num(v->x / display_factor(d), buf, n);
+        else
+            snprintf(buf, n, "%s", d->words[v->mode]);
+        break;
+    }
+}
+
+void
+params_format(const sd_params *p, const param_desc *d, char *buf, size_t n)
+{
+    param_value v;
+    params_load(p, d, &v);
+    params_format_value(d, &v, buf, n);
+}
+
+void
+params_format_default(const param_desc *d, char *buf, size_t n)
+{
+    param_value v;
+    default_value(d, &v);
+    params_format_value(d, &v, buf, n);
+}
+
+static void
+join_words(const char *const *w, const char *sep, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    for (int i = 0; w != NULL && w[i] != NULL; i++) {
+        if (i > 0)
+            strncat(buf, sep, n - strlen(buf) - 1);
+        strncat(buf, w[i], n - strlen(buf) - 1);
+    }
+}
+
+static void
+unit_note(const param_desc *d, char *buf, size_t n)
+{
+    if (d->unit[0] != '\0')
+        snprintf(buf, n, " (%s)", d->unit);
+    else
+        buf[0] = '\0';
+}
+
+void
+params_format_range(const param_desc *d, char *buf, size_t n)
+{
+    char lo[32], hi[32], note[40], words[160];
+    double f = display_factor(d);
+    unit_note(d, note, sizeof note);
+    switch (d->type) {
+    case SD_PT_INT:
+        snprintf(buf, n, "an integer in [%d, %d]%s", (int)d->lo, (int)d->hi, note);
+        break;
+    case SD_PT_REAL:
+        fmt_num(d->lo / f, lo, sizeof lo);
+        fmt_num(d->hi / f, hi, sizeof hi);
+        snprintf(buf, n, "a number in [%s, %s]%s", lo, hi, note);
+        break;
+    case SD_PT_ENUM:
+        join_words(d->words, "|", words, sizeof words);
+        snprintf(buf, n, "one of %s", words);
+        break;
+    case SD_PT_REALENUM:
+        fmt_num(d->lo / f, lo, sizeof lo);
+        fmt_num(d->hi / f, hi, sizeof hi);
+        join_words(d->words, "|", words, sizeof words);
+        snprintf(buf, n, "%s or a number in [%s, %s]%s", words, lo, hi, note);
+        break;
+    }
+}
+
+/* ===================== Parsing ===================== */
+
+/* Split "40um" into 40 and "um"; returns 0 when a number was found. */
+static int
+split_number(const char *text, double *x, const char **unit)
+{
+    char *end;
+    errno = 0;
+    *x = strtod(text, &end);
+    if (end == text || errno == ERANGE || !isfinite(*x))
+        return -1;
+    while (*end == ' ')
+        end++;
+    *unit = end;
+    return 0;
+}
+
+static int
+range_error(const param_desc *d, const char *text, double si, sd_err *err)
+{
+    char range[200], lim[32], note[40];
+    double f = display_factor(d);
+    unit_note(d, note, sizeof note);
+    const char *what = d->type == SD_PT_INT ? "an integer" : "a number";
+    if (d->type != SD_PT_REALENUM && si < d->lo) {
+        if (d->type == SD_PT_INT)
+            snprintf(lim, sizeof lim, "%d", (int)d->lo);
+        else
+            fmt_num(d->lo / f, lim, sizeof lim);
+        return sd_err_set(err, SD_EINVAL, "%s must be %s >= %s%s, got %s", d->name, what,
+                          lim, note, text);
+    }
+    if (d->type != SD_PT_REALENUM && si > d->hi) {
+        if (d->type == SD_PT_INT)
+            snprintf(lim, sizeof lim, "%d", (int)d->hi);
+        else
+            fmt_num(d->hi / f, lim, sizeof lim);
+        return sd_err_set(err, SD_EINVAL, "%s must be %s <= %s%s, got %s", d->name, what,
+                          lim, note, text);
+    }
+    params_format_range(d, range, sizeof range);
+    return sd_err_set(err, SD_EINVAL, "%s must be %s, got %s", d->name, range, text);
+}
+
+static int
+parse_enum(const param_desc *d, const char *text, int *mode)
+{
+    size_t len = strlen(text);
+    int hit = -1, nhits = 0;
+    for (int i = 0; d->words[i] != NULL; i++) {
+        if (strcmp(d->words[i], text) == 0) {
+            *mode = i;
+            return 0;
+        }
+        if (len > 0 && strncmp(d->words[i], text, len) == 0) {
+            hit = i;
+            nhits++;
+        }
+    }
+    if (nhits == 1) {
+        *mode = hit;
+        return 0;
+    }
+    return -1;
+}
+
+int
+params_parse(const param_desc *d, const char *text, param_value *v, sd_err *err)
+{
+    double x, f = 1.0;
+    const char *unit;
+
+    v->x = 0.0;
+    v->mode = 0;
+    if (d->type == SD_PT_ENUM) {
+        if (parse_enum(d, text, &v->mode) == 0)
+            return SD_OK;
+        return range_error(d, text, 0.0, err);
+    }
+    if (d->type == SD_PT_REALENUM && parse_enum(d, text, &v->mode) == 0)
+        return SD_OK;
+    if (split_number(text, &x, &unit) != 0)
+        return range_error(d, text, 0.0, err);
+    if (d->type == SD_PT_INT) {
+        if (*unit != '\0' || x != floor(x))
+            return range_error(d, text, 0.0, err);
+        if (x < d->lo || x > d->hi)
+            return range_error(d, text, x, err);
+        v->x = x;
+        return SD_OK;
+    }
+    if (*unit != '\0') {
+        if (d->dim == SD_DIM_NONE)
+            return sd_err_set(err, SD_EINVAL, "%s is dimensionless: no unit allowed, got %s",
+                              d->name, text);
+        if (params_unit_factor(d->dim, unit, &f) != 0)
+            return sd_err_set(err, SD_EINVAL, "%s: unknown unit '%s' (use %s)", d->name, unit,
+                              params_units(d->dim));
+    } else {
+        /* A bare number is read in the display unit (`set module 5` is 5 mm). */
+        f = display_factor(d);
+    }
+    x *= f;
+    if (x < d->lo || x > d->hi) {
+        if (d->type == SD_PT_REALENUM)
+            return range_error(d, text, x, err);
+        return range_error(d, text, x, err);
+    }
+    v->x = x;
+    v->mode = d->type == SD_PT_REALENUM ? nwords(d->words) : 0;
+    return SD_OK;
+}
+
+/* ===================== Hash ===================== */
+
+static uint64_t
+fnv(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *c = data;
+    for (size_t i = 0; i < n; i++) {
+        h ^= c[i];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+uint64_t
+params_hash(const sd_params *p, unsigned mask)
+{
+    uint64_t h = 1469598103934665603ull;
+    for (size_t i = 0; i < params_count; i++) {
+        const param_desc *d = &params_table[i];
+        if ((d->stages & mask) == 0)
+            continue;
+        param_value v;
+        params_load(p, d, &v);
+        /* Hash the canonical value: a REALENUM word ignores the stale number. */
+        if (d->type == SD_PT_REALENUM && !realenum_is_value(d, v.mode))
+            v.x = 0.0;
+        h = fnv(h, d->name, strlen(d->name));
+        h = fnv(h, &v.x, sizeof v.x);
+        h = fnv(h, &v.mode, sizeof v.mode);
+    }
+    return h;
+}

@@ -1,0 +1,52 @@
+/*
+ * sd.h - project-wide status codes and the error detail record.
+ *
+ * Every core function returns an int status: 0 (SD_OK) on success, a GSL
+ * error value for the meanings GSL already names, or a project code above
+ * 1024.  Details go into an optional caller-owned sd_err (NULL allowed); its
+ * fixed buffer means the error path never allocates.  Positive codes below
+ * 1024 that are not GSL errors are informational (SD_EVENT).
+ */
+#ifndef SD_SD_H
+#define SD_SD_H
+
+#include <signal.h>
+#include <gsl/gsl_errno.h>
+
+enum {
+    SD_OK = 0,
+    SD_EINVAL = GSL_EINVAL,     /* invalid argument or parameter value */
+    SD_ENOMEM = GSL_ENOMEM,     /* allocation failed */
+    SD_EMAXITER = GSL_EMAXITER, /* iteration limit reached */
+    SD_EFAILED = GSL_EFAILED,   /* generic numerical failure */
+    SD_EINTR = 1025,            /* interrupted through the cancel flag */
+    SD_ENOCONV = 1026,          /* integration failed (non-finite state) */
+    SD_ERUNAWAY = 1027,         /* state left the admissible bound */
+    SD_EGEOM = 1028,            /* gear pair refused by a geometry check */
+    SD_EIO = 1029,              /* file could not be read or written */
+    SD_EAMBIG = 1030,           /* ambiguous name */
+    SD_ENOTFOUND = 1031,        /* unknown name */
+    SD_EVENT = 1100             /* informational: an event ended the step */
+};
+
+typedef struct sd_err {
+    int code;                   /* SD_* status, 0 when unset */
+    char msg[256];              /* human-readable reason, no trailing newline */
+} sd_err;
+
+/* Record code and a printf-style message in err (if not NULL); return code. */
+int sd_err_set(sd_err *err, int code, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* Clear err (if not NULL). */
+void sd_err_clear(sd_err *err);
+/* A short description of a status code. */
+const char *sd_strerror(int code);
+
+/* Cancellation flag type: long core routines poll *cancel when not NULL. */
+typedef volatile sig_atomic_t sd_cancel;
+#define SD_CANCELLED(c) ((c) != NULL && *(c) != 0)
+
+#endif /* SD_SD_H */
