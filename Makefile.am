@@ -26,10 +26,15 @@ src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 # ===================== The program =====================
 bin_PROGRAMS = src/spurdyn
 src_spurdyn_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
-	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"'
-UI_SOURCES = src/ui/main.c
+	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"' \
+	-DSD_SRCDATADIR='"$(abs_top_srcdir)/data"'
+UI_SOURCES = src/ui/main.c src/ui/util.h src/ui/util.c \
+	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c \
+	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c
 # Commands: one file per command.
-UI_CMD_SOURCES =
+UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
+	src/ui/cmd-help.c src/ui/cmd-history.c src/ui/cmd-pause.c src/ui/cmd-quit.c \
+	src/ui/cmd-reset.c src/ui/cmd-set.c src/ui/cmd-show.c src/ui/cmd-source.c
 src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES)
 src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)
 
@@ -38,7 +43,8 @@ pkgdata_DATA = data/gears/reference.gear
 
 # ===================== Tests =====================
 UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params
-check_PROGRAMS = $(UNIT_TESTS)
+check_PROGRAMS = $(UNIT_TESTS) tests/numdiff
+tests_numdiff_LDADD = -lm
 UNIT_CPPFLAGS = $(AM_CPPFLAGS) $(GSL_CFLAGS) -I$(top_srcdir)/tests
 # No UI libraries: the core's independence is checked at link time.
 UNIT_LDADD = src/core/libspurdyn.a $(GSL_LIBS)
@@ -47,8 +53,10 @@ tests_unit_test_geometry_LDADD = $(UNIT_LDADD)
 tests_unit_test_params_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_params_LDADD = $(UNIT_LDADD)
 
-CLI_TESTS =
-SH_TESTS = tests/check-layering.sh
+CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
+	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd
+SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh \
+	tests/tui/prompt.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
@@ -61,7 +69,7 @@ AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; \
 	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT;
 
-EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h \
+EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
 	tests/cli/run-cli.sh tests/cli tests/tui $(SH_TESTS) bench .ci/run
 CLEANFILES =
 clean-local:

@@ -583,6 +583,30 @@ split_number(const char *text, double *x, const char **unit)
     return 0;
 }
 
+/* x (parsed from the n characters of text) times the unit factor f.  For a
+ * power-of-ten factor the decimal exponent is shifted in the text and the
+ * result read again, so "0.21 kgmm2" gives exactly the double nearest to
+ * 0.21e-6 (what the default literal is), not 0.21 * 1e-6 rounded twice. */
+static double
+scale_decimal(const char *text, size_t n, double x, double f)
+{
+    double e = log10(f);
+    double re = floor(e + 0.5);
+    if (f == 1.0 || fabs(e - re) > 1e-12 || n > 60)
+        return x * f;
+    char buf[96];
+    memcpy(buf, text, n);
+    buf[n] = '\0';
+    char *ex = strpbrk(buf, "eE");
+    long k = (long)re;
+    if (ex != NULL) {
+        k += strtol(ex + 1, NULL, 10);
+        *ex = '\0';
+    }
+    snprintf(buf + strlen(buf), sizeof buf - strlen(buf), "e%ld", k);
+    return strtod(buf, NULL);
+}
+
 static int
 range_error(const param_desc *d, const char *text, double si, sd_err *err)
 {
@@ -590,7 +614,9 @@ range_error(const param_desc *d, const char *text, double si, sd_err *err)
     double f = display_factor(d);
     unit_note(d, note, sizeof note);
     const char *what = d->type == SD_PT_INT ? "an integer" : "a number";
-    if (d->type != SD_PT_REALENUM && si < d->lo) {
+    /* si is NaN when the text was not a number of the right kind: then the
+     * whole range is the useful answer. */
+    if (d->type != SD_PT_REALENUM && !isnan(si) && si < d->lo) {
         if (d->type == SD_PT_INT)
             snprintf(lim, sizeof lim, "%d", (int)d->lo);
         else
@@ -598,7 +624,7 @@ range_error(const param_desc *d, const char *text, double si, sd_err *err)
         return sd_err_set(err, SD_EINVAL, "%s must be %s >= %s%s, got %s", d->name, what,
                           lim, note, text);
     }
-    if (d->type != SD_PT_REALENUM && si > d->hi) {
+    if (d->type != SD_PT_REALENUM && !isnan(si) && si > d->hi) {
         if (d->type == SD_PT_INT)
             snprintf(lim, sizeof lim, "%d", (int)d->hi);
         else
@@ -643,20 +669,23 @@ params_parse(const param_desc *d, const char *text, param_value *v, sd_err *err)
     if (d->type == SD_PT_ENUM) {
         if (parse_enum(d, text, &v->mode) == 0)
             return SD_OK;
-        return range_error(d, text, 0.0, err);
+        return range_error(d, text, NAN, err);
     }
     if (d->type == SD_PT_REALENUM && parse_enum(d, text, &v->mode) == 0)
         return SD_OK;
     if (split_number(text, &x, &unit) != 0)
-        return range_error(d, text, 0.0, err);
+        return range_error(d, text, NAN, err);
     if (d->type == SD_PT_INT) {
         if (*unit != '\0' || x != floor(x))
-            return range_error(d, text, 0.0, err);
+            return range_error(d, text, NAN, err);
         if (x < d->lo || x > d->hi)
             return range_error(d, text, x, err);
         v->x = x;
         return SD_OK;
     }
+    const char *num_end = unit;
+    while (num_end > text && num_end[-1] == ' ')
+        num_end--;
     if (*unit != '\0') {
         if (d->dim == SD_DIM_NONE)
             return sd_err_set(err, SD_EINVAL, "%s is dimensionless: no unit allowed, got %s",
@@ -668,7 +697,7 @@ params_parse(const param_desc *d, const char *text, param_value *v, sd_err *err)
         /* A bare number is read in the display unit (`set module 5` is 5 mm). */
         f = display_factor(d);
     }
-    x *= f;
+    x = scale_decimal(text, (size_t)(num_end - text), x, f);
     if (x < d->lo || x > d->hi) {
         if (d->type == SD_PT_REALENUM)
             return range_error(d, text, x, err);

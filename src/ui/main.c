@@ -1,2 +1,192 @@
+/*
+ * main.c - spurdyn: command-line options, start-up order, exit status.
+ *
+ * Start-up (sqlite3 shell): pass 1 over argv; the init file (--init FILE,
+ * else $XDG_CONFIG_HOME/spurdyn/init; --no-init skips it); -c commands in
+ * order; script operands; then stdin (the prompt when interactive) unless
+ * -c or scripts were given without -i.  Exit status: 0 all commands
+ * succeeded, 1 a command failed, 2 bad usage.
+ */
 #include <config.h>
-int main(void) { return 0; }
+
+#include <errno.h>
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <gsl/gsl_errno.h>
+#include "repl.h"
+#include "session.h"
+#include "util.h"
+
+static void
+usage(int status)
+{
+    if (status != 0) {
+        fprintf(stderr, "Try 'spurdyn --help' for more information.\n");
+        exit(status);
+    }
+    printf("Usage: spurdyn [OPTION]... [SCRIPT]...\n"
+           "Nonlinear dynamics of spur gear pairs with backlash and tooth impacts:\n"
+           "a command shell (REPL) that also runs command files.\n"
+           "\n"
+           "  -b, --batch          no banner, prompt or full-screen view; plots as text;\n"
+           "                       errors are \"FILE:LINE: message\"\n"
+           "  -c, --command=CMDS   run CMDS (';' separates commands), then exit\n"
+           "  -i, --interactive    stay at the prompt after scripts and -c\n"
+           "  -e, --bail           stop at the first failing command\n"
+           "  -x, --echo           echo each command before its output\n"
+           "  -j, --jobs=N         threads for sweeps (default: all cores)\n"
+           "      --shard=I/N      compute only shard I of N of every sweep\n"
+           "      --init=FILE      start-up file (default $XDG_CONFIG_HOME/spurdyn/init)\n"
+           "      --no-init        do not read a start-up file\n"
+           "  -h, --help           display this help and exit\n"
+           "  -V, --version        output version information and exit\n"
+           "\n"
+           "With no SCRIPT and no -c, commands are read from standard input: at a\n"
+           "prompt when it is a terminal. Type 'help' at the prompt for the commands.\n"
+           "\n"
+           "Exit status: 0 if all commands succeeded, 1 if a command failed,\n"
+           "2 for bad usage.\n"
+           "\n"
+           "Documentation: man spurdyn, README.md.\n");
+    exit(0);
+}
+
+static void
+version(void)
+{
+    printf("spurdyn %s\n"
+           "Copyright (C) 2026 the spurdyn authors.\n"
+           "License GPLv3+: GNU GPL version 3 or later <https://gnu.org/licenses/gpl.html>.\n"
+           "This is free software: you are free to change and redistribute it.\n"
+           "There is NO WARRANTY, to the extent permitted by law.\n",
+           PACKAGE_VERSION);
+    exit(0);
+}
+
+/* Write errors on stdout become exit status 1 (coreutils close_stdout). */
+static int
+close_stdout(void)
+{
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "spurdyn: write error: %s\n", strerror(errno));
+        return 1;
+    }
+    return 0;
+}
+
+static char *
+init_path(void)
+{
+    const char *e = getenv("XDG_CONFIG_HOME");
+    if (e != NULL && e[0] == '/')
+        return xasprintf("%s/spurdyn/init", e);
+    e = getenv("HOME");
+    if (e != NULL && e[0] != '\0')
+        return xasprintf("%s/.config/spurdyn/init", e);
+    return NULL;
+}
+
+enum { OPT_SHARD = 256, OPT_INIT, OPT_NOINIT };
+
+int
+main(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"batch", no_argument, NULL, 'b'},
+        {"command", required_argument, NULL, 'c'},
+        {"interactive", no_argument, NULL, 'i'},
+        {"bail", no_argument, NULL, 'e'},
+        {"echo", no_argument, NULL, 'x'},
+        {"jobs", required_argument, NULL, 'j'},
+        {"shard", required_argument, NULL, OPT_SHARD},
+        {"init", required_argument, NULL, OPT_INIT},
+        {"no-init", no_argument, NULL, OPT_NOINIT},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0}
+    };
+    struct session s;
+    int batch = 0, force_interactive = 0, bail = 0, echo = 0, jobs = 0, noinit = 0;
+    int shard_i = 0, shard_n = 0;
+    const char *init = NULL;
+    char **cmds = xcalloc((size_t)argc + 1, sizeof *cmds);
+    int ncmds = 0, c;
+
+    gsl_set_error_handler_off();
+    /* Pass 1: options only; nothing runs before the init file. */
+    while ((c = getopt_long(argc, argv, "bc:iexj:hV", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'b': batch = 1; break;
+        case 'c': cmds[ncmds++] = optarg; break;
+        case 'i': force_interactive = 1; break;
+        case 'e': bail = 1; break;
+        case 'x': echo = 1; break;
+        case 'j': {
+            char *end;
+            long n = strtol(optarg, &end, 10);
+            if (*end != '\0' || n < 1 || n > 1024) {
+                fprintf(stderr, "spurdyn: --jobs must be an integer in [1, 1024], got '%s'\n",
+                        optarg);
+                usage(2);
+            }
+            jobs = (int)n;
+            break;
+        }
+        case OPT_SHARD:
+            if (sscanf(optarg, "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1
+                || shard_i < 1 || shard_i > shard_n) {
+                fprintf(stderr, "spurdyn: --shard must be I/N with 1 <= I <= N, got '%s'\n",
+                        optarg);
+                usage(2);
+            }
+            break;
+        case OPT_INIT: init = optarg; break;
+        case OPT_NOINIT: noinit = 1; break;
+        case 'h': usage(0); break;
+        case 'V': version(); break;
+        default: usage(2);
+        }
+    }
+
+    sess_init(&s);
+    s.batch = batch;
+    s.bail = bail;
+    s.echo = echo;
+    s.jobs = jobs;
+    s.shard_i = shard_i;
+    s.shard_n = shard_n;
+    int stdin_tty = isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
+    int read_stdin = (ncmds == 0 && optind >= argc) || force_interactive;
+    s.interactive = !batch && stdin_tty && read_stdin;
+    repl_signals();
+
+    int stop = 0;
+    if (!noinit) {
+        char *path = init != NULL ? xstrdup(init) : init_path();
+        if (path != NULL && (init != NULL || access(path, R_OK) == 0))
+            stop = repl_run_file(&s, path) < 0 && (s.quit || s.bail);
+        free(path);
+    }
+    for (int i = 0; !stop && i < ncmds; i++)
+        stop = repl_run_string(&s, cmds[i], i + 1) < 0;
+    for (int i = optind; !stop && i < argc; i++)
+        stop = repl_run_file(&s, argv[i]) < 0 && (s.quit || s.bail || sd_interrupted);
+    if (!stop && read_stdin) {
+        if (s.interactive)
+            repl_interactive(&s);
+        else
+            repl_run_stream(&s, stdin, "<stdin>");
+    }
+
+    int status = s.quit ? s.quit_status : (s.nerr > 0 ? 1 : 0);
+    if (s.quit && s.quit_status == 0 && s.nerr > 0 && !s.interactive)
+        status = 1;
+    sess_free(&s);
+    free(cmds);
+    if (close_stdout() != 0 && status == 0)
+        status = 1;
+    return status;
+}

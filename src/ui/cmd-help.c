@@ -1,0 +1,103 @@
+/* cmd-help.c - help: commands, one command, a parameter, or a search. */
+#include <config.h>
+#include <string.h>
+#include "cmd.h"
+#include "format.h"
+#include "session.h"
+
+static void
+help_entry(struct session *s, const struct cmd_entry *e)
+{
+    fprintf(s->out, "usage: %s%s%s\n", e->name, e->usage[0] ? " " : "", e->usage);
+    fprintf(s->out, "  %s\n", e->help);
+    if (e->alias != NULL)
+        fprintf(s->out, "  alias: %s\n", e->alias);
+    if (e->longhelp != NULL) {
+        fputc('\n', s->out);
+        const char *c = e->longhelp;
+        while (*c) {
+            const char *nl = strchr(c, '\n');
+            size_t n = nl ? (size_t)(nl - c) : strlen(c);
+            fprintf(s->out, "  %.*s\n", (int)n, c);
+            c += n + (nl ? 1 : 0);
+        }
+    }
+}
+
+static void
+help_param(struct session *s, const param_desc *d)
+{
+    char range[200], def[48];
+    params_format_range(d, range, sizeof range);
+    params_format_default(d, def, sizeof def);
+    fprintf(s->out, "parameter %s (group %s): %s\n", d->name, d->group, d->help);
+    fprintf(s->out, "  value: %s\n", range);
+    fprintf(s->out, "  default: %s%s%s\n", def, d->unit[0] ? " " : "", d->unit);
+    if (d->dim != SD_DIM_NONE)
+        fprintf(s->out, "  units accepted: %s\n", params_units(d->dim));
+    fmt_param_header(s->out);
+    fmt_param_row(s->out, &s->params, d);
+}
+
+static enum cmd_retval
+cmd_help_exec(struct session *s, int argc, char **argv)
+{
+    if (argc == 1) {
+        fprintf(s->out, "Commands (any unique prefix works; `help NAME` for details):\n");
+        for (int i = 0; cmd_table[i] != NULL; i++)
+            fprintf(s->out, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->help);
+        fprintf(s->out, "Lines: ';' separates commands, '#' starts a comment, a trailing\n"
+                        "'\\' continues the line, double quotes group words.\n"
+                        "`help NAME` also explains a parameter; `show` lists them all.\n");
+        return CMD_OK;
+    }
+    const char *w = argv[1];
+    if (strcmp(w, "-names") == 0) {
+        for (int i = 0; cmd_table[i] != NULL; i++)
+            fprintf(s->out, "%s\n", cmd_table[i]->name);
+        return CMD_OK;
+    }
+    const char *cause;
+    const struct cmd_entry *e = cmd_find(w, &cause);
+    if (e != NULL) {
+        help_entry(s, e);
+        return CMD_OK;
+    }
+    const param_desc *d = params_lookup(w, NULL);
+    if (d != NULL) {
+        help_param(s, d);
+        return CMD_OK;
+    }
+    /* Substring search over the one-line help texts (sqlite3's showHelp). */
+    int found = 0;
+    for (int i = 0; cmd_table[i] != NULL; i++)
+        if (strstr(cmd_table[i]->help, w) != NULL || strstr(cmd_table[i]->name, w) != NULL) {
+            fprintf(s->out, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->help);
+            found++;
+        }
+    for (size_t i = 0; i < params_count; i++)
+        if (strstr(params_table[i].help, w) != NULL) {
+            fprintf(s->out, "  %-10s (parameter) %s\n", params_table[i].name,
+                    params_table[i].help);
+            found++;
+        }
+    if (!found) {
+        sess_error(s, "help: no command, parameter or help text matches '%s'", w);
+        return CMD_ERROR;
+    }
+    return CMD_OK;
+}
+
+const struct cmd_entry cmd_help_entry = {
+    .name = "help",
+    .alias = "?",
+    .usage = "[COMMAND|PARAMETER|WORD]",
+    .help = "list commands, or explain a command or a parameter",
+    .longhelp = "Without an argument lists the commands. `help NAME` prints the usage\n"
+                "and description of a command or the range, unit and default of a\n"
+                "parameter; any other word searches the help texts.\n"
+                "`help -names` prints the command names only.",
+    .min_args = 0, .max_args = 1,
+    .complete = CMPL_PARAM,
+    .exec = cmd_help_exec
+};

@@ -1,0 +1,54 @@
+/* cmd-reset.c - reset: parameters back to their defaults. */
+#include <config.h>
+#include <string.h>
+#include "cmd.h"
+#include "format.h"
+#include "session.h"
+
+static enum cmd_retval
+cmd_reset_exec(struct session *s, int argc, char **argv)
+{
+    sd_params p = s->params;
+    sd_err err;
+
+    if (argc == 1 || (argc == 2 && strcmp(argv[1], "all") == 0)) {
+        params_default(&p);
+    } else {
+        for (int i = 1; i < argc; i++) {
+            if (fmt_is_group(argv[i])) {
+                for (size_t k = 0; k < params_count; k++)
+                    if (strcmp(params_table[k].group, argv[i]) == 0)
+                        params_reset_one(&p, &params_table[k]);
+                continue;
+            }
+            const param_desc *d = params_lookup(argv[i], &err);
+            if (d == NULL) {
+                sess_error(s, "reset: %s", err.msg);
+                return CMD_ERROR;
+            }
+            params_reset_one(&p, d);
+        }
+    }
+    if (sess_commit_params(s, &p, &err) != SD_OK) {
+        sess_error(s, "reset: gear pair refused: %s; nothing changed", err.msg);
+        return CMD_ERROR;
+    }
+    return CMD_OK;
+}
+
+static const char *const reset_words[] = {
+    "all", "gear", "operating", "lubricant", "model", "study", "numerics", "display", NULL
+};
+
+const struct cmd_entry cmd_reset_entry = {
+    .name = "reset",
+    .usage = "[all|GROUP|NAME]...",
+    .help = "restore defaults (all, a group, or named parameters)",
+    .longhelp =
+        "Restores parameters to their defaults: all of them (no argument or\n"
+        "`all`), one group, or the named ones. Like `set`, all or nothing.",
+    .min_args = 0, .max_args = -1,
+    .complete = CMPL_PARAM,
+    .words = reset_words,
+    .exec = cmd_reset_exec
+};

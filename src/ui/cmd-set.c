@@ -1,0 +1,73 @@
+/* cmd-set.c - set: change parameters, all or nothing. */
+#include <config.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cmd.h"
+#include "session.h"
+#include "util.h"
+
+/* Apply NAME VALUE / NAME=VALUE pairs to a copy; commit only if every pair
+ * parses and the resulting gear pair passes the geometry checks. */
+static enum cmd_retval
+cmd_set_exec(struct session *s, int argc, char **argv)
+{
+    sd_params p = s->params;
+    sd_err err;
+
+    for (int i = 1; i < argc; i++) {
+        char *name, *value;
+        char *eq = strchr(argv[i], '=');
+        if (eq != NULL) {
+            *eq = '\0';
+            name = argv[i];
+            value = eq + 1;
+            if (*value == '\0' && i + 1 < argc)
+                value = argv[++i];      /* "name= value" */
+        } else if (i + 1 < argc && strcmp(argv[i + 1], "=") == 0 && i + 2 < argc) {
+            name = argv[i];
+            value = argv[i + 2];        /* "name = value" */
+            i += 2;
+        } else if (i + 1 < argc) {
+            name = argv[i];
+            value = argv[++i];
+        } else {
+            sess_error(s, "set: parameter '%s' has no value (usage: set NAME VALUE...)",
+                       argv[i]);
+            return CMD_ERROR;
+        }
+        const param_desc *d = params_lookup(name, &err);
+        if (d == NULL) {
+            sess_error(s, "%s", err.msg);
+            return CMD_ERROR;
+        }
+        param_value v;
+        if (params_parse(d, value, &v, &err) != SD_OK) {
+            sess_error(s, "%s", err.msg);
+            return CMD_ERROR;
+        }
+        params_store(&p, d, &v);
+    }
+    if (sess_commit_params(s, &p, &err) != SD_OK) {
+        sess_error(s, "gear pair refused: %s; nothing changed", err.msg);
+        return CMD_ERROR;
+    }
+    return CMD_OK;
+}
+
+const struct cmd_entry cmd_set_entry = {
+    .name = "set",
+    .usage = "NAME VALUE [NAME VALUE]...",
+    .help = "set parameters (all or nothing; units allowed: 40um, 3000rpm)",
+    .longhelp =
+        "Sets one or more parameters; NAME=VALUE works too. Either every\n"
+        "assignment is valid and all are applied, or none is. Dimensional\n"
+        "values may carry a unit (set module 4mm, set power 0.8kW,\n"
+        "set backlash 40um, set E1 206GPa); a bare number is read in the\n"
+        "unit that `show` prints. Names and words may be abbreviated to a\n"
+        "unique prefix. A gear pair that fails the geometry checks (contact\n"
+        "ratio outside (1, 2), interference, pointed teeth) is refused.\n"
+        "See `show` for every parameter, its unit, default and range.",
+    .min_args = 1, .max_args = -1,
+    .complete = CMPL_PARAM_VALUE,
+    .exec = cmd_set_exec
+};

@@ -1,0 +1,120 @@
+/* cmd-show.c - show: parameters by group, changed ones, one, or derived. */
+#include <config.h>
+#include <math.h>
+#include <string.h>
+#include "cmd.h"
+#include "format.h"
+#include "session.h"
+
+static void
+show_group(struct session *s, const char *group, int only_changed)
+{
+    int header = 0;
+    for (size_t i = 0; i < params_count; i++) {
+        const param_desc *d = &params_table[i];
+        if (strcmp(d->group, group) != 0)
+            continue;
+        if (only_changed && !params_is_changed(&s->params, d))
+            continue;
+        if (!header) {
+            fprintf(s->out, "%s:\n", group);
+            header = 1;
+        }
+        fmt_param_row(s->out, &s->params, d);
+    }
+}
+
+static void
+show_convention(struct session *s)
+{
+    fprintf(s->out, "damping convention: x'' + c_xi*xi*x' with c_xi = %d (%s)\n",
+            s->params.xi_factor,
+            s->params.xi_factor == 1 ? "as printed in the paper" : "textbook 2*xi");
+}
+
+/* Quantities derived from the parameters and what the dimensionless point
+ * means dimensionally. */
+static void
+show_derived(struct session *s)
+{
+    const sd_params *p = &s->params;
+    const geom_pair *g = &s->geom;
+    double m1 = p->I1 / (g->rb[0] * g->rb[0]), m2 = p->I2 / (g->rb[1] * g->rb[1]);
+    double m_e = m1 * m2 / (m1 + m2);
+    double Om = 2.0 * M_PI * p->speed / 60.0;
+    double T = geom_mesh_period(g, p->speed);
+    double torque = p->power / Om;
+
+    fprintf(s->out, "contact ratio eps_m      %.6f\n", g->eps_m);
+    fprintf(s->out, "base pitch pb            %.6f mm\n", g->pb * 1e3);
+    fprintf(s->out, "equivalent mass m_e      %.6e kg\n", m_e);
+    fprintf(s->out, "pinion torque T_p        %.6f N m   (at %g W, %g rpm)\n", torque, p->power,
+            p->speed);
+    fprintf(s->out, "mesh force F = T_p/rb_p  %.6f N\n", torque / g->rb[0]);
+    fprintf(s->out, "mesh period T            %.6f us\n", T * 1e6);
+    fprintf(s->out, "mesh frequency w_h       %.6e rad/s\n", Om * g->z[0]);
+    if (p->backlash_mode == SD_BACKLASH_VALUE)
+        fprintf(s->out, "half backlash D_c        %.6f um\n", p->backlash / 2 * 1e6);
+    else
+        fprintf(s->out, "half backlash D_c        unset (set backlash to give D a length)\n");
+    show_convention(s);
+}
+
+static enum cmd_retval
+cmd_show_exec(struct session *s, int argc, char **argv)
+{
+    if (argc == 1) {
+        fmt_param_header(s->out);
+        for (int i = 0; fmt_groups[i] != NULL; i++)
+            show_group(s, fmt_groups[i], 0);
+        show_convention(s);
+        return CMD_OK;
+    }
+    for (int i = 1; i < argc; i++) {
+        const char *w = argv[i];
+        if (strcmp(w, "changed") == 0) {
+            for (int k = 0; fmt_groups[k] != NULL; k++)
+                show_group(s, fmt_groups[k], 1);
+        } else if (strcmp(w, "derived") == 0) {
+            show_derived(s);
+        } else if (strcmp(w, "all") == 0) {
+            for (int k = 0; fmt_groups[k] != NULL; k++)
+                show_group(s, fmt_groups[k], 0);
+        } else if (fmt_is_group(w)) {
+            show_group(s, w, 0);
+            if (strcmp(w, "model") == 0)
+                show_convention(s);
+        } else {
+            sd_err err;
+            const param_desc *d = params_lookup(w, &err);
+            if (d == NULL) {
+                sess_error(s, "show: %s", err.msg);
+                return CMD_ERROR;
+            }
+            fmt_param_row(s->out, &s->params, d);
+        }
+    }
+    return CMD_OK;
+}
+
+static const char *const show_words[] = {
+    "changed", "derived", "all", "gear", "operating", "lubricant", "model", "study",
+    "numerics", "display", NULL
+};
+
+const struct cmd_entry cmd_show_entry = {
+    .name = "show",
+    .usage = "[changed|derived|GROUP|NAME]...",
+    .help = "list parameters (value, unit, default, meaning) or derived values",
+    .longhelp =
+        "With no argument lists every parameter by group; a '*' marks values\n"
+        "that differ from the default. `show changed` lists only those,\n"
+        "`show GROUP` one group (gear operating lubricant model study\n"
+        "numerics display), `show NAME` one parameter, and `show derived`\n"
+        "the quantities that follow from them (contact ratio, m_e, torque,\n"
+        "mesh period, the damping convention).",
+    .min_args = 0, .max_args = -1,
+    .complete = CMPL_PARAM,
+    .words = show_words,
+    .exec = cmd_show_exec
+};

@@ -1,0 +1,25 @@
+/* cmd-source.c - source: run a command file. */
+#include <config.h>
+#include "cmd.h"
+#include "repl.h"
+#include "session.h"
+
+static enum cmd_retval
+cmd_source_exec(struct session *s, int argc, char **argv)
+{
+    (void)argc;
+    return repl_run_file(s, argv[1]) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+const struct cmd_entry cmd_source_entry = {
+    .name = "source",
+    .alias = "load",
+    .usage = "FILE",
+    .help = "run the commands of FILE",
+    .longhelp = "Runs FILE line by line as if typed (\"-\" is standard input).\n"
+                "Errors name FILE:LINE. Files may source others, up to 16 deep.\n"
+                "With -e the first failing command stops every file.",
+    .min_args = 1, .max_args = 1,
+    .complete = CMPL_FILE,
+    .exec = cmd_source_exec
+};

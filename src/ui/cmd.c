@@ -1,0 +1,263 @@
+/* cmd.c - command table, lookup, tokenizer and dispatch (see cmd.h). */
+#include <config.h>
+#include "cmd.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "session.h"
+#include "util.h"
+
+extern const struct cmd_entry cmd_echo_entry;
+extern const struct cmd_entry cmd_gear_entry;
+extern const struct cmd_entry cmd_geometry_entry;
+extern const struct cmd_entry cmd_help_entry;
+extern const struct cmd_entry cmd_history_entry;
+extern const struct cmd_entry cmd_pause_entry;
+extern const struct cmd_entry cmd_quit_entry;
+extern const struct cmd_entry cmd_reset_entry;
+extern const struct cmd_entry cmd_set_entry;
+extern const struct cmd_entry cmd_show_entry;
+extern const struct cmd_entry cmd_source_entry;
+
+const struct cmd_entry *const cmd_table[] = {
+    &cmd_echo_entry,
+    &cmd_gear_entry,
+    &cmd_geometry_entry,
+    &cmd_help_entry,
+    &cmd_history_entry,
+    &cmd_pause_entry,
+    &cmd_quit_entry,
+    &cmd_reset_entry,
+    &cmd_set_entry,
+    &cmd_show_entry,
+    &cmd_source_entry,
+    NULL
+};
+
+/* ===================== Lookup ===================== */
+
+const struct cmd_entry *
+cmd_find(const char *name, const char **cause)
+{
+    static char buf[512];
+    size_t len = strlen(name);
+    const struct cmd_entry *hit = NULL;
+    int nhits = 0;
+    char cands[400] = "";
+
+    for (int i = 0; cmd_table[i] != NULL; i++)
+        if (strcmp(cmd_table[i]->name, name) == 0)
+            return cmd_table[i];
+    for (int i = 0; cmd_table[i] != NULL; i++)
+        if (cmd_table[i]->alias != NULL && strcmp(cmd_table[i]->alias, name) == 0)
+            return cmd_table[i];
+    for (int i = 0; len > 0 && cmd_table[i] != NULL; i++)
+        if (strncmp(cmd_table[i]->name, name, len) == 0) {
+            hit = cmd_table[i];
+            if (nhits++ > 0)
+                strncat(cands, ", ", sizeof cands - strlen(cands) - 1);
+            strncat(cands, cmd_table[i]->name, sizeof cands - strlen(cands) - 1);
+        }
+    if (nhits == 1)
+        return hit;
+    if (nhits > 1) {
+        snprintf(buf, sizeof buf, "ambiguous command '%s', could be: %s", name, cands);
+        *cause = buf;
+        return NULL;
+    }
+    /* Nearest name by edit distance, when it is close. */
+    const char *best = NULL;
+    int bestd = 1 << 30;
+    for (int i = 0; cmd_table[i] != NULL; i++) {
+        int d = sd_edit_distance(name, cmd_table[i]->name);
+        if (d < bestd) {
+            bestd = d;
+            best = cmd_table[i]->name;
+        }
+    }
+    if (best != NULL && bestd <= (int)(len / 3 + 1))
+        snprintf(buf, sizeof buf, "unknown command '%s'; did you mean '%s'?", name, best);
+    else
+        snprintf(buf, sizeof buf, "unknown command '%s' (type 'help' for a list)", name);
+    *cause = buf;
+    return NULL;
+}
+
+/* ===================== Tokenizer ===================== */
+
+int
+cmd_tokenize(const char *line, char ***argvp)
+{
+    size_t cap = 8, n = 0, len = strlen(line);
+    char **argv = xmalloc(cap * sizeof *argv);
+    char *word = xmalloc(len + 2);
+    const char *c = line;
+
+    for (;;) {
+        while (*c == ' ' || *c == '\t' || *c == '\r' || *c == '\n')
+            c++;
+        if (*c == '\0' || *c == '#')
+            break;
+        size_t w = 0;
+        int quoted = 0;
+        if (*c == ';') {
+            word[w++] = ';';
+            c++;
+        } else {
+            while (*c != '\0') {
+                if (*c == '"') {
+                    quoted = 1;
+                    c++;
+                    while (*c != '\0' && *c != '"') {
+                        if (*c == '\\' && (c[1] == '"' || c[1] == '\\'))
+                            c++;
+                        word[w++] = *c++;
+                    }
+                    if (*c != '"') {
+                        free(word);
+                        cmd_free_words((int)n, argv);
+                        *argvp = NULL;
+                        return -1;
+                    }
+                    c++;
+                    continue;
+                }
+                if (*c == ' ' || *c == '\t' || *c == ';' || *c == '#' || *c == '\r'
+                    || *c == '\n')
+                    break;
+                word[w++] = *c++;
+            }
+        }
+        word[w] = '\0';
+        if (n + 2 > cap) {
+            cap *= 2;
+            argv = xrealloc(argv, cap * sizeof *argv);
+        }
+        /* A quoted ";" is a word, not a separator: mark separators apart. */
+        if (!quoted && strcmp(word, ";") == 0)
+            argv[n++] = NULL;
+        else
+            argv[n++] = xstrdup(word);
+    }
+    free(word);
+    argv[n] = NULL;
+    *argvp = argv;
+    return (int)n;
+}
+
+void
+cmd_free_words(int argc, char **argv)
+{
+    if (argv == NULL)
+        return;
+    for (int i = 0; i < argc; i++)
+        free(argv[i]);
+    free(argv);
+}
+
+/* ===================== Dispatch ===================== */
+
+enum cmd_retval
+cmd_usage(struct session *s, const struct cmd_entry *e)
+{
+    sess_error(s, "usage: %s%s%s", e->name, e->usage[0] ? " " : "", e->usage);
+    return CMD_ERROR;
+}
+
+static enum cmd_retval
+run_one(struct session *s, int argc, char **argv)
+{
+    const char *cause = NULL;
+    const struct cmd_entry *e = cmd_find(argv[0], &cause);
+    if (e == NULL) {
+        sess_error(s, "%s", cause);
+        return CMD_ERROR;
+    }
+    int nargs = argc - 1;
+    if (nargs < e->min_args || (e->max_args >= 0 && nargs > e->max_args))
+        return cmd_usage(s, e);
+    if ((e->flags & CMD_NEEDS_TTY) && !s->interactive) {
+        sess_error(s, "%s needs an interactive terminal (not with -b or a script)", e->name);
+        return CMD_ERROR;
+    }
+    if (s->echo) {
+        fputs(e->name, s->out);
+        for (int i = 1; i < argc; i++)
+            fprintf(s->out, " %s", argv[i]);
+        fputc('\n', s->out);
+    }
+    sd_interrupted = 0;
+    enum cmd_retval rc = e->exec(s, argc, argv);
+    fflush(s->out);
+    return rc;
+}
+
+enum cmd_retval
+cmd_execute_line(struct session *s, const char *line)
+{
+    char **argv;
+    int argc = cmd_tokenize(line, &argv);
+    enum cmd_retval result = CMD_OK;
+
+    if (argc < 0) {
+        sess_error(s, "unterminated quote");
+        s->nerr++;
+        return CMD_ERROR;
+    }
+    for (int start = 0; start < argc;) {
+        int end = start;
+        while (end < argc && argv[end] != NULL)
+            end++;
+        if (end > start) {
+            enum cmd_retval rc = run_one(s, end - start, argv + start);
+            if (rc == CMD_EXIT || s->quit) {
+                result = CMD_EXIT;
+                break;
+            }
+            if (rc == CMD_ERROR) {
+                s->nerr++;
+                result = CMD_ERROR;
+                if (s->bail)
+                    break;
+            }
+            if (sd_interrupted && !s->interactive)
+                break;
+        }
+        start = end + 1;
+    }
+    cmd_free_words(argc, argv);
+    return result;
+}
+
+/* ===================== Argument helpers ===================== */
+
+int
+cmd_arg_double(struct session *s, const char *text, const char *what, double *v)
+{
+    char *end;
+    errno = 0;
+    double x = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(x)) {
+        sess_error(s, "%s must be a number, got '%s'", what, text);
+        return -1;
+    }
+    *v = x;
+    return 0;
+}
+
+int
+cmd_arg_int(struct session *s, const char *text, const char *what, long lo, long hi, long *v)
+{
+    char *end;
+    errno = 0;
+    long x = strtol(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE || x < lo || x > hi) {
+        sess_error(s, "%s must be an integer in [%ld, %ld], got '%s'", what, lo, hi, text);
+        return -1;
+    }
+    *v = x;
+    return 0;
+}

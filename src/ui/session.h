@@ -1,0 +1,72 @@
+/*
+ * session.h - the state of one spurdyn session, owned by main() and passed to
+ * every command.  It is the single owner of long-lived objects (parameters,
+ * derived results, the gnuplot handle, ...); sess_free releases them in
+ * reverse order of creation.  Reporting: commands print results on s->out
+ * and errors through sess_error, which flushes s->out first so batch logs
+ * keep their order, and prefixes "FILE:LINE: " when input is not the
+ * interactive prompt (else "error: ").
+ */
+#ifndef SD_SESSION_H
+#define SD_SESSION_H
+
+#include <stdio.h>
+#include <signal.h>
+#include "core/params.h"
+#include "core/geometry.h"
+
+#define SESS_MAX_NESTING 16   /* source files open at once */
+#define SESS_HISTORY_MAX 1000 /* lines kept in memory and in the history file */
+
+/* Where the command being executed came from. */
+struct sess_input {
+    const char *name;         /* file name, "-c" or "<stdin>"; NULL at the prompt */
+    int line;                 /* line number (1-based) of the command */
+};
+
+struct session {
+    sd_params params;         /* current parameters (SI) */
+    geom_pair geom;           /* geometry of params (always valid: set refuses bad pairs) */
+    FILE *out;                /* results: stdout */
+    int interactive;          /* prompt, banner, history, completion */
+    int batch;                /* -b: no prompt, banner, colour or full-screen view */
+    int bail;                 /* -e: stop at the first failing command */
+    int echo;                 /* -x: echo each command before its output */
+    int jobs;                 /* -j: threads for sweeps (0 = all cores) */
+    int shard_i, shard_n;     /* --shard=I/N (n = 0: no sharding) */
+    int nerr;                 /* failed commands so far */
+    int quit;                 /* set by `quit` */
+    int quit_status;          /* exit status requested by `quit` */
+    int depth;                /* source nesting depth */
+    struct sess_input in;     /* the command being executed */
+    char **hist;              /* executed lines, owned (ring of SESS_HISTORY_MAX) */
+    size_t hist_n;            /* lines stored */
+    size_t hist_total;        /* lines ever added (for numbering) */
+};
+
+/* The cancel flag, set by the SIGINT handler only. */
+extern volatile sig_atomic_t sd_interrupted;
+
+void sess_init(struct session *s);
+void sess_free(struct session *s);
+
+/* Report an error (counts it) or a warning, with the input prefix. */
+void sess_error(struct session *s, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+void sess_warn(struct session *s, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Replace the parameters after validating the gear pair; on failure nothing
+ * changes and the reason is in err. */
+int sess_commit_params(struct session *s, const sd_params *p, sd_err *err);
+
+/* Remember an executed line for `history`. */
+void sess_history_add(struct session *s, const char *line);
+
+#endif /* SD_SESSION_H */

@@ -1,0 +1,60 @@
+#!/bin/sh
+# prompt.sh - the interactive prompt, driven through tmux: it starts, Tab
+# completes a parameter name, Ctrl-C at the prompt and during a command
+# leaves the session alive, `quit` exits.  TAP output.
+set -u
+TMUX_BIN=${TMUX_BIN:-tmux}
+command -v "$TMUX_BIN" >/dev/null 2>&1 || { echo "1..0 # SKIP tmux not installed"; exit 0; }
+sock="sdtest$$"
+T() { "$TMUX_BIN" -L "$sock" "$@"; }
+tmp=$(mktemp -d) || exit 99
+trap 'T kill-server 2>/dev/null; rm -rf "$tmp"' EXIT
+n=0; fail=0
+pass() { n=$((n + 1)); echo "ok $n - $1"; }
+flunk() { n=$((n + 1)); echo "not ok $n - $1"; T capture-pane -p -t sd 2>/dev/null | sed 's/^/# /'; fail=1; }
+screen() { T capture-pane -p -t sd 2>/dev/null; }
+# wait_for PATTERN [SECONDS]: poll the screen until grep -E matches.
+wait_for() {
+    i=0; lim=$(( ${2:-10} * 10 ))
+    while [ $i -lt $lim ]; do
+        screen | grep -Eq -- "$1" && return 0
+        sleep 0.1; i=$((i + 1))
+    done
+    return 1
+}
+
+T -f /dev/null new-session -d -s sd -x 100 -y 30 \
+    "env SPURDYN_HISTORY=$tmp/hist XDG_CONFIG_HOME=$tmp TERM=screen $SPURDYN; echo EXITED \$?; sleep 30"
+if wait_for '^spurdyn> *$'; then pass "prompt appears"; else flunk "prompt appears"; fi
+if screen | grep -q "Type 'help'"; then pass "banner shown"; else flunk "banner shown"; fi
+
+T send-keys -t sd 'set omeg' Tab
+if wait_for '^spurdyn> set omega *$' 5; then pass "Tab completes 'omeg' to 'omega'"
+else flunk "Tab completes 'omeg' to 'omega'"; fi
+T send-keys -t sd 'imp' Tab Tab
+T send-keys -t sd C-c
+if wait_for '\^C' 5 && wait_for '^spurdyn> *$' 5; then pass "Ctrl-C at the prompt clears the line"
+else flunk "Ctrl-C at the prompt clears the line"; fi
+
+T send-keys -t sd 'show omega' Enter
+if wait_for '^  omega +1\.2 ' 5; then pass "the cleared line was not executed; session alive"
+else flunk "the cleared line was not executed; session alive"; fi
+
+T send-keys -t sd 'pause 30' Enter
+sleep 0.5
+T send-keys -t sd C-c
+if wait_for 'error: pause: interrupted' 5; then pass "Ctrl-C interrupts a running command"
+else flunk "Ctrl-C interrupts a running command"; fi
+T send-keys -t sd 'echo still alive' Enter
+if wait_for '^still alive$' 5; then pass "session alive after interrupting a command"
+else flunk "session alive after interrupting a command"; fi
+
+T send-keys -t sd 'set impacts o' Tab
+if wait_for '^spurdyn> set impacts off *$' 5; then pass "Tab completes an enumerated value"
+else flunk "Tab completes an enumerated value"; fi
+T send-keys -t sd C-u 'quit' Enter
+if wait_for '^EXITED 0$' 5; then pass "quit exits with status 0"; else flunk "quit exits with status 0"; fi
+if grep -q 'echo still alive' "$tmp/hist" 2>/dev/null; then pass "history file written"
+else flunk "history file written"; fi
+echo "1..$n"
+exit $fail
