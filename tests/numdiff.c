@@ -65,27 +65,9 @@ number(const char *t, double *x)
     return end != t && *end == '\0';
 }
 
-int
-main(int argc, char **argv)
+static int
+compare(char *pa, char *pb, double rtol, double atol)
 {
-    double rtol = 1e-9, atol = 1e-12;
-    int i = 1;
-    for (; i + 1 < argc && argv[i][0] == '-'; i += 2) {
-        if (strcmp(argv[i], "-r") == 0)
-            rtol = atof(argv[i + 1]);
-        else if (strcmp(argv[i], "-a") == 0)
-            atol = atof(argv[i + 1]);
-        else
-            return 2;
-    }
-    if (argc - i != 2)
-        return 2;
-    char *a = slurp(argv[i]), *b = slurp(argv[i + 1]);
-    if (a == NULL || b == NULL) {
-        printf("numdiff: cannot read %s\n", a == NULL ? argv[i] : argv[i + 1]);
-        return 2;
-    }
-    char *pa = a, *pb = b;
     int la = 1, lb = 1;
     for (;;) {
         int ta_line = la, tb_line = lb;
@@ -110,4 +92,32 @@ main(int argc, char **argv)
             return 1;
         }
     }
+}
+
+int
+main(int argc, char **argv)
+{
+    double rtol = 1e-9, atol = 1e-12;
+    int i = 1;
+    for (; i + 1 < argc && argv[i][0] == '-'; i += 2) {
+        if (strcmp(argv[i], "-r") == 0)
+            rtol = atof(argv[i + 1]);
+        else if (strcmp(argv[i], "-a") == 0)
+            atol = atof(argv[i + 1]);
+        else
+            return 2;
+    }
+    if (argc - i != 2)
+        return 2;
+    char *a = slurp(argv[i]), *b = slurp(argv[i + 1]);
+    if (a == NULL || b == NULL) {
+        printf("numdiff: cannot read %s\n", a == NULL ? argv[i] : argv[i + 1]);
+        free(a);
+        free(b);
+        return 2;
+    }
+    int rc = compare(a, b, rtol, atol);
+    free(a);
+    free(b);
+    return rc;
 }
