@@ -15,7 +15,10 @@ CORE_SOURCES = src/core/sd.h src/core/sd.c \
 	src/core/params.h src/core/params.c \
 	src/core/geometry.h src/core/geometry.c
 # Mesh physics (stiffness, load sharing, friction, impact, meshing cycle).
-CORE_MESH_SOURCES =
+CORE_MESH_SOURCES = src/core/pcurve.h src/core/pcurve.c src/core/mesh.h src/core/mesh.c \
+	src/core/stiffness.h src/core/stiffness.c src/core/loadshare.h src/core/loadshare.c \
+	src/core/friction.h src/core/friction.c src/core/impact.h src/core/impact.c \
+	src/core/meshforce.h src/core/meshforce.c src/core/pipeline.h src/core/pipeline.c
 # Dynamics (model, integrator, trajectory, analyses).
 CORE_DYN_SOURCES =
 # Sweeps and caches.
@@ -30,11 +33,14 @@ src_spurdyn_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
 	-DSD_SRCDATADIR='"$(abs_top_srcdir)/data"'
 UI_SOURCES = src/ui/main.c src/ui/util.h src/ui/util.c \
 	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c \
-	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c
+	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c \
+	src/ui/table.h src/ui/table.c src/ui/phaserows.h src/ui/phaserows.c
 # Commands: one file per command.
 UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 	src/ui/cmd-help.c src/ui/cmd-history.c src/ui/cmd-pause.c src/ui/cmd-quit.c \
-	src/ui/cmd-reset.c src/ui/cmd-set.c src/ui/cmd-show.c src/ui/cmd-source.c
+	src/ui/cmd-reset.c src/ui/cmd-set.c src/ui/cmd-show.c src/ui/cmd-source.c \
+	src/ui/cmd-export.c src/ui/cmd-stiffness.c src/ui/cmd-loadshare.c \
+	src/ui/cmd-friction.c src/ui/cmd-impact.c src/ui/cmd-meshforce.c
 src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES)
 src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)
 
@@ -43,6 +49,8 @@ pkgdata_DATA = data/gears/reference.gear
 
 # ===================== Tests =====================
 UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params
+UNIT_TESTS += tests/unit/test-stiffness tests/unit/test-loadshare tests/unit/test-friction \
+	tests/unit/test-impact tests/unit/test-meshforce tests/unit/test-pipeline
 check_PROGRAMS = $(UNIT_TESTS) tests/numdiff
 tests_numdiff_LDADD = -lm
 UNIT_CPPFLAGS = $(AM_CPPFLAGS) $(GSL_CFLAGS) -I$(top_srcdir)/tests
@@ -52,10 +60,24 @@ tests_unit_test_geometry_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_geometry_LDADD = $(UNIT_LDADD)
 tests_unit_test_params_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_params_LDADD = $(UNIT_LDADD)
+tests_unit_test_stiffness_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_stiffness_LDADD = $(UNIT_LDADD)
+tests_unit_test_loadshare_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_loadshare_LDADD = $(UNIT_LDADD)
+tests_unit_test_friction_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_friction_LDADD = $(UNIT_LDADD)
+tests_unit_test_impact_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_impact_LDADD = $(UNIT_LDADD)
+tests_unit_test_meshforce_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_meshforce_LDADD = $(UNIT_LDADD)
+tests_unit_test_pipeline_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_pipeline_LDADD = $(UNIT_LDADD)
 
 CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
-	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd
-SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh \
+	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd \
+	tests/cli/stiffness.sd tests/cli/loadshare.sd tests/cli/friction.sd \
+	tests/cli/impact.sd tests/cli/meshforce.sd tests/cli/cache.sd
+SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/tui/prompt.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
@@ -70,7 +92,7 @@ AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT;
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
-	tests/cli/run-cli.sh tests/cli tests/tui $(SH_TESTS) bench .ci/run
+	tests/cli/run-cli.sh tests/cli tests/tui $(SH_TESTS) .ci/run
 CLEANFILES =
 clean-local:
 	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out

@@ -19,6 +19,8 @@
 #include "params.h"
 #include "geometry.h"
 #include "pcurve.h"
+#include "stiffness.h"
+#include "friction.h"
 
 typedef struct mesh_side {
     pcurve k;                 /* total mesh stiffness k_j(phi), N/m */
@@ -45,7 +47,52 @@ typedef struct mesh_tables {
 void mesh_tables_init(mesh_tables *t);
 void mesh_tables_free(mesh_tables *t);
 
+/* Both builders size their curves by p->table_size and leave t untouched
+ * on failure (the new curves are built aside and swapped in at the end).
+ * mesh_build_stiffness fills k, kp1, kp2 of both sides (k with kappa =
+ * coupling), k_av (Gauss-Legendre on each zone of the exact k_d, not a
+ * sample mean), m_e and omega_n.  mesh_build_contact fills L1, L2, mu1, mu2,
+ * sig1, sig2, f1, f2, h of both sides and Lambda (its value at the pitch
+ * point; the factor tables use the position-dependent Lambda_c of 4.4). */
 int mesh_build_stiffness(const sd_params *p, const geom_pair *g, mesh_tables *t, sd_err *err);
 int mesh_build_contact(const sd_params *p, const geom_pair *g, mesh_tables *t, sd_err *err);
+
+/* ===== Point evaluation (the data behind the tables; for the UI) ===== */
+
+enum { MESH_DRIVE = STIFF_DRIVE, MESH_BACK = STIFF_BACK };   /* sides */
+
+/* mesh_eval flags. */
+#define MESH_EVAL_COMPONENTS 1u   /* also fill comp[] (component breakdown per pair) */
+
+/* Every mesh quantity at one phase of one side, in one zone. */
+typedef struct mesh_point {
+    int side;                 /* MESH_DRIVE or MESH_BACK */
+    int zone;                 /* PC_DOUBLE or PC_SINGLE */
+    int npairs;               /* 2 in the double zone, 1 in the single zone */
+    double phi;               /* phase of that side */
+    double s[2];              /* positions of pair 1 and 2 along the LOA, m (0 if absent) */
+    stiff_mesh k;             /* stiffness: pairs, coupled and uncoupled totals (m != NULL) */
+    stiff_comp comp[2];       /* components per pair (MESH_EVAL_COMPONENTS) */
+    int law;                  /* SD_LSR_* of L[] */
+    double L[2];              /* load shares of the selected law */
+    double L_lin[2];          /* linear law */
+    double L_stiff[2];        /* stiffness-based law (m != NULL) */
+    double L_cpl[2];          /* coupled law (m != NULL) */
+    fric_point fr[2];         /* friction of pair 1 and 2 with L[] (op != NULL) */
+    double sigma[2];          /* sliding signs (also without op) */
+    double f[2];              /* per-pair factors 1 +- mu sigma Lambda (0 if absent) */
+    double h;                 /* L1 f1 + L2 f2 */
+} mesh_point;
+
+/* Evaluate at phase phi of a side in zone.  m may be NULL (no stiffness;
+ * only the linear law then); op may be NULL (no friction: mu = 0, factors
+ * 1).  The stiffness laws need m. */
+int mesh_eval(const stiff_model *m, const fric_op *op, const geom_pair *g, int lsr,
+              int side, double phi, int zone, unsigned flags, mesh_point *out, sd_err *err);
+
+/* Phase at which pair 1 of a side passes the pitch point (the sliding sign
+ * flips there): (s_P - s_Mi)/pb on the drive side, (s_Mo - s_P)/pb on the
+ * back side.  The zone switches are at 0 and eps_m - 1 on both sides. */
+double mesh_pitch_phase(const geom_pair *g, int side);
 
 #endif /* SD_MESH_H */

@@ -53,11 +53,41 @@ show_derived(struct session *s)
     fprintf(s->out, "mesh force F = T_p/rb_p  %.6f N\n", torque / g->rb[0]);
     fprintf(s->out, "mesh period T            %.6f us\n", T * 1e6);
     fprintf(s->out, "mesh frequency w_h       %.6e rad/s\n", Om * g->z[0]);
-    if (p->backlash_mode == SD_BACKLASH_VALUE)
-        fprintf(s->out, "half backlash D_c        %.6f um\n", p->backlash / 2 * 1e6);
-    else
-        fprintf(s->out, "half backlash D_c        unset (set backlash to give D a length)\n");
+    const mesh_tables *mt = &s->pipe.mesh;
+    fprintf(s->out, "mean mesh stiffness k_av %.6e N/m (kappa %g)\n", mt->k_av, p->coupling);
+    fprintf(s->out, "natural frequency w_n    %.6e rad/s\n", mt->omega_n);
+    fprintf(s->out, "omega at this speed      %.6e (w_h/w_n)\n", Om * g->z[0] / mt->omega_n);
+    fprintf(s->out, "speed meant by omega=%g  %.6e rpm\n", p->omega,
+            p->omega * mt->omega_n * 60.0 / (2.0 * M_PI * g->z[0]));
+    fprintf(s->out, "damping meant by xi=%g   C = %.6e N s/m (C = 2 m_e w_n xi)\n", p->xi,
+            2.0 * m_e * mt->omega_n * p->xi);
+    if (p->backlash_mode == SD_BACKLASH_VALUE) {
+        double Dc = p->backlash / 2;
+        fprintf(s->out, "half backlash D_c        %.6f um\n", Dc * 1e6);
+        fprintf(s->out, "load meant by Fm=%g     F_m = %.6g N (Fm k_av D_c)\n", p->Fm,
+                p->Fm * mt->k_av * Dc);
+        fprintf(s->out, "Fm at this power         %.6g (F/(k_av D_c))\n",
+                torque / g->rb[0] / (mt->k_av * Dc));
+        fprintf(s->out, "TE amplitude for eps=%g e_a = %.6g um\n", p->eps, p->eps * Dc * 1e6);
+    } else {
+        fprintf(s->out, "half backlash D_c        unset (set backlash to give Fm, eps, D a "
+                        "dimensional meaning)\n");
+    }
     show_convention(s);
+}
+
+/* What the pipeline holds, with its keys and counters. */
+static void
+show_cache(struct session *s)
+{
+    fprintf(s->out, "%-10s %-5s %-9s %8s %8s  %s\n", "stage", "held", "last", "computed",
+            "reused", "key");
+    for (int i = 0; i < PIPE_NSTAGES; i++) {
+        const pipe_stage *st = pipe_stage_get(&s->pipe, i);
+        fprintf(s->out, "%-10s %-5s %-9s %8lu %8lu  %016llx\n", st->name, st->held ? "yes" : "no",
+                pipe_action_name(st->last), st->computed, st->reused,
+                (unsigned long long)st->key);
+    }
 }
 
 static enum cmd_retval
@@ -77,6 +107,8 @@ cmd_show_exec(struct session *s, int argc, char **argv)
                 show_group(s, fmt_groups[k], 1);
         } else if (strcmp(w, "derived") == 0) {
             show_derived(s);
+        } else if (strcmp(w, "cache") == 0) {
+            show_cache(s);
         } else if (strcmp(w, "all") == 0) {
             for (int k = 0; fmt_groups[k] != NULL; k++)
                 show_group(s, fmt_groups[k], 0);
@@ -98,21 +130,24 @@ cmd_show_exec(struct session *s, int argc, char **argv)
 }
 
 static const char *const show_words[] = {
-    "changed", "derived", "all", "gear", "operating", "lubricant", "model", "study",
+    "changed", "derived", "cache", "all", "gear", "operating", "lubricant", "model", "study",
     "numerics", "display", NULL
 };
 
 const struct cmd_entry cmd_show_entry = {
     .name = "show",
-    .usage = "[changed|derived|GROUP|NAME]...",
+    .usage = "[changed|derived|cache|GROUP|NAME]...",
     .help = "list parameters (value, unit, default, meaning) or derived values",
     .longhelp =
         "With no argument lists every parameter by group; a '*' marks values\n"
         "that differ from the default. `show changed` lists only those,\n"
         "`show GROUP` one group (gear operating lubricant model study\n"
         "numerics display), `show NAME` one parameter, and `show derived`\n"
-        "the quantities that follow from them (contact ratio, m_e, torque,\n"
-        "mesh period, the damping convention).",
+        "the quantities that follow from them (contact ratio, m_e, k_av,\n"
+        "omega_n, torque, mesh period, the dimensional meaning of the\n"
+        "dimensionless point, the damping convention). `show cache` lists the\n"
+        "cached stages (geometry, stiffness, contact tables) with their input\n"
+        "keys and how often each was computed or reused.",
     .min_args = 0, .max_args = -1,
     .complete = CMPL_PARAM,
     .words = show_words,

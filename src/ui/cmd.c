@@ -11,29 +11,41 @@
 #include "util.h"
 
 extern const struct cmd_entry cmd_echo_entry;
+extern const struct cmd_entry cmd_export_entry;
+extern const struct cmd_entry cmd_friction_entry;
 extern const struct cmd_entry cmd_gear_entry;
 extern const struct cmd_entry cmd_geometry_entry;
 extern const struct cmd_entry cmd_help_entry;
 extern const struct cmd_entry cmd_history_entry;
+extern const struct cmd_entry cmd_impact_entry;
+extern const struct cmd_entry cmd_loadshare_entry;
+extern const struct cmd_entry cmd_meshforce_entry;
 extern const struct cmd_entry cmd_pause_entry;
 extern const struct cmd_entry cmd_quit_entry;
 extern const struct cmd_entry cmd_reset_entry;
 extern const struct cmd_entry cmd_set_entry;
 extern const struct cmd_entry cmd_show_entry;
 extern const struct cmd_entry cmd_source_entry;
+extern const struct cmd_entry cmd_stiffness_entry;
 
 const struct cmd_entry *const cmd_table[] = {
     &cmd_echo_entry,
+    &cmd_export_entry,
+    &cmd_friction_entry,
     &cmd_gear_entry,
     &cmd_geometry_entry,
     &cmd_help_entry,
     &cmd_history_entry,
+    &cmd_impact_entry,
+    &cmd_loadshare_entry,
+    &cmd_meshforce_entry,
     &cmd_pause_entry,
     &cmd_quit_entry,
     &cmd_reset_entry,
     &cmd_set_entry,
     &cmd_show_entry,
     &cmd_source_entry,
+    &cmd_stiffness_entry,
     NULL
 };
 
@@ -164,6 +176,16 @@ enum cmd_retval
 cmd_usage(struct session *s, const struct cmd_entry *e)
 {
     sess_error(s, "usage: %s%s%s", e->name, e->usage[0] ? " " : "", e->usage);
+    return CMD_ERROR;
+}
+
+enum cmd_retval
+cmd_bad_option(struct session *s, const char *name, const char *opt)
+{
+    const char *cause;
+    const struct cmd_entry *e = cmd_find(name, &cause);
+    sess_error(s, "%s: unknown option '%s' (usage: %s %s)", name, opt, name,
+               e != NULL ? e->usage : "");
     return CMD_ERROR;
 }
 

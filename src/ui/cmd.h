@@ -67,6 +67,9 @@ void cmd_free_words(int argc, char **argv);
 /* Print "usage: NAME USAGE" as an error. */
 enum cmd_retval cmd_usage(struct session *s, const struct cmd_entry *e);
 
+/* Report an unknown option of command name, with its usage line. */
+enum cmd_retval cmd_bad_option(struct session *s, const char *name, const char *opt);
+
 /* Parse a number argument; reports its own error naming what. */
 int cmd_arg_double(struct session *s, const char *text, const char *what, double *v);
 int cmd_arg_int(struct session *s, const char *text, const char *what, long lo, long hi,

@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include "table.h"
 #include "util.h"
 
 volatile sig_atomic_t sd_interrupted = 0;
@@ -14,8 +15,11 @@ sess_init(struct session *s)
 {
     memset(s, 0, sizeof *s);
     params_default(&s->params);
-    /* The built-in reference pair always passes the checks. */
+    /* The built-in reference pair always passes the checks; its tables are
+     * built once at start-up (about 10 ms) and then reused. */
     geom_compute(&s->params, &s->geom, NULL);
+    pipe_init(&s->pipe);
+    pipe_update(&s->pipe, &s->params, NULL);
     s->out = stdout;
     s->hist = xcalloc(SESS_HISTORY_MAX, sizeof *s->hist);
 }
@@ -23,10 +27,40 @@ sess_init(struct session *s)
 void
 sess_free(struct session *s)
 {
+    pipe_free(&s->pipe);
     for (size_t i = 0; i < SESS_HISTORY_MAX; i++)
         free(s->hist[i]);
     free(s->hist);
     s->hist = NULL;
+    for (int i = 0; i < SESS_MAX_TABLES; i++) {
+        table_free(s->tables[i]);
+        s->tables[i] = NULL;
+    }
+}
+
+void
+sess_keep_table(struct session *s, struct table *t)
+{
+    int slot = -1;
+    for (int i = 0; i < SESS_MAX_TABLES; i++)
+        if (s->tables[i] != NULL && strcmp(s->tables[i]->name, t->name) == 0)
+            slot = i;
+    for (int i = 0; slot < 0 && i < SESS_MAX_TABLES; i++)
+        if (s->tables[i] == NULL)
+            slot = i;
+    if (slot < 0)
+        slot = 0;             /* full: the first is dropped */
+    table_free(s->tables[slot]);
+    s->tables[slot] = t;
+}
+
+struct table *
+sess_find_table(struct session *s, const char *name)
+{
+    for (int i = 0; i < SESS_MAX_TABLES; i++)
+        if (s->tables[i] != NULL && strcmp(s->tables[i]->name, name) == 0)
+            return s->tables[i];
+    return NULL;
 }
 
 static void
@@ -65,6 +99,9 @@ sess_commit_params(struct session *s, const sd_params *p, sd_err *err)
 {
     geom_pair g;
     int rc = geom_compute(p, &g, err);
+    if (rc != SD_OK)
+        return rc;
+    rc = pipe_update(&s->pipe, p, err);   /* leaves the old tables on error */
     if (rc != SD_OK)
         return rc;
     s->params = *p;

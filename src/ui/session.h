@@ -14,9 +14,13 @@
 #include <signal.h>
 #include "core/params.h"
 #include "core/geometry.h"
+#include "core/pipeline.h"
 
 #define SESS_MAX_NESTING 16   /* source files open at once */
 #define SESS_HISTORY_MAX 1000 /* lines kept in memory and in the history file */
+#define SESS_MAX_TABLES 16    /* result tables kept for `export` */
+
+struct table;
 
 /* Where the command being executed came from. */
 struct sess_input {
@@ -27,6 +31,7 @@ struct sess_input {
 struct session {
     sd_params params;         /* current parameters (SI) */
     geom_pair geom;           /* geometry of params (always valid: set refuses bad pairs) */
+    sd_pipeline pipe;         /* cached tables of params (kept current by sess_commit_params) */
     FILE *out;                /* results: stdout */
     int interactive;          /* prompt, banner, history, completion */
     int batch;                /* -b: no prompt, banner, colour or full-screen view */
@@ -42,6 +47,7 @@ struct session {
     char **hist;              /* executed lines, owned (ring of SESS_HISTORY_MAX) */
     size_t hist_n;            /* lines stored */
     size_t hist_total;        /* lines ever added (for numbering) */
+    struct table *tables[SESS_MAX_TABLES]; /* last result of each table command, owned */
 };
 
 /* The cancel flag, set by the SIGINT handler only. */
@@ -62,9 +68,15 @@ void sess_warn(struct session *s, const char *fmt, ...)
 #endif
     ;
 
-/* Replace the parameters after validating the gear pair; on failure nothing
- * changes and the reason is in err. */
+/* Replace the parameters after validating the gear pair and bringing the
+ * cached tables up to date (only stale stages are recomputed); on failure
+ * nothing changes and the reason is in err. */
 int sess_commit_params(struct session *s, const sd_params *p, sd_err *err);
+
+/* Keep t as the latest result of its name (replacing an older one; the
+ * session takes ownership), and find one by name (NULL if none). */
+void sess_keep_table(struct session *s, struct table *t);
+struct table *sess_find_table(struct session *s, const char *name);
 
 /* Remember an executed line for `history`. */
 void sess_history_add(struct session *s, const char *line);

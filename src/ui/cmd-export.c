@@ -1,0 +1,47 @@
+/* cmd-export.c - export: write a computed result as .csv, .tsv or .dat. */
+#include <config.h>
+#include <string.h>
+#include "cmd.h"
+#include "session.h"
+#include "table.h"
+
+static enum cmd_retval
+cmd_export_exec(struct session *s, int argc, char **argv)
+{
+    (void)argc;
+    struct table *t = sess_find_table(s, argv[1]);
+    if (t == NULL) {
+        char have[256] = "";
+        for (int i = 0; i < SESS_MAX_TABLES; i++)
+            if (s->tables[i] != NULL) {
+                if (have[0])
+                    strncat(have, ", ", sizeof have - strlen(have) - 1);
+                strncat(have, s->tables[i]->name, sizeof have - strlen(have) - 1);
+            }
+        sess_error(s, "export: no '%s' result yet: run the command first (%s%s)", argv[1],
+                   have[0] ? "available: " : "nothing computed yet", have);
+        return CMD_ERROR;
+    }
+    char msg[300];
+    if (table_export(s, t, argv[2], msg, sizeof msg) != 0) {
+        sess_error(s, "export: %s", msg);
+        return CMD_ERROR;
+    }
+    return CMD_OK;
+}
+
+const struct cmd_entry cmd_export_entry = {
+    .name = "export",
+    .usage = "WHAT FILE.csv|FILE.tsv|FILE.dat",
+    .help = "write the last result of a command (WHAT) to a data file",
+    .longhelp =
+        "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
+        "friction, impact, meshforce, ...) to FILE: comma-separated for .csv,\n"
+        "tab-separated for .tsv, space-separated with '#' comments for .dat.\n"
+        "A header records the program version, every parameter and the\n"
+        "damping convention. The file is written to a temporary name and\n"
+        "renamed, so a failed export never leaves half a file.",
+    .min_args = 2, .max_args = 2,
+    .complete = CMPL_FILE,
+    .exec = cmd_export_exec
+};

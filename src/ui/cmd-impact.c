@@ -1,0 +1,241 @@
+/* cmd-impact.c - impact: a tooth impact by the energy and impulse methods. */
+#include <config.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cmd.h"
+#include "core/impact.h"
+#include "core/meshforce.h"
+#include "session.h"
+#include "table.h"
+#include "util.h"
+
+#define IMPACT_MAX_V 10000
+
+enum { M_ENERGY = 1, M_IMPULSE = 2, M_BOTH = 3 };
+
+static int
+number(const char *t, double *x)
+{
+    char *end;
+    errno = 0;
+    *x = strtod(t, &end);
+    return end != t && *end == '\0' && errno != ERANGE && isfinite(*x);
+}
+
+/* Append the velocities of one word: V, V,V,... or FROM:TO:STEP. */
+static int
+add_velocities(struct session *s, const char *word, double *v, int *n)
+{
+    char *copy = xstrdup(word), *save = NULL;
+    int rc = 0;
+    for (char *tok = strtok_r(copy, ",", &save); tok != NULL && rc == 0;
+         tok = strtok_r(NULL, ",", &save)) {
+        double a, b, st;
+        char *c1 = strchr(tok, ':');
+        if (c1 != NULL) {
+            char *c2 = strchr(c1 + 1, ':');
+            *c1 = '\0';
+            if (c2 != NULL)
+                *c2 = '\0';
+            if (c2 == NULL || !number(tok, &a) || !number(c1 + 1, &b) || !number(c2 + 1, &st)) {
+                sess_error(s, "impact: a range is FROM:TO:STEP in m/s, got '%s'", word);
+                rc = -1;
+                break;
+            }
+            if (!(st > 0) || b < a) {
+                sess_error(s, "impact: range %s needs STEP > 0 and TO >= FROM", word);
+                rc = -1;
+                break;
+            }
+            long cnt = (long)floor((b - a) / st + 1e-9) + 1;
+            if (cnt + *n > IMPACT_MAX_V) {
+                sess_error(s, "impact: at most %d velocities, range %s gives %ld", IMPACT_MAX_V,
+                           word, cnt);
+                rc = -1;
+                break;
+            }
+            for (long i = 0; i < cnt; i++)
+                v[(*n)++] = a + (double)i * st;
+        } else {
+            if (!number(tok, &a)) {
+                sess_error(s, "impact: velocities must be numbers in m/s, got '%s'", tok);
+                rc = -1;
+                break;
+            }
+            if (*n >= IMPACT_MAX_V) {
+                sess_error(s, "impact: at most %d velocities", IMPACT_MAX_V);
+                rc = -1;
+                break;
+            }
+            v[(*n)++] = a;
+        }
+    }
+    free(copy);
+    for (int i = 0; rc == 0 && i < *n; i++)
+        if (!(v[i] > 0)) {
+            sess_error(s, "impact: velocity must be > 0 m/s, got %g", v[i]);
+            rc = -1;
+        }
+    return rc;
+}
+
+static enum cmd_retval
+cmd_impact_exec(struct session *s, int argc, char **argv)
+{
+    double *vel = xmalloc(IMPACT_MAX_V * sizeof *vel);
+    int nv = 0, method = M_ENERGY, check = 0;
+    double kuser = NAN;
+    enum cmd_retval rc = CMD_ERROR;
+    struct table *t = NULL;
+
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--method") == 0 && i + 1 < argc) {
+            const char *w = argv[++i];
+            method = strcmp(w, "energy") == 0    ? M_ENERGY
+                     : strcmp(w, "impulse") == 0 ? M_IMPULSE
+                     : strcmp(w, "both") == 0    ? M_BOTH : 0;
+            if (method == 0) {
+                sess_error(s, "impact: --method must be energy, impulse or both, got '%s'", w);
+                goto out;
+            }
+        } else if (strcmp(argv[i], "--k") == 0 && i + 1 < argc) {
+            sd_err err;
+            param_value pv;
+            const param_desc *d = params_lookup("impact_k", NULL);
+            if (params_parse(d, argv[++i], &pv, &err) != SD_OK || pv.mode != SD_IMPK_VALUE) {
+                sess_error(s, "impact: --k must be a stiffness in [1000, 1e14] N/m, got '%s'",
+                           argv[i]);
+                goto out;
+            }
+            kuser = pv.x;
+        } else if (strcmp(argv[i], "--check") == 0) {
+            check = 1;
+        } else if (argv[i][0] == '-' && argv[i][1] == '-') {
+            cmd_bad_option(s, "impact", argv[i]);
+            goto out;
+        } else if (add_velocities(s, argv[i], vel, &nv) != 0) {
+            goto out;
+        }
+    }
+    if (nv == 0)
+        for (int i = 1; i <= 4; i++)
+            vel[nv++] = i;
+
+    sd_err err;
+    double k = kuser;
+    const char *ksrc = "--k";
+    if (isnan(k)) {
+        if (mforce_study_k(&s->params, &s->pipe.stiff, GEOM_MI, &k, &err) != SD_OK) {
+            sess_error(s, "impact: %s", err.msg);
+            goto out;
+        }
+        ksrc = s->params.impact_k_mode == SD_IMPK_VALUE ? "impact_k" : "k_pair(s_Mi)";
+    }
+    double m_e = s->pipe.mesh.m_e;
+    imp_spec spec;
+    imp_spec_from_params(&spec, &s->params, m_e, k);
+
+    char title[240];
+    snprintf(title, sizeof title,
+             "tooth impact: m_e = %.6g kg, k = %.6g N/m (%s), n = %.6g, e = %g, %s law",
+             m_e, k, ksrc, spec.n, spec.e, imp_law_name(spec.law));
+    t = table_new("impact", title);
+    table_col(t, "v", "m/s", "%.4g");
+    if (method & M_ENERGY) {
+        table_col(t, "F_energy", "N", "%.5g");
+        table_col(t, "delta_energy", "um", "%.5g");
+        table_col(t, "T_imp", "us", "%.5g");
+        table_col(t, "T_el", "us", "%.5g");
+    }
+    if (method & M_IMPULSE) {
+        table_col(t, "F_impulse", "N", "%.5g");
+        table_col(t, "delta_impulse", "um", "%.5g");
+        table_col(t, "t_impulse", "us", "%.5g");
+    }
+    if (method == M_BOTH) {
+        table_col(t, "F_ratio", "", "%.4f");
+        table_col(t, "t_ratio", "", "%.4f");
+    }
+    if (check) {
+        table_col(t, "F_ode", "N", "%.5g");
+        table_col(t, "T_ode", "us", "%.5g");
+        table_col(t, "e_real", "", "%.4f");
+    }
+    for (int i = 0; i < nv; i++) {
+        imp_result er;
+        imp_impulse_result ir;
+        imp_ode_result od;
+        double v[TABLE_MAX_COLS];
+        int c = 0;
+        if (((method & M_ENERGY) && imp_energy(&spec, vel[i], &er, &err) != SD_OK)
+            || ((method & M_IMPULSE) && imp_impulse(m_e, k, vel[i], &ir, &err) != SD_OK)
+            || (check && imp_integrate(&spec, vel[i], &od, &err) != SD_OK)) {
+            sess_error(s, "impact: %s", err.msg);
+            goto out;
+        }
+        v[c++] = vel[i];
+        if (method & M_ENERGY) {
+            v[c++] = er.F_max;
+            v[c++] = er.delta_max * 1e6;
+            v[c++] = er.T_imp * 1e6;
+            v[c++] = er.T_el * 1e6;
+        }
+        if (method & M_IMPULSE) {
+            v[c++] = ir.F_max;
+            v[c++] = ir.delta_max * 1e6;
+            v[c++] = ir.t_imp * 1e6;
+        }
+        if (method == M_BOTH) {
+            v[c++] = er.F_max / ir.F_max;
+            v[c++] = ir.t_imp / er.T_imp;
+        }
+        if (check) {
+            v[c++] = od.F_max;
+            v[c++] = od.duration * 1e6;
+            v[c++] = od.e_real;
+        }
+        table_row(t, v, NULL);
+    }
+    if (method & M_ENERGY)
+        table_note(t, "energy method (n = %.6g): F ~ v^(2n/(n+1)), T ~ v^(-(n-1)/(n+1)); "
+                      "T_imp = 1.5 d/v + 1.5 d/(e v), T_el = 2 I d/v", spec.n);
+    if (method & M_IMPULSE)
+        table_note(t, "impulse method (Hertz, n = 3/2, undamped): F ~ v^(6/5), t ~ v^(-1/5)");
+    if (method == M_BOTH)
+        table_note(t, "F_ratio = F_energy/F_impulse, t_ratio = t_impulse/T_imp");
+    if (check)
+        table_note(t, "F_ode, T_ode, e_real: direct integration of m_e d'' = -(k d^n + "
+                      "lambda d^n d')");
+    table_print(s->out, t);
+    sess_keep_table(s, t);
+    t = NULL;
+    rc = CMD_OK;
+out:
+    table_free(t);
+    free(vel);
+    return rc;
+}
+
+static const char *const impact_words[] = {"--method", "--k", "--check", NULL};
+
+const struct cmd_entry cmd_impact_entry = {
+    .name = "impact",
+    .usage = "[V...|FROM:TO:STEP] [--method energy|impulse|both] [--k N/m] [--check]",
+    .help = "peak force, deformation and duration of a tooth impact per velocity",
+    .longhelp =
+        "For each relative approach velocity V (m/s; default 1 2 3 4; a list\n"
+        "may be comma-separated or a FROM:TO:STEP range) prints the peak\n"
+        "force, maximum deformation and duration of one tooth impact by the\n"
+        "energy method (contact law k d^n with n = `contact_index`, damping\n"
+        "law `damping_law`, restitution `restitution`) and/or the impulse\n"
+        "method (undamped Hertz, n = 3/2). m_e comes from the inertias; k is\n"
+        "the single-pair stiffness at meshing-in unless `impact_k` or --k\n"
+        "gives a value. --check adds a direct integration of the contact\n"
+        "ODE (peak, duration, realised restitution).",
+    .min_args = 0, .max_args = -1,
+    .complete = CMPL_WORDS,
+    .words = impact_words,
+    .exec = cmd_impact_exec
+};

@@ -1,0 +1,134 @@
+/* cmd-loadshare.c - loadshare: load sharing ratio over one mesh cycle. */
+#include <config.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cmd.h"
+#include "core/loadshare.h"
+#include "core/mesh.h"
+#include "phaserows.h"
+#include "session.h"
+#include "table.h"
+#include "util.h"
+
+static enum cmd_retval
+cmd_loadshare_exec(struct session *s, int argc, char **argv)
+{
+    int nrows = 20, side = MESH_DRIVE, law = s->params.lsr, all = 0;
+    for (int i = 1; i < argc;) {
+        int j = phaserows_option(s, argc, argv, i, &nrows, &side);
+        if (j < 0)
+            return CMD_ERROR;
+        if (j > i) {
+            i = j;
+            continue;
+        }
+        if (strcmp(argv[i], "--law") == 0 && i + 1 < argc) {
+            const char *w = argv[i + 1];
+            if (strcmp(w, "all") == 0)
+                all = 1;
+            else if (strcmp(w, "linear") == 0)
+                law = SD_LSR_LINEAR;
+            else if (strcmp(w, "stiffness") == 0)
+                law = SD_LSR_STIFFNESS;
+            else if (strcmp(w, "coupled") == 0)
+                law = SD_LSR_COUPLED;
+            else {
+                sess_error(s, "loadshare: --law must be linear, stiffness, coupled or all, "
+                              "got '%s'", w);
+                return CMD_ERROR;
+            }
+            i += 2;
+            continue;
+        }
+        return cmd_bad_option(s, "loadshare", argv[i]);
+    }
+
+    const geom_pair *g = &s->geom;
+    double T = geom_mesh_period(g, s->params.speed);
+    char title[200];
+    snprintf(title, sizeof title, "load sharing ratio over one mesh cycle, %s side (%s law%s)",
+             side == MESH_DRIVE ? "drive" : "back", all ? "every" : lsr_name(law),
+             all ? "" : "");
+    struct table *t = table_new("loadshare", title);
+    table_col(t, side == MESH_DRIVE ? "phi" : "phi_k", "", "%.5f");
+    table_col(t, "t", "us", "%.2f");
+    table_col(t, "s1", "mm", "%.4f");
+    table_col(t, "s2", "mm", "%.4f");
+    if (all) {
+        table_col(t, "L1_linear", "", "%.5f");
+        table_col(t, "L1_stiffness", "", "%.5f");
+        table_col(t, "L1_coupled", "", "%.5f");
+        table_col(t, "L2_linear", "", "%.5f");
+        table_col(t, "L2_stiffness", "", "%.5f");
+        table_col(t, "L2_coupled", "", "%.5f");
+    } else {
+        table_col(t, "L1", "", "%.5f");
+        table_col(t, "L2", "", "%.5f");
+        table_col(t, "L1+L2", "", "%.5f");
+    }
+    table_tagcol(t, "zone");
+
+    struct phaserow *rows = xmalloc(PHASEROWS_MAX * sizeof *rows);
+    size_t nr = phaserows_make(g, side, nrows, rows);
+    sd_err err;
+    for (size_t r = 0; r < nr; r++) {
+        mesh_point mp;
+        if (pipe_eval(&s->pipe, side, rows[r].phi, rows[r].zone, 0, &mp, &err) != SD_OK) {
+            sess_error(s, "loadshare: %s", err.msg);
+            table_free(t);
+            free(rows);
+            return CMD_ERROR;
+        }
+        int two = mp.npairs > 1;
+        double v[TABLE_MAX_COLS];
+        int c = 0;
+        v[c++] = rows[r].phi;
+        v[c++] = rows[r].phi * T * 1e6;
+        v[c++] = mp.s[0] * 1e3;
+        v[c++] = two ? mp.s[1] * 1e3 : NAN;
+        const double *L = law == SD_LSR_LINEAR ? mp.L_lin
+                          : law == SD_LSR_STIFFNESS ? mp.L_stiff : mp.L_cpl;
+        if (all) {
+            v[c++] = mp.L_lin[0];
+            v[c++] = mp.L_stiff[0];
+            v[c++] = mp.L_cpl[0];
+            v[c++] = two ? mp.L_lin[1] : NAN;
+            v[c++] = two ? mp.L_stiff[1] : NAN;
+            v[c++] = two ? mp.L_cpl[1] : NAN;
+        } else {
+            v[c++] = L[0];
+            v[c++] = two ? L[1] : NAN;
+            v[c++] = L[0] + (two ? L[1] : 0.0);
+        }
+        table_row(t, v, rows[r].tag);
+    }
+    free(rows);
+    if (side == MESH_DRIVE)
+        table_note(t, "switches: t_Mi (pair i 0 -> L(0+)), t_A (pair i -> 1, pair i-1 -> 0), "
+                      "t_C (pair i 1 -> L), t_Mo (pair i-1 L -> 0)");
+    table_print(s->out, t);
+    sess_keep_table(s, t);
+    return CMD_OK;
+}
+
+static const char *const loadshare_words[] = {"--law", "--rows", "--side", NULL};
+
+const struct cmd_entry cmd_loadshare_entry = {
+    .name = "loadshare",
+    .alias = "lsr",
+    .usage = "[--law linear|stiffness|coupled|all] [--side drive|back] [--rows N]",
+    .help = "load sharing ratio of the two pairs over one mesh cycle",
+    .longhelp =
+        "Tabulates the load shares L1 (incoming pair) and L2 (older pair) over\n"
+        "one mesh period with the law of the `lsr` parameter (--law picks\n"
+        "another; all prints the pair shares of every law side by side).\n"
+        "linear is the reconstructed Pedrero-type law (1/3 -> 2/3 in the\n"
+        "double zone, 1 in the single zone); stiffness shares by single-pair\n"
+        "stiffness; coupled by the shared-foundation compliance matrix.\n"
+        "The switch instants are rows of their own.",
+    .min_args = 0, .max_args = -1,
+    .complete = CMPL_WORDS,
+    .words = loadshare_words,
+    .exec = cmd_loadshare_exec
+};

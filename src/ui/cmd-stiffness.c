@@ -1,0 +1,166 @@
+/* cmd-stiffness.c - stiffness: mesh stiffness over one mesh cycle. */
+#include <config.h>
+#include <math.h>
+#include <string.h>
+#include "cmd.h"
+#include "core/mesh.h"
+#include "core/pipeline.h"
+#include "phaserows.h"
+#include "session.h"
+#include "table.h"
+#include "util.h"
+
+enum { K_MODEL, K_COUPLED, K_UNCOUPLED, K_BOTH };
+
+static enum cmd_retval
+cmd_stiffness_exec(struct session *s, int argc, char **argv)
+{
+    int nrows = 20, side = MESH_DRIVE, mode = K_MODEL, comps = 0;
+    for (int i = 1; i < argc;) {
+        int j = phaserows_option(s, argc, argv, i, &nrows, &side);
+        if (j < 0)
+            return CMD_ERROR;
+        if (j > i) {
+            i = j;
+            continue;
+        }
+        if (strcmp(argv[i], "--components") == 0)
+            comps = 1;
+        else if (strcmp(argv[i], "--coupled") == 0)
+            mode = K_COUPLED;
+        else if (strcmp(argv[i], "--uncoupled") == 0)
+            mode = K_UNCOUPLED;
+        else if (strcmp(argv[i], "--both") == 0)
+            mode = K_BOTH;
+        else {
+            return cmd_bad_option(s, "stiffness", argv[i]);
+        }
+        i++;
+    }
+
+    const geom_pair *g = &s->geom;
+    const stiff_model *m = &s->pipe.stiff;
+    double kappa = s->params.coupling, T = geom_mesh_period(g, s->params.speed);
+    char title[200];
+    snprintf(title, sizeof title,
+             "mesh stiffness over one mesh cycle, %s side (kappa = %g, hub_ratio %g, "
+             "%d/%d teeth)", side == MESH_DRIVE ? "drive" : "back", kappa,
+             s->params.hub_ratio, g->z[0], g->z[1]);
+    struct table *t = table_new("stiffness", title);
+    table_col(t, side == MESH_DRIVE ? "phi" : "phi_k", "", "%.5f");
+    table_col(t, "t", "us", "%.2f");
+    table_col(t, "s1", "mm", "%.4f");
+    table_col(t, "s2", "mm", "%.4f");
+    table_col(t, "k1", "N/m", "%.5g");
+    table_col(t, "k2", "N/m", "%.5g");
+    if (mode == K_BOTH) {
+        table_col(t, "k_uncoupled", "N/m", "%.5g");
+        table_col(t, "k_coupled", "N/m", "%.5g");
+        table_col(t, "ratio", "", "%.4f");
+    } else {
+        table_col(t, mode == K_UNCOUPLED ? "k_uncoupled" : "k", "N/m", "%.5g");
+    }
+    if (comps) {
+        static const char *const cn[] = {"kh", "kb_p", "ks_p", "ka_p", "kf_p",
+                                         "kb_g", "ks_g", "ka_g", "kf_g"};
+        for (int c = 0; c < 9; c++)
+            table_col(t, cn[c], "N/m", "%.4g");
+    }
+    table_tagcol(t, "zone");
+
+    struct phaserow *rows = xmalloc(PHASEROWS_MAX * sizeof *rows);
+    size_t nr = phaserows_make(g, side, nrows, rows);
+    double zmin[2] = {INFINITY, INFINITY}, zmax[2] = {-INFINITY, -INFINITY};
+    sd_err err;
+    for (size_t r = 0; r < nr; r++) {
+        mesh_point mp;
+        if (pipe_eval(&s->pipe, side, rows[r].phi, rows[r].zone,
+                      comps ? MESH_EVAL_COMPONENTS : 0, &mp, &err) != SD_OK) {
+            sess_error(s, "stiffness: %s", err.msg);
+            table_free(t);
+            free(rows);
+            return CMD_ERROR;
+        }
+        double v[TABLE_MAX_COLS];
+        int c = 0;
+        int two = mp.npairs > 1;
+        v[c++] = rows[r].phi;
+        v[c++] = rows[r].phi * T * 1e6;
+        v[c++] = mp.s[0] * 1e3;
+        v[c++] = two ? mp.s[1] * 1e3 : NAN;
+        v[c++] = mp.k.kp[0];
+        v[c++] = two ? mp.k.kp[1] : NAN;
+        double k = mode == K_UNCOUPLED ? mp.k.k_unc : mp.k.k_cpl;
+        if (mode == K_BOTH) {
+            v[c++] = mp.k.k_unc;
+            v[c++] = mp.k.k_cpl;
+            v[c++] = mp.k.k_cpl / mp.k.k_unc;
+        } else {
+            v[c++] = k;
+        }
+        if (comps) {
+            const stiff_comp *cp = &mp.comp[0];
+            v[c++] = cp->kh;
+            for (int l = 0; l < 2; l++) {
+                v[c++] = cp->kb[l];
+                v[c++] = cp->ks[l];
+                v[c++] = cp->ka[l];
+                v[c++] = cp->kf[l];
+            }
+        }
+        if (k < zmin[rows[r].zone])
+            zmin[rows[r].zone] = k;
+        if (k > zmax[rows[r].zone])
+            zmax[rows[r].zone] = k;
+        table_row(t, v, rows[r].tag);
+    }
+    free(rows);
+
+    double mean_unc, mean_cpl;
+    if (stiff_mean(m, side, 0.0, &mean_unc, &err) != SD_OK
+        || stiff_mean(m, side, kappa, &mean_cpl, &err) != SD_OK) {
+        sess_error(s, "stiffness: %s", err.msg);
+        table_free(t);
+        return CMD_ERROR;
+    }
+    const char *kname = mode == K_UNCOUPLED ? "uncoupled" : "coupled";
+    table_note(t, "double-tooth zone k (%s): %.5g .. %.5g N/m", mode == K_BOTH ? "coupled" : kname,
+               zmin[PC_DOUBLE], zmax[PC_DOUBLE]);
+    table_note(t, "single-tooth zone k: %.5g .. %.5g N/m (coupling leaves it unchanged)",
+               zmin[PC_SINGLE], zmax[PC_SINGLE]);
+    table_note(t, "mean over a mesh period: uncoupled %.5g N/m, coupled (kappa %g) %.5g N/m",
+               mean_unc, kappa, mean_cpl);
+    if (side == MESH_DRIVE)
+        table_note(t, "k_av = %.6g N/m, m_e = %.6g kg, omega_n = %.6g rad/s",
+                   s->pipe.mesh.k_av, s->pipe.mesh.m_e, s->pipe.mesh.omega_n);
+    if (kappa == 0.0 && mode != K_UNCOUPLED)
+        table_note(t, "coupling = 0: the coupled model equals the uncoupled one");
+    table_print(s->out, t);
+    sess_keep_table(s, t);
+    return CMD_OK;
+}
+
+static const char *const stiffness_words[] = {
+    "--components", "--coupled", "--uncoupled", "--both", "--rows", "--side", NULL
+};
+
+const struct cmd_entry cmd_stiffness_entry = {
+    .name = "stiffness",
+    .usage = "[--components] [--coupled|--uncoupled|--both] [--side drive|back] [--rows N]",
+    .help = "mesh stiffness over one mesh cycle (potential-energy method)",
+    .longhelp =
+        "Tabulates the time-varying mesh stiffness over one mesh period:\n"
+        "phase, time at the current speed, contact positions of pair 1\n"
+        "(incoming) and pair 2, their single-pair stiffnesses, and the mesh\n"
+        "stiffness (coupled by the shared-foundation model with kappa =\n"
+        "`coupling` unless --uncoupled; --both prints both and their ratio).\n"
+        "The switch instants (Mi, A-, A+, C-) are rows of their own.\n"
+        "--components adds the Hertz, bending, shear, axial and foundation\n"
+        "stiffnesses of pair 1 per gear. --side back tabulates the back flank\n"
+        "over its own phase. --rows sets the grid (default 20 per period).\n"
+        "`export stiffness FILE.csv` writes the table.",
+    .min_args = 0, .max_args = -1,
+    .complete = CMPL_WORDS,
+    .words = stiffness_words,
+    .exec = cmd_stiffness_exec
+};
