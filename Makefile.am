@@ -92,7 +92,13 @@ AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT;
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
-	tests/cli/run-cli.sh tests/cli tests/tui $(SH_TESTS) .ci/run
+	$(SH_TESTS) .ci/run
+# The test scripts, expected outputs and fixtures are copied from the source
+# tree only (a directory in EXTRA_DIST would also take the build tree's logs).
+dist-hook:
+	$(MKDIR_P) $(distdir)/tests
+	cp -pR $(srcdir)/tests/cli $(srcdir)/tests/tui $(distdir)/tests/
+	chmod -R u+w $(distdir)/tests
 CLEANFILES =
 clean-local:
 	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out
