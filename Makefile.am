@@ -20,7 +20,9 @@ CORE_MESH_SOURCES = src/core/pcurve.h src/core/pcurve.c src/core/mesh.h src/core
 	src/core/friction.h src/core/friction.c src/core/impact.h src/core/impact.c \
 	src/core/meshforce.h src/core/meshforce.c src/core/pipeline.h src/core/pipeline.c
 # Dynamics (model, integrator, trajectory, analyses).
-CORE_DYN_SOURCES =
+CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
+	src/core/integrate.c src/core/trajectory.h src/core/trajectory.c \
+	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES =
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
@@ -72,6 +74,17 @@ tests_unit_test_meshforce_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_meshforce_LDADD = $(UNIT_LDADD)
 tests_unit_test_pipeline_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_pipeline_LDADD = $(UNIT_LDADD)
+# Dynamics: model, integrator, trajectory, exponent and period.
+UNIT_TESTS += tests/unit/test-model tests/unit/test-integrate tests/unit/test-trajectory \
+	tests/unit/test-lyapunov
+tests_unit_test_model_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_model_LDADD = $(UNIT_LDADD)
+tests_unit_test_integrate_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_integrate_LDADD = $(UNIT_LDADD)
+tests_unit_test_trajectory_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_trajectory_LDADD = $(UNIT_LDADD)
+tests_unit_test_lyapunov_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_lyapunov_LDADD = $(UNIT_LDADD)
 
 CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd \
@@ -104,6 +117,11 @@ clean-local:
 	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out
 
 # ===================== Benchmarks (not tests) =====================
-bench: all
-	@echo "no benchmarks yet"
+# Built only by `make bench` (EXTRA_PROGRAMS); they print, so they are not core.
+EXTRA_PROGRAMS = bench/bench-dyn
+bench_bench_dyn_CPPFLAGS = $(UNIT_CPPFLAGS)
+bench_bench_dyn_LDADD = $(UNIT_LDADD)
+CLEANFILES += $(EXTRA_PROGRAMS)
+bench: bench/bench-dyn$(EXEEXT)
+	./bench/bench-dyn$(EXEEXT)
 .PHONY: bench

@@ -1,0 +1,1183 @@
+/* integrate.c - event-accurate integration with the mode machine (see integrate.h). */
+#include <config.h>
+#include "integrate.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+#include <time.h>
+
+#define DIM INTEG_DIM_MAX
+
+/* Event functions.  Each is >= 0 while the mode's invariant holds and the
+ * event fires when it turns negative; EVF_CAPTURE is a direction event (it
+ * fires only when it was >= 0 at the start of the step). */
+enum {
+    EVF_UP,                   /* GAP: D - x            (x crosses +D upward) */
+    EVF_DOWN,                 /* GAP: x + D            (x crosses -D downward) */
+    EVF_LEAVE_D,              /* MESH_D: x - D */
+    EVF_LEAVE_K,              /* MESH_K: -(x + D) */
+    EVF_SEP,                  /* IMPACT: d             (bounce) */
+    EVF_CAPTURE,              /* IMPACT: -d'           (d' turns positive: capture) */
+    EVF_CLAMP,                /* IMPACT: bracket, or -bracket while clamped */
+    EVF_PULSE                 /* EVF_PULSE + p: Delta of pulse p */
+};
+
+/* ===== Names and small helpers ===== */
+
+int
+integ_mode_side(int mode)
+{
+    switch (mode) {
+    case INTEG_MESH_D:
+    case INTEG_IMPACT_D: return MODEL_DRIVE;
+    case INTEG_MESH_K:
+    case INTEG_IMPACT_K: return MODEL_BACK;
+    default: return -1;
+    }
+}
+
+int
+integ_mode_is_impact(int mode)
+{
+    return mode == INTEG_IMPACT_D || mode == INTEG_IMPACT_K;
+}
+
+const char *
+integ_mode_name(int mode)
+{
+    static const char *const names[INTEG_NMODES] = {"gap", "mesh_d", "mesh_k", "impact_d",
+                                                    "impact_k"};
+    return mode >= 0 && mode < INTEG_NMODES ? names[mode] : "?";
+}
+
+double
+integ_tau(const integ_state *st, const model *m)
+{
+    (void)m;
+    return st->tau_org + (double)(st->m - st->m_org) * st->T_org;
+}
+
+static inline double
+powpos(double d, double n)
+{
+    return d > 0.0 ? pow(d, n) : 0.0;
+}
+
+/* Deformation d and rate d' of an impact mode. */
+static inline void
+imp_def(const model *m, int mode, double x, double v, double *d, double *dd)
+{
+    if (mode == INTEG_IMPACT_D) {
+        *d = x - m->D;
+        *dd = v;
+    } else {
+        *d = -(x + m->D);
+        *dd = -v;
+    }
+}
+
+/* The unclamped contact-law bracket k d^n + lam d^n d' + c_v c d'. */
+static inline double
+imp_bracket(const model *m, const integ_state *st, const model_stage *s, double x, double v)
+{
+    double d, dd;
+    imp_def(m, st->mode, x, v, &d, &dd);
+    double k = st->mode == INTEG_IMPACT_D ? s->kd : s->kk;
+    double dn = powpos(d, m->n);
+    return k * dn + st->lam * dn * dd + m->cv * m->c * dd;
+}
+
+static inline double
+force_xv(const model *m, const integ_state *st, const model_stage *s, double x, double v)
+{
+    switch (st->mode) {
+    case INTEG_MESH_D: return s->kd * (x - m->D) + m->c * v;
+    case INTEG_MESH_K: return s->kk * (x + m->D) + m->c * v;
+    case INTEG_IMPACT_D: return st->clamped ? 0.0 : imp_bracket(m, st, s, x, v);
+    case INTEG_IMPACT_K: return st->clamped ? 0.0 : -imp_bracket(m, st, s, x, v);
+    default: return 0.0;
+    }
+}
+
+double
+integ_force(const model *m, const integ_state *st, const model_stage *s)
+{
+    return force_xv(m, st, s, st->x, st->v);
+}
+
+static inline double
+mode_h(int mode, const model_stage *s)
+{
+    int side = integ_mode_side(mode);
+    return side == MODEL_DRIVE ? s->hd : side == MODEL_BACK ? s->hk : 0.0;
+}
+
+static inline double
+mode_k(int mode, const model_stage *s)
+{
+    return integ_mode_side(mode) == MODEL_BACK ? s->kk : s->kd;
+}
+
+static inline void
+ring_put(integ_ring *r, double tau, double x, double v, double P, double k, int mode)
+{
+    integ_sample *s = &r->buf[r->head];
+    s->tau = tau;
+    s->x = x;
+    s->v = v;
+    s->P = P;
+    s->k = k;
+    s->mode = mode;
+    if (++r->head == r->cap)
+        r->head = 0;
+    if (r->count < r->cap)
+        r->count++;
+    r->total++;
+}
+
+static double
+now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ===== Workspace and state ===== */
+
+void
+integ_ws_init(integ_ws *ws)
+{
+    memset(ws, 0, sizeof *ws);
+    ws->method = -1;
+    ws->pmax = -HUGE_VAL;
+    ws->pmin = HUGE_VAL;
+}
+
+void
+integ_ws_clear_counters(integ_ws *ws)
+{
+    ws->n_step = ws->n_sub = ws->n_loc = ws->n_adapt = 0;
+    ws->modes = 0;
+    ws->pmax = -HUGE_VAL;
+    ws->pmin = HUGE_VAL;
+    ws->t_loc = 0.0;
+}
+
+void
+integ_ws_free(integ_ws *ws)
+{
+    if (ws == NULL)
+        return;
+    if (ws->ge != NULL)
+        gsl_odeiv2_evolve_free(ws->ge);
+    if (ws->gc != NULL)
+        gsl_odeiv2_control_free(ws->gc);
+    if (ws->gs != NULL)
+        gsl_odeiv2_step_free(ws->gs);
+    ws->ge = NULL;
+    ws->gc = NULL;
+    ws->gs = NULL;
+    ws->method = -1;
+}
+
+int
+integ_ws_setup(integ_ws *ws, int method, double tol, sd_err *err)
+{
+    if (method == SD_METHOD_RK4) {
+        ws->method = method;
+        return SD_OK;
+    }
+    if (method != SD_METHOD_RKF45 && method != SD_METHOD_RK8PD)
+        return sd_err_set(err, SD_EINVAL, "unknown integration method %d", method);
+    if (!(tol > 0.0))
+        return sd_err_set(err, SD_EINVAL, "integration tolerance must be positive");
+    const gsl_odeiv2_step_type *type =
+        method == SD_METHOD_RKF45 ? gsl_odeiv2_step_rkf45 : gsl_odeiv2_step_rk8pd;
+    if (ws->gs == NULL || ws->gs->type != type) {
+        if (ws->gs != NULL)
+            gsl_odeiv2_step_free(ws->gs);
+        ws->gs = gsl_odeiv2_step_alloc(type, DIM);
+        if (ws->gs == NULL)
+            return sd_err_set(err, SD_ENOMEM, "out of memory for the %s stepper",
+                              model_method_name(method));
+    }
+    if (ws->gc == NULL) {
+        ws->gc = gsl_odeiv2_control_y_new(tol, tol);
+        if (ws->gc == NULL)
+            return sd_err_set(err, SD_ENOMEM, "out of memory for the step control");
+    } else if (ws->tol != tol) {
+        gsl_odeiv2_control_init(ws->gc, tol, tol, 1.0, 0.0);
+    }
+    if (ws->ge == NULL) {
+        ws->ge = gsl_odeiv2_evolve_alloc(DIM);
+        if (ws->ge == NULL)
+            return sd_err_set(err, SD_ENOMEM, "out of memory for the evolution");
+    }
+    ws->method = method;
+    ws->tol = tol;
+    return SD_OK;
+}
+
+void
+integ_state_init(integ_state *st, const model *m, double x, double v)
+{
+    memset(st, 0, sizeof *st);
+    st->x = x;
+    st->v = v;
+    st->T_org = m->T;
+    st->mode = x > m->D ? INTEG_MESH_D : x < -m->D ? INTEG_MESH_K : INTEG_GAP;
+}
+
+/* ===== General right-hand side (events, impacts, pulses, tangent) ===== */
+
+typedef struct gctx {
+    const model *m;
+    const model_ivl *iv;
+    const integ_state *st;    /* mode, clamp, episode, pulse parameters */
+    int np;                   /* pulses carried in y[2 + 2p], y[3 + 2p] */
+    int tan;                  /* index of the tangent in y, 0 if none */
+    int dim;                  /* components in use */
+} gctx;
+
+static void
+grhs(const gctx *g, const model_stage *s, const double *y, double *dy)
+{
+    const model *m = g->m;
+    const integ_state *st = g->st;
+    double x = y[0], v = y[1];
+    double a = s->F - mode_h(st->mode, s) * force_xv(m, st, s, x, v);
+    for (int p = 0; p < g->np; p++) {
+        const integ_pulse *q = &st->pulse[p];
+        double d = y[2 + 2 * p], dv = y[3 + 2 * p];
+        double dn = powpos(d, m->n);
+        double f = q->k * dn + q->lam * dn * dv;
+        dy[2 + 2 * p] = dv;
+        dy[3 + 2 * p] = -f;
+        a -= q->g * (f > 0.0 ? f : 0.0);
+    }
+    dy[0] = v;
+    dy[1] = a;
+    if (g->tan) {
+        /* Variational equation w' = Df w; only the mesh modes have a
+         * state-dependent force (the tangent is used with impacts off). */
+        double ax = 0.0, av = 0.0;
+        if (st->mode == INTEG_MESH_D) {
+            ax = s->Ad;
+            av = s->Bd;
+        } else if (st->mode == INTEG_MESH_K) {
+            ax = s->Ak;
+            av = s->Bk;
+        }
+        double w0 = y[g->tan], w1 = y[g->tan + 1];
+        dy[g->tan] = w1;
+        dy[g->tan + 1] = -ax * w0 - av * w1;
+    }
+}
+
+static int
+gsl_rhs(double t, const double y[], double dydt[], void *params)
+{
+    const gctx *g = params;
+    model_stage s;
+    model_eval(g->m, g->iv, t, &s);
+    grhs(g, &s, y, dydt);
+    for (int j = g->dim; j < DIM; j++)
+        dydt[j] = 0.0;
+    return GSL_SUCCESS;
+}
+
+/* One classical RK4 step of length s from local time u; the stage
+ * coefficients come from the interval's table when the step is the whole
+ * interval.  cend receives the coefficients at u + s. */
+static void
+rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_stage *cend)
+{
+    const model_ivl *iv = g->iv;
+    model_stage c0, c1, c2;
+    const model_stage *p0, *p1, *p2;
+    if (u == iv->u0) {
+        p0 = &iv->s[0];
+    } else {
+        model_eval(g->m, iv, u, &c0);
+        p0 = &c0;
+    }
+    if (u == iv->u0 && s == iv->h) {
+        p1 = &iv->s[1];
+        p2 = &iv->s[2];
+    } else {
+        model_eval(g->m, iv, u + 0.5 * s, &c1);
+        model_eval(g->m, iv, u + s, &c2);
+        p1 = &c1;
+        p2 = &c2;
+    }
+    double k1[DIM], k2[DIM], k3[DIM], k4[DIM], yt[DIM] = {0.0};
+    const int n = g->dim;
+    const double s2 = 0.5 * s, s6 = s / 6.0;
+    grhs(g, p0, y0, k1);
+    for (int j = 0; j < n; j++)
+        yt[j] = y0[j] + s2 * k1[j];
+    grhs(g, p1, yt, k2);
+    for (int j = 0; j < n; j++)
+        yt[j] = y0[j] + s2 * k2[j];
+    grhs(g, p1, yt, k3);
+    for (int j = 0; j < n; j++)
+        yt[j] = y0[j] + s * k3[j];
+    grhs(g, p2, yt, k4);
+    for (int j = 0; j < n; j++)
+        y1[j] = y0[j] + s6 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+    for (int j = n; j < DIM; j++)
+        y1[j] = 0.0;
+    *cend = *p2;
+}
+
+static int
+is_adaptive(const integ_ws *ws, const gctx *g)
+{
+    return ws->method != SD_METHOD_RK4 && g->tan == 0;
+}
+
+/* One step of length s from (u, y0) without error control: the trial of
+ * the event locator (re-integration from the saved state). */
+static void
+trial(integ_ws *ws, const gctx *g, double u, double s, const double *y0, double *y1,
+      model_stage *cend)
+{
+    ws->n_sub++;
+    if (!is_adaptive(ws, g)) {
+        rk4_gen(g, u, s, y0, y1, cend);
+        return;
+    }
+    double yerr[DIM];
+    gsl_odeiv2_system sys = {gsl_rhs, NULL, DIM, (void *)g};
+    memcpy(y1, y0, sizeof(double) * DIM);
+    gsl_odeiv2_step_apply(ws->gs, u, s, y1, yerr, NULL, NULL, &sys);
+    model_eval(g->m, g->iv, u + s, cend);
+}
+
+static void
+pack(const integ_state *st, const double *w, gctx *g, double *y)
+{
+    y[0] = st->x;
+    y[1] = st->v;
+    g->np = st->npulse;
+    for (int p = 0; p < st->npulse; p++) {
+        y[2 + 2 * p] = st->pulse[p].d;
+        y[3 + 2 * p] = st->pulse[p].dv;
+    }
+    g->dim = 2 + 2 * st->npulse;
+    g->tan = 0;
+    if (w != NULL) {
+        g->tan = g->dim;
+        y[g->dim] = w[0];
+        y[g->dim + 1] = w[1];
+        g->dim += 2;
+    }
+    for (int j = g->dim; j < DIM; j++)
+        y[j] = 0.0;
+}
+
+static void
+unpack(integ_state *st, double *w, const gctx *g, const double *y)
+{
+    st->x = y[0];
+    st->v = y[1];
+    for (int p = 0; p < g->np; p++) {
+        st->pulse[p].d = y[2 + 2 * p];
+        st->pulse[p].dv = y[3 + 2 * p];
+    }
+    if (w != NULL) {
+        w[0] = y[g->tan];
+        w[1] = y[g->tan + 1];
+    }
+}
+
+/* ===== Events ===== */
+
+static double
+evf(const gctx *g, int k, const double *y, const model_stage *s)
+{
+    const model *m = g->m;
+    const integ_state *st = g->st;
+    double x = y[0], v = y[1], d, dd;
+    switch (k) {
+    case EVF_UP: return m->D - x;
+    case EVF_DOWN: return x + m->D;
+    case EVF_LEAVE_D: return x - m->D;
+    case EVF_LEAVE_K: return -(x + m->D);
+    case EVF_SEP:
+        imp_def(m, st->mode, x, v, &d, &dd);
+        return d;
+    case EVF_CAPTURE:
+        imp_def(m, st->mode, x, v, &d, &dd);
+        return -dd;
+    case EVF_CLAMP: {
+        double b = imp_bracket(m, st, s, x, v);
+        return st->clamped ? -b : b;
+    }
+    default:
+        return y[2 + 2 * (k - EVF_PULSE)];
+    }
+}
+
+static int
+active_events(const integ_state *st, int *list)
+{
+    int n = 0;
+    switch (st->mode) {
+    case INTEG_GAP:
+        list[n++] = EVF_UP;
+        list[n++] = EVF_DOWN;
+        break;
+    case INTEG_MESH_D: list[n++] = EVF_LEAVE_D; break;
+    case INTEG_MESH_K: list[n++] = EVF_LEAVE_K; break;
+    default:
+        list[n++] = EVF_SEP;
+        if (!st->no_capture)
+            list[n++] = EVF_CAPTURE;
+        list[n++] = EVF_CLAMP;
+        break;
+    }
+    for (int p = 0; p < st->npulse; p++)
+        list[n++] = EVF_PULSE + p;
+    return n;
+}
+
+/* For the boundary crossings (events on x alone): the root of the cubic
+ * Hermite interpolant of x through the step, from x and x' at both ends.
+ * The interpolant is O(s^4) accurate, so the true root is usually within
+ * one or two trials of it.  Safeguarded Newton on [0, 1]; -1 when the event
+ * is not a crossing. */
+static double
+hermite_guess(const model *m, int k, const double *y0, const double *y1, double s)
+{
+    double c;
+    switch (k) {
+    case EVF_UP:
+    case EVF_LEAVE_D: c = m->D; break;
+    case EVF_DOWN:
+    case EVF_LEAVE_K: c = -m->D; break;
+    default: return -1.0;
+    }
+    /* p(th) - c = a3 th^3 + a2 th^2 + a1 th + a0 on [0, 1]. */
+    double x0 = y0[0], x1 = y1[0], m0 = s * y0[1], m1 = s * y1[1];
+    double a3 = 2.0 * (x0 - x1) + m0 + m1, a2 = 3.0 * (x1 - x0) - 2.0 * m0 - m1;
+    double a1 = m0, a0 = x0 - c;
+    double lo = 0.0, hi = 1.0, flo = a0, th;
+    if (!((x0 - c) * (x1 - c) <= 0.0))
+        return -1.0;
+    th = a0 / (a0 - (x1 - c));
+    for (int it = 0; it < 30; it++) {
+        double f = ((a3 * th + a2) * th + a1) * th + a0;
+        double df = (3.0 * a3 * th + 2.0 * a2) * th + a1;
+        if ((f < 0.0) == (flo < 0.0)) {
+            lo = th;
+            flo = f;
+        } else {
+            hi = th;
+        }
+        double tn = df != 0.0 ? th - f / df : -1.0;
+        if (!(tn > lo && tn < hi))
+            tn = 0.5 * (lo + hi);
+        if (fabs(tn - th) < 1e-14)
+            return tn * s;
+        th = tn;
+    }
+    return th * s;
+}
+
+/* Locate the root of event function k in (0, b] by re-integration from
+ * (u, y0): fa = evf(0) >= 0, fb = evf(b) < 0, and yb, cb hold the trial at
+ * b on entry.  Regula falsi with the Illinois modification, a bisection
+ * whenever two iterations did not halve the bracket, and trial points kept
+ * 0.4 tol inside the bracket so that it closes from both sides.
+ * A first trial t0 in (0, b) (the Hermite estimate; <= 0 for none) replaces
+ * the first secant point.  Returns the right end of the final bracket (the
+ * event has happened there) with its state in yb, cb. */
+static double
+locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa,
+       double b, double fb, double t0, double *yb, model_stage *cb)
+{
+    double a = 0.0, yt[DIM], w1 = 2.0 * b, w2 = 4.0 * b;
+    double tol = fmax(INTEG_TLOC, 8.0 * DBL_EPSILON * b);
+    model_stage ct;
+    int side = 0;
+    for (int it = 0; it < 200 && b - a > tol; it++) {
+        double width = b - a, t;
+        if (it == 0 && t0 > 0.0 && t0 < b)
+            t = t0;
+        else if (width > 0.5 * w2 || !(fa - fb > 0.0))
+            t = 0.5 * (a + b);
+        else
+            t = a + fa * (b - a) / (fa - fb);
+        if (t < a + 0.4 * tol)
+            t = a + 0.4 * tol;
+        if (t > b - 0.4 * tol)
+            t = b - 0.4 * tol;
+        trial(ws, g, u, t, y0, yt, &ct);
+        double ft = evf(g, k, yt, &ct);
+        if (ft >= 0.0) {
+            a = t;
+            fa = ft;
+            if (side == -1)
+                fb *= 0.5;
+            side = -1;
+        } else {
+            b = t;
+            fb = ft;
+            memcpy(yb, yt, sizeof yt);
+            *cb = ct;
+            if (side == 1)
+                fa *= 0.5;
+            side = 1;
+        }
+        w2 = w1;
+        w1 = width;
+    }
+    return b;
+}
+
+static void
+ev_fill(integ_event *e, const model *m, const integ_state *st, const model_ivl *iv, int type,
+        int side, double u, double tau0)
+{
+    memset(e, 0, sizeof *e);
+    e->type = type;
+    e->side = side;
+    e->zone = side == MODEL_BACK ? iv->zk : iv->zd;
+    e->m = st->m;
+    e->tau = tau0 + u;
+    e->phi = model_phase(m, side, u);
+    e->x = st->x;
+    e->v = st->v;
+}
+
+static void
+ev_episode(integ_event *e, const integ_state *st)
+{
+    e->tau_in = st->tau_in;
+    e->phi_in = st->phi_in;
+    e->zone_in = st->zone_in;
+    e->v_in = st->v_in;
+    e->lam = st->lam;
+    e->f_peak = st->f_peak;
+    e->d_max = st->d_max;
+    e->dur = e->tau - st->tau_in;
+    e->no_capture = st->no_capture;
+}
+
+static void
+emit(integ_ws *ws, const integ_event *e)
+{
+    if (ws->sink != NULL)
+        ws->sink(ws->sink_ctx, e);
+}
+
+/* Remove pulse p (order of the others kept: determinism). */
+static void
+pulse_remove(integ_state *st, int p)
+{
+    for (int q = p; q + 1 < st->npulse; q++)
+        st->pulse[q] = st->pulse[q + 1];
+    st->npulse--;
+}
+
+static void
+pulses_drop_side(integ_state *st, int side)
+{
+    for (int p = st->npulse - 1; p >= 0; p--)
+        if (st->pulse[p].side == side)
+            pulse_remove(st, p);
+}
+
+/* Transitions.  The saltation matrices of MODEL.md 7 act on the tangent
+ * w at the contact changes: entering contact S = [[1,0],[-c h_j,1]],
+ * leaving S = [[1,0],[+c h_j,1]], h_j at the event. */
+static void
+enter_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, int side,
+              double u, const model_stage *c, double *w, double tau0)
+{
+    integ_event e;
+    double k0 = side == MODEL_DRIVE ? c->kd : c->kk;
+    double h0 = side == MODEL_DRIVE ? c->hd : c->hk;
+    if (m->impacts == SD_IMPACTS_OFF) {
+        st->mode = side == MODEL_DRIVE ? INTEG_MESH_D : INTEG_MESH_K;
+        if (w != NULL)
+            w[1] -= m->c * h0 * w[0];
+        ev_fill(&e, m, st, iv, INTEG_EV_CONTACT, side, u, tau0);
+        e.v_in = fabs(st->v);
+    } else {
+        st->mode = side == MODEL_DRIVE ? INTEG_IMPACT_D : INTEG_IMPACT_K;
+        st->clamped = 0;
+        st->v_in = fabs(st->v);
+        st->lam = model_lambda(m, k0, st->v_in);
+        st->tau_in = tau0 + u;
+        st->phi_in = model_phase(m, side, u);
+        st->zone_in = side == MODEL_BACK ? iv->zk : iv->zd;
+        st->f_peak = 0.0;
+        st->d_max = 0.0;
+        /* Rule 5: closed-form impact peak against the linear-law peak. */
+        double n = m->n, vv = st->v_in;
+        double f_ik = k0 * pow((n + 1.0) * vv * vv / (2.0 * k0), n / (n + 1.0));
+        double f_k = vv * sqrt(k0);
+        st->no_capture = side == MODEL_BACK && m->backside == SD_BACKSIDE_LITERAL && f_ik < f_k;
+        ev_fill(&e, m, st, iv, INTEG_EV_IMPACT, side, u, tau0);
+        ev_episode(&e, st);
+        e.dur = 0.0;
+        e.f_ikmax = f_ik;
+        e.f_k = f_k;
+    }
+    ws->modes |= 1u << st->mode;
+    emit(ws, &e);
+}
+
+static void
+leave_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, double u,
+              const model_stage *c, double *w, double tau0)
+{
+    integ_event e;
+    int side = integ_mode_side(st->mode);
+    double h0 = side == MODEL_DRIVE ? c->hd : c->hk;
+    if (w != NULL)
+        w[1] += m->c * h0 * w[0];
+    st->mode = INTEG_GAP;
+    pulses_drop_side(st, side);
+    ws->modes |= 1u << INTEG_GAP;
+    ev_fill(&e, m, st, iv, INTEG_EV_SEPARATE, side, u, tau0);
+    emit(ws, &e);
+}
+
+static void
+end_impact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, double u,
+           int capture, double tau0)
+{
+    integ_event e;
+    int side = integ_mode_side(st->mode);
+    double d, dd;
+    imp_def(m, st->mode, st->x, st->v, &d, &dd);
+    ev_fill(&e, m, st, iv, capture ? INTEG_EV_CAPTURE : INTEG_EV_BOUNCE, side, u, tau0);
+    ev_episode(&e, st);
+    if (capture) {
+        /* The force jumps from h k d^n to h k d (MODEL.md 6.4 rule 3). */
+        e.delta = d;
+        e.jump = d > 0.0 ? 1.0 - pow(d, m->n - 1.0) : 0.0;
+        st->mode = side == MODEL_DRIVE ? INTEG_MESH_D : INTEG_MESH_K;
+    } else {
+        e.v_out = fabs(st->v);
+        st->mode = INTEG_GAP;
+    }
+    st->clamped = 0;
+    st->no_capture = 0;
+    ws->modes |= 1u << st->mode;
+    emit(ws, &e);
+}
+
+/* Make the mode agree with the state (chained transitions at one instant,
+ * e.g. D = 0, and the clamp after a stiffness jump). */
+static void
+resolve(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, double u,
+        const model_stage *c, double *w, double tau0)
+{
+    for (int it = 0; it < 8; it++) {
+        double d, dd;
+        switch (st->mode) {
+        case INTEG_GAP:
+            if (st->x > m->D) {
+                enter_contact(ws, m, st, iv, MODEL_DRIVE, u, c, w, tau0);
+                continue;
+            }
+            if (st->x < -m->D) {
+                enter_contact(ws, m, st, iv, MODEL_BACK, u, c, w, tau0);
+                continue;
+            }
+            break;
+        case INTEG_MESH_D:
+        case INTEG_MESH_K:
+            if (st->mode == INTEG_MESH_D ? st->x < m->D : st->x > -m->D) {
+                leave_contact(ws, m, st, iv, u, c, w, tau0);
+                continue;
+            }
+            break;
+        default:
+            imp_def(m, st->mode, st->x, st->v, &d, &dd);
+            if (d < 0.0) {
+                end_impact(ws, m, st, iv, u, 0, tau0);
+                continue;
+            }
+            st->clamped = imp_bracket(m, st, c, st->x, st->v) < 0.0;
+            break;
+        }
+        break;
+    }
+    for (int p = st->npulse - 1; p >= 0; p--)
+        if (st->pulse[p].d < 0.0)
+            pulse_remove(st, p);
+}
+
+static void
+transition(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, int k, double u,
+           const model_stage *c, double *w, double tau0)
+{
+    switch (k) {
+    case EVF_UP: enter_contact(ws, m, st, iv, MODEL_DRIVE, u, c, w, tau0); break;
+    case EVF_DOWN: enter_contact(ws, m, st, iv, MODEL_BACK, u, c, w, tau0); break;
+    case EVF_LEAVE_D:
+    case EVF_LEAVE_K: leave_contact(ws, m, st, iv, u, c, w, tau0); break;
+    case EVF_SEP: end_impact(ws, m, st, iv, u, 0, tau0); break;
+    case EVF_CAPTURE: end_impact(ws, m, st, iv, u, 1, tau0); break;
+    case EVF_CLAMP: st->clamped = !st->clamped; break;
+    default: pulse_remove(st, k - EVF_PULSE); break;
+    }
+}
+
+/* Bookkeeping at a step end or event point: episode peak, extremes, sample. */
+static void
+after_step(integ_ws *ws, const model *m, integ_state *st, const model_stage *c, double tau)
+{
+    double P = force_xv(m, st, c, st->x, st->v);
+    if (integ_mode_is_impact(st->mode)) {
+        double d, dd;
+        imp_def(m, st->mode, st->x, st->v, &d, &dd);
+        if (fabs(P) > st->f_peak)
+            st->f_peak = fabs(P);
+        if (d > st->d_max)
+            st->d_max = d;
+    }
+    if (st->mode != INTEG_GAP) {
+        if (P > ws->pmax)
+            ws->pmax = P;
+        if (P < ws->pmin)
+            ws->pmin = P;
+    }
+    if (ws->ring != NULL)
+        ring_put(ws->ring, tau, st->x, st->v, P, mode_k(st->mode, c), st->mode);
+}
+
+/* ===== Switching impacts (S0 diagnostics, S1 pulses) ===== */
+
+static void
+one_switch(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, int side,
+           int at, int pair, double P, double dL, double Lm, double Lp, double k, double f,
+           int both, double u, double tau0)
+{
+    double aP = fabs(P), dF = fabs(dL) * aP, n = m->n;
+    if (!(dF > 0.0) || !(k > 0.0))
+        return;
+    double d0 = pow(dF / k, 1.0 / n);
+    double vm = sqrt(2.0 * k * pow(d0, n + 1.0) / (n + 1.0));
+    double fpre = (m->preload == SD_ON && both) ? fmax(Lm, Lp) * aP : 0.0;
+    double dm = fpre > 0.0 ? pow(fpre / k, 1.0 / n) : 0.0;
+    integ_event e;
+    ev_fill(&e, m, st, iv, INTEG_EV_SWITCH, side, u, tau0);
+    e.pair = pair;
+    e.at_switch = at;
+    e.dL = dL;
+    e.P = P;
+    e.dF = dF;
+    e.v_in = vm;
+    e.k_pair = k;
+    e.f_pre = fpre;
+    e.f_sw = k * pow(d0 + dm, n);
+    e.f_inc = e.f_sw - fpre;
+    e.t_imp = vm > 0.0 ? 1.5 * d0 / vm + 1.5 * d0 / (m->e * vm) : 0.0;
+    e.t_el = vm > 0.0 ? 2.0 * m->I_el * d0 / vm : 0.0;
+    emit(ws, &e);
+    /* S1: a pulse on the pair while it is in compression. */
+    int compressive = side == MODEL_DRIVE ? P > 0.0 : P < 0.0;
+    if (m->impacts == SD_IMPACTS_FULL && compressive && vm > 0.0
+        && st->npulse < INTEG_MAX_PULSE) {
+        integ_pulse *q = &st->pulse[st->npulse++];
+        q->d = 0.0;
+        q->dv = vm;
+        q->k = k;
+        q->lam = model_lambda(m, k, vm);
+        q->g = (side == MODEL_DRIVE ? 1.0 : -1.0) * (dL > 0.0 ? 1.0 : -1.0) * m->a_s1 * f;
+        q->side = side;
+    }
+}
+
+static void
+switch_impacts(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, int side,
+               int at, double tau0)
+{
+    double u = iv->u0 + iv->h;
+    double P = force_xv(m, st, &iv->s[2], st->x, st->v);   /* just before the switch */
+    model_pairs L, R;
+    if (at == 0) {
+        /* phi_j = 0: pair i meshes in; the old pair 1 becomes pair 2. */
+        model_pairs_at(m, side, PC_SINGLE, 1.0, &L);
+        model_pairs_at(m, side, PC_DOUBLE, 0.0, &R);
+        one_switch(ws, m, st, iv, side, at, 1, P, R.L[0], 0.0, R.L[0], R.kp[0], R.f[0], 0, u,
+                   tau0);
+        one_switch(ws, m, st, iv, side, at, 2, P, R.L[1] - L.L[0], L.L[0], R.L[1], R.kp[1],
+                   R.f[1], 1, u, tau0);
+    } else {
+        /* phi_j = eps_m - 1: pair 1 takes the whole load, pair 2 meshes out. */
+        model_pairs_at(m, side, PC_DOUBLE, m->phi_s, &L);
+        model_pairs_at(m, side, PC_SINGLE, m->phi_s, &R);
+        one_switch(ws, m, st, iv, side, at, 1, P, R.L[0] - L.L[0], L.L[0], R.L[0], R.kp[0],
+                   R.f[0], 1, u, tau0);
+        one_switch(ws, m, st, iv, side, at, 2, P, -L.L[1], L.L[1], 0.0, L.kp[1], L.f[1], 0, u,
+                   tau0);
+    }
+}
+
+static void
+time_event(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, double tau0)
+{
+    unsigned ev = iv->ev;
+    if (m->impacts == SD_IMPACTS_OFF)
+        return;
+    if (st->mode == INTEG_MESH_D && (ev & (MODEL_EV_D0 | MODEL_EV_DS)))
+        switch_impacts(ws, m, st, iv, MODEL_DRIVE, (ev & MODEL_EV_D0) ? 0 : 1, tau0);
+    if (st->mode == INTEG_MESH_K && (ev & (MODEL_EV_K0 | MODEL_EV_KS)))
+        switch_impacts(ws, m, st, iv, MODEL_BACK, (ev & MODEL_EV_K0) ? 0 : 1, tau0);
+}
+
+/* ===== The general interval: any method, events located ===== */
+
+static int
+check_state(const model *m, const integ_state *st, double tau, sd_err *err)
+{
+    if (!isfinite(st->x) || !isfinite(st->v))
+        return sd_err_set(err, SD_ENOCONV, "integration failed: non-finite state "
+                          "(x = %g, x' = %g) near tau = %.10g", st->x, st->v, tau);
+    if (fabs(st->x) > m->xbound)
+        return sd_err_set(err, SD_ERUNAWAY, "runaway: |x| = %.6g exceeds the bound %.6g "
+                          "near tau = %.10g", fabs(st->x), m->xbound, tau);
+    return SD_OK;
+}
+
+static int
+slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, double tau0,
+              sd_err *err)
+{
+    const model_ivl *iv = &m->ivl[i];
+    const double uend = iv->u0 + iv->h;
+    double u = iv->u0;
+    model_stage cu = iv->s[0], c1, cb, cbest;
+    gctx g = {m, iv, st, 0, 0, 0};
+    double y0[DIM], y1[DIM], yb[DIM], ybest[DIM];
+    int list[EVF_PULSE + INTEG_MAX_PULSE];
+
+    resolve(ws, m, st, iv, u, &cu, w, tau0);
+    for (int guard = 0;; guard++) {
+        if (guard > 100000)
+            return sd_err_set(err, SD_EFAILED, "events do not advance near tau = %.10g",
+                              tau0 + u);
+        double s = uend - u;
+        if (!(s > 0.0))
+            break;
+        pack(st, w, &g, y0);
+        int last = 1;
+        if (is_adaptive(ws, &g)) {
+            double t = u, h = st->h_ad;
+            if (!(h > 0.0) || h > s)
+                h = s;
+            gsl_odeiv2_system sys = {gsl_rhs, NULL, DIM, &g};
+            memcpy(y1, y0, sizeof y1);
+            int rc = gsl_odeiv2_evolve_apply(ws->ge, ws->gc, ws->gs, &sys, &t, uend, &h, y1);
+            if (rc != GSL_SUCCESS)
+                return sd_err_set(err, SD_ENOCONV, "%s step failed near tau = %.10g (%s)",
+                                  model_method_name(ws->method), tau0 + u,
+                                  gsl_strerror(rc));
+            st->h_ad = h;
+            ws->n_adapt++;
+            last = t >= uend;
+            s = t - u;
+            model_eval(m, iv, last ? uend : t, &c1);
+        } else {
+            trial(ws, &g, u, s, y0, y1, &c1);
+        }
+
+        /* The earliest event of the step, if any. */
+        int nl = active_events(st, list), kbest = -1;
+        double bbest = 0.0, t0 = ws->timing ? now_s() : 0.0;
+        for (int j = 0; j < nl; j++) {
+            int k = list[j];
+            double f1 = evf(&g, k, y1, &c1);
+            if (!(f1 < 0.0))
+                continue;
+            double f0 = evf(&g, k, y0, &cu);
+            if (!(f0 >= 0.0)) {
+                if (k == EVF_CAPTURE)
+                    continue;
+                f0 = 0.0;   /* invariant violated by rounding: the event is at u */
+            }
+            double b;
+            if (kbest < 0) {
+                memcpy(yb, y1, sizeof yb);
+                cb = c1;
+                b = locate(ws, &g, k, u, y0, f0, s, f1, hermite_guess(m, k, y0, y1, s), yb,
+                           &cb);
+            } else {
+                double fb = evf(&g, k, ybest, &cbest);
+                if (!(fb < 0.0))
+                    continue;   /* its root lies after the earliest one */
+                memcpy(yb, ybest, sizeof yb);
+                cb = cbest;
+                b = locate(ws, &g, k, u, y0, f0, bbest, fb, -1.0, yb, &cb);
+            }
+            kbest = k;
+            bbest = b;
+            memcpy(ybest, yb, sizeof ybest);
+            cbest = cb;
+        }
+        if (ws->timing && kbest >= 0)
+            ws->t_loc += now_s() - t0;
+
+        if (kbest < 0) {
+            unpack(st, w, &g, y1);
+            u = last ? uend : u + s;
+            cu = c1;
+            after_step(ws, m, st, &cu, tau0 + u);
+            if (last)
+                break;
+            continue;
+        }
+        unpack(st, w, &g, ybest);
+        u += bbest;
+        cu = cbest;
+        ws->n_loc++;
+        after_step(ws, m, st, &cu, tau0 + u);
+        int mode0 = st->mode;
+        transition(ws, m, st, iv, kbest, u, &cu, w, tau0);
+        resolve(ws, m, st, iv, u, &cu, w, tau0);
+        /* A second sample at the same instant shows the jump of P. */
+        if (st->mode != mode0)
+            after_step(ws, m, st, &cu, tau0 + u);
+        if (is_adaptive(ws, &g))
+            gsl_odeiv2_evolve_reset(ws->ge);
+    }
+    return check_state(m, st, tau0 + uend, err);
+}
+
+/* ===== The fast path: rk4, GAP and MESH modes, no pulses ===== */
+
+enum { FAST_DONE, FAST_EVENT, FAST_TIME };
+
+/* Advance intervals [*pi, iend) in one mode with the precomputed stages.
+ * Stops before an interval in which an event function changes sign or the
+ * state leaves the bound (FAST_EVENT: the general path redoes it), or after
+ * an interval that ends with a time event (FAST_TIME).  `mode` is a
+ * compile-time constant at every call, so each mode gets its own loop. */
+static inline __attribute__((always_inline)) int
+fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const int mode,
+         const double tau0)
+{
+    const model_ivl *ivl = m->ivl;
+    const double D = m->D, c = m->c, xb = m->xbound;
+    const double off = mode == INTEG_MESH_D ? -D : D;
+    integ_ring *ring = ws->ring;
+    double x = st->x, v = st->v, pmax = ws->pmax, pmin = ws->pmin;
+    int i = *pi, why = FAST_DONE;
+    for (; i < iend; i++) {
+        const model_ivl *iv = &ivl[i];
+        const double h = iv->h, h2 = iv->h2, h6 = iv->h6;
+        double x1, v1, P = 0.0, k;
+        if (mode == INTEG_GAP) {
+            /* x'' = F(u): RK4 reduces to quadrature. */
+            const double F0 = iv->s[0].F, F1 = iv->s[1].F, F2 = iv->s[2].F;
+            x1 = x + h * v + h * h6 * (F0 + 2.0 * F1);
+            v1 = v + h6 * (F0 + 4.0 * F1 + F2);
+            if (x1 > D || x1 < -D || !(fabs(x1) <= xb)) {
+                why = FAST_EVENT;
+                break;
+            }
+            k = iv->s[2].kd;
+        } else {
+            const model_stage *s0 = &iv->s[0], *s1 = &iv->s[1], *s2 = &iv->s[2];
+            const double A0 = mode == INTEG_MESH_D ? s0->Ad : s0->Ak;
+            const double B0 = mode == INTEG_MESH_D ? s0->Bd : s0->Bk;
+            const double A1 = mode == INTEG_MESH_D ? s1->Ad : s1->Ak;
+            const double B1 = mode == INTEG_MESH_D ? s1->Bd : s1->Bk;
+            const double A2 = mode == INTEG_MESH_D ? s2->Ad : s2->Ak;
+            const double B2 = mode == INTEG_MESH_D ? s2->Bd : s2->Bk;
+            double a1 = s0->F - A0 * (x + off) - B0 * v;
+            double xa = x + h2 * v, va = v + h2 * a1;
+            double a2 = s1->F - A1 * (xa + off) - B1 * va;
+            double xq = x + h2 * va, vq = v + h2 * a2;
+            double a3 = s1->F - A1 * (xq + off) - B1 * vq;
+            double xc = x + h * vq, vc = v + h * a3;
+            double a4 = s2->F - A2 * (xc + off) - B2 * vc;
+            x1 = x + h6 * (v + 2.0 * (va + vq) + vc);
+            v1 = v + h6 * (a1 + 2.0 * (a2 + a3) + a4);
+            if ((mode == INTEG_MESH_D ? x1 < D : x1 > -D) || !(fabs(x1) <= xb)) {
+                why = FAST_EVENT;
+                break;
+            }
+            k = mode == INTEG_MESH_D ? s2->kd : s2->kk;
+            P = k * (x1 + off) + c * v1;
+            pmax = P > pmax ? P : pmax;
+            pmin = P < pmin ? P : pmin;
+        }
+        x = x1;
+        v = v1;
+        if (ring != NULL)
+            ring_put(ring, tau0 + iv->u0 + h, x, v, P, k, mode);
+        if (iv->ev) {
+            i++;
+            why = FAST_TIME;
+            break;
+        }
+    }
+    ws->n_step += (uint64_t)(i - *pi);
+    ws->modes |= 1u << mode;
+    st->x = x;
+    st->v = v;
+    ws->pmax = pmax;
+    ws->pmin = pmin;
+    *pi = i;
+    return why;
+}
+
+/* The same for an impact episode without pulses, in the deformation
+ * coordinates of the side: d'' = s F - h B(d, d') with s = +1 (drive) or -1
+ * (back) and B the contact-law bracket (0 while clamped).  Events: d < 0
+ * (bounce), d' from <= 0 to > 0 (capture), a sign change of B (clamp). */
+static inline __attribute__((always_inline)) int
+fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const int mode,
+            const double tau0)
+{
+    const int drive = mode == INTEG_IMPACT_D;
+    const double sg = drive ? 1.0 : -1.0, D = m->D, n = m->n, lam = st->lam;
+    const double cvc = m->cv * m->c, xb = m->xbound;
+    const int clamped = st->clamped, nocap = st->no_capture;
+    const model_ivl *ivl = m->ivl;
+    integ_ring *ring = ws->ring;
+    double d = drive ? st->x - D : -(st->x + D), dv = drive ? st->v : -st->v;
+    double x = st->x, v = st->v, fpk = st->f_peak, dmx = st->d_max;
+    double pmax = ws->pmax, pmin = ws->pmin;
+    int i = *pi, why = FAST_DONE;
+#define SD_BRACKET(k, dd, ddv) \
+    (clamped ? 0.0 : (dd) > 0.0 ? ((k) + lam * (ddv)) * pow((dd), n) + cvc * (ddv) \
+                                : cvc * (ddv))
+    for (; i < iend; i++) {
+        const model_ivl *iv = &ivl[i];
+        const model_stage *s0 = &iv->s[0], *s1 = &iv->s[1], *s2 = &iv->s[2];
+        const double h = iv->h, h2 = iv->h2, h6 = iv->h6;
+        const double k0 = drive ? s0->kd : s0->kk, g0 = drive ? s0->hd : s0->hk;
+        const double k1 = drive ? s1->kd : s1->kk, g1 = drive ? s1->hd : s1->hk;
+        const double k2 = drive ? s2->kd : s2->kk, g2 = drive ? s2->hd : s2->hk;
+        double a1 = sg * s0->F - g0 * SD_BRACKET(k0, d, dv);
+        double da = d + h2 * dv, va = dv + h2 * a1;
+        double a2 = sg * s1->F - g1 * SD_BRACKET(k1, da, va);
+        double dq = d + h2 * va, vq = dv + h2 * a2;
+        double a3 = sg * s1->F - g1 * SD_BRACKET(k1, dq, vq);
+        double dc = d + h * vq, vc = dv + h * a3;
+        double a4 = sg * s2->F - g2 * SD_BRACKET(k2, dc, vc);
+        double d1 = d + h6 * (dv + 2.0 * (va + vq) + vc);
+        double dv1 = dv + h6 * (a1 + 2.0 * (a2 + a3) + a4);
+        double x1 = drive ? D + d1 : -D - d1, v1 = sg * dv1;
+        if (!(d1 >= 0.0) || (!nocap && dv <= 0.0 && dv1 > 0.0) || !(fabs(x1) <= xb)) {
+            why = FAST_EVENT;
+            break;
+        }
+        /* The bracket itself, clamp or not, decides the clamp event. */
+        double B1 = (k2 + lam * dv1) * pow(d1, n) + cvc * dv1;
+        if (clamped ? B1 > 0.0 : B1 < 0.0) {
+            why = FAST_EVENT;
+            break;
+        }
+        d = d1;
+        dv = dv1;
+        x = x1;
+        v = v1;
+        double P = clamped ? 0.0 : sg * B1;
+        fpk = fabs(P) > fpk ? fabs(P) : fpk;
+        dmx = d1 > dmx ? d1 : dmx;
+        pmax = P > pmax ? P : pmax;
+        pmin = P < pmin ? P : pmin;
+        if (ring != NULL)
+            ring_put(ring, tau0 + iv->u0 + h, x, v, P, k2, mode);
+        if (iv->ev) {
+            i++;
+            why = FAST_TIME;
+            break;
+        }
+    }
+#undef SD_BRACKET
+    ws->n_step += (uint64_t)(i - *pi);
+    ws->modes |= 1u << mode;
+    st->x = x;
+    st->v = v;
+    st->f_peak = fpk;
+    st->d_max = dmx;
+    ws->pmax = pmax;
+    ws->pmin = pmin;
+    *pi = i;
+    return why;
+}
+
+/* An impact state whose clamp agrees with the bracket at the start of
+ * interval i (after a stiffness jump it may not: the general path resolves). */
+static int
+impact_consistent(const model *m, const integ_state *st, int i)
+{
+    double d, dd;
+    imp_def(m, st->mode, st->x, st->v, &d, &dd);
+    return d >= 0.0 && (imp_bracket(m, st, &m->ivl[i].s[0], st->x, st->v) < 0.0) == st->clamped;
+}
+
+static int
+run_range(integ_ws *ws, const model *m, integ_state *st, int i, int iend, double *w,
+          sd_err *err)
+{
+    int rc = integ_ws_setup(ws, m->method, m->tol, err);
+    if (rc != SD_OK)
+        return rc;
+    if (st->T_org != m->T) {
+        /* omega changed: keep the tau labels continuous. */
+        st->tau_org += (double)(st->m - st->m_org) * st->T_org;
+        st->m_org = st->m;
+        st->T_org = m->T;
+    }
+    const double tau0 = integ_tau(st, m);
+    const int fast_ok = m->method == SD_METHOD_RK4 && w == NULL;
+    while (i < iend) {
+        if (fast_ok && st->npulse == 0
+            && (st->mode <= INTEG_MESH_K || impact_consistent(m, st, i))) {
+            int why;
+            switch (st->mode) {
+            case INTEG_GAP: why = fast_run(ws, m, st, &i, iend, INTEG_GAP, tau0); break;
+            case INTEG_MESH_D: why = fast_run(ws, m, st, &i, iend, INTEG_MESH_D, tau0); break;
+            case INTEG_MESH_K: why = fast_run(ws, m, st, &i, iend, INTEG_MESH_K, tau0); break;
+            case INTEG_IMPACT_D:
+                why = fast_impact(ws, m, st, &i, iend, INTEG_IMPACT_D, tau0);
+                break;
+            default: why = fast_impact(ws, m, st, &i, iend, INTEG_IMPACT_K, tau0); break;
+            }
+            if (why == FAST_TIME) {
+                time_event(ws, m, st, &m->ivl[i - 1], tau0);
+                continue;
+            }
+            if (why == FAST_DONE)
+                break;
+        }
+        rc = slow_interval(ws, m, st, i, w, tau0, err);
+        if (rc != SD_OK)
+            return rc;
+        ws->n_step++;
+        if (m->ivl[i].ev)
+            time_event(ws, m, st, &m->ivl[i], tau0);
+        i++;
+    }
+    if (iend == m->nivl)
+        st->m++;
+    return SD_OK;
+}
+
+int
+integ_period(integ_ws *ws, const model *m, integ_state *st, sd_err *err)
+{
+    return run_range(ws, m, st, 0, m->nivl, NULL, err);
+}
+
+int
+integ_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, sd_err *err)
+{
+    if (i < 0 || i >= m->nivl)
+        return sd_err_set(err, SD_EINVAL, "interval %d outside [0, %d)", i, m->nivl);
+    return run_range(ws, m, st, i, i + 1, w, err);
+}

@@ -1,0 +1,474 @@
+/* trajectory.c - incremental trajectories, logs and impact runs (see trajectory.h). */
+#include <config.h>
+#include "trajectory.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The history ring holds keep (nivl + TRAJ_HIST_SLACK) samples: one per
+ * interval and up to TRAJ_HIST_SLACK event points per period on average,
+ * but never more than TRAJ_HIST_MAX samples (about 200 MB). */
+#define TRAJ_HIST_SLACK 16
+#define TRAJ_HIST_MAX ((size_t)1 << 22)
+#define TRAJ_RUNS_MIN 4096
+
+void
+traj_init(traj *t)
+{
+    memset(t, 0, sizeof *t);
+    integ_ws_init(&t->ws);
+}
+
+void
+traj_free(traj *t)
+{
+    if (t == NULL)
+        return;
+    integ_ws_free(&t->ws);
+    free(t->hist.buf);
+    free(t->pts);
+    free(t->ev);
+    free(t->runs);
+    traj_init(t);
+}
+
+static void
+clear_logs(traj *t)
+{
+    t->hist.head = t->hist.count = 0;
+    t->hist.total = 0;
+    t->npts = 0;
+    t->ev_head = t->ev_count = 0;
+    t->ev_total = 0;
+    t->nfirst = 0;
+    t->run_head = t->run_count = 0;
+    t->run_total = 0;
+    memset(t->run_n, 0, sizeof t->run_n);
+    memset(t->run_zone, 0, sizeof t->run_zone);
+    memset(&t->cnt, 0, sizeof t->cnt);
+    memset(&t->last, 0, sizeof t->last);
+}
+
+int
+traj_set_state(traj *t, const model *m, double x, double v, sd_err *err)
+{
+    if (!isfinite(x) || !isfinite(v))
+        return sd_err_set(err, SD_EINVAL, "initial state (%g, %g) is not finite", x, v);
+    integ_state_init(&t->st, m, x, v);
+    clear_logs(t);
+    t->cnt.modes = 1u << t->st.mode;
+    t->started = 1;
+    return SD_OK;
+}
+
+int
+traj_reset(traj *t, const model *m, sd_err *err)
+{
+    return traj_set_state(t, m, m->x0, m->v0, err);
+}
+
+/* ===== Logs ===== */
+
+static void
+log_event(traj *t, const integ_event *e)
+{
+    if (t->cap_ev == 0)
+        return;
+    t->ev[t->ev_head] = *e;
+    if (++t->ev_head == t->cap_ev)
+        t->ev_head = 0;
+    if (t->ev_count < t->cap_ev)
+        t->ev_count++;
+    t->ev_total++;
+}
+
+static void
+store_run(traj *t, int side, int end, const integ_event *e)
+{
+    traj_run_rec r;
+    r.side = side;
+    r.n = t->run_n[side];
+    r.n_zone[0] = t->run_zone[side][0];
+    r.n_zone[1] = t->run_zone[side][1];
+    r.end = end;
+    r.m_start = t->run_m0[side];
+    r.m_end = e->m;
+    r.tau_start = t->run_tau0[side];
+    r.tau_end = e->tau;
+    if (t->nfirst < TRAJ_FIRST_RUNS)
+        t->first_runs[t->nfirst++] = r;
+    if (t->cap_runs > 0) {
+        t->runs[t->run_head] = r;
+        if (++t->run_head == t->cap_runs)
+            t->run_head = 0;
+        if (t->run_count < t->cap_runs)
+            t->run_count++;
+    }
+    t->run_total++;
+    t->cnt.runs[side]++;
+    t->run_n[side] = 0;
+    t->run_zone[side][0] = t->run_zone[side][1] = 0;
+}
+
+/* The integrator's event sink: log, count, and follow the runs. */
+static void
+traj_sink(void *ctx, const integ_event *e)
+{
+    traj *t = ctx;
+    int j = e->side, o = 1 - e->side;
+    log_event(t, e);
+    switch (e->type) {
+    case INTEG_EV_IMPACT:
+        t->cnt.impact[j][e->zone]++;
+        t->last.impacts[j]++;
+        if (e->no_capture)
+            t->cnt.nocap[j]++;
+        if (t->run_n[o] > 0)
+            store_run(t, o, TRAJ_RUN_OTHER, e);
+        if (t->run_n[j] == 0) {
+            t->run_m0[j] = e->m;
+            t->run_tau0[j] = e->tau;
+        }
+        t->run_n[j]++;
+        t->run_zone[j][e->zone]++;
+        break;
+    case INTEG_EV_BOUNCE:
+        t->cnt.bounce[j]++;
+        break;
+    case INTEG_EV_CAPTURE:
+        t->cnt.capture[j]++;
+        if (t->run_n[j] > 0)
+            store_run(t, j, TRAJ_RUN_CAPTURE, e);
+        break;
+    case INTEG_EV_CONTACT:
+        t->cnt.contact[j]++;
+        break;
+    case INTEG_EV_SEPARATE:
+        t->cnt.separate[j]++;
+        t->run_n[j] = 0;   /* a MESH_j exit restarts the count (nothing to store) */
+        t->run_zone[j][0] = t->run_zone[j][1] = 0;
+        break;
+    case INTEG_EV_SWITCH:
+        t->cnt.switches++;
+        if (e->f_sw > t->cnt.switch_peak)
+            t->cnt.switch_peak = e->f_sw;
+        break;
+    default:
+        break;
+    }
+}
+
+/* ===== Buffers ===== */
+
+static int
+ensure_buffers(traj *t, const model *m, sd_err *err)
+{
+    int keep = m->keep > 0 ? m->keep : 1;
+    if (t->hist.buf == NULL || t->hist_keep != keep || t->hist_nivl != m->nivl) {
+        size_t cap = (size_t)keep * (size_t)(m->nivl + TRAJ_HIST_SLACK);
+        if (cap > TRAJ_HIST_MAX)
+            cap = TRAJ_HIST_MAX;
+        integ_sample *b = malloc(cap * sizeof *b);
+        if (b == NULL)
+            return sd_err_set(err, SD_ENOMEM, "out of memory for a %zu-sample history", cap);
+        free(t->hist.buf);
+        t->hist.buf = b;
+        t->hist.cap = cap;
+        t->hist.head = t->hist.count = 0;
+        t->hist.total = 0;
+        t->hist_keep = keep;
+        t->hist_nivl = m->nivl;
+    }
+    if (t->ev == NULL) {
+        size_t cap = (size_t)keep * 64;
+        if (cap < TRAJ_EVENTS_MIN)
+            cap = TRAJ_EVENTS_MIN;
+        t->ev = malloc(cap * sizeof *t->ev);
+        if (t->ev == NULL)
+            return sd_err_set(err, SD_ENOMEM, "out of memory for the event log");
+        t->cap_ev = cap;
+        t->ev_head = t->ev_count = 0;
+    }
+    if (t->runs == NULL) {
+        size_t cap = (size_t)keep * 8;
+        if (cap < TRAJ_RUNS_MIN)
+            cap = TRAJ_RUNS_MIN;
+        t->runs = malloc(cap * sizeof *t->runs);
+        if (t->runs == NULL)
+            return sd_err_set(err, SD_ENOMEM, "out of memory for the impact runs");
+        t->cap_runs = cap;
+        t->run_head = t->run_count = 0;
+    }
+    return SD_OK;
+}
+
+static int
+grow_points(traj *t, sd_err *err)
+{
+    size_t cap = t->cap_pts ? 2 * t->cap_pts : 1024;
+    traj_point *p = realloc(t->pts, cap * sizeof *p);
+    if (p == NULL)
+        return sd_err_set(err, SD_ENOMEM, "out of memory for %zu Poincare points", cap);
+    t->pts = p;
+    t->cap_pts = cap;
+    return SD_OK;
+}
+
+/* What a period may change, saved to roll a failed period back. */
+typedef struct traj_save {
+    integ_state st;
+    size_t hist_head, hist_count;
+    uint64_t hist_total;
+    size_t ev_head, ev_count;
+    uint64_t ev_total;
+    size_t run_head, run_count, nfirst;
+    uint64_t run_total;
+    int run_n[2], run_zone[2][2];
+    int64_t run_m0[2];
+    double run_tau0[2];
+    traj_counts cnt;
+    uint64_t last_impacts[2];
+} traj_save;
+
+static void
+save_take(const traj *t, traj_save *s)
+{
+    s->st = t->st;
+    s->hist_head = t->hist.head;
+    s->hist_count = t->hist.count;
+    s->hist_total = t->hist.total;
+    s->ev_head = t->ev_head;
+    s->ev_count = t->ev_count;
+    s->ev_total = t->ev_total;
+    s->run_head = t->run_head;
+    s->run_count = t->run_count;
+    s->run_total = t->run_total;
+    s->nfirst = t->nfirst;
+    memcpy(s->run_n, t->run_n, sizeof s->run_n);
+    memcpy(s->run_zone, t->run_zone, sizeof s->run_zone);
+    memcpy(s->run_m0, t->run_m0, sizeof s->run_m0);
+    memcpy(s->run_tau0, t->run_tau0, sizeof s->run_tau0);
+    s->cnt = t->cnt;
+    memcpy(s->last_impacts, t->last.impacts, sizeof s->last_impacts);
+}
+
+/* A ring rolled back to (head, count) after `written` more writes: the
+ * entries overwritten meanwhile were its oldest ones. */
+static size_t
+ring_count_after(size_t count, size_t cap, uint64_t written)
+{
+    if (written >= cap)
+        return 0;
+    size_t room = cap - (size_t)written;
+    return count < room ? count : room;
+}
+
+static void
+save_restore(traj *t, const traj_save *s)
+{
+    t->st = s->st;
+    t->hist.count = ring_count_after(s->hist_count, t->hist.cap, t->hist.total - s->hist_total);
+    t->hist.head = s->hist_head;
+    t->hist.total = s->hist_total;
+    t->ev_count = ring_count_after(s->ev_count, t->cap_ev, t->ev_total - s->ev_total);
+    t->ev_head = s->ev_head;
+    t->ev_total = s->ev_total;
+    t->run_count = ring_count_after(s->run_count, t->cap_runs, t->run_total - s->run_total);
+    t->run_head = s->run_head;
+    t->run_total = s->run_total;
+    t->nfirst = s->nfirst;
+    memcpy(t->run_n, s->run_n, sizeof s->run_n);
+    memcpy(t->run_zone, s->run_zone, sizeof s->run_zone);
+    memcpy(t->run_m0, s->run_m0, sizeof s->run_m0);
+    memcpy(t->run_tau0, s->run_tau0, sizeof s->run_tau0);
+    t->cnt = s->cnt;
+    memcpy(t->last.impacts, s->last_impacts, sizeof s->last_impacts);
+}
+
+/* ===== Running ===== */
+
+int
+traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *err)
+{
+    int rc;
+    if (n < 0)
+        return sd_err_set(err, SD_EINVAL, "number of periods must be >= 0 (got %lld)",
+                          (long long)n);
+    if (!t->started && (rc = traj_reset(t, m, err)) != SD_OK)
+        return rc;
+    if ((rc = ensure_buffers(t, m, err)) != SD_OK)
+        return rc;
+    if ((rc = integ_ws_setup(&t->ws, m->method, m->tol, err)) != SD_OK)
+        return rc;
+    integ_ws_clear_counters(&t->ws);
+    t->ws.sink = traj_sink;
+    t->ws.sink_ctx = t;
+    memset(&t->last, 0, sizeof t->last);
+    t->ws.modes = 1u << t->st.mode;
+
+    traj_save save;
+    int64_t k;
+    for (k = 0; k < n; k++) {
+        if (SD_CANCELLED(cancel)) {
+            rc = sd_err_set(err, SD_EINTR, "interrupted after %lld of %lld periods",
+                            (long long)k, (long long)n);
+            break;
+        }
+        if (t->npts == t->cap_pts && (rc = grow_points(t, err)) != SD_OK)
+            break;
+        /* Only the last `keep` periods of a run can survive in the ring. */
+        t->ws.ring = n - k <= (int64_t)t->hist_keep ? &t->hist : NULL;
+        save_take(t, &save);
+        rc = integ_period(&t->ws, m, &t->st, err);
+        if (rc != SD_OK) {
+            save_restore(t, &save);
+            break;
+        }
+        traj_point *p = &t->pts[t->npts++];
+        p->m = t->st.m;
+        p->x = t->st.x;
+        p->v = t->st.v;
+        p->mode = t->st.mode;
+    }
+    t->ws.ring = NULL;
+    t->last.periods = k;
+    t->last.modes = t->ws.modes;
+    t->last.pmax = t->ws.pmax > -HUGE_VAL ? t->ws.pmax : 0.0;
+    t->last.pmin = t->ws.pmin < HUGE_VAL ? t->ws.pmin : 0.0;
+    t->last.steps = t->ws.n_step;
+    t->last.substeps = t->ws.n_sub;
+    t->last.located = t->ws.n_loc;
+    t->cnt.modes |= t->ws.modes;
+    return rc;
+}
+
+/* ===== Access ===== */
+
+int64_t
+traj_periods(const traj *t)
+{
+    return t->st.m;
+}
+
+size_t
+traj_hist_count(const traj *t)
+{
+    return t->hist.count;
+}
+
+const integ_sample *
+traj_hist_at(const traj *t, size_t i)
+{
+    return integ_ring_at(&t->hist, i);
+}
+
+size_t
+traj_npoints(const traj *t)
+{
+    return t->npts;
+}
+
+const traj_point *
+traj_points(const traj *t)
+{
+    return t->pts;
+}
+
+size_t
+traj_nevents(const traj *t)
+{
+    return t->ev_count;
+}
+
+const integ_event *
+traj_event_at(const traj *t, size_t i)
+{
+    size_t j = (t->ev_head + t->cap_ev - t->ev_count + i) % t->cap_ev;
+    return &t->ev[j];
+}
+
+size_t
+traj_nruns(const traj *t)
+{
+    return t->run_count;
+}
+
+const traj_run_rec *
+traj_run_at(const traj *t, size_t i)
+{
+    size_t j = (t->run_head + t->cap_runs - t->run_count + i) % t->cap_runs;
+    return &t->runs[j];
+}
+
+void
+traj_impact_stats(const traj *t, int64_t m_from, traj_istats *o)
+{
+    memset(o, 0, sizeof *o);
+    o->m_from = m_from;
+    o->m_to = t->st.m;
+    o->complete = t->ev_total == t->ev_count
+                  || (t->ev_count > 0 && traj_event_at(t, 0)->m < m_from);
+    for (size_t i = 0; i < t->ev_count; i++) {
+        const integ_event *e = traj_event_at(t, i);
+        if (e->m < m_from)
+            continue;
+        int j = e->side;
+        switch (e->type) {
+        case INTEG_EV_IMPACT:
+            o->impact[j][e->zone]++;
+            if (e->no_capture)
+                o->nocap[j]++;
+            if (e->v_in > o->vin_max[j])
+                o->vin_max[j] = e->v_in;
+            if (j == MODEL_BACK)
+                o->back_contact++;
+            break;
+        case INTEG_EV_BOUNCE:
+        case INTEG_EV_CAPTURE:
+            if (e->type == INTEG_EV_BOUNCE)
+                o->bounce[j]++;
+            else
+                o->capture[j]++;
+            if (e->f_peak > o->fpeak_max[j])
+                o->fpeak_max[j] = e->f_peak;
+            break;
+        case INTEG_EV_CONTACT:
+            if (j == MODEL_BACK)
+                o->back_contact++;
+            break;
+        case INTEG_EV_SWITCH:
+            o->switches++;
+            if (e->f_sw > o->switch_peak)
+                o->switch_peak = e->f_sw;
+            break;
+        default:
+            break;
+        }
+    }
+    int64_t np = o->m_to - o->m_from;
+    double sum[2] = {0.0, 0.0};
+    for (int j = 0; j < 2; j++) {
+        o->run_min[j] = 0;
+        o->run_max[j] = 0;
+    }
+    for (size_t i = 0; i < t->run_count; i++) {
+        const traj_run_rec *r = traj_run_at(t, i);
+        if (r->m_end < m_from)
+            continue;
+        int j = r->side;
+        if (o->runs[j] == 0 || r->n < o->run_min[j])
+            o->run_min[j] = r->n;
+        if (r->n > o->run_max[j])
+            o->run_max[j] = r->n;
+        o->runs[j]++;
+        sum[j] += r->n;
+    }
+    for (int j = 0; j < 2; j++) {
+        uint64_t imp = o->impact[j][0] + o->impact[j][1];
+        o->run_mean[j] = o->runs[j] ? sum[j] / (double)o->runs[j] : 0.0;
+        o->per_period[j] = np > 0 ? (double)imp / (double)np : 0.0;
+        o->open_run[j] = t->run_n[j];
+        o->no_capture[j] = imp > 0 && o->runs[j] == 0;
+    }
+}

@@ -1,0 +1,158 @@
+/*
+ * trajectory.h - a trajectory that continues incrementally (MODEL.md 7).
+ *
+ * A traj holds the end state (with the mode, the impact episode and the
+ * pulses), a ring of the time history of the last `keep` periods at full
+ * resolution (every step end and every event), the Poincare points of all
+ * periods since the last reset (sampled at tau_m = m 2 pi/omega), an event
+ * log ring, the consecutive-impact runs and cumulative counters.
+ * traj_run(t, m, N) integrates N more periods from the end state: 300 then
+ * 200 periods give the same numbers, to the last bit, as 500.  The model
+ * may change between runs (a new omega is natural continuation); the state
+ * and the logs carry on.  A failed period (non-finite state, runaway) is
+ * rolled back: the trajectory stays at the last period boundary before the
+ * failure, with its history, points and logs.  A change of `keep` or of the
+ * grid (steps) between runs clears the history ring (it is resized).
+ *
+ * Runs of consecutive boundary impacts (MODEL.md 7): a run on side j counts
+ * the GAP -> IMPACT_j entries since the last capture on j, the last MESH_j
+ * exit or the last impact on the other side, whichever is latest.  It ends,
+ * and is stored, at a capture on j (end TRAJ_RUN_CAPTURE) or at an impact
+ * on the other side (TRAJ_RUN_OTHER).
+ */
+#ifndef SD_TRAJECTORY_H
+#define SD_TRAJECTORY_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "sd.h"
+#include "model.h"
+#include "integrate.h"
+
+#define TRAJ_FIRST_RUNS 64    /* runs after a reset kept for the start-up report */
+#define TRAJ_EVENTS_MIN 16384 /* smallest event-log ring */
+
+enum { TRAJ_RUN_CAPTURE = 1, TRAJ_RUN_OTHER = 2 };
+
+/* A Poincare point (state at the start of period m). */
+typedef struct traj_point {
+    int64_t m;                /* period index */
+    double x, v;              /* state */
+    int mode;                 /* INTEG_* */
+} traj_point;
+
+/* A finished run of consecutive boundary impacts. */
+typedef struct traj_run_rec {
+    int side;                 /* MODEL_DRIVE or MODEL_BACK */
+    int n;                    /* impacts in the run */
+    int n_zone[2];            /* of which started in the double / single zone */
+    int end;                  /* TRAJ_RUN_CAPTURE or TRAJ_RUN_OTHER */
+    int64_t m_start, m_end;   /* periods of the first impact and of the end */
+    double tau_start, tau_end;/* times of the first impact and of the end */
+} traj_run_rec;
+
+/* Counts since the last reset. */
+typedef struct traj_counts {
+    uint64_t impact[2][2];    /* boundary impacts [side][zone at entry] */
+    uint64_t bounce[2];       /* impacts ended by a separation */
+    uint64_t capture[2];      /* impacts ended by a capture */
+    uint64_t contact[2];      /* GAP -> MESH_j entries (impacts off) */
+    uint64_t separate[2];     /* MESH_j -> GAP exits */
+    uint64_t nocap[2];        /* episodes with the capture disabled by rule 5 */
+    uint64_t switches;        /* S0 switching-impact diagnostics */
+    double switch_peak;       /* largest S0 peak force f_sw */
+    uint64_t runs[2];         /* runs stored */
+    unsigned modes;           /* modes visited (bit INTEG_*) */
+} traj_counts;
+
+/* What the last traj_run did (for the one-line summary). */
+typedef struct traj_last {
+    int64_t periods;          /* periods integrated */
+    unsigned modes;           /* modes visited */
+    uint64_t impacts[2];      /* boundary impacts per side */
+    double pmax, pmin;        /* extremes of the contact force P at step ends (0: no contact) */
+    uint64_t steps;           /* integration intervals */
+    uint64_t substeps;        /* extra steps (events, location) */
+    uint64_t located;         /* state events located */
+} traj_last;
+
+typedef struct traj {
+    integ_state st;           /* end state (always at a period boundary) */
+    integ_ws ws;              /* integrator workspace (GSL objects of adaptive methods) */
+    int started;              /* 1 after a reset or set_state */
+    /* Time history ring: the last `keep` periods at full resolution. */
+    integ_ring hist;          /* samples, owned */
+    int hist_keep;            /* periods the ring was sized for */
+    int hist_nivl;            /* intervals per period it was sized for */
+    /* Poincare points of every period since the reset. */
+    traj_point *pts;          /* npts points, owned */
+    size_t npts, cap_pts;
+    /* Event log ring. */
+    integ_event *ev;          /* cap_ev events, owned */
+    size_t cap_ev, ev_head, ev_count;
+    uint64_t ev_total;        /* events logged since the reset (incl. overwritten) */
+    /* Runs. */
+    traj_run_rec first_runs[TRAJ_FIRST_RUNS];   /* the first runs after the reset */
+    size_t nfirst;
+    traj_run_rec *runs;       /* ring of the latest runs, owned */
+    size_t cap_runs, run_head, run_count;
+    uint64_t run_total;       /* runs stored since the reset */
+    /* Open runs per side. */
+    int run_n[2];             /* impacts in the open run */
+    int run_zone[2][2];       /* of which per zone */
+    int64_t run_m0[2];        /* period of its first impact */
+    double run_tau0[2];       /* time of its first impact */
+    traj_counts cnt;          /* since the reset */
+    traj_last last;           /* of the last traj_run */
+} traj;
+
+/* Zero a trajectory (no allocation). */
+void traj_init(traj *t);
+void traj_free(traj *t);
+/* Start from rest: (m->x0, m->v0) at tau = 0, every log cleared. */
+int traj_reset(traj *t, const model *m, sd_err *err);
+/* Start from (x, v) at tau = 0 (`ic X V`), every log cleared. */
+int traj_set_state(traj *t, const model *m, double x, double v, sd_err *err);
+/* Integrate n more forcing periods.  SD_EINTR when *cancel was set (polled
+ * between periods; what was done is kept), SD_ENOCONV / SD_ERUNAWAY with a
+ * message (rolled back to the last good period boundary).  Starts from
+ * rest when the trajectory was never started. */
+int traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *err);
+
+/* Periods integrated since the reset (index of the next Poincare point). */
+int64_t traj_periods(const traj *t);
+/* Time-history samples, oldest first (i < traj_hist_count). */
+size_t traj_hist_count(const traj *t);
+const integ_sample *traj_hist_at(const traj *t, size_t i);
+/* Poincare points, oldest first: all periods since the reset. */
+size_t traj_npoints(const traj *t);
+const traj_point *traj_points(const traj *t);
+/* Event log, oldest first. */
+size_t traj_nevents(const traj *t);
+const integ_event *traj_event_at(const traj *t, size_t i);
+/* Runs kept in the ring, oldest first. */
+size_t traj_nruns(const traj *t);
+const traj_run_rec *traj_run_at(const traj *t, size_t i);
+
+/* Impact statistics over the periods [m_from, traj_periods). */
+typedef struct traj_istats {
+    int64_t m_from, m_to;     /* window */
+    int complete;             /* 1 when the event log covers the whole window */
+    uint64_t impact[2][2];    /* boundary impacts [side][zone] */
+    uint64_t capture[2], bounce[2], nocap[2];
+    uint64_t back_contact;    /* events with back-side contact (impact, contact, capture) */
+    double per_period[2];     /* impacts per forcing period per side */
+    double vin_max[2];        /* largest approach velocity */
+    double fpeak_max[2];      /* largest impact peak force */
+    uint64_t runs[2];         /* runs ended in the window */
+    int run_min[2], run_max[2];
+    double run_mean[2];
+    int open_run[2];          /* impacts in the run still open at the end */
+    int no_capture[2];        /* impacts in the window but no run ended on the side */
+    uint64_t switches;        /* S0 diagnostics in the window */
+    double switch_peak;       /* largest S0 peak */
+} traj_istats;
+
+void traj_impact_stats(const traj *t, int64_t m_from, traj_istats *out);
+
+#endif /* SD_TRAJECTORY_H */

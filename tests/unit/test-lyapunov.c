@@ -1,0 +1,233 @@
+/* test-lyapunov.c - the top Lyapunov exponent (Benettin and variational),
+ * period detection, motion type and transient length. */
+#include <config.h>
+#include <math.h>
+#include <stdio.h>
+#include "core/params.h"
+#include "core/geometry.h"
+#include "core/model.h"
+#include "core/integrate.h"
+#include "core/trajectory.h"
+#include "core/period.h"
+#include "core/lyapunov.h"
+#include "tap.h"
+
+static geom_pair G;
+
+/* A trajectory after `transient` periods from rest, its model built. */
+static int
+settle(const sd_params *p, int transient, model *m, traj *t)
+{
+    sd_err e;
+    model_init(m);
+    traj_init(t);
+    if (model_build(m, p, &G, NULL, &e) != SD_OK || traj_run(t, m, transient, NULL, &e) != SD_OK) {
+        printf("# %s\n", e.msg);
+        return -1;
+    }
+    return 0;
+}
+
+static void
+square(sd_params *p, double Fm, double omega, double xi, double eps, int impacts)
+{
+    params_default(p);
+    p->mesh_stiffness = SD_KW_SQUARE;
+    p->Fm = Fm;
+    p->omega = omega;
+    p->xi = xi;
+    p->eps = eps;
+    p->impacts = impacts;
+}
+
+/* Period of the last `keep` Poincare points of a settled run. */
+static int
+period_of(const traj *t, const model *m, int keep)
+{
+    size_t n = traj_npoints(t);
+    return period_detect(traj_points(t) + n - (size_t)keep, (size_t)keep, PERIOD_PMAX,
+                         period_tol_abs(m), NULL);
+}
+
+int
+main(void)
+{
+    sd_params p;
+    sd_err e;
+    model m;
+    traj t;
+    lyap_result rb, rv;
+    int rc;
+    gsl_set_error_handler_off();
+    params_default(&p);
+    if (geom_compute(&p, &G, &e) != SD_OK) {
+        printf("Bail out! %s\n", e.msg);
+        return 1;
+    }
+
+    /* ===== (c) damped linear case: both exponents are -c_xi xi/2 ===== */
+    for (int cx = 1; cx <= 2; cx++) {
+        params_default(&p);
+        p.mesh_stiffness = SD_KW_CONSTANT;
+        p.impacts = SD_IMPACTS_OFF;
+        p.D = 0.0;
+        p.Fm = 0.1;
+        p.eps = 0.2;
+        p.omega = 1.2;
+        p.xi = 0.15;
+        p.xi_factor = cx;
+        double want = -cx * p.xi / 2.0;
+        settle(&p, 100, &m, &t);
+        ok(lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rb, &e) == SD_OK, "Benettin, c_xi %d", cx);
+        ok(lyap_variational(&m, &t.st, 200, NULL, &rv, &e) == SD_OK, "variational, c_xi %d",
+           cx);
+        printf("# c_xi %d: Benettin %.12f, variational %.12f, -c_xi xi/2 = %.12f\n", cx,
+               rb.lambda, rv.lambda, want);
+        /* The tangent map over a period is a fixed 2x2 matrix with complex
+         * eigenvalues of modulus exp(-c xi T/2); |w| oscillates within the
+         * ratio of its singular values, so the mean over 200 periods
+         * carries a bounded error ~ ln(cond)/(200 T) < 1e-3 (measured
+         * 6.5e-5 for c_xi 1, 1.4e-4 for c_xi 2).  Tolerance 1e-3 per unit tau. */
+        is_abs(rb.lambda, want, 1e-3, "Benettin = -c_xi xi/2 = %.3f (c_xi %d)", want, cx);
+        is_abs(rv.lambda, want, 1e-3, "variational = -c_xi xi/2 (c_xi %d)", cx);
+        /* The difference of two linear copies obeys the same linear
+         * equation: both methods agree far better than either with the
+         * limit (d0 = 1e-8: round-off 1e-8 relative per period). */
+        is_abs(rb.lambda - rv.lambda, 0.0, 1e-7, "the two methods agree (%.2g)",
+               rb.lambda - rv.lambda);
+        ok(rb.renorms == 200 && rb.delayed == 0, "one renormalisation per period");
+        if (cx == 1) {
+            /* (h) P-1 for the linear case, and its transient. */
+            ok(period_of(&t, &m, 50) == 1, "linear case: P-1");
+            int64_t tr = period_transient(traj_points(&t), traj_npoints(&t), 1, 1e-6,
+                                          PERIOD_WINDOW);
+            /* Poincare differences decay as exp(-0.075 T m) = 0.675^m from
+             * O(1): below 1e-6 after ~35 periods. */
+            printf("# linear case: transient %lld periods\n", (long long)tr);
+            ok(tr >= 20 && tr <= 50, "transient length %lld periods (decay 0.675 per period)",
+               (long long)tr);
+            ok(period_classify(1, 0, 0.0, m.lyap_tol) == PERIOD_PERIODIC, "classified periodic");
+            period_info pi;
+            traj_run(&t, &m, 200, NULL, &e);   /* the last 200 points are settled */
+            rc = period_analyse(&t, &m, &pi, &e);
+            printf("# period_analyse: p %d resid %.3g tol %.3g npts %zu transient %lld\n", pi.p,
+                   pi.resid, pi.tol, pi.npts, (long long)pi.transient);
+            ok(rc == SD_OK && pi.p == 1 && pi.resid < pi.tol
+               && pi.npts == 200 && pi.transient == tr + 1,
+               "period_analyse: P-1 over the kept points, transient %lld periods",
+               (long long)pi.transient);
+        }
+        traj_free(&t);
+        model_free(&m);
+    }
+
+    /* ===== Nonlinear periodic orbits with contact loss: the methods agree ===== */
+    const struct { double Fm, omega, xi, eps; int period; } orb[] = {
+        {0.1, 2.0, 0.3, 0.2, 1}, {0.1, 0.8, 0.3, 0.2, 2}, {0.1, 0.8, 0.2, 0.2, 4}};
+    for (size_t i = 0; i < sizeof orb / sizeof orb[0]; i++) {
+        square(&p, orb[i].Fm, orb[i].omega, orb[i].xi, orb[i].eps, SD_IMPACTS_OFF);
+        settle(&p, 600, &m, &t);
+        traj_run(&t, &m, 200, NULL, &e);
+        int per = period_of(&t, &m, 200);
+        ok(per == orb[i].period, "(Fm %g, omega %g, xi %g, eps %g): P-%d (found %d)",
+           orb[i].Fm, orb[i].omega, orb[i].xi, orb[i].eps, orb[i].period, per);
+        lyap_benettin(&m, &t.st, 400, 0.0, NULL, &rb, &e);
+        lyap_variational(&m, &t.st, 400, NULL, &rv, &e);
+        printf("# P-%d: Benettin %.8f, variational %.8f, %lld renormalisations delayed\n",
+               per, rb.lambda, rv.lambda, (long long)rb.delayed);
+        ok(rb.lambda < 0.0 && rv.lambda < 0.0, "P-%d: negative exponent", per);
+        /* Benettin is a finite difference at d0 = 1e-8: its copies cross
+         * the boundaries at slightly different times, and the difference
+         * carries O(d0) nonlinear terms.  Measured agreement 1e-8 (P-1),
+         * 1e-8 (P-2), 5e-8 (P-4).  Tolerance 1e-6 absolute.  (With events
+         * located to only 1e-10 the P-4 figures differed by 2.7e-5.) */
+        is_abs(rb.lambda - rv.lambda, 0.0, 1e-6, "P-%d: Benettin and variational agree", per);
+        traj_free(&t);
+        model_free(&m);
+    }
+
+    /* ===== Chaos at the reference point without impacts ===== */
+    square(&p, 0.1, 1.2, 0.15, 0.2, SD_IMPACTS_OFF);
+    settle(&p, 500, &m, &t);
+    traj_run(&t, &m, 200, NULL, &e);
+    int per = period_of(&t, &m, 200);
+    lyap_benettin(&m, &t.st, 1000, 0.0, NULL, &rb, &e);
+    lyap_variational(&m, &t.st, 1000, NULL, &rv, &e);
+    printf("# reference point, impacts off: period %d, Benettin %.5f, variational %.5f\n", per,
+           rb.lambda, rv.lambda);
+    ok(per == 0 && rb.lambda > 0.03 && rv.lambda > 0.03, "no period and a positive exponent");
+    /* Chaotic estimates from 1000 periods scatter by ~1e-2. */
+    is_abs(rb.lambda - rv.lambda, 0.0, 0.02, "the two methods agree on the chaotic exponent");
+    ok(period_classify(per, 1, rb.lambda, m.lyap_tol) == PERIOD_CHAOS, "classified chaos");
+    ok(lyap_variational(&m, &t.st, 0, NULL, &rv, &e) == SD_EINVAL, "0 periods refused");
+    traj_free(&t);
+    model_free(&m);
+
+    /* ===== With impacts: period 2, Benettin only ===== */
+    square(&p, 0.1, 1.2, 0.15, 0.2, SD_IMPACTS_BOUNDARY);
+    settle(&p, 500, &m, &t);
+    traj_run(&t, &m, 200, NULL, &e);
+    per = period_of(&t, &m, 200);
+    ok(per == 2, "reference point with impacts: P-2 (found %d)", per);
+    rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rb, &e);
+    ok(rc == SD_OK && rb.lambda < 0.0, "negative exponent with impacts (%.5f)", rb.lambda);
+    ok(lyap_variational(&m, &t.st, 10, NULL, &rv, &e) == SD_EINVAL,
+       "variational refused with impacts: %s", e.msg);
+    sd_cancel stop = 1;
+    ok(lyap_benettin(&m, &t.st, 200, 0.0, &stop, &rb, &e) == SD_EINTR, "cancel honoured");
+    traj_free(&t);
+    model_free(&m);
+
+    /* S1 pulses alive at nearly every instant: the copies carry the same
+     * pulses and the distance includes their states. */
+    square(&p, 0.5, 1.2, 0.05, 0.12, SD_IMPACTS_FULL);
+    settle(&p, 500, &m, &t);
+    rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rb, &e);
+    ok(rc == SD_OK && rb.renorms >= 190,
+       "impacts full: %lld renormalisations in 200 periods, lambda %.5f",
+       (long long)rb.renorms, rb.lambda);
+    traj_free(&t);
+    model_free(&m);
+    /* D = 0 with impacts: every bounce on one flank is an impact on the
+     * other, the orbit is always inside an impact episode; after a period
+     * of waiting the copies are renormalised inside the episode. */
+    params_default(&p);
+    p.mesh_stiffness = SD_KW_SQUARE;
+    p.impacts = SD_IMPACTS_BOUNDARY;
+    p.D = 0.0;
+    p.Fm = 0.24;
+    p.omega = 2.5;
+    p.xi = 0.55;
+    p.eps = 0.455;
+    p.impact_damping = 0.0;
+    settle(&p, 300, &m, &t);
+    ok(integ_mode_is_impact(t.st.mode), "D = 0 with impacts: the orbit is in an impact");
+    rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rb, &e);
+    ok(rc == SD_OK && rb.inside > 0 && isfinite(rb.lambda),
+       "D = 0 with impacts: %lld renormalisations inside impacts, lambda %.5f",
+       (long long)rb.inside, rb.lambda);
+    traj_free(&t);
+    model_free(&m);
+
+    /* ===== Period detection on synthetic points ===== */
+    traj_point pts[300];
+    for (int i = 0; i < 300; i++) {
+        pts[i].m = i;
+        pts[i].x = sin(2.0 * M_PI * (i % 7) / 7.0);
+        pts[i].v = (i % 7) * 0.1;
+        pts[i].mode = 0;
+    }
+    ok(period_detect(pts, 300, PERIOD_PMAX, 1e-6, NULL) == 7, "synthetic P-7");
+    pts[299].x += 1e-3;
+    double res;
+    ok(period_detect(pts, 300, PERIOD_PMAX, 1e-6, &res) == 0 && fabs(res - 1e-3) < 1e-9,
+       "one point off by 1e-3: no period, residual 1e-3");
+    ok(period_detect(pts, 10, PERIOD_PMAX, 1e-6, NULL) == 0, "too few points for P-7");
+    for (int i = 0; i < 300; i++) {
+        pts[i].x = (i % 64) * 0.01;
+        pts[i].v = 0.0;
+    }
+    ok(period_detect(pts, 300, PERIOD_PMAX, 1e-6, NULL) == 64, "P-64 is the longest detected");
+    ok(period_classify(0, 1, 0.001, 0.01) == PERIOD_QUASI, "|lambda| <= lyap_tol: quasi-periodic");
+    return tap_done();
+}

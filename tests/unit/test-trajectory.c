@@ -1,0 +1,297 @@
+/* test-trajectory.c - incremental trajectories (300 + 200 == 500 to the
+ * last bit), continuation after an omega change, reset, cancellation,
+ * runaway and non-finite stops that keep the trajectory, impact runs. */
+#include <config.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "core/params.h"
+#include "core/geometry.h"
+#include "core/model.h"
+#include "core/integrate.h"
+#include "core/trajectory.h"
+#include "tap.h"
+
+static geom_pair G;
+
+static void
+base(sd_params *p)
+{
+    params_default(p);
+    p->mesh_stiffness = SD_KW_SQUARE;
+    p->Fm = 0.1;
+    p->omega = 1.2;
+    p->xi = 0.15;
+    p->eps = 0.2;
+}
+
+/* Bitwise comparisons field by field (structure padding is not data). */
+static int
+bits(double a, double b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+static int
+same_state(const integ_state *a, const integ_state *b)
+{
+    int same = a->m == b->m && a->m_org == b->m_org && bits(a->tau_org, b->tau_org)
+               && bits(a->T_org, b->T_org) && bits(a->x, b->x) && bits(a->v, b->v)
+               && a->mode == b->mode && a->clamped == b->clamped
+               && a->no_capture == b->no_capture && bits(a->lam, b->lam)
+               && bits(a->v_in, b->v_in) && bits(a->tau_in, b->tau_in)
+               && bits(a->phi_in, b->phi_in) && a->zone_in == b->zone_in
+               && bits(a->f_peak, b->f_peak) && bits(a->d_max, b->d_max)
+               && a->npulse == b->npulse && bits(a->h_ad, b->h_ad);
+    for (int i = 0; same && i < a->npulse; i++) {
+        const integ_pulse *p = &a->pulse[i], *q = &b->pulse[i];
+        same = bits(p->d, q->d) && bits(p->dv, q->dv) && bits(p->k, q->k)
+               && bits(p->lam, q->lam) && bits(p->g, q->g) && p->side == q->side;
+    }
+    return same;
+}
+
+static int
+same_point(const traj_point *a, const traj_point *b)
+{
+    return a->m == b->m && bits(a->x, b->x) && bits(a->v, b->v) && a->mode == b->mode;
+}
+
+static int
+same_sample(const integ_sample *a, const integ_sample *b)
+{
+    return bits(a->tau, b->tau) && bits(a->x, b->x) && bits(a->v, b->v) && bits(a->P, b->P)
+           && bits(a->k, b->k) && a->mode == b->mode;
+}
+
+static int
+same_event(const integ_event *a, const integ_event *b)
+{
+    return a->type == b->type && a->side == b->side && a->zone == b->zone
+           && a->pair == b->pair && a->m == b->m && bits(a->tau, b->tau)
+           && bits(a->phi, b->phi) && bits(a->x, b->x) && bits(a->v, b->v)
+           && bits(a->v_in, b->v_in) && bits(a->v_out, b->v_out)
+           && bits(a->f_peak, b->f_peak) && bits(a->dur, b->dur) && bits(a->f_sw, b->f_sw)
+           && bits(a->delta, b->delta);
+}
+
+/* The last nh samples and ne events of two trajectories are bitwise equal. */
+static int
+same_tail(const traj *a, const traj *b, size_t nh, size_t ne)
+{
+    size_t ha = traj_hist_count(a), hb = traj_hist_count(b);
+    size_t ea = traj_nevents(a), eb = traj_nevents(b);
+    if (ha < nh || hb < nh || ea < ne || eb < ne)
+        return 0;
+    for (size_t i = 0; i < nh; i++)
+        if (!same_sample(traj_hist_at(a, ha - nh + i), traj_hist_at(b, hb - nh + i)))
+            return 0;
+    for (size_t i = 0; i < ne; i++)
+        if (!same_event(traj_event_at(a, ea - ne + i), traj_event_at(b, eb - ne + i)))
+            return 0;
+    return 1;
+}
+
+static void
+test_incremental(const char *name, const sd_params *p)
+{
+    model m;
+    traj a, b;
+    sd_err e;
+    model_init(&m);
+    ok(model_build(&m, p, &G, NULL, &e) == SD_OK, "%s: model", name);
+    traj_init(&a);
+    traj_init(&b);
+    int rc = traj_run(&a, &m, 500, NULL, &e);
+    rc |= traj_run(&b, &m, 300, NULL, &e);
+    rc |= traj_run(&b, &m, 200, NULL, &e);
+    ok(rc == SD_OK, "%s: run 500; run 300 + run 200", name);
+    ok(same_state(&a.st, &b.st), "%s: end states equal to the last bit", name);
+    int pts = traj_npoints(&a) == 500 && traj_npoints(&b) == 500;
+    for (size_t i = 0; pts && i < 500; i++)
+        pts = same_point(&traj_points(&a)[i], &traj_points(&b)[i]);
+    ok(pts, "%s: all 500 Poincare points equal to the last bit", name);
+    size_t nh = traj_hist_count(&a), ne = traj_nevents(&a);
+    ok(nh > 0 && same_tail(&a, &b, nh, ne),
+       "%s: history (%zu samples) and event log (%zu events) equal", name, nh, ne);
+    ok(memcmp(&a.cnt, &b.cnt, sizeof a.cnt) == 0 && a.run_total == b.run_total,
+       "%s: counters and runs equal", name);
+    traj_free(&a);
+    traj_free(&b);
+    model_free(&m);
+}
+
+int
+main(void)
+{
+    sd_params p;
+    sd_err e;
+    model m;
+    traj t;
+    gsl_set_error_handler_off();
+    params_default(&p);
+    if (geom_compute(&p, &G, &e) != SD_OK) {
+        printf("Bail out! %s\n", e.msg);
+        return 1;
+    }
+
+    /* ===== (f) run 300; run 200 == run 500, bitwise ===== */
+    /* Chaotic without impacts (lambda ~ 0.09 per unit tau): any difference
+     * in a bit would grow by e^(0.09 tau) and show. */
+    base(&p);
+    p.impacts = SD_IMPACTS_OFF;
+    test_incremental("no impacts, chaotic", &p);
+    base(&p);
+    p.impacts = SD_IMPACTS_BOUNDARY;
+    test_incremental("boundary impacts", &p);
+    base(&p);
+    p.impacts = SD_IMPACTS_FULL;
+    p.Fm = 0.5;
+    p.xi = 0.05;
+    p.eps = 0.12;
+    test_incremental("full impacts (S1 pulses)", &p);
+    base(&p);
+    p.impacts = SD_IMPACTS_OFF;
+    p.method = SD_METHOD_RK8PD;
+    p.tol = 1e-9;
+    test_incremental("rk8pd", &p);
+
+    /* ===== Continuation after an omega change; reset ===== */
+    base(&p);
+    model_init(&m);
+    model_build(&m, &p, &G, NULL, &e);
+    traj_init(&t);
+    traj_run(&t, &m, 50, NULL, &e);
+    integ_state end = t.st;
+    double tau_end = integ_tau(&t.st, &m);
+    p.omega = 1.3;
+    ok(model_build(&m, &p, &G, NULL, &e) == SD_OK, "omega 1.2 -> 1.3: model rebuilt");
+    ok(traj_run(&t, &m, 10, NULL, &e) == SD_OK && traj_npoints(&t) == 60,
+       "the run continues (60 Poincare points)");
+    const integ_sample *s0 = NULL;
+    for (size_t i = 0; i < traj_hist_count(&t); i++)
+        if (traj_hist_at(&t, i)->tau > tau_end) {
+            s0 = traj_hist_at(&t, i);
+            break;
+        }
+    ok(s0 != NULL && s0->tau - tau_end < 2.0 * M_PI / 1.3 / 500,
+       "tau labels continue across the change (first new sample %.4g after)",
+       s0 ? s0->tau - tau_end : -1.0);
+    ok(fabs(integ_tau(&t.st, &m) - (tau_end + 10 * 2.0 * M_PI / 1.3)) < 1e-9,
+       "ten new periods of 2 pi/1.3");
+    /* The new run started from the old end state: redo it from a copy. */
+    traj u;
+    traj_init(&u);
+    traj_set_state(&u, &m, end.x, end.v, &e);
+    traj_run(&u, &m, 10, NULL, &e);
+    ok(integ_mode_is_impact(end.mode) || (u.st.x == t.st.x && u.st.v == t.st.v),
+       "continuation = a new run from the end state (mode %s)", integ_mode_name(end.mode));
+    traj_free(&u);
+    ok(traj_reset(&t, &m, &e) == SD_OK && traj_npoints(&t) == 0 && traj_periods(&t) == 0
+       && t.st.x == p.x0 && t.st.v == p.v0 && traj_nevents(&t) == 0,
+       "from rest: state (x0, v0), logs cleared");
+
+    /* ===== Cancellation: polled between periods ===== */
+    sd_cancel flag = 1;
+    ok(traj_run(&t, &m, 100, &flag, &e) == SD_EINTR && traj_periods(&t) == 0,
+       "cancel set: SD_EINTR before the first period (%s)", e.msg);
+    flag = 0;
+    ok(traj_run(&t, &m, 5, &flag, &e) == SD_OK && traj_periods(&t) == 5,
+       "cancel clear: runs");
+    traj_free(&t);
+    model_free(&m);
+
+    /* ===== (g) runaway and non-finite states stop and keep the trajectory ===== */
+    params_default(&p);
+    p.mesh_stiffness = SD_KW_CONSTANT;
+    p.impacts = SD_IMPACTS_OFF;
+    p.D = 0.0;
+    p.xi = -0.5;   /* negative damping: growth as exp(0.25 tau), 1e6 in ~13 periods */
+    model_init(&m);
+    ok(model_build(&m, &p, &G, NULL, &e) == SD_OK, "negative damping model");
+    traj_init(&t);
+    int rc = traj_run(&t, &m, 100, NULL, &e);
+    printf("# %s\n", e.msg);
+    ok(rc == SD_ERUNAWAY && strstr(e.msg, "runaway") != NULL, "runaway stops the run");
+    int64_t done = traj_periods(&t);
+    ok(done > 5 && done < 100 && (size_t)done == traj_npoints(&t),
+       "kept the %lld good periods and their Poincare points", (long long)done);
+    ok(isfinite(t.st.x) && fabs(t.st.x) <= m.xbound, "the end state is the last good one");
+    size_t nh = traj_hist_count(&t);
+    ok(nh > 0 && traj_hist_at(&t, nh - 1)->tau <= integ_tau(&t.st, &m) + 1e-9,
+       "history ends at the last good period boundary");
+    integ_state keep = t.st;
+    ok(traj_run(&t, &m, 100, NULL, &e) == SD_ERUNAWAY && same_state(&keep, &t.st),
+       "running again fails the same way and keeps the state");
+    traj_free(&t);
+    /* Non-finite: a velocity near DBL_MAX overflows inside the first step. */
+    p.xi = 0.1;
+    model_build(&m, &p, &G, NULL, &e);
+    traj_init(&t);
+    traj_set_state(&t, &m, 0.0, 1.7e308, &e);
+    rc = traj_run(&t, &m, 10, NULL, &e);
+    printf("# %s\n", e.msg);
+    ok(rc == SD_ENOCONV && strstr(e.msg, "non-finite") != NULL,
+       "a non-finite state stops with SD_ENOCONV");
+    ok(traj_periods(&t) == 0 && t.st.v == 1.7e308 && t.st.x == 0.0,
+       "the trajectory stays at its last good state");
+    ok(traj_set_state(&t, &m, NAN, 0.0, &e) == SD_EINVAL, "a NaN initial state is refused");
+    traj_free(&t);
+    model_free(&m);
+
+    /* ===== Impact runs and statistics ===== */
+    /* Acceptance point of the issue (square wave here): Fm 0.5, omega 1.2,
+     * xi 0.05, eps 0.12. */
+    params_default(&p);
+    p.mesh_stiffness = SD_KW_SQUARE;
+    model_init(&m);
+    model_build(&m, &p, &G, NULL, &e);
+    traj_init(&t);
+    traj_run(&t, &m, 600, NULL, &e);
+    traj_istats is;
+    traj_impact_stats(&t, traj_periods(&t) - 200, &is);
+    printf("# Fm 0.5: drive impacts %llu + %llu (double, single zone) in 200 periods, "
+           "%llu runs (length %d..%d, mean %.2f), %llu captures, back contact %llu, "
+           "%llu S0 switches (peak %.4f)\n",
+           (unsigned long long)is.impact[0][0], (unsigned long long)is.impact[0][1],
+           (unsigned long long)is.runs[0], is.run_min[0], is.run_max[0], is.run_mean[0],
+           (unsigned long long)is.capture[0], (unsigned long long)is.back_contact,
+           (unsigned long long)is.switches, is.switch_peak);
+    ok(is.complete, "the event log covers the window");
+    uint64_t nimp = is.impact[0][0] + is.impact[0][1];
+    ok(nimp > 0 && is.capture[0] > 0 && is.runs[0] > 0, "drive impacts ending in captures");
+    ok(is.runs[0] == is.capture[0] || is.runs[0] + 1 == is.capture[0],
+       "one stored run per capture");
+    ok(is.switches > 0 && is.switch_peak > 0.0, "S0 switching-impact diagnostics logged");
+    /* Each logged S0 event obeys 5.7: F_peak = (dF^(1/n) + F_pre^(1/n))^n. */
+    int bad = 0, nsw = 0;
+    for (size_t i = 0; i < traj_nevents(&t); i++) {
+        const integ_event *ev = traj_event_at(&t, i);
+        if (ev->type != INTEG_EV_SWITCH)
+            continue;
+        double n = p.contact_index;
+        double want = pow(pow(ev->dF, 1.0 / n) + pow(ev->f_pre, 1.0 / n), n);
+        if (fabs(ev->f_sw - want) > 1e-12 * want || fabs(fabs(ev->dL) - 1.0 / 3.0) > 1e-12)
+            bad++;
+        nsw++;
+    }
+    ok(nsw > 0 && bad == 0, "S0: linear LSR jumps of 1/3 and the peaks of 5.7 (%d checked)", nsw);
+    traj_free(&t);
+
+    /* The reference point with impacts is period 2 with one drive impact
+     * every other period that never ends in a capture: "no capture". */
+    base(&p);
+    p.impacts = SD_IMPACTS_BOUNDARY;
+    model_build(&m, &p, &G, NULL, &e);
+    traj_init(&t);
+    traj_run(&t, &m, 600, NULL, &e);
+    traj_impact_stats(&t, traj_periods(&t) - 200, &is);
+    printf("# Fm 0.1: %.3f drive impacts per period, runs ended %llu, open run %d\n",
+           is.per_period[0], (unsigned long long)is.runs[0], is.open_run[0]);
+    is_abs(is.per_period[0], 0.5, 1e-12, "one drive impact every second period");
+    ok(is.no_capture[0] && is.open_run[0] > 200, "flagged: no run ends (no capture)");
+    ok(is.impact[1][0] + is.impact[1][1] == 0 && is.back_contact == 0, "no back-side contact");
+    traj_free(&t);
+    model_free(&m);
+    return tap_done();
+}
