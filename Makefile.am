@@ -36,14 +36,20 @@ src_spurdyn_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
 UI_SOURCES = src/ui/main.c src/ui/util.h src/ui/util.c \
 	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c \
 	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c \
-	src/ui/table.h src/ui/table.c src/ui/phaserows.h src/ui/phaserows.c
+	src/ui/table.h src/ui/table.c src/ui/phaserows.h src/ui/phaserows.c \
+	src/ui/gnuplot.h src/ui/gnuplot.c
 # Commands: one file per command.
 UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 	src/ui/cmd-help.c src/ui/cmd-history.c src/ui/cmd-pause.c src/ui/cmd-quit.c \
 	src/ui/cmd-reset.c src/ui/cmd-set.c src/ui/cmd-show.c src/ui/cmd-source.c \
 	src/ui/cmd-export.c src/ui/cmd-stiffness.c src/ui/cmd-loadshare.c \
-	src/ui/cmd-friction.c src/ui/cmd-impact.c src/ui/cmd-meshforce.c
-src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES)
+	src/ui/cmd-friction.c src/ui/cmd-impact.c src/ui/cmd-meshforce.c \
+	src/ui/cmd-plot.c
+# The dynamics commands and their glue.
+UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
+	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \
+	src/ui/cmd-ic.c
+src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCES)
 src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)
 
 man_MANS = man/spurdyn.1
@@ -89,9 +95,11 @@ tests_unit_test_lyapunov_LDADD = $(UNIT_LDADD)
 CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd \
 	tests/cli/stiffness.sd tests/cli/loadshare.sd tests/cli/friction.sd \
-	tests/cli/impact.sd tests/cli/meshforce.sd tests/cli/cache.sd
+	tests/cli/impact.sd tests/cli/meshforce.sd tests/cli/cache.sd \
+	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
+	tests/cli/plot.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
-	tests/tui/prompt.sh
+	tests/gnuplot.sh tests/tui/prompt.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh

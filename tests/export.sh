@@ -45,5 +45,17 @@ ok "unknown extension is an error" "[ $rc = 1 ] && grep -q 'use .csv, .tsv or .d
 rc=$?
 ok "unwritable path is an error" "[ $rc = 1 ] && grep -q 'cannot write' $tmp/err"
 ok "no temporary files left behind" "[ -z \"\$(ls $tmp | grep tmp)\" ]"
+"$S" -b --no-init -c "set keep 20; run 100; export trajectory $tmp/t.csv; export poincare $tmp/p.csv; \
+  export impacts $tmp/ev.csv" > /dev/null 2> "$tmp/err"
+rc=$?
+ok "trajectory exports succeed" "[ $rc = 0 ] && [ ! -s $tmp/err ]"
+ok "poincare export holds every period" "[ \$(grep -vc '^#\|^m' $tmp/p.csv) = 100 ]"
+ok "trajectory export holds the kept history (20 periods of 512 steps or more)" \
+   "[ \$(grep -vc '^#\|^tau' $tmp/t.csv) -ge 10240 ]"
+ok "trajectory columns" "grep -q '^tau,x,v,force,k,mode,state' $tmp/t.csv"
+ok "impact log export" "grep -q '^tau,m,phi,zone,side,v_in,f_peak,duration,v_out,event' $tmp/ev.csv && grep -q 'impact,drive' $tmp/ev.csv || grep -q 'impact drive' $tmp/ev.csv"
+"$S" -b --no-init -c "export trajectory $tmp/none.csv" > /dev/null 2> "$tmp/err"
+rc=$?
+ok "no trajectory yet is an error" "[ $rc = 1 ] && [ ! -e $tmp/none.csv ]"
 echo "1..$n"
 exit $fail

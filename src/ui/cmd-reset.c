@@ -11,7 +11,8 @@ cmd_reset_exec(struct session *s, int argc, char **argv)
     sd_params p = s->params;
     sd_err err;
 
-    if (argc == 1 || (argc == 2 && strcmp(argv[1], "all") == 0)) {
+    int all = argc == 1 || (argc == 2 && strcmp(argv[1], "all") == 0);
+    if (all) {
         params_default(&p);
     } else {
         for (int i = 1; i < argc; i++) {
@@ -33,6 +34,8 @@ cmd_reset_exec(struct session *s, int argc, char **argv)
         sess_error(s, "reset: gear pair refused: %s; nothing changed", err.msg);
         return CMD_ERROR;
     }
+    if (all)
+        s->tr_dirty = 1;      /* the next run starts from rest */
     return CMD_OK;
 }
 
@@ -46,7 +49,8 @@ const struct cmd_entry cmd_reset_entry = {
     .help = "restore defaults (all, a group, or named parameters)",
     .longhelp =
         "Restores parameters to their defaults: all of them (no argument or\n"
-        "`all`), one group, or the named ones. Like `set`, all or nothing.",
+        "`all`, which also restarts the trajectory from rest at the next\n"
+        "`run`), one group, or the named ones. Like `set`, all or nothing.",
     .min_args = 0, .max_args = -1,
     .complete = CMPL_PARAM,
     .words = reset_words,

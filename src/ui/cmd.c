@@ -11,6 +11,13 @@
 #include "util.h"
 
 extern const struct cmd_entry cmd_echo_entry;
+extern const struct cmd_entry cmd_transient_entry;
+extern const struct cmd_entry cmd_state_entry;
+extern const struct cmd_entry cmd_run_entry;
+extern const struct cmd_entry cmd_period_entry;
+extern const struct cmd_entry cmd_lyap_entry;
+extern const struct cmd_entry cmd_impacts_entry;
+extern const struct cmd_entry cmd_ic_entry;
 extern const struct cmd_entry cmd_export_entry;
 extern const struct cmd_entry cmd_friction_entry;
 extern const struct cmd_entry cmd_gear_entry;
@@ -21,6 +28,7 @@ extern const struct cmd_entry cmd_impact_entry;
 extern const struct cmd_entry cmd_loadshare_entry;
 extern const struct cmd_entry cmd_meshforce_entry;
 extern const struct cmd_entry cmd_pause_entry;
+extern const struct cmd_entry cmd_plot_entry;
 extern const struct cmd_entry cmd_quit_entry;
 extern const struct cmd_entry cmd_reset_entry;
 extern const struct cmd_entry cmd_set_entry;
@@ -36,16 +44,24 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_geometry_entry,
     &cmd_help_entry,
     &cmd_history_entry,
+    &cmd_ic_entry,
     &cmd_impact_entry,
+    &cmd_impacts_entry,
     &cmd_loadshare_entry,
+    &cmd_lyap_entry,
     &cmd_meshforce_entry,
     &cmd_pause_entry,
+    &cmd_period_entry,
+    &cmd_plot_entry,
     &cmd_quit_entry,
     &cmd_reset_entry,
+    &cmd_run_entry,
     &cmd_set_entry,
     &cmd_show_entry,
     &cmd_source_entry,
+    &cmd_state_entry,
     &cmd_stiffness_entry,
+    &cmd_transient_entry,
     NULL
 };
 

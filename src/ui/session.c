@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include "dyn.h"
 #include "table.h"
 #include "util.h"
 
@@ -20,6 +21,8 @@ sess_init(struct session *s)
     geom_compute(&s->params, &s->geom, NULL);
     pipe_init(&s->pipe);
     pipe_update(&s->pipe, &s->params, NULL);
+    model_init(&s->mdl);
+    traj_init(&s->tr);
     s->out = stdout;
     s->hist = xcalloc(SESS_HISTORY_MAX, sizeof *s->hist);
 }
@@ -27,6 +30,8 @@ sess_init(struct session *s)
 void
 sess_free(struct session *s)
 {
+    traj_free(&s->tr);
+    model_free(&s->mdl);
     pipe_free(&s->pipe);
     for (size_t i = 0; i < SESS_HISTORY_MAX; i++)
         free(s->hist[i]);
@@ -36,6 +41,28 @@ sess_free(struct session *s)
         table_free(s->tables[i]);
         s->tables[i] = NULL;
     }
+}
+
+int
+sess_model(struct session *s)
+{
+    /* The model reads the trajectory parameters and the tables; the stage
+     * keys of the pipeline stand for the tables. */
+    uint64_t key = params_hash(&s->params, SD_ST_TRAJ | SD_ST_ANALYSIS | SD_ST_MODEL);
+    for (int i = 0; i < PIPE_NSTAGES; i++)
+        key = key * 1099511628211ull ^ pipe_stage_get(&s->pipe, i)->key;
+    if (key == 0)
+        key = 1;
+    if (key == s->mdl_key)
+        return 0;
+    sd_err err;
+    if (model_build(&s->mdl, &s->params, &s->geom, &s->pipe.mesh, &err) != SD_OK) {
+        sess_error(s, "model: %s", err.msg);
+        return -1;
+    }
+    s->mdl_key = key;
+    s->mdl_builds++;
+    return 0;
 }
 
 void
@@ -57,6 +84,13 @@ sess_keep_table(struct session *s, struct table *t)
 struct table *
 sess_find_table(struct session *s, const char *name)
 {
+    /* Trajectory tables are built on demand from the current trajectory
+     * (they can be large, and every run changes them). */
+    struct table *t = dyn_table(s, name);
+    if (t != NULL) {
+        sess_keep_table(s, t);
+        return t;
+    }
     for (int i = 0; i < SESS_MAX_TABLES; i++)
         if (s->tables[i] != NULL && strcmp(s->tables[i]->name, name) == 0)
             return s->tables[i];

@@ -15,6 +15,9 @@
 #include "core/params.h"
 #include "core/geometry.h"
 #include "core/pipeline.h"
+#include "core/model.h"
+#include "core/trajectory.h"
+#include "core/lyapunov.h"
 
 #define SESS_MAX_NESTING 16   /* source files open at once */
 #define SESS_HISTORY_MAX 1000 /* lines kept in memory and in the history file */
@@ -48,6 +51,16 @@ struct session {
     size_t hist_n;            /* lines stored */
     size_t hist_total;        /* lines ever added (for numbering) */
     struct table *tables[SESS_MAX_TABLES]; /* last result of each table command, owned */
+    /* Dynamics. */
+    model mdl;                /* dimensionless model of params (rebuilt when its key changes) */
+    uint64_t mdl_key;         /* key of the model held (0: none) */
+    unsigned long mdl_builds; /* models built (cheap; tables are never rebuilt for it) */
+    traj tr;                  /* the trajectory, continued by `run` */
+    int tr_dirty;             /* 1: restart from rest at the next run (reset) */
+    lyap_result lyap;         /* last exponent */
+    int lyap_method;          /* 0 none, 1 Benettin, 2 variational */
+    int64_t lyap_at;          /* traj_periods when it was computed */
+    uint64_t lyap_key;        /* model key it was computed with */
 };
 
 /* The cancel flag, set by the SIGINT handler only. */
@@ -72,6 +85,10 @@ void sess_warn(struct session *s, const char *fmt, ...)
  * cached tables up to date (only stale stages are recomputed); on failure
  * nothing changes and the reason is in err. */
 int sess_commit_params(struct session *s, const sd_params *p, sd_err *err);
+
+/* Bring the dimensionless model up to date with the parameters (the mesh
+ * tables are already current); 0 or -1 after reporting an error. */
+int sess_model(struct session *s);
 
 /* Keep t as the latest result of its name (replacing an older one; the
  * session takes ownership), and find one by name (NULL if none). */

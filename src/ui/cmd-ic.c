@@ -1,0 +1,32 @@
+/* cmd-ic.c - ic: start the trajectory from a given state. */
+#include <config.h>
+#include "cmd.h"
+#include "session.h"
+
+static enum cmd_retval
+cmd_ic_exec(struct session *s, int argc, char **argv)
+{
+    double x, v;
+    (void)argc;
+    if (cmd_arg_double(s, argv[1], "ic: X", &x) != 0 || cmd_arg_double(s, argv[2], "ic: V", &v) != 0)
+        return CMD_ERROR;
+    if (sess_model(s) != 0)
+        return CMD_ERROR;
+    sd_err err;
+    if (traj_set_state(&s->tr, &s->mdl, x, v, &err) != SD_OK) {
+        sess_error(s, "ic: %s", err.msg);
+        return CMD_ERROR;
+    }
+    s->tr_dirty = 0;
+    return CMD_OK;
+}
+
+const struct cmd_entry cmd_ic_entry = {
+    .name = "ic",
+    .usage = "X V",
+    .help = "start the trajectory at x = X, x' = V (tau = 0; logs cleared)",
+    .longhelp = "Sets the state the next `run` starts from, at tau = 0, and clears the\n"
+                "history, Poincare points and logs. The contact mode follows from X.",
+    .min_args = 2, .max_args = 2,
+    .exec = cmd_ic_exec
+};

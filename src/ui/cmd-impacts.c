@@ -1,0 +1,134 @@
+/* cmd-impacts.c - impacts: boundary and switching impact statistics. */
+#include <config.h>
+#include <string.h>
+#include <math.h>
+#include "cmd.h"
+#include "core/integrate.h"
+#include "core/trajectory.h"
+#include "session.h"
+
+static const char *const side_name[2] = {"drive", "back"};
+static const char *const zone_name[2] = {"double", "single"};
+
+static void
+list_events(struct session *s, int64_t m_from, int switches)
+{
+    const traj *t = &s->tr;
+    fprintf(s->out, "%12s %8s %8s %-6s %-6s %10s %10s %10s %-8s\n", "tau_in", "m", "phi_in",
+            "side", "zone", "v_in", "f_peak", "duration", "end");
+    size_t shown = 0;
+    for (size_t i = 0; i < traj_nevents(t); i++) {
+        const integ_event *e = traj_event_at(t, i);
+        if (e->m < m_from)
+            continue;
+        if (e->type == INTEG_EV_BOUNCE || e->type == INTEG_EV_CAPTURE) {
+            fprintf(s->out, "%12.5f %8lld %8.5f %-6s %-6s %10.5g %10.5g %10.5g %-8s%s\n",
+                    e->tau_in, (long long)e->m, e->phi_in, side_name[e->side],
+                    zone_name[e->zone_in], e->v_in, e->f_peak, e->dur,
+                    e->type == INTEG_EV_BOUNCE ? "bounce" : "capture",
+                    e->no_capture ? " (rule 5: no capture)" : "");
+            shown++;
+        } else if (switches && e->type == INTEG_EV_SWITCH) {
+            fprintf(s->out, "%12.5f %8lld %8.5f %-6s %-6s %10.5g %10.5g %10.5g switch p%d%s\n",
+                    e->tau, (long long)e->m, e->phi, side_name[e->side], zone_name[e->zone],
+                    NAN, e->f_sw, e->t_imp, e->pair, e->at_switch ? " (A/C)" : " (Mi/Mo)");
+            shown++;
+        }
+    }
+    if (shown == 0)
+        fprintf(s->out, "(no impact episode ended in the window)\n");
+}
+
+static enum cmd_retval
+cmd_impacts_exec(struct session *s, int argc, char **argv)
+{
+    int list = 0, all = 0, sw = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--list") == 0)
+            list = 1;
+        else if (strcmp(argv[i], "--all") == 0)
+            all = 1;
+        else if (strcmp(argv[i], "--switch") == 0)
+            sw = list = 1;
+        else
+            return cmd_bad_option(s, "impacts", argv[i]);
+    }
+    const traj *t = &s->tr;
+    if (!t->started || traj_periods(t) == 0) {
+        sess_error(s, "impacts: no trajectory yet: use `run` first");
+        return CMD_ERROR;
+    }
+    int64_t m_to = traj_periods(t);
+    int64_t m_from = all ? 0 : m_to - s->params.keep;
+    if (m_from < 0)
+        m_from = 0;
+    traj_istats st;
+    traj_impact_stats(t, m_from, &st);
+    const char *imp = s->params.impacts == SD_IMPACTS_OFF ? "off"
+                      : s->params.impacts == SD_IMPACTS_BOUNDARY ? "boundary" : "full";
+    fprintf(s->out, "impacts %s; window: periods %lld..%lld (%lld periods%s)\n", imp,
+            (long long)st.m_from, (long long)st.m_to, (long long)(st.m_to - st.m_from),
+            st.complete ? "" : ", event log shorter than the window");
+    fprintf(s->out, "%-6s %-7s %9s %11s\n", "side", "zone", "impacts", "per period");
+    double np = (double)(st.m_to - st.m_from);
+    for (int j = 0; j < 2; j++)
+        for (int z = 0; z < 2; z++)
+            fprintf(s->out, "%-6s %-7s %9llu %11.4g\n", side_name[j], zone_name[z],
+                    (unsigned long long)st.impact[j][z], np > 0 ? st.impact[j][z] / np : 0.0);
+    for (int j = 0; j < 2; j++) {
+        uint64_t tot = st.impact[j][0] + st.impact[j][1];
+        if (tot == 0)
+            continue;
+        fprintf(s->out, "%s: %llu captures, %llu bounces, largest approach velocity %.6g, "
+                "largest peak force %.6g\n", side_name[j], (unsigned long long)st.capture[j],
+                (unsigned long long)st.bounce[j], st.vin_max[j], st.fpeak_max[j]);
+        if (st.runs[j] > 0)
+            fprintf(s->out, "%s runs of consecutive impacts: %llu ended in the window, length "
+                    "min %d max %d mean %.4g; open run %d\n", side_name[j],
+                    (unsigned long long)st.runs[j], st.run_min[j], st.run_max[j],
+                    st.run_mean[j], st.open_run[j]);
+        if (st.no_capture[j])
+            fprintf(s->out, "%s runs: no capture in the window: %.4g impacts per forcing "
+                    "period (no capture)\n", side_name[j], st.per_period[j]);
+    }
+    /* The start-up runs: the first runs after the start of the trajectory. */
+    if (t->nfirst > 0) {
+        fprintf(s->out, "start-up runs (first %zu after the start):", t->nfirst);
+        for (size_t i = 0; i < t->nfirst && i < 8; i++)
+            fprintf(s->out, " %s %d (periods %lld-%lld, %s)", side_name[t->first_runs[i].side],
+                    t->first_runs[i].n, (long long)t->first_runs[i].m_start,
+                    (long long)t->first_runs[i].m_end,
+                    t->first_runs[i].end == TRAJ_RUN_CAPTURE ? "capture" : "other side");
+        fprintf(s->out, "%s\n", t->nfirst > 8 ? " ..." : "");
+    }
+    fprintf(s->out, "back-side contact in the window: %s (%llu events)\n",
+            st.back_contact ? "yes" : "no", (unsigned long long)st.back_contact);
+    if (s->params.impacts != SD_IMPACTS_OFF)
+        fprintf(s->out, "switching impacts (S0 diagnostics): %llu in the window, largest peak "
+                "%.6g (dimensionless)\n", (unsigned long long)st.switches, st.switch_peak);
+    if (list)
+        list_events(s, m_from, sw);
+    return CMD_OK;
+}
+
+static const char *const impacts_words[] = {"--list", "--all", "--switch", NULL};
+
+const struct cmd_entry cmd_impacts_entry = {
+    .name = "impacts",
+    .usage = "[--list] [--switch] [--all]",
+    .help = "boundary impacts by side and zone, runs, switching-impact diagnostics",
+    .longhelp =
+        "Statistics of the boundary impacts over the last `keep` periods\n"
+        "(--all: since the start): counts by side and by the zone (single- or\n"
+        "double-tooth) where they began, per forcing period, captures and\n"
+        "bounces, the runs of consecutive impacts (ended by a capture or an\n"
+        "impact on the other side) in the window and at start-up, whether the\n"
+        "back side was touched, and the switching-impact diagnostics (S0).\n"
+        "--list prints every impact episode (start, phase, zone, approach\n"
+        "velocity, peak force, duration, how it ended); --switch adds the\n"
+        "switching-impact records.",
+    .min_args = 0, .max_args = 3,
+    .complete = CMPL_WORDS,
+    .words = impacts_words,
+    .exec = cmd_impacts_exec
+};

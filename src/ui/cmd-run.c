@@ -1,0 +1,85 @@
+/* cmd-run.c - run: integrate more forcing periods from the current state. */
+#include <config.h>
+#include <string.h>
+#include "cmd.h"
+#include "core/integrate.h"
+#include "core/trajectory.h"
+#include "dyn.h"
+#include "session.h"
+
+static enum cmd_retval
+cmd_run_exec(struct session *s, int argc, char **argv)
+{
+    long n = -1;
+    int from_rest = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--from-rest") == 0)
+            from_rest = 1;
+        else if (argv[i][0] == '-' && argv[i][1] == '-')
+            return cmd_bad_option(s, "run", argv[i]);
+        else if (cmd_arg_int(s, argv[i], "run: periods", 1, 100000000, &n) != 0)
+            return CMD_ERROR;
+    }
+    if (sess_model(s) != 0)
+        return CMD_ERROR;
+    sd_err err;
+    traj *t = &s->tr;
+    if (from_rest || s->tr_dirty || !t->started) {
+        if (traj_reset(t, &s->mdl, &err) != SD_OK) {
+            sess_error(s, "run: %s", err.msg);
+            return CMD_ERROR;
+        }
+        s->tr_dirty = 0;
+    }
+    if (n < 0)
+        n = traj_periods(t) == 0 ? (long)s->params.transient + s->params.keep : s->params.keep;
+    int64_t before = traj_periods(t);
+    int rc = traj_run(t, &s->mdl, n, &sd_interrupted, &err);
+    int64_t done = traj_periods(t) - before;
+    if (rc == SD_EINTR) {
+        sess_error(s, "run: interrupted after %lld of %ld periods (kept; `run` continues)",
+                   (long long)done, n);
+        return CMD_ERROR;
+    }
+    if (rc != SD_OK) {
+        sess_error(s, "run: %s; the trajectory stays at period %lld (tau %.6g)", err.msg,
+                   (long long)traj_periods(t), integ_tau(&t->st, &s->mdl));
+        return CMD_ERROR;
+    }
+
+    dyn_motion dm;
+    char motion[40] = "unresolved", modes[160];
+    if (traj_npoints(t) >= 2 && dyn_motion_of(s, &dm) == 0)
+        dyn_motion_name(&dm, motion, sizeof motion);
+    dyn_modes(t->last.modes, modes, sizeof modes);
+    int back = (t->last.modes & ((1u << INTEG_MESH_K) | (1u << INTEG_IMPACT_K))) != 0;
+    fprintf(s->out,
+            "run: %lld periods (now %lld, tau %.6g): %s; contact: %s; boundary impacts: "
+            "drive %llu, back %llu; back-side contact: %s; peak force %.6g\n",
+            (long long)done, (long long)traj_periods(t), integ_tau(&t->st, &s->mdl), motion,
+            modes, (unsigned long long)t->last.impacts[0], (unsigned long long)t->last.impacts[1],
+            back ? "yes" : "no", t->last.pmax);
+    return CMD_OK;
+}
+
+static const char *const run_words[] = {"--from-rest", NULL};
+
+const struct cmd_entry cmd_run_entry = {
+    .name = "run",
+    .usage = "[N] [--from-rest]",
+    .help = "integrate N more forcing periods and summarise the motion",
+    .longhelp =
+        "Integrates the dimensionless equation of motion for N forcing periods\n"
+        "(default transient+keep the first time, then keep) from where the last\n"
+        "run ended, so after `set omega ...` the attractor is followed (natural\n"
+        "continuation); the mesh tables are reused. --from-rest (or `reset`)\n"
+        "restarts from (x0, v0). Prints the motion type (P-n, or by the\n"
+        "exponent quasi-periodic or chaos), the contact states visited, the\n"
+        "boundary impacts per side and the peak dynamic mesh force. Ctrl-C\n"
+        "stops at a period boundary and keeps what was done.",
+    .min_args = 0, .max_args = 2,
+    .flags = CMD_SLOW,
+    .complete = CMPL_WORDS,
+    .words = run_words,
+    .exec = cmd_run_exec
+};

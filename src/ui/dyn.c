@@ -1,0 +1,182 @@
+/* dyn.c - dynamics glue for the commands (see dyn.h). */
+#include <config.h>
+#include "dyn.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "core/integrate.h"
+#include "core/lyapunov.h"
+#include "core/trajectory.h"
+#include "session.h"
+#include "table.h"
+
+int
+dyn_lyap(struct session *s, int method, int64_t n, lyap_result *out)
+{
+    if (sess_model(s) != 0)
+        return -1;
+    if (n <= 0)
+        n = s->params.keep;
+    int64_t at = traj_periods(&s->tr);
+    if (s->lyap_method == method && s->lyap_at == at && s->lyap_key == s->mdl_key
+        && s->lyap.periods == n && s->tr.started) {
+        *out = s->lyap;
+        return 0;
+    }
+    if (!s->tr.started) {
+        sess_error(s, "no trajectory yet: use `run` first");
+        return -1;
+    }
+    sd_err err;
+    int rc = method == 2
+                 ? lyap_variational(&s->mdl, &s->tr.st, n, &sd_interrupted, out, &err)
+                 : lyap_benettin(&s->mdl, &s->tr.st, n, 0.0, &sd_interrupted, out, &err);
+    if (rc != SD_OK) {
+        sess_error(s, "lyap: %s", rc == SD_EINTR ? "interrupted" : err.msg);
+        return -1;
+    }
+    s->lyap = *out;
+    s->lyap_method = method;
+    s->lyap_at = at;
+    s->lyap_key = s->mdl_key;
+    return 0;
+}
+
+int
+dyn_motion_of(struct session *s, dyn_motion *d)
+{
+    sd_err err;
+    memset(d, 0, sizeof *d);
+    if (sess_model(s) != 0)
+        return -1;
+    if (period_analyse(&s->tr, &s->mdl, &d->pi, &err) != SD_OK) {
+        sess_error(s, "%s", err.msg);
+        return -1;
+    }
+    if (d->pi.p > 0) {
+        d->cls = PERIOD_PERIODIC;
+        return 0;
+    }
+    lyap_result lr;
+    if (dyn_lyap(s, 1, 0, &lr) != 0)
+        return -1;
+    d->have_lambda = 1;
+    d->lambda = lr.lambda;
+    d->cls = period_classify(0, 1, lr.lambda, s->params.lyap_tol);
+    return 0;
+}
+
+void
+dyn_motion_name(const dyn_motion *d, char *buf, size_t n)
+{
+    if (d->cls == PERIOD_PERIODIC)
+        snprintf(buf, n, "P-%d", d->pi.p);
+    else
+        snprintf(buf, n, "%s", period_class_name(d->cls));
+}
+
+void
+dyn_modes(unsigned modes, char *buf, size_t n)
+{
+    static const char *const names[INTEG_NMODES] = {
+        [INTEG_GAP] = "disengaged", [INTEG_MESH_D] = "drive mesh",
+        [INTEG_MESH_K] = "back mesh", [INTEG_IMPACT_D] = "drive impact",
+        [INTEG_IMPACT_K] = "back impact"
+    };
+    buf[0] = '\0';
+    for (int i = 0; i < INTEG_NMODES; i++)
+        if (modes & (1u << i)) {
+            if (buf[0])
+                strncat(buf, ", ", n - strlen(buf) - 1);
+            strncat(buf, names[i], n - strlen(buf) - 1);
+        }
+    if (!buf[0])
+        snprintf(buf, n, "none");
+}
+
+static const char *
+event_name(int type)
+{
+    static const char *const names[INTEG_EV_NTYPES] = {
+        "contact", "separate", "impact", "bounce", "capture", "switch"
+    };
+    return type >= 0 && type < INTEG_EV_NTYPES ? names[type] : "?";
+}
+
+struct table *
+dyn_table(struct session *s, const char *name)
+{
+    const traj *t = &s->tr;
+    if (!t->started)
+        return NULL;
+    char title[200];
+    const sd_params *p = &s->params;
+    if (strcmp(name, "trajectory") == 0 || strcmp(name, "history") == 0) {
+        snprintf(title, sizeof title,
+                 "time history of the last %zu samples (Fm=%g omega=%g xi=%g eps=%g D=%g)",
+                 traj_hist_count(t), p->Fm, p->omega, p->xi, p->eps, p->D);
+        struct table *tb = table_new(name, title);
+        table_col(tb, "tau", "", "%.6f");
+        table_col(tb, "x", "", "%.8g");
+        table_col(tb, "v", "", "%.8g");
+        table_col(tb, "force", "", "%.8g");
+        table_col(tb, "k", "", "%.6g");
+        table_col(tb, "mode", "", "%.0f");
+        table_tagcol(tb, "state");
+        for (size_t i = 0; i < traj_hist_count(t); i++) {
+            const integ_sample *sm = traj_hist_at(t, i);
+            double v[] = {sm->tau, sm->x, sm->v, sm->P, sm->k, sm->mode};
+            table_row(tb, v, integ_mode_name(sm->mode));
+        }
+        return tb;
+    }
+    if (strcmp(name, "poincare") == 0) {
+        snprintf(title, sizeof title, "Poincare points at tau = m 2 pi/omega (Fm=%g omega=%g "
+                 "xi=%g eps=%g D=%g)", p->Fm, p->omega, p->xi, p->eps, p->D);
+        struct table *tb = table_new(name, title);
+        table_col(tb, "m", "", "%.0f");
+        table_col(tb, "x", "", "%.10g");
+        table_col(tb, "v", "", "%.10g");
+        table_tagcol(tb, "mode");
+        const traj_point *pt = traj_points(t);
+        for (size_t i = 0; i < traj_npoints(t); i++) {
+            double v[] = {(double)pt[i].m, pt[i].x, pt[i].v};
+            table_row(tb, v, integ_mode_name(pt[i].mode));
+        }
+        return tb;
+    }
+    if (strcmp(name, "impacts") == 0 || strcmp(name, "events") == 0) {
+        struct table *tb = table_new(name, "event log: boundary impacts, contacts, switching "
+                                           "diagnostics (dimensionless)");
+        table_col(tb, "tau", "", "%.6f");
+        table_col(tb, "m", "", "%.0f");
+        table_col(tb, "phi", "", "%.5f");
+        table_col(tb, "zone", "", "%.0f");
+        table_col(tb, "side", "", "%.0f");
+        table_col(tb, "v_in", "", "%.6g");
+        table_col(tb, "f_peak", "", "%.6g");
+        table_col(tb, "duration", "", "%.6g");
+        table_col(tb, "v_out", "", "%.6g");
+        table_tagcol(tb, "event");
+        for (size_t i = 0; i < traj_nevents(t); i++) {
+            const integ_event *e = traj_event_at(t, i);
+            int episode = e->type == INTEG_EV_BOUNCE || e->type == INTEG_EV_CAPTURE;
+            int sw = e->type == INTEG_EV_SWITCH;
+            double v[] = {
+                e->tau, (double)e->m, e->phi, e->zone, e->side,
+                e->type == INTEG_EV_IMPACT || episode ? e->v_in : NAN,
+                episode ? e->f_peak : sw ? e->f_sw : NAN,
+                episode ? e->dur : sw ? e->t_imp : NAN,
+                e->type == INTEG_EV_BOUNCE ? e->v_out : NAN
+            };
+            char tag[48];
+            snprintf(tag, sizeof tag, "%s %s %s", event_name(e->type),
+                     e->side == MODEL_DRIVE ? "drive" : "back",
+                     e->zone == PC_DOUBLE ? "double" : "single");
+            table_row(tb, v, tag);
+        }
+        return tb;
+    }
+    return NULL;
+}

@@ -1,0 +1,41 @@
+/*
+ * dyn.h - glue between the dynamics commands and the core: the motion type
+ * of the current trajectory (period, else the exponent), the exponent kept
+ * for reuse, names of modes, and the tables `export` and `plot` build from
+ * the trajectory on demand (trajectory, poincare, impacts).
+ */
+#ifndef SD_DYN_H
+#define SD_DYN_H
+
+#include <stddef.h>
+#include "core/lyapunov.h"
+#include "core/period.h"
+
+struct session;
+struct table;
+
+/* The top exponent of the current trajectory over n periods from its end
+ * state (n <= 0: keep), reused when nothing changed.  method 1 Benettin, 2
+ * variational.  0 or -1 after reporting. */
+int dyn_lyap(struct session *s, int method, int64_t n, lyap_result *out);
+
+/* Motion type of the current trajectory: period over the kept points,
+ * else the exponent decides (computed when needed).  0 or -1. */
+typedef struct dyn_motion {
+    period_info pi;           /* period and transient */
+    int cls;                  /* PERIOD_* */
+    int have_lambda;          /* 1 when lambda was needed and computed */
+    double lambda;            /* top exponent per unit tau */
+} dyn_motion;
+int dyn_motion_of(struct session *s, dyn_motion *out);
+/* "P-3", "chaos", "quasi-periodic", "unresolved". */
+void dyn_motion_name(const dyn_motion *d, char *buf, size_t n);
+
+/* Modes visited (bit mask of INTEG_*) as words: "gap, drive mesh, ...". */
+void dyn_modes(unsigned modes, char *buf, size_t n);
+
+/* Build a table of the trajectory (NULL when not a dynamic name or no
+ * trajectory yet). */
+struct table *dyn_table(struct session *s, const char *name);
+
+#endif /* SD_DYN_H */

@@ -1,0 +1,549 @@
+/* gnuplot.c - a pipe to gnuplot, or a gnuplot script (see gnuplot.h). */
+#include <config.h>
+#include "gnuplot.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include "session.h"
+#include "util.h"
+
+/* What a handle writes into. */
+enum gp_kind {
+    GP_PIPE,                  /* a gnuplot process */
+    GP_SCRIPT,                /* a script file, through afile */
+    GP_STREAM                 /* the caller's stream (script to stdout) */
+};
+
+struct gp {
+    int kind;                 /* enum gp_kind */
+    FILE *f;                  /* commands and data; owned unless GP_STREAM */
+    struct gp_target t;       /* the figure (t.path belongs to the caller) */
+    char *tmp;                /* GP_PIPE file target: the name gnuplot writes, owned */
+    pid_t pid;                /* GP_PIPE: the gnuplot process, 0 once reaped */
+    FILE *log;                /* GP_PIPE: gnuplot's stdout and stderr (unlinked), owned */
+    afile af;                 /* GP_SCRIPT: the script being written */
+    int werr;                 /* errno of the first failed write, 0 if none */
+    int wrote_output;         /* gp_output has run */
+};
+
+/* How much of gnuplot's messages goes into an error report. */
+#define GP_LOG_MAX 2000
+
+/* ===================== Targets ===================== */
+
+static const char *
+ext_of(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    return (dot != NULL && (slash == NULL || dot > slash)) ? dot + 1 : "";
+}
+
+/* Parse "WxH" (also "W,H") into two numbers within the allowed range. */
+static int
+parse_size(const char *size, double *w, double *h, const char *unit, char *msg, size_t n)
+{
+    char *end;
+    errno = 0;
+    double a = strtod(size, &end);
+    if (end == size || (*end != 'x' && *end != 'X' && *end != ','))
+        goto bad;
+    const char *rest = end + 1;
+    double b = strtod(rest, &end);
+    if (end == rest || *end != '\0' || errno != 0)
+        goto bad;
+    if (!(a >= GP_SIZE_MIN && a <= GP_SIZE_MAX && b >= GP_SIZE_MIN && b <= GP_SIZE_MAX)) {
+        snprintf(msg, n, "--size %s: width and height must be in [%d, %d] %s", size,
+                 GP_SIZE_MIN, GP_SIZE_MAX, unit);
+        return -1;
+    }
+    *w = a;
+    *h = b;
+    return 0;
+bad:
+    snprintf(msg, n, "--size must be WIDTHxHEIGHT in %s (e.g. 800x600), got '%s'", unit, size);
+    return -1;
+}
+
+int
+gp_target_init(struct gp_target *t, const char *path, const char *size, char *msg, size_t n)
+{
+    memset(t, 0, sizeof *t);
+    if (path == NULL) {
+        if (size != NULL) {
+            snprintf(msg, n, "--size applies to a figure file: give `to FILE.png|FILE.svg|"
+                             "FILE.pdf`");
+            return -1;
+        }
+        t->term = GP_TERM_SCREEN;
+        return 0;
+    }
+    const char *ext = ext_of(path);
+    if (strcmp(ext, "png") == 0)
+        t->term = GP_TERM_PNG;
+    else if (strcmp(ext, "svg") == 0)
+        t->term = GP_TERM_SVG;
+    else if (strcmp(ext, "pdf") == 0)
+        t->term = GP_TERM_PDF;
+    else {
+        snprintf(msg, n, "cannot tell the figure format of '%s': use .png, .svg or .pdf", path);
+        return -1;
+    }
+    t->path = path;
+    int pdf = t->term == GP_TERM_PDF;
+    t->width = pdf ? GP_POINTS_W : GP_PIXELS_W;
+    t->height = pdf ? GP_POINTS_H : GP_PIXELS_H;
+    if (size != NULL)
+        return parse_size(size, &t->width, &t->height, pdf ? "points" : "pixels", msg, n);
+    return 0;
+}
+
+const char *
+gp_program(void)
+{
+    const char *p = getenv("GNUPLOT");
+    return p != NULL && p[0] != '\0' ? p : GNUPLOT_DEFAULT;
+}
+
+int
+gp_have_display(void)
+{
+    const char *d = getenv("DISPLAY");
+    return d != NULL && d[0] != '\0';
+}
+
+/* ===================== Writing ===================== */
+
+FILE *
+gp_file(struct gp *g)
+{
+    return g->f;
+}
+
+void
+gp_printf(struct gp *g, const char *fmt, ...)
+{
+    if (ferror(g->f))
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    errno = 0;
+    if (vfprintf(g->f, fmt, ap) < 0 && g->werr == 0)
+        g->werr = errno != 0 ? errno : EIO;
+    va_end(ap);
+}
+
+void
+gp_quote(struct gp *g, const char *s)
+{
+    char *q = xmalloc(2 * strlen(s) + 3), *p = q;
+    *p++ = '"';
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') {
+            *p++ = '\\';
+            *p++ = (char)c;
+        } else if (c == '\n') {
+            *p++ = '\\';
+            *p++ = 'n';
+        } else if (c >= 0x20 && c != 0x7f) {
+            *p++ = (char)c;
+        }
+    }
+    *p++ = '"';
+    *p = '\0';
+    gp_printf(g, "%s", q);
+    free(q);
+}
+
+void
+gp_output(struct gp *g)
+{
+    const struct gp_target *t = &g->t;
+    if (g->wrote_output)
+        return;
+    g->wrote_output = 1;
+    /* Enhanced text would read '_' and '^' in column names as sub- and
+     * superscripts; every label here is plain text. */
+    switch (t->term) {
+    case GP_TERM_PNG:
+        gp_printf(g, "set terminal pngcairo size %.0f,%.0f noenhanced\n", t->width, t->height);
+        break;
+    case GP_TERM_SVG:
+        gp_printf(g, "set terminal svg size %.0f,%.0f fixed background \"white\" noenhanced\n",
+                  t->width, t->height);
+        break;
+    case GP_TERM_PDF:
+        /* pdfcairo measures in inches; the user's size is in points. */
+        gp_printf(g, "set terminal pdfcairo size %.6gin,%.6gin noenhanced\n", t->width / 72.0,
+                  t->height / 72.0);
+        break;
+    default:
+        gp_printf(g, "set termoption noenhanced\n");
+        return;
+    }
+    gp_printf(g, "set output ");
+    gp_quote(g, g->kind == GP_PIPE ? g->tmp : t->path);
+    gp_printf(g, "\n");
+}
+
+void
+gp_data_begin(struct gp *g, const char *name)
+{
+    gp_printf(g, "$%s << EOD\n", name);
+}
+
+void
+gp_data_row(struct gp *g, const double *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (isfinite(v[i]))
+            gp_printf(g, "%s%.10g", i ? " " : "", v[i]);
+        else
+            gp_printf(g, "%sNaN", i ? " " : "");
+    }
+    gp_printf(g, "\n");
+}
+
+void
+gp_data_break(struct gp *g)
+{
+    gp_printf(g, "\n");
+}
+
+void
+gp_data_end(struct gp *g)
+{
+    gp_printf(g, "EOD\n");
+}
+
+/* ===================== Opening ===================== */
+
+static struct gp *
+gp_new(int kind, const struct gp_target *t)
+{
+    struct gp *g = xcalloc(1, sizeof *g);
+    g->kind = kind;
+    g->t = *t;
+    return g;
+}
+
+struct gp *
+gp_open_stream(FILE *out, const struct gp_target *t)
+{
+    struct gp *g = gp_new(GP_STREAM, t);
+    g->f = out;
+    return g;
+}
+
+struct gp *
+gp_open_script(const char *path, const struct gp_target *t, char *msg, size_t n)
+{
+    struct gp *g = gp_new(GP_SCRIPT, t);
+    if (afile_open(&g->af, path, msg, n) != 0) {
+        free(g);
+        return NULL;
+    }
+    g->f = g->af.f;
+    return g;
+}
+
+static void
+set_cloexec(int fd)
+{
+    int fl = fcntl(fd, F_GETFD);
+    if (fl >= 0)
+        fcntl(fd, F_SETFD, fl | FD_CLOEXEC);
+}
+
+/* Wait for the child; Ctrl-C while waiting terminates it.  Returns the
+ * wait status. */
+static int
+reap(pid_t pid)
+{
+    int status = 0, killed = 0;
+    while (waitpid(pid, &status, 0) < 0) {
+        if (errno != EINTR)
+            return 0;
+        if (sd_interrupted && !killed) {
+            kill(pid, SIGTERM);
+            killed = 1;
+        }
+    }
+    return status;
+}
+
+/*
+ * The child: stdin from the pipe, stdout and stderr into the log, its own
+ * process group, default SIGPIPE (an ignored signal stays ignored across
+ * exec).  If exec fails, errno goes back through the close-on-exec pipe
+ * report, which a successful exec closes with nothing written.
+ *
+ * gnuplot reads a terminal-less standard input one byte per read(2) call,
+ * which makes a trajectory of 10^5 points take seconds; named as the file
+ * /dev/stdin, the same pipe is read through buffered stdio, ten times
+ * faster.  Where /dev/stdin does not exist, plain standard input works too.
+ */
+static void
+child_exec(const char *prog, int screen, int in, int logfd, int report)
+{
+    char *argv[4];
+    int argc = 0;
+    argv[argc++] = (char *)prog;
+    if (screen)
+        argv[argc++] = (char *)"-persist";
+    setpgid(0, 0);
+    signal(SIGPIPE, SIG_DFL);
+    signal(SIGINT, SIG_DFL);
+    if (dup2(in, 0) < 0 || dup2(logfd, 1) < 0 || dup2(logfd, 2) < 0)
+        _exit(127);
+    close(in);
+    if (access("/dev/stdin", R_OK) == 0)
+        argv[argc++] = (char *)"/dev/stdin";
+    argv[argc] = NULL;
+    execvp(prog, argv);
+    int e = errno;
+    ssize_t w = write(report, &e, sizeof e);
+    (void)w;
+    _exit(127);
+}
+
+struct gp *
+gp_open_pipe(const struct gp_target *t, char *msg, size_t n)
+{
+    const char *prog = gp_program();
+    struct gp *g = gp_new(GP_PIPE, t);
+    int in[2] = {-1, -1}, rep[2] = {-1, -1};
+
+    /* Create the temporary figure first, so an unwritable directory is
+     * reported before any process starts. */
+    if (t->path != NULL) {
+        g->tmp = xasprintf("%s.tmp.%ld", t->path, (long)getpid());
+        int fd = open(g->tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+        if (fd < 0) {
+            snprintf(msg, n, "cannot write %s: %s", t->path, strerror(errno));
+            goto fail;
+        }
+        close(fd);
+    }
+    g->log = tmpfile();
+    if (g->log == NULL || pipe(in) != 0 || pipe(rep) != 0) {
+        snprintf(msg, n, "cannot start gnuplot: %s", strerror(errno));
+        goto fail;
+    }
+    /* Only the child's ends survive exec: gnuplot must see end of input
+     * when we close the write end. */
+    set_cloexec(in[1]);
+    set_cloexec(rep[0]);
+    set_cloexec(rep[1]);
+    set_cloexec(fileno(g->log));
+    fflush(NULL);
+    g->pid = fork();
+    if (g->pid < 0) {
+        g->pid = 0;
+        snprintf(msg, n, "cannot start gnuplot: %s", strerror(errno));
+        goto fail;
+    }
+    if (g->pid == 0)
+        child_exec(prog, t->term == GP_TERM_SCREEN, in[0], fileno(g->log), rep[1]);
+    close(in[0]);
+    close(rep[1]);
+    in[0] = rep[1] = -1;
+
+    int e = 0;
+    ssize_t got;
+    while ((got = read(rep[0], &e, sizeof e)) < 0 && errno == EINTR)
+        continue;
+    close(rep[0]);
+    rep[0] = -1;
+    if (got > 0) {
+        reap(g->pid);
+        g->pid = 0;
+        snprintf(msg, n, "cannot run gnuplot '%s': %s (install gnuplot, or set GNUPLOT to "
+                         "its path)", prog, strerror(e));
+        goto fail;
+    }
+    g->f = fdopen(in[1], "w");
+    if (g->f == NULL) {
+        snprintf(msg, n, "cannot start gnuplot: %s", strerror(errno));
+        goto fail;
+    }
+    return g;
+
+fail:
+    for (int i = 0; i < 2; i++) {
+        if (in[i] >= 0)
+            close(in[i]);
+        if (rep[i] >= 0)
+            close(rep[i]);
+    }
+    gp_abort(g);
+    return NULL;
+}
+
+/* ===================== Closing ===================== */
+
+/* gnuplot's messages without blank lines, at most GP_LOG_MAX bytes (the
+ * last ones: an error comes at the end).  Returns an allocated string. */
+static char *
+read_log(FILE *log)
+{
+    char *buf = xmalloc(GP_LOG_MAX + 1), line[512];
+    size_t len = 0;
+    buf[0] = '\0';
+    if (log == NULL)
+        return buf;
+    fflush(log);
+    rewind(log);
+    while (fgets(line, sizeof line, log) != NULL) {
+        size_t l = strlen(line);
+        while (l > 0 && (line[l - 1] == '\n' || line[l - 1] == '\r' || line[l - 1] == ' '))
+            line[--l] = '\0';
+        if (strspn(line, " \t") == l)
+            continue;
+        if (len + l + 2 > GP_LOG_MAX) {
+            /* Keep the tail: drop the oldest lines. */
+            char *nl = strchr(buf, '\n');
+            size_t cut = nl != NULL ? (size_t)(nl - buf) + 1 : len;
+            memmove(buf, buf + cut, len - cut + 1);
+            len -= cut;
+            if (l + 2 > GP_LOG_MAX)
+                continue;
+        }
+        if (len > 0)
+            buf[len++] = '\n';
+        memcpy(buf + len, line, l + 1);
+        len += l;
+    }
+    return buf;
+}
+
+/* "what" followed by gnuplot's messages: on the same line when there is
+ * one, else indented below. */
+static void
+with_log(char *msg, size_t n, const char *what, const char *log)
+{
+    if (log[0] == '\0') {
+        snprintf(msg, n, "%s", what);
+        return;
+    }
+    if (strchr(log, '\n') == NULL) {
+        snprintf(msg, n, "%s: %s", what, log);
+        return;
+    }
+    size_t len = (size_t)snprintf(msg, n, "%s; gnuplot said:", what);
+    for (const char *p = log; *p && len + 1 < n;) {
+        const char *e = strchr(p, '\n');
+        size_t l = e != NULL ? (size_t)(e - p) : strlen(p);
+        len += (size_t)snprintf(msg + len, n - len, "\n    %.*s", (int)l, p);
+        p += l + (e != NULL);
+    }
+}
+
+static int
+close_pipe(struct gp *g, char *msg, size_t n)
+{
+    /* Flush and close our end: gnuplot reads end of input and exits. */
+    int werr = g->werr;
+    if (ferror(g->f) && werr == 0)
+        werr = EIO;
+    errno = 0;
+    if (fclose(g->f) != 0 && werr == 0)
+        werr = errno != 0 ? errno : EIO;
+    g->f = NULL;
+    int status = reap(g->pid);
+    g->pid = 0;
+    char *log = read_log(g->log);
+    char what[200];
+    int bad = 1;
+    if (WIFSIGNALED(status))
+        snprintf(what, sizeof what, "gnuplot was killed by signal %d%s", WTERMSIG(status),
+                 sd_interrupted ? " (interrupted)" : "");
+    else if (WEXITSTATUS(status) != 0)
+        snprintf(what, sizeof what, "gnuplot failed (exit status %d)", WEXITSTATUS(status));
+    else if (werr == EPIPE)
+        snprintf(what, sizeof what, "gnuplot exited before reading the whole plot");
+    else if (werr != 0)
+        snprintf(what, sizeof what, "writing to gnuplot: %s", strerror(werr));
+    else
+        bad = 0;
+    if (!bad && g->tmp != NULL) {
+        struct stat st;
+        if (stat(g->tmp, &st) != 0 || st.st_size == 0) {
+            snprintf(what, sizeof what, "gnuplot wrote nothing to %s", g->t.path);
+            bad = 1;
+        } else if (rename(g->tmp, g->t.path) != 0) {
+            snprintf(what, sizeof what, "cannot write %s: %s", g->t.path, strerror(errno));
+            bad = 1;
+        } else {
+            free(g->tmp);
+            g->tmp = NULL;
+        }
+    }
+    if (bad)
+        with_log(msg, n, what, log);
+    else
+        snprintf(msg, n, "%s", log);
+    free(log);
+    return bad ? -1 : 0;
+}
+
+int
+gp_close(struct gp *g, char *msg, size_t n)
+{
+    int rc = 0;
+    msg[0] = '\0';
+    /* Closing the output makes the cairo terminals finish the file. */
+    if (g->t.path != NULL)
+        gp_printf(g, "unset output\n");
+    switch (g->kind) {
+    case GP_PIPE:
+        rc = close_pipe(g, msg, n);
+        break;
+    case GP_SCRIPT:
+        g->f = NULL;
+        rc = afile_commit(&g->af, msg, n);
+        break;
+    default:
+        if (fflush(g->f) != 0 || ferror(g->f)) {
+            snprintf(msg, n, "writing the script: %s", strerror(errno));
+            rc = -1;
+        }
+        g->f = NULL;
+        break;
+    }
+    gp_abort(g);
+    return rc;
+}
+
+void
+gp_abort(struct gp *g)
+{
+    if (g == NULL)
+        return;
+    if (g->kind == GP_PIPE) {
+        if (g->f != NULL)
+            fclose(g->f);
+        if (g->pid > 0) {
+            kill(g->pid, SIGTERM);
+            reap(g->pid);
+        }
+        if (g->log != NULL)
+            fclose(g->log);
+        if (g->tmp != NULL)
+            remove(g->tmp);
+    } else if (g->kind == GP_SCRIPT && g->f != NULL) {
+        afile_abort(&g->af);
+    }
+    free(g->tmp);
+    free(g);
+}
