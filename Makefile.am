@@ -22,7 +22,8 @@ CORE_MESH_SOURCES = src/core/pcurve.h src/core/pcurve.c src/core/mesh.h src/core
 # Dynamics (model, integrator, trajectory, analyses).
 CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/integrate.c src/core/trajectory.h src/core/trajectory.c \
-	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c
+	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
+	src/core/spectrum.h src/core/spectrum.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES =
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
@@ -37,7 +38,8 @@ UI_SOURCES = src/ui/main.c src/ui/util.h src/ui/util.c \
 	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c \
 	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c \
 	src/ui/table.h src/ui/table.c src/ui/phaserows.h src/ui/phaserows.c \
-	src/ui/gnuplot.h src/ui/gnuplot.c
+	src/ui/gnuplot.h src/ui/gnuplot.c src/ui/tplot.h src/ui/tplot.c \
+	src/ui/textplot.h src/ui/textplot.c
 # Commands: one file per command.
 UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 	src/ui/cmd-help.c src/ui/cmd-history.c src/ui/cmd-pause.c src/ui/cmd-quit.c \
@@ -49,7 +51,10 @@ UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
 	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \
 	src/ui/cmd-ic.c
-src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCES)
+# Text plots of the dynamics and of the tables.
+UI_PLOT_SOURCES = src/ui/cmd-phase.c src/ui/cmd-poincare.c src/ui/cmd-spectrum.c \
+	src/ui/tableplot.h src/ui/tableplot.c
+src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCES) $(UI_PLOT_SOURCES)
 src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)
 
 man_MANS = man/spurdyn.1
@@ -80,6 +85,13 @@ tests_unit_test_meshforce_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_meshforce_LDADD = $(UNIT_LDADD)
 tests_unit_test_pipeline_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_pipeline_LDADD = $(UNIT_LDADD)
+# The text-plot rasteriser is pure: it links alone, like a core module.
+UNIT_TESTS += tests/unit/test-tplot tests/unit/test-spectrum
+tests_unit_test_tplot_SOURCES = tests/unit/test-tplot.c src/ui/tplot.c src/ui/tplot.h
+tests_unit_test_tplot_CPPFLAGS = $(UNIT_CPPFLAGS) -I$(top_srcdir)/src/ui
+tests_unit_test_tplot_LDADD = -lm
+tests_unit_test_spectrum_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_spectrum_LDADD = $(UNIT_LDADD)
 # Dynamics: model, integrator, trajectory, exponent and period.
 UNIT_TESTS += tests/unit/test-model tests/unit/test-integrate tests/unit/test-trajectory \
 	tests/unit/test-lyapunov
@@ -97,9 +109,10 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/stiffness.sd tests/cli/loadshare.sd tests/cli/friction.sd \
 	tests/cli/impact.sd tests/cli/meshforce.sd tests/cli/cache.sd \
 	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
+	tests/cli/textplots.sd \
 	tests/cli/plot.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
-	tests/gnuplot.sh tests/tui/prompt.sh
+	tests/gnuplot.sh tests/textplot.sh tests/tui/prompt.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
@@ -109,8 +122,8 @@ SH_LOG_DRIVER = $(LOG_DRIVER)
 SH_LOG_COMPILER = $(SHELL)
 AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	SD_SRCDIR=$(abs_top_srcdir); SD_DATA=$(abs_top_srcdir)/data; \
-	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; \
-	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT;
+	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; COLUMNS=80; \
+	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS;
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
 	$(SH_TESTS) .ci/run

@@ -231,6 +231,8 @@ const param_desc params_table[] = {
     /* display */
     P_ENUM("charset", "display", charset, w_charset, SD_CHARSET_AUTO, DI,
            "text plot cells: auto (braille when UTF-8), braille, ascii"),
+    P_INT("plot_height", "display", plot_height, "rows", 0, 200, 0, DI,
+          "text plot rows inside the frame (0: from the width)"),
 };
 const size_t params_count = sizeof params_table / sizeof params_table[0];
 

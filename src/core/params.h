@@ -91,6 +91,7 @@ typedef struct sd_params {
     int table_size;           /* mesh-phase table nodes per period */
     /* display */
     int charset;              /* SD_CHARSET_* */
+    int plot_height;          /* text plot rows inside the frame (0: from the width) */
 } sd_params;
 
 /* Pipeline stages (bit masks): which results a parameter feeds. */

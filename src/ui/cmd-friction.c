@@ -9,17 +9,21 @@
 #include "phaserows.h"
 #include "session.h"
 #include "table.h"
+#include "tableplot.h"
 #include "util.h"
 
 static enum cmd_retval
 cmd_friction_exec(struct session *s, int argc, char **argv)
 {
-    int nrows = 20, side = MESH_DRIVE;
+    int nrows = 20, side = MESH_DRIVE, plot = 0;
     for (int i = 1; i < argc;) {
         int j = phaserows_option(s, argc, argv, i, &nrows, &side);
         if (j < 0)
             return CMD_ERROR;
-        if (j == i)
+        if (j == i && strcmp(argv[i], "--plot") == 0) {
+            plot = 1;
+            j = i + 1;
+        } else if (j == i)
             return cmd_bad_option(s, "friction", argv[i]);
         i = j;
     }
@@ -78,16 +82,21 @@ cmd_friction_exec(struct session *s, int argc, char **argv)
                s->pipe.fric.F, lambda, tan(g->alpha0));
     table_note(t, "h = L1 f1 + L2 f2 with f = 1 %s mu sigma Lambda; sigma = -1 in approach, "
                   "+1 in recess", side == MESH_DRIVE ? "+" : "-");
-    table_print(s->out, t);
+    int rc = 0;
+    if (plot) {
+        static const char *const mu[] = {"mu1", "mu2"};
+        rc = tableplot(s, t, side == MESH_DRIVE ? "phi" : "phi_k", mu, 2, NULL);
+    } else
+        table_print(s->out, t);
     sess_keep_table(s, t);
-    return CMD_OK;
+    return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const friction_words[] = {"--rows", "--side", NULL};
+static const char *const friction_words[] = {"--rows", "--side", "--plot", NULL};
 
 const struct cmd_entry cmd_friction_entry = {
     .name = "friction",
-    .usage = "[--side drive|back] [--rows N]",
+    .usage = "[--side drive|back] [--rows N] [--plot]",
     .help = "friction coefficient, sliding, Hertz pressure and h over one mesh cycle",
     .longhelp =
         "Tabulates the friction of both pairs over one mesh period at the\n"
@@ -97,7 +106,7 @@ const struct cmd_entry cmd_friction_entry = {
         "pressure, the per-pair factors 1 +- mu sigma Lambda and their\n"
         "load-weighted sum h that enters the equation of motion.\n"
         "`set friction off` sets mu to 0. The switch instants and the pitch\n"
-        "point (mu = 0) are rows of their own.",
+        "point (mu = 0) are rows of their own; --plot draws mu1 and mu2.",
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,
     .words = friction_words,

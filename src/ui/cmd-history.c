@@ -1,14 +1,109 @@
-/* cmd-history.c - history: the lines executed in this session. */
+/* cmd-history.c - history: the command lines of this session, or the time
+ * history of a state variable as a text plot. */
 #include <config.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include "cmd.h"
+#include "core/integrate.h"
+#include "core/trajectory.h"
 #include "session.h"
+#include "textplot.h"
+#include "util.h"
+
+static const char *const vars[] = {"x", "v", "force", "k", "mode", NULL};
+
+static double
+value(const integ_sample *sm, int var)
+{
+    switch (var) {
+    case 0: return sm->x;
+    case 1: return sm->v;
+    case 2: return sm->P;
+    case 3: return sm->k;
+    default: return sm->mode;
+    }
+}
+
+static enum cmd_retval
+plot_history(struct session *s, int var, int argc, char **argv)
+{
+    long periods = 5;
+    if (cmd_periods_option(s, "history", argc, argv, 2, &periods) != 0)
+        return CMD_ERROR;
+    const traj *t = &s->tr;
+    size_t nh = traj_hist_count(t);
+    if (!t->started || nh < 2) {
+        sess_error(s, "history: no trajectory yet: use `run` first");
+        return CMD_ERROR;
+    }
+    if (sess_model(s) != 0)
+        return CMD_ERROR;
+    double tau_end = traj_hist_at(t, nh - 1)->tau;
+    double tau_from = tau_end - (double)periods * s->mdl.T;
+    double *x = xmalloc(2 * nh * sizeof *x), *y = xmalloc(2 * nh * sizeof *y);
+    size_t n = 0;
+    for (size_t i = 0; i < nh; i++) {
+        const integ_sample *sm = traj_hist_at(t, i);
+        if (sm->tau < tau_from - 1e-9)
+            continue;
+        /* The mode is piecewise constant: draw it as steps. */
+        if (var == 4 && n > 0 && y[n - 1] != sm->mode) {
+            x[n] = sm->tau;
+            y[n] = y[n - 1];
+            n++;
+        }
+        x[n] = sm->tau;
+        y[n] = value(sm, var);
+        n++;
+    }
+    tplot_series sr = {x, y, n, TPLOT_LINE, 0, '*'};
+    char pars[200], title[300];
+    static const char *const what[] = {
+        "displacement x", "velocity x'", "dynamic mesh force P", "mesh stiffness k (normalised)",
+        "contact mode (0 gap, 1 drive mesh, 2 back mesh, 3 drive impact, 4 back impact)"
+    };
+    textplot_title_params(s, pars, sizeof pars);
+    snprintf(title, sizeof title, "%s over the last %ld periods, %s", what[var], periods, pars);
+    tplot_opts o;
+    tplot_opts_init(&o);
+    textplot_setup(s, &o);
+    o.height = s->params.plot_height;
+    o.title = title;
+    o.xlabel = "tau = omega_n t";
+    o.ylabel = vars[var];
+    /* Forcing-period boundaries as rules. */
+    double *vl = xmalloc((size_t)(periods + 2) * sizeof *vl);
+    size_t nv = 0;
+    double T = s->mdl.T;
+    for (double b = ceil(tau_from / T - 1e-9) * T; b <= tau_end + 1e-9 && nv < (size_t)periods + 2;
+         b += T)
+        vl[nv++] = b;
+    o.vlines = vl;
+    o.nv = nv;
+    int rc = textplot_print(s, &o, &sr, 1);
+    free(vl);
+    free(x);
+    free(y);
+    return rc == 0 ? CMD_OK : CMD_ERROR;
+}
 
 static enum cmd_retval
 cmd_history_exec(struct session *s, int argc, char **argv)
 {
+    if (argc > 1)
+        for (int k = 0; vars[k] != NULL; k++)
+            if (strcmp(argv[1], vars[k]) == 0)
+                return plot_history(s, k, argc, argv);
+    if (argc > 2) {
+        sess_error(s, "history: usage: history [N] (command lines) or history x|v|force|k|mode "
+                      "[--periods N]");
+        return CMD_ERROR;
+    }
     long n = (long)s->hist_n;
-    if (argc > 1 && cmd_arg_int(s, argv[1], "count", 0, SESS_HISTORY_MAX, &n) != 0)
+    if (argc > 1 && cmd_arg_int(s, argv[1], "history: count (or x|v|force|k|mode)", 0,
+                                SESS_HISTORY_MAX, &n) != 0)
         return CMD_ERROR;
     if (n > (long)s->hist_n)
         n = (long)s->hist_n;
@@ -19,11 +114,19 @@ cmd_history_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_history_entry = {
     .name = "history",
-    .usage = "[N]",
-    .help = "list the last N command lines of this session",
-    .longhelp = "Lists the command lines entered so far (at most 1000 are kept).\n"
-                "At the prompt, the history is also saved in\n"
-                "$XDG_STATE_HOME/spurdyn/history ($SPURDYN_HISTORY overrides).",
-    .min_args = 0, .max_args = 1,
+    .usage = "[N] | x|v|force|k|mode [--periods N]",
+    .help = "the last N command lines, or the time history of a variable (text plot)",
+    .longhelp =
+        "With no argument or a count, lists the command lines entered so far\n"
+        "(at most 1000 are kept; at the prompt they are also saved in\n"
+        "$XDG_STATE_HOME/spurdyn/history, $SPURDYN_HISTORY overrides).\n"
+        "With a variable, draws its time history over the last N forcing\n"
+        "periods (default 5) of the kept trajectory: x, v (x'), force (the\n"
+        "dynamic mesh force P), k (the normalised stiffness of the side in\n"
+        "contact) or mode (the contact state); forcing-period boundaries are\n"
+        "dotted rules.",
+    .min_args = 0, .max_args = 3,
+    .complete = CMPL_WORDS,
+    .words = vars,
     .exec = cmd_history_exec
 };

@@ -9,6 +9,7 @@
 #include "core/meshforce.h"
 #include "session.h"
 #include "table.h"
+#include "tableplot.h"
 #include "util.h"
 
 #define IMPACT_MAX_V 10000
@@ -85,7 +86,7 @@ static enum cmd_retval
 cmd_impact_exec(struct session *s, int argc, char **argv)
 {
     double *vel = xmalloc(IMPACT_MAX_V * sizeof *vel);
-    int nv = 0, method = M_ENERGY, check = 0;
+    int nv = 0, method = M_ENERGY, check = 0, plot = 0;
     double kuser = NAN;
     enum cmd_retval rc = CMD_ERROR;
     struct table *t = NULL;
@@ -112,6 +113,8 @@ cmd_impact_exec(struct session *s, int argc, char **argv)
             kuser = pv.x;
         } else if (strcmp(argv[i], "--check") == 0) {
             check = 1;
+        } else if (strcmp(argv[i], "--plot") == 0) {
+            plot = 1;
         } else if (argv[i][0] == '-' && argv[i][1] == '-') {
             cmd_bad_option(s, "impact", argv[i]);
             goto out;
@@ -208,21 +211,28 @@ cmd_impact_exec(struct session *s, int argc, char **argv)
     if (check)
         table_note(t, "F_ode, T_ode, e_real: direct integration of m_e d'' = -(k d^n + "
                       "lambda d^n d')");
-    table_print(s->out, t);
+    if (plot) {
+        static const char *const both[] = {"F_energy", "F_impulse"};
+        static const char *const en[] = {"F_energy"}, *const im[] = {"F_impulse"};
+        rc = tableplot(s, t, "v", method == M_BOTH ? both : method == M_ENERGY ? en : im,
+                       method == M_BOTH ? 2 : 1, NULL) == 0 ? CMD_OK : CMD_ERROR;
+    } else {
+        table_print(s->out, t);
+        rc = CMD_OK;
+    }
     sess_keep_table(s, t);
     t = NULL;
-    rc = CMD_OK;
 out:
     table_free(t);
     free(vel);
     return rc;
 }
 
-static const char *const impact_words[] = {"--method", "--k", "--check", NULL};
+static const char *const impact_words[] = {"--method", "--k", "--check", "--plot", NULL};
 
 const struct cmd_entry cmd_impact_entry = {
     .name = "impact",
-    .usage = "[V...|FROM:TO:STEP] [--method energy|impulse|both] [--k N/m] [--check]",
+    .usage = "[V...|FROM:TO:STEP] [--method energy|impulse|both] [--k N/m] [--check] [--plot]",
     .help = "peak force, deformation and duration of a tooth impact per velocity",
     .longhelp =
         "For each relative approach velocity V (m/s; default 1 2 3 4; a list\n"
@@ -233,7 +243,8 @@ const struct cmd_entry cmd_impact_entry = {
         "method (undamped Hertz, n = 3/2). m_e comes from the inertias; k is\n"
         "the single-pair stiffness at meshing-in unless `impact_k` or --k\n"
         "gives a value. --check adds a direct integration of the contact\n"
-        "ODE (peak, duration, realised restitution).",
+        "ODE (peak, duration, realised restitution). --plot draws the peak\n"
+        "forces against the velocity.",
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,
     .words = impact_words,

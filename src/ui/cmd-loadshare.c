@@ -9,18 +9,24 @@
 #include "phaserows.h"
 #include "session.h"
 #include "table.h"
+#include "tableplot.h"
 #include "util.h"
 
 static enum cmd_retval
 cmd_loadshare_exec(struct session *s, int argc, char **argv)
 {
-    int nrows = 20, side = MESH_DRIVE, law = s->params.lsr, all = 0;
+    int nrows = 20, side = MESH_DRIVE, law = s->params.lsr, all = 0, plot = 0;
     for (int i = 1; i < argc;) {
         int j = phaserows_option(s, argc, argv, i, &nrows, &side);
         if (j < 0)
             return CMD_ERROR;
         if (j > i) {
             i = j;
+            continue;
+        }
+        if (strcmp(argv[i], "--plot") == 0) {
+            plot = 1;
+            i++;
             continue;
         }
         if (strcmp(argv[i], "--law") == 0 && i + 1 < argc) {
@@ -107,17 +113,24 @@ cmd_loadshare_exec(struct session *s, int argc, char **argv)
     if (side == MESH_DRIVE)
         table_note(t, "switches: t_Mi (pair i 0 -> L(0+)), t_A (pair i -> 1, pair i-1 -> 0), "
                       "t_C (pair i 1 -> L), t_Mo (pair i-1 L -> 0)");
-    table_print(s->out, t);
+    int rc = 0;
+    if (plot) {
+        static const char *const three[] = {"L1_linear", "L1_stiffness", "L1_coupled"};
+        static const char *const two[] = {"L1", "L2"};
+        rc = tableplot(s, t, side == MESH_DRIVE ? "phi" : "phi_k", all ? three : two,
+                       all ? 3 : 2, NULL);
+    } else
+        table_print(s->out, t);
     sess_keep_table(s, t);
-    return CMD_OK;
+    return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const loadshare_words[] = {"--law", "--rows", "--side", NULL};
+static const char *const loadshare_words[] = {"--law", "--rows", "--side", "--plot", NULL};
 
 const struct cmd_entry cmd_loadshare_entry = {
     .name = "loadshare",
     .alias = "lsr",
-    .usage = "[--law linear|stiffness|coupled|all] [--side drive|back] [--rows N]",
+    .usage = "[--law linear|stiffness|coupled|all] [--side drive|back] [--rows N] [--plot]",
     .help = "load sharing ratio of the two pairs over one mesh cycle",
     .longhelp =
         "Tabulates the load shares L1 (incoming pair) and L2 (older pair) over\n"
@@ -126,7 +139,7 @@ const struct cmd_entry cmd_loadshare_entry = {
         "linear is the reconstructed Pedrero-type law (1/3 -> 2/3 in the\n"
         "double zone, 1 in the single zone); stiffness shares by single-pair\n"
         "stiffness; coupled by the shared-foundation compliance matrix.\n"
-        "The switch instants are rows of their own.",
+        "The switch instants are rows of their own; --plot draws the shares.",
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,
     .words = loadshare_words,

@@ -8,6 +8,7 @@
 #include "core/meshforce.h"
 #include "session.h"
 #include "table.h"
+#include "tableplot.h"
 #include "util.h"
 
 #define MF_MAX_SPEEDS 64
@@ -32,6 +33,7 @@ cmd_meshforce_exec(struct session *s, int argc, char **argv)
     double speeds[MF_MAX_SPEEDS];
     int ns = 0;
     double power = s->params.power;
+    int plot = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--speeds") == 0 && i + 1 < argc) {
             char *copy = xstrdup(argv[++i]), *save = NULL;
@@ -60,6 +62,8 @@ cmd_meshforce_exec(struct session *s, int argc, char **argv)
         } else if (strcmp(argv[i], "--power") == 0 && i + 1 < argc) {
             if (param_arg(s, "power", argv[++i], &power) != 0)
                 return CMD_ERROR;
+        } else if (strcmp(argv[i], "--plot") == 0) {
+            plot = 1;
         } else {
             return cmd_bad_option(s, "meshforce", argv[i]);
         }
@@ -124,19 +128,39 @@ cmd_meshforce_exec(struct session *s, int argc, char **argv)
         table_note(ev, "%g rpm: T = %.4f us, F = W/(Omega_p rb_p) = %.6g N, F/3 = %.6g N",
                    speeds[i], cy.T * 1e6, cy.F, cy.F / 3);
     }
-    table_print(s->out, ph);
-    fputc('\n', s->out);
-    table_print(s->out, ev);
+    int rc = 0;
+    if (plot) {
+        /* One row per speed, one column per event: the peaks against speed. */
+        struct table *pk = table_new("meshforce-peaks", "switching-impact peaks against speed");
+        static const char *const cols[] = {"F_in", "F_ds", "F_sd", "F_out"};
+        table_col(pk, "speed", "rpm", "%.6g");
+        for (int k = 0; k < 4; k++)
+            table_col(pk, cols[k], "N", "%.5g");
+        for (int i = 0; i < ns; i++) {
+            double row[5] = {speeds[i]};
+            for (int k = 0; k < 4; k++)
+                row[1 + k] = ev->v[((size_t)i * MF_NEVENTS + (size_t)k) * (size_t)ev->ncols + 8];
+            table_row(pk, row, NULL);
+        }
+        rc = tableplot(s, pk, "speed", cols, 4, NULL);
+        fprintf(s->out, "F_in meshing-in, F_ds double-to-single, F_sd single-to-double, "
+                        "F_out meshing-out\n");
+        sess_keep_table(s, pk);
+    } else {
+        table_print(s->out, ph);
+        fputc('\n', s->out);
+        table_print(s->out, ev);
+    }
     sess_keep_table(s, ph);
     sess_keep_table(s, ev);
-    return CMD_OK;
+    return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const meshforce_words[] = {"--speeds", "--power", NULL};
+static const char *const meshforce_words[] = {"--speeds", "--power", "--plot", NULL};
 
 const struct cmd_entry cmd_meshforce_entry = {
     .name = "meshforce",
-    .usage = "[--speeds LIST] [--power W]",
+    .usage = "[--speeds LIST] [--power W] [--plot]",
     .help = "the meshing cycle: phase durations and shares, switching-impact peaks",
     .longhelp =
         "For each pinion speed of LIST (comma-separated, rpm or with a unit;\n"
@@ -147,7 +171,8 @@ const struct cmd_entry cmd_meshforce_entry = {
         "then the four switching impacts from the force mutation: load shares\n"
         "before and after, stiffness (`impact_k`), force jump dF, preload\n"
         "(`preload`), equivalent velocity, peak and increment, durations.\n"
-        "`export meshforce` and `export meshforce-events` write the tables.",
+        "`export meshforce` and `export meshforce-events` write the tables;\n"
+        "--plot draws the four peaks against speed.",
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,
     .words = meshforce_words,

@@ -8,6 +8,7 @@
 #include "phaserows.h"
 #include "session.h"
 #include "table.h"
+#include "tableplot.h"
 #include "util.h"
 
 enum { K_MODEL, K_COUPLED, K_UNCOUPLED, K_BOTH };
@@ -15,7 +16,7 @@ enum { K_MODEL, K_COUPLED, K_UNCOUPLED, K_BOTH };
 static enum cmd_retval
 cmd_stiffness_exec(struct session *s, int argc, char **argv)
 {
-    int nrows = 20, side = MESH_DRIVE, mode = K_MODEL, comps = 0;
+    int nrows = 20, side = MESH_DRIVE, mode = K_MODEL, comps = 0, plot = 0;
     for (int i = 1; i < argc;) {
         int j = phaserows_option(s, argc, argv, i, &nrows, &side);
         if (j < 0)
@@ -26,6 +27,8 @@ cmd_stiffness_exec(struct session *s, int argc, char **argv)
         }
         if (strcmp(argv[i], "--components") == 0)
             comps = 1;
+        else if (strcmp(argv[i], "--plot") == 0)
+            plot = 1;
         else if (strcmp(argv[i], "--coupled") == 0)
             mode = K_COUPLED;
         else if (strcmp(argv[i], "--uncoupled") == 0)
@@ -135,18 +138,27 @@ cmd_stiffness_exec(struct session *s, int argc, char **argv)
                    s->pipe.mesh.k_av, s->pipe.mesh.m_e, s->pipe.mesh.omega_n);
     if (kappa == 0.0 && mode != K_UNCOUPLED)
         table_note(t, "coupling = 0: the coupled model equals the uncoupled one");
-    table_print(s->out, t);
+    int rc = 0;
+    if (plot) {
+        static const char *const both[] = {"k_uncoupled", "k_coupled"};
+        static const char *const one[] = {"k"}, *const unc[] = {"k_uncoupled"};
+        rc = tableplot(s, t, side == MESH_DRIVE ? "phi" : "phi_k",
+                       mode == K_BOTH ? both : mode == K_UNCOUPLED ? unc : one,
+                       mode == K_BOTH ? 2 : 1, NULL);
+        fputs(t->notes, s->out);
+    } else
+        table_print(s->out, t);
     sess_keep_table(s, t);
-    return CMD_OK;
+    return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
 static const char *const stiffness_words[] = {
-    "--components", "--coupled", "--uncoupled", "--both", "--rows", "--side", NULL
+    "--components", "--coupled", "--uncoupled", "--both", "--rows", "--side", "--plot", NULL
 };
 
 const struct cmd_entry cmd_stiffness_entry = {
     .name = "stiffness",
-    .usage = "[--components] [--coupled|--uncoupled|--both] [--side drive|back] [--rows N]",
+    .usage = "[--components] [--coupled|--uncoupled|--both] [--side drive|back] [--rows N] [--plot]",
     .help = "mesh stiffness over one mesh cycle (potential-energy method)",
     .longhelp =
         "Tabulates the time-varying mesh stiffness over one mesh period:\n"
@@ -158,6 +170,7 @@ const struct cmd_entry cmd_stiffness_entry = {
         "--components adds the Hertz, bending, shear, axial and foundation\n"
         "stiffnesses of pair 1 per gear. --side back tabulates the back flank\n"
         "over its own phase. --rows sets the grid (default 20 per period).\n"
+        "--plot draws the stiffness as a text plot instead of the table.\n"
         "`export stiffness FILE.csv` writes the table.",
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,

@@ -11,6 +11,9 @@
 #include "util.h"
 
 extern const struct cmd_entry cmd_echo_entry;
+extern const struct cmd_entry cmd_spectrum_entry;
+extern const struct cmd_entry cmd_poincare_entry;
+extern const struct cmd_entry cmd_phase_entry;
 extern const struct cmd_entry cmd_transient_entry;
 extern const struct cmd_entry cmd_state_entry;
 extern const struct cmd_entry cmd_run_entry;
@@ -52,13 +55,16 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_meshforce_entry,
     &cmd_pause_entry,
     &cmd_period_entry,
+    &cmd_phase_entry,
     &cmd_plot_entry,
+    &cmd_poincare_entry,
     &cmd_quit_entry,
     &cmd_reset_entry,
     &cmd_run_entry,
     &cmd_set_entry,
     &cmd_show_entry,
     &cmd_source_entry,
+    &cmd_spectrum_entry,
     &cmd_state_entry,
     &cmd_stiffness_entry,
     &cmd_transient_entry,
@@ -299,3 +305,20 @@ cmd_arg_int(struct session *s, const char *text, const char *what, long lo, long
     *v = x;
     return 0;
 }
+
+int
+cmd_periods_option(struct session *s, const char *name, int argc, char **argv, int first,
+                   long *periods)
+{
+    for (int i = first; i < argc; i++) {
+        if (strcmp(argv[i], "--periods") == 0 && i + 1 < argc) {
+            if (cmd_arg_int(s, argv[++i], "--periods", 1, 1000000, periods) != 0)
+                return -1;
+        } else {
+            cmd_bad_option(s, name, argv[i]);
+            return -1;
+        }
+    }
+    return 0;
+}
+

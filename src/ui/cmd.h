@@ -70,6 +70,11 @@ enum cmd_retval cmd_usage(struct session *s, const struct cmd_entry *e);
 /* Report an unknown option of command name, with its usage line. */
 enum cmd_retval cmd_bad_option(struct session *s, const char *name, const char *opt);
 
+/* Parse the options argv[first..] as [--periods N] (anything else is an
+ * unknown option of command name); 0, or -1 after reporting. */
+int cmd_periods_option(struct session *s, const char *name, int argc, char **argv, int first,
+                       long *periods);
+
 /* Parse a number argument; reports its own error naming what. */
 int cmd_arg_double(struct session *s, const char *text, const char *what, double *v);
 int cmd_arg_int(struct session *s, const char *text, const char *what, long lo, long hi,

@@ -11,6 +11,7 @@
 
 #include <errno.h>
 #include <getopt.h>
+#include <locale.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -116,6 +117,10 @@ main(int argc, char **argv)
     int ncmds = 0, c;
 
     gsl_set_error_handler_off();
+    /* The locale decides braille text plots and readline's character set;
+     * numbers are always read and written with a '.' (LC_NUMERIC "C"). */
+    setlocale(LC_ALL, "");
+    setlocale(LC_NUMERIC, "C");
     /* Pass 1: options only; nothing runs before the init file. */
     while ((c = getopt_long(argc, argv, "bc:iexj:hV", longopts, NULL)) != -1) {
         switch (c) {

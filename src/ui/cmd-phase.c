@@ -1,0 +1,92 @@
+/* cmd-phase.c - phase: the phase portrait of the kept periods as a text plot. */
+#include <config.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cmd.h"
+#include "core/trajectory.h"
+#include "dyn.h"
+#include "session.h"
+#include "textplot.h"
+#include "util.h"
+
+static enum cmd_retval
+cmd_phase_exec(struct session *s, int argc, char **argv)
+{
+    long periods = 0;
+    if (cmd_periods_option(s, "phase", argc, argv, 1, &periods) != 0)
+        return CMD_ERROR;
+    const traj *t = &s->tr;
+    size_t nh = traj_hist_count(t);
+    if (!t->started || nh < 2) {
+        sess_error(s, "phase: no trajectory yet: use `run` first");
+        return CMD_ERROR;
+    }
+    if (sess_model(s) != 0)
+        return CMD_ERROR;
+    double tau_end = traj_hist_at(t, nh - 1)->tau;
+    double tau_from = periods > 0 ? tau_end - (double)periods * s->mdl.T : -INFINITY;
+    double *x = xmalloc(nh * sizeof *x), *v = xmalloc(nh * sizeof *v);
+    size_t n = 0;
+    for (size_t i = 0; i < nh; i++) {
+        const integ_sample *sm = traj_hist_at(t, i);
+        if (sm->tau < tau_from - 1e-9)
+            continue;
+        x[n] = sm->x;
+        v[n] = sm->v;
+        n++;
+    }
+    /* The Poincare points inside the same window, marked over the orbit. */
+    const traj_point *pt = traj_points(t);
+    size_t np = traj_npoints(t), keep = (size_t)(periods > 0 ? periods : s->params.keep);
+    size_t p0 = np > keep ? np - keep : 0;
+    double *px = xmalloc((np - p0 + 1) * sizeof *px), *pv = xmalloc((np - p0 + 1) * sizeof *pv);
+    for (size_t i = p0; i < np; i++) {
+        px[i - p0] = pt[i].x;
+        pv[i - p0] = pt[i].v;
+    }
+    tplot_series sr[2] = {
+        {x, v, n, TPLOT_LINE, 0, '.'},
+        {px, pv, np - p0, TPLOT_SCATTER, 'o', 'o'}
+    };
+    dyn_motion dm;
+    char motion[40] = "", pars[200], title[300];
+    if (np >= 2 && dyn_motion_of(s, &dm) == 0)
+        dyn_motion_name(&dm, motion, sizeof motion);
+    textplot_title_params(s, pars, sizeof pars);
+    snprintf(title, sizeof title, "phase portrait (%s), %s; o = Poincare points", motion, pars);
+    tplot_opts o;
+    tplot_opts_init(&o);
+    textplot_setup(s, &o);
+    o.height = s->params.plot_height;
+    o.title = title;
+    o.xlabel = "x (displacement / D_c)";
+    o.ylabel = "v = x'";
+    double vl[2] = {-s->params.D, s->params.D};
+    o.vlines = vl;
+    o.nv = s->params.D > 0 ? 2 : 1;
+    int rc = textplot_print(s, &o, sr, 2);
+    free(x);
+    free(v);
+    free(px);
+    free(pv);
+    return rc == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static const char *const phase_words[] = {"--periods", NULL};
+
+const struct cmd_entry cmd_phase_entry = {
+    .name = "phase",
+    .usage = "[--periods N]",
+    .help = "phase portrait (x, x') of the kept periods as a text plot",
+    .longhelp =
+        "Draws x' against x over the kept history (the last `keep` periods, or\n"
+        "the last N), with the Poincare points marked 'o' and the backlash\n"
+        "boundaries x = +-D as dotted rules. Braille cells in a UTF-8 locale,\n"
+        "ASCII otherwise (`set charset`); the width follows the terminal\n"
+        "(COLUMNS), the height `plot_height`.",
+    .min_args = 0, .max_args = 2,
+    .complete = CMPL_WORDS,
+    .words = phase_words,
+    .exec = cmd_phase_exec
+};
