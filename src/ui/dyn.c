@@ -113,9 +113,8 @@ dyn_table(struct session *s, const char *name)
     char title[200];
     const sd_params *p = &s->params;
     if (strcmp(name, "trajectory") == 0 || strcmp(name, "history") == 0) {
-        snprintf(title, sizeof title,
-                 "time history of the last %zu samples (Fm=%g omega=%g xi=%g eps=%g D=%g)",
-                 traj_hist_count(t), p->Fm, p->omega, p->xi, p->eps, p->D);
+        snprintf(title, sizeof title, "trajectory: the last %d periods (%zu samples)",
+                 p->keep, traj_hist_count(t));
         struct table *tb = table_new(name, title);
         table_col(tb, "tau", "", "%.6f");
         table_col(tb, "x", "", "%.8g");
@@ -132,8 +131,8 @@ dyn_table(struct session *s, const char *name)
         return tb;
     }
     if (strcmp(name, "poincare") == 0) {
-        snprintf(title, sizeof title, "Poincare points at tau = m 2 pi/omega (Fm=%g omega=%g "
-                 "xi=%g eps=%g D=%g)", p->Fm, p->omega, p->xi, p->eps, p->D);
+        snprintf(title, sizeof title, "Poincare points at tau = m 2 pi/omega (%zu periods)",
+                 traj_npoints(t));
         struct table *tb = table_new(name, title);
         table_col(tb, "m", "", "%.0f");
         table_col(tb, "x", "", "%.10g");
