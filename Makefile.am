@@ -58,7 +58,11 @@ src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCES) $(UI_PLO
 src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)
 
 man_MANS = man/spurdyn.1
-pkgdata_DATA = data/gears/reference.gear
+gearsdir = $(pkgdatadir)/gears
+gears_DATA = data/gears/reference.gear
+examplesdir = $(pkgdatadir)/examples
+examples_DATA = data/examples/mesh.sd data/examples/impact.sd data/examples/meshcycle.sd \
+	data/examples/operating-points.sd data/examples/startup.sd data/examples/figures.sd
 
 # ===================== Tests =====================
 UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params
@@ -112,7 +116,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/textplots.sd \
 	tests/cli/plot.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
-	tests/gnuplot.sh tests/textplot.sh tests/tui/prompt.sh
+	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
