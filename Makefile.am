@@ -50,7 +50,7 @@ UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 # The dynamics commands and their glue.
 UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
 	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \
-	src/ui/cmd-ic.c
+	src/ui/cmd-ic.c src/ui/cmd-save.c
 # Text plots of the dynamics and of the tables.
 UI_PLOT_SOURCES = src/ui/cmd-phase.c src/ui/cmd-poincare.c src/ui/cmd-spectrum.c \
 	src/ui/tableplot.h src/ui/tableplot.c
@@ -113,7 +113,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/stiffness.sd tests/cli/loadshare.sd tests/cli/friction.sd \
 	tests/cli/impact.sd tests/cli/meshforce.sd tests/cli/cache.sd \
 	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
-	tests/cli/textplots.sd \
+	tests/cli/textplots.sd tests/cli/save.sd \
 	tests/cli/plot.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh

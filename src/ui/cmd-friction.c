@@ -110,5 +110,6 @@ const struct cmd_entry cmd_friction_entry = {
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,
     .words = friction_words,
+    .flags = CMD_STATE,
     .exec = cmd_friction_exec
 };

@@ -159,5 +159,6 @@ const struct cmd_entry cmd_gear_entry = {
     .min_args = 2, .max_args = 2,
     .complete = CMPL_WORDS,
     .words = gear_words,
+    .flags = CMD_STATE,
     .exec = cmd_gear_exec
 };

@@ -28,5 +28,6 @@ const struct cmd_entry cmd_ic_entry = {
     .longhelp = "Sets the state the next `run` starts from, at tau = 0, and clears the\n"
                 "history, Poincare points and logs. The contact mode follows from X.",
     .min_args = 2, .max_args = 2,
+    .flags = CMD_STATE,
     .exec = cmd_ic_exec
 };

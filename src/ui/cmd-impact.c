@@ -248,5 +248,6 @@ const struct cmd_entry cmd_impact_entry = {
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,
     .words = impact_words,
+    .flags = CMD_STATE,
     .exec = cmd_impact_exec
 };

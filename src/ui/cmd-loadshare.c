@@ -143,5 +143,6 @@ const struct cmd_entry cmd_loadshare_entry = {
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,
     .words = loadshare_words,
+    .flags = CMD_STATE,
     .exec = cmd_loadshare_exec
 };

@@ -176,5 +176,6 @@ const struct cmd_entry cmd_meshforce_entry = {
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,
     .words = meshforce_words,
+    .flags = CMD_STATE,
     .exec = cmd_meshforce_exec
 };

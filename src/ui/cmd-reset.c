@@ -54,5 +54,6 @@ const struct cmd_entry cmd_reset_entry = {
     .min_args = 0, .max_args = -1,
     .complete = CMPL_PARAM,
     .words = reset_words,
+    .flags = CMD_STATE,
     .exec = cmd_reset_exec
 };

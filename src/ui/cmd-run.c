@@ -78,7 +78,7 @@ const struct cmd_entry cmd_run_entry = {
         "boundary impacts per side and the peak dynamic mesh force. Ctrl-C\n"
         "stops at a period boundary and keeps what was done.",
     .min_args = 0, .max_args = 2,
-    .flags = CMD_SLOW,
+    .flags = CMD_SLOW | CMD_STATE,
     .complete = CMPL_WORDS,
     .words = run_words,
     .exec = cmd_run_exec

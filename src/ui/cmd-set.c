@@ -69,5 +69,6 @@ const struct cmd_entry cmd_set_entry = {
         "See `show` for every parameter, its unit, default and range.",
     .min_args = 1, .max_args = -1,
     .complete = CMPL_PARAM_VALUE,
+    .flags = CMD_STATE,
     .exec = cmd_set_exec
 };

@@ -175,5 +175,6 @@ const struct cmd_entry cmd_stiffness_entry = {
     .min_args = 0, .max_args = -1,
     .complete = CMPL_WORDS,
     .words = stiffness_words,
+    .flags = CMD_STATE,
     .exec = cmd_stiffness_exec
 };

@@ -11,6 +11,7 @@
 #include "util.h"
 
 extern const struct cmd_entry cmd_echo_entry;
+extern const struct cmd_entry cmd_save_entry;
 extern const struct cmd_entry cmd_spectrum_entry;
 extern const struct cmd_entry cmd_poincare_entry;
 extern const struct cmd_entry cmd_phase_entry;
@@ -61,6 +62,7 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_quit_entry,
     &cmd_reset_entry,
     &cmd_run_entry,
+    &cmd_save_entry,
     &cmd_set_entry,
     &cmd_show_entry,
     &cmd_source_entry,
@@ -234,7 +236,14 @@ run_one(struct session *s, int argc, char **argv)
         fputc('\n', s->out);
     }
     sd_interrupted = 0;
+    /* The full command name, so the replay file does not depend on prefixes. */
+    char *typed = argv[0];
+    argv[0] = (char *)e->name;
     enum cmd_retval rc = e->exec(s, argc, argv);
+    if (rc == CMD_OK && (e->flags & CMD_STATE)
+        && !(strcmp(e->name, "gear") == 0 && strcmp(argv[1], "save") == 0))
+        sess_replay_add(s, argc, argv);
+    argv[0] = typed;
     fflush(s->out);
     return rc;
 }

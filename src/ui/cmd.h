@@ -30,7 +30,8 @@ enum cmd_complete {
 
 enum {
     CMD_SLOW = 1 << 0,        /* may run long: polls the cancel flag */
-    CMD_NEEDS_TTY = 1 << 1    /* interactive only (full-screen view) */
+    CMD_NEEDS_TTY = 1 << 1,   /* interactive only (full-screen view) */
+    CMD_STATE = 1 << 2        /* changes the state or builds a result: `save` replays it */
 };
 
 struct cmd_entry {

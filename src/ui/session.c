@@ -41,6 +41,11 @@ sess_free(struct session *s)
         table_free(s->tables[i]);
         s->tables[i] = NULL;
     }
+    for (size_t i = 0; i < s->nreplay; i++)
+        free(s->replay[i]);
+    free(s->replay);
+    s->replay = NULL;
+    s->nreplay = s->cap_replay = 0;
 }
 
 int
@@ -141,6 +146,41 @@ sess_commit_params(struct session *s, const sd_params *p, sd_err *err)
     s->params = *p;
     s->geom = g;
     return SD_OK;
+}
+
+void
+sess_replay_add(struct session *s, int argc, char **argv)
+{
+    if (strcmp(argv[0], "reset") == 0 && (argc == 1 || strcmp(argv[1], "all") == 0)) {
+        for (size_t i = 0; i < s->nreplay; i++)
+            free(s->replay[i]);
+        s->nreplay = 0;
+    }
+    size_t len = 1;
+    for (int i = 0; i < argc; i++)
+        len += strlen(argv[i]) * 2 + 3;
+    char *line = xmalloc(len), *c = line;
+    for (int i = 0; i < argc; i++) {
+        /* Quote words that the tokenizer would split. */
+        int q = argv[i][0] == '\0' || strpbrk(argv[i], " \t;#\"") != NULL;
+        if (i)
+            *c++ = ' ';
+        if (q)
+            *c++ = '"';
+        for (const char *a = argv[i]; *a; a++) {
+            if (q && (*a == '"' || *a == '\\'))
+                *c++ = '\\';
+            *c++ = *a;
+        }
+        if (q)
+            *c++ = '"';
+    }
+    *c = '\0';
+    if (s->nreplay == s->cap_replay) {
+        s->cap_replay = s->cap_replay ? 2 * s->cap_replay : 32;
+        s->replay = xrealloc(s->replay, s->cap_replay * sizeof *s->replay);
+    }
+    s->replay[s->nreplay++] = line;
 }
 
 void

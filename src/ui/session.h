@@ -51,6 +51,8 @@ struct session {
     size_t hist_n;            /* lines stored */
     size_t hist_total;        /* lines ever added (for numbering) */
     struct table *tables[SESS_MAX_TABLES]; /* last result of each table command, owned */
+    char **replay;            /* state-changing command lines since start-up, owned */
+    size_t nreplay, cap_replay;
     /* Dynamics. */
     model mdl;                /* dimensionless model of params (rebuilt when its key changes) */
     uint64_t mdl_key;         /* key of the model held (0: none) */
@@ -94,6 +96,10 @@ int sess_model(struct session *s);
  * session takes ownership), and find one by name (NULL if none). */
 void sess_keep_table(struct session *s, struct table *t);
 struct table *sess_find_table(struct session *s, const char *name);
+
+/* Remember a successful state-changing command for `save` (a full reset
+ * forgets what came before). */
+void sess_replay_add(struct session *s, int argc, char **argv);
 
 /* Remember an executed line for `history`. */
 void sess_history_add(struct session *s, const char *line);
