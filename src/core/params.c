@@ -712,21 +712,10 @@ params_parse(const param_desc *d, const char *text, param_value *v, sd_err *err)
 
 /* ===================== Hash ===================== */
 
-static uint64_t
-fnv(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *c = data;
-    for (size_t i = 0; i < n; i++) {
-        h ^= c[i];
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-
 uint64_t
 params_hash(const sd_params *p, unsigned mask)
 {
-    uint64_t h = 1469598103934665603ull;
+    uint64_t h = SD_HASH_INIT;
     for (size_t i = 0; i < params_count; i++) {
         const param_desc *d = &params_table[i];
         if ((d->stages & mask) == 0)
@@ -736,9 +725,9 @@ params_hash(const sd_params *p, unsigned mask)
         /* Hash the canonical value: a REALENUM word ignores the stale number. */
         if (d->type == SD_PT_REALENUM && !realenum_is_value(d, v.mode))
             v.x = 0.0;
-        h = fnv(h, d->name, strlen(d->name));
-        h = fnv(h, &v.x, sizeof v.x);
-        h = fnv(h, &v.mode, sizeof v.mode);
+        h = sd_hash_bytes(h, d->name, strlen(d->name));
+        h = sd_hash_bytes(h, &v.x, sizeof v.x);
+        h = sd_hash_bytes(h, &v.mode, sizeof v.mode);
     }
     return h;
 }

@@ -25,18 +25,6 @@ pipe_free(sd_pipeline *pl)
     pipe_init(pl);
 }
 
-/* FNV-1a continuation over raw bytes (the same constants as params_hash). */
-static uint64_t
-mix(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *c = data;
-    for (size_t i = 0; i < n; i++) {
-        h ^= c[i];
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-
 uint64_t
 pipe_key(const sd_params *p, int stage)
 {
@@ -47,19 +35,19 @@ pipe_key(const sd_params *p, int stage)
     q.backside_phase = SD_BSPHASE_DERIVED;
     uint64_t h = params_hash(&q, SD_ST_GEOM);
     int tag = stage;
-    h = mix(h, &tag, sizeof tag);
+    h = sd_hash_bytes(h, &tag, sizeof tag);
     if (stage == PIPE_GEOM)
-        return mix(h, &p->backside_phase, sizeof p->backside_phase);
+        return sd_hash_bytes(h, &p->backside_phase, sizeof p->backside_phase);
     uint64_t hm = params_hash(&q, SD_ST_MESH);
-    h = mix(h, &hm, sizeof hm);
+    h = sd_hash_bytes(h, &hm, sizeof hm);
     /* m_e reads the inertias; the other SD_ST_MODEL parameters (waveform,
      * kratio, kamp) belong to the dimensionless model, not to this stage. */
-    h = mix(h, &p->I1, sizeof p->I1);
-    h = mix(h, &p->I2, sizeof p->I2);
+    h = sd_hash_bytes(h, &p->I1, sizeof p->I1);
+    h = sd_hash_bytes(h, &p->I2, sizeof p->I2);
     if (stage == PIPE_STIFF)
         return h;
     uint64_t hc = params_hash(&q, SD_ST_CONTACT);
-    return mix(h, &hc, sizeof hc);
+    return sd_hash_bytes(h, &hc, sizeof hc);
 }
 
 int

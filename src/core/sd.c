@@ -18,6 +18,17 @@ sd_err_set(sd_err *err, int code, const char *fmt, ...)
     return code;
 }
 
+unsigned long long
+sd_hash_bytes(unsigned long long h, const void *data, size_t n)
+{
+    const unsigned char *c = data;
+    for (size_t i = 0; i < n; i++) {
+        h ^= c[i];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
 void
 sd_err_clear(sd_err *err)
 {

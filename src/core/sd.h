@@ -11,6 +11,7 @@
 #define SD_SD_H
 
 #include <signal.h>
+#include <stddef.h>
 #include <gsl/gsl_errno.h>
 
 enum {
@@ -44,6 +45,11 @@ int sd_err_set(sd_err *err, int code, const char *fmt, ...)
 void sd_err_clear(sd_err *err);
 /* A short description of a status code. */
 const char *sd_strerror(int code);
+
+/* FNV-1a: continue hash h over n bytes (start from SD_HASH_INIT).  The one
+ * hash of the project's cache keys. */
+#define SD_HASH_INIT 1469598103934665603ull
+unsigned long long sd_hash_bytes(unsigned long long h, const void *data, size_t n);
 
 /* Cancellation flag type: long core routines poll *cancel when not NULL. */
 typedef volatile sig_atomic_t sd_cancel;

@@ -55,7 +55,7 @@ sess_model(struct session *s)
      * keys of the pipeline stand for the tables. */
     uint64_t key = params_hash(&s->params, SD_ST_TRAJ | SD_ST_ANALYSIS | SD_ST_MODEL);
     for (int i = 0; i < PIPE_NSTAGES; i++)
-        key = key * 1099511628211ull ^ pipe_stage_get(&s->pipe, i)->key;
+        key = sd_hash_bytes(key, &pipe_stage_get(&s->pipe, i)->key, sizeof(uint64_t));
     if (key == 0)
         key = 1;
     if (key == s->mdl_key)
