@@ -54,7 +54,11 @@ UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c 
 # Text plots of the dynamics and of the tables.
 UI_PLOT_SOURCES = src/ui/cmd-phase.c src/ui/cmd-poincare.c src/ui/cmd-spectrum.c \
 	src/ui/tableplot.h src/ui/tableplot.c
+# The full-screen explorer and the owner of the curses screen.
+UI_VIEW_SOURCES = src/ui/view.h src/ui/view.c src/ui/cmd-view.c \
+	src/ui/tplot-curses.h src/ui/tplot-curses.c
 src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCES) $(UI_PLOT_SOURCES)
+src_spurdyn_SOURCES += $(UI_VIEW_SOURCES)
 src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)
 
 man_MANS = man/spurdyn.1
@@ -117,6 +121,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/plot.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
+SH_TESTS += tests/tui/view.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh

@@ -39,6 +39,7 @@ extern const struct cmd_entry cmd_set_entry;
 extern const struct cmd_entry cmd_show_entry;
 extern const struct cmd_entry cmd_source_entry;
 extern const struct cmd_entry cmd_stiffness_entry;
+extern const struct cmd_entry cmd_view_entry;
 
 const struct cmd_entry *const cmd_table[] = {
     &cmd_echo_entry,
@@ -70,6 +71,7 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_state_entry,
     &cmd_stiffness_entry,
     &cmd_transient_entry,
+    &cmd_view_entry,
     NULL
 };
 

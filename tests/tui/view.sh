@@ -1,0 +1,104 @@
+#!/bin/sh
+# view.sh - the full-screen explorer, driven through tmux: `view` opens with
+# its four panes, a key nudges omega and the status line follows, `?` lists
+# the keys, a resize redraws, `q` returns to a working prompt with the new
+# value kept, Ctrl-C in the view also returns to a sane prompt, and batch
+# mode refuses `view`.  TAP output.
+set -u
+TMUX_BIN=${TMUX_BIN:-tmux}
+command -v "$TMUX_BIN" >/dev/null 2>&1 || { echo "1..0 # SKIP tmux not installed"; exit 0; }
+sock="sdview$$"
+T() { "$TMUX_BIN" -L "$sock" "$@"; }
+tmp=$(mktemp -d) || exit 99
+trap 'T kill-server 2>/dev/null; rm -rf "$tmp"' EXIT
+n=0; fail=0
+pass() { n=$((n + 1)); echo "ok $n - $1"; }
+flunk() { n=$((n + 1)); echo "not ok $n - $1"; T capture-pane -p -t sd 2>/dev/null | sed 's/^/# /'; fail=1; }
+check() { if "$@"; then pass "$desc"; else flunk "$desc"; fi; }
+screen() { T capture-pane -p -t sd 2>/dev/null; }
+# wait_for PATTERN [SECONDS]: poll the screen until grep -E matches.
+wait_for() {
+    i=0; lim=$(( ${2:-10} * 10 ))
+    while [ $i -lt $lim ]; do
+        screen | grep -Eq -- "$1" && return 0
+        sleep 0.1; i=$((i + 1))
+    done
+    return 1
+}
+# wait_gone PATTERN [SECONDS]: poll until grep -E no longer matches.
+wait_gone() {
+    i=0; lim=$(( ${2:-10} * 10 ))
+    while [ $i -lt $lim ]; do
+        screen | grep -Eq -- "$1" || return 0
+        sleep 0.1; i=$((i + 1))
+    done
+    return 1
+}
+# wait_row ROW PATTERN [SECONDS]: poll until screen row ROW (1-based) matches.
+wait_row() {
+    i=0; lim=$(( ${3:-10} * 10 ))
+    while [ $i -lt $lim ]; do
+        screen | sed -n "$1p" | grep -Eq -- "$2" && return 0
+        sleep 0.1; i=$((i + 1))
+    done
+    return 1
+}
+
+T -f /dev/null new-session -d -s sd -x 100 -y 30 \
+    "env SPURDYN_HISTORY=$tmp/hist XDG_CONFIG_HOME=$tmp TERM=screen LC_ALL=C $SPURDYN; echo EXITED \$?; sleep 30"
+desc="prompt appears"; check wait_for '^spurdyn> *$'
+
+T send-keys -t sd 'view' Enter
+desc="view opens with the phase portrait pane"; check wait_for '^Phase portrait'
+desc="the Poincare map pane shows"; check wait_for 'Poincare map' 2
+desc="the force history pane shows"; check wait_for '^Force history' 2
+desc="the sweep pane shows (no sweep yet)"; check wait_for 'Sweep' 2
+desc="the status line shows the parameters, omega selected"
+check wait_for '^ Fm 0\.5 \[omega 1\.2\] xi 0\.05 +eps 0\.12 +D 1 +impacts boundary' 2
+desc="the run settles and the motion type is shown"; check wait_for 'motion: P-[0-9]+' 10
+
+T send-keys -t sd '+'
+desc="+ raises omega by the step and the status line follows"; check wait_for '\[omega 1\.21\]' 5
+desc="the nudged run settles again"; check wait_for 'motion: P-[0-9]+' 10
+T send-keys -t sd Tab
+desc="Tab selects the next parameter"; check wait_for '\[xi 0\.05\]' 5
+T send-keys -t sd BTab
+desc="Shift-Tab goes back to omega"; check wait_for '\[omega 1\.21\]' 5
+
+T send-keys -t sd '?'
+desc="? lists the keys"; check wait_for 'Keys of view' 5
+desc="the key list names the step keys"; check wait_for 'halve or double the step' 2
+T send-keys -t sd x
+desc="any key closes the key list"; check wait_gone 'Keys of view' 5
+
+T resize-window -t sd -x 120 -y 40
+desc="a resize redraws: the status line moves to the new bottom row"
+check wait_row 40 '^period [0-9]+ +motion:' 5
+desc="a resize redraws: the panes span the new width"
+check wait_row 3 '^.{110,}$' 5
+T resize-window -t sd -x 100 -y 30
+
+T send-keys -t sd 'q'
+desc="q returns to the prompt with a summary"; check wait_for '^view: .*omega=1\.21.*: P-' 5
+desc="the prompt is back after q"; check wait_for '^spurdyn> *$' 5
+T send-keys -t sd 'show omega' Enter
+desc="the nudged omega is kept after q"; check wait_for '^\* omega +1\.21 ' 5
+
+T send-keys -t sd 'view' Enter
+desc="view opens again"; check wait_for '^Phase portrait' 5
+T send-keys -t sd C-c
+desc="Ctrl-C in view returns to the prompt"; check wait_for '^spurdyn> *$' 5
+T send-keys -t sd 'echo still alive' Enter
+desc="after Ctrl-C the terminal is sane and a command works"
+check wait_for '^spurdyn> echo still alive$' 5
+desc="... and prints its output"; check wait_for '^still alive$' 5
+
+T send-keys -t sd 'quit' Enter
+desc="quit exits with status 0"; check wait_for '^EXITED 0$' 5
+
+out=$("$SPURDYN" -b --no-init -c view 2>&1); rc=$?
+desc="view in batch mode exits 1"; check test "$rc" = 1
+desc="view in batch mode says why"
+check sh -c 'printf "%s\n" "$1" | grep -q "view needs an interactive terminal"' sh "$out"
+echo "1..$n"
+exit $fail
