@@ -25,7 +25,7 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
 	src/core/spectrum.h src/core/spectrum.c
 # Sweeps and caches.
-CORE_SWEEP_SOURCES =
+CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
 
@@ -59,6 +59,10 @@ UI_VIEW_SOURCES = src/ui/view.h src/ui/view.c src/ui/cmd-view.c \
 	src/ui/tplot-curses.h src/ui/tplot-curses.c
 src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCES) $(UI_PLOT_SOURCES)
 src_spurdyn_SOURCES += $(UI_VIEW_SOURCES)
+# Sweeps: the commands, their tables, progress, files and the merge mode.
+UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui.c src/ui/cmd-sweep.c \
+	src/ui/cmd-bifurcation.c
+src_spurdyn_SOURCES += $(UI_SWEEP_SOURCES)
 src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)
 
 man_MANS = man/spurdyn.1
@@ -111,6 +115,12 @@ tests_unit_test_trajectory_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_trajectory_LDADD = $(UNIT_LDADD)
 tests_unit_test_lyapunov_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_lyapunov_LDADD = $(UNIT_LDADD)
+# Sweeps: determinism, cache, transitions, shards; the accuracy check.
+UNIT_TESTS += tests/unit/test-sweep tests/unit/test-sweep-accuracy
+tests_unit_test_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_sweep_LDADD = $(UNIT_LDADD)
+tests_unit_test_sweep_accuracy_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_sweep_accuracy_LDADD = $(UNIT_LDADD)
 
 CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd \
@@ -119,9 +129,11 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
 	tests/cli/textplots.sd tests/cli/save.sd \
 	tests/cli/plot.sd
+CLI_TESTS += tests/cli/sweep.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh
+SH_TESTS += tests/sweep.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
@@ -148,10 +160,15 @@ clean-local:
 
 # ===================== Benchmarks (not tests) =====================
 # Built only by `make bench` (EXTRA_PROGRAMS); they print, so they are not core.
-EXTRA_PROGRAMS = bench/bench-dyn
+EXTRA_PROGRAMS = bench/bench-dyn bench/bench-sweep
 bench_bench_dyn_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_dyn_LDADD = $(UNIT_LDADD)
+bench_bench_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
+bench_bench_sweep_LDADD = $(UNIT_LDADD)
 CLEANFILES += $(EXTRA_PROGRAMS)
-bench: bench/bench-dyn$(EXEEXT)
+# The XPPAUT model of the sweep benchmark (run when xppaut is installed).
+EXTRA_DIST += bench/sweep.ode
+bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT)
 	./bench/bench-dyn$(EXEEXT)
+	./bench/bench-sweep$(EXEEXT) $(srcdir)/bench/sweep.ode
 .PHONY: bench

@@ -102,6 +102,8 @@ static const struct plot_spec plot_specs[] = {
     {.what = "poincare", .table = "poincare", .command = "run", .x = "x", .y = "v",
      .xlabel = "displacement x", .ylabel = "velocity v", .style = PS_POINTS,
      .params = DYN_PARAMS},
+    {.what = "bifurcation", .table = "bifurcation", .command = "sweep", .x = NULL, .y = "x",
+     .ylabel = "Poincare x", .style = PS_DOTS},
 };
 
 #define NSPECS (sizeof plot_specs / sizeof plot_specs[0])
@@ -748,7 +750,7 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 
 static const char *const plot_words[] = {
     "stiffness", "loadshare", "friction", "impact", "meshforce", "meshforce-events",
-    "phase", "history", "poincare", "to", "script", "--size", NULL
+    "phase", "history", "poincare", "bifurcation", "to", "script", "--size", NULL
 };
 
 const struct cmd_entry cmd_plot_entry = {
@@ -759,7 +761,8 @@ const struct cmd_entry cmd_plot_entry = {
         "Draws the latest result of the command WHAT (stiffness, loadshare,\n"
         "friction, impact, meshforce, meshforce-events) or of `run` (phase:\n"
         "the phase portrait v over x; history [x|v|force|k|mode]: a variable\n"
-        "over tau; poincare: the Poincare points) with gnuplot: axes\n"
+        "over tau; poincare: the Poincare points) or of `sweep` (bifurcation:\n"
+        "the Poincare x over the swept parameter) with gnuplot: axes\n"
         "labelled with units, a title with the key parameters. `to FILE`\n"
         "writes a figure whose extension picks the terminal: .png (pngcairo),\n"
         ".svg or .pdf (pdfcairo); --size WxH is in pixels for png and svg\n"

@@ -10,6 +10,7 @@
 #include "session.h"
 #include "util.h"
 
+extern const struct cmd_entry cmd_bifurcation_entry;
 extern const struct cmd_entry cmd_echo_entry;
 extern const struct cmd_entry cmd_save_entry;
 extern const struct cmd_entry cmd_spectrum_entry;
@@ -39,9 +40,11 @@ extern const struct cmd_entry cmd_set_entry;
 extern const struct cmd_entry cmd_show_entry;
 extern const struct cmd_entry cmd_source_entry;
 extern const struct cmd_entry cmd_stiffness_entry;
+extern const struct cmd_entry cmd_sweep_entry;
 extern const struct cmd_entry cmd_view_entry;
 
 const struct cmd_entry *const cmd_table[] = {
+    &cmd_bifurcation_entry,
     &cmd_echo_entry,
     &cmd_export_entry,
     &cmd_friction_entry,
@@ -70,6 +73,7 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_spectrum_entry,
     &cmd_state_entry,
     &cmd_stiffness_entry,
+    &cmd_sweep_entry,
     &cmd_transient_entry,
     &cmd_view_entry,
     NULL

@@ -5,7 +5,8 @@
  * else $XDG_CONFIG_HOME/spurdyn/init; --no-init skips it); -c commands in
  * order; script operands; then stdin (the prompt when interactive) unless
  * -c or scripts were given without -i.  Exit status: 0 all commands
- * succeeded, 1 a command failed, 2 bad usage.
+ * succeeded, 1 a command failed, 2 bad usage.  `spurdyn merge FILE...` is
+ * a mode of its own: it joins sweep shard files and exits.
  */
 #include <config.h>
 
@@ -19,6 +20,7 @@
 #include <gsl/gsl_errno.h>
 #include "repl.h"
 #include "session.h"
+#include "sweepui.h"
 #include "util.h"
 
 static void
@@ -29,6 +31,7 @@ usage(int status)
         exit(status);
     }
     printf("Usage: spurdyn [OPTION]... [SCRIPT]...\n"
+           "  or:  spurdyn merge [-o FILE] SHARD...   (join the shard files of a sweep)\n"
            "Nonlinear dynamics of spur gear pairs with backlash and tooth impacts:\n"
            "a command shell (REPL) that also runs command files.\n"
            "\n"
@@ -117,6 +120,11 @@ main(int argc, char **argv)
     int ncmds = 0, c;
 
     gsl_set_error_handler_off();
+    /* `spurdyn merge FILE...` joins sweep shards and exits (sweepui.c). */
+    if (argc > 1 && strcmp(argv[1], "merge") == 0) {
+        free(cmds);
+        return sweepui_merge_main(argc - 1, argv + 1);
+    }
     /* The locale decides braille text plots and readline's character set;
      * numbers are always read and written with a '.' (LC_NUMERIC "C"). */
     setlocale(LC_ALL, "");

@@ -1,0 +1,156 @@
+/* cmd-bifurcation.c - bifurcation: the current sweep as a density text plot
+ * of its Poincare points, with the top exponent in a strip below. */
+#include <config.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cmd.h"
+#include "core/sweep.h"
+#include "session.h"
+#include "sweepui.h"
+#include "textplot.h"
+#include "util.h"
+
+#define BIF_STRIP_ROWS 6      /* rows of the exponent strip */
+
+/* The main plot's rows: plot_height, else a quarter of the width (10..40). */
+static int
+main_rows(const struct session *s, int width)
+{
+    int h = s->params.plot_height;
+    if (h > 0)
+        return h;
+    h = width / 4;
+    return h < 10 ? 10 : h > 40 ? 40 : h;
+}
+
+static enum cmd_retval
+cmd_bifurcation_exec(struct session *s, int argc, char **argv)
+{
+    int use_v = 0, want = 0;      /* want: 0 all directions, else SWEEP_UP / SWEEP_DOWN */
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "x") == 0)
+            use_v = 0;
+        else if (strcmp(argv[i], "v") == 0)
+            use_v = 1;
+        else if (strcmp(argv[i], "--up") == 0)
+            want = SWEEP_UP;
+        else if (strcmp(argv[i], "--down") == 0)
+            want = SWEEP_DOWN;
+        else
+            return cmd_bad_option(s, "bifurcation", argv[i]);
+    }
+    const sweep *sw = sweepui_current();
+    if (sw == NULL) {
+        sess_error(s, "bifurcation: no sweep yet: run `sweep PARAM FROM TO N` first");
+        return CMD_ERROR;
+    }
+    int d0 = 0, d1 = sw->ndir - 1;
+    if (want != 0) {
+        d0 = d1 = sw->dir[0] == want ? 0 : sw->ndir > 1 && sw->dir[1] == want ? 1 : -1;
+        if (d0 < 0) {
+            sess_error(s, "bifurcation: the sweep has no %s direction (it ran %s)",
+                       want == SWEEP_UP ? "up" : "down", sweep_dir_name(sw->spec.dirs));
+            return CMD_ERROR;
+        }
+    }
+    double f = sweepui_unit(sw);
+    size_t npts = 0, nlam = 0;
+    for (int d = d0; d <= d1; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            npts += (size_t)sw->pts[d][i].npc;
+            nlam += sw->pts[d][i].have_lambda != 0;
+        }
+    double *x = xmalloc((npts + 1) * sizeof *x), *y = xmalloc((npts + 1) * sizeof *y);
+    double *lx = xmalloc((nlam + 1) * sizeof *lx), *ly = xmalloc((nlam + 1) * sizeof *ly);
+    size_t k = 0, kl = 0;
+    for (int d = d0; d <= d1; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            const sweep_point *p = &sw->pts[d][i];
+            for (int j = 0; j < p->npc; j++) {
+                x[k] = p->value / f;
+                y[k++] = use_v ? p->v[j] : p->x[j];
+            }
+            if (p->have_lambda) {
+                lx[kl] = p->value / f;
+                ly[kl++] = p->lambda;
+            }
+        }
+
+    /* Rules where up and down differ (coexisting attractors). */
+    double *rules = xmalloc(2 * (size_t)sw->spec.n * sizeof *rules);
+    size_t nr = 0;
+    for (int i = 0; sw->ndir > 1 && want == 0 && i < sw->spec.n; i++)
+        if (sweep_dirs_differ(sw, i) && (i == 0 || !sweep_dirs_differ(sw, i - 1)))
+            rules[nr++] = sw->pts[0][i].value / f;
+        else if (!sweep_dirs_differ(sw, i) && i > 0 && sweep_dirs_differ(sw, i - 1))
+            rules[nr++] = sw->pts[0][i - 1].value / f;
+
+    char desc[400], title[600];
+    sweep_describe(sw, desc, sizeof desc);
+    snprintf(title, sizeof title, "bifurcation diagram: Poincare %s over %s", use_v ? "v" : "x",
+             desc);
+    char xlabel[64];
+    snprintf(xlabel, sizeof xlabel, "%s%s%s%s", sw->pd->name,
+             sw->pd->dim != SD_DIM_NONE ? " (" : "", sw->pd->dim != SD_DIM_NONE ? sw->pd->unit
+                                                                                 : "",
+             sw->pd->dim != SD_DIM_NONE ? ")" : "");
+    tplot_opts o;
+    tplot_opts_init(&o);
+    textplot_setup(s, &o);
+    o.height = main_rows(s, o.width);
+    o.title = title;
+    o.ylabel = use_v ? "v = x' at tau = m 2pi/omega" : "x at tau = m 2pi/omega";
+    o.xlabel = xlabel;
+    o.xmin = sw->pts[0][0].value / f;
+    o.xmax = sw->pts[0][sw->spec.n - 1].value / f;
+    o.vlines = rules;
+    o.nv = nr;
+    tplot_series sr = {x, y, k, TPLOT_DENSITY, 0, 0};
+    int rc = textplot_print(s, &o, &sr, 1);
+    if (rc == 0 && nr > 0)
+        fprintf(s->out, "rules: up and down differ between them (coexisting attractors)\n");
+
+    /* The exponent strip, on the same x range and width. */
+    if (rc == 0 && kl > 0) {
+        tplot_opts ol = o;
+        ol.title = NULL;
+        ol.ylabel = "top Lyapunov exponent (per unit tau)";
+        ol.height = BIF_STRIP_ROWS;
+        ol.vlines = NULL;
+        ol.nv = 0;
+        tplot_series sl = {lx, ly, kl, TPLOT_SCATTER, 0, '*'};
+        rc = textplot_print(s, &ol, &sl, 1);
+    } else if (rc == 0) {
+        fprintf(s->out, "(no exponent computed: every point is periodic; `sweep ... --lyap` "
+                "computes it everywhere)\n");
+    }
+    free(x);
+    free(y);
+    free(lx);
+    free(ly);
+    free(rules);
+    return rc == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static const char *const bifurcation_words[] = {"x", "v", "--up", "--down", NULL};
+
+const struct cmd_entry cmd_bifurcation_entry = {
+    .name = "bifurcation",
+    .alias = "bif",
+    .usage = "[x|v] [--up|--down]",
+    .help = "the current sweep as a bifurcation diagram, the exponent below",
+    .longhelp =
+        "Draws the Poincare x (or v) of every point of the current sweep against\n"
+        "the swept parameter as a density text plot (the shade grows with the\n"
+        "points per cell), and under it, on the same axis, the top Lyapunov\n"
+        "exponent where it was computed (every point with `sweep ... --lyap`,\n"
+        "else the aperiodic ones). A sweep run --both draws both directions,\n"
+        "with rules around the ranges where they differ; --up or --down draws\n"
+        "one. `plot bifurcation to FILE.png` draws it with gnuplot.",
+    .min_args = 0, .max_args = 2,
+    .complete = CMPL_WORDS,
+    .words = bifurcation_words,
+    .exec = cmd_bifurcation_exec
+};

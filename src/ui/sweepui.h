@@ -1,0 +1,54 @@
+/*
+ * sweepui.h - the sweeps of a session: the current sweep, the point cache
+ * of every sweep run so far (module state, freed at exit), the glue to the
+ * core (tables, threads from -j, shards from --shard, Ctrl-C), the progress
+ * line on stderr, the tables that `export` and `plot` read ("sweep",
+ * "bifurcation", "transitions"), sweep files, and `spurdyn merge`.
+ *
+ * Values shown to the user are in the swept parameter's display unit
+ * (the unit `show` prints); the core works in the storage unit.
+ */
+#ifndef SD_SWEEPUI_H
+#define SD_SWEEPUI_H
+
+#include <stddef.h>
+#include "core/sweep.h"
+
+struct session;
+
+/* The current sweep, or NULL (the full-screen view may draw it). */
+const sweep *sweepui_current(void);
+/* Factor from the storage unit to the display unit of the swept parameter. */
+double sweepui_unit(const sweep *sw);
+
+/* Run spec with the session's parameters, threads and shard; print the
+ * summary; keep the tables.  With a shard, write it to out (NULL: the
+ * default name); without, write the sweep to out when given.  refine is
+ * the bisection tolerance for `sweep transitions` in the display unit
+ * (0: the step / 32; < 0: no bisection).  0, or -1 after
+ * reporting an error (an interruption keeps the finished points). */
+int sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char *out);
+
+/* The transitions of the current sweep, bisected to tol (display unit;
+ * < 0: the sweep's --refine).  The list stays valid until the next sweep
+ * command.  0 or -1 after reporting. */
+int sweepui_transitions(struct session *s, double tol, const sweep_transition **list,
+                        size_t *n);
+
+/* Print the current sweep (`sweep table`), its summary (`sweep`). */
+int sweepui_table(struct session *s);
+int sweepui_summary(struct session *s);
+
+/* Sweep files: load one as the current sweep (its points join the cache),
+ * save the current one, compare the current one with a file (-1 when
+ * they differ).  0 or -1 after reporting. */
+int sweepui_load(struct session *s, const char *path);
+int sweepui_save(struct session *s, const char *path);
+int sweepui_compare(struct session *s, const char *path);
+/* `sweep cache [clear]`. */
+int sweepui_cache(struct session *s, int clear);
+
+/* `spurdyn merge [-o FILE] FILE...` (argv[0] is "merge"): the exit status. */
+int sweepui_merge_main(int argc, char **argv);
+
+#endif /* SD_SWEEPUI_H */

@@ -1,0 +1,568 @@
+/* test-sweep.c - bifurcation sweeps: the same numbers for any number of
+ * threads and shards, the point cache, extension on the same grid,
+ * transitions by bisection against a closed form, files and merging. */
+#include <config.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+#include "core/params.h"
+#include "core/geometry.h"
+#include "core/period.h"
+#include "core/sweep.h"
+#include "tap.h"
+
+static geom_pair G;
+static sd_params P;
+
+/* The no-impact model with a square-wave stiffness, coarse numerics so
+ * that a sweep takes milliseconds. */
+static void
+base_params(void)
+{
+    params_default(&P);
+    P.mesh_stiffness = SD_KW_SQUARE;
+    P.impacts = SD_IMPACTS_OFF;
+    P.Fm = 0.1;
+    P.xi = 0.15;
+    P.eps = 0.2;
+    P.steps = 128;
+}
+
+static void
+spec_omega(sweep_spec *s, double from, double to, int n)
+{
+    memset(s, 0, sizeof *s);
+    snprintf(s->param, sizeof s->param, "omega");
+    s->from = from;
+    s->to = to;
+    s->n = n;
+    s->dirs = SWEEP_UP;
+    s->start = SWEEP_START_CONTINUE;
+    s->transient = 100;
+    s->keep = 40;
+    s->chunk = 4;
+}
+
+static void
+env_init(sweep_env *e, int threads, sweep_cache *c)
+{
+    memset(e, 0, sizeof *e);
+    e->geom = &G;
+    e->tables = NULL;
+    e->threads = threads;
+    e->cache = c;
+}
+
+/* Initialise and run; returns the status of sweep_run. */
+static int
+run(sweep *sw, const sweep_spec *s, const sd_params *p, const sweep_env *e)
+{
+    sd_err err;
+    if (sweep_init(sw, s, p, &err) != SD_OK) {
+        printf("# init: %s\n", err.msg);
+        return -1;
+    }
+    int rc = sweep_run(sw, e, &err);
+    if (rc != SD_OK)
+        printf("# run: %s\n", err.msg);
+    return rc;
+}
+
+/* Motion-type counts, for the diagnostics. */
+static void
+census(const sweep *sw, const char *label)
+{
+    int per = 0, other = 0;
+    for (int i = 0; i < sw->spec.n; i++)
+        if (sw->pts[0][i].period > 0)
+            per++;
+        else
+            other++;
+    printf("# %s: %d periodic, %d aperiodic points\n", label, per, other);
+}
+
+static void
+test_threads(void)
+{
+    sweep_spec s;
+    sweep_env e;
+    sweep a, b, c;
+    spec_omega(&s, 0.5, 2.5, 21);
+    env_init(&e, 1, NULL);
+    ok(run(&a, &s, &P, &e) == SD_OK && a.computed == 21 && a.threads == 1,
+       "1 thread: 21 points computed");
+    census(&a, "omega 0.5..2.5");
+    env_init(&e, 2, NULL);
+    ok(run(&b, &s, &P, &e) == SD_OK && b.computed == 21 && b.threads == 2,
+       "2 threads: 21 points computed");
+    env_init(&e, 3, NULL);
+    ok(run(&c, &s, &P, &e) == SD_OK && c.threads == 3, "3 threads");
+    int nd = -2, nm = -2, same_ab, same_ac;
+    same_ab = sweep_equal(&a, &b, &nd, &nm);
+    ok(same_ab, "1 and 2 threads: identical bit for bit (%d differ)", nd);
+    same_ac = sweep_equal(&a, &c, &nd, &nm);
+    ok(same_ac, "1 and 3 threads: identical bit for bit (%d differ)", nd);
+    int varied = 0;
+    for (int i = 1; i < 21; i++)
+        varied |= sweep_compare_points(&a.pts[0][i - 1], &a.pts[0][i]) != 0;
+    ok(varied, "the sweep crosses at least one change of motion or contact");
+
+    /* An adaptive method too: each point resets the stepper's memory (GSL
+     * reuses the last derivative as the next first stage), so what a
+     * thread computed before does not leak into the next point. */
+    sd_params q = P;
+    q.method = SD_METHOD_RK8PD;
+    q.tol = 1e-8;
+    q.steps = 32;
+    sweep r1, r2;
+    spec_omega(&s, 0.7, 1.8, 12);
+    s.transient = 40;
+    s.keep = 12;
+    s.start = SWEEP_START_FIXED;
+    env_init(&e, 1, NULL);
+    run(&r1, &s, &q, &e);
+    env_init(&e, 2, NULL);
+    run(&r2, &s, &q, &e);
+    same_ab = sweep_equal(&r1, &r2, &nd, &nm);
+    ok(same_ab, "rk8pd, 1 and 2 threads: identical bit for bit (%d differ)", nd);
+    sweep_free(&r1);
+    sweep_free(&r2);
+    spec_omega(&s, 0.5, 2.5, 21);
+
+    /* A chunk starts from the fixed state: its first point is the point
+     * of a fixed-start sweep at the same value. */
+    sweep f;
+    s.start = SWEEP_START_FIXED;
+    env_init(&e, 2, NULL);
+    run(&f, &s, &P, &e);
+    int same = 1;
+    for (int i = 0; i < 21; i++) {
+        const sweep_point *pc = &a.pts[0][i], *pf = &f.pts[0][i];
+        int start = (a.grid.k0 + i) % a.spec.chunk == 0;
+        int eq = pc->npc == pf->npc
+                 && memcmp(pc->x, pf->x, (size_t)pc->npc * sizeof *pc->x) == 0;
+        if (start && !eq)
+            same = 0;
+    }
+    ok(same, "every chunk's first point equals the fixed-start point");
+    sweep_free(&a);
+    sweep_free(&b);
+    sweep_free(&c);
+    sweep_free(&f);
+}
+
+static void
+test_cache(void)
+{
+    sweep_spec s;
+    sweep_env e;
+    sweep a, b, c, d, full;
+    sweep_cache *cache = sweep_cache_alloc(0);
+    spec_omega(&s, 0.5, 2.5, 21);
+    env_init(&e, 2, cache);
+    run(&a, &s, &P, &e);
+    ok(a.computed == 21 && a.reused == 0, "first run computes 21 points");
+    run(&b, &s, &P, &e);
+    ok(b.computed == 0 && b.reused == 21, "second run computes nothing, reuses 21 (%ld, %ld)",
+       b.computed, b.reused);
+    ok(sweep_equal(&a, &b, NULL, NULL), "reused points are the computed ones");
+
+    /* The same 0.1 grid, 5 more points: only the new ones (up, continue). */
+    spec_omega(&s, 0.5, 3.0, 26);
+    run(&c, &s, &P, &e);
+    ok(c.computed == 5 && c.reused == 21, "extension to 3.0 computes the 5 new points only "
+       "(%ld computed, %ld reused)", c.computed, c.reused);
+    env_init(&e, 1, NULL);
+    run(&full, &s, &P, &e);
+    ok(sweep_equal(&c, &full, NULL, NULL), "the extended sweep equals a fresh one");
+
+    /* Down: the old partial top chunk now starts higher, so it is redone. */
+    env_init(&e, 2, cache);
+    spec_omega(&s, 0.5, 2.5, 21);
+    s.dirs = SWEEP_DOWN;
+    sweep_free(&a);
+    run(&a, &s, &P, &e);
+    spec_omega(&s, 0.5, 3.0, 26);
+    s.dirs = SWEEP_DOWN;
+    run(&d, &s, &P, &e);
+    ok(d.computed == 7 && d.reused == 19, "down extension: 5 new points and the 2 of the old "
+       "partial chunk (%ld computed, %ld reused)", d.computed, d.reused);
+
+    /* A refined window on a finer grid shares nothing it should not. */
+    size_t np, nb;
+    unsigned long hits, misses;
+    sweep_cache_stats(cache, &np, &nb, &hits, &misses);
+    ok(np == 21 + 5 + 21 + 7 && nb > 0, "cache holds %zu points (%zu bytes)", np, nb);
+
+    /* The exponent later: computed for the cached points that lack it. */
+    sweep l;
+    spec_omega(&s, 0.5, 2.5, 21);
+    s.lyap = 1;
+    run(&l, &s, &P, &e);
+    int have = 0, nolam = 0;
+    for (int i = 0; i < 21; i++) {
+        have += l.pts[0][i].have_lambda;
+        nolam += b.pts[0][i].have_lambda == 0;
+    }
+    ok(l.computed == 0 && l.lyap_added == nolam && have == 21,
+       "--lyap on cached points computes only the %d missing exponents (%ld)", nolam,
+       l.lyap_added);
+    int consistent = 1;
+    for (int i = 0; i < 21; i++)
+        if (b.pts[0][i].have_lambda && b.pts[0][i].lambda != l.pts[0][i].lambda)
+            consistent = 0;
+    ok(consistent, "exponents computed with the point equal those added later");
+
+    /* Fixed start: up and down share every point. */
+    sweep both;
+    spec_omega(&s, 0.5, 2.5, 21);
+    s.start = SWEEP_START_FIXED;
+    s.dirs = SWEEP_BOTH;
+    sweep_cache_clear(cache);
+    run(&both, &s, &P, &e);
+    ok(both.computed == 21 && both.ndir == 1, "--both --start fixed: the directions coincide, "
+       "21 points computed once (%ld)", both.computed);
+    sweep_free(&a);
+    sweep_free(&b);
+    sweep_free(&c);
+    sweep_free(&d);
+    sweep_free(&full);
+    sweep_free(&l);
+    sweep_free(&both);
+    sweep_cache_free(cache);
+}
+
+/*
+ * Zero-mean contact loss of the linear oscillator in mesh: with constant
+ * stiffness k = 1, impacts off and h = 1, while in contact the motion is
+ * x = D + Fm + A cos(omega tau - psi), A = eps omega^2/sqrt((1 - omega^2)^2
+ * + (c omega)^2).  Contact is lost when A > Fm, that is above
+ * eps* = Fm sqrt((1 - omega^2)^2 + (c omega)^2)/omega^2.
+ */
+static void
+test_transitions(void)
+{
+    sd_params p = P;
+    p.mesh_stiffness = SD_KW_CONSTANT;
+    p.omega = 1.2;
+    double c = p.xi, w = p.omega;
+    double eps_star = p.Fm * sqrt((1 - w * w) * (1 - w * w) + c * c * w * w) / (w * w);
+    sweep_spec s;
+    memset(&s, 0, sizeof s);
+    snprintf(s.param, sizeof s.param, "eps");
+    s.from = 0.01;
+    s.to = 0.06;
+    s.n = 11;
+    s.dirs = SWEEP_UP;
+    s.start = SWEEP_START_CONTINUE;
+    s.transient = 100;
+    s.keep = 20;
+    sweep sw;
+    sweep_env e;
+    sweep_cache *cache = sweep_cache_alloc(0);
+    env_init(&e, 2, cache);
+    ok(run(&sw, &s, &p, &e) == SD_OK, "eps sweep of the linear oscillator");
+    sweep_transition *tr = NULL;
+    size_t n = 0;
+    sd_err err;
+    int rc = sweep_transitions(&sw, &e, 1e-6, &tr, &n, &err);
+    for (size_t k = 0; k < n; k++) {
+        char a[40], b[40], c1[60], c2[60];
+        sweep_motion_name(&tr[k].before, a, sizeof a);
+        sweep_motion_name(&tr[k].after, b, sizeof b);
+        sweep_modes_name(tr[k].before.modes, c1, sizeof c1);
+        sweep_modes_name(tr[k].after.modes, c2, sizeof c2);
+        printf("# transition at %.8g: %s %s region %u -> %s %s region %u (what %u)\n",
+               tr[k].value, a, c1, tr[k].before.region, b, c2, tr[k].after.region,
+               tr[k].what);
+    }
+    /* Just above eps* the teeth come back into contact in the single-tooth
+     * zone; as the amplitude grows the re-entry moves into the double zone. */
+    ok(rc == SD_OK && n == 2, "two transitions (%zu)", n);
+    if (n == 2)
+        ok(tr[1].what == SWEEP_CH_REGION && tr[1].before.region == SWEEP_RG_DRIVE_SINGLE
+               && tr[1].after.region == SWEEP_RG_DRIVE_DOUBLE && tr[1].value > eps_star,
+           "then the contact re-entry moves from the single to the double zone at %.6f",
+           tr[1].value);
+    if (n >= 1) {
+        ok(tr[0].what == (SWEEP_CH_CONTACT | SWEEP_CH_REGION)
+               && tr[0].after.region == SWEEP_RG_DRIVE_SINGLE,
+           "the first changes the contact states and the region (re-entry, single zone)");
+        ok(tr[0].refined && tr[0].hi - tr[0].lo <= 1e-6, "bisected to 1e-6 (%d midpoints)",
+           tr[0].bisections);
+        ok(tr[0].before.modes == (1u << INTEG_MESH_D)
+               && tr[0].after.modes == ((1u << INTEG_MESH_D) | (1u << INTEG_GAP)),
+           "from mesh only to mesh and gap");
+        /* The loss is seen once the dip below D is caught at a step end:
+         * a dip of depth d lasts about 2 sqrt(2 d/(A omega^2)), one step
+         * (T/128) when d ~ 3e-5, that is about 1e-5 in eps.  1e-4 leaves
+         * room; the bisection itself is 1e-6. */
+        is_abs(tr[0].value, eps_star, 1e-4, "critical eps %.7f against %.7f", tr[0].value,
+               eps_star);
+    }
+    free(tr);
+    size_t np0, np1, nb;
+    unsigned long h, m;
+    sweep_cache_stats(cache, &np0, &nb, &h, &m);
+    rc = sweep_transitions(&sw, &e, 1e-6, &tr, &n, &err);
+    sweep_cache_stats(cache, &np1, &nb, &h, &m);
+    ok(rc == SD_OK && n == 2 && tr[0].bisections > 0 && np1 == np0,
+       "transitions again: every midpoint from the cache (%zu points held)", np1);
+    free(tr);
+    rc = sweep_transitions(&sw, &e, 0.0, &tr, &n, &err);
+    ok(rc == SD_OK && n == 2 && !tr[0].refined && tr[0].bisections == 0
+           && fabs(tr[0].hi - tr[0].lo - 0.005) < 1e-12, "tolerance 0: the grid bracket");
+    free(tr);
+    sweep_free(&sw);
+    sweep_cache_free(cache);
+}
+
+static void
+test_shards(void)
+{
+    sweep_spec s;
+    sweep_env e;
+    sweep full, sh[3];
+    spec_omega(&s, 0.5, 2.5, 21);
+    s.dirs = SWEEP_BOTH;
+    env_init(&e, 2, NULL);
+    run(&full, &s, &P, &e);
+    int nt = sweep_ntasks(&full), part = 1;
+    for (int j = 0; j < nt; j++) {
+        int in = 0;
+        for (int k = 1; k <= 3; k++)
+            in += sweep_task_in_shard(j, k, 3);
+        part &= in == 1;
+    }
+    ok(part, "shards 1..3 of 3 partition the %d tasks", nt);
+    long total = 0;
+    int once = 1;
+    for (int k = 0; k < 3; k++) {
+        e.shard_i = k + 1;
+        e.shard_n = 3;
+        run(&sh[k], &s, &P, &e);
+        total += sh[k].computed;
+    }
+    for (int d = 0; d < 2; d++)
+        for (int i = 0; i < 21; i++) {
+            int have = 0;
+            for (int k = 0; k < 3; k++)
+                have += sh[k].pts[d][i].status != SWEEP_PT_MISSING;
+            once &= have == 1;
+        }
+    ok(total == 42 && once, "each of the 42 points is computed by exactly one shard");
+
+    /* Files: write each shard, read it back, merge. */
+    sweep back[3];
+    const sweep *parts[3];
+    int rt = 1;
+    for (int k = 0; k < 3; k++) {
+        FILE *f = tmpfile();
+        sd_err err;
+        if (f == NULL || sweep_write(f, &sh[k], &err) != SD_OK) {
+            rt = 0;
+            continue;
+        }
+        rewind(f);
+        if (sweep_read(f, &back[k], &err) != SD_OK) {
+            printf("# read: %s\n", err.msg);
+            rt = 0;
+        }
+        fclose(f);
+        rt &= sweep_equal(&sh[k], &back[k], NULL, NULL) && back[k].shard_i == k + 1
+              && back[k].shard_n == 3;
+        parts[k] = &back[k];
+    }
+    ok(rt, "shard files read back bit for bit");
+    sweep merged;
+    sd_err err;
+    int rc = sweep_merge(&merged, parts, 3, &err);
+    ok(rc == SD_OK && merged.shard_n == 0, "three shards merge");
+    ok(rc == SD_OK && sweep_equal(&merged, &full, NULL, NULL),
+       "the merged shards equal the unsharded sweep bit for bit");
+    if (rc == SD_OK)
+        sweep_free(&merged);
+
+    /* Refusals. */
+    const sweep *two[2] = {parts[0], parts[1]};
+    rc = sweep_merge(&merged, two, 2, &err);
+    ok(rc == SD_EINVAL && strstr(err.msg, "missing: 3/3") != NULL, "a missing shard: %s",
+       err.msg);
+    const sweep *dup[3] = {parts[0], parts[1], parts[1]};
+    rc = sweep_merge(&merged, dup, 3, &err);
+    ok(rc == SD_EINVAL && strstr(err.msg, "repeats shard 2/3") != NULL, "a repeated shard: %s",
+       err.msg);
+    sweep other;
+    sd_params q = P;
+    q.xi = 0.2;
+    e.shard_i = 3;
+    run(&other, &s, &q, &e);
+    const sweep *mixed[3] = {parts[0], parts[1], &other};
+    rc = sweep_merge(&merged, mixed, 3, &err);
+    ok(rc == SD_EINVAL && strstr(err.msg, "other parameters (xi 0.15 vs 0.2)") != NULL,
+       "a shard of another sweep: %s", err.msg);
+    sweep_free(&other);
+    spec_omega(&s, 0.5, 3.0, 26);
+    s.dirs = SWEEP_BOTH;
+    run(&other, &s, &P, &e);
+    mixed[2] = &other;
+    rc = sweep_merge(&merged, mixed, 3, &err);
+    ok(rc == SD_EINVAL && strstr(err.msg, "file 3 is another sweep: omega 0.5..3") != NULL,
+       "a shard of another range: %s", err.msg);
+    const sweep *whole[2] = {&full, &full};
+    rc = sweep_merge(&merged, whole, 2, &err);
+    ok(rc == SD_EINVAL && strstr(err.msg, "whole sweep") != NULL,
+       "whole sweeps are not merged: %s", err.msg);
+    sweep half;
+    spec_omega(&s, 0.5, 2.5, 21);
+    s.dirs = SWEEP_BOTH;
+    e.shard_i = 2;
+    e.shard_n = 2;
+    run(&half, &s, &P, &e);
+    const sweep *counts[3] = {parts[0], parts[1], &half};
+    rc = sweep_merge(&merged, counts, 3, &err);
+    ok(rc == SD_EINVAL && strstr(err.msg, "file 3 is a shard of 2, file 1 of 3") != NULL,
+       "shards of another count: %s", err.msg);
+    sweep_free(&half);
+
+    /* A damaged file. */
+    FILE *f = tmpfile();
+    sweep_write(f, &full, &err);
+    rewind(f);
+    char *txt = NULL;
+    size_t cap = 0, len = 0;
+    int ch;
+    while ((ch = fgetc(f)) != EOF) {
+        if (len + 2 > cap)
+            txt = realloc(txt, cap = 2 * cap + 4096);
+        txt[len++] = (char)ch;
+    }
+    txt[len] = '\0';
+    fclose(f);
+    char *xi = strstr(txt, "par xi 0 0.14999999999999999");
+    ok(xi != NULL, "the file records every parameter exactly");
+    if (xi != NULL) {
+        memcpy(xi, "par xi 0 0.25000000000000000", 28);
+        f = tmpfile();
+        fputs(txt, f);
+        rewind(f);
+        sweep bad;
+        rc = sweep_read(f, &bad, &err);
+        ok(rc == SD_EINVAL && strstr(err.msg, "does not match") != NULL, "an edited file is "
+           "refused: %s", err.msg);
+        fclose(f);
+    }
+    f = tmpfile();
+    fwrite(txt, 1, len / 2, f);
+    rewind(f);
+    sweep bad;
+    rc = sweep_read(f, &bad, &err);
+    ok(rc == SD_EINVAL, "a truncated file is refused: %s", err.msg);
+    fclose(f);
+    free(txt);
+
+    sweep_free(&other);
+    sweep_free(&full);
+    for (int k = 0; k < 3; k++) {
+        sweep_free(&sh[k]);
+        sweep_free(&back[k]);
+    }
+}
+
+static void
+test_errors(void)
+{
+    sweep_spec s;
+    sweep sw;
+    sd_err err;
+    spec_omega(&s, 0.5, 2.5, 21);
+    snprintf(s.param, sizeof s.param, "omgea");
+    ok(sweep_init(&sw, &s, &P, &err) == SD_ENOTFOUND, "unknown parameter: %s", err.msg);
+    snprintf(s.param, sizeof s.param, "impacts");
+    ok(sweep_init(&sw, &s, &P, &err) == SD_EINVAL, "enumerated parameter: %s", err.msg);
+    snprintf(s.param, sizeof s.param, "keep");
+    ok(sweep_init(&sw, &s, &P, &err) == SD_EINVAL, "keep is protocol: %s", err.msg);
+    snprintf(s.param, sizeof s.param, "omega");
+    s.n = 1;
+    ok(sweep_init(&sw, &s, &P, &err) == SD_EINVAL, "one point: %s", err.msg);
+    s.n = 21;
+    s.from = 3.0;
+    ok(sweep_init(&sw, &s, &P, &err) == SD_EINVAL, "FROM above TO: %s", err.msg);
+    s.from = 0.5;
+    s.keep = 1;
+    ok(sweep_init(&sw, &s, &P, &err) == SD_EINVAL, "keep 1: %s", err.msg);
+    spec_omega(&s, 128, 256, 4);
+    snprintf(s.param, sizeof s.param, "steps");
+    ok(sweep_init(&sw, &s, &P, &err) == SD_EINVAL, "integer parameter, fractional step: %s",
+       err.msg);
+    s.n = 3;
+    ok(sweep_init(&sw, &s, &P, &err) == SD_OK && sweep_value(&sw, 1) == 192.0,
+       "integer parameter, step 64");
+    sweep_free(&sw);
+
+    /* Grid values: common points of two sweeps on one grid are the same
+     * numbers; an offset grid keeps its offset. */
+    sweep a, b;
+    spec_omega(&s, 0.5, 2.5, 201);
+    sweep_init(&a, &s, &P, &err);
+    spec_omega(&s, 0.5, 3.0, 251);
+    sweep_init(&b, &s, &P, &err);
+    int same = 1;
+    for (int i = 0; i < 201; i++)
+        same &= sweep_value(&a, i) == sweep_value(&b, i) && a.pts[0][i].key == b.pts[0][i].key;
+    ok(same && sweep_value(&a, 7) == 0.57 && sweep_value(&b, 250) == 3.0,
+       "0.5..2.5/201 and 0.5..3/251 share 201 values and keys");
+    sweep_free(&a);
+    sweep_free(&b);
+    spec_omega(&s, 0.505, 0.535, 4);
+    sweep_init(&a, &s, &P, &err);
+    ok(sweep_value(&a, 0) == 0.505 && sweep_value(&a, 3) == 0.535, "offset grid 0.505..0.535");
+    sweep_free(&a);
+
+    /* Reading the contact tables is part of the key, and a sweep that
+     * reads them needs them. */
+    spec_omega(&s, 0.5, 2.5, 21);
+    sweep_init(&a, &s, &P, &err);
+    s.tables = 1;
+    sweep_init(&b, &s, &P, &err);
+    ok(a.key != b.key && a.pts[0][3].key != b.pts[0][3].key, "tables or none: other keys");
+    sweep_env e0;
+    env_init(&e0, 1, NULL);
+    ok(sweep_run(&b, &e0, &err) == SD_EINVAL, "tables asked, none given: %s", err.msg);
+    sweep_free(&a);
+    sweep_free(&b);
+
+    /* Cancellation before the first point: nothing computed, all kept. */
+    sweep_env e;
+    sd_cancel flag = 1;
+    env_init(&e, 2, NULL);
+    e.cancel = &flag;
+    spec_omega(&s, 0.5, 2.5, 21);
+    sweep_init(&a, &s, &P, &err);
+    int rc = sweep_run(&a, &e, &err);
+    ok(rc == SD_EINTR && a.computed == 0 && a.missing == 21, "cancelled: SD_EINTR, 21 missing");
+    flag = 0;
+    rc = sweep_run(&a, &e, &err);
+    ok(rc == SD_OK && a.computed == 21 && a.missing == 0, "run again: all 21 computed");
+    sweep_free(&a);
+}
+
+int
+main(void)
+{
+    sd_err err;
+    gsl_set_error_handler_off();
+    base_params();
+    if (geom_compute(&P, &G, &err) != SD_OK) {
+        printf("Bail out! %s\n", err.msg);
+        return 1;
+    }
+    test_threads();
+    test_cache();
+    test_transitions();
+    test_shards();
+    test_errors();
+    return tap_done();
+}
