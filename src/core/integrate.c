@@ -862,6 +862,12 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
     int list[EVF_PULSE + INTEG_MAX_PULSE];
 
     resolve(ws, m, st, iv, u, &cu, w, tau0);
+    /* GSL's evolve reuses the derivative at the end of its last step as the
+     * first stage of the next one.  At an interval start that derivative
+     * belongs to the previous interval's right-hand side (which jumps at the
+     * time event), or to another trajectory altogether: start afresh. */
+    if (ws->ge != NULL)
+        gsl_odeiv2_evolve_reset(ws->ge);
     for (int guard = 0;; guard++) {
         if (guard > 100000)
             return sd_err_set(err, SD_EFAILED, "events do not advance near tau = %.10g",

@@ -630,13 +630,8 @@ point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     traj *t = &w->t;
     if ((rc = traj_reset(t, &w->m, &e)) != SD_OK)
         return point_fail(out, rc, e.msg);
-    /* GSL's evolve object reuses the derivative of its previous step as
-     * the first stage of the next one until it is reset (count > 0): left
-     * as it is, the adaptive methods would start this point with the last
-     * derivative of whatever point the thread computed before, and the
-     * result would depend on the scheduling. */
-    if (t->ws.ge != NULL)
-        gsl_odeiv2_evolve_reset(t->ws.ge);
+    /* integrate.c resets GSL's evolve at every interval start, so a point
+     * never inherits the last derivative of the thread's previous point. */
     if (start != NULL) {
         /* Natural continuation: the whole state of the predecessor (mode,
          * impact episode, pulses), with this point's logs. */

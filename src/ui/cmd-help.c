@@ -45,7 +45,7 @@ cmd_help_exec(struct session *s, int argc, char **argv)
     if (argc == 1) {
         fprintf(s->out, "Commands (any unique prefix works; `help NAME` for details):\n");
         for (int i = 0; cmd_table[i] != NULL; i++)
-            fprintf(s->out, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->help);
+            fprintf(s->out, "  %-12s %s\n", cmd_table[i]->name, cmd_table[i]->help);
         fprintf(s->out, "Lines: ';' separates commands, '#' starts a comment, a trailing\n"
                         "'\\' continues the line, double quotes group words.\n"
                         "`help NAME` also explains a parameter; `show` lists them all.\n");
@@ -72,7 +72,7 @@ cmd_help_exec(struct session *s, int argc, char **argv)
     int found = 0;
     for (int i = 0; cmd_table[i] != NULL; i++)
         if (strstr(cmd_table[i]->help, w) != NULL || strstr(cmd_table[i]->name, w) != NULL) {
-            fprintf(s->out, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->help);
+            fprintf(s->out, "  %-12s %s\n", cmd_table[i]->name, cmd_table[i]->help);
             found++;
         }
     for (size_t i = 0; i < params_count; i++)

@@ -35,7 +35,7 @@ cmd_lyap_exec(struct session *s, int argc, char **argv)
                        : fabs(a.lambda) <= s->params.lyap_tol ? "about zero: quasi-periodic"
                                                              : "negative: a stable orbit";
     fprintf(s->out, "lambda1 = %.6g per unit tau (%s, %lld periods from the current state; %s)\n",
-            a.lambda, both || method == 1 ? "Benettin, d0 1e-8" : "variational",
+            a.lambda, s->lyap_method == 1 ? "Benettin, d0 1e-8" : "variational",
             (long long)a.periods, what);
     if (both) {
         if (dyn_lyap(s, 2, n, &b) != 0)

@@ -16,7 +16,9 @@
 #include "core/pipeline.h"
 #include "session.h"
 #include "table.h"
+#include "tplot.h"
 #include "util.h"
+#include "view.h"
 
 /* The sweeps of the session.  Kept here rather than in struct session
  * (shared with the other commands) and released by an atexit handler, so
@@ -32,6 +34,9 @@ static struct sweepui_state {
     int ready;                /* 1 after the first use (cache allocated, atexit set) */
 } ui;
 
+static double *pane_x, *pane_y;  /* the view's sweep pane buffers, owned */
+static size_t pane_cap;
+
 static void
 sweepui_cleanup(void)
 {
@@ -42,6 +47,10 @@ sweepui_cleanup(void)
     sweep_cache_free(ui.cache);
     pipe_free(&ui.pipe);
     memset(&ui, 0, sizeof ui);
+    free(pane_x);
+    free(pane_y);
+    pane_x = pane_y = NULL;
+    pane_cap = 0;
 }
 
 static void
@@ -409,9 +418,38 @@ table_bifurcation(const sweep *sw)
     return t;
 }
 
+/* The sweep pane of `view`: the Poincare x of the kept bifurcation table
+ * against the swept parameter, copied into buffers that live until the
+ * next draw. */
+static int
+view_pane(struct session *s, view_sweep *out)
+{
+    const sweep *sw = sweepui_current();
+    struct table *t = sw != NULL ? sess_find_table(s, "bifurcation") : NULL;
+    if (t == NULL || t->nrows == 0)
+        return 0;
+    if (t->nrows > pane_cap) {
+        pane_cap = t->nrows;
+        pane_x = xrealloc(pane_x, pane_cap * sizeof *pane_x);
+        pane_y = xrealloc(pane_y, pane_cap * sizeof *pane_y);
+    }
+    for (size_t r = 0; r < t->nrows; r++) {
+        pane_x[r] = t->v[r * (size_t)t->ncols];
+        pane_y[r] = t->v[r * (size_t)t->ncols + 1];
+    }
+    out->x = pane_x;
+    out->y = pane_y;
+    out->n = t->nrows;
+    out->style = TPLOT_DENSITY;
+    snprintf(out->title, sizeof out->title, "Sweep: Poincare x over %s %g..%g",
+             sw->pd->name, t->v[0], t->v[(t->nrows - 1) * (size_t)t->ncols]);
+    return 1;
+}
+
 static void
 keep_tables(struct session *s, const sweep *sw)
 {
+    view_set_sweep_source(view_pane);
     sess_keep_table(s, table_sweep(sw));
     sess_keep_table(s, table_bifurcation(sw));
 }
