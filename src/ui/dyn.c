@@ -11,6 +11,8 @@
 #include "session.h"
 #include "table.h"
 
+static uint64_t warned_key;   /* model key of the last adaptive-Benettin warning */
+
 int
 dyn_lyap(struct session *s, int method, int64_t n, lyap_result *out)
 {
@@ -25,10 +27,13 @@ dyn_lyap(struct session *s, int method, int64_t n, lyap_result *out)
     if (method == 1 && s->params.method != SD_METHOD_RK4) {
         if (s->params.impacts == SD_IMPACTS_OFF)
             method = 2;
-        else
+        else if (warned_key != s->mdl_key) {
+            /* Once per model, not at every summary that needs the exponent. */
+            warned_key = s->mdl_key;
             sess_warn(s, "lyap: Benettin with the adaptive method %s is unreliable (step "
                          "control noise exceeds d0); use `set method rk4` for exponents",
                       model_method_name(s->params.method));
+        }
     }
     int64_t at = traj_periods(&s->tr);
     if (s->lyap_method == method && s->lyap_at == at && s->lyap_key == s->mdl_key
