@@ -21,7 +21,7 @@ CORE_MESH_SOURCES = src/core/pcurve.h src/core/pcurve.c src/core/mesh.h src/core
 	src/core/meshforce.h src/core/meshforce.c src/core/pipeline.h src/core/pipeline.c
 # Dynamics (model, integrator, trajectory, analyses).
 CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
-	src/core/integrate.c src/core/trajectory.h src/core/trajectory.c \
+	src/core/integrate.c src/core/pow109.h src/core/pow109.c src/core/trajectory.h src/core/trajectory.c \
 	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
 	src/core/spectrum.h src/core/spectrum.c
 # Sweeps and caches.
@@ -106,7 +106,9 @@ tests_unit_test_spectrum_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_spectrum_LDADD = $(UNIT_LDADD)
 # Dynamics: model, integrator, trajectory, exponent and period.
 UNIT_TESTS += tests/unit/test-model tests/unit/test-integrate tests/unit/test-trajectory \
-	tests/unit/test-lyapunov
+	tests/unit/test-lyapunov tests/unit/test-pow109
+tests_unit_test_pow109_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_pow109_LDADD = $(UNIT_LDADD)
 tests_unit_test_model_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_model_LDADD = $(UNIT_LDADD)
 tests_unit_test_integrate_CPPFLAGS = $(UNIT_CPPFLAGS)

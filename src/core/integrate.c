@@ -1,6 +1,7 @@
 /* integrate.c - event-accurate integration with the mode machine (see integrate.h). */
 #include <config.h>
 #include "integrate.h"
+#include "pow109.h"
 
 #include <float.h>
 #include <math.h>
@@ -8,6 +9,10 @@
 #include <time.h>
 
 #define DIM INTEG_DIM_MAX
+
+#ifndef SD_USE_POW109
+#define SD_USE_POW109 1       /* 0: pow() for every contact index (for comparisons) */
+#endif
 
 /* Event functions.  Each is >= 0 while the mode's invariant holds and the
  * event fires when it turns negative; EVF_CAPTURE is a direction event (it
@@ -64,6 +69,15 @@ powpos(double d, double n)
     return d > 0.0 ? pow(d, n) : 0.0;
 }
 
+/* d^n of the contact law, 0 for d <= 0: sd_pow109 for the default n = 10/9
+ * (within 0.6 ulp, against pow's 0.51; the impact cases of bench-dyn
+ * spent about half their time in pow, see pow109.h), pow otherwise. */
+static inline double
+contact_pow(const model *m, double d)
+{
+    return SD_USE_POW109 && m->n == SD_N109 ? sd_pow109(d) : powpos(d, m->n);
+}
+
 /* Deformation d and rate d' of an impact mode. */
 static inline void
 imp_def(const model *m, int mode, double x, double v, double *d, double *dd)
@@ -84,7 +98,7 @@ imp_bracket(const model *m, const integ_state *st, const model_stage *s, double 
     double d, dd;
     imp_def(m, st->mode, x, v, &d, &dd);
     double k = st->mode == INTEG_IMPACT_D ? s->kd : s->kk;
-    double dn = powpos(d, m->n);
+    double dn = contact_pow(m, d);
     return k * dn + st->lam * dn * dd + m->cv * m->c * dd;
 }
 
@@ -251,7 +265,7 @@ grhs(const gctx *g, const model_stage *s, const double *y, double *dy)
     for (int p = 0; p < g->np; p++) {
         const integ_pulse *q = &st->pulse[p];
         double d = y[2 + 2 * p], dv = y[3 + 2 * p];
-        double dn = powpos(d, m->n);
+        double dn = contact_pow(m, d);
         double f = q->k * dn + q->lam * dn * dv;
         dy[2 + 2 * p] = dv;
         dy[3 + 2 * p] = -f;
@@ -1044,7 +1058,7 @@ fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const
  * (bounce), d' from <= 0 to > 0 (capture), a sign change of B (clamp). */
 static inline __attribute__((always_inline)) int
 fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const int mode,
-            const double tau0)
+            const int p109, const double tau0)
 {
     const int drive = mode == INTEG_IMPACT_D;
     const double sg = drive ? 1.0 : -1.0, D = m->D, n = m->n, lam = st->lam;
@@ -1056,9 +1070,16 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
     double x = st->x, v = st->v, fpk = st->f_peak, dmx = st->d_max;
     double pmax = ws->pmax, pmin = ws->pmin;
     int i = *pi, why = FAST_DONE;
+    /* d^n: p109 (n = 10/9) is a compile-time constant at every call. */
+#define SD_POWN(dd) (p109 ? sd_pow109(dd) : pow((dd), n))
+#define SD_BRACKET_DN(k, dd, ddv, dn) \
+    (clamped ? 0.0 : (dd) > 0.0 ? ((k) + lam * (ddv)) * (dn) + cvc * (ddv) : cvc * (ddv))
 #define SD_BRACKET(k, dd, ddv) \
-    (clamped ? 0.0 : (dd) > 0.0 ? ((k) + lam * (ddv)) * pow((dd), n) + cvc * (ddv) \
+    (clamped ? 0.0 : (dd) > 0.0 ? ((k) + lam * (ddv)) * SD_POWN(dd) + cvc * (ddv) \
                                 : cvc * (ddv))
+    /* d^n at the start of the step: the end-of-step value of the previous
+     * step (the same d), so four powers per step instead of five. */
+    double dn = d > 0.0 ? SD_POWN(d) : 0.0;
     for (; i < iend; i++) {
         const model_ivl *iv = &ivl[i];
         const model_stage *s0 = &iv->s[0], *s1 = &iv->s[1], *s2 = &iv->s[2];
@@ -1066,7 +1087,7 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
         const double k0 = drive ? s0->kd : s0->kk, g0 = drive ? s0->hd : s0->hk;
         const double k1 = drive ? s1->kd : s1->kk, g1 = drive ? s1->hd : s1->hk;
         const double k2 = drive ? s2->kd : s2->kk, g2 = drive ? s2->hd : s2->hk;
-        double a1 = sg * s0->F - g0 * SD_BRACKET(k0, d, dv);
+        double a1 = sg * s0->F - g0 * SD_BRACKET_DN(k0, d, dv, dn);
         double da = d + h2 * dv, va = dv + h2 * a1;
         double a2 = sg * s1->F - g1 * SD_BRACKET(k1, da, va);
         double dq = d + h2 * va, vq = dv + h2 * a2;
@@ -1081,13 +1102,15 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
             break;
         }
         /* The bracket itself, clamp or not, decides the clamp event. */
-        double B1 = (k2 + lam * dv1) * pow(d1, n) + cvc * dv1;
+        const double dn1 = SD_POWN(d1);   /* d1 >= 0 here; 0^n = 0 */
+        double B1 = (k2 + lam * dv1) * dn1 + cvc * dv1;
         if (clamped ? B1 > 0.0 : B1 < 0.0) {
             why = FAST_EVENT;
             break;
         }
         d = d1;
         dv = dv1;
+        dn = dn1;
         x = x1;
         v = v1;
         double P = clamped ? 0.0 : sg * B1;
@@ -1104,6 +1127,8 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
         }
     }
 #undef SD_BRACKET
+#undef SD_BRACKET_DN
+#undef SD_POWN
     ws->n_step += (uint64_t)(i - *pi);
     ws->modes |= 1u << mode;
     st->x = x;
@@ -1141,6 +1166,7 @@ run_range(integ_ws *ws, const model *m, integ_state *st, int i, int iend, double
     }
     const double tau0 = integ_tau(st, m);
     const int fast_ok = m->method == SD_METHOD_RK4 && w == NULL;
+    const int p109 = SD_USE_POW109 && m->n == SD_N109;
     while (i < iend) {
         if (fast_ok && st->npulse == 0
             && (st->mode <= INTEG_MESH_K || impact_consistent(m, st, i))) {
@@ -1150,9 +1176,13 @@ run_range(integ_ws *ws, const model *m, integ_state *st, int i, int iend, double
             case INTEG_MESH_D: why = fast_run(ws, m, st, &i, iend, INTEG_MESH_D, tau0); break;
             case INTEG_MESH_K: why = fast_run(ws, m, st, &i, iend, INTEG_MESH_K, tau0); break;
             case INTEG_IMPACT_D:
-                why = fast_impact(ws, m, st, &i, iend, INTEG_IMPACT_D, tau0);
+                why = p109 ? fast_impact(ws, m, st, &i, iend, INTEG_IMPACT_D, 1, tau0)
+                           : fast_impact(ws, m, st, &i, iend, INTEG_IMPACT_D, 0, tau0);
                 break;
-            default: why = fast_impact(ws, m, st, &i, iend, INTEG_IMPACT_K, tau0); break;
+            default:
+                why = p109 ? fast_impact(ws, m, st, &i, iend, INTEG_IMPACT_K, 1, tau0)
+                           : fast_impact(ws, m, st, &i, iend, INTEG_IMPACT_K, 0, tau0);
+                break;
             }
             if (why == FAST_TIME) {
                 time_event(ws, m, st, &m->ivl[i - 1], tau0);
