@@ -348,14 +348,22 @@ unit_of(const sweep *sw)
 }
 
 /* "sweep": one row per point and direction, every number (for export). */
+
+/* A new table named name, titled "PREFIX DESCRIPTION (FIXED PARAMETERS)". */
 static struct table *
-table_sweep(const sweep *sw)
+sweep_table_new(const sweep *sw, const char *name, const char *prefix)
 {
     char desc[400], title[640], fixed[200];
     sweep_describe(sw, desc, sizeof desc);
     fixed_params(sw, fixed, sizeof fixed);
-    snprintf(title, sizeof title, "sweep %s (%s)", desc, fixed);
-    struct table *t = table_new("sweep", title);
+    snprintf(title, sizeof title, "%s%s (%s)", prefix, desc, fixed);
+    return table_new(name, title);
+}
+
+static struct table *
+table_sweep(const sweep *sw)
+{
+    struct table *t = sweep_table_new(sw, "sweep", "sweep ");
     static const char *const cols[] = {
         "dir", "status", "period", "class", "lambda", "resid", "x_min", "x_max", "v_min",
         "v_max", "modes", "region", "imp_dd", "imp_ds", "imp_kd", "imp_ks", "contacts_d",
@@ -395,11 +403,7 @@ table_sweep(const sweep *sw)
 static struct table *
 table_bifurcation(const sweep *sw)
 {
-    char desc[400], title[640], fixed[200];
-    sweep_describe(sw, desc, sizeof desc);
-    fixed_params(sw, fixed, sizeof fixed);
-    snprintf(title, sizeof title, "bifurcation diagram: %s (%s)", desc, fixed);
-    struct table *t = table_new("bifurcation", title);
+    struct table *t = sweep_table_new(sw, "bifurcation", "bifurcation diagram: ");
     table_col(t, sw->pd->name, unit_of(sw), "%.10g");
     table_col(t, "x", "", "%.10g");
     table_col(t, "v", "", "%.10g");
@@ -462,11 +466,7 @@ sweepui_table(struct session *s)
         sess_error(s, "sweep table: no sweep yet: run `sweep PARAM FROM TO N` first");
         return -1;
     }
-    char desc[400], title[640], fixed[200];
-    sweep_describe(sw, desc, sizeof desc);
-    fixed_params(sw, fixed, sizeof fixed);
-    snprintf(title, sizeof title, "sweep %s (%s)", desc, fixed);
-    struct table *t = table_new("sweep-view", title);
+    struct table *t = sweep_table_new(sw, "sweep-view", "sweep ");
     table_col(t, sw->pd->name, unit_of(sw), "%.10g");
     table_col(t, "lambda", "", "%.4g");
     table_col(t, "x_min", "", "%.6g");

@@ -3,26 +3,8 @@
 # completes a parameter name, Ctrl-C at the prompt and during a command
 # leaves the session alive, `quit` exits.  TAP output.
 set -u
-TMUX_BIN=${TMUX_BIN:-tmux}
-command -v "$TMUX_BIN" >/dev/null 2>&1 || { echo "1..0 # SKIP tmux not installed"; exit 0; }
 sock="sdtest$$"
-T() { "$TMUX_BIN" -L "$sock" "$@"; }
-tmp=$(mktemp -d) || exit 99
-trap 'T kill-server 2>/dev/null; rm -rf "$tmp"' EXIT
-n=0; fail=0
-pass() { n=$((n + 1)); echo "ok $n - $1"; }
-flunk() { n=$((n + 1)); echo "not ok $n - $1"; T capture-pane -p -t sd 2>/dev/null | sed 's/^/# /'; fail=1; }
-screen() { T capture-pane -p -t sd 2>/dev/null; }
-# wait_for PATTERN [SECONDS]: poll the screen until grep -E matches.
-wait_for() {
-    i=0; lim=$(( ${2:-10} * 10 ))
-    while [ $i -lt $lim ]; do
-        screen | grep -Eq -- "$1" && return 0
-        sleep 0.1; i=$((i + 1))
-    done
-    return 1
-}
-
+. "$(dirname "$0")/lib.sh"
 T -f /dev/null new-session -d -s sd -x 100 -y 30 \
     "env SPURDYN_HISTORY=$tmp/hist XDG_CONFIG_HOME=$tmp TERM=screen $SPURDYN; echo EXITED \$?; sleep 30"
 if wait_for '^spurdyn> *$'; then pass "prompt appears"; else flunk "prompt appears"; fi

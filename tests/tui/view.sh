@@ -5,35 +5,9 @@
 # value kept, Ctrl-C in the view also returns to a sane prompt, and batch
 # mode refuses `view`.  TAP output.
 set -u
-TMUX_BIN=${TMUX_BIN:-tmux}
-command -v "$TMUX_BIN" >/dev/null 2>&1 || { echo "1..0 # SKIP tmux not installed"; exit 0; }
 sock="sdview$$"
-T() { "$TMUX_BIN" -L "$sock" "$@"; }
-tmp=$(mktemp -d) || exit 99
-trap 'T kill-server 2>/dev/null; rm -rf "$tmp"' EXIT
-n=0; fail=0
-pass() { n=$((n + 1)); echo "ok $n - $1"; }
-flunk() { n=$((n + 1)); echo "not ok $n - $1"; T capture-pane -p -t sd 2>/dev/null | sed 's/^/# /'; fail=1; }
+. "$(dirname "$0")/lib.sh"
 check() { if "$@"; then pass "$desc"; else flunk "$desc"; fi; }
-screen() { T capture-pane -p -t sd 2>/dev/null; }
-# wait_for PATTERN [SECONDS]: poll the screen until grep -E matches.
-wait_for() {
-    i=0; lim=$(( ${2:-10} * 10 ))
-    while [ $i -lt $lim ]; do
-        screen | grep -Eq -- "$1" && return 0
-        sleep 0.1; i=$((i + 1))
-    done
-    return 1
-}
-# wait_gone PATTERN [SECONDS]: poll until grep -E no longer matches.
-wait_gone() {
-    i=0; lim=$(( ${2:-10} * 10 ))
-    while [ $i -lt $lim ]; do
-        screen | grep -Eq -- "$1" || return 0
-        sleep 0.1; i=$((i + 1))
-    done
-    return 1
-}
 # wait_row ROW PATTERN [SECONDS]: poll until screen row ROW (1-based) matches.
 wait_row() {
     i=0; lim=$(( ${3:-10} * 10 ))
