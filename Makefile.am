@@ -69,6 +69,10 @@ man_MANS = man/spurdyn.1
 gearsdir = $(pkgdatadir)/gears
 gears_DATA = data/gears/reference.gear
 examplesdir = $(pkgdatadir)/examples
+paperdir = $(pkgdatadir)/paper
+paper_DATA = data/paper/table9-case1.sd data/paper/table9-case2.sd data/paper/table9-case3.sd \
+	data/paper/table9-case4.sd data/paper/s44-startup.sd data/paper/s47-damping.sd \
+	data/paper/table10-omega.sd
 examples_DATA = data/examples/mesh.sd data/examples/impact.sd data/examples/meshcycle.sd \
 	data/examples/operating-points.sd data/examples/startup.sd data/examples/figures.sd
 
@@ -136,6 +140,8 @@ SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh test
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh
 SH_TESTS += tests/sweep.sh
+# The paper's quick findings (Table 9, section 4.4) under the default reading.
+SH_TESTS += tests/paper.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
@@ -149,7 +155,7 @@ AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS;
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
-	tests/tui/lib.sh \
+	tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect \
 	$(SH_TESTS) .ci/run
 # The test scripts, expected outputs and fixtures are copied from the source
 # tree only (a directory in EXTRA_DIST would also take the build tree's logs).
@@ -160,6 +166,15 @@ dist-hook:
 CLEANFILES =
 clean-local:
 	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out
+
+# ===================== The reproduction report =====================
+# doc/REPRODUCTION.md: every finding of data/paper under every shipped
+# reading (tests/reproduce.sh says how each is judged).
+reproduce: src/spurdyn$(EXEEXT)
+	SPURDYN=$(abs_top_builddir)/src/spurdyn SD_DATA=$(abs_top_srcdir)/data LC_ALL=C \
+	  $(SHELL) $(srcdir)/tests/reproduce.sh -o $(srcdir)/doc/REPRODUCTION.md
+	@echo "wrote $(srcdir)/doc/REPRODUCTION.md"
+.PHONY: reproduce
 
 # ===================== Benchmarks (not tests) =====================
 # Built only by `make bench` (EXTRA_PROGRAMS); they print, so they are not core.

@@ -1,0 +1,244 @@
+#!/bin/sh
+# reproduce.sh - the paper's with-impact findings under each reading of the
+# model: runs the command files of data/paper, reads what the program
+# printed, judges each finding by the rule stated next to it, and writes
+# the report (doc/REPRODUCTION.md) or a TAP regression for one reading.
+#
+#   reproduce.sh [-o FILE.md] [READING...]   report (stdout without -o);
+#                                            default: every shipped reading
+#   reproduce.sh --tap READING EXPECT       TAP: the quick findings (Table 9
+#                                            and section 4.4) of READING
+#                                            against the file EXPECT, which
+#                                            lists "FINDING match|miss"
+#
+# Environment: SPURDYN (the program, default src/spurdyn), SD_DATA (the
+# data directory, default data).  Nothing here knows a result: every value
+# comes from the program's output for the reading under test.
+set -u
+SPURDYN=${SPURDYN:-src/spurdyn}
+DATA=${SD_DATA:-data}
+case $SPURDYN in /*) ;; *) SPURDYN=$PWD/$SPURDYN ;; esac
+case $DATA in /*) ;; *) DATA=$PWD/$DATA ;; esac
+PAPER=$DATA/paper
+tmp=$(mktemp -d) || exit 99
+trap 'rm -rf "$tmp"' EXIT
+
+# ---- running and reading the program's output ----
+
+# run READING FILE: run data/paper/FILE under READING in a fresh directory
+# $tmp/w (its exports land there); stdout in $tmp/w/out.  Fails when the
+# program does.
+run() {
+    rm -rf "$tmp/w" && mkdir "$tmp/w" || return 1
+    (cd "$tmp/w" && "$SPURDYN" -b -e --no-init -c "reading $1" "$PAPER/$2" \
+        > out 2> err) || { sed 's/^/# /' "$tmp/w/err" >&2; return 1; }
+}
+# motion N: the motion type of the N-th `period` in the output.
+motion() { awk -v n="$1" '/^motion: /{if (++k == n) {print $2; exit}}' "$tmp/w/out"; }
+# amp FILE: half the peak-to-peak displacement of an exported history.
+amp() {
+    awk '!/^#/ {if (n++ == 0 || $2 > hi) hi = $2; if (n == 1 || $2 < lo) lo = $2}
+         END {if (n) printf "%.6g\n", (hi - lo)/2}' "$tmp/w/$1"
+}
+# visited FILE MODE: 1 when the exported history has a sample in MODE.
+visited() { awk -v m="$2" '!/^#/ && $7 == m {f = 1; exit} END {print f + 0}' "$tmp/w/$1"; }
+# count N NAME: drive-side value of the count NAME in the N-th `impacts`
+# block ("  NAME ... DRIVE BACK"); a '+' suffix (still open) is dropped.
+count() {
+    awk -v n="$1" -v c="$2" '/^impacts (off|boundary|full)/ {k++}
+        k == n && $1 == c {v = $(NF - 1); sub(/\+$/, "", v); print v; exit}' "$tmp/w/out"
+}
+# transient: periods to steady state of the first `transient`, or "-".
+transient() {
+    awk '/^transient: / {if ($2 ~ /^[0-9]+$/) print $2; else print "-"; exit}' "$tmp/w/out"
+}
+# crit FROM TO first|last: omega of the first (last) motion change FROM ->
+# TO listed by `sweep transitions` (the rows between its header and the
+# "N transitions" line).
+crit() {
+    awk -v a="$1" -v b="$2" -v w="$3" '
+        /^transitions of / {on = 1; next}
+        on && /^[0-9]+ transitions/ {on = 0}
+        on && $1 ~ /^[0-9.]+$/ {
+            for (i = 1; i <= NF; i++) if ($i == "->") break
+            if ($4 == a && $(i + 1) == b) {v = $1; if (w == "first") {print v; found = 1; exit}}
+        }
+        END {if (!found && v != "") print v}' "$tmp/w/out"
+}
+# The count a reading takes for the paper's "consecutive boundary impacts"
+# (`reading show`, line "count: NAME"); episode when it names none.
+reading_count() {
+    c=$("$SPURDYN" -b --no-init -c "reading show $1" 2>/dev/null | sed -n 's/^ *count: *\([a-z_]*\).*/\1/p')
+    echo "${c:-episode}"
+}
+
+# ---- judging ----
+# Each judge prints "match|miss VALUE" for one finding.
+within() {  # within X REF FACTOR: 1 when REF/FACTOR <= X <= REF*FACTOR
+    awk -v x="$1" -v r="$2" -v f="$3" 'BEGIN {print (x != "" && x != "-" && x + 0 >= r / f && x + 0 <= r * f) ? 1 : 0}'
+}
+verdict() { if [ "$1" = 1 ]; then echo "match $2"; else echo "miss $2"; fi; }
+
+# Findings, in report order: id|statement|command file.
+FINDINGS='t9.1.motion|Table 9 (0.5, 1.2, 0.05, 0.12): period-1|table9-case1.sd
+t9.1.remark|  amplitude slightly larger than without impacts (ratio in (1, 1.25])|table9-case1.sd
+t9.2.motion|Table 9 (0.08, 1.2, 0.5, 0.12): period-2|table9-case2.sd
+t9.2.remark|  three consecutive boundary impacts; disengagement and boundary impacts occur|table9-case2.sd
+t9.3.motion|Table 9 (0.005, 1.2, 0.3, 0.12): chaos|table9-case3.sd
+t9.3.remark|  without back-side contact (no back-side meshing in the window)|table9-case3.sd
+t9.4.motion|Table 9 (0.005, 1.2, 0.9, 0.9): period-3|table9-case4.sd
+t9.4.remark|  smaller amplitude than without impacts|table9-case4.sd
+s44.transient|4.4: steady state after 221 meshing cycles (within x1.5)|s44-startup.sd
+s44.count|4.4: 21 consecutive boundary impacts at start-up (within x1.5)|s44-startup.sd
+s44.more|4.4: markedly more at xi = 0.02 (at least 1.5 times)|s44-startup.sd
+s47.falls|4.7: the count falls with xi (0.055 vs 0.7) by at least 3x|s47-damping.sd
+s47.values|4.7: 19, 13, 10, 3, 2 at xi 0.055 ... 0.7 (four of five within x1.5)|s47-damping.sd
+t10.p1p2|Table 10: P-1 -> P-2 at omega 1.024 (within 5 %)|table10-omega.sd
+t10.p2p1|Table 10: final P-2 -> P-1 at omega 1.686 (within 5 %)|table10-omega.sd
+t9.noimpact|Table 9 without impacts: P-1, P-2, chaos with back-side contact, P-3|table9-case1.sd'
+
+# judge_file READING FILE: judge every finding of FILE; prints "ID verdict
+# value" lines.  The no-impact column is gathered from the four case files.
+judge_file() {
+    r=$1; f=$2
+    run "$r" "$f" || { grep "|$f\$" <<EOF | cut -d'|' -f1 | sed 's/$/ miss (error)/'
+$FINDINGS
+EOF
+        return; }
+    C=$(reading_count "$r")
+    case $f in
+    table9-case*)
+        c=${f#table9-case}; c=${c%.sd}
+        m1=$(motion 1); m0=$(motion 2)
+        case $c in 1) want=P-1 ;; 2) want=P-2 ;; 3) want=chaos ;; 4) want=P-3 ;; esac
+        [ "$m1" = "$want" ]; echo "t9.$c.motion $(verdict $((1 - $?)) "$m1")"
+        a1=$(amp with-impacts.dat); a0=$(amp no-impacts.dat)
+        ratio=$(awk -v a="$a1" -v b="$a0" 'BEGIN {printf "%.4f", a / b}')
+        case $c in
+        1) ok=$(awk -v q="$ratio" 'BEGIN {print (q > 1.0005 && q <= 1.25) ? 1 : 0}')
+           echo "t9.1.remark $(verdict "$ok" "amplitude ratio $ratio")" ;;
+        2) n=$(count 1 "${C%_startup}_max" 2>/dev/null); [ -n "$n" ] || n=$(count 1 "$C")
+           gap=$(visited with-impacts.dat gap); imp=$(visited with-impacts.dat impact_d)
+           ok=$([ "$n" = 3 ] && [ "$gap" = 1 ] && [ "$imp" = 1 ] && echo 1 || echo 0)
+           echo "t9.2.remark $(verdict "$ok" "count ${n:--} ($C), gap $gap, impacts $imp")" ;;
+        3) bm=$(visited with-impacts.dat mesh_k); bi=$(visited with-impacts.dat impact_k)
+           echo "t9.3.remark $(verdict $((1 - bm)) "back meshing $bm, back impacts $bi")" ;;
+        4) ok=$(awk -v q="$ratio" 'BEGIN {print (q < 0.9995) ? 1 : 0}')
+           echo "t9.4.remark $(verdict "$ok" "amplitude ratio $ratio")" ;;
+        esac
+        # The no-impact column: case 3 must also mesh on the back side.
+        bm0=$(visited no-impacts.dat mesh_k); [ "$c" = 3 ] || bm0=0
+        echo "noimp.$c $m0 $bm0"
+        ;;
+    s44-startup.sd)
+        t=$(transient)
+        echo "s44.transient $(verdict "$(within "$t" 221 1.5)" "$t")"
+        n1=$(count 1 "$C"); n2=$(count 2 "$C")
+        echo "s44.count $(verdict "$(within "$n1" 21 1.5)" "${n1:--} ($C)")"
+        ok=$(awk -v a="$n1" -v b="$n2" 'BEGIN {print (a != "" && b != "" && b + 0 >= 1.5 * a && b + 0 > a) ? 1 : 0}')
+        echo "s44.more $(verdict "$ok" "${n2:--} at 0.02")"
+        ;;
+    s47-damping.sd)
+        vals=""; hits=0; i=1
+        for ref in 19 13 10 3 2; do
+            n=$(count $i "$C"); vals="$vals ${n:--}"
+            [ "$(within "$n" $ref 1.5)" = 1 ] && hits=$((hits + 1))
+            eval "n$i=\${n:-}"; i=$((i + 1))
+        done
+        ok=$(awk -v a="$n1" -v b="$n5" 'BEGIN {print (a != "" && b != "" && a + 0 >= 3 * b && a + 0 > 0) ? 1 : 0}')
+        echo "s47.falls $(verdict "$ok" "${n1:--} -> ${n5:--} ($C)")"
+        echo "s47.values $(verdict $([ $hits -ge 4 ] && echo 1 || echo 0) "$(echo $vals | tr ' ' '/'), $hits of 5")"
+        ;;
+    table10-omega.sd)
+        a=$(crit P-1 P-2 first); b=$(crit P-2 P-1 last)
+        echo "t10.p1p2 $(verdict "$(within "${a:--}" 1.024 1.05)" "${a:--}")"
+        echo "t10.p2p1 $(verdict "$(within "${b:--}" 1.686 1.05)" "${b:--}")"
+        ;;
+    esac
+}
+
+# judge READING [FILES]: every finding of READING into $tmp/res.READING.
+judge() {
+    r=$1; shift
+    out=$tmp/res.$r; : > "$out"
+    for f in "$@"; do judge_file "$r" "$f" >> "$out"; done
+    # The no-impact column of Table 9 from the four case files.
+    if grep -q '^noimp\.' "$out"; then
+        set -- $(awk '/^noimp\./ {printf "%s%s ", $2, ($3 ? "+back" : "")}' "$out")
+        ok=$([ "$*" = "P-1 P-2 chaos+back P-3" ] && echo 1 || echo 0)
+        echo "t9.noimpact $(verdict "$ok" "$(echo "$*" | tr ' ' '/')")" >> "$out"
+    fi
+}
+
+ALL_FILES='table9-case1.sd table9-case2.sd table9-case3.sd table9-case4.sd s44-startup.sd s47-damping.sd table10-omega.sd'
+
+if [ "${1:-}" = --tap ]; then
+    r=$2; expect=$3
+    judge "$r" table9-case1.sd table9-case2.sd table9-case3.sd table9-case4.sd s44-startup.sd
+    n=0
+    while read -r id want; do
+        case $id in ''|'#'*) continue ;; esac
+        n=$((n + 1))
+        got=$(awk -v i="$id" '$1 == i {print; exit}' "$tmp/res.$r")
+        v=$(echo "$got" | cut -d' ' -f2); val=$(echo "$got" | cut -d' ' -f3-)
+        if [ "$want" = match ]; then
+            [ "$v" = match ] && echo "ok $n - $r $id: $val" || echo "not ok $n - $r $id: no longer reproduced: $val"
+        else
+            # A known miss: TODO, so that a reading change that fixes it shows up.
+            [ "$v" = match ] && echo "ok $n - $r $id: now reproduced ($val) # TODO known miss; update $expect" \
+                             || echo "not ok $n - $r $id: $val # TODO known miss"
+        fi
+    done < "$expect"
+    echo "1..$n"
+    exit 0
+fi
+
+outfile=""
+if [ "${1:-}" = -o ]; then outfile=$2; shift 2; fi
+if [ $# -eq 0 ]; then
+    set -- $("$SPURDYN" -b --no-init -c 'reading list' | awk '{sub(/^\*/, ""); print $1}')
+fi
+readings="$*"
+for r in $readings; do judge "$r" $ALL_FILES; done
+
+report() {
+    cat <<EOF
+# Reproducing the paper's with-impact findings
+
+Generated by \`make reproduce\` (tests/reproduce.sh) from the command files
+in data/paper, one run per reading: do not edit by hand.  Each row is a
+finding of the paper as stated there; each cell is what spurdyn gives under
+that reading (\`reading NAME\`, doc/MODEL.md "Readings of the impact
+model"), marked **yes** where it reproduces the finding by the rule in the
+row.  To see a cell: \`spurdyn -b -c 'reading NAME' data/paper/FILE\`.
+Counts of consecutive impacts use the count each reading names (doc/MODEL.md
+§7, "Counts of consecutive boundary impacts"); the score counts the
+thirteen findings of Table 9 and sections 4.4 and 4.7.
+
+EOF
+    printf '| finding | file |'; for r in $readings; do printf ' %s |' "$r"; done; echo
+    printf '|---|---|'; for r in $readings; do printf '%s' '---|'; done; echo
+    echo "$FINDINGS" | while IFS='|' read -r id text file; do
+        printf '| %s | %s |' "$text" "$file"
+        for r in $readings; do
+            got=$(awk -v i="$id" '$1 == i {print; exit}' "$tmp/res.$r")
+            v=$(echo "$got" | cut -d' ' -f2); val=$(echo "$got" | cut -d' ' -f3- | sed 's/|/\\|/g')
+            if [ "$v" = match ]; then printf ' **yes** %s |' "$val"; else printf ' no: %s |' "${val:--}"; fi
+        done
+        echo
+    done
+    printf '| **score** (of the 13 findings of Table 9, 4.4, 4.7) | |'
+    for r in $readings; do
+        s=$(grep -E '^(t9\.[1-4]|s44|s47)\.' "$tmp/res.$r" | grep -c ' match ')
+        printf ' **%s/13** |' "$s"
+    done
+    echo
+    printf '| Table 10 (P-1 -> P-2, final P-2 -> P-1) | |'
+    for r in $readings; do printf ' %s/2 |' "$(grep '^t10\.' "$tmp/res.$r" | grep -c ' match ')"; done
+    echo
+}
+if [ -n "$outfile" ]; then
+    report > "$outfile.tmp" && mv "$outfile.tmp" "$outfile"
+else
+    report
+fi
