@@ -13,6 +13,7 @@ noinst_LIBRARIES = src/core/libspurdyn.a
 src_core_libspurdyn_a_CPPFLAGS = $(AM_CPPFLAGS) $(GSL_CFLAGS)
 CORE_SOURCES = src/core/sd.h src/core/sd.c \
 	src/core/params.h src/core/params.c \
+	src/core/reading.h src/core/reading.c \
 	src/core/geometry.h src/core/geometry.c
 # Mesh physics (stiffness, load sharing, friction, impact, meshing cycle).
 CORE_MESH_SOURCES = src/core/pcurve.h src/core/pcurve.c src/core/mesh.h src/core/mesh.c \
@@ -73,7 +74,7 @@ examples_DATA = data/examples/mesh.sd data/examples/impact.sd data/examples/mesh
 	data/examples/operating-points.sd data/examples/startup.sd data/examples/figures.sd
 
 # ===================== Tests =====================
-UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params
+UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params tests/unit/test-reading
 UNIT_TESTS += tests/unit/test-stiffness tests/unit/test-loadshare tests/unit/test-friction \
 	tests/unit/test-impact tests/unit/test-meshforce tests/unit/test-pipeline
 check_PROGRAMS = $(UNIT_TESTS) tests/numdiff
@@ -85,6 +86,8 @@ tests_unit_test_geometry_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_geometry_LDADD = $(UNIT_LDADD)
 tests_unit_test_params_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_params_LDADD = $(UNIT_LDADD)
+tests_unit_test_reading_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_reading_LDADD = $(UNIT_LDADD)
 tests_unit_test_stiffness_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_stiffness_LDADD = $(UNIT_LDADD)
 tests_unit_test_loadshare_CPPFLAGS = $(UNIT_CPPFLAGS)
