@@ -42,14 +42,15 @@ const reading reading_table[] = {
       {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
       {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}},
     {"best161", "the best of the 161-combination search: e 0.95, Hu-Guo damping, n 3/2",
-     "A nearly elastic impact (e = 0.95, hardened lubricated steel at low approach\n"
-     "speed) whose restitution the contact ODE honours: the Hu-Guo factor keeps the\n"
-     "damping in compression and recovery, and the realised e equals the nominal one\n"
-     "within 1 % (MODEL.md 5.3), where the paper's factor loses more. The contact law\n"
-     "stiffens with the Hertzian point-contact exponent n = 3/2 (a first touch at a\n"
-     "point, as on crowned or slightly misaligned teeth) instead of 10/9. The viscous\n"
-     "mesh damping stays on during impacts. Chosen by the score of issue 9's search\n"
-     "(6 of 13 findings: the four Table 9 motion types and case 4's amplitude).\n",
+     "A nearly elastic impact (e = 0.95: hardened steel teeth meeting at low speed,\n"
+     "where little energy goes into plastic work) whose restitution the contact ODE\n"
+     "honours: the Hu-Guo factor keeps the damping in compression and recovery, and\n"
+     "the realised e equals the nominal one within 1 % (MODEL.md 5.3), where the\n"
+     "paper's factor loses more. The contact law stiffens with the Hertzian\n"
+     "point-contact exponent n = 3/2 (a first touch at a point, as on crowned or\n"
+     "slightly misaligned teeth) instead of 10/9. The viscous mesh damping stays on\n"
+     "during impacts. Chosen by the score of issue 9's search (6 of 13 findings: the\n"
+     "four Table 9 motion types and case 4's amplitude).\n",
      {{"impacts", "boundary"}, {"restitution", "0.95"}, {"damping_law", "huguo"},
       {"contact_index", "1.5"}, {"impact_damping", "1"}, {"pulse_scale", "1"},
       {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},

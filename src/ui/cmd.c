@@ -35,6 +35,7 @@ extern const struct cmd_entry cmd_meshforce_entry;
 extern const struct cmd_entry cmd_pause_entry;
 extern const struct cmd_entry cmd_plot_entry;
 extern const struct cmd_entry cmd_quit_entry;
+extern const struct cmd_entry cmd_reading_entry;
 extern const struct cmd_entry cmd_reset_entry;
 extern const struct cmd_entry cmd_set_entry;
 extern const struct cmd_entry cmd_show_entry;
@@ -64,6 +65,7 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_plot_entry,
     &cmd_poincare_entry,
     &cmd_quit_entry,
+    &cmd_reading_entry,
     &cmd_reset_entry,
     &cmd_run_entry,
     &cmd_save_entry,

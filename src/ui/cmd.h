@@ -25,7 +25,8 @@ enum cmd_complete {
     CMPL_PARAM,               /* parameter names (show, reset, help) */
     CMPL_PARAM_VALUE,         /* name value pairs (set) */
     CMPL_FILE,                /* file names */
-    CMPL_WORDS                /* the entry's words, then file names */
+    CMPL_WORDS,               /* the entry's words, then file names */
+    CMPL_READING              /* the entry's words and reading names, then reading names */
 };
 
 enum {

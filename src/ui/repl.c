@@ -15,6 +15,7 @@
 #include "cmd.h"
 #include "session.h"
 #include "util.h"
+#include "core/reading.h"
 
 #define PROMPT "spurdyn> "
 #define PROMPT_CONT "    ...> "
@@ -192,7 +193,7 @@ banner(struct session *s)
 
 /* Completion candidates; the generator restarts when state == 0. */
 static const char **cand_words;
-static int cand_params, cand_cmds, cand_idx, cand_stage;
+static int cand_params, cand_cmds, cand_readings, cand_idx, cand_stage;
 
 static char *
 gen(const char *text, int state)
@@ -223,6 +224,14 @@ gen(const char *text, int state)
         } else if (cand_stage == 2) {
             if (cand_params && (size_t)cand_idx < params_count)
                 name = params_table[cand_idx++].name;
+            else {
+                cand_stage = 3;
+                cand_idx = 0;
+                continue;
+            }
+        } else if (cand_stage == 3) {
+            if (cand_readings && (size_t)cand_idx < reading_count)
+                name = reading_table[cand_idx++].name;
             else
                 return NULL;
         }
@@ -249,7 +258,7 @@ complete(const char *text, int start, int end)
     int nw = argc < 0 ? 0 : argc - first;
 
     cand_words = NULL;
-    cand_params = cand_cmds = 0;
+    cand_params = cand_cmds = cand_readings = 0;
     rl_attempted_completion_over = 1;
     char **matches = NULL;
     if (nw <= 0) {
@@ -292,6 +301,14 @@ complete(const char *text, int start, int end)
                     matches = rl_completion_matches(text, gen);
                 } else
                     rl_attempted_completion_over = 0;
+                break;
+            case CMPL_READING:
+                /* reading [list|show|NAME], reading show NAME */
+                if (pos == 1 || (pos == 2 && strcmp(argv[first + 1], "show") == 0)) {
+                    cand_words = pos == 1 ? (const char **)e->words : NULL;
+                    cand_readings = 1;
+                    matches = rl_completion_matches(text, gen);
+                }
                 break;
             default:
                 break;

@@ -1,0 +1,145 @@
+/* cmd-reading.c - reading: the named readings of the impact model. */
+#include <config.h>
+#include <string.h>
+#include "cmd.h"
+#include "session.h"
+#include "core/reading.h"
+
+/* "default: SUMMARY", or "custom, nearest default, differs in: ...". */
+static void
+print_current(struct session *s)
+{
+    const reading *r = reading_match(&s->params);
+    if (r != NULL) {
+        fprintf(s->out, "%s: %s\n", r->name, r->summary);
+        return;
+    }
+    char buf[1024];
+    reading_describe(&s->params, buf, sizeof buf);
+    fprintf(s->out, "%s\n", buf);
+}
+
+static void
+print_list(struct session *s)
+{
+    const reading *cur = reading_match(&s->params);
+    for (size_t i = 0; i < reading_count; i++) {
+        const reading *r = &reading_table[i];
+        fprintf(s->out, "%c %-10s %s\n", r == cur ? '*' : ' ', r->name, r->summary);
+    }
+    if (cur == NULL) {
+        char buf[200];
+        reading_label(&s->params, NULL, buf, sizeof buf);
+        fprintf(s->out, "(current: %s)\n", buf);
+    }
+}
+
+/* The switches of r beside the registry's defaults and the session's
+ * values ('*' where the reading departs from the default), then its
+ * reasons. */
+static enum cmd_retval
+print_reading(struct session *s, const reading *r)
+{
+    sd_params p;
+    sd_err err;
+    params_default(&p);
+    if (reading_apply(r, &p, &err) != SD_OK) {
+        sess_error(s, "reading: %s", err.msg);
+        return CMD_ERROR;
+    }
+    fprintf(s->out, "%s: %s\n", r->name, r->summary);
+    fprintf(s->out, "  %-15s %-12s %-12s %s\n", "switch", "value", "default", "now");
+    for (int k = 0; k < READING_MAX_SET && r->set[k].param != NULL; k++) {
+        const param_desc *d = params_lookup(r->set[k].param, NULL);
+        char val[48], def[48], now[48];
+        params_format(&p, d, val, sizeof val);
+        params_format_default(d, def, sizeof def);
+        params_format(&s->params, d, now, sizeof now);
+        fprintf(s->out, "%c %-15s %-12s %-12s %s\n", params_is_changed(&p, d) ? '*' : ' ',
+                d->name, val, def, now);
+    }
+    fputs(r->reason, s->out);
+    return CMD_OK;
+}
+
+static enum cmd_retval
+cmd_reading_exec(struct session *s, int argc, char **argv)
+{
+    sd_err err;
+    if (argc == 1) {
+        print_current(s);
+        return CMD_OK;
+    }
+    if (strcmp(argv[1], "list") == 0) {
+        if (argc > 2) {
+            sess_error(s, "usage: reading list");
+            return CMD_ERROR;
+        }
+        print_list(s);
+        return CMD_OK;
+    }
+    if (strcmp(argv[1], "show") == 0) {
+        if (argc != 3) {
+            sess_error(s, "usage: reading show NAME");
+            return CMD_ERROR;
+        }
+        const reading *r = reading_lookup(argv[2], &err);
+        if (r == NULL) {
+            sess_error(s, "reading: %s", err.msg);
+            return CMD_ERROR;
+        }
+        return print_reading(s, r);
+    }
+    if (argc > 2) {
+        sess_error(s, "usage: reading [list|show NAME|NAME]");
+        return CMD_ERROR;
+    }
+    const reading *r = reading_lookup(argv[1], &err);
+    if (r == NULL) {
+        sess_error(s, "reading: %s", err.msg);
+        return CMD_ERROR;
+    }
+    sd_params p = s->params;
+    if (reading_apply(r, &p, &err) != SD_OK) {
+        sess_error(s, "reading: %s; nothing changed", err.msg);
+        return CMD_ERROR;
+    }
+    if (sess_commit_params(s, &p, &err) != SD_OK) {
+        sess_error(s, "reading: refused: %s; nothing changed", err.msg);
+        return CMD_ERROR;
+    }
+    /* Replayed by `save` under its full name, so that a prefix typed today
+     * cannot become ambiguous when a reading is added. */
+    char *words[2] = {argv[0], (char *)r->name};
+    sess_replay_add(s, 2, words);
+    return CMD_OK;
+}
+
+static const char *const reading_words[] = {"list", "show", NULL};
+
+const struct cmd_entry cmd_reading_entry = {
+    .name = "reading",
+    .usage = "[list|show NAME|NAME]",
+    .help = "readings of the impact model: named sets of the model switches",
+    .longhelp =
+        "A reading is a named, documented set of the model switches that the\n"
+        "paper leaves open (impacts restitution damping_law contact_index\n"
+        "impact_damping pulse_scale backside backside_phase xi_factor lsr\n"
+        "mesh_stiffness kratio kamp friction preload); doc/MODEL.md 6.6 gives\n"
+        "each one's reasons. `reading` prints the current one: the reading\n"
+        "whose switches all hold their values now, or `custom` with the nearest\n"
+        "reading and the switches that differ (it is worked out from the\n"
+        "parameters, so a `set` shows at once). `reading list` lists them, '*'\n"
+        "marking the current one; `reading show NAME` prints its switches (with\n"
+        "the defaults they change and the values that differ now) and its\n"
+        "reasons. `reading NAME` applies it, all or nothing: every switch is\n"
+        "set, the operating point (Fm omega xi eps D phase0), the gear and the\n"
+        "numerics are kept. Names may be abbreviated to a unique prefix.\n"
+        "Shipped: default (the defaults), noimpact (impacts off), best161 (the\n"
+        "best of the earlier 161-combination search), literal (the paper's\n"
+        "back-side rule).",
+    .min_args = 0, .max_args = 2,
+    .complete = CMPL_READING,
+    .words = reading_words,
+    .exec = cmd_reading_exec
+};
