@@ -1,7 +1,8 @@
 #!/bin/sh
 # export.sh - `export WHAT FILE` writes .csv/.tsv/.dat with a header that
-# records the version, every parameter and the damping convention; bad
-# requests leave existing files alone.  TAP output.
+# records the version, every parameter, the damping convention and the
+# reading of the model switches; bad requests leave existing files
+# alone.  TAP output.
 set -u
 S="$SPURDYN"
 tmp=$(mktemp -d) || exit 99
@@ -18,6 +19,10 @@ rc=$?
 ok "exports succeed" "[ $rc = 0 ] && [ ! -s $tmp/err ]"
 ok "csv header names the program" "head -n 1 $tmp/k.csv | grep -q '^# spurdyn [0-9]'"
 ok "csv header records the damping convention" "grep -q '^# damping convention: .*c_xi = 2' $tmp/k.csv"
+ok "csv header records the reading (custom: xi_factor differs)" \
+   "grep -q '^# reading custom, nearest default, differs in: xi_factor 2 (default: 1)\$' $tmp/k.csv"
+"$S" -b --no-init -c "reading best161; stiffness --rows 4; export stiffness $tmp/b.csv" > /dev/null
+ok "csv header names a shipped reading" "grep -q '^# reading best161\$' $tmp/b.csv"
 ok "csv header records every parameter" \
    "grep -q ' z1=21' $tmp/k.csv && grep -q ' xi_factor=2' $tmp/k.csv && grep -q 'charset=auto' $tmp/k.csv"
 ok "csv column header with units" "grep -q '^phi,t\[us\],s1\[mm\],s2\[mm\],k1\[N/m\]' $tmp/k.csv"

@@ -18,6 +18,7 @@
 #include "period.h"
 #include "lyapunov.h"
 #include "pipeline.h"
+#include "reading.h"
 
 /* Every stage that reaches the dynamics of a point (not the dimensional
  * studies, not the display). */
@@ -1393,7 +1394,13 @@ sweep_write(FILE *f, const sweep *sw, sd_err *err)
             count += sw->pts[d][i].status != SWEEP_PT_MISSING;
     char desc[400];
     sweep_describe(sw, desc, sizeof desc);
+    char rd[200];
+    reading_label(&sw->base, s->param, rd, sizeof rd);
     sb_printf(&b, "spurdyn-sweep %d\n# %s\n", SWEEP_FORMAT, desc);
+    /* For the reader only: the reading follows from the par lines below
+     * (and the key hashes those), so sweep_read skips this line and reads
+     * files without it. */
+    sb_printf(&b, "reading %s\n", rd);
     sb_printf(&b, "key %016" PRIx64 "\nbase-key %016" PRIx64 "\nparam %s\n", sw->key,
               sw->base_key, s->param);
     sb_printf(&b, "range %.17g %.17g %d\ngrid %.17g %.17g %" PRId64 "\n", s->from, s->to, s->n,
@@ -1487,7 +1494,8 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
             return sd_err_set(err, SD_EINVAL, "unexpected end of file in the header");
         if ((v = field(r, "key")) != NULL) {
             snprintf(key, 17, "%s", v);
-        } else if (field(r, "base-key") != NULL || field(r, "grid") != NULL) {
+        } else if (field(r, "base-key") != NULL || field(r, "grid") != NULL
+                   || field(r, "reading") != NULL) {
             continue;         /* recomputed from the rest */
         } else if ((v = field(r, "param")) != NULL) {
             snprintf(s->param, sizeof s->param, "%s", v);

@@ -52,8 +52,10 @@
  * Shards.  The tasks of a sweep (chunks, times directions) are numbered in
  * order; shard I of N takes the tasks j with j mod N = I - 1.  sweep_write
  * and sweep_read store a sweep (or a shard of one) as text with its key,
- * its protocol, every base parameter and the points; sweep_merge joins the
- * shards of one sweep and refuses anything else.
+ * its protocol, every base parameter and the points (and, for the reader,
+ * the reading of the base switches, which sweep_read skips: files without
+ * it read the same); sweep_merge joins the shards of one sweep and refuses
+ * anything else.
  *
  * Threads and progress.  The core prints nothing: sweep_progress holds
  * counters that the caller may read from another thread (with

@@ -5,6 +5,7 @@
 #include "cmd.h"
 #include "format.h"
 #include "session.h"
+#include "core/reading.h"
 
 static void
 show_group(struct session *s, const char *group, int only_changed)
@@ -19,6 +20,12 @@ show_group(struct session *s, const char *group, int only_changed)
         if (!header) {
             fprintf(s->out, "%s:\n", group);
             header = 1;
+            /* The reading the switches make up, worked out from them. */
+            if (strcmp(group, "model") == 0) {
+                char buf[1024];
+                reading_describe(&s->params, buf, sizeof buf);
+                fprintf(s->out, "  reading: %s\n", buf);
+            }
         }
         fmt_param_row(s->out, &s->params, d);
     }
@@ -140,7 +147,8 @@ const struct cmd_entry cmd_show_entry = {
     .help = "list parameters (value, unit, default, meaning) or derived values",
     .longhelp =
         "With no argument lists every parameter by group; a '*' marks values\n"
-        "that differ from the default. `show changed` lists only those,\n"
+        "that differ from the default, and the model group starts with the\n"
+        "current reading (see `reading`). `show changed` lists only those,\n"
         "`show GROUP` one group (gear operating lubricant model study\n"
         "numerics display), `show NAME` one parameter, and `show derived`\n"
         "the quantities that follow from them (contact ratio, m_e, k_av,\n"

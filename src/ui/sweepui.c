@@ -14,6 +14,7 @@
 #include <unistd.h>
 #include "core/period.h"
 #include "core/pipeline.h"
+#include "core/reading.h"
 #include "session.h"
 #include "table.h"
 #include "tplot.h"
@@ -213,8 +214,9 @@ disp(const sweep *sw, double x)
     return x / sweepui_unit(sw);
 }
 
-/* "Fm=0.1 xi=0.15 eps=0.2 D=1 impacts boundary": the dynamic point
- * without the swept parameter, for titles. */
+/* "Fm=0.1 xi=0.15 eps=0.2 D=1 impacts boundary, reading default": the
+ * dynamic point without the swept parameter, and the reading of the
+ * switches, for titles. */
 static void
 fixed_params(const sweep *sw, char *buf, size_t n)
 {
@@ -233,6 +235,11 @@ fixed_params(const sweep *sw, char *buf, size_t n)
                                 d->type == SD_PT_ENUM ? " " : "=", v);
         if (len >= n)
             break;
+    }
+    if (len < n) {
+        char rd[200];
+        reading_label(&sw->base, sw->pd->name, rd, sizeof rd);
+        snprintf(buf + len, n - len, "%sreading %s", len ? ", " : "", rd);
     }
 }
 

@@ -8,6 +8,7 @@
 #include <string.h>
 #include "session.h"
 #include "util.h"
+#include "core/reading.h"
 
 struct table *
 table_new(const char *name, const char *title)
@@ -142,6 +143,9 @@ table_header(FILE *f, const struct session *s, const char *what)
     fprintf(f, "# spurdyn %s: %s\n", PACKAGE_VERSION, what);
     fprintf(f, "# damping convention: x'' + c_xi*xi*x', c_xi = %d (%s)\n", s->params.xi_factor,
             s->params.xi_factor == 1 ? "as printed in the paper" : "textbook 2 xi");
+    char rd[1024];
+    reading_describe(&s->params, rd, sizeof rd);
+    fprintf(f, "# reading %s\n", rd);
     fprintf(f, "# parameters:");
     int col = 13;
     for (size_t i = 0; i < params_count; i++) {

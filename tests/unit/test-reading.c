@@ -6,6 +6,7 @@
 #include <string.h>
 #include "core/params.h"
 #include "core/reading.h"
+#include "core/sweep.h"
 #include "tap.h"
 
 /* Equal, parameter by parameter, as stored (doubles bit for bit: a reading
@@ -64,6 +65,53 @@ scrambled(sd_params *p)
     set1(p, "xi", "0.3");
     set1(p, "steps", "1024");
     set1(p, "z1", "23");
+}
+
+
+/* Write sw (no points needed) to text, optionally without its reading
+ * line, read it back; returns the text (static) and *rc of the read. */
+static const char *
+sweep_roundtrip(const sweep *sw, int drop_reading, int *rc, uint64_t *key)
+{
+    static char text[1 << 16];
+    FILE *f = tmpfile();
+    sd_err err;
+    *rc = -1;
+    if (f == NULL || sweep_write(f, sw, &err) != SD_OK) {
+        if (f != NULL)
+            fclose(f);
+        return "";
+    }
+    rewind(f);
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    text[n] = '\0';
+    fclose(f);
+    char edited[1 << 16];
+    size_t m = 0;
+    for (const char *line = text; *line != '\0';) {
+        const char *end = strchr(line, '\n');
+        size_t len = end != NULL ? (size_t)(end - line) + 1 : strlen(line);
+        if (!(drop_reading && strncmp(line, "reading ", 8) == 0)) {
+            memcpy(edited + m, line, len);
+            m += len;
+        }
+        line += len;
+    }
+    f = tmpfile();
+    if (f == NULL)
+        return text;
+    fwrite(edited, 1, m, f);
+    rewind(f);
+    sweep back;
+    *rc = sweep_read(f, &back, &err);
+    fclose(f);
+    if (*rc == SD_OK) {
+        *key = back.key;
+        sweep_free(&back);
+    } else {
+        printf("# read: %s\n", err.msg);
+    }
+    return text;
 }
 
 int
@@ -321,6 +369,48 @@ main(void)
     q = p;
     ok(reading_apply(&partial, &p, &e) != SD_OK && same_params(&p, &q, NULL)
        && strstr(e.msg, "does not set kamp") != NULL, "missing switch refused: %s", e.msg);
+
+    /* The sweep file names the reading of its base (for the reader; the key
+     * already hashes the switches), and reads back with or without it. */
+    sweep_spec sp;
+    memset(&sp, 0, sizeof sp);
+    snprintf(sp.param, sizeof sp.param, "Fm");
+    sp.from = 0.1;
+    sp.to = 0.2;
+    sp.n = 3;
+    sp.dirs = SWEEP_UP;
+    sp.transient = 10;
+    sp.keep = 4;
+    sweep sw;
+    p = def;
+    reading_apply(rb, &p, NULL);
+    if (sweep_init(&sw, &sp, &p, &e) == SD_OK) {
+        int rc;
+        uint64_t key = 0;
+        const char *text = sweep_roundtrip(&sw, 0, &rc, &key);
+        ok(strstr(text, "\nreading best161\n") != NULL, "sweep file: 'reading best161' line");
+        ok(rc == SD_OK && key == sw.key, "read back with the line, same key");
+        sweep_roundtrip(&sw, 1, &rc, &key);
+        ok(rc == SD_OK && key == sw.key, "read back without the line, same key");
+        sweep_free(&sw);
+    } else {
+        ok(0, "sweep_init: %s", e.msg);
+    }
+    snprintf(sp.param, sizeof sp.param, "restitution");
+    sp.from = 0.5;
+    sp.to = 0.9;
+    p = def;
+    set1(&p, "restitution", "0.9");
+    if (sweep_init(&sw, &sp, &p, &e) == SD_OK) {
+        int rc;
+        uint64_t key = 0;
+        const char *text = sweep_roundtrip(&sw, 0, &rc, &key);
+        ok(strstr(text, "\nreading default, restitution swept\n") != NULL && rc == SD_OK,
+           "sweep of a switch: 'reading default, restitution swept'");
+        sweep_free(&sw);
+    } else {
+        ok(0, "sweep_init: %s", e.msg);
+    }
 
     return tap_done();
 }
