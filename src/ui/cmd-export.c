@@ -38,9 +38,10 @@ const struct cmd_entry cmd_export_entry = {
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
         "friction, impact, meshforce, ...) to FILE: comma-separated for .csv,\n"
         "tab-separated for .tsv, space-separated with '#' comments for .dat.\n"
-        "A header records the program version, every parameter and the\n"
-        "damping convention. The file is written to a temporary name and\n"
-        "renamed, so a failed export never leaves half a file.",
+        "A header records the program version, every parameter, the damping\n"
+        "convention and the reading of the model switches (see `reading`).\n"
+        "The file is written to a temporary name and renamed, so a failed\n"
+        "export never leaves half a file.",
     .min_args = 2, .max_args = 2,
     .complete = CMPL_FILE,
     .exec = cmd_export_exec
