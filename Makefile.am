@@ -13,6 +13,7 @@ noinst_LIBRARIES = src/core/libspurdyn.a
 src_core_libspurdyn_a_CPPFLAGS = $(AM_CPPFLAGS) $(GSL_CFLAGS)
 CORE_SOURCES = src/core/sd.h src/core/sd.c \
 	src/core/params.h src/core/params.c \
+	src/core/reading.h src/core/reading.c \
 	src/core/geometry.h src/core/geometry.c
 # Mesh physics (stiffness, load sharing, friction, impact, meshing cycle).
 CORE_MESH_SOURCES = src/core/pcurve.h src/core/pcurve.c src/core/mesh.h src/core/mesh.c \
@@ -46,7 +47,7 @@ UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 	src/ui/cmd-reset.c src/ui/cmd-set.c src/ui/cmd-show.c src/ui/cmd-source.c \
 	src/ui/cmd-export.c src/ui/cmd-stiffness.c src/ui/cmd-loadshare.c \
 	src/ui/cmd-friction.c src/ui/cmd-impact.c src/ui/cmd-meshforce.c \
-	src/ui/cmd-plot.c
+	src/ui/cmd-plot.c src/ui/cmd-reading.c
 # The dynamics commands and their glue.
 UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
 	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \
@@ -77,7 +78,7 @@ examples_DATA = data/examples/mesh.sd data/examples/impact.sd data/examples/mesh
 	data/examples/operating-points.sd data/examples/startup.sd data/examples/figures.sd
 
 # ===================== Tests =====================
-UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params
+UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params tests/unit/test-reading
 UNIT_TESTS += tests/unit/test-stiffness tests/unit/test-loadshare tests/unit/test-friction \
 	tests/unit/test-impact tests/unit/test-meshforce tests/unit/test-pipeline
 check_PROGRAMS = $(UNIT_TESTS) tests/numdiff
@@ -89,6 +90,8 @@ tests_unit_test_geometry_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_geometry_LDADD = $(UNIT_LDADD)
 tests_unit_test_params_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_params_LDADD = $(UNIT_LDADD)
+tests_unit_test_reading_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_reading_LDADD = $(UNIT_LDADD)
 tests_unit_test_stiffness_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_stiffness_LDADD = $(UNIT_LDADD)
 tests_unit_test_loadshare_CPPFLAGS = $(UNIT_CPPFLAGS)
@@ -134,7 +137,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/impact.sd tests/cli/meshforce.sd tests/cli/cache.sd \
 	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
 	tests/cli/textplots.sd tests/cli/save.sd \
-	tests/cli/plot.sd
+	tests/cli/plot.sd tests/cli/reading.sd
 CLI_TESTS += tests/cli/sweep.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
