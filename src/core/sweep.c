@@ -1200,57 +1200,147 @@ plist_push(plist *l, sweep_point *p)
     return SD_OK;
 }
 
-/* Bisect one bracket: a is the side swept first, b the other. */
+/* A growable list of located transitions (those of one grid interval). */
+typedef struct tlist {
+    sweep_transition *t;      /* n transitions, owned */
+    size_t n, cap;            /* held, allocated */
+} tlist;
+
 static int
-bisect(sweep_ws *w, const sweep *sw, const sweep_env *env, double tol, int dir,
-       sweep_transition *tr, plist *fresh, sd_err *err)
+tlist_push(tlist *l, const sweep_transition *t)
 {
-    sweep_point a = tr->before, b = tr->after;
-    int integer = sw->pd->type == SD_PT_INT, cont = sw->spec.start == SWEEP_START_CONTINUE;
-    while (tol > 0.0 && fabs(b.value - a.value) > tol) {
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 4;
+        sweep_transition *q = realloc(l->t, cap * sizeof *q);
+        if (q == NULL)
+            return SD_ENOMEM;
+        l->t = q;
+        l->cap = cap;
+    }
+    l->t[l->n++] = *t;
+    return SD_OK;
+}
+
+/* Nested splits (a midpoint unlike both ends) followed at most; past that
+ * the bracket narrows on the side swept first only.  Each split halves
+ * the bracket, so 64 is reached only with a tolerance below 2^-64 of the
+ * step: never with a sane --refine. */
+#define SWEEP_SPLIT_MAX 64
+
+/* What the bisection of one grid interval works with. */
+typedef struct bis_ctx {
+    sweep_ws *w;              /* the thread's workspace */
+    const sweep *sw;
+    const sweep_env *env;
+    double tol;               /* bracket width sought (storage unit) */
+    const sweep_transition *grid; /* the grid interval: dir, i, chunk_start */
+    plist *fresh;             /* midpoints computed here (for the cache) */
+    tlist *out;               /* transitions located, in order of value */
+    int pending;              /* midpoints not yet counted in a transition */
+} bis_ctx;
+
+/* The transition between a (swept first) and b, as bracketed now. */
+static int
+emit(bis_ctx *c, const sweep_point *a, const sweep_point *b)
+{
+    sweep_transition t = *c->grid;
+    int integer = c->sw->pd->type == SD_PT_INT;
+    point_summary(&t.before, a);
+    point_summary(&t.after, b);
+    t.lo = fmin(a->value, b->value);
+    t.hi = fmax(a->value, b->value);
+    t.value = 0.5 * (t.lo + t.hi);
+    t.refined = c->tol > 0.0 && (t.hi - t.lo <= c->tol || (integer && t.hi - t.lo <= 1.0));
+    t.what = sweep_compare_points(a, b);
+    if (t.what == 0)
+        t.what = SWEEP_CH_MOTION;   /* only a failure status differed */
+    /* Only the change whose later side is the grid point itself can be a
+     * jump from rest: the midpoints continue from the side swept first. */
+    t.chunk_start = c->grid->chunk_start && b->value == c->grid->after.value;
+    t.bisections = c->pending;
+    c->pending = 0;
+    return tlist_push(c->out, &t);
+}
+
+/* The midpoint vm of a bracket whose side swept first is a: from the cache,
+ * or computed (continuing from a with start continue) and kept in
+ * c->fresh.  *m is a summary (no Poincare points). */
+static int
+midpoint(bis_ctx *c, const sweep_point *a, double vm, sweep_point *m, sd_err *err)
+{
+    const sweep *sw = c->sw;
+    int cont = sw->spec.start == SWEEP_START_CONTINUE && a->status == SWEEP_PT_OK;
+    memset(m, 0, sizeof *m);
+    m->key = point_key(sw, vm, c->grid->dir, cont ? a->key : 0);
+    const sweep_point *hit = cache_get(c->env->cache, m->key, 0);
+    c->pending++;
+    if (hit != NULL && hit->value == vm) {
+        point_summary(m, hit);
+        return SD_OK;
+    }
+    int rc = point_compute(c->w, sw, c->env, vm, cont ? &a->end : NULL, sw->spec.lyap, m, err);
+    if (rc != SD_OK) {
+        c->pending--;
+        return rc;
+    }
+    sweep_point keep = *m;
+    if (plist_push(c->fresh, &keep) != SD_OK) {
+        free(m->x);
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
+    }
+    m->x = m->v = NULL;
+    m->npc = 0;
+    return SD_OK;
+}
+
+/*
+ * Locate every change between a (the side swept first) and b that a
+ * midpoint sees.  A midpoint like one end moves that end; a midpoint
+ * unlike both ends holds a change on each side, and both halves are
+ * followed, the one of lower values first, so that the list stays in
+ * order of value.  A change that reverts inside a bracket (A -> B -> A
+ * with both ends A) is not seen.  On an error the brackets reached are
+ * still listed (unrefined).
+ */
+static int
+locate(bis_ctx *c, sweep_point a, sweep_point b, int depth, sd_err *err)
+{
+    int integer = c->sw->pd->type == SD_PT_INT, rc;
+    while (c->tol > 0.0 && fabs(b.value - a.value) > c->tol) {
         double vm = 0.5 * (a.value + b.value);
         if (integer)
             vm = floor(vm);
         if (vm == a.value || vm == b.value || !isfinite(vm))
             break;
-        if (SD_CANCELLED(env->cancel))
-            return sd_err_set(err, SD_EINTR, "interrupted");
         sweep_point m;
-        memset(&m, 0, sizeof m);
-        m.key = point_key(sw, vm, dir, cont && a.status == SWEEP_PT_OK ? a.key : 0);
-        const sweep_point *hit = cache_get(env->cache, m.key, 0);
-        if (hit != NULL && hit->value == vm) {
-            point_summary(&m, hit);
-        } else {
-            m.x = NULL;
-            int rc = point_compute(w, sw, env, vm, cont && a.status == SWEEP_PT_OK ? &a.end
-                                                                                  : NULL,
-                                   sw->spec.lyap, &m, err);
-            if (rc != SD_OK)
-                return rc;
-            sweep_point keep = m;
-            if (plist_push(fresh, &keep) != SD_OK) {
-                free(m.x);
-                return sd_err_set(err, SD_ENOMEM, "out of memory");
-            }
-            m.x = m.v = NULL;
-            m.npc = 0;
-        }
-        tr->bisections++;
-        if (sweep_compare_points(&m, &a) == 0)
-            a = m;
+        if (SD_CANCELLED(c->env->cancel))
+            rc = sd_err_set(err, SD_EINTR, "interrupted");
         else
+            rc = midpoint(c, &a, vm, &m, err);
+        if (rc != SD_OK) {
+            emit(c, &a, &b);
+            return rc;
+        }
+        if (sweep_compare_points(&m, &a) == 0) {
+            a = m;
+        } else if (sweep_compare_points(&m, &b) == 0 || depth >= SWEEP_SPLIT_MAX) {
             b = m;
+        } else {
+            /* A change on each side of m.  The lower half first. */
+            int up = a.value < b.value;
+            rc = up ? locate(c, a, m, depth + 1, err) : locate(c, m, b, depth + 1, err);
+            if (rc != SD_OK) {
+                if (up)
+                    emit(c, &m, &b);
+                else
+                    emit(c, &a, &m);
+                return rc;
+            }
+            return up ? locate(c, m, b, depth + 1, err) : locate(c, a, m, depth + 1, err);
+        }
     }
-    tr->before = a;
-    tr->after = b;
-    tr->lo = fmin(a.value, b.value);
-    tr->hi = fmax(a.value, b.value);
-    tr->value = 0.5 * (tr->lo + tr->hi);
-    tr->refined = tol > 0.0 && (tr->hi - tr->lo <= tol || (integer && tr->hi - tr->lo <= 1.0));
-    tr->what = sweep_compare_points(&a, &b);
-    if (tr->what == 0)
-        tr->what = SWEEP_CH_MOTION;   /* only a failure status differed */
+    if (emit(c, &a, &b) != SD_OK)
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     return SD_OK;
 }
 
@@ -1263,6 +1353,7 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
     *nlist = 0;
     if (env_check(sw, env, err) != SD_OK)
         return SD_EINVAL;
+    /* The grid intervals whose ends differ. */
     sweep_transition *tr = malloc(cap * sizeof *tr);
     if (tr == NULL)
         return sd_err_set(err, SD_ENOMEM, "out of memory");
@@ -1297,8 +1388,15 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
                              && chunk_of(sw, i) != chunk_of(sw, i + 1);
         }
     }
+    /* One task per grid interval; each lists its changes, which are joined
+     * in interval order afterwards, so the list does not depend on the
+     * threads.  Lookups in the cache do not write; the new midpoints go in
+     * after the parallel region. */
     plist *fresh = calloc(n > 0 ? n : 1, sizeof *fresh);
-    if (fresh == NULL) {
+    tlist *found = calloc(n > 0 ? n : 1, sizeof *found);
+    if (fresh == NULL || found == NULL) {
+        free(fresh);
+        free(found);
         free(tr);
         return sd_err_set(err, SD_ENOMEM, "out of memory");
     }
@@ -1318,7 +1416,8 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
 #pragma omp for schedule(dynamic, 1)
         for (int q = 0; q < nn; q++) {
             sd_err e;
-            int trc = bisect(&w, sw, env, tol, tr[q].dir, &tr[q], &fresh[q], &e);
+            bis_ctx c = {&w, sw, env, tol, &tr[q], &fresh[q], &found[q], 0};
+            int trc = locate(&c, tr[q].before, tr[q].after, 0, &e);
             progress_add(env, 1);
             if (trc != SD_OK) {
 #pragma omp critical(sweep_first_error)
@@ -1347,10 +1446,35 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
         free(fresh[q].p);
     }
     free(fresh);
+    /* Join the lists; an interval whose list could not be made (out of
+     * memory before its first entry) keeps its grid bracket. */
+    size_t total = 0;
+    for (size_t q = 0; q < n; q++)
+        total += found[q].n > 0 ? found[q].n : 1;
+    sweep_transition *all = malloc((total > 0 ? total : 1) * sizeof *all);
+    if (all == NULL) {
+        if (rc == SD_OK)
+            rc = sd_err_set(err, SD_ENOMEM, "out of memory");
+        all = tr;             /* the grid brackets */
+        total = n;
+        tr = NULL;
+    } else {
+        size_t k = 0;
+        for (size_t q = 0; q < n; q++) {
+            if (found[q].n == 0)
+                all[k++] = tr[q];
+            for (size_t j = 0; j < found[q].n; j++)
+                all[k++] = found[q].t[j];
+        }
+    }
+    for (size_t q = 0; q < n; q++)
+        free(found[q].t);
+    free(found);
+    free(tr);
     if (env->progress != NULL)
         __atomic_store_n(&env->progress->active, 0, __ATOMIC_RELAXED);
-    *list = tr;
-    *nlist = n;
+    *list = all;
+    *nlist = total;
     return rc;
 }
 

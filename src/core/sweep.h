@@ -196,9 +196,11 @@ typedef struct sweep_transition {
     unsigned what;            /* SWEEP_CH_* */
     double lo, hi;            /* final bracket (values, storage unit) */
     double value;             /* (lo + hi)/2 */
-    int bisections;           /* midpoints computed or reused */
+    int bisections;           /* midpoints computed or reused for it (one shared by
+                                 two changes of an interval counted with the first) */
     int refined;              /* 1 when the bracket reached the tolerance */
-    int chunk_start;          /* 1: the later neighbour starts a chunk (from rest) */
+    int chunk_start;          /* 1: the later side is a grid point that starts a
+                                 chunk (from rest) */
     sweep_point before;       /* summary (no Poincare points) on the side swept first */
     sweep_point after;        /* summary on the side swept later */
 } sweep_transition;
@@ -229,10 +231,16 @@ int sweep_run(sweep *sw, const sweep_env *env, sd_err *err);
 
 /* The transitions of every direction: between grid neighbours whose motion
  * type, contact states or region differ, each bracket bisected until it is
- * narrower than tol (storage unit; 0: no bisection, the grid bracket).  In
- * `start continue` the midpoints continue from the side swept first.  The
- * list is malloc'd (free it); *n its length.  SD_EINTR keeps the list with
- * the brackets reached. */
+ * narrower than tol (storage unit; 0: no bisection, the grid bracket).  A
+ * midpoint unlike both ends of its bracket holds a change on each side:
+ * both halves are followed, so one grid interval may give several
+ * transitions (the same i), each located separately; a change that reverts
+ * inside a bracket (both ends alike) is not seen.  The list is in grid
+ * order per direction, up first, and in order of value within an interval
+ * (for down too; before and after are always in sweep order).  In `start
+ * continue` the midpoints continue from the side swept first.  The list is
+ * malloc'd (free it); *n its length.  SD_EINTR and SD_ENOMEM keep the list
+ * with the brackets reached. */
 int sweep_transitions(const sweep *sw, const sweep_env *env, double tol,
                       sweep_transition **list, size_t *n, sd_err *err);
 

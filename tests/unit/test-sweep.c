@@ -1,6 +1,7 @@
 /* test-sweep.c - bifurcation sweeps: the same numbers for any number of
  * threads and shards, the point cache, extension on the same grid,
- * transitions by bisection against a closed form, files and merging. */
+ * transitions by bisection against a closed form (two in one grid interval
+ * too), files and merging. */
 #include <config.h>
 #include <math.h>
 #include <stdio.h>
@@ -319,6 +320,145 @@ test_transitions(void)
     sweep_cache_free(cache);
 }
 
+/* The linear oscillator of test_transitions on one grid interval that
+ * holds both of its changes: eps 0.01 (in mesh) and 0.045 (contact lost,
+ * re-entry in the double zone), with the single-zone re-entry between.
+ * (Not up to 0.06: from rest there, as the down sweep starts, the pair
+ * settles on another orbit that lives down to 0.0514.) */
+static void
+eps_spec(sweep_spec *s, double to, int n, int dirs)
+{
+    memset(s, 0, sizeof *s);
+    snprintf(s->param, sizeof s->param, "eps");
+    s->from = 0.01;
+    s->to = to;
+    s->n = n;
+    s->dirs = dirs;
+    s->start = SWEEP_START_CONTINUE;
+    s->transient = 100;
+    s->keep = 20;
+}
+
+static int
+same_point_class(const sweep_point *a, const sweep_point *b)
+{
+    return sweep_compare_points(a, b) == 0 && a->status == b->status;
+}
+
+static void
+test_two_changes(void)
+{
+    sd_params p = P;
+    p.mesh_stiffness = SD_KW_CONSTANT;
+    p.omega = 1.2;
+    double c = p.xi, w = p.omega;
+    double eps_star = p.Fm * sqrt((1 - w * w) * (1 - w * w) + c * c * w * w) / (w * w);
+    const double tol = 1e-6;
+    sweep_spec s;
+    sweep fine, one, one1;
+    sweep_env e, e1;
+    sd_err err;
+    sweep_cache *cache = sweep_cache_alloc(0), *cache1 = sweep_cache_alloc(0);
+    env_init(&e, 2, cache);
+    env_init(&e1, 1, cache1);
+
+    /* The reference: the 11-point grid puts each change in its own interval. */
+    eps_spec(&s, 0.06, 11, SWEEP_UP);
+    ok(run(&fine, &s, &p, &e) == SD_OK, "eps 0.01..0.06 in 11 points");
+    sweep_transition *tf = NULL, *tr = NULL, *t1 = NULL;
+    size_t nf = 0, n = 0, n1 = 0;
+    int rc = sweep_transitions(&fine, &e, tol, &tf, &nf, &err);
+    ok(rc == SD_OK && nf == 2 && tf[0].i != tf[1].i, "11 points: two changes in two intervals");
+
+    /* Two points: one interval, whose ends differ in the contact states and
+     * the region.  The midpoints 0.0275, 0.03625 and 0.031875 are each like
+     * one end; the fourth, 0.0340625 (single-zone re-entry), is like
+     * neither, and both of its sides must be followed. */
+    eps_spec(&s, 0.045, 2, SWEEP_BOTH);
+    ok(run(&one, &s, &p, &e) == SD_OK, "eps 0.01..0.045 in 2 points, both directions");
+    ok(sweep_compare_points(&one.pts[0][0], &one.pts[0][1])
+           == (SWEEP_CH_CONTACT | SWEEP_CH_REGION),
+       "the ends differ in the contact states and the region");
+    size_t np0, np1, nb;
+    unsigned long h, m;
+    sweep_cache_stats(cache, &np0, &nb, &h, &m);
+    rc = sweep_transitions(&one, &e, tol, &tr, &n, &err);
+    sweep_cache_stats(cache, &np1, &nb, &h, &m);
+    for (size_t k = 0; k < n; k++) {
+        char a[200], b[200];
+        sweep_region_name(tr[k].before.region, a, sizeof a);
+        sweep_region_name(tr[k].after.region, b, sizeof b);
+        printf("# %s %zu: %.10g +- %.3g, %s -> %s (what %u, %d midpoints)\n",
+               tr[k].dir == SWEEP_UP ? "up" : "down", k, tr[k].value,
+               0.5 * (tr[k].hi - tr[k].lo), a, b, tr[k].what, tr[k].bisections);
+    }
+    ok(rc == SD_OK && n == 4, "both changes listed in each direction (%zu transitions)", n);
+    if (rc == SD_OK && n == 4) {
+        for (int d = 0; d < 2; d++) {
+            const sweep_transition *x = &tr[2 * d], *y = &tr[2 * d + 1];
+            int up = d == 0;
+            const char *dn = up ? "up" : "down";
+            ok(x->dir == (up ? SWEEP_UP : SWEEP_DOWN) && y->dir == x->dir && x->i == 0
+                   && y->i == 0, "%s: both from grid interval 0", dn);
+            ok(x->refined && y->refined && x->hi - x->lo <= tol && y->hi - y->lo <= tol,
+               "%s: both bracketed below %g (%.3g, %.3g)", dn, tol, x->hi - x->lo,
+               y->hi - y->lo);
+            ok(x->hi < y->lo, "%s: in order of value, apart (%.8f < %.8f)", dn, x->value,
+               y->value);
+            /* Up the lower change leads into the middle state and the higher
+             * one out of it; down the other way round. */
+            const sweep_point *mid_a = up ? &x->after : &y->after;
+            const sweep_point *mid_b = up ? &y->before : &x->before;
+            ok(same_point_class(mid_a, mid_b) && mid_a->region == SWEEP_RG_DRIVE_SINGLE
+                   && mid_a->modes == ((1u << INTEG_MESH_D) | (1u << INTEG_GAP)),
+               "%s: the changes meet in the single-zone re-entry", dn);
+            ok(x->what == (SWEEP_CH_CONTACT | SWEEP_CH_REGION) && y->what == SWEEP_CH_REGION,
+               "%s: contact+region, then region", dn);
+            /* The loss of contact against the closed form, as in
+             * test_transitions (1e-4: a dip is caught at a step end). */
+            is_abs(x->value, eps_star, 1e-4, "%s: contact lost at %.7f (closed form %.7f)", dn,
+                   x->value, eps_star);
+            /* The zone change has no closed form: the 11-point sweep's
+             * bracket.  Each bracket (width <= tol) holds the change of the
+             * same P-1 orbit (100 transient periods at xi 0.15 erase the
+             * start state), so their centres lie within tol. */
+            if (nf == 2)
+                is_abs(y->value, tf[1].value, tol, "%s: zone change at %.8f as on the fine grid "
+                       "(%.8f)", dn, y->value, tf[1].value);
+        }
+        /* Every midpoint is new (no other sweep continued from these
+         * predecessors) and counted with exactly one transition. */
+        size_t mids = 0;
+        for (size_t k = 0; k < n; k++)
+            mids += (size_t)tr[k].bisections;
+        ok(mids == np1 - np0 && mids > 0, "each midpoint counted once (%zu, %zu computed)",
+           mids, np1 - np0);
+    }
+    /* One thread, its own cache: the same list bit for bit. */
+    ok(run(&one1, &s, &p, &e1) == SD_OK, "the same sweep with one thread");
+    rc = sweep_transitions(&one1, &e1, tol, &t1, &n1, &err);
+    int same = rc == SD_OK && n1 == n;
+    for (size_t k = 0; same && k < n; k++)
+        same = t1[k].lo == tr[k].lo && t1[k].hi == tr[k].hi && t1[k].what == tr[k].what
+               && t1[k].bisections == tr[k].bisections;
+    ok(same, "1 and 2 threads: the same transitions bit for bit");
+    /* Again: every midpoint of both branches from the cache. */
+    sweep_cache_stats(cache, &np0, &nb, &h, &m);
+    free(t1);
+    rc = sweep_transitions(&one, &e, tol, &t1, &n1, &err);
+    sweep_cache_stats(cache, &np1, &nb, &h, &m);
+    ok(rc == SD_OK && n1 == n && np1 == np0, "again: nothing new computed (%zu points held)",
+       np1);
+    free(t1);
+    free(tr);
+    free(tf);
+    sweep_free(&fine);
+    sweep_free(&one);
+    sweep_free(&one1);
+    sweep_cache_free(cache);
+    sweep_cache_free(cache1);
+}
+
 static void
 test_shards(void)
 {
@@ -562,6 +702,7 @@ main(void)
     test_threads();
     test_cache();
     test_transitions();
+    test_two_changes();
     test_shards();
     test_errors();
     return tap_done();
