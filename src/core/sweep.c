@@ -182,6 +182,35 @@ sweep_region_name(unsigned region, char *buf, size_t n)
         snprintf(buf, n, "-");
 }
 
+void
+sweep_back_name(unsigned modes, char *buf, size_t n)
+{
+    int mesh = (modes & (1u << INTEG_MESH_K)) != 0, imp = (modes & (1u << INTEG_IMPACT_K)) != 0;
+    snprintf(buf, n, "%s", mesh && imp ? "back impact+mesh" : imp ? "back impact"
+                           : mesh ? "back mesh" : "");
+}
+
+void
+sweep_change_name(unsigned what, char *buf, size_t n)
+{
+    static const struct { unsigned bit; const char *name; } words[] = {
+        {SWEEP_CH_MOTION, "motion"}, {SWEEP_CH_CONTACT, "contact"},
+        {SWEEP_CH_BACK_MESH, "back-mesh"}, {SWEEP_CH_BACK_IMPACT, "back-impact"},
+        {SWEEP_CH_REGION, "region"}
+    };
+    size_t len = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
+        if (what & words[i].bit) {
+            int k = snprintf(buf + len, n - len, "%s%s", len ? "+" : "", words[i].name);
+            if (k < 0 || (size_t)k >= n - len)
+                break;
+            len += (size_t)k;
+        }
+    if (len == 0)
+        snprintf(buf, n, "-");
+}
+
 /* A value in the parameter's display unit, for descriptions. */
 static void
 fmt_value(const param_desc *d, double x, char *buf, size_t n)
@@ -1136,6 +1165,10 @@ sweep_compare_points(const sweep_point *a, const sweep_point *b)
         what |= SWEEP_CH_MOTION;
     if (a->modes != b->modes)
         what |= SWEEP_CH_CONTACT;
+    if ((a->modes ^ b->modes) & (1u << INTEG_MESH_K))
+        what |= SWEEP_CH_BACK_MESH;
+    if ((a->modes ^ b->modes) & (1u << INTEG_IMPACT_K))
+        what |= SWEEP_CH_BACK_IMPACT;
     if (a->region != b->region)
         what |= SWEEP_CH_REGION;
     return what;

@@ -89,11 +89,17 @@ enum {
     SWEEP_RG_BACK_SINGLE = 1u << 3
 };
 
-/* What changes across a transition (bit mask). */
+/* What changes across a transition (bit mask).  BACK_MESH and BACK_IMPACT
+ * come with CONTACT and say which of the two back-side states appears or
+ * goes: meshing on the back flank (MESH_K) and boundary impacts on it
+ * (IMPACT_K) are told apart, since an impact may bounce off and never
+ * mesh (backside literal). */
 enum {
     SWEEP_CH_MOTION = 1u << 0,    /* motion type or period (or a failed point) */
     SWEEP_CH_CONTACT = 1u << 1,   /* contact states visited */
-    SWEEP_CH_REGION = 1u << 2     /* boundary-contact region */
+    SWEEP_CH_REGION = 1u << 2,    /* boundary-contact region */
+    SWEEP_CH_BACK_MESH = 1u << 3, /* back-side meshing (MESH_K) visited or not */
+    SWEEP_CH_BACK_IMPACT = 1u << 4/* back-side impacts (IMPACT_K) visited or not */
 };
 
 /* The request, as the user gives it. */
@@ -260,6 +266,13 @@ void sweep_motion_name(const sweep_point *p, char *buf, size_t n);
 void sweep_modes_name(unsigned modes, char *buf, size_t n);
 /* Region as "drive-double+back-single" ("-" none). */
 void sweep_region_name(unsigned region, char *buf, size_t n);
+/* The back-side contact of a set of modes: "back impact" (IMPACT_K, never
+ * MESH_K), "back mesh" (MESH_K, no IMPACT_K), "back impact+mesh", or ""
+ * when the back flanks never touch. */
+void sweep_back_name(unsigned modes, char *buf, size_t n);
+/* A change mask as "motion+contact+back-mesh+back-impact+region" (the
+ * bits set, in that order). */
+void sweep_change_name(unsigned what, char *buf, size_t n);
 /* One line: "omega 0.5..2.5, 201 points (step 0.01), up, start continue,
  * transient 300, keep 100, rk4, 512 steps, c_xi 1". */
 void sweep_describe(const sweep *sw, char *buf, size_t n);

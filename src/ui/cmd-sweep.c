@@ -168,21 +168,10 @@ sweep_transitions_cmd(struct session *s, int argc, char **argv)
     int chunk_note = 0;
     for (size_t k = 0; k < n; k++) {
         const sweep_transition *t = &tr[k];
-        char what[40] = "", a[200], b[200], m1[32], m2[32], c1[80], c2[80], r1[80], r2[80];
-        if (t->what & SWEEP_CH_MOTION)
-            strcat(what, "motion");
-        if (t->what & SWEEP_CH_CONTACT)
-            strcat(what, what[0] ? "+contact" : "contact");
-        if (t->what & SWEEP_CH_REGION)
-            strcat(what, what[0] ? "+region" : "region");
-        sweep_motion_name(&t->before, m1, sizeof m1);
-        sweep_motion_name(&t->after, m2, sizeof m2);
-        sweep_modes_name(t->before.modes, c1, sizeof c1);
-        sweep_modes_name(t->after.modes, c2, sizeof c2);
-        sweep_region_name(t->before.region, r1, sizeof r1);
-        sweep_region_name(t->after.region, r2, sizeof r2);
-        snprintf(a, sizeof a, "%s %s %s", m1, c1, r1);
-        snprintf(b, sizeof b, "%s %s %s", m2, c2, r2);
+        char what[80], a[200], b[200];
+        sweep_change_name(t->what, what, sizeof what);
+        sweepui_point_words(&t->before, a, sizeof a);
+        sweepui_point_words(&t->after, b, sizeof b);
         fprintf(s->out, "%14.10g %10.3g %s%-21s %s -> %s%s\n", t->value / f,
                 0.5 * (t->hi - t->lo) / f,
                 sw->ndir > 1 ? (t->dir == SWEEP_UP ? "up   " : "down ") : "", what, a, b,
@@ -268,10 +257,14 @@ const struct cmd_entry cmd_sweep_entry = {
         "any number. With --shard I/N the sweep computes its share and writes it\n"
         "to --out FILE (default sweep-PARAM-KEY-IofN.sweep); `spurdyn merge`\n"
         "joins the shards. Ctrl-C keeps the finished points.\n"
-        "sweep table prints a row per point; sweep transitions the values where\n"
-        "the motion type, contact states or impact region change, each bisected\n"
-        "to --refine TOL (default: the step/32; 0: none); sweep load|save FILE\n"
-        "reads or writes a sweep file; sweep compare FILE checks the current\n"
+        "sweep table prints a row per point, with [back impact], [back mesh] or\n"
+        "[back impact+mesh] where the back flanks touch (impacts that bounce off\n"
+        "and meshing named apart); sweep transitions the values where the motion\n"
+        "type, contact states (back-mesh, back-impact named) or impact region\n"
+        "change, each bisected to --refine TOL (default: the step/32; 0: none);\n"
+        "a midpoint unlike both ends is followed both ways, so every change it\n"
+        "sees is listed, several per grid interval if need be. sweep load|save\n"
+        "FILE reads or writes a sweep file; sweep compare FILE checks the current\n"
         "sweep against one bit for bit; sweep cache [clear]. `bifurcation` draws\n"
         "it, `plot bifurcation to FILE.png` too, `export sweep FILE` writes it.",
     .min_args = 0, .max_args = -1,

@@ -309,11 +309,10 @@ differ_ranges(const sweep *sw, char *buf, size_t n)
     return count;
 }
 
-/* "P-1 gap+mesh_d drive-single". */
-static void
-point_words(const sweep_point *p, char *buf, size_t n)
+void
+sweepui_point_words(const sweep_point *p, char *buf, size_t n)
 {
-    char m[32], c[80], r[80];
+    char m[32], c[80], r[80], k[40];
     sweep_motion_name(p, m, sizeof m);
     if (p->status != SWEEP_PT_OK) {
         snprintf(buf, n, "%s%s%s", m, p->msg[0] ? ": " : "", p->msg);
@@ -321,7 +320,8 @@ point_words(const sweep_point *p, char *buf, size_t n)
     }
     sweep_modes_name(p->modes, c, sizeof c);
     sweep_region_name(p->region, r, sizeof r);
-    snprintf(buf, n, "%s %s %s", m, c, r);
+    sweep_back_name(p->modes, k, sizeof k);
+    snprintf(buf, n, "%s %s %s%s%s%s", m, c, r, k[0] ? " [" : "", k, k[0] ? "]" : "");
 }
 
 /* ===================== Tables ===================== */
@@ -368,7 +368,8 @@ table_sweep(const sweep *sw)
         "dir", "status", "period", "class", "lambda", "resid", "x_min", "x_max", "v_min",
         "v_max", "modes", "region", "imp_dd", "imp_ds", "imp_kd", "imp_ks", "contacts_d",
         "contacts_k", "per_period_d", "per_period_k", "run_max_d", "run_mean_d", "run_max_k",
-        "run_mean_k", "no_capture_d", "no_capture_k", "pmax", "settle", "differs"
+        "run_mean_k", "no_capture_d", "no_capture_k", "pmax", "settle", "differs",
+        "back_impact", "back_mesh"
     };
     table_col(t, sw->pd->name, unit_of(sw), "%.10g");
     for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
@@ -389,10 +390,11 @@ table_sweep(const sweep *sw)
                 (double)p->contacts[1], p->per_period[0], p->per_period[1], p->run_max[0],
                 p->run_mean[0], p->run_max[1], p->run_mean[1], p->no_capture[0],
                 p->no_capture[1], p->pmax, p->settle >= 0 ? (double)p->settle : NAN,
-                sweep_dirs_differ(sw, i)
+                sweep_dirs_differ(sw, i), (p->modes >> INTEG_IMPACT_K) & 1u,
+                (p->modes >> INTEG_MESH_K) & 1u
             };
             char words[200];
-            point_words(p, words, sizeof words);
+            sweepui_point_words(p, words, sizeof words);
             table_row(t, v, words);
         }
     return t;
@@ -475,8 +477,8 @@ sweepui_table(struct session *s)
     table_col(t, "imp_k/T", "", "%.4g");
     table_col(t, "run_d", "", "%.4g");
     table_col(t, "pmax", "", "%.5g");
-    table_tagcol(t, sw->ndir > 1 ? "dir  motion  contact  region  [differs]"
-                                 : "motion  contact  region");
+    table_tagcol(t, sw->ndir > 1 ? "dir  motion  contact  region  [back]  [differs]"
+                                 : "motion  contact  region  [back]");
     for (int d = 0; d < sw->ndir; d++)
         for (int i = 0; i < sw->spec.n; i++) {
             const sweep_point *p = &sw->pts[d][i];
@@ -488,7 +490,7 @@ sweepui_table(struct session *s)
                           p->per_period[0], p->per_period[1],
                           p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax};
             char words[200], tag[240];
-            point_words(p, words, sizeof words);
+            sweepui_point_words(p, words, sizeof words);
             if (sw->ndir > 1)
                 snprintf(tag, sizeof tag, "%-4s %s%s", sw->dir[d] == SWEEP_UP ? "up" : "down",
                          words, sweep_dirs_differ(sw, i) ? " [differs]" : "");
@@ -498,7 +500,9 @@ sweepui_table(struct session *s)
         }
     table_note(t, "lambda: top exponent per unit tau (- not computed: periodic points without "
                "--lyap); imp_d/T, imp_k/T: boundary impacts per forcing period, drive and "
-               "back; run_d: mean run of consecutive drive impacts; pmax: peak contact force");
+               "back; run_d: mean run of consecutive drive impacts; pmax: peak contact force; "
+               "[back]: the back flanks touch: by impacts (impact_k), by meshing (mesh_k), "
+               "or both");
     table_print(s->out, t);
     table_free(t);
     return 0;
@@ -661,16 +665,12 @@ table_transitions(const sweep *sw, const sweep_transition *tr, size_t n, double 
     table_col(t, "chunk_start", "", "%.0f");
     table_tagcol(t, "change");
     for (size_t k = 0; k < n; k++) {
-        char a[200], b[200], tag[500];
-        point_words(&tr[k].before, a, sizeof a);
-        point_words(&tr[k].after, b, sizeof b);
-        snprintf(tag, sizeof tag, "%s%s%s%s: %s -> %s%s",
-                 tr[k].what & SWEEP_CH_MOTION ? "motion" : "",
-                 tr[k].what & SWEEP_CH_CONTACT ? (tr[k].what & SWEEP_CH_MOTION ? "+contact"
-                                                                               : "contact")
-                                               : "",
-                 tr[k].what & SWEEP_CH_REGION ? (tr[k].what & 3 ? "+region" : "region") : "",
-                 "", a, b, tr[k].chunk_start ? " (a chunk starts from rest here)" : "");
+        char a[200], b[200], what[80], tag[500];
+        sweepui_point_words(&tr[k].before, a, sizeof a);
+        sweepui_point_words(&tr[k].after, b, sizeof b);
+        sweep_change_name(tr[k].what, what, sizeof what);
+        snprintf(tag, sizeof tag, "%s: %s -> %s%s", what, a, b,
+                 tr[k].chunk_start ? " (a chunk starts from rest here)" : "");
         double v[] = {disp(sw, tr[k].value), disp(sw, 0.5 * (tr[k].hi - tr[k].lo)),
                       tr[k].dir == SWEEP_UP ? 1 : -1, tr[k].what, tr[k].refined,
                       tr[k].bisections, tr[k].chunk_start};

@@ -21,6 +21,12 @@ const sweep *sweepui_current(void);
 /* Factor from the storage unit to the display unit of the swept parameter. */
 double sweepui_unit(const sweep *sw);
 
+/* A point in words: "P-1 gap+mesh_d+impact_k drive-single [back impact]"
+ * (motion, contact states, region, and the back-side contact when the
+ * back flanks touch: impacts and meshing named apart); a failed point
+ * "failed: WHY". */
+void sweepui_point_words(const sweep_point *p, char *buf, size_t n);
+
 /* Run spec with the session's parameters, threads and shard; print the
  * summary; keep the tables.  With a shard, write it to out (NULL: the
  * default name); without, write the sweep to out when given.  refine is

@@ -459,6 +459,52 @@ test_two_changes(void)
     sweep_cache_free(cache1);
 }
 
+/* Back-side impacts and back-side meshing are told apart: a change in
+ * only one of them is a transition, named as such. */
+static void
+test_back_side(void)
+{
+    sweep_point a, b;
+    char buf[80];
+    memset(&a, 0, sizeof a);
+    a.status = SWEEP_PT_OK;
+    a.cls = PERIOD_PERIODIC;
+    a.period = 2;
+    a.modes = (1u << INTEG_GAP) | (1u << INTEG_MESH_D) | (1u << INTEG_IMPACT_D)
+              | (1u << INTEG_IMPACT_K);
+    b = a;
+    ok(sweep_compare_points(&a, &b) == 0, "the same point: no change");
+    sweep_back_name(a.modes, buf, sizeof buf);
+    ok(strcmp(buf, "back impact") == 0, "impact_k without mesh_k: '%s'", buf);
+    b.modes |= 1u << INTEG_MESH_K;
+    sweep_back_name(b.modes, buf, sizeof buf);
+    ok(strcmp(buf, "back impact+mesh") == 0, "impact_k and mesh_k: '%s'", buf);
+    unsigned w = sweep_compare_points(&a, &b);
+    sweep_change_name(w, buf, sizeof buf);
+    ok(w == (SWEEP_CH_CONTACT | SWEEP_CH_BACK_MESH) && strcmp(buf, "contact+back-mesh") == 0,
+       "back meshing appears alone: %s", buf);
+    b.modes &= ~(1u << INTEG_IMPACT_K);
+    sweep_back_name(b.modes, buf, sizeof buf);
+    ok(strcmp(buf, "back mesh") == 0, "mesh_k without impact_k: '%s'", buf);
+    w = sweep_compare_points(&a, &b);
+    sweep_change_name(w, buf, sizeof buf);
+    ok(w == (SWEEP_CH_CONTACT | SWEEP_CH_BACK_MESH | SWEEP_CH_BACK_IMPACT)
+           && strcmp(buf, "contact+back-mesh+back-impact") == 0, "both swap: %s", buf);
+    b = a;
+    b.modes &= ~(1u << INTEG_IMPACT_K);
+    b.region = SWEEP_RG_DRIVE_DOUBLE;
+    sweep_back_name(b.modes, buf, sizeof buf);
+    w = sweep_compare_points(&a, &b);
+    ok(buf[0] == '\0' && w == (SWEEP_CH_CONTACT | SWEEP_CH_BACK_IMPACT | SWEEP_CH_REGION),
+       "back impacts go, no back contact left ('%s', what %u)", buf, w);
+    b = a;
+    b.modes &= ~(1u << INTEG_MESH_D);
+    ok(sweep_compare_points(&a, &b) == SWEEP_CH_CONTACT, "a drive-side change names no back "
+       "state");
+    sweep_change_name(SWEEP_CH_MOTION | SWEEP_CH_REGION, buf, sizeof buf);
+    ok(strcmp(buf, "motion+region") == 0, "change words in order: %s", buf);
+}
+
 static void
 test_shards(void)
 {
@@ -703,6 +749,7 @@ main(void)
     test_cache();
     test_transitions();
     test_two_changes();
+    test_back_side();
     test_shards();
     test_errors();
     return tap_done();
