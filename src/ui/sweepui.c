@@ -665,7 +665,7 @@ table_transitions(const sweep *sw, const sweep_transition *tr, size_t n, double 
     table_col(t, "chunk_start", "", "%.0f");
     table_tagcol(t, "change");
     for (size_t k = 0; k < n; k++) {
-        char a[200], b[200], what[80], tag[500];
+        char a[200], b[200], what[80], tag[600];
         sweepui_point_words(&tr[k].before, a, sizeof a);
         sweepui_point_words(&tr[k].after, b, sizeof b);
         sweep_change_name(tr[k].what, what, sizeof what);
