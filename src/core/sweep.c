@@ -1287,9 +1287,7 @@ emit(bis_ctx *c, const sweep_point *a, const sweep_point *b)
     t.what = sweep_compare_points(a, b);
     if (t.what == 0)
         t.what = SWEEP_CH_MOTION;   /* only a failure status differed */
-    /* Only the change whose later side is the grid point itself can be a
-     * jump from rest: the midpoints continue from the side swept first. */
-    t.chunk_start = c->grid->chunk_start && b->value == c->grid->after.value;
+    t.chunk_start = 0;        /* set on one of the interval's (sweep_transitions) */
     t.bisections = c->pending;
     c->pending = 0;
     return tlist_push(c->out, &t);
@@ -1451,6 +1449,12 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
             sd_err e;
             bis_ctx c = {&w, sw, env, tol, &tr[q], &fresh[q], &found[q], 0};
             int trc = locate(&c, tr[q].before, tr[q].after, 0, &e);
+            /* The midpoints continue from the side swept first, so where the
+             * later grid point starts a chunk from rest, the last change in
+             * sweep order is the one that may be a jump to another
+             * attractor (up: the highest; down: the lowest). */
+            if (tr[q].chunk_start && found[q].n > 0)
+                found[q].t[tr[q].dir == SWEEP_UP ? found[q].n - 1 : 0].chunk_start = 1;
             progress_add(env, 1);
             if (trc != SD_OK) {
 #pragma omp critical(sweep_first_error)

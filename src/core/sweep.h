@@ -205,8 +205,9 @@ typedef struct sweep_transition {
     int bisections;           /* midpoints computed or reused for it (one shared by
                                  two changes of an interval counted with the first) */
     int refined;              /* 1 when the bracket reached the tolerance */
-    int chunk_start;          /* 1: the later side is a grid point that starts a
-                                 chunk (from rest) */
+    int chunk_start;          /* 1: the later grid neighbour starts a chunk (from
+                                 rest); of several changes in one interval, set on
+                                 the last in sweep order */
     sweep_point before;       /* summary (no Poincare points) on the side swept first */
     sweep_point after;        /* summary on the side swept later */
 } sweep_transition;

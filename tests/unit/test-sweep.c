@@ -434,6 +434,23 @@ test_two_changes(void)
         ok(mids == np1 - np0 && mids > 0, "each midpoint counted once (%zu, %zu computed)",
            mids, np1 - np0);
     }
+    /* Chunks of one point: the later neighbour starts from rest, and of the
+     * two changes only the last in sweep order (up: the higher, down: the
+     * lower) may be a jump to another attractor. */
+    {
+        sweep ch;
+        sweep_transition *tc = NULL;
+        size_t nc = 0;
+        sweep_spec s1 = s;
+        s1.chunk = 1;
+        ok(run(&ch, &s1, &p, &e) == SD_OK, "the same interval in chunks of 1");
+        rc = sweep_transitions(&ch, &e, tol, &tc, &nc, &err);
+        ok(rc == SD_OK && nc == 4 && !tc[0].chunk_start && tc[1].chunk_start
+               && tc[2].chunk_start && !tc[3].chunk_start,
+           "chunk start marked once per interval and direction, on the last change swept");
+        free(tc);
+        sweep_free(&ch);
+    }
     /* One thread, its own cache: the same list bit for bit. */
     ok(run(&one1, &s, &p, &e1) == SD_OK, "the same sweep with one thread");
     rc = sweep_transitions(&one1, &e1, tol, &t1, &n1, &err);
