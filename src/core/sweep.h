@@ -91,11 +91,17 @@ enum {
     SWEEP_RG_BACK_SINGLE = 1u << 3
 };
 
-/* What changes across a transition (bit mask). */
+/* What changes across a transition (bit mask).  BACK_MESH and BACK_IMPACT
+ * come with CONTACT and say which of the two back-side states appears or
+ * goes: meshing on the back flank (MESH_K) and boundary impacts on it
+ * (IMPACT_K) are told apart, since an impact may bounce off and never
+ * mesh (backside literal). */
 enum {
     SWEEP_CH_MOTION = 1u << 0,    /* motion type or period (or a failed point) */
     SWEEP_CH_CONTACT = 1u << 1,   /* contact states visited */
-    SWEEP_CH_REGION = 1u << 2     /* boundary-contact region */
+    SWEEP_CH_REGION = 1u << 2,    /* boundary-contact region */
+    SWEEP_CH_BACK_MESH = 1u << 3, /* back-side meshing (MESH_K) visited or not */
+    SWEEP_CH_BACK_IMPACT = 1u << 4/* back-side impacts (IMPACT_K) visited or not */
 };
 
 /* The request, as the user gives it. */
@@ -198,9 +204,12 @@ typedef struct sweep_transition {
     unsigned what;            /* SWEEP_CH_* */
     double lo, hi;            /* final bracket (values, storage unit) */
     double value;             /* (lo + hi)/2 */
-    int bisections;           /* midpoints computed or reused */
+    int bisections;           /* midpoints computed or reused for it (one shared by
+                                 two changes of an interval counted with the first) */
     int refined;              /* 1 when the bracket reached the tolerance */
-    int chunk_start;          /* 1: the later neighbour starts a chunk (from rest) */
+    int chunk_start;          /* 1: the later grid neighbour starts a chunk (from
+                                 rest); of several changes in one interval, set on
+                                 the last in sweep order */
     sweep_point before;       /* summary (no Poincare points) on the side swept first */
     sweep_point after;        /* summary on the side swept later */
 } sweep_transition;
@@ -231,10 +240,16 @@ int sweep_run(sweep *sw, const sweep_env *env, sd_err *err);
 
 /* The transitions of every direction: between grid neighbours whose motion
  * type, contact states or region differ, each bracket bisected until it is
- * narrower than tol (storage unit; 0: no bisection, the grid bracket).  In
- * `start continue` the midpoints continue from the side swept first.  The
- * list is malloc'd (free it); *n its length.  SD_EINTR keeps the list with
- * the brackets reached. */
+ * narrower than tol (storage unit; 0: no bisection, the grid bracket).  A
+ * midpoint unlike both ends of its bracket holds a change on each side:
+ * both halves are followed, so one grid interval may give several
+ * transitions (the same i), each located separately; a change that reverts
+ * inside a bracket (both ends alike) is not seen.  The list is in grid
+ * order per direction, up first, and in order of value within an interval
+ * (for down too; before and after are always in sweep order).  In `start
+ * continue` the midpoints continue from the side swept first.  The list is
+ * malloc'd (free it); *n its length.  SD_EINTR and SD_ENOMEM keep the list
+ * with the brackets reached. */
 int sweep_transitions(const sweep *sw, const sweep_env *env, double tol,
                       sweep_transition **list, size_t *n, sd_err *err);
 
@@ -254,6 +269,13 @@ void sweep_motion_name(const sweep_point *p, char *buf, size_t n);
 void sweep_modes_name(unsigned modes, char *buf, size_t n);
 /* Region as "drive-double+back-single" ("-" none). */
 void sweep_region_name(unsigned region, char *buf, size_t n);
+/* The back-side contact of a set of modes: "back impact" (IMPACT_K, never
+ * MESH_K), "back mesh" (MESH_K, no IMPACT_K), "back impact+mesh", or ""
+ * when the back flanks never touch. */
+void sweep_back_name(unsigned modes, char *buf, size_t n);
+/* A change mask as "motion+contact+back-mesh+back-impact+region" (the
+ * bits set, in that order). */
+void sweep_change_name(unsigned what, char *buf, size_t n);
 /* One line: "omega 0.5..2.5, 201 points (step 0.01), up, start continue,
  * transient 300, keep 100, rk4, 512 steps, c_xi 1". */
 void sweep_describe(const sweep *sw, char *buf, size_t n);
