@@ -58,6 +58,9 @@ traj_set_state(traj *t, const model *m, double x, double v, sd_err *err)
     integ_state_init(&t->st, m, x, v);
     clear_logs(t);
     t->cnt.modes = 1u << t->st.mode;
+    t->cnt.p_last[0] = t->cnt.p_last[1] = -1;
+    t->cnt.in_contact_m = -1;
+    t->cnt.mesh_k_last = -1;
     t->started = 1;
     return SD_OK;
 }
@@ -106,9 +109,30 @@ store_run(traj *t, int side, int end, const integ_event *e)
             t->run_count++;
     }
     t->run_total++;
+    if (t->cnt.runs[side] == 0) {
+        t->cnt.first_run_n[side] = r.n;
+        t->cnt.first_run_m[side] = r.m_end;
+    }
     t->cnt.runs[side]++;
     t->run_n[side] = 0;
     t->run_zone[side][0] = t->run_zone[side][1] = 0;
+}
+
+/* A contact entry on side j in period m (GAP -> IMPACT_j or GAP -> MESH_j):
+ * the streaks of periods with an entry, and the start of the contact. */
+static void
+note_entry(traj_counts *c, int j, int64_t m)
+{
+    if (c->p_streaks[j] > 0 && m == c->p_last[j] + 1) {
+        c->p_len[j]++;
+    } else if (c->p_streaks[j] == 0 || m != c->p_last[j]) {
+        if (c->p_streaks[j] == 1)
+            c->p_first[j] = c->p_len[j];   /* the first streak has ended */
+        c->p_streaks[j]++;
+        c->p_len[j] = 1;
+    }
+    c->p_last[j] = m;
+    c->in_contact_m = m;
 }
 
 /* The integrator's event sink: log, count, and follow the runs. */
@@ -120,6 +144,7 @@ traj_sink(void *ctx, const integ_event *e)
     log_event(t, e);
     switch (e->type) {
     case INTEG_EV_IMPACT:
+        note_entry(&t->cnt, j, e->m);
         t->cnt.impact[j][e->zone]++;
         t->last.impacts[j]++;
         if (e->no_capture)
@@ -138,14 +163,21 @@ traj_sink(void *ctx, const integ_event *e)
         break;
     case INTEG_EV_CAPTURE:
         t->cnt.capture[j]++;
+        if (j == MODEL_BACK)
+            t->cnt.mesh_k_last = e->m;
         if (t->run_n[j] > 0)
             store_run(t, j, TRAJ_RUN_CAPTURE, e);
         break;
     case INTEG_EV_CONTACT:
         t->cnt.contact[j]++;
+        note_entry(&t->cnt, j, e->m);
+        if (j == MODEL_BACK)
+            t->cnt.mesh_k_last = e->m;
         break;
     case INTEG_EV_SEPARATE:
         t->cnt.separate[j]++;
+        if (j == MODEL_BACK)
+            t->cnt.mesh_k_last = e->m;
         t->run_n[j] = 0;   /* a MESH_j exit restarts the count (nothing to store) */
         t->run_zone[j][0] = t->run_zone[j][1] = 0;
         break;
@@ -325,6 +357,8 @@ traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *er
             save_restore(t, &save);
             break;
         }
+        if (t->st.mode == INTEG_MESH_K)
+            t->cnt.mesh_k_last = t->st.m - 1;   /* in back-side mesh at the period's end */
         traj_point *p = &t->pts[t->npts++];
         p->m = t->st.m;
         p->x = t->st.x;
@@ -470,5 +504,88 @@ traj_impact_stats(const traj *t, int64_t m_from, traj_istats *o)
         o->per_period[j] = np > 0 ? (double)imp / (double)np : 0.0;
         o->open_run[j] = t->run_n[j];
         o->no_capture[j] = imp > 0 && o->runs[j] == 0;
+    }
+}
+
+static traj_count
+count_of(int64_t n, int open)
+{
+    traj_count c;
+    c.n = n;
+    c.open = open;
+    c.valid = 1;
+    return c;
+}
+
+void
+traj_named_counts(const traj *t, int64_t m_from, int settle, traj_ncounts *o)
+{
+    const traj_counts *c = &t->cnt;
+    memset(o, 0, sizeof *o);
+    o->m_from = m_from;
+    o->m_to = t->st.m;
+    o->complete = t->ev_total == t->ev_count
+                  || (t->ev_count > 0 && traj_event_at(t, 0)->m < m_from);
+    int64_t last = o->m_to - 1;        /* the last whole period */
+    if (settle < 1)
+        settle = 1;
+
+    /* Streaks of periods with an entry inside the window, and the back
+     * side's impacts and meshing entries, from the event log. */
+    int64_t cur[2] = {0, 0}, prev[2] = {-1, -1}, best[2] = {0, 0};
+    for (size_t i = 0; i < t->ev_count; i++) {
+        const integ_event *e = traj_event_at(t, i);
+        if (e->m < m_from)
+            continue;
+        int j = e->side;
+        if (j == MODEL_BACK && e->type == INTEG_EV_IMPACT)
+            o->back_impacts++;
+        if (j == MODEL_BACK && (e->type == INTEG_EV_CAPTURE || e->type == INTEG_EV_CONTACT))
+            o->back_mesh_entries++;
+        if (e->type != INTEG_EV_IMPACT && e->type != INTEG_EV_CONTACT)
+            continue;
+        if (e->m == prev[j])
+            continue;
+        cur[j] = cur[j] > 0 && e->m == prev[j] + 1 ? cur[j] + 1 : 1;
+        prev[j] = e->m;
+        if (cur[j] > best[j])
+            best[j] = cur[j];
+    }
+    /* The longest run of bounces ended in the window, from the run ring. */
+    int64_t run_max[2] = {0, 0};
+    for (size_t i = 0; i < t->run_count; i++) {
+        const traj_run_rec *r = traj_run_at(t, i);
+        if (r->m_end >= m_from && r->n > run_max[r->side])
+            run_max[r->side] = r->n;
+    }
+
+    o->settled = t->st.mode != INTEG_GAP && last - c->in_contact_m >= settle;
+    o->settled_side = o->settled ? integ_mode_side(t->st.mode) : -1;
+    o->settled_m = c->in_contact_m;
+    o->back_meshing = c->mesh_k_last >= m_from;
+
+    for (int j = 0; j < 2; j++) {
+        /* episode */
+        if (c->runs[j] > 0)
+            o->episode_startup[j] = count_of(c->first_run_n[j], 0);
+        else
+            o->episode_startup[j] = count_of(t->run_n[j], t->run_n[j] > 0);
+        if (t->run_n[j] > run_max[j])
+            o->episode_max[j] = count_of(t->run_n[j], 1);
+        else
+            o->episode_max[j] = count_of(run_max[j], 0);
+        /* periods */
+        if (c->p_streaks[j] == 0)
+            o->periods_startup[j] = count_of(0, 0);
+        else if (c->p_streaks[j] == 1)
+            o->periods_startup[j] = count_of(c->p_len[j], c->p_last[j] == last);
+        else
+            o->periods_startup[j] = count_of(c->p_first[j], 0);
+        o->periods_max[j] = count_of(best[j], prev[j] == last && cur[j] == best[j]
+                                                  && best[j] > 0);
+        /* entries */
+        uint64_t n = c->impact[j][0] + c->impact[j][1] + c->contact[j];
+        o->entries[j] = count_of((int64_t)n, !o->settled);
+        o->entry_rate[j] = o->m_to > 0 ? (double)n / (double)o->m_to : 0.0;
     }
 }

@@ -19,6 +19,16 @@
  * exit or the last impact on the other side, whichever is latest.  It ends,
  * and is stored, at a capture on j (end TRAJ_RUN_CAPTURE) or at an impact
  * on the other side (TRAJ_RUN_OTHER).
+ *
+ * Named counts (MODEL.md 7.1), per side, computed with impacts on or off
+ * (an entry is GAP -> IMPACT_j with impacts on, GAP -> MESH_j with them
+ * off): `episode` (the runs above: the first after the start and the
+ * longest ended in the window), `periods` (streaks of consecutive forcing
+ * periods with at least one entry on the side: the first after the start
+ * and the longest in the window) and `entries` (entries from the start
+ * until the pair stays in contact).  The sink keeps a few integers per
+ * side for them; the window values are read from the event log and the
+ * run ring, so the memory stays bounded.
  */
 #ifndef SD_TRAJECTORY_H
 #define SD_TRAJECTORY_H
@@ -62,6 +72,16 @@ typedef struct traj_counts {
     uint64_t switches;        /* S0 switching-impact diagnostics */
     double switch_peak;       /* largest S0 peak force f_sw */
     uint64_t runs[2];         /* runs stored */
+    /* Named counts (MODEL.md 7.1), followed by the sink. */
+    int64_t first_run_n[2];   /* length of the first run stored on each side (0: none) */
+    int64_t first_run_m[2];   /* period in which it ended */
+    int64_t p_last[2];        /* period of the latest entry on the side (-1: none) */
+    int64_t p_len[2];         /* length of the streak of periods that ends at p_last */
+    int64_t p_first[2];       /* length of the first streak once it ended (0: not yet) */
+    uint64_t p_streaks[2];    /* streaks begun */
+    int64_t in_contact_m;     /* period of the latest GAP -> contact entry (-1: the
+                                 trajectory started in contact and never left it) */
+    int64_t mesh_k_last;      /* latest period with back-side meshing (MESH_K; -1: none) */
     unsigned modes;           /* modes visited (bit INTEG_*) */
 } traj_counts;
 
@@ -154,5 +174,42 @@ typedef struct traj_istats {
 } traj_istats;
 
 void traj_impact_stats(const traj *t, int64_t m_from, traj_istats *out);
+
+/* One named count: n, or nothing to count (valid 0); open 1 when what it
+ * counts was still going on at the end (n is then a lower bound). */
+typedef struct traj_count {
+    int64_t n;
+    int open;
+    int valid;
+} traj_count;
+
+/* The named counts of MODEL.md 7.1 over the window [m_from, traj_periods),
+ * per side (MODEL_DRIVE, MODEL_BACK). */
+typedef struct traj_ncounts {
+    int64_t m_from, m_to;     /* window */
+    int complete;             /* 1 when the event log covers the whole window */
+    traj_count episode_startup[2];  /* the first run of bounces after the start */
+    traj_count episode_max[2];      /* the longest run ended in the window (open:
+                                       the run still going at the end is longer) */
+    traj_count periods_startup[2];  /* the first streak of periods with an entry */
+    traj_count periods_max[2];      /* the longest streak inside the window */
+    traj_count entries[2];    /* entries from the start until the pair stays in
+                                 contact (open: it never did, the count so far) */
+    double entry_rate[2];     /* entries per forcing period since the start */
+    int settled;              /* 1: in contact at the end, and without interruption
+                                 for at least `settle` whole forcing periods */
+    int settled_side;         /* the side it stays on (settled only) */
+    int64_t settled_m;        /* period of the entry it stays from (-1: the start) */
+    /* Back side: impacts (events) and meshing (the MESH_K mode) apart. */
+    uint64_t back_impacts;    /* GAP -> IMPACT_K entries in the window */
+    uint64_t back_mesh_entries;     /* entries into MESH_K in the window (capture
+                                       with impacts on, contact with impacts off) */
+    int back_meshing;         /* 1: in MESH_K at some time in the window */
+} traj_ncounts;
+
+/* settle: the whole forcing periods of uninterrupted contact at the end
+ * after which the pair counts as staying in mesh (>= 1; `impacts` uses
+ * `keep`). */
+void traj_named_counts(const traj *t, int64_t m_from, int settle, traj_ncounts *out);
 
 #endif /* SD_TRAJECTORY_H */

@@ -5,6 +5,7 @@
 #include "cmd.h"
 #include "core/integrate.h"
 #include "core/trajectory.h"
+#include "dyn.h"
 #include "session.h"
 
 static const char *const side_name[2] = {"drive", "back"};
@@ -101,8 +102,23 @@ cmd_impacts_exec(struct session *s, int argc, char **argv)
                     t->first_runs[i].end == TRAJ_RUN_CAPTURE ? "capture" : "other side");
         fprintf(s->out, "%s\n", t->nfirst > 8 ? " ..." : "");
     }
-    fprintf(s->out, "back-side contact in the window: %s (%llu events)\n",
-            st.back_contact ? "yes" : "no", (unsigned long long)st.back_contact);
+    /* The named counts (MODEL.md 7.1): one greppable line each. */
+    traj_ncounts nc;
+    dyn_count_line cl[DYN_NCOUNT_LINES];
+    char settle[200];
+    dyn_counts(s, m_from, &nc, cl);
+    dyn_counts_settle(s, &nc, settle, sizeof settle);
+    fprintf(s->out, "%-65s %8s %8s\n", dyn_counts_title, "drive", "back");
+    for (int i = 0; i < DYN_NCOUNT_LINES; i++)
+        fprintf(s->out, "  %-16s %-46s %8s %8s\n", cl[i].name, cl[i].what, cl[i].val[0],
+                cl[i].val[1]);
+    fprintf(s->out, "%s\n", settle);
+    /* Back side: impacts on the back flank and meshing on it are different
+     * things (with `backside literal` the flank can bounce off and never mesh). */
+    fprintf(s->out, "back-side impacts in the window: %llu\n",
+            (unsigned long long)nc.back_impacts);
+    fprintf(s->out, "back-side meshing in the window: %s (%llu entries into back-side mesh)\n",
+            nc.back_meshing ? "yes" : "no", (unsigned long long)nc.back_mesh_entries);
     if (s->params.impacts != SD_IMPACTS_OFF)
         fprintf(s->out, "switching impacts (S0 diagnostics): %llu in the window, largest peak "
                 "%.6g (dimensionless)\n", (unsigned long long)st.switches, st.switch_peak);

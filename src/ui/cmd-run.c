@@ -52,13 +52,16 @@ cmd_run_exec(struct session *s, int argc, char **argv)
     if (traj_npoints(t) >= 2 && dyn_motion_of(s, &dm) == 0)
         dyn_motion_name(&dm, motion, sizeof motion);
     dyn_modes(t->last.modes, modes, sizeof modes);
-    int back = (t->last.modes & ((1u << INTEG_MESH_K) | (1u << INTEG_IMPACT_K))) != 0;
+    /* Back-side impacts (events on the back flank) and back-side meshing
+     * (the MESH_K mode) apart: under `backside literal` the flank can bounce
+     * off without ever meshing. */
+    int back_mesh = (t->last.modes & (1u << INTEG_MESH_K)) != 0;
     fprintf(s->out,
             "run: %lld periods (now %lld, tau %.6g): %s; contact: %s; boundary impacts: "
-            "drive %llu, back %llu; back-side contact: %s; peak force %.6g\n",
+            "drive %llu, back %llu; back side: impacts %llu, meshing %s; peak force %.6g\n",
             (long long)done, (long long)traj_periods(t), integ_tau(&t->st, &s->mdl), motion,
             modes, (unsigned long long)t->last.impacts[0], (unsigned long long)t->last.impacts[1],
-            back ? "yes" : "no", t->last.pmax);
+            (unsigned long long)t->last.impacts[1], back_mesh ? "yes" : "no", t->last.pmax);
     return CMD_OK;
 }
 

@@ -121,6 +121,93 @@ event_name(int type)
     return type >= 0 && type < INTEG_EV_NTYPES ? names[type] : "?";
 }
 
+const char dyn_counts_title[] = "counts of consecutive boundary impacts (MODEL.md 7.1)";
+
+static void
+count_text(const traj_count *c, int applicable, char *buf, size_t n)
+{
+    if (!applicable || !c->valid)
+        snprintf(buf, n, "-");
+    else
+        snprintf(buf, n, "%lld%s", (long long)c->n, c->open ? "+" : "");
+}
+
+void
+dyn_counts(struct session *s, int64_t m_from, traj_ncounts *nc,
+           dyn_count_line out[DYN_NCOUNT_LINES])
+{
+    static const char *const names[DYN_NCOUNT_LINES][2] = {
+        {"episode_startup", "first run of bounces after the start"},
+        {"episode_max", "longest run ended in the window"},
+        {"periods_startup", "first streak of periods with an impact"},
+        {"periods_max", "longest streak of periods in the window"},
+        {"entries", "contact entries until the pair stays in mesh"},
+        {"entries_rate", "entries per period, if it never stays"},
+    };
+    const traj *t = &s->tr;
+    traj_named_counts(t, m_from, s->params.keep, nc);
+    /* Runs of bounces exist only with impacts: with impacts off every
+     * contact entry is a mesh entry (MODEL.md 7.1). */
+    uint64_t imp = t->cnt.impact[0][0] + t->cnt.impact[0][1] + t->cnt.impact[1][0]
+                   + t->cnt.impact[1][1];
+    uint64_t con = t->cnt.contact[0] + t->cnt.contact[1];
+    int episodes = !(imp == 0 && (con > 0 || s->params.impacts == SD_IMPACTS_OFF));
+    for (int i = 0; i < DYN_NCOUNT_LINES; i++) {
+        out[i].name = names[i][0];
+        out[i].what = names[i][1];
+    }
+    for (int j = 0; j < 2; j++) {
+        count_text(&nc->episode_startup[j], episodes, out[0].val[j], sizeof out[0].val[j]);
+        count_text(&nc->episode_max[j], episodes, out[1].val[j], sizeof out[1].val[j]);
+        count_text(&nc->periods_startup[j], 1, out[2].val[j], sizeof out[2].val[j]);
+        count_text(&nc->periods_max[j], 1, out[3].val[j], sizeof out[3].val[j]);
+        count_text(&nc->entries[j], 1, out[4].val[j], sizeof out[4].val[j]);
+        if (nc->settled)
+            snprintf(out[5].val[j], sizeof out[5].val[j], "-");
+        else
+            snprintf(out[5].val[j], sizeof out[5].val[j], "%.4g", nc->entry_rate[j]);
+    }
+}
+
+void
+dyn_counts_settle(struct session *s, const traj_ncounts *nc, char *buf, size_t n)
+{
+    if (nc->settled && nc->settled_m < 0)
+        snprintf(buf, n, "entries: the pair stays in %s mesh from the start",
+                 nc->settled_side == MODEL_BACK ? "back-side" : "drive-side");
+    else if (nc->settled)
+        snprintf(buf, n, "entries: the pair stays in %s contact from its entry in period %lld "
+                 "(in contact without a gap for at least the last %d periods)",
+                 nc->settled_side == MODEL_BACK ? "back-side" : "drive-side",
+                 (long long)nc->settled_m, s->params.keep);
+    else
+        snprintf(buf, n, "entries: unsettled: the pair was not in contact without a gap over "
+                 "the last %d whole periods; counts so far (%lld periods)", s->params.keep,
+                 (long long)nc->m_to);
+}
+
+/* The named counts in an export header: "# count NAME drive back". */
+static void
+counts_header(struct session *s, struct table *tb)
+{
+    int64_t m_to = traj_periods(&s->tr);
+    int64_t m_from = m_to - s->params.keep > 0 ? m_to - s->params.keep : 0;
+    traj_ncounts nc;
+    dyn_count_line cl[DYN_NCOUNT_LINES];
+    char settle[200];
+    dyn_counts(s, m_from, &nc, cl);
+    dyn_counts_settle(s, &nc, settle, sizeof settle);
+    table_header_line(tb, "%s; window: periods %lld..%lld%s; columns: drive back", dyn_counts_title,
+                      (long long)nc.m_from, (long long)nc.m_to,
+                      nc.complete ? "" : " (event log shorter than the window)");
+    for (int i = 0; i < DYN_NCOUNT_LINES; i++)
+        table_header_line(tb, "count %s %s %s", cl[i].name, cl[i].val[0], cl[i].val[1]);
+    table_header_line(tb, "%s", settle);
+    table_header_line(tb, "back side: impacts %llu, meshing %s (%llu entries into back-side "
+                      "mesh)", (unsigned long long)nc.back_impacts,
+                      nc.back_meshing ? "yes" : "no", (unsigned long long)nc.back_mesh_entries);
+}
+
 struct table *
 dyn_table(struct session *s, const char *name)
 {
@@ -192,6 +279,7 @@ dyn_table(struct session *s, const char *name)
                      e->zone == PC_DOUBLE ? "double" : "single");
             table_row(tb, v, tag);
         }
+        counts_header(s, tb);
         return tb;
     }
     return NULL;

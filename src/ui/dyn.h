@@ -10,6 +10,7 @@
 #include <stddef.h>
 #include "core/lyapunov.h"
 #include "core/period.h"
+#include "core/trajectory.h"
 
 struct session;
 struct table;
@@ -33,6 +34,23 @@ void dyn_motion_name(const dyn_motion *d, char *buf, size_t n);
 
 /* Modes visited (bit mask of INTEG_*) as words: "gap, drive mesh, ...". */
 void dyn_modes(unsigned modes, char *buf, size_t n);
+
+/* The named counts of consecutive boundary impacts (MODEL.md 7.1) of the
+ * current trajectory over the periods [m_from, now), as text: one line per
+ * count, its name (one word), what it counts, and the drive and back
+ * values ("12", "12+" when still open at the end, "-" not applicable).
+ * The pair counts as staying in mesh after `keep` periods of contact. */
+#define DYN_NCOUNT_LINES 6
+typedef struct dyn_count_line {
+    const char *name;         /* "episode_startup", ... */
+    const char *what;         /* a few words */
+    char val[2][24];          /* drive, back */
+} dyn_count_line;
+void dyn_counts(struct session *s, int64_t m_from, traj_ncounts *nc,
+                dyn_count_line out[DYN_NCOUNT_LINES]);
+/* The heading of the block, and the sentence saying where entries stopped. */
+extern const char dyn_counts_title[];
+void dyn_counts_settle(struct session *s, const traj_ncounts *nc, char *buf, size_t n);
 
 /* Build a table of the trajectory (NULL when not a dynamic name or no
  * trajectory yet). */

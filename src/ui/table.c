@@ -33,6 +33,7 @@ table_free(struct table *t)
     free(t->v);
     free(t->tagname);
     free(t->notes);
+    free(t->header);
     free(t->title);
     free(t->name);
     free(t);
@@ -69,19 +70,36 @@ table_row(struct table *t, const double *vals, const char *tag)
     t->nrows++;
 }
 
+/* Append one formatted line (with its newline) to *buf. */
+static void
+append_line(char **buf, const char *fmt, va_list ap)
+{
+    va_list aq;
+    va_copy(aq, ap);
+    int n = vsnprintf(NULL, 0, fmt, aq);
+    va_end(aq);
+    size_t old = *buf ? strlen(*buf) : 0;
+    *buf = xrealloc(*buf, old + (size_t)n + 2);
+    vsnprintf(*buf + old, (size_t)n + 1, fmt, ap);
+    strcat(*buf, "\n");
+}
+
 void
 table_note(struct table *t, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    int n = vsnprintf(NULL, 0, fmt, ap);
+    append_line(&t->notes, fmt, ap);
     va_end(ap);
-    size_t old = t->notes ? strlen(t->notes) : 0;
-    t->notes = xrealloc(t->notes, old + (size_t)n + 2);
+}
+
+void
+table_header_line(struct table *t, const char *fmt, ...)
+{
+    va_list ap;
     va_start(ap, fmt);
-    vsnprintf(t->notes + old, (size_t)n + 1, fmt, ap);
+    append_line(&t->header, fmt, ap);
     va_end(ap);
-    strcat(t->notes, "\n");
 }
 
 void
@@ -190,6 +208,12 @@ table_export(const struct session *s, const struct table *t, const char *path, c
     if (afile_open(&a, path, msg, n) != 0)
         return -1;
     table_header(a.f, s, t->title[0] ? t->title : t->name);
+    for (const char *l = t->header; l != NULL && *l != '\0';) {
+        const char *nl = strchr(l, '\n');
+        int len = nl != NULL ? (int)(nl - l) : (int)strlen(l);
+        fprintf(a.f, "# %.*s\n", len, l);
+        l += len + (nl != NULL);
+    }
     if (sep == ' ')
         fputs("# ", a.f);
     for (int c = 0; c < t->ncols; c++) {

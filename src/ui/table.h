@@ -27,6 +27,8 @@ struct table {
     double *v;                /* nrows x ncols, row-major, owned */
     char **tag;               /* nrows tags (NULL allowed), owned */
     char *notes;              /* lines printed below, owned (may be NULL) */
+    char *header;             /* extra export header lines, each written after "# "
+                                 (not printed in the text view), owned (may be NULL) */
 };
 
 struct table *table_new(const char *name, const char *title);
@@ -37,6 +39,12 @@ void table_tagcol(struct table *t, const char *name);
 /* Append a row of ncols values and an optional tag. */
 void table_row(struct table *t, const double *vals, const char *tag);
 void table_note(struct table *t, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* An extra line for the export header (written as "# " and the text). */
+void table_header_line(struct table *t, const char *fmt, ...)
 #ifdef __GNUC__
     __attribute__((format(printf, 2, 3)))
 #endif
