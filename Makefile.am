@@ -115,6 +115,10 @@ tests_unit_test_integrate_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_integrate_LDADD = $(UNIT_LDADD)
 tests_unit_test_trajectory_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_trajectory_LDADD = $(UNIT_LDADD)
+# Named counts of consecutive boundary impacts against closed-form drops.
+UNIT_TESTS += tests/unit/test-counts
+tests_unit_test_counts_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_counts_LDADD = $(UNIT_LDADD)
 tests_unit_test_lyapunov_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_lyapunov_LDADD = $(UNIT_LDADD)
 # Sweeps: determinism, cache, transitions, shards; the accuracy check.
