@@ -133,7 +133,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/stiffness.sd tests/cli/loadshare.sd tests/cli/friction.sd \
 	tests/cli/impact.sd tests/cli/meshforce.sd tests/cli/cache.sd \
 	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
-	tests/cli/textplots.sd tests/cli/save.sd \
+	tests/cli/textplots.sd tests/cli/save.sd tests/cli/backside.sd \
 	tests/cli/plot.sd
 CLI_TESTS += tests/cli/sweep.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \

@@ -54,6 +54,22 @@ ok "trajectory export holds the kept history (20 periods of 512 steps or more)" 
    "[ \$(grep -vc '^#\|^tau' $tmp/t.csv) -ge 10240 ]"
 ok "trajectory columns" "grep -q '^tau,x,v,force,k,mode,state' $tmp/t.csv"
 ok "impact log export" "grep -q '^tau,m,phi,zone,side,v_in,f_peak,duration,v_out,event' $tmp/ev.csv && grep -q 'impact,drive' $tmp/ev.csv || grep -q 'impact drive' $tmp/ev.csv"
+# The named counts (MODEL.md 7.1) in the header of export impacts, the
+# same values as the lines of `impacts`.
+"$S" -b --no-init -c "set keep 20; run 100; impacts; export impacts $tmp/ev.dat" \
+  > "$tmp/imp.txt" 2> "$tmp/err"
+rc=$?
+ok "impacts and export impacts with counts succeed" "[ $rc = 0 ] && [ ! -s $tmp/err ]"
+ok "six '# count NAME drive back' header lines" \
+   "[ \$(grep -c '^# count [a-z_]* [-0-9.+]* [-0-9.+]*\$' $tmp/ev.dat) = 6 ]"
+for c in episode_startup episode_max periods_startup periods_max entries entries_rate; do
+  ok "count $c: header equals the impacts line" \
+     "[ \"\$(sed -n 's/^# count $c //p' $tmp/ev.dat)\" = \"\$(awk '\$1 == \"$c\" {print \$(NF-1), \$NF}' $tmp/imp.txt)\" ]"
+done
+ok "export header: back-side impacts and meshing apart" \
+   "grep -q '^# back side: impacts [0-9]*, meshing \\(yes\\|no\\)' $tmp/ev.dat"
+ok "dat rows after the count lines keep their field count" \
+   "[ \$(grep -v '^#' $tmp/ev.dat | awk '{print NF}' | sort -u | wc -l) = 1 ]"
 "$S" -b --no-init -c "export trajectory $tmp/none.csv" > /dev/null 2> "$tmp/err"
 rc=$?
 ok "no trajectory yet is an error" "[ $rc = 1 ] && [ ! -e $tmp/none.csv ]"
