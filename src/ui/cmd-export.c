@@ -36,11 +36,14 @@ const struct cmd_entry cmd_export_entry = {
     .help = "write the last result of a command (WHAT) to a data file",
     .longhelp =
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
-        "friction, impact, meshforce, ...) to FILE: comma-separated for .csv,\n"
-        "tab-separated for .tsv, space-separated with '#' comments for .dat.\n"
+        "friction, impact, meshforce, ...; of the trajectory: trajectory,\n"
+        "poincare, impacts) to FILE: comma-separated for .csv, tab-separated\n"
+        "for .tsv, space-separated with '#' comments for .dat.\n"
         "A header records the program version, every parameter and the\n"
-        "damping convention. The file is written to a temporary name and\n"
-        "renamed, so a failed export never leaves half a file.",
+        "damping convention; `export impacts` (the event log) adds the named\n"
+        "counts of `impacts` as '# count NAME drive back' lines and the back\n"
+        "side's impacts and meshing. The file is written to a temporary name\n"
+        "and renamed, so a failed export never leaves half a file.",
     .min_args = 2, .max_args = 2,
     .complete = CMPL_FILE,
     .exec = cmd_export_exec

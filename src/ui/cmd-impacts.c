@@ -132,14 +132,22 @@ static const char *const impacts_words[] = {"--list", "--all", "--switch", NULL}
 const struct cmd_entry cmd_impacts_entry = {
     .name = "impacts",
     .usage = "[--list] [--switch] [--all]",
-    .help = "boundary impacts by side and zone, runs, switching-impact diagnostics",
+    .help = "boundary impacts by side and zone, named counts, switching-impact diagnostics",
     .longhelp =
         "Statistics of the boundary impacts over the last `keep` periods\n"
         "(--all: since the start): counts by side and by the zone (single- or\n"
         "double-tooth) where they began, per forcing period, captures and\n"
         "bounces, the runs of consecutive impacts (ended by a capture or an\n"
-        "impact on the other side) in the window and at start-up, whether the\n"
-        "back side was touched, and the switching-impact diagnostics (S0).\n"
+        "impact on the other side) in the window and at start-up, and the\n"
+        "switching-impact diagnostics (S0).\n"
+        "The named counts of consecutive boundary impacts (MODEL.md 7.1), one\n"
+        "line each, drive then back (N+: still going at the end; -: does not\n"
+        "apply): episode_startup, episode_max (bounces in one impact sequence),\n"
+        "periods_startup, periods_max (consecutive forcing periods with an\n"
+        "entry), entries (contact entries from the start until the pair stays\n"
+        "in contact for `keep` periods) and entries_rate (per period, when it\n"
+        "never does). With impacts off an entry is a contact entry. Back-side\n"
+        "impacts and back-side meshing are reported apart.\n"
         "--list prints every impact episode (start, phase, zone, approach\n"
         "velocity, peak force, duration, how it ended); --switch adds the\n"
         "switching-impact records.",

@@ -78,7 +78,10 @@ const struct cmd_entry cmd_run_entry = {
         "continuation); the mesh tables are reused. --from-rest (or `reset`)\n"
         "restarts from (x0, v0). Prints the motion type (P-n, or by the\n"
         "exponent quasi-periodic or chaos), the contact states visited, the\n"
-        "boundary impacts per side and the peak dynamic mesh force. Ctrl-C\n"
+        "boundary impacts per side, the back side's impacts and whether it\n"
+        "meshed (`back side: impacts N, meshing yes|no`: a flank can be hit\n"
+        "without meshing, see `backside literal`) and the peak dynamic mesh\n"
+        "force. Ctrl-C\n"
         "stops at a period boundary and keeps what was done.",
     .min_args = 0, .max_args = 2,
     .flags = CMD_SLOW | CMD_STATE,
