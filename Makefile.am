@@ -122,6 +122,10 @@ tests_unit_test_integrate_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_integrate_LDADD = $(UNIT_LDADD)
 tests_unit_test_trajectory_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_trajectory_LDADD = $(UNIT_LDADD)
+# Named counts of consecutive boundary impacts against closed-form drops.
+UNIT_TESTS += tests/unit/test-counts
+tests_unit_test_counts_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_counts_LDADD = $(UNIT_LDADD)
 tests_unit_test_lyapunov_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_lyapunov_LDADD = $(UNIT_LDADD)
 # Sweeps: determinism, cache, transitions, shards; the accuracy check.
@@ -136,7 +140,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/stiffness.sd tests/cli/loadshare.sd tests/cli/friction.sd \
 	tests/cli/impact.sd tests/cli/meshforce.sd tests/cli/cache.sd \
 	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
-	tests/cli/textplots.sd tests/cli/save.sd \
+	tests/cli/textplots.sd tests/cli/save.sd tests/cli/backside.sd \
 	tests/cli/plot.sd tests/cli/reading.sd
 CLI_TESTS += tests/cli/sweep.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \

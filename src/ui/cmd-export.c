@@ -36,12 +36,15 @@ const struct cmd_entry cmd_export_entry = {
     .help = "write the last result of a command (WHAT) to a data file",
     .longhelp =
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
-        "friction, impact, meshforce, ...) to FILE: comma-separated for .csv,\n"
-        "tab-separated for .tsv, space-separated with '#' comments for .dat.\n"
+        "friction, impact, meshforce, ...; of the trajectory: trajectory,\n"
+        "poincare, impacts) to FILE: comma-separated for .csv, tab-separated\n"
+        "for .tsv, space-separated with '#' comments for .dat.\n"
         "A header records the program version, every parameter, the damping\n"
-        "convention and the reading of the model switches (see `reading`).\n"
-        "The file is written to a temporary name and renamed, so a failed\n"
-        "export never leaves half a file.",
+        "convention and the reading of the model switches (see `reading`);\n"
+        "`export impacts` (the event log) adds the named counts of `impacts`\n"
+        "as '# count NAME drive back' lines and the back side's impacts and\n"
+        "meshing. The file is written to a temporary name and renamed, so a\n"
+        "failed export never leaves half a file.",
     .min_args = 2, .max_args = 2,
     .complete = CMPL_FILE,
     .exec = cmd_export_exec

@@ -5,6 +5,7 @@
 #include "cmd.h"
 #include "core/integrate.h"
 #include "core/trajectory.h"
+#include "dyn.h"
 #include "session.h"
 
 static const char *const side_name[2] = {"drive", "back"};
@@ -101,8 +102,23 @@ cmd_impacts_exec(struct session *s, int argc, char **argv)
                     t->first_runs[i].end == TRAJ_RUN_CAPTURE ? "capture" : "other side");
         fprintf(s->out, "%s\n", t->nfirst > 8 ? " ..." : "");
     }
-    fprintf(s->out, "back-side contact in the window: %s (%llu events)\n",
-            st.back_contact ? "yes" : "no", (unsigned long long)st.back_contact);
+    /* The named counts (MODEL.md 7.1): one greppable line each. */
+    traj_ncounts nc;
+    dyn_count_line cl[DYN_NCOUNT_LINES];
+    char settle[200];
+    dyn_counts(s, m_from, &nc, cl);
+    dyn_counts_settle(s, &nc, settle, sizeof settle);
+    fprintf(s->out, "%-65s %8s %8s\n", dyn_counts_title, "drive", "back");
+    for (int i = 0; i < DYN_NCOUNT_LINES; i++)
+        fprintf(s->out, "  %-16s %-46s %8s %8s\n", cl[i].name, cl[i].what, cl[i].val[0],
+                cl[i].val[1]);
+    fprintf(s->out, "%s\n", settle);
+    /* Back side: impacts on the back flank and meshing on it are different
+     * things (with `backside literal` the flank can bounce off and never mesh). */
+    fprintf(s->out, "back-side impacts in the window: %llu\n",
+            (unsigned long long)nc.back_impacts);
+    fprintf(s->out, "back-side meshing in the window: %s (%llu entries into back-side mesh)\n",
+            nc.back_meshing ? "yes" : "no", (unsigned long long)nc.back_mesh_entries);
     if (s->params.impacts != SD_IMPACTS_OFF)
         fprintf(s->out, "switching impacts (S0 diagnostics): %llu in the window, largest peak "
                 "%.6g (dimensionless)\n", (unsigned long long)st.switches, st.switch_peak);
@@ -116,14 +132,22 @@ static const char *const impacts_words[] = {"--list", "--all", "--switch", NULL}
 const struct cmd_entry cmd_impacts_entry = {
     .name = "impacts",
     .usage = "[--list] [--switch] [--all]",
-    .help = "boundary impacts by side and zone, runs, switching-impact diagnostics",
+    .help = "boundary impacts by side and zone, named counts, switching-impact diagnostics",
     .longhelp =
         "Statistics of the boundary impacts over the last `keep` periods\n"
         "(--all: since the start): counts by side and by the zone (single- or\n"
         "double-tooth) where they began, per forcing period, captures and\n"
         "bounces, the runs of consecutive impacts (ended by a capture or an\n"
-        "impact on the other side) in the window and at start-up, whether the\n"
-        "back side was touched, and the switching-impact diagnostics (S0).\n"
+        "impact on the other side) in the window and at start-up, and the\n"
+        "switching-impact diagnostics (S0).\n"
+        "The named counts of consecutive boundary impacts (MODEL.md 7.1), one\n"
+        "line each, drive then back (N+: still going at the end; -: does not\n"
+        "apply): episode_startup, episode_max (bounces in one impact sequence),\n"
+        "periods_startup, periods_max (consecutive forcing periods with an\n"
+        "entry), entries (contact entries from the start until the pair stays\n"
+        "in contact for `keep` periods) and entries_rate (per period, when it\n"
+        "never does). With impacts off an entry is a contact entry. Back-side\n"
+        "impacts and back-side meshing are reported apart.\n"
         "--list prints every impact episode (start, phase, zone, approach\n"
         "velocity, peak force, duration, how it ended); --switch adds the\n"
         "switching-impact records.",
