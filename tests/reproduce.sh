@@ -48,6 +48,10 @@ count() {
     awk -v n="$1" -v c="$2" '/^impacts (off|boundary|full)/ {k++}
         k == n && $1 == c {v = $(NF - 1); sub(/\+$/, "", v); print v; exit}' "$tmp/w/out"
 }
+# at_start N / in_window N: the reading's count ($C) at start-up (its
+# _startup variant where it has one) or over the kept window (_max).
+at_start() { v=$(count "$1" "${C}_startup"); [ -n "$v" ] || v=$(count "$1" "$C"); echo "$v"; }
+in_window() { v=$(count "$1" "${C}_max"); [ -n "$v" ] || v=$(count "$1" "$C"); echo "$v"; }
 # transient: periods to steady state of the first `transient`, or "-".
 transient() {
     awk '/^transient: / {if ($2 ~ /^[0-9]+$/) print $2; else print "-"; exit}' "$tmp/w/out"
@@ -117,7 +121,7 @@ EOF
         case $c in
         1) ok=$(awk -v q="$ratio" 'BEGIN {print (q > 1.0005 && q <= 1.25) ? 1 : 0}')
            echo "t9.1.remark $(verdict "$ok" "amplitude ratio $ratio")" ;;
-        2) n=$(count 1 "${C%_startup}_max" 2>/dev/null); [ -n "$n" ] || n=$(count 1 "$C")
+        2) n=$(in_window 1)
            gap=$(visited with-impacts.dat gap); imp=$(visited with-impacts.dat impact_d)
            ok=$([ "$n" = 3 ] && [ "$gap" = 1 ] && [ "$imp" = 1 ] && echo 1 || echo 0)
            echo "t9.2.remark $(verdict "$ok" "count ${n:--} ($C), gap $gap, impacts $imp")" ;;
@@ -133,7 +137,7 @@ EOF
     s44-startup.sd)
         t=$(transient)
         echo "s44.transient $(verdict "$(within "$t" 221 1.5)" "$t")"
-        n1=$(count 1 "$C"); n2=$(count 2 "$C")
+        n1=$(at_start 1); n2=$(at_start 2)
         echo "s44.count $(verdict "$(within "$n1" 21 1.5)" "${n1:--} ($C)")"
         ok=$(awk -v a="$n1" -v b="$n2" 'BEGIN {print (a != "" && b != "" && b + 0 >= 1.5 * a && b + 0 > a) ? 1 : 0}')
         echo "s44.more $(verdict "$ok" "${n2:--} at 0.02")"
@@ -141,7 +145,7 @@ EOF
     s47-damping.sd)
         vals=""; hits=0; i=1
         for ref in 19 13 10 3 2; do
-            n=$(count $i "$C"); vals="$vals ${n:--}"
+            n=$(at_start $i); vals="$vals ${n:--}"
             [ "$(within "$n" $ref 1.5)" = 1 ] && hits=$((hits + 1))
             eval "n$i=\${n:-}"; i=$((i + 1))
         done

@@ -12,6 +12,24 @@ const char *const reading_switches[] = {
 };
 const size_t reading_nswitches = sizeof reading_switches / sizeof reading_switches[0] - 1;
 
+/* The named counts of MODEL.md 7.1, by family: the harness reads NAME_startup
+ * at start-up and NAME_max over a steady window where they exist, else NAME. */
+const char *const reading_counts[] = {"episode", "periods", "entries", NULL};
+static const char *const count_help[] = {
+    "bounces of one boundary-impact episode, up to its capture",
+    "consecutive forcing periods that each hold a boundary impact",
+    "contact entries from the start until the pair stays in mesh",
+};
+
+const char *
+reading_count_help(const char *count)
+{
+    for (size_t i = 0; reading_counts[i] != NULL; i++)
+        if (count != NULL && strcmp(count, reading_counts[i]) == 0)
+            return count_help[i];
+    return NULL;
+}
+
 /* 10/9 written with 17 significant digits, which reads back as the double
  * nearest to 10/9: the registry default of contact_index. */
 #define N_LINE "1.1111111111111112"
@@ -30,7 +48,7 @@ const reading reading_table[] = {
       {"contact_index", N_LINE}, {"impact_damping", "1"}, {"pulse_scale", "1"},
       {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
       {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}},
+      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}, "episode"},
     {"noimpact", "the paper's system without impacts: piecewise-linear mesh, no contact law",
      "A flank that reaches the boundary meshes at once with the linear mesh stiffness\n"
      "and the viscous damping (MODEL.md 6.2): no restitution, no contact law, no\n"
@@ -40,7 +58,7 @@ const reading reading_table[] = {
       {"contact_index", N_LINE}, {"impact_damping", "1"}, {"pulse_scale", "1"},
       {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
       {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}},
+      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}, "entries"},
     {"best161", "the best of the 161-combination search: e 0.95, Hu-Guo damping, n 3/2",
      "A nearly elastic impact (e = 0.95: hardened steel teeth meeting at low speed,\n"
      "where little energy goes into plastic work) whose restitution the contact ODE\n"
@@ -55,7 +73,7 @@ const reading reading_table[] = {
       {"contact_index", "1.5"}, {"impact_damping", "1"}, {"pulse_scale", "1"},
       {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
       {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}},
+      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}, "episode"},
     {"literal", "the paper's literal back-side rule: F_ikmax < F_k means no back-side mesh",
      "As `default`, but a back-side entry whose closed-form impact peak F_ikmax stays\n"
      "below the peak F_k of linear meshing from the same speed bounces off and never\n"
@@ -66,7 +84,7 @@ const reading reading_table[] = {
       {"contact_index", N_LINE}, {"impact_damping", "1"}, {"pulse_scale", "1"},
       {"backside", "literal"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
       {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}},
+      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}, "episode"},
 };
 const size_t reading_count = sizeof reading_table / sizeof reading_table[0];
 

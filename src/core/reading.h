@@ -52,7 +52,14 @@ typedef struct reading {
     const char *summary;      /* one line */
     const char *reason;       /* why, in physical terms: lines ending in '\n' */
     reading_set set[READING_MAX_SET]; /* every switch; ends at param == NULL */
+    const char *count;        /* what the paper's "consecutive boundary impacts"
+                                 are taken to be: a family of reading_counts */
 } reading;
+
+/* The count families of MODEL.md 7.1 a reading may name, NULL-terminated,
+ * with a one-line meaning each (reading_count_help). */
+extern const char *const reading_counts[];
+const char *reading_count_help(const char *count);
 
 /* The shipped readings, in display order (reading_table[0] is `default`). */
 extern const reading reading_table[];

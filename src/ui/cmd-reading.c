@@ -58,6 +58,7 @@ print_reading(struct session *s, const reading *r)
         fprintf(s->out, "%c %-15s %-12s %-12s %s\n", params_is_changed(&p, d) ? '*' : ' ',
                 d->name, val, def, now);
     }
+    fprintf(s->out, "  count: %s (%s)\n", r->count, reading_count_help(r->count));
     fputs(r->reason, s->out);
     return CMD_OK;
 }

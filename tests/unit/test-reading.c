@@ -276,6 +276,13 @@ main(void)
     }
     ok(distinct, "no two readings are identical");
 
+    /* Every reading names a count of MODEL.md 7.1. */
+    for (size_t i = 0; i < reading_count; i++)
+        ok(reading_count_help(reading_table[i].count) != NULL, "%s counts '%s'",
+           reading_table[i].name, reading_table[i].count ? reading_table[i].count : "(null)");
+    ok(reading_count_help("bounces") == NULL && reading_count_help(NULL) == NULL,
+       "an unknown count family has no meaning");
+
     /* Custom states: exactly the differing switches, with both values. */
     p = def;
     set1(&p, "restitution", "0.9");
