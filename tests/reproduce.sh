@@ -69,6 +69,41 @@ crit() {
         }
         END {if (!found && v != "") print v}' "$tmp/w/out"
 }
+# near KIND A B REF: the value nearest REF among the transitions of KIND:
+# "motion" (from motion A to motion B), "region" (any change of the impact
+# region), "toregion" (a region change into exactly region A).
+near() {
+    awk -v k="$1" -v a="$2" -v b="$3" -v r="$4" '
+        /^transitions of / {on = 1; next}
+        on && /^[0-9]+ transitions/ {on = 0}
+        on && $1 ~ /^[0-9.]+$/ {
+            for (i = 1; i <= NF; i++) if ($i == "->") break
+            ok = (k == "motion" && $4 == a && $(i + 1) == b) ||
+                 (k == "region" && $3 ~ /region/) ||
+                 (k == "toregion" && $3 ~ /region/ && $(i + 3) == a)
+            d = $1 - r; if (d < 0) d = -d
+            if (ok && (best == "" || d < bd)) {best = $1; bd = d}
+        }
+        END {if (best != "") print best}' "$tmp/w/out"
+}
+# sequence N: the motion types of the N-th `sweep table` of the output in
+# grid order, runs of one type folded ("P-1 P-2 P-4 chaos ..."); a
+# quasi-periodic or unresolved label at a single grid point (slow
+# convergence next to a bifurcation) is left out before folding.
+sequence() {
+    awk -v n="$1" '$1 == "omega" && $2 == "lambda" {k++; next}
+        k == n && $1 ~ /^[0-9.]+$/ && NF >= 9 {
+            if ($9 == t[r]) c[r]++; else {r++; t[r] = $9; c[r] = 1}
+        }
+        k == n && NF == 0 {k++}
+        END {
+            for (i = 1; i <= r; i++) {
+                if (c[i] == 1 && (t[i] == "quasi-periodic" || t[i] == "unresolved")) continue
+                if (t[i] != last) {printf "%s%s", sep, t[i]; sep = " "; last = t[i]}
+            }
+            print ""
+        }' "$tmp/w/out"
+}
 # The count a reading takes for the paper's "consecutive boundary impacts"
 # (`reading show`, line "count: NAME"); episode when it names none.
 reading_count() {
@@ -99,6 +134,18 @@ s47.falls|4.7: the count falls with xi (0.055 vs 0.7) by at least 3x|s47-damping
 s47.values|4.7: 19, 13, 10, 3, 2 at xi 0.055 ... 0.7 (four of five within x1.5)|s47-damping.sd
 t10.p1p2|Table 10: P-1 -> P-2 at omega 1.024 (within 5 %)|table10-omega.sd
 t10.p2p1|Table 10: final P-2 -> P-1 at omega 1.686 (within 5 %)|table10-omega.sd
+t10.r0612|Table 10: 0.612 boundary-impact region changes (a region change within 5 %)|table10-omega.sd
+t10.r0703|Table 10: 0.703 impacts move from the double- to the single-tooth region (within 5 %)|table10-omega.sd
+t10.r1041|Table 10: 1.041 impact region changes (within 5 %)|table10-omega.sd
+t10.r121|Table 10: 1.21 boundary impacts only in the single-tooth region (within 5 %)|table10-omega.sd
+t10.p2p4|Table 10: 1.242 P-2 -> P-4 (within 5 %)|table10-omega.sd
+t10.p4p8|Table 10: 1.281 P-4 -> P-8 (within 5 %)|table10-omega.sd
+t10.p8ch|Table 10: 1.285 P-8 -> chaos (within 5 %)|table10-omega.sd
+t10.chp6|Table 10: 1.313 chaos -> P-6 (within 5 %)|table10-omega.sd
+t10.p6p12|Table 10: 1.33 P-6 -> P-12 (within 5 %)|table10-omega.sd
+t10.p12ch|Table 10: 1.333 P-12 -> chaos (within 5 %)|table10-omega.sd
+t10.chp2|Table 10: 1.661 chaos -> P-2 (within 5 %)|table10-omega.sd
+t10.noimpact|Table 10 without impacts: P-1 -> P-2 -> P-4 -> chaos -> reverse doubling -> P-1 (starts P-1 P-2 P-4, chaos, ends P-2 P-1)|table10-omega.sd
 t9.noimpact|Table 9 without impacts: P-1, P-2, chaos with back-side contact, P-3|table9-case1.sd'
 
 # judge_file READING FILE: judge every finding of FILE; prints "ID verdict
@@ -157,6 +204,21 @@ EOF
         a=$(crit P-1 P-2 first); b=$(crit P-2 P-1 last)
         echo "t10.p1p2 $(verdict "$(within "${a:--}" 1.024 1.05)" "${a:--}")"
         echo "t10.p2p1 $(verdict "$(within "${b:--}" 1.686 1.05)" "${b:--}")"
+        # The other critical values: the nearest change of the same kind.
+        for spec in "r0612 region - - 0.612" "r0703 toregion drive-single - 0.703" \
+                    "r1041 region - - 1.041" "r121 toregion drive-single - 1.21" \
+                    "p2p4 motion P-2 P-4 1.242" "p4p8 motion P-4 P-8 1.281" \
+                    "p8ch motion P-8 chaos 1.285" "chp6 motion chaos P-6 1.313" \
+                    "p6p12 motion P-6 P-12 1.33" "p12ch motion P-12 chaos 1.333" \
+                    "chp2 motion chaos P-2 1.661"; do
+            set -- $spec
+            v=$(near "$2" "$3" "$4" "$5")
+            echo "t10.$1 $(verdict "$(within "${v:--}" "$5" 1.05)" "nearest ${v:--}")"
+        done
+        # Without impacts: period doubling to chaos and back to P-1.
+        q=$(sequence 2)
+        ok=$(echo "$q" | awk '{s = " " $0 " "; print (s ~ /^ P-1 P-2 P-4 .*chaos.* P-2 P-1 $/) ? 1 : 0}')
+        echo "t10.noimpact $(verdict "$ok" "$(echo "$q" | cut -c1-90)")"
         ;;
     esac
 }
@@ -238,7 +300,10 @@ EOF
     done
     echo
     printf '| Table 10 (P-1 -> P-2, final P-2 -> P-1) | |'
-    for r in $readings; do printf ' %s/2 |' "$(grep '^t10\.' "$tmp/res.$r" | grep -c ' match ')"; done
+    for r in $readings; do printf ' %s/2 |' "$(grep -E '^t10\.(p1p2|p2p1) ' "$tmp/res.$r" | grep -c ' match ')"; done
+    echo
+    printf '| Table 10, all thirteen critical values | |'
+    for r in $readings; do printf ' %s/13 |' "$(grep '^t10\.' "$tmp/res.$r" | grep -v '^t10\.noimpact' | grep -c ' match ')"; done
     echo
 }
 if [ -n "$outfile" ]; then
