@@ -413,16 +413,23 @@ sd_edit_distance(const char *a, const char *b)
     return dmat[la][lb];
 }
 
+/* The name of entry i of a table of structs. */
+static const char *
+name_at(const sd_names *t, size_t i)
+{
+    return *(const char *const *)((const char *)t->base + i * t->stride + t->off);
+}
+
 const char *
-params_suggest(const char *name)
+sd_names_suggest(const sd_names *t, const char *name)
 {
     const char *best = NULL;
     int bestd = 1 << 30;
-    for (size_t i = 0; i < params_count; i++) {
-        int dd = sd_edit_distance(name, params_table[i].name);
+    for (size_t i = 0; i < t->n; i++) {
+        int dd = sd_edit_distance(name, name_at(t, i));
         if (dd < bestd) {
             bestd = dd;
-            best = params_table[i].name;
+            best = name_at(t, i);
         }
     }
     /* Close enough: at most a third of the name, and at least one edit. */
@@ -431,37 +438,60 @@ params_suggest(const char *name)
     return (best != NULL && bestd <= limit) ? best : NULL;
 }
 
-const param_desc *
-params_lookup(const char *name, sd_err *err)
+long
+sd_names_lookup(const sd_names *t, const char *name, sd_err *err)
 {
     size_t len = strlen(name);
-    const param_desc *hit = NULL;
+    long hit = -1;
     int nhits = 0;
     char cands[200] = "";
 
-    for (size_t i = 0; i < params_count; i++)
-        if (strcmp(params_table[i].name, name) == 0)
-            return &params_table[i];
+    for (size_t i = 0; i < t->n; i++)
+        if (strcmp(name_at(t, i), name) == 0)
+            return (long)i;
     if (len > 0)
-        for (size_t i = 0; i < params_count; i++)
-            if (strncmp(params_table[i].name, name, len) == 0) {
-                hit = &params_table[i];
+        for (size_t i = 0; i < t->n; i++)
+            if (strncmp(name_at(t, i), name, len) == 0) {
+                hit = (long)i;
                 if (nhits++ > 0)
                     strncat(cands, ", ", sizeof cands - strlen(cands) - 1);
-                strncat(cands, params_table[i].name, sizeof cands - strlen(cands) - 1);
+                strncat(cands, name_at(t, i), sizeof cands - strlen(cands) - 1);
             }
     if (nhits == 1)
         return hit;
     if (nhits > 1) {
-        sd_err_set(err, SD_EAMBIG, "ambiguous parameter '%s', could be: %s", name, cands);
-        return NULL;
+        sd_err_set(err, SD_EAMBIG, "ambiguous %s '%s', could be: %s", t->what, name, cands);
+        return -1;
     }
-    const char *s = params_suggest(name);
+    const char *s = sd_names_suggest(t, name);
     if (s != NULL)
-        sd_err_set(err, SD_ENOTFOUND, "unknown parameter '%s'; did you mean '%s'?", name, s);
+        sd_err_set(err, SD_ENOTFOUND, "unknown %s '%s'; did you mean '%s'?", t->what, name, s);
     else
-        sd_err_set(err, SD_ENOTFOUND, "unknown parameter '%s' (see 'show')", name);
-    return NULL;
+        sd_err_set(err, SD_ENOTFOUND, "unknown %s '%s' (see '%s')", t->what, name, t->hint);
+    return -1;
+}
+
+static sd_names
+params_names(void)
+{
+    sd_names t = {params_table, params_count, sizeof params_table[0],
+                  offsetof(param_desc, name), "parameter", "show"};
+    return t;
+}
+
+const char *
+params_suggest(const char *name)
+{
+    sd_names t = params_names();
+    return sd_names_suggest(&t, name);
+}
+
+const param_desc *
+params_lookup(const char *name, sd_err *err)
+{
+    sd_names t = params_names();
+    long i = sd_names_lookup(&t, name, err);
+    return i < 0 ? NULL : &params_table[i];
 }
 
 /* ===================== Formatting ===================== */

@@ -177,4 +177,20 @@ uint64_t params_hash(const sd_params *p, unsigned mask);
 /* Optimal-string-alignment distance between two names (for suggestions). */
 int sd_edit_distance(const char *a, const char *b);
 
+/* A table of structs with a name member, as the registry and the readings
+ * are: entry i's name is the const char * at base + i stride + off.  what
+ * names the kind in messages ("parameter"), hint the command that lists
+ * them ("show"). */
+typedef struct sd_names {
+    const void *base;
+    size_t n, stride, off;
+    const char *what, *hint;
+} sd_names;
+/* Nearest name to a misspelling (at most a third of its length in edits,
+ * and at least one), or NULL. */
+const char *sd_names_suggest(const sd_names *t, const char *name);
+/* Index of name (exact, or a unique prefix), or -1 with err set: SD_EAMBIG
+ * listing the candidates, SD_ENOTFOUND with a suggestion. */
+long sd_names_lookup(const sd_names *t, const char *name, sd_err *err);
+
 #endif /* SD_PARAMS_H */

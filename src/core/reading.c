@@ -2,6 +2,7 @@
 #include <config.h>
 #include "reading.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -101,54 +102,27 @@ reading_is_switch(const char *param)
 
 /* ===================== Lookup ===================== */
 
+static sd_names
+reading_names(void)
+{
+    sd_names t = {reading_table, reading_count, sizeof reading_table[0],
+                  offsetof(reading, name), "reading", "reading list"};
+    return t;
+}
+
 const char *
 reading_suggest(const char *name)
 {
-    const char *best = NULL;
-    int bestd = 1 << 30;
-    for (size_t i = 0; i < reading_count; i++) {
-        int d = sd_edit_distance(name, reading_table[i].name);
-        if (d < bestd) {
-            bestd = d;
-            best = reading_table[i].name;
-        }
-    }
-    /* The rule of params_suggest: at most a third of the name, at least one edit. */
-    int limit = (int)(strlen(name) / 3 + 1);
-    return (best != NULL && bestd <= limit) ? best : NULL;
+    sd_names t = reading_names();
+    return sd_names_suggest(&t, name);
 }
 
 const reading *
 reading_lookup(const char *name, sd_err *err)
 {
-    size_t len = strlen(name);
-    const reading *hit = NULL;
-    int nhits = 0;
-    char cands[200] = "";
-
-    for (size_t i = 0; i < reading_count; i++)
-        if (strcmp(reading_table[i].name, name) == 0)
-            return &reading_table[i];
-    if (len > 0)
-        for (size_t i = 0; i < reading_count; i++)
-            if (strncmp(reading_table[i].name, name, len) == 0) {
-                hit = &reading_table[i];
-                if (nhits++ > 0)
-                    strncat(cands, ", ", sizeof cands - strlen(cands) - 1);
-                strncat(cands, reading_table[i].name, sizeof cands - strlen(cands) - 1);
-            }
-    if (nhits == 1)
-        return hit;
-    if (nhits > 1) {
-        sd_err_set(err, SD_EAMBIG, "ambiguous reading '%s', could be: %s", name, cands);
-        return NULL;
-    }
-    const char *s = reading_suggest(name);
-    if (s != NULL)
-        sd_err_set(err, SD_ENOTFOUND, "unknown reading '%s'; did you mean '%s'?", name, s);
-    else
-        sd_err_set(err, SD_ENOTFOUND, "unknown reading '%s' (see 'reading list')", name);
-    return NULL;
+    sd_names t = reading_names();
+    long i = sd_names_lookup(&t, name, err);
+    return i < 0 ? NULL : &reading_table[i];
 }
 
 /* ===================== Values ===================== */
