@@ -605,6 +605,9 @@ pulses_drop_side(integ_state *st, int side)
             pulse_remove(st, p);
 }
 
+static void end_impact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv,
+                       double u, int capture, double tau0);
+
 /* Transitions.  The saltation matrices of MODEL.md 7 act on the tangent
  * w at the contact changes: entering contact S = [[1,0],[-c h_j,1]],
  * leaving S = [[1,0],[+c h_j,1]], h_j at the event. */
@@ -615,6 +618,7 @@ enter_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
     integ_event e;
     double k0 = side == MODEL_DRIVE ? c->kd : c->kk;
     double h0 = side == MODEL_DRIVE ? c->hd : c->hk;
+    int cap_now = 0;
     if (m->impacts == SD_IMPACTS_OFF) {
         st->mode = side == MODEL_DRIVE ? INTEG_MESH_D : INTEG_MESH_K;
         if (w != NULL)
@@ -625,7 +629,15 @@ enter_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
         st->mode = side == MODEL_DRIVE ? INTEG_IMPACT_D : INTEG_IMPACT_K;
         st->clamped = 0;
         st->v_in = fabs(st->v);
-        st->lam = model_lambda(m, k0, st->v_in);
+        /* restitution_law viscous: the episode's restitution is that of the
+         * linear spring-dashpot of the mesh law at this stiffness (6.4);
+         * none (overdamped) makes the episode a capture at once. */
+        double e_ep = m->rlaw == SD_RL_VISCOUS ? model_visc_restitution(m, k0, h0) : m->e;
+        cap_now = !(e_ep > 0.0);
+        if (m->rlaw == SD_RL_VISCOUS)
+            st->lam = cap_now ? 0.0 : model_lambda_e(m, e_ep, k0, st->v_in);
+        else
+            st->lam = model_lambda(m, k0, st->v_in);
         st->tau_in = tau0 + u;
         st->phi_in = model_phase(m, side, u);
         st->zone_in = side == MODEL_BACK ? iv->zk : iv->zd;
@@ -636,6 +648,17 @@ enter_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
         double f_ik = k0 * pow((n + 1.0) * vv * vv / (2.0 * k0), n / (n + 1.0));
         double f_k = vv * sqrt(k0);
         st->no_capture = side == MODEL_BACK && m->backside == SD_BACKSIDE_LITERAL && f_ik < f_k;
+        /* capture_rule load: the impact maintains disengagement (no capture
+         * in this episode) while its closed-form peak, as a force in the
+         * EOM (h f_ik), exceeds the load the side carries at this instant:
+         * the external force F on the drive side, -F on the back side. */
+        if (m->caprule == SD_CAP_LOAD) {
+            double load = side == MODEL_DRIVE ? c->F : -c->F;
+            if (h0 * f_ik > load)
+                st->no_capture = 1;
+        }
+        if (cap_now)
+            st->no_capture = 0;
         ev_fill(&e, m, st, iv, INTEG_EV_IMPACT, side, u, tau0);
         ev_episode(&e, st);
         e.dur = 0.0;
@@ -644,6 +667,8 @@ enter_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
     }
     ws->modes |= 1u << st->mode;
     emit(ws, &e);
+    if (cap_now)
+        end_impact(ws, m, st, iv, u, 1, tau0);
 }
 
 static void

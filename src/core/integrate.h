@@ -14,7 +14,9 @@
  * crosses D outward; IMPACT_j -> GAP when d returns to 0 (bounce);
  * IMPACT_j -> MESH_j when d' turns from negative to positive with d > 0
  * (capture; disabled for a back-side episode under `backside literal` when
- * F_ikmax < F_k, rule 5); MESH_j -> GAP when |x| returns below D; the clamp
+ * F_ikmax < F_k, rule 5, and under `capture_rule load` when the closed-form
+ * peak exceeds the load, rule 7; an overdamped entry under `restitution_law
+ * viscous` is a capture at once, rule 6); MESH_j -> GAP when |x| returns below D; the clamp
  * of an impact switches when its bracket changes sign.
  *
  * Integration.  The period grid of the model (model.h) ends every step at

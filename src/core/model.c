@@ -140,6 +140,24 @@ lam_coef(int law, double e)
     }
 }
 
+double
+model_lambda_e(const model *m, double e, double k, double v)
+{
+    return lam_coef(m->damping_law, e) * k / (v > 1e-9 ? v : 1e-9);
+}
+
+double
+model_visc_restitution(const model *m, double k, double h)
+{
+    if (!(k > 0.0) || !(h > 0.0))
+        return 0.0;
+    double z = 0.5 * m->c * sqrt(h / k);
+    if (!(z < 1.0))
+        return 0.0;
+    double e = exp(-M_PI * z / sqrt(1.0 - z * z));
+    return e >= MODEL_E_MIN ? e : 0.0;
+}
+
 /* ===== Evaluation on an interval ===== */
 
 double
@@ -321,6 +339,10 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
         return sd_err_set(err, SD_EINVAL, "unknown method %d", p->method);
     if (p->impacts < SD_IMPACTS_OFF || p->impacts > SD_IMPACTS_FULL)
         return sd_err_set(err, SD_EINVAL, "unknown impacts setting %d", p->impacts);
+    if (p->restitution_law != SD_RL_FIXED && p->restitution_law != SD_RL_VISCOUS)
+        return sd_err_set(err, SD_EINVAL, "unknown restitution_law %d", p->restitution_law);
+    if (p->capture_rule != SD_CAP_DYNAMIC && p->capture_rule != SD_CAP_LOAD)
+        return sd_err_set(err, SD_EINVAL, "unknown capture_rule %d", p->capture_rule);
     if (p->mesh_stiffness < SD_KW_TABLE || p->mesh_stiffness > SD_KW_SQUARE)
         return sd_err_set(err, SD_EINVAL, "unknown mesh_stiffness %d", p->mesh_stiffness);
     if (p->mesh_stiffness == SD_KW_SQUARE && !(p->kratio > 0.0))
@@ -385,6 +407,8 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
     m->a_s1 = p->pulse_scale;
     m->preload = p->preload;
     m->lam_coef = lam_coef(p->damping_law, p->restitution);
+    m->rlaw = p->restitution_law;
+    m->caprule = p->capture_rule;
     m->I_el = gsl_sf_beta(1.0 / (m->n + 1.0), 0.5) / (m->n + 1.0);
     m->method = p->method;
     m->steps = p->steps;

@@ -105,6 +105,8 @@ typedef struct model {
     double a_s1;              /* pulse scale a_S1 (impacts full) */
     int preload;              /* SD_ON: switching-impact preload of 5.7 */
     double lam_coef;          /* lambda-bar = lam_coef k / max(v-, 1e-9) */
+    int rlaw;                 /* SD_RL_*: restitution fixed, or viscous (per episode) */
+    int caprule;              /* SD_CAP_*: capture by rule 3 alone, or also the load rule */
     double I_el;              /* I(n) = B(1/(n+1), 1/2)/(n+1), for T_el = 2 I Delta/v */
     /* Numerics. */
     int method;               /* SD_METHOD_* */
@@ -153,6 +155,14 @@ double model_h(const model *m, int side, int zone, double phi);
 void model_pairs_at(const model *m, int side, int zone, double phi, model_pairs *out);
 /* lambda-bar of the impact law for stiffness k and approach velocity v. */
 double model_lambda(const model *m, double k, double v);
+/* The same for a restitution e of one episode (restitution_law viscous). */
+double model_lambda_e(const model *m, double e, double k, double v);
+/* Restitution of the linear spring-dashpot h (k d + c d') with the model's
+ * damping c = c_xi xi and mass 1 (MODEL.md 6.4, restitution_law viscous):
+ * zeta = c sqrt(h/k)/2, e = exp(-pi zeta/sqrt(1 - zeta^2)); 0 (no rebound,
+ * a capture) when zeta >= 1 or e < MODEL_E_MIN. */
+double model_visc_restitution(const model *m, double k, double h);
+#define MODEL_E_MIN 0.01      /* smallest restitution the registry accepts */
 /* The interval index containing local time u (binary search). */
 int model_find_ivl(const model *m, double u);
 

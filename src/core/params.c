@@ -95,6 +95,8 @@ static const char *const w_dlaw[] = {"paper", "hc", "ln", "flores", "huguo", NUL
 static const char *const w_lsr[] = {"linear", "stiffness", "coupled", NULL};
 static const char *const w_backside[] = {"dynamic", "literal", NULL};
 static const char *const w_bsphase[] = {"derived", "zero", NULL};
+static const char *const w_rlaw[] = {"fixed", "viscous", NULL};
+static const char *const w_caprule[] = {"dynamic", "load", NULL};
 static const char *const w_kwave[] = {"table", "constant", "sine", "square", NULL};
 static const char *const w_method[] = {"rk4", "rkf45", "rk8pd", NULL};
 static const char *const w_charset[] = {"auto", "braille", "ascii", NULL};
@@ -205,6 +207,10 @@ const param_desc params_table[] = {
            "square wave: double over single zone stiffness"),
     P_REAL("kamp", "model", kamp, SD_DIM_NONE, "", 0.0, 0.9, 0.2, MO,
            "sine wave: relative amplitude"),
+    P_ENUM("restitution_law", "model", restitution_law, w_rlaw, SD_RL_FIXED, T,
+           "impact restitution: fixed (restitution), or viscous (from xi and k)"),
+    P_ENUM("capture_rule", "model", capture_rule, w_caprule, SD_CAP_DYNAMIC, T,
+           "capture: dynamic (rule 3), or load (none while the impact peak exceeds the load)"),
     /* impact studies */
     P_RENUM("impact_k", "study", impact_k, impact_k_mode, w_impk, SD_DIM_STIFFNESS, "N/m",
             1e3, 1e14, 0.0, SD_IMPK_EVENT, S,

@@ -24,6 +24,8 @@ enum { SD_DL_PAPER, SD_DL_HC, SD_DL_LN, SD_DL_FLORES, SD_DL_HUGUO };
 enum { SD_LSR_LINEAR, SD_LSR_STIFFNESS, SD_LSR_COUPLED };
 enum { SD_BACKSIDE_DYNAMIC, SD_BACKSIDE_LITERAL };
 enum { SD_BSPHASE_DERIVED, SD_BSPHASE_ZERO };
+enum { SD_RL_FIXED, SD_RL_VISCOUS };
+enum { SD_CAP_DYNAMIC, SD_CAP_LOAD };
 enum { SD_KW_TABLE, SD_KW_CONSTANT, SD_KW_SINE, SD_KW_SQUARE };
 enum { SD_METHOD_RK4, SD_METHOD_RKF45, SD_METHOD_RK8PD };
 enum { SD_CHARSET_AUTO, SD_CHARSET_BRAILLE, SD_CHARSET_ASCII };
@@ -76,6 +78,8 @@ typedef struct sd_params {
     int mesh_stiffness;       /* SD_KW_* */
     double kratio;            /* square wave double/single ratio */
     double kamp;              /* sine wave relative amplitude */
+    int restitution_law;      /* SD_RL_*: restitution fixed or from the mesh damping */
+    int capture_rule;         /* SD_CAP_*: when an impact episode may end in a capture */
     /* impact studies */
     int impact_k_mode;        /* SD_IMPK_* */
     double impact_k;          /* N/m (used when impact_k_mode is VALUE) */

@@ -403,6 +403,156 @@ convergence_case(const char *name, double Fm, double omega, double xi, double ep
     ok(dk < 1e3 * rk8_vs_rk4, "%s: rkf45 with the same events agrees (%.2g)", name, dk);
 }
 
+/* ===== restitution_law viscous and capture_rule load (MODEL.md 6.4) ===== */
+
+/* A free drop onto the drive boundary: k = 1, h = 1, no load, no forcing,
+ * from x = 0 at velocity v0 (the gap is crossed at tau = 1/v0). */
+static void
+drop_params(sd_params *p, double xi, double v0)
+{
+    params_default(p);
+    p->mesh_stiffness = SD_KW_CONSTANT;
+    p->Fm = p->eps = 0.0;
+    p->xi = xi;
+    p->x0 = 0.0;
+    p->v0 = v0;
+}
+
+static void
+test_viscous_restitution(void)
+{
+    sd_params p;
+    model m;
+    traj t;
+    const double xis[3] = {0.05, 0.2, 0.6};
+    for (int i = 0; i < 3; i++) {
+        /* The closed form is the restitution of the mesh law itself: with
+         * impacts off, MESH_D is the unclamped linear spring-dashpot
+         * d'' = -(d + c d'), which leaves d = 0 after half a damped period
+         * at exp(-pi zeta/sqrt(1 - zeta^2)) times the entry speed.  RK4 at
+         * h ~ 0.01 on a smooth linear ODE: error ~1e-10 (measured below
+         * 1e-9); tolerance 1e-8. */
+        drop_params(&p, xis[i], 0.5);
+        p.impacts = SD_IMPACTS_OFF;
+        run_to(&p, 3, &t, &m);
+        double z = 0.5 * xis[i], ew = exp(-M_PI * z / sqrt(1.0 - z * z));
+        double ev = model_visc_restitution(&m, 1.0, 1.0);
+        is_abs(ev, ew, 1e-15, "xi %.2f: e = exp(-pi zeta/sqrt(1-zeta^2)) = %.6f", xis[i], ew);
+        const integ_event *c = first_event(&t, INTEG_EV_CONTACT);
+        const integ_event *s = first_event(&t, INTEG_EV_SEPARATE);
+        ok(c && s, "xi %.2f: the linear mesh law: contact and separation", xis[i]);
+        if (c && s)
+            is_rel(fabs(s->v) / fabs(c->v), ev, 1e-8,
+                   "xi %.2f: linear spring-dashpot rebound %.9f = viscous restitution",
+                   xis[i], fabs(s->v) / fabs(c->v));
+        traj_free(&t);
+        model_free(&m);
+
+        /* The impact law with that restitution and no viscous term
+         * (impact_damping 0): Hu-Guo realises its nominal e within 1 % for
+         * e >= 0.8 and 1.1 % low at 0.6 (MODEL.md 5.3); tolerance 1.5 %,
+         * checked for e >= 0.6 only (at xi 0.6, e = 0.372, it realises
+         * 0.349, 6 % low: the law's own drift, not the switch's). */
+        drop_params(&p, xis[i], 0.5);
+        p.impacts = SD_IMPACTS_BOUNDARY;
+        p.restitution_law = SD_RL_VISCOUS;
+        p.damping_law = SD_DL_HUGUO;
+        p.impact_damping = 0.0;
+        run_to(&p, 3, &t, &m);
+        const integ_event *im = first_event(&t, INTEG_EV_IMPACT);
+        const integ_event *b = first_event(&t, INTEG_EV_BOUNCE);
+        ok(im && b, "xi %.2f: viscous restitution: an impact that bounces", xis[i]);
+        if (im && b) {
+            is_rel(im->lam, 1.5 * (1.0 - ev) / ev / 0.5, 1e-12,
+                   "xi %.2f: lambda of the episode from e = %.4f (Hu-Guo)", xis[i], ev);
+            if (ev >= 0.6)
+                is_rel(b->v_out / b->v_in, ev, 0.015,
+                       "xi %.2f: realised restitution %.5f within 1.5 %% of %.5f", xis[i],
+                       b->v_out / b->v_in, ev);
+        }
+        traj_free(&t);
+        model_free(&m);
+    }
+
+    /* Stiffness and h enter as the spring-dashpot h(k d + c d'):
+     * zeta = c sqrt(h/k)/2. */
+    drop_params(&p, 0.3, 0.5);
+    model_init(&m);
+    build(&m, &p);
+    double z = 0.15 * sqrt(1.2 / 0.7);
+    is_abs(model_visc_restitution(&m, 0.7, 1.2), exp(-M_PI * z / sqrt(1.0 - z * z)), 1e-15,
+           "zeta = c sqrt(h/k)/2 at k 0.7, h 1.2");
+    ok(model_visc_restitution(&m, 0.0225, 1.0) == 0.0, "zeta = 1: no rebound (e = 0)");
+    model_free(&m);
+
+    /* Overdamped (zeta = 1.25 at k = 1): the entry is a capture at once. */
+    drop_params(&p, 2.5, 0.5);
+    p.impacts = SD_IMPACTS_BOUNDARY;
+    p.restitution_law = SD_RL_VISCOUS;
+    run_to(&p, 3, &t, &m);
+    const integ_event *im = first_event(&t, INTEG_EV_IMPACT);
+    const integ_event *cap = first_event(&t, INTEG_EV_CAPTURE);
+    ok(im && cap && cap->tau == im->tau && cap->dur == 0.0 && !first_event(&t, INTEG_EV_BOUNCE),
+       "overdamped contact: the impact is a capture at the crossing, no bounce");
+    ok(t.st.mode == INTEG_MESH_D, "and the pair meshes (mode %s)", integ_mode_name(t.st.mode));
+    traj_free(&t);
+    model_free(&m);
+}
+
+static void
+test_load_capture(void)
+{
+    /* capture_rule load: no capture in an episode whose closed-form peak
+     * k[(n+1)v^2/(2k)]^(n/(n+1)) (k = h = 1) exceeds the load F = Fm at the
+     * crossing.  Entry speeds chosen so that the peak is 2 Fm and Fm/2;
+     * a narrow gap (D = 0.001) so that the load barely changes them. */
+    const double Fm = 0.05, n = 10.0 / 9.0, D = 0.001;
+    for (int j = 0; j < 2; j++) {
+        double f = j == 0 ? 2.0 * Fm : 0.5 * Fm;
+        /* v with k[(n+1)v^2/2]^(n/(n+1)) = f; Fm accelerates the flank over
+         * the gap from x = 0: v^2 = v0^2 + 2 Fm D. */
+        double v = sqrt(2.0 * pow(f, (n + 1.0) / n) / (n + 1.0));
+        double v0 = sqrt(v * v - 2.0 * Fm * D);
+        sd_params p;
+        model m;
+        traj t;
+        drop_params(&p, 0.05, v0);
+        p.Fm = Fm;
+        p.D = D;
+        p.impacts = SD_IMPACTS_BOUNDARY;
+        p.damping_law = SD_DL_HUGUO;
+        p.capture_rule = SD_CAP_LOAD;
+        run_to(&p, 20, &t, &m);
+        const integ_event *im = first_event(&t, INTEG_EV_IMPACT);
+        ok(im != NULL, "load rule, peak %.2f Fm: an impact", f / Fm);
+        if (im != NULL) {
+            is_rel(im->v_in, v, 1e-9, "entry speed %.6f", v);
+            is_rel(im->f_ikmax, f, 1e-9, "closed-form peak %.6f", f);
+            ok(im->no_capture == (j == 0), "peak %s the load: capture %s", j == 0 ? ">" : "<",
+               j == 0 ? "disabled" : "allowed");
+        }
+        const integ_event *end = NULL;
+        for (size_t i = 0; i < traj_nevents(&t) && end == NULL; i++) {
+            const integ_event *e = traj_event_at(&t, i);
+            if (e->type == INTEG_EV_BOUNCE || e->type == INTEG_EV_CAPTURE)
+                end = e;
+        }
+        /* Peak above the load: under the constant load the flank does not
+         * leave (the clamp lets it turn inside the contact), so without a
+         * capture the episode goes on under the impact law (MODEL.md 6.4,
+         * capture_rule).  Below: captured at the first turn, as rule 3. */
+        if (j == 0)
+            ok(end == NULL && t.st.mode == INTEG_IMPACT_D,
+               "peak > load: no capture, the episode goes on (mode %s)",
+               integ_mode_name(t.st.mode));
+        else
+            ok(end && end->type == INTEG_EV_CAPTURE && t.st.mode == INTEG_MESH_D,
+               "peak < load: the first episode ends in a capture");
+        traj_free(&t);
+        model_free(&m);
+    }
+}
+
 int
 main(void)
 {
@@ -418,6 +568,8 @@ main(void)
     test_energy();
     test_drop();
     test_backside_rule();
+    test_viscous_restitution();
+    test_load_capture();
     /* The reference point of the issue (chaotic without impacts, so 20
      * periods amplify the step error by ~1e2: measured 2.0e-7 at 512
      * steps) and a period-1 orbit with contact loss (measured 4.6e-10). */
