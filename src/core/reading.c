@@ -9,7 +9,7 @@
 const char *const reading_switches[] = {
     "impacts", "restitution", "damping_law", "contact_index", "impact_damping", "pulse_scale",
     "backside", "backside_phase", "xi_factor", "lsr", "mesh_stiffness", "kratio", "kamp",
-    "friction", "preload", NULL
+    "friction", "preload", "restitution_law", "capture_rule", NULL
 };
 const size_t reading_nswitches = sizeof reading_switches / sizeof reading_switches[0] - 1;
 
@@ -49,7 +49,8 @@ const reading reading_table[] = {
       {"contact_index", N_LINE}, {"impact_damping", "1"}, {"pulse_scale", "1"},
       {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
       {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}, "episode"},
+      {"friction", "on"}, {"preload", "on"},
+      {"restitution_law", "fixed"}, {"capture_rule", "dynamic"}, {NULL, NULL}}, "episode"},
     {"noimpact", "the paper's system without impacts: piecewise-linear mesh, no contact law",
      "A flank that reaches the boundary meshes at once with the linear mesh stiffness\n"
      "and the viscous damping (MODEL.md 6.2): no restitution, no contact law, no\n"
@@ -59,7 +60,8 @@ const reading reading_table[] = {
       {"contact_index", N_LINE}, {"impact_damping", "1"}, {"pulse_scale", "1"},
       {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
       {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}, "entries"},
+      {"friction", "on"}, {"preload", "on"},
+      {"restitution_law", "fixed"}, {"capture_rule", "dynamic"}, {NULL, NULL}}, "entries"},
     {"best161", "the best of the 161-combination search: e 0.95, Hu-Guo damping, n 3/2",
      "A nearly elastic impact (e = 0.95: hardened steel teeth meeting at low speed,\n"
      "where little energy goes into plastic work) whose restitution the contact ODE\n"
@@ -74,7 +76,8 @@ const reading reading_table[] = {
       {"contact_index", "1.5"}, {"impact_damping", "1"}, {"pulse_scale", "1"},
       {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
       {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}, "episode"},
+      {"friction", "on"}, {"preload", "on"},
+      {"restitution_law", "fixed"}, {"capture_rule", "dynamic"}, {NULL, NULL}}, "episode"},
     {"literal", "the paper's literal back-side rule: F_ikmax < F_k means no back-side mesh",
      "As `default`, but a back-side entry whose closed-form impact peak F_ikmax stays\n"
      "below the peak F_k of linear meshing from the same speed bounces off and never\n"
@@ -85,7 +88,8 @@ const reading reading_table[] = {
       {"contact_index", N_LINE}, {"impact_damping", "1"}, {"pulse_scale", "1"},
       {"backside", "literal"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
       {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"}, {NULL, NULL}}, "episode"},
+      {"friction", "on"}, {"preload", "on"},
+      {"restitution_law", "fixed"}, {"capture_rule", "dynamic"}, {NULL, NULL}}, "episode"},
 };
 const size_t reading_count = sizeof reading_table / sizeof reading_table[0];
 

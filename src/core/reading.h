@@ -13,7 +13,7 @@
  *
  *   impacts restitution damping_law contact_index impact_damping pulse_scale
  *   backside backside_phase xi_factor lsr mesh_stiffness kratio kamp
- *   friction preload
+ *   friction preload restitution_law capture_rule
  *
  * (the "model" group minus the operating point Fm omega xi eps D phase0,
  * plus friction, which enters the equation of motion, and preload, which
