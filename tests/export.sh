@@ -20,7 +20,7 @@ ok "exports succeed" "[ $rc = 0 ] && [ ! -s $tmp/err ]"
 ok "csv header names the program" "head -n 1 $tmp/k.csv | grep -q '^# spurdyn [0-9]'"
 ok "csv header records the damping convention" "grep -q '^# damping convention: .*c_xi = 2' $tmp/k.csv"
 ok "csv header records the reading (custom: xi_factor differs)" \
-   "grep -q '^# reading custom, nearest default, differs in: xi_factor 2 (default: 1)\$' $tmp/k.csv"
+   "grep -q '^# reading custom, nearest elastic, differs in: xi_factor 2 (elastic: 1)\$' $tmp/k.csv"
 "$S" -b --no-init -c "reading best161; stiffness --rows 4; export stiffness $tmp/b.csv" > /dev/null
 ok "csv header names a shipped reading" "grep -q '^# reading best161\$' $tmp/b.csv"
 ok "csv header records every parameter" \

@@ -35,10 +35,32 @@ reading_count_help(const char *count)
  * nearest to 10/9: the registry default of contact_index. */
 #define N_LINE "1.1111111111111112"
 
-/* Every entry sets every switch, in the order of reading_switches (the
- * order is for the reader; reading_apply only needs each one once). */
+/* The switches no shipped reading varies, at their registry defaults: the
+ * operating conditions of the contact (friction, load sharing, stiffness
+ * waveform, back-side phase, damping convention) and the diagnostics. */
+#define SHARED \
+    {"pulse_scale", "1"}, {"backside_phase", "derived"}, {"xi_factor", "1"}, \
+    {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"}, \
+    {"friction", "on"}, {"preload", "on"}, {"capture_rule", "dynamic"}, {NULL, NULL}
+
+/* Every entry sets every switch (the varying ones first, then SHARED);
+ * reading_apply checks that each is set exactly once.  The first entry is
+ * the registry's defaults (tests/unit/test-reading checks it). */
 const reading reading_table[] = {
-    {"default", "the model as shipped: compliant impacts, e 0.8, the paper's damping law",
+    {"elastic", "the mesh damping is the only loss: elastic contact law, paper's back-side rule",
+     "Boundary impacts follow the compliant law k d^n + c_xi xi d' of MODEL.md 6.4 with\n"
+     "the paper's line-contact exponent n = 10/9 and no hysteresis of their own (e = 1,\n"
+     "so lambda = 0 under every damping law): the energy an impact loses is what the\n"
+     "viscous mesh damping xi takes while the flanks are in contact (c_v = 1), the one\n"
+     "loss the paper varies and the one its counts follow. A back-side entry whose\n"
+     "closed-form peak F_ikmax stays below the linear mesh's F_k bounces off and never\n"
+     "meshes: the paper's own rule (MODEL.md 6.4 rule 5). No constant is assumed that\n"
+     "the paper does not give. Consecutive impacts are counted as bounces of one\n"
+     "episode.\n",
+     {{"impacts", "boundary"}, {"restitution", "1"}, {"damping_law", "paper"},
+      {"contact_index", N_LINE}, {"impact_damping", "1"}, {"backside", "literal"},
+      {"restitution_law", "fixed"}, SHARED}, "episode"},
+    {"line", "round 1's default: compliant line contact, e 0.8, the paper's damping factor",
      "Boundary impacts follow the compliant contact law k d^n + lambda d^n d' with the\n"
      "line-contact exponent n = 10/9 on the dimensionless deformation (scale factor 1),\n"
      "the paper's hysteresis factor lambda (the restitution loss put into the recovery),\n"
@@ -46,22 +68,27 @@ const reading reading_table[] = {
      "impact (c_v = 1), so that xi acts on the bounces. The back side meshes whenever\n"
      "it is reached. Consecutive impacts are counted as bounces of one episode.\n",
      {{"impacts", "boundary"}, {"restitution", "0.8"}, {"damping_law", "paper"},
-      {"contact_index", N_LINE}, {"impact_damping", "1"}, {"pulse_scale", "1"},
-      {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
-      {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"},
-      {"restitution_law", "fixed"}, {"capture_rule", "dynamic"}, {NULL, NULL}}, "episode"},
-    {"noimpact", "the paper's system without impacts: piecewise-linear mesh, no contact law",
-     "A flank that reaches the boundary meshes at once with the linear mesh stiffness\n"
-     "and the viscous damping (MODEL.md 6.2): no restitution, no contact law, no\n"
-     "impact episode, so nothing is counted as an impact. This is the model the paper\n"
-     "compares against; every other switch keeps its default.\n",
-     {{"impacts", "off"}, {"restitution", "0.8"}, {"damping_law", "paper"},
-      {"contact_index", N_LINE}, {"impact_damping", "1"}, {"pulse_scale", "1"},
-      {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
-      {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"},
-      {"restitution_law", "fixed"}, {"capture_rule", "dynamic"}, {NULL, NULL}}, "entries"},
+      {"contact_index", N_LINE}, {"impact_damping", "1"}, {"backside", "dynamic"},
+      {"restitution_law", "fixed"}, SHARED}, "episode"},
+    {"literal", "line with the paper's literal back-side rule: F_ikmax < F_k, no back mesh",
+     "As `line`, but a back-side entry whose closed-form impact peak F_ikmax stays\n"
+     "below the peak F_k of linear meshing from the same speed bounces off and never\n"
+     "meshes (MODEL.md 6.4 rule 5): the paper's reason why the impact system avoids\n"
+     "back-side contact where the no-impact one enters it. With the contact-law scale\n"
+     "factor 1 the rule fires for v- < 0.58 sqrt(k_k).\n",
+     {{"impacts", "boundary"}, {"restitution", "0.8"}, {"damping_law", "paper"},
+      {"contact_index", N_LINE}, {"impact_damping", "1"}, {"backside", "literal"},
+      {"restitution_law", "fixed"}, SHARED}, "episode"},
+    {"viscous", "restitution from the mesh damping per impact, Hu-Guo factor, paper's back rule",
+     "Each episode's restitution is that of the linear mesh law's own spring-dashpot,\n"
+     "e = exp(-pi zeta/sqrt(1 - zeta^2)), zeta = c_xi xi sqrt(h/k)/2 at the crossing\n"
+     "(MODEL.md 6.4 rule 6), so xi sets the loss per bounce with no assumed e. The\n"
+     "loss is then in lambda, which the Hu-Guo factor makes the integrated contact\n"
+     "honour within 1 %, and the viscous term is off during impacts (c_v = 0) so as\n"
+     "not to count it twice. Line contact n = 10/9; the paper's back-side rule.\n",
+     {{"impacts", "boundary"}, {"restitution", "0.8"}, {"damping_law", "huguo"},
+      {"contact_index", N_LINE}, {"impact_damping", "0"}, {"backside", "literal"},
+      {"restitution_law", "viscous"}, SHARED}, "episode"},
     {"best161", "the best of the 161-combination search: e 0.95, Hu-Guo damping, n 3/2",
      "A nearly elastic impact (e = 0.95: hardened steel teeth meeting at low speed,\n"
      "where little energy goes into plastic work) whose restitution the contact ODE\n"
@@ -69,31 +96,26 @@ const reading reading_table[] = {
      "the realised e equals the nominal one within 1 % (MODEL.md 5.3), where the\n"
      "paper's factor loses more. The contact law stiffens with the Hertzian\n"
      "point-contact exponent n = 3/2 (a first touch at a point, as on crowned or\n"
-     "slightly misaligned teeth) instead of 10/9. The viscous mesh damping stays on\n"
-     "during impacts. Chosen by the score of issue 9's search (6 of 13 findings: the\n"
-     "four Table 9 motion types and case 4's amplitude).\n",
+     "slightly misaligned teeth) instead of the paper's 10/9, which the dimensional\n"
+     "impact studies then also use. The viscous mesh damping stays on during impacts.\n"
+     "Found by issue 9's search over the round-1 switches; not the default because\n"
+     "n = 3/2 contradicts the paper's line-contact law (MODEL.md 6.6).\n",
      {{"impacts", "boundary"}, {"restitution", "0.95"}, {"damping_law", "huguo"},
-      {"contact_index", "1.5"}, {"impact_damping", "1"}, {"pulse_scale", "1"},
-      {"backside", "dynamic"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
-      {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"},
-      {"restitution_law", "fixed"}, {"capture_rule", "dynamic"}, {NULL, NULL}}, "episode"},
-    {"literal", "the paper's literal back-side rule: F_ikmax < F_k means no back-side mesh",
-     "As `default`, but a back-side entry whose closed-form impact peak F_ikmax stays\n"
-     "below the peak F_k of linear meshing from the same speed bounces off and never\n"
-     "meshes (MODEL.md 6.4 rule 5): the paper's reason why the impact system avoids\n"
-     "back-side contact where the no-impact one enters it. With the contact-law scale\n"
-     "factor 1 the rule fires for v- < 0.58 sqrt(k_k).\n",
-     {{"impacts", "boundary"}, {"restitution", "0.8"}, {"damping_law", "paper"},
-      {"contact_index", N_LINE}, {"impact_damping", "1"}, {"pulse_scale", "1"},
-      {"backside", "literal"}, {"backside_phase", "derived"}, {"xi_factor", "1"},
-      {"lsr", "linear"}, {"mesh_stiffness", "table"}, {"kratio", "1.5"}, {"kamp", "0.2"},
-      {"friction", "on"}, {"preload", "on"},
-      {"restitution_law", "fixed"}, {"capture_rule", "dynamic"}, {NULL, NULL}}, "episode"},
+      {"contact_index", "1.5"}, {"impact_damping", "1"}, {"backside", "dynamic"},
+      {"restitution_law", "fixed"}, SHARED}, "episode"},
+    {"noimpact", "the paper's system without impacts: piecewise-linear mesh, no contact law",
+     "A flank that reaches the boundary meshes at once with the linear mesh stiffness\n"
+     "and the viscous damping (MODEL.md 6.2): no restitution, no contact law, no\n"
+     "impact episode, so nothing is counted as an impact. This is the model the paper\n"
+     "compares against; every other switch is as in `elastic` (none is read).\n",
+     {{"impacts", "off"}, {"restitution", "1"}, {"damping_law", "paper"},
+      {"contact_index", N_LINE}, {"impact_damping", "1"}, {"backside", "literal"},
+      {"restitution_law", "fixed"}, SHARED}, "entries"},
 };
 const size_t reading_count = sizeof reading_table / sizeof reading_table[0];
 
 #undef N_LINE
+#undef SHARED
 
 int
 reading_is_switch(const char *param)

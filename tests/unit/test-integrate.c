@@ -247,6 +247,9 @@ test_drop(void)
     p.xi = 0.1;
     p.impacts = SD_IMPACTS_BOUNDARY;
     p.damping_law = SD_DL_HUGUO;
+    /* Written for a contact with its own loss: e = 0.8 (round 1's default,
+     * reading `line`); the default e = 1 is checked below. */
+    p.restitution = 0.8;
     p.x0 = -0.5;
     p.v0 = 0.0;
     run_to(&p, 100, &t, &m);
@@ -302,6 +305,22 @@ test_drop(void)
            len[3]);
     ok(len[0] > len[1] && len[1] > len[2] && len[2] >= len[3] && len[3] >= 1,
        "the run of consecutive impacts shortens as xi grows");
+
+    /* The same with the default e = 1: the mesh damping is the only loss,
+     * so the runs are longer and need more periods to end (400), but they
+     * shorten with xi all the same (measured 95, 25, 8, 3 bounces). */
+    p.restitution = 1.0;
+    for (int i = 0; i < 4; i++) {
+        p.xi = xis[i];
+        run_to(&p, 400, &t, &m);
+        len[i] = traj_nruns(&t) > 0 ? traj_run_at(&t, 0)->n : -1;
+        traj_free(&t);
+        model_free(&m);
+    }
+    printf("# e = 1: run lengths at xi 0.01, 0.03, 0.1, 0.3: %d %d %d %d\n", len[0], len[1],
+           len[2], len[3]);
+    ok(len[0] > len[1] && len[1] > len[2] && len[2] >= len[3] && len[3] >= 1,
+       "e = 1: the run of consecutive impacts shortens as xi grows");
 }
 
 /* ===== Back-side rule 5 (backside literal) ===== */
@@ -521,6 +540,8 @@ test_load_capture(void)
         p.D = D;
         p.impacts = SD_IMPACTS_BOUNDARY;
         p.damping_law = SD_DL_HUGUO;
+        /* A lossy contact (e 0.8, reading `line`), whose rebound clamps. */
+        p.restitution = 0.8;
         p.capture_rule = SD_CAP_LOAD;
         run_to(&p, 20, &t, &m);
         const integ_event *im = first_event(&t, INTEG_EV_IMPACT);

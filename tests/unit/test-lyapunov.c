@@ -38,6 +38,10 @@ square(sd_params *p, double Fm, double omega, double xi, double eps, int impacts
     p->xi = xi;
     p->eps = eps;
     p->impacts = impacts;
+    /* The impact cases were set up with round 1's impact model (reading
+     * `line`: e 0.8, dynamic back side). */
+    p->restitution = 0.8;
+    p->backside = SD_BACKSIDE_DYNAMIC;
 }
 
 /* Period of the last `keep` Poincare points of a settled run. */
@@ -200,6 +204,8 @@ main(void)
     p.xi = 0.55;
     p.eps = 0.455;
     p.impact_damping = 0.0;
+    p.restitution = 0.8;      /* round 1's impact model (reading `line`) */
+    p.backside = SD_BACKSIDE_DYNAMIC;
     settle(&p, 300, &m, &t);
     ok(integ_mode_is_impact(t.st.mode), "D = 0 with impacts: the orbit is in an impact");
     rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rb, &e);

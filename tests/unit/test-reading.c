@@ -125,7 +125,7 @@ main(void)
 
     /* The table itself. */
     ok(reading_count >= 4, "%zu readings shipped", reading_count);
-    ok(strcmp(reading_table[0].name, "default") == 0, "the first reading is default");
+    ok(strcmp(reading_table[0].name, "elastic") == 0, "the first reading is elastic (the defaults)");
     int names_ok = 1, text_ok = 1;
     for (size_t i = 0; i < reading_count; i++) {
         const reading *r = &reading_table[i];
@@ -227,42 +227,57 @@ main(void)
         ok(all, "%s sets every switch of the scrambled state", r->name);
     }
 
-    /* `default` is the registry's defaults exactly, and the defaults are
-     * `default`. */
-    const reading *rd = reading_lookup("default", &e);
+    /* The first reading, `elastic`, is the registry's defaults exactly, and
+     * the defaults are `elastic`. */
+    const reading *rd = reading_lookup("elastic", &e);
     p = def;
     where = "none";
     ok(rd != NULL && reading_apply(rd, &p, NULL) == SD_OK && same_params(&p, &def, &where),
-       "default reading equals params_default (first difference: %s)", where);
-    ok(reading_match(&def) == rd, "the defaults match the default reading");
+       "elastic reading equals params_default (first difference: %s)", where);
+    ok(reading_match(&def) == rd, "the defaults match the elastic reading");
     scrambled(&p);
     reading_apply(rd, &p, NULL);
-    ok(p.impacts == SD_IMPACTS_BOUNDARY && p.restitution == 0.8
+    ok(p.impacts == SD_IMPACTS_BOUNDARY && p.restitution == 1.0
        && p.damping_law == SD_DL_PAPER && p.contact_index == 10.0 / 9.0
-       && p.backside == SD_BACKSIDE_DYNAMIC && p.friction == SD_ON,
-       "default: boundary impacts, e 0.8, paper damping, n 10/9 exactly, dynamic back side");
+       && p.impact_damping == 1.0 && p.backside == SD_BACKSIDE_LITERAL
+       && p.restitution_law == SD_RL_FIXED && p.friction == SD_ON,
+       "elastic: boundary impacts, e 1, c_v 1, n 10/9 exactly, literal back side");
 
     /* The shipped readings say what the issue says they are. */
     const reading *rn = reading_lookup("noimpact", NULL), *rb = reading_lookup("best161", NULL),
-                  *rl = reading_lookup("literal", NULL);
-    ok(rn != NULL && rb != NULL && rl != NULL, "noimpact, best161 and literal exist");
-    if (rn != NULL && rb != NULL && rl != NULL) {
+                  *rl = reading_lookup("literal", NULL), *ri = reading_lookup("line", NULL),
+                  *rv = reading_lookup("viscous", NULL);
+    ok(rn != NULL && rb != NULL && rl != NULL && ri != NULL && rv != NULL,
+       "noimpact, best161, literal, line and viscous exist");
+    if (rn != NULL && rb != NULL && rl != NULL && ri != NULL && rv != NULL) {
         reading_diff dv[READING_MAX_SET];
         p = def;
         reading_apply(rn, &p, NULL);
         int n = reading_diffs(rd, &p, NULL, dv, READING_MAX_SET, NULL);
         ok(p.impacts == SD_IMPACTS_OFF && n == 1 && strcmp(dv[0].d->name, "impacts") == 0,
-           "noimpact is default with impacts off only");
+           "noimpact is elastic with impacts off only");
+        /* line: round 1's defaults, e 0.8 and the dynamic back side. */
+        p = def;
+        reading_apply(ri, &p, NULL);
+        n = reading_diffs(rd, &p, NULL, dv, READING_MAX_SET, NULL);
+        ok(p.restitution == 0.8 && p.backside == SD_BACKSIDE_DYNAMIC && n == 2,
+           "line: elastic with e 0.8 and the dynamic back side (%d differ)", n);
+        p = def;
+        reading_apply(rv, &p, NULL);
+        n = reading_diffs(rd, &p, NULL, dv, READING_MAX_SET, NULL);
+        ok(p.restitution_law == SD_RL_VISCOUS && p.damping_law == SD_DL_HUGUO
+           && p.impact_damping == 0.0 && p.backside == SD_BACKSIDE_LITERAL,
+           "viscous: e from xi, huguo, c_v 0, literal back side (%d differ)", n);
         p = def;
         reading_apply(rb, &p, NULL);
-        n = reading_diffs(rd, &p, NULL, dv, READING_MAX_SET, NULL);
+        n = reading_diffs(ri, &p, NULL, dv, READING_MAX_SET, NULL);
         ok(p.restitution == 0.95 && p.damping_law == SD_DL_HUGUO && p.contact_index == 1.5
            && p.impact_damping == 1.0 && n == 3,
-           "best161: e 0.95, huguo, n 1.5, c_v 1, the rest default (%d differ)", n);
+           "best161: e 0.95, huguo, n 1.5, c_v 1, the rest as line (%d differ)", n);
         p = def;
         reading_apply(rl, &p, NULL);
-        n = reading_diffs(rd, &p, NULL, dv, READING_MAX_SET, NULL);
-        ok(p.backside == SD_BACKSIDE_LITERAL && n == 1, "literal: backside literal only");
+        n = reading_diffs(ri, &p, NULL, dv, READING_MAX_SET, NULL);
+        ok(p.backside == SD_BACKSIDE_LITERAL && n == 1, "literal: line with backside literal only");
     }
 
     /* No two readings are the same set of switches. */
@@ -289,36 +304,36 @@ main(void)
     reading_diff dv[READING_MAX_SET];
     int nd = -1;
     ok(reading_match(&p) == NULL, "restitution 0.9: custom");
-    ok(reading_nearest(&p, NULL, &nd) == rd && nd == 1, "nearest default, one switch off");
+    ok(reading_nearest(&p, NULL, &nd) == rd && nd == 1, "nearest elastic, one switch off");
     int n = reading_diffs(rd, &p, NULL, dv, READING_MAX_SET, NULL);
     ok(n == 1 && strcmp(dv[0].d->name, "restitution") == 0 && dv[0].have.x == 0.9
-       && dv[0].want.x == 0.8, "the difference is restitution 0.9 against 0.8");
+       && dv[0].want.x == 1.0, "the difference is restitution 0.9 against 1");
     char buf[600];
     reading_describe(&p, buf, sizeof buf);
-    ok(strcmp(buf, "custom, nearest default, differs in: restitution 0.9 (default: 0.8)") == 0,
+    ok(strcmp(buf, "custom, nearest elastic, differs in: restitution 0.9 (elastic: 1)") == 0,
        "described: %s", buf);
     reading_label(&p, NULL, buf, sizeof buf);
-    ok(strcmp(buf, "custom (nearest default)") == 0, "label: %s", buf);
+    ok(strcmp(buf, "custom (nearest elastic)") == 0, "label: %s", buf);
     reading_label(&p, "restitution", buf, sizeof buf);
-    ok(strcmp(buf, "default, restitution swept") == 0, "label with restitution swept: %s", buf);
+    ok(strcmp(buf, "elastic, restitution swept") == 0, "label with restitution swept: %s", buf);
     reading_label(&p, "Fm", buf, sizeof buf);
-    ok(strcmp(buf, "custom (nearest default)") == 0, "label with Fm swept: %s", buf);
+    ok(strcmp(buf, "custom (nearest elastic)") == 0, "label with Fm swept: %s", buf);
     ok(reading_match_skip(&p, "restitution") == rd, "match leaving the swept switch out");
 
     /* Two switches off: the nearest reading is the one that shares one. */
-    set1(&p, "backside", "literal");
+    set1(&p, "backside", "dynamic");
     n = reading_diffs(rd, &p, NULL, dv, READING_MAX_SET, NULL);
     ok(n == 2 && strcmp(dv[0].d->name, "restitution") == 0
-       && strcmp(dv[1].d->name, "backside") == 0, "two differences from default, in order");
-    ok(reading_nearest(&p, NULL, &nd) == rl && nd == 1, "nearest is literal (1 switch off)");
+       && strcmp(dv[1].d->name, "backside") == 0, "two differences from elastic, in order");
+    ok(reading_nearest(&p, NULL, &nd) == ri && nd == 1, "nearest is line (1 switch off)");
     reading_describe(&p, buf, sizeof buf);
-    ok(strcmp(buf, "custom, nearest literal, differs in: restitution 0.9 (literal: 0.8)") == 0,
+    ok(strcmp(buf, "custom, nearest line, differs in: restitution 0.9 (line: 0.8)") == 0,
        "described: %s", buf);
     set1(&p, "lsr", "coupled");
     set1(&p, "contact_index", "1.3");
     reading_describe(&p, buf, sizeof buf);
-    ok(strcmp(buf, "custom, nearest literal, differs in: restitution 0.9 (literal: 0.8), "
-                   "contact_index 1.3 (literal: 1.111111111), lsr coupled (literal: linear)")
+    ok(strcmp(buf, "custom, nearest line, differs in: restitution 0.9 (line: 0.8), "
+                   "contact_index 1.3 (line: 1.111111111), lsr coupled (line: linear)")
            == 0,
        "three differences listed: %s", buf);
 
@@ -330,13 +345,13 @@ main(void)
     set1(&p, "method", "rk8pd");
     set1(&p, "z2", "30");
     set1(&p, "impact_k", "mi");
-    ok(reading_match(&p) == rd, "operating point, numerics, gear, impact_k: still default");
+    ok(reading_match(&p) == rd, "operating point, numerics, gear, impact_k: still elastic");
 
     /* Lookup: exact, prefix, misspelling, nothing close. */
     ok(reading_lookup("best", NULL) == rb, "prefix 'best'");
     ok(reading_lookup("lit", NULL) == rl, "prefix 'lit'");
-    ok(reading_lookup("defualt", &e) == NULL && e.code == SD_ENOTFOUND
-       && strstr(e.msg, "did you mean 'default'") != NULL, "misspelling: %s", e.msg);
+    ok(reading_lookup("elastc", &e) == NULL && e.code == SD_ENOTFOUND
+       && strstr(e.msg, "did you mean 'elastic'") != NULL, "misspelling: %s", e.msg);
     ok(reading_lookup("xyzzyq", &e) == NULL && e.code == SD_ENOTFOUND
        && strstr(e.msg, "reading list") != NULL, "nothing close: %s", e.msg);
     ok(reading_lookup("", &e) == NULL, "empty name");
@@ -412,8 +427,8 @@ main(void)
         int rc;
         uint64_t key = 0;
         const char *text = sweep_roundtrip(&sw, 0, &rc, &key);
-        ok(strstr(text, "\nreading default, restitution swept\n") != NULL && rc == SD_OK,
-           "sweep of a switch: 'reading default, restitution swept'");
+        ok(strstr(text, "\nreading elastic, restitution swept\n") != NULL && rc == SD_OK,
+           "sweep of a switch: 'reading elastic, restitution swept'");
         sweep_free(&sw);
     } else {
         ok(0, "sweep_init: %s", e.msg);

@@ -244,6 +244,10 @@ main(void)
      * xi 0.05, eps 0.12. */
     params_default(&p);
     p.mesh_stiffness = SD_KW_SQUARE;
+    /* Round 1's impact model (reading `line`: e 0.8, dynamic back side), for
+     * which these runs end in captures. */
+    p.restitution = 0.8;
+    p.backside = SD_BACKSIDE_DYNAMIC;
     model_init(&m);
     model_build(&m, &p, &G, NULL, &e);
     traj_init(&t);
@@ -282,6 +286,8 @@ main(void)
      * every other period that never ends in a capture: "no capture". */
     base(&p);
     p.impacts = SD_IMPACTS_BOUNDARY;
+    p.restitution = 0.8;      /* round 1's impact model (reading `line`) */
+    p.backside = SD_BACKSIDE_DYNAMIC;
     model_build(&m, &p, &G, NULL, &e);
     traj_init(&t);
     traj_run(&t, &m, 600, NULL, &e);
