@@ -43,10 +43,12 @@ amp() {
 # visited FILE MODE: 1 when the exported history has a sample in MODE.
 visited() { awk -v m="$2" '!/^#/ && $7 == m {f = 1; exit} END {print f + 0}' "$tmp/w/$1"; }
 # count N NAME: drive-side value of the count NAME in the N-th `impacts`
-# block ("  NAME ... DRIVE BACK"); a '+' suffix (still open) is dropped.
+# block ("  NAME ... DRIVE BACK"), with its '+' when still open at the end
+# (awk's numeric comparisons read "500+" as 500; an exact count never
+# matches an open one).
 count() {
     awk -v n="$1" -v c="$2" '/^impacts (off|boundary|full)/ {k++}
-        k == n && $1 == c {v = $(NF - 1); sub(/\+$/, "", v); print v; exit}' "$tmp/w/out"
+        k == n && $1 == c {print $(NF - 1); exit}' "$tmp/w/out"
 }
 # at_start N / in_window N: the reading's count ($C) at start-up (its
 # _startup variant where it has one) or over the kept window (_max).
@@ -113,8 +115,10 @@ reading_count() {
 
 # ---- judging ----
 # Each judge prints "match|miss VALUE" for one finding.
-within() {  # within X REF FACTOR: 1 when REF/FACTOR <= X <= REF*FACTOR
-    awk -v x="$1" -v r="$2" -v f="$3" 'BEGIN {print (x != "" && x != "-" && x + 0 >= r / f && x + 0 <= r * f) ? 1 : 0}'
+# within X REF FACTOR: 1 when REF/FACTOR <= X <= REF*FACTOR; a count still
+# open ("N+") is a lower bound, not a value, and is never within.
+within() {
+    awk -v x="$1" -v r="$2" -v f="$3" 'BEGIN {print (x ~ /^[0-9.eE+-]*[0-9]$/ && x + 0 >= r / f && x + 0 <= r * f) ? 1 : 0}'
 }
 verdict() { if [ "$1" = 1 ]; then echo "match $2"; else echo "miss $2"; fi; }
 
@@ -278,8 +282,10 @@ that reading (\`reading NAME\`, doc/MODEL.md "Readings of the impact
 model"), marked **yes** where it reproduces the finding by the rule in the
 row.  To see a cell: \`spurdyn -b -c 'reading NAME' data/paper/FILE\`.
 Counts of consecutive impacts use the count each reading names (doc/MODEL.md
-§7, "Counts of consecutive boundary impacts"); the score counts the
-thirteen findings of Table 9 and sections 4.4 and 4.7.
+§7, "Counts of consecutive boundary impacts"; a '+' marks a run still open
+at the end, which never ended); the score counts the thirteen findings of
+Table 9 and sections 4.4 and 4.7.  Which reading is the default and why,
+and what was tried for the findings no reading reaches: doc/MODEL.md §6.6.
 
 EOF
     printf '| finding | file |'; for r in $readings; do printf ' %s |' "$r"; done; echo
