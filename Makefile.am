@@ -172,13 +172,14 @@ dist-hook:
 	chmod -R u+w $(distdir)/tests
 CLEANFILES =
 clean-local:
-	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out
+	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out paper-figures
 
 # ===================== The reproduction report =====================
 # doc/REPRODUCTION.md: every finding of data/paper under every shipped
 # reading (tests/reproduce.sh says how each is judged).
 reproduce: src/spurdyn$(EXEEXT)
 	SPURDYN=$(abs_top_builddir)/src/spurdyn SD_DATA=$(abs_top_srcdir)/data LC_ALL=C \
+	  FIGDIR=$(abs_top_builddir)/paper-figures GNUPLOT='$(GNUPLOT)' \
 	  $(SHELL) $(srcdir)/tests/reproduce.sh -o $(srcdir)/doc/REPRODUCTION.md
 	@echo "wrote $(srcdir)/doc/REPRODUCTION.md"
 .PHONY: reproduce

@@ -1,11 +1,12 @@
 #!/bin/sh
-# examples.sh - every shipped example in data/examples runs to the end
-# without an error (in a scratch directory; figures.sd needs gnuplot).
+# examples.sh - every shipped example in data/examples, and the paper's
+# figure file data/paper/figures.sd, runs to the end without an error (in a
+# scratch directory; the figure files need gnuplot).
 set -u
 tmp=$(mktemp -d) || exit 99
 trap 'rm -rf "$tmp"' EXIT
 n=0; fail=0
-for ex in "${SD_DATA:-data}"/examples/*.sd; do
+for ex in "${SD_DATA:-data}"/examples/*.sd "${SD_DATA:-data}"/paper/figures.sd; do
     name=$(basename "$ex")
     n=$((n + 1))
     if [ "$name" = figures.sd ] && ! command -v "${GNUPLOT:-gnuplot}" >/dev/null 2>&1; then

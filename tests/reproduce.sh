@@ -312,8 +312,24 @@ EOF
     for r in $readings; do printf ' %s/13 |' "$(grep '^t10\.' "$tmp/res.$r" | grep -v '^t10\.noimpact' | grep -c ' match ')"; done
     echo
 }
+# The paper's figure types, drawn once under the first reading (the
+# defaults) into $FIGDIR when gnuplot is there; the report lists them.
+figures() {
+    d=${FIGDIR:-paper-figures}
+    command -v "${GNUPLOT:-gnuplot}" >/dev/null 2>&1 || { echo "(gnuplot not found: no figures)"; return; }
+    mkdir -p "$d" && (cd "$d" && "$SPURDYN" -b -e --no-init "$PAPER/figures.sd" > /dev/null 2>&1) \
+        || { echo "(data/paper/figures.sd failed)"; return; }
+    echo
+    echo "## Figures"
+    echo
+    echo "The paper's figure types that spurdyn draws, from data/paper/figures.sd under"
+    echo "the default reading (\`make reproduce\` writes them to $(basename "$d")/ in the build tree;"
+    echo "they are not kept in the repository):"
+    echo
+    for f in "$d"/*.png; do [ -f "$f" ] && echo "- \`$(basename "$f")\`"; done
+}
 if [ -n "$outfile" ]; then
-    report > "$outfile.tmp" && mv "$outfile.tmp" "$outfile"
+    { report; figures; } > "$outfile.tmp" && mv "$outfile.tmp" "$outfile"
 else
     report
 fi
