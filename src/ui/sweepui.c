@@ -239,7 +239,11 @@ fixed_params(const sweep *sw, char *buf, size_t n)
     if (len < n) {
         char rd[200];
         reading_label(&sw->base, sw->pd->name, rd, sizeof rd);
-        snprintf(buf + len, n - len, "%sreading %s", len ? ", " : "", rd);
+        /* A title: cut to the buffer if need be (the return is only checked
+         * to say so to the compiler). */
+        int w = snprintf(buf + len, n - len, "%sreading %s", len ? ", " : "", rd);
+        if (w < 0)
+            buf[len] = '\0';
     }
 }
 
