@@ -360,15 +360,15 @@ main(void)
     static const reading bad_value = {
         "bad", "a bad value", "x\n",
         {{"impacts", "full"}, {"restitution", "0.9"}, {"damping_law", "nosuchlaw"},
-         {NULL, NULL}}};
+         {NULL, NULL}}, "episode"};
     static const reading bad_param = {
         "bad", "not a switch", "x\n",
-        {{"impacts", "full"}, {"Fm", "0.3"}, {NULL, NULL}}};
+        {{"impacts", "full"}, {"Fm", "0.3"}, {NULL, NULL}}, "episode"};
     static const reading bad_prefix = {
-        "bad", "a prefix", "x\n", {{"impacts", "full"}, {"restit", "0.9"}, {NULL, NULL}}};
+        "bad", "a prefix", "x\n", {{"impacts", "full"}, {"restit", "0.9"}, {NULL, NULL}}, "episode"};
     static const reading twice = {
         "bad", "set twice", "x\n",
-        {{"impacts", "full"}, {"impacts", "off"}, {NULL, NULL}}};
+        {{"impacts", "full"}, {"impacts", "off"}, {NULL, NULL}}, "episode"};
     const reading *bads[] = {&bad_value, &bad_param, &bad_prefix, &twice};
     const char *why[] = {"bad value", "not a switch", "prefix of a name", "switch set twice"};
     for (int k = 0; k < 4; k++) {
