@@ -128,6 +128,10 @@ tests_unit_test_counts_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_counts_LDADD = $(UNIT_LDADD)
 tests_unit_test_lyapunov_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_lyapunov_LDADD = $(UNIT_LDADD)
+# Period detection: convergence tests, the adaptive methods' recurrence.
+UNIT_TESTS += tests/unit/test-period
+tests_unit_test_period_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_period_LDADD = $(UNIT_LDADD)
 # Sweeps: determinism, cache, transitions, shards; the accuracy check.
 UNIT_TESTS += tests/unit/test-sweep tests/unit/test-sweep-accuracy
 tests_unit_test_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)

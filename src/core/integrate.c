@@ -907,6 +907,13 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
      * time event), or to another trajectory altogether: start afresh. */
     if (ws->ge != NULL)
         gsl_odeiv2_evolve_reset(ws->ge);
+    /* The adaptive step restarts at every interval (so at every forcing
+     * period): its first trial is the whole interval, and the step sequence
+     * depends only on the state at the interval start.  A step size carried
+     * over from the previous interval made the periods' step sequences
+     * differ, and a P-3 at rk8pd, tol 1e-12 recurred only to 1.7e-10; with
+     * the restart it recurs to 1e-12 (issue 10, item 4). */
+    st->h_ad = 0.0;
     for (int guard = 0;; guard++) {
         if (guard > 100000)
             return sd_err_set(err, SD_EFAILED, "events do not advance near tau = %.10g",

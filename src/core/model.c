@@ -312,7 +312,7 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
         {"D", p->D}, {"phase0", p->phase0}, {"restitution", p->restitution},
         {"contact_index", p->contact_index}, {"impact_damping", p->impact_damping},
         {"pulse_scale", p->pulse_scale}, {"kratio", p->kratio}, {"kamp", p->kamp},
-        {"tol", p->tol}, {"x0", p->x0}, {"v0", p->v0}};
+        {"tol", p->tol}, {"period_tol", p->period_tol}, {"x0", p->x0}, {"v0", p->v0}};
     for (size_t i = 0; i < sizeof fin / sizeof fin[0]; i++)
         if ((rc = check_finite(fin[i].name, fin[i].v, err)) != SD_OK)
             return rc;
@@ -333,6 +333,9 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
                           p->contact_index);
     if (!(p->tol > 0.0))
         return sd_err_set(err, SD_EINVAL, "tol must be positive (got %g)", p->tol);
+    if (!(p->period_tol > 0.0))
+        return sd_err_set(err, SD_EINVAL, "period_tol must be positive (got %g)",
+                          p->period_tol);
     if (p->xi_factor != 1 && p->xi_factor != 2)
         return sd_err_set(err, SD_EINVAL, "xi_factor must be 1 or 2 (got %d)", p->xi_factor);
     if (p->method < SD_METHOD_RK4 || p->method > SD_METHOD_RK8PD)
@@ -413,6 +416,7 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
     m->method = p->method;
     m->steps = p->steps;
     m->tol = p->tol;
+    m->period_tol = p->period_tol;
     m->lyap_tol = p->lyap_tol;
     m->transient = p->transient;
     m->keep = p->keep;

@@ -111,7 +111,8 @@ typedef struct model {
     /* Numerics. */
     int method;               /* SD_METHOD_* */
     int steps;                /* RK4 steps per forcing period */
-    double tol;               /* adaptive-method tolerance, and period detection (units of D) */
+    double tol;               /* adaptive-method error tolerance */
+    double period_tol;        /* period detection tolerance (units of D) */
     double lyap_tol;          /* exponent threshold per unit tau */
     int transient, keep;      /* forcing periods discarded / kept */
     double x0, v0;            /* initial state ("from rest") */

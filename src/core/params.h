@@ -88,7 +88,8 @@ typedef struct sd_params {
     int steps;                /* RK4 steps per forcing period */
     int transient;            /* forcing periods discarded */
     int keep;                 /* forcing periods kept */
-    double tol;               /* period detection tolerance (units of D) */
+    double tol;               /* rkf45/rk8pd error tolerance */
+    double period_tol;        /* period detection tolerance (units of D) */
     double lyap_tol;          /* exponent threshold per unit tau */
     int method;               /* SD_METHOD_* */
     double x0, v0;            /* initial state */

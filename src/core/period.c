@@ -15,33 +15,141 @@ pdist(const traj_point *a, const traj_point *b)
 double
 period_tol_abs(const model *m)
 {
-    return m->tol * (m->D > 0.0 ? m->D : 1.0);
+    return m->period_tol * (m->D > 0.0 ? m->D : 1.0);
+}
+
+/* max_m |P_{m+lag} - P_m| over the comparisons [from, to) (m indexes the
+ * earlier point). */
+static double
+lag_max(const traj_point *pts, size_t lag, size_t from, size_t to)
+{
+    double worst = 0.0;
+    for (size_t i = from; i < to; i++) {
+        double d = pdist(&pts[i + lag], &pts[i]);
+        if (d > worst)
+            worst = d;
+    }
+    return worst;
+}
+
+/* Does the residual at `lag` fall systematically across the n points?
+ * Its max over the second half of the comparisons is below half the max
+ * over the first half (a stationary noise floor gives a ratio near 1; a
+ * geometric approach exp(-a m) gives exp(-a h) over h comparisons). */
+static int
+falls(const traj_point *pts, size_t n, size_t lag, double *r1, double *r2)
+{
+    size_t ncmp = n - lag, h = ncmp / 2;
+    if (h < 2)
+        return 0;
+    *r1 = lag_max(pts, lag, 0, h);
+    *r2 = lag_max(pts, lag, ncmp - h, ncmp);
+    return *r1 > 0.0 && *r2 < 0.5 * *r1;
+}
+
+/* A slower systematic fall: the maxima over PERIOD_BLOCKS consecutive
+ * blocks of the comparisons decrease strictly, the last below 0.8 times
+ * the first (stationary noise orders 8 block maxima so with probability
+ * 1/8! = 2.5e-5).  r1, r2 as for falls(). */
+#define PERIOD_BLOCKS 8
+static int
+falls_slowly(const traj_point *pts, size_t n, size_t lag, double *r1, double *r2)
+{
+    size_t ncmp = n - lag, b = ncmp / PERIOD_BLOCKS;
+    if (b < 2)
+        return 0;
+    double prev = HUGE_VAL, first = 0.0, last = 0.0;
+    for (size_t k = 0; k < PERIOD_BLOCKS; k++) {
+        double r = lag_max(pts, lag, k * b, (k + 1) * b);
+        if (!(r < prev))
+            return 0;
+        if (k == 0)
+            first = r;
+        last = prev = r;
+    }
+    if (!(last < 0.8 * first))
+        return 0;
+    *r1 = lag_max(pts, lag, 0, ncmp / 2);
+    *r2 = lag_max(pts, lag, ncmp - ncmp / 2, ncmp);
+    return *r1 > 0.0 && *r2 < *r1;
+}
+
+/* Is the candidate p still converging (see period.h)?  1 with the lag and
+ * the halves' maxima filled in. */
+static int
+converging(const traj_point *pts, size_t n, int p, double tol, period_fit *f)
+{
+    double r1, r2;
+    for (int d = 1; d < p; d++)
+        if (p % d == 0 && falls(pts, n, (size_t)d, &r1, &r2)) {
+            f->toward = d;
+            f->r_first = r1;
+            f->r_last = r2;
+            return 1;
+        }
+    if (falls(pts, n, (size_t)p, &r1, &r2) || falls_slowly(pts, n, (size_t)p, &r1, &r2)) {
+        /* Decay per period between the halves' centres, h comparisons
+         * apart, and the geometric remainder of the lag-p sequence. */
+        size_t h = (n - (size_t)p) / 2;
+        double rho_p = pow(r2 / r1, (double)p / (double)h);
+        if (r2 / (1.0 - rho_p) >= tol) {
+            f->toward = p;
+            f->r_first = r1;
+            f->r_last = r2;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+void
+period_fit_points(const traj_point *pts, size_t n, int pmax, double tol, period_fit *f)
+{
+    double best = HUGE_VAL;
+    f->p = 0;
+    f->resid = HUGE_VAL;
+    f->resid2 = NAN;
+    f->cand = f->toward = f->converging = 0;
+    f->r_first = f->r_last = NAN;
+    if (pmax > PERIOD_PMAX)
+        pmax = PERIOD_PMAX;
+    for (int p = 1; p <= pmax && (size_t)(2 * p) <= n; p++) {
+        double worst = lag_max(pts, (size_t)p, 0, n - (size_t)p);
+        if (worst < best)
+            best = worst;
+        if (!(worst < tol))
+            continue;
+        /* A candidate: the recurrence must hold at 2p too, and nothing
+         * may still be converging. */
+        double w2 = (size_t)(3 * p) <= n ? lag_max(pts, (size_t)(2 * p), 0, n - (size_t)(2 * p))
+                                         : NAN;
+        int conv = converging(pts, n, p, tol, f);
+        if (!conv && !(w2 >= tol)) {
+            f->p = p;
+            f->resid = worst;
+            f->resid2 = w2;
+            return;
+        }
+        if (conv) {
+            f->cand = p;
+            f->resid = worst;
+            f->resid2 = w2;
+            f->converging = 1;
+            return;
+        }
+        /* Fails at 2p without a trend: not a clean recurrence; go on. */
+    }
+    f->resid = best;
 }
 
 int
 period_detect(const traj_point *pts, size_t n, int pmax, double tol, double *resid)
 {
-    double best = HUGE_VAL;
-    if (pmax > PERIOD_PMAX)
-        pmax = PERIOD_PMAX;
-    for (int p = 1; p <= pmax && (size_t)(2 * p) <= n; p++) {
-        double worst = 0.0;
-        for (size_t i = 0; i + (size_t)p < n; i++) {
-            double d = pdist(&pts[i + (size_t)p], &pts[i]);
-            if (d > worst)
-                worst = d;
-        }
-        if (worst < tol) {
-            if (resid != NULL)
-                *resid = worst;
-            return p;
-        }
-        if (worst < best)
-            best = worst;
-    }
+    period_fit f;
+    period_fit_points(pts, n, pmax, tol, &f);
     if (resid != NULL)
-        *resid = best;
-    return 0;
+        *resid = f.resid;
+    return f.p;
 }
 
 int64_t
@@ -79,6 +187,7 @@ period_class_name(int cls)
     case PERIOD_PERIODIC: return "periodic";
     case PERIOD_QUASI: return "quasi-periodic";
     case PERIOD_CHAOS: return "chaos";
+    case PERIOD_CONVERGING: return "converging";
     default: return "unresolved";
     }
 }
@@ -93,12 +202,15 @@ period_analyse(const traj *t, const model *m, period_info *out, sd_err *err)
     out->tol = period_tol_abs(m);
     out->npts = 0;
     out->transient = -1;
+    period_fit_points(pts, 0, 0, out->tol, &out->fit);
     if (n < 2)
         return sd_err_set(err, SD_EINVAL, "%zu Poincare points: run the trajectory first", n);
     if (keep > n)
         keep = n;
     out->npts = keep;
-    out->p = period_detect(pts + (n - keep), keep, PERIOD_PMAX, out->tol, &out->resid);
+    period_fit_points(pts + (n - keep), keep, PERIOD_PMAX, out->tol, &out->fit);
+    out->p = out->fit.p;
+    out->resid = out->fit.resid;
     if (out->p > 0) {
         int64_t i = period_transient(pts, n, out->p, out->tol, PERIOD_WINDOW);
         out->transient = i >= 0 ? pts[i].m : -1;

@@ -634,7 +634,10 @@ point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel *cancel
      * method one (with its tangent). */
     int copies = w->m.method != SD_METHOD_RK4 && w->m.impacts == SD_IMPACTS_OFF ? 1 : 2;
     w->steps += (uint64_t)lr.periods * (uint64_t)w->m.nivl * (uint64_t)copies;
-    p->cls = period_classify(p->period, p->have_lambda, p->lambda, w->m.lyap_tol);
+    /* Converging points keep their class: the exponent is stored with them,
+     * the Poincare points say the motion has not settled. */
+    if (p->cls != PERIOD_CONVERGING)
+        p->cls = period_classify(p->period, p->have_lambda, p->lambda, w->m.lyap_tol);
     return SD_OK;
 }
 
@@ -683,7 +686,10 @@ point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     size_t n = traj_npoints(t), keep = (size_t)sw->spec.keep;
     const traj_point *pts = traj_points(t), *win = pts + (n - keep);
     double tol = period_tol_abs(&w->m);
-    out->period = period_detect(win, keep, PERIOD_PMAX, tol, &out->resid);
+    period_fit fit;
+    period_fit_points(win, keep, PERIOD_PMAX, tol, &fit);
+    out->period = fit.p;
+    out->resid = fit.resid;
     if (out->period > 0) {
         int64_t i = period_transient(pts, n, out->period, tol, PERIOD_WINDOW);
         out->settle = i >= 0 ? pts[i].m - m0 : -1;
@@ -715,7 +721,8 @@ point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     }
     out->npc = (int)keep;
     out->status = SWEEP_PT_OK;
-    out->cls = period_classify(out->period, 0, NAN, w->m.lyap_tol);
+    out->cls = fit.converging ? PERIOD_CONVERGING
+                              : period_classify(out->period, 0, NAN, w->m.lyap_tol);
     if (want_lambda || out->period == 0) {
         rc = point_lyap(w, sw, out, env->cancel, &e);
         if (rc != SD_OK)
@@ -1182,7 +1189,7 @@ tol_at(const sweep *sw, double x)
     sd_params p = sw->base;
     param_value v = {x, 0};
     params_store(&p, sw->pd, &v);
-    return p.tol * (p.D > 0.0 ? p.D : 1.0);
+    return p.period_tol * (p.D > 0.0 ? p.D : 1.0);
 }
 
 int

@@ -1,5 +1,6 @@
 /* cmd-period.c - period: motion type of the current trajectory. */
 #include <config.h>
+#include <math.h>
 #include "cmd.h"
 #include "dyn.h"
 #include "session.h"
@@ -14,11 +15,20 @@ cmd_period_exec(struct session *s, int argc, char **argv)
         return CMD_ERROR;
     char name[40];
     dyn_motion_name(&dm, name, sizeof name);
-    if (dm.cls == PERIOD_PERIODIC)
-        fprintf(s->out, "motion: %s (max |P(m+%d) - P(m)| = %.3g < tol %.3g over %zu points)\n",
-                name, dm.pi.p, dm.pi.resid, dm.pi.tol, dm.pi.npts);
-    else
-        fprintf(s->out, "motion: %s (no period <= %d: smallest residual %.3g > tol %.3g over "
+    const period_fit *f = &dm.pi.fit;
+    if (dm.cls == PERIOD_PERIODIC) {
+        fprintf(s->out, "motion: %s (max |P(m+%d) - P(m)| = %.3g < period_tol %.3g over %zu "
+                "points)\n", name, dm.pi.p, dm.pi.resid, dm.pi.tol, dm.pi.npts);
+    } else if (dm.cls == PERIOD_CONVERGING) {
+        char at2[80] = "";
+        if (!isnan(f->resid2))
+            snprintf(at2, sizeof at2, "; at %d: %.3g", 2 * f->cand, f->resid2);
+        fprintf(s->out, "motion: %s (max |P(m+%d) - P(m)| = %.3g < period_tol %.3g%s; but "
+                "max |P(m+%d) - P(m)| falls from %.3g to %.3g across the %zu points: still "
+                "approaching a P-%d or shorter, run longer)\n", name, f->cand, f->resid,
+                dm.pi.tol, at2, f->toward, f->r_first, f->r_last, dm.pi.npts, f->toward);
+    } else
+        fprintf(s->out, "motion: %s (no period <= %d: smallest residual %.3g > period_tol %.3g over "
                 "%zu points; lambda1 = %.6g per unit tau, lyap_tol %g)\n", name, PERIOD_PMAX,
                 dm.pi.resid, dm.pi.tol, dm.pi.npts, dm.lambda, s->params.lyap_tol);
     return CMD_OK;
@@ -29,10 +39,13 @@ const struct cmd_entry cmd_period_entry = {
     .usage = "",
     .help = "motion type: P-n from the Poincare points, else by the exponent",
     .longhelp =
-        "Looks for the smallest p <= 64 with max |P(m+p) - P(m)| < tol (in\n"
-        "units of D) over the last `keep` Poincare points. Without a period,\n"
-        "the top Lyapunov exponent decides: chaos above `lyap_tol`, else\n"
-        "quasi-periodic (or a transient still running).",
+        "Looks for the smallest p <= 64 with max |P(m+p) - P(m)| < period_tol\n"
+        "(in units of D) over the last `keep` Poincare points. The recurrence\n"
+        "must hold at 2p as well, and no residual at p or at a divisor of p\n"
+        "may still fall across the points; otherwise the motion is\n"
+        "`converging` (the points spiral into an orbit not reached yet: run\n"
+        "longer). Without a period, the top Lyapunov exponent decides: chaos\n"
+        "above `lyap_tol`, else quasi-periodic (or a transient still running).",
     .min_args = 0, .max_args = 0,
     .exec = cmd_period_exec
 };

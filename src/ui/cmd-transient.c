@@ -15,11 +15,11 @@ cmd_transient_exec(struct session *s, int argc, char **argv)
     char name[40];
     dyn_motion_name(&dm, name, sizeof name);
     if (dm.cls != PERIOD_PERIODIC || dm.pi.transient < 0)
-        fprintf(s->out, "transient: not settled (%s; %zu points since the start, tol %.3g)\n",
+        fprintf(s->out, "transient: not settled (%s; %zu points since the start, period_tol %.3g)\n",
                 name, traj_npoints(&s->tr), dm.pi.tol);
     else
         fprintf(s->out, "transient: %lld forcing periods (= mesh periods) to steady state "
-                "(%s, tol %.3g, confirmed over %d periods)\n", (long long)dm.pi.transient,
+                "(%s, period_tol %.3g, confirmed over %d periods)\n", (long long)dm.pi.transient,
                 name, dm.pi.tol, PERIOD_WINDOW);
     return CMD_OK;
 }
@@ -29,7 +29,7 @@ const struct cmd_entry cmd_transient_entry = {
     .usage = "",
     .help = "forcing (mesh) periods from the start to steady state",
     .longhelp =
-        "The first period m after which |P(m'+p) - P(m')| < tol holds for\n"
+        "The first period m after which |P(m'+p) - P(m')| < period_tol holds for\n"
         "every later m' (confirmed over 50 periods), with p the detected\n"
         "period, counted from the start of the trajectory (`run --from-rest`).",
     .min_args = 0, .max_args = 0,

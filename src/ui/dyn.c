@@ -75,6 +75,12 @@ dyn_motion_of(struct session *s, dyn_motion *d)
         d->cls = PERIOD_PERIODIC;
         return 0;
     }
+    if (d->pi.fit.converging) {
+        /* The points are still approaching their limit: no exponent needed
+         * to say so, and no period to claim. */
+        d->cls = PERIOD_CONVERGING;
+        return 0;
+    }
     lyap_result lr;
     if (dyn_lyap(s, 1, 0, &lr) != 0)
         return -1;

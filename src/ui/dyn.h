@@ -29,7 +29,7 @@ typedef struct dyn_motion {
     double lambda;            /* top exponent per unit tau */
 } dyn_motion;
 int dyn_motion_of(struct session *s, dyn_motion *out);
-/* "P-3", "chaos", "quasi-periodic", "unresolved". */
+/* "P-3", "chaos", "quasi-periodic", "converging", "unresolved". */
 void dyn_motion_name(const dyn_motion *d, char *buf, size_t n);
 
 /* Modes visited (bit mask of INTEG_*) as words: "gap, drive mesh, ...". */

@@ -251,7 +251,7 @@ fixed_params(const sweep *sw, char *buf, size_t n)
 static void
 census(const sweep *sw, int d, char *buf, size_t n)
 {
-    int per[PERIOD_PMAX + 1] = {0}, quasi = 0, chaos = 0, unres = 0, failed = 0;
+    int per[PERIOD_PMAX + 1] = {0}, quasi = 0, chaos = 0, conv = 0, unres = 0, failed = 0;
     for (int i = 0; i < sw->spec.n; i++) {
         const sweep_point *p = &sw->pts[d][i];
         if (p->status == SWEEP_PT_FAILED)
@@ -264,6 +264,8 @@ census(const sweep *sw, int d, char *buf, size_t n)
             quasi++;
         else if (p->cls == PERIOD_CHAOS)
             chaos++;
+        else if (p->cls == PERIOD_CONVERGING)
+            conv++;
         else
             unres++;
     }
@@ -281,6 +283,8 @@ census(const sweep *sw, int d, char *buf, size_t n)
         ADD("%squasi-periodic %d", len ? ", " : "", quasi);
     if (chaos)
         ADD("%schaos %d", len ? ", " : "", chaos);
+    if (conv)
+        ADD("%sconverging %d", len ? ", " : "", conv);
     if (unres)
         ADD("%sunresolved %d", len ? ", " : "", unres);
     if (failed)

@@ -9,9 +9,9 @@
  * points at the default 512 steps per period, with the sweep's default
  * protocol (start continue).  The reference runs rk8pd with tol 1e-9 and
  * its step length capped at a period/64 only (the tolerance sets its
- * accuracy; the cap would only cost time).  tol is also the period
- * tolerance, so the reference's Poincare points are classified again at
- * the rk4 sweep's 1e-6.  The test asks for at least 98 % agreement and
+ * accuracy; the cap would only cost time).  Both sweeps' Poincare points
+ * are classified again here at the same period tolerance, 1e-6 (the
+ * default period_tol; tol is only the integrator's).  The test asks for at least 98 % agreement and
  * prints the figures.
  *
  * Why not start fixed, as the benchmark times it: from rest, many points
