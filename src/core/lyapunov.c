@@ -28,6 +28,42 @@ distance(const integ_state *a, const integ_state *b)
     return sqrt(s);
 }
 
+/* Batch means: the log growth and the time of each of LYAP_NBATCH
+ * consecutive batches of the n periods. */
+typedef struct batches {
+    double sum[LYAP_NBATCH], tau[LYAP_NBATCH];
+} batches;
+
+static void
+batch_add(batches *b, int64_t k, int64_t n, double lg, double dt)
+{
+    int i = (int)(k * LYAP_NBATCH / (n > 0 ? n : 1));
+    if (i >= LYAP_NBATCH)
+        i = LYAP_NBATCH - 1;
+    b->sum[i] += lg;
+    b->tau[i] += dt;
+}
+
+/* se = sd of the batch exponents / sqrt(batches with time). */
+static void
+batch_se(const batches *b, lyap_result *res)
+{
+    double mean = 0.0, ss = 0.0, x[LYAP_NBATCH];
+    int nb = 0;
+    for (int i = 0; i < LYAP_NBATCH; i++)
+        if (b->tau[i] > 0.0)
+            x[nb++] = b->sum[i] / b->tau[i];
+    res->nbatch = nb;
+    res->se = NAN;
+    if (nb < 2)
+        return;
+    for (int i = 0; i < nb; i++)
+        mean += x[i] / nb;
+    for (int i = 0; i < nb; i++)
+        ss += (x[i] - mean) * (x[i] - mean);
+    res->se = sqrt(ss / (nb - 1) / nb);
+}
+
 static void
 rescale(const integ_state *a, integ_state *b, double f)
 {
@@ -47,7 +83,10 @@ lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
     integ_state a = *start, b;
     int rc = SD_OK, have_b = 0, due = 0, wait = 0;
     double sum = 0.0, tau_start = 0.0, tau_last = 0.0;
+    batches bt;
     memset(res, 0, sizeof *res);
+    memset(&bt, 0, sizeof bt);
+    res->se = NAN;
     if (n <= 0)
         return sd_err_set(err, SD_EINVAL, "the exponent needs at least one period");
     if (!(d0 > 0.0))
@@ -97,6 +136,7 @@ lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
             }
             sum += log(d / d0);
             rescale(&a, &b, d0 / d);
+            double tau_prev = tau_last;
             res->renorms++;
             if (i != m->nivl - 1)
                 res->delayed++;
@@ -106,6 +146,7 @@ lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
              * i closed the period). */
             tau_last = i == m->nivl - 1 ? integ_tau(&a, m)
                                         : integ_tau(&a, m) + m->ivl[i].u0 + m->ivl[i].h;
+            batch_add(&bt, k, n, log(d / d0), tau_last - tau_prev);
             due = 0;
             wait = 0;
         }
@@ -114,6 +155,7 @@ lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
     }
     res->tau = tau_last - tau_start;
     res->lambda = res->tau > 0.0 ? sum / res->tau : 0.0;
+    batch_se(&bt, res);
     integ_ws_free(&ws);
     if (rc == SD_OK && res->renorms == 0)
         rc = sd_err_set(err, SD_EFAILED, "the two copies were never in the same mode at a "
@@ -129,7 +171,10 @@ lyap_variational(const model *m, const integ_state *start, int64_t n,
     integ_state a = *start;
     double w[2] = {M_SQRT1_2, M_SQRT1_2}, sum = 0.0;
     int rc = SD_OK;
+    batches bt;
     memset(res, 0, sizeof *res);
+    memset(&bt, 0, sizeof bt);
+    res->se = NAN;
     if (m->impacts != SD_IMPACTS_OFF)
         return sd_err_set(err, SD_EINVAL, "the variational exponent needs impacts off "
                           "(use the two-trajectory method with impacts)");
@@ -152,6 +197,7 @@ lyap_variational(const model *m, const integ_state *start, int64_t n,
             break;
         }
         sum += log(nw);
+        batch_add(&bt, k, n, log(nw), m->T);
         w[0] /= nw;
         w[1] /= nw;
         res->periods++;
@@ -159,6 +205,56 @@ lyap_variational(const model *m, const integ_state *start, int64_t n,
     }
     res->tau = (double)res->periods * m->T;
     res->lambda = res->tau > 0.0 ? sum / res->tau : 0.0;
+    batch_se(&bt, res);
     integ_ws_free(&ws);
     return rc;
+}
+
+int
+lyap_floquet_of(const model *m, const integ_state *start, int p, lyap_floquet *res,
+                sd_err *err)
+{
+    integ_ws ws;
+    int rc = SD_OK;
+    memset(res, 0, sizeof *res);
+    if (m->impacts != SD_IMPACTS_OFF)
+        return sd_err_set(err, SD_EINVAL, "the Floquet multipliers need impacts off (the "
+                          "variational equation has no impact episodes)");
+    if (p < 1)
+        return sd_err_set(err, SD_EINVAL, "the Floquet multipliers need a period (got %d)", p);
+    integ_ws_init(&ws);
+    /* One column of the monodromy per unit tangent, each carried from its
+     * own copy of the start state (the copies follow the same orbit). */
+    for (int c = 0; c < 2 && rc == SD_OK; c++) {
+        integ_state a = *start;
+        double w[2] = {c == 0, c == 1};
+        for (int k = 0; k < p && rc == SD_OK; k++)
+            for (int i = 0; i < m->nivl && rc == SD_OK; i++)
+                rc = integ_interval(&ws, m, &a, i, w, err);
+        res->M[0][c] = w[0];
+        res->M[1][c] = w[1];
+    }
+    integ_ws_free(&ws);
+    if (rc != SD_OK)
+        return rc;
+    double tr = res->M[0][0] + res->M[1][1];
+    double det = res->M[0][0] * res->M[1][1] - res->M[0][1] * res->M[1][0];
+    double disc = tr * tr / 4.0 - det;
+    if (disc >= 0.0) {
+        /* Real pair; the larger-modulus root without cancellation, the other
+         * from the determinant. */
+        double r1 = tr / 2.0 + copysign(sqrt(disc), tr);
+        res->mu_re[0] = r1;
+        res->mu_re[1] = r1 != 0.0 ? det / r1 : 0.0;
+    } else {
+        res->mu_re[0] = res->mu_re[1] = tr / 2.0;
+        res->mu_im[0] = sqrt(-disc);
+        res->mu_im[1] = -res->mu_im[0];
+    }
+    double mod = hypot(res->mu_re[0], res->mu_im[0]);
+    if (!(mod > 0.0) || !isfinite(mod))
+        return sd_err_set(err, SD_EFAILED, "Floquet multiplier of modulus %g", mod);
+    res->p = p;
+    res->lambda = log(mod) / (p * m->T);
+    return SD_OK;
 }

@@ -38,7 +38,25 @@ typedef struct lyap_result {
     int64_t delayed;          /* Benettin: renormalisations that waited past the boundary */
     int64_t inside;           /* Benettin: renormalisations inside an impact (fallback) */
     double tau;               /* time span of the average */
+    /* Standard error of lambda from batch means: the periods split into
+     * nbatch consecutive batches, se = sd(batch exponents) / sqrt(nbatch)
+     * (NaN when fewer than 2 batches have time). */
+    int nbatch;
+    double se;
 } lyap_result;
+
+#define LYAP_NBATCH 10        /* batches for the standard error */
+
+/* The Floquet multipliers of a P-p orbit through `start` (impacts off):
+ * the monodromy matrix of p periods from the variational equation (two
+ * tangent columns, saltation matrices at the contact changes), its
+ * eigenvalues, and lambda = ln max |mu| / (p T). */
+typedef struct lyap_floquet {
+    double M[2][2];           /* monodromy, d(x, x')(pT) / d(x, x')(0) */
+    double mu_re[2], mu_im[2];/* multipliers, largest modulus first */
+    double lambda;            /* top exponent per unit tau */
+    int p;                    /* periods of the orbit */
+} lyap_floquet;
 
 /* Benettin two-trajectory method over n periods (d0 <= 0: LYAP_D0).  Any
  * impacts setting and method.  SD_EINTR keeps the partial estimate. */
@@ -47,5 +65,9 @@ int lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0
 /* Variational method over n periods; SD_EINVAL unless impacts are off. */
 int lyap_variational(const model *m, const integ_state *start, int64_t n,
                      const sd_cancel *cancel, lyap_result *res, sd_err *err);
+/* Floquet exponent of the P-p orbit through start; SD_EINVAL unless
+ * impacts are off and p >= 1. */
+int lyap_floquet_of(const model *m, const integ_state *start, int p, lyap_floquet *res,
+                    sd_err *err);
 
 #endif /* SD_LYAPUNOV_H */

@@ -6,13 +6,27 @@
 #include "dyn.h"
 #include "session.h"
 
+#define LYAP_UNTIL_CAP 1048576  /* periods --until may reach */
+
 static enum cmd_retval
 cmd_lyap_exec(struct session *s, int argc, char **argv)
 {
     long n = 0;
     int method = 1, both = 0;
+    double until = -1.0;
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--benettin") == 0)
+        if (strcmp(argv[i], "--until") == 0) {
+            if (i + 1 >= argc) {
+                sess_error(s, "lyap: --until needs a standard error");
+                return CMD_ERROR;
+            }
+            if (cmd_arg_double(s, argv[++i], "lyap: --until", &until) != 0)
+                return CMD_ERROR;
+            if (!(until > 0.0)) {
+                sess_error(s, "lyap: --until needs a positive standard error (got %g)", until);
+                return CMD_ERROR;
+            }
+        } else if (strcmp(argv[i], "--benettin") == 0)
             method = 1;
         else if (strcmp(argv[i], "--variational") == 0)
             method = 2;
@@ -31,14 +45,40 @@ cmd_lyap_exec(struct session *s, int argc, char **argv)
     lyap_result a, b;
     if (dyn_lyap(s, both ? 1 : method, n, &a) != 0)
         return CMD_ERROR;
+    /* --until: double the periods until the batch-means standard error is
+     * below the target, at most LYAP_UNTIL_CAP periods (Ctrl-C stops). */
+    int64_t nn = a.periods;
+    while (until > 0.0 && !(a.se < until) && nn < LYAP_UNTIL_CAP) {
+        nn = 2 * nn < LYAP_UNTIL_CAP ? 2 * nn : LYAP_UNTIL_CAP;
+        if (dyn_lyap(s, both ? 1 : method, nn, &a) != 0)
+            return CMD_ERROR;
+    }
     const char *what = a.lambda > s->params.lyap_tol     ? "positive: chaos"
                        : fabs(a.lambda) <= s->params.lyap_tol ? "about zero: quasi-periodic"
                                                              : "negative: a stable orbit";
     fprintf(s->out, "lambda1 = %.6g per unit tau (%s, %lld periods from the current state; %s)\n",
             a.lambda, s->lyap_method == 1 ? "Benettin, d0 1e-8" : "variational",
             (long long)a.periods, what);
+    fprintf(s->out, "standard error %.3g per unit tau (%d batches of the %lld periods)%s\n",
+            a.se, a.nbatch, (long long)a.periods,
+            until > 0.0 && !(a.se < until) ? "; --until: the cap of periods reached first" : "");
+    /* A periodic orbit has an exact exponent: the Floquet multipliers. */
+    dyn_motion dm;
+    if (!both && traj_npoints(&s->tr) >= 2 && dyn_motion_of(s, &dm) == 0
+        && dm.cls == PERIOD_PERIODIC) {
+        lyap_floquet fq;
+        sd_err e;
+        if (lyap_floquet_of(&s->mdl, &s->tr.st, dm.pi.p, &fq, &e) == SD_OK)
+            fprintf(s->out, "lambda1 = %.6g per unit tau (Floquet, P-%d: multipliers |mu| = "
+                    "%.6g, %.6g%s; the orbit's own exponent, no window)\n", fq.lambda, fq.p,
+                    hypot(fq.mu_re[0], fq.mu_im[0]), hypot(fq.mu_re[1], fq.mu_im[1]),
+                    fq.mu_im[0] != 0.0 ? ", complex" : "");
+        else
+            fprintf(s->out, "Floquet: not available (%s); the windowed estimate stands\n",
+                    e.msg);
+    }
     if (both) {
-        if (dyn_lyap(s, 2, n, &b) != 0)
+        if (dyn_lyap(s, 2, nn, &b) != 0)
             return CMD_ERROR;
         fprintf(s->out, "lambda1 = %.6g per unit tau (variational, saltation matrices); "
                 "difference %.3g\n", b.lambda, fabs(a.lambda - b.lambda));
@@ -46,11 +86,12 @@ cmd_lyap_exec(struct session *s, int argc, char **argv)
     return CMD_OK;
 }
 
-static const char *const lyap_words[] = {"--benettin", "--variational", "--both", NULL};
+static const char *const lyap_words[] = {"--benettin", "--variational", "--both", "--until",
+                                         NULL};
 
 const struct cmd_entry cmd_lyap_entry = {
     .name = "lyap",
-    .usage = "[N] [--benettin|--variational|--both]",
+    .usage = "[N] [--benettin|--variational|--both] [--until SE]",
     .help = "top Lyapunov exponent of the current attractor",
     .longhelp =
         "Computes the top Lyapunov exponent over N forcing periods (default\n"
@@ -58,8 +99,15 @@ const struct cmd_entry cmd_lyap_entry = {
         "Benettin's two-trajectory method with the same event logic in each\n"
         "copy (default; any impact setting), or the variational method with\n"
         "saltation matrices at the contact changes (impacts off). --both\n"
-        "prints both. Negative for a periodic orbit, positive for chaos.",
-    .min_args = 0, .max_args = 3,
+        "prints both. Negative for a periodic orbit, positive for chaos.\n"
+        "The standard error comes from 10 batches of the periods (batch\n"
+        "means); --until SE doubles the periods until it is below SE (at\n"
+        "most 1048576 periods; Ctrl-C stops). For a periodic orbit with\n"
+        "impacts off the exponent is also computed from the Floquet\n"
+        "multipliers of the orbit (the monodromy over its period), which\n"
+        "does not depend on where a window starts; with impacts the\n"
+        "variational path is not available and the windowed estimate stands.",
+    .min_args = 0, .max_args = 5,
     .flags = CMD_SLOW,
     .complete = CMPL_WORDS,
     .words = lyap_words,

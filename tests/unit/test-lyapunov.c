@@ -100,6 +100,15 @@ main(void)
         is_abs(rb.lambda - rv.lambda, 0.0, 1e-7, "the two methods agree (%.2g)",
                rb.lambda - rv.lambda);
         ok(rb.renorms == 200 && rb.delayed == 0, "one renormalisation per period");
+        /* Floquet: the monodromy of the linear map over one period has
+         * multipliers of modulus exp(-c xi T/2) exactly; RK4 at 512 steps
+         * errs by O((T/512)^4) ~ 1e-9 relative in them (measured below
+         * 1e-10), so 1e-8 per unit tau. */
+        lyap_floquet fq;
+        ok(lyap_floquet_of(&m, &t.st, 1, &fq, &e) == SD_OK, "Floquet, c_xi %d", cx);
+        is_abs(fq.lambda, want, 1e-8, "Floquet = -c_xi xi/2 (c_xi %d): %.12f", cx, fq.lambda);
+        ok(rb.nbatch == LYAP_NBATCH && isfinite(rb.se) && rv.nbatch == LYAP_NBATCH,
+           "standard errors from %d batches (Benettin se %.3g)", rb.nbatch, rb.se);
         if (cx == 1) {
             /* (h) P-1 for the linear case, and its transient. */
             ok(period_of(&t, &m, 50) == 1, "linear case: P-1");
@@ -214,6 +223,55 @@ main(void)
        (long long)rb.inside, rb.lambda);
     traj_free(&t);
     model_free(&m);
+
+    /* ===== Item 6: the P-3 at omega 1.43, window start vs Floquet ===== */
+    params_default(&p);
+    p.mesh_stiffness = SD_KW_SQUARE;
+    p.kratio = 1.5;
+    p.backside_phase = SD_BSPHASE_ZERO;
+    p.phase0 = 0.0;
+    p.xi_factor = 1;
+    p.impacts = SD_IMPACTS_OFF;
+    p.friction = SD_OFF;
+    p.Fm = 0.1;
+    p.xi = 0.15;
+    p.eps = 0.2;
+    p.omega = 1.43;
+    {
+        geom_pair g3;
+        lyap_floquet f1, f2;
+        lyap_result w1, w2;
+        geom_compute(&p, &g3, &e);
+        model_init(&m);
+        traj_init(&t);
+        rc = model_build(&m, &p, &g3, NULL, &e) == SD_OK && traj_run(&t, &m, 700, NULL, &e) == SD_OK
+             && period_of(&t, &m, 200) == 3
+             && lyap_variational(&m, &t.st, 200, NULL, &w1, &e) == SD_OK
+             && lyap_floquet_of(&m, &t.st, 3, &f1, &e) == SD_OK
+             && traj_run(&t, &m, 37, NULL, &e) == SD_OK
+             && lyap_variational(&m, &t.st, 200, NULL, &w2, &e) == SD_OK
+             && lyap_floquet_of(&m, &t.st, 3, &f2, &e) == SD_OK;
+        ok(rc, "omega 1.43: P-3, windowed and Floquet exponents at two window starts");
+        printf("# omega 1.43: windows %.6f %.6f (se %.2g), Floquet %.10f %.10f\n", w1.lambda,
+               w2.lambda, w1.se, f1.lambda, f2.lambda);
+        /* The windows differ by 1.2e-3 (the 200-period window does not hold a
+         * whole number of the tangent's oscillations); the multipliers of
+         * the same orbit from another point on it agree to the orbit's
+         * recurrence (1e-14) times the conditioning: 1e-9 is ample. */
+        ok(fabs(w1.lambda - w2.lambda) > 1e-4, "the windowed estimates depend on the start "
+           "(%.3g)", fabs(w1.lambda - w2.lambda));
+        is_abs(f1.lambda - f2.lambda, 0.0, 1e-9, "Floquet does not (%.3g)",
+               f1.lambda - f2.lambda);
+        /* The windowed estimates scatter about it within their spread. */
+        ok(fabs(w1.lambda - f1.lambda) < 3e-3 && fabs(w2.lambda - f1.lambda) < 3e-3,
+           "windowed estimates within 3e-3 of the Floquet exponent %.6f", f1.lambda);
+        p.impacts = SD_IMPACTS_BOUNDARY;
+        model_build(&m, &p, &g3, NULL, &e);
+        ok(lyap_floquet_of(&m, &t.st, 3, &f1, &e) == SD_EINVAL,
+           "with impacts the Floquet path is refused: %s", e.msg);
+        traj_free(&t);
+        model_free(&m);
+    }
 
     /* ===== Period detection on synthetic points ===== */
     traj_point pts[300];
