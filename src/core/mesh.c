@@ -136,6 +136,22 @@ free_aside(mesh_side nw[2], const int *idx, int n)
             pcurve_free(side_curve(&nw[sd], idx[i]));
 }
 
+/* Make the curves idx[0..n-1] of both new sides cubic splines per zone
+ * (pcurve_spline): every curve the equation of motion and the switching
+ * impacts read.  The friction coefficients and sliding signs, which have a
+ * cusp or a jump at the pitch point, stay linear (they are only reported). */
+static int
+spline_aside(mesh_side nw[2], const int *idx, int n, sd_err *err)
+{
+    for (int sd = 0; sd < 2; sd++)
+        for (int i = 0; i < n; i++) {
+            int st = pcurve_spline(side_curve(&nw[sd], idx[i]), err);
+            if (st != SD_OK)
+                return st;
+        }
+    return SD_OK;
+}
+
 /* Replace the curves idx[] of t by the new ones. */
 static void
 commit_aside(mesh_tables *t, mesh_side nw[2], const int *idx, int n)
@@ -192,6 +208,8 @@ mesh_build_stiffness(const sd_params *p, const geom_pair *g, mesh_tables *t, sd_
             }
         }
     }
+    if (st == SD_OK)
+        st = spline_aside(nw, idx, n, err);
     if (st == SD_OK)
         st = stiff_mean(&m, STIFF_DRIVE, -1.0, &k_av, err);
     stiff_free(&m);
@@ -253,6 +271,10 @@ mesh_build_contact(const sd_params *p, const geom_pair *g, mesh_tables *t, sd_er
             ms->f2.v[i] = q.f[1];
             ms->h.v[i] = q.h;
         }
+    }
+    if (st == SD_OK) {
+        static const int sidx[] = {C_L1, C_L2, C_F1, C_F2, C_H};
+        st = spline_aside(nw, sidx, (int)(sizeof sidx / sizeof sidx[0]), err);
     }
     if (have_m)
         stiff_free(&m);

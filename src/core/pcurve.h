@@ -12,6 +12,16 @@
  *
  * Storage: v[0 .. n1-1] holds zone 0 at phi_i = i phi_s/(n1-1); v[n1 ..
  * n1+n2-1] holds zone 1 at phi_s + j (1-phi_s)/(n2-1).  Owned by the pcurve.
+ *
+ * Representation between the nodes.  A new curve is piecewise linear.
+ * pcurve_spline turns it into a cubic spline per zone (MODEL.md 6.5): d2[]
+ * then holds the spline's second derivative at every node, and evaluation
+ * and the mean follow the spline.  The spline is C2 inside each zone, so an
+ * RK4 step that contains nodes meets only a jump of the third derivative
+ * (a local error O(h^5) per node, fourth order overall), where the linear
+ * interpolant's slope jumps (O(h^3) per node, second order).  Curves with
+ * a jump or a cusp inside a zone (the sliding signs, the friction
+ * coefficients at the pitch point) stay linear.
  */
 #ifndef SD_PCURVE_H
 #define SD_PCURVE_H
@@ -25,6 +35,7 @@ typedef struct pcurve {
     double phi_s;             /* zone boundary eps_m - 1, in (0,1) */
     size_t n1, n2;            /* nodes in zone 0 and zone 1 (>= 2 each) */
     double *v;                /* n1 + n2 values, owned */
+    double *d2;               /* n1 + n2 spline second derivatives, owned; NULL: linear */
 } pcurve;
 
 /* Allocate a curve for a table of about n nodes per period, split between
@@ -32,6 +43,13 @@ typedef struct pcurve {
 int pcurve_alloc(pcurve *c, double phi_s, size_t n, sd_err *err);
 void pcurve_free(pcurve *c);
 int pcurve_copy(pcurve *dst, const pcurve *src, sd_err *err);
+
+/* Make the curve a cubic spline through its nodes, one per zone, with end
+ * slopes from the four-point one-sided difference of the zone's own nodes
+ * (error O(dphi^3), so the spline is O(dphi^4) accurate up to the zone
+ * ends; data that is linear or cubic in phi are reproduced exactly).  Call
+ * it after the values are filled; calling it again recomputes d2. */
+int pcurve_spline(pcurve *c, sd_err *err);
 
 /* Phase of node i (0 <= i < n1 + n2) and its zone. */
 double pcurve_node_phi(const pcurve *c, size_t i);
@@ -44,23 +62,27 @@ pcurve_zone(const pcurve *c, double phi)
     return phi < c->phi_s ? PC_DOUBLE : PC_SINGLE;
 }
 
-/* Linear interpolation in the given zone; phi is clamped into that zone's
- * closed interval, so zone-end evaluations give the one-sided limits. */
+/* Interpolation in the given zone (linear, or the spline of
+ * pcurve_spline); phi is clamped into that zone's closed interval, so
+ * zone-end evaluations give the one-sided limits (the node values). */
 static inline double
 pcurve_eval_zone(const pcurve *c, int zone, double phi)
 {
-    double u;
-    const double *v;
-    size_t n;
+    double u, len;
+    const double *v, *d2;
+    size_t n, off;
     if (zone == PC_DOUBLE) {
         u = phi / c->phi_s;
-        v = c->v;
+        len = c->phi_s;
+        off = 0;
         n = c->n1;
     } else {
         u = (phi - c->phi_s) / (1.0 - c->phi_s);
-        v = c->v + c->n1;
+        len = 1.0 - c->phi_s;
+        off = c->n1;
         n = c->n2;
     }
+    v = c->v + off;
     u *= (double)(n - 1);
     if (u <= 0.0)
         return v[0];
@@ -68,7 +90,14 @@ pcurve_eval_zone(const pcurve *c, int zone, double phi)
         return v[n - 1];
     size_t i = (size_t)u;
     double f = u - (double)i;
-    return v[i] + f * (v[i + 1] - v[i]);
+    double lin = v[i] + f * (v[i + 1] - v[i]);
+    if (c->d2 == NULL)
+        return lin;
+    /* Cubic spline on [i, i+1] in moment form:
+     * s = lin - dx^2/6 f (1 - f) [(2 - f) d2_i + (1 + f) d2_{i+1}]. */
+    d2 = c->d2 + off;
+    double dx = len / (double)(n - 1), g = 1.0 - f;
+    return lin - dx * dx / 6.0 * f * g * ((1.0 + g) * d2[i] + (1.0 + f) * d2[i + 1]);
 }
 
 /* Evaluation in the zone phi falls in (right-continuous at the jumps). */
@@ -78,8 +107,10 @@ pcurve_eval(const pcurve *c, double phi)
     return pcurve_eval_zone(c, pcurve_zone(c, phi), phi);
 }
 
-/* Mean over one period by composite Simpson/trapezoid on each zone (the
- * zones are integrated separately, so the jumps cost no accuracy). */
+/* Mean over one period of the evaluated curve, each zone integrated
+ * exactly (trapezoid for a linear curve, plus the spline's correction
+ * -dx^3 (d2_i + d2_{i+1})/24 per interval); the zones are integrated
+ * separately, so the jumps cost no accuracy. */
 double pcurve_mean(const pcurve *c);
 
 #endif /* SD_PCURVE_H */
