@@ -113,7 +113,9 @@ tests_unit_test_spectrum_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_spectrum_LDADD = $(UNIT_LDADD)
 # Dynamics: model, integrator, trajectory, exponent and period.
 UNIT_TESTS += tests/unit/test-model tests/unit/test-integrate tests/unit/test-trajectory \
-	tests/unit/test-lyapunov tests/unit/test-pow109
+	tests/unit/test-lyapunov tests/unit/test-pow109 tests/unit/test-order
+tests_unit_test_order_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_order_LDADD = $(UNIT_LDADD)
 tests_unit_test_pow109_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_pow109_LDADD = $(UNIT_LDADD)
 tests_unit_test_model_CPPFLAGS = $(UNIT_CPPFLAGS)
