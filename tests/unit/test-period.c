@@ -166,18 +166,22 @@ main(void)
     } else {
         ok(0, "item 4 trajectory");
     }
-    /* period_tol is the period tolerance, tol is not: at period_tol 1e-15,
-     * below the P-3's recurrence, P-3 is no longer found (what is found
-     * instead is the lag at which the floating-point orbit repeats bit for
-     * bit: 36 measured, residual 0). */
+    /* period_tol is the period tolerance, tol is not.  With the spline
+     * tables this P-3 recurs to round-off (4.4e-16 measured; 9.7e-13 with the
+     * linear tables), below even the smallest period_tol, so the check is
+     * that the decision follows period_tol: the tolerance applied is
+     * period_tol D whatever tol says, and P-3 is reported exactly when its
+     * residual is below it. */
     p.period_tol = 1e-15;
+    p.tol = 1e-3;             /* the integrator's tolerance: not read here */
     rc = model_build(&m, &p, &pl.geom, &pl.mesh, &e);
     if (rc == SD_OK)
         rc = period_analyse(&t, &m, &pi, &e);
     printf("# period_tol 1e-15: rc %d p %d tol %.3g resid %.3g converging %d\n", rc, pi.p,
            pi.tol, pi.resid, pi.fit.converging);
-    ok(rc == SD_OK && pi.p != 3 && pi.tol == 1e-15 * m.D,
-       "period_tol 1e-15: not P-3 (found %d)", pi.p);
+    ok(rc == SD_OK && pi.tol == 1e-15 * m.D && (pi.p == 3) == (pi.resid < pi.tol),
+       "period_tol 1e-15 (tol 1e-3) is the tolerance applied; P-3 iff its residual %.3g is "
+       "below it (found %d)", pi.resid, pi.p);
     p.period_tol = 0.0;
     ok(model_build(&m, &p, &pl.geom, &pl.mesh, &e) == SD_EINVAL, "period_tol 0 refused: %s", e.msg);
     traj_free(&t);
