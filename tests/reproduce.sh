@@ -58,39 +58,57 @@ in_window() { v=$(count "$1" "${C}_max"); [ -n "$v" ] || v=$(count "$1" "$C"); e
 transient() {
     awk '/^transient: / {if ($2 ~ /^[0-9]+$/) print $2; else print "-"; exit}' "$tmp/w/out"
 }
-# crit FROM TO first|last: omega of the first (last) motion change FROM ->
-# TO listed by `sweep transitions` (the rows between its header and the
-# "N transitions" line).
-crit() {
-    awk -v a="$1" -v b="$2" -v w="$3" '
-        /^transitions of / {on = 1; next}
+# moves: the changes listed by `sweep transitions` (the rows between its
+# header and the "N transitions" line) as "VALUE FROM TO REGION_CHANGED
+# TO_REGION" lines, FROM and TO being motion types.  A chain of motion
+# changes through states that are only slow convergence next to a
+# bifurcation (converging, quasi-periodic, unresolved) within less than one
+# grid step is one change A -> B at the chain's middle: near a period
+# doubling a multiplier approaches -1 and the points converge too slowly
+# for the window on both sides of it.
+moves() {
+    awk '
+        function slow(t) { return t == "converging" || t == "quasi-periodic" || t == "unresolved" }
+        function flush() { if (cn) { print (c0 + c1) / 2, cf, ct, creg, crr; cn = 0 } }
+        /^transitions of / {on = 1; if (match($0, /step [0-9.e+-]+/)) h = substr($0, RSTART + 5, RLENGTH - 5) + 0; next}
         on && /^[0-9]+ transitions/ {on = 0}
         on && $1 ~ /^[0-9.]+$/ {
             for (i = 1; i <= NF; i++) if ($i == "->") break
-            if ($4 == a && $(i + 1) == b) {v = $1; if (w == "first") {print v; found = 1; exit}}
+            v = $1; f = $4; t = $(i + 1); reg = ($3 ~ /region/) ? 1 : 0; rr = $(i + 3)
+            if (cn && f == ct && slow(f) && v - c0 < h) {   # the chain goes on
+                c1 = v; ct = t; creg = creg || reg; crr = rr
+                if (!slow(t)) flush()
+                next
+            }
+            flush()
+            if (slow(t) && !slow(f)) {c0 = c1 = v; cf = f; ct = t; creg = reg; crr = rr; cn = 1; next}
+            print v, f, t, reg, rr
         }
-        END {if (!found && v != "") print v}' "$tmp/w/out"
+        END {flush()}' "$tmp/w/out"
 }
-# near KIND A B REF: the value nearest REF among the transitions of KIND:
-# "motion" (from motion A to motion B), "region" (any change of the impact
-# region), "toregion" (a region change into exactly region A).
+# crit FROM TO first|last: omega of the first (last) motion change FROM ->
+# TO of `moves`.
+crit() {
+    moves | awk -v a="$1" -v b="$2" -v w="$3" '
+        $2 == a && $3 == b {v = $1; if (w == "first") {print v; found = 1; exit}}
+        END {if (!found && v != "") print v}'
+}
+# near KIND A B REF: the value nearest REF among the changes of `moves` of
+# KIND: "motion" (from motion A to motion B), "region" (any change of the
+# impact region), "toregion" (a region change into exactly region A).
 near() {
-    awk -v k="$1" -v a="$2" -v b="$3" -v r="$4" '
-        /^transitions of / {on = 1; next}
-        on && /^[0-9]+ transitions/ {on = 0}
-        on && $1 ~ /^[0-9.]+$/ {
-            for (i = 1; i <= NF; i++) if ($i == "->") break
-            ok = (k == "motion" && $4 == a && $(i + 1) == b) ||
-                 (k == "region" && $3 ~ /region/) ||
-                 (k == "toregion" && $3 ~ /region/ && $(i + 3) == a)
+    moves | awk -v k="$1" -v a="$2" -v b="$3" -v r="$4" '
+        {
+            ok = (k == "motion" && $2 == a && $3 == b) || (k == "region" && $4 == 1) ||
+                 (k == "toregion" && $4 == 1 && $5 == a)
             d = $1 - r; if (d < 0) d = -d
             if (ok && (best == "" || d < bd)) {best = $1; bd = d}
         }
-        END {if (best != "") print best}' "$tmp/w/out"
+        END {if (best != "") print best}'
 }
 # sequence N: the motion types of the N-th `sweep table` of the output in
 # grid order, runs of one type folded ("P-1 P-2 P-4 chaos ..."); a
-# quasi-periodic or unresolved label at a single grid point (slow
+# quasi-periodic, converging or unresolved label at a single grid point (slow
 # convergence next to a bifurcation) is left out before folding.
 sequence() {
     awk -v n="$1" '$1 == "omega" && $2 == "lambda" {k++; next}
@@ -100,7 +118,7 @@ sequence() {
         k == n && NF == 0 {k++}
         END {
             for (i = 1; i <= r; i++) {
-                if (c[i] == 1 && (t[i] == "quasi-periodic" || t[i] == "unresolved")) continue
+                if (c[i] == 1 && (t[i] == "quasi-periodic" || t[i] == "unresolved" || t[i] == "converging")) continue
                 if (t[i] != last) {printf "%s%s", sep, t[i]; sep = " "; last = t[i]}
             }
             print ""
