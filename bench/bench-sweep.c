@@ -9,7 +9,9 @@
  * off.  Cases: the square-wave stiffness with h = 1 (no tables: exactly
  * the equations of bench/sweep.ode), the square wave with the reference
  * pair's contact tables (h with friction), the geometric stiffness table,
- * and for information the square wave with impacts boundary.  Each case
+ * and the square wave with impacts boundary, whose 1-thread time against
+ * the same case with impacts off is printed as the impacts/no-impacts
+ * ratio (issue 10: the impact path should cost <= 1.3x).  Each case
  * runs on 1 and on 2 threads, best of NREP runs (the slowest is printed
  * as the spread), no cache.
  *
@@ -157,6 +159,7 @@ agreement(const sweep *a, const sweep *b, int *same)
 
 static double t1_square = 0.0;   /* best 1-thread time of the XPPAUT case */
 static uint64_t steps_square = 0;
+static double t1_tab[2] = {0.0, 0.0};   /* contact tables, impacts off / boundary */
 
 static int
 speed_case(const char *label, int kwave, const mesh_tables *tab, int impacts)
@@ -187,6 +190,8 @@ speed_case(const char *label, int kwave, const mesh_tables *tab, int impacts)
                th, best[th], N_POINTS / best[th], steps / best[th] * 1e-6,
                steps / best[th] / th * 1e-6, th == 2 ? "" : "-", best[th], worst[th]);
     printf("%-40s    speed-up on 2 threads: %.2fx\n", "", best[1] / best[2]);
+    if (kwave == SD_KW_SQUARE && tab != NULL)
+        t1_tab[impacts == SD_IMPACTS_OFF ? 0 : 1] = best[1];
     if (kwave == SD_KW_SQUARE && tab == NULL && impacts == SD_IMPACTS_OFF) {
         t1_square = best[1];
         steps_square = steps;
@@ -387,6 +392,10 @@ main(int argc, char **argv)
     rc |= speed_case("geometric table, impacts off", SD_KW_TABLE, &T, SD_IMPACTS_OFF);
     rc |= speed_case("square, contact tables, impacts boundary", SD_KW_SQUARE, &T,
                      SD_IMPACTS_BOUNDARY);
+    if (rc == 0 && t1_tab[0] > 0.0)
+        printf("impacts/no-impacts time ratio (square, contact tables, 1 thread): %.2f "
+               "(boundary %.3f s / off %.3f s; goal <= 1.3)\n", t1_tab[1] / t1_tab[0],
+               t1_tab[1], t1_tab[0]);
     printf("Msteps/s: integration intervals (one RK4 step each, trajectories and exponent\n"
            "copies) per second of wall time; per core: divided by the threads.\n");
     sweep refs[2];

@@ -501,6 +501,95 @@ hermite_guess(const model *m, int k, const double *y0, const double *y1, double 
     return th * s;
 }
 
+/* ===== Inside a step: grazing and peaks from the cubic Hermite interpolant =====
+ *
+ * Over a step of length s write th = (t - u)/s in [0, 1] and let p(th) be
+ * the cubic Hermite interpolant of a quantity y from its end values y0, y1
+ * and its end slopes m0 = s y'(u), m1 = s y'(u + s):
+ *     p = y0 + m0 th + a2 th^2 + a3 th^3,
+ *     a2 = 3 (y1 - y0) - 2 m0 - m1,  a3 = 2 (y0 - y1) + m0 + m1.
+ * Its error is |y - p| <= s^4 max|y^(4)| th^2 (1 - th)^2 / 24, at most
+ * s^4 max|y^(4)| / 384.  y^(4) is not at hand but y'' is: for a quartic y
+ * the interpolant's second derivatives at the ends, p''(0) = 2 a2 and
+ * p''(1) = 6 a3 + 2 a2, miss s^2 y'' there by s^4 y^(4) / 12 each, so
+ *     bound = (|2 a2 - s^2 y''(u)| + |6 a3 + 2 a2 - s^2 y''(u + s)|) / 16
+ * is four times the largest interpolation error (s^4 y^(4) / 384) of a
+ * quartic.  That is the margin of the grazing test below.  An interior
+ * extremum exists when m0 and m1 have opposite signs; p' then has exactly
+ * one root in (0, 1). */
+
+/* The root in [0, 1] of p'(th) = 3 a3 th^2 + 2 a2 th + m0 (m0 m1 < 0). */
+static double
+herm_ext_theta(double m0, double a2, double a3)
+{
+    double A = 3.0 * a3, B = 2.0 * a2, C = m0, th;
+    if (fabs(A) <= 1e-12 * (fabs(B) + fabs(C))) {
+        th = -C / B;
+    } else {
+        /* The stable pair of roots q/A, C/q; the one inside (0, 1). */
+        double disc = B * B - 4.0 * A * C;
+        double q = -0.5 * (B + copysign(sqrt(disc > 0.0 ? disc : 0.0), B));
+        double r1 = q / A, r2 = q != 0.0 ? C / q : -1.0;
+        th = r1 > 0.0 && r1 < 1.0 ? r1 : r2;
+    }
+    if (!(th > 0.0))   /* rounding, or a double root at an end */
+        th = 0.0;
+    if (th > 1.0)
+        th = 1.0;
+    return th;
+}
+
+/* The interior extremum value of the interpolant (m0 m1 < 0 assumed). */
+static __attribute__((noinline)) double
+herm_ext(double y0, double m0, double y1, double m1)
+{
+    double a2 = 3.0 * (y1 - y0) - 2.0 * m0 - m1, a3 = 2.0 * (y0 - y1) + m0 + m1;
+    double t = herm_ext_theta(m0, a2, a3);
+    return y0 + t * (m0 + t * (a2 + t * a3));
+}
+
+/* Grazing of a boundary event function f = sg (x - c) (>= 0 while the mode
+ * holds) inside a step with f >= 0 at both ends: when f' goes from negative
+ * to positive and the interpolant's minimum of f is below the bound above,
+ * the time (in (0, s)) of that minimum, else -1.  x0, v0, a0 and x1, v1, a1
+ * are x, x', x'' at the two ends.  The caller integrates to that time and
+ * decides by the sign of f there: a dip deeper than the bound is never
+ * missed; a shallower one may be seen or not. */
+static __attribute__((noinline)) double
+graze_time(double sg, double c, double x0, double v0, double a0, double x1, double v1,
+           double a1, double s)
+{
+    double f0 = sg * (x0 - c), f1 = sg * (x1 - c), m0 = sg * s * v0, m1 = sg * s * v1;
+    if (!(m0 < 0.0 && m1 > 0.0 && f0 >= 0.0 && f1 >= 0.0))
+        return -1.0;
+    double a2 = 3.0 * (f1 - f0) - 2.0 * m0 - m1, a3 = 2.0 * (f0 - f1) + m0 + m1;
+    double s2 = s * s;
+    double bound = (fabs(2.0 * a2 - s2 * sg * a0) + fabs(6.0 * a3 + 2.0 * a2 - s2 * sg * a1))
+                   / 16.0 + 4.0 * DBL_EPSILON * (fabs(x0) + fabs(c));
+    double th = herm_ext_theta(m0, a2, a3);
+    double fmin = f0 + th * (m0 + th * (a2 + th * a3));
+    if (!(fmin < bound) || !(th > 0.0 && th < 1.0))
+        return -1.0;
+    return th * s;
+}
+
+/* The boundary event functions (on x alone) as sg (x - c); 0 for the others. */
+static int
+evf_linear(const model *m, const integ_state *st, int k, double *sg, double *c)
+{
+    switch (k) {
+    case EVF_UP: *sg = -1.0; *c = m->D; return 1;
+    case EVF_DOWN: *sg = 1.0; *c = -m->D; return 1;
+    case EVF_LEAVE_D: *sg = 1.0; *c = m->D; return 1;
+    case EVF_LEAVE_K: *sg = -1.0; *c = -m->D; return 1;
+    case EVF_SEP:
+        *sg = st->mode == INTEG_IMPACT_D ? 1.0 : -1.0;
+        *c = st->mode == INTEG_IMPACT_D ? m->D : -m->D;
+        return 1;
+    default: return 0;
+    }
+}
+
 /* Locate the root of event function k in (0, b] by re-integration from
  * (u, y0): fa = evf(0) >= 0, fb = evf(b) < 0, and yb, cb hold the trial at
  * b on entry.  Regula falsi with the Illinois modification, a bisection
@@ -874,6 +963,114 @@ time_event(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, d
         switch_impacts(ws, m, st, iv, MODEL_BACK, (ev & MODEL_EV_K0) ? 0 : 1, tau0);
 }
 
+/* The contact force P and its rate dP/dtau of the mode at one end of a
+ * step: x, x' in y, x'' in a, the stage c; kdot is the rate of the side's
+ * stiffness over the step.  The impact law's d^n has the rate
+ * n d^(n-1) d' (0 at d = 0, where the episode starts or ends). */
+static void
+force_rate(const model *m, const integ_state *st, const model_stage *c, const double *y,
+           double a, double kdot, double *P, double *dP)
+{
+    double x = y[0], v = y[1];
+    *P = force_xv(m, st, c, x, v);
+    switch (st->mode) {
+    case INTEG_MESH_D: *dP = kdot * (x - m->D) + c->kd * v + m->c * a; break;
+    case INTEG_MESH_K: *dP = kdot * (x + m->D) + c->kk * v + m->c * a; break;
+    case INTEG_IMPACT_D:
+    case INTEG_IMPACT_K: {
+        if (st->clamped) {
+            *dP = 0.0;
+            break;
+        }
+        double d, dd, sg = st->mode == INTEG_IMPACT_D ? 1.0 : -1.0;
+        imp_def(m, st->mode, x, v, &d, &dd);
+        double k = st->mode == INTEG_IMPACT_D ? c->kd : c->kk;
+        double dn = contact_pow(m, d), ndd = d > 0.0 ? m->n * dn / d : 0.0;
+        double ddd = sg * a;
+        *dP = sg * (kdot * dn + (k + st->lam * dd) * ndd * dd + (st->lam * dn + m->cv * m->c) * ddd);
+        break;
+    }
+    default: *dP = 0.0; break;
+    }
+}
+
+/* Extremes of P (pmax, pmin, the episode's f_peak) and the episode's d_max
+ * inside a step of length s from (y0, c0) to (y1, c1) in one mode, from the
+ * cubic Hermite interpolants of P and d (see above: their error is
+ * s^4 max|P^(4)| / 384, resp. for d; about 3e-11 at 512 steps for the
+ * mesh law).  The step ends themselves are sampled by after_step. */
+static __attribute__((noinline)) void
+step_peaks(integ_ws *ws, const gctx *g, const model_stage *c0, const double *y0,
+           const model_stage *c1, const double *y1, double s)
+{
+    const model *m = g->m;
+    integ_state *st = (integ_state *)g->st;
+    if (st->mode == INTEG_GAP || !(s > 0.0))
+        return;
+    double dy0[DIM], dy1[DIM];
+    grhs(g, c0, y0, dy0);
+    grhs(g, c1, y1, dy1);
+    double kdot = (mode_k(st->mode, c1) - mode_k(st->mode, c0)) / s;
+    double P0, P1, dP0, dP1;
+    force_rate(m, st, c0, y0, dy0[1], kdot, &P0, &dP0);
+    force_rate(m, st, c1, y1, dy1[1], kdot, &P1, &dP1);
+    if (dP0 * dP1 < 0.0) {
+        double P = herm_ext(P0, s * dP0, P1, s * dP1);
+        if (P > ws->pmax)
+            ws->pmax = P;
+        if (P < ws->pmin)
+            ws->pmin = P;
+        if (integ_mode_is_impact(st->mode) && fabs(P) > st->f_peak)
+            st->f_peak = fabs(P);
+    }
+    if (integ_mode_is_impact(st->mode)) {
+        double d0, dd0, d1, dd1;
+        imp_def(m, st->mode, y0[0], y0[1], &d0, &dd0);
+        imp_def(m, st->mode, y1[0], y1[1], &d1, &dd1);
+        if (dd0 > 0.0 && dd1 < 0.0) {
+            double d = herm_ext(d0, s * dd0, d1, s * dd1);
+            if (d > st->d_max)
+                st->d_max = d;
+        }
+    }
+}
+
+/* Grazing in a step without an event at its ends: the earliest boundary
+ * event function of the mode whose interpolant dips below its bound inside
+ * the step (graze_time) and is found negative there by a trial.  Returns
+ * the event (-1 for none) with the trial at *b in yb, cb. */
+static int
+graze_step(integ_ws *ws, const gctx *g, const int *list, int nl, double u, const double *y0,
+           const model_stage *c0, const double *y1, const model_stage *c1, double s,
+           double *b, double *yb, model_stage *cb)
+{
+    const model *m = g->m;
+    double sg, c, dy0[DIM], dy1[DIM];
+    int have_a = 0;
+    for (int j = 0; j < nl; j++) {
+        int k = list[j];
+        if (!evf_linear(m, g->st, k, &sg, &c))
+            continue;
+        /* Only a step in which f' changes sign can hide a crossing. */
+        if (!(sg * y0[1] < 0.0 && sg * y1[1] > 0.0))
+            continue;
+        if (!have_a) {
+            grhs(g, c0, y0, dy0);
+            grhs(g, c1, y1, dy1);
+            have_a = 1;
+        }
+        double t = graze_time(sg, c, y0[0], y0[1], dy0[1], y1[0], y1[1], dy1[1], s);
+        if (!(t > 0.0))
+            continue;
+        trial(ws, g, u, t, y0, yb, cb);
+        if (evf(g, k, yb, cb) < 0.0) {
+            *b = t;
+            return k;
+        }
+    }
+    return -1;
+}
+
 /* ===== The general interval: any method, events located ===== */
 
 static int
@@ -969,10 +1166,27 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
             memcpy(ybest, yb, sizeof ybest);
             cbest = cb;
         }
+        /* No sign change at the ends: a dip of a boundary event function
+         * inside the step (grazing contact or contact loss). */
+        if (kbest < 0) {
+            int k = graze_step(ws, &g, list, nl, u, y0, &cu, y1, &c1, s, &bbest, yb, &cb);
+            if (k >= 0) {
+                double f0 = evf(&g, k, y0, &cu);
+                if (!(f0 >= 0.0))
+                    f0 = 0.0;
+                double fb = evf(&g, k, yb, &cb);
+                bbest = locate(ws, &g, k, u, y0, f0, bbest, fb,
+                               hermite_guess(m, k, y0, yb, bbest), yb, &cb);
+                kbest = k;
+                memcpy(ybest, yb, sizeof ybest);
+                cbest = cb;
+            }
+        }
         if (ws->timing && kbest >= 0)
             ws->t_loc += now_s() - t0;
 
         if (kbest < 0) {
+            step_peaks(ws, &g, &cu, y0, &c1, y1, s);
             unpack(st, w, &g, y1);
             u = last ? uend : u + s;
             cu = c1;
@@ -981,6 +1195,7 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
                 break;
             continue;
         }
+        step_peaks(ws, &g, &cu, y0, &cbest, ybest, bbest);
         unpack(st, w, &g, ybest);
         u += bbest;
         cu = cbest;
@@ -1030,6 +1245,13 @@ fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const
                 why = FAST_EVENT;
                 break;
             }
+            /* A turn of x inside the step may hide a touch of +-D. */
+            if (v * v1 < 0.0
+                && graze_time(v > 0.0 ? -1.0 : 1.0, v > 0.0 ? D : -D, x, v, F0, x1, v1, F2, h)
+                       > 0.0) {
+                why = FAST_EVENT;
+                break;
+            }
             k = iv->s[2].kd;
         } else {
             const model_stage *s0 = &iv->s[0], *s1 = &iv->s[1], *s2 = &iv->s[2];
@@ -1052,10 +1274,30 @@ fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const
                 why = FAST_EVENT;
                 break;
             }
+            /* x'' at the end; a turn of x towards the boundary may hide a
+             * loss of contact inside the step. */
+            const double ae = s2->F - A2 * (x1 + off) - B2 * v1;
+            if (v * v1 < 0.0
+                && graze_time(mode == INTEG_MESH_D ? 1.0 : -1.0, -off, x, v, a1, x1, v1, ae, h)
+                       > 0.0) {
+                why = FAST_EVENT;
+                break;
+            }
+            const double k0 = mode == INTEG_MESH_D ? s0->kd : s0->kk;
             k = mode == INTEG_MESH_D ? s2->kd : s2->kk;
             P = k * (x1 + off) + c * v1;
             pmax = P > pmax ? P : pmax;
             pmin = P < pmin ? P : pmin;
+            /* An extremum of P inside the step: its slopes h dP/dtau at the
+             * ends, dP/dtau = k' (x -+ D) + k x' + c x'' (step_peaks). */
+            const double dk = k - k0;
+            const double m0 = dk * (x + off) + h * (k0 * v + c * a1);
+            const double m1 = dk * (x1 + off) + h * (k * v1 + c * ae);
+            if (m0 * m1 < 0.0) {
+                const double Pe = herm_ext(k0 * (x + off) + c * v, m0, P, m1);
+                pmax = Pe > pmax ? Pe : pmax;
+                pmin = Pe < pmin ? Pe : pmin;
+            }
         }
         x = x1;
         v = v1;
@@ -1104,7 +1346,7 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
                                 : cvc * (ddv))
     /* d^n at the start of the step: the end-of-step value of the previous
      * step (the same d), so four powers per step instead of five. */
-    double dn = d > 0.0 ? SD_POWN(d) : 0.0;
+    double dn = d > 0.0 ? SD_POWN(d) : 0.0, nd0 = d > 0.0 ? n * dn / d : 0.0;
     for (; i < iend; i++) {
         const model_ivl *iv = &ivl[i];
         const model_stage *s0 = &iv->s[0], *s1 = &iv->s[1], *s2 = &iv->s[2];
@@ -1112,7 +1354,8 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
         const double k0 = drive ? s0->kd : s0->kk, g0 = drive ? s0->hd : s0->hk;
         const double k1 = drive ? s1->kd : s1->kk, g1 = drive ? s1->hd : s1->hk;
         const double k2 = drive ? s2->kd : s2->kk, g2 = drive ? s2->hd : s2->hk;
-        double a1 = sg * s0->F - g0 * SD_BRACKET_DN(k0, d, dv, dn);
+        const double B0 = SD_BRACKET_DN(k0, d, dv, dn);
+        double a1 = sg * s0->F - g0 * B0;
         double da = d + h2 * dv, va = dv + h2 * a1;
         double a2 = sg * s1->F - g1 * SD_BRACKET(k1, da, va);
         double dq = d + h2 * va, vq = dv + h2 * a2;
@@ -1133,16 +1376,45 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
             why = FAST_EVENT;
             break;
         }
-        d = d1;
-        dv = dv1;
-        dn = dn1;
-        x = x1;
-        v = v1;
+        /* d'' at the end; without capture a turn of d inside the step may
+         * hide a bounce (d < 0) there. */
+        const double ae = sg * s2->F - g2 * (clamped ? 0.0 : B1);
+        if (nocap && dv < 0.0 && dv1 > 0.0
+            && graze_time(1.0, 0.0, d, dv, a1, d1, dv1, ae, h) > 0.0) {
+            why = FAST_EVENT;
+            break;
+        }
         double P = clamped ? 0.0 : sg * B1;
         fpk = fabs(P) > fpk ? fabs(P) : fpk;
         dmx = d1 > dmx ? d1 : dmx;
         pmax = P > pmax ? P : pmax;
         pmin = P < pmin ? P : pmin;
+        /* Extremes inside the step (step_peaks): of the bracket from its
+         * slopes h dB/dtau = h (k' d^n + (k + lam d') n d^(n-1) d'
+         * + (lam d^n + c_v c) d''), and of d. */
+        const double nd1 = d1 > 0.0 ? n * dn1 / d1 : 0.0;
+        if (!clamped) {
+            const double dk = k2 - k0;
+            const double m0 = dk * dn + h * ((k0 + lam * dv) * nd0 * dv + (lam * dn + cvc) * a1);
+            const double m1 = dk * dn1 + h * ((k2 + lam * dv1) * nd1 * dv1
+                                              + (lam * dn1 + cvc) * ae);
+            if (m0 * m1 < 0.0) {
+                const double Pe = sg * herm_ext(B0, m0, B1, m1);
+                fpk = fabs(Pe) > fpk ? fabs(Pe) : fpk;
+                pmax = Pe > pmax ? Pe : pmax;
+                pmin = Pe < pmin ? Pe : pmin;
+            }
+        }
+        if (dv > 0.0 && dv1 < 0.0) {
+            const double de = herm_ext(d, h * dv, d1, h * dv1);
+            dmx = de > dmx ? de : dmx;
+        }
+        d = d1;
+        dv = dv1;
+        dn = dn1;
+        nd0 = nd1;
+        x = x1;
+        v = v1;
         if (ring != NULL)
             ring_put(ring, tau0 + iv->u0 + h, x, v, P, k2, mode);
         if (iv->ev) {

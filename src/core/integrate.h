@@ -35,6 +35,18 @@
  * 1e-10 under the Poincare points (measured), above the RK4 error at 2048
  * steps, and at 1e-13 it costs one or two more trials per event.
  *
+ * Inside a step (integrate.c, "Inside a step"): a boundary event function
+ * (|x| against D, d of an impact without capture) can change sign twice
+ * between the step ends (grazing).  When x' changes sign in the step, the
+ * minimum of the event function's cubic Hermite interpolant (x, x' at both
+ * ends) is compared with the interpolant's error bound, estimated from x''
+ * at the ends; below it, a trial step to that minimum decides, and a
+ * negative value there is located on [step start, minimum] like any event.
+ * Dips deeper than the bound are never missed, whatever the step count or
+ * method.  The same interpolant of P (from P and dP/dtau at the ends) and
+ * of d gives the extremes of P (pmax, pmin, f_peak) and d_max inside steps
+ * where their rate changes sign, to O(s^4) instead of O(s^2) at step ends.
+ *
  * Speed: rk4 in the GAP, MESH and (pulse-free) IMPACT modes runs a loop per
  * mode on the precomputed stage coefficients: no table lookup, no cos(), no
  * function pointer, no allocation; an interval in which an event function
@@ -86,7 +98,7 @@ typedef struct integ_state {
     double tau_in;            /* start time */
     double phi_in;            /* mesh phase of the side at the start */
     int zone_in;              /* zone of the side at the start */
-    double f_peak;            /* largest |P| met so far (step ends and events) */
+    double f_peak;            /* largest |P| met so far (inside steps and at events) */
     double d_max;             /* largest deformation met so far */
     int npulse;               /* S1 pulses alive */
     integ_pulse pulse[INTEG_MAX_PULSE];
@@ -121,7 +133,7 @@ typedef struct integ_event {
     double v_in;              /* approach velocity |x'| at the crossing */
     double v_out;             /* BOUNCE: separation velocity |x'| */
     double lam;               /* lambda-bar of the episode */
-    double f_peak;            /* largest |P| of the episode (sampled at step ends) */
+    double f_peak;            /* largest |P| of the episode (located inside steps) */
     double d_max;             /* largest deformation of the episode */
     double dur;               /* duration tau - tau_in */
     double f_ikmax, f_k;      /* IMPACT: rule-5 peaks (closed form, linear law) */

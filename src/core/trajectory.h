@@ -90,7 +90,7 @@ typedef struct traj_last {
     int64_t periods;          /* periods integrated */
     unsigned modes;           /* modes visited */
     uint64_t impacts[2];      /* boundary impacts per side */
-    double pmax, pmin;        /* extremes of the contact force P at step ends (0: no contact) */
+    double pmax, pmin;        /* extremes of the contact force P (inside steps; 0: no contact) */
     uint64_t steps;           /* integration intervals */
     uint64_t substeps;        /* extra steps (events, location) */
     uint64_t located;         /* state events located */

@@ -574,6 +574,151 @@ test_load_capture(void)
     }
 }
 
+/* ===== Grazing contact loss and exact peaks (issue 10, items 1 and 5) =====
+ *
+ * k = 1, no backlash side reached: in drive mesh the steady orbit is
+ * x - D = Fm + A cos(phi), phi = omega tau - psi, with A and psi of
+ * test_linear.  Its minimum x - D = Fm - A: with Fm = A (1 - r) the mesh
+ * orbit dips below the boundary by r A for a time 2 sqrt(2 r)/omega, and
+ * the true motion loses contact once a period; with Fm = A (1 + r) it stays
+ * in mesh.  For r = 1e-6 the dip lasts 2.4e-3 against steps of 2.0e-2 and
+ * 1.0e-2 at 256 and 512 steps: invisible at the step ends. */
+static void
+graze_params(sd_params *p, double r)
+{
+    params_default(p);
+    p->mesh_stiffness = SD_KW_CONSTANT;
+    p->impacts = SD_IMPACTS_OFF;
+    p->D = 1.0;
+    p->omega = 1.2;
+    p->xi = 0.15;
+    p->eps = 0.2;
+    p->transient = 0;
+}
+
+/* The closed-form steady mesh orbit of graze_params: A, psi (damping c). */
+static void
+graze_orbit(const sd_params *p, double c, double *A, double *psi)
+{
+    double w = p->omega, F = p->eps * w * w;
+    *A = F / sqrt((1.0 - w * w) * (1.0 - w * w) + c * c * w * w);
+    *psi = atan2(c * w, 1.0 - w * w);
+}
+
+/* Separations in n periods from the mesh orbit's point at tau = 0. */
+static int
+graze_run(double r, int method, int steps, int n, uint64_t *sep, double *pmax, double *pmin)
+{
+    sd_params p;
+    model m;
+    traj t;
+    sd_err e;
+    graze_params(&p, r);
+    p.method = method;
+    p.steps = steps;
+    p.tol = 1e-11;
+    model_init(&m);
+    if (build(&m, &p) != SD_OK)
+        return -1;
+    double A, psi;
+    graze_orbit(&p, m.c, &A, &psi);
+    p.Fm = A * (1.0 + r);   /* r < 0: a dip of |r| A below D */
+    p.x0 = p.D + p.Fm + A * cos(psi);
+    p.v0 = A * p.omega * sin(psi);
+    model_free(&m);
+    model_init(&m);
+    if (build(&m, &p) != SD_OK)
+        return -1;
+    traj_init(&t);
+    int rc = traj_run(&t, &m, n, NULL, &e);
+    if (rc != SD_OK)
+        printf("# traj_run: %s\n", e.msg);
+    *sep = t.cnt.separate[0] + t.cnt.separate[1];
+    *pmax = t.last.pmax;
+    *pmin = t.last.pmin;
+    traj_free(&t);
+    model_free(&m);
+    return rc;
+}
+
+static void
+test_grazing(void)
+{
+    /* The dip is found from the step's own data when it exceeds the cubic
+     * Hermite interpolant's error bound (s^4 |x''''| / 384 ~ 2e-9 A at 256
+     * steps) and the RK4 error of the orbit (~1e-9 at 256 steps): relative
+     * depths from 1e-2 down to 1e-6 (6e-7 in x) are above both. */
+    static const double rs[] = {1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
+    static const int steps[] = {256, 512, 2048, 8192};
+    const int n = 5;
+    for (size_t i = 0; i < sizeof rs / sizeof rs[0]; i++)
+        for (int sg = -1; sg <= 1; sg += 2) {
+            double r = sg * rs[i], pmax, pmin;
+            uint64_t sep;
+            int same = 1;
+            char what[128] = "";
+            for (size_t j = 0; j < sizeof steps / sizeof steps[0] + 1; j++) {
+                int rk8 = j == sizeof steps / sizeof steps[0];
+                if (graze_run(r, rk8 ? SD_METHOD_RK8PD : SD_METHOD_RK4, rk8 ? 512 : steps[j], n,
+                              &sep, &pmax, &pmin) != SD_OK) {
+                    same = 0;
+                    break;
+                }
+                size_t len = strlen(what);
+                snprintf(what + len, sizeof what - len, " %llu", (unsigned long long)sep);
+                /* One contact loss per period when the orbit dips (r < 0). */
+                if (sep != (r < 0.0 ? (uint64_t)n : 0))
+                    same = 0;
+            }
+            ok(same, "%s %.0e A: separations in %d periods (rk4 256, 512, 2048, 8192 steps, "
+               "rk8pd):%s", r < 0.0 ? "dip below D by" : "clearance", fabs(r), n, what);
+        }
+}
+
+/* The peak force of the same orbit away from grazing (r = 0.5): P = (x - D)
+ * + c x' = Fm + A sqrt(1 + (c omega)^2) cos(phi + beta), so pmax and pmin
+ * are Fm +- A sqrt(1 + (c omega)^2).  Sampled at step ends it is low by up
+ * to P'' (s/2)^2 / 2 ~ 1e-5 at 512 steps; from the interpolant the error is
+ * s^4 |P''''| / 384 ~ 2e-11 plus the orbit's RK4 error (3e-10 at 512
+ * steps, test_linear): 2e-9 leaves a margin. */
+static void
+test_exact_peak(void)
+{
+    static const double oms[] = {0.7, 1.2, 1.9};
+    for (size_t i = 0; i < sizeof oms / sizeof oms[0]; i++) {
+        sd_params p;
+        model m;
+        traj t;
+        sd_err e;
+        graze_params(&p, 0.0);
+        p.omega = oms[i];
+        p.steps = 512;
+        model_init(&m);
+        if (build(&m, &p) != SD_OK)
+            return;
+        double A, psi;
+        graze_orbit(&p, m.c, &A, &psi);
+        double c = m.c;
+        p.Fm = 1.5 * A;
+        p.x0 = p.D + p.Fm + A * cos(psi);
+        p.v0 = A * p.omega * sin(psi);
+        model_free(&m);
+        model_init(&m);
+        if (build(&m, &p) != SD_OK)
+            return;
+        traj_init(&t);
+        ok(traj_run(&t, &m, 3, NULL, &e) == SD_OK, "peak, omega %.1f: 3 periods", oms[i]);
+        double amp = A * sqrt(1.0 + c * c * p.omega * p.omega);
+        ok(t.cnt.separate[0] == 0, "peak, omega %.1f: the orbit stays in mesh", oms[i]);
+        is_abs(t.last.pmax, p.Fm + amp, 2e-9, "peak, omega %.1f: pmax = Fm + A sqrt(1 + (c w)^2)",
+               oms[i]);
+        is_abs(t.last.pmin, p.Fm - amp, 2e-9, "peak, omega %.1f: pmin = Fm - A sqrt(1 + (c w)^2)",
+               oms[i]);
+        traj_free(&t);
+        model_free(&m);
+    }
+}
+
 int
 main(void)
 {
@@ -591,6 +736,8 @@ main(void)
     test_backside_rule();
     test_viscous_restitution();
     test_load_capture();
+    test_grazing();
+    test_exact_peak();
     /* The reference point of the issue (chaotic without impacts, so 20
      * periods amplify the step error by ~1e2: measured 2.0e-7 at 512
      * steps) and a period-1 orbit with contact loss (measured 4.6e-10). */
