@@ -584,7 +584,7 @@ test_load_capture(void)
  * in mesh.  For r = 1e-6 the dip lasts 2.4e-3 against steps of 2.0e-2 and
  * 1.0e-2 at 256 and 512 steps: invisible at the step ends. */
 static void
-graze_params(sd_params *p, double r)
+graze_params(sd_params *p)
 {
     params_default(p);
     p->mesh_stiffness = SD_KW_CONSTANT;
@@ -613,7 +613,7 @@ graze_run(double r, int method, int steps, int n, uint64_t *sep, double *pmax, d
     model m;
     traj t;
     sd_err e;
-    graze_params(&p, r);
+    graze_params(&p);
     p.method = method;
     p.steps = steps;
     p.tol = 1e-11;
@@ -690,7 +690,7 @@ test_exact_peak(void)
         model m;
         traj t;
         sd_err e;
-        graze_params(&p, 0.0);
+        graze_params(&p);
         p.omega = oms[i];
         p.steps = 512;
         model_init(&m);
