@@ -728,6 +728,8 @@ enter_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
         else
             st->lam = model_lambda(m, k0, st->v_in);
         st->tau_in = tau0 + u;
+        st->u_in = u;
+        st->m_in = st->m;
         st->phi_in = model_phase(m, side, u);
         st->zone_in = side == MODEL_BACK ? iv->zk : iv->zd;
         st->f_peak = 0.0;
@@ -994,13 +996,33 @@ force_rate(const model *m, const integ_state *st, const model_stage *c, const do
     }
 }
 
+/* The contact force at the interior extremum of an impact step [u, u + s]
+ * from y0: the time from the cubic Hermite interpolant of P (end values
+ * P0, P1, scaled slopes m0, m1), the force there from a trial step of the
+ * method to that time.  Near the extremum P is flat, so a time error dt
+ * costs only P'' dt^2 / 2: with end slopes accurate to O(s^3) (the stiffness
+ * rate from its three stage values, fast_impact and step_peaks) dt is
+ * O(s^2) and the value O(s^4), where the interpolant's own extremum value
+ * errs by O(s^2) through those slopes' O(s^2) error.  Once per episode
+ * peak, so the trial costs one step per episode. */
+static __attribute__((noinline)) double
+imp_peak(integ_ws *ws, const gctx *g, double u, double s, const double *y0, double P0,
+         double m0, double P1, double m1)
+{
+    double a2 = 3.0 * (P1 - P0) - 2.0 * m0 - m1, a3 = 2.0 * (P0 - P1) + m0 + m1;
+    double th = herm_ext_theta(m0, a2, a3), yt[DIM];
+    model_stage ct;
+    trial(ws, g, u, th * s, y0, yt, &ct);
+    return force_xv(g->m, g->st, &ct, yt[0], yt[1]);
+}
+
 /* Extremes of P (pmax, pmin, the episode's f_peak) and the episode's d_max
  * inside a step of length s from (y0, c0) to (y1, c1) in one mode, from the
  * cubic Hermite interpolants of P and d (see above: their error is
  * s^4 max|P^(4)| / 384, resp. for d; about 3e-11 at 512 steps for the
  * mesh law).  The step ends themselves are sampled by after_step. */
 static __attribute__((noinline)) void
-step_peaks(integ_ws *ws, const gctx *g, const model_stage *c0, const double *y0,
+step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0, const double *y0,
            const model_stage *c1, const double *y1, double s)
 {
     const model *m = g->m;
@@ -1014,7 +1036,24 @@ step_peaks(integ_ws *ws, const gctx *g, const model_stage *c0, const double *y0,
     double P0, P1, dP0, dP1;
     force_rate(m, st, c0, y0, dy0[1], kdot, &P0, &dP0);
     force_rate(m, st, c1, y1, dy1[1], kdot, &P1, &dP1);
-    if (dP0 * dP1 < 0.0) {
+    if (dP0 * dP1 < 0.0 && integ_mode_is_impact(st->mode) && !st->clamped) {
+        /* The rates with the stiffness rate at each end from its values at
+         * both ends and the midpoint (see imp_peak). */
+        model_stage cm;
+        model_eval(m, g->iv, u + 0.5 * s, &cm);
+        double k0 = mode_k(st->mode, c0), km = mode_k(st->mode, &cm), k1 = mode_k(st->mode, c1);
+        force_rate(m, st, c0, y0, dy0[1], (-3.0 * k0 + 4.0 * km - k1) / s, &P0, &dP0);
+        force_rate(m, st, c1, y1, dy1[1], (k0 - 4.0 * km + 3.0 * k1) / s, &P1, &dP1);
+        if (dP0 * dP1 < 0.0) {
+            double P = imp_peak(ws, g, u, s, y0, P0, s * dP0, P1, s * dP1);
+            if (P > ws->pmax)
+                ws->pmax = P;
+            if (P < ws->pmin)
+                ws->pmin = P;
+            if (fabs(P) > st->f_peak)
+                st->f_peak = fabs(P);
+        }
+    } else if (dP0 * dP1 < 0.0) {
         double P = herm_ext(P0, s * dP0, P1, s * dP1);
         if (P > ws->pmax)
             ws->pmax = P;
@@ -1069,6 +1108,117 @@ graze_step(integ_ws *ws, const gctx *g, const int *list, int nl, double u, const
         }
     }
     return -1;
+}
+
+/* ===== Graded sub-steps at the ends of an impact episode =====
+ *
+ * The contact law's d^n with a non-integer n (default 10/9) is only C1 at
+ * d = 0, and an impact episode starts (entry) and may end (bounce) at
+ * d = 0 with d' != 0, so along the solution the force behaves like z^n in
+ * the distance z from that end.  An RK4 step of length h there errs in x'
+ * by O(h^(n+1)), and so do the steps after it: a step at distance z errs by
+ * h^5 z^(n-4), and summed over z = h, 2h, ... that is again O(h^(n+1)).
+ * Per episode end the error is O(h^(n+1)) = O(h^2.1) instead of O(h^4): a
+ * global order of about 2 (measured 1.6 to 3.2 per halving).  Grading only
+ * the step at the end, or one step's span, changes the constant, not the
+ * order.  What restores the order: sub-steps of length sigma(z) = h
+ * sqrt(z / H) over a fixed span H next to the end (EP_SPAN of the forcing
+ * period), the grid step beyond it.  The error is then
+ * int sigma^4 z^(n-4) dz = O(h^4 H^(n-3)) (the integral converges at 0
+ * because 2 + n - 4 > -1 and at H because n - 3 < -1), and the first
+ * sub-step, at distance h^2 / H, errs by (h^2/H)^(n+1) = O(h^4.2).  The
+ * sub-step points are at distance H (j/N)^2, j = 1 .. N, N = 2 H / h
+ * (ep_nsub): twice the grid's steps over H, so H / h extra steps per
+ * episode end (16 at 512 steps per period).  This holds for n > 1; integer
+ * n is smooth and not graded.
+ *
+ * The entry is a located event (its time u_in in period m_in).  The bounce is not
+ * known in advance: while d' < 0 the time to d = 0 is estimated from the
+ * quadratic d + d' z + d'' z^2 / 2 at each sub-step (its error O(z^3) is
+ * below the local sub-step as z -> 0), the grading is laid out from that
+ * estimate, and the last sub-step overshoots it by the finest sub-step so
+ * that the bounce falls inside a sub-step and is located as usual.  The
+ * fast impact loop hands over to the general path once the bounce can be
+ * within 1.25 H + h_step (fast_impact), and the general path takes every
+ * interval that starts within H of the entry (run_range).  The adaptive
+ * methods need none of this: their error control shrinks the step there. */
+
+#define EP_SPAN (1.0 / 32.0)  /* graded span H, as a fraction of the forcing period */
+#define EP_TINY 1e-3          /* sub-steps shorter than 1e-3 h/N^2 are merged */
+
+static int
+ep_graded(const model *m)
+{
+    return m->impacts != SD_IMPACTS_OFF && m->method == SD_METHOD_RK4 && m->n != floor(m->n);
+}
+
+static inline double
+ep_span(const model *m)
+{
+    return EP_SPAN * m->T;
+}
+
+/* N = 2 H / h sub-steps over the span (at least 2). */
+static int
+ep_nsub(const model *m)
+{
+    int n = (int)ceil(2.0 * EP_SPAN * (double)m->steps);
+    return n > 2 ? n : 2;
+}
+
+/* Time since the entry of the current episode at local time u: from the
+ * entry's period and local time, not from the tau labels, so that a run
+ * continued and a new run from the same state take the same sub-steps. */
+static inline double
+ep_since_entry(const model *m, const integ_state *st, double u)
+{
+    return (double)(st->m - st->m_in) * m->T + (u - st->u_in);
+}
+
+/* Within the graded span after the entry of the current episode? */
+static inline int
+ep_near_entry(const model *m, const integ_state *st, double u)
+{
+    return integ_mode_is_impact(st->mode) && ep_since_entry(m, st, u) < ep_span(m);
+}
+
+/* The length of the next step from local time u (state x, v, x'' = a) when
+ * it is less than s, else s. */
+static double
+ep_substep(const model *m, const integ_state *st, double u, double x, double v, double a,
+           double s)
+{
+    const double H = ep_span(m);
+    const double N = (double)ep_nsub(m), fine = H / (N * N);
+    double d, dd, z;
+    imp_def(m, st->mode, x, v, &d, &dd);
+    /* After the entry. */
+    z = ep_since_entry(m, st, u);
+    if (z >= 0.0 && z < H) {
+        double j = floor(N * sqrt(z / H)) + 1.0;
+        double l = H * (j / N) * (j / N) - z;
+        if (l < EP_TINY * fine)   /* at a point already: the next one, or none */
+            l = j < N ? H * ((j + 1.0) / N) * ((j + 1.0) / N) - z : s;
+        if (l > 0.0 && l < s)
+            s = l;
+    }
+    /* Before a bounce: the first root of d + d' z + d'' z^2 / 2. */
+    if (dd < 0.0 && d > 0.0) {
+        double dda = st->mode == INTEG_IMPACT_D ? a : -a;
+        double disc = dd * dd - 2.0 * dda * d;
+        if (disc >= 0.0) {
+            z = 2.0 * d / (-dd + sqrt(disc));
+            if (z < H) {
+                double j = ceil(N * sqrt(z / H)) - 1.0;
+                double l = j >= 1.0 ? z - H * (j / N) * (j / N) : z + fine;
+                if (l < EP_TINY * fine)
+                    l = j >= 2.0 ? z - H * ((j - 1.0) / N) * ((j - 1.0) / N) : z + fine;
+                if (l > 0.0 && l < s)
+                    s = l;
+            }
+        }
+    }
+    return s;
 }
 
 /* ===== The general interval: any method, events located ===== */
@@ -1137,6 +1287,15 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
             s = t - u;
             model_eval(m, iv, last ? uend : t, &c1);
         } else {
+            if (ep_graded(m) && integ_mode_is_impact(st->mode) && !st->clamped) {
+                double dy[DIM];
+                grhs(&g, &cu, y0, dy);
+                double sub = ep_substep(m, st, u, y0[0], y0[1], dy[1], s);
+                if (sub < s) {
+                    s = sub;
+                    last = 0;
+                }
+            }
             trial(ws, &g, u, s, y0, y1, &c1);
         }
 
@@ -1193,7 +1352,7 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
             ws->t_loc += now_s() - t0;
 
         if (kbest < 0) {
-            step_peaks(ws, &g, &cu, y0, &c1, y1, s);
+            step_peaks(ws, &g, u, &cu, y0, &c1, y1, s);
             unpack(st, w, &g, y1);
             u = last ? uend : u + s;
             cu = c1;
@@ -1202,7 +1361,7 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
                 break;
             continue;
         }
-        step_peaks(ws, &g, &cu, y0, &cbest, ybest, bbest);
+        step_peaks(ws, &g, u, &cu, y0, &cbest, ybest, bbest);
         unpack(st, w, &g, ybest);
         u += bbest;
         cu = cbest;
@@ -1335,6 +1494,10 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
             const int p109, const double tau0)
 {
     const int drive = mode == INTEG_IMPACT_D;
+    /* Graded sub-steps before a bounce (see "Graded sub-steps"): hand over
+     * while d + d' L + d'' L^2 / 2 < 0 at L = 1.25 H + h_step. */
+    const int graded = ep_graded(m) && !st->clamped;
+    const double Lg = 1.25 * ep_span(m);
     const double sg = drive ? 1.0 : -1.0, D = m->D, n = m->n, lam = st->lam;
     const double cvc = m->cv * m->c, xb = m->xbound;
     const int clamped = st->clamped, nocap = st->no_capture;
@@ -1363,6 +1526,10 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
         const double k2 = drive ? s2->kd : s2->kk, g2 = drive ? s2->hd : s2->hk;
         const double B0 = SD_BRACKET_DN(k0, d, dv, dn);
         double a1 = sg * s0->F - g0 * B0;
+        if (graded && dv < 0.0 && d + (Lg + h) * (dv + 0.5 * (Lg + h) * a1) < 0.0) {
+            why = FAST_EVENT;
+            break;
+        }
         double da = d + h2 * dv, va = dv + h2 * a1;
         double a2 = sg * s1->F - g1 * SD_BRACKET(k1, da, va);
         double dq = d + h2 * va, vq = dv + h2 * a2;
@@ -1401,12 +1568,16 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
          * + (lam d^n + c_v c) d''), and of d. */
         const double nd1 = d1 > 0.0 ? n * dn1 / d1 : 0.0;
         if (!clamped) {
-            const double dk = k2 - k0;
-            const double m0 = dk * dn + h * ((k0 + lam * dv) * nd0 * dv + (lam * dn + cvc) * a1);
-            const double m1 = dk * dn1 + h * ((k2 + lam * dv1) * nd1 * dv1
-                                              + (lam * dn1 + cvc) * ae);
+            /* h k' at both ends from the three stage values (imp_peak). */
+            const double dk0 = 4.0 * k1 - 3.0 * k0 - k2, dk1 = k0 - 4.0 * k1 + 3.0 * k2;
+            const double m0 = dk0 * dn + h * ((k0 + lam * dv) * nd0 * dv + (lam * dn + cvc) * a1);
+            const double m1 = dk1 * dn1 + h * ((k2 + lam * dv1) * nd1 * dv1
+                                               + (lam * dn1 + cvc) * ae);
             if (m0 * m1 < 0.0) {
-                const double Pe = sg * herm_ext(B0, m0, B1, m1);
+                const gctx g = {m, iv, st, 0, 0, 2};
+                const double y0[DIM] = {x, v};
+                const double Pe = imp_peak(ws, &g, iv->u0, h, y0, sg * B0, sg * m0, sg * B1,
+                                           sg * m1);
                 fpk = fabs(Pe) > fpk ? fabs(Pe) : fpk;
                 pmax = Pe > pmax ? Pe : pmax;
                 pmin = Pe < pmin ? Pe : pmin;
@@ -1471,9 +1642,12 @@ run_range(integ_ws *ws, const model *m, integ_state *st, int i, int iend, double
     const double tau0 = integ_tau(st, m);
     const int fast_ok = m->method == SD_METHOD_RK4 && w == NULL;
     const int p109 = SD_USE_POW109 && m->n == SD_N109;
+    const int graded = ep_graded(m);
     while (i < iend) {
         if (fast_ok && st->npulse == 0
-            && (st->mode <= INTEG_MESH_K || impact_consistent(m, st, i))) {
+            && (st->mode <= INTEG_MESH_K
+                || (impact_consistent(m, st, i)
+                    && !(graded && ep_near_entry(m, st, m->ivl[i].u0))))) {
             int why;
             switch (st->mode) {
             case INTEG_GAP: why = fast_run(ws, m, st, &i, iend, INTEG_GAP, tau0); break;

@@ -46,6 +46,14 @@
  * method.  The same interpolant of P (from P and dP/dtau at the ends) and
  * of d gives the extremes of P (pmax, pmin, f_peak) and d_max inside steps
  * where their rate changes sign, to O(s^4) instead of O(s^2) at step ends.
+ * In an impact mode the extremum of P is then evaluated by a trial step to
+ * the interpolant's extremum time, with the stiffness rate at the step ends
+ * from its three stage values (imp_peak in integrate.c): O(s^4) for pmax
+ * and f_peak where the end-to-end stiffness slope left O(s^2).
+ *
+ * Impact episodes (rk4, non-integer contact index): the steps within T/32
+ * of an episode's entry and of its bounce are graded sub-steps (integrate.c,
+ * "Graded sub-steps"), which keeps fourth order through the d^n law.
  *
  * Speed: rk4 in the GAP, MESH and (pulse-free) IMPACT modes runs a loop per
  * mode on the precomputed stage coefficients: no table lookup, no cos(), no
@@ -96,6 +104,8 @@ typedef struct integ_state {
     double lam;               /* lambda-bar */
     double v_in;              /* approach velocity |x'| at the crossing */
     double tau_in;            /* start time */
+    double u_in;              /* start time, local in period m_in (graded sub-steps: */
+    int64_t m_in;             /* independent of the tau labels) */
     double phi_in;            /* mesh phase of the side at the start */
     int zone_in;              /* zone of the side at the start */
     double f_peak;            /* largest |P| met so far (inside steps and at events) */

@@ -1540,10 +1540,10 @@ point_text(sbuf *b, const sweep_point *p)
               p->per_period[0], p->per_period[1], p->pmax, p->settle, p->npc, p->key);
     sb_printf(b, "msg %s\n", p->msg[0] ? p->msg : "-");
     sb_printf(b, "end %" PRId64 " %" PRId64 " %d %d %d %d %d %.17g %.17g %.17g %.17g %.17g "
-              "%.17g %.17g %.17g %.17g %.17g %.17g\n",
+              "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %" PRId64 "\n",
               s->m, s->m_org, s->mode, s->clamped, s->no_capture, s->zone_in, s->npulse,
               s->tau_org, s->T_org, s->x, s->v, s->lam, s->v_in, s->tau_in, s->phi_in,
-              s->f_peak, s->d_max, s->h_ad);
+              s->f_peak, s->d_max, s->h_ad, s->u_in, s->m_in);
     for (int k = 0; k < s->npulse && k < INTEG_MAX_PULSE; k++)
         sb_printf(b, "pulse %.17g %.17g %.17g %.17g %.17g %d\n", s->pulse[k].d, s->pulse[k].dv,
                   s->pulse[k].k, s->pulse[k].lam, s->pulse[k].g, s->pulse[k].side);
@@ -1730,14 +1730,21 @@ read_point(lreader *r, sweep_point *p, sd_err *err)
         return bad_line(r, err, "missing msg line");
     snprintf(p->msg, sizeof p->msg, "%s", strcmp(v, "-") == 0 ? "" : v);
     if (next_line(r) != 0 || (v = field(r, "end")) == NULL
-        || sscanf(v, "%" SCNd64 " %" SCNd64 " %d %d %d %d %d %lf %lf %lf %lf %lf %lf %lf %lf "
-                  "%lf %lf %lf", &s->m, &s->m_org, &s->mode, &s->clamped, &s->no_capture,
-                  &s->zone_in, &s->npulse, &s->tau_org, &s->T_org, &s->x, &s->v, &s->lam,
-                  &s->v_in, &s->tau_in, &s->phi_in, &s->f_peak, &s->d_max, &s->h_ad)
-               != 18
+        || (k = sscanf(v, "%" SCNd64 " %" SCNd64 " %d %d %d %d %d %lf %lf %lf %lf %lf %lf %lf "
+                       "%lf %lf %lf %lf %lf %" SCNd64, &s->m, &s->m_org, &s->mode, &s->clamped,
+                       &s->no_capture, &s->zone_in, &s->npulse, &s->tau_org, &s->T_org, &s->x,
+                       &s->v, &s->lam, &s->v_in, &s->tau_in, &s->phi_in, &s->f_peak,
+                       &s->d_max, &s->h_ad, &s->u_in, &s->m_in)) < 18
+        || k == 19
         || s->npulse < 0 || s->npulse > INTEG_MAX_PULSE || s->mode < 0
         || s->mode >= INTEG_NMODES)
         return bad_line(r, err, "bad end state");
+    if (k == 18) {
+        /* A file from before the episode's local entry time was kept: the
+         * entry relative to the state's period, from the labels. */
+        s->m_in = s->m;
+        s->u_in = s->tau_in - integ_tau(s, NULL);
+    }
     for (int j = 0; j < s->npulse; j++) {
         integ_pulse *q = &s->pulse[j];
         if (next_line(r) != 0 || (v = field(r, "pulse")) == NULL

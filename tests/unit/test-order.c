@@ -132,13 +132,15 @@ orders(const sd_params *p, int nper, int want_per, const char *name, double err[
  * O(1) and 300 periods of round-off sum to ~1e-14, so below 2e-13 the
  * order measures round-off as much as the step. */
 static void
-fourth_order(const sd_params *p, int nper, int want_per, const char *name)
+fourth_order(const sd_params *p, int nper, int want_per, const char *name, double *err512)
 {
     double err[NST], ord[NST - 1];
     if (orders(p, nper, want_per, name, err, ord) != 0) {
         ok(0, "%s: runs", name);
         return;
     }
+    if (err512 != NULL)
+        *err512 = err[2];
     for (int i = 0; i + 1 < NST; i++) {
         if (err[i + 1] < 2e-13)
             continue;
@@ -185,16 +187,16 @@ main(void)
      * Transients: 300-500 periods decay the start below 1e-15. */
     p.impacts = SD_IMPACTS_OFF;
     sd_params q = p;   /* the default load point: P-1, in drive mesh */
-    fourth_order(&q, 400, 1, "Fm 0.5 omega 1.2 xi 0.05 eps 0.12, impacts off");
+    fourth_order(&q, 400, 1, "Fm 0.5 omega 1.2 xi 0.05 eps 0.12, impacts off", NULL);
     q.omega = 1.5;
     q.xi = 0.1;
-    fourth_order(&q, 300, 1, "Fm 0.5 omega 1.5 xi 0.1 eps 0.12, impacts off");
+    fourth_order(&q, 300, 1, "Fm 0.5 omega 1.5 xi 0.1 eps 0.12, impacts off", NULL);
     q = p;             /* P-1 with a contact loss and a located re-entry each period */
     q.Fm = 0.1;
     q.omega = 2.0;
     q.xi = 0.3;
     q.eps = 0.2;
-    fourth_order(&q, 300, 1, "Fm 0.1 omega 2.0 xi 0.3 eps 0.2, impacts off");
+    fourth_order(&q, 300, 1, "Fm 0.1 omega 2.0 xi 0.3 eps 0.2, impacts off", NULL);
 
     /* Boundary impacts with a linear contact law (contact_index 1): the
      * episode's entry, capture and separation are located events, and the
@@ -202,34 +204,27 @@ main(void)
     sd_params r = q;
     r.impacts = SD_IMPACTS_BOUNDARY;
     r.contact_index = 1.0;
-    fourth_order(&r, 300, 1, "same with boundary impacts, contact_index 1");
+    fourth_order(&r, 300, 1, "same with boundary impacts, contact_index 1", NULL);
 
     /* Boundary impacts with the default law delta^(10/9) (reading elastic).
-     * Achieved order: about 2 (asymptotically 19/9 = 2.11), not 4.  The
-     * force k delta^n (and lambda delta^n delta') is only C1 in the state
-     * at delta = 0, and an episode starts and ends at delta = 0: in the
-     * step that begins at the located entry (or ends at the located
-     * separation) delta grows like v (tau - tau0), so the force behaves
-     * like (tau - tau0)^(10/9) and the step's local error in x' is
-     * O(h^(19/9)) instead of O(h^5), once per episode end.  The error
-     * constant is small (RK4's stage weights integrate t^(10/9) over a step
-     * within 0.3 %), which is why the observed errors stay near 1e-10 at
-     * 1024 steps.  Measured here: 1.1e-7 at 128 steps, 1.1e-10 at 2048, a
-     * mean order of 2.5 with halvings between 1.6 and 3.2 (the event falls
-     * at a different fraction of its step at each step count).  Bound:
-     * mean order over 128 -> 2048 at least 2.0, and 512 steps within 1e-8. */
+     * The force k delta^n (and lambda delta^n delta') is only C1 in the
+     * state at delta = 0, and an episode starts (and may end) at delta = 0:
+     * there the force behaves like z^(10/9) in the distance z from the end,
+     * and plain RK4 steps err by O(h^(19/9)) per episode end (the step at
+     * the end and its neighbours alike), a global order of about 2
+     * (measured before the grading: 1.1e-7 at 128 steps, 3.0e-9 at 512,
+     * 1.1e-10 at 2048, halvings 1.6 to 3.2).  The integrator grades the
+     * steps over 1/32 of a period at each episode end (integrate.c,
+     * "Graded sub-steps"), which makes the error O(h^4) again; measured
+     * 2.6e-9, 1.5e-10, 8.4e-12, 5.1e-13 at 128 .. 1024 steps, orders 4.04
+     * to 4.14.  Same bounds as without impacts. */
     sd_params s = q;
     s.impacts = SD_IMPACTS_BOUNDARY;
+    double e512 = HUGE_VAL;
+    fourth_order(&s, 300, 1, "same with boundary impacts, contact_index 10/9", &e512);
+    /* Was within 1e-8 (3.0e-9) before the grading; now 8.4e-12. */
+    is_abs(e512, 0.0, 1e-10, "boundary impacts: 512 steps within 1e-10 of 8192 (%.2g)", e512);
     double err[NST], ord[NST - 1];
-    if (orders(&s, 300, 1, "same with boundary impacts, contact_index 10/9", err, ord) == 0) {
-        double mean = log2(err[0] / err[NST - 1]) / (NST - 1);
-        ok(mean >= 2.0, "boundary impacts: mean order %.3f over 128 -> 2048 steps (>= 2, "
-           "delta^(10/9) at each episode end)", mean);
-        is_abs(err[2], 0.0, 1e-8, "boundary impacts: 512 steps within 1e-8 of 8192 (%.2g)",
-               err[2]);
-    } else {
-        ok(0, "boundary impacts: runs");
-    }
 
     /* What the splines fixed: with the same tables interpolated linearly
      * the default load point converges at second order or worse (measured
