@@ -304,6 +304,9 @@ Counts of consecutive impacts use the count each reading names (doc/MODEL.md
 at the end, which never ended); the score counts the thirteen findings of
 Table 9 and sections 4.4 and 4.7.  Which reading is the default and why,
 and what was tried for the findings no reading reaches: doc/MODEL.md §6.6.
+Table 9 case 3 starts from rest in a long chaotic transient: whether a
+reading ends there in chaos changes with the integrator's last digits, so
+read that row as fragile.
 
 EOF
     printf '| finding | file |'; for r in $readings; do printf ' %s |' "$r"; done; echo
