@@ -73,9 +73,38 @@ powpos(double d, double n)
  * (within 0.6 ulp, against pow's 0.51; the impact cases of bench-dyn
  * spent about half their time in pow, see pow109.h), pow otherwise. */
 static inline double
-contact_pow(const model *m, double d)
+contact_pow_eval(const model *m, double d)
 {
     return SD_USE_POW109 && m->n == SD_N109 ? sd_pow109(d) : powpos(d, m->n);
+}
+
+/* The general path asks for d^n of the same state many times: the end of a
+ * step is evaluated by the event functions, the peak search (step_peaks),
+ * the sample (after_step), and again as the start of the next step (its
+ * first stage, the sub-step length).  A two-entry memo per thread, keyed on
+ * the exact (d, n), returns the same double as the evaluation (it is one),
+ * so results are unchanged; it removes about half of the powers of the
+ * graded sub-steps.  (The fast loops keep their own d^n.) */
+static __thread double pw_d[2] = {-1.0, -1.0}, pw_n[2], pw_r[2];
+static __thread int pw_next;
+
+static inline double
+contact_pow(const model *m, double d)
+{
+    if (!(d > 0.0))
+        return 0.0;   /* both evaluations give 0 for d <= 0 and NaN */
+    const double n = m->n;
+    if (d == pw_d[0] && n == pw_n[0])
+        return pw_r[0];
+    if (d == pw_d[1] && n == pw_n[1])
+        return pw_r[1];
+    const double r = contact_pow_eval(m, d);
+    const int j = pw_next;
+    pw_d[j] = d;
+    pw_n[j] = n;
+    pw_r[j] = r;
+    pw_next = j ^ 1;
+    return r;
 }
 
 /* Deformation d and rate d' of an impact mode. */
@@ -246,6 +275,17 @@ integ_state_init(integ_state *st, const model *m, double x, double v)
 
 /* ===== General right-hand side (events, impacts, pulses, tangent) ===== */
 
+/* The stages at the last few local times of one interval (the trials of
+ * the general path start again and again from the same time, and a step's
+ * end is the next one's start): model_eval is a pure function of (m, iv, u),
+ * so a hit is the same stage bit for bit. */
+#define STC_N 4
+typedef struct stage_cache {
+    double u[STC_N];
+    model_stage s[STC_N];
+    int n, next;
+} stage_cache;
+
 typedef struct gctx {
     const model *m;
     const model_ivl *iv;
@@ -253,7 +293,31 @@ typedef struct gctx {
     int np;                   /* pulses carried in y[2 + 2p], y[3 + 2p] */
     int tan;                  /* index of the tangent in y, 0 if none */
     int dim;                  /* components in use */
+    stage_cache *sc;          /* stages of iv already evaluated, or NULL */
 } gctx;
+
+/* model_eval on the context's interval, through its stage cache. */
+static void
+stage_eval(const gctx *g, double u, model_stage *s)
+{
+    stage_cache *c = g->sc;
+    if (c == NULL) {
+        model_eval(g->m, g->iv, u, s);
+        return;
+    }
+    for (int j = 0; j < c->n; j++)
+        if (c->u[j] == u) {
+            *s = c->s[j];
+            return;
+        }
+    model_eval(g->m, g->iv, u, s);
+    const int j = c->next;
+    c->u[j] = u;
+    c->s[j] = *s;
+    c->next = (j + 1) % STC_N;
+    if (c->n < STC_N)
+        c->n++;
+}
 
 static void
 grhs(const gctx *g, const model_stage *s, const double *y, double *dy)
@@ -314,15 +378,15 @@ rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_s
     if (u == iv->u0) {
         p0 = &iv->s[0];
     } else {
-        model_eval(g->m, iv, u, &c0);
+        stage_eval(g, u, &c0);
         p0 = &c0;
     }
     if (u == iv->u0 && s == iv->h) {
         p1 = &iv->s[1];
         p2 = &iv->s[2];
     } else {
-        model_eval(g->m, iv, u + 0.5 * s, &c1);
-        model_eval(g->m, iv, u + s, &c2);
+        stage_eval(g, u + 0.5 * s, &c1);
+        stage_eval(g, u + s, &c2);
         p1 = &c1;
         p2 = &c2;
     }
@@ -1040,7 +1104,7 @@ step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0, const d
         /* The rates with the stiffness rate at each end from its values at
          * both ends and the midpoint (see imp_peak). */
         model_stage cm;
-        model_eval(m, g->iv, u + 0.5 * s, &cm);
+        stage_eval(g, u + 0.5 * s, &cm);
         double k0 = mode_k(st->mode, c0), km = mode_k(st->mode, &cm), k1 = mode_k(st->mode, c1);
         force_rate(m, st, c0, y0, dy0[1], (-3.0 * k0 + 4.0 * km - k1) / s, &P0, &dP0);
         force_rate(m, st, c1, y1, dy1[1], (k0 - 4.0 * km + 3.0 * k1) / s, &P1, &dP1);
@@ -1243,7 +1307,9 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
     const double uend = iv->u0 + iv->h;
     double u = iv->u0;
     model_stage cu = iv->s[0], c1, cb, cbest;
-    gctx g = {m, iv, st, 0, 0, 0};
+    stage_cache sc;
+    sc.n = sc.next = 0;
+    gctx g = {m, iv, st, 0, 0, 0, &sc};
     double y0[DIM], y1[DIM], yb[DIM], ybest[DIM];
     int list[EVF_PULSE + INTEG_MAX_PULSE];
 
@@ -1574,7 +1640,7 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
             const double m1 = dk1 * dn1 + h * ((k2 + lam * dv1) * nd1 * dv1
                                                + (lam * dn1 + cvc) * ae);
             if (m0 * m1 < 0.0) {
-                const gctx g = {m, iv, st, 0, 0, 2};
+                const gctx g = {m, iv, st, 0, 0, 2, NULL};
                 const double y0[DIM] = {x, v};
                 const double Pe = imp_peak(ws, &g, iv->u0, h, y0, sg * B0, sg * m0, sg * B1,
                                            sg * m1);
