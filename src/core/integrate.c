@@ -1285,6 +1285,113 @@ ep_substep(const model *m, const integ_state *st, double u, double x, double v, 
     return s;
 }
 
+/* ===== Graded sub-steps without events: the general path's arithmetic, fast =====
+ *
+ * Most steps of the general path in an impact episode are the graded
+ * sub-steps, and most of those see no event.  This loop takes them with
+ * the general path's own arithmetic, operation for operation (grhs,
+ * rk4_gen, ep_substep, step_peaks, after_step), so the results are the same
+ * doubles; what it leaves out is the machinery: the event-function table,
+ * the packing, and the half of model_eval that belongs to the other side
+ * (model_eval_side: an impact mode reads only its own side's k and h).
+ * It stops before a sub-step whose end has an event (d < 0, a capture from
+ * d' <= 0, a sign change of the bracket) or may hide a bounce inside (d'
+ * from negative to positive), undoing that trial's count, and the general
+ * loop takes that sub-step as before.  Returns 1 when the interval is done. */
+
+/* x'' of an impact mode (not clamped) at (x, v) and the stage c of its side:
+ * grhs's s->F - h force_xv with force_xv = +-imp_bracket. */
+static inline double
+imp_acc(const model *m, int drive, double lam, const model_stage *c, double x, double v)
+{
+    double d = drive ? x - m->D : -(x + m->D), dd = drive ? v : -v;
+    double k = drive ? c->kd : c->kk, h = drive ? c->hd : c->hk;
+    double dn = contact_pow(m, d);
+    double b = k * dn + lam * dn * dd + m->cv * m->c * dd;
+    return c->F - h * (drive ? b : -b);
+}
+
+static int
+graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, double *pu,
+           model_stage *pcu, double uend, double tau0)
+{
+    const model *m = g->m;
+    const int drive = st->mode == INTEG_IMPACT_D, side = drive ? MODEL_DRIVE : MODEL_BACK;
+    const int graded = ep_graded(m), nocap = st->no_capture;
+    const double lam = st->lam;
+    double u = *pu;
+    model_stage cu = *pcu, cs1, cs2;
+    const model_stage *p0, *p1, *p2;
+    int done = 0, partial = 0;
+    for (;;) {
+        double s = uend - u;
+        if (!(s > 0.0))
+            break;
+        const double x = st->x, v = st->v;
+        const double a1 = imp_acc(m, drive, lam, &cu, x, v);
+        int last = 1;
+        if (graded) {
+            double sub = ep_substep(m, st, u, x, v, a1, s);
+            if (sub < s) {
+                s = sub;
+                last = 0;
+            }
+        }
+        /* rk4_gen from (u, x, v) with its stages. */
+        p0 = &cu;
+        if (u == iv->u0 && s == iv->h) {
+            p1 = &iv->s[1];
+            p2 = &iv->s[2];
+        } else {
+            model_eval_side(m, iv, u + 0.5 * s, side, &cs1);
+            model_eval_side(m, iv, u + s, side, &cs2);
+            p1 = &cs1;
+            p2 = &cs2;
+        }
+        ws->n_sub++;
+        const double s2 = 0.5 * s, s6 = s / 6.0;
+        const double xa = x + s2 * v, va = v + s2 * a1;
+        const double a2 = imp_acc(m, drive, lam, p1, xa, va);
+        const double xq = x + s2 * va, vq = v + s2 * a2;
+        const double a3 = imp_acc(m, drive, lam, p1, xq, vq);
+        const double xc = x + s * vq, vc = v + s * a3;
+        const double a4 = imp_acc(m, drive, lam, p2, xc, vc);
+        double y0[DIM] = {x, v}, y1[DIM] = {0.0};
+        y1[0] = x + s6 * (v + 2.0 * (va + vq) + vc);
+        y1[1] = v + s6 * (a1 + 2.0 * (a2 + a3) + a4);
+        /* The events of the general loop (evf, graze_step) at this end. */
+        double d0, dd0, d1, dd1;
+        imp_def(m, st->mode, x, v, &d0, &dd0);
+        imp_def(m, st->mode, y1[0], y1[1], &d1, &dd1);
+        if (d1 < 0.0 || (!nocap && -dd1 < 0.0 && -dd0 >= 0.0)
+            || imp_bracket(m, st, p2, y1[0], y1[1]) < 0.0 || (dd0 < 0.0 && dd1 > 0.0)) {
+            ws->n_sub--;   /* the general loop repeats this trial */
+            break;
+        }
+        step_peaks(ws, g, u, &cu, y0, p2, y1, s);
+        st->x = y1[0];
+        st->v = y1[1];
+        u = last ? uend : u + s;
+        cu = *p2;
+        partial = p2 != &iv->s[2];
+        after_step(ws, m, st, &cu, tau0 + u);
+        if (last) {
+            done = 1;
+            break;
+        }
+    }
+    /* The general loop goes on with the whole stage at u (model_eval's). */
+    if (!done && partial) {
+        if (u == iv->u0)
+            cu = iv->s[0];
+        else
+            stage_eval(g, u, &cu);
+    }
+    *pu = u;
+    *pcu = cu;
+    return done;
+}
+
 /* ===== The general interval: any method, events located ===== */
 
 static int
@@ -1335,6 +1442,13 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
         if (!(s > 0.0))
             break;
         pack(st, w, &g, y0);
+        if (w == NULL && ws->method == SD_METHOD_RK4 && st->npulse == 0
+            && integ_mode_is_impact(st->mode) && !st->clamped) {
+            if (graded_run(ws, &g, st, iv, &u, &cu, uend, tau0))
+                break;
+            s = uend - u;
+            pack(st, w, &g, y0);
+        }
         int last = 1;
         if (is_adaptive(ws, &g)) {
             double t = u, h = st->h_ad;

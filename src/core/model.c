@@ -185,6 +185,22 @@ model_eval(const model *m, const model_ivl *iv, double u, model_stage *s)
     s->Bk = s->hk * m->c;
 }
 
+void
+model_eval_side(const model *m, const model_ivl *iv, double u, int side, model_stage *s)
+{
+    double q = u * m->invT + m->phase0;
+    s->F = m->Fm + m->famp * cos(m->omega * u);
+    if (side == MODEL_DRIVE) {
+        double pd = q - iv->bd;
+        s->kd = model_k(m, MODEL_DRIVE, iv->zd, pd);
+        s->hd = model_h(m, MODEL_DRIVE, iv->zd, pd);
+    } else {
+        double pk = q + m->dphi_k - iv->bk;
+        s->kk = model_k(m, MODEL_BACK, iv->zk, pk);
+        s->hk = model_h(m, MODEL_BACK, iv->zk, pk);
+    }
+}
+
 int
 model_find_ivl(const model *m, double u)
 {
