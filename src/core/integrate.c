@@ -1368,7 +1368,20 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
             ws->n_sub--;   /* the general loop repeats this trial */
             break;
         }
-        step_peaks(ws, g, u, &cu, y0, p2, y1, s);
+        /* step_peaks: x'' at the ends is a1 and ae (grhs's), the rates from
+         * force_rate; a step with a turn of P goes to step_peaks itself. */
+        const double ae = imp_acc(m, drive, lam, p2, y1[0], y1[1]);
+        const double kdot = (mode_k(st->mode, p2) - mode_k(st->mode, &cu)) / s;
+        double P0, P1, dP0, dP1;
+        force_rate(m, st, &cu, y0, a1, kdot, &P0, &dP0);
+        force_rate(m, st, p2, y1, ae, kdot, &P1, &dP1);
+        if (dP0 * dP1 < 0.0) {
+            step_peaks(ws, g, u, &cu, y0, p2, y1, s);
+        } else if (dd0 > 0.0 && dd1 < 0.0) {
+            const double de = herm_ext(d0, s * dd0, d1, s * dd1);
+            if (de > st->d_max)
+                st->d_max = de;
+        }
         st->x = y1[0];
         st->v = y1[1];
         u = last ? uend : u + s;
