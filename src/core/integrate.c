@@ -368,9 +368,14 @@ gsl_rhs(double t, const double y[], double dydt[], void *params)
 
 /* One classical RK4 step of length s from local time u; the stage
  * coefficients come from the interval's table when the step is the whole
- * interval.  cend receives the coefficients at u + s. */
+ * interval.  cend receives the coefficients at u + s.  With side a
+ * MODEL_* side (or -1: F alone) the stages inside the step are evaluated
+ * for that side only (model_eval_side), enough for the right-hand side of
+ * an impact mode (or of the gap); rk4_gen evaluates them whole. */
+#define STAGE_ALL (-2)
 static void
-rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_stage *cend)
+rk4_gen_side(const gctx *g, double u, double s, const double *y0, double *y1,
+             model_stage *cend, int side)
 {
     const model_ivl *iv = g->iv;
     model_stage c0, c1, c2;
@@ -384,9 +389,16 @@ rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_s
     if (u == iv->u0 && s == iv->h) {
         p1 = &iv->s[1];
         p2 = &iv->s[2];
-    } else {
+    } else if (side == STAGE_ALL) {
         stage_eval(g, u + 0.5 * s, &c1);
         stage_eval(g, u + s, &c2);
+        p1 = &c1;
+        p2 = &c2;
+    } else {
+        memset(&c1, 0, sizeof c1);   /* the fields of the other side: defined */
+        memset(&c2, 0, sizeof c2);
+        model_eval_side(g->m, iv, u + 0.5 * s, side, &c1);
+        model_eval_side(g->m, iv, u + s, side, &c2);
         p1 = &c1;
         p2 = &c2;
     }
@@ -408,6 +420,12 @@ rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_s
     for (int j = n; j < DIM; j++)
         y1[j] = 0.0;
     *cend = *p2;
+}
+
+static void
+rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_stage *cend)
+{
+    rk4_gen_side(g, u, s, y0, y1, cend, STAGE_ALL);
 }
 
 static int
@@ -669,7 +687,17 @@ locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa
     double a = 0.0, yt[DIM], w1 = 2.0 * b, w2 = 4.0 * b;
     double tol = fmax(INTEG_TLOC, 8.0 * DBL_EPSILON * b);
     model_stage ct;
-    int side = 0;
+    int side = 0, cb_part = 0;
+    /* The trials of rk4 in the gap or an impact mode without pulses or
+     * tangent need only F (gap) or the mode's side of the stages, and the
+     * event functions read no more; the stage at the final bracket end is
+     * made whole below (the same doubles model_eval gives there). */
+    const int st_side = !is_adaptive(ws, g) && g->tan == 0 && g->np == 0
+                                ? (g->st->mode == INTEG_GAP ? -1
+                                   : integ_mode_is_impact(g->st->mode)
+                                       ? integ_mode_side(g->st->mode)
+                                       : STAGE_ALL)
+                                : STAGE_ALL;
     for (int it = 0; it < 200 && b - a > tol; it++) {
         double width = b - a, t;
         if (it == 0 && t0 > 0.0 && t0 < b)
@@ -682,7 +710,12 @@ locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa
             t = a + 0.4 * tol;
         if (t > b - 0.4 * tol)
             t = b - 0.4 * tol;
-        trial(ws, g, u, t, y0, yt, &ct);
+        if (st_side != STAGE_ALL) {
+            ws->n_sub++;
+            rk4_gen_side(g, u, t, y0, yt, &ct, st_side);
+        } else {
+            trial(ws, g, u, t, y0, yt, &ct);
+        }
         double ft = evf(g, k, yt, &ct);
         if (ft >= 0.0) {
             a = t;
@@ -695,12 +728,20 @@ locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa
             fb = ft;
             memcpy(yb, yt, sizeof yt);
             *cb = ct;
+            cb_part = st_side != STAGE_ALL;
             if (side == 1)
                 fa *= 0.5;
             side = 1;
         }
         w2 = w1;
         w1 = width;
+    }
+    if (cb_part) {
+        /* rk4_gen's stage at u + b (b < the interval here). */
+        if (u == g->iv->u0 && b == g->iv->h)
+            *cb = g->iv->s[2];
+        else
+            stage_eval(g, u + b, cb);
     }
     return b;
 }
@@ -1320,7 +1361,7 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
     const int graded = ep_graded(m), nocap = st->no_capture;
     const double lam = st->lam;
     double u = *pu;
-    model_stage cu = *pcu, cs1, cs2;
+    model_stage cu = *pcu, cs1 = cu, cs2 = cu;   /* other side: defined, unused */
     const model_stage *p0, *p1, *p2;
     int done = 0, partial = 0;
     for (;;) {

@@ -190,6 +190,8 @@ model_eval_side(const model *m, const model_ivl *iv, double u, int side, model_s
 {
     double q = u * m->invT + m->phase0;
     s->F = m->Fm + m->famp * cos(m->omega * u);
+    if (side < 0)
+        return;   /* F alone */
     if (side == MODEL_DRIVE) {
         double pd = q - iv->bd;
         s->kd = model_k(m, MODEL_DRIVE, iv->zd, pd);

@@ -147,8 +147,8 @@ int model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tab
 /* Coefficients at local time u inside interval iv (the interval's zones). */
 void model_eval(const model *m, const model_ivl *iv, double u, model_stage *s);
 /* The same for one side only: F, and k, h (kd, hd or kk, hk) of side j,
- * the same doubles as model_eval's; the other side's fields and A, B are
- * left as they are. */
+ * the same doubles as model_eval's (F alone for side < 0); the other
+ * side's fields and A, B are left as they are. */
 void model_eval_side(const model *m, const model_ivl *iv, double u, int side, model_stage *s);
 /* Mesh phase of side j at local time u, in [0,1). */
 double model_phase(const model *m, int side, double u);
