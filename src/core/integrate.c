@@ -373,7 +373,7 @@ gsl_rhs(double t, const double y[], double dydt[], void *params)
  * for that side only (model_eval_side), enough for the right-hand side of
  * an impact mode (or of the gap); rk4_gen evaluates them whole. */
 #define STAGE_ALL (-2)
-static void
+static __attribute__((noinline)) void
 rk4_gen_side(const gctx *g, double u, double s, const double *y0, double *y1,
              model_stage *cend, int side)
 {
@@ -1352,7 +1352,7 @@ imp_acc(const model *m, int drive, double lam, const model_stage *c, double x, d
     return c->F - h * (drive ? b : -b);
 }
 
-static int
+static __attribute__((noinline)) int
 graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, double *pu,
            model_stage *pcu, double uend, double tau0)
 {
