@@ -1362,7 +1362,7 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
     const double lam = st->lam;
     double u = *pu;
     model_stage cu = *pcu, cs1 = cu, cs2 = cu;   /* other side: defined, unused */
-    const model_stage *p0, *p1, *p2;
+    const model_stage *p1, *p2;
     int done = 0, partial = 0;
     for (;;) {
         double s = uend - u;
@@ -1378,8 +1378,7 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
                 last = 0;
             }
         }
-        /* rk4_gen from (u, x, v) with its stages. */
-        p0 = &cu;
+        /* rk4_gen from (u, x, v) with its stages (the first is cu). */
         if (u == iv->u0 && s == iv->h) {
             p1 = &iv->s[1];
             p2 = &iv->s[2];
