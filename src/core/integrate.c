@@ -73,9 +73,38 @@ powpos(double d, double n)
  * (within 0.6 ulp, against pow's 0.51; the impact cases of bench-dyn
  * spent about half their time in pow, see pow109.h), pow otherwise. */
 static inline double
-contact_pow(const model *m, double d)
+contact_pow_eval(const model *m, double d)
 {
     return SD_USE_POW109 && m->n == SD_N109 ? sd_pow109(d) : powpos(d, m->n);
+}
+
+/* The general path asks for d^n of the same state many times: the end of a
+ * step is evaluated by the event functions, the peak search (step_peaks),
+ * the sample (after_step), and again as the start of the next step (its
+ * first stage, the sub-step length).  A two-entry memo per thread, keyed on
+ * the exact (d, n), returns the same double as the evaluation (it is one),
+ * so results are unchanged; it removes about half of the powers of the
+ * graded sub-steps.  (The fast loops keep their own d^n.) */
+static __thread double pw_d[2] = {-1.0, -1.0}, pw_n[2], pw_r[2];
+static __thread int pw_next;
+
+static inline double
+contact_pow(const model *m, double d)
+{
+    if (!(d > 0.0))
+        return 0.0;   /* both evaluations give 0 for d <= 0 and NaN */
+    const double n = m->n;
+    if (d == pw_d[0] && n == pw_n[0])
+        return pw_r[0];
+    if (d == pw_d[1] && n == pw_n[1])
+        return pw_r[1];
+    const double r = contact_pow_eval(m, d);
+    const int j = pw_next;
+    pw_d[j] = d;
+    pw_n[j] = n;
+    pw_r[j] = r;
+    pw_next = j ^ 1;
+    return r;
 }
 
 /* Deformation d and rate d' of an impact mode. */
@@ -246,6 +275,17 @@ integ_state_init(integ_state *st, const model *m, double x, double v)
 
 /* ===== General right-hand side (events, impacts, pulses, tangent) ===== */
 
+/* The stages at the last few local times of one interval (the trials of
+ * the general path start again and again from the same time, and a step's
+ * end is the next one's start): model_eval is a pure function of (m, iv, u),
+ * so a hit is the same stage bit for bit. */
+#define STC_N 4
+typedef struct stage_cache {
+    double u[STC_N];
+    model_stage s[STC_N];
+    int n, next;
+} stage_cache;
+
 typedef struct gctx {
     const model *m;
     const model_ivl *iv;
@@ -253,7 +293,31 @@ typedef struct gctx {
     int np;                   /* pulses carried in y[2 + 2p], y[3 + 2p] */
     int tan;                  /* index of the tangent in y, 0 if none */
     int dim;                  /* components in use */
+    stage_cache *sc;          /* stages of iv already evaluated, or NULL */
 } gctx;
+
+/* model_eval on the context's interval, through its stage cache. */
+static void
+stage_eval(const gctx *g, double u, model_stage *s)
+{
+    stage_cache *c = g->sc;
+    if (c == NULL) {
+        model_eval(g->m, g->iv, u, s);
+        return;
+    }
+    for (int j = 0; j < c->n; j++)
+        if (c->u[j] == u) {
+            *s = c->s[j];
+            return;
+        }
+    model_eval(g->m, g->iv, u, s);
+    const int j = c->next;
+    c->u[j] = u;
+    c->s[j] = *s;
+    c->next = (j + 1) % STC_N;
+    if (c->n < STC_N)
+        c->n++;
+}
 
 static void
 grhs(const gctx *g, const model_stage *s, const double *y, double *dy)
@@ -304,9 +368,14 @@ gsl_rhs(double t, const double y[], double dydt[], void *params)
 
 /* One classical RK4 step of length s from local time u; the stage
  * coefficients come from the interval's table when the step is the whole
- * interval.  cend receives the coefficients at u + s. */
-static void
-rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_stage *cend)
+ * interval.  cend receives the coefficients at u + s.  With side a
+ * MODEL_* side (or -1: F alone) the stages inside the step are evaluated
+ * for that side only (model_eval_side), enough for the right-hand side of
+ * an impact mode (or of the gap); rk4_gen evaluates them whole. */
+#define STAGE_ALL (-2)
+static __attribute__((noinline)) void
+rk4_gen_side(const gctx *g, double u, double s, const double *y0, double *y1,
+             model_stage *cend, int side)
 {
     const model_ivl *iv = g->iv;
     model_stage c0, c1, c2;
@@ -314,15 +383,22 @@ rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_s
     if (u == iv->u0) {
         p0 = &iv->s[0];
     } else {
-        model_eval(g->m, iv, u, &c0);
+        stage_eval(g, u, &c0);
         p0 = &c0;
     }
     if (u == iv->u0 && s == iv->h) {
         p1 = &iv->s[1];
         p2 = &iv->s[2];
+    } else if (side == STAGE_ALL) {
+        stage_eval(g, u + 0.5 * s, &c1);
+        stage_eval(g, u + s, &c2);
+        p1 = &c1;
+        p2 = &c2;
     } else {
-        model_eval(g->m, iv, u + 0.5 * s, &c1);
-        model_eval(g->m, iv, u + s, &c2);
+        memset(&c1, 0, sizeof c1);   /* the fields of the other side: defined */
+        memset(&c2, 0, sizeof c2);
+        model_eval_side(g->m, iv, u + 0.5 * s, side, &c1);
+        model_eval_side(g->m, iv, u + s, side, &c2);
         p1 = &c1;
         p2 = &c2;
     }
@@ -344,6 +420,12 @@ rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_s
     for (int j = n; j < DIM; j++)
         y1[j] = 0.0;
     *cend = *p2;
+}
+
+static void
+rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_stage *cend)
+{
+    rk4_gen_side(g, u, s, y0, y1, cend, STAGE_ALL);
 }
 
 static int
@@ -605,7 +687,17 @@ locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa
     double a = 0.0, yt[DIM], w1 = 2.0 * b, w2 = 4.0 * b;
     double tol = fmax(INTEG_TLOC, 8.0 * DBL_EPSILON * b);
     model_stage ct;
-    int side = 0;
+    int side = 0, cb_part = 0;
+    /* The trials of rk4 in the gap or an impact mode without pulses or
+     * tangent need only F (gap) or the mode's side of the stages, and the
+     * event functions read no more; the stage at the final bracket end is
+     * made whole below (the same doubles model_eval gives there). */
+    const int st_side = !is_adaptive(ws, g) && g->tan == 0 && g->np == 0
+                                ? (g->st->mode == INTEG_GAP ? -1
+                                   : integ_mode_is_impact(g->st->mode)
+                                       ? integ_mode_side(g->st->mode)
+                                       : STAGE_ALL)
+                                : STAGE_ALL;
     for (int it = 0; it < 200 && b - a > tol; it++) {
         double width = b - a, t;
         if (it == 0 && t0 > 0.0 && t0 < b)
@@ -618,7 +710,12 @@ locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa
             t = a + 0.4 * tol;
         if (t > b - 0.4 * tol)
             t = b - 0.4 * tol;
-        trial(ws, g, u, t, y0, yt, &ct);
+        if (st_side != STAGE_ALL) {
+            ws->n_sub++;
+            rk4_gen_side(g, u, t, y0, yt, &ct, st_side);
+        } else {
+            trial(ws, g, u, t, y0, yt, &ct);
+        }
         double ft = evf(g, k, yt, &ct);
         if (ft >= 0.0) {
             a = t;
@@ -631,12 +728,20 @@ locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa
             fb = ft;
             memcpy(yb, yt, sizeof yt);
             *cb = ct;
+            cb_part = st_side != STAGE_ALL;
             if (side == 1)
                 fa *= 0.5;
             side = 1;
         }
         w2 = w1;
         w1 = width;
+    }
+    if (cb_part) {
+        /* rk4_gen's stage at u + b (b < the interval here). */
+        if (u == g->iv->u0 && b == g->iv->h)
+            *cb = g->iv->s[2];
+        else
+            stage_eval(g, u + b, cb);
     }
     return b;
 }
@@ -1040,7 +1145,7 @@ step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0, const d
         /* The rates with the stiffness rate at each end from its values at
          * both ends and the midpoint (see imp_peak). */
         model_stage cm;
-        model_eval(m, g->iv, u + 0.5 * s, &cm);
+        stage_eval(g, u + 0.5 * s, &cm);
         double k0 = mode_k(st->mode, c0), km = mode_k(st->mode, &cm), k1 = mode_k(st->mode, c1);
         force_rate(m, st, c0, y0, dy0[1], (-3.0 * k0 + 4.0 * km - k1) / s, &P0, &dP0);
         force_rate(m, st, c1, y1, dy1[1], (k0 - 4.0 * km + 3.0 * k1) / s, &P1, &dP1);
@@ -1221,6 +1326,125 @@ ep_substep(const model *m, const integ_state *st, double u, double x, double v, 
     return s;
 }
 
+/* ===== Graded sub-steps without events: the general path's arithmetic, fast =====
+ *
+ * Most steps of the general path in an impact episode are the graded
+ * sub-steps, and most of those see no event.  This loop takes them with
+ * the general path's own arithmetic, operation for operation (grhs,
+ * rk4_gen, ep_substep, step_peaks, after_step), so the results are the same
+ * doubles; what it leaves out is the machinery: the event-function table,
+ * the packing, and the half of model_eval that belongs to the other side
+ * (model_eval_side: an impact mode reads only its own side's k and h).
+ * It stops before a sub-step whose end has an event (d < 0, a capture from
+ * d' <= 0, a sign change of the bracket) or may hide a bounce inside (d'
+ * from negative to positive), undoing that trial's count, and the general
+ * loop takes that sub-step as before.  Returns 1 when the interval is done. */
+
+/* x'' of an impact mode (not clamped) at (x, v) and the stage c of its side:
+ * grhs's s->F - h force_xv with force_xv = +-imp_bracket. */
+static inline double
+imp_acc(const model *m, int drive, double lam, const model_stage *c, double x, double v)
+{
+    double d = drive ? x - m->D : -(x + m->D), dd = drive ? v : -v;
+    double k = drive ? c->kd : c->kk, h = drive ? c->hd : c->hk;
+    double dn = contact_pow(m, d);
+    double b = k * dn + lam * dn * dd + m->cv * m->c * dd;
+    return c->F - h * (drive ? b : -b);
+}
+
+static __attribute__((noinline)) int
+graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, double *pu,
+           model_stage *pcu, double uend, double tau0)
+{
+    const model *m = g->m;
+    const int drive = st->mode == INTEG_IMPACT_D, side = drive ? MODEL_DRIVE : MODEL_BACK;
+    const int graded = ep_graded(m), nocap = st->no_capture;
+    const double lam = st->lam;
+    double u = *pu;
+    model_stage cu = *pcu, cs1 = cu, cs2 = cu;   /* other side: defined, unused */
+    const model_stage *p1, *p2;
+    int done = 0, partial = 0;
+    for (;;) {
+        double s = uend - u;
+        if (!(s > 0.0))
+            break;
+        const double x = st->x, v = st->v;
+        const double a1 = imp_acc(m, drive, lam, &cu, x, v);
+        int last = 1;
+        if (graded) {
+            double sub = ep_substep(m, st, u, x, v, a1, s);
+            if (sub < s) {
+                s = sub;
+                last = 0;
+            }
+        }
+        /* rk4_gen from (u, x, v) with its stages (the first is cu). */
+        if (u == iv->u0 && s == iv->h) {
+            p1 = &iv->s[1];
+            p2 = &iv->s[2];
+        } else {
+            model_eval_side(m, iv, u + 0.5 * s, side, &cs1);
+            model_eval_side(m, iv, u + s, side, &cs2);
+            p1 = &cs1;
+            p2 = &cs2;
+        }
+        ws->n_sub++;
+        const double s2 = 0.5 * s, s6 = s / 6.0;
+        const double xa = x + s2 * v, va = v + s2 * a1;
+        const double a2 = imp_acc(m, drive, lam, p1, xa, va);
+        const double xq = x + s2 * va, vq = v + s2 * a2;
+        const double a3 = imp_acc(m, drive, lam, p1, xq, vq);
+        const double xc = x + s * vq, vc = v + s * a3;
+        const double a4 = imp_acc(m, drive, lam, p2, xc, vc);
+        double y0[DIM] = {x, v}, y1[DIM] = {0.0};
+        y1[0] = x + s6 * (v + 2.0 * (va + vq) + vc);
+        y1[1] = v + s6 * (a1 + 2.0 * (a2 + a3) + a4);
+        /* The events of the general loop (evf, graze_step) at this end. */
+        double d0, dd0, d1, dd1;
+        imp_def(m, st->mode, x, v, &d0, &dd0);
+        imp_def(m, st->mode, y1[0], y1[1], &d1, &dd1);
+        if (d1 < 0.0 || (!nocap && -dd1 < 0.0 && -dd0 >= 0.0)
+            || imp_bracket(m, st, p2, y1[0], y1[1]) < 0.0 || (dd0 < 0.0 && dd1 > 0.0)) {
+            ws->n_sub--;   /* the general loop repeats this trial */
+            break;
+        }
+        /* step_peaks: x'' at the ends is a1 and ae (grhs's), the rates from
+         * force_rate; a step with a turn of P goes to step_peaks itself. */
+        const double ae = imp_acc(m, drive, lam, p2, y1[0], y1[1]);
+        const double kdot = (mode_k(st->mode, p2) - mode_k(st->mode, &cu)) / s;
+        double P0, P1, dP0, dP1;
+        force_rate(m, st, &cu, y0, a1, kdot, &P0, &dP0);
+        force_rate(m, st, p2, y1, ae, kdot, &P1, &dP1);
+        if (dP0 * dP1 < 0.0) {
+            step_peaks(ws, g, u, &cu, y0, p2, y1, s);
+        } else if (dd0 > 0.0 && dd1 < 0.0) {
+            const double de = herm_ext(d0, s * dd0, d1, s * dd1);
+            if (de > st->d_max)
+                st->d_max = de;
+        }
+        st->x = y1[0];
+        st->v = y1[1];
+        u = last ? uend : u + s;
+        cu = *p2;
+        partial = p2 != &iv->s[2];
+        after_step(ws, m, st, &cu, tau0 + u);
+        if (last) {
+            done = 1;
+            break;
+        }
+    }
+    /* The general loop goes on with the whole stage at u (model_eval's). */
+    if (!done && partial) {
+        if (u == iv->u0)
+            cu = iv->s[0];
+        else
+            stage_eval(g, u, &cu);
+    }
+    *pu = u;
+    *pcu = cu;
+    return done;
+}
+
 /* ===== The general interval: any method, events located ===== */
 
 static int
@@ -1243,7 +1467,9 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
     const double uend = iv->u0 + iv->h;
     double u = iv->u0;
     model_stage cu = iv->s[0], c1, cb, cbest;
-    gctx g = {m, iv, st, 0, 0, 0};
+    stage_cache sc;
+    sc.n = sc.next = 0;
+    gctx g = {m, iv, st, 0, 0, 0, &sc};
     double y0[DIM], y1[DIM], yb[DIM], ybest[DIM];
     int list[EVF_PULSE + INTEG_MAX_PULSE];
 
@@ -1269,6 +1495,13 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
         if (!(s > 0.0))
             break;
         pack(st, w, &g, y0);
+        if (w == NULL && ws->method == SD_METHOD_RK4 && st->npulse == 0
+            && integ_mode_is_impact(st->mode) && !st->clamped) {
+            if (graded_run(ws, &g, st, iv, &u, &cu, uend, tau0))
+                break;
+            s = uend - u;
+            pack(st, w, &g, y0);
+        }
         int last = 1;
         if (is_adaptive(ws, &g)) {
             double t = u, h = st->h_ad;
@@ -1574,7 +1807,7 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
             const double m1 = dk1 * dn1 + h * ((k2 + lam * dv1) * nd1 * dv1
                                                + (lam * dn1 + cvc) * ae);
             if (m0 * m1 < 0.0) {
-                const gctx g = {m, iv, st, 0, 0, 2};
+                const gctx g = {m, iv, st, 0, 0, 2, NULL};
                 const double y0[DIM] = {x, v};
                 const double Pe = imp_peak(ws, &g, iv->u0, h, y0, sg * B0, sg * m0, sg * B1,
                                            sg * m1);
