@@ -159,14 +159,17 @@ agreement(const sweep *a, const sweep *b, int *same)
 
 static double t1_square = 0.0;   /* best 1-thread time of the XPPAUT case */
 static uint64_t steps_square = 0;
-static double t1_tab[2] = {0.0, 0.0};   /* contact tables, impacts off / boundary */
+/* Contact tables: impacts off, boundary (graded episode ends), boundary
+ * with `impact_steps plain`. */
+static double t1_tab[3] = {0.0, 0.0, 0.0};
 
 static int
-speed_case(const char *label, int kwave, const mesh_tables *tab, int impacts)
+speed_case(const char *label, int kwave, const mesh_tables *tab, int impacts, int istep)
 {
     sd_params p = P;
     p.mesh_stiffness = kwave;
     p.impacts = impacts;
+    p.impact_steps = istep;
     sweep_spec s;
     spec_init(&s, SWEEP_START_FIXED, 300, 100);
     double best[3] = {0, 1e300, 1e300}, worst[3] = {0, 0, 0};
@@ -191,7 +194,7 @@ speed_case(const char *label, int kwave, const mesh_tables *tab, int impacts)
                steps / best[th] / th * 1e-6, th == 2 ? "" : "-", best[th], worst[th]);
     printf("%-40s    speed-up on 2 threads: %.2fx\n", "", best[1] / best[2]);
     if (kwave == SD_KW_SQUARE && tab != NULL)
-        t1_tab[impacts == SD_IMPACTS_OFF ? 0 : 1] = best[1];
+        t1_tab[impacts == SD_IMPACTS_OFF ? 0 : istep == SD_ISTEP_PLAIN ? 2 : 1] = best[1];
     if (kwave == SD_KW_SQUARE && tab == NULL && impacts == SD_IMPACTS_OFF) {
         t1_square = best[1];
         steps_square = steps;
@@ -386,16 +389,22 @@ main(int argc, char **argv)
     printf("%-40s %2s %7s %8s %9s %9s\n", "case", "th", "s", "points/s", "Msteps/s",
            "per core");
     int rc = 0;
+    const int G4 = SD_ISTEP_GRADED;
     rc |= speed_case("square, h = 1, impacts off (= sweep.ode)", SD_KW_SQUARE, NULL,
-                     SD_IMPACTS_OFF);
-    rc |= speed_case("square, contact tables, impacts off", SD_KW_SQUARE, &T, SD_IMPACTS_OFF);
-    rc |= speed_case("geometric table, impacts off", SD_KW_TABLE, &T, SD_IMPACTS_OFF);
+                     SD_IMPACTS_OFF, G4);
+    rc |= speed_case("square, contact tables, impacts off", SD_KW_SQUARE, &T, SD_IMPACTS_OFF, G4);
+    rc |= speed_case("geometric table, impacts off", SD_KW_TABLE, &T, SD_IMPACTS_OFF, G4);
     rc |= speed_case("square, contact tables, impacts boundary", SD_KW_SQUARE, &T,
-                     SD_IMPACTS_BOUNDARY);
-    if (rc == 0 && t1_tab[0] > 0.0)
+                     SD_IMPACTS_BOUNDARY, G4);
+    rc |= speed_case("  the same, impact_steps plain", SD_KW_SQUARE, &T, SD_IMPACTS_BOUNDARY,
+                     SD_ISTEP_PLAIN);
+    if (rc == 0 && t1_tab[0] > 0.0) {
         printf("impacts/no-impacts time ratio (square, contact tables, 1 thread): %.2f "
                "(boundary %.3f s / off %.3f s; goal <= 1.3)\n", t1_tab[1] / t1_tab[0],
                t1_tab[1], t1_tab[0]);
+        printf("  with impact_steps plain (no graded episode ends): %.2f (%.3f s)\n",
+               t1_tab[2] / t1_tab[0], t1_tab[2]);
+    }
     printf("Msteps/s: integration intervals (one RK4 step each, trajectories and exponent\n"
            "copies) per second of wall time; per core: divided by the threads.\n");
     sweep refs[2];

@@ -1235,7 +1235,9 @@ graze_step(integ_ws *ws, const gctx *g, const int *list, int nl, double u, const
  * sub-step points are at distance H (j/N)^2, j = 1 .. N, N = 2 H / h
  * (ep_nsub): twice the grid's steps over H, so H / h extra steps per
  * episode end (16 at 512 steps per period).  This holds for n > 1; integer
- * n is smooth and not graded.
+ * n is smooth and not graded.  `impact_steps plain` turns the grading off:
+ * order n + 1 with impacts, for sweeps where speed matters more (the
+ * impacts/no-impacts time ratio of make bench is printed for both).
  *
  * The entry is a located event (its time u_in in period m_in).  The bounce is not
  * known in advance: while d' < 0 the time to d = 0 is estimated from the
@@ -1254,7 +1256,8 @@ graze_step(integ_ws *ws, const gctx *g, const int *list, int nl, double u, const
 static int
 ep_graded(const model *m)
 {
-    return m->impacts != SD_IMPACTS_OFF && m->method == SD_METHOD_RK4 && m->n != floor(m->n);
+    return m->impacts != SD_IMPACTS_OFF && m->method == SD_METHOD_RK4 && m->n != floor(m->n)
+           && m->impact_steps == SD_ISTEP_GRADED;
 }
 
 static inline double

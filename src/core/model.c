@@ -432,6 +432,7 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
     m->caprule = p->capture_rule;
     m->I_el = gsl_sf_beta(1.0 / (m->n + 1.0), 0.5) / (m->n + 1.0);
     m->method = p->method;
+    m->impact_steps = p->impact_steps;
     m->steps = p->steps;
     m->tol = p->tol;
     m->period_tol = p->period_tol;

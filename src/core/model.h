@@ -110,6 +110,7 @@ typedef struct model {
     double I_el;              /* I(n) = B(1/(n+1), 1/2)/(n+1), for T_el = 2 I Delta/v */
     /* Numerics. */
     int method;               /* SD_METHOD_* */
+    int impact_steps;         /* SD_ISTEP_* (graded sub-steps at episode ends) */
     int steps;                /* RK4 steps per forcing period */
     double tol;               /* adaptive-method error tolerance */
     double period_tol;        /* period detection tolerance (units of D) */

@@ -99,6 +99,7 @@ static const char *const w_rlaw[] = {"fixed", "viscous", NULL};
 static const char *const w_caprule[] = {"dynamic", "load", NULL};
 static const char *const w_kwave[] = {"table", "constant", "sine", "square", NULL};
 static const char *const w_method[] = {"rk4", "rkf45", "rk8pd", NULL};
+static const char *const w_istep[] = {"graded", "plain", NULL};
 static const char *const w_charset[] = {"auto", "braille", "ascii", NULL};
 static const char *const w_tip[] = {"derived", NULL};
 static const char *const w_backlash[] = {"unset", NULL};
@@ -232,6 +233,8 @@ const param_desc params_table[] = {
            "exponent threshold between quasi-periodic and chaos, per unit tau"),
     P_ENUM("method", "numerics", method, w_method, SD_METHOD_RK4, T,
            "integrator (all end steps at events)"),
+    P_ENUM("impact_steps", "numerics", impact_steps, w_istep, SD_ISTEP_GRADED, T,
+           "rk4 at impact-episode ends: graded sub-steps (fourth order) or plain (faster)"),
     P_REAL("x0", "numerics", x0, SD_DIM_NONE, "", -1e6, 1e6, 0.0, T, "initial displacement"),
     P_REAL("v0", "numerics", v0, SD_DIM_NONE, "", -1e6, 1e6, 0.0, T, "initial velocity"),
     P_INT("table_size", "numerics", table_size, "", 400, 20000, 500, M,

@@ -28,6 +28,7 @@ enum { SD_RL_FIXED, SD_RL_VISCOUS };
 enum { SD_CAP_DYNAMIC, SD_CAP_LOAD };
 enum { SD_KW_TABLE, SD_KW_CONSTANT, SD_KW_SINE, SD_KW_SQUARE };
 enum { SD_METHOD_RK4, SD_METHOD_RKF45, SD_METHOD_RK8PD };
+enum { SD_ISTEP_GRADED, SD_ISTEP_PLAIN };
 enum { SD_CHARSET_AUTO, SD_CHARSET_BRAILLE, SD_CHARSET_ASCII };
 /* Modes of the "value or word" parameters (tip_radius, backlash, impact_k). */
 enum { SD_TIP_DERIVED = 0, SD_TIP_VALUE = 1 };
@@ -92,6 +93,7 @@ typedef struct sd_params {
     double period_tol;        /* period detection tolerance (units of D) */
     double lyap_tol;          /* exponent threshold per unit tau */
     int method;               /* SD_METHOD_* */
+    int impact_steps;         /* SD_ISTEP_*: rk4 at the ends of impact episodes */
     double x0, v0;            /* initial state */
     int table_size;           /* mesh-phase table nodes per period */
     /* display */

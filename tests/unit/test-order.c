@@ -226,6 +226,23 @@ main(void)
     is_abs(e512, 0.0, 1e-10, "boundary impacts: 512 steps within 1e-10 of 8192 (%.2g)", e512);
     double err[NST], ord[NST - 1];
 
+    /* `impact_steps plain`: the same without the grading, the faster choice
+     * for sweeps.  Its order is that of the z^(10/9) ends, about n + 1: some
+     * halving below 3.5, and the 512-step error above the graded one (both
+     * measured above; the bounds leave a factor 3 either way). */
+    sd_params pl = s;
+    pl.impact_steps = SD_ISTEP_PLAIN;
+    if (orders(&pl, 300, 1, "plain impact steps, contact_index 10/9", err, ord) == 0) {
+        double lo = ord[0];
+        for (int i = 1; i + 1 < NST; i++)
+            lo = fmin(lo, ord[i]);
+        ok(lo < 3.5 && err[2] > 3.0 * e512 && err[2] < 1e-8,
+           "plain impact steps: lowest order %.3f < 3.5, 512-step error %.2g (graded %.2g)", lo,
+           err[2], e512);
+    } else {
+        ok(0, "plain impact steps: runs");
+    }
+
     /* What the splines fixed: with the same tables interpolated linearly
      * the default load point converges at second order or worse (measured
      * 1.3 to 3.0 per halving, 1.7e-9 at 512 steps against 3.0e-10). */
