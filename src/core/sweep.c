@@ -1226,17 +1226,30 @@ typedef struct plist {
     size_t n, cap;            /* points held, allocated */
 } plist;
 
+/* Room for one more element of size `size` in *buf (n held, *cap
+ * allocated; the first allocation holds `first`). */
+static int
+grow_one(void **buf, size_t *cap, size_t n, size_t size, size_t first)
+{
+    if (n < *cap)
+        return SD_OK;
+    size_t c = *cap ? 2 * *cap : first;
+    void *q = realloc(*buf, c * size);
+    if (q == NULL)
+        return SD_ENOMEM;
+    *buf = q;
+    *cap = c;
+    return SD_OK;
+}
+
 static int
 plist_push(plist *l, sweep_point *p)
 {
-    if (l->n == l->cap) {
-        size_t cap = l->cap ? 2 * l->cap : 16;
-        sweep_point *q = realloc(l->p, cap * sizeof *q);
-        if (q == NULL)
-            return SD_ENOMEM;
-        l->p = q;
-        l->cap = cap;
-    }
+    void *buf = l->p;
+    int rc = grow_one(&buf, &l->cap, l->n, sizeof *l->p, 16);
+    l->p = buf;
+    if (rc != SD_OK)
+        return rc;
     l->p[l->n++] = *p;       /* takes over the arrays */
     return SD_OK;
 }
@@ -1250,14 +1263,11 @@ typedef struct tlist {
 static int
 tlist_push(tlist *l, const sweep_transition *t)
 {
-    if (l->n == l->cap) {
-        size_t cap = l->cap ? 2 * l->cap : 4;
-        sweep_transition *q = realloc(l->t, cap * sizeof *q);
-        if (q == NULL)
-            return SD_ENOMEM;
-        l->t = q;
-        l->cap = cap;
-    }
+    void *buf = l->t;
+    int rc = grow_one(&buf, &l->cap, l->n, sizeof *l->t, 4);
+    l->t = buf;
+    if (rc != SD_OK)
+        return rc;
     l->t[l->n++] = *t;
     return SD_OK;
 }
