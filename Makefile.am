@@ -80,7 +80,8 @@ examples_DATA = data/examples/mesh.sd data/examples/impact.sd data/examples/mesh
 # ===================== Tests =====================
 UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params tests/unit/test-reading
 UNIT_TESTS += tests/unit/test-stiffness tests/unit/test-loadshare tests/unit/test-friction \
-	tests/unit/test-impact tests/unit/test-meshforce tests/unit/test-pipeline
+	tests/unit/test-impact tests/unit/test-meshforce tests/unit/test-pipeline \
+	tests/unit/test-keys
 check_PROGRAMS = $(UNIT_TESTS) tests/numdiff
 tests_numdiff_LDADD = -lm
 UNIT_CPPFLAGS = $(AM_CPPFLAGS) $(GSL_CFLAGS) -I$(top_srcdir)/tests
@@ -104,6 +105,8 @@ tests_unit_test_meshforce_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_meshforce_LDADD = $(UNIT_LDADD)
 tests_unit_test_pipeline_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_pipeline_LDADD = $(UNIT_LDADD)
+tests_unit_test_keys_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_keys_LDADD = $(UNIT_LDADD)
 # The text-plot rasteriser is pure: it links alone, like a core module.
 UNIT_TESTS += tests/unit/test-tplot tests/unit/test-spectrum
 tests_unit_test_tplot_SOURCES = tests/unit/test-tplot.c src/ui/tplot.c src/ui/tplot.h

@@ -89,8 +89,6 @@ geom_compute(const sd_params *p, geom_pair *out, sd_err *err)
     /* Back-side phase offset, MODEL.md 6.3. */
     double q = (s_mi + s_mo - 2.0 * g.rb[0] * (g.alpha0 + g.alpha2[0])) / g.pb;
     g.dphi_k = q - floor(q);
-    if (p->backside_phase == SD_BSPHASE_ZERO)
-        g.dphi_k = 0.0;
 
     *out = g;
     return SD_OK;

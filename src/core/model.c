@@ -443,7 +443,7 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
     m->v0 = p->v0;
     m->xbound = 1e6 * (p->D > 1.0 ? p->D : 1.0);
     m->phi_s = phi_s;
-    m->dphi_k = g->dphi_k;
+    m->dphi_k = p->backside_phase == SD_BSPHASE_ZERO ? 0.0 : g->dphi_k;
     m->kwave = p->mesh_stiffness;
     m->kratio = p->kratio;
     m->k_lo = 1.0 / (1.0 + (p->kratio - 1.0) * phi_s);

@@ -113,6 +113,8 @@ static const char *const w_impk[] = {"event", "mi", NULL};
 #define A SD_ST_ANALYSIS
 #define S SD_ST_STUDY
 #define DI SD_ST_DISPLAY
+/* Copied by model_build, and reaching both the trajectory and its analysis. */
+#define DY (SD_ST_MODEL | SD_ST_TRAJ | SD_ST_ANALYSIS)
 
 #define P_INT(n, g, f, u, lo, hi, d, st, h) \
     {n, g, SD_PT_INT, OFF(f), 0, SD_DIM_NONE, u, lo, hi, NULL, d, 0, st, h}
@@ -131,30 +133,30 @@ const param_desc params_table[] = {
            "module m"),
     P_REAL("alpha", "gear", alpha, SD_DIM_ANGLE, "deg", 10 * DEG, 35 * DEG, 20 * DEG, G,
            "pressure angle alpha0"),
-    P_REAL("face1", "gear", face1, SD_DIM_LENGTH, "mm", 0.1e-3, 2.0, 50e-3, M,
+    P_REAL("face1", "gear", face1, SD_DIM_LENGTH, "mm", 0.1e-3, 2.0, 50e-3, M | C,
            "pinion face width B1"),
-    P_REAL("face2", "gear", face2, SD_DIM_LENGTH, "mm", 0.1e-3, 2.0, 45e-3, M,
+    P_REAL("face2", "gear", face2, SD_DIM_LENGTH, "mm", 0.1e-3, 2.0, 45e-3, M | C,
            "gear face width B2"),
-    P_REAL("E1", "gear", E1, SD_DIM_PRESSURE, "GPa", 1e9, 1500e9, 163e9, M,
+    P_REAL("E1", "gear", E1, SD_DIM_PRESSURE, "GPa", 1e9, 1500e9, 163e9, M | C,
            "pinion Young's modulus"),
-    P_REAL("E2", "gear", E2, SD_DIM_PRESSURE, "GPa", 1e9, 1500e9, 211e9, M,
+    P_REAL("E2", "gear", E2, SD_DIM_PRESSURE, "GPa", 1e9, 1500e9, 211e9, M | C,
            "gear Young's modulus"),
-    P_REAL("nu1", "gear", nu1, SD_DIM_NONE, "", 0.0, 0.49, 0.277, M,
+    P_REAL("nu1", "gear", nu1, SD_DIM_NONE, "", 0.0, 0.49, 0.277, M | C,
            "pinion Poisson's ratio"),
-    P_REAL("nu2", "gear", nu2, SD_DIM_NONE, "", 0.0, 0.49, 0.33, M,
+    P_REAL("nu2", "gear", nu2, SD_DIM_NONE, "", 0.0, 0.49, 0.33, M | C,
            "gear Poisson's ratio"),
-    P_REAL("I1", "gear", I1, SD_DIM_INERTIA, "kgmm2", 1e-12, 1e4, 0.21e-6, MO | S,
+    P_REAL("I1", "gear", I1, SD_DIM_INERTIA, "kgmm2", 1e-12, 1e4, 0.21e-6, M | C | S,
            "pinion polar moment of inertia"),
-    P_REAL("I2", "gear", I2, SD_DIM_INERTIA, "kgmm2", 1e-12, 1e4, 0.26e-6, MO | S,
+    P_REAL("I2", "gear", I2, SD_DIM_INERTIA, "kgmm2", 1e-12, 1e4, 0.26e-6, M | C | S,
            "gear polar moment of inertia"),
     P_REAL("addendum_coef", "gear", addendum_coef, SD_DIM_NONE, "module", 0.5, 1.5, 1.0, G,
            "addendum coefficient ha* (addendum ha* m)"),
     P_REAL("clearance_coef", "gear", clearance_coef, SD_DIM_NONE, "module", 0.05, 0.6, 0.25, G,
            "clearance coefficient c* (dedendum (ha*+c*) m)"),
     P_RENUM("tip_radius", "gear", tip_radius, tip_mode, w_tip, SD_DIM_NONE, "module", 0.0, 0.6,
-            0.0, SD_TIP_DERIVED, G | M,
+            0.0, SD_TIP_DERIVED, G,
             "rack tip radius rho* (derived: c*/(1-sin alpha0))"),
-    P_REAL("hub_ratio", "gear", hub_ratio, SD_DIM_NONE, "", 0.05, 0.95, 0.5, M,
+    P_REAL("hub_ratio", "gear", hub_ratio, SD_DIM_NONE, "", 0.05, 0.95, 0.5, M | C,
            "hub bore radius over root radius r_int/r_f (Sainsot term)"),
     P_REAL("coupling", "gear", coupling, SD_DIM_NONE, "", 0.0, 1.0, 1.0, M,
            "adjacent-tooth foundation coupling kappa"),
@@ -174,70 +176,70 @@ const param_desc params_table[] = {
     P_ENUM("friction", "lubricant", friction, w_onoff, SD_ON, C,
            "time-varying friction (Xu et al.) in the equation of motion"),
     /* model */
-    P_REAL("Fm", "model", Fm, SD_DIM_NONE, "", 0.0, 100.0, 0.5, T, "mean load coefficient"),
-    P_REAL("omega", "model", omega, SD_DIM_NONE, "", 1e-3, 100.0, 1.2, T,
+    P_REAL("Fm", "model", Fm, SD_DIM_NONE, "", 0.0, 100.0, 0.5, DY, "mean load coefficient"),
+    P_REAL("omega", "model", omega, SD_DIM_NONE, "", 1e-3, 100.0, 1.2, DY,
            "mesh frequency over natural frequency"),
-    P_REAL("xi", "model", xi, SD_DIM_NONE, "", 0.0, 10.0, 0.05, T, "mesh damping ratio"),
-    P_REAL("eps", "model", eps, SD_DIM_NONE, "", 0.0, 100.0, 0.12, T,
+    P_REAL("xi", "model", xi, SD_DIM_NONE, "", 0.0, 10.0, 0.05, DY, "mesh damping ratio"),
+    P_REAL("eps", "model", eps, SD_DIM_NONE, "", 0.0, 100.0, 0.12, DY,
            "transmission error amplitude"),
-    P_REAL("D", "model", D, SD_DIM_NONE, "", 0.0, 100.0, 1.0, T, "dimensionless half backlash"),
-    P_REAL("phase0", "model", phase0, SD_DIM_NONE, "", 0.0, 0.999999, 0.0, T,
+    P_REAL("D", "model", D, SD_DIM_NONE, "", 0.0, 100.0, 1.0, DY, "dimensionless half backlash"),
+    P_REAL("phase0", "model", phase0, SD_DIM_NONE, "", 0.0, 0.999999, 0.0, DY,
            "mesh phase at tau = 0"),
-    P_ENUM("impacts", "model", impacts, w_impacts, SD_IMPACTS_BOUNDARY, T,
+    P_ENUM("impacts", "model", impacts, w_impacts, SD_IMPACTS_BOUNDARY, DY,
            "tooth impacts: off, boundary (with S0 diagnostics), full (S1 pulses)"),
-    P_REAL("restitution", "model", restitution, SD_DIM_NONE, "", 0.01, 1.0, 1.0, T | S,
+    P_REAL("restitution", "model", restitution, SD_DIM_NONE, "", 0.01, 1.0, 1.0, DY | S,
            "coefficient of restitution e"),
-    P_ENUM("damping_law", "model", damping_law, w_dlaw, SD_DL_PAPER, T | S,
+    P_ENUM("damping_law", "model", damping_law, w_dlaw, SD_DL_PAPER, DY | S,
            "hysteresis damping law of the impact contact"),
     P_REAL("contact_index", "model", contact_index, SD_DIM_NONE, "", 1.0, 2.0, 10.0 / 9.0,
-           T | S, "exponent n of the contact law"),
-    P_REAL("impact_damping", "model", impact_damping, SD_DIM_NONE, "", 0.0, 1.0, 1.0, T,
+           DY | S, "exponent n of the contact law"),
+    P_REAL("impact_damping", "model", impact_damping, SD_DIM_NONE, "", 0.0, 1.0, 1.0, DY,
            "c_v, viscous mesh damping kept during impacts"),
-    P_REAL("pulse_scale", "model", pulse_scale, SD_DIM_NONE, "", 0.0, 10.0, 1.0, T,
+    P_REAL("pulse_scale", "model", pulse_scale, SD_DIM_NONE, "", 0.0, 10.0, 1.0, DY,
            "a_S1, switching-impact pulse scale (impacts full)"),
-    P_ENUM("lsr", "model", lsr, w_lsr, SD_LSR_LINEAR, C, "load sharing law"),
-    P_INT("xi_factor", "model", xi_factor, "", 1, 2, 1, T,
+    P_ENUM("lsr", "model", lsr, w_lsr, SD_LSR_LINEAR, C | S, "load sharing law"),
+    P_INT("xi_factor", "model", xi_factor, "", 1, 2, 1, DY,
           "damping convention c_xi: 1 (as printed) or 2 (textbook 2 xi)"),
-    P_ENUM("backside", "model", backside, w_backside, SD_BACKSIDE_LITERAL, T,
+    P_ENUM("backside", "model", backside, w_backside, SD_BACKSIDE_LITERAL, DY,
            "back-side rule: dynamic, or the paper's literal F_ik < F_k rule"),
-    P_ENUM("backside_phase", "model", backside_phase, w_bsphase, SD_BSPHASE_DERIVED, C,
+    P_ENUM("backside_phase", "model", backside_phase, w_bsphase, SD_BSPHASE_DERIVED, DY,
            "back-side phase offset: derived from geometry, or zero"),
-    P_ENUM("mesh_stiffness", "model", mesh_stiffness, w_kwave, SD_KW_TABLE, MO,
+    P_ENUM("mesh_stiffness", "model", mesh_stiffness, w_kwave, SD_KW_TABLE, DY,
            "stiffness waveform: geometric table or a validation waveform"),
-    P_REAL("kratio", "model", kratio, SD_DIM_NONE, "", 1.0, 10.0, 1.5, MO,
+    P_REAL("kratio", "model", kratio, SD_DIM_NONE, "", 1.0, 10.0, 1.5, DY,
            "square wave: double over single zone stiffness"),
-    P_REAL("kamp", "model", kamp, SD_DIM_NONE, "", 0.0, 0.9, 0.2, MO,
+    P_REAL("kamp", "model", kamp, SD_DIM_NONE, "", 0.0, 0.9, 0.2, DY,
            "sine wave: relative amplitude"),
-    P_ENUM("restitution_law", "model", restitution_law, w_rlaw, SD_RL_FIXED, T,
+    P_ENUM("restitution_law", "model", restitution_law, w_rlaw, SD_RL_FIXED, DY,
            "impact restitution: fixed (restitution), or viscous (from xi and k)"),
-    P_ENUM("capture_rule", "model", capture_rule, w_caprule, SD_CAP_DYNAMIC, T,
+    P_ENUM("capture_rule", "model", capture_rule, w_caprule, SD_CAP_DYNAMIC, DY,
            "capture: dynamic (rule 3), or load (none while the impact peak exceeds the load)"),
     /* impact studies */
     P_RENUM("impact_k", "study", impact_k, impact_k_mode, w_impk, SD_DIM_STIFFNESS, "N/m",
             1e3, 1e14, 0.0, SD_IMPK_EVENT, S,
             "stiffness of the impact studies: event, mi or a value"),
-    P_ENUM("preload", "study", preload, w_onoff, SD_ON, S,
+    P_ENUM("preload", "study", preload, w_onoff, SD_ON, MO | T | S,
            "switching-impact preload in the meshing-cycle study"),
     /* numerics */
-    P_INT("steps", "numerics", steps, "", 16, 1 << 20, 512, T,
+    P_INT("steps", "numerics", steps, "", 16, 1 << 20, 512, DY,
           "RK4 steps per forcing period"),
-    P_INT("transient", "numerics", transient, "periods", 0, 10000000, 500, A,
+    P_INT("transient", "numerics", transient, "periods", 0, 10000000, 500, MO | A,
           "forcing periods discarded before analysis"),
-    P_INT("keep", "numerics", keep, "periods", 1, 1000000, 200, A,
+    P_INT("keep", "numerics", keep, "periods", 1, 1000000, 200, MO | A,
           "forcing periods kept for analysis"),
-    P_REAL("tol", "numerics", tol, SD_DIM_NONE, "", 1e-14, 1.0, 1e-6, T,
+    P_REAL("tol", "numerics", tol, SD_DIM_NONE, "", 1e-14, 1.0, 1e-6, DY,
            "rkf45/rk8pd error tolerance per step (absolute and relative)"),
-    P_REAL("period_tol", "numerics", period_tol, SD_DIM_NONE, "", 1e-15, 1.0, 1e-6, A,
+    P_REAL("period_tol", "numerics", period_tol, SD_DIM_NONE, "", 1e-15, 1.0, 1e-6, MO | A,
            "period detection tolerance on the Poincare points (units of D)"),
-    P_REAL("lyap_tol", "numerics", lyap_tol, SD_DIM_NONE, "", 0.0, 10.0, 0.01, A,
+    P_REAL("lyap_tol", "numerics", lyap_tol, SD_DIM_NONE, "", 0.0, 10.0, 0.01, MO | A,
            "exponent threshold between quasi-periodic and chaos, per unit tau"),
-    P_ENUM("method", "numerics", method, w_method, SD_METHOD_RK4, T,
+    P_ENUM("method", "numerics", method, w_method, SD_METHOD_RK4, DY,
            "integrator (all end steps at events)"),
-    P_ENUM("impact_steps", "numerics", impact_steps, w_istep, SD_ISTEP_GRADED, T,
+    P_ENUM("impact_steps", "numerics", impact_steps, w_istep, SD_ISTEP_GRADED, DY,
            "rk4 at impact-episode ends: graded sub-steps (fourth order) or plain (faster)"),
-    P_REAL("x0", "numerics", x0, SD_DIM_NONE, "", -1e6, 1e6, 0.0, T, "initial displacement"),
-    P_REAL("v0", "numerics", v0, SD_DIM_NONE, "", -1e6, 1e6, 0.0, T, "initial velocity"),
-    P_INT("table_size", "numerics", table_size, "", 400, 20000, 500, M,
+    P_REAL("x0", "numerics", x0, SD_DIM_NONE, "", -1e6, 1e6, 0.0, DY, "initial displacement"),
+    P_REAL("v0", "numerics", v0, SD_DIM_NONE, "", -1e6, 1e6, 0.0, DY, "initial velocity"),
+    P_INT("table_size", "numerics", table_size, "", 400, 20000, 500, M | C,
           "mesh-phase table nodes per mesh period"),
     /* display */
     P_ENUM("charset", "display", charset, w_charset, SD_CHARSET_AUTO, DI,
@@ -255,6 +257,7 @@ const size_t params_count = sizeof params_table / sizeof params_table[0];
 #undef A
 #undef S
 #undef DI
+#undef DY
 
 /* ===================== Access ===================== */
 
@@ -752,6 +755,31 @@ params_parse(const param_desc *d, const char *text, param_value *v, sd_err *err)
 }
 
 /* ===================== Hash ===================== */
+
+unsigned
+params_stage_inputs(unsigned stage)
+{
+    /* The upstream results each stage's builder reads (see params.h). */
+    const unsigned tables = SD_ST_GEOM | SD_ST_MESH | SD_ST_CONTACT;
+    switch (stage) {
+    case SD_ST_GEOM: return SD_ST_GEOM;
+    case SD_ST_MESH: return SD_ST_GEOM | SD_ST_MESH;
+    case SD_ST_CONTACT: return SD_ST_GEOM | SD_ST_CONTACT;
+    case SD_ST_MODEL: return tables | SD_ST_MODEL;
+    case SD_ST_TRAJ: return tables | SD_ST_TRAJ;
+    case SD_ST_ANALYSIS: return tables | SD_ST_ANALYSIS;
+    case SD_ST_STUDY: return SD_ST_GEOM | SD_ST_MESH | SD_ST_STUDY;
+    case SD_ST_DISPLAY: return SD_ST_DISPLAY;
+    default: return 0;
+    }
+}
+
+uint64_t
+params_stage_key(const sd_params *p, unsigned stage)
+{
+    uint64_t h = params_hash(p, params_stage_inputs(stage));
+    return sd_hash_bytes(h, &stage, sizeof stage);
+}
 
 uint64_t
 params_hash(const sd_params *p, unsigned mask)

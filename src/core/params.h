@@ -101,14 +101,22 @@ typedef struct sd_params {
     int plot_height;          /* text plot rows inside the frame (0: from the width) */
 } sd_params;
 
-/* Pipeline stages (bit masks): which results a parameter feeds. */
+/* Pipeline stages (bit masks).  A parameter's tags in the registry are
+ * exactly the stages whose builders read it from sd_params; that one
+ * declaration is the truth every cache key is derived from (params_stage_key:
+ * the pipeline stages, the session's model, the sweep keys).  A stage also
+ * sees what the upstream results it reads were built from
+ * (params_stage_inputs).  model_build copies every dynamic input into the
+ * model, so those carry SD_ST_MODEL; SD_ST_TRAJ and SD_ST_ANALYSIS then say
+ * which of them the trajectory's integration and its analysis (period,
+ * exponent, impact counts of a sweep point) depend on. */
 enum {
-    SD_ST_GEOM = 1u << 0,     /* radii, line of action, meshing positions */
-    SD_ST_MESH = 1u << 1,     /* single-pair compliances, k(phi) tables */
-    SD_ST_CONTACT = 1u << 2,  /* load sharing, friction, h(phi) tables */
-    SD_ST_MODEL = 1u << 3,    /* dimensionless model (k_av, m_e, waveform) */
-    SD_ST_TRAJ = 1u << 4,     /* trajectory */
-    SD_ST_ANALYSIS = 1u << 5, /* period, exponent, transient */
+    SD_ST_GEOM = 1u << 0,     /* geom_compute: radii, line of action, meshing positions */
+    SD_ST_MESH = 1u << 1,     /* stiff_init, mesh_build_stiffness: k(phi) tables, k_av, m_e */
+    SD_ST_CONTACT = 1u << 2,  /* fric_op_init, mesh_build_contact: L, friction, h(phi) */
+    SD_ST_MODEL = 1u << 3,    /* model_build: the dimensionless model */
+    SD_ST_TRAJ = 1u << 4,     /* the integration: states and events of a trajectory */
+    SD_ST_ANALYSIS = 1u << 5, /* period, exponent, transient, impact counts */
     SD_ST_STUDY = 1u << 6,    /* dimensional impact / meshing-cycle studies */
     SD_ST_DISPLAY = 1u << 7   /* presentation only */
 };
@@ -180,6 +188,17 @@ int params_unit_factor(int dim, const char *u, double *factor);
 
 /* 64-bit FNV-1a hash of the parameters read by any stage in mask. */
 uint64_t params_hash(const sd_params *p, unsigned mask);
+/* The stages (mask) whose parameters reach the result of stage (one
+ * SD_ST_* bit): the stage itself and the upstream results its builder
+ * reads.  geometry: G; stiffness tables: G M; contact tables: G C (the
+ * contact builder reads the geometry, and what it reads of the stiffness
+ * model when lsr is not linear is tagged C);
+ * model: G M C MO; trajectory: G M C T; analysis: G M C A; studies: G M S;
+ * display: DI.  0 for an unknown stage. */
+unsigned params_stage_inputs(unsigned stage);
+/* The cache key of stage's result: params_hash over params_stage_inputs,
+ * tagged with the stage. */
+uint64_t params_stage_key(const sd_params *p, unsigned stage);
 
 /* Optimal-string-alignment distance between two names (for suggestions). */
 int sd_edit_distance(const char *a, const char *b);

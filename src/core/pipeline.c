@@ -28,26 +28,12 @@ pipe_free(sd_pipeline *pl)
 uint64_t
 pipe_key(const sd_params *p, int stage)
 {
-    /* backside_phase is read by the geometry (dphi_k) only: hash the later
-     * stages with it fixed, so that changing it recomputes just the
-     * geometry. */
-    sd_params q = *p;
-    q.backside_phase = SD_BSPHASE_DERIVED;
-    uint64_t h = params_hash(&q, SD_ST_GEOM);
-    int tag = stage;
-    h = sd_hash_bytes(h, &tag, sizeof tag);
-    if (stage == PIPE_GEOM)
-        return sd_hash_bytes(h, &p->backside_phase, sizeof p->backside_phase);
-    uint64_t hm = params_hash(&q, SD_ST_MESH);
-    h = sd_hash_bytes(h, &hm, sizeof hm);
-    /* m_e reads the inertias; the other SD_ST_MODEL parameters (waveform,
-     * kratio, kamp) belong to the dimensionless model, not to this stage. */
-    h = sd_hash_bytes(h, &p->I1, sizeof p->I1);
-    h = sd_hash_bytes(h, &p->I2, sizeof p->I2);
-    if (stage == PIPE_STIFF)
-        return h;
-    uint64_t hc = params_hash(&q, SD_ST_CONTACT);
-    return sd_hash_bytes(h, &hc, sizeof hc);
+    /* The registry's stage tags are the only declaration of what a stage
+     * reads (params.h); nothing is patched here. */
+    static const unsigned bit[PIPE_NSTAGES] = {SD_ST_GEOM, SD_ST_MESH, SD_ST_CONTACT};
+    if (stage < 0 || stage >= PIPE_NSTAGES)
+        return 0;
+    return params_stage_key(p, bit[stage]);
 }
 
 int
@@ -61,8 +47,7 @@ pipe_update_to(sd_pipeline *pl, const sd_params *p, int upto, sd_err *err)
 
     /* A stage is stale when it holds nothing or its key changed.  The keys
      * of later stages contain the inputs of the earlier ones they read, so
-     * a change upstream reaches them through the key alone (and a change of
-     * backside_phase, which only the geometry reads, stops there). */
+     * a change upstream reaches them through the key alone. */
     for (int i = 0; i <= upto; i++) {
         key[i] = pipe_key(p, i);
         stale[i] = !pl->stage[i].held || pl->stage[i].key != key[i];

@@ -2,16 +2,15 @@
  * pipeline.h - the cached preprocessing stages of a session (ARCHITECTURE.md).
  *
  * Three stages, each a pure function of the inputs it reads, kept with the
- * hash of exactly those inputs:
- *   geometry   SD_ST_GEOM parameters and backside_phase (it sets dphi_k)
- *   stiffness  the geometry inputs without backside_phase (the tables do
- *              not read dphi_k), the SD_ST_MESH parameters and the
- *              inertias I1, I2 (m_e); not the rest of SD_ST_MODEL
- *   contact    the stiffness inputs and SD_ST_CONTACT (load sharing law,
- *              lubricant, friction switch, speed and power), again without
- *              backside_phase
- * The dimensionless dynamic parameters (stage SD_ST_TRAJ: omega, Fm, xi,
- * eps, ...) feed none of them.  pipe_update recomputes only the stale
+ * hash of exactly those inputs (params_stage_key: the registry's stage tags
+ * are the one declaration of what each builder reads, params.h):
+ *   geometry   SD_ST_GEOM parameters
+ *   stiffness  SD_ST_GEOM and SD_ST_MESH (with the inertias I1, I2: m_e)
+ *   contact    SD_ST_GEOM, SD_ST_MESH and SD_ST_CONTACT (load sharing law,
+ *              lubricant, friction switch, speed, power, inertias; the
+ *              stiffness model when lsr is not linear)
+ * The dimensionless dynamic parameters (omega, Fm, xi, eps, backside_phase,
+ * preload, ...) feed none of them.  pipe_update recomputes only the stale
  * stages; on error every held result stays as it was.  The counters let the
  * UI (`show cache`) and the tests see what was computed and what reused.
  */

@@ -20,12 +20,10 @@
 #include "pipeline.h"
 #include "reading.h"
 
-/* Every stage that reaches the dynamics of a point (not the dimensional
- * studies, not the display). */
-#define SWEEP_STAGES (SD_ST_GEOM | SD_ST_MESH | SD_ST_CONTACT | SD_ST_MODEL | SD_ST_TRAJ \
-                      | SD_ST_ANALYSIS)
-/* The stages whose results are tables (a swept input means own tables). */
-#define SWEEP_TABLE_STAGES (SD_ST_GEOM | SD_ST_MESH | SD_ST_CONTACT)
+/* Every input that reaches a point's result (its analysis), and every input
+ * of the tables (a swept input means own tables), from the registry's tags. */
+#define SWEEP_STAGES params_stage_inputs(SD_ST_ANALYSIS)
+#define SWEEP_TABLE_STAGES params_stage_inputs(SD_ST_CONTACT)
 /* Coexisting periodic orbits: Poincare points further apart than this many
  * period-detection tolerances count as different attractors. */
 #define SWEEP_APART 1e3

@@ -26,7 +26,9 @@ cmd_geometry_exec(struct session *s, int argc, char **argv)
     fprintf(o, "line of action N1N2       %.5f mm\n", g->N1N2 * 1e3);
     fprintf(o, "path of contact           %.5f mm\n", (g->s[GEOM_MO] - g->s[GEOM_MI]) * 1e3);
     fprintf(o, "contact ratio eps_m       %.6f\n", g->eps_m);
-    fprintf(o, "back-side phase offset    %.5f\n", g->dphi_k);
+    /* The offset the model uses: the geometry's, or 0 with backside_phase zero. */
+    fprintf(o, "back-side phase offset    %.5f\n",
+            s->params.backside_phase == SD_BSPHASE_ZERO ? 0.0 : g->dphi_k);
 
     fprintf(o, "\n%-4s %10s %9s %10s %10s %10s %10s %10s %10s\n", "pos", "s (mm)", "zeta",
             "t-t_Mi (T)", "r_p (mm)", "alpha_p(d)", "r_g (mm)", "alpha1_p", "alpha1_g");

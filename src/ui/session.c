@@ -51,9 +51,9 @@ sess_free(struct session *s)
 int
 sess_model(struct session *s)
 {
-    /* The model reads the trajectory parameters and the tables; the stage
-     * keys of the pipeline stand for the tables. */
-    uint64_t key = params_hash(&s->params, SD_ST_TRAJ | SD_ST_ANALYSIS | SD_ST_MODEL);
+    /* The model's key from the registry's tags (params.h), and the stage
+     * keys of the tables it borrows from the pipeline. */
+    uint64_t key = params_stage_key(&s->params, SD_ST_MODEL);
     for (int i = 0; i < PIPE_NSTAGES; i++)
         key = sd_hash_bytes(key, &pipe_stage_get(&s->pipe, i)->key, sizeof(uint64_t));
     if (key == 0)

@@ -76,6 +76,9 @@ main(void)
        "oversized tip radius refused: %s", e.msg);
     q = p;
     q.backside_phase = SD_BSPHASE_ZERO;
-    ok(geom_compute(&q, &g, &e) == SD_OK && g.dphi_k == 0.0, "backside_phase zero");
+    /* backside_phase is the model's choice (model_build zeroes the offset,
+     * test-model checks it): the geometry gives the derived offset always. */
+    ok(geom_compute(&q, &g, &e) == SD_OK && fabs(g.dphi_k - 0.47412) < 1e-5,
+       "backside_phase zero: the geometry keeps the derived offset");
     return tap_done();
 }

@@ -181,6 +181,8 @@ main(void)
     geom_pair g0;
     geom_compute(&p, &g0, &e);
     ok(model_build(&m, &p, &g0, NULL, &e) == SD_OK, "backside_phase zero");
+    ok(m.dphi_k == 0.0 && g0.dphi_k > 0.4, "backside_phase zero: the model zeroes the "
+       "geometry's offset %g", g0.dphi_k);
     check_grid(&m, "dphi_k 0");
     int merged = 0;
     for (int i = 0; i < m.nivl; i++)

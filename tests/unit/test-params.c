@@ -126,9 +126,12 @@ main(void)
     /* Stage hashes: a dynamic parameter touches only the trajectory key. */
     sd_params q = p;
     q.omega = 1.3;
-    ok(params_hash(&p, SD_ST_GEOM | SD_ST_MESH | SD_ST_CONTACT | SD_ST_MODEL)
-           == params_hash(&q, SD_ST_GEOM | SD_ST_MESH | SD_ST_CONTACT | SD_ST_MODEL),
+    ok(params_hash(&p, SD_ST_GEOM | SD_ST_MESH | SD_ST_CONTACT)
+           == params_hash(&q, SD_ST_GEOM | SD_ST_MESH | SD_ST_CONTACT),
        "omega does not change the table keys");
+    /* model_build copies omega into the model. */
+    ok(params_stage_key(&p, SD_ST_MODEL) != params_stage_key(&q, SD_ST_MODEL),
+       "omega changes the model key");
     ok(params_hash(&p, SD_ST_TRAJ) != params_hash(&q, SD_ST_TRAJ), "omega changes the trajectory key");
     q = p;
     q.z1 = 23;

@@ -86,7 +86,9 @@ test_counts(sd_params *p)
     ok(pl.mesh.drive.k.n1 + pl.mesh.drive.k.n2 >= 800
        && pl.mesh.drive.h.n1 == pl.mesh.drive.k.n1, "tables resized together");
     q.backside_phase = SD_BSPHASE_ZERO;
-    ok(update_bits(&q) == B_G && pl.geom.dphi_k == 0.0, "backside_phase: geometry only");
+    /* backside_phase is the model's (model_build applies it): no table
+     * and not even the geometry is recomputed. */
+    ok(update_bits(&q) == 0 && pl.geom.dphi_k > 0.4, "backside_phase: nothing recomputed");
     q.z1 = 23;
     ok(update_bits(&q) == (B_G | B_S | B_C), "z1: everything");
     ok(pl.geom.z[0] == 23 && pl.stiff.g.z[0] == 23, "new geometry held by all stages");
