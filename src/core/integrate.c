@@ -1633,6 +1633,7 @@ fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const
     const double off = mode == INTEG_MESH_D ? -D : D;
     integ_ring *ring = ws->ring;
     double x = st->x, v = st->v, pmax = ws->pmax, pmin = ws->pmin;
+    const int no_peaks = ws->no_peaks;
     int i = *pi, why = FAST_DONE;
     for (; i < iend; i++) {
         const model_ivl *iv = &ivl[i];
@@ -1691,14 +1692,18 @@ fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const
             pmax = P > pmax ? P : pmax;
             pmin = P < pmin ? P : pmin;
             /* An extremum of P inside the step: its slopes h dP/dtau at the
-             * ends, dP/dtau = k' (x -+ D) + k x' + c x'' (step_peaks). */
-            const double dk = k - k0;
-            const double m0 = dk * (x + off) + h * (k0 * v + c * a1);
-            const double m1 = dk * (x1 + off) + h * (k * v1 + c * ae);
-            if (m0 * m1 < 0.0) {
-                const double Pe = herm_ext(k0 * (x + off) + c * v, m0, P, m1);
-                pmax = Pe > pmax ? Pe : pmax;
-                pmin = Pe < pmin ? Pe : pmin;
+             * ends, dP/dtau = k' (x -+ D) + k x' + c x'' (step_peaks); not
+             * when nobody reads the extremes (ws->no_peaks: a sweep point's
+             * transient; measured 8 % of a no-impact sweep's instructions). */
+            if (!no_peaks) {
+                const double dk = k - k0;
+                const double m0 = dk * (x + off) + h * (k0 * v + c * a1);
+                const double m1 = dk * (x1 + off) + h * (k * v1 + c * ae);
+                if (m0 * m1 < 0.0) {
+                    const double Pe = herm_ext(k0 * (x + off) + c * v, m0, P, m1);
+                    pmax = Pe > pmax ? Pe : pmax;
+                    pmin = Pe < pmin ? Pe : pmin;
+                }
             }
         }
         x = x1;

@@ -197,6 +197,9 @@ typedef struct integ_ws {
     unsigned modes;           /* bit mask of the modes visited */
     double pmax, pmin;        /* extremes of P at step ends */
     int timing;               /* 1: measure the time spent locating events */
+    int no_peaks;             /* 1: the caller reads no extremes of P (a sweep's
+                                 transient, exponent copies): the mesh loops skip
+                                 the in-step peak, pmax/pmin keep step-end samples */
     double t_loc;             /* seconds spent locating (timing on) */
 } integ_ws;
 

@@ -670,7 +670,11 @@ point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
         t->cnt.modes = 1u << t->st.mode;
     }
     int64_t m0 = t->st.m;
+    /* The point keeps the extremes of the kept periods only (t->last after
+     * the second run): the transient needs no in-step peaks. */
+    t->ws.no_peaks = 1;
     rc = traj_run(t, &w->m, sw->spec.transient, env->cancel, &e);
+    t->ws.no_peaks = 0;
     w->steps += t->last.steps;
     if (rc == SD_OK) {
         rc = traj_run(t, &w->m, sw->spec.keep, env->cancel, &e);
