@@ -158,6 +158,28 @@ first_event(const traj *t, int type)
     return NULL;
 }
 
+/* The first run's length at xi 0.01, 0.03, 0.1, 0.3 (p otherwise as
+ * given), integrated for `periods`, must fall as xi grows. */
+static void
+runs_shorten(sd_params *p, int periods, const char *label)
+{
+    const double xis[4] = {0.01, 0.03, 0.1, 0.3};
+    int len[4];
+    traj t;
+    model m;
+    for (int i = 0; i < 4; i++) {
+        p->xi = xis[i];
+        run_to(p, periods, &t, &m);
+        len[i] = traj_nruns(&t) > 0 ? traj_run_at(&t, 0)->n : -1;
+        traj_free(&t);
+        model_free(&m);
+    }
+    printf("# %srun lengths at xi 0.01, 0.03, 0.1, 0.3: %d %d %d %d\n", label, len[0], len[1],
+           len[2], len[3]);
+    ok(len[0] > len[1] && len[1] > len[2] && len[2] >= len[3] && len[3] >= 1,
+       "%sthe run of consecutive impacts shortens as xi grows", label);
+}
+
 static void
 test_drop(void)
 {
@@ -291,36 +313,13 @@ test_drop(void)
     traj_free(&t);
     model_free(&m);
 
-    /* More damping, shorter runs (the paper's trend). */
-    const double xis[4] = {0.01, 0.03, 0.1, 0.3};
-    int len[4];
-    for (int i = 0; i < 4; i++) {
-        p.xi = xis[i];
-        run_to(&p, 100, &t, &m);
-        len[i] = traj_nruns(&t) > 0 ? traj_run_at(&t, 0)->n : -1;
-        traj_free(&t);
-        model_free(&m);
-    }
-    printf("# run lengths at xi 0.01, 0.03, 0.1, 0.3: %d %d %d %d\n", len[0], len[1], len[2],
-           len[3]);
-    ok(len[0] > len[1] && len[1] > len[2] && len[2] >= len[3] && len[3] >= 1,
-       "the run of consecutive impacts shortens as xi grows");
-
-    /* The same with the default e = 1: the mesh damping is the only loss,
-     * so the runs are longer and need more periods to end (400), but they
-     * shorten with xi all the same (measured 95, 25, 8, 3 bounces). */
+    /* More damping, shorter runs (the paper's trend): with e = 0.8, and with
+     * the default e = 1, where the mesh damping is the only loss, so the
+     * runs are longer and need more periods to end (400; measured 75, 25, 8,
+     * 3 bounces), but shorten with xi all the same. */
+    runs_shorten(&p, 100, "");
     p.restitution = 1.0;
-    for (int i = 0; i < 4; i++) {
-        p.xi = xis[i];
-        run_to(&p, 400, &t, &m);
-        len[i] = traj_nruns(&t) > 0 ? traj_run_at(&t, 0)->n : -1;
-        traj_free(&t);
-        model_free(&m);
-    }
-    printf("# e = 1: run lengths at xi 0.01, 0.03, 0.1, 0.3: %d %d %d %d\n", len[0], len[1],
-           len[2], len[3]);
-    ok(len[0] > len[1] && len[1] > len[2] && len[2] >= len[3] && len[3] >= 1,
-       "e = 1: the run of consecutive impacts shortens as xi grows");
+    runs_shorten(&p, 400, "e = 1: ");
 }
 
 /* ===== Back-side rule 5 (backside literal) ===== */
