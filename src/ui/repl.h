@@ -28,5 +28,4 @@ int repl_run_string(struct session *s, const char *cmds, int index);
 /* The interactive loop: banner, prompt, history file, completion. */
 void repl_interactive(struct session *s);
 
-/* Lines in the history list, oldest first (for `history`). */
 #endif /* SD_REPL_H */
