@@ -1,7 +1,8 @@
 #!/bin/sh
 # run-cli.sh - run one end-to-end command script and compare its output.
 #   tests/cli/NAME.sd   commands, run as: spurdyn -b ARGS < NAME.sd
-#   tests/cli/NAME.exp  expected stdout, numbers compared within RTOL
+#   tests/cli/NAME.exp  expected stdout: numbers compared within RTOL, words,
+#                       line breaks and blanks exactly (tests/numdiff.c)
 #   tests/cli/NAME.err  expected stderr (exact; optional: else stderr must be empty)
 # Header lines in NAME.sd: "# rtol X" (default 1e-9: formatted output only
 # rounds), "# atol X", "# exit N" (expected status, default 0),
