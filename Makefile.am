@@ -26,7 +26,8 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
 	src/core/spectrum.h src/core/spectrum.c
 # Sweeps and caches.
-CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep.c
+CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
+	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
 
@@ -107,11 +108,12 @@ tests_unit_test_pipeline_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_pipeline_LDADD = $(UNIT_LDADD)
 tests_unit_test_keys_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_keys_LDADD = $(UNIT_LDADD)
-# The text-plot rasteriser is pure: it links alone, like a core module.
+# The text-plot rasteriser is pure: it links with the core alone (its text
+# grows in the core's sd_buf), like a core module.
 UNIT_TESTS += tests/unit/test-tplot tests/unit/test-spectrum
 tests_unit_test_tplot_SOURCES = tests/unit/test-tplot.c src/ui/tplot.c src/ui/tplot.h
 tests_unit_test_tplot_CPPFLAGS = $(UNIT_CPPFLAGS) -I$(top_srcdir)/src/ui
-tests_unit_test_tplot_LDADD = -lm
+tests_unit_test_tplot_LDADD = $(UNIT_LDADD)
 tests_unit_test_spectrum_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_spectrum_LDADD = $(UNIT_LDADD)
 # Dynamics: model, integrator, trajectory, exponent and period.

@@ -4,6 +4,8 @@
 
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 int
 sd_err_set(sd_err *err, int code, const char *fmt, ...)
@@ -27,6 +29,60 @@ sd_hash_bytes(unsigned long long h, const void *data, size_t n)
         h *= 1099511628211ull;
     }
     return h;
+}
+
+/* Room for extra more bytes and the NUL; 0, or -1 (b->bad set). */
+static int
+buf_reserve(sd_buf *b, size_t extra)
+{
+    if (b->bad)
+        return -1;
+    if (b->n + extra + 1 <= b->cap)
+        return 0;
+    size_t cap = (b->cap + extra + 64) * 2;
+    char *s = realloc(b->s, cap);
+    if (s == NULL) {
+        b->bad = 1;
+        return -1;
+    }
+    b->s = s;
+    b->cap = cap;
+    return 0;
+}
+
+void
+sd_buf_put(sd_buf *b, const char *str, size_t len)
+{
+    if (buf_reserve(b, len) != 0)
+        return;
+    memcpy(b->s + b->n, str, len);
+    b->n += len;
+    b->s[b->n] = '\0';
+}
+
+void
+sd_buf_printf(sd_buf *b, const char *fmt, ...)
+{
+    va_list ap;
+    if (b->bad)
+        return;
+    /* Straight into the free room when the text fits, else grow and again. */
+    size_t room = b->cap - b->n;
+    va_start(ap, fmt);
+    int k = vsnprintf(b->s != NULL ? b->s + b->n : NULL, room, fmt, ap);
+    va_end(ap);
+    if (k < 0) {
+        b->bad = 1;
+        return;
+    }
+    if ((size_t)k >= room) {
+        if (buf_reserve(b, (size_t)k) != 0)
+            return;
+        va_start(ap, fmt);
+        vsnprintf(b->s + b->n, (size_t)k + 1, fmt, ap);
+        va_end(ap);
+    }
+    b->n += (size_t)k;
 }
 
 void

@@ -51,6 +51,25 @@ const char *sd_strerror(int code);
 #define SD_HASH_INIT 1469598103934665603ull
 unsigned long long sd_hash_bytes(unsigned long long h, const void *data, size_t n);
 
+/* A growable text buffer.  Start from {0}; s holds n characters and a
+ * terminating NUL once something was added (NULL before); bad is set when
+ * an allocation or a format failed, and later appends do nothing.  The
+ * owner frees s. */
+typedef struct sd_buf {
+    char *s;                    /* text, owned */
+    size_t n, cap;              /* length, allocated */
+    int bad;                    /* 1 after a failure */
+} sd_buf;
+
+/* Append len bytes of str. */
+void sd_buf_put(sd_buf *b, const char *str, size_t len);
+/* Append printf-style text. */
+void sd_buf_printf(sd_buf *b, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
 /* Cancellation flag type: long core routines poll *cancel when not NULL. */
 typedef volatile sig_atomic_t sd_cancel;
 #define SD_CANCELLED(c) ((c) != NULL && *(c) != 0)

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/sd.h"
 
 #define YLAB_W 10             /* width of the y tick label column */
 
@@ -30,41 +31,15 @@ tplot_tick_step(double lo, double hi, int nticks)
     return nice * p;
 }
 
-/* A growable text buffer. */
-typedef struct tbuf {
-    char *s;
-    size_t n, cap;
-    int bad;
-} tbuf;
-
+/* The text grows in the core's sd_buf. */
 static void
-tb_put(tbuf *b, const char *str, size_t len)
+tb_str(sd_buf *b, const char *str)
 {
-    if (b->bad)
-        return;
-    if (b->n + len + 1 > b->cap) {
-        size_t cap = (b->cap + len + 64) * 2;
-        char *s = realloc(b->s, cap);
-        if (s == NULL) {
-            b->bad = 1;
-            return;
-        }
-        b->s = s;
-        b->cap = cap;
-    }
-    memcpy(b->s + b->n, str, len);
-    b->n += len;
-    b->s[b->n] = '\0';
+    sd_buf_put(b, str, strlen(str));
 }
 
 static void
-tb_str(tbuf *b, const char *str)
-{
-    tb_put(b, str, strlen(str));
-}
-
-static void
-tb_rep(tbuf *b, const char *str, int k)
+tb_rep(sd_buf *b, const char *str, int k)
 {
     for (int i = 0; i < k; i++)
         tb_str(b, str);
@@ -269,7 +244,7 @@ tplot_render(const tplot_opts *o, const tplot_series *s, size_t ns)
     int *yt = calloc((size_t)H, sizeof *yt);
     char (*ylab)[YLAB_W + 1] = calloc((size_t)H, sizeof *ylab);
     int *xt = calloc((size_t)W + 1, sizeof *xt);
-    tbuf b = {0};
+    sd_buf b = {0};
     if (yt == NULL || ylab == NULL || xt == NULL || vcol == NULL)
         b.bad = 1;
     for (double v = ceil(y0 / ys) * ys; !b.bad && v <= y1 + 1e-9 * ys; v += ys) {

@@ -1,0 +1,102 @@
+/*
+ * sweep-internal.h - what the sweep modules share (not part of the API).
+ *
+ * sweep.c holds the request, the grid, chunks, tasks and keys;
+ * sweep-run.c computes points on per-thread workspaces and runs the chunks;
+ * sweep-cache.c is the point cache; sweep-trans.c locates transitions;
+ * sweep-file.c reads, writes, merges and compares sweeps.  See sweep.h for
+ * the contracts of each.
+ */
+#ifndef SD_SWEEP_INTERNAL_H
+#define SD_SWEEP_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "sweep.h"
+#include "model.h"
+#include "trajectory.h"
+#include "pipeline.h"
+
+/* Every input that reaches a point's result (its analysis), and every input
+ * of the tables (a swept input means own tables), from the registry's tags. */
+#define SWEEP_STAGES params_stage_inputs(SD_ST_ANALYSIS)
+#define SWEEP_TABLE_STAGES params_stage_inputs(SD_ST_CONTACT)
+
+/* Key material: an integer or a double, hashed into h (sd_hash_bytes). */
+static inline uint64_t
+sw_hash_i(uint64_t h, int64_t v)
+{
+    return sd_hash_bytes(h, &v, sizeof v);
+}
+
+static inline uint64_t
+sw_hash_d(uint64_t h, double v)
+{
+    return sd_hash_bytes(h, &v, sizeof v);
+}
+
+/* ===== Grid, tasks, keys, points (sweep.c) ===== */
+
+/* The registry entry of name, or NULL (SD_ENOTFOUND in err). */
+const param_desc *sw_find_param(const char *name, sd_err *err);
+/* The chunk holding grid point i. */
+int sw_chunk_of(const sweep *sw, int i);
+/* The grid indices [*lo, *hi] of task j, and its direction slot *d. */
+void sw_task_range(const sweep *sw, int j, int *d, int *lo, int *hi);
+/* Key of a point at value x in direction dir whose chain predecessor has
+ * key pred (0 at a chunk start or with start fixed). */
+uint64_t sw_point_key(const sweep *sw, double x, int dir, uint64_t pred);
+/* Free the Poincare points of p and reset it to missing, keeping its
+ * value and key. */
+void sw_point_clear(sweep_point *p);
+
+/* ===== Points and workspaces (sweep-run.c) ===== */
+
+/* What one thread owns while it computes points. */
+typedef struct sweep_ws {
+    model m;                  /* the model of the point in hand */
+    traj t;                   /* its trajectory */
+    sd_pipeline pipe;         /* own tables (swept table input) */
+    uint64_t steps;           /* integration intervals done by this workspace */
+} sweep_ws;
+
+void sw_ws_init(sweep_ws *w);
+void sw_ws_free(sweep_ws *w);
+/* Build the model of value x in w; a refused value returns its code with
+ * the reason in err. */
+int sw_ws_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, sd_err *err);
+/* Deep copy of src into dst (dst's own arrays are not freed); SD_ENOMEM. */
+int sw_point_copy(sweep_point *dst, const sweep_point *src);
+/* The same point without its Poincare points (dst owns nothing). */
+void sw_point_summary(sweep_point *dst, const sweep_point *src);
+/* The top exponent of p from its end state with the model in w. */
+int sw_point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel *cancel,
+                  sd_err *err);
+/* Compute the point at value x into out (out->key set) from start (NULL:
+ * the fixed initial state).  A failing point is stored as failed and SD_OK
+ * returned; SD_EINTR and SD_ENOMEM leave out missing. */
+int sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
+                     const integ_state *start, int want_lambda, sweep_point *out, sd_err *err);
+/* Threads for ntasks tasks (at least 1). */
+int sw_nthreads(const sweep_env *env, int ntasks);
+/* Count k finished points in env's progress (atomically). */
+void sw_progress_add(const sweep_env *env, long k);
+/* SD_EINVAL unless env gives what the sweep reads. */
+int sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err);
+
+/* ===== The cache (sweep-cache.c) ===== */
+
+/* The point of key, or NULL; touch (use stamp, hit and miss counts) only
+ * when asked: lookups from inside a parallel region must not write. */
+const sweep_point *sw_cache_get(sweep_cache *c, uint64_t key, int touch);
+/* Put a copy of p (OK or failed; others are skipped) in c (NULL: nothing),
+ * replacing an entry of the same key.  SD_ENOMEM. */
+int sw_cache_put(sweep_cache *c, const sweep_point *p);
+
+/* ===== Files (sweep-file.c) ===== */
+
+/* The text of one point as a file holds it (without the "pt" line's slot
+ * and index). */
+void sw_point_text(sd_buf *b, const sweep_point *p);
+
+#endif /* SD_SWEEP_INTERNAL_H */

@@ -1,0 +1,474 @@
+/* sweep-run.c - sweeps: one point on a workspace and the chunk runner over threads. */
+#include <config.h>
+#include "sweep-internal.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+#include "period.h"
+#include "lyapunov.h"
+
+/* ===================== Points ===================== */
+
+/* Deep copy of src into dst (dst's own arrays are not freed). */
+int
+sw_point_copy(sweep_point *dst, const sweep_point *src)
+{
+    *dst = *src;
+    dst->x = dst->v = NULL;
+    if (src->npc > 0 && src->x != NULL) {
+        dst->x = malloc(2 * (size_t)src->npc * sizeof *dst->x);
+        if (dst->x == NULL) {
+            dst->npc = 0;
+            return SD_ENOMEM;
+        }
+        dst->v = dst->x + src->npc;
+        memcpy(dst->x, src->x, (size_t)src->npc * sizeof *dst->x);
+        memcpy(dst->v, src->v, (size_t)src->npc * sizeof *dst->v);
+    } else {
+        dst->npc = 0;
+    }
+    return SD_OK;
+}
+
+/* The same point without its Poincare points. */
+void
+sw_point_summary(sweep_point *dst, const sweep_point *src)
+{
+    *dst = *src;
+    dst->x = dst->v = NULL;
+    dst->npc = 0;
+}
+
+static int
+point_fail(sweep_point *p, int code, const char *msg)
+{
+    sw_point_clear(p);
+    p->status = SWEEP_PT_FAILED;
+    p->err = code;
+    /* The reason, cut to fit (sd_err messages are longer than this field). */
+    size_t len = strlen(msg);
+    if (len >= sizeof p->msg)
+        len = sizeof p->msg - 1;
+    memcpy(p->msg, msg, len);
+    p->msg[len] = '\0';
+    return SD_OK;
+}
+
+/* ===================== Workspaces ===================== */
+
+void
+sw_ws_init(sweep_ws *w)
+{
+    w->steps = 0;
+    model_init(&w->m);
+    traj_init(&w->t);
+    pipe_init(&w->pipe);
+}
+
+void
+sw_ws_free(sweep_ws *w)
+{
+    traj_free(&w->t);
+    model_free(&w->m);
+    pipe_free(&w->pipe);
+}
+
+/* Build the model of value x in w.  A refused value (bad gear pair, a
+ * model that cannot be built) returns its code with the reason in err. */
+int
+sw_ws_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, sd_err *err)
+{
+    sd_params p = sw->base;
+    param_value v = {x, 0};
+    params_store(&p, sw->pd, &v);
+    p.transient = sw->spec.transient;
+    p.keep = sw->spec.keep;
+    const geom_pair *g = env->geom;
+    const mesh_tables *tab = sw->spec.tables ? env->tables : NULL;
+    if (sw->own_tables) {
+        int need = sw->spec.tables || p.mesh_stiffness == SD_KW_TABLE;
+        int rc = pipe_update_to(&w->pipe, &p, need ? PIPE_CONTACT : PIPE_GEOM, err);
+        if (rc != SD_OK)
+            return rc;
+        g = &w->pipe.geom;
+        tab = need ? &w->pipe.mesh : NULL;
+    }
+    return model_build(&w->m, &p, g, tab, err);
+}
+
+/* The boundary-contact region and the contact entries of the window from
+ * the event log. */
+static void
+window_events(const traj *t, int64_t m_from, sweep_point *out)
+{
+    for (size_t i = 0; i < traj_nevents(t); i++) {
+        const integ_event *e = traj_event_at(t, i);
+        if (e->m < m_from)
+            continue;
+        if (e->type == INTEG_EV_IMPACT || e->type == INTEG_EV_CONTACT) {
+            int bit = 2 * (e->side == MODEL_BACK) + (e->zone == PC_SINGLE);
+            out->region |= 1u << bit;
+        }
+        if (e->type == INTEG_EV_CONTACT)
+            out->contacts[e->side == MODEL_BACK]++;
+    }
+}
+
+/*
+ * The top exponent of p from its end state with the model in w: Benettin
+ * (MODEL.md 7), except with an adaptive method and impacts off, where the
+ * variational method is used.  The two Benettin copies each run their own
+ * step-size control, whose error (of the order of tol per step) enters a
+ * separation of only d0 = 1e-8 and biases the estimate upward: at rk8pd,
+ * tol 1e-9, omega 0.78, Benettin gave +0.95 where the variational method
+ * (and Benettin at rk4) give -0.0012 per unit tau.
+ */
+int
+sw_point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel *cancel, sd_err *err)
+{
+    lyap_result lr;
+    sd_err e;
+    int rc;
+    if (w->m.method != SD_METHOD_RK4 && w->m.impacts == SD_IMPACTS_OFF)
+        rc = lyap_variational(&w->m, &p->end, sw->spec.keep, cancel, &lr, &e);
+    else
+        rc = lyap_benettin(&w->m, &p->end, sw->spec.keep, 0.0, cancel, &lr, &e);
+    if (rc == SD_EINTR || rc == SD_ENOMEM) {
+        if (err != NULL)
+            *err = e;
+        return rc;
+    }
+    p->have_lambda = rc == SD_OK;
+    p->lambda = rc == SD_OK ? lr.lambda : NAN;
+    /* Benettin integrates two copies over every interval, the variational
+     * method one (with its tangent). */
+    int copies = w->m.method != SD_METHOD_RK4 && w->m.impacts == SD_IMPACTS_OFF ? 1 : 2;
+    w->steps += (uint64_t)lr.periods * (uint64_t)w->m.nivl * (uint64_t)copies;
+    /* Converging points keep their class: the exponent is stored with them,
+     * the Poincare points say the motion has not settled. */
+    if (p->cls != PERIOD_CONVERGING)
+        p->cls = period_classify(p->period, p->have_lambda, p->lambda, w->m.lyap_tol);
+    return SD_OK;
+}
+
+/*
+ * Compute the point at value x into out (out->key already set) from start
+ * (NULL: the fixed initial state).  A point that fails is stored as failed
+ * and SD_OK returned; SD_EINTR and SD_ENOMEM leave out missing.
+ */
+int
+sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
+              const integ_state *start, int want_lambda, sweep_point *out, sd_err *err)
+{
+    sd_err e;
+    int rc;
+    uint64_t key = out->key;
+    out->value = x;
+    sw_point_clear(out);
+    if ((rc = sw_ws_model(w, sw, env, x, &e)) != SD_OK) {
+        if (rc == SD_ENOMEM)
+            goto hard;
+        return point_fail(out, rc, e.msg);
+    }
+    traj *t = &w->t;
+    if ((rc = traj_reset(t, &w->m, &e)) != SD_OK)
+        return point_fail(out, rc, e.msg);
+    /* integrate.c resets GSL's evolve at every interval start, so a point
+     * never inherits the last derivative of the thread's previous point. */
+    if (start != NULL) {
+        /* Natural continuation: the whole state of the predecessor (mode,
+         * impact episode, pulses), with this point's logs. */
+        t->st = *start;
+        t->cnt.modes = 1u << t->st.mode;
+    }
+    int64_t m0 = t->st.m;
+    /* The point keeps the extremes of the kept periods only (t->last after
+     * the second run): the transient needs no in-step peaks. */
+    t->ws.no_peaks = 1;
+    rc = traj_run(t, &w->m, sw->spec.transient, env->cancel, &e);
+    t->ws.no_peaks = 0;
+    w->steps += t->last.steps;
+    if (rc == SD_OK) {
+        rc = traj_run(t, &w->m, sw->spec.keep, env->cancel, &e);
+        w->steps += t->last.steps;
+    }
+    if (rc == SD_EINTR || rc == SD_ENOMEM)
+        goto hard;
+    if (rc != SD_OK)
+        return point_fail(out, rc, e.msg);
+
+    size_t n = traj_npoints(t), keep = (size_t)sw->spec.keep;
+    const traj_point *pts = traj_points(t), *win = pts + (n - keep);
+    double tol = period_tol_abs(&w->m);
+    period_fit fit;
+    period_fit_points(win, keep, PERIOD_PMAX, tol, &fit);
+    out->period = fit.p;
+    out->resid = fit.resid;
+    if (out->period > 0) {
+        int64_t i = period_transient(pts, n, out->period, tol, PERIOD_WINDOW);
+        out->settle = i >= 0 ? pts[i].m - m0 : -1;
+    }
+    out->modes = t->last.modes;
+    out->pmax = t->last.pmax;
+    int64_t m_from = t->st.m - (int64_t)keep;
+    traj_istats st;
+    traj_impact_stats(t, m_from, &st);
+    for (int j = 0; j < 2; j++) {
+        for (int z = 0; z < 2; z++)
+            out->impacts[j][z] = st.impact[j][z];
+        out->run_max[j] = st.run_max[j];
+        out->run_mean[j] = st.run_mean[j];
+        out->no_capture[j] = st.no_capture[j];
+        out->per_period[j] = st.per_period[j];
+    }
+    window_events(t, m_from, out);
+    out->end = t->st;
+    out->x = malloc(2 * keep * sizeof *out->x);
+    if (out->x == NULL) {
+        rc = sd_err_set(&e, SD_ENOMEM, "out of memory for the Poincare points");
+        goto hard;
+    }
+    out->v = out->x + keep;
+    for (size_t i = 0; i < keep; i++) {
+        out->x[i] = win[i].x;
+        out->v[i] = win[i].v;
+    }
+    out->npc = (int)keep;
+    out->status = SWEEP_PT_OK;
+    out->cls = fit.converging ? PERIOD_CONVERGING
+                              : period_classify(out->period, 0, NAN, w->m.lyap_tol);
+    if (want_lambda || out->period == 0) {
+        rc = sw_point_lyap(w, sw, out, env->cancel, &e);
+        if (rc != SD_OK)
+            goto hard;
+    }
+    out->key = key;
+    return SD_OK;
+
+hard:
+    sw_point_clear(out);
+    out->key = key;
+    if (err != NULL)
+        *err = e;
+    return rc;
+}
+
+/* ===================== Running ===================== */
+
+int
+sw_nthreads(const sweep_env *env, int ntasks)
+{
+    int nt = env->threads;
+#ifdef _OPENMP
+    if (nt <= 0)
+        nt = omp_get_max_threads();
+#else
+    nt = 1;
+#endif
+    if (nt > ntasks)
+        nt = ntasks;
+    return nt > 0 ? nt : 1;
+}
+
+void
+sw_progress_add(const sweep_env *env, long k)
+{
+    if (env->progress != NULL)
+        __atomic_fetch_add(&env->progress->done, k, __ATOMIC_RELAXED);
+}
+
+/* The environment gives what the sweep reads. */
+int
+sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err)
+{
+    if (!sw->own_tables && (env->geom == NULL || (sw->spec.tables && env->tables == NULL)))
+        return sd_err_set(err, SD_EINVAL, "sweep: the geometry%s of the base parameters "
+                          "must be given", sw->spec.tables ? " and the tables" : "");
+    return SD_OK;
+}
+
+/* Does the point need work?  1: compute it; 2: only its exponent. */
+static int
+point_need(const sweep *sw, const sweep_point *p)
+{
+    if (p->status == SWEEP_PT_MISSING)
+        return 1;
+    if (p->status == SWEEP_PT_OK && sw->spec.lyap && !p->have_lambda)
+        return 2;
+    return 0;
+}
+
+/* One task: the points of a chunk in sweep order, the first from the
+ * fixed state, each further one from its predecessor's end state
+ * (start continue).  fresh[i] is set for the points computed here. */
+static int
+run_task(sweep_ws *w, sweep *sw, const sweep_env *env, int j, unsigned char *fresh,
+         long *computed, long *added, sd_err *err)
+{
+    int d, lo, hi;
+    sw_task_range(sw, j, &d, &lo, &hi);
+    int up = sw->dir[d] == SWEEP_UP, step = up ? 1 : -1;
+    const integ_state *prev = NULL;
+    for (int i = up ? lo : hi; i >= lo && i <= hi; i += step) {
+        sweep_point *p = &sw->pts[d][i];
+        int need = point_need(sw, p);
+        int rc = SD_OK;
+        if (need && SD_CANCELLED(env->cancel))
+            return sd_err_set(err, SD_EINTR, "interrupted");
+        if (need == 1) {
+            rc = sw_point_compute(w, sw, env, p->value, prev, sw->spec.lyap, p, err);
+            if (rc == SD_OK) {
+                fresh[i] = 1;
+                (*computed)++;
+            }
+        } else if (need == 2) {
+            /* A cached point without its exponent: the model again (it was
+             * built once for this value, so it builds), then Benettin from
+             * the stored end state. */
+            sd_err e;
+            int mrc = sw_ws_model(w, sw, env, p->value, &e);
+            if (mrc == SD_ENOMEM) {
+                rc = mrc;
+                if (err != NULL)
+                    *err = e;
+            } else if (mrc == SD_OK && (rc = sw_point_lyap(w, sw, p, env->cancel, err)) == SD_OK) {
+                fresh[i] = 1;
+                (*added)++;
+            }
+        }
+        if (rc != SD_OK)
+            return rc;
+        if (need)
+            sw_progress_add(env, 1);
+        prev = sw->spec.start == SWEEP_START_CONTINUE && p->status == SWEEP_PT_OK ? &p->end
+                                                                                  : NULL;
+    }
+    return SD_OK;
+}
+
+int
+sweep_run(sweep *sw, const sweep_env *env, sd_err *err)
+{
+    int nt = sweep_ntasks(sw), n = sw->spec.n, rc = SD_OK;
+    sw->computed = sw->reused = sw->lyap_added = sw->missing = 0;
+    sw->steps = 0;
+    sw->shard_i = env->shard_n > 0 ? env->shard_i : 0;
+    sw->shard_n = env->shard_n > 0 ? env->shard_n : 0;
+    if (env->shard_n > 0 && (env->shard_i < 1 || env->shard_i > env->shard_n))
+        return sd_err_set(err, SD_EINVAL, "sweep: shard %d/%d does not exist", env->shard_i,
+                          env->shard_n);
+    if (sw_env_check(sw, env, err) != SD_OK)
+        return SD_EINVAL;
+    unsigned char *fresh = calloc((size_t)(2 * n), 1);
+    int *todo = malloc((size_t)nt * sizeof *todo);
+    if (fresh == NULL || todo == NULL) {
+        free(fresh);
+        free(todo);
+        return sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
+    }
+
+    /* Take what the cache holds; list the tasks with work left. */
+    int ntodo = 0;
+    long total = 0;
+    for (int j = 0; j < nt; j++) {
+        if (!sweep_task_in_shard(j, env->shard_i, env->shard_n))
+            continue;
+        int d, lo, hi, work = 0;
+        sw_task_range(sw, j, &d, &lo, &hi);
+        for (int i = lo; i <= hi; i++) {
+            sweep_point *p = &sw->pts[d][i];
+            if (p->status == SWEEP_PT_MISSING) {
+                const sweep_point *c = sw_cache_get(env->cache, p->key, 1);
+                if (c != NULL && c->value == p->value) {
+                    if (sw_point_copy(p, c) != SD_OK) {
+                        rc = sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
+                        goto out;
+                    }
+                    sw->reused++;
+                }
+            }
+            if (point_need(sw, p)) {
+                work = 1;
+                total++;
+            }
+        }
+        if (work)
+            todo[ntodo++] = j;
+    }
+    if (env->progress != NULL) {
+        __atomic_store_n(&env->progress->done, 0, __ATOMIC_RELAXED);
+        __atomic_store_n(&env->progress->total, total, __ATOMIC_RELAXED);
+        __atomic_store_n(&env->progress->active, 1, __ATOMIC_RELAXED);
+    }
+    sw->threads = sw_nthreads(env, ntodo);
+
+    /* The tasks, dynamically scheduled; the first failure in task order wins,
+     * so the error reported does not depend on the threads either. */
+    int first = INT_MAX;
+    long computed = 0, added = 0;
+    uint64_t steps = 0;
+    sd_err first_err;
+    sd_err_clear(&first_err);
+#pragma omp parallel num_threads(sw->threads) reduction(+ : computed, added, steps)
+    {
+        sweep_ws w;
+        sw_ws_init(&w);
+#pragma omp for schedule(dynamic, 1)
+        for (int q = 0; q < ntodo; q++) {
+            sd_err e;
+            int d, lo, hi;
+            sw_task_range(sw, todo[q], &d, &lo, &hi);
+            int trc = run_task(&w, sw, env, todo[q], fresh + (size_t)d * (size_t)n, &computed,
+                               &added, &e);
+            if (trc != SD_OK) {
+#pragma omp critical(sweep_first_error)
+                {
+                    if (q < first) {
+                        first = q;
+                        first_err = e;
+                        first_err.code = trc;
+                    }
+                }
+            }
+        }
+        steps += w.steps;
+        sw_ws_free(&w);
+    }
+    sw->computed = computed;
+    sw->lyap_added = added;
+    sw->steps = steps;
+    if (first != INT_MAX) {
+        rc = first_err.code;
+        if (err != NULL)
+            *err = first_err;
+        /* An interruption takes precedence in the message. */
+        if (SD_CANCELLED(env->cancel) && rc != SD_ENOMEM)
+            rc = sd_err_set(err, SD_EINTR, "interrupted");
+    }
+
+    /* Put the new results in the cache (serially: the cache has no lock). */
+    for (int d = 0; d < sw->ndir; d++)
+        for (int i = 0; i < n; i++)
+            if (fresh[(size_t)d * (size_t)n + (size_t)i]
+                && sw_cache_put(env->cache, &sw->pts[d][i]) != SD_OK && rc == SD_OK)
+                rc = sd_err_set(err, SD_ENOMEM, "sweep cache: out of memory");
+    for (int j = 0; j < nt; j++) {
+        if (!sweep_task_in_shard(j, env->shard_i, env->shard_n))
+            continue;
+        int d, lo, hi;
+        sw_task_range(sw, j, &d, &lo, &hi);
+        for (int i = lo; i <= hi; i++)
+            sw->missing += sw->pts[d][i].status == SWEEP_PT_MISSING;
+    }
+out:
+    if (env->progress != NULL)
+        __atomic_store_n(&env->progress->active, 0, __ATOMIC_RELAXED);
+    free(fresh);
+    free(todo);
+    return rc;
+}
