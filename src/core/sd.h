@@ -46,9 +46,11 @@ void sd_err_clear(sd_err *err);
 /* A short description of a status code. */
 const char *sd_strerror(int code);
 
-/* FNV-1a: continue hash h over n bytes (start from SD_HASH_INIT).  The one
- * hash of the project's cache keys. */
-#define SD_HASH_INIT 1469598103934665603ull
+/* FNV-1a (64 bits): continue hash h over n bytes, starting from
+ * SD_HASH_INIT, the FNV-1a offset basis.  The one hash of the project's
+ * cache keys and sweep files (a change of it changes every key, so the
+ * sweep-file format version goes with it). */
+#define SD_HASH_INIT 14695981039346656037ull
 unsigned long long sd_hash_bytes(unsigned long long h, const void *data, size_t n);
 
 /* A growable text buffer.  Start from {0}; s holds n characters and a

@@ -139,9 +139,13 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
     params_default(base);
     if (next_line(r) != 0 || sscanf(r->line, "spurdyn-sweep %d", &ver) != 1)
         return sd_err_set(err, SD_EINVAL, "not a spurdyn sweep file");
+    if (ver < SWEEP_FORMAT)
+        return sd_err_set(err, SD_EINVAL, "sweep file format %d is from an older spurdyn whose "
+                          "keys were hashed differently; run the sweep again (this program "
+                          "reads format %d)", ver, SWEEP_FORMAT);
     if (ver != SWEEP_FORMAT)
-        return sd_err_set(err, SD_EINVAL, "sweep file format %d (this program reads %d)", ver,
-                          SWEEP_FORMAT);
+        return sd_err_set(err, SD_EINVAL, "sweep file format %d is newer than this program "
+                          "reads (%d)", ver, SWEEP_FORMAT);
     for (;;) {
         if (next_line(r) != 0)
             return sd_err_set(err, SD_EINVAL, "unexpected end of file in the header");

@@ -77,7 +77,10 @@
 
 #define SWEEP_CHUNK 16        /* default points per chunk (start continue) */
 #define SWEEP_CHUNK_FIXED 4   /* default with start fixed (results do not depend on it) */
-#define SWEEP_FORMAT 1        /* version of the sweep file format */
+/* Version of the sweep file format.  2: keys from the FNV-1a offset basis
+ * (format 1 started its hashes from a mistyped SD_HASH_INIT, so none of its
+ * keys can match; such files are refused). */
+#define SWEEP_FORMAT 2
 
 enum { SWEEP_UP = 1, SWEEP_DOWN = 2, SWEEP_BOTH = 3 };  /* directions, a bit mask */
 enum { SWEEP_START_CONTINUE = 0, SWEEP_START_FIXED = 1 };

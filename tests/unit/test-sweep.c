@@ -664,6 +664,20 @@ test_shards(void)
     rc = sweep_read(f, &bad, &err);
     ok(rc == SD_EINVAL, "a truncated file is refused: %s", err.msg);
     fclose(f);
+    /* The same file under format 1 (keys from the mistyped hash basis). */
+    char *ver = strstr(txt, "spurdyn-sweep 2\n");
+    ok(ver == txt, "the file starts with its format, 2");
+    if (ver == txt) {
+        ver[14] = '1';
+        f = tmpfile();
+        fputs(txt, f);
+        rewind(f);
+        rc = sweep_read(f, &bad, &err);
+        ok(rc == SD_EINVAL && strstr(err.msg, "format 1 is from an older spurdyn") != NULL
+           && strstr(err.msg, "run the sweep again") != NULL, "a format-1 file is refused: %s",
+           err.msg);
+        fclose(f);
+    }
     free(txt);
 
     sweep_free(&other);
@@ -672,6 +686,35 @@ test_shards(void)
         sweep_free(&sh[k]);
         sweep_free(&back[k]);
     }
+}
+
+/* The key hash is 64-bit FNV-1a: its published test vectors (the empty
+ * input gives the offset basis).  Exact: integer arithmetic. */
+static void
+test_hash(void)
+{
+    ok(SD_HASH_INIT == 0xcbf29ce484222325ull, "SD_HASH_INIT is the FNV-1a offset basis");
+    ok(sd_hash_bytes(SD_HASH_INIT, "", 0) == 0xcbf29ce484222325ull, "FNV-1a of \"\"");
+    ok(sd_hash_bytes(SD_HASH_INIT, "a", 1) == 0xaf63dc4c8601ec8cull, "FNV-1a of \"a\"");
+    ok(sd_hash_bytes(SD_HASH_INIT, "foobar", 6) == 0x85944171f73967e8ull,
+       "FNV-1a of \"foobar\"");
+    ok(sd_hash_bytes(sd_hash_bytes(SD_HASH_INIT, "foo", 3), "bar", 3) == 0x85944171f73967e8ull,
+       "FNV-1a continues: \"foo\" then \"bar\" is \"foobar\"");
+}
+
+/* The text buffer of the file writer: appends, growth, the NUL. */
+static void
+test_buf(void)
+{
+    sd_buf b = {0};
+    sd_buf_put(&b, "ab", 2);
+    for (int i = 0; i < 1000; i++)
+        sd_buf_printf(&b, " %04d", i);
+    sd_buf_put(&b, "!", 1);
+    ok(!b.bad && b.n == 2 + 5000 + 1 && strlen(b.s) == b.n, "sd_buf: %zu characters", b.n);
+    ok(b.s != NULL && strncmp(b.s, "ab 0000 0001", 12) == 0
+       && strcmp(b.s + b.n - 6, " 0999!") == 0, "sd_buf: the text in order");
+    free(b.s);
 }
 
 static void
@@ -769,5 +812,7 @@ main(void)
     test_back_side();
     test_shards();
     test_errors();
+    test_hash();
+    test_buf();
     return tap_done();
 }
