@@ -5,6 +5,17 @@
 #include <math.h>
 #include <string.h>
 
+int
+lyap_method_for(int asked, int method, int impacts, int *unreliable)
+{
+    int adaptive = method != SD_METHOD_RK4, m = asked;
+    if (asked == LYAP_BENETTIN && adaptive && impacts == SD_IMPACTS_OFF)
+        m = LYAP_VARIATIONAL;
+    if (unreliable != NULL)
+        *unreliable = m == LYAP_BENETTIN && adaptive;
+    return m;
+}
+
 /* The Benettin copies may be compared at a step end: same mode and the
  * same pulses, and neither inside an impact episode unless `inside` (the
  * fallback after a whole period of waiting, MODEL.md gives no rule for an

@@ -20,6 +20,14 @@
  *
  * Both start from a copy of `start` (normally the end state of a
  * trajectory after its transient) and leave it untouched.
+ *
+ * Which to use: Benettin needs a fixed-step method (rk4).  With an adaptive
+ * method each copy runs its own step-size control, whose error (of the
+ * order of tol per step) enters a separation of only d0 = 1e-8 and biases
+ * the estimate upward: at rk8pd, tol 1e-9, omega 0.78 Benettin gave +0.95
+ * where the variational method (and Benettin at rk4) give -0.0012 per unit
+ * tau.  The variational method needs impacts off.  lyap_method_for makes
+ * that choice for every caller.
  */
 #ifndef SD_LYAPUNOV_H
 #define SD_LYAPUNOV_H
@@ -30,6 +38,9 @@
 #include "integrate.h"
 
 #define LYAP_D0 1e-8          /* default initial separation of the Benettin copies */
+
+/* The exponent methods. */
+enum { LYAP_BENETTIN = 1, LYAP_VARIATIONAL = 2 };
 
 typedef struct lyap_result {
     double lambda;            /* top exponent per unit tau */
@@ -58,8 +69,17 @@ typedef struct lyap_floquet {
     int p;                    /* periods of the orbit */
 } lyap_floquet;
 
-/* Benettin two-trajectory method over n periods (d0 <= 0: LYAP_D0).  Any
- * impacts setting and method.  SD_EINTR keeps the partial estimate. */
+/* The method that gives the exponent asked for (LYAP_*) under the numerics
+ * method (SD_METHOD_*) and the impacts setting (SD_IMPACTS_*): Benettin
+ * asked with an adaptive method becomes variational when impacts are off;
+ * with impacts on it stays Benettin and *unreliable (NULL allowed) is set
+ * to 1 (else 0): no reliable method exists there, the caller should say
+ * so.  The variational method is returned as asked (it needs impacts off;
+ * lyap_variational refuses them). */
+int lyap_method_for(int asked, int method, int impacts, int *unreliable);
+/* Benettin two-trajectory method over n periods (d0 <= 0: LYAP_D0).  Runs
+ * with any impacts setting and method, but is reliable with a fixed-step
+ * method only (see lyap_method_for).  SD_EINTR keeps the partial estimate. */
 int lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
                   const sd_cancel *cancel, lyap_result *res, sd_err *err);
 /* Variational method over n periods; SD_EINVAL unless impacts are off. */

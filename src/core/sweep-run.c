@@ -119,22 +119,16 @@ window_events(const traj *t, int64_t m_from, sweep_point *out)
     }
 }
 
-/*
- * The top exponent of p from its end state with the model in w: Benettin
- * (MODEL.md 7), except with an adaptive method and impacts off, where the
- * variational method is used.  The two Benettin copies each run their own
- * step-size control, whose error (of the order of tol per step) enters a
- * separation of only d0 = 1e-8 and biases the estimate upward: at rk8pd,
- * tol 1e-9, omega 0.78, Benettin gave +0.95 where the variational method
- * (and Benettin at rk4) give -0.0012 per unit tau.
- */
+/* The top exponent of p from its end state with the model in w: Benettin
+ * (MODEL.md 7), or what lyap_method_for puts in its place. */
 int
 sw_point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel *cancel, sd_err *err)
 {
     lyap_result lr;
     sd_err e;
     int rc;
-    if (w->m.method != SD_METHOD_RK4 && w->m.impacts == SD_IMPACTS_OFF)
+    int meth = lyap_method_for(LYAP_BENETTIN, w->m.method, w->m.impacts, NULL);
+    if (meth == LYAP_VARIATIONAL)
         rc = lyap_variational(&w->m, &p->end, sw->spec.keep, cancel, &lr, &e);
     else
         rc = lyap_benettin(&w->m, &p->end, sw->spec.keep, 0.0, cancel, &lr, &e);
@@ -147,7 +141,7 @@ sw_point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel *can
     p->lambda = rc == SD_OK ? lr.lambda : NAN;
     /* Benettin integrates two copies over every interval, the variational
      * method one (with its tangent). */
-    int copies = w->m.method != SD_METHOD_RK4 && w->m.impacts == SD_IMPACTS_OFF ? 1 : 2;
+    int copies = meth == LYAP_VARIATIONAL ? 1 : 2;
     w->steps += (uint64_t)lr.periods * (uint64_t)w->m.nivl * (uint64_t)copies;
     /* Converging points keep their class: the exponent is stored with them,
      * the Poincare points say the motion has not settled. */

@@ -20,20 +20,16 @@ dyn_lyap(struct session *s, int method, int64_t n, lyap_result *out)
         return -1;
     if (n <= 0)
         n = s->params.keep;
-    /* With an adaptive method each Benettin copy gets its own step sequence,
-     * and the step control's noise is far above d0 = 1e-8 (a stable orbit
-     * came out at +0.95).  Without impacts the variational method has no
-     * such problem: use it; with impacts say so. */
-    if (method == 1 && s->params.method != SD_METHOD_RK4) {
-        if (s->params.impacts == SD_IMPACTS_OFF)
-            method = 2;
-        else if (warned_key != s->mdl_key) {
-            /* Once per model, not at every summary that needs the exponent. */
-            warned_key = s->mdl_key;
-            sess_warn(s, "lyap: Benettin with the adaptive method %s is unreliable (step "
-                         "control noise exceeds d0); use `set method rk4` for exponents",
-                      model_method_name(s->params.method));
-        }
+    /* Benettin is reliable at a fixed step only (lyap_method_for): without
+     * impacts the variational method takes its place; with impacts say so. */
+    int unreliable = 0;
+    method = lyap_method_for(method, s->params.method, s->params.impacts, &unreliable);
+    if (unreliable && warned_key != s->mdl_key) {
+        /* Once per model, not at every summary that needs the exponent. */
+        warned_key = s->mdl_key;
+        sess_warn(s, "lyap: Benettin with the adaptive method %s is unreliable (step "
+                     "control noise exceeds d0); use `set method rk4` for exponents",
+                  model_method_name(s->params.method));
     }
     int64_t at = traj_periods(&s->tr);
     if (s->lyap_method == method && s->lyap_at == at && s->lyap_key == s->mdl_key

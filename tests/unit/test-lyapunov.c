@@ -293,5 +293,66 @@ main(void)
     }
     ok(period_detect(pts, 300, PERIOD_PMAX, 1e-6, NULL) == 64, "P-64 is the longest detected");
     ok(period_classify(0, 1, 0.001, 0.01) == PERIOD_QUASI, "|lambda| <= lyap_tol: quasi-periodic");
+
+    /* ===== (k) the method choice: Benettin at a fixed step only ===== */
+    static const struct {
+        int asked, method, impacts, want, unreliable;
+    } choice[] = {
+        {LYAP_BENETTIN, SD_METHOD_RK4, SD_IMPACTS_OFF, LYAP_BENETTIN, 0},
+        {LYAP_BENETTIN, SD_METHOD_RK4, SD_IMPACTS_BOUNDARY, LYAP_BENETTIN, 0},
+        {LYAP_BENETTIN, SD_METHOD_RK4, SD_IMPACTS_FULL, LYAP_BENETTIN, 0},
+        {LYAP_BENETTIN, SD_METHOD_RKF45, SD_IMPACTS_OFF, LYAP_VARIATIONAL, 0},
+        {LYAP_BENETTIN, SD_METHOD_RK8PD, SD_IMPACTS_OFF, LYAP_VARIATIONAL, 0},
+        {LYAP_BENETTIN, SD_METHOD_RKF45, SD_IMPACTS_BOUNDARY, LYAP_BENETTIN, 1},
+        {LYAP_BENETTIN, SD_METHOD_RK8PD, SD_IMPACTS_FULL, LYAP_BENETTIN, 1},
+        {LYAP_VARIATIONAL, SD_METHOD_RK4, SD_IMPACTS_OFF, LYAP_VARIATIONAL, 0},
+        {LYAP_VARIATIONAL, SD_METHOD_RK8PD, SD_IMPACTS_OFF, LYAP_VARIATIONAL, 0},
+        {LYAP_VARIATIONAL, SD_METHOD_RKF45, SD_IMPACTS_BOUNDARY, LYAP_VARIATIONAL, 0},
+    };
+    for (size_t i = 0; i < sizeof choice / sizeof choice[0]; i++) {
+        int unrel = -1;
+        int got = lyap_method_for(choice[i].asked, choice[i].method, choice[i].impacts, &unrel);
+        ok(got == choice[i].want && unrel == choice[i].unreliable,
+           "choice: %s asked, %s, impacts %d -> %s%s", choice[i].asked == LYAP_BENETTIN
+           ? "Benettin" : "variational", model_method_name(choice[i].method),
+           choice[i].impacts, got == LYAP_BENETTIN ? "Benettin" : "variational",
+           unrel ? " (unreliable)" : "");
+    }
+    ok(lyap_method_for(LYAP_BENETTIN, SD_METHOD_RK8PD, SD_IMPACTS_OFF, NULL)
+       == LYAP_VARIATIONAL, "choice: the flag may be NULL");
+    /* The chosen method, run: in the damped linear case (impacts off) it
+     * gives -xi/2 at every numerics method (tolerance 1e-3 per unit tau as
+     * in (c): the bounded oscillation of |w| over 200 periods); with
+     * impacts on it is never the variational method, which would refuse. */
+    for (int meth = SD_METHOD_RK4; meth <= SD_METHOD_RK8PD; meth++) {
+        params_default(&p);
+        p.mesh_stiffness = SD_KW_CONSTANT;
+        p.impacts = SD_IMPACTS_OFF;
+        p.D = 0.0;
+        p.Fm = 0.1;
+        p.eps = 0.2;
+        p.omega = 1.2;
+        p.xi = 0.15;
+        p.method = meth;
+        settle(&p, 100, &m, &t);
+        int k = lyap_method_for(LYAP_BENETTIN, m.method, m.impacts, NULL);
+        rc = k == LYAP_VARIATIONAL ? lyap_variational(&m, &t.st, 200, NULL, &rv, &e)
+                                   : lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rv, &e);
+        ok(rc == SD_OK, "chosen method runs at %s, impacts off", model_method_name(meth));
+        is_abs(rv.lambda, -p.xi / 2.0, 1e-3, "chosen method at %s: -xi/2 (%.6f)",
+               model_method_name(meth), rv.lambda);
+        traj_free(&t);
+        model_free(&m);
+        square(&p, 0.1, 1.2, 0.15, 0.2, SD_IMPACTS_BOUNDARY);
+        p.method = meth;
+        settle(&p, 20, &m, &t);
+        k = lyap_method_for(LYAP_BENETTIN, m.method, m.impacts, NULL);
+        rc = k == LYAP_VARIATIONAL ? lyap_variational(&m, &t.st, 20, NULL, &rv, &e)
+                                   : lyap_benettin(&m, &t.st, 20, 0.0, NULL, &rv, &e);
+        ok(k == LYAP_BENETTIN && rc == SD_OK, "chosen method runs at %s, impacts on",
+           model_method_name(meth));
+        traj_free(&t);
+        model_free(&m);
+    }
     return tap_done();
 }
