@@ -287,3 +287,27 @@ mesh_build_contact(const sd_params *p, const geom_pair *g, mesh_tables *t, sd_er
     t->have_contact = 1;
     return SD_OK;
 }
+
+void
+mesh_derive(const sd_params *p, const geom_pair *g, const mesh_tables *t, mesh_derived *out)
+{
+    double Om = 2.0 * M_PI * p->speed / 60.0;
+    out->m_e = t->m_e;
+    out->k_av = t->k_av;
+    out->omega_n = t->omega_n;
+    out->torque = p->power / Om;
+    out->force = out->torque / g->rb[0];
+    out->T = geom_mesh_period(g, p->speed);
+    out->w_h = Om * g->z[0];
+    out->omega_here = out->w_h / t->omega_n;
+    out->speed_of_omega = p->omega * t->omega_n * 60.0 / (2.0 * M_PI * g->z[0]);
+    out->C = 2.0 * t->m_e * t->omega_n * p->xi;
+    out->have_backlash = p->backlash_mode == SD_BACKLASH_VALUE;
+    out->D_c = out->F_m = out->Fm_here = out->e_a = NAN;
+    if (out->have_backlash) {
+        out->D_c = p->backlash / 2;
+        out->F_m = p->Fm * t->k_av * out->D_c;
+        out->Fm_here = out->force / (t->k_av * out->D_c);
+        out->e_a = p->eps * out->D_c;
+    }
+}

@@ -95,4 +95,32 @@ int mesh_eval(const stiff_model *m, const fric_op *op, const geom_pair *g, int l
  * back side.  The zone switches are at 0 and eps_m - 1 on both sides. */
 double mesh_pitch_phase(const geom_pair *g, int side);
 
+/* ===== What the dimensionless point means dimensionally (MODEL.md 6.1) ===== */
+
+/* Conversions between the dimensionless parameters and the gear pair at
+ * its operating point (pinion speed n_p, power P): Omega_p = 2 pi n_p/60. */
+typedef struct mesh_derived {
+    double m_e;               /* equivalent mass, kg (the tables', stiff_m_e) */
+    double k_av;              /* mean drive-side mesh stiffness, N/m (the tables') */
+    double omega_n;           /* w_n = sqrt(k_av/m_e), rad/s (the tables') */
+    double torque;            /* pinion torque T_p = P/Omega_p, N m */
+    double force;             /* mesh force F = T_p/rb_p, N */
+    double T;                 /* mesh period 60/(n_p z_p), s */
+    double w_h;               /* circular mesh frequency w_h = z_p Omega_p, rad/s */
+    double omega_here;        /* omega at this speed, w_h/w_n */
+    double speed_of_omega;    /* pinion speed whose omega is p->omega: omega w_n 60/(2 pi z_p),
+                                 r/min */
+    double C;                 /* damping meant by xi: C = 2 m_e w_n xi, N s/m */
+    int have_backlash;        /* 1: backlash given (the four below; NaN otherwise) */
+    double D_c;               /* half backlash D_c = backlash/2, m */
+    double F_m;               /* load meant by Fm: F_m = Fm k_av D_c, N */
+    double Fm_here;           /* Fm at this power: F/(k_av D_c) */
+    double e_a;               /* TE amplitude meant by eps: e_a = eps D_c, m */
+} mesh_derived;
+
+/* Fill out from the parameters, their geometry and tables after
+ * mesh_build_stiffness (k_av, m_e, omega_n). */
+void mesh_derive(const sd_params *p, const geom_pair *g, const mesh_tables *t,
+                 mesh_derived *out);
+
 #endif /* SD_MESH_H */

@@ -1,6 +1,5 @@
 /* cmd-show.c - show: parameters by group, changed ones, one, or derived. */
 #include <config.h>
-#include <math.h>
 #include <string.h>
 #include "cmd.h"
 #include "format.h"
@@ -46,36 +45,27 @@ show_derived(struct session *s)
 {
     const sd_params *p = &s->params;
     const geom_pair *g = &s->geom;
-    double m1 = p->I1 / (g->rb[0] * g->rb[0]), m2 = p->I2 / (g->rb[1] * g->rb[1]);
-    double m_e = m1 * m2 / (m1 + m2);
-    double Om = 2.0 * M_PI * p->speed / 60.0;
-    double T = geom_mesh_period(g, p->speed);
-    double torque = p->power / Om;
+    mesh_derived dv;
+    mesh_derive(p, g, &s->pipe.mesh, &dv);
 
     fprintf(s->out, "contact ratio eps_m      %.6f\n", g->eps_m);
     fprintf(s->out, "base pitch pb            %.6f mm\n", g->pb * 1e3);
-    fprintf(s->out, "equivalent mass m_e      %.6e kg\n", m_e);
-    fprintf(s->out, "pinion torque T_p        %.6f N m   (at %g W, %g rpm)\n", torque, p->power,
-            p->speed);
-    fprintf(s->out, "mesh force F = T_p/rb_p  %.6f N\n", torque / g->rb[0]);
-    fprintf(s->out, "mesh period T            %.6f us\n", T * 1e6);
-    fprintf(s->out, "mesh frequency w_h       %.6e rad/s\n", Om * g->z[0]);
-    const mesh_tables *mt = &s->pipe.mesh;
-    fprintf(s->out, "mean mesh stiffness k_av %.6e N/m (kappa %g)\n", mt->k_av, p->coupling);
-    fprintf(s->out, "natural frequency w_n    %.6e rad/s\n", mt->omega_n);
-    fprintf(s->out, "omega at this speed      %.6e (w_h/w_n)\n", Om * g->z[0] / mt->omega_n);
-    fprintf(s->out, "speed meant by omega=%g  %.6e rpm\n", p->omega,
-            p->omega * mt->omega_n * 60.0 / (2.0 * M_PI * g->z[0]));
-    fprintf(s->out, "damping meant by xi=%g   C = %.6e N s/m (C = 2 m_e w_n xi)\n", p->xi,
-            2.0 * m_e * mt->omega_n * p->xi);
-    if (p->backlash_mode == SD_BACKLASH_VALUE) {
-        double Dc = p->backlash / 2;
-        fprintf(s->out, "half backlash D_c        %.6f um\n", Dc * 1e6);
-        fprintf(s->out, "load meant by Fm=%g     F_m = %.6g N (Fm k_av D_c)\n", p->Fm,
-                p->Fm * mt->k_av * Dc);
-        fprintf(s->out, "Fm at this power         %.6g (F/(k_av D_c))\n",
-                torque / g->rb[0] / (mt->k_av * Dc));
-        fprintf(s->out, "TE amplitude for eps=%g e_a = %.6g um\n", p->eps, p->eps * Dc * 1e6);
+    fprintf(s->out, "equivalent mass m_e      %.6e kg\n", dv.m_e);
+    fprintf(s->out, "pinion torque T_p        %.6f N m   (at %g W, %g rpm)\n", dv.torque,
+            p->power, p->speed);
+    fprintf(s->out, "mesh force F = T_p/rb_p  %.6f N\n", dv.force);
+    fprintf(s->out, "mesh period T            %.6f us\n", dv.T * 1e6);
+    fprintf(s->out, "mesh frequency w_h       %.6e rad/s\n", dv.w_h);
+    fprintf(s->out, "mean mesh stiffness k_av %.6e N/m (kappa %g)\n", dv.k_av, p->coupling);
+    fprintf(s->out, "natural frequency w_n    %.6e rad/s\n", dv.omega_n);
+    fprintf(s->out, "omega at this speed      %.6e (w_h/w_n)\n", dv.omega_here);
+    fprintf(s->out, "speed meant by omega=%g  %.6e rpm\n", p->omega, dv.speed_of_omega);
+    fprintf(s->out, "damping meant by xi=%g   C = %.6e N s/m (C = 2 m_e w_n xi)\n", p->xi, dv.C);
+    if (dv.have_backlash) {
+        fprintf(s->out, "half backlash D_c        %.6f um\n", dv.D_c * 1e6);
+        fprintf(s->out, "load meant by Fm=%g     F_m = %.6g N (Fm k_av D_c)\n", p->Fm, dv.F_m);
+        fprintf(s->out, "Fm at this power         %.6g (F/(k_av D_c))\n", dv.Fm_here);
+        fprintf(s->out, "TE amplitude for eps=%g e_a = %.6g um\n", p->eps, dv.e_a * 1e6);
     } else {
         fprintf(s->out, "half backlash D_c        unset (set backlash to give Fm, eps, D a "
                         "dimensional meaning)\n");

@@ -305,6 +305,72 @@ test_errors(void)
     ok(1, "stiff_free twice is harmless");
 }
 
+/*
+ * mesh_derive against closed forms on a hand-made pair: rb = 20 and 30 mm,
+ * z_p = 20, I = 1e-4 and 2e-4 kg m^2 give m_e = 1/(4 + 4.5) = 2/17 kg;
+ * k_av = 1e8 m_e makes w_n = 1e4 rad/s; 3000 r/min and 1000 W give
+ * Omega_p = 100 pi rad/s, T_p = 10/pi N m, F = 500/pi N, a mesh period of
+ * 1 ms and w_h = 2000 pi rad/s.  Each value is a few roundings of double
+ * arithmetic away from its closed form, so 1e-14 relative; a wrong factor
+ * (2, pi, the wrong gear's radius or teeth) fails by far more.
+ */
+static void
+test_derived(void)
+{
+    geom_pair gh;
+    mesh_tables t;
+    sd_params q;
+    mesh_derived d;
+    memset(&gh, 0, sizeof gh);
+    gh.rb[0] = 0.02;
+    gh.rb[1] = 0.03;
+    gh.z[0] = 20;
+    gh.z[1] = 30;
+    mesh_tables_init(&t);
+    t.m_e = stiff_m_e(&gh, 1e-4, 2e-4);
+    is_rel(t.m_e, 2.0 / 17.0, 1e-15, "m_e = 2/17 kg for the hand-made pair");
+    t.k_av = 1e8 * t.m_e;
+    t.omega_n = sqrt(t.k_av / t.m_e);
+    params_default(&q);
+    q.speed = 3000.0;
+    q.power = 1000.0;
+    q.omega = 0.2 * M_PI;
+    q.xi = 0.1;
+    q.Fm = 0.5;
+    q.eps = 0.25;
+    q.backlash_mode = SD_BACKLASH_VALUE;
+    q.backlash = 40e-6;
+    mesh_derive(&q, &gh, &t, &d);
+    is_rel(d.m_e, 2.0 / 17.0, 1e-14, "derived m_e");
+    is_rel(d.omega_n, 1e4, 1e-14, "derived w_n = sqrt(k_av/m_e)");
+    is_rel(d.torque, 10.0 / M_PI, 1e-14, "T_p = P/Omega_p = 10/pi N m");
+    is_rel(d.force, 500.0 / M_PI, 1e-14, "F = T_p/rb_p = 500/pi N");
+    is_rel(d.T, 1e-3, 1e-14, "mesh period 60/(n_p z_p) = 1 ms");
+    is_rel(d.w_h, 2000.0 * M_PI, 1e-14, "w_h = z_p Omega_p = 2000 pi rad/s");
+    is_rel(d.w_h * d.T, 2.0 * M_PI, 1e-14, "w_h T = 2 pi");
+    is_rel(d.omega_here, 0.2 * M_PI, 1e-14, "omega at this speed = w_h/w_n = 0.2 pi");
+    is_rel(d.speed_of_omega, 3000.0, 1e-14, "omega = 0.2 pi means 3000 r/min");
+    is_rel(d.C, 4000.0 / 17.0, 1e-14, "C = 2 m_e w_n xi = 4000/17 N s/m");
+    ok(d.have_backlash, "backlash given");
+    is_rel(d.D_c, 20e-6, 1e-14, "D_c = backlash/2");
+    is_rel(d.F_m, 2000.0 / 17.0, 1e-14, "F_m = Fm k_av D_c = 2000/17 N");
+    is_rel(d.Fm_here, 17.0 / (8.0 * M_PI), 1e-14, "Fm at this power = F/(k_av D_c) = 17/(8 pi)");
+    is_rel(d.e_a, 5e-6, 1e-14, "e_a = eps D_c = 5 um");
+    q.backlash_mode = SD_BACKLASH_UNSET;
+    mesh_derive(&q, &gh, &t, &d);
+    ok(!d.have_backlash && isnan(d.D_c) && isnan(d.F_m) && isnan(d.Fm_here) && isnan(d.e_a),
+       "backlash unset: no dimensional Fm, eps, D");
+
+    /* The reference pair: the tables' m_e is stiff_m_e's, and the damping
+     * is 2 xi sqrt(k_av m_e) (w_n = sqrt(k_av/m_e)); both a rounding apart. */
+    mesh_tables_init(&t);
+    ok(mesh_build_stiffness(&p, &g, &t, &e) == SD_OK, "reference tables");
+    mesh_derive(&p, &g, &t, &d);
+    is_rel(d.m_e, stiff_m_e(&g, p.I1, p.I2), 1e-15, "reference: m_e from the inertias");
+    is_rel(d.C, 2.0 * p.xi * sqrt(t.k_av * t.m_e), 1e-14, "reference: C = 2 xi sqrt(k_av m_e)");
+    mesh_tables_free(&t);
+}
+
 int
 main(void)
 {
@@ -322,5 +388,6 @@ main(void)
     test_tables();
     test_variants();
     test_errors();
+    test_derived();
     return tap_done();
 }
