@@ -7,8 +7,6 @@
 
 #define SWEEP_CACHE_DEFAULT ((size_t)256 << 20)  /* budget when none is given */
 
-/* ===================== The cache ===================== */
-
 typedef struct cache_ent {
     struct cache_ent *next;   /* bucket chain */
     uint64_t stamp;           /* last use (eviction order) */

@@ -8,8 +8,6 @@
 #include <string.h>
 #include "reading.h"
 
-/* ===================== Files ===================== */
-
 /* The text of one point (without the "pt" line's slot and index). */
 void
 sw_point_text(sd_buf *b, const sweep_point *p)

@@ -7,8 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ===================== Transitions ===================== */
-
 /* A growable list of points computed during bisections. */
 typedef struct plist {
     sweep_point *p;           /* n points, owned (with their arrays) */
