@@ -46,10 +46,31 @@ void sd_err_clear(sd_err *err);
 /* A short description of a status code. */
 const char *sd_strerror(int code);
 
-/* FNV-1a: continue hash h over n bytes (start from SD_HASH_INIT).  The one
- * hash of the project's cache keys. */
-#define SD_HASH_INIT 1469598103934665603ull
+/* FNV-1a (64 bits): continue hash h over n bytes, starting from
+ * SD_HASH_INIT, the FNV-1a offset basis.  The one hash of the project's
+ * cache keys and sweep files (a change of it changes every key, so the
+ * sweep-file format version goes with it). */
+#define SD_HASH_INIT 14695981039346656037ull
 unsigned long long sd_hash_bytes(unsigned long long h, const void *data, size_t n);
+
+/* A growable text buffer.  Start from {0}; s holds n characters and a
+ * terminating NUL once something was added (NULL before); bad is set when
+ * an allocation or a format failed, and later appends do nothing.  The
+ * owner frees s. */
+typedef struct sd_buf {
+    char *s;                    /* text, owned */
+    size_t n, cap;              /* length, allocated */
+    int bad;                    /* 1 after a failure */
+} sd_buf;
+
+/* Append len bytes of str. */
+void sd_buf_put(sd_buf *b, const char *str, size_t len);
+/* Append printf-style text. */
+void sd_buf_printf(sd_buf *b, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
 
 /* Cancellation flag type: long core routines poll *cancel when not NULL. */
 typedef volatile sig_atomic_t sd_cancel;
