@@ -61,7 +61,8 @@ UI_VIEW_SOURCES = src/ui/view.h src/ui/view.c src/ui/cmd-view.c \
 src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCES) $(UI_PLOT_SOURCES)
 src_spurdyn_SOURCES += $(UI_VIEW_SOURCES)
 # Sweeps: the commands, their tables, progress, files and the merge mode.
-UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui.c src/ui/cmd-sweep.c \
+UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui-int.h src/ui/sweepui.c \
+	src/ui/sweepui-table.c src/ui/sweepui-file.c src/ui/cmd-sweep.c \
 	src/ui/cmd-bifurcation.c
 src_spurdyn_SOURCES += $(UI_SWEEP_SOURCES)
 src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)

@@ -41,7 +41,7 @@ cmd_bifurcation_exec(struct session *s, int argc, char **argv)
         else
             return cmd_bad_option(s, "bifurcation", argv[i]);
     }
-    const sweep *sw = sweepui_current();
+    const sweep *sw = sweepui_current(s);
     if (sw == NULL) {
         sess_error(s, "bifurcation: no sweep yet: run `sweep PARAM FROM TO N` first");
         return CMD_ERROR;

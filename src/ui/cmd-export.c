@@ -2,6 +2,7 @@
 #include <config.h>
 #include <string.h>
 #include "cmd.h"
+#include "dyn.h"
 #include "session.h"
 #include "table.h"
 
@@ -9,7 +10,7 @@ static enum cmd_retval
 cmd_export_exec(struct session *s, int argc, char **argv)
 {
     (void)argc;
-    struct table *t = sess_find_table(s, argv[1]);
+    struct table *t = dyn_find_table(s, argv[1]);
     if (t == NULL) {
         char have[256] = "";
         for (int i = 0; i < SESS_MAX_TABLES; i++)
@@ -23,7 +24,7 @@ cmd_export_exec(struct session *s, int argc, char **argv)
         return CMD_ERROR;
     }
     char msg[300];
-    if (table_export(s, t, argv[2], msg, sizeof msg) != 0) {
+    if (table_export(&s->params, t, argv[2], msg, sizeof msg) != 0) {
         sess_error(s, "export: %s", msg);
         return CMD_ERROR;
     }

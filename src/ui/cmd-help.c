@@ -57,8 +57,7 @@ cmd_help_exec(struct session *s, int argc, char **argv)
             fprintf(s->out, "%s\n", cmd_table[i]->name);
         return CMD_OK;
     }
-    const char *cause;
-    const struct cmd_entry *e = cmd_find(w, &cause);
+    const struct cmd_entry *e = cmd_find(w, NULL, 0);
     if (e != NULL) {
         help_entry(s, e);
         return CMD_OK;

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cmd.h"
+#include "dyn.h"
 #include "gnuplot.h"
 #include "session.h"
 #include "table.h"
@@ -718,7 +719,7 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
     struct plot_args a;
     if (parse_args(s, sp, argc, argv, &a) != 0)
         return CMD_ERROR;
-    struct table *t = sess_find_table(s, sp->table);
+    struct table *t = dyn_find_table(s, sp->table);
     if (t == NULL) {
         sess_error(s, "plot: no %s result yet: run `%s` first", sp->table, sp->command);
         return CMD_ERROR;
@@ -730,7 +731,7 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
         return CMD_ERROR;
 
     /* The same text goes to gnuplot and into scripts: provenance first. */
-    table_header(gp_file(g), s, t->title[0] ? t->title : t->name);
+    table_header(gp_file(g), &s->params, t->title[0] ? t->title : t->name);
     if (tg.term == GP_TERM_NONE)
         gp_printf(g, "# No terminal is set: run `gnuplot -persist FILE` for a window, or\n"
                      "# gnuplot -e \"set terminal pngcairo; set output 'x.png'\" FILE\n");

@@ -151,7 +151,7 @@ sweep_transitions_cmd(struct session *s, int argc, char **argv)
     size_t n;
     if (sweepui_transitions(s, tol, &tr, &n) != 0)
         return CMD_ERROR;
-    const sweep *sw = sweepui_current();
+    const sweep *sw = sweepui_current(s);
     double f = sweepui_unit(sw), used = 0.0;
     char desc[400];
     sweep_describe(sw, desc, sizeof desc);

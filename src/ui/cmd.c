@@ -84,9 +84,8 @@ const struct cmd_entry *const cmd_table[] = {
 /* ===================== Lookup ===================== */
 
 const struct cmd_entry *
-cmd_find(const char *name, const char **cause)
+cmd_find(const char *name, char *cause, size_t causelen)
 {
-    static char buf[512];
     size_t len = strlen(name);
     const struct cmd_entry *hit = NULL;
     int nhits = 0;
@@ -108,8 +107,8 @@ cmd_find(const char *name, const char **cause)
     if (nhits == 1)
         return hit;
     if (nhits > 1) {
-        snprintf(buf, sizeof buf, "ambiguous command '%s', could be: %s", name, cands);
-        *cause = buf;
+        if (cause != NULL)
+            snprintf(cause, causelen, "ambiguous command '%s', could be: %s", name, cands);
         return NULL;
     }
     /* Nearest name by edit distance, when it is close. */
@@ -122,11 +121,10 @@ cmd_find(const char *name, const char **cause)
             best = cmd_table[i]->name;
         }
     }
-    if (best != NULL && bestd <= (int)(len / 3 + 1))
-        snprintf(buf, sizeof buf, "unknown command '%s'; did you mean '%s'?", name, best);
-    else
-        snprintf(buf, sizeof buf, "unknown command '%s' (type 'help' for a list)", name);
-    *cause = buf;
+    if (cause != NULL && best != NULL && bestd <= (int)(len / 3 + 1))
+        snprintf(cause, causelen, "unknown command '%s'; did you mean '%s'?", name, best);
+    else if (cause != NULL)
+        snprintf(cause, causelen, "unknown command '%s' (type 'help' for a list)", name);
     return NULL;
 }
 
@@ -214,8 +212,7 @@ cmd_usage(struct session *s, const struct cmd_entry *e)
 enum cmd_retval
 cmd_bad_option(struct session *s, const char *name, const char *opt)
 {
-    const char *cause;
-    const struct cmd_entry *e = cmd_find(name, &cause);
+    const struct cmd_entry *e = cmd_find(name, NULL, 0);
     sess_error(s, "%s: unknown option '%s' (usage: %s %s)", name, opt, name,
                e != NULL ? e->usage : "");
     return CMD_ERROR;
@@ -224,8 +221,8 @@ cmd_bad_option(struct session *s, const char *name, const char *opt)
 static enum cmd_retval
 run_one(struct session *s, int argc, char **argv)
 {
-    const char *cause = NULL;
-    const struct cmd_entry *e = cmd_find(argv[0], &cause);
+    char cause[512];
+    const struct cmd_entry *e = cmd_find(argv[0], cause, sizeof cause);
     if (e == NULL) {
         sess_error(s, "%s", cause);
         return CMD_ERROR;

@@ -51,8 +51,9 @@ struct cmd_entry {
 /* NULL-terminated, sorted by name. */
 extern const struct cmd_entry *const cmd_table[];
 
-/* Find a command; on failure NULL and *cause (static buffer) says why. */
-const struct cmd_entry *cmd_find(const char *name, const char **cause);
+/* Find a command; on failure NULL, and cause (causelen bytes; may be NULL)
+ * says why. */
+const struct cmd_entry *cmd_find(const char *name, char *cause, size_t causelen);
 
 /* Tokenize and run one logical line (may hold several ';'-separated
  * commands).  Returns CMD_EXIT when `quit` ran, CMD_ERROR if any command

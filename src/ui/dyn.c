@@ -11,8 +11,6 @@
 #include "session.h"
 #include "table.h"
 
-static uint64_t warned_key;   /* model key of the last adaptive-Benettin warning */
-
 int
 dyn_lyap(struct session *s, int method, int64_t n, lyap_result *out)
 {
@@ -27,9 +25,9 @@ dyn_lyap(struct session *s, int method, int64_t n, lyap_result *out)
     if (method == 1 && s->params.method != SD_METHOD_RK4) {
         if (s->params.impacts == SD_IMPACTS_OFF)
             method = 2;
-        else if (warned_key != s->mdl_key) {
+        else if (s->lyap_warned_key != s->mdl_key) {
             /* Once per model, not at every summary that needs the exponent. */
-            warned_key = s->mdl_key;
+            s->lyap_warned_key = s->mdl_key;
             sess_warn(s, "lyap: Benettin with the adaptive method %s is unreliable (step "
                          "control noise exceeds d0); use `set method rk4` for exponents",
                       model_method_name(s->params.method));
@@ -289,4 +287,17 @@ dyn_table(struct session *s, const char *name)
         return tb;
     }
     return NULL;
+}
+
+struct table *
+dyn_find_table(struct session *s, const char *name)
+{
+    /* Trajectory tables are built on demand from the current trajectory
+     * (they can be large, and every run changes them). */
+    struct table *t = dyn_table(s, name);
+    if (t != NULL) {
+        sess_keep_table(s, t);
+        return t;
+    }
+    return sess_find_table(s, name);
 }

@@ -56,4 +56,9 @@ void dyn_counts_settle(struct session *s, const traj_ncounts *nc, char *buf, siz
  * trajectory yet). */
 struct table *dyn_table(struct session *s, const char *name);
 
+/* The latest result named name, for `export` and `plot`: a trajectory
+ * table built now (and kept by the session), else the session's kept
+ * table of that name; NULL if none. */
+struct table *dyn_find_table(struct session *s, const char *name);
+
 #endif /* SD_DYN_H */

@@ -191,7 +191,9 @@ banner(struct session *s)
 
 #ifdef HAVE_READLINE
 
-/* Completion candidates; the generator restarts when state == 0. */
+/* Completion candidates; the generator restarts when state == 0.  Readline
+ * calls the generator with no user pointer, so its state is process-wide by
+ * nature (one prompt per process), not in the session. */
 static const char **cand_words;
 static int cand_params, cand_cmds, cand_readings, cand_idx, cand_stage;
 
@@ -265,8 +267,7 @@ complete(const char *text, int start, int end)
         cand_cmds = 1;
         matches = rl_completion_matches(text, gen);
     } else {
-        const char *cause;
-        const struct cmd_entry *e = cmd_find(argv[first], &cause);
+        const struct cmd_entry *e = cmd_find(argv[first], NULL, 0);
         int pos = nw;         /* 1 = first argument */
         if (e != NULL) {
             switch (e->complete) {
@@ -332,6 +333,8 @@ rl_setup(struct session *s)
 #endif /* HAVE_READLINE */
 
 #ifdef HAVE_READLINE
+/* Readline's callback interface passes no user pointer either: the line it
+ * hands over is process-wide by nature. */
 static char *cb_line;         /* the line handed over by readline */
 static int cb_done;           /* 1 once readline has a line (or EOF) */
 

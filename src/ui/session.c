@@ -5,10 +5,10 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include "dyn.h"
 #include "table.h"
 #include "util.h"
 
+/* Process-wide by nature: set by the SIGINT handler (see session.h). */
 volatile sig_atomic_t sd_interrupted = 0;
 
 void
@@ -23,13 +23,31 @@ sess_init(struct session *s)
     pipe_update(&s->pipe, &s->params, NULL);
     model_init(&s->mdl);
     traj_init(&s->tr);
+    pipe_init(&s->sweeps.pipe);
+    s->sweeps.tr_tol = -1.0;
     s->out = stdout;
     s->hist = xcalloc(SESS_HISTORY_MAX, sizeof *s->hist);
+}
+
+/* The sweeps, their cache and transitions, the view's pane buffers. */
+static void
+sweeps_free(struct sess_sweeps *w)
+{
+    if (w->cur != NULL)
+        sweep_free(w->cur);
+    free(w->cur);
+    free(w->tr);
+    sweep_cache_free(w->cache);
+    pipe_free(&w->pipe);
+    free(w->pane_x);
+    free(w->pane_y);
+    memset(w, 0, sizeof *w);
 }
 
 void
 sess_free(struct session *s)
 {
+    sweeps_free(&s->sweeps);
     traj_free(&s->tr);
     model_free(&s->mdl);
     pipe_free(&s->pipe);
@@ -89,13 +107,6 @@ sess_keep_table(struct session *s, struct table *t)
 struct table *
 sess_find_table(struct session *s, const char *name)
 {
-    /* Trajectory tables are built on demand from the current trajectory
-     * (they can be large, and every run changes them). */
-    struct table *t = dyn_table(s, name);
-    if (t != NULL) {
-        sess_keep_table(s, t);
-        return t;
-    }
     for (int i = 0; i < SESS_MAX_TABLES; i++)
         if (s->tables[i] != NULL && strcmp(s->tables[i]->name, name) == 0)
             return s->tables[i];

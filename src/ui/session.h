@@ -18,12 +18,29 @@
 #include "core/model.h"
 #include "core/trajectory.h"
 #include "core/lyapunov.h"
+#include "core/sweep.h"
 
 #define SESS_MAX_NESTING 16   /* source files open at once */
 #define SESS_HISTORY_MAX 1000 /* lines kept in memory and in the history file */
 #define SESS_MAX_TABLES 16    /* result tables kept for `export` */
 
 struct table;
+
+/* The sweeps of a session: the current sweep, the point cache of every
+ * sweep run or loaded (up to 256 MB), the transitions of the current one,
+ * and the buffers of the full-screen view's sweep pane.  sweepui.c fills
+ * them; sess_free releases them. */
+struct sess_sweeps {
+    sweep *cur;               /* the current sweep, owned (NULL: none yet) */
+    double refine;            /* its bisection tolerance, storage unit */
+    sweep_cache *cache;       /* points of every sweep run or loaded, owned (NULL: none yet) */
+    sweep_transition *tr;     /* transitions of cur, owned (NULL: not located) */
+    size_t ntr;               /* their number */
+    double tr_tol;            /* tolerance they were located with, storage unit */
+    sd_pipeline pipe;         /* tables of a sweep whose base is not the session's */
+    double *pane_x, *pane_y;  /* the view's sweep pane: points copied for one drawing, owned */
+    size_t pane_cap;          /* their allocated length */
+};
 
 /* Where the command being executed came from. */
 struct sess_input {
@@ -63,9 +80,12 @@ struct session {
     int lyap_method;          /* 0 none, 1 Benettin, 2 variational */
     int64_t lyap_at;          /* traj_periods when it was computed */
     uint64_t lyap_key;        /* model key it was computed with */
+    uint64_t lyap_warned_key; /* model key of the last adaptive-Benettin warning (0: none) */
+    struct sess_sweeps sweeps; /* sweeps, their cache and transitions (sweepui.h) */
 };
 
-/* The cancel flag, set by the SIGINT handler only. */
+/* The cancel flag, set by the SIGINT handler only: process-wide by nature
+ * (a signal reaches the process, not a session), so not in the session. */
 extern volatile sig_atomic_t sd_interrupted;
 
 void sess_init(struct session *s);
@@ -93,7 +113,8 @@ int sess_commit_params(struct session *s, const sd_params *p, sd_err *err);
 int sess_model(struct session *s);
 
 /* Keep t as the latest result of its name (replacing an older one; the
- * session takes ownership), and find one by name (NULL if none). */
+ * session takes ownership), and find a kept one by name (NULL if none; the
+ * trajectory's tables are built on demand by dyn_find_table instead). */
 void sess_keep_table(struct session *s, struct table *t);
 struct table *sess_find_table(struct session *s, const char *name);
 

@@ -1,9 +1,12 @@
 /*
  * sweepui.h - the sweeps of a session: the current sweep, the point cache
- * of every sweep run so far (module state, freed at exit), the glue to the
- * core (tables, threads from -j, shards from --shard, Ctrl-C), the progress
- * line on stderr, the tables that `export` and `plot` read ("sweep",
- * "bifurcation", "transitions"), sweep files, and `spurdyn merge`.
+ * of every sweep run so far and the transitions (all held in the session's
+ * struct sess_sweeps, freed by sess_free), the glue to the core (tables,
+ * threads from -j, shards from --shard, Ctrl-C), the progress line on
+ * stderr, the tables that `export` and `plot` read ("sweep",
+ * "bifurcation", "transitions"), the sweep pane of `view`, sweep files, and
+ * `spurdyn merge`.  sweepui.c runs sweeps, sweepui-table.c words and
+ * tables them, sweepui-file.c reads, writes, compares and merges files.
  *
  * Values shown to the user are in the swept parameter's display unit
  * (the unit `show` prints); the core works in the storage unit.
@@ -16,8 +19,8 @@
 
 struct session;
 
-/* The current sweep, or NULL (the full-screen view may draw it). */
-const sweep *sweepui_current(void);
+/* The session's current sweep, or NULL. */
+const sweep *sweepui_current(const struct session *s);
 /* Factor from the storage unit to the display unit of the swept parameter. */
 double sweepui_unit(const sweep *sw);
 
@@ -26,6 +29,18 @@ double sweepui_unit(const sweep *sw);
  * back flanks touch: impacts and meshing named apart); a failed point
  * "failed: WHY". */
 void sweepui_point_words(const sweep_point *p, char *buf, size_t n);
+
+/* What the sweep pane of `view` draws: the Poincare x of the kept
+ * bifurcation table against the swept parameter.  The points live in the
+ * session's pane buffers until the next call. */
+typedef struct sweepui_pane {
+    const double *x, *y;      /* n points */
+    size_t n;
+    int style;                /* TPLOT_DENSITY */
+    char title[96];           /* what was swept, over which range */
+} sweepui_pane;
+/* Fills *out and returns 1 when the session has a current sweep, else 0. */
+int sweepui_pane_get(struct session *s, sweepui_pane *out);
 
 /* Run spec with the session's parameters, threads and shard; print the
  * summary; keep the tables.  With a shard, write it to out (NULL: the

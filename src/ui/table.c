@@ -6,8 +6,8 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include "session.h"
 #include "util.h"
+#include "core/params.h"
 #include "core/reading.h"
 
 struct table *
@@ -156,19 +156,19 @@ table_print(FILE *out, const struct table *t)
 }
 
 void
-table_header(FILE *f, const struct session *s, const char *what)
+table_header(FILE *f, const sd_params *p, const char *what)
 {
     fprintf(f, "# spurdyn %s: %s\n", PACKAGE_VERSION, what);
-    fprintf(f, "# damping convention: x'' + c_xi*xi*x', c_xi = %d (%s)\n", s->params.xi_factor,
-            s->params.xi_factor == 1 ? "as printed in the paper" : "textbook 2 xi");
+    fprintf(f, "# damping convention: x'' + c_xi*xi*x', c_xi = %d (%s)\n", p->xi_factor,
+            p->xi_factor == 1 ? "as printed in the paper" : "textbook 2 xi");
     char rd[1024];
-    reading_describe(&s->params, rd, sizeof rd);
+    reading_describe(p, rd, sizeof rd);
     fprintf(f, "# reading %s\n", rd);
     fprintf(f, "# parameters:");
     int col = 13;
     for (size_t i = 0; i < params_count; i++) {
         char val[48], item[96];
-        params_format(&s->params, &params_table[i], val, sizeof val);
+        params_format(p, &params_table[i], val, sizeof val);
         snprintf(item, sizeof item, " %s=%s%s", params_table[i].name, val,
                  params_table[i].dim != SD_DIM_NONE && val[0] != 'u' && val[0] != 'd'
                          && val[0] != 'e' && val[0] != 'm'
@@ -193,7 +193,7 @@ ext_of(const char *path)
 }
 
 int
-table_export(const struct session *s, const struct table *t, const char *path, char *msg,
+table_export(const sd_params *p, const struct table *t, const char *path, char *msg,
              size_t n)
 {
     const char *ext = ext_of(path);
@@ -211,7 +211,7 @@ table_export(const struct session *s, const struct table *t, const char *path, c
     afile a;
     if (afile_open(&a, path, msg, n) != 0)
         return -1;
-    table_header(a.f, s, t->title[0] ? t->title : t->name);
+    table_header(a.f, p, t->title[0] ? t->title : t->name);
     for (const char *l = t->header; l != NULL && *l != '\0';) {
         const char *nl = strchr(l, '\n');
         int len = nl != NULL ? (int)(nl - l) : (int)strlen(l);

@@ -10,8 +10,7 @@
 
 #include <stddef.h>
 #include <stdio.h>
-
-struct session;
+#include "core/params.h"
 
 #define TABLE_MAX_COLS 32
 
@@ -51,10 +50,12 @@ void table_header_line(struct table *t, const char *fmt, ...)
     ;
 /* Aligned text view. */
 void table_print(FILE *out, const struct table *t);
-/* Write as .csv, .tsv or .dat (by extension) atomically; 0 or -1 with msg. */
-int table_export(const struct session *s, const struct table *t, const char *path,
+/* Write as .csv, .tsv or .dat (by extension) atomically, with the header of
+ * the parameters p; 0 or -1 with msg. */
+int table_export(const sd_params *p, const struct table *t, const char *path,
                  char *msg, size_t n);
-/* The export header lines ("# ..."), shared with other exporters. */
-void table_header(FILE *f, const struct session *s, const char *what);
+/* The export header lines ("# ...") of the parameters p, shared with other
+ * exporters. */
+void table_header(FILE *f, const sd_params *p, const char *what);
 
 #endif /* SD_TABLE_H */

@@ -14,8 +14,8 @@
 
 /* ===================== State ===================== */
 
-/* There is one terminal, so the screen state is per process; only this file
- * touches it. */
+/* There is one terminal, so the screen state is process-wide by nature (not
+ * in the session); only this file touches it. */
 static SCREEN *scr;           /* the curses screen, created on the first begin */
 static int active;            /* 1 while curses owns the terminal */
 static int registered;        /* 1 once the exit handler is registered */

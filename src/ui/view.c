@@ -12,19 +12,11 @@
 #include "core/trajectory.h"
 #include "dyn.h"
 #include "session.h"
+#include "sweepui.h"
 #include "textplot.h"
 #include "tplot.h"
 #include "tplot-curses.h"
 #include "util.h"
-
-/* The sweep pane's source; one per process, like the sweep commands. */
-static view_sweep_fn *sweep_source;
-
-void
-view_set_sweep_source(view_sweep_fn *fn)
-{
-    sweep_source = fn;
-}
 
 #ifdef HAVE_NCURSES
 
@@ -258,9 +250,9 @@ draw_force(const struct view *v, int y, int x, int h, int w)
 static void
 draw_sweep(const struct view *v, int y, int x, int h, int w)
 {
-    view_sweep sw;
+    sweepui_pane sw;
     memset(&sw, 0, sizeof sw);
-    if (sweep_source == NULL || sweep_source(v->s, &sw) != 1 || sw.n == 0) {
+    if (sweepui_pane_get(v->s, &sw) != 1 || sw.n == 0) {
         pane_note(y, x, w, "Sweep", "no sweep");
         return;
     }

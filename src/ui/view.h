@@ -9,8 +9,8 @@
  * and the trajectory then continues from where it is (natural
  * continuation) in slices of a few periods, with the keyboard polled
  * between slices, so the screen stays responsive.  The explorer only
- * draws: the numbers come from the core through the session.  The screen
- * itself belongs to tplot-curses.c.
+ * draws: the numbers come from the core through the session, the sweep
+ * pane's from sweepui_pane.  The screen itself belongs to tplot-curses.c.
  */
 #ifndef SD_VIEW_H
 #define SD_VIEW_H
@@ -33,21 +33,6 @@ struct session;
     "Ctrl-L          redraw the screen\n" \
     "?               this list (any key closes it)\n" \
     "q Ctrl-C        back to the prompt (parameters and trajectory kept)\n"
-
-/* What the sweep pane draws.  Points are read during the drawing only. */
-typedef struct view_sweep {
-    const double *x, *y;      /* n points, e.g. (parameter, Poincare x) of a bifurcation sweep */
-    size_t n;
-    int style;                /* TPLOT_SCATTER, TPLOT_LINE or TPLOT_DENSITY */
-    char title[96];           /* pane title: what was swept, over which range */
-} view_sweep;
-
-/* Fills *out and returns 1 when the session has a current sweep, else 0. */
-typedef int view_sweep_fn(struct session *s, view_sweep *out);
-
-/* Install the source of the sweep pane (the sweep module does; NULL, the
- * default, makes the pane say "no sweep"). */
-void view_set_sweep_source(view_sweep_fn *fn);
 
 /* Run the explorer until q or Ctrl-C.  what: NULL or "all" for every pane,
  * else the pane shown alone (phase, poincare, force, sweep).  0, or -1

@@ -1,0 +1,394 @@
+/* sweepui-table.c - a sweep in words and tables: the point words, the
+ * summary, the tables `export` and `plot` read ("sweep", "bifurcation",
+ * "transitions"), `sweep table`, and the sweep pane of `view` (see
+ * sweepui.h). */
+#include <config.h>
+#include "sweepui.h"
+#include "sweepui-int.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "core/period.h"
+#include "core/reading.h"
+#include "session.h"
+#include "table.h"
+#include "tplot.h"
+#include "util.h"
+
+/* ===================== Words ===================== */
+
+/* Display value of x. */
+double
+sweepui_disp(const sweep *sw, double x)
+{
+    return x / sweepui_unit(sw);
+}
+
+/* "Fm=0.1 xi=0.15 eps=0.2 D=1 impacts boundary, reading default": the
+ * dynamic point without the swept parameter, and the reading of the
+ * switches, for titles. */
+static void
+fixed_params(const sweep *sw, char *buf, size_t n)
+{
+    static const char *const names[] = {"Fm", "omega", "xi", "eps", "D", "impacts"};
+    size_t len = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (strcmp(names[i], sw->pd->name) == 0)
+            continue;
+        const param_desc *d = params_lookup(names[i], NULL);
+        char v[48];
+        if (d == NULL)
+            continue;
+        params_format(&sw->base, d, v, sizeof v);
+        len += (size_t)snprintf(buf + len, n - len, "%s%s%s%s", len ? " " : "", names[i],
+                                d->type == SD_PT_ENUM ? " " : "=", v);
+        if (len >= n)
+            break;
+    }
+    if (len < n) {
+        char rd[200];
+        reading_label(&sw->base, sw->pd->name, rd, sizeof rd);
+        /* A title: cut to the buffer if need be (the return is only checked
+         * to say so to the compiler). */
+        int w = snprintf(buf + len, n - len, "%sreading %s", len ? ", " : "", rd);
+        if (w < 0)
+            buf[len] = '\0';
+    }
+}
+
+/* Counts of the motion types of direction slot d: "P-1 120, chaos 4". */
+static void
+census(const sweep *sw, int d, char *buf, size_t n)
+{
+    int per[PERIOD_PMAX + 1] = {0}, quasi = 0, chaos = 0, conv = 0, unres = 0, failed = 0;
+    for (int i = 0; i < sw->spec.n; i++) {
+        const sweep_point *p = &sw->pts[d][i];
+        if (p->status == SWEEP_PT_FAILED)
+            failed++;
+        else if (p->status != SWEEP_PT_OK)
+            continue;
+        else if (p->period > 0 && p->period <= PERIOD_PMAX)
+            per[p->period]++;
+        else if (p->cls == PERIOD_QUASI)
+            quasi++;
+        else if (p->cls == PERIOD_CHAOS)
+            chaos++;
+        else if (p->cls == PERIOD_CONVERGING)
+            conv++;
+        else
+            unres++;
+    }
+    size_t len = 0;
+    buf[0] = '\0';
+#define ADD(...) \
+    do { \
+        if (len < n) \
+            len += (size_t)snprintf(buf + len, n - len, __VA_ARGS__); \
+    } while (0)
+    for (int k = 1; k <= PERIOD_PMAX; k++)
+        if (per[k])
+            ADD("%sP-%d %d", len ? ", " : "", k, per[k]);
+    if (quasi)
+        ADD("%squasi-periodic %d", len ? ", " : "", quasi);
+    if (chaos)
+        ADD("%schaos %d", len ? ", " : "", chaos);
+    if (conv)
+        ADD("%sconverging %d", len ? ", " : "", conv);
+    if (unres)
+        ADD("%sunresolved %d", len ? ", " : "", unres);
+    if (failed)
+        ADD("%sfailed %d", len ? ", " : "", failed);
+    if (len == 0)
+        ADD("no points");
+#undef ADD
+}
+
+/* The ranges where up and down differ: "1.21..1.35, 2.05". */
+static int
+differ_ranges(const sweep *sw, char *buf, size_t n)
+{
+    size_t len = 0;
+    int count = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < sw->spec.n; i++) {
+        if (!sweep_dirs_differ(sw, i))
+            continue;
+        int j = i;
+        while (j + 1 < sw->spec.n && sweep_dirs_differ(sw, j + 1))
+            j++;
+        count += j - i + 1;
+        if (len + 40 < n) {
+            if (j > i)
+                len += (size_t)snprintf(buf + len, n - len, "%s%.10g..%.10g", len ? ", " : "",
+                                        sweepui_disp(sw, sw->pts[0][i].value),
+                                        sweepui_disp(sw, sw->pts[0][j].value));
+            else
+                len += (size_t)snprintf(buf + len, n - len, "%s%.10g", len ? ", " : "",
+                                        sweepui_disp(sw, sw->pts[0][i].value));
+        } else if (len + 5 < n && len > 0 && buf[len - 1] != '.') {
+            len += (size_t)snprintf(buf + len, n - len, ", ...");
+        }
+        i = j;
+    }
+    return count;
+}
+
+void
+sweepui_point_words(const sweep_point *p, char *buf, size_t n)
+{
+    char m[32], c[80], r[80], k[40];
+    sweep_motion_name(p, m, sizeof m);
+    if (p->status != SWEEP_PT_OK) {
+        snprintf(buf, n, "%s%s%s", m, p->msg[0] ? ": " : "", p->msg);
+        return;
+    }
+    sweep_modes_name(p->modes, c, sizeof c);
+    sweep_region_name(p->region, r, sizeof r);
+    sweep_back_name(p->modes, k, sizeof k);
+    snprintf(buf, n, "%s %s %s%s%s%s", m, c, r, k[0] ? " [" : "", k, k[0] ? "]" : "");
+}
+
+/* ===================== Tables ===================== */
+
+static void
+xv_range(const sweep_point *p, double *xmin, double *xmax, double *vmin, double *vmax)
+{
+    *xmin = *vmin = INFINITY;
+    *xmax = *vmax = -INFINITY;
+    for (int k = 0; k < p->npc; k++) {
+        *xmin = fmin(*xmin, p->x[k]);
+        *xmax = fmax(*xmax, p->x[k]);
+        *vmin = fmin(*vmin, p->v[k]);
+        *vmax = fmax(*vmax, p->v[k]);
+    }
+    if (p->npc == 0)
+        *xmin = *xmax = *vmin = *vmax = NAN;
+}
+
+static const char *
+unit_of(const sweep *sw)
+{
+    return sw->pd->dim != SD_DIM_NONE ? sw->pd->unit : "";
+}
+
+/* "sweep": one row per point and direction, every number (for export). */
+
+/* A new table named name, titled "PREFIX DESCRIPTION (FIXED PARAMETERS)". */
+static struct table *
+sweep_table_new(const sweep *sw, const char *name, const char *prefix)
+{
+    char desc[400], title[640], fixed[200];
+    sweep_describe(sw, desc, sizeof desc);
+    fixed_params(sw, fixed, sizeof fixed);
+    snprintf(title, sizeof title, "%s%s (%s)", prefix, desc, fixed);
+    return table_new(name, title);
+}
+
+static struct table *
+table_sweep(const sweep *sw)
+{
+    struct table *t = sweep_table_new(sw, "sweep", "sweep ");
+    static const char *const cols[] = {
+        "dir", "status", "period", "class", "lambda", "resid", "x_min", "x_max", "v_min",
+        "v_max", "modes", "region", "imp_dd", "imp_ds", "imp_kd", "imp_ks", "contacts_d",
+        "contacts_k", "per_period_d", "per_period_k", "run_max_d", "run_mean_d", "run_max_k",
+        "run_mean_k", "no_capture_d", "no_capture_k", "pmax", "settle", "differs",
+        "back_impact", "back_mesh"
+    };
+    table_col(t, sw->pd->name, unit_of(sw), "%.10g");
+    for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
+        table_col(t, cols[c], c == 27 ? "periods" : "", "%.8g");
+    table_tagcol(t, "motion");
+    for (int d = 0; d < sw->ndir; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            const sweep_point *p = &sw->pts[d][i];
+            if (p->status == SWEEP_PT_MISSING)
+                continue;
+            double xmin, xmax, vmin, vmax;
+            xv_range(p, &xmin, &xmax, &vmin, &vmax);
+            double v[] = {
+                sweepui_disp(sw, p->value), sw->dir[d] == SWEEP_UP ? 1 : -1, p->status, p->period,
+                p->cls, p->have_lambda ? p->lambda : NAN, p->resid, xmin, xmax, vmin, vmax,
+                p->modes, p->region, (double)p->impacts[0][0], (double)p->impacts[0][1],
+                (double)p->impacts[1][0], (double)p->impacts[1][1], (double)p->contacts[0],
+                (double)p->contacts[1], p->per_period[0], p->per_period[1], p->run_max[0],
+                p->run_mean[0], p->run_max[1], p->run_mean[1], p->no_capture[0],
+                p->no_capture[1], p->pmax, p->settle >= 0 ? (double)p->settle : NAN,
+                sweep_dirs_differ(sw, i), (p->modes >> INTEG_IMPACT_K) & 1u,
+                (p->modes >> INTEG_MESH_K) & 1u
+            };
+            char words[200];
+            sweepui_point_words(p, words, sizeof words);
+            table_row(t, v, words);
+        }
+    return t;
+}
+
+/* "bifurcation": one row per Poincare point (what `plot bifurcation`
+ * draws); the exponent on the first row of each point. */
+static struct table *
+table_bifurcation(const sweep *sw)
+{
+    struct table *t = sweep_table_new(sw, "bifurcation", "bifurcation diagram: ");
+    table_col(t, sw->pd->name, unit_of(sw), "%.10g");
+    table_col(t, "x", "", "%.10g");
+    table_col(t, "v", "", "%.10g");
+    table_col(t, "dir", "", "%.0f");
+    table_col(t, "lambda", "", "%.6g");
+    for (int d = 0; d < sw->ndir; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            const sweep_point *p = &sw->pts[d][i];
+            for (int k = 0; k < p->npc; k++) {
+                double v[] = {sweepui_disp(sw, p->value), p->x[k], p->v[k],
+                              sw->dir[d] == SWEEP_UP ? 1 : -1,
+                              k == 0 && p->have_lambda ? p->lambda : NAN};
+                table_row(t, v, NULL);
+            }
+        }
+    return t;
+}
+
+int
+sweepui_pane_get(struct session *s, sweepui_pane *out)
+{
+    struct sess_sweeps *w = &s->sweeps;
+    const sweep *sw = w->cur;
+    struct table *t = sw != NULL ? sess_find_table(s, "bifurcation") : NULL;
+    if (t == NULL || t->nrows == 0)
+        return 0;
+    if (t->nrows > w->pane_cap) {
+        w->pane_cap = t->nrows;
+        w->pane_x = xrealloc(w->pane_x, w->pane_cap * sizeof *w->pane_x);
+        w->pane_y = xrealloc(w->pane_y, w->pane_cap * sizeof *w->pane_y);
+    }
+    for (size_t r = 0; r < t->nrows; r++) {
+        w->pane_x[r] = t->v[r * (size_t)t->ncols];
+        w->pane_y[r] = t->v[r * (size_t)t->ncols + 1];
+    }
+    out->x = w->pane_x;
+    out->y = w->pane_y;
+    out->n = t->nrows;
+    out->style = TPLOT_DENSITY;
+    snprintf(out->title, sizeof out->title, "Sweep: Poincare x over %s %g..%g",
+             sw->pd->name, t->v[0], t->v[(t->nrows - 1) * (size_t)t->ncols]);
+    return 1;
+}
+
+void
+sweepui_keep_tables(struct session *s, const sweep *sw)
+{
+    sess_keep_table(s, table_sweep(sw));
+    sess_keep_table(s, table_bifurcation(sw));
+}
+
+int
+sweepui_table(struct session *s)
+{
+    const sweep *sw = s->sweeps.cur;
+    if (sw == NULL) {
+        sess_error(s, "sweep table: no sweep yet: run `sweep PARAM FROM TO N` first");
+        return -1;
+    }
+    struct table *t = sweep_table_new(sw, "sweep-view", "sweep ");
+    table_col(t, sw->pd->name, unit_of(sw), "%.10g");
+    table_col(t, "lambda", "", "%.4g");
+    table_col(t, "x_min", "", "%.6g");
+    table_col(t, "x_max", "", "%.6g");
+    table_col(t, "imp_d/T", "", "%.4g");
+    table_col(t, "imp_k/T", "", "%.4g");
+    table_col(t, "run_d", "", "%.4g");
+    table_col(t, "pmax", "", "%.5g");
+    table_tagcol(t, sw->ndir > 1 ? "dir  motion  contact  region  [back]  [differs]"
+                                 : "motion  contact  region  [back]");
+    for (int d = 0; d < sw->ndir; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            const sweep_point *p = &sw->pts[d][i];
+            if (p->status == SWEEP_PT_MISSING)
+                continue;
+            double xmin, xmax, vmin, vmax;
+            xv_range(p, &xmin, &xmax, &vmin, &vmax);
+            double v[] = {sweepui_disp(sw, p->value), p->have_lambda ? p->lambda : NAN, xmin, xmax,
+                          p->per_period[0], p->per_period[1],
+                          p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax};
+            char words[200], tag[240];
+            sweepui_point_words(p, words, sizeof words);
+            if (sw->ndir > 1)
+                snprintf(tag, sizeof tag, "%-4s %s%s", sw->dir[d] == SWEEP_UP ? "up" : "down",
+                         words, sweep_dirs_differ(sw, i) ? " [differs]" : "");
+            else
+                snprintf(tag, sizeof tag, "%s", words);
+            table_row(t, v, tag);
+        }
+    table_note(t, "lambda: top exponent per unit tau (- not computed: periodic points without "
+               "--lyap); imp_d/T, imp_k/T: boundary impacts per forcing period, drive and "
+               "back; run_d: mean run of consecutive drive impacts; pmax: peak contact force; "
+               "[back]: the back flanks touch: by impacts (impact_k), by meshing (mesh_k), "
+               "or both");
+    table_print(s->out, t);
+    table_free(t);
+    return 0;
+}
+
+
+/* ===================== Summary ===================== */
+
+void
+sweepui_print_summary(struct session *s, const sweep *sw)
+{
+    char desc[400], line[2000];
+    sweep_describe(sw, desc, sizeof desc);
+    fprintf(s->out, "sweep %s\n", desc);
+    if (sw->spec.start == SWEEP_START_FIXED && sw->spec.dirs != SWEEP_UP)
+        fprintf(s->out, "start fixed: every point starts from rest, so up and down are the "
+                "same points (computed once)\n");
+    for (int d = 0; d < sw->ndir; d++) {
+        census(sw, d, line, sizeof line);
+        fprintf(s->out, "%s: %s\n", sw->dir[d] == SWEEP_UP ? "up" : "down", line);
+    }
+    if (sw->ndir > 1) {
+        int k = differ_ranges(sw, line, sizeof line);
+        if (k > 0)
+            fprintf(s->out, "up and down differ at %d point%s (coexisting attractors): %s\n", k,
+                    k > 1 ? "s" : "", line);
+        else
+            fprintf(s->out, "up and down agree at every point\n");
+    }
+}
+
+
+/* ===================== Transitions ===================== */
+
+struct table *
+sweepui_table_transitions(const sweep *sw, const sweep_transition *tr, size_t n, double tol)
+{
+    char desc[400], title[600];
+    sweep_describe(sw, desc, sizeof desc);
+    snprintf(title, sizeof title, "transitions of %s (bisected to %.4g%s%s)", desc,
+             sweepui_disp(sw, tol), unit_of(sw)[0] ? " " : "", unit_of(sw));
+    struct table *t = table_new("transitions", title);
+    table_col(t, sw->pd->name, unit_of(sw), "%.10g");
+    table_col(t, "half_width", unit_of(sw), "%.3g");
+    table_col(t, "dir", "", "%.0f");
+    table_col(t, "what", "", "%.0f");
+    table_col(t, "refined", "", "%.0f");
+    table_col(t, "midpoints", "", "%.0f");
+    table_col(t, "chunk_start", "", "%.0f");
+    table_tagcol(t, "change");
+    for (size_t k = 0; k < n; k++) {
+        char a[200], b[200], what[80], tag[600];
+        sweepui_point_words(&tr[k].before, a, sizeof a);
+        sweepui_point_words(&tr[k].after, b, sizeof b);
+        sweep_change_name(tr[k].what, what, sizeof what);
+        snprintf(tag, sizeof tag, "%s: %s -> %s%s", what, a, b,
+                 tr[k].chunk_start ? " (a chunk starts from rest here)" : "");
+        double v[] = {sweepui_disp(sw, tr[k].value), sweepui_disp(sw, 0.5 * (tr[k].hi - tr[k].lo)),
+                      tr[k].dir == SWEEP_UP ? 1 : -1, tr[k].what, tr[k].refined,
+                      tr[k].bisections, tr[k].chunk_start};
+        table_row(t, v, tag);
+    }
+    return t;
+}
+
