@@ -31,12 +31,19 @@ src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
 
 # ===================== The program =====================
+# The UI is a library too, so that tests/ui links it without main.c.
 bin_PROGRAMS = src/spurdyn
-src_spurdyn_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
+noinst_LIBRARIES += src/ui/libspurdyn-ui.a
+UI_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
 	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"' \
 	-DSD_SRCDATADIR='"$(abs_top_srcdir)/data"'
-UI_SOURCES = src/ui/main.c src/ui/util.h src/ui/util.c \
-	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c \
+UI_LIBS = src/ui/libspurdyn-ui.a src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) \
+	$(NCURSES_LIBS)
+src_ui_libspurdyn_ui_a_CPPFLAGS = $(UI_CPPFLAGS)
+src_spurdyn_CPPFLAGS = $(UI_CPPFLAGS)
+src_spurdyn_SOURCES = src/ui/main.c
+UI_SOURCES = src/ui/util.h src/ui/util.c \
+	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c src/ui/cmdopt.c \
 	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c \
 	src/ui/table.h src/ui/table.c src/ui/phaserows.h src/ui/phaserows.c \
 	src/ui/gnuplot.h src/ui/gnuplot.c src/ui/tplot.h src/ui/tplot.c \
@@ -58,14 +65,14 @@ UI_PLOT_SOURCES = src/ui/cmd-phase.c src/ui/cmd-poincare.c src/ui/cmd-spectrum.c
 # The full-screen explorer and the owner of the curses screen.
 UI_VIEW_SOURCES = src/ui/view.h src/ui/view.c src/ui/cmd-view.c \
 	src/ui/tplot-curses.h src/ui/tplot-curses.c
-src_spurdyn_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCES) $(UI_PLOT_SOURCES)
-src_spurdyn_SOURCES += $(UI_VIEW_SOURCES)
+src_ui_libspurdyn_ui_a_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCES) \
+	$(UI_PLOT_SOURCES) $(UI_VIEW_SOURCES)
 # Sweeps: the commands, their tables, progress, files and the merge mode.
 UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui-int.h src/ui/sweepui.c \
 	src/ui/sweepui-table.c src/ui/sweepui-file.c src/ui/cmd-sweep.c \
 	src/ui/cmd-bifurcation.c
-src_spurdyn_SOURCES += $(UI_SWEEP_SOURCES)
-src_spurdyn_LDADD = src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) $(NCURSES_LIBS)
+src_ui_libspurdyn_ui_a_SOURCES += $(UI_SWEEP_SOURCES)
+src_spurdyn_LDADD = $(UI_LIBS)
 
 man_MANS = man/spurdyn.1
 gearsdir = $(pkgdatadir)/gears
@@ -145,6 +152,14 @@ tests_unit_test_sweep_LDADD = $(UNIT_LDADD)
 tests_unit_test_sweep_accuracy_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_sweep_accuracy_LDADD = $(UNIT_LDADD)
 
+# The command table: declared options complete, appear in help and parse;
+# undeclared ones are refused; `save` follows the forms' flags.  It links
+# the UI library (the only test that does).
+UI_TESTS = tests/ui/test-cmdtable
+check_PROGRAMS += $(UI_TESTS)
+tests_ui_test_cmdtable_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
+tests_ui_test_cmdtable_LDADD = $(UI_LIBS)
+
 CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd \
 	tests/cli/stiffness.sd tests/cli/loadshare.sd tests/cli/friction.sd \
@@ -159,7 +174,7 @@ SH_TESTS += tests/tui/view.sh
 SH_TESTS += tests/sweep.sh
 # The paper's quick findings (Table 9, section 4.4) under the default reading.
 SH_TESTS += tests/paper.sh
-TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
+TESTS = $(UNIT_TESTS) $(UI_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
 SD_LOG_DRIVER = $(LOG_DRIVER)

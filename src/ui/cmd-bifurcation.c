@@ -26,20 +26,15 @@ main_rows(const struct session *s, int width)
 }
 
 static enum cmd_retval
-cmd_bifurcation_exec(struct session *s, int argc, char **argv)
+cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
 {
-    int use_v = 0, want = 0;      /* want: 0 all directions, else SWEEP_UP / SWEEP_DOWN */
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "x") == 0)
-            use_v = 0;
-        else if (strcmp(argv[i], "v") == 0)
-            use_v = 1;
-        else if (strcmp(argv[i], "--up") == 0)
-            want = SWEEP_UP;
-        else if (strcmp(argv[i], "--down") == 0)
-            want = SWEEP_DOWN;
-        else
-            return cmd_bad_option(s, "bifurcation", argv[i]);
+    /* want: 0 all directions, else SWEEP_UP / SWEEP_DOWN */
+    int use_v = 0, want = cmd_flag(a, "--up") ? SWEEP_UP : cmd_flag(a, "--down") ? SWEEP_DOWN : 0;
+    if (a->argc > 1 && strcmp(a->argv[1], "v") == 0)
+        use_v = 1;
+    else if (a->argc > 1 && strcmp(a->argv[1], "x") != 0) {
+        sess_error(s, "bifurcation: draws x or v, got '%s'", a->argv[1]);
+        return CMD_ERROR;
     }
     const sweep *sw = sweepui_current(s);
     if (sw == NULL) {
@@ -134,12 +129,17 @@ cmd_bifurcation_exec(struct session *s, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const bifurcation_words[] = {"x", "v", "--up", "--down", NULL};
+static const char *const bifurcation_words[] = {"x", "v", NULL};
+static const struct cmd_opt bifurcation_opts[] = {
+    {"--up", OPT_FLAG, NULL, "only the upward direction of a --both sweep", 0, 0, 1},
+    {"--down", OPT_FLAG, NULL, "only the downward direction", 0, 0, 1},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_bifurcation_entry = {
     .name = "bifurcation",
     .alias = "bif",
-    .usage = "[x|v] [--up|--down]",
+    .args = "[x|v]",
     .help = "the current sweep as a bifurcation diagram, the exponent below",
     .longhelp =
         "Draws the Poincare x (or v) of every point of the current sweep against\n"
@@ -149,8 +149,9 @@ const struct cmd_entry cmd_bifurcation_entry = {
         "else the aperiodic ones). A sweep run --both draws both directions,\n"
         "with rules around the ranges where they differ; --up or --down draws\n"
         "one. `plot bifurcation to FILE.png` draws it with gnuplot.",
-    .min_args = 0, .max_args = 2,
+    .min_args = 0, .max_args = 1,
     .complete = CMPL_WORDS,
     .words = bifurcation_words,
+    .opts = bifurcation_opts,
     .exec = cmd_bifurcation_exec
 };

@@ -7,9 +7,9 @@
 #include "table.h"
 
 static enum cmd_retval
-cmd_export_exec(struct session *s, int argc, char **argv)
+cmd_export_exec(struct session *s, const struct cmd_args *a)
 {
-    (void)argc;
+    char **argv = a->argv;
     struct table *t = dyn_find_table(s, argv[1]);
     if (t == NULL) {
         char have[256] = "";
@@ -33,7 +33,7 @@ cmd_export_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_export_entry = {
     .name = "export",
-    .usage = "WHAT FILE.csv|FILE.tsv|FILE.dat",
+    .args = "WHAT FILE.csv|FILE.tsv|FILE.dat",
     .help = "write the last result of a command (WHAT) to a data file",
     .longhelp =
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
@@ -47,6 +47,7 @@ const struct cmd_entry cmd_export_entry = {
         "meshing. The file is written to a temporary name and renamed, so a\n"
         "failed export never leaves half a file.",
     .min_args = 2, .max_args = 2,
+    .flags = CMD_WRITES,
     .complete = CMPL_FILE,
     .exec = cmd_export_exec
 };

@@ -13,20 +13,10 @@
 #include "util.h"
 
 static enum cmd_retval
-cmd_friction_exec(struct session *s, int argc, char **argv)
+cmd_friction_exec(struct session *s, const struct cmd_args *a)
 {
-    int nrows = 20, side = MESH_DRIVE, plot = 0;
-    for (int i = 1; i < argc;) {
-        int j = phaserows_option(s, argc, argv, i, &nrows, &side);
-        if (j < 0)
-            return CMD_ERROR;
-        if (j == i && strcmp(argv[i], "--plot") == 0) {
-            plot = 1;
-            j = i + 1;
-        } else if (j == i)
-            return cmd_bad_option(s, "friction", argv[i]);
-        i = j;
-    }
+    int nrows, side, plot = cmd_flag(a, "--plot");
+    phaserows_args(a, &nrows, &side);
     const geom_pair *g = &s->geom;
     const sd_params *p = &s->params;
     double T = geom_mesh_period(g, p->speed);
@@ -92,11 +82,15 @@ cmd_friction_exec(struct session *s, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const friction_words[] = {"--rows", "--side", "--plot", NULL};
+static const struct cmd_opt friction_opts[] = {
+    PHASEROWS_OPTS,
+    {"--plot", OPT_FLAG, NULL, "draw mu1 and mu2 instead of the table", 0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_friction_entry = {
     .name = "friction",
-    .usage = "[--side drive|back] [--rows N] [--plot]",
+    .args = "",
     .help = "friction coefficient, sliding, Hertz pressure and h over one mesh cycle",
     .longhelp =
         "Tabulates the friction of both pairs over one mesh period at the\n"
@@ -107,9 +101,8 @@ const struct cmd_entry cmd_friction_entry = {
         "load-weighted sum h that enters the equation of motion.\n"
         "`set friction off` sets mu to 0. The switch instants and the pitch\n"
         "point (mu = 0) are rows of their own; --plot draws mu1 and mu2.",
-    .min_args = 0, .max_args = -1,
-    .complete = CMPL_WORDS,
-    .words = friction_words,
+    .min_args = 0, .max_args = 0,
+    .opts = friction_opts,
     .flags = CMD_STATE,
     .exec = cmd_friction_exec
 };

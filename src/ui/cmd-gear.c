@@ -132,22 +132,24 @@ gear_save(struct session *s, const char *path)
 }
 
 static enum cmd_retval
-cmd_gear_exec(struct session *s, int argc, char **argv)
+cmd_gear_exec(struct session *s, const struct cmd_args *a)
 {
-    (void)argc;
+    char **argv = a->argv;
     if (strcmp(argv[1], "load") == 0)
         return gear_load(s, argv[2]);
-    if (strcmp(argv[1], "save") == 0)
-        return gear_save(s, argv[2]);
-    sess_error(s, "gear: unknown subcommand '%s' (load or save)", argv[1]);
-    return CMD_ERROR;
+    return gear_save(s, argv[2]);   /* the parser took only load and save */
 }
 
-static const char *const gear_words[] = {"load", "save", NULL};
+static const struct cmd_sub gear_subs[] = {
+    {"load", "FILE", "apply the name = value lines of FILE (all or nothing)", 1, 1, CMD_STATE,
+     CMPL_FILE, NULL, NULL},
+    {"save", "FILE", "write the gear parameters to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL,
+     NULL},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+};
 
 const struct cmd_entry cmd_gear_entry = {
     .name = "gear",
-    .usage = "load|save FILE",
     .help = "read or write a gear file (name = value lines)",
     .longhelp =
         "`gear load FILE` applies the `name = value` lines of FILE ('#' starts\n"
@@ -156,9 +158,6 @@ const struct cmd_entry cmd_gear_entry = {
         "`reference` is also looked up in the data directory (data/gears).\n"
         "`gear save FILE` writes the gear parameters (written to a temporary\n"
         "file, then renamed, so an old file survives a failed write).",
-    .min_args = 2, .max_args = 2,
-    .complete = CMPL_WORDS,
-    .words = gear_words,
-    .flags = CMD_STATE,
+    .subs = gear_subs,
     .exec = cmd_gear_exec
 };

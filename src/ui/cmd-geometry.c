@@ -5,11 +5,11 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_geometry_exec(struct session *s, int argc, char **argv)
+cmd_geometry_exec(struct session *s, const struct cmd_args *a)
 {
+    char **argv = a->argv;
     const geom_pair *g = &s->geom;
     FILE *o = s->out;
-    (void)argc;
     (void)argv;
 
     fprintf(o, "gear pair %d/%d, module %g mm, alpha0 %g deg, ha* %g, c* %g, rho* %.5f\n",
@@ -56,7 +56,7 @@ cmd_geometry_exec(struct session *s, int argc, char **argv)
 const struct cmd_entry cmd_geometry_entry = {
     .name = "geometry",
     .alias = "geom",
-    .usage = "",
+    .args = "",
     .help = "radii, line of action, contact ratio, meshing positions, cycle timing",
     .longhelp =
         "Prints the involute geometry of the current pair: radii, base pitch,\n"

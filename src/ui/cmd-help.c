@@ -8,10 +8,13 @@
 static void
 help_entry(struct session *s, const struct cmd_entry *e)
 {
-    fprintf(s->out, "usage: %s%s%s\n", e->name, e->usage[0] ? " " : "", e->usage);
+    char u[1200];
+    cmd_usage_text(e, NULL, u, sizeof u);
+    fprintf(s->out, "usage: %s\n", u);
     fprintf(s->out, "  %s\n", e->help);
     if (e->alias != NULL)
         fprintf(s->out, "  alias: %s\n", e->alias);
+    cmd_help_options(s->out, e);
     if (e->longhelp != NULL) {
         fputc('\n', s->out);
         const char *c = e->longhelp;
@@ -40,8 +43,15 @@ help_param(struct session *s, const param_desc *d)
 }
 
 static enum cmd_retval
-cmd_help_exec(struct session *s, int argc, char **argv)
+cmd_help_exec(struct session *s, const struct cmd_args *a)
 {
+    int argc = a->argc;
+    char **argv = a->argv;
+    if (cmd_flag(a, "-names")) {
+        for (int i = 0; cmd_table[i] != NULL; i++)
+            fprintf(s->out, "%s\n", cmd_table[i]->name);
+        return CMD_OK;
+    }
     if (argc == 1) {
         fprintf(s->out, "Commands (any unique prefix works; `help NAME` for details):\n");
         for (int i = 0; cmd_table[i] != NULL; i++)
@@ -52,11 +62,6 @@ cmd_help_exec(struct session *s, int argc, char **argv)
         return CMD_OK;
     }
     const char *w = argv[1];
-    if (strcmp(w, "-names") == 0) {
-        for (int i = 0; cmd_table[i] != NULL; i++)
-            fprintf(s->out, "%s\n", cmd_table[i]->name);
-        return CMD_OK;
-    }
     const struct cmd_entry *e = cmd_find(w, NULL, 0);
     if (e != NULL) {
         help_entry(s, e);
@@ -87,16 +92,23 @@ cmd_help_exec(struct session *s, int argc, char **argv)
     return CMD_OK;
 }
 
+static const struct cmd_opt help_opts[] = {
+    {"-names", OPT_FLAG, NULL, "the command names only, one a line", 0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
+
 const struct cmd_entry cmd_help_entry = {
     .name = "help",
     .alias = "?",
-    .usage = "[COMMAND|PARAMETER|WORD]",
+    .args = "[COMMAND|PARAMETER|WORD]",
     .help = "list commands, or explain a command or a parameter",
     .longhelp = "Without an argument lists the commands. `help NAME` prints the usage\n"
                 "and description of a command or the range, unit and default of a\n"
                 "parameter; any other word searches the help texts.\n"
                 "`help -names` prints the command names only.",
     .min_args = 0, .max_args = 1,
+    .flags = CMD_FREE_WORDS,
     .complete = CMPL_PARAM,
+    .opts = help_opts,
     .exec = cmd_help_exec
 };

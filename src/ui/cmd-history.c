@@ -27,11 +27,9 @@ value(const integ_sample *sm, int var)
 }
 
 static enum cmd_retval
-plot_history(struct session *s, int var, int argc, char **argv)
+plot_history(struct session *s, int var, const struct cmd_args *a)
 {
-    long periods = 5;
-    if (cmd_periods_option(s, "history", argc, argv, 2, &periods) != 0)
-        return CMD_ERROR;
+    long periods = cmd_opt_long(a, "--periods", 5);
     const traj *t = &s->tr;
     size_t nh = traj_hist_count(t);
     if (!t->started || nh < 2) {
@@ -90,17 +88,14 @@ plot_history(struct session *s, int var, int argc, char **argv)
 }
 
 static enum cmd_retval
-cmd_history_exec(struct session *s, int argc, char **argv)
+cmd_history_exec(struct session *s, const struct cmd_args *a)
 {
+    int argc = a->argc;
+    char **argv = a->argv;
     if (argc > 1)
         for (int k = 0; vars[k] != NULL; k++)
             if (strcmp(argv[1], vars[k]) == 0)
-                return plot_history(s, k, argc, argv);
-    if (argc > 2) {
-        sess_error(s, "history: usage: history [N] (command lines) or history x|v|force|k|mode "
-                      "[--periods N]");
-        return CMD_ERROR;
-    }
+                return plot_history(s, k, a);
     long n = (long)s->hist_n;
     if (argc > 1 && cmd_arg_int(s, argv[1], "history: count (or x|v|force|k|mode)", 0,
                                 SESS_HISTORY_MAX, &n) != 0)
@@ -112,9 +107,19 @@ cmd_history_exec(struct session *s, int argc, char **argv)
     return CMD_OK;
 }
 
+static const struct cmd_opt history_opts[] = {
+    {"--periods", OPT_INT, "N", "the last N forcing periods (default 5)", 1, 1000000, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
+static const struct cmd_sub history_subs[] = {
+    {"", "[N]", "the last N command lines (default: all kept)", 0, 1, 0, CMPL_NONE, NULL, NULL},
+    {"x|v|force|k|mode", "", "the time history of a variable as a text plot", 0, 0, 0,
+     CMPL_NONE, NULL, history_opts},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+};
+
 const struct cmd_entry cmd_history_entry = {
     .name = "history",
-    .usage = "[N] | x|v|force|k|mode [--periods N]",
     .help = "the last N command lines, or the time history of a variable (text plot)",
     .longhelp =
         "With no argument or a count, lists the command lines entered so far\n"
@@ -125,8 +130,6 @@ const struct cmd_entry cmd_history_entry = {
         "dynamic mesh force P), k (the normalised stiffness of the side in\n"
         "contact) or mode (the contact state); forcing-period boundaries are\n"
         "dotted rules.",
-    .min_args = 0, .max_args = 3,
-    .complete = CMPL_WORDS,
-    .words = vars,
+    .subs = history_subs,
     .exec = cmd_history_exec
 };

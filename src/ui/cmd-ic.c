@@ -4,10 +4,10 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_ic_exec(struct session *s, int argc, char **argv)
+cmd_ic_exec(struct session *s, const struct cmd_args *a)
 {
+    char **argv = a->argv;
     double x, v;
-    (void)argc;
     if (cmd_arg_double(s, argv[1], "ic: X", &x) != 0 || cmd_arg_double(s, argv[2], "ic: V", &v) != 0)
         return CMD_ERROR;
     if (sess_model(s) != 0)
@@ -23,7 +23,7 @@ cmd_ic_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_ic_entry = {
     .name = "ic",
-    .usage = "X V",
+    .args = "X V",
     .help = "start the trajectory at x = X, x' = V (tau = 0; logs cleared)",
     .longhelp = "Sets the state the next `run` starts from, at tau = 0, and clears the\n"
                 "history, Poincare points and logs. The contact mode follows from X.",

@@ -83,45 +83,35 @@ add_velocities(struct session *s, const char *word, double *v, int *n)
 }
 
 static enum cmd_retval
-cmd_impact_exec(struct session *s, int argc, char **argv)
+cmd_impact_exec(struct session *s, const struct cmd_args *a)
 {
+    int argc = a->argc;
+    char **argv = a->argv;
     double *vel = xmalloc(IMPACT_MAX_V * sizeof *vel);
     int nv = 0, method = M_ENERGY, check = 0, plot = 0;
     double kuser = NAN;
     enum cmd_retval rc = CMD_ERROR;
     struct table *t = NULL;
 
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--method") == 0 && i + 1 < argc) {
-            const char *w = argv[++i];
-            method = strcmp(w, "energy") == 0    ? M_ENERGY
-                     : strcmp(w, "impulse") == 0 ? M_IMPULSE
-                     : strcmp(w, "both") == 0    ? M_BOTH : 0;
-            if (method == 0) {
-                sess_error(s, "impact: --method must be energy, impulse or both, got '%s'", w);
-                goto out;
-            }
-        } else if (strcmp(argv[i], "--k") == 0 && i + 1 < argc) {
-            sd_err err;
-            param_value pv;
-            const param_desc *d = params_lookup("impact_k", NULL);
-            if (params_parse(d, argv[++i], &pv, &err) != SD_OK || pv.mode != SD_IMPK_VALUE) {
-                sess_error(s, "impact: --k must be a stiffness in [1000, 1e14] N/m, got '%s'",
-                           argv[i]);
-                goto out;
-            }
-            kuser = pv.x;
-        } else if (strcmp(argv[i], "--check") == 0) {
-            check = 1;
-        } else if (strcmp(argv[i], "--plot") == 0) {
-            plot = 1;
-        } else if (argv[i][0] == '-' && argv[i][1] == '-') {
-            cmd_bad_option(s, "impact", argv[i]);
-            goto out;
-        } else if (add_velocities(s, argv[i], vel, &nv) != 0) {
+    const char *w = cmd_opt(a, "--method");   /* a whole word of the declaration */
+    if (w != NULL)
+        method = strcmp(w, "energy") == 0 ? M_ENERGY : strcmp(w, "impulse") == 0 ? M_IMPULSE
+                                                                                : M_BOTH;
+    check = cmd_flag(a, "--check");
+    plot = cmd_flag(a, "--plot");
+    if ((w = cmd_opt(a, "--k")) != NULL) {
+        sd_err err;
+        param_value pv;
+        const param_desc *d = params_lookup("impact_k", NULL);
+        if (params_parse(d, w, &pv, &err) != SD_OK || pv.mode != SD_IMPK_VALUE) {
+            sess_error(s, "impact: --k must be a stiffness in [1000, 1e14] N/m, got '%s'", w);
             goto out;
         }
+        kuser = pv.x;
     }
+    for (int i = 1; i < argc; i++)
+        if (add_velocities(s, argv[i], vel, &nv) != 0)
+            goto out;
     if (nv == 0)
         for (int i = 1; i <= 4; i++)
             vel[nv++] = i;
@@ -228,11 +218,19 @@ out:
     return rc;
 }
 
-static const char *const impact_words[] = {"--method", "--k", "--check", "--plot", NULL};
+static const struct cmd_opt impact_opts[] = {
+    {"--method", OPT_WORD, "energy|impulse|both", "the energy method (default), the impulse "
+     "method (undamped Hertz), or both", 0, 0, 0},
+    {"--k", OPT_TEXT, "N/m", "the contact stiffness (a unit allowed) instead of `impact_k`",
+     0, 0, 0},
+    {"--check", OPT_FLAG, NULL, "add a direct integration of the contact ODE", 0, 0, 0},
+    {"--plot", OPT_FLAG, NULL, "draw the peak forces against the velocity", 0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_impact_entry = {
     .name = "impact",
-    .usage = "[V...|FROM:TO:STEP] [--method energy|impulse|both] [--k N/m] [--check] [--plot]",
+    .args = "[V...|FROM:TO:STEP]",
     .help = "peak force, deformation and duration of a tooth impact per velocity",
     .longhelp =
         "For each relative approach velocity V (m/s; default 1 2 3 4; a list\n"
@@ -246,8 +244,7 @@ const struct cmd_entry cmd_impact_entry = {
         "ODE (peak, duration, realised restitution). --plot draws the peak\n"
         "forces against the velocity.",
     .min_args = 0, .max_args = -1,
-    .complete = CMPL_WORDS,
-    .words = impact_words,
+    .opts = impact_opts,
     .flags = CMD_STATE,
     .exec = cmd_impact_exec
 };

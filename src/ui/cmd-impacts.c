@@ -41,19 +41,10 @@ list_events(struct session *s, int64_t m_from, int switches)
 }
 
 static enum cmd_retval
-cmd_impacts_exec(struct session *s, int argc, char **argv)
+cmd_impacts_exec(struct session *s, const struct cmd_args *a)
 {
-    int list = 0, all = 0, sw = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--list") == 0)
-            list = 1;
-        else if (strcmp(argv[i], "--all") == 0)
-            all = 1;
-        else if (strcmp(argv[i], "--switch") == 0)
-            sw = list = 1;
-        else
-            return cmd_bad_option(s, "impacts", argv[i]);
-    }
+    int sw = cmd_flag(a, "--switch"), list = sw || cmd_flag(a, "--list");
+    int all = cmd_flag(a, "--all");
     const traj *t = &s->tr;
     if (!t->started || traj_periods(t) == 0) {
         sess_error(s, "impacts: no trajectory yet: use `run` first");
@@ -127,11 +118,16 @@ cmd_impacts_exec(struct session *s, int argc, char **argv)
     return CMD_OK;
 }
 
-static const char *const impacts_words[] = {"--list", "--all", "--switch", NULL};
+static const struct cmd_opt impacts_opts[] = {
+    {"--list", OPT_FLAG, NULL, "every impact episode of the window", 0, 0, 0},
+    {"--switch", OPT_FLAG, NULL, "the episodes and the switching-impact records", 0, 0, 0},
+    {"--all", OPT_FLAG, NULL, "since the start, not the last `keep` periods", 0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_impacts_entry = {
     .name = "impacts",
-    .usage = "[--list] [--switch] [--all]",
+    .args = "",
     .help = "boundary impacts by side and zone, named counts, switching-impact diagnostics",
     .longhelp =
         "Statistics of the boundary impacts over the last `keep` periods\n"
@@ -151,8 +147,7 @@ const struct cmd_entry cmd_impacts_entry = {
         "--list prints every impact episode (start, phase, zone, approach\n"
         "velocity, peak force, duration, how it ended); --switch adds the\n"
         "switching-impact records.",
-    .min_args = 0, .max_args = 3,
-    .complete = CMPL_WORDS,
-    .words = impacts_words,
+    .min_args = 0, .max_args = 0,
+    .opts = impacts_opts,
     .exec = cmd_impacts_exec
 };

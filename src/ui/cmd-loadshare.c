@@ -13,42 +13,17 @@
 #include "util.h"
 
 static enum cmd_retval
-cmd_loadshare_exec(struct session *s, int argc, char **argv)
+cmd_loadshare_exec(struct session *s, const struct cmd_args *a)
 {
-    int nrows = 20, side = MESH_DRIVE, law = s->params.lsr, all = 0, plot = 0;
-    for (int i = 1; i < argc;) {
-        int j = phaserows_option(s, argc, argv, i, &nrows, &side);
-        if (j < 0)
-            return CMD_ERROR;
-        if (j > i) {
-            i = j;
-            continue;
-        }
-        if (strcmp(argv[i], "--plot") == 0) {
-            plot = 1;
-            i++;
-            continue;
-        }
-        if (strcmp(argv[i], "--law") == 0 && i + 1 < argc) {
-            const char *w = argv[i + 1];
-            if (strcmp(w, "all") == 0)
-                all = 1;
-            else if (strcmp(w, "linear") == 0)
-                law = SD_LSR_LINEAR;
-            else if (strcmp(w, "stiffness") == 0)
-                law = SD_LSR_STIFFNESS;
-            else if (strcmp(w, "coupled") == 0)
-                law = SD_LSR_COUPLED;
-            else {
-                sess_error(s, "loadshare: --law must be linear, stiffness, coupled or all, "
-                              "got '%s'", w);
-                return CMD_ERROR;
-            }
-            i += 2;
-            continue;
-        }
-        return cmd_bad_option(s, "loadshare", argv[i]);
-    }
+    int nrows, side, law = s->params.lsr, all = 0, plot = cmd_flag(a, "--plot");
+    phaserows_args(a, &nrows, &side);
+    const char *w = cmd_opt(a, "--law");   /* a whole word of the declaration */
+    if (w != NULL && strcmp(w, "all") == 0)
+        all = 1;
+    else if (w != NULL)
+        law = strcmp(w, "linear") == 0      ? SD_LSR_LINEAR
+              : strcmp(w, "stiffness") == 0 ? SD_LSR_STIFFNESS
+                                            : SD_LSR_COUPLED;
 
     const geom_pair *g = &s->geom;
     double T = geom_mesh_period(g, s->params.speed);
@@ -125,12 +100,18 @@ cmd_loadshare_exec(struct session *s, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const loadshare_words[] = {"--law", "--rows", "--side", "--plot", NULL};
+static const struct cmd_opt loadshare_opts[] = {
+    {"--law", OPT_WORD, "linear|stiffness|coupled|all",
+     "another law than `lsr`; all: every law side by side", 0, 0, 0},
+    PHASEROWS_OPTS,
+    {"--plot", OPT_FLAG, NULL, "draw the shares instead of the table", 0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_loadshare_entry = {
     .name = "loadshare",
     .alias = "lsr",
-    .usage = "[--law linear|stiffness|coupled|all] [--side drive|back] [--rows N] [--plot]",
+    .args = "",
     .help = "load sharing ratio of the two pairs over one mesh cycle",
     .longhelp =
         "Tabulates the load shares L1 (incoming pair) and L2 (older pair) over\n"
@@ -140,9 +121,8 @@ const struct cmd_entry cmd_loadshare_entry = {
         "double zone, 1 in the single zone); stiffness shares by single-pair\n"
         "stiffness; coupled by the shared-foundation compliance matrix.\n"
         "The switch instants are rows of their own; --plot draws the shares.",
-    .min_args = 0, .max_args = -1,
-    .complete = CMPL_WORDS,
-    .words = loadshare_words,
+    .min_args = 0, .max_args = 0,
+    .opts = loadshare_opts,
     .flags = CMD_STATE,
     .exec = cmd_loadshare_exec
 };

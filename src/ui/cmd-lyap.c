@@ -9,34 +9,22 @@
 #define LYAP_UNTIL_CAP 1048576  /* periods --until may reach */
 
 static enum cmd_retval
-cmd_lyap_exec(struct session *s, int argc, char **argv)
+cmd_lyap_exec(struct session *s, const struct cmd_args *args)
 {
     long n = 0;
-    int method = 1, both = 0;
+    int method = cmd_flag(args, "--variational") ? 2 : 1, both = cmd_flag(args, "--both");
     double until = -1.0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--until") == 0) {
-            if (i + 1 >= argc) {
-                sess_error(s, "lyap: --until needs a standard error");
-                return CMD_ERROR;
-            }
-            if (cmd_arg_double(s, argv[++i], "lyap: --until", &until) != 0)
-                return CMD_ERROR;
-            if (!(until > 0.0)) {
-                sess_error(s, "lyap: --until needs a positive standard error (got %g)", until);
-                return CMD_ERROR;
-            }
-        } else if (strcmp(argv[i], "--benettin") == 0)
-            method = 1;
-        else if (strcmp(argv[i], "--variational") == 0)
-            method = 2;
-        else if (strcmp(argv[i], "--both") == 0)
-            both = 1;
-        else if (argv[i][0] == '-' && argv[i][1] == '-')
-            return cmd_bad_option(s, "lyap", argv[i]);
-        else if (cmd_arg_int(s, argv[i], "lyap: periods", 1, 100000000, &n) != 0)
+    const char *u = cmd_opt(args, "--until");
+    if (u != NULL) {
+        if (cmd_arg_double(s, u, "lyap: --until", &until) != 0)
             return CMD_ERROR;
+        if (!(until > 0.0)) {
+            sess_error(s, "lyap: --until needs a positive standard error (got %g)", until);
+            return CMD_ERROR;
+        }
     }
+    if (args->argc > 1 && cmd_arg_int(s, args->argv[1], "lyap: periods", 1, 100000000, &n) != 0)
+        return CMD_ERROR;
     if ((method == 2 || both) && s->params.impacts != SD_IMPACTS_OFF) {
         sess_error(s, "lyap: the variational method needs impacts off (set impacts off); "
                       "Benettin works with impacts");
@@ -86,12 +74,19 @@ cmd_lyap_exec(struct session *s, int argc, char **argv)
     return CMD_OK;
 }
 
-static const char *const lyap_words[] = {"--benettin", "--variational", "--both", "--until",
-                                         NULL};
+static const struct cmd_opt lyap_opts[] = {
+    {"--benettin", OPT_FLAG, NULL, "two trajectories, same event logic (the default)", 0, 0, 1},
+    {"--variational", OPT_FLAG, NULL, "tangent dynamics with saltation matrices (impacts off)",
+     0, 0, 1},
+    {"--both", OPT_FLAG, NULL, "both methods and their difference", 0, 0, 1},
+    {"--until", OPT_NUMBER, "SE", "double the periods until the standard error is below SE",
+     0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_lyap_entry = {
     .name = "lyap",
-    .usage = "[N] [--benettin|--variational|--both] [--until SE]",
+    .args = "[N]",
     .help = "top Lyapunov exponent of the current attractor",
     .longhelp =
         "Computes the top Lyapunov exponent over N forcing periods (default\n"
@@ -107,9 +102,8 @@ const struct cmd_entry cmd_lyap_entry = {
         "multipliers of the orbit (the monodromy over its period), which\n"
         "does not depend on where a window starts; with impacts the\n"
         "variational path is not available and the windowed estimate stands.",
-    .min_args = 0, .max_args = 5,
+    .min_args = 0, .max_args = 1,
     .flags = CMD_SLOW,
-    .complete = CMPL_WORDS,
-    .words = lyap_words,
+    .opts = lyap_opts,
     .exec = cmd_lyap_exec
 };

@@ -28,46 +28,36 @@ param_arg(struct session *s, const char *name, const char *text, double *x)
 }
 
 static enum cmd_retval
-cmd_meshforce_exec(struct session *s, int argc, char **argv)
+cmd_meshforce_exec(struct session *s, const struct cmd_args *a)
 {
     double speeds[MF_MAX_SPEEDS];
     int ns = 0;
     double power = s->params.power;
-    int plot = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--speeds") == 0 && i + 1 < argc) {
-            char *copy = xstrdup(argv[++i]), *save = NULL;
-            ns = 0;
-            for (char *tok = strtok_r(copy, ",", &save); tok != NULL;
-                 tok = strtok_r(NULL, ",", &save)) {
-                if (ns >= MF_MAX_SPEEDS) {
-                    sess_error(s, "meshforce: at most %d speeds", MF_MAX_SPEEDS);
-                    free(copy);
-                    return CMD_ERROR;
-                }
-                if (param_arg(s, "speed", tok, &speeds[ns++]) != 0) {
-                    free(copy);
-                    return CMD_ERROR;
-                }
-            }
-            free(copy);
-            if (ns == 0) {
-                sess_error(s, "meshforce: --speeds needs a comma-separated list (rpm)");
+    int plot = cmd_flag(a, "--plot");
+    const char *list = cmd_opt(a, "--speeds"), *pw = cmd_opt(a, "--power");
+    if (list != NULL) {
+        char *copy = xstrdup(list), *save = NULL;
+        ns = 0;
+        for (char *tok = strtok_r(copy, ",", &save); tok != NULL;
+             tok = strtok_r(NULL, ",", &save)) {
+            if (ns >= MF_MAX_SPEEDS) {
+                sess_error(s, "meshforce: at most %d speeds", MF_MAX_SPEEDS);
+                free(copy);
                 return CMD_ERROR;
             }
-        } else if ((strcmp(argv[i], "--speeds") == 0 || strcmp(argv[i], "--power") == 0)
-                   && i + 1 >= argc) {
-            sess_error(s, "meshforce: %s needs a value", argv[i]);
+            if (param_arg(s, "speed", tok, &speeds[ns++]) != 0) {
+                free(copy);
+                return CMD_ERROR;
+            }
+        }
+        free(copy);
+        if (ns == 0) {
+            sess_error(s, "meshforce: --speeds needs a comma-separated list (rpm)");
             return CMD_ERROR;
-        } else if (strcmp(argv[i], "--power") == 0 && i + 1 < argc) {
-            if (param_arg(s, "power", argv[++i], &power) != 0)
-                return CMD_ERROR;
-        } else if (strcmp(argv[i], "--plot") == 0) {
-            plot = 1;
-        } else {
-            return cmd_bad_option(s, "meshforce", argv[i]);
         }
     }
+    if (pw != NULL && param_arg(s, "power", pw, &power) != 0)
+        return CMD_ERROR;
     if (ns == 0)
         speeds[ns++] = s->params.speed;
 
@@ -156,11 +146,17 @@ cmd_meshforce_exec(struct session *s, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const meshforce_words[] = {"--speeds", "--power", "--plot", NULL};
+static const struct cmd_opt meshforce_opts[] = {
+    {"--speeds", OPT_LIST, "LIST", "comma-separated speeds (rpm; units allowed) instead of "
+     "`speed`", 0, 0, 0},
+    {"--power", OPT_TEXT, "W", "the power (a unit allowed) instead of `power`", 0, 0, 0},
+    {"--plot", OPT_FLAG, NULL, "draw the four peaks against speed", 0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_meshforce_entry = {
     .name = "meshforce",
-    .usage = "[--speeds LIST] [--power W] [--plot]",
+    .args = "",
     .help = "the meshing cycle: phase durations and shares, switching-impact peaks",
     .longhelp =
         "For each pinion speed of LIST (comma-separated, rpm or with a unit;\n"
@@ -173,9 +169,8 @@ const struct cmd_entry cmd_meshforce_entry = {
         "(`preload`), equivalent velocity, peak and increment, durations.\n"
         "`export meshforce` and `export meshforce-events` write the tables;\n"
         "--plot draws the four peaks against speed.",
-    .min_args = 0, .max_args = -1,
-    .complete = CMPL_WORDS,
-    .words = meshforce_words,
+    .min_args = 0, .max_args = 0,
+    .opts = meshforce_opts,
     .flags = CMD_STATE,
     .exec = cmd_meshforce_exec
 };

@@ -5,10 +5,10 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_pause_exec(struct session *s, int argc, char **argv)
+cmd_pause_exec(struct session *s, const struct cmd_args *a)
 {
+    char **argv = a->argv;
     double sec;
-    (void)argc;
     if (cmd_arg_double(s, argv[1], "seconds", &sec) != 0)
         return CMD_ERROR;
     if (sec < 0 || sec > 86400) {
@@ -30,7 +30,7 @@ cmd_pause_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_pause_entry = {
     .name = "pause",
-    .usage = "SECONDS",
+    .args = "SECONDS",
     .help = "wait SECONDS (Ctrl-C interrupts)",
     .longhelp = "Waits, for demonstrations and scripted screens. Like every long\n"
                 "command it stops at Ctrl-C and returns to the prompt.",

@@ -6,9 +6,9 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_period_exec(struct session *s, int argc, char **argv)
+cmd_period_exec(struct session *s, const struct cmd_args *a)
 {
-    (void)argc;
+    char **argv = a->argv;
     (void)argv;
     dyn_motion dm;
     if (dyn_motion_of(s, &dm) != 0)
@@ -36,7 +36,7 @@ cmd_period_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_period_entry = {
     .name = "period",
-    .usage = "",
+    .args = "",
     .help = "motion type: P-n from the Poincare points, else by the exponent",
     .longhelp =
         "Looks for the smallest p <= 64 with max |P(m+p) - P(m)| < period_tol\n"

@@ -11,11 +11,9 @@
 #include "util.h"
 
 static enum cmd_retval
-cmd_phase_exec(struct session *s, int argc, char **argv)
+cmd_phase_exec(struct session *s, const struct cmd_args *a)
 {
-    long periods = 0;
-    if (cmd_periods_option(s, "phase", argc, argv, 1, &periods) != 0)
-        return CMD_ERROR;
+    long periods = cmd_opt_long(a, "--periods", 0);
     const traj *t = &s->tr;
     size_t nh = traj_hist_count(t);
     if (!t->started || nh < 2) {
@@ -73,11 +71,14 @@ cmd_phase_exec(struct session *s, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const phase_words[] = {"--periods", NULL};
+static const struct cmd_opt phase_opts[] = {
+    {"--periods", OPT_INT, "N", "only the last N periods (default: every kept one)", 1, 1000000, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_phase_entry = {
     .name = "phase",
-    .usage = "[--periods N]",
+    .args = "",
     .help = "phase portrait (x, x') of the kept periods as a text plot",
     .longhelp =
         "Draws x' against x over the kept history (the last `keep` periods, or\n"
@@ -85,8 +86,7 @@ const struct cmd_entry cmd_phase_entry = {
         "boundaries x = +-D as dotted rules. Braille cells in a UTF-8 locale,\n"
         "ASCII otherwise (`set charset`); the width follows the terminal\n"
         "(COLUMNS), the height `plot_height`.",
-    .min_args = 0, .max_args = 2,
-    .complete = CMPL_WORDS,
-    .words = phase_words,
+    .min_args = 0, .max_args = 0,
+    .opts = phase_opts,
     .exec = cmd_phase_exec
 };

@@ -633,37 +633,24 @@ struct plot_args {
 };
 
 static int
-parse_args(struct session *s, const struct plot_spec *sp, int argc, char **argv,
+parse_args(struct session *s, const struct plot_spec *sp, const struct cmd_args *ca,
            struct plot_args *a)
 {
     memset(a, 0, sizeof *a);
-    for (int i = 2; i < argc; i++) {
-        const char **slot = NULL, *what = "a file name";
-        if (strcmp(argv[i], "to") == 0) {
-            slot = &a->to;
-        } else if (strcmp(argv[i], "script") == 0) {
-            slot = &a->script;
-            what = "a file name or -";
-        } else if (strcmp(argv[i], "--size") == 0) {
-            slot = &a->size;
-            what = "WIDTHxHEIGHT";
-        }
-        if (slot != NULL) {
-            if (i + 1 >= argc) {
-                sess_error(s, "plot: %s needs %s", argv[i], what);
-                return -1;
-            }
-            *slot = argv[++i];
-        } else if (sp->vars != NULL && a->var == NULL && argv[i][0] != '-') {
-            if (!in_list(sp->vars, argv[i])) {
-                sess_error(s, "plot: %s draws one of %s, got '%s'", sp->what, sp->vars, argv[i]);
-                return -1;
-            }
-            a->var = argv[i];
-        } else {
-            cmd_bad_option(s, "plot", argv[i]);
+    a->to = cmd_opt(ca, "to");
+    a->script = cmd_opt(ca, "script");
+    a->size = cmd_opt(ca, "--size");
+    if (ca->argc > 2) {
+        const char *w = ca->argv[2];
+        if (sp->vars == NULL) {
+            sess_error(s, "plot: %s draws no VAR, got '%s'", sp->what, w);
             return -1;
         }
+        if (!in_list(sp->vars, w)) {
+            sess_error(s, "plot: %s draws one of %s, got '%s'", sp->what, sp->vars, w);
+            return -1;
+        }
+        a->var = w;
     }
     if (a->script != NULL && !script_name_ok(a->script)) {
         sess_error(s, "plot: a script file ends in .gp (or .gnuplot, .plt), got '%s'; "
@@ -703,8 +690,9 @@ open_target(struct session *s, const struct plot_args *a, struct gp_target *tg)
 }
 
 static enum cmd_retval
-cmd_plot_exec(struct session *s, int argc, char **argv)
+cmd_plot_exec(struct session *s, const struct cmd_args *a)
 {
+    char **argv = a->argv;
     char msg[2400];
     int ambiguous;
     const struct plot_spec *sp = find_spec(argv[1], &ambiguous);
@@ -716,8 +704,8 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
             sess_error(s, "plot: cannot plot '%s': choose %s", argv[1], msg);
         return CMD_ERROR;
     }
-    struct plot_args a;
-    if (parse_args(s, sp, argc, argv, &a) != 0)
+    struct plot_args pa;
+    if (parse_args(s, sp, a, &pa) != 0)
         return CMD_ERROR;
     struct table *t = dyn_find_table(s, sp->table);
     if (t == NULL) {
@@ -727,7 +715,7 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
     struct plot_cols pc;
     struct gp_target tg;
     struct gp *g;
-    if (choose_cols(s, sp, t, a.var, &pc) != 0 || (g = open_target(s, &a, &tg)) == NULL)
+    if (choose_cols(s, sp, t, pa.var, &pc) != 0 || (g = open_target(s, &pa, &tg)) == NULL)
         return CMD_ERROR;
 
     /* The same text goes to gnuplot and into scripts: provenance first. */
@@ -736,7 +724,7 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
         gp_printf(g, "# No terminal is set: run `gnuplot -persist FILE` for a window, or\n"
                      "# gnuplot -e \"set terminal pngcairo; set output 'x.png'\" FILE\n");
     gp_output(g);
-    if (write_figure(s, g, &tg, sp, t, &pc, a.var) != 0) {
+    if (write_figure(s, g, &tg, sp, t, &pc, pa.var) != 0) {
         gp_abort(g);
         return CMD_ERROR;
     }
@@ -751,12 +739,20 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 
 static const char *const plot_words[] = {
     "stiffness", "loadshare", "friction", "impact", "meshforce", "meshforce-events",
-    "phase", "history", "poincare", "bifurcation", "to", "script", "--size", NULL
+    "phase", "history", "poincare", "bifurcation", NULL
+};
+static const struct cmd_opt plot_opts[] = {
+    {"to", OPT_FILE, "FILE.png|FILE.svg|FILE.pdf", "write a figure (the extension picks the "
+     "terminal)", 0, 0, 0},
+    {"--size", OPT_TEXT, "WxH", "figure size: pixels (png, svg) or points (pdf)", 0, 0, 0},
+    {"script", OPT_FILE, "FILE.gp|-", "write the gnuplot commands with the data instead", 0, 0,
+     0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 
 const struct cmd_entry cmd_plot_entry = {
     .name = "plot",
-    .usage = "WHAT [VAR] [to FILE.png|FILE.svg|FILE.pdf] [--size WxH] [script FILE.gp|-]",
+    .args = "WHAT [VAR]",
     .help = "draw the last result of a command (WHAT) with gnuplot",
     .longhelp =
         "Draws the latest result of the command WHAT (stiffness, loadshare,\n"
@@ -775,8 +771,9 @@ const struct cmd_entry cmd_plot_entry = {
         "Figures and scripts are written to a temporary name and renamed, so\n"
         "a failing gnuplot never leaves half a file. The program is $GNUPLOT,\n"
         "else the gnuplot found by configure.",
-    .min_args = 1, .max_args = -1,
+    .min_args = 1, .max_args = 2,
     .complete = CMPL_WORDS,
     .words = plot_words,
+    .opts = plot_opts,
     .exec = cmd_plot_exec
 };

@@ -9,11 +9,9 @@
 #include "util.h"
 
 static enum cmd_retval
-cmd_poincare_exec(struct session *s, int argc, char **argv)
+cmd_poincare_exec(struct session *s, const struct cmd_args *a)
 {
-    long periods = 0;
-    if (cmd_periods_option(s, "poincare", argc, argv, 1, &periods) != 0)
-        return CMD_ERROR;
+    long periods = cmd_opt_long(a, "--periods", 0);
     const traj *t = &s->tr;
     size_t np = traj_npoints(t);
     if (!t->started || np < 1) {
@@ -49,19 +47,21 @@ cmd_poincare_exec(struct session *s, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const poincare_words[] = {"--periods", NULL};
+static const struct cmd_opt poincare_opts[] = {
+    {"--periods", OPT_INT, "N", "only the last N periods (default: every kept one)", 1, 1000000, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_poincare_entry = {
     .name = "poincare",
     .alias = "pc",
-    .usage = "[--periods N]",
+    .args = "",
     .help = "Poincare map (stroboscopic points) as a text plot",
     .longhelp =
         "Draws the Poincare points (x, x') sampled once per forcing period\n"
         "over the last `keep` periods (or the last N). A P-n orbit shows n\n"
         "points; chaos a fractal cloud.",
-    .min_args = 0, .max_args = 2,
-    .complete = CMPL_WORDS,
-    .words = poincare_words,
+    .min_args = 0, .max_args = 0,
+    .opts = poincare_opts,
     .exec = cmd_poincare_exec
 };

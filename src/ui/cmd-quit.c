@@ -4,8 +4,10 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_quit_exec(struct session *s, int argc, char **argv)
+cmd_quit_exec(struct session *s, const struct cmd_args *a)
 {
+    int argc = a->argc;
+    char **argv = a->argv;
     long code = s->nerr > 0 && !s->interactive ? 1 : 0;
     if (argc > 1 && cmd_arg_int(s, argv[1], "exit status", 0, 255, &code) != 0)
         return CMD_ERROR;
@@ -17,7 +19,7 @@ cmd_quit_exec(struct session *s, int argc, char **argv)
 const struct cmd_entry cmd_quit_entry = {
     .name = "quit",
     .alias = "exit",
-    .usage = "[STATUS]",
+    .args = "[STATUS]",
     .help = "leave spurdyn (Ctrl-D does the same)",
     .longhelp = "Leaves the program. The exit status is STATUS if given, else 1 if\n"
                 "a command failed in a script or batch run, else 0.",

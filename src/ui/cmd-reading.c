@@ -64,36 +64,26 @@ print_reading(struct session *s, const reading *r)
 }
 
 static enum cmd_retval
-cmd_reading_exec(struct session *s, int argc, char **argv)
+cmd_reading_exec(struct session *s, const struct cmd_args *a)
 {
+    int argc = a->argc;
+    char **argv = a->argv;
     sd_err err;
     if (argc == 1) {
         print_current(s);
         return CMD_OK;
     }
     if (strcmp(argv[1], "list") == 0) {
-        if (argc > 2) {
-            sess_error(s, "usage: reading list");
-            return CMD_ERROR;
-        }
         print_list(s);
         return CMD_OK;
     }
     if (strcmp(argv[1], "show") == 0) {
-        if (argc != 3) {
-            sess_error(s, "usage: reading show NAME");
-            return CMD_ERROR;
-        }
         const reading *r = reading_lookup(argv[2], &err);
         if (r == NULL) {
             sess_error(s, "reading: %s", err.msg);
             return CMD_ERROR;
         }
         return print_reading(s, r);
-    }
-    if (argc > 2) {
-        sess_error(s, "usage: reading [list|show NAME|NAME]");
-        return CMD_ERROR;
     }
     const reading *r = reading_lookup(argv[1], &err);
     if (r == NULL) {
@@ -117,10 +107,19 @@ cmd_reading_exec(struct session *s, int argc, char **argv)
 }
 
 static const char *const reading_words[] = {"list", "show", NULL};
+/* `reading NAME` records itself for `save` under the reading's full name
+ * (a prefix typed today could become ambiguous), so no form has CMD_STATE. */
+static const struct cmd_sub reading_subs[] = {
+    {"", "[NAME]", "the current reading, or apply the reading NAME", 0, 1, 0, CMPL_READING,
+     reading_words, NULL},
+    {"list", "", "every shipped reading", 0, 0, 0, CMPL_NONE, NULL, NULL},
+    {"show", "NAME", "the switches and the reasons of one reading", 1, 1, 0, CMPL_READING, NULL,
+     NULL},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+};
 
 const struct cmd_entry cmd_reading_entry = {
     .name = "reading",
-    .usage = "[list|show NAME|NAME]",
     .help = "readings of the impact model: named sets of the model switches",
     .longhelp =
         "A reading is a named, documented set of the model switches that the\n"
@@ -143,8 +142,6 @@ const struct cmd_entry cmd_reading_entry = {
         "back-side rule), viscous (e from the mesh damping), best161 (the best\n"
         "of the round-1 switches, n 3/2), noimpact (impacts off). `make\n"
         "reproduce` writes doc/REPRODUCTION.md: what each reproduces.",
-    .min_args = 0, .max_args = 2,
-    .complete = CMPL_READING,
-    .words = reading_words,
+    .subs = reading_subs,
     .exec = cmd_reading_exec
 };

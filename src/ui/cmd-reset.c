@@ -6,8 +6,10 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_reset_exec(struct session *s, int argc, char **argv)
+cmd_reset_exec(struct session *s, const struct cmd_args *a)
 {
+    int argc = a->argc;
+    char **argv = a->argv;
     sd_params p = s->params;
     sd_err err;
 
@@ -45,7 +47,7 @@ static const char *const reset_words[] = {
 
 const struct cmd_entry cmd_reset_entry = {
     .name = "reset",
-    .usage = "[all|GROUP|NAME]...",
+    .args = "[all|GROUP|NAME]...",
     .help = "restore defaults (all, a group, or named parameters)",
     .longhelp =
         "Restores parameters to their defaults: all of them (no argument or\n"

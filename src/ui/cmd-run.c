@@ -8,18 +8,12 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_run_exec(struct session *s, int argc, char **argv)
+cmd_run_exec(struct session *s, const struct cmd_args *a)
 {
     long n = -1;
-    int from_rest = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--from-rest") == 0)
-            from_rest = 1;
-        else if (argv[i][0] == '-' && argv[i][1] == '-')
-            return cmd_bad_option(s, "run", argv[i]);
-        else if (cmd_arg_int(s, argv[i], "run: periods", 1, 100000000, &n) != 0)
-            return CMD_ERROR;
-    }
+    int from_rest = cmd_flag(a, "--from-rest");
+    if (a->argc > 1 && cmd_arg_int(s, a->argv[1], "run: periods", 1, 100000000, &n) != 0)
+        return CMD_ERROR;
     if (sess_model(s) != 0)
         return CMD_ERROR;
     sd_err err;
@@ -65,11 +59,14 @@ cmd_run_exec(struct session *s, int argc, char **argv)
     return CMD_OK;
 }
 
-static const char *const run_words[] = {"--from-rest", NULL};
+static const struct cmd_opt run_opts[] = {
+    {"--from-rest", OPT_FLAG, NULL, "restart from (x0, v0) instead of continuing", 0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_run_entry = {
     .name = "run",
-    .usage = "[N] [--from-rest]",
+    .args = "[N]",
     .help = "integrate N more forcing periods and summarise the motion",
     .longhelp =
         "Integrates the dimensionless equation of motion for N forcing periods\n"
@@ -83,9 +80,8 @@ const struct cmd_entry cmd_run_entry = {
         "without meshing, see `backside literal`) and the peak dynamic mesh\n"
         "force. Ctrl-C\n"
         "stops at a period boundary and keeps what was done.",
-    .min_args = 0, .max_args = 2,
+    .min_args = 0, .max_args = 1,
     .flags = CMD_SLOW | CMD_STATE,
-    .complete = CMPL_WORDS,
-    .words = run_words,
+    .opts = run_opts,
     .exec = cmd_run_exec
 };

@@ -7,9 +7,9 @@
 #include "util.h"
 
 static enum cmd_retval
-cmd_save_exec(struct session *s, int argc, char **argv)
+cmd_save_exec(struct session *s, const struct cmd_args *args)
 {
-    (void)argc;
+    char **argv = args->argv;
     afile a;
     char msg[300];
     if (afile_open(&a, argv[1], msg, sizeof msg) != 0) {
@@ -35,7 +35,7 @@ cmd_save_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_save_entry = {
     .name = "save",
-    .usage = "FILE",
+    .args = "FILE",
     .help = "write a command file that reproduces the current state",
     .longhelp =
         "Writes the commands that changed the parameters or built the current\n"
@@ -44,6 +44,7 @@ const struct cmd_entry cmd_save_entry = {
         "new session rebuilds the same state, trajectory included. Output-only\n"
         "commands (show, plot, export, ...) are not written.",
     .min_args = 1, .max_args = 1,
+    .flags = CMD_WRITES,
     .complete = CMPL_FILE,
     .exec = cmd_save_exec
 };

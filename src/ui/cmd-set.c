@@ -9,8 +9,10 @@
 /* Apply NAME VALUE / NAME=VALUE pairs to a copy; commit only if every pair
  * parses and the resulting gear pair passes the geometry checks. */
 static enum cmd_retval
-cmd_set_exec(struct session *s, int argc, char **argv)
+cmd_set_exec(struct session *s, const struct cmd_args *a)
 {
+    int argc = a->argc;
+    char **argv = a->argv;
     sd_params p = s->params;
     sd_err err;
 
@@ -56,7 +58,7 @@ cmd_set_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_set_entry = {
     .name = "set",
-    .usage = "NAME VALUE [NAME VALUE]...",
+    .args = "NAME VALUE [NAME VALUE]...",
     .help = "set parameters (all or nothing; units allowed: 40um, 3000rpm)",
     .longhelp =
         "Sets one or more parameters; NAME=VALUE works too. Either every\n"

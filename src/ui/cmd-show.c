@@ -98,8 +98,10 @@ show_cache(struct session *s)
 }
 
 static enum cmd_retval
-cmd_show_exec(struct session *s, int argc, char **argv)
+cmd_show_exec(struct session *s, const struct cmd_args *a)
 {
+    int argc = a->argc;
+    char **argv = a->argv;
     if (argc == 1) {
         fmt_param_header(s->out);
         for (int i = 0; fmt_groups[i] != NULL; i++)
@@ -143,7 +145,7 @@ static const char *const show_words[] = {
 
 const struct cmd_entry cmd_show_entry = {
     .name = "show",
-    .usage = "[changed|derived|cache|GROUP|NAME]...",
+    .args = "[changed|derived|cache|GROUP|NAME]...",
     .help = "list parameters (value, unit, default, meaning) or derived values",
     .longhelp =
         "With no argument lists every parameter by group; a '*' marks values\n"

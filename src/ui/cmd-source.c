@@ -5,16 +5,16 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_source_exec(struct session *s, int argc, char **argv)
+cmd_source_exec(struct session *s, const struct cmd_args *a)
 {
-    (void)argc;
+    char **argv = a->argv;
     return repl_run_file(s, argv[1]) == 0 ? CMD_OK : CMD_ERROR;
 }
 
 const struct cmd_entry cmd_source_entry = {
     .name = "source",
     .alias = "load",
-    .usage = "FILE",
+    .args = "FILE",
     .help = "run the commands of FILE",
     .longhelp = "Runs FILE line by line as if typed (\"-\" is standard input).\n"
                 "Errors name FILE:LINE. Files may source others, up to 16 deep.\n"

@@ -15,8 +15,9 @@
 static const char *const vars[] = {"x", "v", "force", "k", NULL};
 
 static enum cmd_retval
-cmd_spectrum_exec(struct session *s, int argc, char **argv)
+cmd_spectrum_exec(struct session *s, const struct cmd_args *args)
 {
+    char **argv = args->argv;
     int var = -1;
     for (int k = 0; vars[k] != NULL; k++)
         if (strcmp(argv[1], vars[k]) == 0)
@@ -25,17 +26,7 @@ cmd_spectrum_exec(struct session *s, int argc, char **argv)
         sess_error(s, "spectrum: VAR must be x, v, force or k, got '%s'", argv[1]);
         return CMD_ERROR;
     }
-    long periods = 0, harm = 4;
-    for (int i = 2; i < argc; i++) {
-        if (strcmp(argv[i], "--periods") == 0 && i + 1 < argc) {
-            if (cmd_arg_int(s, argv[++i], "--periods", 2, 1000000, &periods) != 0)
-                return CMD_ERROR;
-        } else if (strcmp(argv[i], "--harmonics") == 0 && i + 1 < argc) {
-            if (cmd_arg_int(s, argv[++i], "--harmonics", 1, 1000, &harm) != 0)
-                return CMD_ERROR;
-        } else
-            return cmd_bad_option(s, "spectrum", argv[i]);
-    }
+    long periods = cmd_opt_long(args, "--periods", 0), harm = cmd_opt_long(args, "--harmonics", 4);
     const traj *t = &s->tr;
     size_t nh = traj_hist_count(t);
     if (!t->started || nh < 4 || sess_model(s) != 0) {
@@ -141,10 +132,15 @@ cmd_spectrum_exec(struct session *s, int argc, char **argv)
 }
 
 static const char *const spectrum_words[] = {"x", "v", "force", "k", NULL};
+static const struct cmd_opt spectrum_opts[] = {
+    {"--periods", OPT_INT, "N", "the last N kept periods (default: all)", 2, 1000000, 0},
+    {"--harmonics", OPT_INT, "H", "up to mesh harmonic H (default 4)", 1, 1000, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
 
 const struct cmd_entry cmd_spectrum_entry = {
     .name = "spectrum",
-    .usage = "x|v|force|k [--periods N] [--harmonics H]",
+    .args = "x|v|force|k",
     .help = "amplitude spectrum of a variable (GSL FFT), mesh harmonics marked",
     .longhelp =
         "Resamples the kept time history of VAR uniformly (`steps` per period)\n"
@@ -153,7 +149,8 @@ const struct cmd_entry cmd_spectrum_entry = {
         "the mesh frequency, up to harmonic H (default 4), with rules at the\n"
         "mesh harmonics; subharmonics (1/n) reveal P-n motion. Prints the\n"
         "largest components; `export spectrum FILE` writes the bins.",
-    .min_args = 1, .max_args = 5,
+    .min_args = 1, .max_args = 1,
+    .opts = spectrum_opts,
     .complete = CMPL_WORDS,
     .words = spectrum_words,
     .exec = cmd_spectrum_exec

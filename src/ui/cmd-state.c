@@ -5,9 +5,9 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_state_exec(struct session *s, int argc, char **argv)
+cmd_state_exec(struct session *s, const struct cmd_args *a)
 {
-    (void)argc;
+    char **argv = a->argv;
     (void)argv;
     if (sess_model(s) != 0)
         return CMD_ERROR;
@@ -24,7 +24,7 @@ cmd_state_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_state_entry = {
     .name = "state",
-    .usage = "",
+    .args = "",
     .help = "the current state: period, tau, x, v, contact mode",
     .longhelp = "Prints where the next `run` continues from.",
     .min_args = 0, .max_args = 0,

@@ -14,32 +14,17 @@
 enum { K_MODEL, K_COUPLED, K_UNCOUPLED, K_BOTH };
 
 static enum cmd_retval
-cmd_stiffness_exec(struct session *s, int argc, char **argv)
+cmd_stiffness_exec(struct session *s, const struct cmd_args *a)
 {
-    int nrows = 20, side = MESH_DRIVE, mode = K_MODEL, comps = 0, plot = 0;
-    for (int i = 1; i < argc;) {
-        int j = phaserows_option(s, argc, argv, i, &nrows, &side);
-        if (j < 0)
-            return CMD_ERROR;
-        if (j > i) {
-            i = j;
-            continue;
-        }
-        if (strcmp(argv[i], "--components") == 0)
-            comps = 1;
-        else if (strcmp(argv[i], "--plot") == 0)
-            plot = 1;
-        else if (strcmp(argv[i], "--coupled") == 0)
-            mode = K_COUPLED;
-        else if (strcmp(argv[i], "--uncoupled") == 0)
-            mode = K_UNCOUPLED;
-        else if (strcmp(argv[i], "--both") == 0)
-            mode = K_BOTH;
-        else {
-            return cmd_bad_option(s, "stiffness", argv[i]);
-        }
-        i++;
-    }
+    int nrows, side, mode = K_MODEL;
+    int comps = cmd_flag(a, "--components"), plot = cmd_flag(a, "--plot");
+    phaserows_args(a, &nrows, &side);
+    if (cmd_flag(a, "--coupled"))
+        mode = K_COUPLED;
+    else if (cmd_flag(a, "--uncoupled"))
+        mode = K_UNCOUPLED;
+    else if (cmd_flag(a, "--both"))
+        mode = K_BOTH;
 
     const geom_pair *g = &s->geom;
     const stiff_model *m = &s->pipe.stiff;
@@ -152,13 +137,20 @@ cmd_stiffness_exec(struct session *s, int argc, char **argv)
     return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const stiffness_words[] = {
-    "--components", "--coupled", "--uncoupled", "--both", "--rows", "--side", "--plot", NULL
+static const struct cmd_opt stiffness_opts[] = {
+    {"--components", OPT_FLAG, NULL, "add the stiffness components of pair 1 per gear", 0, 0,
+     0},
+    {"--coupled", OPT_FLAG, NULL, "the shared-foundation coupling (kappa = `coupling`)", 0, 0, 1},
+    {"--uncoupled", OPT_FLAG, NULL, "the pairs in parallel, no coupling", 0, 0, 1},
+    {"--both", OPT_FLAG, NULL, "both, and their ratio", 0, 0, 1},
+    PHASEROWS_OPTS,
+    {"--plot", OPT_FLAG, NULL, "draw the stiffness instead of the table", 0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 
 const struct cmd_entry cmd_stiffness_entry = {
     .name = "stiffness",
-    .usage = "[--components] [--coupled|--uncoupled|--both] [--side drive|back] [--rows N] [--plot]",
+    .args = "",
     .help = "mesh stiffness over one mesh cycle (potential-energy method)",
     .longhelp =
         "Tabulates the time-varying mesh stiffness over one mesh period:\n"
@@ -172,9 +164,8 @@ const struct cmd_entry cmd_stiffness_entry = {
         "over its own phase. --rows sets the grid (default 20 per period).\n"
         "--plot draws the stiffness as a text plot instead of the table.\n"
         "`export stiffness FILE.csv` writes the table.",
-    .min_args = 0, .max_args = -1,
-    .complete = CMPL_WORDS,
-    .words = stiffness_words,
+    .min_args = 0, .max_args = 0,
+    .opts = stiffness_opts,
     .flags = CMD_STATE,
     .exec = cmd_stiffness_exec
 };

@@ -40,29 +40,14 @@ arg_value(struct session *s, const param_desc *d, const char *text, double *x)
     return 0;
 }
 
-/* The value of an option that needs one. */
-static const char *
-opt_value(struct session *s, int argc, char **argv, int *i)
-{
-    if (*i + 1 >= argc) {
-        sess_error(s, "sweep: %s needs a value", argv[*i]);
-        return NULL;
-    }
-    return argv[++*i];
-}
-
 static enum cmd_retval
-sweep_new(struct session *s, int argc, char **argv)
+sweep_new(struct session *s, const struct cmd_args *a)
 {
+    char **argv = a->argv;
     sd_err e;
     const param_desc *d = params_lookup(argv[1], &e);
     if (d == NULL) {
         sess_error(s, "sweep: %s", e.msg);
-        return CMD_ERROR;
-    }
-    if (argc < 5) {
-        sess_error(s, "usage: sweep PARAM FROM TO N [options] (or sweep table|transitions|"
-                      "load|save|compare|cache)");
         return CMD_ERROR;
     }
     sweep_spec spec;
@@ -73,80 +58,34 @@ sweep_new(struct session *s, int argc, char **argv)
     if ((d->type == SD_PT_INT || d->type == SD_PT_REAL)
         && (arg_value(s, d, argv[2], &spec.from) != 0 || arg_value(s, d, argv[3], &spec.to) != 0))
         return CMD_ERROR;
-    long n, v;
+    long n;
     if (cmd_arg_int(s, argv[4], "sweep: N", 2, SWEEP_MAX_POINTS, &n) != 0)
         return CMD_ERROR;
     spec.n = (int)n;
-    spec.dirs = SWEEP_UP;
-    spec.start = SWEEP_START_CONTINUE;
-    spec.transient = s->params.transient;
-    spec.keep = s->params.keep;
+    spec.dirs = cmd_flag(a, "--down") ? SWEEP_DOWN : cmd_flag(a, "--both") ? SWEEP_BOTH : SWEEP_UP;
+    const char *w = cmd_opt(a, "--start");   /* a whole word of the declaration */
+    spec.start = w != NULL && strcmp(w, "fixed") == 0 ? SWEEP_START_FIXED : SWEEP_START_CONTINUE;
+    spec.lyap = cmd_flag(a, "--lyap");
+    spec.transient = (int)cmd_opt_long(a, "--transient", s->params.transient);
+    spec.keep = (int)cmd_opt_long(a, "--keep", s->params.keep);
+    spec.chunk = (int)cmd_opt_long(a, "--chunk", 0);
     double refine = 0.0;
-    const char *out = NULL, *val;
-    for (int i = 5; i < argc; i++) {
-        const char *o = argv[i];
-        if (strcmp(o, "--up") == 0) {
-            spec.dirs = SWEEP_UP;
-        } else if (strcmp(o, "--down") == 0) {
-            spec.dirs = SWEEP_DOWN;
-        } else if (strcmp(o, "--both") == 0) {
-            spec.dirs = SWEEP_BOTH;
-        } else if (strcmp(o, "--lyap") == 0) {
-            spec.lyap = 1;
-        } else if (strcmp(o, "--start") == 0) {
-            if ((val = opt_value(s, argc, argv, &i)) == NULL)
-                return CMD_ERROR;
-            size_t len = strlen(val);
-            if (len > 0 && strncmp(val, "continue", len) == 0) {
-                spec.start = SWEEP_START_CONTINUE;
-            } else if (len > 0 && strncmp(val, "fixed", len) == 0) {
-                spec.start = SWEEP_START_FIXED;
-            } else {
-                sess_error(s, "sweep: --start must be continue or fixed, got '%s'", val);
-                return CMD_ERROR;
-            }
-        } else if (strcmp(o, "--transient") == 0 || strcmp(o, "--keep") == 0
-                   || strcmp(o, "--chunk") == 0) {
-            if ((val = opt_value(s, argc, argv, &i)) == NULL)
-                return CMD_ERROR;
-            int tr = o[2] == 't', kp = o[2] == 'k';
-            char what[40];
-            snprintf(what, sizeof what, "sweep: %s", o);
-            if (cmd_arg_int(s, val, what, kp ? 2 : tr ? 0 : 1, kp ? 1000000 : 10000000, &v) != 0)
-                return CMD_ERROR;
-            if (tr)
-                spec.transient = (int)v;
-            else if (kp)
-                spec.keep = (int)v;
-            else
-                spec.chunk = (int)v;
-        } else if (strcmp(o, "--refine") == 0) {
-            if ((val = opt_value(s, argc, argv, &i)) == NULL || arg_tol(s, val, &refine) != 0)
-                return CMD_ERROR;
-            if (refine == 0.0)
-                refine = -1.0;   /* explicit 0: no bisection */
-        } else if (strcmp(o, "--out") == 0) {
-            if ((out = opt_value(s, argc, argv, &i)) == NULL)
-                return CMD_ERROR;
-        } else {
-            return cmd_bad_option(s, "sweep", o);
-        }
+    if ((w = cmd_opt(a, "--refine")) != NULL) {
+        if (arg_tol(s, w, &refine) != 0)
+            return CMD_ERROR;
+        if (refine == 0.0)
+            refine = -1.0;   /* explicit 0: no bisection */
     }
-    return sweepui_run(s, &spec, refine, out) == 0 ? CMD_OK : CMD_ERROR;
+    return sweepui_run(s, &spec, refine, cmd_opt(a, "--out")) == 0 ? CMD_OK : CMD_ERROR;
 }
 
 static enum cmd_retval
-sweep_transitions_cmd(struct session *s, int argc, char **argv)
+sweep_transitions_cmd(struct session *s, const struct cmd_args *args)
 {
     double tol = -1.0;
-    for (int i = 2; i < argc; i++) {
-        if (strcmp(argv[i], "--refine") == 0 && i + 1 < argc) {
-            if (arg_tol(s, argv[++i], &tol) != 0)
-                return CMD_ERROR;
-        } else {
-            return cmd_bad_option(s, "sweep", argv[i]);
-        }
-    }
+    const char *w = cmd_opt(args, "--refine");
+    if (w != NULL && arg_tol(s, w, &tol) != 0)
+        return CMD_ERROR;
     const sweep_transition *tr;
     size_t n;
     if (sweepui_transitions(s, tol, &tr, &n) != 0)
@@ -196,49 +135,73 @@ sweep_transitions_cmd(struct session *s, int argc, char **argv)
 }
 
 static enum cmd_retval
-cmd_sweep_exec(struct session *s, int argc, char **argv)
+cmd_sweep_exec(struct session *s, const struct cmd_args *a)
 {
-    if (argc == 1)
-        return sweepui_summary(s) == 0 ? CMD_OK : CMD_ERROR;
-    const char *sub = argv[1];
-    if (strcmp(sub, "table") == 0) {
-        if (argc > 2)
-            return cmd_bad_option(s, "sweep", argv[2]);
+    int argc = a->argc;
+    char **argv = a->argv;
+    const char *sub = a->sub->name;
+    if (sub[0] == '\0')
+        return argc == 1 ? (sweepui_summary(s) == 0 ? CMD_OK : CMD_ERROR) : sweep_new(s, a);
+    if (strcmp(sub, "table") == 0)
         return sweepui_table(s) == 0 ? CMD_OK : CMD_ERROR;
-    }
     if (strcmp(sub, "transitions") == 0)
-        return sweep_transitions_cmd(s, argc, argv);
-    if (strcmp(sub, "load") == 0 || strcmp(sub, "save") == 0 || strcmp(sub, "compare") == 0) {
-        if (argc != 3) {
-            sess_error(s, "usage: sweep %s FILE", sub);
-            return CMD_ERROR;
-        }
-        int rc = sub[0] == 'l'   ? sweepui_load(s, argv[2])
-                 : sub[1] == 'a' ? sweepui_save(s, argv[2])
-                                 : sweepui_compare(s, argv[2]);
-        return rc == 0 ? CMD_OK : CMD_ERROR;
-    }
+        return sweep_transitions_cmd(s, a);
     if (strcmp(sub, "cache") == 0) {
-        if (argc > 3 || (argc == 3 && strcmp(argv[2], "clear") != 0)) {
-            sess_error(s, "usage: sweep cache [clear]");
-            return CMD_ERROR;
-        }
+        if (argc == 3 && strcmp(argv[2], "clear") != 0)
+            return cmd_usage(s, a->entry, a->sub);
         return sweepui_cache(s, argc == 3) == 0 ? CMD_OK : CMD_ERROR;
     }
-    return sweep_new(s, argc, argv);
+    int rc = sub[0] == 'l'   ? sweepui_load(s, argv[2])
+             : sub[1] == 'a' ? sweepui_save(s, argv[2])
+                             : sweepui_compare(s, argv[2]);
+    return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
-static const char *const sweep_words[] = {
-    "table", "transitions", "load", "save", "compare", "cache", "--up", "--down", "--both",
-    "--start", "continue", "fixed", "--lyap", "--transient", "--keep", "--refine", "--out",
-    "--chunk", NULL
+static const struct cmd_opt sweep_opts[] = {
+    {"--up", OPT_FLAG, NULL, "from FROM to TO (the default)", 0, 0, 1},
+    {"--down", OPT_FLAG, NULL, "from TO down to FROM", 0, 0, 1},
+    {"--both", OPT_FLAG, NULL, "both directions; where they differ, attractors coexist", 0, 0,
+     1},
+    {"--start", OPT_WORD, "continue|fixed", "each point from the previous one's end state "
+     "(default) or from rest", 0, 0, 0},
+    {"--lyap", OPT_FLAG, NULL, "the exponent at every point, not only the aperiodic ones", 0, 0,
+     0},
+    {"--transient", OPT_INT, "P", "periods dropped per point (default `transient`)", 0,
+     10000000, 0},
+    {"--keep", OPT_INT, "P", "periods kept per point (default `keep`)", 2, 1000000, 0},
+    {"--refine", OPT_NUMBER, "TOL", "bisection tolerance of the transitions (default step/32; "
+     "0: none)", 0, 0, 0},
+    {"--out", OPT_FILE, "FILE", "also write the sweep (with --shard: the shard) to FILE", 0, 0,
+     0},
+    {"--chunk", OPT_INT, "N", "points per chunk started from rest (default 16)", 1, 10000000,
+     0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
+static const struct cmd_opt transitions_opts[] = {
+    {"--refine", OPT_NUMBER, "TOL", "bisect each change to TOL (default: the sweep's)", 0, 0,
+     0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
+static const char *const cache_words[] = {"clear", NULL};
+static const struct cmd_sub sweep_subs[] = {
+    {"", "", "the summary of the current sweep", 0, 0, 0, CMPL_NONE, NULL, NULL},
+    {"", "PARAM FROM TO N", "compute N points of PARAM from FROM to TO", 4, 4, CMD_STATE,
+     CMPL_PARAM_FIRST, NULL, sweep_opts},
+    {"table", "", "a row per point of the current sweep", 0, 0, 0, CMPL_NONE, NULL, NULL},
+    {"transitions", "", "where the motion, the contacts or the impact region change", 0, 0,
+     CMD_STATE, CMPL_NONE, NULL, transitions_opts},
+    {"load", "FILE", "read a sweep file as the current sweep", 1, 1, CMD_STATE, CMPL_FILE, NULL,
+     NULL},
+    {"save", "FILE", "write the current sweep to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL, NULL},
+    {"compare", "FILE", "check the current sweep against FILE bit for bit", 1, 1, 0, CMPL_FILE,
+     NULL, NULL},
+    {"cache", "[clear]", "the point cache's size and lookups, or empty it", 0, 1, 0, CMPL_WORDS,
+     cache_words, NULL},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
 };
 
 const struct cmd_entry cmd_sweep_entry = {
     .name = "sweep",
-    .usage = "PARAM FROM TO N [--up|--down|--both] [--start continue|fixed] [--lyap] "
-             "[--transient P] [--keep P] [--refine TOL] [--out FILE] [--chunk N] | table | "
-             "transitions [--refine TOL] | load FILE | save FILE | compare FILE | cache [clear]",
     .help = "bifurcation sweep over one parameter: motion, exponent, contacts, impact region",
     .longhelp =
         "sweep PARAM FROM TO N computes N points from FROM to TO (units as for\n"
@@ -267,9 +230,7 @@ const struct cmd_entry cmd_sweep_entry = {
         "FILE reads or writes a sweep file; sweep compare FILE checks the current\n"
         "sweep against one bit for bit; sweep cache [clear]. `bifurcation` draws\n"
         "it, `plot bifurcation to FILE.png` too, `export sweep FILE` writes it.",
-    .min_args = 0, .max_args = -1,
-    .flags = CMD_SLOW | CMD_STATE,
-    .complete = CMPL_WORDS,
-    .words = sweep_words,
+    .flags = CMD_SLOW,
+    .subs = sweep_subs,
     .exec = cmd_sweep_exec
 };

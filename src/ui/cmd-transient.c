@@ -5,9 +5,9 @@
 #include "session.h"
 
 static enum cmd_retval
-cmd_transient_exec(struct session *s, int argc, char **argv)
+cmd_transient_exec(struct session *s, const struct cmd_args *a)
 {
-    (void)argc;
+    char **argv = a->argv;
     (void)argv;
     dyn_motion dm;
     if (dyn_motion_of(s, &dm) != 0)
@@ -26,7 +26,7 @@ cmd_transient_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_transient_entry = {
     .name = "transient",
-    .usage = "",
+    .args = "",
     .help = "forcing (mesh) periods from the start to steady state",
     .longhelp =
         "The first period m after which |P(m'+p) - P(m')| < period_tol holds for\n"

@@ -5,8 +5,10 @@
 #include "view.h"
 
 static enum cmd_retval
-cmd_view_exec(struct session *s, int argc, char **argv)
+cmd_view_exec(struct session *s, const struct cmd_args *a)
 {
+    int argc = a->argc;
+    char **argv = a->argv;
     /* Without ncurses view_run says the view is not available. */
     return view_run(s, argc > 1 ? argv[1] : NULL) == 0 ? CMD_OK : CMD_ERROR;
 }
@@ -15,7 +17,7 @@ static const char *const view_words[] = {"all", "phase", "poincare", "force", "s
 
 const struct cmd_entry cmd_view_entry = {
     .name = "view",
-    .usage = "[all|phase|poincare|force|sweep]",
+    .args = "[all|phase|poincare|force|sweep]",
     .help = "full-screen explorer: panes that follow parameter nudges (keys: ?)",
     .longhelp =
         "Takes the terminal (ncurses) for four panes: the phase portrait of\n"

@@ -1,4 +1,5 @@
-/* cmd.c - command table, lookup, tokenizer and dispatch (see cmd.h). */
+/* cmd.c - command table, lookup, tokenizer and dispatch (see cmd.h); the
+ * declarations are parsed, shown and completed by cmdopt.c. */
 #include <config.h>
 #include "cmd.h"
 
@@ -203,18 +204,11 @@ cmd_free_words(int argc, char **argv)
 /* ===================== Dispatch ===================== */
 
 enum cmd_retval
-cmd_usage(struct session *s, const struct cmd_entry *e)
+cmd_usage(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub)
 {
-    sess_error(s, "usage: %s%s%s", e->name, e->usage[0] ? " " : "", e->usage);
-    return CMD_ERROR;
-}
-
-enum cmd_retval
-cmd_bad_option(struct session *s, const char *name, const char *opt)
-{
-    const struct cmd_entry *e = cmd_find(name, NULL, 0);
-    sess_error(s, "%s: unknown option '%s' (usage: %s %s)", name, opt, name,
-               e != NULL ? e->usage : "");
+    char u[1200];
+    cmd_usage_text(e, sub, u, sizeof u);
+    sess_error(s, "usage: %s", u);
     return CMD_ERROR;
 }
 
@@ -227,11 +221,12 @@ run_one(struct session *s, int argc, char **argv)
         sess_error(s, "%s", cause);
         return CMD_ERROR;
     }
-    int nargs = argc - 1;
-    if (nargs < e->min_args || (e->max_args >= 0 && nargs > e->max_args))
-        return cmd_usage(s, e);
+    /* The full command name, so the replay file does not depend on prefixes. */
+    char *typed = argv[0];
+    argv[0] = (char *)e->name;
     if ((e->flags & CMD_NEEDS_TTY) && !s->interactive) {
         sess_error(s, "%s needs an interactive terminal (not with -b or a script)", e->name);
+        argv[0] = typed;
         return CMD_ERROR;
     }
     if (s->echo) {
@@ -240,14 +235,31 @@ run_one(struct session *s, int argc, char **argv)
             fprintf(s->out, " %s", argv[i]);
         fputc('\n', s->out);
     }
+    struct cmd_args a;
+    if (cmd_parse(s, e, argc, argv, &a, 0) != 0) {
+        argv[0] = typed;
+        return CMD_ERROR;
+    }
     sd_interrupted = 0;
-    /* The full command name, so the replay file does not depend on prefixes. */
-    char *typed = argv[0];
-    argv[0] = (char *)e->name;
-    enum cmd_retval rc = e->exec(s, argc, argv);
-    if (rc == CMD_OK && (e->flags & CMD_STATE)
-        && !(strcmp(e->name, "gear") == 0 && strcmp(argv[1], "save") == 0))
-        sess_replay_add(s, argc, argv);
+    enum cmd_retval rc = e->exec(s, &a);
+    /* `save` replays what changes the state, never what writes a file: not
+     * a form flagged CMD_WRITES, nor the file options (--out FILE) of a
+     * state-changing form. */
+    int flags = a.sub != NULL ? a.sub->flags : e->flags;
+    if (rc == CMD_OK && (flags & CMD_STATE) && !(flags & CMD_WRITES)) {
+        char **keep = xcalloc((size_t)argc + 1, sizeof *keep);
+        int nkeep = 0, k;
+        for (int i = 0; i < argc; i++) {
+            const struct cmd_opt *o = i > 0 ? cmd_find_opt(a.opts, argv[i], &k) : NULL;
+            if (o != NULL && o->kind == OPT_FILE)
+                i++;
+            else
+                keep[nkeep++] = argv[i];
+        }
+        sess_replay_add(s, nkeep, keep);
+        free(keep);
+    }
+    cmd_args_free(&a);
     argv[0] = typed;
     fflush(s->out);
     return rc;
@@ -319,20 +331,3 @@ cmd_arg_int(struct session *s, const char *text, const char *what, long lo, long
     *v = x;
     return 0;
 }
-
-int
-cmd_periods_option(struct session *s, const char *name, int argc, char **argv, int first,
-                   long *periods)
-{
-    for (int i = first; i < argc; i++) {
-        if (strcmp(argv[i], "--periods") == 0 && i + 1 < argc) {
-            if (cmd_arg_int(s, argv[++i], "--periods", 1, 1000000, periods) != 0)
-                return -1;
-        } else {
-            cmd_bad_option(s, name, argv[i]);
-            return -1;
-        }
-    }
-    return 0;
-}
-

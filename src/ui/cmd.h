@@ -7,15 +7,21 @@
  * outside quotes separates commands (a trailing '\' continuation is joined
  * by the reader before this).  Names match exactly, by alias, or by unique
  * prefix; an ambiguous prefix lists the candidates, an unknown name suggests
- * the nearest.  Argument counts are checked against the entry before exec.
- * Tokens are valid only during exec.
+ * the nearest.  Each entry declares its options and subcommands (like
+ * tmux's argument templates): the line is parsed once here against that
+ * declaration (undeclared options are refused with the usage line, values
+ * are checked by kind, argument counts by form), and usage, completion and
+ * the option list of `help NAME` are generated from it.  Tokens are valid
+ * only during exec.
  */
 #ifndef SD_CMD_H
 #define SD_CMD_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 struct session;
+struct cmd_args;
 
 enum cmd_retval { CMD_ERROR = -1, CMD_OK = 0, CMD_EXIT = 1 };
 
@@ -26,27 +32,111 @@ enum cmd_complete {
     CMPL_PARAM_VALUE,         /* name value pairs (set) */
     CMPL_FILE,                /* file names */
     CMPL_WORDS,               /* the entry's words, then file names */
-    CMPL_READING              /* the entry's words and reading names, then reading names */
+    CMPL_READING,             /* the entry's words and reading names, then reading names */
+    CMPL_PARAM_FIRST          /* a parameter name as the first argument, nothing after */
 };
 
 enum {
     CMD_SLOW = 1 << 0,        /* may run long: polls the cancel flag */
     CMD_NEEDS_TTY = 1 << 1,   /* interactive only (full-screen view) */
-    CMD_STATE = 1 << 2        /* changes the state or builds a result: `save` replays it */
+    CMD_STATE = 1 << 2,       /* changes the state or builds a result: `save` replays it */
+    CMD_WRITES = 1 << 3,      /* writes a file: `save` never replays it */
+    CMD_FREE_WORDS = 1 << 4   /* words starting with "--" that are not declared options
+                                 are arguments (echo TEXT, help WORD), not refused */
+};
+
+/* What the value of an option is (for parsing, completion and help). */
+enum cmd_opt_kind {
+    OPT_FLAG,                 /* no value */
+    OPT_INT,                  /* an integer in [lo, hi], checked by the parser */
+    OPT_NUMBER,               /* a number (the command checks its range and unit) */
+    OPT_FILE,                 /* a file name (completes file names) */
+    OPT_WORD,                 /* one of the words of arg ("drive|back"); a unique prefix
+                                 is taken for the whole word */
+    OPT_LIST,                 /* a comma-separated list (the command reads it) */
+    OPT_TEXT                  /* other text, read by the command ("WxH") */
+};
+
+/* One option.  Its name is usually "--name"; a declared name without
+ * dashes ("to FILE") works the same way.  Lists end with a zero entry. */
+struct cmd_opt {
+    const char *name;         /* "--rows" */
+    int kind;                 /* enum cmd_opt_kind */
+    const char *arg;          /* the value in usage ("N"); OPT_WORD: the words, '|' apart */
+    const char *help;         /* one line, shown by `help NAME` */
+    long lo, hi;              /* OPT_INT: the range */
+    int group;                /* > 0: flags of one group exclude each other (the last
+                                 given wins) and show as [--a|--b] in usage */
+};
+
+/* One form of a command: a subcommand ("sweep load FILE") or, with an
+ * empty name, the form without one ("sweep PARAM FROM TO N").  A name may
+ * list alternatives ("x|v|force"); the word typed stays argv[1].  Lists end
+ * with a zero entry; unnamed forms are tried in order, the first whose
+ * options and argument count fit is taken. */
+struct cmd_sub {
+    const char *name;         /* "load", "x|v", or "" */
+    const char *args;         /* the arguments after it in usage ("FILE"), or "" */
+    const char *help;         /* one line, shown by `help NAME` */
+    int min_args, max_args;   /* arguments after the name, options excluded; -1: unbounded */
+    int flags;                /* CMD_STATE, CMD_WRITES (the entry's CMD_SLOW etc. stay) */
+    int complete;             /* enum cmd_complete of the arguments */
+    const char *const *words; /* CMPL_WORDS: the words the arguments complete to */
+    const struct cmd_opt *opts; /* its options, or NULL */
 };
 
 struct cmd_entry {
     const char *name;         /* "geometry" */
     const char *alias;        /* short alias or NULL */
-    const char *usage;        /* "geometry" (arguments after the name) */
+    const char *args;         /* the arguments in usage, options excluded ("[N]") */
     const char *help;         /* one line, shown by `help` */
     const char *longhelp;     /* paragraphs for `help NAME`, or NULL */
-    int min_args, max_args;   /* excluding the name; -1 = unbounded */
+    int min_args, max_args;   /* arguments excluding the name and the options; -1 = unbounded */
     int flags;                /* CMD_* */
-    int complete;             /* enum cmd_complete */
-    const char *const *words; /* CMPL_WORDS: subcommands / flags */
-    enum cmd_retval (*exec)(struct session *, int argc, char **argv);
+    int complete;             /* enum cmd_complete of the arguments */
+    const char *const *words; /* CMPL_WORDS / CMPL_PARAM / CMPL_READING: the argument words */
+    const struct cmd_opt *opts; /* options (commands without subs), or NULL */
+    const struct cmd_sub *subs; /* forms (then opts, args and the counts are unused), or NULL */
+    enum cmd_retval (*exec)(struct session *, const struct cmd_args *);
 };
+
+/* The most options one form may declare. */
+#define CMD_MAX_OPTS 16
+
+/* A command line after parsing: the arguments in order (options and their
+ * values taken out) and the options given. */
+struct cmd_args {
+    int argc;                 /* arguments, argv[0] (the full command name) included */
+    char **argv;              /* argv[1] is the subcommand word when the form has a name */
+    const struct cmd_entry *entry;
+    const struct cmd_sub *sub; /* the form taken, or NULL (a command without forms) */
+    const struct cmd_opt *opts; /* the options of that form (NULL: none) */
+    const char *val[CMD_MAX_OPTS]; /* per declared option: NULL not given, "" a flag given,
+                                      else its (last) value; OPT_WORD: the whole word */
+    char *held[CMD_MAX_OPTS]; /* the whole words of OPT_WORD values, owned */
+};
+
+/* The option called name in the list opts (index set), or NULL. */
+const struct cmd_opt *cmd_find_opt(const struct cmd_opt *opts, const char *name, int *index);
+/* The value of option name of a (NULL: not given; "" for a given flag). */
+const char *cmd_opt(const struct cmd_args *a, const char *name);
+/* 1 when flag (or valued option) name was given. */
+int cmd_flag(const struct cmd_args *a, const char *name);
+/* The value of the OPT_INT option name, or dflt when not given. */
+long cmd_opt_long(const struct cmd_args *a, const char *name, long dflt);
+
+/* "NAME ARGS [OPTIONS]" of e (of one form when sub is not NULL; every
+ * form, '|' apart, when e has forms and sub is NULL), into buf. */
+void cmd_usage_text(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, size_t n);
+/* The option list of `help NAME` (every form's), on f. */
+void cmd_help_options(FILE *f, const struct cmd_entry *e);
+
+/* Completion: the candidates for the word being typed (text) after the
+ * words of head (the line before it).  Returns a NULL-terminated array of
+ * allocated strings (free with cmd_free_list) and sets *files to 1 when
+ * file names should be offered as well. */
+char **cmd_candidates(const char *head, const char *text, int *files);
+void cmd_free_list(char **list);
 
 /* NULL-terminated, sorted by name. */
 extern const struct cmd_entry *const cmd_table[];
@@ -67,16 +157,17 @@ enum cmd_retval cmd_execute_line(struct session *s, const char *line);
 int cmd_tokenize(const char *line, char ***argv);
 void cmd_free_words(int argc, char **argv);
 
-/* Print "usage: NAME USAGE" as an error. */
-enum cmd_retval cmd_usage(struct session *s, const struct cmd_entry *e);
+/* Print "usage: NAME USAGE" as an error (of the form sub, or every form). */
+enum cmd_retval cmd_usage(struct session *s, const struct cmd_entry *e,
+                          const struct cmd_sub *sub);
 
-/* Report an unknown option of command name, with its usage line. */
-enum cmd_retval cmd_bad_option(struct session *s, const char *name, const char *opt);
-
-/* Parse the options argv[first..] as [--periods N] (anything else is an
- * unknown option of command name); 0, or -1 after reporting. */
-int cmd_periods_option(struct session *s, const char *name, int argc, char **argv, int first,
-                       long *periods);
+/* Parse the words argv[0..argc) (argv[0] the command's name) against the
+ * declaration of e into a; *a owns only its argv array (free with
+ * cmd_args_free).  0, or -1 after reporting (unless quiet) an undeclared
+ * option, a missing or bad value, or a wrong argument count. */
+int cmd_parse(struct session *s, const struct cmd_entry *e, int argc, char **argv,
+              struct cmd_args *a, int quiet);
+void cmd_args_free(struct cmd_args *a);
 
 /* Parse a number argument; reports its own error naming what. */
 int cmd_arg_double(struct session *s, const char *text, const char *what, double *v);

@@ -8,7 +8,6 @@
 #include <string.h>
 #include "cmd.h"
 #include "core/mesh.h"
-#include "session.h"
 
 static int
 cmp_row(const void *a, const void *b)
@@ -55,37 +54,10 @@ phaserows_make(const geom_pair *g, int side, int n, struct phaserow *rows)
     return k;
 }
 
-int
-phaserows_option(struct session *s, int argc, char **argv, int i, int *nrows, int *side)
+void
+phaserows_args(const struct cmd_args *a, int *nrows, int *side)
 {
-    while (i < argc) {
-        if (strcmp(argv[i], "--rows") == 0) {
-            long n;
-            if (i + 1 >= argc) {
-                sess_error(s, "--rows needs a number");
-                return -1;
-            }
-            if (cmd_arg_int(s, argv[i + 1], "--rows", 2, 4000, &n) != 0)
-                return -1;
-            *nrows = (int)n;
-            i += 2;
-        } else if (strcmp(argv[i], "--side") == 0) {
-            if (i + 1 >= argc) {
-                sess_error(s, "--side needs drive or back");
-                return -1;
-            }
-            if (strcmp(argv[i + 1], "drive") == 0)
-                *side = MESH_DRIVE;
-            else if (strcmp(argv[i + 1], "back") == 0)
-                *side = MESH_BACK;
-            else {
-                sess_error(s, "--side must be drive or back, got '%s'", argv[i + 1]);
-                return -1;
-            }
-            i += 2;
-        } else {
-            return i;
-        }
-    }
-    return i;
+    *nrows = (int)cmd_opt_long(a, "--rows", 20);
+    const char *w = cmd_opt(a, "--side");
+    *side = w != NULL && strcmp(w, "back") == 0 ? MESH_BACK : MESH_DRIVE;
 }

@@ -22,10 +22,12 @@ struct phaserow {
  * returns the number of rows. */
 size_t phaserows_make(const geom_pair *g, int side, int n, struct phaserow *rows);
 
-/* Parse the common options of the cycle tables: --rows N, --side drive|back.
- * Unknown options are left for the caller (returns the index of the first
- * one it did not take, or -1 after reporting an error). */
-struct session;
-int phaserows_option(struct session *s, int argc, char **argv, int i, int *nrows, int *side);
+/* The common options of the cycle tables, for their cmd_opt lists, and
+ * their values (nrows 20 and the drive side unless given). */
+#define PHASEROWS_OPTS \
+    {"--side", OPT_WORD, "drive|back", "the flank tabulated (default drive)", 0, 0, 0}, \
+    {"--rows", OPT_INT, "N", "grid intervals per mesh period (default 20)", 2, 4000, 0}
+struct cmd_args;
+void phaserows_args(const struct cmd_args *a, int *nrows, int *side);
 
 #endif /* SD_PHASEROWS_H */

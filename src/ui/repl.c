@@ -15,7 +15,6 @@
 #include "cmd.h"
 #include "session.h"
 #include "util.h"
-#include "core/reading.h"
 
 #define PROMPT "spurdyn> "
 #define PROMPT_CONT "    ...> "
@@ -191,132 +190,38 @@ banner(struct session *s)
 
 #ifdef HAVE_READLINE
 
-/* Completion candidates; the generator restarts when state == 0.  Readline
- * calls the generator with no user pointer, so its state is process-wide by
- * nature (one prompt per process), not in the session. */
-static const char **cand_words;
-static int cand_params, cand_cmds, cand_readings, cand_idx, cand_stage;
+/* Completion candidates (from cmd_candidates) handed out one by one.
+ * Readline calls the generator with no user pointer, so its state is
+ * process-wide by nature (one prompt per process), not in the session. */
+static char **cand;
+static size_t cand_idx;
 
 static char *
 gen(const char *text, int state)
 {
-    size_t len = strlen(text);
-    if (state == 0) {
+    (void)text;               /* cmd_candidates matched it already */
+    if (state == 0)
         cand_idx = 0;
-        cand_stage = 0;
-    }
-    for (;;) {
-        const char *name = NULL;
-        if (cand_stage == 0) {
-            if (cand_cmds && cmd_table[cand_idx] != NULL)
-                name = cmd_table[cand_idx++]->name;
-            else {
-                cand_stage = 1;
-                cand_idx = 0;
-                continue;
-            }
-        } else if (cand_stage == 1) {
-            if (cand_words != NULL && cand_words[cand_idx] != NULL)
-                name = cand_words[cand_idx++];
-            else {
-                cand_stage = 2;
-                cand_idx = 0;
-                continue;
-            }
-        } else if (cand_stage == 2) {
-            if (cand_params && (size_t)cand_idx < params_count)
-                name = params_table[cand_idx++].name;
-            else {
-                cand_stage = 3;
-                cand_idx = 0;
-                continue;
-            }
-        } else if (cand_stage == 3) {
-            if (cand_readings && (size_t)cand_idx < reading_count)
-                name = reading_table[cand_idx++].name;
-            else
-                return NULL;
-        }
-        if (name != NULL && strncmp(name, text, len) == 0)
-            return xstrdup(name);
-    }
+    if (cand == NULL || cand[cand_idx] == NULL)
+        return NULL;
+    return xstrdup(cand[cand_idx++]);
 }
 
 static char **
 complete(const char *text, int start, int end)
 {
     (void)end;
-    /* The words of the current command, before the one being completed. */
+    /* The words of the line before the one being completed. */
     char *head = xmalloc((size_t)start + 1);
     memcpy(head, rl_line_buffer, (size_t)start);
     head[start] = '\0';
-    char **argv;
-    int argc = cmd_tokenize(head, &argv);
+    int files;
+    cand = cmd_candidates(head, text, &files);
     free(head);
-    int first = 0;
-    for (int i = 0; i < argc; i++)
-        if (argv[i] == NULL)
-            first = i + 1;
-    int nw = argc < 0 ? 0 : argc - first;
-
-    cand_words = NULL;
-    cand_params = cand_cmds = cand_readings = 0;
-    rl_attempted_completion_over = 1;
-    char **matches = NULL;
-    if (nw <= 0) {
-        cand_cmds = 1;
-        matches = rl_completion_matches(text, gen);
-    } else {
-        const struct cmd_entry *e = cmd_find(argv[first], NULL, 0);
-        int pos = nw;         /* 1 = first argument */
-        if (e != NULL) {
-            switch (e->complete) {
-            case CMPL_PARAM:
-                cand_words = (const char **)e->words;
-                cand_params = 1;
-                cand_cmds = strcmp(e->name, "help") == 0;
-                matches = rl_completion_matches(text, gen);
-                break;
-            case CMPL_PARAM_VALUE: {
-                const char *eq = strchr(text, '=');
-                const param_desc *d = NULL;
-                if (pos % 2 == 0 && eq == NULL)
-                    d = params_lookup(argv[first + pos - 1], NULL);
-                if (d != NULL) {
-                    if (d->words != NULL) {
-                        cand_words = (const char **)d->words;
-                        matches = rl_completion_matches(text, gen);
-                    }
-                } else if (eq == NULL) {
-                    cand_params = 1;
-                    matches = rl_completion_matches(text, gen);
-                }
-                break;
-            }
-            case CMPL_FILE:
-                rl_attempted_completion_over = 0;
-                break;
-            case CMPL_WORDS:
-                if (pos == 1) {
-                    cand_words = (const char **)e->words;
-                    matches = rl_completion_matches(text, gen);
-                } else
-                    rl_attempted_completion_over = 0;
-                break;
-            case CMPL_READING:
-                /* reading [list|show|NAME], reading show NAME */
-                if (pos == 1 || (pos == 2 && strcmp(argv[first + 1], "show") == 0)) {
-                    cand_words = pos == 1 ? (const char **)e->words : NULL;
-                    cand_readings = 1;
-                    matches = rl_completion_matches(text, gen);
-                }
-                break;
-            default:
-                break;
-            }
-        }
-    }
-    cmd_free_words(argc, argv);
+    rl_attempted_completion_over = !files;
+    char **matches = cand[0] != NULL ? rl_completion_matches(text, gen) : NULL;
+    cmd_free_list(cand);
+    cand = NULL;
     return matches;
 }
 

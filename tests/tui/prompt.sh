@@ -1,6 +1,6 @@
 #!/bin/sh
 # prompt.sh - the interactive prompt, driven through tmux: it starts, Tab
-# completes a parameter name, Ctrl-C at the prompt and during a command
+# completes a parameter name, a declared option and an option's word, Ctrl-C at the prompt and during a command
 # leaves the session alive, `quit` exits.  TAP output.
 set -u
 sock="sdtest$$"
@@ -34,6 +34,12 @@ else flunk "session alive after interrupting a command"; fi
 T send-keys -t sd 'set impacts o' Tab
 if wait_for '^spurdyn> set impacts off *$' 5; then pass "Tab completes an enumerated value"
 else flunk "Tab completes an enumerated value"; fi
+T send-keys -t sd C-u 'spectrum x --harm' Tab
+if wait_for '^spurdyn> spectrum x --harmonics *$' 5; then pass "Tab completes a declared option"
+else flunk "Tab completes a declared option"; fi
+T send-keys -t sd C-u 'stiffness --side b' Tab
+if wait_for '^spurdyn> stiffness --side back *$' 5; then pass "Tab completes an option's word"
+else flunk "Tab completes an option's word"; fi
 T send-keys -t sd C-u 'quit' Enter
 if wait_for '^EXITED 0$' 5; then pass "quit exits with status 0"; else flunk "quit exits with status 0"; fi
 if grep -q 'echo still alive' "$tmp/hist" 2>/dev/null; then pass "history file written"

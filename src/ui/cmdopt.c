@@ -1,0 +1,581 @@
+/* cmdopt.c - the command declarations at work: parsing a line against an
+ * entry's options and forms, the usage line and the option list of `help`,
+ * and completion (see cmd.h). */
+#include <config.h>
+#include "cmd.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "session.h"
+#include "util.h"
+#include "core/params.h"
+#include "core/reading.h"
+
+/* ===================== Declarations ===================== */
+
+/* Does word w name one of the '|'-separated alternatives of list? */
+static int
+in_alts(const char *list, const char *w)
+{
+    size_t len = strlen(w);
+    for (const char *c = list; *c;) {
+        const char *bar = strchr(c, '|');
+        size_t n = bar != NULL ? (size_t)(bar - c) : strlen(c);
+        if (n == len && strncmp(c, w, n) == 0)
+            return 1;
+        c += n + (bar != NULL);
+    }
+    return 0;
+}
+
+/* The whole word of the alternatives of list that w is, or is a unique
+ * prefix of, into buf; 0, or -1 when none or several. */
+static int
+word_of(const char *list, const char *w, char *buf, size_t bufn)
+{
+    size_t len = strlen(w);
+    int hits = 0;
+    if (len == 0)
+        return -1;
+    if (in_alts(list, w)) {
+        snprintf(buf, bufn, "%s", w);
+        return 0;
+    }
+    for (const char *c = list; *c;) {
+        const char *bar = strchr(c, '|');
+        size_t n = bar != NULL ? (size_t)(bar - c) : strlen(c);
+        if (n >= len && strncmp(c, w, len) == 0 && hits++ == 0)
+            snprintf(buf, bufn, "%.*s", (int)n, c);
+        c += n + (bar != NULL);
+    }
+    return hits == 1 ? 0 : -1;
+}
+
+/* "a, b or c" from "a|b|c". */
+static void
+alts_words(const char *list, char *buf, size_t n)
+{
+    size_t len = 0, count = 1, k = 0;
+    for (const char *c = list; *c; c++)
+        count += *c == '|';
+    buf[0] = '\0';
+    for (const char *c = list; *c && len < n;) {
+        const char *bar = strchr(c, '|');
+        size_t w = bar != NULL ? (size_t)(bar - c) : strlen(c);
+        k++;
+        len += (size_t)snprintf(buf + len, n - len, "%s%.*s",
+                                k == 1 ? "" : k == count ? " or " : ", ", (int)w, c);
+        c += w + (bar != NULL);
+    }
+}
+
+const struct cmd_opt *
+cmd_find_opt(const struct cmd_opt *opts, const char *name, int *index)
+{
+    for (int i = 0; opts != NULL && opts[i].name != NULL; i++)
+        if (strcmp(opts[i].name, name) == 0) {
+            *index = i;
+            return &opts[i];
+        }
+    return NULL;
+}
+
+/* Append to buf (of n, len used) with printf. */
+#define APPEND(...) \
+    do { \
+        if (len < n) \
+            len += (size_t)snprintf(buf + len, n - len, __VA_ARGS__); \
+    } while (0)
+
+/* " [--a] [--b|--c] [--rows N]" of opts, appended. */
+static size_t
+opts_usage(const struct cmd_opt *opts, char *buf, size_t n, size_t len)
+{
+    for (int i = 0; opts != NULL && opts[i].name != NULL; i++) {
+        const struct cmd_opt *o = &opts[i];
+        int joined = i > 0 && o->group > 0 && o->group == opts[i - 1].group;
+        int more = o->group > 0 && opts[i + 1].name != NULL && opts[i + 1].group == o->group;
+        if (joined) {
+            if (len > 0 && len <= n)
+                len--;        /* over the "]" */
+            APPEND("|%s", o->name);
+        } else
+            APPEND(" [%s", o->name);
+        if (o->kind != OPT_FLAG)
+            APPEND(" %s", o->arg);
+        APPEND("]");
+        (void)more;
+    }
+    return len;
+}
+
+static size_t
+form_usage(const struct cmd_sub *f, char *buf, size_t n, size_t len)
+{
+    size_t at = len;
+    if (f->name[0])
+        APPEND("%s", f->name);
+    if (f->args[0])
+        APPEND("%s%s", len > at ? " " : "", f->args);
+    len = opts_usage(f->opts, buf, n, len);
+    /* No leading blank when the form has no name nor arguments. */
+    if (len > at && len <= n && buf[at] == ' ') {
+        memmove(buf + at, buf + at + 1, len - at);
+        len--;
+    }
+    return len;
+}
+
+void
+cmd_usage_text(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, size_t n)
+{
+    size_t len = 0;
+    buf[0] = '\0';
+    APPEND("%s", e->name);
+    if (e->subs == NULL) {
+        if (e->args != NULL && e->args[0])
+            APPEND(" %s", e->args);
+        opts_usage(e->opts, buf, n, len);
+        return;
+    }
+    int first = 1;
+    for (const struct cmd_sub *f = e->subs; f->name != NULL; f++) {
+        if (sub != NULL && f != sub)
+            continue;
+        char one[600];
+        size_t l1 = form_usage(f, one, sizeof one, 0);
+        if (l1 == 0)
+            continue;         /* the bare form (`sweep`) adds nothing */
+        APPEND("%s%s", first ? " " : " | ", one);
+        first = 0;
+    }
+}
+
+/* "  --rows N              grid rows per mesh period" lines. */
+static void
+help_opts(FILE *f, const struct cmd_opt *opts, const char *indent)
+{
+    for (int i = 0; opts != NULL && opts[i].name != NULL; i++) {
+        const struct cmd_opt *o = &opts[i];
+        char head[160];
+        snprintf(head, sizeof head, "%s%s%s", o->name, o->kind != OPT_FLAG ? " " : "",
+                 o->kind != OPT_FLAG ? o->arg : "");
+        if (strlen(head) > 20)
+            fprintf(f, "%s%s\n%s%-20s %s\n", indent, head, indent, "", o->help);
+        else
+            fprintf(f, "%s%-20s %s\n", indent, head, o->help);
+    }
+}
+
+void
+cmd_help_options(FILE *f, const struct cmd_entry *e)
+{
+    if (e->subs == NULL) {
+        if (e->opts != NULL && e->opts[0].name != NULL) {
+            fprintf(f, "  options:\n");
+            help_opts(f, e->opts, "    ");
+        }
+        return;
+    }
+    fprintf(f, "  forms:\n");
+    for (const struct cmd_sub *s = e->subs; s->name != NULL; s++) {
+        char u[600];
+        size_t len = form_usage(s, u, sizeof u, 0);
+        fprintf(f, "    %s%s%s%s\n", e->name, len > 0 ? " " : "", u,
+                s->flags & CMD_WRITES ? "  (writes a file)" : "");
+        fprintf(f, "        %s\n", s->help);
+        help_opts(f, s->opts, "        ");
+    }
+}
+
+#undef APPEND
+
+/* ===================== Parsing ===================== */
+
+const char *
+cmd_opt(const struct cmd_args *a, const char *name)
+{
+    int i;
+    if (cmd_find_opt(a->opts, name, &i) == NULL)
+        return NULL;
+    return a->val[i];
+}
+
+int
+cmd_flag(const struct cmd_args *a, const char *name)
+{
+    return cmd_opt(a, name) != NULL;
+}
+
+long
+cmd_opt_long(const struct cmd_args *a, const char *name, long dflt)
+{
+    const char *v = cmd_opt(a, name);
+    return v != NULL ? strtol(v, NULL, 10) : dflt;
+}
+
+void
+cmd_args_free(struct cmd_args *a)
+{
+    free(a->argv);
+    a->argv = NULL;
+    for (int i = 0; i < CMD_MAX_OPTS; i++) {
+        free(a->held[i]);
+        a->held[i] = NULL;
+    }
+}
+
+/* Does word w look like an option (of opts, or any "--word")? */
+static int
+is_option(const struct cmd_entry *e, const struct cmd_opt *opts, const char *w)
+{
+    int i;
+    if (cmd_find_opt(opts, w, &i) != NULL)
+        return 1;
+    return w[0] == '-' && w[1] == '-' && w[2] != '\0' && !(e->flags & CMD_FREE_WORDS);
+}
+
+/* Parse against one form (opts, argument counts). */
+static int
+parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub,
+           int argc, char **argv, struct cmd_args *a, int quiet)
+{
+    const struct cmd_opt *opts = sub != NULL ? sub->opts : e->opts;
+    int named = sub != NULL && sub->name[0] != '\0';
+    int lo = sub != NULL ? sub->min_args : e->min_args;
+    int hi = sub != NULL ? sub->max_args : e->max_args;
+    memset(a, 0, sizeof *a);
+    a->entry = e;
+    a->sub = sub;
+    a->opts = opts;
+    a->argv = xcalloc((size_t)argc + 1, sizeof *a->argv);
+    a->argv[a->argc++] = argv[0];
+    int i = 1;
+    if (named)
+        a->argv[a->argc++] = argv[i++];
+    for (; i < argc; i++) {
+        const char *w = argv[i];
+        int k;
+        const struct cmd_opt *o = cmd_find_opt(opts, w, &k);
+        if (o == NULL && !is_option(e, opts, w)) {
+            a->argv[a->argc++] = argv[i];
+            continue;
+        }
+        char u[1200];
+        if (o == NULL) {
+            if (!quiet) {
+                cmd_usage_text(e, named ? sub : NULL, u, sizeof u);
+                sess_error(s, "%s: unknown option '%s' (usage: %s)", e->name, w, u);
+            }
+            goto fail;
+        }
+        if (o->group > 0)
+            for (int j = 0; opts[j].name != NULL; j++)
+                if (opts[j].group == o->group)
+                    a->val[j] = NULL;
+        if (o->kind == OPT_FLAG) {
+            a->val[k] = "";
+            continue;
+        }
+        if (i + 1 >= argc) {
+            if (!quiet) {
+                char what[200];
+                switch (o->kind) {
+                case OPT_INT: snprintf(what, sizeof what, "an integer"); break;
+                case OPT_NUMBER: snprintf(what, sizeof what, "a number"); break;
+                case OPT_FILE: snprintf(what, sizeof what, "a file name"); break;
+                case OPT_WORD: alts_words(o->arg, what, sizeof what); break;
+                case OPT_LIST: snprintf(what, sizeof what, "a comma-separated list"); break;
+                default: snprintf(what, sizeof what, "%s", o->arg); break;
+                }
+                sess_error(s, "%s: %s needs %s", e->name, o->name, what);
+            }
+            goto fail;
+        }
+        const char *v = argv[++i];
+        if (o->kind == OPT_INT) {
+            char what[80];
+            long x;
+            snprintf(what, sizeof what, "%s: %s", e->name, o->name);
+            if (quiet) {
+                char *end;
+                errno = 0;
+                x = strtol(v, &end, 10);
+                if (end == v || *end != '\0' || errno == ERANGE || x < o->lo || x > o->hi)
+                    goto fail;
+            } else if (cmd_arg_int(s, v, what, o->lo, o->hi, &x) != 0)
+                goto fail;
+        } else if (o->kind == OPT_NUMBER) {
+            char *end;
+            errno = 0;
+            double x = strtod(v, &end);
+            if (end == v || *end != '\0' || errno == ERANGE || !isfinite(x)) {
+                if (!quiet)
+                    sess_error(s, "%s: %s must be a number, got '%s'", e->name, o->name, v);
+                goto fail;
+            }
+        } else if (o->kind == OPT_WORD) {
+            char whole[64];
+            if (word_of(o->arg, v, whole, sizeof whole) != 0) {
+                if (!quiet) {
+                    char what[200];
+                    alts_words(o->arg, what, sizeof what);
+                    sess_error(s, "%s: %s must be %s, got '%s'", e->name, o->name, what, v);
+                }
+                goto fail;
+            }
+            free(a->held[k]);
+            a->held[k] = xstrdup(whole);
+            v = a->held[k];
+        }
+        a->val[k] = v;
+    }
+    a->argv[a->argc] = NULL;
+    int nargs = a->argc - 1 - named;
+    if (nargs < lo || (hi >= 0 && nargs > hi)) {
+        if (!quiet)
+            cmd_usage(s, e, named ? sub : NULL);
+        goto fail;
+    }
+    return 0;
+fail:
+    cmd_args_free(a);
+    return -1;
+}
+
+int
+cmd_parse(struct session *s, const struct cmd_entry *e, int argc, char **argv,
+          struct cmd_args *a, int quiet)
+{
+    if (e->subs == NULL)
+        return parse_form(s, e, NULL, argc, argv, a, quiet);
+    if (argc > 1)
+        for (const struct cmd_sub *f = e->subs; f->name != NULL; f++)
+            if (f->name[0] != '\0' && in_alts(f->name, argv[1]))
+                return parse_form(s, e, f, argc, argv, a, quiet);
+    /* The unnamed forms: the first that fits, else the last one's error. */
+    const struct cmd_sub *last = NULL;
+    for (const struct cmd_sub *f = e->subs; f->name != NULL; f++)
+        if (f->name[0] == '\0') {
+            if (parse_form(s, e, f, argc, argv, a, 1) == 0)
+                return 0;
+            last = f;
+        }
+    if (last == NULL) {
+        char u[1200];
+        cmd_usage_text(e, NULL, u, sizeof u);
+        if (!quiet && argc > 1)
+            sess_error(s, "%s: unknown subcommand '%s' (usage: %s)", e->name, argv[1], u);
+        else if (!quiet)
+            sess_error(s, "usage: %s", u);
+        return -1;
+    }
+    return parse_form(s, e, last, argc, argv, a, quiet);
+}
+
+/* ===================== Completion ===================== */
+
+struct cands {
+    char **v;
+    size_t n, cap;
+    const char *text;
+};
+
+static void
+cand_add(struct cands *c, const char *w, size_t wlen)
+{
+    size_t tl = strlen(c->text);
+    if (wlen < tl || strncmp(w, c->text, tl) != 0)
+        return;
+    for (size_t i = 0; i < c->n; i++)
+        if (strlen(c->v[i]) == wlen && strncmp(c->v[i], w, wlen) == 0)
+            return;
+    if (c->n + 2 > c->cap) {
+        c->cap = c->cap ? 2 * c->cap : 16;
+        c->v = xrealloc(c->v, c->cap * sizeof *c->v);
+    }
+    char *copy = xmalloc(wlen + 1);
+    memcpy(copy, w, wlen);
+    copy[wlen] = '\0';
+    c->v[c->n++] = copy;
+    c->v[c->n] = NULL;
+}
+
+static void
+cand_alts(struct cands *c, const char *list)
+{
+    for (const char *p = list; *p;) {
+        const char *bar = strchr(p, '|');
+        size_t n = bar != NULL ? (size_t)(bar - p) : strlen(p);
+        cand_add(c, p, n);
+        p += n + (bar != NULL);
+    }
+}
+
+static void
+cand_list(struct cands *c, const char *const *words)
+{
+    for (int i = 0; words != NULL && words[i] != NULL; i++)
+        cand_add(c, words[i], strlen(words[i]));
+}
+
+static void
+cand_opts(struct cands *c, const struct cmd_opt *opts)
+{
+    for (int i = 0; opts != NULL && opts[i].name != NULL; i++)
+        cand_add(c, opts[i].name, strlen(opts[i].name));
+}
+
+/* The arguments of one form at argument position pos (1 = first). */
+static void
+cand_args(struct cands *c, const struct cmd_entry *e, int complete, const char *const *words,
+          int pos, char **args, int *files)
+{
+    switch (complete) {
+    case CMPL_PARAM:
+        cand_list(c, words);
+        for (size_t i = 0; i < params_count; i++)
+            cand_add(c, params_table[i].name, strlen(params_table[i].name));
+        if (strcmp(e->name, "help") == 0)
+            for (int i = 0; cmd_table[i] != NULL; i++)
+                cand_add(c, cmd_table[i]->name, strlen(cmd_table[i]->name));
+        break;
+    case CMPL_PARAM_VALUE: {
+        const param_desc *d = NULL;
+        if (pos % 2 == 0 && strchr(c->text, '=') == NULL)
+            d = params_lookup(args[pos - 1], NULL);
+        if (d != NULL)
+            cand_list(c, d->words);
+        else if (strchr(c->text, '=') == NULL)
+            for (size_t i = 0; i < params_count; i++)
+                cand_add(c, params_table[i].name, strlen(params_table[i].name));
+        break;
+    }
+    case CMPL_PARAM_FIRST:
+        for (size_t i = 0; pos == 1 && i < params_count; i++)
+            cand_add(c, params_table[i].name, strlen(params_table[i].name));
+        break;
+    case CMPL_FILE:
+        *files = 1;
+        break;
+    case CMPL_WORDS:
+        if (pos == 1)
+            cand_list(c, words);
+        else
+            *files = 1;
+        break;
+    case CMPL_READING:
+        if (pos == 1)
+            cand_list(c, words);
+        if (pos == 1 || (pos == 2 && strcmp(args[1], "show") == 0))
+            for (size_t i = 0; i < reading_count; i++)
+                cand_add(c, reading_table[i].name, strlen(reading_table[i].name));
+        break;
+    default:
+        break;
+    }
+}
+
+char **
+cmd_candidates(const char *head, const char *text, int *files)
+{
+    struct cands c = {NULL, 0, 0, text};
+    char **argv;
+    int argc = cmd_tokenize(head, &argv);
+    int first = 0;
+    for (int i = 0; i < argc; i++)
+        if (argv[i] == NULL)
+            first = i + 1;
+    int nw = argc < 0 ? 0 : argc - first;
+    *files = 0;
+    c.v = xcalloc(1, sizeof *c.v);
+    c.cap = 1;
+    const struct cmd_entry *e = nw > 0 ? cmd_find(argv[first], NULL, 0) : NULL;
+    if (nw <= 0) {
+        for (int i = 0; cmd_table[i] != NULL; i++)
+            cand_add(&c, cmd_table[i]->name, strlen(cmd_table[i]->name));
+    } else if (e != NULL && !(e->flags & CMD_FREE_WORDS && e->opts == NULL)) {
+        char **w = argv + first;
+        /* The form: a named one from the first argument, else the unnamed. */
+        const struct cmd_sub *sub = NULL;
+        if (e->subs != NULL && nw > 1)
+            for (const struct cmd_sub *f = e->subs; f->name != NULL; f++)
+                if (f->name[0] != '\0' && in_alts(f->name, w[1]))
+                    sub = f;
+        const struct cmd_opt *opts = e->opts;
+        /* The arguments typed so far, options and their values taken out. */
+        char **args = xcalloc((size_t)nw + 1, sizeof *args);
+        int na = 0, valued = -1;
+        args[na++] = w[0];
+        for (int i = 1; i < nw; i++) {
+            int k;
+            const struct cmd_opt *o = NULL;
+            if (e->subs == NULL)
+                o = cmd_find_opt(opts, w[i], &k);
+            else if (sub != NULL)
+                o = cmd_find_opt(sub->opts, w[i], &k);
+            else
+                for (const struct cmd_sub *f = e->subs; o == NULL && f->name != NULL; f++)
+                    if (f->name[0] == '\0')
+                        o = cmd_find_opt(f->opts, w[i], &k);
+            if (o != NULL && o->kind != OPT_FLAG) {
+                if (i + 1 == nw)
+                    valued = i;  /* the word typed is this option's value */
+                i++;
+            } else if (o == NULL)
+                args[na++] = w[i];
+        }
+        int pos = na;         /* the argument being typed, 1 = first */
+        if (valued >= 0) {
+            int k;
+            const struct cmd_opt *o = NULL;
+            if (e->subs == NULL)
+                o = cmd_find_opt(opts, w[valued], &k);
+            else if (sub != NULL)
+                o = cmd_find_opt(sub->opts, w[valued], &k);
+            else
+                for (const struct cmd_sub *f = e->subs; o == NULL && f->name != NULL; f++)
+                    if (f->name[0] == '\0')
+                        o = cmd_find_opt(f->opts, w[valued], &k);
+            if (o->kind == OPT_WORD)
+                cand_alts(&c, o->arg);
+            else if (o->kind == OPT_FILE)
+                *files = 1;
+        } else if (e->subs == NULL) {
+            if (text[0] == '-' || e->opts != NULL)
+                cand_opts(&c, opts);
+            if (text[0] != '-')
+                cand_args(&c, e, e->complete, e->words, pos, args, files);
+        } else if (sub == NULL) {
+            /* The first word: a form's name, else the unnamed forms. */
+            for (const struct cmd_sub *f = e->subs; f->name != NULL; f++) {
+                if (f->name[0] != '\0' && pos == 1)
+                    cand_alts(&c, f->name);
+                if (f->name[0] == '\0') {
+                    cand_opts(&c, f->opts);
+                    if (text[0] != '-')
+                        cand_args(&c, e, f->complete, f->words, pos, args, files);
+                }
+            }
+        } else {
+            cand_opts(&c, sub->opts);
+            if (text[0] != '-')
+                cand_args(&c, e, sub->complete, sub->words, pos - 1, args + 1, files);
+        }
+        free(args);
+    }
+    cmd_free_words(argc, argv);
+    return c.v;
+}
+
+void
+cmd_free_list(char **list)
+{
+    for (size_t i = 0; list != NULL && list[i] != NULL; i++)
+        free(list[i]);
+    free(list);
+}
+
