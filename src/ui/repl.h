@@ -25,8 +25,8 @@ int repl_run_file(struct session *s, const char *path);
 /* Run a -c string ("cmd; cmd"); index numbers the -c option for errors. */
 int repl_run_string(struct session *s, const char *cmds, int index);
 
-/* The interactive loop: banner, prompt, history file, completion. */
+/* The interactive loop: banner, prompt, history file, completion (the
+ * candidates come from the command declarations, cmd_candidates). */
 void repl_interactive(struct session *s);
 
-/* Lines in the history list, oldest first (for `history`). */
 #endif /* SD_REPL_H */
