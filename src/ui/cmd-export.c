@@ -2,14 +2,15 @@
 #include <config.h>
 #include <string.h>
 #include "cmd.h"
+#include "dyn.h"
 #include "session.h"
 #include "table.h"
 
 static enum cmd_retval
-cmd_export_exec(struct session *s, int argc, char **argv)
+cmd_export_exec(struct session *s, const struct cmd_args *a)
 {
-    (void)argc;
-    struct table *t = sess_find_table(s, argv[1]);
+    char **argv = a->argv;
+    struct table *t = dyn_find_table(s, argv[1]);
     if (t == NULL) {
         char have[256] = "";
         for (int i = 0; i < SESS_MAX_TABLES; i++)
@@ -23,7 +24,7 @@ cmd_export_exec(struct session *s, int argc, char **argv)
         return CMD_ERROR;
     }
     char msg[300];
-    if (table_export(s, t, argv[2], msg, sizeof msg) != 0) {
+    if (table_export(&s->params, t, argv[2], msg, sizeof msg) != 0) {
         sess_error(s, "export: %s", msg);
         return CMD_ERROR;
     }
@@ -32,7 +33,7 @@ cmd_export_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_export_entry = {
     .name = "export",
-    .usage = "WHAT FILE.csv|FILE.tsv|FILE.dat",
+    .args = "WHAT FILE.csv|FILE.tsv|FILE.dat",
     .help = "write the last result of a command (WHAT) to a data file",
     .longhelp =
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
@@ -46,6 +47,7 @@ const struct cmd_entry cmd_export_entry = {
         "meshing. The file is written to a temporary name and renamed, so a\n"
         "failed export never leaves half a file.",
     .min_args = 2, .max_args = 2,
+    .flags = CMD_WRITES,
     .complete = CMPL_FILE,
     .exec = cmd_export_exec
 };
