@@ -345,7 +345,7 @@ compare(const char *a, size_t na, const char *b, size_t nb)
 {
     size_t pa = 0, pb = 0;
     for (int line = 1;; line++) {
-        span la, lb;
+        span la = {0}, lb = {0}; /* set by next_line; zeroed for -Wmaybe-uninitialized at -O2 */
         int ha = next_line(a, na, &pa, &la), hb = next_line(b, nb, &pb, &lb);
         if (!ha && !hb)
             break;
