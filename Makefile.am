@@ -1,11 +1,9 @@
 ## Makefile.am - the one non-recursive makefile of spurdyn.
 ACLOCAL_AMFLAGS = -I m4
+# WARN_CFLAGS: the warning set of --enable-debug, from configure (empty
+# otherwise); -O and -g are the user's CFLAGS or configure's default.
 AM_CFLAGS = -std=gnu99 $(OPENMP_CFLAGS) $(WARN_CFLAGS)
 AM_CPPFLAGS = -I$(top_srcdir)/src -I$(top_srcdir)/src/core
-if IS_DEBUG
-AM_CFLAGS += -g -O0 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
-	-Wwrite-strings -Wpointer-arith
-endif
 ARFLAGS = cr
 
 # ===================== The core: GSL and libm only =====================

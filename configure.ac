@@ -8,12 +8,41 @@ AC_CONFIG_MACRO_DIR([m4])
 AC_CONFIG_HEADERS([config.h])
 AM_INIT_AUTOMAKE([1.14 foreign subdir-objects color-tests parallel-tests -Wall])
 AC_REQUIRE_AUX_FILE([tap-driver.sh])
+
+dnl --enable-debug: -g -O0 unless the user gave CFLAGS.  This must come
+dnl before AC_PROG_CC, which otherwise sets its own default (-g -O2); the
+dnl warning set is added below as WARN_CFLAGS (as tmux does).
+AC_ARG_ENABLE([debug],
+  [AS_HELP_STRING([--enable-debug], [-g -O0 (unless CFLAGS is given) and many warnings])])
+AS_IF([test "x$enable_debug" = xyes && test "x${CFLAGS+set}" != xset], [CFLAGS="-g -O0"])
 AC_PROG_CC
 AC_PROG_RANLIB
 AM_PROG_AR
 PKG_PROG_PKG_CONFIG
 AC_SEARCH_LIBS([cos], [m])
+dnl OpenMP: optional, --disable-openmp builds sweeps with one thread.
 AC_OPENMP
+
+dnl The warnings of a debug build: each flag is kept only when the compiler
+dnl accepts it (-Werror: clang only warns about an unknown -W option).
+WARN_CFLAGS=
+AS_IF([test "x$enable_debug" = xyes], [
+  sd_warn="-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wwrite-strings -Wpointer-arith"
+  dnl Without OpenMP the sweep's "#pragma omp" lines are unknown pragmas by
+  dnl design (they are what makes the loops parallel where OpenMP exists); a
+  dnl real typo in a pragma is still caught by the OpenMP builds.
+  AS_IF([test "x$OPENMP_CFLAGS" = x], [sd_warn="$sd_warn -Wno-unknown-pragmas"])
+  for sd_flag in $sd_warn; do
+    AC_MSG_CHECKING([whether $CC accepts $sd_flag])
+    sd_save_CFLAGS=$CFLAGS
+    CFLAGS="$CFLAGS -Werror $sd_flag"
+    AC_COMPILE_IFELSE([AC_LANG_PROGRAM([], [])],
+      [AC_MSG_RESULT([yes]); WARN_CFLAGS="$WARN_CFLAGS $sd_flag"],
+      [AC_MSG_RESULT([no])])
+    CFLAGS=$sd_save_CFLAGS
+  done
+  WARN_CFLAGS=${WARN_CFLAGS# }])
+AC_SUBST([WARN_CFLAGS])
 
 dnl GSL: pkg-config first, else the link test (cblas before gsl).
 PKG_CHECK_MODULES([GSL], [gsl >= 2.5], [],
@@ -64,8 +93,9 @@ AC_DEFINE_UNQUOTED([GNUPLOT_DEFAULT], ["$GNUPLOT"], [Default gnuplot program.])
 AC_PATH_PROG([TMUX], [tmux], [])
 AC_SUBST([TMUX])
 
-AC_ARG_ENABLE([debug], [AS_HELP_STRING([--enable-debug], [-g -O0 and many warnings])])
-AM_CONDITIONAL([IS_DEBUG], [test "x$enable_debug" = xyes])
+dnl valgrind is needed by `make check-valgrind` only.
+AC_PATH_PROG([VALGRIND], [valgrind], [])
+AC_SUBST([VALGRIND])
 
 AC_CONFIG_FILES([Makefile man/spurdyn.1])
 AC_OUTPUT
@@ -74,5 +104,7 @@ spurdyn $PACKAGE_VERSION configured:
   readline   $have_readline
   ncurses    $have_ncurses
   OpenMP     ${OPENMP_CFLAGS:-no}
+  CFLAGS     $CFLAGS
+  warnings   ${WARN_CFLAGS:-none}
   gnuplot    $GNUPLOT
 "])
