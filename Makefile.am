@@ -169,7 +169,7 @@ AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS;
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
-	tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect \
+	tests/features.sh tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect \
 	$(SH_TESTS) .ci/run
 # The test scripts, expected outputs and fixtures are copied from the source
 # tree only (a directory in EXTRA_DIST would also take the build tree's logs).

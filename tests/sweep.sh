@@ -4,9 +4,11 @@
 # with `spurdyn merge`, equal the unsharded sweep bit for bit; -j 1 and
 # -j 2 (and OMP_NUM_THREADS) give identical files and tables; merge refuses
 # shards of other sweeps; export, plot script, load, the text diagram, and
-# Ctrl-C keeping the finished points.  TAP output.
+# Ctrl-C keeping the finished points.  Built without OpenMP, -j 2 runs one
+# thread: the comparisons across thread counts SKIP.  TAP output.
 set -u
 S="$SPURDYN"
+. "$(dirname "$0")/features.sh"
 tmp=$(mktemp -d) || exit 99
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 99
@@ -44,12 +46,18 @@ ok "unsharded sweep equals the merged shards bit for bit (sweep compare)" \
    "[ $r = 0 ] && grep -q 'identical to the current sweep, bit for bit (41 points)' t1"
 ok "the merged file is byte for byte the unsharded one" "cmp -s merged.sweep j1.sweep"
 "$S" -b --no-init -j 2 -c "$P; $W; sweep save j2.sweep; sweep table" > t2 2> e4
-ok "-j 1 and -j 2: identical sweep files" "cmp -s j1.sweep j2.sweep"
 sed '/identical to the current/d' t1 > t1b
-ok "-j 1 and -j 2: the printed tables are the same" "cmp -s t1b t2"
-OMP_NUM_THREADS=2 "$S" -b --no-init -c "$P; $W; sweep save omp2.sweep" > /dev/null 2>&1
-OMP_NUM_THREADS=1 "$S" -b --no-init -c "$P; $W; sweep save omp1.sweep" > /dev/null 2>&1
-ok "OMP_NUM_THREADS=1 and 2: identical files" "cmp -s omp1.sweep omp2.sweep && cmp -s omp1.sweep j1.sweep"
+if skip_unless openmp "-j 1 and -j 2, OMP_NUM_THREADS 1 and 2: identical files and tables"; then
+    ok "-j 1 and -j 2: identical sweep files" "cmp -s j1.sweep j2.sweep"
+    ok "-j 1 and -j 2: the printed tables are the same" "cmp -s t1b t2"
+    OMP_NUM_THREADS=2 "$S" -b --no-init -c "$P; $W; sweep save omp2.sweep" > /dev/null 2>&1
+    OMP_NUM_THREADS=1 "$S" -b --no-init -c "$P; $W; sweep save omp1.sweep" > /dev/null 2>&1
+    ok "OMP_NUM_THREADS=1 and 2: identical files" "cmp -s omp1.sweep omp2.sweep && cmp -s omp1.sweep j1.sweep"
+else
+    # One thread whatever -j says: the -j 2 run must still give the same
+    # table (it is read below), so this is checked, not skipped.
+    ok "-j 2 without OpenMP: the same table as -j 1" "cmp -s t1b t2"
+fi
 
 # Refusals.
 "$S" -b --no-init --shard 2/2 -c "set Fm 0.1 xi 0.2 eps 0.2 steps 128; $W --out other.sweep" \

@@ -3,6 +3,7 @@
  *   ok(cond, fmt, ...)            one test point
  *   is_rel(got, want, rtol, ...)  |got - want| <= rtol |want|
  *   is_abs(got, want, atol, ...)  |got - want| <= atol
+ *   skip(reason, fmt, ...)        a point this build cannot check (# SKIP reason)
  *   return tap_done();            prints the plan, exit status 1 on failure
  * A failure prints "# got %.17g want %.17g".
  */
@@ -38,6 +39,22 @@ ok(int pass, const char *fmt, ...)
     tap_vreport(pass, fmt, ap);
     va_end(ap);
     return pass;
+}
+
+#ifdef __GNUC__
+__attribute__((format(printf, 2, 3), unused))
+#endif
+static void
+skip(const char *reason, const char *fmt, ...)
+{
+    va_list ap;
+    tap_n++;
+    printf("ok %d - ", tap_n);
+    va_start(ap, fmt);
+    vprintf(fmt, ap);
+    va_end(ap);
+    printf(" # SKIP %s\n", reason);
+    fflush(stdout);
 }
 
 #ifdef __GNUC__

@@ -58,15 +58,36 @@ usage(int status)
     exit(0);
 }
 
+/* The optional parts this binary was built with, from the same conditionals
+ * that compile them in; the tests read this line to know what to skip. */
+static const char *const features_line = "Features:"
+#ifdef HAVE_READLINE
+    " +readline"
+#else
+    " -readline"
+#endif
+#ifdef HAVE_NCURSES
+    " +ncurses"
+#else
+    " -ncurses"
+#endif
+#ifdef _OPENMP
+    " +openmp"
+#else
+    " -openmp"
+#endif
+    ;
+
 static void
 version(void)
 {
     printf("spurdyn %s\n"
+           "%s\n"
            "Copyright (C) 2026 the spurdyn authors.\n"
            "License GPLv3+: GNU GPL version 3 or later <https://gnu.org/licenses/gpl.html>.\n"
            "This is free software: you are free to change and redistribute it.\n"
            "There is NO WARRANTY, to the extent permitted by law.\n",
-           PACKAGE_VERSION);
+           PACKAGE_VERSION, features_line);
     exit(0);
 }
 

@@ -2,10 +2,12 @@
 # Before sourcing, set sock (a private tmux socket name).  Provides T (tmux
 # on that socket), tmp (a scratch directory removed at exit, with the
 # server), TAP counters and pass/flunk, screen (the pane's text), and
-# wait_for / wait_gone (poll the screen for a grep -E pattern).  Skips the
-# whole test when tmux is not installed.
+# wait_for / wait_gone (poll the screen for a grep -E pattern), and have /
+# need / skip_unless of ../features.sh for what the binary was built with.
+# Skips the whole test when tmux is not installed.
 TMUX_BIN=${TMUX_BIN:-tmux}
 command -v "$TMUX_BIN" >/dev/null 2>&1 || { echo "1..0 # SKIP tmux not installed"; exit 0; }
+. "$(dirname "$0")/../features.sh"
 T() { "$TMUX_BIN" -L "$sock" "$@"; }
 tmp=$(mktemp -d) || exit 99
 trap 'T kill-server 2>/dev/null; rm -rf "$tmp"' EXIT

@@ -1,7 +1,8 @@
 #!/bin/sh
 # prompt.sh - the interactive prompt, driven through tmux: it starts, Tab
 # completes a parameter name, Ctrl-C at the prompt and during a command
-# leaves the session alive, `quit` exits.  TAP output.
+# leaves the session alive, `quit` exits.  Completion and the history file
+# are readline's: without it those points SKIP, the rest runs.  TAP output.
 set -u
 sock="sdtest$$"
 . "$(dirname "$0")/lib.sh"
@@ -11,8 +12,10 @@ if wait_for '^spurdyn> *$'; then pass "prompt appears"; else flunk "prompt appea
 if screen | grep -q "Type 'help'"; then pass "banner shown"; else flunk "banner shown"; fi
 
 T send-keys -t sd 'set omeg' Tab
-if wait_for '^spurdyn> set omega *$' 5; then pass "Tab completes 'omeg' to 'omega'"
-else flunk "Tab completes 'omeg' to 'omega'"; fi
+if skip_unless readline "Tab completes 'omeg' to 'omega'"; then
+    if wait_for '^spurdyn> set omega *$' 5; then pass "Tab completes 'omeg' to 'omega'"
+    else flunk "Tab completes 'omeg' to 'omega'"; fi
+fi
 T send-keys -t sd 'imp' Tab Tab
 T send-keys -t sd C-c
 if wait_for '\^C' 5 && wait_for '^spurdyn> *$' 5; then pass "Ctrl-C at the prompt clears the line"
@@ -32,11 +35,15 @@ if wait_for '^still alive$' 5; then pass "session alive after interrupting a com
 else flunk "session alive after interrupting a command"; fi
 
 T send-keys -t sd 'set impacts o' Tab
-if wait_for '^spurdyn> set impacts off *$' 5; then pass "Tab completes an enumerated value"
-else flunk "Tab completes an enumerated value"; fi
+if skip_unless readline "Tab completes an enumerated value"; then
+    if wait_for '^spurdyn> set impacts off *$' 5; then pass "Tab completes an enumerated value"
+    else flunk "Tab completes an enumerated value"; fi
+fi
 T send-keys -t sd C-u 'quit' Enter
 if wait_for '^EXITED 0$' 5; then pass "quit exits with status 0"; else flunk "quit exits with status 0"; fi
-if grep -q 'echo still alive' "$tmp/hist" 2>/dev/null; then pass "history file written"
-else flunk "history file written"; fi
+if skip_unless readline "history file written"; then
+    if grep -q 'echo still alive' "$tmp/hist" 2>/dev/null; then pass "history file written"
+    else flunk "history file written"; fi
+fi
 echo "1..$n"
 exit $fail

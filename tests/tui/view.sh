@@ -3,7 +3,8 @@
 # its four panes, a key nudges omega and the status line follows, `?` lists
 # the keys, a resize redraws, `q` returns to a working prompt with the new
 # value kept, Ctrl-C in the view also returns to a sane prompt, and batch
-# mode refuses `view`.  TAP output.
+# mode refuses `view`.  Built without ncurses, `view` must say so and the
+# screen checks SKIP.  TAP output.
 set -u
 sock="sdview$$"
 . "$(dirname "$0")/lib.sh"
@@ -22,53 +23,67 @@ T -f /dev/null new-session -d -s sd -x 100 -y 30 \
     "env SPURDYN_HISTORY=$tmp/hist XDG_CONFIG_HOME=$tmp TERM=screen LC_ALL=C $SPURDYN; echo EXITED \$?; sleep 30"
 desc="prompt appears"; check wait_for '^spurdyn> *$'
 
-T send-keys -t sd 'view' Enter
-desc="view opens with the phase portrait pane"; check wait_for '^Phase portrait'
-desc="the Poincare map pane shows"; check wait_for 'Poincare map' 2
-desc="the force history pane shows"; check wait_for '^Force history' 2
-desc="the sweep pane shows (no sweep yet)"; check wait_for 'Sweep' 2
-desc="the status line shows the parameters, omega selected"
-check wait_for '^ Fm 0\.5 \[omega 1\.2\] xi 0\.05 +eps 0\.12 +D 1 +impacts boundary' 2
-desc="the run settles and the motion type is shown"; check wait_for 'motion: P-[0-9]+' 10
+if have ncurses; then
+    T send-keys -t sd 'view' Enter
+    desc="view opens with the phase portrait pane"; check wait_for '^Phase portrait'
+    desc="the Poincare map pane shows"; check wait_for 'Poincare map' 2
+    desc="the force history pane shows"; check wait_for '^Force history' 2
+    desc="the sweep pane shows (no sweep yet)"; check wait_for 'Sweep' 2
+    desc="the status line shows the parameters, omega selected"
+    check wait_for '^ Fm 0\.5 \[omega 1\.2\] xi 0\.05 +eps 0\.12 +D 1 +impacts boundary' 2
+    desc="the run settles and the motion type is shown"; check wait_for 'motion: P-[0-9]+' 10
 
-T send-keys -t sd '+'
-desc="+ raises omega by the step and the status line follows"; check wait_for '\[omega 1\.21\]' 5
-desc="the nudged run settles again"; check wait_for 'motion: P-[0-9]+' 10
-T send-keys -t sd Tab
-desc="Tab selects the next parameter"; check wait_for '\[xi 0\.05\]' 5
-T send-keys -t sd BTab
-desc="Shift-Tab goes back to omega"; check wait_for '\[omega 1\.21\]' 5
+    T send-keys -t sd '+'
+    desc="+ raises omega by the step and the status line follows"; check wait_for '\[omega 1\.21\]' 5
+    desc="the nudged run settles again"; check wait_for 'motion: P-[0-9]+' 10
+    T send-keys -t sd Tab
+    desc="Tab selects the next parameter"; check wait_for '\[xi 0\.05\]' 5
+    T send-keys -t sd BTab
+    desc="Shift-Tab goes back to omega"; check wait_for '\[omega 1\.21\]' 5
 
-T send-keys -t sd '?'
-desc="? lists the keys"; check wait_for 'Keys of view' 5
-desc="the key list names the step keys"; check wait_for 'halve or double the step' 2
-T send-keys -t sd x
-desc="any key closes the key list"; check wait_gone 'Keys of view' 5
+    T send-keys -t sd '?'
+    desc="? lists the keys"; check wait_for 'Keys of view' 5
+    desc="the key list names the step keys"; check wait_for 'halve or double the step' 2
+    T send-keys -t sd x
+    desc="any key closes the key list"; check wait_gone 'Keys of view' 5
 
-T resize-window -t sd -x 120 -y 40
-desc="a resize redraws: the status line moves to the new bottom row"
-check wait_row 40 '^period [0-9]+ +motion:' 5
-desc="a resize redraws: the panes span the new width"
-check wait_row 3 '^.{110,}$' 5
-T resize-window -t sd -x 100 -y 30
+    T resize-window -t sd -x 120 -y 40
+    desc="a resize redraws: the status line moves to the new bottom row"
+    check wait_row 40 '^period [0-9]+ +motion:' 5
+    desc="a resize redraws: the panes span the new width"
+    check wait_row 3 '^.{110,}$' 5
+    T resize-window -t sd -x 100 -y 30
 
-T send-keys -t sd 'q'
-desc="q returns to the prompt with a summary"; check wait_for '^view: .*omega=1\.21.*: P-' 5
-desc="the prompt is back after q"; check wait_for '^spurdyn> *$' 5
-T send-keys -t sd 'show omega' Enter
-desc="the nudged omega is kept after q"; check wait_for '^\* omega +1\.21 ' 5
+    T send-keys -t sd 'q'
+    desc="q returns to the prompt with a summary"; check wait_for '^view: .*omega=1\.21.*: P-' 5
+    desc="the prompt is back after q"; check wait_for '^spurdyn> *$' 5
+    T send-keys -t sd 'show omega' Enter
+    desc="the nudged omega is kept after q"; check wait_for '^\* omega +1\.21 ' 5
 
-T send-keys -t sd 'view' Enter
-desc="view opens again"; check wait_for '^Phase portrait' 5
-T send-keys -t sd C-c
-desc="Ctrl-C in view returns to the prompt"; check wait_for '^spurdyn> *$' 5
-T send-keys -t sd 'echo still alive' Enter
-desc="after Ctrl-C the terminal is sane and a command works"
-check wait_for '^spurdyn> echo still alive$' 5
-desc="... and prints its output"; check wait_for '^still alive$' 5
+    T send-keys -t sd 'view' Enter
+    desc="view opens again"; check wait_for '^Phase portrait' 5
+    T send-keys -t sd C-c
+    desc="Ctrl-C in view returns to the prompt"; check wait_for '^spurdyn> *$' 5
+    T send-keys -t sd 'echo still alive' Enter
+    desc="after Ctrl-C the terminal is sane and a command works"
+    check wait_for '^spurdyn> echo still alive$' 5
+    desc="... and prints its output"; check wait_for '^still alive$' 5
 
-T send-keys -t sd 'quit' Enter
-desc="quit exits with status 0"; check wait_for '^EXITED 0$' 5
+    T send-keys -t sd 'quit' Enter
+    desc="quit exits with status 0"; check wait_for '^EXITED 0$' 5
+else
+    # Built without ncurses: `view` is refused with the reason and the
+    # session goes on; the checks of the screen itself cannot run.
+    T send-keys -t sd 'view' Enter
+    desc="without ncurses, view says why it is not available"
+    check wait_for 'view is not available: this spurdyn was built without ncurses' 5
+    T send-keys -t sd 'echo still alive' Enter
+    desc="... and the session goes on"; check wait_for '^still alive$' 5
+    T send-keys -t sd 'quit' Enter
+    desc="quit exits with status 0"; check wait_for '^EXITED 0$' 5
+    n=$((n + 1))
+    echo "ok $n - the full-screen view: panes, keys, resize, q, Ctrl-C # SKIP built without ncurses"
+fi
 
 out=$("$SPURDYN" -b --no-init -c view 2>&1); rc=$?
 desc="view in batch mode exits 1"; check test "$rc" = 1

@@ -17,6 +17,16 @@
 static geom_pair G;
 static sd_params P;
 
+/* Threads the core can run: without OpenMP a sweep asked for N threads runs
+ * on one (and says so in sweep.threads); the comparisons across thread
+ * counts then compare a run with itself and are skipped. */
+#ifdef _OPENMP
+#define HAVE_THREADS 1
+#else
+#define HAVE_THREADS 0
+#endif
+#define NO_THREADS "built without OpenMP"
+
 /* The no-impact model with a square-wave stiffness, coarse numerics so
  * that a sweep takes milliseconds. */
 static void
@@ -96,15 +106,22 @@ test_threads(void)
        "1 thread: 21 points computed");
     census(&a, "omega 0.5..2.5");
     env_init(&e, 2, NULL);
-    ok(run(&b, &s, &P, &e) == SD_OK && b.computed == 21 && b.threads == 2,
-       "2 threads: 21 points computed");
+    ok(run(&b, &s, &P, &e) == SD_OK && b.computed == 21
+           && b.threads == (HAVE_THREADS ? 2 : 1),
+       "2 threads asked: 21 points computed on %d", b.threads);
     env_init(&e, 3, NULL);
-    ok(run(&c, &s, &P, &e) == SD_OK && c.threads == 3, "3 threads");
+    ok(run(&c, &s, &P, &e) == SD_OK && c.threads == (HAVE_THREADS ? 3 : 1),
+       "3 threads asked: run on %d", c.threads);
     int nd = -2, nm = -2, same_ab, same_ac;
-    same_ab = sweep_equal(&a, &b, &nd, &nm);
-    ok(same_ab, "1 and 2 threads: identical bit for bit (%d differ)", nd);
-    same_ac = sweep_equal(&a, &c, &nd, &nm);
-    ok(same_ac, "1 and 3 threads: identical bit for bit (%d differ)", nd);
+    if (HAVE_THREADS) {
+        same_ab = sweep_equal(&a, &b, &nd, &nm);
+        ok(same_ab, "1 and 2 threads: identical bit for bit (%d differ)", nd);
+        same_ac = sweep_equal(&a, &c, &nd, &nm);
+        ok(same_ac, "1 and 3 threads: identical bit for bit (%d differ)", nd);
+    } else {
+        skip(NO_THREADS, "1 and 2 threads: identical bit for bit");
+        skip(NO_THREADS, "1 and 3 threads: identical bit for bit");
+    }
     int varied = 0;
     for (int i = 1; i < 21; i++)
         varied |= sweep_compare_points(&a.pts[0][i - 1], &a.pts[0][i]) != 0;
@@ -126,8 +143,12 @@ test_threads(void)
     run(&r1, &s, &q, &e);
     env_init(&e, 2, NULL);
     run(&r2, &s, &q, &e);
-    same_ab = sweep_equal(&r1, &r2, &nd, &nm);
-    ok(same_ab, "rk8pd, 1 and 2 threads: identical bit for bit (%d differ)", nd);
+    if (HAVE_THREADS) {
+        same_ab = sweep_equal(&r1, &r2, &nd, &nm);
+        ok(same_ab, "rk8pd, 1 and 2 threads: identical bit for bit (%d differ)", nd);
+    } else {
+        skip(NO_THREADS, "rk8pd, 1 and 2 threads: identical bit for bit");
+    }
     sweep_free(&r1);
     sweep_free(&r2);
     spec_omega(&s, 0.5, 2.5, 21);
