@@ -32,7 +32,8 @@ src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 bin_PROGRAMS = src/spurdyn
 src_spurdyn_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
 	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"' \
-	-DSD_SRCDATADIR='"$(abs_top_srcdir)/data"'
+	-DSD_SRCDATADIR='"$(abs_top_srcdir)/data"' \
+	-DSD_BUILDBIN='"$(abs_top_builddir)/src/spurdyn$(EXEEXT)"'
 UI_SOURCES = src/ui/main.c src/ui/util.h src/ui/util.c \
 	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c \
 	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c \
@@ -154,6 +155,8 @@ SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh test
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh
 SH_TESTS += tests/sweep.sh
+# Where gear load looks: the build tree's program and an installed copy.
+SH_TESTS += tests/datadir.sh
 # The paper's quick findings (Table 9, section 4.4) under the default reading.
 SH_TESTS += tests/paper.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)

@@ -4,13 +4,22 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include "cmd.h"
 #include "session.h"
 #include "util.h"
 
+/* From Makefile.am: the installed data, the source tree's data, and the
+ * program as built in the build tree. */
 #ifndef SD_DATADIR
 #define SD_DATADIR "/usr/local/share/spurdyn"
+#endif
+#ifndef SD_SRCDATADIR
+#define SD_SRCDATADIR ""
+#endif
+#ifndef SD_BUILDBIN
+#define SD_BUILDBIN ""
 #endif
 
 static char *
@@ -24,36 +33,87 @@ trim(char *c)
     return c;
 }
 
-/* A bare name also looks in $SPURDYN_DATA/gears, the source tree's data
- * and the installed data directory, with ".gear" added when missing. */
-static char *
-find_gear(const char *name)
+/* Is this process the program of the build tree rather than an installed
+ * copy?  1 yes, 0 no, -1 cannot tell (no /proc/self/exe).  readlink, not
+ * stat, of /proc/self/exe: valgrind answers it with the program it runs. */
+static int
+in_build_tree(void)
 {
+    char self[4096];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0)
+        return -1;
+    self[n] = '\0';
+    struct stat a, b;
+    if (stat(self, &a) != 0)
+        return -1;
+    return SD_BUILDBIN[0] != '\0' && stat(SD_BUILDBIN, &b) == 0 && a.st_dev == b.st_dev
+           && a.st_ino == b.st_ino;
+}
+
+/* The data directories in search order: $SPURDYN_DATA; then the build
+ * tree's program reads the source tree's data before the installed data
+ * (tests and `make reproduce` read the files beside the code), an installed
+ * program its installed data only; when it cannot tell, the installed data
+ * comes first and the source tree's last.  Returns the count (<= 3). */
+static int
+data_dirs(const char *dirs[3])
+{
+    int n = 0, built = in_build_tree();
+    const char *env = getenv("SPURDYN_DATA");
+    if (env != NULL && env[0] != '\0')
+        dirs[n++] = env;
+    if (built == 1 && SD_SRCDATADIR[0] != '\0')
+        dirs[n++] = SD_SRCDATADIR;
+    dirs[n++] = SD_DATADIR;
+    if (built < 0 && SD_SRCDATADIR[0] != '\0')
+        dirs[n++] = SD_SRCDATADIR;
+    return n;
+}
+
+/* A bare name also looks for DIR/gears/NAME in the data directories, with
+ * ".gear" added when missing.  When none is readable it returns the name
+ * itself and *where lists the directories looked in (the caller frees it). */
+static char *
+find_gear(const char *name, char **where)
+{
+    *where = NULL;
     if (access(name, R_OK) == 0 || strchr(name, '/') != NULL)
         return xstrdup(name);
-    const char *dirs[3] = {getenv("SPURDYN_DATA"), SD_SRCDATADIR, SD_DATADIR};
+    const char *dirs[3];
+    int nd = data_dirs(dirs);
     const char *ext = strstr(name, ".gear") ? "" : ".gear";
-    for (int i = 0; i < 3; i++) {
-        if (dirs[i] == NULL || dirs[i][0] == '\0')
-            continue;
+    for (int i = 0; i < nd; i++) {
         char *p = xasprintf("%s/gears/%s%s", dirs[i], name, ext);
         if (access(p, R_OK) == 0)
             return p;
         free(p);
     }
+    char *w = xasprintf("also looked for %s%s in", name, ext);
+    for (int i = 0; i < nd; i++) {
+        char *t = xasprintf("%s%s %s/gears", w, i > 0 ? "," : "", dirs[i]);
+        free(w);
+        w = t;
+    }
+    *where = w;
     return xstrdup(name);
 }
 
 static enum cmd_retval
 gear_load(struct session *s, const char *arg)
 {
-    char *path = find_gear(arg);
+    char *where;
+    char *path = find_gear(arg, &where);
     FILE *f = fopen(path, "r");
     if (f == NULL) {
-        sess_error(s, "gear load: cannot open %s: %s", path, strerror(errno));
+        sess_error(s, "gear load: cannot open %s: %s%s%s%s", path, strerror(errno),
+                   where != NULL ? " (" : "", where != NULL ? where : "",
+                   where != NULL ? ")" : "");
         free(path);
+        free(where);
         return CMD_ERROR;
     }
+    free(where);
     sd_params p = s->params;
     sd_err err;
     char *line = NULL;
