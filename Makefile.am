@@ -168,19 +168,29 @@ SH_LOG_DRIVER = $(LOG_DRIVER)
 SH_LOG_COMPILER = $(SHELL)
 AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	SD_SRCDIR=$(abs_top_srcdir); SD_DATA=$(abs_top_srcdir)/data; \
-	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; COLUMNS=80; \
-	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS;
+	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; COLUMNS=80; VALGRIND='$(VALGRIND)'; \
+	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS VALGRIND;
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
 	tests/features.sh tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect \
 	$(SH_TESTS) .ci/run
+# make check-valgrind: a representative batch session (a run, impacts,
+# exports, a sweep on -j 2, save and replay) under valgrind memcheck, which
+# must be clean; the suppressions and their reasons are in tests/valgrind.supp.
+# Not part of `make check` (it needs valgrind and a build without ASan).
+VALGRIND_TESTS = tests/valgrind.sh
+EXTRA_DIST += $(VALGRIND_TESTS) tests/valgrind.supp
+check-valgrind: all
+	$(MAKE) $(AM_MAKEFLAGS) check TESTS='$(VALGRIND_TESTS)' \
+	  TEST_SUITE_LOG=tests/valgrind-suite.log
+.PHONY: check-valgrind
 # The test scripts, expected outputs and fixtures are copied from the source
 # tree only (a directory in EXTRA_DIST would also take the build tree's logs).
 dist-hook:
 	$(MKDIR_P) $(distdir)/tests
 	cp -pR $(srcdir)/tests/cli $(srcdir)/tests/tui $(distdir)/tests/
 	chmod -R u+w $(distdir)/tests
-CLEANFILES =
+CLEANFILES = tests/valgrind-suite.log
 clean-local:
 	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out paper-figures
 
