@@ -1,11 +1,9 @@
 ## Makefile.am - the one non-recursive makefile of spurdyn.
 ACLOCAL_AMFLAGS = -I m4
+# WARN_CFLAGS: the warning set of --enable-debug, from configure (empty
+# otherwise); -O and -g are the user's CFLAGS or configure's default.
 AM_CFLAGS = -std=gnu99 $(OPENMP_CFLAGS) $(WARN_CFLAGS)
 AM_CPPFLAGS = -I$(top_srcdir)/src -I$(top_srcdir)/src/core
-if IS_DEBUG
-AM_CFLAGS += -g -O0 -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
-	-Wwrite-strings -Wpointer-arith
-endif
 ARFLAGS = cr
 
 # ===================== The core: GSL and libm only =====================
@@ -37,7 +35,8 @@ bin_PROGRAMS = src/spurdyn
 noinst_LIBRARIES += src/ui/libspurdyn-ui.a
 UI_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
 	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"' \
-	-DSD_SRCDATADIR='"$(abs_top_srcdir)/data"'
+	-DSD_SRCDATADIR='"$(abs_top_srcdir)/data"' \
+	-DSD_BUILDBIN='"$(abs_top_builddir)/src/spurdyn$(EXEEXT)"'
 UI_LIBS = src/ui/libspurdyn-ui.a src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) \
 	$(NCURSES_LIBS)
 src_ui_libspurdyn_ui_a_CPPFLAGS = $(UI_CPPFLAGS)
@@ -176,6 +175,8 @@ SH_TESTS += tests/tui/view.sh
 SH_TESTS += tests/sweep.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.
 SH_TESTS += tests/numdiff-test.sh
+# Where gear load looks: the build tree's program and an installed copy.
+SH_TESTS += tests/datadir.sh
 # The paper's quick findings (Table 9, section 4.4) under the default reading.
 SH_TESTS += tests/paper.sh
 TESTS = $(UNIT_TESTS) $(UI_TESTS) $(CLI_TESTS) $(SH_TESTS)
@@ -187,19 +188,29 @@ SH_LOG_DRIVER = $(LOG_DRIVER)
 SH_LOG_COMPILER = $(SHELL)
 AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	SD_SRCDIR=$(abs_top_srcdir); SD_DATA=$(abs_top_srcdir)/data; \
-	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; COLUMNS=80; \
-	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS;
+	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; COLUMNS=80; VALGRIND='$(VALGRIND)'; \
+	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS VALGRIND;
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
-	tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect \
+	tests/features.sh tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect \
 	$(SH_TESTS) .ci/run
+# make check-valgrind: a representative batch session (a run, impacts,
+# exports, a sweep on -j 2, save and replay) under valgrind memcheck, which
+# must be clean; the suppressions and their reasons are in tests/valgrind.supp.
+# Not part of `make check` (it needs valgrind and a build without ASan).
+VALGRIND_TESTS = tests/valgrind.sh
+EXTRA_DIST += $(VALGRIND_TESTS) tests/valgrind.supp
+check-valgrind: all
+	$(MAKE) $(AM_MAKEFLAGS) check TESTS='$(VALGRIND_TESTS)' \
+	  TEST_SUITE_LOG=tests/valgrind-suite.log
+.PHONY: check-valgrind
 # The test scripts, expected outputs and fixtures are copied from the source
 # tree only (a directory in EXTRA_DIST would also take the build tree's logs).
 dist-hook:
 	$(MKDIR_P) $(distdir)/tests
 	cp -pR $(srcdir)/tests/cli $(srcdir)/tests/tui $(distdir)/tests/
 	chmod -R u+w $(distdir)/tests
-CLEANFILES =
+CLEANFILES = tests/valgrind-suite.log
 clean-local:
 	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out paper-figures
 
