@@ -1132,7 +1132,7 @@ step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0, const d
 {
     const model *m = g->m;
     integ_state *st = (integ_state *)g->st;
-    if (st->mode == INTEG_GAP || !(s > 0.0))
+    if (st->mode == INTEG_GAP || !(s > 0.0) || ws->no_peaks)
         return;
     double dy0[DIM], dy1[DIM];
     grhs(g, c0, y0, dy0);
@@ -1413,17 +1413,19 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
         }
         /* step_peaks: x'' at the ends is a1 and ae (grhs's), the rates from
          * force_rate; a step with a turn of P goes to step_peaks itself. */
-        const double ae = imp_acc(m, drive, lam, p2, y1[0], y1[1]);
-        const double kdot = (mode_k(st->mode, p2) - mode_k(st->mode, &cu)) / s;
-        double P0, P1, dP0, dP1;
-        force_rate(m, st, &cu, y0, a1, kdot, &P0, &dP0);
-        force_rate(m, st, p2, y1, ae, kdot, &P1, &dP1);
-        if (dP0 * dP1 < 0.0) {
-            step_peaks(ws, g, u, &cu, y0, p2, y1, s);
-        } else if (dd0 > 0.0 && dd1 < 0.0) {
-            const double de = herm_ext(d0, s * dd0, d1, s * dd1);
-            if (de > st->d_max)
-                st->d_max = de;
+        if (!ws->no_peaks) {
+            const double ae = imp_acc(m, drive, lam, p2, y1[0], y1[1]);
+            const double kdot = (mode_k(st->mode, p2) - mode_k(st->mode, &cu)) / s;
+            double P0, P1, dP0, dP1;
+            force_rate(m, st, &cu, y0, a1, kdot, &P0, &dP0);
+            force_rate(m, st, p2, y1, ae, kdot, &P1, &dP1);
+            if (dP0 * dP1 < 0.0) {
+                step_peaks(ws, g, u, &cu, y0, p2, y1, s);
+            } else if (dd0 > 0.0 && dd1 < 0.0) {
+                const double de = herm_ext(d0, s * dd0, d1, s * dd1);
+                if (de > st->d_max)
+                    st->d_max = de;
+            }
         }
         st->x = y1[0];
         st->v = y1[1];
@@ -1677,12 +1679,12 @@ fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const
                 why = FAST_EVENT;
                 break;
             }
-            /* x'' at the end; a turn of x towards the boundary may hide a
-             * loss of contact inside the step. */
-            const double ae = s2->F - A2 * (x1 + off) - B2 * v1;
+            /* x'' at the end, ae, is read only by the two tests below; a
+             * turn of x towards the boundary may hide a loss of contact
+             * inside the step. */
             if (v * v1 < 0.0
-                && graze_time(mode == INTEG_MESH_D ? 1.0 : -1.0, -off, x, v, a1, x1, v1, ae, h)
-                       > 0.0) {
+                && graze_time(mode == INTEG_MESH_D ? 1.0 : -1.0, -off, x, v, a1, x1, v1,
+                              s2->F - A2 * (x1 + off) - B2 * v1, h) > 0.0) {
                 why = FAST_EVENT;
                 break;
             }
@@ -1696,6 +1698,7 @@ fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const
              * when nobody reads the extremes (ws->no_peaks: a sweep point's
              * transient; measured 8 % of a no-impact sweep's instructions). */
             if (!no_peaks) {
+                const double ae = s2->F - A2 * (x1 + off) - B2 * v1;
                 const double dk = k - k0;
                 const double m0 = dk * (x + off) + h * (k0 * v + c * a1);
                 const double m1 = dk * (x1 + off) + h * (k * v1 + c * ae);
@@ -1741,7 +1744,7 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
     const double Lg = 1.25 * ep_span(m);
     const double sg = drive ? 1.0 : -1.0, D = m->D, n = m->n, lam = st->lam;
     const double cvc = m->cv * m->c, xb = m->xbound;
-    const int clamped = st->clamped, nocap = st->no_capture;
+    const int clamped = st->clamped, nocap = st->no_capture, no_peaks = ws->no_peaks;
     const model_ivl *ivl = m->ivl;
     integ_ring *ring = ws->ring;
     double d = drive ? st->x - D : -(st->x + D), dv = drive ? st->v : -st->v;
@@ -1806,9 +1809,11 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
         pmin = P < pmin ? P : pmin;
         /* Extremes inside the step (step_peaks): of the bracket from its
          * slopes h dB/dtau = h (k' d^n + (k + lam d') n d^(n-1) d'
-         * + (lam d^n + c_v c) d''), and of d. */
-        const double nd1 = d1 > 0.0 ? n * dn1 / d1 : 0.0;
-        if (!clamped) {
+         * + (lam d^n + c_v c) d''), and of d; not when nobody reads them
+         * (ws->no_peaks), which leaves the state and the events' times
+         * as they are (only f_peak, d_max, pmax and pmin see less). */
+        const double nd1 = !no_peaks && d1 > 0.0 ? n * dn1 / d1 : 0.0;
+        if (!clamped && !no_peaks) {
             /* h k' at both ends from the three stage values (imp_peak). */
             const double dk0 = 4.0 * k1 - 3.0 * k0 - k2, dk1 = k0 - 4.0 * k1 + 3.0 * k2;
             const double m0 = dk0 * dn + h * ((k0 + lam * dv) * nd0 * dv + (lam * dn + cvc) * a1);
@@ -1824,7 +1829,7 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
                 pmin = Pe < pmin ? Pe : pmin;
             }
         }
-        if (dv > 0.0 && dv1 < 0.0) {
+        if (dv > 0.0 && dv1 < 0.0 && !no_peaks) {
             const double de = herm_ext(d, h * dv, d1, h * dv1);
             dmx = de > dmx ? de : dmx;
         }

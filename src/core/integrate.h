@@ -197,9 +197,11 @@ typedef struct integ_ws {
     unsigned modes;           /* bit mask of the modes visited */
     double pmax, pmin;        /* extremes of P at step ends */
     int timing;               /* 1: measure the time spent locating events */
-    int no_peaks;             /* 1: the caller reads no extremes of P (a sweep's
-                                 transient, exponent copies): the mesh loops skip
-                                 the in-step peak, pmax/pmin keep step-end samples */
+    int no_peaks;             /* 1: the caller reads no extremes (a sweep's
+                                 transient, exponent copies): no in-step search
+                                 of the extremes of P and d, so pmax, pmin and an
+                                 episode's f_peak, d_max keep step-end samples;
+                                 the state and the events' times are the same */
     double t_loc;             /* seconds spent locating (timing on) */
 } integ_ws;
 

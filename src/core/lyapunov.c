@@ -92,6 +92,7 @@ lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
     if (!(d0 > 0.0))
         d0 = LYAP_D0;
     integ_ws_init(&ws);
+    ws.no_peaks = 1;   /* only the distance or the tangent is read */
     if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) != SD_OK)
         return rc;
     for (int64_t k = 0; k < n && rc == SD_OK; k++) {
@@ -181,6 +182,7 @@ lyap_variational(const model *m, const integ_state *start, int64_t n,
     if (n <= 0)
         return sd_err_set(err, SD_EINVAL, "the exponent needs at least one period");
     integ_ws_init(&ws);
+    ws.no_peaks = 1;   /* only the distance or the tangent is read */
     for (int64_t k = 0; k < n; k++) {
         if (SD_CANCELLED(cancel)) {
             rc = sd_err_set(err, SD_EINTR, "interrupted after %lld of %lld periods",
@@ -223,6 +225,7 @@ lyap_floquet_of(const model *m, const integ_state *start, int p, lyap_floquet *r
     if (p < 1)
         return sd_err_set(err, SD_EINVAL, "the Floquet multipliers need a period (got %d)", p);
     integ_ws_init(&ws);
+    ws.no_peaks = 1;   /* only the distance or the tangent is read */
     /* One column of the monodromy per unit tangent, each carried from its
      * own copy of the start state (the copies follow the same orbit). */
     for (int c = 0; c < 2 && rc == SD_OK; c++) {
