@@ -366,6 +366,34 @@ gsl_rhs(double t, const double y[], double dydt[], void *params)
     return GSL_SUCCESS;
 }
 
+/* The classical RK4 step of length s from y0 with its first stage k1 =
+ * f(u, y0) given and the stages p1 at u + s/2 and p2 at u + s: the one RK4
+ * of the general path (the fast loops of "The fast path" are this step
+ * written out for one mode; tests/unit/test-integrate checks they agree).
+ * The event locator's trials all start from the same (u, y0) and so share
+ * k1. */
+static void
+rk4_from(const gctx *g, double s, const double *y0, const double *k1, const model_stage *p1,
+         const model_stage *p2, double *y1)
+{
+    double k2[DIM], k3[DIM], k4[DIM], yt[DIM] = {0.0};
+    const int n = g->dim;
+    const double s2 = 0.5 * s, s6 = s / 6.0;
+    for (int j = 0; j < n; j++)
+        yt[j] = y0[j] + s2 * k1[j];
+    grhs(g, p1, yt, k2);
+    for (int j = 0; j < n; j++)
+        yt[j] = y0[j] + s2 * k2[j];
+    grhs(g, p1, yt, k3);
+    for (int j = 0; j < n; j++)
+        yt[j] = y0[j] + s * k3[j];
+    grhs(g, p2, yt, k4);
+    for (int j = 0; j < n; j++)
+        y1[j] = y0[j] + s6 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+    for (int j = n; j < DIM; j++)
+        y1[j] = 0.0;
+}
+
 /* One classical RK4 step of length s from local time u; the stage
  * coefficients come from the interval's table when the step is the whole
  * interval.  cend receives the coefficients at u + s.  With side a
@@ -402,23 +430,9 @@ rk4_gen_side(const gctx *g, double u, double s, const double *y0, double *y1,
         p1 = &c1;
         p2 = &c2;
     }
-    double k1[DIM], k2[DIM], k3[DIM], k4[DIM], yt[DIM] = {0.0};
-    const int n = g->dim;
-    const double s2 = 0.5 * s, s6 = s / 6.0;
+    double k1[DIM];
     grhs(g, p0, y0, k1);
-    for (int j = 0; j < n; j++)
-        yt[j] = y0[j] + s2 * k1[j];
-    grhs(g, p1, yt, k2);
-    for (int j = 0; j < n; j++)
-        yt[j] = y0[j] + s2 * k2[j];
-    grhs(g, p1, yt, k3);
-    for (int j = 0; j < n; j++)
-        yt[j] = y0[j] + s * k3[j];
-    grhs(g, p2, yt, k4);
-    for (int j = 0; j < n; j++)
-        y1[j] = y0[j] + s6 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
-    for (int j = n; j < DIM; j++)
-        y1[j] = 0.0;
+    rk4_from(g, s, y0, k1, p1, p2, y1);
     *cend = *p2;
 }
 
@@ -698,6 +712,19 @@ locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa
                                        ? integ_mode_side(g->st->mode)
                                        : STAGE_ALL)
                                 : STAGE_ALL;
+    /* rk4's trials share the first stage at (u, y0). */
+    const int fixed = !is_adaptive(ws, g);
+    model_stage c0, c1, c2;
+    const model_stage *p0 = &g->iv->s[0];
+    double k1[DIM];
+    if (fixed) {
+        if (u != g->iv->u0) {
+            stage_eval(g, u, &c0);
+            p0 = &c0;
+        }
+        grhs(g, p0, y0, k1);
+        c1 = c2 = *p0;   /* the other side's fields of a side's stage: defined */
+    }
     for (int it = 0; it < 200 && b - a > tol; it++) {
         double width = b - a, t;
         if (it == 0 && t0 > 0.0 && t0 < b)
@@ -710,9 +737,18 @@ locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa
             t = a + 0.4 * tol;
         if (t > b - 0.4 * tol)
             t = b - 0.4 * tol;
-        if (st_side != STAGE_ALL) {
+        if (fixed) {
+            /* rk4_gen_side from (u, y0): t < b <= the interval's rest. */
             ws->n_sub++;
-            rk4_gen_side(g, u, t, y0, yt, &ct, st_side);
+            if (st_side != STAGE_ALL) {
+                model_eval_side(g->m, g->iv, u + 0.5 * t, st_side, &c1);
+                model_eval_side(g->m, g->iv, u + t, st_side, &c2);
+            } else {
+                stage_eval(g, u + 0.5 * t, &c1);
+                stage_eval(g, u + t, &c2);
+            }
+            rk4_from(g, t, y0, k1, &c1, &c2, yt);
+            ct = c2;
         } else {
             trial(ws, g, u, t, y0, yt, &ct);
         }
