@@ -208,21 +208,63 @@ integ_ws_clear_counters(integ_ws *ws)
     ws->t_loc = 0.0;
 }
 
+/* Free the steppers and evolutions of every dimension. */
+static void
+ws_free_steppers(integ_ws *ws)
+{
+    for (int p = 0; p <= INTEG_MAX_PULSE; p++) {
+        if (ws->ge[p] != NULL)
+            gsl_odeiv2_evolve_free(ws->ge[p]);
+        if (ws->gs[p] != NULL)
+            gsl_odeiv2_step_free(ws->gs[p]);
+        ws->ge[p] = NULL;
+        ws->gs[p] = NULL;
+    }
+}
+
 void
 integ_ws_free(integ_ws *ws)
 {
     if (ws == NULL)
         return;
-    if (ws->ge != NULL)
-        gsl_odeiv2_evolve_free(ws->ge);
+    ws_free_steppers(ws);
     if (ws->gc != NULL)
         gsl_odeiv2_control_free(ws->gc);
-    if (ws->gs != NULL)
-        gsl_odeiv2_step_free(ws->gs);
-    ws->ge = NULL;
     ws->gc = NULL;
-    ws->gs = NULL;
     ws->method = -1;
+}
+
+/* The stepper and evolution of the adaptive method for a state with np
+ * pulses (2 + 2 np components), allocated on first use.  A component that
+ * is not there changes nothing in GSL's step (the components are
+ * independent) nor in its control (the largest error ratio over the
+ * components, to which an identically zero component adds 0), so the
+ * steps are those of the one stepper of dimension INTEG_DIM_MAX this
+ * replaces, without its work on 18 zeros. */
+static int
+ws_stepper(integ_ws *ws, int np, sd_err *err)
+{
+    if (ws->gs[np] != NULL && ws->ge[np] != NULL)
+        return SD_OK;
+    const gsl_odeiv2_step_type *type =
+        ws->method == SD_METHOD_RKF45 ? gsl_odeiv2_step_rkf45 : gsl_odeiv2_step_rk8pd;
+    const size_t dim = 2 + 2 * (size_t)np;
+    if (ws->gs[np] == NULL && (ws->gs[np] = gsl_odeiv2_step_alloc(type, dim)) == NULL)
+        return sd_err_set(err, SD_ENOMEM, "out of memory for the %s stepper",
+                          model_method_name(ws->method));
+    if (ws->ge[np] == NULL && (ws->ge[np] = gsl_odeiv2_evolve_alloc(dim)) == NULL)
+        return sd_err_set(err, SD_ENOMEM, "out of memory for the evolution");
+    return SD_OK;
+}
+
+/* Forget the last derivative of every evolution (GSL reuses it as the
+ * first stage of its next step). */
+static void
+ws_evolve_reset(integ_ws *ws)
+{
+    for (int p = 0; p <= INTEG_MAX_PULSE; p++)
+        if (ws->ge[p] != NULL)
+            gsl_odeiv2_evolve_reset(ws->ge[p]);
 }
 
 int
@@ -238,14 +280,8 @@ integ_ws_setup(integ_ws *ws, int method, double tol, sd_err *err)
         return sd_err_set(err, SD_EINVAL, "integration tolerance must be positive");
     const gsl_odeiv2_step_type *type =
         method == SD_METHOD_RKF45 ? gsl_odeiv2_step_rkf45 : gsl_odeiv2_step_rk8pd;
-    if (ws->gs == NULL || ws->gs->type != type) {
-        if (ws->gs != NULL)
-            gsl_odeiv2_step_free(ws->gs);
-        ws->gs = gsl_odeiv2_step_alloc(type, DIM);
-        if (ws->gs == NULL)
-            return sd_err_set(err, SD_ENOMEM, "out of memory for the %s stepper",
-                              model_method_name(method));
-    }
+    if (ws->gs[0] != NULL && ws->gs[0]->type != type)
+        ws_free_steppers(ws);
     if (ws->gc == NULL) {
         ws->gc = gsl_odeiv2_control_y_new(tol, tol);
         if (ws->gc == NULL)
@@ -253,14 +289,9 @@ integ_ws_setup(integ_ws *ws, int method, double tol, sd_err *err)
     } else if (ws->tol != tol) {
         gsl_odeiv2_control_init(ws->gc, tol, tol, 1.0, 0.0);
     }
-    if (ws->ge == NULL) {
-        ws->ge = gsl_odeiv2_evolve_alloc(DIM);
-        if (ws->ge == NULL)
-            return sd_err_set(err, SD_ENOMEM, "out of memory for the evolution");
-    }
     ws->method = method;
     ws->tol = tol;
-    return SD_OK;
+    return ws_stepper(ws, 0, err);
 }
 
 void
@@ -360,9 +391,7 @@ gsl_rhs(double t, const double y[], double dydt[], void *params)
     const gctx *g = params;
     model_stage s;
     model_eval(g->m, g->iv, t, &s);
-    grhs(g, &s, y, dydt);
-    for (int j = g->dim; j < DIM; j++)
-        dydt[j] = 0.0;
+    grhs(g, &s, y, dydt);   /* g->dim components, the system's dimension */
     return GSL_SUCCESS;
 }
 
@@ -460,9 +489,9 @@ trial(integ_ws *ws, const gctx *g, double u, double s, const double *y0, double 
         return;
     }
     double yerr[DIM];
-    gsl_odeiv2_system sys = {gsl_rhs, NULL, DIM, (void *)g};
+    gsl_odeiv2_system sys = {gsl_rhs, NULL, (size_t)g->dim, (void *)g};
     memcpy(y1, y0, sizeof(double) * DIM);
-    gsl_odeiv2_step_apply(ws->gs, u, s, y1, yerr, NULL, NULL, &sys);
+    gsl_odeiv2_step_apply(ws->gs[g->np], u, s, y1, yerr, NULL, NULL, &sys);
     model_eval(g->m, g->iv, u + s, cend);
 }
 
@@ -1519,8 +1548,7 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
      * first stage of the next one.  At an interval start that derivative
      * belongs to the previous interval's right-hand side (which jumps at the
      * time event), or to another trajectory altogether: start afresh. */
-    if (ws->ge != NULL)
-        gsl_odeiv2_evolve_reset(ws->ge);
+    ws_evolve_reset(ws);
     /* The adaptive step restarts at every interval (so at every forcing
      * period): its first trial is the whole interval, and the step sequence
      * depends only on the state at the interval start.  A step size carried
@@ -1548,9 +1576,13 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
             double t = u, h = st->h_ad;
             if (!(h > 0.0) || h > s)
                 h = s;
-            gsl_odeiv2_system sys = {gsl_rhs, NULL, DIM, &g};
+            int rc = ws_stepper(ws, g.np, err);
+            if (rc != SD_OK)
+                return rc;
+            gsl_odeiv2_system sys = {gsl_rhs, NULL, (size_t)g.dim, &g};
             memcpy(y1, y0, sizeof y1);
-            int rc = gsl_odeiv2_evolve_apply(ws->ge, ws->gc, ws->gs, &sys, &t, uend, &h, y1);
+            rc = gsl_odeiv2_evolve_apply(ws->ge[g.np], ws->gc, ws->gs[g.np], &sys, &t, uend, &h,
+                                         y1);
             if (rc != GSL_SUCCESS)
                 return sd_err_set(err, SD_ENOCONV, "%s step failed near tau = %.10g (%s)",
                                   model_method_name(ws->method), tau0 + u,
@@ -1648,7 +1680,7 @@ slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, d
         if (st->mode != mode0)
             after_step(ws, m, st, &cu, tau0 + u);
         if (is_adaptive(ws, &g))
-            gsl_odeiv2_evolve_reset(ws->ge);
+            ws_evolve_reset(ws);
     }
     return check_state(m, st, tau0 + uend, err);
 }

@@ -182,9 +182,12 @@ typedef void (*integ_sink_fn)(void *ctx, const integ_event *ev);
 typedef struct integ_ws {
     int method;               /* SD_METHOD_* the workspace is set up for, -1 none */
     double tol;               /* adaptive tolerance in use */
-    gsl_odeiv2_step *gs;      /* adaptive stepper (dimension INTEG_DIM_MAX), owned */
+    /* Adaptive method: stepper and evolution for the 2 + 2 p components of
+     * a state with p pulses, owned ([0] at setup, [p] when p pulses first
+     * occur; the tangent is never carried by an adaptive step). */
+    gsl_odeiv2_step *gs[INTEG_MAX_PULSE + 1];
     gsl_odeiv2_control *gc;   /* step control, owned */
-    gsl_odeiv2_evolve *ge;    /* evolution, owned */
+    gsl_odeiv2_evolve *ge[INTEG_MAX_PULSE + 1];
     /* Outputs, set by the caller (NULL: off). */
     integ_sink_fn sink;       /* called once per event */
     void *sink_ctx;           /* its context */

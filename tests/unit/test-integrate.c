@@ -3,6 +3,7 @@
  * their restitution, consecutive impacts, the back-side rule, fourth-order
  * convergence with contact loss and rk4 against rk8pd. */
 #include <config.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -674,6 +675,80 @@ test_grazing(void)
         }
 }
 
+/* ===== (h) the fast loops against the general RK4 =====
+ *
+ * integrate.c has one RK4 for the general path (rk4_from) and the same
+ * step written out per mode in the fast loops (fast_run, fast_impact),
+ * kept for speed (bench/bench-sweep: the mesh loop does an interval in
+ * about a quarter of the general path's instructions).  They order the
+ * arithmetic differently (the loops use the products h k and h c of the
+ * stage table, the impact loop the deformation d = x -+ D), so they agree
+ * to rounding, not bit for bit.  integ_interval with a tangent vector takes
+ * the general path, without one the fast loop: every interval of an orbit
+ * that has no event either way is compared.  One step from the same state
+ * differs by a few rounding errors of its terms, which are of the size of
+ * |x| + D and |x'| + |x''| h: 8 ulp of that is the bound (measured: under 1), far below the
+ * RK4 truncation error (~1e-10 per step here). */
+static void
+fast_vs_general(const char *name, int impacts, double Fm, double omega, double xi, double eps)
+{
+    sd_params p;
+    params_default(&p);
+    p.impacts = impacts;
+    p.impact_steps = SD_ISTEP_PLAIN;   /* graded sub-steps are the general path's alone */
+    p.mesh_stiffness = SD_KW_SQUARE;   /* stiffness jumps: time events inside the period */
+    p.Fm = Fm;
+    p.omega = omega;
+    p.xi = xi;
+    p.eps = eps;
+    p.steps = 256;
+    model m;
+    traj t;
+    if (run_to(&p, 50, &t, &m) != SD_OK) {
+        ok(0, "%s: 50 periods", name);
+        return;
+    }
+    integ_ws wf, wg;
+    integ_ws_init(&wf);
+    integ_ws_init(&wg);
+    integ_state st = t.st;
+    sd_err e;
+    int nmode[INTEG_NMODES] = {0}, rc = SD_OK;
+    double worst = 0.0;
+    for (int k = 0; k < 20 && rc == SD_OK; k++)
+        for (int i = 0; i < m.nivl && rc == SD_OK; i++) {
+            integ_state a = st, b = st;
+            double w[2] = {1.0, 0.0};
+            uint64_t lf = wf.n_loc, lg = wg.n_loc;
+            rc = integ_interval(&wf, &m, &a, i, NULL, &e);
+            if (rc == SD_OK)
+                rc = integ_interval(&wg, &m, &b, i, w, &e);
+            if (rc == SD_OK && a.mode == st.mode && b.mode == st.mode && wf.n_loc == lf
+                && wg.n_loc == lg && a.clamped == st.clamped && b.clamped == st.clamped) {
+                double h = m.ivl[i].h, sx = fabs(st.x) + m.D, sv = fabs(st.v) + 4.0 * h * sx;
+                double ex = fabs(a.x - b.x) / (8.0 * DBL_EPSILON * sx);
+                double ev = fabs(a.v - b.v) / (8.0 * DBL_EPSILON * sv);
+                worst = fmax(worst, fmax(ex, ev));
+                nmode[st.mode]++;
+            }
+            st = a;
+        }
+    ok(rc == SD_OK, "%s: 20 periods interval by interval", name);
+    char what[160];
+    snprintf(what, sizeof what, "gap %d, mesh_d %d, mesh_k %d, impact_d %d, impact_k %d",
+             nmode[INTEG_GAP], nmode[INTEG_MESH_D], nmode[INTEG_MESH_K], nmode[INTEG_IMPACT_D],
+             nmode[INTEG_IMPACT_K]);
+    int covered = impacts == SD_IMPACTS_OFF
+                      ? nmode[INTEG_GAP] > 0 && nmode[INTEG_MESH_D] > 0 && nmode[INTEG_MESH_K] > 0
+                      : nmode[INTEG_IMPACT_D] > 0 && nmode[INTEG_IMPACT_K] > 0;
+    ok(covered && worst <= 1.0, "%s: fast loop and general RK4 agree to %.2g of 8 ulp (%s)",
+       name, worst, what);
+    integ_ws_free(&wf);
+    integ_ws_free(&wg);
+    traj_free(&t);
+    model_free(&m);
+}
+
 /* The peak force of the same orbit away from grazing (r = 0.5): P = (x - D)
  * + c x' = Fm + A sqrt(1 + (c omega)^2) cos(phi + beta), so pmax and pmin
  * are Fm +- A sqrt(1 + (c omega)^2).  Sampled at step ends it is low by up
@@ -737,6 +812,8 @@ main(void)
     test_load_capture();
     test_grazing();
     test_exact_peak();
+    fast_vs_general("impacts off", SD_IMPACTS_OFF, 0.1, 1.2, 0.15, 0.2);
+    fast_vs_general("impacts boundary", SD_IMPACTS_BOUNDARY, 0.1, 1.2, 0.15, 0.2);
     /* The reference point of the issue (chaotic without impacts, so 20
      * periods amplify the step error by ~1e2: measured 2.0e-7 at 512
      * steps) and a period-1 orbit with contact loss (measured 4.6e-10). */
