@@ -9,9 +9,10 @@
  * off.  Cases: the square-wave stiffness with h = 1 (no tables: exactly
  * the equations of bench/sweep.ode), the square wave with the reference
  * pair's contact tables (h with friction), the geometric stiffness table,
- * and the square wave with impacts boundary, whose 1-thread time against
- * the same case with impacts off is printed as the impacts/no-impacts
- * ratio (issue 10: the impact path should cost <= 1.3x).  Each case
+ * and the square wave with impacts boundary (graded episode ends, and
+ * `impact_steps plain`), whose 1-thread time against the same case with
+ * impacts off is printed as the impacts/no-impacts ratio (issue 10: the
+ * impact path should cost <= 1.3x; impact_ratio below).  Each case
  * runs on 1 and on 2 threads, best of NREP runs (the slowest is printed
  * as the spread), no cache.
  *
@@ -199,6 +200,61 @@ speed_case(const char *label, int kwave, const mesh_tables *tab, int impacts, in
         t1_square = best[1];
         steps_square = steps;
     }
+    return 0;
+}
+
+/* The impacts/no-impacts time ratio (issue 10, goal <= 1.3) of the square
+ * wave with the contact tables on one thread: impacts off, boundary with
+ * graded episode ends (the default) and with `impact_steps plain`, run in
+ * turn NRATIO times so that a change of the machine's load falls on all
+ * three alike, each the best of its runs.  The times are the process's CPU
+ * time: one thread, so it is the sweep's own work, and other programs on
+ * the machine (a build) disturb it far less than they disturb wall time.
+ * The wall-time ratio of the table above is printed beside it. */
+#define NRATIO 5
+
+static double
+cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int
+impact_ratio(void)
+{
+    static const int imp[3] = {SD_IMPACTS_OFF, SD_IMPACTS_BOUNDARY, SD_IMPACTS_BOUNDARY};
+    static const int ist[3] = {SD_ISTEP_GRADED, SD_ISTEP_GRADED, SD_ISTEP_PLAIN};
+    double best[3] = {1e300, 1e300, 1e300};
+    uint64_t steps[3] = {0, 0, 0};
+    sweep_spec s;
+    spec_init(&s, SWEEP_START_FIXED, 300, 100);
+    for (int r = 0; r < NRATIO; r++)
+        for (int c = 0; c < 3; c++) {
+            sd_params p = P;
+            p.mesh_stiffness = SD_KW_SQUARE;
+            p.impacts = imp[c];
+            p.impact_steps = ist[c];
+            sweep sw;
+            double c0 = cpu_now();
+            if (run(&sw, &s, &p, &T, 1) < 0)
+                return 1;
+            double dt = cpu_now() - c0;
+            if (dt < best[c])
+                best[c] = dt;
+            steps[c] = sw.steps;
+            sweep_free(&sw);
+        }
+    printf("impacts/no-impacts time ratio: %.2f (graded), %.2f (plain)\n", best[1] / best[0],
+           best[2] / best[0]);
+    printf("  square wave, contact tables, 1 thread, CPU time, best of %d in turn: off %.3f s "
+           "(%.1f Msteps/s), graded %.3f s (%.1f), plain %.3f s (%.1f); goal <= 1.3\n",
+           NRATIO, best[0], steps[0] / best[0] * 1e-6, best[1], steps[1] / best[1] * 1e-6,
+           best[2], steps[2] / best[2] * 1e-6);
+    if (t1_tab[0] > 0.0)
+        printf("  the same from the wall times of the table: %.2f (graded), %.2f (plain)\n",
+               t1_tab[1] / t1_tab[0], t1_tab[2] / t1_tab[0]);
     return 0;
 }
 
@@ -398,13 +454,8 @@ main(int argc, char **argv)
                      SD_IMPACTS_BOUNDARY, G4);
     rc |= speed_case("  the same, impact_steps plain", SD_KW_SQUARE, &T, SD_IMPACTS_BOUNDARY,
                      SD_ISTEP_PLAIN);
-    if (rc == 0 && t1_tab[0] > 0.0) {
-        printf("impacts/no-impacts time ratio (square, contact tables, 1 thread): %.2f "
-               "(boundary %.3f s / off %.3f s; goal <= 1.3)\n", t1_tab[1] / t1_tab[0],
-               t1_tab[1], t1_tab[0]);
-        printf("  with impact_steps plain (no graded episode ends): %.2f (%.3f s)\n",
-               t1_tab[2] / t1_tab[0], t1_tab[2]);
-    }
+    if (rc == 0)
+        rc |= impact_ratio();
     printf("Msteps/s: integration intervals (one RK4 step each, trajectories and exponent\n"
            "copies) per second of wall time; per core: divided by the threads.\n");
     sweep refs[2];
