@@ -26,6 +26,16 @@
  * arguments, by one ulp (tests/unit/test-pow109 checks <= 1 ulp from pow
  * over [2^-899, 2^899]).  No FMA is assumed; no -ffast-math is needed.
  * Outside [2^-900, 2^900] it calls pow.
+ *
+ * Tables (pow109.c: 1/c_i, 1 KB; A, 9 x 128 double-doubles, 18 KB) are
+ * written by tools/gen-pow109.py (`make gen-pow109`; tests/check-pow109.sh
+ * checks the committed file is its output).  They are not smaller because
+ * every smaller form changes results or speed: 64 cells need a degree-7
+ * polynomial on the stages' critical path; A as a product of 2^(r/9) and
+ * c_i^(10/9) rounds differently, which moves sd_pow109 by an ulp for some
+ * d and so every impact result at rounding level; 1/c_i = 256/(257 + 2i)
+ * is one correctly rounded division (the same doubles as the table) but
+ * puts a division's latency before t.
  */
 #ifndef SD_POW109_H
 #define SD_POW109_H
