@@ -22,7 +22,9 @@ CORE_MESH_SOURCES = src/core/pcurve.h src/core/pcurve.c src/core/mesh.h src/core
 	src/core/meshforce.h src/core/meshforce.c src/core/pipeline.h src/core/pipeline.c
 # Dynamics (model, integrator, trajectory, analyses).
 CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
-	src/core/integrate.c src/core/pow109.h src/core/pow109.c src/core/trajectory.h src/core/trajectory.c \
+	src/core/integrate-internal.h src/core/integrate.c src/core/integrate-step.c \
+	src/core/integrate-mode.c src/core/integrate-general.c src/core/integrate-fast.c \
+	src/core/pow109.h src/core/pow109.c src/core/trajectory.h src/core/trajectory.c \
 	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
 	src/core/spectrum.h src/core/spectrum.c
 # Sweeps and caches.

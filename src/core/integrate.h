@@ -35,7 +35,7 @@
  * 1e-10 under the Poincare points (measured), above the RK4 error at 2048
  * steps, and at 1e-13 it costs one or two more trials per event.
  *
- * Inside a step (integrate.c, "Inside a step"): a boundary event function
+ * Inside a step (integrate-step.c, "Inside a step"): a boundary event function
  * (|x| against D, d of an impact without capture) can change sign twice
  * between the step ends (grazing).  When x' changes sign in the step, the
  * minimum of the event function's cubic Hermite interpolant (x, x' at both
@@ -48,17 +48,19 @@
  * where their rate changes sign, to O(s^4) instead of O(s^2) at step ends.
  * In an impact mode the extremum of P is then evaluated by a trial step to
  * the interpolant's extremum time, with the stiffness rate at the step ends
- * from its three stage values (imp_peak in integrate.c): O(s^4) for pmax
+ * from its three stage values (imp_peak, integrate-step.c): O(s^4) for pmax
  * and f_peak where the end-to-end stiffness slope left O(s^2).
  *
  * Impact episodes (rk4, non-integer contact index): the steps within T/32
- * of an episode's entry and of its bounce are graded sub-steps (integrate.c,
+ * of an episode's entry and of its bounce are graded sub-steps (integrate-general.c,
  * "Graded sub-steps"), which keeps fourth order through the d^n law.
  *
  * Speed: rk4 in the GAP, MESH and (pulse-free) IMPACT modes runs a loop per
- * mode on the precomputed stage coefficients: no table lookup, no cos(), no
- * function pointer, no allocation; an interval in which an event function
- * changes sign is redone by the general path, which locates the event.
+ * mode on the precomputed stage coefficients (integrate-fast.c): no table
+ * lookup, no cos(), no function pointer, no allocation; an interval in which
+ * an event function changes sign is redone by the general path, which
+ * locates the event.  The loops are the general path's RK4 written out per
+ * mode (to rounding: tests/unit/test-integrate compares them).
  * Nothing here allocates once the workspace is set up for a method.
  *
  * Times: a state sits at the start of a forcing period between calls; tau

@@ -677,8 +677,9 @@ test_grazing(void)
 
 /* ===== (h) the fast loops against the general RK4 =====
  *
- * integrate.c has one RK4 for the general path (rk4_from) and the same
- * step written out per mode in the fast loops (fast_run, fast_impact),
+ * The integrator has one RK4 for the general path (rk4_from in
+ * integrate-step.c) and the same step written out per mode in the fast
+ * loops (fast_run, fast_impact in integrate-fast.c),
  * kept for speed (bench/bench-sweep: the mesh loop does an interval in
  * about a quarter of the general path's instructions).  They order the
  * arithmetic differently (the loops use the products h k and h c of the

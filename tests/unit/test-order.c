@@ -214,7 +214,7 @@ main(void)
      * the end and its neighbours alike), a global order of about 2
      * (measured before the grading: 1.1e-7 at 128 steps, 3.0e-9 at 512,
      * 1.1e-10 at 2048, halvings 1.6 to 3.2).  The integrator grades the
-     * steps over 1/32 of a period at each episode end (integrate.c,
+     * steps over 1/32 of a period at each episode end (integrate-general.c,
      * "Graded sub-steps"), which makes the error O(h^4) again; measured
      * 2.6e-9, 1.5e-10, 8.4e-12, 5.1e-13 at 128 .. 1024 steps, orders 4.04
      * to 4.14.  Same bounds as without impacts. */
