@@ -169,7 +169,7 @@ impact_consistent(const model *m, const integ_state *st, int i)
 
 static int
 run_range(integ_ws *ws, const model *m, integ_state *st, int i, int iend, double *w,
-          sd_err *err)
+          int per_ivl, sd_err *err)
 {
     int rc = integ_ws_setup(ws, m->method, m->tol, err);
     if (rc != SD_OK)
@@ -189,13 +189,21 @@ run_range(integ_ws *ws, const model *m, integ_state *st, int i, int iend, double
             && (st->mode <= INTEG_MESH_K
                 || (impact_consistent(m, st, i)
                     && !(graded && ep_near_entry(m, st, m->ivl[i].u0))))) {
-            int why = ig_fast_range(ws, m, st, &i, iend, p109, tau0);
+            /* per_ivl: the impact loop stops at each interval end and
+             * restarts from (x, x'), as a call per interval does; it carries
+             * the deformation d = x -+ D through a run, which rounds
+             * differently from d taken from x anew. */
+            const int ie = per_ivl && st->mode > INTEG_MESH_K ? i + 1 : iend;
+            int why = ig_fast_range(ws, m, st, &i, ie, p109, tau0);
             if (why == FAST_TIME) {
                 ig_time_event(ws, m, st, &m->ivl[i - 1], tau0);
                 continue;
             }
-            if (why == FAST_DONE)
+            if (why == FAST_DONE) {
+                if (i < iend)
+                    continue;
                 break;
+            }
         }
         rc = ig_slow_interval(ws, m, st, i, w, tau0, err);
         if (rc != SD_OK)
@@ -213,7 +221,16 @@ run_range(integ_ws *ws, const model *m, integ_state *st, int i, int iend, double
 int
 integ_period(integ_ws *ws, const model *m, integ_state *st, sd_err *err)
 {
-    return run_range(ws, m, st, 0, m->nivl, NULL, err);
+    return run_range(ws, m, st, 0, m->nivl, NULL, 0, err);
+}
+
+int
+integ_intervals(integ_ws *ws, const model *m, integ_state *st, int i, int iend, sd_err *err)
+{
+    if (i < 0 || iend <= i || iend > m->nivl)
+        return sd_err_set(err, SD_EINVAL, "intervals [%d, %d) outside [0, %d)", i, iend,
+                          m->nivl);
+    return run_range(ws, m, st, i, iend, NULL, 1, err);
 }
 
 int
@@ -221,5 +238,5 @@ integ_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, 
 {
     if (i < 0 || i >= m->nivl)
         return sd_err_set(err, SD_EINVAL, "interval %d outside [0, %d)", i, m->nivl);
-    return run_range(ws, m, st, i, i + 1, w, err);
+    return run_range(ws, m, st, i, i + 1, w, 0, err);
 }

@@ -234,6 +234,14 @@ int integ_period(integ_ws *ws, const model *m, integ_state *st, sd_err *err);
 int integ_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w,
                    sd_err *err);
 
+/* Integrate intervals [i, iend) of the current period (st at the start of
+ * interval i, 0 <= i < iend <= m->nivl): the same doubles as integ_interval
+ * over each in turn (an impact episode restarts at each interval as it does
+ * there; integ_period runs through, which rounds differently), without its
+ * per-call cost.  The exponent's copies run this way between renormalisations. */
+int integ_intervals(integ_ws *ws, const model *m, integ_state *st, int i, int iend,
+                    sd_err *err);
+
 /* tau label of the start of the current period of st in model m. */
 double integ_tau(const integ_state *st, const model *m);
 /* Side of a mode: MODEL_DRIVE, MODEL_BACK, or -1 in the gap. */

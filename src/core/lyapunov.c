@@ -116,10 +116,14 @@ lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
             } else if (!have_b) {
                 wait++;
             }
-            if ((rc = integ_interval(&ws, m, &a, i, NULL, err)) != SD_OK)
+            /* Until the period ends nothing is read from a pair of copies
+             * that is not due: both run to the end of the period at once. */
+            const int iend = have_b && !due ? m->nivl : i + 1;
+            if ((rc = integ_intervals(&ws, m, &a, i, iend, err)) != SD_OK)
                 break;
-            if (have_b && (rc = integ_interval(&ws, m, &b, i, NULL, err)) != SD_OK)
+            if (have_b && (rc = integ_intervals(&ws, m, &b, i, iend, err)) != SD_OK)
                 break;
+            i = iend - 1;
             if (have_b && i == m->nivl - 1 && !due) {
                 due = 1;
                 wait = 0;
