@@ -113,6 +113,8 @@ ig_ws_stepper(integ_ws *ws, int np, sd_err *err)
 void
 ig_ws_evolve_reset(integ_ws *ws)
 {
+    if (ws->ge[0] == NULL)
+        return;   /* rk4 only so far: no evolution at all */
     for (int p = 0; p <= INTEG_MAX_PULSE; p++)
         if (ws->ge[p] != NULL)
             gsl_odeiv2_evolve_reset(ws->ge[p]);
