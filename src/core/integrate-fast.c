@@ -68,7 +68,7 @@ fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const
              * inside the step. */
             if (v * v1 < 0.0
                 && ig_graze_time(mode == INTEG_MESH_D ? 1.0 : -1.0, -off, x, v, a1, x1, v1,
-                              s2->F - A2 * (x1 + off) - B2 * v1, h) > 0.0) {
+                                 s2->F - A2 * (x1 + off) - B2 * v1, h) > 0.0) {
                 why = FAST_EVENT;
                 break;
             }
@@ -207,7 +207,7 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
                 const gctx g = {m, iv, st, 0, 0, 2, NULL};
                 const double y0[DIM] = {x, v};
                 const double Pe = ig_imp_peak(ws, &g, iv->u0, h, y0, sg * B0, sg * m0, sg * B1,
-                                           sg * m1);
+                                              sg * m1);
                 fpk = fabs(Pe) > fpk ? fabs(Pe) : fpk;
                 pmax = Pe > pmax ? Pe : pmax;
                 pmin = Pe < pmin ? Pe : pmin;

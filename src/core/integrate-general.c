@@ -214,7 +214,7 @@ check_state(const model *m, const integ_state *st, double tau, sd_err *err)
 
 int
 ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, double tau0,
-              sd_err *err)
+                 sd_err *err)
 {
     const model_ivl *iv = &m->ivl[i];
     const double uend = iv->u0 + iv->h;
@@ -307,7 +307,7 @@ ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w
                 memcpy(yb, y1, sizeof yb);
                 cb = c1;
                 b = ig_locate(ws, &g, k, u, y0, f0, s, f1, ig_hermite_guess(m, k, y0, y1, s), yb,
-                           &cb);
+                              &cb);
             } else {
                 double fb = ig_evf(&g, k, ybest, &cbest);
                 if (!(fb < 0.0))
@@ -331,7 +331,7 @@ ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w
                     f0 = 0.0;
                 double fb = ig_evf(&g, k, yb, &cb);
                 bbest = ig_locate(ws, &g, k, u, y0, f0, bbest, fb,
-                               ig_hermite_guess(m, k, y0, yb, bbest), yb, &cb);
+                                  ig_hermite_guess(m, k, y0, yb, bbest), yb, &cb);
                 kbest = k;
                 memcpy(ybest, yb, sizeof ybest);
                 cbest = cb;

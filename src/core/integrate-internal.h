@@ -263,43 +263,51 @@ enum { FAST_DONE, FAST_EVENT, FAST_TIME };
 int ig_fast_range(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, int p109,
                   double tau0);
 
-/* ===== Shared between the modules ===== */
+/* ===== Shared between the modules (each is described at its definition) ===== */
 
+/* integrate.c: the adaptive steppers of the workspace. */
 int ig_ws_stepper(integ_ws *ws, int np, sd_err *err);
 void ig_ws_evolve_reset(integ_ws *ws);
+
+/* integrate-step.c: the right-hand side, the RK4 step and its trials, the event functions,
+ * the locator, the interpolants. */
 void ig_stage_eval(const gctx *g, double u, model_stage *s);
 void ig_grhs(const gctx *g, const model_stage *s, const double *y, double *dy);
 int ig_gsl_rhs(double t, const double y[], double dydt[], void *params);   /* for GSL */
 void ig_trial(integ_ws *ws, const gctx *g, double u, double s, const double *y0, double *y1,
-    model_stage *cend);
+              model_stage *cend);
 void ig_pack(const integ_state *st, const double *w, gctx *g, double *y);
 void ig_unpack(integ_state *st, double *w, const gctx *g, const double *y);
 double ig_evf(const gctx *g, int k, const double *y, const model_stage *s);
 int ig_active_events(const integ_state *st, int *list);
 double ig_hermite_guess(const model *m, int k, const double *y0, const double *y1, double s);
 double ig_locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa,
-    double b, double fb, double t0, double *yb, model_stage *cb);
+                 double b, double fb, double t0, double *yb, model_stage *cb);
 double ig_herm_ext(double y0, double m0, double y1, double m1);
 double ig_graze_time(double sg, double c, double x0, double v0, double a0, double x1, double v1,
-    double a1, double s);
+                     double a1, double s);
 void ig_force_rate(const model *m, const integ_state *st, const model_stage *c, const double *y,
-    double a, double kdot, double *P, double *dP);
+                   double a, double kdot, double *P, double *dP);
 double ig_imp_peak(integ_ws *ws, const gctx *g, double u, double s, const double *y0, double P0,
-    double m0, double P1, double m1);
+                   double m0, double P1, double m1);
 void ig_step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0,
-    const double *y0, const model_stage *c1, const double *y1, double s);
+                   const double *y0, const model_stage *c1, const double *y1, double s);
 int ig_graze_step(integ_ws *ws, const gctx *g, const int *list, int nl, double u,
-    const double *y0, const model_stage *c0, const double *y1, const model_stage *c1, double s,
-    double *b, double *yb, model_stage *cb);
+                  const double *y0, const model_stage *c0, const double *y1,
+                  const model_stage *c1, double s, double *b, double *yb, model_stage *cb);
+
+/* integrate-mode.c: transitions and the bookkeeping at step ends and time events. */
 void ig_resolve(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, double u,
-    const model_stage *c, double *w, double tau0);
+                const model_stage *c, double *w, double tau0);
 void ig_transition(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, int k,
-    double u, const model_stage *c, double *w, double tau0);
+                   double u, const model_stage *c, double *w, double tau0);
 void ig_after_step(integ_ws *ws, const model *m, integ_state *st, const model_stage *c,
-    double tau);
+                   double tau);
 void ig_time_event(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv,
-    double tau0);
+                   double tau0);
+
+/* integrate-general.c: the general interval. */
 int ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w,
-    double tau0, sd_err *err);
+                     double tau0, sd_err *err);
 
 #endif /* SD_INTEGRATE_INTERNAL_H */

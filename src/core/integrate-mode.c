@@ -171,7 +171,7 @@ end_impact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, d
  * e.g. D = 0, and the clamp after a stiffness jump). */
 void
 ig_resolve(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, double u,
-        const model_stage *c, double *w, double tau0)
+           const model_stage *c, double *w, double tau0)
 {
     for (int it = 0; it < 8; it++) {
         double d, dd;
@@ -211,7 +211,7 @@ ig_resolve(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, d
 
 void
 ig_transition(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, int k, double u,
-           const model_stage *c, double *w, double tau0)
+              const model_stage *c, double *w, double tau0)
 {
     switch (k) {
     case EVF_UP: enter_contact(ws, m, st, iv, MODEL_DRIVE, u, c, w, tau0); break;

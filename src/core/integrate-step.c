@@ -156,7 +156,7 @@ rk4_gen(const gctx *g, double u, double s, const double *y0, double *y1, model_s
  * the event locator (re-integration from the saved state). */
 void
 ig_trial(integ_ws *ws, const gctx *g, double u, double s, const double *y0, double *y1,
-      model_stage *cend)
+         model_stage *cend)
 {
     ws->n_sub++;
     if (!is_adaptive(ws, g)) {
@@ -357,7 +357,7 @@ ig_herm_ext(double y0, double m0, double y1, double m1)
  * missed; a shallower one may be seen or not. */
 __attribute__((noinline)) double
 ig_graze_time(double sg, double c, double x0, double v0, double a0, double x1, double v1,
-           double a1, double s)
+              double a1, double s)
 {
     double f0 = sg * (x0 - c), f1 = sg * (x1 - c), m0 = sg * s * v0, m1 = sg * s * v1;
     if (!(m0 < 0.0 && m1 > 0.0 && f0 >= 0.0 && f1 >= 0.0))
@@ -400,7 +400,7 @@ evf_linear(const model *m, const integ_state *st, int k, double *sg, double *c)
  * event has happened there) with its state in yb, cb. */
 double
 ig_locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa,
-       double b, double fb, double t0, double *yb, model_stage *cb)
+          double b, double fb, double t0, double *yb, model_stage *cb)
 {
     double a = 0.0, yt[DIM], w1 = 2.0 * b, w2 = 4.0 * b;
     double tol = fmax(INTEG_TLOC, 8.0 * DBL_EPSILON * b);
@@ -492,7 +492,7 @@ ig_locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double
  * n d^(n-1) d' (0 at d = 0, where the episode starts or ends). */
 void
 ig_force_rate(const model *m, const integ_state *st, const model_stage *c, const double *y,
-           double a, double kdot, double *P, double *dP)
+              double a, double kdot, double *P, double *dP)
 {
     double x = y[0], v = y[1];
     *P = force_xv(m, st, c, x, v);
@@ -528,7 +528,7 @@ ig_force_rate(const model *m, const integ_state *st, const model_stage *c, const
  * peak, so the trial costs one step per episode. */
 __attribute__((noinline)) double
 ig_imp_peak(integ_ws *ws, const gctx *g, double u, double s, const double *y0, double P0,
-         double m0, double P1, double m1)
+            double m0, double P1, double m1)
 {
     double a2 = 3.0 * (P1 - P0) - 2.0 * m0 - m1, a3 = 2.0 * (P0 - P1) + m0 + m1;
     double th = herm_ext_theta(m0, a2, a3), yt[DIM];
@@ -544,7 +544,7 @@ ig_imp_peak(integ_ws *ws, const gctx *g, double u, double s, const double *y0, d
  * mesh law).  The step ends themselves are sampled by after_step. */
 __attribute__((noinline)) void
 ig_step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0, const double *y0,
-           const model_stage *c1, const double *y1, double s)
+              const model_stage *c1, const double *y1, double s)
 {
     const model *m = g->m;
     integ_state *st = (integ_state *)g->st;
@@ -601,8 +601,8 @@ ig_step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0, cons
  * the event (-1 for none) with the trial at *b in yb, cb. */
 int
 ig_graze_step(integ_ws *ws, const gctx *g, const int *list, int nl, double u, const double *y0,
-           const model_stage *c0, const double *y1, const model_stage *c1, double s,
-           double *b, double *yb, model_stage *cb)
+              const model_stage *c0, const double *y1, const model_stage *c1, double s,
+              double *b, double *yb, model_stage *cb)
 {
     const model *m = g->m;
     double sg, c, dy0[DIM], dy1[DIM];
