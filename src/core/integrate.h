@@ -35,7 +35,7 @@
  * 1e-10 under the Poincare points (measured), above the RK4 error at 2048
  * steps, and at 1e-13 it costs one or two more trials per event.
  *
- * Inside a step (integrate.c, "Inside a step"): a boundary event function
+ * Inside a step (integrate-step.c, "Inside a step"): a boundary event function
  * (|x| against D, d of an impact without capture) can change sign twice
  * between the step ends (grazing).  When x' changes sign in the step, the
  * minimum of the event function's cubic Hermite interpolant (x, x' at both
@@ -48,17 +48,19 @@
  * where their rate changes sign, to O(s^4) instead of O(s^2) at step ends.
  * In an impact mode the extremum of P is then evaluated by a trial step to
  * the interpolant's extremum time, with the stiffness rate at the step ends
- * from its three stage values (imp_peak in integrate.c): O(s^4) for pmax
+ * from its three stage values (imp_peak, integrate-step.c): O(s^4) for pmax
  * and f_peak where the end-to-end stiffness slope left O(s^2).
  *
  * Impact episodes (rk4, non-integer contact index): the steps within T/32
- * of an episode's entry and of its bounce are graded sub-steps (integrate.c,
+ * of an episode's entry and of its bounce are graded sub-steps (integrate-general.c,
  * "Graded sub-steps"), which keeps fourth order through the d^n law.
  *
  * Speed: rk4 in the GAP, MESH and (pulse-free) IMPACT modes runs a loop per
- * mode on the precomputed stage coefficients: no table lookup, no cos(), no
- * function pointer, no allocation; an interval in which an event function
- * changes sign is redone by the general path, which locates the event.
+ * mode on the precomputed stage coefficients (integrate-fast.c): no table
+ * lookup, no cos(), no function pointer, no allocation; an interval in which
+ * an event function changes sign is redone by the general path, which
+ * locates the event.  The loops are the general path's RK4 written out per
+ * mode (to rounding: tests/unit/test-integrate compares them).
  * Nothing here allocates once the workspace is set up for a method.
  *
  * Times: a state sits at the start of a forcing period between calls; tau
@@ -182,9 +184,12 @@ typedef void (*integ_sink_fn)(void *ctx, const integ_event *ev);
 typedef struct integ_ws {
     int method;               /* SD_METHOD_* the workspace is set up for, -1 none */
     double tol;               /* adaptive tolerance in use */
-    gsl_odeiv2_step *gs;      /* adaptive stepper (dimension INTEG_DIM_MAX), owned */
+    /* Adaptive method: stepper and evolution for the 2 + 2 p components of
+     * a state with p pulses, owned ([0] at setup, [p] when p pulses first
+     * occur; the tangent is never carried by an adaptive step). */
+    gsl_odeiv2_step *gs[INTEG_MAX_PULSE + 1];
     gsl_odeiv2_control *gc;   /* step control, owned */
-    gsl_odeiv2_evolve *ge;    /* evolution, owned */
+    gsl_odeiv2_evolve *ge[INTEG_MAX_PULSE + 1];
     /* Outputs, set by the caller (NULL: off). */
     integ_sink_fn sink;       /* called once per event */
     void *sink_ctx;           /* its context */
@@ -197,9 +202,11 @@ typedef struct integ_ws {
     unsigned modes;           /* bit mask of the modes visited */
     double pmax, pmin;        /* extremes of P at step ends */
     int timing;               /* 1: measure the time spent locating events */
-    int no_peaks;             /* 1: the caller reads no extremes of P (a sweep's
-                                 transient, exponent copies): the mesh loops skip
-                                 the in-step peak, pmax/pmin keep step-end samples */
+    int no_peaks;             /* 1: the caller reads no extremes (a sweep's
+                                 transient, exponent copies): no in-step search
+                                 of the extremes of P and d, so pmax, pmin and an
+                                 episode's f_peak, d_max keep step-end samples;
+                                 the state and the events' times are the same */
     double t_loc;             /* seconds spent locating (timing on) */
 } integ_ws;
 
@@ -226,6 +233,14 @@ int integ_period(integ_ws *ws, const model *m, integ_state *st, sd_err *err);
  * matrices at contact changes (impacts off; always RK4). */
 int integ_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w,
                    sd_err *err);
+
+/* Integrate intervals [i, iend) of the current period (st at the start of
+ * interval i, 0 <= i < iend <= m->nivl): the same doubles as integ_interval
+ * over each in turn (an impact episode restarts at each interval as it does
+ * there; integ_period runs through, which rounds differently), without its
+ * per-call cost.  The exponent's copies run this way between renormalisations. */
+int integ_intervals(integ_ws *ws, const model *m, integ_state *st, int i, int iend,
+                    sd_err *err);
 
 /* tau label of the start of the current period of st in model m. */
 double integ_tau(const integ_state *st, const model *m);
