@@ -172,7 +172,7 @@ sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     traj *t = &w->t;
     if ((rc = traj_reset(t, &w->m, &e)) != SD_OK)
         return point_fail(out, rc, e.msg);
-    /* integrate.c resets GSL's evolve at every interval start, so a point
+    /* integrate-general.c resets GSL's evolve at every interval start, so a point
      * never inherits the last derivative of the thread's previous point. */
     if (start != NULL) {
         /* Natural continuation: the whole state of the predecessor (mode,
