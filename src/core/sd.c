@@ -2,8 +2,11 @@
 #include <config.h>
 #include "sd.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 int
 sd_err_set(sd_err *err, int code, const char *fmt, ...)
@@ -53,4 +56,92 @@ sd_strerror(int code)
     case SD_EVENT: return "event";
     default: return gsl_strerror(code);
     }
+}
+
+/* ===================== Bounded line reading ===================== */
+
+long
+sd_getline(FILE *f, char **buf, size_t *cap, size_t max)
+{
+    size_t len = 0;
+    int any = 0;
+    for (;;) {
+        errno = 0;
+        int c = getc_unlocked(f);
+        if (c == EOF) {
+            if (ferror(f)) {
+                if (errno == EINTR) {
+                    clearerr(f);
+                    continue;
+                }
+                return SD_LINE_ERROR;
+            }
+            if (!any)
+                return SD_LINE_EOF;
+            break;
+        }
+        any = 1;
+        if (c == '\n')
+            break;
+        if (len >= max)
+            return SD_LINE_LONG;
+        if (len + 2 > *cap) {
+            size_t ncap = *cap < 128 ? 128 : 2 * *cap;
+            if (ncap > max + 1)
+                ncap = max + 1;
+            if (ncap < len + 2)
+                ncap = len + 2;
+            char *nb = realloc(*buf, ncap);
+            if (nb == NULL)
+                return SD_LINE_NOMEM;
+            *buf = nb;
+            *cap = ncap;
+        }
+        (*buf)[len++] = (char)c;
+    }
+    if (*cap == 0) {
+        char *nb = realloc(*buf, 1);
+        if (nb == NULL)
+            return SD_LINE_NOMEM;
+        *buf = nb;
+        *cap = 1;
+    }
+    (*buf)[len] = '\0';
+    return (long)len;
+}
+
+size_t
+sd_bom_len(const char *s, size_t n)
+{
+    return n >= 3 && memcmp(s, "\xef\xbb\xbf", 3) == 0 ? 3 : 0;
+}
+
+int
+sd_line_check(const char *s, size_t n, sd_err *err)
+{
+    const unsigned char *u = (const unsigned char *)s;
+    for (size_t i = 0; i < n; i++) {
+        unsigned c = u[i], c1 = i + 1 < n ? u[i + 1] : 0, c2 = i + 2 < n ? u[i + 2] : 0;
+        char what[64] = "";
+        if (c == 0)
+            snprintf(what, sizeof what, "a NUL byte");
+        else if (c == 0x7f)
+            snprintf(what, sizeof what, "the control character DEL (0x7f)");
+        else if (c < 0x20 && c != '\t')
+            snprintf(what, sizeof what, "the control character 0x%02x", c);
+        else if (c == 0xc2 && c1 == 0xa0)
+            snprintf(what, sizeof what, "a no-break space (U+00A0)");
+        else if (c == 0xc2 && c1 >= 0x80 && c1 < 0xa0)
+            snprintf(what, sizeof what, "the control character U+%04X", c1);
+        else if (c == 0xef && c1 == 0xbb && c2 == 0xbf)
+            snprintf(what, sizeof what, "a byte-order mark (U+FEFF)");
+        else if (c == 0xe2 && c1 == 0x80 && c2 >= 0x8b && c2 <= 0x8f)
+            snprintf(what, sizeof what, "the zero-width character U+%04X", 0x2000 + c2 - 0x80);
+        else if (c == 0xe2 && c1 == 0x81 && c2 == 0xa0)
+            snprintf(what, sizeof what, "a word joiner (U+2060)");
+        if (what[0] != '\0')
+            return sd_err_set(err, SD_EINVAL, "invisible character in the line: %s at column "
+                              "%zu", what, i + 1);
+    }
+    return SD_OK;
 }

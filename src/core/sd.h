@@ -12,6 +12,7 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <gsl/gsl_errno.h>
 
 enum {
@@ -54,5 +55,36 @@ unsigned long long sd_hash_bytes(unsigned long long h, const void *data, size_t 
 /* Cancellation flag type: long core routines poll *cancel when not NULL. */
 typedef volatile sig_atomic_t sd_cancel;
 #define SD_CANCELLED(c) ((c) != NULL && *(c) != 0)
+
+/* Every reader of lines (command files, standard input, gear files, sweep
+ * files) refuses a line longer than this many bytes (without its newline). */
+#define SD_LINE_MAX ((size_t)1 << 20)
+
+/* What sd_getline returns instead of a length. */
+enum {
+    SD_LINE_EOF = -1,         /* end of file before any byte of a line */
+    SD_LINE_ERROR = -2,       /* read error: errno says which (EISDIR for a directory) */
+    SD_LINE_LONG = -3,        /* more than max bytes before the newline */
+    SD_LINE_NOMEM = -4        /* the buffer could not grow */
+};
+/* Read one line of f into *buf (allocated with malloc and grown as needed,
+ * *cap its size), without the newline and NUL-terminated.  Returns the
+ * line's length in bytes: NUL bytes in the line are kept and counted, so a
+ * length above strlen(*buf) tells of one.  A last line without a newline is
+ * a line.  Reads interrupted by a signal (EINTR) are resumed.  On
+ * SD_LINE_LONG exactly max + 1 bytes of the line were consumed (nothing more
+ * is read, so /dev/zero cannot hold the reader); the caller gives up on the
+ * stream. */
+long sd_getline(FILE *f, char **buf, size_t *cap, size_t max);
+
+/* 0 when the n bytes of s hold only printable text, tabs, and UTF-8;
+ * otherwise SD_EINVAL with err naming the first invisible byte or character
+ * and its column (1-based byte): NUL, other control characters (C0 but tab,
+ * DEL, C1), a byte-order mark, zero-width characters and the no-break
+ * space, which would otherwise pass as part of a word. */
+int sd_line_check(const char *s, size_t n, sd_err *err);
+
+/* Length of a UTF-8 byte-order mark at the start of s (3), else 0. */
+size_t sd_bom_len(const char *s, size_t n);
 
 #endif /* SD_SD_H */

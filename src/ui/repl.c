@@ -44,68 +44,127 @@ repl_signals(void)
 
 /* ===================== Streams ===================== */
 
-/* Read one logical line (joining '\' continuations) from f into *buf.
- * *lineno advances by the physical lines read; returns the first line's
- * number, or 0 at end of file. */
+/* A logical line read by read_logical. */
+struct lline {
+    char *buf;                /* the text, owned (NUL-terminated) */
+    size_t cap;               /* allocated for it */
+    size_t len;               /* its length: NUL bytes inside are counted */
+    int lineno;               /* physical lines read so far */
+};
+
+enum { LL_EOF = 0, LL_ERROR = -1 };
+
+/* Read one logical line (joining '\' continuations) from f into l.
+ * Returns the first physical line's number, LL_EOF at end of file, or
+ * LL_ERROR after reporting a read error or a line over SD_LINE_MAX bytes
+ * (the stream is not read further: /dev/zero or a directory cannot hold
+ * it).  A UTF-8 byte-order mark before the first line is dropped. */
 static int
-read_logical(FILE *f, char **buf, size_t *cap, int *lineno)
+read_logical(struct session *s, FILE *f, const char *name, struct lline *l)
 {
-    size_t len = 0;
-    int first = 0;
     char *part = NULL;
     size_t pcap = 0;
+    int first = 0;
 
+    l->len = 0;
     for (;;) {
-        errno = 0;
-        ssize_t n = getline(&part, &pcap, f);
-        if (n < 0) {
-            if (errno == EINTR && !feof(f)) {
-                clearerr(f);
-                continue;
-            }
+        long n = sd_getline(f, &part, &pcap, SD_LINE_MAX - l->len);
+        if (n == SD_LINE_EOF)
             break;
+        if (n < 0) {
+            s->in.name = name;
+            s->in.line = l->lineno + 1;
+            if (n == SD_LINE_ERROR)
+                sess_error(s, "cannot read %s: %s", name, strerror(errno));
+            else if (n == SD_LINE_LONG)
+                sess_error(s, "line longer than %zu bytes (the limit of every reader); "
+                           "%s not read further", SD_LINE_MAX, name);
+            else
+                sess_error(s, "out of memory reading %s", name);
+            s->nerr++;
+            free(part);
+            return LL_ERROR;
         }
-        (*lineno)++;
+        size_t k = (size_t)n;
+        if (l->lineno == 0) {
+            size_t b = sd_bom_len(part, k);
+            memmove(part, part + b, k - b + 1);
+            k -= b;
+        }
+        l->lineno++;
         if (first == 0)
-            first = *lineno;
-        while (n > 0 && (part[n - 1] == '\n' || part[n - 1] == '\r'))
-            part[--n] = '\0';
-        int cont = n > 0 && part[n - 1] == '\\';
+            first = l->lineno;
+        while (k > 0 && part[k - 1] == '\r')
+            part[--k] = '\0';
+        int cont = k > 0 && part[k - 1] == '\\';
         if (cont)
-            part[--n] = ' ';
-        if (len + (size_t)n + 2 > *cap) {
-            *cap = len + (size_t)n + 64;
-            *buf = xrealloc(*buf, *cap);
+            part[--k] = ' ';
+        if (l->len + k + 2 > l->cap) {
+            l->cap = l->len + k + 64;
+            l->buf = xrealloc(l->buf, l->cap);
         }
-        memcpy(*buf + len, part, (size_t)n);
-        len += (size_t)n;
-        (*buf)[len] = '\0';
+        memcpy(l->buf + l->len, part, k);
+        l->len += k;
+        l->buf[l->len] = '\0';
+        if (s->depth >= 2)
+            s->src_lines++;
         if (!cont)
             break;
     }
     free(part);
-    if (first != 0 && len == 0 && *cap == 0) {
-        *buf = xrealloc(*buf, 1);
-        **buf = '\0';
+    if (first != 0 && l->cap == 0) {
+        l->buf = xrealloc(l->buf, 1);
+        l->buf[0] = '\0';
     }
     return first;
+}
+
+/* 0 when line (n bytes) may run; else reports why not (counted). */
+static int
+line_ok(struct session *s, const char *line, size_t n)
+{
+    sd_err err;
+    if (sd_line_check(line, n, &err) == SD_OK)
+        return 0;
+    sess_error(s, "%s; the line was not run", err.msg);
+    s->nerr++;
+    return -1;
 }
 
 int
 repl_run_stream(struct session *s, FILE *f, const char *name)
 {
-    char *buf = NULL;
-    size_t cap = 0;
-    int lineno = 0, first;
+    struct lline l = {NULL, 0, 0, 0};
+    int first;
     struct sess_input saved = s->in;
     int stopped = 0;
 
-    while ((first = read_logical(f, &buf, &cap, &lineno)) != 0) {
+    while ((first = read_logical(s, f, name, &l)) != LL_EOF) {
+        if (first == LL_ERROR)
+            break;
         s->in.name = name;
         s->in.line = first;
-        if (s->depth == 0 && buf[strspn(buf, " \t")] != '\0')
-            sess_history_add(s, buf);
-        enum cmd_retval rc = cmd_execute_line(s, buf);
+        if (s->src_lines > SESS_MAX_SOURCED_LINES && !s->src_over) {
+            sess_error(s, "source: more than %d lines read from nested command files "
+                       "(a file that sources itself?); every file stopped",
+                       SESS_MAX_SOURCED_LINES);
+            s->nerr++;
+            s->src_over = 1;
+        }
+        if (s->src_over) {
+            stopped = 1;
+            break;
+        }
+        if (line_ok(s, l.buf, l.len) != 0) {
+            if (s->bail) {
+                stopped = 1;
+                break;
+            }
+            continue;
+        }
+        if (s->depth == 0 && l.buf[strspn(l.buf, " \t")] != '\0')
+            sess_history_add(s, l.buf);
+        enum cmd_retval rc = cmd_execute_line(s, l.buf);
         if (rc == CMD_EXIT || s->quit) {
             stopped = 1;
             break;
@@ -118,8 +177,12 @@ repl_run_stream(struct session *s, FILE *f, const char *name)
             stopped = 1;
             break;
         }
+        if (s->src_over) {
+            stopped = 1;
+            break;
+        }
     }
-    free(buf);
+    free(l.buf);
     s->in = saved;
     return stopped ? -1 : 0;
 }
@@ -128,9 +191,10 @@ int
 repl_run_file(struct session *s, const char *path)
 {
     if (s->depth >= SESS_MAX_NESTING) {
-        sess_error(s, "source: nesting deeper than %d files (a file sources itself?)",
-                   SESS_MAX_NESTING);
+        sess_error(s, "source: nesting deeper than %d files (a file sources itself?); "
+                   "every file stopped", SESS_MAX_NESTING);
         s->nerr++;
+        s->src_over = 1;      /* unwind every open file, not only this level */
         return -1;
     }
     FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "r");
@@ -140,9 +204,16 @@ repl_run_file(struct session *s, const char *path)
         return -1;
     }
     int before = s->nerr;
+    if (s->depth == 0) {
+        /* A new budget of nested lines for each top-level file. */
+        s->src_lines = 0;
+        s->src_over = 0;
+    }
     s->depth++;
     int rc = repl_run_stream(s, f, path);
     s->depth--;
+    if (s->depth == 0)
+        s->src_over = 0;
     if (f != stdin)
         fclose(f);
     if (rc < 0)
@@ -156,6 +227,10 @@ repl_run_string(struct session *s, const char *cmds, int index)
     struct sess_input saved = s->in;
     s->in.name = "-c";
     s->in.line = index;
+    if (line_ok(s, cmds, strlen(cmds)) != 0) {
+        s->in = saved;
+        return s->bail ? -1 : 0;
+    }
     enum cmd_retval rc = cmd_execute_line(s, cmds);
     s->in = saved;
     if (rc == CMD_EXIT || s->quit || (rc == CMD_ERROR && s->bail))
@@ -394,6 +469,8 @@ read_prompt(const char *prompt)
     size_t cap = 0;
     for (;;) {
         errno = 0;
+        /* Only at a terminal (s->interactive): its line discipline bounds a
+         * line; repl_interactive refuses one over SD_LINE_MAX. */
         ssize_t n = getline(&line, &cap, stdin);
         if (n >= 0) {
             if (n > 0 && line[n - 1] == '\n')
@@ -446,13 +523,18 @@ repl_interactive(struct session *s)
             acc = joined;
             continue;
         }
-        if (joined[strspn(joined, " \t")] != '\0') {
+        size_t jn = strlen(joined);
+        s->in.name = NULL;
+        s->in.line = 0;
+        if (jn >= SD_LINE_MAX) {
+            sess_error(s, "line longer than %zu bytes (the limit of every reader); not run",
+                       SD_LINE_MAX);
+            s->nerr++;
+        } else if (line_ok(s, joined, jn) == 0 && joined[strspn(joined, " \t")] != '\0') {
 #ifdef HAVE_READLINE
             add_history(joined);
 #endif
             sess_history_add(s, joined);
-            s->in.name = NULL;
-            s->in.line = 0;
             enum cmd_retval rc = cmd_execute_line(s, joined);
             if (sd_interrupted) {
                 sd_interrupted = 0;

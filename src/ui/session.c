@@ -188,7 +188,16 @@ sess_history_add(struct session *s, const char *line)
 {
     size_t slot = s->hist_total % SESS_HISTORY_MAX;
     free(s->hist[slot]);
-    s->hist[slot] = xstrdup(line);
+    size_t n = strlen(line);
+    if (n > SESS_HISTORY_LINE) {
+        /* A long line (up to SD_LINE_MAX) is kept as its start: a thousand of
+         * them must not hold a gigabyte. */
+        n = SESS_HISTORY_LINE;
+        while (n > 0 && ((unsigned char)line[n] & 0xc0) == 0x80)
+            n--;          /* not inside a UTF-8 character */
+        s->hist[slot] = xasprintf("%.*s...", (int)n, line);
+    } else
+        s->hist[slot] = xstrdup(line);
     s->hist_total++;
     if (s->hist_n < SESS_HISTORY_MAX)
         s->hist_n++;

@@ -21,6 +21,10 @@
 
 #define SESS_MAX_NESTING 16   /* source files open at once */
 #define SESS_HISTORY_MAX 1000 /* lines kept in memory and in the history file */
+#define SESS_HISTORY_LINE 4096 /* bytes of a line kept for `history` (longer: cut, "...") */
+/* Lines read from files that other files source (nesting level 2 and
+ * deeper), per top-level file: past it every file stops. */
+#define SESS_MAX_SOURCED_LINES 100000
 #define SESS_MAX_TABLES 16    /* result tables kept for `export` */
 
 struct table;
@@ -46,6 +50,8 @@ struct session {
     int quit;                 /* set by `quit` */
     int quit_status;          /* exit status requested by `quit` */
     int depth;                /* source nesting depth */
+    long src_lines;           /* lines read at depth >= 2 since the top-level file began */
+    int src_over;             /* 1: SESS_MAX_SOURCED_LINES passed, every file stops */
     struct sess_input in;     /* the command being executed */
     char **hist;              /* executed lines, owned (ring of SESS_HISTORY_MAX) */
     size_t hist_n;            /* lines stored */
