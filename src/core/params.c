@@ -4,6 +4,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -246,6 +247,10 @@ const param_desc params_table[] = {
            "text plot cells: auto (braille when UTF-8), braille, ascii"),
     P_INT("plot_height", "display", plot_height, "rows", 0, 200, 0, DI,
           "text plot rows inside the frame (0: from the width)"),
+    /* Last, so that adding it moved no other line of the files that list
+     * every parameter; tagged DI as it changes no result, only what runs. */
+    P_INT("mem_limit", "numerics", mem_limit, "MiB", 16, 1 << 20, 2048, DI,
+          "memory a run may allocate, estimated before it starts (larger: refused)"),
 };
 const size_t params_count = sizeof params_table / sizeof params_table[0];
 
@@ -305,24 +310,35 @@ default_value(const param_desc *d, param_value *v)
     }
 }
 
-void
+static int nwords(const char *const *w);
+
+int
 params_store(sd_params *p, const param_desc *d, const param_value *v)
 {
+    int nw = nwords(d->words);
     switch (d->type) {
     case SD_PT_INT:
+        /* The conversion is undefined outside int (and for NaN). */
+        if (!(v->x > (double)INT_MIN - 1.0 && v->x < (double)INT_MAX + 1.0))
+            return SD_EINVAL;
         *iptr(p, d->off) = (int)v->x;
         break;
     case SD_PT_REAL:
         *dptr(p, d->off) = v->x;
         break;
     case SD_PT_ENUM:
+        if (v->mode < 0 || v->mode >= nw)
+            return SD_EINVAL;
         *iptr(p, d->off) = v->mode;
         break;
     case SD_PT_REALENUM:
+        if (v->mode < 0 || v->mode > nw)
+            return SD_EINVAL;
         *dptr(p, d->off) = v->x;
         *iptr(p, d->off_mode) = v->mode;
         break;
     }
+    return SD_OK;
 }
 
 void
@@ -537,10 +553,13 @@ params_format_value(const param_desc *d, const param_value *v, char *buf, size_t
         fmt_num(v->x / display_factor(d), buf, n);
         break;
     case SD_PT_ENUM:
-        snprintf(buf, n, "%s", d->words[v->mode]);
-        break;
     case SD_PT_REALENUM:
-        if (realenum_is_value(d, v->mode))
+        /* A mode that names no word (never stored by params_store, but a
+         * caller may fill sd_params itself) is shown, not used as an index. */
+        if (v->mode < 0 || v->mode > nwords(d->words)
+            || (d->type == SD_PT_ENUM && v->mode == nwords(d->words)))
+            snprintf(buf, n, "(invalid mode %d)", v->mode);
+        else if (d->type == SD_PT_REALENUM && realenum_is_value(d, v->mode))
             fmt_num(v->x / display_factor(d), buf, n);
         else
             snprintf(buf, n, "%s", d->words[v->mode]);
@@ -614,11 +633,24 @@ params_format_range(const param_desc *d, char *buf, size_t n)
 
 /* ===================== Parsing ===================== */
 
+/* strtod also reads C99 hexadecimal ("0x15", "0x1p-20"), which would then
+ * take a unit factor meant for decimals: only decimal numbers are numbers. */
+static int
+is_hex(const char *text)
+{
+    const char *c = text + strspn(text, " \t");
+    if (*c == '+' || *c == '-')
+        c++;
+    return c[0] == '0' && (c[1] == 'x' || c[1] == 'X');
+}
+
 /* Split "40um" into 40 and "um"; returns 0 when a number was found. */
 static int
 split_number(const char *text, double *x, const char **unit)
 {
     char *end;
+    if (is_hex(text))
+        return -1;
     errno = 0;
     *x = strtod(text, &end);
     if (end == text || errno == ERANGE || !isfinite(*x))
@@ -646,7 +678,13 @@ scale_decimal(const char *text, size_t n, double x, double f)
     char *ex = strpbrk(buf, "eE");
     long k = (long)re;
     if (ex != NULL) {
-        k += strtol(ex + 1, NULL, 10);
+        errno = 0;
+        long e10 = strtol(ex + 1, NULL, 10);
+        /* A finite x with a huge exponent is 0 ("0e99999999999"): the sum
+         * must not overflow, and the product is then exact anyway. */
+        if (errno == ERANGE || e10 > 100000 || e10 < -100000)
+            return x * f;
+        k += e10;
         *ex = '\0';
     }
     snprintf(buf + strlen(buf), sizeof buf - strlen(buf), "e%ld", k);
@@ -680,6 +718,15 @@ range_error(const param_desc *d, const char *text, double si, sd_err *err)
     }
     params_format_range(d, range, sizeof range);
     return sd_err_set(err, SD_EINVAL, "%s must be %s, got %s", d->name, range, text);
+}
+
+/* What follows a number but cannot begin a unit ("1,3", "1.3.4", "2-3"):
+ * the text was a malformed number, not a number with a unit. */
+static int
+not_a_unit(const char *unit)
+{
+    unsigned char c = (unsigned char)unit[0];
+    return c != '\0' && !isalpha(c) && c != 0xc2;   /* 0xc2: the first byte of "µ" */
 }
 
 static int
@@ -719,8 +766,14 @@ params_parse(const param_desc *d, const char *text, param_value *v, sd_err *err)
     }
     if (d->type == SD_PT_REALENUM && parse_enum(d, text, &v->mode) == 0)
         return SD_OK;
+    if (is_hex(text))
+        return sd_err_set(err, SD_EINVAL, "%s: hexadecimal numbers are not accepted, got %s",
+                          d->name, text);
     if (split_number(text, &x, &unit) != 0)
         return range_error(d, text, NAN, err);
+    if (not_a_unit(unit))
+        return sd_err_set(err, SD_EINVAL, "%s: '%s' is not a number%s", d->name, text,
+                          *unit == ',' ? " (the decimal point is '.')" : "");
     if (d->type == SD_PT_INT) {
         if (*unit != '\0' || x != floor(x))
             return range_error(d, text, NAN, err);
@@ -751,6 +804,40 @@ params_parse(const param_desc *d, const char *text, param_value *v, sd_err *err)
     }
     v->x = x;
     v->mode = d->type == SD_PT_REALENUM ? nwords(d->words) : 0;
+    return SD_OK;
+}
+
+int
+params_check_value(const param_desc *d, const param_value *v, sd_err *err)
+{
+    int nw = nwords(d->words);
+    int value = 0;
+    switch (d->type) {
+    case SD_PT_INT:
+    case SD_PT_REAL:
+        value = 1;
+        break;
+    case SD_PT_ENUM:
+        if (v->mode < 0 || v->mode >= nw)
+            return sd_err_set(err, SD_EINVAL, "%s: word index %d out of range [0, %d]",
+                              d->name, v->mode, nw - 1);
+        break;
+    case SD_PT_REALENUM:
+        if (v->mode < 0 || v->mode > nw)
+            return sd_err_set(err, SD_EINVAL, "%s: mode %d out of range [0, %d]", d->name,
+                              v->mode, nw);
+        value = v->mode == nw;
+        break;
+    }
+    if (!value)
+        return SD_OK;
+    if (!isfinite(v->x) || v->x < d->lo || v->x > d->hi
+        || (d->type == SD_PT_INT && v->x != floor(v->x))) {
+        char range[200];
+        params_format_range(d, range, sizeof range);
+        return sd_err_set(err, SD_EINVAL, "%s: stored value %.17g is not %s", d->name, v->x,
+                          range);
+    }
     return SD_OK;
 }
 

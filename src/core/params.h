@@ -99,6 +99,8 @@ typedef struct sd_params {
     /* display */
     int charset;              /* SD_CHARSET_* */
     int plot_height;          /* text plot rows inside the frame (0: from the width) */
+    /* numerics, listed last (it changes no result) */
+    int mem_limit;            /* MiB a run may allocate (checked before it starts) */
 } sd_params;
 
 /* Pipeline stages (bit masks).  A parameter's tags in the registry are
@@ -167,7 +169,18 @@ const char *params_suggest(const char *name);
 /* Parse text (with an optional unit suffix) into v; err names the parameter,
  * its allowed range and the value given. */
 int params_parse(const param_desc *d, const char *text, param_value *v, sd_err *err);
-void params_store(sd_params *p, const param_desc *d, const param_value *v);
+/* Store v.  A value that does not fit the parameter's type (an INT that is
+ * not a finite number within int, an ENUM or REALENUM mode that names no
+ * word) is refused with SD_EINVAL and nothing is stored: a word index read
+ * from a file must never index the word table.  Range limits are not
+ * checked here (params_check_value). */
+int params_store(sd_params *p, const param_desc *d, const param_value *v);
+/* SD_OK when v is a value params_parse could have produced: for INT an
+ * integer in [lo, hi], for REAL a finite number in [lo, hi], for ENUM a
+ * word's index, for REALENUM a word's index or the value mode with x in
+ * [lo, hi]; else SD_EINVAL naming the parameter.  For readers of stored
+ * values (sweep files). */
+int params_check_value(const param_desc *d, const param_value *v, sd_err *err);
 void params_load(const sd_params *p, const param_desc *d, param_value *v);
 /* Reset one parameter to its default. */
 void params_reset_one(sd_params *p, const param_desc *d);

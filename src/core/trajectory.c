@@ -235,6 +235,31 @@ ensure_buffers(traj *t, const model *m, sd_err *err)
     return SD_OK;
 }
 
+double
+traj_mem_estimate(const traj *t, const model *m, int64_t n, int from_rest)
+{
+    /* The same sizes as ensure_buffers and grow_points. */
+    double keep = m->keep > 0 ? m->keep : 1;
+    double bytes = 0.0;
+    if (t->hist.buf == NULL || t->hist_keep != (int)keep || t->hist_nivl != m->nivl) {
+        double cap = keep * ((double)m->nivl + TRAJ_HIST_SLACK);
+        if (cap > (double)TRAJ_HIST_MAX)
+            cap = (double)TRAJ_HIST_MAX;
+        bytes += cap * (double)sizeof(integ_sample);
+    } else
+        bytes += (double)t->hist.cap * (double)sizeof(integ_sample);
+    double ev = t->ev != NULL ? (double)t->cap_ev : fmax(keep * 64, TRAJ_EVENTS_MIN);
+    bytes += ev * (double)sizeof(integ_event);
+    double runs = t->runs != NULL ? (double)t->cap_runs : fmax(keep * 8, TRAJ_RUNS_MIN);
+    bytes += runs * (double)sizeof(traj_run_rec);
+    double need = (from_rest || !t->started ? 0.0 : (double)t->npts) + (double)n + 1.0;
+    double cap = t->cap_pts ? (double)t->cap_pts : 1024.0;
+    while (cap < need)
+        cap *= 2;
+    bytes += cap * (double)sizeof(traj_point);
+    return bytes;
+}
+
 static int
 grow_points(traj *t, sd_err *err)
 {

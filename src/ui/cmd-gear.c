@@ -58,9 +58,34 @@ gear_load(struct session *s, const char *arg)
     sd_err err;
     char *line = NULL;
     size_t cap = 0;
-    int lineno = 0, bad = 0;
-    while (!bad && getline(&line, &cap, f) >= 0) {
+    int lineno = 0, bad = 0, nset = 0;
+    long n;
+    while (!bad && (n = sd_getline(f, &line, &cap, SD_LINE_MAX)) != SD_LINE_EOF) {
+        if (n < 0) {
+            if (n == SD_LINE_ERROR)
+                sess_error(s, "%s:%d: cannot read: %s", path, lineno + 1, strerror(errno));
+            else if (n == SD_LINE_LONG)
+                sess_error(s, "%s:%d: line longer than %zu bytes", path, lineno + 1,
+                           SD_LINE_MAX);
+            else
+                sess_error(s, "%s:%d: out of memory", path, lineno + 1);
+            bad = 1;
+            break;
+        }
+        size_t len = (size_t)n;
+        if (lineno == 0) {
+            size_t b = sd_bom_len(line, len);
+            memmove(line, line + b, len - b + 1);
+            len -= b;
+        }
         lineno++;
+        while (len > 0 && line[len - 1] == '\r')
+            line[--len] = '\0';
+        if (sd_line_check(line, len, &err) != SD_OK) {
+            sess_error(s, "%s:%d: %s", path, lineno, err.msg);
+            bad = 1;
+            break;
+        }
         char *hash = strchr(line, '#');
         if (hash != NULL)
             *hash = '\0';
@@ -82,6 +107,13 @@ gear_load(struct session *s, const char *arg)
             bad = 1;
             break;
         }
+        if (strcmp(d->group, "gear") != 0) {
+            sess_error(s, "%s:%d: %s is a %s parameter: a gear file holds only the gear "
+                       "group (`show gear`); `source` runs command files", path, lineno,
+                       d->name, d->group);
+            bad = 1;
+            break;
+        }
         param_value v;
         if (params_parse(d, value, &v, &err) != SD_OK) {
             sess_error(s, "%s:%d: %s", path, lineno, err.msg);
@@ -89,9 +121,14 @@ gear_load(struct session *s, const char *arg)
             break;
         }
         params_store(&p, d, &v);
+        nset++;
     }
     free(line);
     fclose(f);
+    if (!bad && nset == 0) {
+        sess_error(s, "%s: no 'name = value' line: not a gear file", path);
+        bad = 1;
+    }
     if (!bad && sess_commit_params(s, &p, &err) != SD_OK) {
         sess_error(s, "%s: gear pair refused: %s", path, err.msg);
         bad = 1;

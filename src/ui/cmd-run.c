@@ -24,7 +24,18 @@ cmd_run_exec(struct session *s, int argc, char **argv)
         return CMD_ERROR;
     sd_err err;
     traj *t = &s->tr;
-    if (from_rest || s->tr_dirty || !t->started) {
+    int restart = from_rest || s->tr_dirty || !t->started;
+    long want = n >= 0 ? n
+                : restart ? (long)s->params.transient + s->params.keep : s->params.keep;
+    /* Refused before anything changes: the estimate against mem_limit. */
+    double need = traj_mem_estimate(t, &s->mdl, want, restart);
+    if (need > (double)s->params.mem_limit * 1048576.0) {
+        sess_error(s, "run: %ld periods with keep %d and steps %d need about %.0f MiB, more "
+                   "than mem_limit %d MiB; nothing run (`set mem_limit N` raises it)", want,
+                   s->params.keep, s->params.steps, need / 1048576.0, s->params.mem_limit);
+        return CMD_ERROR;
+    }
+    if (restart) {
         if (traj_reset(t, &s->mdl, &err) != SD_OK) {
             sess_error(s, "run: %s", err.msg);
             return CMD_ERROR;

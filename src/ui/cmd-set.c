@@ -40,8 +40,19 @@ cmd_set_exec(struct session *s, int argc, char **argv)
             sess_error(s, "%s", err.msg);
             return CMD_ERROR;
         }
+        /* "set module 4 mm": a unit of the parameter's dimension as the next
+         * word belongs to the number before it (gear files write it so). */
+        char *joined = NULL;
+        double f;
+        size_t vn = strlen(value);
+        if (i + 1 < argc && d->dim != SD_DIM_NONE && vn > 0
+            && strchr("0123456789.", value[vn - 1]) != NULL
+            && params_unit_factor(d->dim, argv[i + 1], &f) == 0)
+            value = joined = xasprintf("%s %s", value, argv[++i]);
         param_value v;
-        if (params_parse(d, value, &v, &err) != SD_OK) {
+        int prc = params_parse(d, value, &v, &err);
+        free(joined);
+        if (prc != SD_OK) {
             sess_error(s, "%s", err.msg);
             return CMD_ERROR;
         }
@@ -61,7 +72,8 @@ const struct cmd_entry cmd_set_entry = {
     .longhelp =
         "Sets one or more parameters; NAME=VALUE works too. Either every\n"
         "assignment is valid and all are applied, or none is. Dimensional\n"
-        "values may carry a unit (set module 4mm, set power 0.8kW,\n"
+        "values may carry a unit, also after a space (set module 4mm,\n"
+        "set module 4 mm, set power 0.8kW,\n"
         "set backlash 40um, set E1 206GPa); a bare number is read in the\n"
         "unit that `show` prints. Names and words may be abbreviated to a\n"
         "unique prefix. A gear pair that fails the geometry checks (contact\n"
