@@ -107,6 +107,10 @@ tests_unit_test_pipeline_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_pipeline_LDADD = $(UNIT_LDADD)
 tests_unit_test_keys_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_keys_LDADD = $(UNIT_LDADD)
+# Readers of hostile input: bounded lines, invisible bytes, stored values (issue 12).
+UNIT_TESTS += tests/unit/test-readers
+tests_unit_test_readers_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_readers_LDADD = $(UNIT_LDADD)
 # The text-plot rasteriser is pure: it links alone, like a core module.
 UNIT_TESTS += tests/unit/test-tplot tests/unit/test-spectrum
 tests_unit_test_tplot_SOURCES = tests/unit/test-tplot.c src/ui/tplot.c src/ui/tplot.h
