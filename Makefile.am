@@ -164,6 +164,8 @@ SH_TESTS += tests/sweep.sh
 SH_TESTS += tests/numdiff-test.sh
 # The paper's quick findings (Table 9, section 4.4) under the default reading.
 SH_TESTS += tests/paper.sh
+# Hostile input for every reader, bounded in time and memory (issue 12).
+SH_TESTS += tests/readers.sh
 TESTS = $(UNIT_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
@@ -183,7 +185,7 @@ EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h t
 # tree only (a directory in EXTRA_DIST would also take the build tree's logs).
 dist-hook:
 	$(MKDIR_P) $(distdir)/tests
-	cp -pR $(srcdir)/tests/cli $(srcdir)/tests/tui $(distdir)/tests/
+	cp -pR $(srcdir)/tests/cli $(srcdir)/tests/tui $(srcdir)/tests/readers $(distdir)/tests/
 	chmod -R u+w $(distdir)/tests
 CLEANFILES =
 clean-local:
