@@ -1,0 +1,102 @@
+#!/bin/sh
+# sweep-readers.sh - hostile sweep files for `sweep load` and `spurdyn merge`
+# (issue 12), and the chunk index past 2^31.  NOT YET IN make check: the
+# fixes belong to src/core/sweep.c, which is being split; wire this file
+# into SH_TESTS once sweep_read uses sd_getline and the checks listed in
+# its header comment land.  The inputs are made here by mutating a sweep
+# file the program has just saved, so a new format version or key hash does
+# not make them stale; each case must end with exit 1, the message, within
+# 2 s (20 s under a sanitizer) and 100 MiB of address space.  TAP output.
+set -u
+S="$SPURDYN"
+tmp=$(mktemp -d) || exit 99
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp" || exit 99
+if ldd "$S" 2>/dev/null | grep -q 'libasan\|libubsan'; then
+    mem=unlimited; secs=20
+else
+    mem=102400; secs=2
+fi
+n=0; fail=0
+run() {  # run DESCRIPTION WANT_RC ARGS...
+    desc=$1; want=$2; shift 2
+    t0=$(date +%s%N)
+    ( ulimit -v "$mem" 2>/dev/null; exec timeout 60 "$@" ) < /dev/null > out 2> err
+    rc=$?
+    ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+    n=$((n + 1))
+    if [ "$rc" = "$want" ] && [ "$ms" -le $((secs * 1000)) ]; then
+        echo "ok $n - $desc (exit $rc, ${ms} ms)"
+    else
+        echo "not ok $n - $desc: exit $rc (want $want), ${ms} ms (bound ${secs} s)"
+        sed 's/^/# /' err | head -n 3; fail=1
+    fi
+}
+has() {
+    n=$((n + 1))
+    if grep -q -e "$3" "$2"; then echo "ok $n - $1"
+    else echo "not ok $n - $1: no '$3' in $2"; sed 's/^/# /' "$2" | head -n 3; fail=1; fi
+}
+load() {  # load DESCRIPTION FILE PATTERN: sweep load refuses FILE naming PATTERN
+    run "sweep load: $1" 1 "$S" -b --no-init -c "sweep load $2"
+    has "sweep load: $1: message" err "$3"
+}
+
+"$S" -b --no-init -c "set transient 2 keep 2 steps 16; sweep omega 1.1 1.3 3" \
+    -c "sweep save ok.sweep" > /dev/null || exit 99
+grep -q '^par impacts ' ok.sweep && grep -q '^points 3$' ok.sweep || exit 99
+mut() {  # mut NAME SED_SCRIPT
+    sed "$2" ok.sweep > "$1.sweep"
+    cmp -s ok.sweep "$1.sweep" && { echo "Bail out! mutation $1 changed nothing"; exit 99; }
+}
+
+# A word index that names no word (crashed through params_format; now the
+# store is refused and the key no longer matches; the reader should say
+# which line and value, via params_check_value).
+mut par-mode 's/^par impacts [0-9]* /par impacts 100000 /'
+load "par impacts 100000" par-mode.sweep "line [0-9]*: .*impacts.*100000"
+mut par-neg 's/^par tip_radius [0-9]* /par tip_radius -1 /'
+load "par tip_radius -1" par-neg.sweep "line [0-9]*: .*tip_radius"
+# An int parameter beyond int (UB in the cast).
+mut par-int 's/^par steps 0 .*/par steps 0 1e300/'
+load "par steps 1e300" par-int.sweep "line [0-9]*: .*steps"
+# Counts: the header's points line, the range's N, the protocol's ints.
+mut points-huge 's/^points 3$/points 99999999999/'
+load "points 99999999999" points-huge.sweep "line [0-9]*: .*points"
+mut points-two 's/^points 3$/points 2/'
+load "points 2 with 3 pt lines" points-two.sweep "points"
+mut range-5e6 's/^range \([^ ]*\) \([^ ]*\) 3$/range \1 \2 5000000/; s/^dirs up$/dirs both/'
+load "5e6 points in both directions (1.5 KB file)" range-5e6.sweep "5000000"
+mut range-huge 's/^range \([^ ]*\) \([^ ]*\) 3$/range \1 \2 99999999999/'
+load "range N 99999999999" range-huge.sweep "line [0-9]*: .*range"
+mut transient-huge 's/^transient 2$/transient 99999999999/'
+load "transient 99999999999" transient-huge.sweep "line [0-9]*: .*transient"
+mut npc-huge 's/^\(pt 0 0 .*\) 2 \([0-9a-f]*\)$/\1 100000000 \2/'
+load "a point declaring 10^8 Poincare points (keep is 2)" npc-huge.sweep "line [0-9]*: "
+# Lines: /dev/zero, a directory, a line over 1 MiB, a NUL.
+load "/dev/zero" /dev/zero "line longer than 1048576 bytes"
+mkdir dir
+load "a directory" dir "Is a directory"
+{ sed -n '1,/^points/p' ok.sweep; printf 'pt 0 0 '; head -c 1100000 /dev/zero | tr '\0' '1'; echo; } > long.sweep
+load "a 1.1 MB line" long.sweep "line longer than 1048576 bytes"
+printf 'spurdyn-sweep 1\nparam omega\0 garbage\n' > nul.sweep
+load "a NUL in a header line" nul.sweep "NUL"
+# merge reads through the same reader.
+run "merge /dev/zero" 1 "$S" merge -o m.sweep /dev/zero /dev/zero
+has "merge /dev/zero: message" err "line longer than 1048576 bytes"
+run "merge of a bad par line" 1 "$S" merge -o m.sweep par-mode.sweep par-mode.sweep
+has "merge: message" err "impacts"
+
+# The chunk index past 2^31: with chunks of one point every point starts
+# from rest, as with start fixed; rows must agree (50 of 101 differed).
+"$S" -b --no-init -c "set transient 2 keep 2 steps 16" \
+    -c "sweep omega 21.474836 21.474837 101 --chunk 1" -c "sweep table" > c1.out 2>&1
+"$S" -b --no-init -c "set transient 2 keep 2 steps 16" \
+    -c "sweep omega 21.474836 21.474837 101 --start fixed" -c "sweep table" > fx.out 2>&1
+grep -v 'start ' c1.out > c1.rows; grep -v 'start ' fx.out > fx.rows
+n=$((n + 1))
+if [ -s c1.rows ] && cmp -s c1.rows fx.rows; then echo "ok $n - chunk 1 past 2^31 equals start fixed"
+else echo "not ok $n - chunk 1 past 2^31: $(diff c1.rows fx.rows | grep -c '^<') rows differ"; fail=1; fi
+
+echo "1..$n"
+exit $fail
