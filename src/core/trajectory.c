@@ -257,6 +257,8 @@ traj_mem_estimate(const traj *t, const model *m, int64_t n, int from_rest)
     while (cap < need)
         cap *= 2;
     bytes += cap * (double)sizeof(traj_point);
+    /* The model's period grid, already held (at most about 300 MB). */
+    bytes += (double)m->cap_ivl * (double)sizeof(model_ivl);
     return bytes;
 }
 

@@ -139,9 +139,10 @@ int traj_set_state(traj *t, const model *m, double x, double v, sd_err *err);
  * rest when the trajectory was never started. */
 int traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *err);
 
-/* Bytes that t will hold after traj_run(t, m, n) (after a reset first when
- * from_rest): the history ring, the event and run rings as ensure_buffers
- * sizes them for m, and the Poincare points at their doubled capacity.  An
+/* Bytes that t and m will hold after traj_run(t, m, n) (after a reset first
+ * when from_rest): the history ring, the event and run rings as
+ * ensure_buffers sizes them for m, the Poincare points at their doubled
+ * capacity, and the model's interval grid.  An
  * estimate for refusing a run before it starts (a double: it may exceed
  * size_t's range in the arithmetic, never in a real allocation). */
 double traj_mem_estimate(const traj *t, const model *m, int64_t n, int from_rest);

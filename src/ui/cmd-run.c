@@ -30,9 +30,10 @@ cmd_run_exec(struct session *s, int argc, char **argv)
     /* Refused before anything changes: the estimate against mem_limit. */
     double need = traj_mem_estimate(t, &s->mdl, want, restart);
     if (need > (double)s->params.mem_limit * 1048576.0) {
-        sess_error(s, "run: %ld periods with keep %d and steps %d need about %.0f MiB, more "
+        sess_error(s, "run: %ld period%s with keep %d and steps %d need about %.0f MiB, more "
                    "than mem_limit %d MiB; nothing run (`set mem_limit N` raises it)", want,
-                   s->params.keep, s->params.steps, need / 1048576.0, s->params.mem_limit);
+                   want == 1 ? "" : "s", s->params.keep, s->params.steps, need / 1048576.0,
+                   s->params.mem_limit);
         return CMD_ERROR;
     }
     if (restart) {
@@ -93,7 +94,9 @@ const struct cmd_entry cmd_run_entry = {
         "meshed (`back side: impacts N, meshing yes|no`: a flank can be hit\n"
         "without meshing, see `backside literal`) and the peak dynamic mesh\n"
         "force. Ctrl-C\n"
-        "stops at a period boundary and keeps what was done.",
+        "stops at a period boundary and keeps what was done. A run whose memory\n"
+        "(history, event log, Poincare points) would exceed mem_limit MiB is\n"
+        "refused before it starts, with the estimate.",
     .min_args = 0, .max_args = 2,
     .flags = CMD_SLOW | CMD_STATE,
     .complete = CMPL_WORDS,

@@ -17,8 +17,10 @@ const struct cmd_entry cmd_source_entry = {
     .usage = "FILE",
     .help = "run the commands of FILE",
     .longhelp = "Runs FILE line by line as if typed (\"-\" is standard input).\n"
-                "Errors name FILE:LINE. Files may source others, up to 16 deep.\n"
-                "With -e the first failing command stops every file.",
+                "Errors name FILE:LINE. Files may source others, up to 16 deep and\n"
+                "100000 lines from nested files in all; past either every file stops.\n"
+                "A line over 1 MiB, or a file that cannot be read (a directory), is\n"
+                "an error. With -e the first failing command stops every file.",
     .min_args = 1, .max_args = 1,
     .complete = CMPL_FILE,
     .exec = cmd_source_exec
