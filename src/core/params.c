@@ -726,6 +726,9 @@ static int
 not_a_unit(const char *unit)
 {
     unsigned char c = (unsigned char)unit[0];
+    /* "1.2e" and "1.2e+" are numbers cut short, not the unit "e". */
+    if ((c == 'e' || c == 'E') && (unit[1] == '\0' || strchr("+-0123456789", unit[1]) != NULL))
+        return 1;
     return c != '\0' && !isalpha(c) && c != 0xc2;   /* 0xc2: the first byte of "µ" */
 }
 

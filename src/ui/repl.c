@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <signal.h>
 #include <sys/select.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -498,6 +499,16 @@ repl_interactive(struct session *s)
 #ifdef HAVE_READLINE
     rl_setup(s);
     stifle_history(SESS_HISTORY_MAX);
+    struct stat hst;
+    if (hpath != NULL && stat(hpath, &hst) == 0
+        && (!S_ISREG(hst.st_mode) || hst.st_size > SESS_HISTORY_FILE_MAX)) {
+        /* Readline loads the whole file: a device or a huge file is neither
+         * read nor rewritten. */
+        sess_warn(s, "history file %s is %s: not used", hpath,
+                  S_ISREG(hst.st_mode) ? "larger than 16 MiB" : "not a regular file");
+        free(hpath);
+        hpath = NULL;
+    }
     if (hpath != NULL)
         read_history(hpath);
 #endif
@@ -519,6 +530,15 @@ repl_interactive(struct session *s)
         free(acc);
         acc = NULL;
         free(line);
+        if (cont && strlen(joined) >= SD_LINE_MAX) {
+            s->in.name = NULL;
+            s->in.line = 0;
+            sess_error(s, "continued line longer than %zu bytes (the limit of every reader); "
+                       "dropped", SD_LINE_MAX);
+            s->nerr++;
+            free(joined);
+            continue;
+        }
         if (cont) {
             acc = joined;
             continue;

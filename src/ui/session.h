@@ -21,6 +21,7 @@
 
 #define SESS_MAX_NESTING 16   /* source files open at once */
 #define SESS_HISTORY_MAX 1000 /* lines kept in memory and in the history file */
+#define SESS_HISTORY_FILE_MAX (16L << 20) /* a larger history file is not loaded */
 #define SESS_HISTORY_LINE 4096 /* bytes of a line kept for `history` (longer: cut, "...") */
 /* Lines read from files that other files source (nesting level 2 and
  * deeper), per top-level file: past it every file stops. */
