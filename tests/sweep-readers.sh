@@ -2,8 +2,10 @@
 # sweep-readers.sh - hostile sweep files for `sweep load` and `spurdyn merge`
 # (issue 12), and the chunk index past 2^31.  NOT YET IN make check: the
 # fixes belong to src/core/sweep.c, which is being split; wire this file
-# into SH_TESTS once sweep_read uses sd_getline and the checks listed in
-# its header comment land.  The inputs are made here by mutating a sweep
+# into SH_TESTS once sweep_read uses sd_getline and the checks of
+# tests/sweep-readers.patch land (a patch against the unsplit sweep.c:
+# apply its hunks to the split files, then delete it).  The inputs are made
+# here by mutating a sweep
 # file the program has just saved, so a new format version or key hash does
 # not make them stale; each case must end with exit 1, the message, within
 # 2 s (20 s under a sanitizer) and 100 MiB of address space.  TAP output.
