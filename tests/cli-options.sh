@@ -34,6 +34,8 @@ t "unknown option" 2 "$S" --frobnicate
 has "bad usage points to --help" err "Try 'spurdyn --help'"
 t "bad --jobs" 2 "$S" -j 0 -c echo
 t "bad --shard" 2 "$S" --shard 3/2 -c echo
+t "--shard with trailing text" 2 "$S" --shard 1/2x -c echo
+t "--shard past int" 2 "$S" --shard 1/99999999999 -c echo
 t "-c runs and exits 0" 0 "$S" -c "echo hello; echo world"
 has "-c output" out "^world$"
 t "-c failing command exits 1" 1 "$S" -c "set z1 -3"

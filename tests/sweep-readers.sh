@@ -5,10 +5,10 @@
 # into SH_TESTS once sweep_read uses sd_getline and the checks of
 # tests/sweep-readers.patch land (a patch against the unsplit sweep.c:
 # apply its hunks to the split files, then delete it).  The inputs are made
-# here by mutating a sweep
-# file the program has just saved, so a new format version or key hash does
-# not make them stale; each case must end with exit 1, the message, within
-# 2 s (20 s under a sanitizer) and 100 MiB of address space.  TAP output.
+# here by mutating a sweep file the program has just saved, so a new format
+# version or key hash does not make them stale; each case must end with
+# exit 1, the message, within 2 s (20 s under a sanitizer) and 100 MiB of
+# address space.  TAP output.
 set -u
 S="$SPURDYN"
 tmp=$(mktemp -d) || exit 99

@@ -148,14 +148,23 @@ main(int argc, char **argv)
             jobs = (int)n;
             break;
         }
-        case OPT_SHARD:
-            if (sscanf(optarg, "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1
-                || shard_i < 1 || shard_i > shard_n) {
+        case OPT_SHARD: {
+            /* strtol, not sscanf's %d (undefined past int), and nothing after N. */
+            char *end = NULL, *mid;
+            errno = 0;
+            long a = strtol(optarg, &mid, 10), b = -1;
+            if (mid != optarg && *mid == '/')
+                b = strtol(mid + 1, &end, 10);
+            if (b < 0 || end == mid + 1 || *end != '\0' || errno == ERANGE || b > 1000000
+                || a < 1 || a > b) {
                 fprintf(stderr, "spurdyn: --shard must be I/N with 1 <= I <= N, got '%s'\n",
                         optarg);
                 usage(2);
             }
+            shard_i = (int)a;
+            shard_n = (int)b;
             break;
+        }
         case OPT_INIT: init = optarg; break;
         case OPT_NOINIT: noinit = 1; break;
         case 'h': usage(0); break;
