@@ -58,6 +58,9 @@ run "source DIR" 1 -c "source dir"
 has "source DIR: is a directory" err "cannot read dir: Is a directory"
 run "script operand DIR" 1 dir
 has "spurdyn -b DIR: is a directory" err "cannot read dir: Is a directory"
+printf 'echo second\n' > second.sd
+run "-e: an unreadable script stops the rest" 1 -e dir second.sd
+hasnt "-e: the second script did not run" out "^second$"
 noinit= run "--init=DIR" 1 --init=dir -c "echo ran"
 unset noinit
 has "--init=DIR: is a directory" err "cannot read dir: Is a directory"

@@ -141,8 +141,10 @@ repl_run_stream(struct session *s, FILE *f, const char *name)
     int stopped = 0;
 
     while ((first = read_logical(s, f, name, &l)) != LL_EOF) {
-        if (first == LL_ERROR)
+        if (first == LL_ERROR) {
+            stopped = s->bail;    /* -e: a file that cannot be read stops every file */
             break;
+        }
         s->in.name = name;
         s->in.line = first;
         if (s->src_lines > SESS_MAX_SOURCED_LINES && !s->src_over) {
