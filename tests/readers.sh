@@ -1,7 +1,7 @@
 #!/bin/sh
 # readers.sh - hostile input for every reader (issue 12): each case must end
-# with the expected exit status and message, within a time bound and (in a
-# build without a sanitizer) 100 MiB of address space.  Fixtures are in
+# with the expected exit status and message, within a time bound (5 s, 20 s
+# under a sanitizer) and (in a build without one) 100 MiB of address space.  Fixtures are in
 # tests/readers/; big inputs (/dev/zero, long lines, fan-outs of `source`)
 # are made here.  TAP output.
 set -u
@@ -17,7 +17,9 @@ cd "$tmp" || exit 99
 if ldd "$S" 2>/dev/null | grep -q 'libasan\|libubsan'; then
     mem=unlimited; secs=20
 else
-    mem=102400; secs=2
+    # Alone the slowest case takes about 0.5 s; the bound leaves room for a
+    # loaded machine (make -j2 check beside other builds) yet catches a hang.
+    mem=102400; secs=5
 fi
 n=0; fail=0
 

@@ -7,7 +7,7 @@
 # apply its hunks to the split files, then delete it).  The inputs are made
 # here by mutating a sweep file the program has just saved, so a new format
 # version or key hash does not make them stale; each case must end with
-# exit 1, the message, within 2 s (20 s under a sanitizer) and 100 MiB of
+# exit 1, the message, within 5 s (20 s under a sanitizer) and 100 MiB of
 # address space.  TAP output.
 set -u
 S="$SPURDYN"
@@ -17,7 +17,9 @@ cd "$tmp" || exit 99
 if ldd "$S" 2>/dev/null | grep -q 'libasan\|libubsan'; then
     mem=unlimited; secs=20
 else
-    mem=102400; secs=2
+    # Alone the slowest case takes about 0.5 s; the bound leaves room for a
+    # loaded machine (make -j2 check beside other builds) yet catches a hang.
+    mem=102400; secs=5
 fi
 n=0; fail=0
 run() {  # run DESCRIPTION WANT_RC ARGS...
