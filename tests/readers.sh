@@ -1,9 +1,9 @@
 #!/bin/sh
 # readers.sh - hostile input for every reader (issue 12): each case must end
 # with the expected exit status and message, within a time bound (5 s, 20 s
-# under a sanitizer) and (in a build without one) 100 MiB of address space.  Fixtures are in
-# tests/readers/; big inputs (/dev/zero, long lines, fan-outs of `source`)
-# are made here.  TAP output.
+# under a sanitizer) and, in a build without a sanitizer, 100 MiB of address
+# space.  Fixtures are in tests/readers/; big inputs (/dev/zero, long lines,
+# fan-outs of `source`) are made here.  TAP output.
 set -u
 S="$SPURDYN"
 src=${SD_SRCDIR:-.}/tests/readers
