@@ -187,6 +187,8 @@ SH_TESTS += tests/datadir.sh
 SH_TESTS += tests/paper.sh
 # Hostile input for every reader, bounded in time and memory (issue 12).
 SH_TESTS += tests/readers.sh
+# Hostile sweep files for sweep load and merge; the chunk index past 2^31.
+SH_TESTS += tests/sweep-readers.sh
 # src/core/pow109.c is the generator's output (skipped without python3).
 SH_TESTS += tests/check-pow109.sh
 TESTS = $(UNIT_TESTS) $(UI_TESTS) $(CLI_TESTS) $(SH_TESTS)

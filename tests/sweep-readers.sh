@@ -1,10 +1,6 @@
 #!/bin/sh
 # sweep-readers.sh - hostile sweep files for `sweep load` and `spurdyn merge`
-# (issue 12), and the chunk index past 2^31.  NOT YET IN make check: the
-# fixes belong to src/core/sweep.c, which is being split; wire this file
-# into SH_TESTS once sweep_read uses sd_getline and the checks of
-# tests/sweep-readers.patch land (a patch against the unsplit sweep.c:
-# apply its hunks to the split files, then delete it).  The inputs are made
+# (issue 12), and the chunk index past 2^31.  The inputs are made
 # here by mutating a sweep file the program has just saved, so a new format
 # version or key hash does not make them stale; each case must end with
 # exit 1, the message, within 5 s (20 s under a sanitizer) and 100 MiB of
@@ -83,7 +79,7 @@ mkdir dir
 load "a directory" dir "Is a directory"
 { sed -n '1,/^points/p' ok.sweep; printf 'pt 0 0 '; head -c 1100000 /dev/zero | tr '\0' '1'; echo; } > long.sweep
 load "a 1.1 MB line" long.sweep "line longer than 1048576 bytes"
-printf 'spurdyn-sweep 1\nparam omega\0 garbage\n' > nul.sweep
+printf '%s\nparam omega\0 garbage\n' "$(head -n 1 ok.sweep)" > nul.sweep
 load "a NUL in a header line" nul.sweep "NUL"
 # merge reads through the same reader.
 run "merge /dev/zero" 1 "$S" merge -o m.sweep /dev/zero /dev/zero

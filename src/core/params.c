@@ -644,6 +644,20 @@ is_hex(const char *text)
     return c[0] == '0' && (c[1] == 'x' || c[1] == 'X');
 }
 
+int
+params_parse_decimal(const char *text, double *x)
+{
+    char *end;
+    if (is_hex(text))
+        return -1;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v))
+        return -1;
+    *x = v;
+    return 0;
+}
+
 /* Split "40um" into 40 and "um"; returns 0 when a number was found. */
 static int
 split_number(const char *text, double *x, const char **unit)

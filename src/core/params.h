@@ -169,6 +169,12 @@ const char *params_suggest(const char *name);
 /* Parse text (with an optional unit suffix) into v; err names the parameter,
  * its allowed range and the value given. */
 int params_parse(const param_desc *d, const char *text, param_value *v, sd_err *err);
+
+/* 0 when text is exactly one finite decimal number (strtod's syntax without
+ * its hexadecimal forms, nothing after it), stored in *x; else -1 and *x is
+ * untouched.  Every numeric argument of a command goes through this, so that
+ * `0x15` is refused everywhere as `set` refuses it. */
+int params_parse_decimal(const char *text, double *x);
 /* Store v.  A value that does not fit the parameter's type (an INT that is
  * not a finite number within int, an ENUM or REALENUM mode that names no
  * word) is refused with SD_EINVAL and nothing is stored: a word index read

@@ -90,24 +90,73 @@ sweep_write(FILE *f, const sweep *sw, sd_err *err)
 /* Line reader with the line number for messages. */
 typedef struct lreader {
     FILE *f;                  /* the file, borrowed */
-    char *line;               /* current line, owned (getline) */
+    char *line;               /* current line, owned (sd_getline) */
     size_t cap;               /* allocated for it */
     long no;                  /* its number */
+    sd_err bad;               /* why the stream ended early (code 0: end of file) */
 } lreader;
 
+/* 0 with the next line that is neither empty nor a comment; -1 at end of
+ * file or when the file cannot be read on (r->bad.code set: a read error,
+ * a line over SD_LINE_MAX, an invisible byte). */
 static int
 next_line(lreader *r)
 {
     for (;;) {
-        ssize_t k = getline(&r->line, &r->cap, r->f);
-        if (k < 0)
+        long k = sd_getline(r->f, &r->line, &r->cap, SD_LINE_MAX);
+        if (k < 0) {
+            if (k == SD_LINE_ERROR)
+                sd_err_set(&r->bad, SD_EIO, "line %ld: read error: %s", r->no + 1,
+                           strerror(errno));
+            else if (k == SD_LINE_LONG)
+                sd_err_set(&r->bad, SD_EINVAL, "line %ld: line longer than %zu bytes",
+                           r->no + 1, SD_LINE_MAX);
+            else if (k == SD_LINE_NOMEM)
+                sd_err_set(&r->bad, SD_ENOMEM, "line %ld: out of memory", r->no + 1);
             return -1;
+        }
         r->no++;
-        while (k > 0 && (r->line[k - 1] == '\n' || r->line[k - 1] == '\r'))
+        while (k > 0 && r->line[k - 1] == '\r')
             r->line[--k] = '\0';
+        sd_err e;
+        if (sd_line_check(r->line, (size_t)k, &e) != SD_OK) {
+            sd_err_set(&r->bad, SD_EINVAL, "line %ld: %s", r->no, e.msg);
+            return -1;
+        }
         if (r->line[0] != '#' && r->line[0] != '\0')
             return 0;
     }
+}
+
+/* The error for a line that could not be had: what next_line recorded, else
+ * what (a premature end of file). */
+static int
+no_line(lreader *r, sd_err *err, const char *what)
+{
+    if (r->bad.code != 0) {
+        if (err != NULL)
+            *err = r->bad;
+        return r->bad.code;
+    }
+    return sd_err_set(err, SD_EINVAL, "%s", what);
+}
+
+/* A decimal integer in [lo, hi] and nothing else but blanks; -1 otherwise
+ * (sscanf's %d and atoi are undefined on overflow). */
+static int
+int_field(const char *v, long lo, long hi, int *out)
+{
+    char *end;
+    errno = 0;
+    long x = strtol(v, &end, 10);
+    if (end == v || errno == ERANGE || x < lo || x > hi)
+        return -1;
+    while (*end == ' ')
+        end++;
+    if (*end != '\0')
+        return -1;
+    *out = (int)x;
+    return 0;
 }
 
 /* The value after "word " on the current line, or NULL. */
@@ -128,14 +177,16 @@ bad_line(lreader *r, sd_err *err, const char *what)
 
 static int
 read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i, int *shard_n,
-            sd_err *err)
+            int *points, sd_err *err)
 {
     const char *v;
     char word[40];
     int ver = 0;
     memset(s, 0, sizeof *s);
     params_default(base);
-    if (next_line(r) != 0 || sscanf(r->line, "spurdyn-sweep %d", &ver) != 1)
+    if (next_line(r) != 0)
+        return no_line(r, err, "not a spurdyn sweep file (empty)");
+    if (sscanf(r->line, "spurdyn-sweep %d", &ver) != 1)
         return sd_err_set(err, SD_EINVAL, "not a spurdyn sweep file");
     if (ver < SWEEP_FORMAT)
         return sd_err_set(err, SD_EINVAL, "sweep file format %d is from an older spurdyn whose "
@@ -146,7 +197,7 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
                           "reads (%d)", ver, SWEEP_FORMAT);
     for (;;) {
         if (next_line(r) != 0)
-            return sd_err_set(err, SD_EINVAL, "unexpected end of file in the header");
+            return no_line(r, err, "unexpected end of file in the header");
         if ((v = field(r, "key")) != NULL) {
             snprintf(key, 17, "%s", v);
         } else if (field(r, "base-key") != NULL || field(r, "grid") != NULL
@@ -155,26 +206,38 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
         } else if ((v = field(r, "param")) != NULL) {
             snprintf(s->param, sizeof s->param, "%s", v);
         } else if ((v = field(r, "range")) != NULL) {
-            if (sscanf(v, "%lf %lf %d", &s->from, &s->to, &s->n) != 3)
-                return bad_line(r, err, "bad range");
+            int used = 0;
+            if (sscanf(v, "%lf %lf %n", &s->from, &s->to, &used) != 2 || used == 0
+                || int_field(v + used, 2, SWEEP_MAX_POINTS, &s->n) != 0)
+                return sd_err_set(err, SD_EINVAL, "line %ld: bad range '%.80s' (N must be "
+                                  "in [2, %d])", r->no, v, SWEEP_MAX_POINTS);
         } else if ((v = field(r, "dirs")) != NULL) {
             s->dirs = strcmp(v, "up") == 0 ? SWEEP_UP : strcmp(v, "down") == 0 ? SWEEP_DOWN
                       : strcmp(v, "both") == 0 ? SWEEP_BOTH : 0;
         } else if ((v = field(r, "start")) != NULL) {
             s->start = strcmp(v, "fixed") == 0 ? SWEEP_START_FIXED : SWEEP_START_CONTINUE;
         } else if ((v = field(r, "transient")) != NULL) {
-            s->transient = atoi(v);
+            if (int_field(v, 0, 10000000, &s->transient) != 0)
+                return bad_line(r, err, "bad transient");
         } else if ((v = field(r, "keep")) != NULL) {
-            s->keep = atoi(v);
+            if (int_field(v, 2, 1000000, &s->keep) != 0)
+                return bad_line(r, err, "bad keep");
         } else if ((v = field(r, "lyap")) != NULL) {
-            s->lyap = atoi(v);
+            if (int_field(v, 0, 1, &s->lyap) != 0)
+                return bad_line(r, err, "bad lyap");
         } else if ((v = field(r, "chunk")) != NULL) {
-            s->chunk = atoi(v);
+            if (int_field(v, 0, SWEEP_MAX_POINTS, &s->chunk) != 0)
+                return bad_line(r, err, "bad chunk");
         } else if ((v = field(r, "tables")) != NULL) {
-            s->tables = atoi(v);
+            if (int_field(v, 0, 1, &s->tables) != 0)
+                return bad_line(r, err, "bad tables");
         } else if ((v = field(r, "shard")) != NULL) {
-            if (sscanf(v, "%d %d", shard_i, shard_n) != 2)
+            char *end;
+            long a = strtol(v, &end, 10), b = strtol(end, &end, 10);
+            if (*end != '\0' || a < 0 || b < 0 || a > b || b > 1000000 || (b > 0 && a < 1))
                 return bad_line(r, err, "bad shard");
+            *shard_i = (int)a;
+            *shard_n = (int)b;
         } else if ((v = field(r, "par")) != NULL) {
             int mode;
             double x;
@@ -184,8 +247,12 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
             if (d == NULL)
                 return bad_line(r, err, "unknown parameter (written by another version?)");
             param_value pv = {x, mode};
-            params_store(base, d, &pv);
-        } else if (field(r, "points") != NULL) {
+            sd_err e;
+            if (params_check_value(d, &pv, &e) != SD_OK || params_store(base, d, &pv) != SD_OK)
+                return sd_err_set(err, SD_EINVAL, "line %ld: par %s", r->no, e.msg);
+        } else if ((v = field(r, "points")) != NULL) {
+            if (int_field(v, 0, 2 * SWEEP_MAX_POINTS, points) != 0)
+                return bad_line(r, err, "bad points count");
             return SD_OK;
         } else {
             return bad_line(r, err, "unknown header line");
@@ -194,7 +261,7 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
 }
 
 static int
-read_point(lreader *r, sweep_point *p, sd_err *err)
+read_point(lreader *r, sweep_point *p, int keep, sd_err *err)
 {
     integ_state *s = &p->end;
     const char *v;
@@ -209,11 +276,13 @@ read_point(lreader *r, sweep_point *p, sd_err *err)
                    &p->no_capture[0], &p->no_capture[1], &p->per_period[0], &p->per_period[1],
                    &p->pmax, &p->settle, &p->npc, &key);
     if (k != 27 || (p->status != SWEEP_PT_OK && p->status != SWEEP_PT_FAILED) || p->npc < 0
-        || p->npc > 100000000)
+        || p->npc > keep)
         return bad_line(r, err, "bad point line");
     if (key != p->key)
         return bad_line(r, err, "the point's key does not match the sweep (edited file?)");
-    if (next_line(r) != 0 || (v = field(r, "msg")) == NULL)
+    if (next_line(r) != 0)
+        return no_line(r, err, "missing msg line");
+    if ((v = field(r, "msg")) == NULL)
         return bad_line(r, err, "missing msg line");
     snprintf(p->msg, sizeof p->msg, "%s", strcmp(v, "-") == 0 ? "" : v);
     if (next_line(r) != 0 || (v = field(r, "end")) == NULL
@@ -255,13 +324,13 @@ read_point(lreader *r, sweep_point *p, sd_err *err)
 int
 sweep_read(FILE *f, sweep *sw, sd_err *err)
 {
-    lreader r = {f, NULL, 0, 0};
+    lreader r = {f, NULL, 0, 0, {0, ""}};
     sweep_spec s;
     sd_params base;
     char key[17] = "";
-    int shard_i = 0, shard_n = 0, rc;
+    int shard_i = 0, shard_n = 0, points = 0, nread = 0, rc;
     memset(sw, 0, sizeof *sw);
-    rc = read_header(&r, &s, &base, key, &shard_i, &shard_n, err);
+    rc = read_header(&r, &s, &base, key, &shard_i, &shard_n, &points, err);
     if (rc == SD_OK)
         rc = sweep_init(sw, &s, &base, err);
     if (rc != SD_OK) {
@@ -280,12 +349,14 @@ sweep_read(FILE *f, sweep *sw, sd_err *err)
     sw->shard_n = shard_n;
     for (;;) {
         if (next_line(&r) != 0) {
-            rc = sd_err_set(err, SD_EINVAL, "unexpected end of file (no 'eof' line): "
-                            "truncated?");
+            rc = no_line(&r, err, "unexpected end of file (no 'eof' line): truncated?");
             break;
         }
-        if (strcmp(r.line, "eof") == 0)
+        if (strcmp(r.line, "eof") == 0) {
+            if (nread != points)
+                rc = bad_line(&r, err, "the header's points count does not match the file");
             break;
+        }
         int d, i;
         if (sscanf(r.line, "pt %d %d", &d, &i) != 2 || d < 0 || d >= sw->ndir || i < 0
             || i >= s.n) {
@@ -297,10 +368,11 @@ sweep_read(FILE *f, sweep *sw, sd_err *err)
             rc = bad_line(&r, err, "a point given twice");
             break;
         }
-        if ((rc = read_point(&r, p, err)) != SD_OK) {
+        if ((rc = read_point(&r, p, s.keep, err)) != SD_OK) {
             sw_point_clear(p);
             break;
         }
+        nread++;
     }
     free(r.line);
     if (rc != SD_OK)

@@ -307,11 +307,9 @@ cmd_execute_line(struct session *s, const char *line)
 int
 cmd_arg_double(struct session *s, const char *text, const char *what, double *v)
 {
-    char *end;
-    errno = 0;
-    double x = strtod(text, &end);
-    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(x)) {
-        sess_error(s, "%s must be a number, got '%s'", what, text);
+    double x;
+    if (params_parse_decimal(text, &x) != 0) {
+        sess_error(s, "%s must be a decimal number, got '%s'", what, text);
         return -1;
     }
     *v = x;

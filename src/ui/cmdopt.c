@@ -309,12 +309,11 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
             } else if (cmd_arg_int(s, v, what, o->lo, o->hi, &x) != 0)
                 goto fail;
         } else if (o->kind == OPT_NUMBER) {
-            char *end;
-            errno = 0;
-            double x = strtod(v, &end);
-            if (end == v || *end != '\0' || errno == ERANGE || !isfinite(x)) {
+            double x;
+            if (params_parse_decimal(v, &x) != 0) {
                 if (!quiet)
-                    sess_error(s, "%s: %s must be a number, got '%s'", e->name, o->name, v);
+                    sess_error(s, "%s: %s must be a decimal number, got '%s'", e->name,
+                               o->name, v);
                 goto fail;
             }
         } else if (o->kind == OPT_WORD) {
