@@ -174,6 +174,8 @@ SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh test
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh
 SH_TESTS += tests/sweep.sh
+# Files: a full disk, devices, FIFOs, symbolic links and `-` (issue 12).
+SH_TESTS += tests/files.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.
 SH_TESTS += tests/numdiff-test.sh
 # The paper's quick findings (Table 9, section 4.4) under the default reading.

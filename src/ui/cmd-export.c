@@ -6,6 +6,24 @@
 #include "session.h"
 #include "table.h"
 
+/* The results export knows, as the commands that make them name them
+ * (dyn_find_table also takes "history" for trajectory and "events" for
+ * impacts). */
+static const char *const export_words[] = {
+    "stiffness", "loadshare", "friction", "impact", "meshforce", "meshforce-events",
+    "meshforce-peaks", "spectrum", "trajectory", "poincare", "impacts", "sweep", "bifurcation",
+    "transitions", NULL
+};
+
+static int
+known_result(const char *name)
+{
+    for (int i = 0; export_words[i] != NULL; i++)
+        if (strcmp(export_words[i], name) == 0)
+            return 1;
+    return strcmp(name, "history") == 0 || strcmp(name, "events") == 0;
+}
+
 static enum cmd_retval
 cmd_export_exec(struct session *s, const struct cmd_args *a)
 {
@@ -19,35 +37,58 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
                     strncat(have, ", ", sizeof have - strlen(have) - 1);
                 strncat(have, s->tables[i]->name, sizeof have - strlen(have) - 1);
             }
+        if (!known_result(argv[1])) {
+            char names[400] = "";
+            for (int i = 0; export_words[i] != NULL; i++) {
+                if (i)
+                    strncat(names, " ", sizeof names - strlen(names) - 1);
+                strncat(names, export_words[i], sizeof names - strlen(names) - 1);
+            }
+            sess_error(s, "export: no '%s' result: not a result name (one of: %s; %s%s)",
+                       argv[1], names, have[0] ? "computed now: " : "nothing computed yet",
+                       have);
+            return CMD_ERROR;
+        }
         sess_error(s, "export: no '%s' result yet: run the command first (%s%s)", argv[1],
                    have[0] ? "available: " : "nothing computed yet", have);
         return CMD_ERROR;
     }
     char msg[300];
-    if (table_export(&s->params, t, argv[2], msg, sizeof msg) != 0) {
+    fflush(s->out);   /* "-" writes to standard output: keep the order */
+    if (table_export(&s->params, t, argv[2], cmd_opt(a, "--format"), msg, sizeof msg) != 0) {
         sess_error(s, "export: %s", msg);
         return CMD_ERROR;
     }
     return CMD_OK;
 }
 
+static const struct cmd_opt export_opts[] = {
+    {"--format", OPT_WORD, "csv|tsv|dat", "the format, whatever the file's name (default: its "
+     "extension; dat for -)", 0, 0, 0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
+
 const struct cmd_entry cmd_export_entry = {
     .name = "export",
-    .args = "WHAT FILE.csv|FILE.tsv|FILE.dat",
+    .args = "WHAT FILE.csv|FILE.tsv|FILE.dat|-",
     .help = "write the last result of a command (WHAT) to a data file",
     .longhelp =
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
         "friction, impact, meshforce, ...; of the trajectory: trajectory,\n"
         "poincare, impacts) to FILE: comma-separated for .csv, tab-separated\n"
-        "for .tsv, space-separated with '#' comments for .dat.\n"
+        "for .tsv, space-separated with '#' comments for .dat (--format\n"
+        "picks one whatever the name; `-` writes to standard output, as dat).\n"
         "A header records the program version, every parameter, the damping\n"
         "convention and the reading of the model switches (see `reading`);\n"
         "`export impacts` (the event log) adds the named counts of `impacts`\n"
         "as '# count NAME drive back' lines and the back side's impacts and\n"
-        "meshing. The file is written to a temporary name and renamed, so a\n"
-        "failed export never leaves half a file.",
+        "meshing. The file is written to a temporary name beside it (beside\n"
+        "the target of a symbolic link) and renamed, so a failed export never\n"
+        "leaves half a file; a device or FIFO is written in place.",
     .min_args = 2, .max_args = 2,
     .flags = CMD_WRITES,
-    .complete = CMPL_FILE,
+    .complete = CMPL_WORDS,
+    .words = export_words,
+    .opts = export_opts,
     .exec = cmd_export_exec
 };

@@ -27,7 +27,9 @@ struct gp {
     int kind;                 /* enum gp_kind */
     FILE *f;                  /* commands and data; owned unless GP_STREAM */
     struct gp_target t;       /* the figure (t.path belongs to the caller) */
-    char *tmp;                /* GP_PIPE file target: the name gnuplot writes, owned */
+    char *tmp;                /* GP_PIPE regular-file target: the name gnuplot writes, owned */
+    char *real;               /* GP_PIPE file target: the path with links followed, owned */
+    int stream;               /* GP_PIPE: the target is a device or FIFO, written in place */
     pid_t pid;                /* GP_PIPE: the gnuplot process, 0 once reaped */
     FILE *log;                /* GP_PIPE: gnuplot's stdout and stderr (unlinked), owned */
     afile af;                 /* GP_SCRIPT: the script being written */
@@ -192,7 +194,7 @@ gp_output(struct gp *g)
         return;
     }
     gp_printf(g, "set output ");
-    gp_quote(g, g->kind == GP_PIPE ? g->tmp : t->path);
+    gp_quote(g, g->kind != GP_PIPE ? t->path : g->tmp != NULL ? g->tmp : g->real);
     gp_printf(g, "\n");
 }
 
@@ -325,15 +327,24 @@ gp_open_pipe(const struct gp_target *t, char *msg, size_t n)
     int in[2] = {-1, -1}, rep[2] = {-1, -1};
 
     /* Create the temporary figure first, so an unwritable directory is
-     * reported before any process starts. */
+     * reported before any process starts.  It goes beside the target of
+     * a symbolic link; a device or a FIFO is written in place. */
     if (t->path != NULL) {
-        g->tmp = xasprintf("%s.tmp.%ld", t->path, (long)getpid());
-        int fd = open(g->tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        if (fd < 0) {
-            snprintf(msg, n, "cannot write %s: %s", t->path, strerror(errno));
+        int kind;
+        if (out_resolve(t->path, &g->real, &kind, msg, n) != 0)
             goto fail;
+        g->stream = kind != OUT_FILE;
+        if (!g->stream) {
+            g->tmp = xasprintf("%s.tmp.%ld", g->real, (long)getpid());
+            int fd = open(g->tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+            if (fd < 0) {
+                snprintf(msg, n, "cannot write %s: %s", t->path, strerror(errno));
+                free(g->tmp);
+                g->tmp = NULL;
+                goto fail;
+            }
+            close(fd);
         }
-        close(fd);
     }
     g->log = tmpfile();
     if (g->log == NULL || pipe(in) != 0 || pipe(rep) != 0) {
@@ -449,6 +460,60 @@ with_log(char *msg, size_t n, const char *what, const char *log)
     }
 }
 
+/* Does the figure file end as a complete file of its format does?
+ * gnuplot's terminals do not report a failed write (a full disk leaves a
+ * truncated figure and exit status 0), so the end is checked: a PNG's
+ * IEND chunk, an SVG's closing tag, a PDF's %%EOF marker.  0 when
+ * complete, else -1 with the reason in what. */
+static int
+figure_complete(const char *path, const char *name, int term, char *what, size_t n)
+{
+    static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D',
+                                           0xae, 0x42, 0x60, 0x82};
+    FILE *f = fopen(path, "rb");
+    struct stat st;
+    if (f == NULL || fstat(fileno(f), &st) != 0) {
+        snprintf(what, n, "%s: cannot read the figure gnuplot wrote: %s", name,
+                 strerror(errno));
+        if (f != NULL)
+            fclose(f);
+        return -1;
+    }
+    if (st.st_size == 0) {
+        fclose(f);
+        snprintf(what, n, "gnuplot wrote nothing to %s", name);
+        return -1;
+    }
+    unsigned char tail[64];
+    long len = st.st_size < (off_t)sizeof tail ? (long)st.st_size : (long)sizeof tail;
+    int ok = fseek(f, -len, SEEK_END) == 0 && fread(tail, 1, (size_t)len, f) == (size_t)len;
+    fclose(f);
+    while (ok && len > 0 && (tail[len - 1] == '\n' || tail[len - 1] == '\r'
+                             || tail[len - 1] == ' ' || tail[len - 1] == '\t'))
+        len--;
+    if (ok) {
+        switch (term) {
+        case GP_TERM_PNG:
+            ok = len >= 12 && memcmp(tail + len - 12, iend, 12) == 0;
+            break;
+        case GP_TERM_SVG:
+            ok = len >= 6 && memcmp(tail + len - 6, "</svg>", 6) == 0;
+            break;
+        case GP_TERM_PDF:
+            ok = len >= 5 && memcmp(tail + len - 5, "%%EOF", 5) == 0;
+            break;
+        default:
+            break;
+        }
+    }
+    if (!ok) {
+        snprintf(what, n, "%s: gnuplot's figure is incomplete (%lld bytes; is the disk "
+                 "full?)", name, (long long)st.st_size);
+        return -1;
+    }
+    return 0;
+}
+
 static int
 close_pipe(struct gp *g, char *msg, size_t n)
 {
@@ -477,11 +542,9 @@ close_pipe(struct gp *g, char *msg, size_t n)
     else
         bad = 0;
     if (!bad && g->tmp != NULL) {
-        struct stat st;
-        if (stat(g->tmp, &st) != 0 || st.st_size == 0) {
-            snprintf(what, sizeof what, "gnuplot wrote nothing to %s", g->t.path);
+        if (figure_complete(g->tmp, g->t.path, g->t.term, what, sizeof what) != 0) {
             bad = 1;
-        } else if (rename(g->tmp, g->t.path) != 0) {
+        } else if (rename(g->tmp, g->real) != 0) {
             snprintf(what, sizeof what, "cannot write %s: %s", g->t.path, strerror(errno));
             bad = 1;
         } else {
@@ -545,5 +608,6 @@ gp_abort(struct gp *g)
         afile_abort(&g->af);
     }
     free(g->tmp);
+    free(g->real);
     free(g);
 }

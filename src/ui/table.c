@@ -193,10 +193,10 @@ ext_of(const char *path)
 }
 
 int
-table_export(const sd_params *p, const struct table *t, const char *path, char *msg,
-             size_t n)
+table_export(const sd_params *p, const struct table *t, const char *path, const char *format,
+             char *msg, size_t n)
 {
-    const char *ext = ext_of(path);
+    const char *ext = format != NULL ? format : strcmp(path, "-") == 0 ? "dat" : ext_of(path);
     char sep;
     if (strcmp(ext, "csv") == 0)
         sep = ',';
@@ -205,7 +205,8 @@ table_export(const sd_params *p, const struct table *t, const char *path, char *
     else if (strcmp(ext, "dat") == 0 || strcmp(ext, "txt") == 0)
         sep = ' ';
     else {
-        snprintf(msg, n, "cannot tell the format of '%s': use .csv, .tsv or .dat", path);
+        snprintf(msg, n, "cannot tell the format of '%s': use .csv, .tsv or .dat, or "
+                 "--format csv|tsv|dat", path);
         return -1;
     }
     afile a;

@@ -50,10 +50,13 @@ void table_header_line(struct table *t, const char *fmt, ...)
     ;
 /* Aligned text view. */
 void table_print(FILE *out, const struct table *t);
-/* Write as .csv, .tsv or .dat (by extension) atomically, with the header of
- * the parameters p; 0 or -1 with msg. */
+/* Write as csv, tsv or dat atomically (see afile in util.h: "-" is standard
+ * output, a device or FIFO is written in place), with the header of the
+ * parameters p.  format is "csv", "tsv" or "dat", or NULL to take it from
+ * the extension of path (.csv, .tsv, .dat or .txt; "-" is dat).  0 or -1
+ * with msg. */
 int table_export(const sd_params *p, const struct table *t, const char *path,
-                 char *msg, size_t n);
+                 const char *format, char *msg, size_t n);
 /* The export header lines ("# ...") of the parameters p, shared with other
  * exporters. */
 void table_header(FILE *f, const sd_params *p, const char *what);

@@ -64,17 +64,98 @@ xasprintf(const char *fmt, ...)
     return s;
 }
 
+/* The most symbolic links followed for one path (as the kernel's ELOOP). */
+#define OUT_MAX_LINKS 40
+
+int
+out_resolve(const char *path, char **real, int *kind, char *errbuf, size_t n)
+{
+    *real = NULL;
+    if (strcmp(path, "-") == 0) {
+        *kind = OUT_STDOUT;
+        *real = xstrdup(path);
+        return 0;
+    }
+    char *p = xstrdup(path);
+    for (int links = 0;; links++) {
+        struct stat st;
+        if (lstat(p, &st) != 0) {
+            /* Not there (or not reachable): a new regular file, and a
+             * failing open will say why. */
+            *kind = OUT_FILE;
+            break;
+        }
+        if (S_ISLNK(st.st_mode)) {
+            if (links == OUT_MAX_LINKS) {
+                snprintf(errbuf, n, "cannot write %s: %s", path, strerror(ELOOP));
+                free(p);
+                return -1;
+            }
+            char *to = xmalloc((size_t)st.st_size + 2);
+            ssize_t len = readlink(p, to, (size_t)st.st_size + 1);
+            if (len < 0 || len > st.st_size) {
+                snprintf(errbuf, n, "cannot write %s: %s", path,
+                         len < 0 ? strerror(errno) : "link changed while read");
+                free(to);
+                free(p);
+                return -1;
+            }
+            to[len] = '\0';
+            char *slash = strrchr(p, '/');
+            char *next = to[0] == '/' || slash == NULL
+                             ? xstrdup(to)
+                             : xasprintf("%.*s/%s", (int)(slash - p), p, to);
+            free(to);
+            free(p);
+            p = next;
+            continue;
+        }
+        if (S_ISDIR(st.st_mode)) {
+            snprintf(errbuf, n, "cannot write %s: %s", path, strerror(EISDIR));
+            free(p);
+            return -1;
+        }
+        *kind = S_ISREG(st.st_mode) ? OUT_FILE : OUT_STREAM;
+        break;
+    }
+    *real = p;
+    return 0;
+}
+
+static void
+afile_free(afile *a)
+{
+    free(a->path);
+    free(a->real);
+    free(a->tmp);
+    a->f = NULL;
+    a->path = a->real = a->tmp = NULL;
+}
+
 int
 afile_open(afile *a, const char *path, char *errbuf, size_t n)
 {
+    memset(a, 0, sizeof *a);
+    if (out_resolve(path, &a->real, &a->kind, errbuf, n) != 0)
+        return -1;
     a->path = xstrdup(path);
-    a->tmp = xasprintf("%s.tmp.%ld", path, (long)getpid());
-    a->f = fopen(a->tmp, "w");
+    if (a->kind == OUT_STDOUT) {
+        a->f = stdout;
+        return 0;
+    }
+    if (a->kind == OUT_STREAM) {
+        a->f = fopen(a->real, "w");
+    } else {
+        struct stat st;
+        int had = stat(a->real, &st) == 0;
+        a->tmp = xasprintf("%s.tmp.%ld", a->real, (long)getpid());
+        a->f = fopen(a->tmp, "w");
+        if (a->f != NULL && had)
+            (void)fchmod(fileno(a->f), st.st_mode & 07777);   /* keep its permissions */
+    }
     if (a->f == NULL) {
         snprintf(errbuf, n, "cannot write %s: %s", path, strerror(errno));
-        free(a->path);
-        free(a->tmp);
-        a->path = a->tmp = NULL;
+        afile_free(a);
         return -1;
     }
     return 0;
@@ -83,38 +164,56 @@ afile_open(afile *a, const char *path, char *errbuf, size_t n)
 int
 afile_commit(afile *a, char *errbuf, size_t n)
 {
-    int bad = ferror(a->f);
-    int err = bad ? EIO : 0;
-    if (fclose(a->f) != 0 && !bad) {
+    /* After a failed buffered write the stream keeps only its error flag;
+     * flushing again tries the rest and tells why (ENOSPC, EIO, ...). */
+    int bad = ferror(a->f) != 0;
+    errno = 0;
+    if (fflush(a->f) != 0)
+        bad = 1;
+    int err = bad ? (errno != 0 ? errno : EIO) : 0;
+    /* A regular file reaches the disk before it replaces the old one; a
+     * device or FIFO may not sync (EINVAL), which is no error. */
+    if (!bad && a->kind == OUT_FILE && fsync(fileno(a->f)) != 0 && errno != EINVAL
+        && errno != ENOTSUP) {
         bad = 1;
         err = errno;
     }
+    if (a->kind != OUT_STDOUT) {
+        errno = 0;
+        if (fclose(a->f) != 0 && !bad) {
+            bad = 1;
+            err = errno != 0 ? errno : EIO;
+        }
+    }
     a->f = NULL;
-    if (!bad && rename(a->tmp, a->path) != 0) {
+    if (!bad && a->kind == OUT_FILE && rename(a->tmp, a->real) != 0) {
         bad = 1;
         err = errno;
     }
     if (bad) {
-        snprintf(errbuf, n, "cannot write %s: %s", a->path, strerror(err));
-        remove(a->tmp);
+        if (a->kind == OUT_STDOUT)
+            snprintf(errbuf, n, "cannot write to standard output: %s", strerror(err));
+        else
+            snprintf(errbuf, n, "cannot write %s: %s", a->path, strerror(err));
+        if (a->tmp != NULL)
+            remove(a->tmp);
     }
-    free(a->path);
-    free(a->tmp);
-    a->path = a->tmp = NULL;
+    afile_free(a);
     return bad ? -1 : 0;
 }
 
 void
 afile_abort(afile *a)
 {
-    if (a->f != NULL)
-        fclose(a->f);
+    if (a->f != NULL) {
+        if (a->kind == OUT_STDOUT)
+            fflush(a->f);
+        else
+            fclose(a->f);
+    }
     if (a->tmp != NULL)
         remove(a->tmp);
-    free(a->path);
-    free(a->tmp);
-    a->f = NULL;
-    a->path = a->tmp = NULL;
+    afile_free(a);
 }
 
 int

@@ -18,17 +18,37 @@ char *xasprintf(const char *fmt, ...)
 #endif
     ;
 
-/* Atomic output: write to PATH.tmp.PID, then rename over PATH on commit, so a
- * failing command never leaves a half-written file nor loses an old one. */
+/* Output files.  A path given for writing names one of three things:
+ * "-", standard output; an existing file that is not a regular file (a
+ * device node, a FIFO, a socket), which is written in place and never
+ * replaced; or a regular file, existing or not, reached after following
+ * symbolic links.  A regular file is written atomically: to TARGET.tmp.PID
+ * beside the link's target, then renamed over the target on commit (with
+ * the old file's permission bits), so a link stays a link, a failing
+ * command never leaves half a file, and an old file is never lost. */
+enum out_kind {
+    OUT_FILE,                 /* a regular file: temporary, then rename */
+    OUT_STREAM,               /* a device, FIFO or socket: written in place */
+    OUT_STDOUT                /* "-": standard output (flushed, not closed) */
+};
+/* Where path writes to: *real (owned) is path with its symbolic links
+ * followed (a dangling link gives the file it would create), *kind what
+ * it names.  0, or -1 with a message (a directory, a loop of links). */
+int out_resolve(const char *path, char **real, int *kind, char *errbuf, size_t n);
+
 typedef struct afile {
     FILE *f;                  /* stream to write to */
-    char *path;               /* final path, owned */
-    char *tmp;                /* temporary path, owned */
+    char *path;               /* the path as given (for messages), owned */
+    char *real;               /* where the data goes (links followed), owned */
+    char *tmp;                /* OUT_FILE: the temporary path, owned; else NULL */
+    int kind;                 /* enum out_kind */
 } afile;
 int afile_open(afile *a, const char *path, char *errbuf, size_t n);
-/* Close and rename; on any write error remove the temporary and return -1. */
+/* Flush, sync (regular files) and close, then rename; on any failed write,
+ * flush, sync or close remove the temporary and return -1 with the reason. */
 int afile_commit(afile *a, char *errbuf, size_t n);
-/* Close and remove the temporary (the old file, if any, stays). */
+/* Close and remove the temporary (the old file, if any, stays; what went
+ * to a stream is gone). */
 void afile_abort(afile *a);
 
 /* Make the directories of a path (mkdir -p of its dirname); 0 on success. */
