@@ -92,12 +92,21 @@ gear_load(struct session *s, const char *arg)
     }
     free(line);
     fclose(f);
+    sd_params before = s->params;
     if (!bad && sess_commit_params(s, &p, &err) != SD_OK) {
         sess_error(s, "%s: gear pair refused: %s", path, err.msg);
         bad = 1;
     }
-    if (bad)
+    if (bad) {
         sess_error(s, "gear load: %s not loaded; nothing changed", path);
+    } else {
+        /* `save` replays the values, not the file (which may change or go):
+         * the file's name as a comment, then what it changed. */
+        char *note = xasprintf("# gear load %s", path);
+        sess_replay_line(s, note);
+        free(note);
+        sess_replay_params(s, &before);
+    }
     free(path);
     return bad ? CMD_ERROR : CMD_OK;
 }
@@ -141,7 +150,8 @@ cmd_gear_exec(struct session *s, const struct cmd_args *a)
 }
 
 static const struct cmd_sub gear_subs[] = {
-    {"load", "FILE", "apply the name = value lines of FILE (all or nothing)", 1, 1, CMD_STATE,
+    /* Not CMD_STATE: gear_load records the values it set for `save`. */
+    {"load", "FILE", "apply the name = value lines of FILE (all or nothing)", 1, 1, 0,
      CMPL_FILE, NULL, NULL},
     {"save", "FILE", "write the gear parameters to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL,
      NULL},

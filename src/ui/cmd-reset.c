@@ -10,7 +10,7 @@ cmd_reset_exec(struct session *s, const struct cmd_args *a)
 {
     int argc = a->argc;
     char **argv = a->argv;
-    sd_params p = s->params;
+    sd_params p = s->params, before = s->params;
     sd_err err;
 
     int all = argc == 1 || (argc == 2 && strcmp(argv[1], "all") == 0);
@@ -36,8 +36,13 @@ cmd_reset_exec(struct session *s, const struct cmd_args *a)
         sess_error(s, "reset: gear pair refused: %s; nothing changed", err.msg);
         return CMD_ERROR;
     }
-    if (all)
+    if (all) {
         s->tr_dirty = 1;      /* the next run starts from rest */
+        char *words[1] = {(char *)"reset"};
+        sess_replay_add(s, 1, words);   /* forgets what came before */
+    } else {
+        sess_replay_params(s, &before);
+    }
     return CMD_OK;
 }
 
@@ -56,6 +61,7 @@ const struct cmd_entry cmd_reset_entry = {
     .min_args = 0, .max_args = -1,
     .complete = CMPL_PARAM,
     .words = reset_words,
-    .flags = CMD_STATE,
+    /* Not CMD_STATE: a full reset records `reset`, a partial one the
+     * canonical `set` of what it changed. */
     .exec = cmd_reset_exec
 };

@@ -11,7 +11,7 @@ static enum cmd_retval
 cmd_run_exec(struct session *s, const struct cmd_args *a)
 {
     long n = -1;
-    int from_rest = cmd_flag(a, "--from-rest");
+    int from_rest = cmd_flag(a, "--from-rest"), restarted = 0;
     if (a->argc > 1 && cmd_arg_int(s, a->argv[1], "run: periods", 1, 100000000, &n) != 0)
         return CMD_ERROR;
     if (sess_model(s) != 0)
@@ -24,12 +24,18 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
             return CMD_ERROR;
         }
         s->tr_dirty = 0;
+        restarted = 1;
     }
     if (n < 0)
         n = traj_periods(t) == 0 ? (long)s->params.transient + s->params.keep : s->params.keep;
     int64_t before = traj_periods(t);
     int rc = traj_run(t, &s->mdl, n, &sd_interrupted, &err);
     int64_t done = traj_periods(t) - before;
+    /* `save` replays the periods integrated, not those asked for (an
+     * interrupted run kept fewer; a bare `run` took transient+keep): after
+     * a restart from rest they start there, which --from-rest makes sure
+     * of in the replay too. */
+    sess_replay_run(s, done, restarted);
     if (rc == SD_EINTR) {
         sess_error(s, "run: interrupted after %lld of %ld periods (kept; `run` continues)",
                    (long long)done, n);
@@ -81,7 +87,7 @@ const struct cmd_entry cmd_run_entry = {
         "force. Ctrl-C\n"
         "stops at a period boundary and keeps what was done.",
     .min_args = 0, .max_args = 1,
-    .flags = CMD_SLOW | CMD_STATE,
+    .flags = CMD_SLOW,        /* not CMD_STATE: sess_replay_run records what ran */
     .opts = run_opts,
     .exec = cmd_run_exec
 };

@@ -12,6 +12,7 @@ cmd_save_exec(struct session *s, const struct cmd_args *args)
     char **argv = args->argv;
     afile a;
     char msg[300];
+    fflush(s->out);   /* "-" writes to standard output: keep the order */
     if (afile_open(&a, argv[1], msg, sizeof msg) != 0) {
         sess_error(s, "save: %s", msg);
         return CMD_ERROR;
@@ -35,14 +36,19 @@ cmd_save_exec(struct session *s, const struct cmd_args *args)
 
 const struct cmd_entry cmd_save_entry = {
     .name = "save",
-    .args = "FILE",
+    .args = "FILE|-",
     .help = "write a command file that reproduces the current state",
     .longhelp =
         "Writes the commands that changed the parameters or built the current\n"
-        "results (set, reset, gear load, ic, run, stiffness, impact, ...) since\n"
-        "the last full reset, in order, after a `reset`: `source FILE` in a\n"
-        "new session rebuilds the same state, trajectory included. Output-only\n"
-        "commands (show, plot, export, ...) are not written.",
+        "results since the last full reset, in order, after a `reset`: `source\n"
+        "FILE` in a new session rebuilds the same state, trajectory included.\n"
+        "Parameters are written as `set NAME=VALUE` with full names and exact\n"
+        "values, whatever was typed and however they changed (set, reset NAME,\n"
+        "gear load, the keys of `view`); runs as the periods actually\n"
+        "integrated (an interrupted `run` as the part it kept, a bare `run` as\n"
+        "its count); an interrupted sweep is replayed whole. Output-only\n"
+        "commands (show, plot, export, ...) are not written. `-` writes to\n"
+        "standard output; a symbolic link keeps pointing at the new file.",
     .min_args = 1, .max_args = 1,
     .flags = CMD_WRITES,
     .complete = CMPL_FILE,

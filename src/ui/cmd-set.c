@@ -13,7 +13,7 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
 {
     int argc = a->argc;
     char **argv = a->argv;
-    sd_params p = s->params;
+    sd_params p = s->params, before = s->params;
     sd_err err;
 
     for (int i = 1; i < argc; i++) {
@@ -53,6 +53,7 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
         sess_error(s, "gear pair refused: %s; nothing changed", err.msg);
         return CMD_ERROR;
     }
+    sess_replay_params(s, &before);
     return CMD_OK;
 }
 
@@ -71,6 +72,7 @@ const struct cmd_entry cmd_set_entry = {
         "See `show` for every parameter, its unit, default and range.",
     .min_args = 1, .max_args = -1,
     .complete = CMPL_PARAM_VALUE,
-    .flags = CMD_STATE,
+    /* Not CMD_STATE: `save` gets the canonical `set NAME=VALUE` of what
+     * changed (sess_replay_params), not the words typed. */
     .exec = cmd_set_exec
 };

@@ -76,7 +76,17 @@ sweep_new(struct session *s, const struct cmd_args *a)
         if (refine == 0.0)
             refine = -1.0;   /* explicit 0: no bisection */
     }
-    return sweepui_run(s, &spec, refine, cmd_opt(a, "--out")) == 0 ? CMD_OK : CMD_ERROR;
+    const sweep *old = sweepui_current(s);
+    if (sweepui_run(s, &spec, refine, cmd_opt(a, "--out")) == 0)
+        return CMD_OK;
+    if (sd_interrupted && sweepui_current(s) != old) {
+        /* Interrupted, the finished points kept as the current sweep: `save`
+         * still replays it (the points are the same whatever the order they
+         * are computed in; the replay computes the rest as well). */
+        sess_replay_line(s, "# interrupted when saved: the replay computes every point");
+        cmd_replay(s, a);
+    }
+    return CMD_ERROR;
 }
 
 static enum cmd_retval

@@ -212,6 +212,27 @@ cmd_usage(struct session *s, const struct cmd_entry *e, const struct cmd_sub *su
     return CMD_ERROR;
 }
 
+void
+cmd_replay(struct session *s, const struct cmd_args *a)
+{
+    /* The arguments as given, then every option given, by its declared
+     * name, with its value (an OPT_WORD's whole word), in the declared
+     * order: a prefix or a repeated option typed today replays the same. */
+    char **keep = xcalloc((size_t)a->argc + 2 * CMD_MAX_OPTS + 1, sizeof *keep);
+    int nkeep = 0;
+    for (int i = 0; i < a->argc; i++)
+        keep[nkeep++] = a->argv[i];
+    for (int k = 0; a->opts != NULL && a->opts[k].name != NULL && k < CMD_MAX_OPTS; k++) {
+        if (a->val[k] == NULL || a->opts[k].kind == OPT_FILE)
+            continue;
+        keep[nkeep++] = (char *)a->opts[k].name;
+        if (a->opts[k].kind != OPT_FLAG)
+            keep[nkeep++] = (char *)a->val[k];
+    }
+    sess_replay_add(s, nkeep, keep);
+    free(keep);
+}
+
 static enum cmd_retval
 run_one(struct session *s, int argc, char **argv)
 {
@@ -246,19 +267,8 @@ run_one(struct session *s, int argc, char **argv)
      * a form flagged CMD_WRITES, nor the file options (--out FILE) of a
      * state-changing form. */
     int flags = a.sub != NULL ? a.sub->flags : e->flags;
-    if (rc == CMD_OK && (flags & CMD_STATE) && !(flags & CMD_WRITES)) {
-        char **keep = xcalloc((size_t)argc + 1, sizeof *keep);
-        int nkeep = 0, k;
-        for (int i = 0; i < argc; i++) {
-            const struct cmd_opt *o = i > 0 ? cmd_find_opt(a.opts, argv[i], &k) : NULL;
-            if (o != NULL && o->kind == OPT_FILE)
-                i++;
-            else
-                keep[nkeep++] = argv[i];
-        }
-        sess_replay_add(s, nkeep, keep);
-        free(keep);
-    }
+    if (rc == CMD_OK && (flags & CMD_STATE) && !(flags & CMD_WRITES))
+        cmd_replay(s, &a);
     cmd_args_free(&a);
     argv[0] = typed;
     fflush(s->out);

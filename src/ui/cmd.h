@@ -169,6 +169,13 @@ int cmd_parse(struct session *s, const struct cmd_entry *e, int argc, char **arg
               struct cmd_args *a, int quiet);
 void cmd_args_free(struct cmd_args *a);
 
+/* Record the command a (parsed, run) for `save`: its arguments and the
+ * options given by their declared names, file options (--out FILE) left
+ * out.  run_one does this for the forms flagged CMD_STATE that succeed; a
+ * command that keeps a partial result (an interrupted sweep) calls it
+ * itself. */
+void cmd_replay(struct session *s, const struct cmd_args *a);
+
 /* Parse a number argument; reports its own error naming what. */
 int cmd_arg_double(struct session *s, const char *text, const char *what, double *v);
 int cmd_arg_int(struct session *s, const char *text, const char *what, long lo, long hi,

@@ -159,6 +159,22 @@ sess_commit_params(struct session *s, const sd_params *p, sd_err *err)
     return SD_OK;
 }
 
+static void
+replay_push(struct session *s, char *line)
+{
+    if (s->nreplay == s->cap_replay) {
+        s->cap_replay = s->cap_replay ? 2 * s->cap_replay : 32;
+        s->replay = xrealloc(s->replay, s->cap_replay * sizeof *s->replay);
+    }
+    s->replay[s->nreplay++] = line;
+}
+
+void
+sess_replay_line(struct session *s, const char *line)
+{
+    replay_push(s, xstrdup(line));
+}
+
 void
 sess_replay_add(struct session *s, int argc, char **argv)
 {
@@ -187,11 +203,100 @@ sess_replay_add(struct session *s, int argc, char **argv)
             *c++ = '"';
     }
     *c = '\0';
-    if (s->nreplay == s->cap_replay) {
-        s->cap_replay = s->cap_replay ? 2 * s->cap_replay : 32;
-        s->replay = xrealloc(s->replay, s->cap_replay * sizeof *s->replay);
+    replay_push(s, line);
+}
+
+/* The storage unit of a dimension: its unit of factor 1 ("" if none). */
+static void
+storage_unit(int dim, char *buf, size_t n)
+{
+    const char *list = params_units(dim);
+    buf[0] = '\0';
+    for (const char *w = list; w != NULL && *w;) {
+        size_t len = strcspn(w, " ");
+        double f;
+        if (len < n) {
+            memcpy(buf, w, len);
+            buf[len] = '\0';
+            if (params_unit_factor(dim, buf, &f) == 0 && f == 1.0)
+                return;
+        }
+        w += len;
+        w += strspn(w, " ");
     }
-    s->replay[s->nreplay++] = line;
+    buf[0] = '\0';
+}
+
+static int
+same_value(const param_desc *d, const param_value *a, const param_value *b)
+{
+    if (d->type == SD_PT_ENUM)
+        return a->mode == b->mode;
+    return a->mode == b->mode && a->x == b->x;
+}
+
+void
+sess_param_text(const sd_params *p, const param_desc *d, char *buf, size_t n)
+{
+    param_value v, w;
+    sd_err err;
+    params_load(p, d, &v);
+    params_format_value(d, &v, buf, n);
+    if (d->type == SD_PT_ENUM || d->type == SD_PT_INT)
+        return;
+    for (int i = 0; d->words != NULL && d->words[i] != NULL; i++)
+        if (strcmp(buf, d->words[i]) == 0)
+            return;           /* a REALENUM's word (auto, ...) */
+    double f = 1.0;
+    const char *unit = "";
+    if (d->dim != SD_DIM_NONE && d->unit[0] != '\0' && params_unit_factor(d->dim, d->unit, &f) == 0)
+        unit = d->unit;
+    static const int digits[] = {10, 15, 17};
+    for (size_t k = 0; k < sizeof digits / sizeof digits[0]; k++) {
+        snprintf(buf, n, "%.*g%s", digits[k], v.x / f, unit);
+        if (params_parse(d, buf, &w, &err) == SD_OK && same_value(d, &v, &w))
+            return;
+    }
+    char si[16];
+    storage_unit(d->dim, si, sizeof si);
+    snprintf(buf, n, "%.17g%s", v.x, si);
+}
+
+void
+sess_replay_params(struct session *s, const sd_params *before)
+{
+    size_t cap = 256, len = 3;
+    char *line = xmalloc(cap);
+    memcpy(line, "set", 4);
+    for (size_t i = 0; i < params_count; i++) {
+        const param_desc *d = &params_table[i];
+        param_value a, b;
+        params_load(before, d, &a);
+        params_load(&s->params, d, &b);
+        if (same_value(d, &a, &b))
+            continue;
+        char val[64];
+        sess_param_text(&s->params, d, val, sizeof val);
+        size_t need = len + strlen(d->name) + strlen(val) + 3;
+        if (need > cap) {
+            cap = 2 * need;
+            line = xrealloc(line, cap);
+        }
+        len += (size_t)sprintf(line + len, " %s=%s", d->name, val);
+    }
+    if (len > 3)
+        replay_push(s, line);
+    else
+        free(line);
+}
+
+void
+sess_replay_run(struct session *s, int64_t n, int from_rest)
+{
+    if (n > 0)
+        replay_push(s, xasprintf("run%s %lld", from_rest ? " --from-rest" : "", (long long)n));
+    else if (from_rest)
+        replay_push(s, xasprintf("ic %.17g %.17g", s->mdl.x0, s->mdl.v0));
 }
 
 void

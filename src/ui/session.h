@@ -119,8 +119,28 @@ void sess_keep_table(struct session *s, struct table *t);
 struct table *sess_find_table(struct session *s, const char *name);
 
 /* Remember a successful state-changing command for `save` (a full reset
- * forgets what came before). */
+ * forgets what came before); words the tokenizer would split are quoted.
+ * sess_replay_line takes a line as it is (a "# ..." comment). */
 void sess_replay_add(struct session *s, int argc, char **argv);
+void sess_replay_line(struct session *s, const char *line);
+
+/* The value of d in p as text that `set` reads back to the same bits:
+ * in the display unit with the unit named ("5mm", the shortest of 10, 15
+ * and 17 digits that is exact), else in the storage unit at 17 digits;
+ * words as words. */
+void sess_param_text(const sd_params *p, const param_desc *d, char *buf, size_t n);
+
+/* Record for `save` what changed the parameters from before to now as one
+ * canonical `set NAME=VALUE ...` (full names, exact values, registry
+ * order; nothing when nothing changed), so a replay never depends on the
+ * abbreviations typed, on a gear file, or on the keys of `view`. */
+void sess_replay_params(struct session *s, const sd_params *before);
+
+/* Record for `save` a run of n periods that was actually integrated
+ * ("run [--from-rest] N"); n = 0 after a restart records the restart
+ * itself ("ic X0 V0", the state a restart starts from), n = 0 otherwise
+ * nothing. */
+void sess_replay_run(struct session *s, int64_t n, int from_rest);
 
 /* Remember an executed line for `history`. */
 void sess_history_add(struct session *s, const char *line);

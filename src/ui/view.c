@@ -59,7 +59,20 @@ struct view {
     char msg[400];            /* message line (errors, limits) */
     int dirty;                /* 1 when the screen must be drawn again */
     double last_draw;         /* monotonic clock of the last drawing */
+    int64_t ran;              /* periods integrated since the last record for `save` */
+    int restarted;            /* 1: they started from rest (a restart not yet recorded) */
 };
+
+/* Record for `save` the periods run since the last record, as `run`
+ * would have: the keys' changes go in between as canonical `set`s, so the
+ * replay follows the same trajectory through the same parameters. */
+static void
+record_runs(struct view *v)
+{
+    sess_replay_run(v->s, v->ran, v->restarted);
+    v->ran = 0;
+    v->restarted = 0;
+}
 
 static double
 now_sec(void)
@@ -450,6 +463,7 @@ run_slice(struct view *v)
     int rc = traj_run(&s->tr, &s->mdl, n, &sd_interrupted, &err);
     double dt = now_sec() - t0;
     v->goal -= traj_periods(&s->tr) - before;
+    v->ran += traj_periods(&s->tr) - before;
     v->dirty = 1;
     if (rc == SD_EINTR)
         return -1;
@@ -525,10 +539,13 @@ nudge(struct view *v, int dir)
         }
     }
     params_store(&p, d, &pv);
+    sd_params before = s->params;
     if (sess_commit_params(s, &p, &err) != SD_OK) {
         say(v, "refused: %s", err.msg);
         return;
     }
+    record_runs(v);
+    sess_replay_params(s, &before);
     v->msg[0] = '\0';
     changed(v);
 }
@@ -551,6 +568,8 @@ restart(struct view *v)
         v->failed = 1;
         return;
     }
+    record_runs(v);
+    v->restarted = 1;
     s->tr_dirty = 0;
     v->failed = 0;
     v->goal = settle_periods(s);
@@ -684,11 +703,13 @@ view_run(struct session *s, const char *what)
             return -1;
         }
         s->tr_dirty = 0;
+        v.restarted = 1;
         v.goal = settle_periods(s);
     } else if (s->mdl_builds != builds) {
         v.goal = settle_periods(s);       /* parameters changed since the last run */
     }
     if (tplot_curses_begin(&err) != 0) {
+        record_runs(&v);                  /* a restart from rest happened */
         sess_error(s, "view: %s", err.msg);
         return -1;
     }
@@ -725,6 +746,7 @@ view_run(struct session *s, const char *what)
         }
     }
     tplot_curses_end();
+    record_runs(&v);
     sd_interrupted = 0;                   /* Ctrl-C here means "back to the prompt" */
 
     char pars[200];

@@ -288,14 +288,16 @@ main(void)
     free(err);
 
     /* `save` replays the state-changing forms only: a sweep (without its
-     * --out file), gear load and set; not sweep table, sweep save, gear
-     * save, export. */
+     * --out file, its options by their full names), gear load (as the
+     * values it set, the file named in a comment) and set (canonical
+     * NAME=VALUE); not sweep table, sweep save, gear save, export. */
     static const char *const lines[] = {
         "set Fm 0.3",
-        "sweep omega 1 1.2 3 --transient 2 --keep 4 --out a.sweep",
+        "sweep omega 1 1.2 3 --keep 4 --transient 2 --out a.sweep --start fix",
         "sweep table",
         "sweep save b.sweep",
         "gear save g.gear",
+        "set module 4",
         "gear load g.gear",
         "export sweep s.csv",
         NULL
@@ -309,12 +311,13 @@ main(void)
         free(err);
     }
     static const char *const want[] = {
-        "set Fm 0.3", "sweep omega 1 1.2 3 --transient 2 --keep 4", "gear load g.gear", NULL
+        "set Fm=0.3", "sweep omega 1 1.2 3 --start fixed --transient 2 --keep 4",
+        "set module=4mm", "# gear load g.gear", "set module=5mm", NULL
     };
-    int same = s.nreplay == 3;
+    int same = s.nreplay == 5;
     for (size_t i = 0; same && want[i] != NULL; i++)
         same = strcmp(s.replay[i], want[i]) == 0;
-    ok(same, "save replays exactly: set, the sweep without --out, gear load");
+    ok(same, "save replays exactly: set, the sweep without --out, gear load's values");
     for (size_t i = 0; !same && i < s.nreplay; i++)
         printf("# replay %zu: %s\n", i, s.replay[i]);
     ok(access("a.sweep", F_OK) == 0 && access("b.sweep", F_OK) == 0
