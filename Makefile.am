@@ -161,6 +161,10 @@ UI_TESTS = tests/ui/test-cmdtable
 check_PROGRAMS += $(UI_TESTS)
 tests_ui_test_cmdtable_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
 tests_ui_test_cmdtable_LDADD = $(UI_LIBS)
+# Random sessions, interrupted runs included, replay from `save` (issue 12).
+UI_TESTS += tests/ui/test-replay
+tests_ui_test_replay_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
+tests_ui_test_replay_LDADD = $(UI_LIBS)
 
 CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd \

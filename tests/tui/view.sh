@@ -8,6 +8,15 @@ set -u
 sock="sdview$$"
 . "$(dirname "$0")/lib.sh"
 check() { if "$@"; then pass "$desc"; else flunk "$desc"; fi; }
+# wait_file_grep FILE PATTERN: poll until FILE exists and holds PATTERN.
+wait_file_grep() {
+    i=0
+    while [ $i -lt 50 ]; do
+        [ -f "$1" ] && grep -q -- "$2" "$1" && return 0
+        sleep 0.1; i=$((i + 1))
+    done
+    return 1
+}
 # wait_row ROW PATTERN [SECONDS]: poll until screen row ROW (1-based) matches.
 wait_row() {
     i=0; lim=$(( ${3:-10} * 10 ))
@@ -57,6 +66,21 @@ desc="q returns to the prompt with a summary"; check wait_for '^view: .*omega=1\
 desc="the prompt is back after q"; check wait_for '^spurdyn> *$' 5
 T send-keys -t sd 'show omega' Enter
 desc="the nudged omega is kept after q"; check wait_for '^\* omega +1\.21 ' 5
+# save replays what the view computed: its runs, the nudge between them.
+T resize-window -t sd -x 200 -y 30
+T send-keys -t sd 'state' Enter
+desc="state after the view"; check wait_for '^period [0-9]+, tau ' 5
+live=$(screen | grep '^period [0-9]*, tau ' | tail -n 1)
+T send-keys -t sd "save $tmp/view.sd" Enter
+desc="save after the view writes its runs and the nudge as set omega=1.21"
+check wait_file_grep "$tmp/view.sd" '^set omega=1\.21$'
+desc="... with runs before and after the nudge"
+check awk '/^run / { r++ } /^set omega=1\.21$/ { s = r > 0; r = 0 } END { exit !(s && r > 0) }' "$tmp/view.sd"
+replayed=$("$SPURDYN" -b --no-init -c "source $tmp/view.sd; state" 2>&1 | tail -n 1)
+desc="the saved view session replays to the same state"
+check test "$live" = "$replayed"
+[ "$live" = "$replayed" ] || printf '# live:     %s\n# replayed: %s\n' "$live" "$replayed"
+T resize-window -t sd -x 100 -y 30
 
 T send-keys -t sd 'view' Enter
 desc="view opens again"; check wait_for '^Phase portrait' 5
