@@ -18,7 +18,8 @@ const struct cmd_entry cmd_source_entry = {
     .help = "run the commands of FILE",
     .longhelp = "Runs FILE line by line as if typed (\"-\" is standard input).\n"
                 "Errors name FILE:LINE. Files may source others, up to 16 deep.\n"
-                "With -e the first failing command stops every file.",
+                "With -e the first failing command stops every file; Ctrl-C stops\n"
+                "the command running and the rest of every file being sourced.",
     .min_args = 1, .max_args = 1,
     .complete = CMPL_FILE,
     .exec = cmd_source_exec

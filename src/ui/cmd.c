@@ -303,8 +303,8 @@ cmd_execute_line(struct session *s, const char *line)
                 if (s->bail)
                     break;
             }
-            if (sd_interrupted && !s->interactive)
-                break;
+            if (sd_interrupted && (!s->interactive || s->depth > 0))
+                break;        /* and the file being sourced stops too */
         }
         start = end + 1;
     }

@@ -113,7 +113,11 @@ repl_run_stream(struct session *s, FILE *f, const char *name)
             stopped = 1;
             break;
         }
-        if (sd_interrupted && !s->interactive) {
+        /* Ctrl-C stops a batch session, and at the prompt the file being
+         * sourced (every file up to the prompt), not only its command. */
+        if (sd_interrupted && (!s->interactive || s->depth > 0)) {
+            if (s->interactive)
+                sess_warn(s, "interrupted: the rest of %s is not run", name);
             stopped = 1;
             break;
         }

@@ -1,7 +1,8 @@
 #!/bin/sh
 # prompt.sh - the interactive prompt, driven through tmux: it starts, Tab
 # completes a parameter name, a declared option and an option's word, Ctrl-C at the prompt and during a command
-# leaves the session alive, `quit` exits.  TAP output.
+# leaves the session alive, Ctrl-C during `source` stops the files, `quit`
+# exits.  TAP output.
 set -u
 sock="sdtest$$"
 . "$(dirname "$0")/lib.sh"
@@ -30,6 +31,22 @@ else flunk "Ctrl-C interrupts a running command"; fi
 T send-keys -t sd 'echo still alive' Enter
 if wait_for '^still alive$' 5; then pass "session alive after interrupting a command"
 else flunk "session alive after interrupting a command"; fi
+
+# Ctrl-C during `source` stops the file (and the file that sourced it),
+# not only the command running: the lines after it never run.
+printf 'pause 30\necho INNER-AFTER\n' > "$tmp/inner.sd"
+printf 'source %s\necho OUTER-AFTER\n' "$tmp/inner.sd" > "$tmp/outer.sd"
+T send-keys -t sd "source $tmp/outer.sd" Enter
+sleep 0.5
+T send-keys -t sd C-c
+if wait_for 'inner\.sd:1: warning: interrupted: the rest of' 5 \
+   && wait_for 'outer\.sd:1: warning: interrupted: the rest of' 5
+then pass "Ctrl-C during source names the files it stops"
+else flunk "Ctrl-C during source names the files it stops"; fi
+T send-keys -t sd 'echo back at the prompt' Enter
+if wait_for '^back at the prompt$' 5 && ! screen | grep -q '^INNER-AFTER$\|^OUTER-AFTER$'
+then pass "Ctrl-C during source: the rest of both files did not run"
+else flunk "Ctrl-C during source: the rest of both files did not run"; fi
 
 T send-keys -t sd 'set impacts o' Tab
 if wait_for '^spurdyn> set impacts off *$' 5; then pass "Tab completes an enumerated value"
