@@ -77,5 +77,10 @@ has "ambiguous command lists candidates" err "ambiguous command 's', could be: .
 t "ambiguous parameter" 1 "$S" -c "set imp off"
 has "ambiguous parameter lists candidates" err "could be: impacts, impact_damping, impact_k"
 t "write error on stdout is exit 1" 1 sh -c "'$S' -c help > /dev/full"
+# The motion of a short run is judged over the periods it has: with keep
+# 10^6 an unresolved `run 2000` computed an exponent over 10^6 periods
+# (98 s).  Now well under a second; 60 s leaves room for sanitizers.
+t "a short run with a huge keep ends at once" 0 timeout 60 "$S" -c "set keep 1000000; run 2000"
+has "... and summarises its motion" out "^run: 2000 periods"
 echo "1..$n"
 exit $fail

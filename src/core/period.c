@@ -203,8 +203,11 @@ period_analyse(const traj *t, const model *m, period_info *out, sd_err *err)
     out->npts = 0;
     out->transient = -1;
     period_fit_points(pts, 0, 0, out->tol, &out->fit);
-    if (n < 2)
-        return sd_err_set(err, SD_EINVAL, "%zu Poincare points: run the trajectory first", n);
+    if (n == 0)
+        return sd_err_set(err, SD_EINVAL, "0 Poincare points: run the trajectory first");
+    if (n < 2)   /* after `run 1`: a trajectory exists, it is only too short */
+        return sd_err_set(err, SD_EINVAL, "1 Poincare point: the period needs at least 2; "
+                                          "run more periods");
     if (keep > n)
         keep = n;
     out->npts = keep;

@@ -25,10 +25,21 @@ number(const char *t, double *x)
     return end != t && *end == '\0' && errno != ERANGE && isfinite(*x);
 }
 
+/* Impact velocities are at most this (m/s): far above any pitch-line
+ * speed, and far below where the contact law's powers overflow (1e300
+ * gave a row of inf). */
+#define IMPACT_V_TOP 1000.0
+
 /* Append the velocities of one word: V, V,V,... or FROM:TO:STEP. */
 static int
 add_velocities(struct session *s, const char *word, double *v, int *n)
 {
+    size_t wlen = strlen(word);
+    if (wlen == 0 || word[0] == ',' || word[wlen - 1] == ',' || strstr(word, ",,") != NULL) {
+        sess_error(s, "impact: an empty velocity in '%s' (V, V,V,... or FROM:TO:STEP in m/s)",
+                   word);
+        return -1;
+    }
     char *copy = xstrdup(word), *save = NULL;
     int rc = 0;
     for (char *tok = strtok_r(copy, ",", &save); tok != NULL && rc == 0;
@@ -50,13 +61,20 @@ add_velocities(struct session *s, const char *word, double *v, int *n)
                 rc = -1;
                 break;
             }
-            long cnt = (long)floor((b - a) / st + 1e-9) + 1;
-            if (cnt + *n > IMPACT_MAX_V) {
-                sess_error(s, "impact: at most %d velocities, range %s gives %ld", IMPACT_MAX_V,
-                           word, cnt);
+            if (!(a > 0) || b > IMPACT_V_TOP) {
+                sess_error(s, "impact: range %s must lie in (0, %g] m/s", word, IMPACT_V_TOP);
                 rc = -1;
                 break;
             }
+            /* Counted in double: a tiny STEP must not overflow the count. */
+            double cnt_d = floor((b - a) / st + 1e-9) + 1;
+            if (!(cnt_d <= (double)(IMPACT_MAX_V - *n))) {
+                sess_error(s, "impact: at most %d velocities, range %s gives %.6g", IMPACT_MAX_V,
+                           word, cnt_d);
+                rc = -1;
+                break;
+            }
+            long cnt = (long)cnt_d;
             for (long i = 0; i < cnt; i++)
                 v[(*n)++] = a + (double)i * st;
         } else {
@@ -77,6 +95,9 @@ add_velocities(struct session *s, const char *word, double *v, int *n)
     for (int i = 0; rc == 0 && i < *n; i++)
         if (!(v[i] > 0)) {
             sess_error(s, "impact: velocity must be > 0 m/s, got %g", v[i]);
+            rc = -1;
+        } else if (v[i] > IMPACT_V_TOP) {
+            sess_error(s, "impact: velocity must be at most %g m/s, got %g", IMPACT_V_TOP, v[i]);
             rc = -1;
         }
     return rc;
@@ -234,7 +255,8 @@ const struct cmd_entry cmd_impact_entry = {
     .help = "peak force, deformation and duration of a tooth impact per velocity",
     .longhelp =
         "For each relative approach velocity V (m/s; default 1 2 3 4; a list\n"
-        "may be comma-separated or a FROM:TO:STEP range) prints the peak\n"
+        "may be comma-separated or a FROM:TO:STEP range; at most 1000 m/s)\n"
+        "prints the peak\n"
         "force, maximum deformation and duration of one tooth impact by the\n"
         "energy method (contact law k d^n with n = `contact_index`, damping\n"
         "law `damping_law`, restitution `restitution`) and/or the impulse\n"

@@ -5,6 +5,10 @@
 #include "format.h"
 #include "session.h"
 
+static const char *const reset_words[] = {
+    "all", "gear", "operating", "lubricant", "model", "study", "numerics", "display", NULL
+};
+
 static enum cmd_retval
 cmd_reset_exec(struct session *s, const struct cmd_args *a)
 {
@@ -13,25 +17,33 @@ cmd_reset_exec(struct session *s, const struct cmd_args *a)
     sd_params p = s->params, before = s->params;
     sd_err err;
 
-    int all = argc == 1 || (argc == 2 && strcmp(argv[1], "all") == 0);
-    if (all) {
-        params_default(&p);
-    } else {
-        for (int i = 1; i < argc; i++) {
-            if (fmt_is_group(argv[i])) {
-                for (size_t k = 0; k < params_count; k++)
-                    if (strcmp(params_table[k].group, argv[i]) == 0)
-                        params_reset_one(&p, &params_table[k]);
-                continue;
-            }
-            const param_desc *d = params_lookup(argv[i], &err);
-            if (d == NULL) {
-                sess_error(s, "reset: %s", err.msg);
+    int all = argc == 1;
+    for (int i = 1; i < argc; i++) {
+        const char *word;
+        const param_desc *d;
+        char msg[512];
+        int r = fmt_resolve(argv[i], reset_words, &word, &d, msg, sizeof msg);
+        if (r == 0) {
+            sess_error(s, "reset: %s", msg);
+            return CMD_ERROR;
+        }
+        if (r == 1 && strcmp(word, "all") == 0) {
+            if (argc > 2) {
+                sess_error(s, "reset: all resets everything and takes no other argument; "
+                              "nothing changed");
                 return CMD_ERROR;
             }
+            all = 1;
+        } else if (r == 1) {
+            for (size_t k = 0; k < params_count; k++)
+                if (strcmp(params_table[k].group, word) == 0)
+                    params_reset_one(&p, &params_table[k]);
+        } else {
             params_reset_one(&p, d);
         }
     }
+    if (all)
+        params_default(&p);
     if (sess_commit_params(s, &p, &err) != SD_OK) {
         sess_error(s, "reset: gear pair refused: %s; nothing changed", err.msg);
         return CMD_ERROR;
@@ -46,10 +58,6 @@ cmd_reset_exec(struct session *s, const struct cmd_args *a)
     return CMD_OK;
 }
 
-static const char *const reset_words[] = {
-    "all", "gear", "operating", "lubricant", "model", "study", "numerics", "display", NULL
-};
-
 const struct cmd_entry cmd_reset_entry = {
     .name = "reset",
     .args = "[all|GROUP|NAME]...",
@@ -57,7 +65,8 @@ const struct cmd_entry cmd_reset_entry = {
     .longhelp =
         "Restores parameters to their defaults: all of them (no argument or\n"
         "`all`, which also restarts the trajectory from rest at the next\n"
-        "`run`), one group, or the named ones. Like `set`, all or nothing.",
+        "`run`), one group, or the named ones. Like `set`, all or nothing.\n"
+        "Words and names may be abbreviated to a prefix unique among both.",
     .min_args = 0, .max_args = -1,
     .complete = CMPL_PARAM,
     .words = reset_words,

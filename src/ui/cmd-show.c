@@ -87,6 +87,11 @@ show_cache(struct session *s)
     }
 }
 
+static const char *const show_words[] = {
+    "changed", "derived", "cache", "all", "gear", "operating", "lubricant", "model", "study",
+    "numerics", "display", NULL
+};
+
 static enum cmd_retval
 cmd_show_exec(struct session *s, const struct cmd_args *a)
 {
@@ -99,8 +104,24 @@ cmd_show_exec(struct session *s, const struct cmd_args *a)
         show_convention(s);
         return CMD_OK;
     }
+    /* Resolve every word first: an ambiguous or unknown one prints nothing. */
     for (int i = 1; i < argc; i++) {
-        const char *w = argv[i];
+        const char *word;
+        const param_desc *d;
+        char msg[512];
+        if (fmt_resolve(argv[i], show_words, &word, &d, msg, sizeof msg) == 0) {
+            sess_error(s, "show: %s", msg);
+            return CMD_ERROR;
+        }
+    }
+    for (int i = 1; i < argc; i++) {
+        const char *w;
+        const param_desc *d;
+        char msg[512];
+        if (fmt_resolve(argv[i], show_words, &w, &d, msg, sizeof msg) == 2) {
+            fmt_param_row(s->out, &s->params, d);
+            continue;
+        }
         if (strcmp(w, "changed") == 0) {
             for (int k = 0; fmt_groups[k] != NULL; k++)
                 show_group(s, fmt_groups[k], 1);
@@ -111,27 +132,14 @@ cmd_show_exec(struct session *s, const struct cmd_args *a)
         } else if (strcmp(w, "all") == 0) {
             for (int k = 0; fmt_groups[k] != NULL; k++)
                 show_group(s, fmt_groups[k], 0);
-        } else if (fmt_is_group(w)) {
-            show_group(s, w, 0);
+        } else {
+            show_group(s, w, 0);          /* the rest of show_words are groups */
             if (strcmp(w, "model") == 0)
                 show_convention(s);
-        } else {
-            sd_err err;
-            const param_desc *d = params_lookup(w, &err);
-            if (d == NULL) {
-                sess_error(s, "show: %s", err.msg);
-                return CMD_ERROR;
-            }
-            fmt_param_row(s->out, &s->params, d);
         }
     }
     return CMD_OK;
 }
-
-static const char *const show_words[] = {
-    "changed", "derived", "cache", "all", "gear", "operating", "lubricant", "model", "study",
-    "numerics", "display", NULL
-};
 
 const struct cmd_entry cmd_show_entry = {
     .name = "show",
@@ -147,7 +155,9 @@ const struct cmd_entry cmd_show_entry = {
         "omega_n, torque, mesh period, the dimensional meaning of the\n"
         "dimensionless point, the damping convention). `show cache` lists the\n"
         "cached stages (geometry, stiffness, contact tables) with their input\n"
-        "keys and how often each was computed or reused.",
+        "keys and how often each was computed or reused. Words and names may\n"
+        "be abbreviated to a prefix that is unique among both (`show de` is\n"
+        "derived; `show ch` could be changed or charset and is refused).",
     .min_args = 0, .max_args = -1,
     .complete = CMPL_PARAM,
     .words = show_words,

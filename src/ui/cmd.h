@@ -53,7 +53,8 @@ enum cmd_opt_kind {
     OPT_FILE,                 /* a file name (completes file names) */
     OPT_WORD,                 /* one of the words of arg ("drive|back"); a unique prefix
                                  is taken for the whole word */
-    OPT_LIST,                 /* a comma-separated list (the command reads it) */
+    OPT_LIST,                 /* a comma-separated list, no item empty (the command
+                                 reads the items) */
     OPT_TEXT                  /* other text, read by the command ("WxH") */
 };
 
@@ -65,8 +66,8 @@ struct cmd_opt {
     const char *arg;          /* the value in usage ("N"); OPT_WORD: the words, '|' apart */
     const char *help;         /* one line, shown by `help NAME` */
     long lo, hi;              /* OPT_INT: the range */
-    int group;                /* > 0: flags of one group exclude each other (the last
-                                 given wins) and show as [--a|--b] in usage */
+    int group;                /* > 0: flags of one group exclude each other (two of
+                                 them are refused) and show as [--a|--b] in usage */
 };
 
 /* One form of a command: a subcommand ("sweep load FILE") or, with an

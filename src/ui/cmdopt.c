@@ -274,8 +274,13 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
         }
         if (o->group > 0)
             for (int j = 0; opts[j].name != NULL; j++)
-                if (opts[j].group == o->group)
-                    a->val[j] = NULL;
+                if (j != k && opts[j].group == o->group && a->val[j] != NULL) {
+                    /* `stiffness --both --coupled` asks for two things at once. */
+                    if (!quiet)
+                        sess_error(s, "%s: %s and %s exclude each other: give one", e->name,
+                                   opts[j].name, o->name);
+                    goto fail;
+                }
         if (o->kind == OPT_FLAG) {
             a->val[k] = "";
             continue;
@@ -315,6 +320,15 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
             if (end == v || *end != '\0' || errno == ERANGE || !isfinite(x)) {
                 if (!quiet)
                     sess_error(s, "%s: %s must be a number, got '%s'", e->name, o->name, v);
+                goto fail;
+            }
+        } else if (o->kind == OPT_LIST) {
+            /* "1,,2", ",1" and "1," hold an empty item: not a list of values. */
+            size_t len = strlen(v);
+            if (len == 0 || v[0] == ',' || v[len - 1] == ',' || strstr(v, ",,") != NULL) {
+                if (!quiet)
+                    sess_error(s, "%s: %s has an empty item in '%s' (a comma-separated list "
+                                  "of values)", e->name, o->name, v);
                 goto fail;
             }
         } else if (o->kind == OPT_WORD) {

@@ -75,8 +75,14 @@ dyn_motion_of(struct session *s, dyn_motion *d)
         d->cls = PERIOD_CONVERGING;
         return 0;
     }
+    /* The exponent decides over as many periods as the trajectory has run,
+     * at most `keep`: a short run is not followed by a far longer exponent
+     * (`set keep 1000000; run 2000` took 98 s for 2000 periods). */
+    int64_t n = s->params.keep;
+    if (traj_periods(&s->tr) < n)
+        n = traj_periods(&s->tr);
     lyap_result lr;
-    if (dyn_lyap(s, 1, 0, &lr) != 0)
+    if (dyn_lyap(s, 1, n, &lr) != 0)
         return -1;
     d->have_lambda = 1;
     d->lambda = lr.lambda;

@@ -3,6 +3,7 @@
 #include "format.h"
 
 #include <string.h>
+#include <strings.h>
 
 const char *const fmt_groups[] = {
     "gear", "operating", "lubricant", "model", "study", "numerics", "display", NULL
@@ -14,6 +15,58 @@ fmt_is_group(const char *name)
     for (int i = 0; fmt_groups[i] != NULL; i++)
         if (strcmp(fmt_groups[i], name) == 0)
             return 1;
+    return 0;
+}
+
+int
+fmt_resolve(const char *w, const char *const *words, const char **word,
+            const param_desc **pd, char *msg, size_t n)
+{
+    size_t len = strlen(w);
+    *word = NULL;
+    *pd = NULL;
+    for (int i = 0; words[i] != NULL; i++)
+        if (strcmp(words[i], w) == 0) {
+            *word = words[i];
+            return 1;
+        }
+    for (size_t i = 0; i < params_count; i++)
+        if (strcmp(params_table[i].name, w) == 0) {
+            *pd = &params_table[i];
+            return 2;
+        }
+    char cands[400] = "";
+    int nhits = 0;
+    const char *hit_word = NULL;
+    const param_desc *hit_pd = NULL;
+    for (int i = 0; len > 0 && words[i] != NULL; i++)
+        if (strncmp(words[i], w, len) == 0) {
+            hit_word = words[i];
+            strncat(cands, nhits++ ? ", " : "", sizeof cands - strlen(cands) - 1);
+            strncat(cands, words[i], sizeof cands - strlen(cands) - 1);
+        }
+    for (size_t i = 0; len > 0 && i < params_count; i++) {
+        const char *name = params_table[i].name;
+        if (strncmp(name, w, len) == 0 || strcasecmp(name, w) == 0) {
+            hit_pd = &params_table[i];
+            strncat(cands, nhits++ ? ", " : "", sizeof cands - strlen(cands) - 1);
+            strncat(cands, name, sizeof cands - strlen(cands) - 1);
+        }
+    }
+    if (nhits == 1) {
+        *word = hit_word;
+        *pd = hit_pd;
+        return hit_word != NULL ? 1 : 2;
+    }
+    if (nhits > 1) {
+        snprintf(msg, n, "ambiguous '%s', could be: %s", w, cands);
+        return 0;
+    }
+    sd_err err;
+    if (params_lookup(w, &err) == NULL)
+        snprintf(msg, n, "%s", err.msg);
+    else
+        snprintf(msg, n, "unknown word or parameter '%s'", w);
     return 0;
 }
 
