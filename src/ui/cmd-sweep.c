@@ -50,6 +50,9 @@ sweep_new(struct session *s, const struct cmd_args *a)
         sess_error(s, "sweep: %s", e.msg);
         return CMD_ERROR;
     }
+    /* `save` replays the full name: a prefix typed today may become
+     * ambiguous when a parameter is added. */
+    a->argv[1] = (char *)d->name;
     sweep_spec spec;
     memset(&spec, 0, sizeof spec);
     snprintf(spec.param, sizeof spec.param, "%s", d->name);

@@ -288,12 +288,13 @@ main(void)
     free(err);
 
     /* `save` replays the state-changing forms only: a sweep (without its
-     * --out file, its options by their full names), gear load (as the
-     * values it set, the file named in a comment) and set (canonical
-     * NAME=VALUE); not sweep table, sweep save, gear save, export. */
+     * --out file, the parameter and its options by their full names), gear
+     * load (as the values it set, the file named in a comment) and set
+     * (canonical NAME=VALUE); not sweep table, sweep save, gear save,
+     * export. */
     static const char *const lines[] = {
         "set Fm 0.3",
-        "sweep omega 1 1.2 3 --keep 4 --transient 2 --out a.sweep --start fix",
+        "sweep omeg 1 1.2 3 --keep 4 --transient 2 --out a.sweep --start fix",
         "sweep table",
         "sweep save b.sweep",
         "gear save g.gear",
