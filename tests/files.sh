@@ -1,8 +1,8 @@
 #!/bin/sh
 # files.sh - nothing written is lost or clobbered.  On a full disk (a small
-# tmpfs) a failing `plot`, `export` and `save` exit 1 and leave the old
-# file as it was, with no temporary left behind; a figure truncated by the
-# disk filling up is refused, not renamed into place.  A device node, a
+# tmpfs) a failing `plot`, `export`, `save`, `gear save` and `sweep save`
+# exit 1 and leave the old file as it was, with no temporary left behind; a
+# figure truncated by the disk filling up is refused, not renamed into place.  A device node, a
 # FIFO and a symbolic link stay what they are after `export`, `save` and
 # `plot` to them (the link's target gets the data); `-` writes to standard
 # output.  TAP output.  The full-disk part is skipped when no tmpfs can be
@@ -17,6 +17,11 @@ if command -v "$GP" > /dev/null 2>&1 \
     have_gp=1
     GNUPLOT=$GP
     export GNUPLOT
+fi
+# Without root, a user namespace may still mount a tmpfs: run there.
+if [ "$(id -u)" != 0 ] && [ -z "${SD_FILES_NS:-}" ] && command -v unshare > /dev/null 2>&1 \
+   && unshare -rm true 2> /dev/null; then
+    SD_FILES_NS=1 exec unshare -rm sh "$0" "$@"
 fi
 tmp=$(mktemp -d) || exit 99
 cleanup() {
@@ -114,13 +119,8 @@ mnt=$tmp/disk
 mkdir "$mnt"
 if ! mount -t tmpfs -o size=64k tmpfs "$mnt" 2> /dev/null; then
     mnt=
-    # Without root, a user namespace may still mount one: run this part there.
-    if [ -z "${SD_FILES_NS:-}" ] && command -v unshare > /dev/null 2>&1 \
-       && unshare -rm true 2> /dev/null; then
-        SD_FILES_NS=1 exec unshare -rm sh "$0" "$@"
-    fi
     for t in "plot on a full disk" "export on a full disk" "save on a full disk" \
-             "truncated figure"; do
+             "truncated figure" "gear save and sweep save on a full disk"; do
         skip "$t" "cannot mount a tmpfs"
     done
     echo "1..$n"
@@ -130,10 +130,12 @@ cd "$mnt" || exit 99
 echo "old figure" > p.svg
 echo "old table" > t.csv
 echo "old session" > s.sd
-cp p.svg t.csv s.sd "$tmp/"
+echo "old gear" > g.gear
+echo "old sweep" > w.sweep
+cp p.svg t.csv s.sd g.gear w.sweep "$tmp/"
 if [ $have_gp = 1 ]; then
     # 64 KiB, of which the old files take a page each: the SVG of 30
-    # periods (more than 64 KiB) cannot fit.
+    # periods (more than 64 KiB) cannot fit in what is left.
     run "set keep 30; run 40; plot phase to p.svg"
     ok "a figure truncated by the full disk: exit 1, named incomplete" \
        "[ $rc = 1 ] && grep -q 'incomplete' $tmp/err" || show_err
@@ -150,6 +152,14 @@ run "set omega 1.3; run 10; save s.sd"
 ok "save on a full disk: exit 1 with the reason" \
    "[ $rc = 1 ] && grep -q 'No space left on device' $tmp/err" || show_err
 ok "save on a full disk: old file intact, no temporary" "cmp -s s.sd $tmp/s.sd && no_tmp ."
+run "gear save g.gear"
+ok "gear save on a full disk: exit 1, old file intact" \
+   "[ $rc = 1 ] && grep -q 'No space left on device' $tmp/err && cmp -s g.gear $tmp/g.gear && no_tmp ." \
+   || show_err
+run "sweep omega 1 1.2 3 --transient 2 --keep 4; sweep save w.sweep"
+ok "sweep save on a full disk: exit 1, old file intact" \
+   "[ $rc = 1 ] && grep -q 'No space left on device' $tmp/err && cmp -s w.sweep $tmp/w.sweep && no_tmp ." \
+   || show_err
 if [ $have_gp = 1 ]; then
     run "stiffness --rows 8; plot stiffness to p.svg"
     ok "plot on a full disk: exit 1" "[ $rc = 1 ]" || show_err
