@@ -166,6 +166,10 @@ UI_TESTS = tests/ui/test-cmdtable
 check_PROGRAMS += $(UI_TESTS)
 tests_ui_test_cmdtable_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
 tests_ui_test_cmdtable_LDADD = $(UI_LIBS)
+# Random sessions, interrupted runs included, replay from `save` (issue 12).
+UI_TESTS += tests/ui/test-replay
+tests_ui_test_replay_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
+tests_ui_test_replay_LDADD = $(UI_LIBS)
 
 CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd \
@@ -175,10 +179,14 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/textplots.sd tests/cli/save.sd tests/cli/backside.sd \
 	tests/cli/plot.sd tests/cli/reading.sd
 CLI_TESTS += tests/cli/sweep.sd
+# Command arguments once silently accepted (issue 12).
+CLI_TESTS += tests/cli/args.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh
 SH_TESTS += tests/sweep.sh
+# Files: a full disk, devices, FIFOs, symbolic links and `-` (issue 12).
+SH_TESTS += tests/files.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.
 SH_TESTS += tests/numdiff-test.sh
 # Where gear load looks: the build tree's program and an installed copy.

@@ -20,7 +20,8 @@ const struct cmd_entry cmd_source_entry = {
                 "Errors name FILE:LINE. Files may source others, up to 16 deep and\n"
                 "100000 lines from nested files in all; past either every file stops.\n"
                 "A line over 1 MiB, or a file that cannot be read (a directory), is\n"
-                "an error. With -e the first failing command stops every file.",
+                "an error. With -e the first failing command stops every file; Ctrl-C\n"
+                "stops the command running and the rest of every file being sourced.",
     .min_args = 1, .max_args = 1,
     .complete = CMPL_FILE,
     .exec = cmd_source_exec

@@ -53,7 +53,8 @@ enum cmd_opt_kind {
     OPT_FILE,                 /* a file name (completes file names) */
     OPT_WORD,                 /* one of the words of arg ("drive|back"); a unique prefix
                                  is taken for the whole word */
-    OPT_LIST,                 /* a comma-separated list (the command reads it) */
+    OPT_LIST,                 /* a comma-separated list, no item empty (the command
+                                 reads the items) */
     OPT_TEXT                  /* other text, read by the command ("WxH") */
 };
 
@@ -65,8 +66,8 @@ struct cmd_opt {
     const char *arg;          /* the value in usage ("N"); OPT_WORD: the words, '|' apart */
     const char *help;         /* one line, shown by `help NAME` */
     long lo, hi;              /* OPT_INT: the range */
-    int group;                /* > 0: flags of one group exclude each other (the last
-                                 given wins) and show as [--a|--b] in usage */
+    int group;                /* > 0: flags of one group exclude each other (two of
+                                 them are refused) and show as [--a|--b] in usage */
 };
 
 /* One form of a command: a subcommand ("sweep load FILE") or, with an
@@ -168,6 +169,13 @@ enum cmd_retval cmd_usage(struct session *s, const struct cmd_entry *e,
 int cmd_parse(struct session *s, const struct cmd_entry *e, int argc, char **argv,
               struct cmd_args *a, int quiet);
 void cmd_args_free(struct cmd_args *a);
+
+/* Record the command a (parsed, run) for `save`: its arguments and the
+ * options given by their declared names, file options (--out FILE) left
+ * out.  run_one does this for the forms flagged CMD_STATE that succeed; a
+ * command that keeps a partial result (an interrupted sweep) calls it
+ * itself. */
+void cmd_replay(struct session *s, const struct cmd_args *a);
 
 /* Parse a number argument; reports its own error naming what. */
 int cmd_arg_double(struct session *s, const char *text, const char *what, double *v);
