@@ -81,8 +81,11 @@ has "ambiguous parameter lists candidates" err "could be: impacts, impact_dampin
 t "write error on stdout is exit 1" 1 sh -c "'$S' -c help > /dev/full"
 # The motion of a short run is judged over the periods it has: with keep
 # 10^6 an unresolved `run 2000` computed an exponent over 10^6 periods
-# (98 s).  Now well under a second; 60 s leaves room for sanitizers.
-t "a short run with a huge keep ends at once" 0 timeout 60 "$S" -c "set keep 1000000; run 2000"
+# (98 s).  Now well under a second; 60 s leaves room for sanitizers.  The
+# default mem_limit refuses keep 10^6 before it starts (tests/readers.sh), so
+# it is raised here: the buffers are reserved, only what 2000 periods write
+# is touched.
+t "a short run with a huge keep ends at once" 0 timeout 60 "$S" -c "set mem_limit 1048576 keep 1000000; run 2000"
 has "... and summarises its motion" out "^run: 2000 periods"
 echo "1..$n"
 exit $fail
