@@ -24,7 +24,7 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/integrate-mode.c src/core/integrate-general.c src/core/integrate-fast.c \
 	src/core/pow109.h src/core/pow109.c src/core/trajectory.h src/core/trajectory.c \
 	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
-	src/core/spectrum.h src/core/spectrum.c
+	src/core/spectrum.h src/core/spectrum.c src/core/orbit.h src/core/orbit.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
 	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
@@ -60,7 +60,7 @@ UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 # The dynamics commands and their glue.
 UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
 	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \
-	src/ui/cmd-ic.c src/ui/cmd-save.c
+	src/ui/cmd-ic.c src/ui/cmd-save.c src/ui/cmd-orbit.c
 # Text plots of the dynamics and of the tables.
 UI_PLOT_SOURCES = src/ui/cmd-phase.c src/ui/cmd-poincare.c src/ui/cmd-spectrum.c \
 	src/ui/tableplot.h src/ui/tableplot.c

@@ -227,6 +227,26 @@ lyap_variational(const model *m, const integ_state *start, int64_t n,
     return rc;
 }
 
+void
+lyap_eig2(const double M[2][2], double re[2], double im[2])
+{
+    double tr = M[0][0] + M[1][1];
+    double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+    double disc = tr * tr / 4.0 - det;
+    re[0] = re[1] = im[0] = im[1] = 0.0;
+    if (disc >= 0.0) {
+        /* Real pair; the larger-modulus root without cancellation, the other
+         * from the determinant. */
+        double r1 = tr / 2.0 + copysign(sqrt(disc), tr);
+        re[0] = r1;
+        re[1] = r1 != 0.0 ? det / r1 : 0.0;
+    } else {
+        re[0] = re[1] = tr / 2.0;
+        im[0] = sqrt(-disc);
+        im[1] = -im[0];
+    }
+}
+
 int
 lyap_floquet_of(const model *m, const integ_state *start, int p, lyap_floquet *res,
                 sd_err *err)
@@ -255,20 +275,7 @@ lyap_floquet_of(const model *m, const integ_state *start, int p, lyap_floquet *r
     integ_ws_free(&ws);
     if (rc != SD_OK)
         return rc;
-    double tr = res->M[0][0] + res->M[1][1];
-    double det = res->M[0][0] * res->M[1][1] - res->M[0][1] * res->M[1][0];
-    double disc = tr * tr / 4.0 - det;
-    if (disc >= 0.0) {
-        /* Real pair; the larger-modulus root without cancellation, the other
-         * from the determinant. */
-        double r1 = tr / 2.0 + copysign(sqrt(disc), tr);
-        res->mu_re[0] = r1;
-        res->mu_re[1] = r1 != 0.0 ? det / r1 : 0.0;
-    } else {
-        res->mu_re[0] = res->mu_re[1] = tr / 2.0;
-        res->mu_im[0] = sqrt(-disc);
-        res->mu_im[1] = -res->mu_im[0];
-    }
+    lyap_eig2(res->M, res->mu_re, res->mu_im);
     double mod = hypot(res->mu_re[0], res->mu_im[0]);
     if (!(mod > 0.0) || !isfinite(mod))
         return sd_err_set(err, SD_EFAILED, "Floquet multiplier of modulus %g", mod);

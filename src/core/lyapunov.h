@@ -85,6 +85,10 @@ int lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0
 /* Variational method over n periods; SD_EINVAL unless impacts are off. */
 int lyap_variational(const model *m, const integ_state *start, int64_t n,
                      const sd_cancel *cancel, lyap_result *res, sd_err *err);
+/* The eigenvalues of a real 2x2 matrix (the multipliers of a monodromy),
+ * largest modulus first: a real pair in re (im 0), or a complex pair
+ * re +- i im (im[0] > 0). */
+void lyap_eig2(const double M[2][2], double re[2], double im[2]);
 /* Floquet exponent of the P-p orbit through start; SD_EINVAL unless
  * impacts are off and p >= 1. */
 int lyap_floquet_of(const model *m, const integ_state *start, int p, lyap_floquet *res,

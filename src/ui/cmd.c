@@ -22,6 +22,7 @@ extern const struct cmd_entry cmd_state_entry;
 extern const struct cmd_entry cmd_run_entry;
 extern const struct cmd_entry cmd_period_entry;
 extern const struct cmd_entry cmd_lyap_entry;
+extern const struct cmd_entry cmd_orbit_entry;
 extern const struct cmd_entry cmd_impacts_entry;
 extern const struct cmd_entry cmd_ic_entry;
 extern const struct cmd_entry cmd_export_entry;
@@ -60,6 +61,7 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_loadshare_entry,
     &cmd_lyap_entry,
     &cmd_meshforce_entry,
+    &cmd_orbit_entry,
     &cmd_pause_entry,
     &cmd_period_entry,
     &cmd_phase_entry,

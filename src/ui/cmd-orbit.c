@@ -1,0 +1,201 @@
+/* cmd-orbit.c - orbit: the periodic orbit near the current state, by Newton shooting. */
+#include <config.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cmd.h"
+#include "core/orbit.h"
+#include "dyn.h"
+#include "session.h"
+#include "table.h"
+
+/* "mesh_d 0-1.23, gap 1.23-4.5, ..." into buf. */
+static void
+seq_text(const orbit_result *r, char *buf, size_t n)
+{
+    size_t len = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < r->nseg && len + 1 < n; i++) {
+        int w = snprintf(buf + len, n - len, "%s%s %.6g-%.6g", i ? ", " : "",
+                         integ_mode_name(r->seg[i].mode), r->seg[i].t0, r->seg[i].t1);
+        if (w < 0)
+            break;
+        len += (size_t)w;
+    }
+    if (r->nseg_total > r->nseg && len + 1 < n)
+        snprintf(buf + len, n - len, ", ... (%d more)", r->nseg_total - r->nseg);
+}
+
+/* "turning point at 0.0123, slowest crossing |x'| 0.45 (2 crossings)". */
+static void
+margin_text(const orbit_result *r, int j, char *buf, size_t n)
+{
+    char a[64], b[96];
+    if (r->graze_dist[j] < HUGE_VAL)
+        snprintf(a, sizeof a, "nearest turning point %.6g", r->graze_dist[j]);
+    else
+        snprintf(a, sizeof a, "no turning point");
+    if (r->ncross[j] > 0)
+        snprintf(b, sizeof b, "slowest crossing |x'| %.6g (%d crossings)", r->graze_speed[j],
+                 r->ncross[j]);
+    else
+        snprintf(b, sizeof b, "not crossed");
+    snprintf(buf, n, "%s, %s", a, b);
+}
+
+static const char *
+stability_text(const orbit_result *r)
+{
+    double m0 = hypot(r->mu_re[0], r->mu_im[0]);
+    if (r->stable)
+        return "stable";
+    if (r->mu_im[0] != 0.0)
+        return "unstable (a complex pair outside the unit circle)";
+    if (r->mu_re[0] < -1.0)
+        return "unstable (a multiplier below -1: flip, past a period doubling)";
+    if (m0 > 1.0)
+        return "unstable (a multiplier above +1: saddle)";
+    return "on the unit circle";
+}
+
+/* The orbit over its N periods as the table `export orbit` writes. */
+static struct table *
+orbit_table(struct session *s, const orbit_result *r, const integ_sample *smp, size_t ns)
+{
+    char title[160];
+    snprintf(title, sizeof title, "orbit P-%d over %d forcing periods (tau from its start)", r->N,
+             r->N);
+    struct table *t = table_new("orbit", title);
+    table_col(t, "tau", "", "%.10g");
+    table_col(t, "x", "", "%.12g");
+    table_col(t, "v", "", "%.12g");
+    table_col(t, "P", "", "%.10g");
+    table_col(t, "k", "", "%.8g");
+    table_tagcol(t, "mode");
+    double tau0 = integ_tau(&r->st, &s->mdl);
+    for (size_t i = 0; i < ns; i++) {
+        double v[5] = {smp[i].tau - tau0, smp[i].x, smp[i].v, smp[i].P, smp[i].k};
+        table_row(t, v, integ_mode_name(smp[i].mode));
+    }
+    table_header_line(t, "orbit P-%d: Poincare point x %.17g v %.17g", r->N, r->st.x, r->st.v);
+    table_header_line(t, "multipliers %.12g%+.12gi %.12g%+.12gi (%s)", r->mu_re[0], r->mu_im[0],
+                      r->mu_re[1], r->mu_im[1], stability_text(r));
+    return t;
+}
+
+static enum cmd_retval
+cmd_orbit_exec(struct session *s, const struct cmd_args *a)
+{
+    long N = 0;
+    orbit_opts o;
+    orbit_opts_default(&o);
+    const char *tol = cmd_opt(a, "--tol");
+    if (tol != NULL) {
+        if (cmd_arg_double(s, tol, "orbit: --tol", &o.tol) != 0)
+            return CMD_ERROR;
+        if (!(o.tol > 0.0) || !(o.tol < 1.0)) {
+            sess_error(s, "orbit: --tol needs a value in (0, 1) (got %g)", o.tol);
+            return CMD_ERROR;
+        }
+    }
+    if (cmd_flag(a, "--fd"))
+        o.jac = ORBIT_JAC_FD;
+    if (a->argc > 1 && cmd_arg_int(s, a->argv[1], "orbit: N", 1, ORBIT_NMAX, &N) != 0)
+        return CMD_ERROR;
+    if (sess_model(s) != 0)
+        return CMD_ERROR;
+    if (!s->tr.started || s->tr_dirty) {
+        sess_error(s, "orbit: no state yet: `run` (or `ic X V`) first");
+        return CMD_ERROR;
+    }
+    if (N == 0) {
+        period_info pi;
+        sd_err e;
+        if (period_analyse(&s->tr, &s->mdl, &pi, &e) != SD_OK) {
+            sess_error(s, "orbit: %s", e.msg);
+            return CMD_ERROR;
+        }
+        if (pi.p <= 0) {
+            sess_error(s, "orbit: no period in the kept Poincare points (see `period`); give "
+                          "the period: orbit N");
+            return CMD_ERROR;
+        }
+        N = pi.p;
+    }
+    orbit_result r;
+    sd_err e;
+    int rc = orbit_shoot(&s->mdl, &s->tr.st, (int)N, &o, &sd_interrupted, &r, &e);
+    if (rc != SD_OK) {
+        sess_error(s, "orbit: %s", e.msg);
+        return CMD_ERROR;
+    }
+    integ_sample *smp;
+    size_t ns;
+    if (orbit_trace(&s->mdl, &r.st, r.N, &r, &smp, &ns, &e) != SD_OK) {
+        sess_error(s, "orbit: %s", e.msg);
+        return CMD_ERROR;
+    }
+    sess_keep_table(s, orbit_table(s, &r, smp, ns));
+    free(smp);
+
+    FILE *f = s->out;
+    fprintf(f, "orbit: P-%d (Newton on P^%d: %d steps, residual %.3g; %.3g from the state)\n",
+            r.N, r.N, r.iters, r.resid, r.dz);
+    for (int k = 0; k < r.N; k++)
+        fprintf(f, "  point %d: x %.12g, v %.12g\n", k + 1, r.x[k], r.v[k]);
+    fprintf(f, "monodromy (%s): [%.10g %.10g; %.10g %.10g]\n",
+            r.jac == ORBIT_JAC_VAR ? "variational, saltation matrices"
+                                   : "central differences of the map",
+            r.M[0][0], r.M[0][1], r.M[1][0], r.M[1][1]);
+    if (r.mu_im[0] != 0.0)
+        fprintf(f, "multipliers: %.10g +- %.10gi (|mu| %.10g): %s\n", r.mu_re[0], r.mu_im[0],
+                hypot(r.mu_re[0], r.mu_im[0]), stability_text(&r));
+    else
+        fprintf(f, "multipliers: %.10g, %.10g: %s\n", r.mu_re[0], r.mu_re[1],
+                stability_text(&r));
+    fprintf(f, "exponent: lambda1 = %.6g per unit tau (ln max |mu| / %d T)\n", r.lambda, r.N);
+    char seq[2048];
+    seq_text(&r, seq, sizeof seq);
+    fprintf(f, "contact sequence (%d segments over %d T = %.6g): %s\n", r.nseg_total, r.N,
+            r.N * s->mdl.T, seq);
+    char mt[200];
+    margin_text(&r, MODEL_DRIVE, mt, sizeof mt);
+    fprintf(f, "grazing margin, drive boundary x = +D: %s\n", mt);
+    margin_text(&r, MODEL_BACK, mt, sizeof mt);
+    fprintf(f, "grazing margin, back boundary x = -D: %s\n", mt);
+    double pk = fabs(r.pmax) > fabs(r.pmin) ? r.pmax : r.pmin;
+    fprintf(f, "peak force: P max %.8g, min %.8g (peak |P| %.8g)\n", r.pmax, r.pmin, fabs(pk));
+    return CMD_OK;
+}
+
+static const struct cmd_opt orbit_opts_decl[] = {
+    {"--tol", OPT_NUMBER, "TOL", "Newton tolerance on max |P^N(z) - z| (default 1e-10)", 0, 0,
+     0},
+    {"--fd", OPT_FLAG, NULL, "monodromy from central differences even with impacts off", 0, 0,
+     0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
+
+const struct cmd_entry cmd_orbit_entry = {
+    .name = "orbit",
+    .args = "[N]",
+    .help = "the periodic orbit near the state: Newton shooting, Floquet multipliers",
+    .longhelp =
+        "Finds the fixed point of the N-th iterate of the Poincare map (one\n"
+        "forcing period; N from `period` when omitted) by Newton's method from\n"
+        "the current state, without moving the trajectory, and works on\n"
+        "unstable orbits. Prints the orbit's Poincare points, its monodromy\n"
+        "matrix and Floquet multipliers and their verdict, the contact sequence\n"
+        "over the N periods (times from the orbit's start), the grazing margin\n"
+        "of each boundary x = +D and x = -D (the nearest turning point of x and\n"
+        "the slowest crossing: either at 0 is a grazing) and the peak contact\n"
+        "force. With impacts off the monodromy comes from the variational\n"
+        "equation with saltation matrices (as `lyap --variational`); with\n"
+        "impacts from central differences of the map (no tangent is carried\n"
+        "through an impact episode). `export orbit FILE` writes the orbit\n"
+        "over its N periods (tau, x, v, P, k, mode at every step and event).",
+    .min_args = 0, .max_args = 1,
+    .flags = CMD_SLOW,
+    .opts = orbit_opts_decl,
+    .exec = cmd_orbit_exec
+};
