@@ -148,6 +148,11 @@ tests_unit_test_counts_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_counts_LDADD = $(UNIT_LDADD)
 tests_unit_test_lyapunov_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_lyapunov_LDADD = $(UNIT_LDADD)
+# Periodic orbits: Meissner closed form, variational against differences,
+# an unstable P-1 inside a P-2 window (issue 15).
+UNIT_TESTS += tests/unit/test-orbit
+tests_unit_test_orbit_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_orbit_LDADD = $(UNIT_LDADD)
 # Period detection: convergence tests, the adaptive methods' recurrence.
 UNIT_TESTS += tests/unit/test-period
 tests_unit_test_period_CPPFLAGS = $(UNIT_CPPFLAGS)

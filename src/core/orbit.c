@@ -16,8 +16,10 @@ orbit_opts_default(orbit_opts *o)
     o->jac = ORBIT_JAC_AUTO;
 }
 
-/* The start state moved to (x, v): the mode kept while it agrees with x,
- * else taken from x as integ_state_init does. */
+/* The start state moved to (x, v): the mode kept while it agrees with x
+ * (an impact mode always: sections are chosen outside episodes, so only an
+ * unperturbed state on the orbit is in one), else taken from x as
+ * integ_state_init does. */
 static void
 state_at(const model *m, const integ_state *st0, double x, double v, integ_state *st)
 {
@@ -27,17 +29,19 @@ state_at(const model *m, const integ_state *st0, double x, double v, integ_state
     int agrees = st->mode == INTEG_GAP     ? fabs(x) <= m->D
                  : st->mode == INTEG_MESH_D ? x >= m->D
                  : st->mode == INTEG_MESH_K ? x <= -m->D
-                                            : 0;
+                                            : 1;
     if (!agrees)
         st->mode = x > m->D ? INTEG_MESH_D : x < -m->D ? INTEG_MESH_K : INTEG_GAP;
 }
 
 int
-orbit_map(const model *m, const integ_state *st0, double x, double v, int N, integ_state *out,
-          double *pts_x, double *pts_v, sd_err *err)
+orbit_map(const model *m, const integ_state *st0, int sec, double x, double v, int N,
+          integ_state *out, double *pts_x, double *pts_v, sd_err *err)
 {
     integ_ws ws;
     int rc;
+    if (sec < 0 || sec >= m->nivl)
+        return sd_err_set(err, SD_EINVAL, "section interval %d outside [0, %d)", sec, m->nivl);
     integ_ws_init(&ws);
     ws.no_peaks = 1;   /* only the state is read */
     if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) != SD_OK)
@@ -48,19 +52,27 @@ orbit_map(const model *m, const integ_state *st0, double x, double v, int N, int
             pts_x[k] = out->x;
         if (pts_v != NULL)
             pts_v[k] = out->v;
-        rc = integ_period(&ws, m, out, err);
+        /* At the period start one integ_period, the doubles of `run`;
+         * from a later section the rest of the period and its beginning. */
+        if (sec == 0)
+            rc = integ_period(&ws, m, out, err);
+        else if ((rc = integ_intervals(&ws, m, out, sec, m->nivl, err)) == SD_OK)
+            rc = integ_intervals(&ws, m, out, 0, sec, err);
     }
     integ_ws_free(&ws);
     return rc;
 }
 
 int
-orbit_monodromy(const model *m, const integ_state *st, int N, int jac, double fd_h,
+orbit_monodromy(const model *m, const integ_state *st, int sec, int N, int jac, double fd_h,
                 double M[2][2], sd_err *err)
 {
     int rc;
     if (jac == ORBIT_JAC_VAR) {
         lyap_floquet fq;
+        if (sec != 0)
+            return sd_err_set(err, SD_EINVAL, "the variational monodromy starts at a period "
+                              "start (section %d)", sec);
         if ((rc = lyap_floquet_of(m, st, N, &fq, err)) != SD_OK)
             return rc;
         memcpy(M, fq.M, sizeof fq.M);
@@ -79,8 +91,8 @@ orbit_monodromy(const model *m, const integ_state *st, int N, int jac, double fd
         double zp[2] = {z[0], z[1]}, zm[2] = {z[0], z[1]};
         zp[c] += h;
         zm[c] -= h;
-        if ((rc = orbit_map(m, st, zp[0], zp[1], N, &a, NULL, NULL, err)) != SD_OK
-            || (rc = orbit_map(m, st, zm[0], zm[1], N, &b, NULL, NULL, err)) != SD_OK)
+        if ((rc = orbit_map(m, st, sec, zp[0], zp[1], N, &a, NULL, NULL, err)) != SD_OK
+            || (rc = orbit_map(m, st, sec, zm[0], zm[1], N, &b, NULL, NULL, err)) != SD_OK)
             return rc;
         /* The actual step (zp - zm is not exactly 2h in floating point). */
         double dd = zp[c] - zm[c];
@@ -254,13 +266,49 @@ orbit_trace(const model *m, const integ_state *st, int N, orbit_result *res,
 
 /* ===== Shooting ===== */
 
+/* The section: the first interval start from st (at a period start) where
+ * the state is outside an impact episode and carries no pulses, found by
+ * following the trajectory over at most N periods; *sec its interval index
+ * and *a the state there. */
+static int
+find_section(const model *m, const integ_state *st, int N, int *sec, integ_state *a,
+             sd_err *err)
+{
+    integ_ws ws;
+    int rc = SD_OK;
+    *a = *st;
+    *sec = 0;
+    if (!integ_mode_is_impact(a->mode) && a->npulse == 0)
+        return SD_OK;
+    integ_ws_init(&ws);
+    ws.no_peaks = 1;
+    if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) != SD_OK)
+        return rc;
+    for (int64_t k = 0; k < (int64_t)N * m->nivl && rc == SD_OK; k++) {
+        int i = (int)(k % m->nivl);
+        if ((rc = integ_interval(&ws, m, a, i, NULL, err)) != SD_OK)
+            break;
+        if (!integ_mode_is_impact(a->mode) && a->npulse == 0) {
+            *sec = (i + 1) % m->nivl;
+            integ_ws_free(&ws);
+            return SD_OK;
+        }
+    }
+    integ_ws_free(&ws);
+    if (rc != SD_OK)
+        return rc;
+    return sd_err_set(err, SD_EINVAL, "the trajectory stays inside impact episodes (or keeps "
+                      "switching-impact pulses) at every interval start over %d periods: no "
+                      "section for the map of (x, x')", N);
+}
+
 int
 orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o,
             const sd_cancel *cancel, orbit_result *res, sd_err *err)
 {
     orbit_opts d;
-    integ_state img;
-    int rc;
+    integ_state img, base;
+    int rc, sec;
     memset(res, 0, sizeof *res);
     orbit_opts_default(&d);
     if (o != NULL) {
@@ -275,24 +323,20 @@ orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o
     if (N < 1 || N > ORBIT_NMAX)
         return sd_err_set(err, SD_EINVAL, "the orbit's period must be 1 to %d (got %d)",
                           ORBIT_NMAX, N);
-    if (integ_mode_is_impact(start->mode))
-        return sd_err_set(err, SD_EINVAL, "the state is inside an impact episode (%s); run a "
-                          "period or a fraction of one more and shoot from there",
-                          integ_mode_name(start->mode));
-    if (start->npulse > 0)
-        return sd_err_set(err, SD_EINVAL, "the state carries %d switching-impact pulses; the "
-                          "map of (x, x') alone is not defined there", start->npulse);
     if (d.jac == ORBIT_JAC_AUTO)
         d.jac = m->impacts == SD_IMPACTS_OFF ? ORBIT_JAC_VAR : ORBIT_JAC_FD;
     if (d.jac == ORBIT_JAC_VAR && m->impacts != SD_IMPACTS_OFF)
         return sd_err_set(err, SD_EINVAL, "the variational monodromy needs impacts off (no "
                           "tangent is carried through an impact episode); use finite "
                           "differences");
+    if ((rc = find_section(m, start, N, &sec, &base, err)) != SD_OK)
+        return rc;
     res->N = N;
     res->jac = d.jac;
-    double z[2] = {start->x, start->v};
-    integ_state base = *start;
-    if ((rc = orbit_map(m, start, z[0], z[1], N, &img, NULL, NULL, err)) != SD_OK)
+    res->sec = sec;
+    res->sec_u = m->ivl[sec].u0;
+    double z[2] = {base.x, base.v};
+    if ((rc = orbit_map(m, &base, sec, z[0], z[1], N, &img, NULL, NULL, err)) != SD_OK)
         return rc;
     double G[2] = {img.x - z[0], img.v - z[1]};
     double r = maxabs2(G[0], G[1]);
@@ -309,7 +353,7 @@ orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o
         integ_state cur;
         state_at(m, &base, z[0], z[1], &cur);
         double M[2][2];
-        if ((rc = orbit_monodromy(m, &cur, N, d.jac, d.fd_h, M, err)) != SD_OK)
+        if ((rc = orbit_monodromy(m, &cur, sec, N, d.jac, d.fd_h, M, err)) != SD_OK)
             return rc;
         /* (M - I) dz = -G by Cramer's rule; the determinant is
          * (1 - mu1)(1 - mu2), zero at a fold (a multiplier at +1). */
@@ -317,15 +361,17 @@ orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o
         double det = a * e - b * c;
         double scale = fabs(a * e) + fabs(b * c);
         if (!(fabs(det) > 1e-14 * (scale > 1.0 ? scale : 1.0)))
-            return sd_err_set(err, SD_EFAILED, "the Newton matrix M - I is singular (a "
-                              "multiplier at +1: a fold of the orbit)");
+            return sd_err_set(err, SD_EFAILED, "the Newton matrix M - I is singular at x %.6g, "
+                              "x' %.6g after %d steps (a multiplier at +1 there: a fold, or "
+                              "free flight through a whole period without contact)", z[0],
+                              z[1], it);
         double dz[2] = {(-G[0] * e + b * G[1]) / det, (-a * G[1] + c * G[0]) / det};
         /* Halve the step until the residual falls. */
         double f = 1.0, znew[2] = {z[0], z[1]}, Gn[2] = {G[0], G[1]}, rn = HUGE_VAL;
         for (int h = 0; h <= ORBIT_MAXHALF; h++, f *= 0.5) {
             znew[0] = z[0] + f * dz[0];
             znew[1] = z[1] + f * dz[1];
-            rc = orbit_map(m, &base, znew[0], znew[1], N, &img, NULL, NULL, err);
+            rc = orbit_map(m, &base, sec, znew[0], znew[1], N, &img, NULL, NULL, err);
             if (rc == SD_ERUNAWAY || rc == SD_ENOCONV)
                 continue;   /* a trial too far: shorten it */
             if (rc != SD_OK)
@@ -351,12 +397,29 @@ orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o
     }
     res->iters = it;
     res->resid = r;
-    state_at(m, &base, z[0], z[1], &res->st);
-    res->dz = maxabs2(z[0] - start->x, z[1] - start->v);
-    if ((rc = orbit_map(m, &res->st, z[0], z[1], N, &img, res->x, res->v, err)) != SD_OK)
+    state_at(m, &base, z[0], z[1], &res->sec_st);
+    if ((rc = orbit_monodromy(m, &res->sec_st, sec, N, d.jac, d.fd_h, res->M, err)) != SD_OK)
         return rc;
-    if ((rc = orbit_monodromy(m, &res->st, N, d.jac, d.fd_h, res->M, err)) != SD_OK)
+    /* The orbit at the period start: from a later section, the rest of
+     * that period and N - 1 more, which returns to the start's phase of the
+     * orbit (the start's period + N); its Poincare points from there. */
+    res->st = res->sec_st;
+    if (sec != 0) {
+        integ_ws ws;
+        integ_ws_init(&ws);
+        ws.no_peaks = 1;
+        if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) == SD_OK)
+            rc = integ_intervals(&ws, m, &res->st, sec, m->nivl, err);
+        for (int k = 1; k < N && rc == SD_OK; k++)
+            rc = integ_period(&ws, m, &res->st, err);
+        integ_ws_free(&ws);
+        if (rc != SD_OK)
+            return rc;
+    }
+    if ((rc = orbit_map(m, &res->st, 0, res->st.x, res->st.v, N, &img, res->x, res->v, err))
+        != SD_OK)
         return rc;
+    res->dz = maxabs2(res->st.x - start->x, res->st.v - start->v);
     lyap_eig2(res->M, res->mu_re, res->mu_im);
     double mod0 = hypot(res->mu_re[0], res->mu_im[0]);
     double mod1 = hypot(res->mu_re[1], res->mu_im[1]);

@@ -19,11 +19,17 @@
  *    an impact episode (its force depends on the entry state through
  *    lambda-bar(v-), MODEL.md 7), so no variational path exists there.
  *
- * The start state's mode, phase and period counter are kept; only x and x'
- * change, and the mode is taken again from x (x > D drive contact, x < -D
- * back contact, else the gap) when it no longer agrees.  A start inside an
- * impact episode or with switching-impact pulses alive is refused: the map
- * would then depend on the episode's data as well as on (x, x').
+ * The section.  The map acts on (x, x') alone only where no impact
+ * episode is running (an episode's force depends on its entry through
+ * lambda-bar(v-), and switching-impact pulses carry states of their own).
+ * When the start is inside an episode or carries pulses, the trajectory is
+ * followed interval by interval (at most N periods) to the first interval
+ * start where neither holds, and the map runs from that local time u_s to
+ * u_s + N T: the same orbit and the same multipliers (the monodromies at
+ * two sections are similar matrices).  The Poincare points reported are at
+ * the period starts all the same.  The section state's mode is kept while
+ * x agrees with it, else taken from x (x > D drive contact, x < -D back
+ * contact, else the gap).
  *
  * The result keeps the state on the orbit (res->st), so continuation in a
  * parameter can take it as the next predictor: rebuild the model, call
@@ -63,7 +69,12 @@ typedef struct orbit_seg {
 
 typedef struct orbit_result {
     int N;                    /* forcing periods of the orbit */
-    integ_state st;           /* on the orbit, at the start of a forcing period */
+    integ_state st;           /* on the orbit at the start's phase of it (a period
+                                 start; N periods later than start when the
+                                 section is not the period start) */
+    int sec;                  /* the section: interval index (0: the period start) */
+    double sec_u;             /* its local time in the period */
+    integ_state sec_st;       /* on the orbit at the section */
     double x[ORBIT_NMAX], v[ORBIT_NMAX]; /* the N Poincare points, from st */
     double M[2][2];           /* monodromy dP^N/dz at the orbit */
     double mu_re[2], mu_im[2];/* Floquet multipliers, largest modulus first */
@@ -72,7 +83,7 @@ typedef struct orbit_result {
     int jac;                  /* ORBIT_JAC_VAR or ORBIT_JAC_FD: how M was computed */
     int iters;                /* Newton iterations taken */
     double resid;             /* max |P^N(z) - z| at the orbit */
-    double dz;                /* distance from the start state to the orbit, max norm */
+    double dz;                /* max(|dx|, |dx'|) from the start to st */
     /* Over the orbit (orbit_analyse). */
     int nseg;                 /* segments stored (<= ORBIT_SEG_MAX) */
     int nseg_total;           /* segments in all (mode changes + 1) */
@@ -94,22 +105,24 @@ void orbit_opts_default(orbit_opts *o);
  * for N in [1, ORBIT_NMAX]; on success res holds the orbit, its monodromy
  * and multipliers and its analysis.  SD_EMAXITER when Newton does not
  * converge (res->resid the last residual), SD_EFAILED on a singular
- * Jacobian (a multiplier at +1), SD_EINVAL on bad input (start in an
- * impact episode or with pulses), SD_EINTR when cancelled; the
- * integrator's errors pass through. */
+ * Jacobian (a multiplier at +1), SD_EINVAL on bad input (N out of range,
+ * no section within N periods), SD_EINTR when cancelled; the integrator's
+ * errors pass through. */
 int orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o,
                 const sd_cancel *cancel, orbit_result *res, sd_err *err);
 
-/* P^N of (x, v) from the state st0 (its mode, phase, period counter): out
- * is the state after N periods; pts_x, pts_v (NULL allowed) receive the N
- * Poincare points from the start. */
-int orbit_map(const model *m, const integ_state *st0, double x, double v, int N,
+/* P^N of (x, v) from the state st0 at the start of interval sec of a
+ * period (its mode, phase, period counter): out is the state N periods
+ * later at the same section; pts_x, pts_v (NULL allowed) receive the N
+ * points at the section from the start.  From sec 0 each period is one
+ * integ_period, the doubles of a `run`. */
+int orbit_map(const model *m, const integ_state *st0, int sec, double x, double v, int N,
               integ_state *out, double *pts_x, double *pts_v, sd_err *err);
 
-/* The monodromy of P^N at st by the method jac (ORBIT_JAC_VAR or
- * ORBIT_JAC_FD, fd step fd_h as in orbit_opts). */
-int orbit_monodromy(const model *m, const integ_state *st, int N, int jac, double fd_h,
-                    double M[2][2], sd_err *err);
+/* The monodromy of P^N at st (at section sec) by the method jac
+ * (ORBIT_JAC_VAR, sec 0 only, or ORBIT_JAC_FD, step fd_h as in orbit_opts). */
+int orbit_monodromy(const model *m, const integ_state *st, int sec, int N, int jac,
+                    double fd_h, double M[2][2], sd_err *err);
 
 /* The samples of N periods from st (every step end and event), allocated
  * into *out (free()), with the events' contact sequence, the grazing
