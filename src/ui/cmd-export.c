@@ -38,8 +38,9 @@ const struct cmd_entry cmd_export_entry = {
     .longhelp =
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
         "friction, impact, meshforce, ...; of the trajectory: trajectory,\n"
-        "poincare, impacts) to FILE: comma-separated for .csv, tab-separated\n"
-        "for .tsv, space-separated with '#' comments for .dat.\n"
+        "poincare, impacts; orbit, the last `orbit` over its periods) to\n"
+        "FILE: comma-separated for .csv, tab-separated for .tsv,\n"
+        "space-separated with '#' comments for .dat.\n"
         "A header records the program version, every parameter, the damping\n"
         "convention and the reading of the model switches (see `reading`);\n"
         "`export impacts` (the event log) adds the named counts of `impacts`\n"
