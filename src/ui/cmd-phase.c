@@ -7,6 +7,7 @@
 #include "core/trajectory.h"
 #include "dyn.h"
 #include "session.h"
+#include "table.h"
 #include "textplot.h"
 #include "util.h"
 
@@ -43,16 +44,38 @@ cmd_phase_exec(struct session *s, const struct cmd_args *a)
         px[i - p0] = pt[i].x;
         pv[i - p0] = pt[i].v;
     }
-    tplot_series sr[2] = {
+    /* --orbit: the last `orbit` (columns x and v of its table) over it. */
+    const struct table *ot = NULL;
+    double *ox = NULL, *ov = NULL;
+    if (cmd_flag(a, "--orbit")) {
+        ot = sess_find_table(s, "orbit");
+        if (ot == NULL || ot->ncols < 3 || ot->nrows == 0) {
+            sess_error(s, "phase: --orbit draws the last `orbit`: none yet");
+            free(x);
+            free(v);
+            free(px);
+            free(pv);
+            return CMD_ERROR;
+        }
+        ox = xmalloc(ot->nrows * sizeof *ox);
+        ov = xmalloc(ot->nrows * sizeof *ov);
+        for (size_t i = 0; i < ot->nrows; i++) {
+            ox[i] = ot->v[i * (size_t)ot->ncols + 1];
+            ov[i] = ot->v[i * (size_t)ot->ncols + 2];
+        }
+    }
+    tplot_series sr[3] = {
         {x, v, n, TPLOT_LINE, 0, '.'},
-        {px, pv, np - p0, TPLOT_SCATTER, 'o', 'o'}
+        {px, pv, np - p0, TPLOT_SCATTER, 'o', 'o'},
+        {ox, ov, ot != NULL ? ot->nrows : 0, TPLOT_LINE, '*', '*'}
     };
     dyn_motion dm;
     char motion[40] = "", pars[200], title[300];
     if (np >= 2 && dyn_motion_of(s, &dm) == 0)
         dyn_motion_name(&dm, motion, sizeof motion);
     textplot_title_params(s, pars, sizeof pars);
-    snprintf(title, sizeof title, "phase portrait (%s), %s; o = Poincare points", motion, pars);
+    snprintf(title, sizeof title, "phase portrait (%s), %s; o = Poincare points%s", motion, pars,
+             ot != NULL ? "; * = the last `orbit`" : "");
     tplot_opts o;
     tplot_opts_init(&o);
     textplot_setup(s, &o);
@@ -63,7 +86,9 @@ cmd_phase_exec(struct session *s, const struct cmd_args *a)
     double vl[2] = {-s->params.D, s->params.D};
     o.vlines = vl;
     o.nv = s->params.D > 0 ? 2 : 1;
-    int rc = textplot_print(s, &o, sr, 2);
+    int rc = textplot_print(s, &o, sr, ot != NULL ? 3 : 2);
+    free(ox);
+    free(ov);
     free(x);
     free(v);
     free(px);
@@ -73,6 +98,7 @@ cmd_phase_exec(struct session *s, const struct cmd_args *a)
 
 static const struct cmd_opt phase_opts[] = {
     {"--periods", OPT_INT, "N", "only the last N periods (default: every kept one)", 1, 1000000, 0},
+    {"--orbit", OPT_FLAG, NULL, "draw the last `orbit` over the portrait ('*' cells)", 0, 0, 0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 
@@ -83,9 +109,10 @@ const struct cmd_entry cmd_phase_entry = {
     .longhelp =
         "Draws x' against x over the kept history (the last `keep` periods, or\n"
         "the last N), with the Poincare points marked 'o' and the backlash\n"
-        "boundaries x = +-D as dotted rules. Braille cells in a UTF-8 locale,\n"
-        "ASCII otherwise (`set charset`); the width follows the terminal\n"
-        "(COLUMNS), the height `plot_height`.",
+        "boundaries x = +-D as dotted rules; --orbit draws the orbit the last\n"
+        "`orbit` found over it in '*' cells (an unstable one too). Braille cells\n"
+        "in a UTF-8 locale, ASCII otherwise (`set charset`); the width follows\n"
+        "the terminal (COLUMNS), the height `plot_height`.",
     .min_args = 0, .max_args = 0,
     .opts = phase_opts,
     .exec = cmd_phase_exec
