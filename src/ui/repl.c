@@ -303,6 +303,17 @@ complete(const char *text, int start, int end)
     return matches;
 }
 
+/* Set by SIGWINCH: the window changed size (read_prompt tells readline).
+ * A signal handler's flag, process-wide by nature like sd_interrupted. */
+static volatile sig_atomic_t winched;
+
+static void
+on_winch(int sig)
+{
+    (void)sig;
+    winched = 1;
+}
+
 static void
 rl_setup(struct session *s)
 {
@@ -311,6 +322,17 @@ rl_setup(struct session *s)
     rl_attempted_completion_function = complete;
     rl_catch_signals = 0;     /* our handler only sets the flag; see read_prompt */
     rl_basic_word_break_characters = " \t\n\";";
+    /* Readline would export LINES and COLUMNS of the size at start; a later
+     * resize leaves them stale for curses (`view`) and for gnuplot, so the
+     * environment is left as the user gave it.  The size is asked of the
+     * terminal instead (textplot.c, tplot-curses.c, on_winch here). */
+    rl_change_environment = 0;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_winch;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART; /* a resize during a command interrupts no read */
+    sigaction(SIGWINCH, &sa, NULL);
 }
 
 #endif /* HAVE_READLINE */
@@ -330,19 +352,34 @@ on_line(char *line)
 }
 
 /* Readline's callback interface, so that a Ctrl-C at the prompt can discard
- * the line at once: SIGINT stays blocked except inside pselect, which then
- * returns EINTR with no race against the flag. */
+ * the line at once: SIGINT and SIGWINCH stay blocked except inside pselect,
+ * which then returns EINTR with no race against the flags. */
 static char *
 read_prompt(const char *prompt)
 {
     sigset_t block, orig;
     sigemptyset(&block);
     sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGWINCH);
     sigprocmask(SIG_BLOCK, &block, &orig);
+    if (winched) {
+        /* Resized while a command ran: readline measures again before it
+         * draws the prompt. */
+        winched = 0;
+        rl_reset_screen_size();
+    }
     cb_done = 0;
     cb_line = NULL;
     rl_callback_handler_install(prompt, on_line);
     while (!cb_done) {
+        if (winched) {
+            /* Resized at the prompt (SIGWINCH arrives only inside pselect,
+             * where readline has no handler of its own installed): the new
+             * width for line wrapping, and the line redrawn. */
+            winched = 0;
+            rl_resize_terminal();
+            continue;
+        }
         if (sd_interrupted) {
             sd_interrupted = 0;
             rl_free_line_state();

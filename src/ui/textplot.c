@@ -10,15 +10,23 @@
 #include <unistd.h>
 #include "session.h"
 
+/* The width of out: the terminal's own size when out is a terminal, asked
+ * at every plot so that a window resized at the prompt is followed (a
+ * $COLUMNS inherited from the shell, or one readline exported at start,
+ * would be stale then); $COLUMNS when out is a pipe or a file; else 80. */
 static int
-term_width(void)
+term_width(FILE *out)
 {
+    int fd = fileno(out);
+    if (fd >= 0 && isatty(fd)) {
+        struct winsize ws;
+        if (ioctl(fd, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0)
+            return ws.ws_col;
+        return 80;
+    }
     const char *c = getenv("COLUMNS");
-    if (c != NULL && atoi(c) >= 30)
+    if (c != NULL && atoi(c) > 0)
         return atoi(c);
-    struct winsize ws;
-    if (isatty(STDOUT_FILENO) && ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col >= 30)
-        return ws.ws_col;
     return 80;
 }
 
@@ -32,7 +40,9 @@ utf8_locale(void)
 void
 textplot_setup(struct session *s, tplot_opts *o)
 {
-    o->width = term_width();
+    o->width = term_width(s->out);
+    if (o->width < 30)
+        o->width = 30;    /* the narrowest frame tplot draws */
     if (o->width > 200)
         o->width = 200;
     switch (s->params.charset) {

@@ -136,14 +136,17 @@ tplot_curses_begin(sd_err *err)
         }
         set_term(scr);
     } else {
-        /* Back after an endwin: the next refresh resumes the screen.  The
-         * window may have been resized at the prompt, when no curses handler
-         * saw it, so ask the terminal. */
+        /* Back after an endwin: the next refresh resumes the screen. */
         set_term(scr);
-        struct winsize ws;
-        if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_row > 0 && ws.ws_col > 0
-            && (ws.ws_row != LINES || ws.ws_col != COLS))
-            resizeterm(ws.ws_row, ws.ws_col);
+        clearok(curscr, TRUE);
+    }
+    /* The window may have been resized at the prompt, when no curses
+     * handler saw it, and newterm takes LINES and COLUMNS from the
+     * environment before the terminal: ask the terminal. */
+    struct winsize ws;
+    if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_row > 0 && ws.ws_col > 0
+        && (ws.ws_row != LINES || ws.ws_col != COLS)) {
+        resizeterm(ws.ws_row, ws.ws_col);
         clearok(curscr, TRUE);
     }
     cbreak();                 /* keys at once; Ctrl-C still raises SIGINT */
