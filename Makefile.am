@@ -49,7 +49,7 @@ UI_SOURCES = src/ui/util.h src/ui/util.c \
 	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c \
 	src/ui/table.h src/ui/table.c src/ui/phaserows.h src/ui/phaserows.c \
 	src/ui/gnuplot.h src/ui/gnuplot.c src/ui/tplot.h src/ui/tplot.c \
-	src/ui/textplot.h src/ui/textplot.c
+	src/ui/textplot.h src/ui/textplot.c src/ui/progress.h src/ui/progress.c
 # Commands: one file per command.
 UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 	src/ui/cmd-help.c src/ui/cmd-history.c src/ui/cmd-pause.c src/ui/cmd-quit.c \

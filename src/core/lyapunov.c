@@ -88,7 +88,8 @@ rescale(const integ_state *a, integ_state *b, double f)
 
 int
 lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
-              const sd_cancel *cancel, lyap_result *res, sd_err *err)
+              const sd_cancel *cancel, sd_progress *progress, lyap_result *res,
+              sd_err *err)
 {
     integ_ws ws;
     integ_state a = *start, b;
@@ -166,8 +167,10 @@ lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
             due = 0;
             wait = 0;
         }
-        if (rc == SD_OK)
+        if (rc == SD_OK) {
             res->periods++;
+            sd_progress_add(progress, 1);
+        }
     }
     res->tau = tau_last - tau_start;
     res->lambda = res->tau > 0.0 ? sum / res->tau : 0.0;
@@ -181,7 +184,8 @@ lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
 
 int
 lyap_variational(const model *m, const integ_state *start, int64_t n,
-                 const sd_cancel *cancel, lyap_result *res, sd_err *err)
+                 const sd_cancel *cancel, sd_progress *progress, lyap_result *res,
+                 sd_err *err)
 {
     integ_ws ws;
     integ_state a = *start;
@@ -219,6 +223,7 @@ lyap_variational(const model *m, const integ_state *start, int64_t n,
         w[1] /= nw;
         res->periods++;
         res->renorms++;
+        sd_progress_add(progress, 1);
     }
     res->tau = (double)res->periods * m->T;
     res->lambda = res->tau > 0.0 ? sum / res->tau : 0.0;

@@ -79,12 +79,15 @@ typedef struct lyap_floquet {
 int lyap_method_for(int asked, int method, int impacts, int *unreliable);
 /* Benettin two-trajectory method over n periods (d0 <= 0: LYAP_D0).  Runs
  * with any impacts setting and method, but is reliable with a fixed-step
- * method only (see lyap_method_for).  SD_EINTR keeps the partial estimate. */
+ * method only (see lyap_method_for).  SD_EINTR keeps the partial estimate.
+ * Both methods count each finished period in *progress (NULL: none). */
 int lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
-                  const sd_cancel *cancel, lyap_result *res, sd_err *err);
+                  const sd_cancel *cancel, sd_progress *progress, lyap_result *res,
+                  sd_err *err);
 /* Variational method over n periods; SD_EINVAL unless impacts are off. */
 int lyap_variational(const model *m, const integ_state *start, int64_t n,
-                     const sd_cancel *cancel, lyap_result *res, sd_err *err);
+                     const sd_cancel *cancel, sd_progress *progress, lyap_result *res,
+                     sd_err *err);
 /* Floquet exponent of the P-p orbit through start; SD_EINVAL unless
  * impacts are off and p >= 1. */
 int lyap_floquet_of(const model *m, const integ_state *start, int p, lyap_floquet *res,

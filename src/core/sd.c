@@ -199,3 +199,10 @@ sd_line_check(const char *s, size_t n, sd_err *err)
     }
     return SD_OK;
 }
+
+void
+sd_progress_add(sd_progress *p, long k)
+{
+    if (p != NULL)
+        __atomic_fetch_add(&p->done, k, __ATOMIC_RELAXED);
+}

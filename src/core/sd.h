@@ -77,6 +77,18 @@ void sd_buf_printf(sd_buf *b, const char *fmt, ...)
 typedef volatile sig_atomic_t sd_cancel;
 #define SD_CANCELLED(c) ((c) != NULL && *(c) != 0)
 
+/* Progress counters: a long core routine advances done as it finishes
+ * units of work (periods, points), atomically, and a caller may read them
+ * from another thread with __atomic_load_n while it runs (a progress
+ * line).  The caller sets total; the core only adds to done. */
+typedef struct sd_progress {
+    long total;               /* units the caller expects */
+    long done;                /* finished so far (updated atomically) */
+    int active;               /* 1 while the call runs (sweeps) */
+} sd_progress;
+/* Count k more finished units (p may be NULL). */
+void sd_progress_add(sd_progress *p, long k);
+
 /* Every reader of lines (command files, standard input, gear files, sweep
  * files) refuses a line longer than this many bytes (without its newline). */
 #define SD_LINE_MAX ((size_t)1 << 20)

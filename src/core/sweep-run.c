@@ -129,9 +129,9 @@ sw_point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel *can
     int rc;
     int meth = lyap_method_for(LYAP_BENETTIN, w->m.method, w->m.impacts, NULL);
     if (meth == LYAP_VARIATIONAL)
-        rc = lyap_variational(&w->m, &p->end, sw->spec.keep, cancel, &lr, &e);
+        rc = lyap_variational(&w->m, &p->end, sw->spec.keep, cancel, NULL, &lr, &e);
     else
-        rc = lyap_benettin(&w->m, &p->end, sw->spec.keep, 0.0, cancel, &lr, &e);
+        rc = lyap_benettin(&w->m, &p->end, sw->spec.keep, 0.0, cancel, NULL, &lr, &e);
     if (rc == SD_EINTR || rc == SD_ENOMEM) {
         if (err != NULL)
             *err = e;
@@ -272,8 +272,7 @@ sw_nthreads(const sweep_env *env, int ntasks)
 void
 sw_progress_add(const sweep_env *env, long k)
 {
-    if (env->progress != NULL)
-        __atomic_fetch_add(&env->progress->done, k, __ATOMIC_RELAXED);
+    sd_progress_add(env->progress, k);
 }
 
 /* The environment gives what the sweep reads. */

@@ -158,12 +158,9 @@ typedef struct sweep_point {
     integ_state end;          /* state after transient + keep periods */
 } sweep_point;
 
-/* Counters a caller may read while a sweep runs (from another thread). */
-typedef struct sweep_progress {
-    long total;               /* points (or exponents) to compute in this call */
-    long done;                /* finished so far (updated atomically) */
-    int active;               /* 1 while the call runs */
-} sweep_progress;
+/* Counters a caller may read while a sweep runs (from another thread):
+ * total the points (or exponents) to compute in this call. */
+typedef sd_progress sweep_progress;
 
 typedef struct sweep_cache sweep_cache;  /* opaque: points by key */
 

@@ -391,6 +391,7 @@ traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *er
         p->x = t->st.x;
         p->v = t->st.v;
         p->mode = t->st.mode;
+        sd_progress_add(t->progress, 1);
     }
     t->ws.ring = NULL;
     t->last.periods = k;

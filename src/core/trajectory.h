@@ -124,6 +124,8 @@ typedef struct traj {
     double run_tau0[2];       /* time of its first impact */
     traj_counts cnt;          /* since the reset */
     traj_last last;           /* of the last traj_run */
+    sd_progress *progress;    /* NULL, or counters traj_run advances by one per
+                                 period (borrowed; the caller sets and clears it) */
 } traj;
 
 /* Zero a trajectory (no allocation). */
@@ -136,7 +138,8 @@ int traj_set_state(traj *t, const model *m, double x, double v, sd_err *err);
 /* Integrate n more forcing periods.  SD_EINTR when *cancel was set (polled
  * between periods; what was done is kept), SD_ENOCONV / SD_ERUNAWAY with a
  * message (rolled back to the last good period boundary).  Starts from
- * rest when the trajectory was never started. */
+ * rest when the trajectory was never started.  Each finished period is
+ * counted in t->progress when set. */
 int traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *err);
 
 /* Bytes that t and m will hold after traj_run(t, m, n) (after a reset first

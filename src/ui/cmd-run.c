@@ -5,6 +5,7 @@
 #include "core/integrate.h"
 #include "core/trajectory.h"
 #include "dyn.h"
+#include "progress.h"
 #include "session.h"
 
 static enum cmd_retval
@@ -40,8 +41,20 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
     if (n < 0)
         n = traj_periods(t) == 0 ? (long)s->params.transient + s->params.keep : s->params.keep;
     int64_t before = traj_periods(t);
+    /* The progress line (at the prompt, after a second): the periods, then
+     * the exponent when the motion type needs one (dyn_lyap's stage). */
+    struct progress pr;
+    progress_begin(s, &pr, "run", "periods");
+    progress_stage(&pr, NULL, "periods", n);
+    t->progress = &pr.pg;
+    s->progress = &pr;
     int rc = traj_run(t, &s->mdl, n, &sd_interrupted, &err);
+    t->progress = NULL;
     int64_t done = traj_periods(t) - before;
+    if (rc != SD_OK) {
+        s->progress = NULL;
+        progress_end(&pr);
+    }
     if (rc == SD_EINTR) {
         sess_error(s, "run: interrupted after %lld of %ld periods (kept; `run` continues)",
                    (long long)done, n);
@@ -57,6 +70,8 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
     char motion[40] = "unresolved", modes[160];
     if (traj_npoints(t) >= 2 && dyn_motion_of(s, &dm) == 0)
         dyn_motion_name(&dm, motion, sizeof motion);
+    s->progress = NULL;
+    progress_end(&pr);
     dyn_modes(t->last.modes, modes, sizeof modes);
     /* Back-side impacts (events on the back flank) and back-side meshing
      * (the MESH_K mode) apart: under `backside literal` the flank can bounce

@@ -8,6 +8,7 @@
 #include "core/integrate.h"
 #include "core/lyapunov.h"
 #include "core/trajectory.h"
+#include "progress.h"
 #include "session.h"
 #include "table.h"
 
@@ -40,9 +41,15 @@ dyn_lyap(struct session *s, int method, int64_t n, lyap_result *out)
         return -1;
     }
     sd_err err;
+    sd_progress *pg = NULL;
+    if (s->progress != NULL) {
+        /* A stage of the command's progress line (`run` needing the exponent). */
+        progress_stage(s->progress, "exponent", "periods", (long)n);
+        pg = &s->progress->pg;
+    }
     int rc = method == 2
-                 ? lyap_variational(&s->mdl, &s->tr.st, n, &sd_interrupted, out, &err)
-                 : lyap_benettin(&s->mdl, &s->tr.st, n, 0.0, &sd_interrupted, out, &err);
+                 ? lyap_variational(&s->mdl, &s->tr.st, n, &sd_interrupted, pg, out, &err)
+                 : lyap_benettin(&s->mdl, &s->tr.st, n, 0.0, &sd_interrupted, pg, out, &err);
     if (rc != SD_OK) {
         sess_error(s, "lyap: %s", rc == SD_EINTR ? "interrupted" : err.msg);
         return -1;

@@ -89,6 +89,8 @@ struct session {
     uint64_t lyap_key;        /* model key it was computed with */
     uint64_t lyap_warned_key; /* model key of the last adaptive-Benettin warning (0: none) */
     struct sess_sweeps sweeps; /* sweeps, their cache and transitions (sweepui.h) */
+    struct progress *progress; /* the progress line of the running command (borrowed;
+                                  progress.h), or NULL: dyn_lyap adds its stage */
 };
 
 /* The cancel flag, set by the SIGINT handler only: process-wide by nature

@@ -5,13 +5,11 @@
 #include "sweepui.h"
 #include "sweepui-int.h"
 
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-#include <unistd.h>
 #include "core/pipeline.h"
+#include "progress.h"
 #include "session.h"
 #include "util.h"
 
@@ -58,14 +56,6 @@ sweepui_set_current(struct session *s, sweep *sw, double refine)
     w->tr_tol = -1.0;
 }
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* ===================== The environment of a sweep ===================== */
 
 /* Geometry and tables for sw: the session's when they were built from the
@@ -97,71 +87,6 @@ make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progress *pg)
     env->geom = &s->sweeps.pipe.geom;
     env->tables = &s->sweeps.pipe.mesh;
     return 0;
-}
-
-/* ===================== Progress on stderr ===================== */
-
-/* A thread that prints "points done, rate, time left" on stderr twice a
- * second while a long sweep runs at the prompt; it only reads counters. */
-struct progress {
-    sweep_progress pg;        /* counters the core updates */
-    pthread_t th;             /* the printing thread */
-    volatile int stop;        /* set to end it */
-    int running;              /* 1 when the thread was started */
-    int printed;              /* 1 when something was printed (to clear) */
-    const char *what;         /* "sweep", "sweep transitions" */
-    const char *unit;         /* what is counted: "points", "transitions" */
-    double t0;                /* start time */
-};
-
-static void *
-progress_main(void *arg)
-{
-    struct progress *p = arg;
-    struct timespec tick = {0, 100 * 1000 * 1000};
-    int n = 0;
-    while (!p->stop) {
-        nanosleep(&tick, NULL);
-        if (p->stop || ++n % 5 != 0 || n < 10)
-            continue;
-        long done = __atomic_load_n(&p->pg.done, __ATOMIC_RELAXED);
-        long total = __atomic_load_n(&p->pg.total, __ATOMIC_RELAXED);
-        if (total <= 0)
-            continue;
-        double dt = now() - p->t0, rate = done / dt;
-        char left[40] = "";
-        if (done > 0)
-            snprintf(left, sizeof left, ", %.0f s left", (double)(total - done) / rate);
-        fprintf(stderr, "\r%s: %ld/%ld %s, %.1f %s/s%s   ", p->what, done, total, p->unit,
-                rate, p->unit, left);
-        fflush(stderr);
-        p->printed = 1;
-    }
-    return NULL;
-}
-
-static void
-progress_begin(struct session *s, struct progress *p, const char *what, const char *unit)
-{
-    memset(p, 0, sizeof *p);
-    p->what = what;
-    p->unit = unit;
-    p->t0 = now();
-    if (s->interactive && isatty(STDERR_FILENO))
-        p->running = pthread_create(&p->th, NULL, progress_main, p) == 0;
-}
-
-static void
-progress_end(struct progress *p)
-{
-    if (!p->running)
-        return;
-    p->stop = 1;
-    pthread_join(p->th, NULL);
-    if (p->printed) {
-        fprintf(stderr, "\r%*s\r", 72, "");
-        fflush(stderr);
-    }
 }
 
 /* ===================== Running ===================== */
@@ -199,9 +124,9 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
     env.shard_n = s->shard_n;
     progress_begin(s, &pr, "sweep", "points");
     env.progress = &pr.pg;
-    double t0 = now();
+    double t0 = progress_now();
     int rc = sweep_run(sw, &env, &e);
-    double dt = now() - t0;
+    double dt = progress_now() - t0;
     progress_end(&pr);
     /* refine: > 0 a tolerance in the display unit, < 0 none, 0 the default. */
     sweepui_set_current(s, sw, refine > 0.0 ? refine * sweepui_unit(sw)

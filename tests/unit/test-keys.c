@@ -178,8 +178,8 @@ digests(const sd_params *p, uint64_t out[K_N])
         goto done;
     lyap_result lr;
     int have = m.impacts == SD_IMPACTS_OFF
-                   ? lyap_variational(&m, &tr.st, m.keep, NULL, &lr, &e) == SD_OK
-                   : lyap_benettin(&m, &tr.st, m.keep, 0.0, NULL, &lr, &e) == SD_OK;
+                   ? lyap_variational(&m, &tr.st, m.keep, NULL, NULL, &lr, &e) == SD_OK
+                   : lyap_benettin(&m, &tr.st, m.keep, 0.0, NULL, NULL, &lr, &e) == SD_OK;
     h = hd(hd(hi(hi(SD_HASH_INIT, pi.p), pi.transient), pi.resid), pi.tol);
     h = hd(hi(h, have), have ? lr.lambda : 0.0);
     h = hi(h, period_classify(pi.p, have, have ? lr.lambda : 0.0, m.lyap_tol));

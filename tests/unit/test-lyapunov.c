@@ -82,9 +82,14 @@ main(void)
         p.xi_factor = cx;
         double want = -cx * p.xi / 2.0;
         settle(&p, 100, &m, &t);
-        ok(lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rb, &e) == SD_OK, "Benettin, c_xi %d", cx);
-        ok(lyap_variational(&m, &t.st, 200, NULL, &rv, &e) == SD_OK, "variational, c_xi %d",
-           cx);
+        /* Each method counts its periods in the progress counters. */
+        sd_progress pb = {200, 0, 0}, pv = {200, 0, 0};
+        ok(lyap_benettin(&m, &t.st, 200, 0.0, NULL, &pb, &rb, &e) == SD_OK,
+           "Benettin, c_xi %d", cx);
+        ok(lyap_variational(&m, &t.st, 200, NULL, &pv, &rv, &e) == SD_OK,
+           "variational, c_xi %d", cx);
+        ok(pb.done == 200 && pv.done == 200, "progress counts the 200 periods of each "
+           "method (%ld, %ld)", pb.done, pv.done);
         printf("# c_xi %d: Benettin %.12f, variational %.12f, -c_xi xi/2 = %.12f\n", cx,
                rb.lambda, rv.lambda, want);
         /* The tangent map over a period is a fixed 2x2 matrix with complex
@@ -144,8 +149,8 @@ main(void)
         int per = period_of(&t, &m, 200);
         ok(per == orb[i].period, "(Fm %g, omega %g, xi %g, eps %g): P-%d (found %d)",
            orb[i].Fm, orb[i].omega, orb[i].xi, orb[i].eps, orb[i].period, per);
-        lyap_benettin(&m, &t.st, 400, 0.0, NULL, &rb, &e);
-        lyap_variational(&m, &t.st, 400, NULL, &rv, &e);
+        lyap_benettin(&m, &t.st, 400, 0.0, NULL, NULL, &rb, &e);
+        lyap_variational(&m, &t.st, 400, NULL, NULL, &rv, &e);
         printf("# P-%d: Benettin %.8f, variational %.8f, %lld renormalisations delayed\n",
                per, rb.lambda, rv.lambda, (long long)rb.delayed);
         ok(rb.lambda < 0.0 && rv.lambda < 0.0, "P-%d: negative exponent", per);
@@ -164,15 +169,15 @@ main(void)
     settle(&p, 500, &m, &t);
     traj_run(&t, &m, 200, NULL, &e);
     int per = period_of(&t, &m, 200);
-    lyap_benettin(&m, &t.st, 1000, 0.0, NULL, &rb, &e);
-    lyap_variational(&m, &t.st, 1000, NULL, &rv, &e);
+    lyap_benettin(&m, &t.st, 1000, 0.0, NULL, NULL, &rb, &e);
+    lyap_variational(&m, &t.st, 1000, NULL, NULL, &rv, &e);
     printf("# reference point, impacts off: period %d, Benettin %.5f, variational %.5f\n", per,
            rb.lambda, rv.lambda);
     ok(per == 0 && rb.lambda > 0.03 && rv.lambda > 0.03, "no period and a positive exponent");
     /* Chaotic estimates from 1000 periods scatter by ~1e-2. */
     is_abs(rb.lambda - rv.lambda, 0.0, 0.02, "the two methods agree on the chaotic exponent");
     ok(period_classify(per, 1, rb.lambda, m.lyap_tol) == PERIOD_CHAOS, "classified chaos");
-    ok(lyap_variational(&m, &t.st, 0, NULL, &rv, &e) == SD_EINVAL, "0 periods refused");
+    ok(lyap_variational(&m, &t.st, 0, NULL, NULL, &rv, &e) == SD_EINVAL, "0 periods refused");
     traj_free(&t);
     model_free(&m);
 
@@ -182,12 +187,12 @@ main(void)
     traj_run(&t, &m, 200, NULL, &e);
     per = period_of(&t, &m, 200);
     ok(per == 2, "reference point with impacts: P-2 (found %d)", per);
-    rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rb, &e);
+    rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, NULL, &rb, &e);
     ok(rc == SD_OK && rb.lambda < 0.0, "negative exponent with impacts (%.5f)", rb.lambda);
-    ok(lyap_variational(&m, &t.st, 10, NULL, &rv, &e) == SD_EINVAL,
+    ok(lyap_variational(&m, &t.st, 10, NULL, NULL, &rv, &e) == SD_EINVAL,
        "variational refused with impacts: %s", e.msg);
     sd_cancel stop = 1;
-    ok(lyap_benettin(&m, &t.st, 200, 0.0, &stop, &rb, &e) == SD_EINTR, "cancel honoured");
+    ok(lyap_benettin(&m, &t.st, 200, 0.0, &stop, NULL, &rb, &e) == SD_EINTR, "cancel honoured");
     traj_free(&t);
     model_free(&m);
 
@@ -195,7 +200,7 @@ main(void)
      * pulses and the distance includes their states. */
     square(&p, 0.5, 1.2, 0.05, 0.12, SD_IMPACTS_FULL);
     settle(&p, 500, &m, &t);
-    rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rb, &e);
+    rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, NULL, &rb, &e);
     ok(rc == SD_OK && rb.renorms >= 190,
        "impacts full: %lld renormalisations in 200 periods, lambda %.5f",
        (long long)rb.renorms, rb.lambda);
@@ -217,7 +222,7 @@ main(void)
     p.backside = SD_BACKSIDE_DYNAMIC;
     settle(&p, 300, &m, &t);
     ok(integ_mode_is_impact(t.st.mode), "D = 0 with impacts: the orbit is in an impact");
-    rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rb, &e);
+    rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, NULL, &rb, &e);
     ok(rc == SD_OK && rb.inside > 0 && isfinite(rb.lambda),
        "D = 0 with impacts: %lld renormalisations inside impacts, lambda %.5f",
        (long long)rb.inside, rb.lambda);
@@ -246,10 +251,10 @@ main(void)
         traj_init(&t);
         rc = model_build(&m, &p, &g3, NULL, &e) == SD_OK && traj_run(&t, &m, 700, NULL, &e) == SD_OK
              && period_of(&t, &m, 200) == 3
-             && lyap_variational(&m, &t.st, 200, NULL, &w1, &e) == SD_OK
+             && lyap_variational(&m, &t.st, 200, NULL, NULL, &w1, &e) == SD_OK
              && lyap_floquet_of(&m, &t.st, 3, &f1, &e) == SD_OK
              && traj_run(&t, &m, 37, NULL, &e) == SD_OK
-             && lyap_variational(&m, &t.st, 200, NULL, &w2, &e) == SD_OK
+             && lyap_variational(&m, &t.st, 200, NULL, NULL, &w2, &e) == SD_OK
              && lyap_floquet_of(&m, &t.st, 3, &f2, &e) == SD_OK;
         ok(rc, "omega 1.43: P-3, windowed and Floquet exponents at two window starts");
         printf("# omega 1.43: windows %.6f %.6f (se %.2g), Floquet %.10f %.10f\n", w1.lambda,
@@ -336,8 +341,8 @@ main(void)
         p.method = meth;
         settle(&p, 100, &m, &t);
         int k = lyap_method_for(LYAP_BENETTIN, m.method, m.impacts, NULL);
-        rc = k == LYAP_VARIATIONAL ? lyap_variational(&m, &t.st, 200, NULL, &rv, &e)
-                                   : lyap_benettin(&m, &t.st, 200, 0.0, NULL, &rv, &e);
+        rc = k == LYAP_VARIATIONAL ? lyap_variational(&m, &t.st, 200, NULL, NULL, &rv, &e)
+                                   : lyap_benettin(&m, &t.st, 200, 0.0, NULL, NULL, &rv, &e);
         ok(rc == SD_OK, "chosen method runs at %s, impacts off", model_method_name(meth));
         is_abs(rv.lambda, -p.xi / 2.0, 1e-3, "chosen method at %s: -xi/2 (%.6f)",
                model_method_name(meth), rv.lambda);
@@ -347,8 +352,8 @@ main(void)
         p.method = meth;
         settle(&p, 20, &m, &t);
         k = lyap_method_for(LYAP_BENETTIN, m.method, m.impacts, NULL);
-        rc = k == LYAP_VARIATIONAL ? lyap_variational(&m, &t.st, 20, NULL, &rv, &e)
-                                   : lyap_benettin(&m, &t.st, 20, 0.0, NULL, &rv, &e);
+        rc = k == LYAP_VARIATIONAL ? lyap_variational(&m, &t.st, 20, NULL, NULL, &rv, &e)
+                                   : lyap_benettin(&m, &t.st, 20, 0.0, NULL, NULL, &rv, &e);
         ok(k == LYAP_BENETTIN && rc == SD_OK, "chosen method runs at %s, impacts on",
            model_method_name(meth));
         traj_free(&t);

@@ -102,10 +102,15 @@ test_incremental(const char *name, const sd_params *p)
     ok(model_build(&m, p, &G, NULL, &e) == SD_OK, "%s: model", name);
     traj_init(&a);
     traj_init(&b);
+    /* b counts its periods in progress counters: counting changes no
+     * number (the comparisons below are to the last bit). */
+    sd_progress pg = {500, 0, 0};
+    b.progress = &pg;
     int rc = traj_run(&a, &m, 500, NULL, &e);
     rc |= traj_run(&b, &m, 300, NULL, &e);
     rc |= traj_run(&b, &m, 200, NULL, &e);
     ok(rc == SD_OK, "%s: run 500; run 300 + run 200", name);
+    ok(pg.done == 500, "%s: progress counted 500 periods (%ld)", name, pg.done);
     ok(same_state(&a.st, &b.st), "%s: end states equal to the last bit", name);
     int pts = traj_npoints(&a) == 500 && traj_npoints(&b) == 500;
     for (size_t i = 0; pts && i < 500; i++)

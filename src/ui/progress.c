@@ -1,0 +1,89 @@
+/* progress.c - the progress line of long commands (see progress.h). */
+#include <config.h>
+#include "progress.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+#include "session.h"
+
+double
+progress_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Ticks of 100 ms: the first line after 10 (one second), then every 5. */
+static void *
+progress_main(void *arg)
+{
+    struct progress *p = arg;
+    struct timespec tick = {0, 100 * 1000 * 1000};
+    int n = 0;
+    while (!p->stop) {
+        nanosleep(&tick, NULL);
+        if (p->stop || ++n % 5 != 0 || n < 10)
+            continue;
+        pthread_mutex_lock(&p->mu);
+        long done = __atomic_load_n(&p->pg.done, __ATOMIC_RELAXED);
+        long total = __atomic_load_n(&p->pg.total, __ATOMIC_RELAXED);
+        if (total <= 0) {
+            pthread_mutex_unlock(&p->mu);
+            continue;
+        }
+        double dt = progress_now() - p->t0, rate = dt > 0.0 ? done / dt : 0.0;
+        char left[40] = "";
+        if (done > 0 && rate > 0.0)
+            snprintf(left, sizeof left, ", %.0f s left", (double)(total - done) / rate);
+        int len = fprintf(stderr, "\r%s%s%s: %ld/%ld %s, %.1f %s/s%s   ", p->what,
+                          p->stage != NULL ? ", " : "", p->stage != NULL ? p->stage : "",
+                          done, total, p->unit, rate, p->unit, left);
+        fflush(stderr);
+        if (len > p->printed)
+            p->printed = len;
+        pthread_mutex_unlock(&p->mu);
+    }
+    return NULL;
+}
+
+void
+progress_begin(struct session *s, struct progress *p, const char *what, const char *unit)
+{
+    memset(p, 0, sizeof *p);
+    pthread_mutex_init(&p->mu, NULL);
+    p->what = what;
+    p->unit = unit;
+    p->t0 = progress_now();
+    if (s->interactive && isatty(STDERR_FILENO))
+        p->running = pthread_create(&p->th, NULL, progress_main, p) == 0;
+}
+
+void
+progress_stage(struct progress *p, const char *stage, const char *unit, long total)
+{
+    pthread_mutex_lock(&p->mu);
+    p->stage = stage;
+    p->unit = unit;
+    p->t0 = progress_now();
+    __atomic_store_n(&p->pg.done, 0, __ATOMIC_RELAXED);
+    __atomic_store_n(&p->pg.total, total, __ATOMIC_RELAXED);
+    pthread_mutex_unlock(&p->mu);
+}
+
+void
+progress_end(struct progress *p)
+{
+    if (p->running) {
+        p->stop = 1;
+        pthread_join(p->th, NULL);
+        p->running = 0;
+        if (p->printed) {
+            fprintf(stderr, "\r%*s\r", p->printed, "");
+            fflush(stderr);
+        }
+    }
+    pthread_mutex_destroy(&p->mu);
+}
