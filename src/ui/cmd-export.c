@@ -10,7 +10,15 @@ static enum cmd_retval
 cmd_export_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
-    struct table *t = dyn_find_table(s, argv[1]);
+    const struct cmd_entry *by = cmd_result_entry(argv[1]);
+    struct table *t = by != NULL ? dyn_find_table(s, argv[1]) : NULL;
+    if (by == NULL) {
+        /* Not a result name: the names the commands declare (cmd_entry.results). */
+        char names[1024];
+        cmd_results_text(names, sizeof names);
+        sess_error(s, "export: no result called '%s': choose %s", argv[1], names);
+        return CMD_ERROR;
+    }
     if (t == NULL) {
         char have[256] = "";
         for (int i = 0; i < SESS_MAX_TABLES; i++)
@@ -19,7 +27,7 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
                     strncat(have, ", ", sizeof have - strlen(have) - 1);
                 strncat(have, s->tables[i]->name, sizeof have - strlen(have) - 1);
             }
-        sess_error(s, "export: no '%s' result yet: run the command first (%s%s)", argv[1],
+        sess_error(s, "export: no '%s' result yet: run `%s` first (%s%s)", argv[1], by->name,
                    have[0] ? "available: " : "nothing computed yet", have);
         return CMD_ERROR;
     }
@@ -48,6 +56,6 @@ const struct cmd_entry cmd_export_entry = {
         "failed export never leaves half a file.",
     .min_args = 2, .max_args = 2,
     .flags = CMD_WRITES,
-    .complete = CMPL_FILE,
+    .complete = CMPL_RESULT,
     .exec = cmd_export_exec
 };

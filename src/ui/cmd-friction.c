@@ -104,5 +104,6 @@ const struct cmd_entry cmd_friction_entry = {
     .min_args = 0, .max_args = 0,
     .opts = friction_opts,
     .flags = CMD_STATE,
+    .results = "friction",
     .exec = cmd_friction_exec
 };

@@ -246,5 +246,6 @@ const struct cmd_entry cmd_impact_entry = {
     .min_args = 0, .max_args = -1,
     .opts = impact_opts,
     .flags = CMD_STATE,
+    .results = "impact",
     .exec = cmd_impact_exec
 };

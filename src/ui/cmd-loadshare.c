@@ -124,5 +124,6 @@ const struct cmd_entry cmd_loadshare_entry = {
     .min_args = 0, .max_args = 0,
     .opts = loadshare_opts,
     .flags = CMD_STATE,
+    .results = "loadshare",
     .exec = cmd_loadshare_exec
 };

@@ -172,5 +172,6 @@ const struct cmd_entry cmd_meshforce_entry = {
     .min_args = 0, .max_args = 0,
     .opts = meshforce_opts,
     .flags = CMD_STATE,
+    .results = "meshforce meshforce-events meshforce-peaks",
     .exec = cmd_meshforce_exec
 };

@@ -112,5 +112,6 @@ const struct cmd_entry cmd_run_entry = {
     .min_args = 0, .max_args = 1,
     .flags = CMD_SLOW | CMD_STATE,
     .opts = run_opts,
+    .results = "trajectory history poincare impacts events",
     .exec = cmd_run_exec
 };

@@ -153,5 +153,6 @@ const struct cmd_entry cmd_spectrum_entry = {
     .opts = spectrum_opts,
     .complete = CMPL_WORDS,
     .words = spectrum_words,
+    .results = "spectrum",
     .exec = cmd_spectrum_exec
 };

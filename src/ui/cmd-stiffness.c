@@ -167,5 +167,6 @@ const struct cmd_entry cmd_stiffness_entry = {
     .min_args = 0, .max_args = 0,
     .opts = stiffness_opts,
     .flags = CMD_STATE,
+    .results = "stiffness",
     .exec = cmd_stiffness_exec
 };

@@ -232,5 +232,6 @@ const struct cmd_entry cmd_sweep_entry = {
         "it, `plot bifurcation to FILE.png` too, `export sweep FILE` writes it.",
     .flags = CMD_SLOW,
     .subs = sweep_subs,
+    .results = "sweep bifurcation transitions",
     .exec = cmd_sweep_exec
 };

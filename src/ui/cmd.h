@@ -33,7 +33,9 @@ enum cmd_complete {
     CMPL_FILE,                /* file names */
     CMPL_WORDS,               /* the entry's words, then file names */
     CMPL_READING,             /* the entry's words and reading names, then reading names */
-    CMPL_PARAM_FIRST          /* a parameter name as the first argument, nothing after */
+    CMPL_PARAM_FIRST,         /* a parameter name as the first argument, nothing after */
+    CMPL_RESULT               /* a result name (every entry's results) as the first
+                                 argument, then file names (export) */
 };
 
 enum {
@@ -97,6 +99,9 @@ struct cmd_entry {
     const char *const *words; /* CMPL_WORDS / CMPL_PARAM / CMPL_READING: the argument words */
     const struct cmd_opt *opts; /* options (commands without subs), or NULL */
     const struct cmd_sub *subs; /* forms (then opts, args and the counts are unused), or NULL */
+    const char *results;      /* the names of the results it keeps, space separated
+                                 ("meshforce meshforce-events"), or NULL: what `export`
+                                 completes, accepts and lists */
     enum cmd_retval (*exec)(struct session *, const struct cmd_args *);
 };
 
@@ -130,6 +135,11 @@ long cmd_opt_long(const struct cmd_args *a, const char *name, long dflt);
 void cmd_usage_text(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, size_t n);
 /* The option list of `help NAME` (every form's), on f. */
 void cmd_help_options(FILE *f, const struct cmd_entry *e);
+
+/* The entry whose results declare name, or NULL (not a result). */
+const struct cmd_entry *cmd_result_entry(const char *name);
+/* Every declared result name, sorted, as "a, b or c", into buf. */
+void cmd_results_text(char *buf, size_t n);
 
 /* Completion: the candidates for the word being typed (text) after the
  * words of head (the line before it).  Returns a NULL-terminated array of

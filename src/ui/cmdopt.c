@@ -72,6 +72,63 @@ alts_words(const char *list, char *buf, size_t n)
     }
 }
 
+/* Does the space-separated list hold word w? */
+static int
+in_words(const char *list, const char *w)
+{
+    size_t len = strlen(w);
+    for (const char *p = list; p != NULL && *p;) {
+        p += strspn(p, " ");
+        size_t n = strcspn(p, " ");
+        if (n > 0 && n == len && strncmp(p, w, n) == 0)
+            return 1;
+        p += n;
+    }
+    return 0;
+}
+
+const struct cmd_entry *
+cmd_result_entry(const char *name)
+{
+    for (int i = 0; cmd_table[i] != NULL; i++)
+        if (cmd_table[i]->results != NULL && in_words(cmd_table[i]->results, name))
+            return cmd_table[i];
+    return NULL;
+}
+
+static int
+cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+#define MAX_RESULTS 64        /* result names of all entries */
+
+void
+cmd_results_text(char *buf, size_t n)
+{
+    char words[MAX_RESULTS][32];
+    const char *sorted[MAX_RESULTS];
+    int nw = 0;
+    for (int i = 0; cmd_table[i] != NULL; i++)
+        for (const char *p = cmd_table[i]->results; p != NULL && *p;) {
+            p += strspn(p, " ");
+            size_t len = strcspn(p, " ");
+            if (len > 0 && nw < MAX_RESULTS) {
+                snprintf(words[nw], sizeof words[nw], "%.*s", (int)len, p);
+                sorted[nw] = words[nw];
+                nw++;
+            }
+            p += len;
+        }
+    qsort(sorted, (size_t)nw, sizeof sorted[0], cmp_str);
+    size_t at = 0;
+    buf[0] = '\0';
+    for (int k = 0; k < nw && at < n; k++)
+        at += (size_t)snprintf(buf + at, n - at, "%s%s",
+                               k == 0 ? "" : k == nw - 1 ? " or " : ", ", sorted[k]);
+}
+
 const struct cmd_opt *
 cmd_find_opt(const struct cmd_opt *opts, const char *name, int *index)
 {
@@ -464,6 +521,19 @@ cand_args(struct cands *c, const struct cmd_entry *e, int complete, const char *
         if (pos == 1)
             cand_list(c, words);
         else
+            *files = 1;
+        break;
+    case CMPL_RESULT:
+        if (pos == 1) {
+            for (int i = 0; cmd_table[i] != NULL; i++)
+                for (const char *p = cmd_table[i]->results; p != NULL && *p;) {
+                    p += strspn(p, " ");
+                    size_t len = strcspn(p, " ");
+                    if (len > 0)
+                        cand_add(c, p, len);
+                    p += len;
+                }
+        } else
             *files = 1;
         break;
     case CMPL_READING:

@@ -16,6 +16,7 @@
 #include "tap.h"
 #include "cmd.h"
 #include "session.h"
+#include "table.h"
 
 /* Output of one command run through the parser and exec, and its
  * stderr (sess_error writes there), each in a temporary file. */
@@ -319,6 +320,73 @@ main(void)
         printf("# replay %zu: %s\n", i, s.replay[i]);
     ok(access("a.sweep", F_OK) == 0 && access("b.sweep", F_OK) == 0
        && access("g.gear", F_OK) == 0, "the files were written");
+
+    /* The results `export` completes, accepts and lists are the ones the
+     * commands keep: after every computing command each kept table has a
+     * declared name, and each declared name exports. */
+    static const char *const computing[] = {
+        "stiffness", "loadshare", "friction", "impact", "meshforce --plot", "run 50",
+        "spectrum x", "sweep omega 1 1.2 3 --transient 2 --keep 4", "sweep transitions", NULL
+    };
+    int all_ok = 1;
+    for (int i = 0; computing[i] != NULL; i++) {
+        all_ok &= run(&s, computing[i], &out, &err) == CMD_OK;
+        free(out);
+        free(err);
+    }
+    ok(all_ok, "every computing command ran");
+    int declared = 1;
+    for (int i = 0; i < SESS_MAX_TABLES; i++)
+        if (s.tables[i] != NULL && cmd_result_entry(s.tables[i]->name) == NULL) {
+            printf("# kept table '%s' is in no entry's results\n", s.tables[i]->name);
+            declared = 0;
+        }
+    ok(declared, "every kept table is a declared result");
+    int nf;
+    char **rc = cmd_candidates("export ", "", &nf);
+    int nres = 0, exported = 1, offered = 1;
+    for (int i = 0; cmd_table[i] != NULL; i++)
+        for (const char *p = cmd_table[i]->results; p != NULL && *p;) {
+            char name[64], line[120];
+            size_t len = strcspn(p, " ");
+            snprintf(name, sizeof name, "%.*s", (int)len, p);
+            p += len + strspn(p + len, " ");
+            nres++;
+            if (!offers(rc, name)) {
+                printf("# export <Tab> does not offer %s\n", name);
+                offered = 0;
+            }
+            snprintf(line, sizeof line, "export %s r.csv", name);
+            if (run(&s, line, &out, &err) != CMD_OK || access("r.csv", F_OK) != 0) {
+                printf("# %s: %s", line, err);
+                exported = 0;
+            }
+            unlink("r.csv");
+            free(out);
+            free(err);
+        }
+    ok(nres >= 16 && offered && !nf, "export <Tab> offers the %d declared results, no files",
+       nres);
+    cmd_free_list(rc);
+    ok(exported, "each declared result exports once computed");
+    rc = cmd_candidates("export ", "meshforce-", &nf);
+    ok(offers(rc, "meshforce-events") && offers(rc, "meshforce-peaks") && !offers(rc, "meshforce"),
+       "export meshforce-<Tab>: the two names with that prefix");
+    cmd_free_list(rc);
+    rc = cmd_candidates("export poincare ", "", &nf);
+    ok(nf == 1 && rc[0] == NULL, "export poincare <Tab>: file names");
+    cmd_free_list(rc);
+    ok(run(&s, "export phase p.csv", &out, &err) == CMD_ERROR
+       && strstr(err, "export: no result called 'phase': choose bifurcation, events, ") != NULL
+       && strstr(err, " trajectory or transitions\n") != NULL && access("p.csv", F_OK) != 0,
+       "export of an unknown name lists the results and writes nothing");
+    free(out);
+    free(err);
+    /* plot completes its figure names, and only the names, first. */
+    rc = cmd_candidates("plot ", "p", &nf);
+    ok(offers(rc, "phase") && offers(rc, "poincare") && !offers(rc, "history") && !nf,
+       "plot p<Tab>: phase and poincare");
+    cmd_free_list(rc);
 
     sess_free(&s);
     static const char *const files[] = {"a.sweep", "b.sweep", "g.gear", "s.csv", NULL};
