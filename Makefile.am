@@ -177,7 +177,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 CLI_TESTS += tests/cli/sweep.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
-SH_TESTS += tests/tui/view.sh
+SH_TESTS += tests/tui/view.sh tests/tui/resize.sh
 SH_TESTS += tests/sweep.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.
 SH_TESTS += tests/numdiff-test.sh

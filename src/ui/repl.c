@@ -322,11 +322,10 @@ rl_setup(struct session *s)
     rl_attempted_completion_function = complete;
     rl_catch_signals = 0;     /* our handler only sets the flag; see read_prompt */
     rl_basic_word_break_characters = " \t\n\";";
-    /* Readline would export LINES and COLUMNS of the size at start; a later
-     * resize leaves them stale for curses (`view`) and for gnuplot, so the
-     * environment is left as the user gave it.  The size is asked of the
-     * terminal instead (textplot.c, tplot-curses.c, on_winch here). */
-    rl_change_environment = 0;
+    /* Readline exports LINES and COLUMNS whenever it measures the terminal
+     * (its completion lists are laid out to COLUMNS), so they are right
+     * only if it measures after every resize: on_winch and read_prompt
+     * see to that.  Text plots and the view ask the terminal themselves. */
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_winch;
@@ -362,12 +361,12 @@ read_prompt(const char *prompt)
     sigaddset(&block, SIGINT);
     sigaddset(&block, SIGWINCH);
     sigprocmask(SIG_BLOCK, &block, &orig);
-    if (winched) {
-        /* Resized while a command ran: readline measures again before it
-         * draws the prompt. */
-        winched = 0;
+    /* Measure again before the prompt is drawn: the window may have been
+     * resized while a command ran.  (rl_instream is set once readline has
+     * been initialised, by the first prompt, which measures for itself.) */
+    winched = 0;
+    if (rl_instream != NULL)
         rl_reset_screen_size();
-    }
     cb_done = 0;
     cb_line = NULL;
     rl_callback_handler_install(prompt, on_line);
