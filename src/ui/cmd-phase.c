@@ -84,8 +84,8 @@ const struct cmd_entry cmd_phase_entry = {
         "Draws x' against x over the kept history (the last `keep` periods, or\n"
         "the last N), with the Poincare points marked 'o' and the backlash\n"
         "boundaries x = +-D as dotted rules. Braille cells in a UTF-8 locale,\n"
-        "ASCII otherwise (`set charset`); the width follows the terminal\n"
-        "(COLUMNS), the height `plot_height`.",
+        "ASCII otherwise (`set charset`); the width is the terminal's at the\n"
+        "time (COLUMNS when not at a terminal), the height `plot_height`.",
     .min_args = 0, .max_args = 0,
     .opts = phase_opts,
     .exec = cmd_phase_exec

@@ -108,7 +108,9 @@ const struct cmd_entry cmd_run_entry = {
         "force. Ctrl-C\n"
         "stops at a period boundary and keeps what was done. A run whose memory\n"
         "(history, event log, Poincare points) would exceed mem_limit MiB is\n"
-        "refused before it starts, with the estimate.",
+        "refused before it starts, with the estimate. At the prompt a run\n"
+        "longer than a second shows its progress on stderr, then that of the\n"
+        "exponent the motion type needs.",
     .min_args = 0, .max_args = 1,
     .flags = CMD_SLOW | CMD_STATE,
     .opts = run_opts,
