@@ -16,7 +16,7 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
         /* Not a result name: the names the commands declare (cmd_entry.results). */
         char names[1024];
         cmd_results_text(names, sizeof names);
-        sess_error(s, "export: no result called '%s': choose %s", argv[1], names);
+        sess_error(s, "export: no '%s' result: choose %s", argv[1], names);
         return CMD_ERROR;
     }
     if (t == NULL) {

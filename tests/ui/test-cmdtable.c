@@ -377,7 +377,7 @@ main(void)
     ok(nf == 1 && rc[0] == NULL, "export poincare <Tab>: file names");
     cmd_free_list(rc);
     ok(run(&s, "export phase p.csv", &out, &err) == CMD_ERROR
-       && strstr(err, "export: no result called 'phase': choose bifurcation, events, ") != NULL
+       && strstr(err, "export: no 'phase' result: choose bifurcation, events, ") != NULL
        && strstr(err, " trajectory or transitions\n") != NULL && access("p.csv", F_OK) != 0,
        "export of an unknown name lists the results and writes nothing");
     free(out);
