@@ -6,29 +6,19 @@
 #include "session.h"
 #include "table.h"
 
-/* The results export knows, as the commands that make them name them
- * (dyn_find_table also takes "history" for trajectory and "events" for
- * impacts). */
-static const char *const export_words[] = {
-    "stiffness", "loadshare", "friction", "impact", "meshforce", "meshforce-events",
-    "meshforce-peaks", "spectrum", "trajectory", "poincare", "impacts", "sweep", "bifurcation",
-    "transitions", NULL
-};
-
-static int
-known_result(const char *name)
-{
-    for (int i = 0; export_words[i] != NULL; i++)
-        if (strcmp(export_words[i], name) == 0)
-            return 1;
-    return strcmp(name, "history") == 0 || strcmp(name, "events") == 0;
-}
-
 static enum cmd_retval
 cmd_export_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
-    struct table *t = dyn_find_table(s, argv[1]);
+    const struct cmd_entry *by = cmd_result_entry(argv[1]);
+    struct table *t = by != NULL ? dyn_find_table(s, argv[1]) : NULL;
+    if (by == NULL) {
+        /* Not a result name: the names the commands declare (cmd_entry.results). */
+        char names[1024];
+        cmd_results_text(names, sizeof names);
+        sess_error(s, "export: no '%s' result: choose %s", argv[1], names);
+        return CMD_ERROR;
+    }
     if (t == NULL) {
         char have[256] = "";
         for (int i = 0; i < SESS_MAX_TABLES; i++)
@@ -37,19 +27,7 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
                     strncat(have, ", ", sizeof have - strlen(have) - 1);
                 strncat(have, s->tables[i]->name, sizeof have - strlen(have) - 1);
             }
-        if (!known_result(argv[1])) {
-            char names[400] = "";
-            for (int i = 0; export_words[i] != NULL; i++) {
-                if (i)
-                    strncat(names, " ", sizeof names - strlen(names) - 1);
-                strncat(names, export_words[i], sizeof names - strlen(names) - 1);
-            }
-            sess_error(s, "export: no '%s' result: not a result name (one of: %s; %s%s)",
-                       argv[1], names, have[0] ? "computed now: " : "nothing computed yet",
-                       have);
-            return CMD_ERROR;
-        }
-        sess_error(s, "export: no '%s' result yet: run the command first (%s%s)", argv[1],
+        sess_error(s, "export: no '%s' result yet: run `%s` first (%s%s)", argv[1], by->name,
                    have[0] ? "available: " : "nothing computed yet", have);
         return CMD_ERROR;
     }
@@ -78,7 +56,8 @@ const struct cmd_entry cmd_export_entry = {
         "poincare, impacts; orbit, the last `orbit` over its periods) to\n"
         "FILE: comma-separated for .csv, tab-separated for .tsv,\n"
         "space-separated with '#' comments for .dat (--format picks one\n"
-        "whatever the name; `-` writes to standard output, as dat).\n"
+        "whatever the name; `-` writes to standard output, as dat). Tab\n"
+        "completes WHAT; another name is refused with the list of results.\n"
         "A header records the program version, every parameter, the damping\n"
         "convention and the reading of the model switches (see `reading`);\n"
         "`export impacts` (the event log) adds the named counts of `impacts`\n"
@@ -88,8 +67,7 @@ const struct cmd_entry cmd_export_entry = {
         "leaves half a file; a device or FIFO is written in place.",
     .min_args = 2, .max_args = 2,
     .flags = CMD_WRITES,
-    .complete = CMPL_WORDS,
-    .words = export_words,
+    .complete = CMPL_RESULT,
     .opts = export_opts,
     .exec = cmd_export_exec
 };

@@ -197,5 +197,6 @@ const struct cmd_entry cmd_orbit_entry = {
     .min_args = 0, .max_args = 1,
     .flags = CMD_SLOW,
     .opts = orbit_opts_decl,
+    .results = "orbit",
     .exec = cmd_orbit_exec
 };

@@ -111,8 +111,9 @@ const struct cmd_entry cmd_phase_entry = {
         "the last N), with the Poincare points marked 'o' and the backlash\n"
         "boundaries x = +-D as dotted rules; --orbit draws the orbit the last\n"
         "`orbit` found over it in '*' cells (an unstable one too). Braille cells\n"
-        "in a UTF-8 locale, ASCII otherwise (`set charset`); the width follows\n"
-        "the terminal (COLUMNS), the height `plot_height`.",
+        "in a UTF-8 locale, ASCII otherwise (`set charset`); the width is the\n"
+        "terminal's at the time (COLUMNS when not at a terminal), the height\n"
+        "`plot_height`.",
     .min_args = 0, .max_args = 0,
     .opts = phase_opts,
     .exec = cmd_phase_exec

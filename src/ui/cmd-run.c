@@ -5,6 +5,7 @@
 #include "core/integrate.h"
 #include "core/trajectory.h"
 #include "dyn.h"
+#include "progress.h"
 #include "session.h"
 
 static enum cmd_retval
@@ -41,13 +42,25 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
     if (n < 0)
         n = traj_periods(t) == 0 ? (long)s->params.transient + s->params.keep : s->params.keep;
     int64_t before = traj_periods(t);
+    /* The progress line (at the prompt, after a second): the periods, then
+     * the exponent when the motion type needs one (dyn_lyap's stage). */
+    struct progress pr;
+    progress_begin(s, &pr, "run", "periods");
+    progress_stage(&pr, NULL, "periods", n);
+    t->progress = &pr.pg;
+    s->progress = &pr;
     int rc = traj_run(t, &s->mdl, n, &sd_interrupted, &err);
+    t->progress = NULL;
     int64_t done = traj_periods(t) - before;
     /* `save` replays the periods integrated, not those asked for (an
      * interrupted run kept fewer; a bare `run` took transient+keep): after
      * a restart from rest they start there, which --from-rest makes sure
      * of in the replay too. */
     sess_replay_run(s, done, restarted);
+    if (rc != SD_OK) {
+        s->progress = NULL;
+        progress_end(&pr);
+    }
     if (rc == SD_EINTR) {
         sess_error(s, "run: interrupted after %lld of %ld periods (kept; `run` continues)",
                    (long long)done, n);
@@ -63,6 +76,8 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
     char motion[40] = "unresolved", modes[160];
     if (traj_npoints(t) >= 2 && dyn_motion_of(s, &dm) == 0)
         dyn_motion_name(&dm, motion, sizeof motion);
+    s->progress = NULL;
+    progress_end(&pr);
     dyn_modes(t->last.modes, modes, sizeof modes);
     /* Back-side impacts (events on the back flank) and back-side meshing
      * (the MESH_K mode) apart: under `backside literal` the flank can bounce
@@ -99,9 +114,12 @@ const struct cmd_entry cmd_run_entry = {
         "force. Ctrl-C\n"
         "stops at a period boundary and keeps what was done. A run whose memory\n"
         "(history, event log, Poincare points) would exceed mem_limit MiB is\n"
-        "refused before it starts, with the estimate.",
+        "refused before it starts, with the estimate. At the prompt a run\n"
+        "longer than a second shows its progress on stderr, then that of the\n"
+        "exponent the motion type needs.",
     .min_args = 0, .max_args = 1,
     .flags = CMD_SLOW,        /* not CMD_STATE: sess_replay_run records what ran */
     .opts = run_opts,
+    .results = "trajectory history poincare impacts events",
     .exec = cmd_run_exec
 };

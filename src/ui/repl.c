@@ -307,6 +307,17 @@ complete(const char *text, int start, int end)
     return matches;
 }
 
+/* Set by SIGWINCH: the window changed size (read_prompt tells readline).
+ * A signal handler's flag, process-wide by nature like sd_interrupted. */
+static volatile sig_atomic_t winched;
+
+static void
+on_winch(int sig)
+{
+    (void)sig;
+    winched = 1;
+}
+
 static void
 rl_setup(struct session *s)
 {
@@ -315,6 +326,16 @@ rl_setup(struct session *s)
     rl_attempted_completion_function = complete;
     rl_catch_signals = 0;     /* our handler only sets the flag; see read_prompt */
     rl_basic_word_break_characters = " \t\n\";";
+    /* Readline exports LINES and COLUMNS whenever it measures the terminal
+     * (its completion lists are laid out to COLUMNS), so they are right
+     * only if it measures after every resize: on_winch and read_prompt
+     * see to that.  Text plots and the view ask the terminal themselves. */
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_winch;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART; /* a resize during a command interrupts no read */
+    sigaction(SIGWINCH, &sa, NULL);
 }
 
 #endif /* HAVE_READLINE */
@@ -334,19 +355,34 @@ on_line(char *line)
 }
 
 /* Readline's callback interface, so that a Ctrl-C at the prompt can discard
- * the line at once: SIGINT stays blocked except inside pselect, which then
- * returns EINTR with no race against the flag. */
+ * the line at once: SIGINT and SIGWINCH stay blocked except inside pselect,
+ * which then returns EINTR with no race against the flags. */
 static char *
 read_prompt(const char *prompt)
 {
     sigset_t block, orig;
     sigemptyset(&block);
     sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGWINCH);
     sigprocmask(SIG_BLOCK, &block, &orig);
+    /* Measure again before the prompt is drawn: the window may have been
+     * resized while a command ran.  (rl_instream is set once readline has
+     * been initialised, by the first prompt, which measures for itself.) */
+    winched = 0;
+    if (rl_instream != NULL)
+        rl_reset_screen_size();
     cb_done = 0;
     cb_line = NULL;
     rl_callback_handler_install(prompt, on_line);
     while (!cb_done) {
+        if (winched) {
+            /* Resized at the prompt (SIGWINCH arrives only inside pselect,
+             * where readline has no handler of its own installed): the new
+             * width for line wrapping, and the line redrawn. */
+            winched = 0;
+            rl_resize_terminal();
+            continue;
+        }
         if (sd_interrupted) {
             sd_interrupted = 0;
             rl_free_line_state();
