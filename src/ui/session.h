@@ -27,7 +27,7 @@
 /* Lines read from files that other files source (nesting level 2 and
  * deeper), per top-level file: past it every file stops. */
 #define SESS_MAX_SOURCED_LINES 100000
-#define SESS_MAX_TABLES 16    /* result tables kept for `export` */
+#define SESS_MAX_TABLES 32    /* result tables kept for `export` (one per declared result) */
 
 struct table;
 

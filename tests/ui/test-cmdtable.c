@@ -329,7 +329,7 @@ main(void)
      * commands keep: after every computing command each kept table has a
      * declared name, and each declared name exports. */
     static const char *const computing[] = {
-        "stiffness", "loadshare", "friction", "impact", "meshforce --plot", "run 50",
+        "stiffness", "loadshare", "friction", "impact", "meshforce --plot", "run 50", "orbit 1",
         "spectrum x", "sweep omega 1 1.2 3 --transient 2 --keep 4", "sweep transitions", NULL
     };
     int all_ok = 1;
@@ -378,7 +378,9 @@ main(void)
        "export meshforce-<Tab>: the two names with that prefix");
     cmd_free_list(rc);
     rc = cmd_candidates("export poincare ", "", &nf);
-    ok(nf == 1 && rc[0] == NULL, "export poincare <Tab>: file names");
+    /* After the name: file names, and export's one declared option. */
+    ok(nf == 1 && rc[0] != NULL && strcmp(rc[0], "--format") == 0 && rc[1] == NULL,
+       "export poincare <Tab>: file names and --format");
     cmd_free_list(rc);
     ok(run(&s, "export phase p.csv", &out, &err) == CMD_ERROR
        && strstr(err, "export: no 'phase' result: choose bifurcation, events, ") != NULL

@@ -261,7 +261,7 @@ main(void)
                "impacting P-2 shot with the differenced monodromy: %s",
                rc == SD_OK ? "yes" : e.msg);
             lyap_result lb;
-            int rb = lyap_benettin(&m, &t.st, 4000, 0.0, NULL, &lb, &e);
+            int rb = lyap_benettin(&m, &t.st, 4000, 0.0, NULL, NULL, &lb, &e);
             ok(rb == SD_OK, "Benettin exponent");
             if (rc == SD_OK && rb == SD_OK) {
                 printf("# orbit lambda %.6f, Benettin %.6f (se %.2g)\n", r.lambda, lb.lambda,
