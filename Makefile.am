@@ -10,7 +10,7 @@ ARFLAGS = cr
 noinst_LIBRARIES = src/core/libspurdyn.a
 src_core_libspurdyn_a_CPPFLAGS = $(AM_CPPFLAGS) $(GSL_CFLAGS)
 CORE_SOURCES = src/core/sd.h src/core/sd.c \
-	src/core/params.h src/core/params.c \
+	src/core/params.h src/core/params.c src/core/params-internal.h src/core/params-text.c \
 	src/core/reading.h src/core/reading.c \
 	src/core/geometry.h src/core/geometry.c
 # Mesh physics (stiffness, load sharing, friction, impact, meshing cycle).
