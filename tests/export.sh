@@ -51,10 +51,23 @@ rc=$?
 ok "unwritable path is an error" "[ $rc = 1 ] && grep -q 'cannot write' $tmp/err"
 ok "no temporary files left behind" "[ -z \"\$(ls $tmp | grep tmp)\" ]"
 "$S" -b --no-init -c "set keep 20; run 100; export trajectory $tmp/t.csv; export poincare $tmp/p.csv; \
-  export impacts $tmp/ev.csv" > /dev/null 2> "$tmp/err"
+  export poincare $tmp/pall.csv --all; export impacts $tmp/ev.csv" > /dev/null 2> "$tmp/err"
 rc=$?
 ok "trajectory exports succeed" "[ $rc = 0 ] && [ ! -s $tmp/err ]"
-ok "poincare export holds every period" "[ \$(grep -vc '^#\|^m' $tmp/p.csv) = 100 ]"
+# The kept window is the last `keep` periods, as `poincare` and `period`
+# use them: exactly the points m = 81..100, the same rows as the last 20
+# of `--all`, which holds every period from m = 1.
+ok "poincare export holds the kept points only" "[ \$(grep -vc '^#\|^m' $tmp/p.csv) = 20 ]"
+ok "poincare export: periods 81..100" \
+   "[ \"\$(grep -v '^#\|^m' $tmp/p.csv | cut -d, -f1 | tr '\n' ' ')\" = \"\$(seq 81 100 | tr '\n' ' ')\" ]"
+grep -v '^#\|^m' $tmp/p.csv > $tmp/p.rows
+grep -v '^#\|^m' $tmp/pall.csv | tail -n 20 > $tmp/pall.rows
+ok "poincare export: the kept rows are the last of --all" "[ -s $tmp/p.rows ] && cmp -s $tmp/p.rows $tmp/pall.rows"
+ok "poincare export --all holds every period from m = 1" \
+   "[ \$(grep -vc '^#\|^m' $tmp/pall.csv) = 100 ] && [ \$(grep -v '^#\|^m' $tmp/pall.csv | head -n 1 | cut -d, -f1) = 1 ]"
+ok "poincare export header names the window" \
+   "grep -q 'periods 81..100 (20 of 100 points)' $tmp/p.csv && grep -q 'periods 1..100 (100 of 100 points)' $tmp/pall.csv"
+ok "trajectory export header names the window" "grep -q 'trajectory: periods 81..100' $tmp/t.csv"
 ok "trajectory export holds the kept history (20 periods of 512 steps or more)" \
    "[ \$(grep -vc '^#\|^tau' $tmp/t.csv) -ge 10240 ]"
 ok "trajectory columns" "grep -q '^tau,x,v,force,k,mode,state' $tmp/t.csv"

@@ -10,7 +10,7 @@ static enum cmd_retval
 cmd_export_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
-    struct table *t = dyn_find_table(s, argv[1]);
+    struct table *t = dyn_find_table_all(s, argv[1], cmd_flag(a, "--all"));
     if (t == NULL) {
         char have[256] = "";
         for (int i = 0; i < SESS_MAX_TABLES; i++)
@@ -31,6 +31,12 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
     return CMD_OK;
 }
 
+static const struct cmd_opt export_opts[] = {
+    {"--all", OPT_FLAG, NULL, "poincare: every period since the start, not the kept ones", 0, 0,
+     0},
+    {NULL, 0, NULL, NULL, 0, 0, 0}
+};
+
 const struct cmd_entry cmd_export_entry = {
     .name = "export",
     .args = "WHAT FILE.csv|FILE.tsv|FILE.dat",
@@ -39,7 +45,11 @@ const struct cmd_entry cmd_export_entry = {
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
         "friction, impact, meshforce, ...; of the trajectory: trajectory,\n"
         "poincare, impacts) to FILE: comma-separated for .csv, tab-separated\n"
-        "for .tsv, space-separated with '#' comments for .dat.\n"
+        "for .tsv, space-separated with '#' comments for .dat. The trajectory\n"
+        "and its Poincare points are those of the kept window, the last `keep`\n"
+        "periods (what `poincare` and `period` use); `--all` exports every\n"
+        "Poincare point since the start. The first header line names the\n"
+        "periods.\n"
         "A header records the program version, every parameter, the damping\n"
         "convention and the reading of the model switches (see `reading`);\n"
         "`export impacts` (the event log) adds the named counts of `impacts`\n"
@@ -49,5 +59,6 @@ const struct cmd_entry cmd_export_entry = {
     .min_args = 2, .max_args = 2,
     .flags = CMD_WRITES,
     .complete = CMPL_FILE,
+    .opts = export_opts,
     .exec = cmd_export_exec
 };

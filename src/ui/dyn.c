@@ -4,12 +4,14 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "core/integrate.h"
 #include "core/lyapunov.h"
 #include "core/trajectory.h"
 #include "session.h"
 #include "table.h"
+#include "util.h"
 
 int
 dyn_lyap(struct session *s, int method, int64_t n, lyap_result *out)
@@ -208,18 +210,88 @@ counts_header(struct session *s, struct table *tb)
                       nc.back_meshing ? "yes" : "no", (unsigned long long)nc.back_mesh_entries);
 }
 
+void
+dyn_hist_periods(struct session *s, struct dyn_window *w)
+{
+    const traj *t = &s->tr;
+    size_t nh = traj_hist_count(t);
+    w->to = traj_periods(t);
+    w->from = w->to + 1;
+    if (nh < 2 || sess_model(s) != 0)
+        return;
+    /* The ring ends at the last period boundary and begins at one too
+     * (it is trimmed by whole periods): count the periods between. */
+    double span = traj_hist_at(t, nh - 1)->tau - traj_hist_at(t, 0)->tau;
+    int64_t np = (int64_t)floor(span / s->mdl.T + 0.5);
+    w->from = w->to - np + 1;
+}
+
+int
+dyn_window_choose(struct session *s, int hist, int all, int64_t from, int64_t periods,
+                  struct dyn_window *w, char *msg, size_t n)
+{
+    struct dyn_window have;
+    int64_t m = traj_periods(&s->tr);
+    if (hist)
+        dyn_hist_periods(s, &have);
+    else {
+        have.from = 1;
+        have.to = m;
+    }
+    if (all) {
+        *w = have;
+        return 0;
+    }
+    if (from > 0) {
+        w->from = from;
+        w->to = periods > 0 ? from + periods - 1 : have.to;
+    } else {
+        int64_t k = periods > 0 ? periods : s->params.keep;
+        w->to = have.to;
+        w->from = w->to - k + 1;
+        if (w->from < have.from) {
+            if (periods > 0 && hist)
+                goto outside;
+            w->from = have.from;
+        }
+        return 0;
+    }
+    if (w->from >= have.from && w->to <= have.to && w->from <= w->to)
+        return 0;
+outside:
+    if (hist)
+        snprintf(msg, n, "periods %lld..%lld are not in the kept history, which holds periods "
+                 "%lld..%lld (`set keep N` keeps more)", (long long)w->from, (long long)w->to,
+                 (long long)have.from, (long long)have.to);
+    else
+        snprintf(msg, n, "periods %lld..%lld are not in the trajectory, which has periods "
+                 "1..%lld", (long long)w->from, (long long)w->to, (long long)have.to);
+    return -1;
+}
+
 struct table *
 dyn_table(struct session *s, const char *name)
+{
+    return dyn_table_window(s, name, NULL);
+}
+
+struct table *
+dyn_table_window(struct session *s, const char *name, const struct dyn_window *win)
 {
     const traj *t = &s->tr;
     if (!t->started)
         return NULL;
-    char title[200];
-    const sd_params *p = &s->params;
+    char title[200], msg[200];
+    struct dyn_window w;
     if (strcmp(name, "trajectory") == 0 || strcmp(name, "history") == 0) {
-        snprintf(title, sizeof title, "trajectory: the last %d periods (%zu samples)",
-                 p->keep, traj_hist_count(t));
-        struct table *tb = table_new(name, title);
+        if (win != NULL)
+            w = *win;
+        else if (dyn_window_choose(s, 1, 0, 0, 0, &w, msg, sizeof msg) != 0)
+            dyn_hist_periods(s, &w);
+        /* Samples from the start of period from to the end of period to. */
+        double T = sess_model(s) == 0 ? s->mdl.T : 0.0;
+        double lo = (double)(w.from - 1) * T, hi = (double)w.to * T, eps = 1e-9 * T;
+        struct table *tb = table_new(name, "");
         table_col(tb, "tau", "", "%.6f");
         table_col(tb, "x", "", "%.8g");
         table_col(tb, "v", "", "%.8g");
@@ -229,24 +301,39 @@ dyn_table(struct session *s, const char *name)
         table_tagcol(tb, "state");
         for (size_t i = 0; i < traj_hist_count(t); i++) {
             const integ_sample *sm = traj_hist_at(t, i);
+            if (T > 0 && (sm->tau < lo - eps || sm->tau > hi + eps))
+                continue;
             double v[] = {sm->tau, sm->x, sm->v, sm->P, sm->k, sm->mode};
             table_row(tb, v, integ_mode_name(sm->mode));
         }
+        snprintf(title, sizeof title, "trajectory: periods %lld..%lld (%zu samples)",
+                 (long long)w.from, (long long)w.to, tb->nrows);
+        free(tb->title);
+        tb->title = xstrdup(title);
         return tb;
     }
     if (strcmp(name, "poincare") == 0) {
-        snprintf(title, sizeof title, "Poincare points at tau = m 2 pi/omega (%zu periods)",
-                 traj_npoints(t));
-        struct table *tb = table_new(name, title);
+        if (win != NULL)
+            w = *win;
+        else
+            dyn_window_choose(s, 0, 0, 0, 0, &w, msg, sizeof msg);
+        struct table *tb = table_new(name, "");
         table_col(tb, "m", "", "%.0f");
         table_col(tb, "x", "", "%.10g");
         table_col(tb, "v", "", "%.10g");
         table_tagcol(tb, "mode");
         const traj_point *pt = traj_points(t);
         for (size_t i = 0; i < traj_npoints(t); i++) {
+            if (pt[i].m < w.from || pt[i].m > w.to)
+                continue;
             double v[] = {(double)pt[i].m, pt[i].x, pt[i].v};
             table_row(tb, v, integ_mode_name(pt[i].mode));
         }
+        snprintf(title, sizeof title, "Poincare points at tau = m 2 pi/omega, periods "
+                 "%lld..%lld (%zu of %zu points)", (long long)w.from, (long long)w.to,
+                 tb->nrows, traj_npoints(t));
+        free(tb->title);
+        tb->title = xstrdup(title);
         return tb;
     }
     if (strcmp(name, "impacts") == 0 || strcmp(name, "events") == 0) {
@@ -288,9 +375,22 @@ dyn_table(struct session *s, const char *name)
 struct table *
 dyn_find_table(struct session *s, const char *name)
 {
+    return dyn_find_table_all(s, name, 0);
+}
+
+struct table *
+dyn_find_table_all(struct session *s, const char *name, int all)
+{
     /* Trajectory tables are built on demand from the current trajectory
      * (they can be large, and every run changes them). */
-    struct table *t = dyn_table(s, name);
+    struct dyn_window w;
+    char msg[200];
+    struct table *t = NULL;
+    if (all && dyn_window_choose(s, strcmp(name, "poincare") != 0, 1, 0, 0, &w, msg,
+                                 sizeof msg) == 0)
+        t = dyn_table_window(s, name, &w);
+    else
+        t = dyn_table(s, name);
     if (t != NULL) {
         sess_keep_table(s, t);
         return t;

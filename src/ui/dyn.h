@@ -52,13 +52,36 @@ void dyn_counts(struct session *s, int64_t m_from, traj_ncounts *nc,
 extern const char dyn_counts_title[];
 void dyn_counts_settle(struct session *s, const traj_ncounts *nc, char *buf, size_t n);
 
-/* Build a table of the trajectory (NULL when not a dynamic name or no
- * trajectory yet). */
+/*
+ * A window of forcing periods from..to (1-based and inclusive): period m
+ * spans tau in [(m-1)T, mT] and ends with the Poincare point m.  The kept
+ * window is the last `keep` periods (what `poincare`, `period` and the
+ * history ring hold); `all` is every Poincare point since the start (the
+ * history ring cannot hold more than it keeps).
+ */
+struct dyn_window {
+    int64_t from, to;         /* periods, 1-based, inclusive (to < from: empty) */
+};
+/* The periods the history ring holds now (from > to when it holds none). */
+void dyn_hist_periods(struct session *s, struct dyn_window *w);
+/* Choose a window: every period (all), else FROM and/or the last PERIODS
+ * (0: not given; with both, PERIODS periods from FROM), else the kept one.
+ * hist: the window must lie in the history ring (samples), else among the
+ * Poincare points.  0, or -1 with msg saying what is there. */
+int dyn_window_choose(struct session *s, int hist, int all, int64_t from, int64_t periods,
+                      struct dyn_window *w, char *msg, size_t n);
+
+/* Build a table of the trajectory over the kept window (NULL when not a
+ * dynamic name or no trajectory yet), or over window w (NULL: the kept
+ * one) with dyn_table_window. */
 struct table *dyn_table(struct session *s, const char *name);
+struct table *dyn_table_window(struct session *s, const char *name, const struct dyn_window *w);
 
 /* The latest result named name, for `export` and `plot`: a trajectory
  * table built now (and kept by the session), else the session's kept
  * table of that name; NULL if none. */
 struct table *dyn_find_table(struct session *s, const char *name);
+/* The same with every Poincare point when all is nonzero (`export --all`). */
+struct table *dyn_find_table_all(struct session *s, const char *name, int all);
 
 #endif /* SD_DYN_H */
