@@ -102,6 +102,7 @@ static const char *const w_kwave[] = {"table", "constant", "sine", "square", NUL
 static const char *const w_method[] = {"rk4", "rkf45", "rk8pd", NULL};
 static const char *const w_istep[] = {"graded", "plain", NULL};
 static const char *const w_charset[] = {"auto", "braille", "ascii", NULL};
+static const char *const w_figstyle[] = {"paper", "screen", NULL};
 static const char *const w_tip[] = {"derived", NULL};
 static const char *const w_backlash[] = {"unset", NULL};
 static const char *const w_impk[] = {"event", "mi", NULL};
@@ -251,6 +252,9 @@ const param_desc params_table[] = {
      * every parameter; tagged DI as it changes no result, only what runs. */
     P_INT("mem_limit", "numerics", mem_limit, "MiB", 16, 1 << 20, 2048, DI,
           "memory a run may allocate, estimated before it starts (larger: refused)"),
+    /* After mem_limit, for the same reason; display only, so no key moves. */
+    P_ENUM("figure_style", "display", figure_style, w_figstyle, SD_FIGSTYLE_PAPER, DI,
+           "gnuplot figures: paper (text and lines for one 85 mm journal column) or screen"),
 };
 const size_t params_count = sizeof params_table / sizeof params_table[0];
 

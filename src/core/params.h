@@ -30,6 +30,7 @@ enum { SD_KW_TABLE, SD_KW_CONSTANT, SD_KW_SINE, SD_KW_SQUARE };
 enum { SD_METHOD_RK4, SD_METHOD_RKF45, SD_METHOD_RK8PD };
 enum { SD_ISTEP_GRADED, SD_ISTEP_PLAIN };
 enum { SD_CHARSET_AUTO, SD_CHARSET_BRAILLE, SD_CHARSET_ASCII };
+enum { SD_FIGSTYLE_PAPER, SD_FIGSTYLE_SCREEN };
 /* Modes of the "value or word" parameters (tip_radius, backlash, impact_k). */
 enum { SD_TIP_DERIVED = 0, SD_TIP_VALUE = 1 };
 enum { SD_BACKLASH_UNSET = 0, SD_BACKLASH_VALUE = 1 };
@@ -101,6 +102,8 @@ typedef struct sd_params {
     int plot_height;          /* text plot rows inside the frame (0: from the width) */
     /* numerics, listed last (it changes no result) */
     int mem_limit;            /* MiB a run may allocate (checked before it starts) */
+    /* display, after mem_limit for the same reason */
+    int figure_style;         /* SD_FIGSTYLE_*: gnuplot figures sized for print or screen */
 } sd_params;
 
 /* Pipeline stages (bit masks).  A parameter's tags in the registry are

@@ -165,6 +165,128 @@ gp_quote(struct gp *g, const char *s)
     free(q);
 }
 
+/* Enhanced-text markup characters, escaped by gp_text. */
+#define GP_MARKUP "^_@&~{}"
+
+void
+gp_text(struct gp *g, const char *s)
+{
+    char *q = xmalloc(3 * strlen(s) + 3), *p = q;
+    *p++ = '"';
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') {
+            *p++ = '\\';
+            *p++ = (char)c;
+        } else if (strchr(GP_MARKUP, c) != NULL) {
+            /* "\\_" in a double-quoted string is "\_" to the enhanced
+             * text parser: a literal underscore. */
+            *p++ = '\\';
+            *p++ = '\\';
+            *p++ = (char)c;
+        } else if (c == '\n') {
+            *p++ = '\\';
+            *p++ = 'n';
+        } else if (c >= 0x20 && c != 0x7f) {
+            *p++ = (char)c;
+        }
+    }
+    *p++ = '"';
+    *p = '\0';
+    gp_printf(g, "%s", q);
+    free(q);
+}
+
+/* The Okabe-Ito palette, black first for the main curve, the yellow left
+ * out (it vanishes on white).  With it go point shapes and dash patterns
+ * that differ from line type to line type, so that the figure also reads
+ * in grey. */
+static const char *const gp_palette[] = {
+    "#000000", "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9"
+};
+static const int gp_shapes[] = {7, 5, 9, 11, 13, 15, 4};
+
+/* How the house style's text and lines follow the target.
+ *   paper: a figure printed one column wide (85 mm = 240.9 points) has
+ *   8-point text and half-point thin lines, so both are that fraction of
+ *   the width: text 8/240.9 of it (26.6 pixels at 800), lines 0.5/240.9.
+ *   pngcairo draws a point as 4/3 pixel (measured: DejaVu's capital H at
+ *   100 points is 98 pixels, cap height 0.73 em), svg a font size in
+ *   pixels, pdfcairo in points (with fontscale 1).
+ *   screen: the sizes gnuplot's own default reads well at in a window. */
+#define GP_COLUMN_POINTS 240.9
+#define GP_PAPER_EM 8.0
+#define GP_PAPER_LINE 0.5
+
+double
+gp_font_points(const struct gp_target *t)
+{
+    if (t->font_size > 0)
+        return t->font_size;
+    double w = t->width > 0 ? t->width : GP_PIXELS_W;
+    double px_per_pt = t->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0;
+    if (t->style == GP_STYLE_SCREEN || t->term == GP_TERM_SCREEN || t->term == GP_TERM_NONE)
+        return t->term == GP_TERM_SVG ? 14.0 : 11.0;
+    return floor(2.0 * w * GP_PAPER_EM / GP_COLUMN_POINTS / px_per_pt + 0.5) / 2.0;
+}
+
+double
+gp_line_scale(const struct gp_target *t)
+{
+    if (t->style == GP_STYLE_SCREEN || t->term == GP_TERM_SCREEN || t->term == GP_TERM_NONE)
+        return 1.0;
+    double s = t->width * GP_PAPER_LINE / GP_COLUMN_POINTS;
+    return s < 1.0 ? 1.0 : floor(100.0 * s + 0.5) / 100.0;
+}
+
+int
+gp_target_style(struct gp_target *t, int style, const char *font, char *msg, size_t n)
+{
+    t->style = style;
+    t->font[0] = '\0';
+    t->font_size = 0;
+    if (font == NULL)
+        return 0;
+    const char *comma = strchr(font, ',');
+    size_t len = comma != NULL ? (size_t)(comma - font) : strlen(font);
+    if (len >= sizeof t->font || strpbrk(font, "\"'\\") != NULL
+        || (len == 0 && comma == NULL)) {
+        snprintf(msg, n, "--font is NAME, NAME,SIZE or ,SIZE (a family of at most %d "
+                         "characters, no quotes), got '%s'", GP_FONT_NAME_MAX - 1, font);
+        return -1;
+    }
+    if (comma != NULL) {
+        char *end;
+        errno = 0;
+        double sz = strtod(comma + 1, &end);
+        if (end == comma + 1 || *end != '\0' || errno != 0 || !(sz >= 4 && sz <= 100)) {
+            snprintf(msg, n, "--font %s: the size after the comma is points, 4 to 100", font);
+            return -1;
+        }
+        t->font_size = sz;
+    }
+    memcpy(t->font, font, len);
+    t->font[len] = '\0';
+    return 0;
+}
+
+/* The house style after the terminal (see gnuplot.h). */
+static void
+gp_house_style(struct gp *g)
+{
+    size_t np = sizeof gp_palette / sizeof gp_palette[0];
+    gp_printf(g, "set encoding utf8\n");
+    for (size_t i = 0; i < np; i++)
+        gp_printf(g, "set linetype %zu lc rgb \"%s\" lw 1.5 pt %d dt %zu\n", i + 1,
+                  gp_palette[i], gp_shapes[i], i % 5 + 1);
+    gp_printf(g, "set linetype cycle %zu\n", np);
+    gp_printf(g, "set border 3 lw 1\n"
+                 "set tics out nomirror scale 0.75\n"
+                 "set mxtics\nset mytics\n"
+                 "set grid lt 0 lw 0.5 lc rgb \"#b0b0b0\"\n"
+                 "set key inside top right noopaque nobox samplen 2 spacing 1.1\n");
+}
+
 void
 gp_output(struct gp *g)
 {
@@ -172,28 +294,33 @@ gp_output(struct gp *g)
     if (g->wrote_output)
         return;
     g->wrote_output = 1;
-    /* Enhanced text would read '_' and '^' in column names as sub- and
-     * superscripts; every label here is plain text. */
+    char font[GP_FONT_NAME_MAX + 32];
+    snprintf(font, sizeof font, "font \"%s,%.4g\" linewidth %.4g",
+             t->font[0] ? t->font : GP_FONT_DEFAULT, gp_font_points(t), gp_line_scale(t));
     switch (t->term) {
     case GP_TERM_PNG:
-        gp_printf(g, "set terminal pngcairo size %.0f,%.0f noenhanced\n", t->width, t->height);
+        gp_printf(g, "set terminal pngcairo size %.0f,%.0f enhanced %s\n", t->width, t->height,
+                  font);
         break;
     case GP_TERM_SVG:
-        gp_printf(g, "set terminal svg size %.0f,%.0f fixed background \"white\" noenhanced\n",
-                  t->width, t->height);
+        gp_printf(g, "set terminal svg size %.0f,%.0f fixed background \"white\" enhanced %s\n",
+                  t->width, t->height, font);
         break;
     case GP_TERM_PDF:
-        /* pdfcairo measures in inches; the user's size is in points. */
-        gp_printf(g, "set terminal pdfcairo size %.6gin,%.6gin noenhanced\n", t->width / 72.0,
-                  t->height / 72.0);
+        /* pdfcairo measures in inches; the user's size is in points.  Its
+         * default fontscale is 0.5: the font size given is the printed one. */
+        gp_printf(g, "set terminal pdfcairo size %.6gin,%.6gin enhanced fontscale 1 %s\n",
+                  t->width / 72.0, t->height / 72.0, font);
         break;
     default:
-        gp_printf(g, "set termoption noenhanced\n");
+        gp_printf(g, "set termoption enhanced\n");
+        gp_house_style(g);
         return;
     }
     gp_printf(g, "set output ");
     gp_quote(g, g->kind == GP_PIPE ? g->tmp : t->path);
     gp_printf(g, "\n");
+    gp_house_style(g);
 }
 
 void

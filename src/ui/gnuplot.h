@@ -13,7 +13,8 @@
  * data files.
  *
  * Sizes are in device units: pixels for png and svg, PostScript points
- * (1/72 inch) for pdf.
+ * (1/72 inch) for pdf.  Every text is enhanced text (sub- and superscripts,
+ * Greek letters as UTF-8); gp_text escapes names that must show as they are.
  *
  * Figures are atomic.  gnuplot writes to FILE.tmp.PID in the directory of
  * FILE; gp_close renames it over FILE only when gnuplot exited with status
@@ -56,10 +57,21 @@ enum gp_term {
 #define GP_SIZE_MIN 100
 #define GP_SIZE_MAX 10000
 
+/* The house style (`set figure_style`): paper sizes text and lines for a
+ * figure printed one journal column (85 mm) wide, whatever its size in
+ * pixels; screen uses a fixed readable size for a window or a web page. */
+enum gp_figstyle { GP_STYLE_PAPER, GP_STYLE_SCREEN };
+
+#define GP_FONT_DEFAULT "DejaVu Sans"   /* has the Greek letters and the combining marks */
+#define GP_FONT_NAME_MAX 64
+
 struct gp_target {
     const char *path;         /* figure file (not owned), NULL for SCREEN and NONE */
     int term;                 /* enum gp_term */
     double width, height;     /* pixels (png, svg) or points (pdf); 0 for SCREEN, NONE */
+    int style;                /* enum gp_figstyle */
+    char font[GP_FONT_NAME_MAX]; /* font family ("" : GP_FONT_DEFAULT) */
+    double font_size;         /* points (0: from the style and the width) */
 };
 
 /* Fill t for path (NULL: the screen) and an optional "WxH" size (NULL: the
@@ -67,6 +79,15 @@ struct gp_target {
  * or a size without a file. */
 int gp_target_init(struct gp_target *t, const char *path, const char *size, char *msg,
                    size_t n);
+
+/* The style of t, and an optional --font "NAME", "NAME,SIZE" or ",SIZE"
+ * (SIZE in points, 4 to 100; NULL: the style's).  0, or -1 with a message. */
+int gp_target_style(struct gp_target *t, int style, const char *font, char *msg, size_t n);
+
+/* The text size of t in the terminal's points, and the factor applied to
+ * every line width (the terminal's linewidth). */
+double gp_font_points(const struct gp_target *t);
+double gp_line_scale(const struct gp_target *t);
 
 /* The gnuplot program ($GNUPLOT or GNUPLOT_DEFAULT). */
 const char *gp_program(void);
@@ -99,7 +120,16 @@ void gp_printf(struct gp *g, const char *fmt, ...)
 /* Write s as a double-quoted gnuplot string ("\\" and "\"" escaped, a
  * newline as \n, other control characters dropped). */
 void gp_quote(struct gp *g, const char *s);
-/* The terminal and output lines of the target (once, before any plot). */
+/* Write s as a double-quoted string of enhanced text that shows s as it
+ * is: the markup characters ^ _ @ & ~ { } are escaped.  For names that
+ * come from tables (column names, tags, titles); labels written as markup
+ * go through gp_quote. */
+void gp_text(struct gp *g, const char *s);
+/* The terminal and output lines of the target (once, before any plot),
+ * followed by the house style: enhanced text in UTF-8, the font and line
+ * widths of the style, a colour-blind-safe palette (Okabe and Ito) as the
+ * line types, light dotted grid, ticks outward on the left and bottom only,
+ * the key inside the frame without a box. */
 void gp_output(struct gp *g);
 
 /* Data blocks: "$name << EOD", rows of numbers (%.10g; NaN and infinities
