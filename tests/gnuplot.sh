@@ -56,7 +56,7 @@ ok "SVG size follows --size" "grep -q 'width=\"500\" height=\"400\"' k.svg"
 # points that moves (M) twice more after the key sample, for the jump of
 # the stiffness at the single-double switch.
 awk '/id="gnuplot_plot_1"/,/id="gnuplot_plot_2"/' k.svg > plot1.svg
-ok "SVG holds the k curve and its key" "grep -q '<text>k</text>' plot1.svg"
+ok "SVG holds the k curve and its key (italic k)" "grep -q 'font-style=\"italic\" >k</tspan>' plot1.svg"
 ok "SVG curve has the data points" "[ \$(tr -s ' \t' '\n\n' < plot1.svg | grep -c '^L[0-9]') -ge 40 ]"
 ok "SVG curve breaks at the switch" "[ \$(tr -s ' \t' '\n\n' < plot1.svg | grep -c \"^M[0-9]\\|d='M\") -ge 3 ]"
 
@@ -81,7 +81,8 @@ plot poincare to pc.png; plot history to h.pdf"
 ok "trajectory figures: phase, history force, poincare, history" \
    "[ $rc = 0 ] && [ ! -s err ] && is_png p.png && svg_ok f.svg && is_png pc.png \
     && [ \"\$(head -c 5 h.pdf)\" = '%PDF-' ]" || show_err
-ok "history force is labelled" "grep -q '>force<' f.svg"
+fbar="F$(printf '\314\204')"
+ok "history force is labelled (force F-bar)" "grep -q '>force </tspan>' f.svg && grep -qF 'italic\" >$fbar<' f.svg"
 run "plot phase to p0.png"
 ok "no trajectory yet: names the command" "[ $rc = 1 ] && grep -q 'run \`run\` first' err" || show_err
 
@@ -96,6 +97,127 @@ ok "script names no absolute path" "! grep -q \"$tmp\" sc/s.gp sc/n.gp"
 ok "gnuplot runs the script with its terminal" "is_png sc/s.png && [ \"\$(png_size sc/s.png)\" = 320x240 ]"
 (cd sc && "$GP" -e "set terminal svg; set output 'n.svg'" n.gp > /dev/null 2>&1)
 ok "gnuplot runs the terminal-less script" "svg_ok sc/n.svg"
+
+# ---- The house style and every figure type (issue 13) ----
+# Every figure type to PNG and SVG, from one session: the mesh tables, the
+# trajectory figures over the kept window, one impact episode (the start-up
+# kept with keep 20), and a bifurcation diagram with its exponent panel.
+FIGS="stiffness loadshare friction impact meshforce meshforce-events phase poincare history episode bifurcation"
+figs_cmd() {
+    printf '%s' "stiffness --both; loadshare --law all; friction; impact 1:4:0.5 --method both; \
+meshforce --speeds 1000,2000,4000; set Fm 0.5 omega 1.2 xi 0.05 eps 0.12 keep 20; run 20; \
+sweep omega 0.5 2.5 41 --up --transient 20 --keep 5"
+    for w in $FIGS; do
+        v=""; [ "$w" = history ] && v=" force"
+        printf '; plot %s%s to fig-%s.png --size 400x300; plot %s%s to fig-%s.svg; plot %s%s to fig-%s.png script fig-%s.gp' \
+            "$w" "$v" "$w" "$w" "$v" "$w" "$w" "$v" "$w" "$w"
+    done
+}
+run "$(figs_cmd)"
+ok "every figure type renders to PNG and SVG" "[ $rc = 0 ] && [ ! -s err ]" || show_err
+for w in $FIGS; do
+    ok "$w: PNG and SVG" "is_png fig-$w.png && svg_ok fig-$w.svg"
+done
+ok "the success line: file, size, what was drawn" \
+   "grep -q '^wrote fig-stiffness.png (400x300, 4 curves)$' out \
+    && grep -q '^wrote fig-poincare.png (400x300, 20 points)$' out \
+    && grep -q '^wrote fig-phase.svg (800x600, 2 curves, 20 points)$' out \
+    && grep -q '^wrote fig-stiffness.gp (gnuplot script for fig-stiffness.png, 4 curves)$' out" \
+   || sed 's/^/# /' out | grep wrote | head -n 5
+
+# Enhanced text with the paper's symbols, in the scripts (UTF-8 bytes).
+xbar="x$(printf '\314\204')"; dot=$(printf '\313\231')
+omega=$(printf '\317\211'); tau=$(printf '\317\204'); phi=$(printf '\317\206')
+lambda=$(printf '\316\273'); micro=$(printf '\302\265')
+has() { grep -qF -- "$2" "fig-$1.gp"; }
+# paper style at 800 pixels: 8/240.9 of the width is 26.6 pixels, 20 points
+# of pngcairo (4/3 pixel a point); lines 0.5/240.9 of it, 1.66 pixels.
+ok "enhanced terminal, the house font and palette" \
+   "grep -q '^set terminal pngcairo size 800,600 enhanced font \"DejaVu Sans,20\" linewidth 1.66$' fig-phase.gp \
+    && grep -q '^set linetype 2 lc rgb \"#0072B2\"' fig-phase.gp && ! grep -q noenhanced fig-phase.gp"
+ok "phase: x-bar and its derivative (dot over the bar), backlash, Poincare points" \
+   "has phase 'set xlabel \"displacement {/:Italic $xbar}\"' \
+    && has phase 'set ylabel \"velocity ~{/:Italic $xbar}{.45$dot}\"' \
+    && has phase 'title \"backlash' && has phase 'title \"Poincar'"
+ok "history force: F-bar over tau, switching impacts as impulses" \
+   "has history 'set ylabel \"force {/:Italic $fbar}\"' && has history 'set xlabel \"time {/:Italic $tau}\"' \
+    && has history 'with impulses' && has history '{/:Italic f}_{sw}'"
+ok "stiffness: phi, k with a power of ten and N/m (no 1e+09 ticks)" \
+   "has stiffness '{/:Italic $phi}' && has stiffness 'mesh stiffness {/:Italic k} (10^{9} N/m)' \
+    && has stiffness 'using 1:(\$2/1e+09)'"
+ok "impact: micro-seconds as the sign" "has impact '($micro''s)'"
+ok "compact parameter key: symbols, no run metadata in the title" \
+   "has phase 'set title \"{/:Italic F}_m = 0.5, {/:Italic $omega} = 1.2' && ! grep '^set title' fig-phase.gp | grep -q 'trajectory:'"
+ok "names from tables escaped (hub_ratio shows its underscore)" "has stiffness 'hub\\\\_ratio = 0.5'"
+ok "one-entry keys left out, keys inside" \
+   "grep -q '^unset key' fig-poincare.gp && grep -q '^set key top' fig-loadshare.gp && ! grep -q 'key below' fig-loadshare.gp"
+
+# The bifurcation diagram: the exponent panel beneath on the same x axis,
+# and a point size for the density (41, 201 and 2001 parameter values on
+# 800 pixels: 3.9, 3.2 and 0.32 pixels apart, 201 on 400 pixels 1.6; 0.6
+# of that, between 1.2 and 2.4 pixels, over 6 pixels a unit of ps).
+ok "bifurcation: two panels sharing x (multiplot, one xrange, equal margins)" \
+   "has bifurcation 'set multiplot' && has bifurcation 'unset multiplot' \
+    && [ \$(grep -c '^plot ' fig-bifurcation.gp) = 2 ] && grep -q '^set xrange \[0.5:2.5\]' fig-bifurcation.gp \
+    && [ \$(grep -c '^set lmargin' fig-bifurcation.gp) = 1 ] && has bifurcation '{/:Italic $lambda}_1' \
+    && has bifurcation 'set xlabel \"{/:Italic $omega}\"'"
+psof() { sed -n 's/^plot \$d1 using 1:2 with points lt 1 pt 7 ps \([0-9.]*\) .*/\1/p' "$1" | head -n 1; }
+run "set Fm 0.1 xi 0.15 eps 0.2; sweep omega 0.5 2.5 201 --up --transient 5 --keep 2; \
+plot bifurcation to b201.png script b201.gp; plot bifurcation to b.png --size 400x300 script b201n.gp; sweep omega 0.5 2.5 2001 --up --transient 2 --keep 2; \
+plot bifurcation to b2001.png script b2001.gp"
+ok "bifurcation scripts for 201 and 2001 values" "[ $rc = 0 ] && [ -s b201.gp ] && [ -s b2001.gp ]" || show_err
+ok "bifurcation: 201 values, points 1.9 pixels (ps 0.318)" "[ \"\$(psof b201.gp)\" = 0.318 ]" || echo "# ps $(psof b201.gp)"
+ok "bifurcation: 2001 values, the smallest point (ps 0.2)" "[ \"\$(psof b2001.gp)\" = 0.2 ]" || echo "# ps $(psof b2001.gp)"
+ok "bifurcation: 201 values on half the width, the smallest point (ps 0.2)" \
+   "[ \"\$(psof b201n.gp)\" = 0.2 ]" || echo "# ps $(psof b201n.gp)"
+
+# The window of histories: the kept periods by default, --periods N the
+# last N, --from M --periods N those; the title says which, and the data
+# block runs over exactly those periods (T = 2 pi/1.2 = 5.235988; to 1/100
+# of a period: the kept ring begins one step, 1/512 period, after the
+# boundary, when that boundary's sample ended the period before).
+run "set omega 1.2 keep 20; run 30; plot history x script h.gp; plot history x --periods 3 script h3.gp; \
+plot history x --from 15 --periods 2 script h15.gp; plot phase --from 29 script p29.gp"
+ok "history windows: scripts written" "[ $rc = 0 ] && [ ! -s err ]" || show_err
+span() { awk '/^\$d1 << EOD/ { f = 1; next } /^EOD/ { f = 0 } f && NF { if (!n++) a = $1; b = $1 } END { printf "%.2f %.2f", a / (2 * 3.14159265358979 / 1.2), b / (2 * 3.14159265358979 / 1.2) }' "$1"; }
+ok "history: the kept window, periods 11-30" "[ \"\$(span h.gp)\" = '10.00 30.00' ] && grep -q 'periods 11–30' h.gp" || echo "# $(span h.gp)"
+ok "history --periods 3: periods 28-30" "[ \"\$(span h3.gp)\" = '27.00 30.00' ] && grep -q 'periods 28–30' h3.gp" || echo "# $(span h3.gp)"
+ok "history --from 15 --periods 2: periods 15-16" "[ \"\$(span h15.gp)\" = '14.00 16.00' ] && grep -q 'periods 15–16' h15.gp" || echo "# $(span h15.gp)"
+rows() { awk -v b="\$$2 << EOD" '$0 == b { f = 1; next } /^EOD/ { f = 0 } f && NF' "$1" | wc -l; }
+run "set omega 1.2 keep 20; run 30; plot history x --from 29 script h29.gp"
+ok "phase --from 29: the samples of periods 29-30 and their two Poincare points" \
+   "[ \$(rows p29.gp d1) -gt 1000 ] && [ \$(rows p29.gp d1) = \$(rows h29.gp d1) ] && [ \$(rows p29.gp d2) = 2 ]"
+run "set keep 20; run 30; plot history x --from 2 script -"
+ok "a window outside the kept history is refused, naming what is kept" \
+   "[ $rc = 1 ] && grep -q 'periods 2..30 are not in the kept history, which holds periods 11..30' err" || show_err
+run "stiffness; plot stiffness --periods 3 script -"
+ok "--periods is for trajectory figures" "[ $rc = 1 ] && grep -q 'choose periods of a trajectory' err" || show_err
+
+# --title, --font and figure_style.
+run "stiffness; plot stiffness to a.png --title \"Fig. 3: {/:Italic k}\" script a.gp; \
+plot stiffness to b.png --font Times,9 script b.gp; set figure_style screen; plot stiffness to c.png script c.gp; \
+plot stiffness to d.png --title \"\" script d.gp"
+ok "--title replaces the key" "[ $rc = 0 ] && grep -q '^set title \"Fig. 3: {/:Italic k}\"' a.gp" || show_err
+ok "--font sets family and size" "grep -q 'enhanced font \"Times,9\" linewidth 1.66' b.gp"
+ok "figure_style screen: fixed text size, thin lines" "grep -q 'enhanced font \"DejaVu Sans,11\" linewidth 1$' c.gp"
+ok "--title \"\": no title" "[ -s d.gp ] && ! grep -q '^set title' d.gp"
+run "stiffness; plot stiffness to a.png --font Times,200"
+ok "a bad --font is refused" "[ $rc = 1 ] && grep -q 'points, 4 to 100' err && [ ! -e a.png ]" || show_err
+
+# Not mostly blank: the share of inked pixels inside the frame (tests/
+# pngink.py, standard-library Python).  A frame with no data must read as
+# blank, or the check could not fail.
+if command -v python3 > /dev/null 2>&1 && python3 -c 'import zlib' 2> /dev/null; then
+    ink() { python3 "${SD_SRCDIR:-.}/tests/pngink.py" "$1" 2> /dev/null || echo -1; }
+    "$GP" -e "set terminal pngcairo size 400,300; set output 'blank.png'; set xrange [0:1]; set yrange [0:1]; plot NaN notitle" > /dev/null 2>&1
+    ok "pngink: an empty frame is blank" "[ \"\$(ink blank.png)\" = 0.00000 ]"
+    for w in $FIGS; do
+        v=$(ink "fig-$w.png")
+        ok "$w: the plot area is inked (share $v > 0.003)" "awk -v v=$v 'BEGIN { exit !(v > 0.003) }'"
+    done
+else
+    n=$((n + 1)); echo "ok $n - PNG ink # SKIP python3 with zlib not found"
+fi
 
 # ---- Failures keep the old file and leave nothing behind ----
 echo old > keep.png
@@ -158,7 +280,7 @@ DISPLAY=:99 GNUPLOT=$tmp/screen.sh "$S" -b --no-init -c "stiffness --rows 4; plo
 rc=$?
 ok "display: gnuplot runs with -persist" "[ $rc = 0 ] && grep -q -- '-persist' args" || show_err
 ok "display: default terminal, no output file" \
-   "grep -q '^set termoption noenhanced' input && ! grep -q '^set output' input && grep -q '^plot ' input"
+   "grep -q '^set termoption enhanced' input && ! grep -q '^set output' input && grep -q '^plot ' input"
 
 echo "1..$n"
 exit $fail

@@ -127,7 +127,7 @@ static const struct plot_spec plot_specs[] = {
      .ylabel = "Poincar\xc3\xa9 " SYM_X, .style = PS_DOTS, .flags = PF_LAMBDA,
      .params = DYN_PARAMS},
     {.what = "episode", .table = "trajectory", .command = "run", .x = "tau", .y = "force",
-     .xlabel = "time " SYM_TAU, .ylabel = "contact force " SYM_F, .style = PS_LINESPOINTS,
+     .xlabel = "time " SYM_TAU, .ylabel = "contact force " SYM_F, .style = PS_LINES,
      .flags = PF_HIST | PF_EPISODE, .params = DYN_PARAMS},
 };
 
@@ -496,9 +496,10 @@ style_of(char *buf, size_t n, const struct plot_spec *sp, int kind, int k, doubl
 
 /* The point size of a bifurcation cloud: a point about as wide as the
  * spacing of the nparam parameter values across the plot (about 80 % of
- * the figure's width), so that 201 values read as separate columns and
- * 2001 as a dense band; between 1.2 device units (a pixel or a point, no
- * smaller: it would vanish) and 3.  A filled circle at ps 1 is about 6
+ * the figure's width; 0.6 of it, as the outline adds a line width), so
+ * that 201 values read as separate columns and 2001 as a dense band;
+ * between 1.2 device units (a pixel or a point, no smaller: it would
+ * vanish) and 2.4.  A filled circle at ps 1 is about 6
  * units across on the cairo and svg terminals (measured: 61 pixels at ps
  * 10). */
 static double
@@ -506,7 +507,7 @@ dot_size(const struct gp_target *tg, size_t nparam)
 {
     double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
     double spacing = 0.8 * w / (double)(nparam > 0 ? nparam : 1);
-    double d = fmin(3.0, fmax(1.2, 0.9 * spacing));
+    double d = fmin(2.4, fmax(1.2, 0.6 * spacing));
     return floor(1000.0 * d / 6.0 + 0.5) / 1000.0;
 }
 
@@ -537,7 +538,8 @@ distinct_tags(const struct plot_spec *sp, const struct table *t, const char **ta
  * history table, contiguous samples in an impact mode), with as many rows
  * of context on each side (at least 3).  0, or -1 when there is none. */
 static int
-pick_episode(struct session *s, const struct table *t, long which, size_t *lo, size_t *hi)
+pick_episode(struct session *s, const struct table *t, long which, size_t *lo, size_t *hi,
+             size_t *e0, size_t *e1)
 {
     int cm = col_index(t, "mode", 4), cf = col_index(t, "force", 5);
     long k = 0;
@@ -573,6 +575,8 @@ pick_episode(struct session *s, const struct table *t, long which, size_t *lo, s
                           "--from-rest` to see the start-up");
         return -1;
     }
+    *e0 = *lo;
+    *e1 = *hi;
     size_t w = *hi - *lo + 1, pad = w > 3 ? w : 3;
     *lo = *lo > pad ? *lo - pad : 0;
     *hi = *hi + pad < t->nrows ? *hi + pad : t->nrows - 1;
@@ -1045,6 +1049,40 @@ key_for(struct gp *g, const struct gp_target *tg, const struct plot_spec *sp,
         place_key(g, tg, f, lambda, k, logs);   /* on the left: samples first, text after */
 }
 
+/* A category as a tick label short enough to slant under a column-wide
+ * figure: the trailing " impact" or " zone" left out (the bar's height
+ * tells an impact of microseconds from a zone), "-to-" as an arrow,
+ * "first double" and "second double" as "double I" and "double II". */
+static void
+short_category(char *buf, size_t n, const char *tag)
+{
+    char t[120];
+    snprintf(t, sizeof t, "%s", tag);
+    size_t l = strlen(t);
+    static const char *const tails[] = {" impact", " zone"};
+    for (int i = 0; i < 2; i++) {
+        size_t tl = strlen(tails[i]);
+        if (l > tl && strcmp(t + l - tl, tails[i]) == 0)
+            t[l - tl] = '\0';
+    }
+    const char *ord = "";
+    char *rest = t;
+    if (strncmp(t, "first ", 6) == 0) {
+        ord = " I";
+        rest = t + 6;
+    } else if (strncmp(t, "second ", 7) == 0) {
+        ord = " II";
+        rest = t + 7;
+    }
+    char *to = strstr(rest, "-to-");
+    if (to != NULL) {
+        *to = '\0';
+        snprintf(buf, n, "%s\xe2\x86\x92%s%s", rest, to + 4, ord);
+    } else {
+        snprintf(buf, n, "%s%s", rest, ord);
+    }
+}
+
 /* Clustered bars: a row per category (tag), a column per x value. */
 static int
 write_bars(struct session *s, struct gp *g, const struct gp_target *tg,
@@ -1086,7 +1124,9 @@ write_bars(struct session *s, struct gp *g, const struct gp_target *tg,
                 if (cell(t, r, pc->x) == groups[j])
                     v[j] = cell(t, r, pc->y[0]);
         }
-        gp_text(g, tags[k]);
+        char cat[120];
+        short_category(cat, sizeof cat, tags[k]);
+        gp_text(g, cat);
         gp_printf(g, " ");
         gp_data_row(g, v, (size_t)ng);
     }
@@ -1184,7 +1224,7 @@ write_title(struct session *s, struct gp *g, const struct gp_target *tg,
         param_key(s, sp, (sp->flags & PF_LAMBDA) && t->ncols > 0 ? t->col[0] : NULL, key,
                   sizeof key);
         if (window[0])
-            snprintf(key + strlen(key), sizeof key - strlen(key), "%s%s", key[0] ? "; " : "",
+            snprintf(key + strlen(key), sizeof key - strlen(key), "%s%s", key[0] ? "\n" : "",
                      window);
     }
     if (key[0] == '\0')
@@ -1203,13 +1243,13 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
              const struct plot_args *a, const struct dyn_window *w, struct figure *f)
 {
     char label[300], window[120] = "";
-    size_t r0 = 0, r1 = t->nrows ? t->nrows - 1 : 0;
+    size_t r0 = 0, r1 = t->nrows ? t->nrows - 1 : 0, e0 = 0, e1 = 0;
     if (sp->flags & PF_EPISODE) {
-        if (pick_episode(s, t, a->episode, &r0, &r1) != 0)
+        if (pick_episode(s, t, a->episode, &r0, &r1, &e0, &e1) != 0)
             return -1;
-        snprintf(window, sizeof window, "impact episode at %s = %.6g (period %lld)", SYM_TAU,
-                 cell(t, r0, pc->x),
-                 (long long)floor(cell(t, r0, pc->x) / s->mdl.T) + 1);
+        snprintf(window, sizeof window, "impact episode at %s = %.5g\xe2\x80\x93%.5g (period "
+                 "%lld)", SYM_TAU, cell(t, e0, pc->x), cell(t, e1, pc->x),
+                 (long long)floor(cell(t, e0, pc->x) / s->mdl.T) + 1);
     } else if (sp->flags & (PF_HIST | PF_POINCARE)) {
         snprintf(window, sizeof window, "periods %lld\xe2\x80\x93%lld", (long long)w->from,
                  (long long)w->to);
@@ -1221,11 +1261,21 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
         gp_quote(g, label);
         gp_printf(g, "\n");
         if (sp->flags & PF_LOGY)
-            gp_printf(g, "set logscale y\n");
+            gp_printf(g, "set logscale y\nset format y \"10^{%%L}\"\n");
         return write_bars(s, g, tg, sp, t, pc, f);
     }
     if (table_series(s, f, tg, sp, t, pc, r0, r1) != 0)
         return -1;
+    if ((sp->flags & PF_EPISODE) && f->n == 1) {
+        /* The episode itself over its context (mesh or gap before and
+         * after), each sample of it marked. */
+        snprintf(f->sr[0].title, sizeof f->sr[0].title, "mesh or gap");
+        snprintf(f->sr[0].with, sizeof f->sr[0].with, "with lines lc rgb \"#808080\" lw 1");
+        struct series *ep = series_add(f, "impact episode",
+                                       "with lines lt 3 lw 2 dt 1");
+        for (size_t r = e0; r <= e1; r++)
+            series_point(ep, cell(t, r, pc->x), cell(t, r, pc->y[0]));
+    }
     double tau_lo = t->nrows ? cell(t, r0, pc->x) : 0, tau_hi = t->nrows ? cell(t, r1, pc->x) : 0;
     traj_extras(s, f, sp, w, a->var, tau_lo, tau_hi);
     int lambda = 0;
@@ -1278,19 +1328,40 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
         return 0;
     }
     /* Two panels on one parameter axis: the diagram over the exponent,
-     * with the same left and right margins so that the axes line up. */
+     * with the same x range and the same left and right margins so that
+     * the axes line up.  Margins in screen fractions from the text size:
+     * the y label and five-character tick labels on the left (5.6 em),
+     * the tick labels and the x label below (4.2 em), the title above. */
+    struct extent e;
+    panel_extent(f, 0, &e);
+    double fw = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
+    double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
+    double lm = fmin(0.3, 5.6 * em / fw), rm = 1.0 - fmin(0.1, 1.2 * em / fw);
+    double bm = fmin(0.3, 4.2 * em / h), tm = 1.0 - fmin(0.3, 2.4 * em / h);
+    double gap = 0.6 * em / h, split = bm + 0.34 * (tm - bm);
+    gp_printf(g, "set xrange [%.10g:%.10g]\n", e.xlo, e.xhi);
     gp_printf(g, "set multiplot\n"
-                 "set lmargin at screen 0.15\nset rmargin at screen 0.96\n"
-                 "set tmargin at screen 0.91\nset bmargin at screen 0.42\n"
-                 "set format x \"\"\nset xlabel \"\"\n");
+                 "set lmargin at screen %.4f\nset rmargin at screen %.4f\n"
+                 "set tmargin at screen %.4f\nset bmargin at screen %.4f\n"
+                 "set format x \"\"\nset xlabel \"\"\n", lm, rm, tm, split + gap);
     write_plot(g, f, 0);
-    gp_printf(g, "unset title\nset tmargin at screen 0.37\nset bmargin at screen 0.12\n"
-                 "set format x \"%%h\"\n");
+    gp_printf(g, "unset title\nset tmargin at screen %.4f\nset bmargin at screen %.4f\n"
+                 "set format x \"%%h\"\n", split - gap, bm);
     axis_label(label, sizeof label, sp->xlabel, t, pc->x, 1.0);
     gp_printf(g, "set xlabel ");
     gp_quote(g, label);
-    gp_printf(g, "\nset ylabel \"top exponent {/:Italic \xce\xbb}_1\"\n"
+    gp_printf(g, "\nset ylabel \"{/:Italic \xce\xbb}_1\"\n"
                  "set xzeroaxis lt 0 lc rgb \"#606060\" lw 1\n");
+    /* Three or four ticks on the short panel. */
+    struct extent le;
+    panel_extent(f, 1, &le);
+    double lr = fmax(le.yhi[0], 0.0) - fmin(le.ylo[0], 0.0);
+    if (lr > 0) {
+        double raw = lr / 3.0, p = pow(10.0, floor(log10(raw)));
+        double st = raw / p < 1.5 ? p : raw / p < 3.5 ? 2 * p : raw / p < 7.5 ? 5 * p : 10 * p;
+        gp_printf(g, "set ytics %.6g\nset mytics 2\n", st);
+    }
     key_for(g, tg, sp, f, 1);
     write_plot(g, f, 1);
     gp_printf(g, "unset multiplot\n");

@@ -275,7 +275,9 @@ static void
 gp_house_style(struct gp *g)
 {
     size_t np = sizeof gp_palette / sizeof gp_palette[0];
-    gp_printf(g, "set encoding utf8\n");
+    /* The labels are UTF-8, which the cairo and svg terminals take as it
+     * is.  No `set encoding utf8`: under the C locale (as in the tests)
+     * gnuplot warns that iconv cannot convert its degree sign. */
     for (size_t i = 0; i < np; i++)
         gp_printf(g, "set linetype %zu lc rgb \"%s\" lw 1.5 pt %d dt %zu\n", i + 1,
                   gp_palette[i], gp_shapes[i], i % 5 + 1);
@@ -294,7 +296,7 @@ gp_output(struct gp *g)
     if (g->wrote_output)
         return;
     g->wrote_output = 1;
-    char font[GP_FONT_NAME_MAX + 32];
+    char font[GP_FONT_NAME_MAX + 96];
     snprintf(font, sizeof font, "font \"%s,%.4g\" linewidth %.4g",
              t->font[0] ? t->font : GP_FONT_DEFAULT, gp_font_points(t), gp_line_scale(t));
     switch (t->term) {

@@ -126,7 +126,7 @@ void gp_quote(struct gp *g, const char *s);
  * go through gp_quote. */
 void gp_text(struct gp *g, const char *s);
 /* The terminal and output lines of the target (once, before any plot),
- * followed by the house style: enhanced text in UTF-8, the font and line
+ * followed by the house style: enhanced text (UTF-8), the font and line
  * widths of the style, a colour-blind-safe palette (Okabe and Ito) as the
  * line types, light dotted grid, ticks outward on the left and bottom only,
  * the key inside the frame without a box. */
