@@ -358,7 +358,8 @@ axis_label(char *buf, size_t n, const char *quantity, const struct table *t, int
 }
 
 /* The compact key: "z_1 = 21, z_2 = 26, m = 5 mm" for the spec's
- * parameters (those named in skip left out), as enhanced text. */
+ * parameters (those named in skip left out; a mode such as impacts only
+ * when it is not the default), as enhanced text. */
 static void
 param_key(const struct session *s, const struct plot_spec *sp, const char *skip, char *out,
           size_t n)
@@ -400,10 +401,12 @@ param_key(const struct session *s, const struct plot_spec *sp, const char *skip,
             snprintf(lab, sizeof lab, "%s", sym);
         else
             append_plain(lab, sizeof lab, label);
+        char dflt[48];
+        params_format_default(d, dflt, sizeof dflt);
         if (numeric)
             len += (size_t)snprintf(out + len, n - len, "%s%s = %s%s%s", len ? ", " : "", lab,
                                     val, unit[0] ? " " : "", unit);
-        else
+        else if (strcmp(val, dflt) != 0)   /* a mode: named when not the default */
             len += (size_t)snprintf(out + len, n - len, "%s%s %s", len ? ", " : "", lab, val);
         if (len >= n)
             len = n - 1;
@@ -1224,7 +1227,7 @@ write_title(struct session *s, struct gp *g, const struct gp_target *tg,
         param_key(s, sp, (sp->flags & PF_LAMBDA) && t->ncols > 0 ? t->col[0] : NULL, key,
                   sizeof key);
         if (window[0])
-            snprintf(key + strlen(key), sizeof key - strlen(key), "%s%s", key[0] ? "\n" : "",
+            snprintf(key + strlen(key), sizeof key - strlen(key), "%s%s", key[0] ? "; " : "",
                      window);
     }
     if (key[0] == '\0')
