@@ -83,13 +83,17 @@ ok "merge --help" "[ $? = 0 ] && grep -q '^Usage: spurdyn merge' mh"
   plot bifurcation script b.gp" > lt 2> e5
 r=$?
 ok "load, export and plot script succeed" "[ $r = 0 ] && [ ! -s e5 ]"
-sed -n '/^sweep omega.*(Fm=/,$p' lt > lt2
+# plot ... script FILE ends the output with its line: not part of the table.
+sed -n '/^sweep omega.*(Fm=/,$p' lt | grep -v '^wrote b.gp (gnuplot script, ' > lt2
 sed -n '/^sweep omega.*(Fm=/,$p' t2 > t22
 ok "the loaded sweep prints the same table" "cmp -s lt2 t22"
+ok "plot script says what it wrote" "[ \"\$(tail -n 1 lt)\" = 'wrote b.gp (gnuplot script, 1 curve, 1230 points)' ]"
 ok "export sweep: 41 rows, the swept value first" \
    "[ \$(grep -vc '^#\|^omega' s.csv) = 41 ] && grep -q '^omega,dir,status,period,class,lambda' s.csv"
 ok "export bifurcation: 30 Poincare points per point" "[ \$(grep -vc '^#' b.dat) = 1230 ]"
-ok "plot bifurcation draws dots" "grep -q 'with dots' b.gp && grep -q 'bifurcation diagram: omega' b.gp"
+ok "plot bifurcation draws points sized for the density, the exponent beneath" \
+   "grep -q '^plot \$d1 using 1:2 with points lt 1 pt 7 ps ' b.gp && grep -q 'bifurcation diagram: omega' b.gp \
+    && grep -q '^set multiplot' b.gp"
 COLUMNS=80 LC_ALL=C "$S" -b --no-init -c "$P; $W --lyap; bifurcation" > bif 2>&1
 ok "bifurcation: a density plot and the exponent strip, 80 columns, ASCII" \
    "grep -q '^bifurcation diagram: Poincare x over omega' bif && grep -q '^top Lyapunov exponent' bif \
