@@ -1127,7 +1127,7 @@ write_bars(struct session *s, struct gp *g, const struct gp_target *tg,
                 if (cell(t, r, pc->x) == groups[j])
                     v[j] = cell(t, r, pc->y[0]);
         }
-        char cat[120];
+        char cat[256];   /* room for both halves of the tag around the arrow */
         short_category(cat, sizeof cat, tags[k]);
         gp_text(g, cat);
         gp_printf(g, " ");
