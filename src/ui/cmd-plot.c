@@ -327,6 +327,18 @@ col_markup(char *buf, size_t n, const char *col)
         append_plain(buf, n, col);
 }
 
+/* The quantity of `plot history VAR` on its axis. */
+static const char *
+var_label(const char *var)
+{
+    static const char *const labels[][2] = {
+        {"x", "displacement " SYM_X}, {"v", "velocity " SYM_V}, {"force", "force " SYM_F},
+        {"k", "mesh stiffness {/:Italic k}/{/:Italic k}_{av}"}, {"mode", "contact mode"},
+    };
+    const char *l = symbol_of(labels, sizeof labels / sizeof labels[0], var);
+    return l;
+}
+
 /* A table's unit as printed: micro as the sign, not 'u'. */
 static void
 unit_text(char *buf, size_t n, const char *unit)
@@ -947,9 +959,10 @@ fixed_range(struct gp *g, const struct figure *f, int axis, int lambda, double s
 
 /* Few enough x ticks that their labels do not run into each other: a
  * label of its digits and a space of 2 more, at 0.55 em a character, along
- * about 75 % of the width; the step a 1, 2 or 5 times a power of ten. */
+ * the frame (a share of the width: about 70 %, less with long y tick
+ * labels); the step 1, 2 or 5 times a power of ten. */
 static void
-x_tics(struct gp *g, const struct gp_target *tg, const struct figure *f)
+x_tics(struct gp *g, const struct gp_target *tg, const struct figure *f, double frame)
 {
     double lo = INFINITY, hi = -INFINITY;
     for (int i = 0; i < f->n; i++)
@@ -966,15 +979,19 @@ x_tics(struct gp *g, const struct gp_target *tg, const struct figure *f)
     static const double mult[] = {1, 2, 5};
     for (int k = 0; k < 30; k++) {
         double st = step * mult[k % 3] * pow(10.0, k / 3);
-        char a[40], b[40];
-        snprintf(a, sizeof a, "%.6g", floor(lo / st) * st);
-        snprintf(b, sizeof b, "%.6g", ceil(hi / st) * st);
-        size_t chars = (strlen(a) > strlen(b) ? strlen(a) : strlen(b)) + 2;
-        double nmax = 0.75 * w / ((double)chars * 0.55 * em);
+        /* The widest of the tick labels, and a gap of 2 characters. */
+        size_t chars = 0;
+        double t0 = floor(lo / st), t1 = ceil(hi / st);
+        for (double q = t0; q <= t1 && q - t0 < 1000; q++) {
+            char lab[40];
+            double v = q * st;
+            snprintf(lab, sizeof lab, "%.6g", fabs(v) < 1e-12 * st ? 0.0 : v);
+            chars = strlen(lab) > chars ? strlen(lab) : chars;
+        }
+        chars += 2;
+        double nmax = frame * w / ((double)chars * 0.55 * em);
         if (range / st + 1 <= nmax) {
-            /* gnuplot's own choice is about range/5: set only a wider one */
-            if (range / st + 1 < 5.0)
-                gp_printf(g, "set xtics %.6g\n", st);
+            gp_printf(g, "set xtics %.6g\n", st);
             return;
         }
     }
@@ -1294,8 +1311,8 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     axis_label(label, sizeof label, sp->xlabel, t, pc->x, 1.0);
     gp_printf(g, "set xlabel ");
     gp_quote(g, label);
-    axis_label(label, sizeof label,
-               a->var != NULL ? NULL : sp->ylabel, t, pc->y[0], f->scale[0]);
+    axis_label(label, sizeof label, a->var != NULL ? var_label(a->var) : sp->ylabel, t,
+               pc->y[0], f->scale[0]);
     gp_printf(g, "\nset ylabel ");
     gp_quote(g, label);
     gp_printf(g, "\n");
@@ -1313,7 +1330,7 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     if (a->var != NULL && strcmp(a->var, "mode") == 0)
         gp_printf(g, "set ytics (\"gap\" 0, \"drive mesh\" 1, \"back mesh\" 2, "
                      "\"drive impact\" 3, \"back impact\" 4)\nunset mytics\n");
-    x_tics(g, tg, f);
+    x_tics(g, tg, f, a->var != NULL && strcmp(a->var, "mode") == 0 ? 0.55 : 0.7);
     fixed_range(g, f, 0, 0, 1.0);
     fixed_range(g, f, 1, 0, f->scale[0]);
     fixed_range(g, f, 2, 0, f->scale[1]);
