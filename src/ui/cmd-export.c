@@ -11,7 +11,7 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
     const struct cmd_entry *by = cmd_result_entry(argv[1]);
-    struct table *t = by != NULL ? dyn_find_table(s, argv[1]) : NULL;
+    struct table *t = by != NULL ? dyn_find_table_all(s, argv[1], cmd_flag(a, "--all")) : NULL;
     if (by == NULL) {
         /* Not a result name: the names the commands declare (cmd_entry.results). */
         char names[1024];
@@ -43,6 +43,8 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
 static const struct cmd_opt export_opts[] = {
     {"--format", OPT_WORD, "csv|tsv|dat", "the format, whatever the file's name (default: its "
      "extension; dat for -)", 0, 0, 0},
+    {"--all", OPT_FLAG, NULL, "poincare: every period since the start, not the kept ones", 0, 0,
+     0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 
@@ -58,6 +60,10 @@ const struct cmd_entry cmd_export_entry = {
         "space-separated with '#' comments for .dat (--format picks one\n"
         "whatever the name; `-` writes to standard output, as dat). Tab\n"
         "completes WHAT; another name is refused with the list of results.\n"
+        "The trajectory and its Poincare points are those of the kept window,\n"
+        "the last `keep` periods (what `poincare` and `period` use); `--all`\n"
+        "exports every Poincare point since the start. The first header line\n"
+        "names the periods.\n"
         "A header records the program version, every parameter, the damping\n"
         "convention and the reading of the model switches (see `reading`);\n"
         "`export impacts` (the event log) adds the named counts of `impacts`\n"
