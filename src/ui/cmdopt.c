@@ -628,10 +628,14 @@ cmd_candidates(const char *head, const char *text, int *files)
             else if (o->kind == OPT_FILE)
                 *files = 1;
         } else if (e->subs == NULL) {
-            if (text[0] == '-' || e->opts != NULL)
-                cand_opts(&c, opts);
+            /* Options after '-', and where no argument word fits (with the
+             * file names of a FILE argument); `export <Tab>` lists the
+             * result names alone. */
+            size_t before = c.n;
             if (text[0] != '-')
                 cand_args(&c, e, e->complete, e->words, pos, args, files);
+            if (text[0] == '-' || (e->opts != NULL && c.n == before))
+                cand_opts(&c, opts);
         } else if (sub == NULL) {
             /* The first word: a form's name, else the unnamed forms. */
             for (const struct cmd_sub *f = e->subs; f->name != NULL; f++) {

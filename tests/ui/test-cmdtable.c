@@ -378,9 +378,9 @@ main(void)
        "export meshforce-<Tab>: the two names with that prefix");
     cmd_free_list(rc);
     rc = cmd_candidates("export poincare ", "", &nf);
-    /* After the name: file names, and export's one declared option. */
-    ok(nf == 1 && rc[0] != NULL && strcmp(rc[0], "--format") == 0 && rc[1] == NULL,
-       "export poincare <Tab>: file names and --format");
+    /* After the name: file names, and export's declared options. */
+    ok(nf == 1 && offers(rc, "--format") && offers(rc, "--all") && rc[0] != NULL
+       && rc[1] != NULL && rc[2] == NULL, "export poincare <Tab>: file names and the options");
     cmd_free_list(rc);
     ok(run(&s, "export phase p.csv", &out, &err) == CMD_ERROR
        && strstr(err, "export: no 'phase' result: choose bifurcation, events, ") != NULL
