@@ -27,6 +27,7 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/spectrum.h src/core/spectrum.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
+	src/core/map.h src/core/map.c \
 	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
@@ -72,7 +73,7 @@ src_ui_libspurdyn_ui_a_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCE
 # Sweeps: the commands, their tables, progress, files and the merge mode.
 UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui-int.h src/ui/sweepui.c \
 	src/ui/sweepui-table.c src/ui/sweepui-file.c src/ui/cmd-sweep.c \
-	src/ui/cmd-bifurcation.c
+	src/ui/cmd-bifurcation.c src/ui/mapui.h src/ui/mapui.c src/ui/cmd-map.c
 src_ui_libspurdyn_ui_a_SOURCES += $(UI_SWEEP_SOURCES)
 src_spurdyn_LDADD = $(UI_LIBS)
 

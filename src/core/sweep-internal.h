@@ -83,6 +83,10 @@ int sw_nthreads(const sweep_env *env, int ntasks);
 void sw_progress_add(const sweep_env *env, long k);
 /* SD_EINVAL unless env gives what the sweep reads. */
 int sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err);
+/* sweep_run over nrows sweeps at once (the rows of a map): their tasks
+ * numbered across the rows in order (row 0's first) for the shard of env,
+ * spread over one team of threads; each row's counts are its own. */
+int sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err);
 
 /* ===== The cache (sweep-cache.c) ===== */
 

@@ -345,70 +345,103 @@ run_task(sweep_ws *w, sweep *sw, const sweep_env *env, int j, unsigned char *fre
     return SD_OK;
 }
 
+/* A task of a run over several sweeps: the sweep (row) and its task. */
+struct run_task_ref {
+    int row;                  /* index in rows */
+    int j;                    /* task of that sweep */
+};
+
 int
-sweep_run(sweep *sw, const sweep_env *env, sd_err *err)
+sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
 {
-    int nt = sweep_ntasks(sw), n = sw->spec.n, rc = SD_OK;
-    sw->computed = sw->reused = sw->lyap_added = sw->missing = 0;
-    sw->steps = 0;
-    sw->shard_i = env->shard_n > 0 ? env->shard_i : 0;
-    sw->shard_n = env->shard_n > 0 ? env->shard_n : 0;
+    int rc = SD_OK;
     if (env->shard_n > 0 && (env->shard_i < 1 || env->shard_i > env->shard_n))
         return sd_err_set(err, SD_EINVAL, "sweep: shard %d/%d does not exist", env->shard_i,
                           env->shard_n);
-    if (sw_env_check(sw, env, err) != SD_OK)
-        return SD_EINVAL;
-    unsigned char *fresh = calloc((size_t)(2 * n), 1);
-    int *todo = malloc((size_t)nt * sizeof *todo);
-    if (fresh == NULL || todo == NULL) {
-        free(fresh);
-        free(todo);
-        return sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
+    long ntot = 0;
+    for (int r = 0; r < nrows; r++) {
+        sweep *sw = rows[r];
+        sw->computed = sw->reused = sw->lyap_added = sw->missing = 0;
+        sw->steps = 0;
+        sw->shard_i = env->shard_n > 0 ? env->shard_i : 0;
+        sw->shard_n = env->shard_n > 0 ? env->shard_n : 0;
+        if (sw_env_check(sw, env, err) != SD_OK)
+            return SD_EINVAL;
+        ntot += sweep_ntasks(sw);
+    }
+    if (ntot > INT_MAX)
+        return sd_err_set(err, SD_EINVAL, "sweep: %ld tasks are too many for one run", ntot);
+    /* fresh: 2 n flags per row, one block. */
+    size_t *foff = malloc((size_t)(nrows + 1) * sizeof *foff);
+    struct run_task_ref *todo = malloc((size_t)(ntot > 0 ? ntot : 1) * sizeof *todo);
+    long *tcomp = calloc((size_t)(ntot > 0 ? ntot : 1), sizeof *tcomp);
+    long *tadd = calloc((size_t)(ntot > 0 ? ntot : 1), sizeof *tadd);
+    uint64_t *tsteps = calloc((size_t)(ntot > 0 ? ntot : 1), sizeof *tsteps);
+    unsigned char *fresh = NULL;
+    if (foff != NULL) {
+        foff[0] = 0;
+        for (int r = 0; r < nrows; r++)
+            foff[r + 1] = foff[r] + 2 * (size_t)rows[r]->spec.n;
+        fresh = calloc(foff[nrows] > 0 ? foff[nrows] : 1, 1);
+    }
+    if (fresh == NULL || todo == NULL || tcomp == NULL || tadd == NULL || tsteps == NULL) {
+        rc = sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
+        goto out;
     }
 
-    /* Take what the cache holds; list the tasks with work left. */
-    int ntodo = 0;
+    /* Take what the cache holds; list the tasks with work left.  Tasks are
+     * numbered across the rows in order (row 0's first), and the shards
+     * split that numbering. */
+    int ntodo = 0, base = 0;
     long total = 0;
-    for (int j = 0; j < nt; j++) {
-        if (!sweep_task_in_shard(j, env->shard_i, env->shard_n))
-            continue;
-        int d, lo, hi, work = 0;
-        sw_task_range(sw, j, &d, &lo, &hi);
-        for (int i = lo; i <= hi; i++) {
-            sweep_point *p = &sw->pts[d][i];
-            if (p->status == SWEEP_PT_MISSING) {
-                const sweep_point *c = sw_cache_get(env->cache, p->key, 1);
-                if (c != NULL && c->value == p->value) {
-                    if (sw_point_copy(p, c) != SD_OK) {
-                        rc = sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
-                        goto out;
+    for (int r = 0; r < nrows; r++) {
+        sweep *sw = rows[r];
+        int nt = sweep_ntasks(sw);
+        for (int j = 0; j < nt; j++) {
+            if (!sweep_task_in_shard(base + j, env->shard_i, env->shard_n))
+                continue;
+            int d, lo, hi, work = 0;
+            sw_task_range(sw, j, &d, &lo, &hi);
+            for (int i = lo; i <= hi; i++) {
+                sweep_point *p = &sw->pts[d][i];
+                if (p->status == SWEEP_PT_MISSING) {
+                    const sweep_point *c = sw_cache_get(env->cache, p->key, 1);
+                    if (c != NULL && c->value == p->value) {
+                        if (sw_point_copy(p, c) != SD_OK) {
+                            rc = sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
+                            goto out;
+                        }
+                        sw->reused++;
                     }
-                    sw->reused++;
+                }
+                if (point_need(sw, p)) {
+                    work = 1;
+                    total++;
                 }
             }
-            if (point_need(sw, p)) {
-                work = 1;
-                total++;
+            if (work) {
+                todo[ntodo].row = r;
+                todo[ntodo++].j = j;
             }
         }
-        if (work)
-            todo[ntodo++] = j;
+        base += nt;
     }
     if (env->progress != NULL) {
         __atomic_store_n(&env->progress->done, 0, __ATOMIC_RELAXED);
         __atomic_store_n(&env->progress->total, total, __ATOMIC_RELAXED);
         __atomic_store_n(&env->progress->active, 1, __ATOMIC_RELAXED);
     }
-    sw->threads = sw_nthreads(env, ntodo);
+    int threads = sw_nthreads(env, ntodo);
+    for (int r = 0; r < nrows; r++)
+        rows[r]->threads = threads;
 
     /* The tasks, dynamically scheduled; the first failure in task order wins,
-     * so the error reported does not depend on the threads either. */
+     * so the error reported does not depend on the threads either.  Counts
+     * are kept per task and summed per row afterwards. */
     int first = INT_MAX;
-    long computed = 0, added = 0;
-    uint64_t steps = 0;
     sd_err first_err;
     sd_err_clear(&first_err);
-#pragma omp parallel num_threads(sw->threads) reduction(+ : computed, added, steps)
+#pragma omp parallel num_threads(threads)
     {
         sweep_ws w;
         sw_ws_init(&w);
@@ -416,9 +449,13 @@ sweep_run(sweep *sw, const sweep_env *env, sd_err *err)
         for (int q = 0; q < ntodo; q++) {
             sd_err e;
             int d, lo, hi;
-            sw_task_range(sw, todo[q], &d, &lo, &hi);
-            int trc = run_task(&w, sw, env, todo[q], fresh + (size_t)d * (size_t)n, &computed,
-                               &added, &e);
+            sweep *sw = rows[todo[q].row];
+            sw_task_range(sw, todo[q].j, &d, &lo, &hi);
+            uint64_t s0 = w.steps;
+            int trc = run_task(&w, sw, env, todo[q].j,
+                               fresh + foff[todo[q].row] + (size_t)d * (size_t)sw->spec.n,
+                               &tcomp[q], &tadd[q], &e);
+            tsteps[q] = w.steps - s0;
             if (trc != SD_OK) {
 #pragma omp critical(sweep_first_error)
                 {
@@ -430,12 +467,14 @@ sweep_run(sweep *sw, const sweep_env *env, sd_err *err)
                 }
             }
         }
-        steps += w.steps;
         sw_ws_free(&w);
     }
-    sw->computed = computed;
-    sw->lyap_added = added;
-    sw->steps = steps;
+    for (int q = 0; q < ntodo; q++) {
+        sweep *sw = rows[todo[q].row];
+        sw->computed += tcomp[q];
+        sw->lyap_added += tadd[q];
+        sw->steps += tsteps[q];
+    }
     if (first != INT_MAX) {
         rc = first_err.code;
         if (err != NULL)
@@ -446,23 +485,39 @@ sweep_run(sweep *sw, const sweep_env *env, sd_err *err)
     }
 
     /* Put the new results in the cache (serially: the cache has no lock). */
-    for (int d = 0; d < sw->ndir; d++)
-        for (int i = 0; i < n; i++)
-            if (fresh[(size_t)d * (size_t)n + (size_t)i]
-                && sw_cache_put(env->cache, &sw->pts[d][i]) != SD_OK && rc == SD_OK)
-                rc = sd_err_set(err, SD_ENOMEM, "sweep cache: out of memory");
-    for (int j = 0; j < nt; j++) {
-        if (!sweep_task_in_shard(j, env->shard_i, env->shard_n))
-            continue;
-        int d, lo, hi;
-        sw_task_range(sw, j, &d, &lo, &hi);
-        for (int i = lo; i <= hi; i++)
-            sw->missing += sw->pts[d][i].status == SWEEP_PT_MISSING;
+    base = 0;
+    for (int r = 0; r < nrows; r++) {
+        sweep *sw = rows[r];
+        int n = sw->spec.n, nt = sweep_ntasks(sw);
+        for (int d = 0; d < sw->ndir; d++)
+            for (int i = 0; i < n; i++)
+                if (fresh[foff[r] + (size_t)d * (size_t)n + (size_t)i]
+                    && sw_cache_put(env->cache, &sw->pts[d][i]) != SD_OK && rc == SD_OK)
+                    rc = sd_err_set(err, SD_ENOMEM, "sweep cache: out of memory");
+        for (int j = 0; j < nt; j++) {
+            if (!sweep_task_in_shard(base + j, env->shard_i, env->shard_n))
+                continue;
+            int d, lo, hi;
+            sw_task_range(sw, j, &d, &lo, &hi);
+            for (int i = lo; i <= hi; i++)
+                sw->missing += sw->pts[d][i].status == SWEEP_PT_MISSING;
+        }
+        base += nt;
     }
 out:
     if (env->progress != NULL)
         __atomic_store_n(&env->progress->active, 0, __ATOMIC_RELAXED);
     free(fresh);
+    free(foff);
     free(todo);
+    free(tcomp);
+    free(tadd);
+    free(tsteps);
     return rc;
+}
+
+int
+sweep_run(sweep *sw, const sweep_env *env, sd_err *err)
+{
+    return sw_run_rows(&sw, 1, env, err);
 }

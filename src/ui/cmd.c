@@ -32,6 +32,7 @@ extern const struct cmd_entry cmd_help_entry;
 extern const struct cmd_entry cmd_history_entry;
 extern const struct cmd_entry cmd_impact_entry;
 extern const struct cmd_entry cmd_loadshare_entry;
+extern const struct cmd_entry cmd_map_entry;
 extern const struct cmd_entry cmd_meshforce_entry;
 extern const struct cmd_entry cmd_pause_entry;
 extern const struct cmd_entry cmd_plot_entry;
@@ -59,6 +60,7 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_impacts_entry,
     &cmd_loadshare_entry,
     &cmd_lyap_entry,
+    &cmd_map_entry,
     &cmd_meshforce_entry,
     &cmd_pause_entry,
     &cmd_period_entry,

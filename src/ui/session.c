@@ -1,6 +1,7 @@
 /* session.c - session state and error reporting (see session.h). */
 #include <config.h>
 #include "session.h"
+#include "core/map.h"
 
 #include <stdarg.h>
 #include <stdlib.h>
@@ -37,6 +38,9 @@ sweeps_free(struct sess_sweeps *w)
         sweep_free(w->cur);
     free(w->cur);
     free(w->tr);
+    if (w->map != NULL)
+        map_free(w->map);
+    free(w->map);
     sweep_cache_free(w->cache);
     pipe_free(&w->pipe);
     free(w->pane_x);

@@ -45,6 +45,8 @@ struct sess_sweeps {
     sd_pipeline pipe;         /* tables of a sweep whose base is not the session's */
     double *pane_x, *pane_y;  /* the view's sweep pane: points copied for one drawing, owned */
     size_t pane_cap;          /* their allocated length */
+    struct map *map;          /* the current map, owned (NULL: none yet; mapui.h) */
+    int map_show;             /* what its cells show (MAPUI_SHOW_*) */
 };
 
 /* Where the command being executed came from. */

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "mapui.h"
 #include "session.h"
 #include "util.h"
 
@@ -138,9 +139,9 @@ static void
 merge_usage(FILE *f)
 {
     fprintf(f, "Usage: spurdyn merge [-o FILE] SHARD...\n"
-               "Join the shard files of one sweep (written by `spurdyn --shard I/N`) into\n"
-               "one sweep file, which `sweep load FILE` reads.  Shards of different sweeps,\n"
-               "a repeated shard or a missing one are refused.\n"
+               "Join the shard files of one sweep or map (written by `spurdyn --shard I/N`)\n"
+               "into one file, which `sweep load FILE` (`map load FILE`) reads.  Shards of\n"
+               "different sweeps or maps, a repeated shard or a missing one are refused.\n"
                "\n"
                "  -o, --output=FILE    write the merged sweep to FILE (default: stdout)\n"
                "  -h, --help           display this help and exit\n"
@@ -174,6 +175,9 @@ sweepui_merge_main(int argc, char **argv)
                         "Try 'spurdyn merge --help' for more information.\n");
         return 2;
     }
+    /* Shards of a map: the map's merge (the same rules). */
+    if (mapui_is_map_file(argv[optind]))
+        return mapui_merge_files(out, argv + optind, n);
     sweep **parts = xcalloc((size_t)n, sizeof *parts);
     int status = 0;
     char msg[600];

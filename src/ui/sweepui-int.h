@@ -6,6 +6,7 @@
 #ifndef SD_SWEEPUI_INT_H
 #define SD_SWEEPUI_INT_H
 
+#include <pthread.h>
 #include "core/sweep.h"
 
 struct session;
@@ -28,6 +29,29 @@ void sweepui_print_summary(struct session *s, const sweep *sw);
 /* The "transitions" table of n transitions of sw bisected to tol. */
 struct table *sweepui_table_transitions(const sweep *sw, const sweep_transition *tr, size_t n,
                                         double tol);
+
+/* The environment of a run of sw (and of the rows of a map, given its
+ * first row): the session's geometry and tables when they were built from
+ * the same inputs, else tables built for sw's base; threads, cache, Ctrl-C
+ * and the progress counters pg.  0 or -1 after reporting. */
+int sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progress *pg);
+
+/* The progress line on stderr while a long computation runs at the prompt:
+ * a thread that prints "points done, rate, time left" twice a second,
+ * reading only the counters pg. */
+struct sweepui_progress {
+    sweep_progress pg;        /* counters the core updates */
+    pthread_t th;             /* the printing thread */
+    volatile int stop;        /* set to end it */
+    int running;              /* 1 when the thread was started */
+    int printed;              /* 1 when something was printed (to clear) */
+    const char *what;         /* "sweep", "sweep transitions", "map" */
+    const char *unit;         /* what is counted: "points", "transitions", "cells" */
+    double t0;                /* start time */
+};
+void sweepui_progress_begin(struct session *s, struct sweepui_progress *p, const char *what,
+                            const char *unit);
+void sweepui_progress_end(struct sweepui_progress *p);
 
 /* Write sw to path atomically; 0 or -1 after reporting. */
 int sweepui_write_file(struct session *s, const sweep *sw, const char *path);

@@ -71,8 +71,8 @@ now(void)
 /* Geometry and tables for sw: the session's when they were built from the
  * same inputs, else tables built here for the sweep's own base (a sweep
  * loaded from a file of other parameters). */
-static int
-make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progress *pg)
+int
+sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progress *pg)
 {
     memset(env, 0, sizeof *env);
     env->threads = s->jobs;
@@ -102,22 +102,12 @@ make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progress *pg)
 /* ===================== Progress on stderr ===================== */
 
 /* A thread that prints "points done, rate, time left" on stderr twice a
- * second while a long sweep runs at the prompt; it only reads counters. */
-struct progress {
-    sweep_progress pg;        /* counters the core updates */
-    pthread_t th;             /* the printing thread */
-    volatile int stop;        /* set to end it */
-    int running;              /* 1 when the thread was started */
-    int printed;              /* 1 when something was printed (to clear) */
-    const char *what;         /* "sweep", "sweep transitions" */
-    const char *unit;         /* what is counted: "points", "transitions" */
-    double t0;                /* start time */
-};
-
+ * second while a long sweep runs at the prompt; it only reads counters
+ * (struct sweepui_progress in sweepui-int.h). */
 static void *
 progress_main(void *arg)
 {
-    struct progress *p = arg;
+    struct sweepui_progress *p = arg;
     struct timespec tick = {0, 100 * 1000 * 1000};
     int n = 0;
     while (!p->stop) {
@@ -140,8 +130,9 @@ progress_main(void *arg)
     return NULL;
 }
 
-static void
-progress_begin(struct session *s, struct progress *p, const char *what, const char *unit)
+void
+sweepui_progress_begin(struct session *s, struct sweepui_progress *p, const char *what,
+                       const char *unit)
 {
     memset(p, 0, sizeof *p);
     p->what = what;
@@ -151,8 +142,8 @@ progress_begin(struct session *s, struct progress *p, const char *what, const ch
         p->running = pthread_create(&p->th, NULL, progress_main, p) == 0;
 }
 
-static void
-progress_end(struct progress *p)
+void
+sweepui_progress_end(struct sweepui_progress *p)
 {
     if (!p->running)
         return;
@@ -189,20 +180,20 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
         return -1;
     }
     sweep_env env;
-    struct progress pr;
-    if (make_env(s, sw, &env, &pr.pg) != 0) {
+    struct sweepui_progress pr;
+    if (sweepui_make_env(s, sw, &env, &pr.pg) != 0) {
         sweep_free(sw);
         free(sw);
         return -1;
     }
     env.shard_i = s->shard_i;
     env.shard_n = s->shard_n;
-    progress_begin(s, &pr, "sweep", "points");
+    sweepui_progress_begin(s, &pr, "sweep", "points");
     env.progress = &pr.pg;
     double t0 = now();
     int rc = sweep_run(sw, &env, &e);
     double dt = now() - t0;
-    progress_end(&pr);
+    sweepui_progress_end(&pr);
     /* refine: > 0 a tolerance in the display unit, < 0 none, 0 the default. */
     sweepui_set_current(s, sw, refine > 0.0 ? refine * sweepui_unit(sw)
                     : refine < 0.0 ? 0.0 : sw->grid.h / 32.0);
@@ -274,16 +265,16 @@ sweepui_transitions(struct session *s, double tol, const sweep_transition **list
     double t = tol >= 0.0 ? tol * sweepui_unit(sw) : w->refine;
     if (w->tr == NULL || w->tr_tol != t) {
         sweep_env env;
-        struct progress pr;
+        struct sweepui_progress pr;
         sd_err e;
-        if (make_env(s, sw, &env, &pr.pg) != 0)
+        if (sweepui_make_env(s, sw, &env, &pr.pg) != 0)
             return -1;
-        progress_begin(s, &pr, "sweep transitions", "transitions");
+        sweepui_progress_begin(s, &pr, "sweep transitions", "transitions");
         env.progress = &pr.pg;
         sweep_transition *tr;
         size_t nt;
         int rc = sweep_transitions(sw, &env, t, &tr, &nt, &e);
-        progress_end(&pr);
+        sweepui_progress_end(&pr);
         if (rc != SD_OK) {
             free(tr);
             sess_error(s, "sweep transitions: %s",

@@ -1,0 +1,613 @@
+/* mapui.c - the session's two-parameter maps: running, the heat map, the
+ * "map" table, files and merging (see mapui.h). */
+#include <config.h>
+#include "mapui.h"
+#include "sweepui.h"
+#include "sweepui-int.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "core/period.h"
+#include "session.h"
+#include "table.h"
+#include "util.h"
+
+#define MAPUI_MAX_CLASSES 160 /* more than the classes of any view */
+#define MAPUI_FORCE_BINS 8
+
+static const char *const show_names[MAPUI_NSHOW] = {
+    "motion", "lyap", "impacts", "force", "contacts"
+};
+
+const char *
+mapui_show_name(int show)
+{
+    return show >= 0 && show < MAPUI_NSHOW ? show_names[show] : "?";
+}
+
+int
+mapui_show_parse(const char *word)
+{
+    for (int k = 0; k < MAPUI_NSHOW; k++)
+        if (strcmp(word, show_names[k]) == 0)
+            return k;
+    return -1;
+}
+
+/* ===================== Classes ===================== */
+
+struct mclass {
+    long key;                 /* sort key (the order of the legend) */
+    char sym;                 /* symbol in the heat map */
+    char label[64];           /* what it is */
+    long count;               /* cells */
+};
+
+struct mclasses {
+    int show;                 /* MAPUI_SHOW_* */
+    struct mclass c[MAPUI_MAX_CLASSES];
+    int n;
+    double fmin, fmax;        /* force: the range binned */
+};
+
+#define KEY_FAILED 1000000L
+
+/* The class of cell p (key, symbol, label); 0, or -1 for a missing cell. */
+static int
+cell_class(const struct mclasses *mc, const map *mp, int j, const sweep_point *p,
+           struct mclass *out)
+{
+    memset(out, 0, sizeof *out);
+    if (p->status == SWEEP_PT_MISSING)
+        return -1;
+    if (p->status == SWEEP_PT_FAILED) {
+        out->key = KEY_FAILED;
+        out->sym = 'X';
+        snprintf(out->label, sizeof out->label, "failed");
+        return 0;
+    }
+    switch (mc->show) {
+    case MAPUI_SHOW_MOTION:
+        sweep_motion_name(p, out->label, sizeof out->label);
+        if (p->period > 0) {
+            out->key = p->period;
+            out->sym = p->period <= 9 ? (char)('0' + p->period)
+                       : p->period <= 35 ? (char)('a' + p->period - 10) : '&';
+        } else {
+            static const char syms[] = "UUQCV";   /* by PERIOD_* */
+            int c = p->cls >= 0 && p->cls <= PERIOD_CONVERGING ? p->cls : PERIOD_NONE;
+            out->key = 100 + (c == PERIOD_NONE ? 9 : c);
+            out->sym = syms[c];
+        }
+        break;
+    case MAPUI_SHOW_LYAP: {
+        double tol = mp->rows[j].base.lyap_tol;
+        if (!p->have_lambda || !isfinite(p->lambda)) {
+            out->key = 3;
+            out->sym = '?';
+            snprintf(out->label, sizeof out->label, "no exponent (periodic; --lyap computes it)");
+        } else if (p->lambda > tol) {
+            out->key = 2;
+            out->sym = '+';
+            snprintf(out->label, sizeof out->label, "lambda > %g", tol);
+        } else if (p->lambda >= -tol) {
+            out->key = 1;
+            out->sym = '0';
+            snprintf(out->label, sizeof out->label, "|lambda| <= %g", tol);
+        } else {
+            out->key = 0;
+            out->sym = '-';
+            snprintf(out->label, sizeof out->label, "lambda < -%g", tol);
+        }
+        break;
+    }
+    case MAPUI_SHOW_IMPACTS: {
+        static const char *const words[4] = {"no impacts", "drive-side impacts",
+                                             "back-side impacts", "impacts on both sides"};
+        int d = p->impacts[0][0] + p->impacts[0][1] > 0;
+        int k = p->impacts[1][0] + p->impacts[1][1] > 0;
+        out->key = d + 2 * k;
+        out->sym = "-dkb"[out->key];
+        snprintf(out->label, sizeof out->label, "%s", words[out->key]);
+        break;
+    }
+    case MAPUI_SHOW_FORCE: {
+        double w = (mc->fmax - mc->fmin) / MAPUI_FORCE_BINS;
+        int b = w > 0.0 ? (int)floor((p->pmax - mc->fmin) / w) : 0;
+        if (b >= MAPUI_FORCE_BINS)
+            b = MAPUI_FORCE_BINS - 1;
+        if (b < 0)
+            b = 0;
+        out->key = b;
+        out->sym = (char)('0' + b);
+        if (w > 0.0)
+            snprintf(out->label, sizeof out->label, "peak force %.4g..%.4g",
+                     mc->fmin + b * w, mc->fmin + (b + 1) * w);
+        else
+            snprintf(out->label, sizeof out->label, "peak force %.4g", mc->fmin);
+        break;
+    }
+    default: /* contacts */
+        out->key = (long)p->modes;
+        out->sym = '?';       /* assigned in the legend's order */
+        sweep_modes_name(p->modes, out->label, sizeof out->label);
+        break;
+    }
+    return 0;
+}
+
+static int
+class_cmp(const void *a, const void *b)
+{
+    const struct mclass *x = a, *y = b;
+    return (x->key > y->key) - (x->key < y->key);
+}
+
+/* The classes present in mp for show, counted and in legend order. */
+static void
+classes_make(const map *mp, int show, struct mclasses *mc)
+{
+    memset(mc, 0, sizeof *mc);
+    mc->show = show;
+    mc->fmin = HUGE_VAL;
+    mc->fmax = -HUGE_VAL;
+    for (int j = 0; j < mp->nrows; j++)
+        for (int i = 0; i < mp->spec.row.n; i++) {
+            const sweep_point *p = map_cell(mp, i, j);
+            if (p->status == SWEEP_PT_OK && isfinite(p->pmax)) {
+                mc->fmin = fmin(mc->fmin, p->pmax);
+                mc->fmax = fmax(mc->fmax, p->pmax);
+            }
+        }
+    for (int j = 0; j < mp->nrows; j++)
+        for (int i = 0; i < mp->spec.row.n; i++) {
+            struct mclass c;
+            if (cell_class(mc, mp, j, map_cell(mp, i, j), &c) != 0)
+                continue;
+            int k = 0;
+            while (k < mc->n && mc->c[k].key != c.key)
+                k++;
+            if (k == mc->n) {
+                if (mc->n == MAPUI_MAX_CLASSES)
+                    continue;
+                mc->c[mc->n++] = c;
+            }
+            mc->c[k].count++;
+        }
+    qsort(mc->c, (size_t)mc->n, sizeof mc->c[0], class_cmp);
+    if (show == MAPUI_SHOW_CONTACTS) {
+        static const char syms[] = "ABCDEFGHIJKLMNOPQRSTUVWYZabcdefghijklmnopqrstuvwxyz";
+        int k = 0;
+        for (int q = 0; q < mc->n; q++)
+            if (mc->c[q].key != KEY_FAILED) {
+                mc->c[q].sym = k < (int)sizeof syms - 1 ? syms[k] : '&';
+                k++;
+            }
+    }
+}
+
+/* The legend index of cell p, or -1 (missing). */
+static int
+class_index(const struct mclasses *mc, const map *mp, int j, const sweep_point *p)
+{
+    struct mclass c;
+    if (cell_class(mc, mp, j, p, &c) != 0)
+        return -1;
+    for (int k = 0; k < mc->n; k++)
+        if (mc->c[k].key == c.key)
+            return k;
+    return -1;
+}
+
+/* ===================== The heat map ===================== */
+
+/* Backgrounds (xterm 256 colours, light enough for black symbols), one per
+ * legend entry in turn. */
+static const int palette[] = {117, 215, 114, 210, 183, 180, 218, 250, 186, 123, 229, 153};
+#define NPALETTE ((int)(sizeof palette / sizeof palette[0]))
+
+static int
+use_colour(const struct session *s)
+{
+    const char *term = getenv("TERM");
+    return !s->batch && isatty(fileno(s->out)) && getenv("NO_COLOR") == NULL && term != NULL
+           && term[0] != '\0' && strcmp(term, "dumb") != 0;
+}
+
+static double
+disp1(const map *mp, double x)
+{
+    return x / sweepui_unit(&mp->rows[0]);
+}
+
+static double
+disp2(const map *mp, double x)
+{
+    return x / sweepui_unit(&mp->axis);
+}
+
+static void
+print_heatmap(struct session *s, const map *mp, int show)
+{
+    struct mclasses *mc = xcalloc(1, sizeof *mc);
+    classes_make(mp, show, mc);
+    int n1 = mp->spec.row.n, w = n1 <= 60 ? 2 : 1, colour = use_colour(s);
+    FILE *o = s->out;
+    char desc[600];
+    map_describe(mp, desc, sizeof desc);
+    fprintf(o, "map %s\ncells show %s; rows: %s, columns: %s\n", desc, mapui_show_name(show),
+            mp->pd2->name, mp->pd1->name);
+    /* A cell is its symbol after a blank (w 2) or the symbol alone (w 1,
+     * wide maps). */
+    for (int j = mp->nrows - 1; j >= 0; j--) {
+        fprintf(o, "%12.6g |", disp2(mp, map_value2(mp, j)));
+        for (int i = 0; i < n1; i++) {
+            const sweep_point *p = map_cell(mp, i, j);
+            int k = class_index(mc, mp, j, p);
+            char sym = k >= 0 ? mc->c[k].sym : ' ';
+            if (w == 2)
+                fputc(' ', o);
+            if (colour && k >= 0)
+                fprintf(o, "\033[48;5;%dm\033[38;5;16m%c\033[0m", palette[k % NPALETTE], sym);
+            else
+                fputc(sym, o);
+        }
+        fprintf(o, "%s|\n", w == 2 ? " " : "");
+    }
+    fprintf(o, "%12s +", "");
+    for (int i = 0; i < w * n1 + (w == 2); i++)
+        fputc('-', o);
+    fprintf(o, "+\n");
+    /* The first and last P1 values under the first and last cells. */
+    char a[32], b[32];
+    snprintf(a, sizeof a, "%.6g", disp1(mp, map_value1(mp, 0)));
+    snprintf(b, sizeof b, "%.6g", disp1(mp, map_value1(mp, n1 - 1)));
+    int lead = w == 2 ? 1 : 0, span = w * n1 - lead - (int)strlen(a);
+    if (span < (int)strlen(b) + 1)
+        span = (int)strlen(b) + 1;
+    fprintf(o, "%12s  %*s%s%*s  %s\n", "", lead, "", a, span, b, mp->pd1->name);
+    long have = 0;
+    for (int k = 0; k < mc->n; k++)
+        have += mc->c[k].count;
+    fprintf(o, "legend (%ld of %d cells):\n", have, n1 * mp->nrows);
+    for (int k = 0; k < mc->n; k++) {
+        if (colour)
+            fprintf(o, "  \033[48;5;%dm\033[38;5;16m%c\033[0m", palette[k % NPALETTE],
+                    mc->c[k].sym);
+        else
+            fprintf(o, "  %c", mc->c[k].sym);
+        fprintf(o, " %s (%ld)\n", mc->c[k].label, mc->c[k].count);
+    }
+    if (have < (long)n1 * mp->nrows)
+        fprintf(o, "  (blank: not computed%s)\n", mp->shard_n > 0 ? ", another shard's" : "");
+    free(mc);
+}
+
+/* ===================== The "map" table ===================== */
+
+static struct table *
+table_map(const map *mp, int show)
+{
+    struct mclasses *mc = xcalloc(1, sizeof *mc);
+    classes_make(mp, show, mc);
+    char desc[600], title[700];
+    map_describe(mp, desc, sizeof desc);
+    snprintf(title, sizeof title, "map %s; code: %s", desc, mapui_show_name(show));
+    struct table *t = table_new("map", title);
+    const sweep *r0 = &mp->rows[0];
+    table_col(t, mp->pd1->name, r0->pd->dim != SD_DIM_NONE ? r0->pd->unit : "", "%.10g");
+    table_col(t, mp->pd2->name, mp->pd2->dim != SD_DIM_NONE ? mp->pd2->unit : "", "%.10g");
+    static const char *const cols[] = {
+        "status", "period", "class", "lambda", "modes", "region", "imp_d", "imp_k",
+        "per_period_d", "per_period_k", "contacts_d", "contacts_k", "pmax", "code"
+    };
+    for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
+        table_col(t, cols[c], "", "%.8g");
+    table_tagcol(t, "cell");
+    for (int j = 0; j < mp->nrows; j++)
+        for (int i = 0; i < mp->spec.row.n; i++) {
+            const sweep_point *p = map_cell(mp, i, j);
+            int k = class_index(mc, mp, j, p);
+            if (k < 0)
+                continue;
+            double v[] = {
+                disp1(mp, p->value), disp2(mp, map_value2(mp, j)), p->status, p->period,
+                p->cls, p->have_lambda ? p->lambda : NAN, p->modes, p->region,
+                (double)(p->impacts[0][0] + p->impacts[0][1]),
+                (double)(p->impacts[1][0] + p->impacts[1][1]), p->per_period[0],
+                p->per_period[1], (double)p->contacts[0], (double)p->contacts[1], p->pmax, k
+            };
+            table_row(t, v, mc->c[k].label);
+        }
+    table_header_line(t, "code: the legend index of the cell's %s class (plot map colours "
+                      "by it)", mapui_show_name(show));
+    free(mc);
+    return t;
+}
+
+/* ===================== The session's map ===================== */
+
+static void
+set_current(struct session *s, map *mp, int show)
+{
+    struct sess_sweeps *w = &s->sweeps;
+    if (w->map != NULL)
+        map_free(w->map);
+    free(w->map);
+    w->map = mp;
+    w->map_show = show;
+    sess_keep_table(s, table_map(mp, show));
+}
+
+static int
+no_map(struct session *s, const char *what)
+{
+    if (s->sweeps.map != NULL)
+        return 0;
+    sess_error(s, "%s: no map yet: run `map P1 FROM TO N1 P2 FROM TO N2` first", what);
+    return -1;
+}
+
+static int
+write_file(struct session *s, const map *mp, const char *path)
+{
+    afile a;
+    char msg[400];
+    sd_err e;
+    if (afile_open(&a, path, msg, sizeof msg) != 0) {
+        sess_error(s, "map: %s", msg);
+        return -1;
+    }
+    if (map_write(a.f, mp, &e) != SD_OK) {
+        afile_abort(&a);
+        sess_error(s, "map: %s: %s", path, e.msg);
+        return -1;
+    }
+    if (afile_commit(&a, msg, sizeof msg) != 0) {
+        sess_error(s, "map: %s", msg);
+        return -1;
+    }
+    return 0;
+}
+
+int
+mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
+{
+    if (sweepui_ready(s) != 0)
+        return -1;
+    map *mp = xcalloc(1, sizeof *mp);
+    sd_err e;
+    map_spec sp = *spec;
+    sp.row.tables = 1;        /* the session's models always read the contact tables */
+    if (map_init(mp, &sp, &s->params, &e) != SD_OK) {
+        sess_error(s, "%s", e.msg);
+        free(mp);
+        return -1;
+    }
+    sweep_env env;
+    struct sweepui_progress pr;
+    if (sweepui_make_env(s, &mp->rows[0], &env, &pr.pg) != 0) {
+        map_free(mp);
+        free(mp);
+        return -1;
+    }
+    env.shard_i = s->shard_i;
+    env.shard_n = s->shard_n;
+    sweepui_progress_begin(s, &pr, "map", "cells");
+    env.progress = &pr.pg;
+    int rc = map_run(mp, &env, &e);
+    sweepui_progress_end(&pr);
+    set_current(s, mp, show);
+    long total = (long)mp->spec.row.n * mp->nrows;
+    long have = map_count(mp, SWEEP_PT_OK) + map_count(mp, SWEEP_PT_FAILED);
+    if (rc == SD_EINTR) {
+        sess_error(s, "map: interrupted: kept %ld of %ld cells, %ld of them computed now "
+                   "(cached: the same map again computes only the rest)", have, total,
+                   mp->computed);
+        return -1;
+    }
+    if (rc != SD_OK) {
+        sess_error(s, "%s", e.msg);
+        return -1;
+    }
+    print_heatmap(s, mp, show);
+    fprintf(s->out, "computed %ld cell%s, reused %ld from the cache", mp->computed,
+            mp->computed == 1 ? "" : "s", mp->reused);
+    if (mp->lyap_added > 0)
+        fprintf(s->out, ", exponents added at %ld", mp->lyap_added);
+    if (s->interactive)
+        fprintf(s->out, " (%d thread%s)", mp->threads, mp->threads == 1 ? "" : "s");
+    fprintf(s->out, "\n");
+    if (s->shard_n > 0) {
+        char *name = out != NULL ? xstrdup(out)
+                     : xasprintf("map-%s-%s-%08llx-%dof%d.map", mp->pd1->name, mp->pd2->name,
+                                 (unsigned long long)(mp->key >> 32), s->shard_i, s->shard_n);
+        int w = write_file(s, mp, name);
+        if (w == 0)
+            fprintf(s->out, "shard %d/%d: %ld of %ld cells, written to %s\n", s->shard_i,
+                    s->shard_n, have, total, name);
+        free(name);
+        return w;
+    }
+    return out != NULL ? write_file(s, mp, out) : 0;
+}
+
+int
+mapui_summary(struct session *s)
+{
+    if (no_map(s, "map") != 0)
+        return -1;
+    print_heatmap(s, s->sweeps.map, s->sweeps.map_show);
+    if (s->sweeps.map->shard_n > 0)
+        fprintf(s->out, "shard %d/%d of the map\n", s->sweeps.map->shard_i,
+                s->sweeps.map->shard_n);
+    return 0;
+}
+
+int
+mapui_show(struct session *s, int show)
+{
+    if (no_map(s, "map show") != 0)
+        return -1;
+    s->sweeps.map_show = show;
+    sess_keep_table(s, table_map(s->sweeps.map, show));
+    print_heatmap(s, s->sweeps.map, show);
+    return 0;
+}
+
+/* ===================== Files ===================== */
+
+static map *
+read_file(const char *path, char *msg, size_t n)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        snprintf(msg, n, "cannot read %s: %s", path, strerror(errno));
+        return NULL;
+    }
+    map *mp = xcalloc(1, sizeof *mp);
+    sd_err e;
+    int rc = map_read(f, mp, &e);
+    fclose(f);
+    if (rc != SD_OK) {
+        snprintf(msg, n, "%s: %s", path, e.msg);
+        free(mp);
+        return NULL;
+    }
+    return mp;
+}
+
+int
+mapui_is_map_file(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char head[12] = "";
+    if (f == NULL)
+        return 0;
+    size_t k = fread(head, 1, 11, f);
+    fclose(f);
+    return k == 11 && memcmp(head, "spurdyn-map", 11) == 0;
+}
+
+int
+mapui_load(struct session *s, const char *path)
+{
+    if (sweepui_ready(s) != 0)
+        return -1;
+    char msg[600];
+    map *mp = read_file(path, msg, sizeof msg);
+    if (mp == NULL) {
+        sess_error(s, "map load: %s", msg);
+        return -1;
+    }
+    sd_err e;
+    if (map_cache_put_all(s->sweeps.cache, mp, &e) != SD_OK) {
+        map_free(mp);
+        free(mp);
+        sess_error(s, "map load: %s", e.msg);
+        return -1;
+    }
+    long have = map_count(mp, SWEEP_PT_OK) + map_count(mp, SWEEP_PT_FAILED);
+    fprintf(s->out, "loaded %s: %ld of %ld cells%s\n", path, have,
+            (long)mp->spec.row.n * mp->nrows, mp->shard_n > 0 ? " (a shard)" : "");
+    set_current(s, mp, s->sweeps.map_show);
+    print_heatmap(s, mp, s->sweeps.map_show);
+    return 0;
+}
+
+int
+mapui_save(struct session *s, const char *path)
+{
+    if (no_map(s, "map save") != 0)
+        return -1;
+    return write_file(s, s->sweeps.map, path);
+}
+
+int
+mapui_compare(struct session *s, const char *path)
+{
+    if (no_map(s, "map compare") != 0)
+        return -1;
+    char msg[600];
+    map *other = read_file(path, msg, sizeof msg);
+    if (other == NULL) {
+        sess_error(s, "map compare: %s", msg);
+        return -1;
+    }
+    const map *cur = s->sweeps.map;
+    int nd, rc = 0;
+    if (other->key != cur->key) {
+        char a[600], b[600];
+        map_describe(cur, a, sizeof a);
+        map_describe(other, b, sizeof b);
+        sess_error(s, "map compare: %s is another map: %s%s (the current one: %s)", path, b,
+                   strcmp(a, b) == 0 ? ", with other parameters" : "", a);
+        rc = -1;
+    } else if (map_equal(cur, other, &nd)) {
+        fprintf(s->out, "map compare: %s is identical to the current map, bit for bit (%ld "
+                "cells)\n", path, map_count(other, SWEEP_PT_OK) + map_count(other,
+                SWEEP_PT_FAILED));
+    } else {
+        sess_error(s, "map compare: %s differs from the current map at %d cell%s", path, nd,
+                   nd == 1 ? "" : "s");
+        rc = -1;
+    }
+    map_free(other);
+    free(other);
+    return rc;
+}
+
+int
+mapui_merge_files(const char *out, char *const *files, int n)
+{
+    map **parts = xcalloc((size_t)n, sizeof *parts);
+    int status = 0;
+    char msg[800];
+    for (int k = 0; k < n && status == 0; k++) {
+        parts[k] = read_file(files[k], msg, sizeof msg);
+        if (parts[k] == NULL) {
+            fprintf(stderr, "spurdyn merge: %s\n", msg);
+            status = 1;
+        }
+    }
+    map merged;
+    sd_err e;
+    if (status == 0 && map_merge(&merged, (const map *const *)parts, (size_t)n, &e) != SD_OK) {
+        size_t k = 0;
+        fprintf(stderr, "spurdyn merge: refused: %s", e.msg);
+        if (sscanf(e.msg, "file %zu", &k) == 1 && k >= 1 && k <= (size_t)n)
+            fprintf(stderr, " (file %zu is %s)", k, files[k - 1]);
+        fprintf(stderr, "\n");
+        status = 1;
+    } else if (status == 0) {
+        if (out != NULL) {
+            afile a;
+            if (afile_open(&a, out, msg, sizeof msg) != 0) {
+                fprintf(stderr, "spurdyn merge: %s\n", msg);
+                status = 1;
+            } else if (map_write(a.f, &merged, &e) != SD_OK) {
+                afile_abort(&a);
+                fprintf(stderr, "spurdyn merge: %s: %s\n", out, e.msg);
+                status = 1;
+            } else if (afile_commit(&a, msg, sizeof msg) != 0) {
+                fprintf(stderr, "spurdyn merge: %s\n", msg);
+                status = 1;
+            }
+        } else if (map_write(stdout, &merged, &e) != SD_OK || fflush(stdout) != 0) {
+            fprintf(stderr, "spurdyn merge: standard output: %s\n", e.msg);
+            status = 1;
+        }
+        map_free(&merged);
+    }
+    for (int k = 0; k < n; k++)
+        if (parts[k] != NULL) {
+            map_free(parts[k]);
+            free(parts[k]);
+        }
+    free(parts);
+    return status;
+}
