@@ -314,6 +314,7 @@ map_read(FILE *f, map *mp, sd_err *err)
     }
     free(line);
     line = NULL;
+    cap = 0;
     sweep *rows = calloc((size_t)nrows, sizeof *rows);
     if (rows == NULL)
         return sd_err_set(err, SD_ENOMEM, "out of memory");

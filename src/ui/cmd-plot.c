@@ -17,7 +17,9 @@ enum {
     PS_LINESPOINTS,           /* lines through marked points (few, measured points) */
     PS_POINTS,                /* points only (Poincare sections) */
     PS_DOTS,                  /* single dots (bifurcation clouds) */
-    PS_BARS                   /* clustered bars: categories from the tags, one bar per x value */
+    PS_BARS,                  /* clustered bars: categories from the tags, one bar per x value */
+    PS_MAP                    /* categorical heat map: x, y = the first two columns, colour
+                                 by the y column (a class index), legend from the tags */
 };
 
 /* Options of a spec. */
@@ -105,6 +107,8 @@ static const struct plot_spec plot_specs[] = {
      .params = DYN_PARAMS},
     {.what = "bifurcation", .table = "bifurcation", .command = "sweep", .x = NULL, .y = "x",
      .ylabel = "Poincare x", .style = PS_DOTS},
+    {.what = "map", .table = "map", .command = "map", .x = NULL, .y = "code",
+     .style = PS_MAP},
 };
 
 #define NSPECS (sizeof plot_specs / sizeof plot_specs[0])
@@ -509,11 +513,119 @@ fixed_range(struct gp *g, const char *axis, const struct plot_spec *sp, const st
 }
 
 /* Everything after the header: labels, axes, data, the plot command. */
+/* Categorical colours of PS_MAP (the Okabe-Ito set, then four more), one
+ * per class in turn. */
+static const char *const map_colours[] = {
+    "#56B4E9", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#0072B2", "#F0E442", "#999999",
+    "#882255", "#44AA99", "#117733", "#AA4499"
+};
+#define MAP_MAX_CLASSES 256
+
+static int
+dbl_cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The smallest positive gap between the values of column c (1 if none). */
+static double
+grid_step(const struct table *t, int c)
+{
+    double *v = xcalloc(t->nrows + 1, sizeof *v), h = HUGE_VAL;
+    for (size_t r = 0; r < t->nrows; r++)
+        v[r] = cell(t, r, c);
+    qsort(v, t->nrows, sizeof *v, dbl_cmp);
+    for (size_t r = 1; r < t->nrows; r++)
+        if (v[r] > v[r - 1])
+            h = fmin(h, v[r] - v[r - 1]);
+    free(v);
+    return isfinite(h) ? h : 1.0;
+}
+
+/* PS_MAP: a box per row at (x, y), one step wide and high, coloured by the
+ * class index in pc's column; the colour box is the legend, its tics the
+ * class names (the rows' tags). */
+static int
+write_map(struct session *s, struct gp *g, const struct gp_target *tg,
+          const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc)
+{
+    const char *lab[MAP_MAX_CLASSES] = {NULL};
+    int ncls = 0, cc = pc->y[0];
+    if (t->ncols < 3 || t->nrows == 0) {
+        sess_error(s, "plot: the %s table has no cells", t->name);
+        return -1;
+    }
+    for (size_t r = 0; r < t->nrows; r++) {
+        double c = cell(t, r, cc);
+        if (!(c >= 0.0 && c < MAP_MAX_CLASSES))
+            continue;
+        lab[(int)c] = tag_of(t, r);
+        if ((int)c + 1 > ncls)
+            ncls = (int)c + 1;
+    }
+    char label[200];
+    /* The title is centred over the cells, left of the legend: two thirds
+     * of the width. */
+    char *title = plot_title(s, sp, t, 2 * title_width(tg) / 3);
+    gp_printf(g, "set title ");
+    gp_quote(g, title);
+    free(title);
+    axis_label(label, sizeof label, NULL, t, 0);
+    gp_printf(g, "\nset xlabel ");
+    gp_quote(g, label);
+    axis_label(label, sizeof label, NULL, t, 1);
+    gp_printf(g, "\nset ylabel ");
+    gp_quote(g, label);
+    double hx = grid_step(t, 0), hy = grid_step(t, 1);
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+    for (size_t r = 0; r < t->nrows; r++) {
+        x0 = fmin(x0, cell(t, r, 0));
+        x1 = fmax(x1, cell(t, r, 0));
+        y0 = fmin(y0, cell(t, r, 1));
+        y1 = fmax(y1, cell(t, r, 1));
+    }
+    gp_printf(g, "\nset xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", x0 - hx / 2,
+              x1 + hx / 2, y0 - hy / 2, y1 + hy / 2);
+    int n = ncls > 0 ? ncls : 1;
+    gp_printf(g, "set cbrange [-0.5:%g]\nset palette maxcolors %d\nset palette defined (", n - 0.5,
+              n);
+    int nc = (int)(sizeof map_colours / sizeof map_colours[0]);
+    for (int k = 0; k < n; k++)
+        gp_printf(g, "%s%d \"%s\"", k ? ", " : "", k, map_colours[k % nc]);
+    if (n == 1)
+        gp_printf(g, ", 1 \"%s\"", map_colours[0]);
+    gp_printf(g, ")\nset cbtics scale 0 (");
+    for (int k = 0; k < n; k++) {
+        gp_printf(g, "%s", k ? ", " : "");
+        gp_quote(g, lab[k] != NULL ? lab[k] : "");
+        gp_printf(g, " %d", k);
+    }
+    /* Room on the right for the longest class name beside the colour box. */
+    size_t wide = 0;
+    for (int k = 0; k < n; k++)
+        if (lab[k] != NULL && strlen(lab[k]) > wide)
+            wide = strlen(lab[k]);
+    gp_printf(g, ")\nset rmargin %d\nset style fill solid 1.0 noborder\nunset key\n",
+              (int)(0.8 * (double)(wide < 60 ? wide : 60)) + 4);
+    gp_data_begin(g, "map");
+    for (size_t r = 0; r < t->nrows; r++) {
+        double v[3] = {cell(t, r, 0), cell(t, r, 1), cell(t, r, cc)};
+        gp_data_row(g, v, 3);
+    }
+    gp_data_end(g);
+    gp_printf(g, "plot $map using 1:2:(%.10g):(%.10g):3 with boxxyerror fillcolor palette "
+              "notitle\n", hx / 2, hy / 2);
+    return 0;
+}
+
 static int
 write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
              const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
              const char *var)
 {
+    if (sp->style == PS_MAP)
+        return write_map(s, g, tg, sp, t, pc);
     char label[200];
     char *title = plot_title(s, sp, t, title_width(tg));
     gp_printf(g, "set title ");
@@ -739,7 +851,7 @@ cmd_plot_exec(struct session *s, const struct cmd_args *a)
 
 static const char *const plot_words[] = {
     "stiffness", "loadshare", "friction", "impact", "meshforce", "meshforce-events",
-    "phase", "history", "poincare", "bifurcation", NULL
+    "phase", "history", "poincare", "bifurcation", "map", NULL
 };
 static const struct cmd_opt plot_opts[] = {
     {"to", OPT_FILE, "FILE.png|FILE.svg|FILE.pdf", "write a figure (the extension picks the "
@@ -759,7 +871,8 @@ const struct cmd_entry cmd_plot_entry = {
         "friction, impact, meshforce, meshforce-events) or of `run` (phase:\n"
         "the phase portrait v over x; history [x|v|force|k|mode]: a variable\n"
         "over tau; poincare: the Poincare points) or of `sweep` (bifurcation:\n"
-        "the Poincare x over the swept parameter) with gnuplot: axes\n"
+        "the Poincare x over the swept parameter) or of `map` (map: the cells\n"
+        "coloured by class, the colour box the legend) with gnuplot: axes\n"
         "labelled with units, a title with the key parameters. `to FILE`\n"
         "writes a figure whose extension picks the terminal: .png (pngcairo),\n"
         ".svg or .pdf (pdfcairo); --size WxH is in pixels for png and svg\n"

@@ -296,7 +296,7 @@ table_map(const map *mp, int show)
     classes_make(mp, show, mc);
     char desc[600], title[700];
     map_describe(mp, desc, sizeof desc);
-    snprintf(title, sizeof title, "map %s; code: %s", desc, mapui_show_name(show));
+    snprintf(title, sizeof title, "map %s; cells show %s", desc, mapui_show_name(show));
     struct table *t = table_new("map", title);
     const sweep *r0 = &mp->rows[0];
     table_col(t, mp->pd1->name, r0->pd->dim != SD_DIM_NONE ? r0->pd->unit : "", "%.10g");
