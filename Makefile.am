@@ -159,6 +159,10 @@ tests_unit_test_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_sweep_LDADD = $(UNIT_LDADD)
 tests_unit_test_sweep_accuracy_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_sweep_accuracy_LDADD = $(UNIT_LDADD)
+# Maps: rows as sweeps, threads, shards, files, extension.
+UNIT_TESTS += tests/unit/test-map
+tests_unit_test_map_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_map_LDADD = $(UNIT_LDADD)
 
 # The command table: declared options complete, appear in help and parse;
 # undeclared ones are refused; `save` follows the forms' flags.  It links
@@ -180,6 +184,8 @@ SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh test
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh
 SH_TESTS += tests/sweep.sh
+# Two-parameter maps: the acceptance map, -j, shards and merge, extension.
+SH_TESTS += tests/map.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.
 SH_TESTS += tests/numdiff-test.sh
 # Where gear load looks: the build tree's program and an installed copy.

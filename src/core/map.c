@@ -39,6 +39,9 @@ map_init(map *mp, const map_spec *spec, const sd_params *base, sd_err *err)
     if (s.n2 < 2 || s.row.n < 2 || (long)s.n2 * s.row.n > MAP_MAX_CELLS)
         return sd_err_set(err, SD_EINVAL, "map: N1 and N2 must be >= 2 with N1 N2 at most "
                           "%d cells, got %d x %d", MAP_MAX_CELLS, s.row.n, s.n2);
+    if (!(s.from2 < s.to2))
+        return sd_err_set(err, SD_EINVAL, "map: %s (the second parameter): FROM must be "
+                          "below TO, got %g and %g", s.param2, s.from2, s.to2);
     /* The P2 grid, validated as a sweep of P2 would be. */
     sweep_spec ax = s.row;
     snprintf(ax.param, sizeof ax.param, "%s", s.param2);
