@@ -179,7 +179,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
 	tests/cli/textplots.sd tests/cli/save.sd tests/cli/backside.sd \
 	tests/cli/plot.sd tests/cli/reading.sd
-CLI_TESTS += tests/cli/sweep.sd
+CLI_TESTS += tests/cli/sweep.sd tests/cli/map.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh
