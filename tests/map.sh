@@ -81,6 +81,15 @@ awk '/^key / && ++k == 3 { $2 = "0123456789abcdef" } { print }' j1.map > edited.
 ok "load refuses an edited row, naming it" \
    "[ $? = 1 ] && grep -q 'map load: edited.map: row 2: the sweep key 0123456789abcdef does not match' em"
 
+head -c 3000 j1.map > cut.map
+"$S" -b --no-init -c "map load cut.map" > /dev/null 2> em
+ok "load refuses a truncated file, naming the row" "[ $? = 1 ] && grep -q 'map load: cut.map: row 1: line' em"
+(sed -n '1,4p' j1.map; echo "range2 0.05 0.15 400000"; echo "shard 0 0"; echo "rows 400000"
+ sed -n '8,$p' j1.map) > many.map
+"$S" -b --no-init -c "map load many.map" > /dev/null 2> em
+ok "a header promising 400000 rows fails at the first missing one" \
+   "[ $? = 1 ] && grep -q 'map load: many.map: row 6: not a spurdyn sweep file' em"
+
 # Extending N1 on the same step: only the new cells (2 columns x 5 rows).
 "$S" -b --no-init -c "map load j1.map; map omega 0.8 1.8 11 Fm 0.05 0.15 5; export map ext.dat" \
     > ox 2> ex

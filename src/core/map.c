@@ -294,7 +294,7 @@ map_read(FILE *f, map *mp, sd_err *err)
         } else if (sscanf(line, "range2 %lf %lf %n", &from2, &to2, &used) == 2 && used > 0) {
             errno = 0;
             long v = strtol(line + used, &end, 10);
-            if (end == line + used || *end != '\0' || errno != 0 || v < 2 || v > MAP_MAX_CELLS)
+            if (end == line + used || *end != '\0' || errno != 0 || v < 2 || v > MAP_MAX_CELLS / 2)
                 goto bad;
             n2 = (int)v;
             got |= 4;
@@ -318,11 +318,22 @@ map_read(FILE *f, map *mp, sd_err *err)
     free(line);
     line = NULL;
     cap = 0;
-    sweep *rows = calloc((size_t)nrows, sizeof *rows);
-    if (rows == NULL)
-        return sd_err_set(err, SD_ENOMEM, "out of memory");
-    int nread = 0;
+    /* The rows array grows with the rows read, so a header promising many
+     * rows costs nothing before they are there. */
+    sweep *rows = NULL;
+    int nread = 0, have = 0;
     for (; nread < nrows; nread++) {
+        if (nread == have) {
+            int more = have == 0 ? (nrows < 16 ? nrows : 16)
+                       : have < nrows / 2 ? 2 * have : nrows;
+            sweep *g = realloc(rows, (size_t)more * sizeof *rows);
+            if (g == NULL) {
+                rc = sd_err_set(err, SD_ENOMEM, "out of memory");
+                break;
+            }
+            rows = g;
+            have = more;
+        }
         if ((rc = sweep_read(f, &rows[nread], err)) != SD_OK) {
             char msg[sizeof err->msg];
             snprintf(msg, sizeof msg, "%s", err != NULL ? err->msg : "");

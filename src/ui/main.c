@@ -31,7 +31,7 @@ usage(int status)
         exit(status);
     }
     printf("Usage: spurdyn [OPTION]... [SCRIPT]...\n"
-           "  or:  spurdyn merge [-o FILE] SHARD...   (join the shard files of a sweep)\n"
+           "  or:  spurdyn merge [-o FILE] SHARD...   (join shards of a sweep or a map)\n"
            "Nonlinear dynamics of spur gear pairs with backlash and tooth impacts:\n"
            "a command shell (REPL) that also runs command files.\n"
            "\n"
