@@ -263,15 +263,18 @@ gen-pow109:
 .PHONY: gen-pow109
 
 # Built only by `make bench` (EXTRA_PROGRAMS); they print, so they are not core.
-EXTRA_PROGRAMS = bench/bench-dyn bench/bench-sweep
+EXTRA_PROGRAMS = bench/bench-dyn bench/bench-sweep bench/bench-map
 bench_bench_dyn_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_dyn_LDADD = $(UNIT_LDADD)
 bench_bench_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_sweep_LDADD = $(UNIT_LDADD)
+bench_bench_map_CPPFLAGS = $(UNIT_CPPFLAGS)
+bench_bench_map_LDADD = $(UNIT_LDADD)
 CLEANFILES += $(EXTRA_PROGRAMS)
 # The XPPAUT model of the sweep benchmark (run when xppaut is installed).
 EXTRA_DIST += bench/sweep.ode
-bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT)
+bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT) bench/bench-map$(EXEEXT)
 	./bench/bench-dyn$(EXEEXT)
 	./bench/bench-sweep$(EXEEXT) $(srcdir)/bench/sweep.ode
+	./bench/bench-map$(EXEEXT)
 .PHONY: bench
