@@ -129,6 +129,20 @@ else
     n=$((n + 1)); echo "ok $n - plot map to FILE.png and .svg # SKIP gnuplot with pngcairo not found"
 fi
 
+# Colour on a terminal (util-linux script(1) gives one), none with NO_COLOR.
+if script -qc true /dev/null < /dev/null > /dev/null 2>&1; then
+    esc=$(printf '\033')
+    TERM=xterm-256color script -qc "\"$S\" --no-init -c 'map load j1.map'" /dev/null \
+        < /dev/null > tty.out 2>&1
+    ok "on a terminal the cells have coloured backgrounds" "grep -q \"\${esc}\\[48;5;\" tty.out"
+    NO_COLOR=1 TERM=xterm-256color script -qc "\"$S\" --no-init -c 'map load j1.map'" \
+        /dev/null < /dev/null > tty2.out 2>&1
+    ok "NO_COLOR: letters only" "grep -q '^ *0.15 |' tty2.out && ! grep -q \"\${esc}\\[48\" tty2.out"
+else
+    n=$((n + 1)); echo "ok $n - the heat map in colour on a terminal # SKIP no script(1)"
+    n=$((n + 1)); echo "ok $n - NO_COLOR: letters only # SKIP no script(1)"
+fi
+
 # Errors change nothing.
 "$S" -b --no-init -c "map omega 0.8 1.6 9 omega 0.05 0.15 5" > /dev/null 2> ee
 ok "the same parameter twice is refused" "[ $? = 1 ] && grep -q 'the two parameters must differ' ee"
