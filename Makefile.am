@@ -27,6 +27,7 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/spectrum.h src/core/spectrum.c src/core/orbit.h src/core/orbit.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
+	src/core/map.h src/core/map.c \
 	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
@@ -72,7 +73,7 @@ src_ui_libspurdyn_ui_a_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCE
 # Sweeps: the commands, their tables, progress, files and the merge mode.
 UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui-int.h src/ui/sweepui.c \
 	src/ui/sweepui-table.c src/ui/sweepui-file.c src/ui/cmd-sweep.c \
-	src/ui/cmd-bifurcation.c
+	src/ui/cmd-bifurcation.c src/ui/mapui.h src/ui/mapui.c src/ui/cmd-map.c
 src_ui_libspurdyn_ui_a_SOURCES += $(UI_SWEEP_SOURCES)
 src_spurdyn_LDADD = $(UI_LIBS)
 
@@ -170,6 +171,10 @@ tests_unit_test_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_sweep_LDADD = $(UNIT_LDADD)
 tests_unit_test_sweep_accuracy_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_sweep_accuracy_LDADD = $(UNIT_LDADD)
+# Maps: rows as sweeps, threads, shards, files, extension.
+UNIT_TESTS += tests/unit/test-map
+tests_unit_test_map_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_map_LDADD = $(UNIT_LDADD)
 
 # The command table: declared options complete, appear in help and parse;
 # undeclared ones are refused; `save` follows the forms' flags.  It links
@@ -190,7 +195,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
 	tests/cli/textplots.sd tests/cli/save.sd tests/cli/backside.sd \
 	tests/cli/plot.sd tests/cli/reading.sd
-CLI_TESTS += tests/cli/sweep.sd
+CLI_TESTS += tests/cli/sweep.sd tests/cli/map.sd
 # Command arguments once silently accepted (issue 12).
 CLI_TESTS += tests/cli/args.sd
 # Periodic orbits by Newton shooting (issue 15).
@@ -201,6 +206,8 @@ SH_TESTS += tests/tui/view.sh tests/tui/resize.sh
 SH_TESTS += tests/sweep.sh
 # Files: a full disk, devices, FIFOs, symbolic links and `-` (issue 12).
 SH_TESTS += tests/files.sh
+# Two-parameter maps: the acceptance map, -j, shards and merge, extension.
+SH_TESTS += tests/map.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.
 SH_TESTS += tests/numdiff-test.sh
 # Where gear load looks: the build tree's program and an installed copy.
@@ -297,15 +304,18 @@ gen-pow109:
 .PHONY: gen-pow109
 
 # Built only by `make bench` (EXTRA_PROGRAMS); they print, so they are not core.
-EXTRA_PROGRAMS = bench/bench-dyn bench/bench-sweep
+EXTRA_PROGRAMS = bench/bench-dyn bench/bench-sweep bench/bench-map
 bench_bench_dyn_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_dyn_LDADD = $(UNIT_LDADD)
 bench_bench_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_sweep_LDADD = $(UNIT_LDADD)
+bench_bench_map_CPPFLAGS = $(UNIT_CPPFLAGS)
+bench_bench_map_LDADD = $(UNIT_LDADD)
 CLEANFILES += $(EXTRA_PROGRAMS)
 # The XPPAUT model of the sweep benchmark (run when xppaut is installed).
 EXTRA_DIST += bench/sweep.ode
-bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT)
+bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT) bench/bench-map$(EXEEXT)
 	./bench/bench-dyn$(EXEEXT)
 	./bench/bench-sweep$(EXEEXT) $(srcdir)/bench/sweep.ode
+	./bench/bench-map$(EXEEXT)
 .PHONY: bench

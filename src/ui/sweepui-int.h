@@ -29,6 +29,12 @@ void sweepui_print_summary(struct session *s, const sweep *sw);
 struct table *sweepui_table_transitions(const sweep *sw, const sweep_transition *tr, size_t n,
                                         double tol);
 
+/* The environment of a run of sw (and of the rows of a map, given its
+ * first row): the session's geometry and tables when they were built from
+ * the same inputs, else tables built for sw's base; threads, cache, Ctrl-C
+ * and the progress counters pg.  0 or -1 after reporting. */
+int sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progress *pg);
+
 /* Write sw to path atomically; 0 or -1 after reporting. */
 int sweepui_write_file(struct session *s, const sweep *sw, const char *path);
 

@@ -61,8 +61,8 @@ sweepui_set_current(struct session *s, sweep *sw, double refine)
 /* Geometry and tables for sw: the session's when they were built from the
  * same inputs, else tables built here for the sweep's own base (a sweep
  * loaded from a file of other parameters). */
-static int
-make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progress *pg)
+int
+sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progress *pg)
 {
     memset(env, 0, sizeof *env);
     env->threads = s->jobs;
@@ -115,7 +115,7 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
     }
     sweep_env env;
     struct progress pr;
-    if (make_env(s, sw, &env, &pr.pg) != 0) {
+    if (sweepui_make_env(s, sw, &env, &pr.pg) != 0) {
         sweep_free(sw);
         free(sw);
         return -1;
@@ -201,7 +201,7 @@ sweepui_transitions(struct session *s, double tol, const sweep_transition **list
         sweep_env env;
         struct progress pr;
         sd_err e;
-        if (make_env(s, sw, &env, &pr.pg) != 0)
+        if (sweepui_make_env(s, sw, &env, &pr.pg) != 0)
             return -1;
         progress_begin(s, &pr, "sweep transitions", "transitions");
         env.progress = &pr.pg;
