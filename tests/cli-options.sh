@@ -85,7 +85,10 @@ t "write error on stdout is exit 1" 1 sh -c "'$S' -c help > /dev/full"
 # default mem_limit refuses keep 10^6 before it starts (tests/readers.sh), so
 # it is raised here: the buffers are reserved, only what 2000 periods write
 # is touched.
-t "a short run with a huge keep ends at once" 0 timeout 60 "$S" -c "set mem_limit 1048576 keep 1000000; run 2000"
+# Under a sanitizer the leak checker scans the 15 GB reserved at exit, which
+# alone outlasts the bound: there keep 10^5 runs the same code path.
+if ldd "$S" 2>/dev/null | grep -q 'libasan'; then bigkeep=100000; else bigkeep=1000000; fi
+t "a short run with a huge keep ends at once" 0 timeout 60 "$S" -c "set mem_limit 1048576 keep $bigkeep; run 2000"
 has "... and summarises its motion" out "^run: 2000 periods"
 echo "1..$n"
 exit $fail

@@ -151,6 +151,7 @@ const struct cmd_entry cmd_map_entry = {
         "cell. map load|save|compare FILE reads, writes or checks a map file.\n"
         "`export map FILE` writes a row per cell, `plot map to FILE.png` draws it.",
     .flags = CMD_SLOW,
+    .results = "map",
     .subs = map_subs,
     .exec = cmd_map_exec
 };

@@ -330,7 +330,8 @@ main(void)
      * declared name, and each declared name exports. */
     static const char *const computing[] = {
         "stiffness", "loadshare", "friction", "impact", "meshforce --plot", "run 50", "orbit 1",
-        "spectrum x", "sweep omega 1 1.2 3 --transient 2 --keep 4", "sweep transitions", NULL
+        "spectrum x", "sweep omega 1 1.2 3 --transient 2 --keep 4", "sweep transitions",
+        "map omega 1 1.2 2 Fm 0.1 0.2 2 --transient 2 --keep 4", NULL
     };
     int all_ok = 1;
     for (int i = 0; computing[i] != NULL; i++) {
