@@ -57,7 +57,7 @@ UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 	src/ui/cmd-reset.c src/ui/cmd-set.c src/ui/cmd-show.c src/ui/cmd-source.c \
 	src/ui/cmd-export.c src/ui/cmd-stiffness.c src/ui/cmd-loadshare.c \
 	src/ui/cmd-friction.c src/ui/cmd-impact.c src/ui/cmd-meshforce.c \
-	src/ui/cmd-plot.c src/ui/cmd-reading.c
+	src/ui/cmd-plot.c src/ui/plot-int.h src/ui/plot-text.c src/ui/plot-figure.c src/ui/cmd-reading.c
 # The dynamics commands and their glue.
 UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
 	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \

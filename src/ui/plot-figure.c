@@ -1,0 +1,725 @@
+/* plot-figure.c - a figure as gnuplot commands: axes and key, the title,
+ * the data blocks and the plot commands of each figure type. */
+#include <config.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cmd.h"
+#include "plot-int.h"
+#include "util.h"
+
+/* ===================== Axes and key ===================== */
+
+/* The power of ten an axis of unit unit is divided by: values of 10^4 and
+ * more, or all below 10^-2, read better as a few digits times a power in
+ * the label (N/m as "(10^8 N/m)") than as 7e+08 on every tick. */
+static double
+axis_scale(const struct figure *f, int y2, int lambda)
+{
+    double m = 0.0;
+    for (int i = 0; i < f->n; i++)
+        if (f->sr[i].y2 == y2 && f->sr[i].lambda == lambda)
+            for (size_t j = 0; j < f->sr[i].n; j++)
+                if (isfinite(f->sr[i].y[j]))
+                    m = fmax(m, fabs(f->sr[i].y[j]));
+    if (!(m > 0) || (m < 1e4 && m >= 1e-2))
+        return 1.0;
+    return pow(10.0, floor(log10(m)));
+}
+
+/* The extents of the panel's series: x, and y per axis (impulses from 0). */
+struct extent {
+    double xlo, xhi, ylo[2], yhi[2];
+};
+
+static void
+panel_extent(const struct figure *f, int lambda, struct extent *e)
+{
+    e->xlo = e->ylo[0] = e->ylo[1] = INFINITY;
+    e->xhi = e->yhi[0] = e->yhi[1] = -INFINITY;
+    for (int i = 0; i < f->n; i++) {
+        const struct series *sr = &f->sr[i];
+        if (sr->lambda != lambda)
+            continue;
+        for (size_t j = 0; j < sr->n; j++) {
+            if (!isfinite(sr->x[j]) || !isfinite(sr->y[j]))
+                continue;
+            e->xlo = fmin(e->xlo, sr->x[j]);
+            e->xhi = fmax(e->xhi, sr->x[j]);
+            e->ylo[sr->y2] = fmin(e->ylo[sr->y2], sr->impulses ? fmin(0.0, sr->y[j]) : sr->y[j]);
+            e->yhi[sr->y2] = fmax(e->yhi[sr->y2], sr->y[j]);
+        }
+    }
+}
+
+/* How much of the panel's data a key box of kw x kh (frame fractions)
+ * covers in each corner (top right, top left, bottom right, bottom left):
+ * points, and lines and impulses sampled every 1 % of the frame. */
+static void
+corner_counts(const struct figure *f, int lambda, const struct extent *e, double kw, double kh,
+              size_t count[4])
+{
+    count[0] = count[1] = count[2] = count[3] = 0;
+    for (int i = 0; i < f->n; i++) {
+        const struct series *sr = &f->sr[i];
+        if (sr->lambda != lambda)
+            continue;
+        double dy = e->yhi[sr->y2] - e->ylo[sr->y2], dx = e->xhi - e->xlo;
+        double pu = NAN, pv = NAN;
+        for (size_t j = 0; j < sr->n; j++) {
+            if (!isfinite(sr->x[j]) || !isfinite(sr->y[j])) {
+                pu = pv = NAN;
+                continue;
+            }
+            double u = dx > 0 ? (sr->x[j] - e->xlo) / dx : 0.5;
+            double v = dy > 0 ? (sr->y[j] - e->ylo[sr->y2]) / dy : 0.5;
+            double v0 = dy > 0 ? (0.0 - e->ylo[sr->y2]) / dy : 0.5;
+            double du = 0, dv = 0;
+            if (sr->impulses)
+                dv = v - v0;
+            else if (!sr->points && isfinite(pu)) {
+                du = u - pu;
+                dv = v - pv;
+            }
+            int steps = 1 + (int)fmin(1000.0, 100.0 * fmax(fabs(du), fabs(dv)));
+            for (int k = 0; k < steps; k++) {
+                double q = steps > 1 ? (double)k / (steps - 1) : 1.0;
+                double uu = sr->impulses ? u : u - du * (1.0 - q);
+                double vv = sr->impulses ? v0 + dv * q : v - dv * (1.0 - q);
+                int right = uu > 1 - kw, left = uu < kw, top = vv > 1 - kh, bottom = vv < kh;
+                count[0] += right && top;
+                count[1] += left && top;
+                count[2] += right && bottom;
+                count[3] += left && bottom;
+            }
+            pu = u;
+            pv = v;
+        }
+    }
+}
+
+/* Place the key of a panel inside the frame where it covers no data: a
+ * corner, in one column or (more than three entries) two; when every
+ * choice covers some, the top right with room made above the data on
+ * each y axis.  Writes the `set key` line (and any ranges). */
+static void
+place_key(struct gp *g, const struct gp_target *tg, const struct figure *f, int lambda,
+          int entries, const int *log_axis)
+{
+    static const char *const pos[] = {"top right", "top left", "bottom right", "bottom left"};
+    struct extent e;
+    panel_extent(f, lambda, &e);
+    size_t longest = 0;
+    for (int i = 0; i < f->n; i++) {
+        const struct series *sr = &f->sr[i];
+        if (sr->lambda != lambda)
+            continue;
+        size_t l = 0;
+        for (const char *p = sr->title; *p; p++) {
+            if (p[0] == '{' && p[1] == '/') {
+                while (p[1] != '\0' && p[1] != ' ')
+                    p++;
+                continue;
+            }
+            l += ((unsigned char)*p & 0xc0) != 0x80 && strchr("{}~_^", *p) == NULL;
+        }
+        longest = l > longest ? l : longest;
+    }
+    /* The key's share of the frame: the text (0.55 em a character) and
+     * its sample (3 em with the gaps) across a frame of about 75 % of the
+     * width; a line of 1.25 em per entry (spacing 1.1 and the line gap)
+     * down a frame of about 60 % of the height (measured on 800x600 paper
+     * figures: six entries take 57 % of the frame). */
+    double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
+    double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
+    double frame_h = (lambda ? 0.3 : 0.6) * h;
+    size_t count[4];
+    double kw = 0, kh = 0;
+    for (int cols = 1; cols <= (entries > 3 ? 2 : 1); cols++) {
+        int rows = (entries + cols - 1) / cols;
+        kw = fmin(0.95, cols * (0.55 * (double)longest + 3.0) * em / (0.75 * w));
+        kh = fmin(0.9, (1.25 * rows + 0.5) * em / frame_h);
+        corner_counts(f, lambda, &e, kw, kh, count);
+        for (int c = 0; c < 4; c++)
+            if (count[c] == 0) {
+                const char *at = pos[c];
+                gp_printf(g, "set key %s %s maxrows %d\n", at,
+                          strstr(at, "left") ? "reverse Left" : "noreverse Right", rows);
+                return;
+            }
+    }
+    if (!lambda)
+        for (int ax = 0; ax < 2; ax++)
+            if (isfinite(e.yhi[ax])) {
+                double sc = f->scale[ax], lo = e.ylo[ax] / sc, hi = e.yhi[ax] / sc;
+                double room = kh / (1.0 - kh) + 0.1;
+                double top = log_axis[ax] && lo > 0 ? hi * pow(hi / lo, room)
+                                                    : hi + (hi - lo) * room;
+                gp_printf(g, "set %srange [*:%.6g]\n", ax ? "y2" : "y", top);
+            }
+    gp_printf(g, "set key top right noreverse Right maxrows %d\n",
+              entries > 3 ? (entries + 1) / 2 : entries);
+}
+
+/* When every value on an axis is the same (meshforce at one speed, impact
+ * at one velocity), give gnuplot a range around it: it would widen the
+ * empty range itself, with a warning.  axis 0 x, 1 y, 2 y2 (lambda panel
+ * or main). */
+static void
+fixed_range(struct gp *g, const struct figure *f, int axis, int lambda, double scale)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < f->n; i++) {
+        const struct series *sr = &f->sr[i];
+        if (sr->lambda != lambda || (axis > 0 && sr->y2 != (axis == 2)))
+            continue;
+        for (size_t j = 0; j < sr->n; j++) {
+            double v = axis == 0 ? sr->x[j] : sr->y[j] / scale;
+            if (isfinite(v)) {
+                lo = fmin(lo, v);
+                hi = fmax(hi, v);
+            }
+        }
+    }
+    if (lo == hi) {
+        static const char *const name[] = {"x", "y", "y2"};
+        double d = lo != 0.0 ? 0.1 * fabs(lo) : 1.0;
+        gp_printf(g, "set %srange [%.10g:%.10g]\n", name[axis], lo - d, lo + d);
+    }
+}
+
+/* Few enough x ticks that their labels do not run into each other: a
+ * label of its digits and a space of 2 more, at 0.55 em a character, along
+ * the frame (a share of the width: about 70 %, less with long y tick
+ * labels); the step 1, 2 or 5 times a power of ten. */
+static void
+x_tics(struct gp *g, const struct gp_target *tg, const struct figure *f, double frame)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < f->n; i++)
+        for (size_t j = 0; j < f->sr[i].n; j++)
+            if (isfinite(f->sr[i].x[j])) {
+                lo = fmin(lo, f->sr[i].x[j]);
+                hi = fmax(hi, f->sr[i].x[j]);
+            }
+    if (!(hi > lo))
+        return;
+    double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
+    double range = hi - lo, step = pow(10.0, floor(log10(range / 8.0)));
+    static const double mult[] = {1, 2, 5};
+    for (int k = 0; k < 30; k++) {
+        double st = step * mult[k % 3] * pow(10.0, k / 3);
+        /* The widest of the tick labels, and a gap of 2 characters. */
+        size_t chars = 0;
+        double t0 = floor(lo / st), t1 = ceil(hi / st);
+        for (double q = t0; q <= t1 && q - t0 < 1000; q++) {
+            char lab[40];
+            double v = q * st;
+            snprintf(lab, sizeof lab, "%.6g", fabs(v) < 1e-12 * st ? 0.0 : v);
+            chars = strlen(lab) > chars ? strlen(lab) : chars;
+        }
+        chars += 2;
+        double nmax = frame * w / ((double)chars * 0.55 * em);
+        if (range / st + 1 <= nmax) {
+            gp_printf(g, "set xtics %.6g\n", st);
+            return;
+        }
+    }
+}
+
+/* ===================== Writing the figure ===================== */
+
+static void
+write_blocks(struct gp *g, const struct figure *f)
+{
+    for (int i = 0; i < f->n; i++) {
+        char name[16];
+        snprintf(name, sizeof name, "d%d", i + 1);
+        gp_data_begin(g, name);
+        const struct series *sr = &f->sr[i];
+        for (size_t j = 0; j < sr->n; j++) {
+            if (!isfinite(sr->x[j])) {
+                gp_data_break(g);
+                continue;
+            }
+            double xy[2] = {sr->x[j], sr->y[j]};
+            gp_data_row(g, xy, 2);
+        }
+        gp_data_end(g);
+    }
+}
+
+/* The plot command of the series of one panel. */
+static void
+write_plot(struct gp *g, struct figure *f, int lambda)
+{
+    int first = 1;
+    gp_printf(g, "plot ");
+    for (int i = 0; i < f->n; i++) {
+        struct series *sr = &f->sr[i];
+        if (sr->lambda != lambda)
+            continue;
+        double sc = f->scale[sr->y2];
+        char using[48];
+        if (sc != 1.0 && !lambda)
+            snprintf(using, sizeof using, "1:($2/%.0e)", sc);
+        else
+            snprintf(using, sizeof using, "1:2");
+        gp_printf(g, "%s$d%d using %s %s%s title ", first ? "" : ", \\\n     ", i + 1, using,
+                  sr->with, sr->y2 ? " axes x1y2" : "");
+        gp_quote(g, sr->title);
+        first = 0;
+        if (sr->points)
+            f->points += series_count(sr);
+        else
+            f->curves++;
+    }
+    gp_printf(g, "\n");
+}
+
+/* Count the titled series of a panel. */
+static int
+titled(const struct figure *f, int lambda)
+{
+    int k = 0;
+    for (int i = 0; i < f->n; i++)
+        k += f->sr[i].lambda == lambda && f->sr[i].title[0] != '\0';
+    return k;
+}
+
+static void
+key_for(struct gp *g, const struct gp_target *tg, const struct plot_spec *sp,
+        const struct figure *f, int lambda)
+{
+    int logs[2] = {(sp->flags & PF_LOGY) != 0, (sp->flags & PF_LOGY2) != 0};
+    int k = titled(f, lambda);
+    if (k <= 1)
+        gp_printf(g, "unset key\n");
+    else
+        place_key(g, tg, f, lambda, k, logs);   /* on the left: samples first, text after */
+}
+
+/* A category as a tick label short enough to slant under a column-wide
+ * figure: the trailing " impact" or " zone" left out (the bar's height
+ * tells an impact of microseconds from a zone), "-to-" as an arrow,
+ * "first double" and "second double" as "double I" and "double II". */
+static void
+short_category(char *buf, size_t n, const char *tag)
+{
+    char t[120];
+    snprintf(t, sizeof t, "%s", tag);
+    size_t l = strlen(t);
+    static const char *const tails[] = {" impact", " zone"};
+    for (int i = 0; i < 2; i++) {
+        size_t tl = strlen(tails[i]);
+        if (l > tl && strcmp(t + l - tl, tails[i]) == 0)
+            t[l - tl] = '\0';
+    }
+    const char *ord = "";
+    char *rest = t;
+    if (strncmp(t, "first ", 6) == 0) {
+        ord = " I";
+        rest = t + 6;
+    } else if (strncmp(t, "second ", 7) == 0) {
+        ord = " II";
+        rest = t + 7;
+    }
+    char *to = strstr(rest, "-to-");
+    if (to != NULL) {
+        *to = '\0';
+        snprintf(buf, n, "%s\xe2\x86\x92%s%s", rest, to + 4, ord);
+    } else {
+        snprintf(buf, n, "%s%s", rest, ord);
+    }
+}
+
+/* Clustered bars: a row per category (tag), a column per x value. */
+static int
+write_bars(struct session *s, struct gp *g, const struct gp_target *tg,
+           const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
+           struct figure *f)
+{
+    const char *tags[PLOT_MAX_SERIES];
+    double groups[PLOT_MAX_SERIES];
+    int ntags = distinct_tags(sp, t, tags, PLOT_MAX_SERIES), ng = 0;
+    for (size_t r = 0; r < t->nrows && ntags >= 0; r++) {
+        if (skip_row(sp, t, r))
+            continue;
+        double x = cell(t, r, pc->x);
+        int k = 0;
+        while (k < ng && groups[k] != x)
+            k++;
+        if (k == ng) {
+            if (ng == PLOT_MAX_SERIES) {
+                ntags = -1;
+                break;
+            }
+            groups[ng++] = x;
+        }
+    }
+    if (ntags < 0) {
+        sess_error(s, "plot: too many bars (more than %d categories or groups)",
+                   PLOT_MAX_SERIES);
+        return -1;
+    }
+    double *v = xmalloc((size_t)ng * sizeof *v);
+    gp_data_begin(g, "d1");
+    for (int k = 0; k < ntags; k++) {
+        for (int j = 0; j < ng; j++)
+            v[j] = NAN;
+        for (size_t r = 0; r < t->nrows; r++) {
+            if (skip_row(sp, t, r) || strcmp(tag_of(t, r), tags[k]) != 0)
+                continue;
+            for (int j = 0; j < ng; j++)
+                if (cell(t, r, pc->x) == groups[j])
+                    v[j] = cell(t, r, pc->y[0]);
+        }
+        char cat[256];   /* room for both halves of the tag around the arrow */
+        short_category(cat, sizeof cat, tags[k]);
+        gp_text(g, cat);
+        gp_printf(g, " ");
+        gp_data_row(g, v, (size_t)ng);
+    }
+    gp_data_end(g);
+    free(v);
+    /* Room above the tallest bar for the key (a decade and a half of the
+     * logarithmic axis, a third of a linear one). */
+    double top = -INFINITY, bottom = INFINITY;
+    for (size_t r = 0; r < t->nrows; r++)
+        if (!skip_row(sp, t, r) && isfinite(cell(t, r, pc->y[0]))) {
+            top = fmax(top, cell(t, r, pc->y[0]));
+            bottom = fmin(bottom, cell(t, r, pc->y[0]));
+        }
+    gp_printf(g, "set style data histograms\n"
+                 "set style histogram clustered gap 1\n"
+                 "set style fill solid 0.85 border lc rgb \"#000000\"\n"
+                 "set xtics rotate by 35 right nomirror font \",%.3g\"\n"
+                 "unset mxtics\n"
+                 "set grid noxtics\n", 0.8 * gp_font_points(tg));
+    if (isfinite(top) && top > 0 && (sp->flags & PF_LOGY))
+        gp_printf(g, "set yrange [*:%.6g]\n", top * pow(10.0, 2.0));
+    else if (isfinite(top))
+        gp_printf(g, "set yrange [*:%.6g]\n", top + 0.5 * (top - fmin(0.0, bottom)));
+    if (ng > 1)
+        gp_printf(g, "set key top left reverse Left\n");
+    else
+        gp_printf(g, "unset key\n");
+    gp_printf(g, "plot ");
+    for (int j = 0; j < ng; j++) {
+        char title[120], unit[24];
+        unit_text(unit, sizeof unit, t->unit[pc->x]);
+        col_markup(title, sizeof title, t->col[pc->x]);
+        snprintf(title + strlen(title), sizeof title - strlen(title), " = %.6g%s%s", groups[j],
+                 unit[0] ? " " : "", unit);
+        gp_printf(g, "%s$d1 using %d%s lt %d dt 1 title ", j ? ", \\\n     " : "", j + 2,
+                  j ? "" : ":xtic(1)", j + 2);
+        gp_quote(g, title);
+        f->curves++;
+    }
+    gp_printf(g, "\n");
+    return 0;
+}
+
+/* Characters of the title's font that fit across the target: a character
+ * is about 0.55 em wide, the title's em 0.85 of the labels'. */
+static int
+title_chars(const struct gp_target *tg)
+{
+    double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double em = 0.85 * gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
+    return (int)(0.92 * w / (0.55 * em));
+}
+
+/* Break the key into lines at ", " or "; " so that no line is longer than
+ * maxc characters of text (markup does not count). */
+static void
+wrap_key(char *key, int maxc)
+{
+    int col = 0;
+    char *last = NULL;
+    for (char *p = key; *p; p++) {
+        if (p[0] == '{' && p[1] == '/') {
+            /* A font switch "{/:Italic ": up to the space, no text. */
+            while (p[1] != '\0' && p[1] != ' ')
+                p++;
+            continue;
+        }
+        if (strchr("{}~_^", *p) != NULL)
+            continue;
+        if ((p[0] == ',' || p[0] == ';') && p[1] == ' ')
+            last = p + 1;
+        if (((unsigned char)*p & 0xc0) != 0x80)
+            col++;
+        if (col > maxc && last != NULL) {
+            *last = '\n';
+            col = (int)(p - last);
+            last = NULL;
+        }
+    }
+}
+
+/* The title line: --title, else the compact key (and the window of a
+ * trajectory figure), in a smaller font than the labels. */
+static void
+write_title(struct session *s, struct gp *g, const struct gp_target *tg,
+            const struct plot_spec *sp, const struct table *t, const struct plot_args *a,
+            const char *window)
+{
+    char key[600];
+    if (a->title != NULL) {
+        if (a->title[0] == '\0')
+            return;
+        snprintf(key, sizeof key, "%s", a->title);
+    } else {
+        param_key(s, sp, (sp->flags & PF_LAMBDA) && t->ncols > 0 ? t->col[0] : NULL, key,
+                  sizeof key);
+        if (window[0])
+            snprintf(key + strlen(key), sizeof key - strlen(key), "%s%s", key[0] ? "; " : "",
+                     window);
+    }
+    if (key[0] == '\0')
+        return;
+    if (a->title == NULL)
+        wrap_key(key, title_chars(tg));
+    gp_printf(g, "set title ");
+    gp_quote(g, key);
+    gp_printf(g, " font \",%.3g\"\n", 0.85 * gp_font_points(tg));
+}
+
+/* Categorical colours of PS_MAP (the Okabe-Ito set, then four more), one
+ * per class in turn. */
+static const char *const map_colours[] = {
+    "#56B4E9", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#0072B2", "#F0E442", "#999999",
+    "#882255", "#44AA99", "#117733", "#AA4499"
+};
+#define MAP_MAX_CLASSES 256
+
+static int
+dbl_cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The smallest positive gap between the values of column c (1 if none). */
+static double
+grid_step(const struct table *t, int c)
+{
+    double *v = xcalloc(t->nrows + 1, sizeof *v), h = HUGE_VAL;
+    for (size_t r = 0; r < t->nrows; r++)
+        v[r] = cell(t, r, c);
+    qsort(v, t->nrows, sizeof *v, dbl_cmp);
+    for (size_t r = 1; r < t->nrows; r++)
+        if (v[r] > v[r - 1])
+            h = fmin(h, v[r] - v[r - 1]);
+    free(v);
+    return isfinite(h) ? h : 1.0;
+}
+
+/* PS_MAP: a box per row at (x, y), one step wide and high, coloured by the
+ * class index in pc's column; the colour box is the legend, its tics the
+ * class names (the rows' tags). */
+static int
+write_map(struct session *s, struct gp *g, const struct gp_target *tg,
+          const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
+          const struct plot_args *a)
+{
+    const char *lab[MAP_MAX_CLASSES] = {NULL};
+    int ncls = 0, cc = pc->y[0];
+    if (t->ncols < 3 || t->nrows == 0) {
+        sess_error(s, "plot: the %s table has no cells", t->name);
+        return -1;
+    }
+    for (size_t r = 0; r < t->nrows; r++) {
+        double c = cell(t, r, cc);
+        if (!(c >= 0.0 && c < MAP_MAX_CLASSES))
+            continue;
+        lab[(int)c] = tag_of(t, r);
+        if ((int)c + 1 > ncls)
+            ncls = (int)c + 1;
+    }
+    char label[200];
+    write_title(s, g, tg, sp, t, a, "");
+    axis_label(label, sizeof label, NULL, t, 0, 1.0);
+    gp_printf(g, "\nset xlabel ");
+    gp_quote(g, label);
+    axis_label(label, sizeof label, NULL, t, 1, 1.0);
+    gp_printf(g, "\nset ylabel ");
+    gp_quote(g, label);
+    double hx = grid_step(t, 0), hy = grid_step(t, 1);
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+    for (size_t r = 0; r < t->nrows; r++) {
+        x0 = fmin(x0, cell(t, r, 0));
+        x1 = fmax(x1, cell(t, r, 0));
+        y0 = fmin(y0, cell(t, r, 1));
+        y1 = fmax(y1, cell(t, r, 1));
+    }
+    gp_printf(g, "\nset xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", x0 - hx / 2,
+              x1 + hx / 2, y0 - hy / 2, y1 + hy / 2);
+    int n = ncls > 0 ? ncls : 1;
+    gp_printf(g, "set cbrange [-0.5:%g]\nset palette maxcolors %d\nset palette defined (", n - 0.5,
+              n);
+    int nc = (int)(sizeof map_colours / sizeof map_colours[0]);
+    for (int k = 0; k < n; k++)
+        gp_printf(g, "%s%d \"%s\"", k ? ", " : "", k, map_colours[k % nc]);
+    if (n == 1)
+        gp_printf(g, ", 1 \"%s\"", map_colours[0]);
+    gp_printf(g, ")\nset cbtics scale 0 (");
+    for (int k = 0; k < n; k++) {
+        gp_printf(g, "%s", k ? ", " : "");
+        gp_quote(g, lab[k] != NULL ? lab[k] : "");
+        gp_printf(g, " %d", k);
+    }
+    /* Room on the right for the longest class name beside the colour box. */
+    size_t wide = 0;
+    for (int k = 0; k < n; k++)
+        if (lab[k] != NULL && strlen(lab[k]) > wide)
+            wide = strlen(lab[k]);
+    gp_printf(g, ")\nset rmargin %d\nset style fill solid 1.0 noborder\nunset key\n",
+              (int)(0.8 * (double)(wide < 60 ? wide : 60)) + 4);
+    gp_data_begin(g, "map");
+    for (size_t r = 0; r < t->nrows; r++) {
+        double v[3] = {cell(t, r, 0), cell(t, r, 1), cell(t, r, cc)};
+        gp_data_row(g, v, 3);
+    }
+    gp_data_end(g);
+    gp_printf(g, "plot $map using 1:2:(%.10g):(%.10g):3 with boxxyerror fillcolor palette "
+              "notitle\n", hx / 2, hy / 2);
+    return 0;
+}
+
+/* Everything after the header: labels, axes, data, the plot command(s). */
+int
+write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
+             const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
+             const struct plot_args *a, const struct dyn_window *w, struct figure *f)
+{
+    if (sp->style == PS_MAP)
+        return write_map(s, g, tg, sp, t, pc, a);
+    char label[300], window[120] = "";
+    size_t r0 = 0, r1 = t->nrows ? t->nrows - 1 : 0, e0 = 0, e1 = 0;
+    if (sp->flags & PF_EPISODE) {
+        if (pick_episode(s, t, a->episode, &r0, &r1, &e0, &e1) != 0)
+            return -1;
+        snprintf(window, sizeof window, "impact episode at %s = %.5g\xe2\x80\x93%.5g (period "
+                 "%lld)", SYM_TAU, cell(t, e0, pc->x), cell(t, e1, pc->x),
+                 (long long)floor(cell(t, e0, pc->x) / s->mdl.T) + 1);
+    } else if (sp->flags & (PF_HIST | PF_POINCARE)) {
+        snprintf(window, sizeof window, "periods %lld\xe2\x80\x93%lld", (long long)w->from,
+                 (long long)w->to);
+    }
+    write_title(s, g, tg, sp, t, a, window);
+    if (sp->style == PS_BARS) {
+        axis_label(label, sizeof label, sp->ylabel, t, pc->y[0], 1.0);
+        gp_printf(g, "set ylabel ");
+        gp_quote(g, label);
+        gp_printf(g, "\n");
+        if (sp->flags & PF_LOGY)
+            gp_printf(g, "set logscale y\nset format y \"10^{%%L}\"\n");
+        return write_bars(s, g, tg, sp, t, pc, f);
+    }
+    if (table_series(s, f, tg, sp, t, pc, r0, r1) != 0)
+        return -1;
+    if ((sp->flags & PF_EPISODE) && f->n == 1) {
+        /* The episode itself over its context (mesh or gap before and
+         * after), each sample of it marked. */
+        snprintf(f->sr[0].title, sizeof f->sr[0].title, "mesh or gap");
+        snprintf(f->sr[0].with, sizeof f->sr[0].with, "with lines lc rgb \"#808080\" lw 1");
+        struct series *ep = series_add(f, "impact episode",
+                                       "with lines lt 3 lw 2 dt 1");
+        for (size_t r = e0; r <= e1; r++)
+            series_point(ep, cell(t, r, pc->x), cell(t, r, pc->y[0]));
+    }
+    double tau_lo = t->nrows ? cell(t, r0, pc->x) : 0, tau_hi = t->nrows ? cell(t, r1, pc->x) : 0;
+    traj_extras(s, f, sp, w, a->var, tau_lo, tau_hi);
+    int lambda = 0;
+    if (sp->flags & PF_LAMBDA) {
+        lambda_series(f, t, pc->x);
+        for (int i = 0; i < f->n; i++)
+            lambda |= f->sr[i].lambda;
+    }
+    f->scale[0] = axis_scale(f, 0, 0);
+    f->scale[1] = axis_scale(f, 1, 0);
+    write_blocks(g, f);
+
+    axis_label(label, sizeof label, sp->xlabel, t, pc->x, 1.0);
+    gp_printf(g, "set xlabel ");
+    gp_quote(g, label);
+    axis_label(label, sizeof label, a->var != NULL ? var_label(a->var) : sp->ylabel, t,
+               pc->y[0], f->scale[0]);
+    gp_printf(g, "\nset ylabel ");
+    gp_quote(g, label);
+    gp_printf(g, "\n");
+    for (int i = 0; i < pc->n; i++)
+        if (pc->kind[i] == 2) {
+            axis_label(label, sizeof label, sp->y2label, t, pc->y[i], f->scale[1]);
+            gp_printf(g, "set y2label ");
+            gp_quote(g, label);
+            gp_printf(g, "\nset y2tics out nomirror\nset my2tics\nset border 11\n"
+                         "set ytics nomirror\n");
+            if (sp->flags & PF_LOGY2)
+                gp_printf(g, "set logscale y2\n");
+            break;
+        }
+    if (a->var != NULL && strcmp(a->var, "mode") == 0)
+        gp_printf(g, "set ytics (\"gap\" 0, \"drive mesh\" 1, \"back mesh\" 2, "
+                     "\"drive impact\" 3, \"back impact\" 4)\nunset mytics\n");
+    x_tics(g, tg, f, a->var != NULL && strcmp(a->var, "mode") == 0 ? 0.55 : 0.7);
+    fixed_range(g, f, 0, 0, 1.0);
+    fixed_range(g, f, 1, 0, f->scale[0]);
+    fixed_range(g, f, 2, 0, f->scale[1]);
+    if (sp->flags & PF_LOGX)
+        gp_printf(g, "set logscale x\n");
+    if (sp->flags & PF_LOGY)
+        gp_printf(g, "set logscale y\n");
+    if (sp->flags & PF_PHASE)
+        gp_printf(g, "set xzeroaxis lt 0 lc rgb \"#808080\"\n");
+    else if (sp->flags & PF_HIST)
+        gp_printf(g, "set autoscale xfix\n");   /* time runs edge to edge */
+    key_for(g, tg, sp, f, 0);
+    if (!lambda) {
+        write_plot(g, f, 0);
+        return 0;
+    }
+    /* Two panels on one parameter axis: the diagram over the exponent,
+     * with the same x range and the same left and right margins so that
+     * the axes line up.  Margins in screen fractions from the text size:
+     * the y label and five-character tick labels on the left (5.6 em),
+     * the tick labels and the x label below (4.2 em), the title above. */
+    struct extent e;
+    panel_extent(f, 0, &e);
+    double fw = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
+    double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
+    double lm = fmin(0.3, 5.6 * em / fw), rm = 1.0 - fmin(0.1, 1.2 * em / fw);
+    double bm = fmin(0.3, 4.2 * em / h), tm = 1.0 - fmin(0.3, 2.4 * em / h);
+    double gap = 0.6 * em / h, split = bm + 0.34 * (tm - bm);
+    gp_printf(g, "set xrange [%.10g:%.10g]\n", e.xlo, e.xhi);
+    gp_printf(g, "set multiplot\n"
+                 "set lmargin at screen %.4f\nset rmargin at screen %.4f\n"
+                 "set tmargin at screen %.4f\nset bmargin at screen %.4f\n"
+                 "set format x \"\"\nset xlabel \"\"\n", lm, rm, tm, split + gap);
+    write_plot(g, f, 0);
+    gp_printf(g, "unset title\nset tmargin at screen %.4f\nset bmargin at screen %.4f\n"
+                 "set format x \"%%h\"\n", split - gap, bm);
+    axis_label(label, sizeof label, sp->xlabel, t, pc->x, 1.0);
+    gp_printf(g, "set xlabel ");
+    gp_quote(g, label);
+    gp_printf(g, "\nset ylabel \"{/:Italic \xce\xbb}_1\"\n"
+                 "set xzeroaxis lt 0 lc rgb \"#606060\" lw 1\n");
+    /* Three or four ticks on the short panel. */
+    struct extent le;
+    panel_extent(f, 1, &le);
+    double lr = fmax(le.yhi[0], 0.0) - fmin(le.ylo[0], 0.0);
+    if (lr > 0) {
+        double raw = lr / 3.0, p = pow(10.0, floor(log10(raw)));
+        double st = raw / p < 1.5 ? p : raw / p < 3.5 ? 2 * p : raw / p < 7.5 ? 5 * p : 10 * p;
+        gp_printf(g, "set ytics %.6g\nset mytics 2\n", st);
+    }
+    key_for(g, tg, sp, f, 1);
+    write_plot(g, f, 1);
+    gp_printf(g, "unset multiplot\n");
+    return 0;
+}
