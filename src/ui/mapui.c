@@ -562,6 +562,12 @@ mapui_compare(struct session *s, const char *path)
     return rc;
 }
 
+static int
+write_map_file(FILE *f, const void *mp, sd_err *err)
+{
+    return map_write(f, mp, err);
+}
+
 int
 mapui_merge_files(const char *out, char *const *files, int n)
 {
@@ -577,32 +583,11 @@ mapui_merge_files(const char *out, char *const *files, int n)
     }
     map merged;
     sd_err e;
-    if (status == 0 && map_merge(&merged, (const map *const *)parts, (size_t)n, &e) != SD_OK) {
-        size_t k = 0;
-        fprintf(stderr, "spurdyn merge: refused: %s", e.msg);
-        if (sscanf(e.msg, "file %zu", &k) == 1 && k >= 1 && k <= (size_t)n)
-            fprintf(stderr, " (file %zu is %s)", k, files[k - 1]);
-        fprintf(stderr, "\n");
-        status = 1;
-    } else if (status == 0) {
-        if (out != NULL) {
-            afile a;
-            if (afile_open(&a, out, msg, sizeof msg) != 0) {
-                fprintf(stderr, "spurdyn merge: %s\n", msg);
-                status = 1;
-            } else if (map_write(a.f, &merged, &e) != SD_OK) {
-                afile_abort(&a);
-                fprintf(stderr, "spurdyn merge: %s: %s\n", out, e.msg);
-                status = 1;
-            } else if (afile_commit(&a, msg, sizeof msg) != 0) {
-                fprintf(stderr, "spurdyn merge: %s\n", msg);
-                status = 1;
-            }
-        } else if (map_write(stdout, &merged, &e) != SD_OK || fflush(stdout) != 0) {
-            fprintf(stderr, "spurdyn merge: standard output: %s\n", e.msg);
-            status = 1;
-        }
-        map_free(&merged);
+    if (status == 0) {
+        int rc = map_merge(&merged, (const map *const *)parts, (size_t)n, &e);
+        status = sweepui_merge_finish(rc, &e, files, (size_t)n, out, write_map_file, &merged);
+        if (rc == SD_OK)
+            map_free(&merged);
     }
     for (int k = 0; k < n; k++)
         if (parts[k] != NULL) {

@@ -149,6 +149,53 @@ merge_usage(FILE *f)
                "Exit status: 0 merged, 1 refused or an I/O error, 2 bad usage.\n");
 }
 
+/* The end of `spurdyn merge` for sweeps and maps alike: a refusal names the
+ * file it is about (core messages start "file K"), else the merged result
+ * is written to out (a file, atomically) or to standard output.  0 or 1. */
+int
+sweepui_merge_finish(int rc, const sd_err *e, char *const *files, size_t n, const char *out,
+                     int (*write)(FILE *, const void *, sd_err *), const void *merged)
+{
+    char msg[512];
+    sd_err we;
+    if (rc != SD_OK) {
+        size_t k = 0;
+        fprintf(stderr, "spurdyn merge: refused: %s", e->msg);
+        if (sscanf(e->msg, "file %zu", &k) == 1 && k >= 1 && k <= n)
+            fprintf(stderr, " (file %zu is %s)", k, files[k - 1]);
+        fprintf(stderr, "\n");
+        return 1;
+    }
+    if (out == NULL) {
+        if (write(stdout, merged, &we) != SD_OK || fflush(stdout) != 0) {
+            fprintf(stderr, "spurdyn merge: standard output: %s\n", we.msg);
+            return 1;
+        }
+        return 0;
+    }
+    afile a;
+    if (afile_open(&a, out, msg, sizeof msg) != 0) {
+        fprintf(stderr, "spurdyn merge: %s\n", msg);
+        return 1;
+    }
+    if (write(a.f, merged, &we) != SD_OK) {
+        afile_abort(&a);
+        fprintf(stderr, "spurdyn merge: %s: %s\n", out, we.msg);
+        return 1;
+    }
+    if (afile_commit(&a, msg, sizeof msg) != 0) {
+        fprintf(stderr, "spurdyn merge: %s\n", msg);
+        return 1;
+    }
+    return 0;
+}
+
+static int
+write_sweep(FILE *f, const void *sw, sd_err *err)
+{
+    return sweep_write(f, sw, err);
+}
+
 int
 sweepui_merge_main(int argc, char **argv)
 {
@@ -190,32 +237,12 @@ sweepui_merge_main(int argc, char **argv)
     }
     sweep merged;
     sd_err e;
-    if (status == 0 && sweep_merge(&merged, (const sweep *const *)parts, (size_t)n, &e) != SD_OK) {
-        size_t k = 0;
-        fprintf(stderr, "spurdyn merge: refused: %s", e.msg);
-        if (sscanf(e.msg, "file %zu", &k) == 1 && k >= 1 && k <= (size_t)n)
-            fprintf(stderr, " (file %zu is %s)", k, argv[optind + (int)k - 1]);
-        fprintf(stderr, "\n");
-        status = 1;
-    } else if (status == 0) {
-        if (out != NULL) {
-            afile a;
-            if (afile_open(&a, out, msg, sizeof msg) != 0) {
-                fprintf(stderr, "spurdyn merge: %s\n", msg);
-                status = 1;
-            } else if (sweep_write(a.f, &merged, &e) != SD_OK) {
-                afile_abort(&a);
-                fprintf(stderr, "spurdyn merge: %s: %s\n", out, e.msg);
-                status = 1;
-            } else if (afile_commit(&a, msg, sizeof msg) != 0) {
-                fprintf(stderr, "spurdyn merge: %s\n", msg);
-                status = 1;
-            }
-        } else if (sweep_write(stdout, &merged, &e) != SD_OK || fflush(stdout) != 0) {
-            fprintf(stderr, "spurdyn merge: standard output: %s\n", e.msg);
-            status = 1;
-        }
-        sweep_free(&merged);
+    if (status == 0) {
+        int rc = sweep_merge(&merged, (const sweep *const *)parts, (size_t)n, &e);
+        status = sweepui_merge_finish(rc, &e, argv + optind, (size_t)n, out, write_sweep,
+                                      &merged);
+        if (rc == SD_OK)
+            sweep_free(&merged);
     }
     for (int k = 0; k < n; k++)
         if (parts[k] != NULL) {

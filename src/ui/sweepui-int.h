@@ -38,4 +38,10 @@ int sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_p
 /* Write sw to path atomically; 0 or -1 after reporting. */
 int sweepui_write_file(struct session *s, const sweep *sw, const char *path);
 
+/* The end of `spurdyn merge` (sweepui-file.c): report a refusal (rc not
+ * SD_OK) naming its file among files[0..n), else write merged with write to
+ * out (NULL: standard output).  Returns the exit status, 0 or 1. */
+int sweepui_merge_finish(int rc, const sd_err *e, char *const *files, size_t n, const char *out,
+                         int (*write)(FILE *, const void *, sd_err *), const void *merged);
+
 #endif /* SD_SWEEPUI_INT_H */
