@@ -117,6 +117,10 @@ tests_unit_test_pipeline_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_pipeline_LDADD = $(UNIT_LDADD)
 tests_unit_test_keys_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_keys_LDADD = $(UNIT_LDADD)
+# Readers of hostile input: bounded lines, invisible bytes, stored values (issue 12).
+UNIT_TESTS += tests/unit/test-readers
+tests_unit_test_readers_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_readers_LDADD = $(UNIT_LDADD)
 # The text-plot rasteriser is pure: it links with the core alone (its text
 # grows in the core's sd_buf), like a core module.
 UNIT_TESTS += tests/unit/test-tplot tests/unit/test-spectrum
@@ -183,6 +187,8 @@ SH_TESTS += tests/datadir.sh
 SH_TESTS += tests/paper.sh
 # src/core/pow109.c is the generator's output (skipped without python3).
 SH_TESTS += tests/check-pow109.sh
+# Hostile input for every reader, bounded in time and memory (issue 12).
+SH_TESTS += tests/readers.sh
 TESTS = $(UNIT_TESTS) $(UI_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
@@ -212,7 +218,7 @@ check-valgrind: all
 # tree only (a directory in EXTRA_DIST would also take the build tree's logs).
 dist-hook:
 	$(MKDIR_P) $(distdir)/tests
-	cp -pR $(srcdir)/tests/cli $(srcdir)/tests/tui $(distdir)/tests/
+	cp -pR $(srcdir)/tests/cli $(srcdir)/tests/tui $(srcdir)/tests/readers $(distdir)/tests/
 	chmod -R u+w $(distdir)/tests
 CLEANFILES = tests/valgrind-suite.log
 clean-local:
