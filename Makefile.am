@@ -167,6 +167,70 @@ check_PROGRAMS += $(UI_TESTS)
 tests_ui_test_cmdtable_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
 tests_ui_test_cmdtable_LDADD = $(UI_LIBS)
 
+# ===================== Fuzzing (tests/fuzz) =====================
+# Four libFuzzer harnesses: one command line of a batch session, the
+# gear-file reader, the sweep-file reader, `spurdyn merge`.  Every build
+# links each with tests/fuzz/regress-main.c into tests/fuzz/regress-NAME,
+# which make check runs over the saved inputs (tests/fuzz/regress.sh);
+# ./configure --enable-fuzz CC=clang also links them with libFuzzer into
+# tests/fuzz/fuzz-NAME, which `make fuzz` runs (tests/fuzz/run.sh).
+FUZZ_NAMES = cmd gear sweep merge
+FUZZ_COMMON = tests/fuzz/fuzz.h tests/fuzz/fuzz-common.c
+FUZZ_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests/fuzz
+FUZZ_REGRESS = tests/fuzz/regress-cmd tests/fuzz/regress-gear tests/fuzz/regress-sweep \
+	tests/fuzz/regress-merge
+check_PROGRAMS += $(FUZZ_REGRESS)
+tests_fuzz_regress_cmd_SOURCES = tests/fuzz/fuzz-cmd.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
+tests_fuzz_regress_gear_SOURCES = tests/fuzz/fuzz-gear.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
+tests_fuzz_regress_sweep_SOURCES = tests/fuzz/fuzz-sweep.c tests/fuzz/regress-main.c \
+	$(FUZZ_COMMON)
+tests_fuzz_regress_merge_SOURCES = tests/fuzz/fuzz-merge.c tests/fuzz/regress-main.c \
+	$(FUZZ_COMMON)
+tests_fuzz_regress_cmd_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_gear_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_sweep_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_merge_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_cmd_LDADD = $(UI_LIBS)
+tests_fuzz_regress_gear_LDADD = $(UI_LIBS)
+tests_fuzz_regress_sweep_LDADD = $(UI_LIBS)
+tests_fuzz_regress_merge_LDADD = $(UI_LIBS)
+FUZZ_PROGS = tests/fuzz/fuzz-cmd tests/fuzz/fuzz-gear tests/fuzz/fuzz-sweep \
+	tests/fuzz/fuzz-merge
+if ENABLE_FUZZ
+noinst_PROGRAMS = $(FUZZ_PROGS)
+endif
+tests_fuzz_fuzz_cmd_SOURCES = tests/fuzz/fuzz-cmd.c $(FUZZ_COMMON)
+tests_fuzz_fuzz_gear_SOURCES = tests/fuzz/fuzz-gear.c $(FUZZ_COMMON)
+tests_fuzz_fuzz_sweep_SOURCES = tests/fuzz/fuzz-sweep.c $(FUZZ_COMMON)
+tests_fuzz_fuzz_merge_SOURCES = tests/fuzz/fuzz-merge.c $(FUZZ_COMMON)
+tests_fuzz_fuzz_cmd_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_gear_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_sweep_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_merge_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_cmd_LDFLAGS = $(FUZZ_LDFLAGS)
+tests_fuzz_fuzz_gear_LDFLAGS = $(FUZZ_LDFLAGS)
+tests_fuzz_fuzz_sweep_LDFLAGS = $(FUZZ_LDFLAGS)
+tests_fuzz_fuzz_merge_LDFLAGS = $(FUZZ_LDFLAGS)
+tests_fuzz_fuzz_cmd_LDADD = $(UI_LIBS)
+tests_fuzz_fuzz_gear_LDADD = $(UI_LIBS)
+tests_fuzz_fuzz_sweep_LDADD = $(UI_LIBS)
+tests_fuzz_fuzz_merge_LDADD = $(UI_LIBS)
+# make fuzz [FUZZ_SECONDS=N] [FUZZ_RUNS=N] [FUZZ_TARGETS='cmd gear']: each
+# target in turn, in one process, for N seconds (default 60) or N executions, on
+# a working corpus under tests/fuzz/corpus/NAME seeded from
+# tests/fuzz/seeds/NAME; findings go to tests/fuzz/findings/.
+FUZZ_SECONDS = 60
+FUZZ_RUNS =
+FUZZ_TARGETS = $(FUZZ_NAMES)
+fuzz:
+	@if test -z "$(FUZZ_LDFLAGS)"; then \
+	  echo "make fuzz: configure with --enable-fuzz CC=clang first"; exit 1; fi
+	$(MAKE) $(AM_MAKEFLAGS) $(FUZZ_PROGS)
+	FUZZ_SECONDS='$(FUZZ_SECONDS)' FUZZ_RUNS='$(FUZZ_RUNS)' \
+	  $(SHELL) $(srcdir)/tests/fuzz/run.sh $(abs_top_builddir)/tests/fuzz \
+	  $(abs_top_srcdir)/tests/fuzz $(FUZZ_TARGETS)
+.PHONY: fuzz
+
 CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd \
 	tests/cli/stiffness.sd tests/cli/loadshare.sd tests/cli/friction.sd \
@@ -189,6 +253,8 @@ SH_TESTS += tests/paper.sh
 SH_TESTS += tests/check-pow109.sh
 # Hostile input for every reader, bounded in time and memory (issue 12).
 SH_TESTS += tests/readers.sh
+# The fuzz harnesses' saved inputs and seeds, replayed without libFuzzer.
+SH_TESTS += tests/fuzz/regress.sh
 TESTS = $(UNIT_TESTS) $(UI_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
@@ -203,7 +269,7 @@ AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
 	tests/features.sh tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect \
-	$(SH_TESTS) .ci/run
+	$(SH_TESTS) .ci/run tests/fuzz/run.sh
 # make check-valgrind: a representative batch session (a run, impacts,
 # exports, a sweep on -j 2, save and replay) under valgrind memcheck, which
 # must be clean; the suppressions and their reasons are in tests/valgrind.supp.
@@ -219,10 +285,14 @@ check-valgrind: all
 dist-hook:
 	$(MKDIR_P) $(distdir)/tests
 	cp -pR $(srcdir)/tests/cli $(srcdir)/tests/tui $(srcdir)/tests/readers $(distdir)/tests/
+	$(MKDIR_P) $(distdir)/tests/fuzz
+	cp -pR $(srcdir)/tests/fuzz/seeds $(srcdir)/tests/fuzz/regress $(srcdir)/tests/fuzz/*.dict \
+	  $(distdir)/tests/fuzz/
 	chmod -R u+w $(distdir)/tests
 CLEANFILES = tests/valgrind-suite.log
 clean-local:
-	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out paper-figures
+	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out paper-figures tests/fuzz/corpus \
+	  tests/fuzz/findings
 
 # ===================== The reproduction report =====================
 # doc/REPRODUCTION.md: every finding of data/paper under every shipped
@@ -259,7 +329,7 @@ bench_bench_dyn_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_dyn_LDADD = $(UNIT_LDADD)
 bench_bench_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_sweep_LDADD = $(UNIT_LDADD)
-CLEANFILES += $(EXTRA_PROGRAMS)
+CLEANFILES += bench/bench-dyn bench/bench-sweep $(FUZZ_PROGS)
 # The XPPAUT model of the sweep benchmark (run when xppaut is installed).
 EXTRA_DIST += bench/sweep.ode
 bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT)

@@ -44,6 +44,33 @@ AS_IF([test "x$enable_debug" = xyes], [
   WARN_CFLAGS=${WARN_CFLAGS# }])
 AC_SUBST([WARN_CFLAGS])
 
+dnl --enable-fuzz: the libFuzzer harnesses of tests/fuzz (clang).  Every
+dnl object gets the fuzzer's coverage instrumentation and ASan+UBSan (UB
+dnl aborts, so the fuzzer sees it); the harnesses link with -fsanitize=fuzzer.
+dnl The program and the tests of this build run under the same sanitizers.
+AC_ARG_ENABLE([fuzz],
+  [AS_HELP_STRING([--enable-fuzz], [build the libFuzzer harnesses (needs clang: CC=clang)])])
+FUZZ_LDFLAGS=
+AS_IF([test "x$enable_fuzz" = xyes], [
+  sd_fuzz_cflags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+  AC_MSG_CHECKING([whether $CC builds libFuzzer harnesses])
+  sd_save_CFLAGS=$CFLAGS
+  sd_save_LDFLAGS=$LDFLAGS
+  CFLAGS="$CFLAGS $sd_fuzz_cflags"
+  LDFLAGS="$LDFLAGS -fsanitize=fuzzer,address,undefined"
+  AC_LINK_IFELSE([AC_LANG_SOURCE([[#include <stddef.h>
+#include <stdint.h>
+int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n);
+int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { return d != NULL && n > 1000; }]])],
+    [AC_MSG_RESULT([yes])],
+    [AC_MSG_RESULT([no])
+     AC_MSG_ERROR([--enable-fuzz needs a compiler with libFuzzer: ./configure --enable-fuzz CC=clang (Debian: clang libclang-rt-dev)])])
+  CFLAGS="$sd_save_CFLAGS $sd_fuzz_cflags"
+  LDFLAGS="$sd_save_LDFLAGS -fsanitize=address,undefined"
+  FUZZ_LDFLAGS="-fsanitize=fuzzer"])
+AC_SUBST([FUZZ_LDFLAGS])
+AM_CONDITIONAL([ENABLE_FUZZ], [test "x$enable_fuzz" = xyes])
+
 dnl GSL: pkg-config first, else the link test (cblas before gsl).
 PKG_CHECK_MODULES([GSL], [gsl >= 2.5], [],
   [AC_CHECK_LIB([gsl], [gsl_integration_qag], [GSL_LIBS="-lgsl -lgslcblas"],
@@ -107,4 +134,5 @@ spurdyn $PACKAGE_VERSION configured:
   CFLAGS     $CFLAGS
   warnings   ${WARN_CFLAGS:-none}
   gnuplot    $GNUPLOT
+  fuzz       ${enable_fuzz:-no}
 "])

@@ -14,12 +14,25 @@ volatile sig_atomic_t sd_interrupted = 0;
 void
 sess_init(struct session *s)
 {
+    sess_init_tables(s, NULL);
+}
+
+void
+sess_init_tables(struct session *s, sd_pipeline *tables)
+{
     memset(s, 0, sizeof *s);
     params_default(&s->params);
     /* The built-in reference pair always passes the checks; its tables are
-     * built once at start-up (about 10 ms) and then reused. */
+     * built once at start-up (about 10 ms) and then reused.  Tables handed
+     * over are brought up to date the same way (nothing to do when they
+     * are the defaults'). */
     geom_compute(&s->params, &s->geom, NULL);
-    pipe_init(&s->pipe);
+    if (tables != NULL) {
+        s->pipe = *tables;
+        pipe_init(tables);
+    } else {
+        pipe_init(&s->pipe);
+    }
     pipe_update(&s->pipe, &s->params, NULL);
     model_init(&s->mdl);
     traj_init(&s->tr);
@@ -42,6 +55,14 @@ sweeps_free(struct sess_sweeps *w)
     free(w->pane_x);
     free(w->pane_y);
     memset(w, 0, sizeof *w);
+}
+
+void
+sess_free_tables(struct session *s, sd_pipeline *tables)
+{
+    *tables = s->pipe;
+    pipe_init(&s->pipe);
+    sess_free(s);
 }
 
 void

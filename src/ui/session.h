@@ -97,6 +97,12 @@ extern volatile sig_atomic_t sd_interrupted;
 
 void sess_init(struct session *s);
 void sess_free(struct session *s);
+/* The same, for many short sessions in one process (the fuzz harnesses):
+ * sess_init_tables takes over the mesh tables of *tables (left empty; NULL:
+ * build them) and updates them to the defaults; sess_free_tables hands the
+ * session's tables back to *tables, which the caller then owns. */
+void sess_init_tables(struct session *s, sd_pipeline *tables);
+void sess_free_tables(struct session *s, sd_pipeline *tables);
 
 /* Report an error (counts it) or a warning, with the input prefix. */
 void sess_error(struct session *s, const char *fmt, ...)

@@ -1,0 +1,64 @@
+/*
+ * fuzz.h - what the libFuzzer harnesses of tests/fuzz share: a scratch
+ * working directory, sessions that reuse one set of mesh tables, a time
+ * budget that stops long commands through sd_interrupted (the flag Ctrl-C
+ * sets), input files in memory, and the recomputation of the keys of a
+ * sweep file, so that mutated files reach the parser instead of stopping
+ * at the key check.
+ *
+ * Each harness defines LLVMFuzzerTestOneInput; built with
+ * -fsanitize=fuzzer (./configure --enable-fuzz) libFuzzer drives it, and
+ * in every build tests/fuzz/regress-main.c feeds it the inputs under
+ * tests/fuzz/regress/ and tests/fuzz/seeds/ (make check).
+ */
+#ifndef SD_FUZZ_H
+#define SD_FUZZ_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+struct session;
+
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* Once per process: stdout to /dev/null, gnuplot unreachable (GNUPLOT names
+ * no program), and a fresh scratch directory as the working directory
+ * (removed at exit), so that files the inputs write stay there. */
+void fuzz_setup(void);
+/* Empty the scratch directory when an input wrote to it (one stat when it
+ * did not), so that every input starts from the same files. */
+void fuzz_clean_dir(void);
+
+/* 1 when SPURDYN_FUZZ_STRICT is set and not empty: an input the harness
+ * expects to be accepted (a seed) must be. */
+int fuzz_strict(void);
+
+/* A batch session (no prompt, one sweep thread, output to /dev/null) on the
+ * tables kept from the previous one; fuzz_session_end frees it and keeps
+ * its tables (updated to the defaults at the next begin). */
+void fuzz_session_begin(struct session *s);
+void fuzz_session_end(struct session *s);
+
+/* From fuzz_budget_start on, once ms milliseconds of wall time have passed,
+ * sd_interrupted is set and then set again every millisecond (a command
+ * clears it when it starts), until fuzz_budget_stop. */
+void fuzz_budget_start(long ms);
+void fuzz_budget_stop(void);
+
+/* Input file k (0..FUZZ_MAX_FILES-1) with the given bytes: a path that
+ * fopen reads them from (a memfd under /proc/self/fd). */
+#define FUZZ_MAX_FILES 8
+const char *fuzz_file(int k, const void *data, size_t size);
+
+/* The text of a sweep file with its "key" line and the keys of its "pt"
+ * lines replaced by what the reader computes from the header (the header
+ * read by the reader itself); a malloc'd copy of size *n, NUL-terminated.
+ * The text is returned unchanged (a copy) when its header does not parse;
+ * NULL (skip the input) when its range declares more than
+ * FUZZ_MAX_SWEEP_POINTS points: the reader allocates every point of the
+ * grid, and a million-point header would only measure calloc. */
+#define FUZZ_MAX_SWEEP_POINTS 20000
+char *fuzz_sweep_fix_keys(const char *text, size_t size, size_t *n);
+
+#endif /* SD_FUZZ_H */

@@ -1,0 +1,47 @@
+#!/bin/sh
+# run.sh - `make fuzz`: run libFuzzer harnesses one after the other.
+#   run.sh BUILD_FUZZ_DIR SRC_FUZZ_DIR NAME...
+# Each tests/fuzz/fuzz-NAME runs in one process on the working corpus
+# BUILD/corpus/NAME (created from SRC/seeds/NAME; new inputs the fuzzer
+# keeps stay there), with SRC/NAME.dict, for $FUZZ_SECONDS seconds or, when
+# $FUZZ_RUNS is set, for that many executions.  Crashes, leaks, timeouts and
+# out-of-memory inputs go to BUILD/findings/NAME-*; copy one to
+# SRC/regress/NAME/ once it is fixed, so that make check replays it.
+# Exit status: 1 if any target found something.  The last stats line of
+# each target (execs, exec/s, cov, ft) is echoed as "fuzz NAME: ...".
+set -u
+build=$1 src=$2
+shift 2
+secs=${FUZZ_SECONDS:-60}
+runs=${FUZZ_RUNS:-}
+status=0
+mkdir -p "$build/findings"
+for name in "$@"; do
+    prog=$build/fuzz-$name
+    [ -x "$prog" ] || { echo "run.sh: no $prog"; exit 2; }
+    corpus=$build/corpus/$name
+    mkdir -p "$corpus"
+    if [ -d "$src/seeds/$name" ]; then cp -n "$src/seeds/$name"/* "$corpus"/ 2>/dev/null; fi
+    if [ -d "$src/regress/$name" ]; then cp -n "$src/regress/$name"/* "$corpus"/ 2>/dev/null; fi
+    if [ -n "$runs" ]; then limit="-runs=$runs"; else limit="-max_total_time=$secs"; fi
+    dict=
+    [ -f "$src/$name.dict" ] && dict="-dict=$src/$name.dict"
+    [ "$name" = merge ] && [ -f "$src/sweep.dict" ] && dict="-dict=$src/sweep.dict"
+    log=$build/fuzz-$name.log
+    # -timeout: the command harness stops a command after 100 ms; 10 s is a hang.
+    # -close_fd_mask=3: the program's own output and errors are not wanted.
+    echo "fuzz $name: $prog $limit (log $log)"
+    "$prog" $limit -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
+        -close_fd_mask=3 -print_final_stats=1 $dict \
+        -artifact_prefix="$build/findings/$name-" "$corpus" > "$log" 2>&1
+    rc=$?
+    last=$(grep -E '^#[0-9]+' "$log" | tail -n 1)
+    echo "fuzz $name: exit $rc: $last"
+    grep -E '^(stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb)' "$log" \
+        | sed "s/^/fuzz $name: /"
+    if [ $rc != 0 ]; then
+        status=1
+        grep -E 'ERROR|SUMMARY|runtime error|Test unit written' "$log" | head -n 20
+    fi
+done
+exit $status
