@@ -4,7 +4,7 @@
 # Each tests/fuzz/fuzz-NAME runs in one process on the working corpus
 # BUILD/corpus/NAME (created from SRC/seeds/NAME; new inputs the fuzzer
 # keeps stay there), with SRC/NAME.dict, for $FUZZ_SECONDS seconds or, when
-# $FUZZ_RUNS is set, for that many executions.  Crashes, leaks, timeouts and
+# $FUZZ_RUNS is set, for that many executions if they end sooner.  Crashes, leaks, timeouts and
 # out-of-memory inputs go to BUILD/findings/NAME-*; copy one to
 # SRC/regress/NAME/ once it is fixed, so that make check replays it.
 # Exit status: 1 if any target found something.  The last stats line of
@@ -23,15 +23,17 @@ for name in "$@"; do
     mkdir -p "$corpus"
     if [ -d "$src/seeds/$name" ]; then cp -n "$src/seeds/$name"/* "$corpus"/ 2>/dev/null; fi
     if [ -d "$src/regress/$name" ]; then cp -n "$src/regress/$name"/* "$corpus"/ 2>/dev/null; fi
-    if [ -n "$runs" ]; then limit="-runs=$runs"; else limit="-max_total_time=$secs"; fi
+    limit="-max_total_time=$secs${runs:+ -runs=$runs}"
     dict=
     [ -f "$src/$name.dict" ] && dict="-dict=$src/$name.dict"
     [ "$name" = merge ] && [ -f "$src/sweep.dict" ] && dict="-dict=$src/sweep.dict"
+    # Sweep files are about 3 KB, merges of several shards longer.
+    case $name in sweep|merge) maxlen=32768 ;; *) maxlen=4096 ;; esac
     log=$build/fuzz-$name.log
     # -timeout: the command harness stops a command after 100 ms; 10 s is a hang.
     # -close_fd_mask=3: the program's own output and errors are not wanted.
     echo "fuzz $name: $prog $limit (log $log)"
-    "$prog" $limit -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
+    "$prog" $limit -timeout=10 -rss_limit_mb=2048 -max_len="$maxlen" \
         -close_fd_mask=3 -print_final_stats=1 $dict \
         -artifact_prefix="$build/findings/$name-" "$corpus" > "$log" 2>&1
     rc=$?
