@@ -110,6 +110,24 @@ next_line(lreader *r)
     }
 }
 
+/* A decimal integer in [lo, hi] and nothing else but blanks; -1 otherwise
+ * (sscanf's %d and atoi are undefined on overflow). */
+static int
+int_field(const char *v, long lo, long hi, int *out)
+{
+    char *end;
+    errno = 0;
+    long x = strtol(v, &end, 10);
+    if (end == v || errno == ERANGE || x < lo || x > hi)
+        return -1;
+    while (*end == ' ')
+        end++;
+    if (*end != '\0')
+        return -1;
+    *out = (int)x;
+    return 0;
+}
+
 /* The value after "word " on the current line, or NULL. */
 static const char *
 field(const lreader *r, const char *word)
@@ -155,8 +173,11 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
         } else if ((v = field(r, "param")) != NULL) {
             snprintf(s->param, sizeof s->param, "%s", v);
         } else if ((v = field(r, "range")) != NULL) {
-            if (sscanf(v, "%lf %lf %d", &s->from, &s->to, &s->n) != 3)
-                return bad_line(r, err, "bad range");
+            int used = 0;
+            if (sscanf(v, "%lf %lf %n", &s->from, &s->to, &used) != 2 || used == 0
+                || int_field(v + used, 2, SWEEP_MAX_POINTS, &s->n) != 0)
+                return sd_err_set(err, SD_EINVAL, "line %ld: bad range '%.80s' (N must be "
+                                  "in [2, %d])", r->no, v, SWEEP_MAX_POINTS);
         } else if ((v = field(r, "dirs")) != NULL) {
             s->dirs = strcmp(v, "up") == 0 ? SWEEP_UP : strcmp(v, "down") == 0 ? SWEEP_DOWN
                       : strcmp(v, "both") == 0 ? SWEEP_BOTH : 0;

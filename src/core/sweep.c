@@ -311,8 +311,9 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
     if ((d->stages & SWEEP_STAGES) == 0)
         return sd_err_set(err, SD_EINVAL, "sweep: %s does not change the dynamics (it feeds "
                           "the dimensional studies or the display only)", d->name);
-    if (s.n < 2)
-        return sd_err_set(err, SD_EINVAL, "sweep: N must be at least 2, got %d", s.n);
+    if (s.n < 2 || s.n > SWEEP_MAX_POINTS)
+        return sd_err_set(err, SD_EINVAL, "sweep: N must be in [2, %d], got %d",
+                          SWEEP_MAX_POINTS, s.n);
     if (!(s.from < s.to))
         return sd_err_set(err, SD_EINVAL, "sweep: FROM must be below TO (use --down to sweep "
                           "downwards)");

@@ -81,6 +81,7 @@
  * (format 1 started its hashes from a mistyped SD_HASH_INIT, so none of its
  * keys can match; such files are refused). */
 #define SWEEP_FORMAT 2
+#define SWEEP_MAX_POINTS 1000000 /* grid points of one sweep (the command and the reader) */
 
 enum { SWEEP_UP = 1, SWEEP_DOWN = 2, SWEEP_BOTH = 3 };  /* directions, a bit mask */
 enum { SWEEP_START_CONTINUE = 0, SWEEP_START_FIXED = 1 };

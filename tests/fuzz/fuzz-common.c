@@ -61,13 +61,55 @@ fuzz_clean_dir(void)
         scratch_mtime = st.st_mtim;
 }
 
+/* path made absolute against the starting directory cwd (malloc'd). */
+static char *
+absolute(const char *cwd, const char *prefix, const char *path)
+{
+    size_t n = strlen(cwd) + strlen(prefix) + strlen(path) + 3;
+    char *a = malloc(n);
+    if (a == NULL)
+        abort();
+    if (path[0] == '/' || path[0] == '\0')
+        snprintf(a, n, "%s%s", prefix, path);
+    else
+        snprintf(a, n, "%s%s/%s", prefix, cwd, path);
+    return a;
+}
+
 void
-fuzz_setup(void)
+fuzz_setup(int *argc, char ***argv)
 {
     static int done;
     if (done)
         return;
     done = 1;
+    /* libFuzzer reads its arguments after LLVMFuzzerInitialize: the
+     * relative paths among them (corpus directories, input files, -dict,
+     * -artifact_prefix, -exact_artifact_path) are made absolute here, since
+     * the harness then works in its scratch directory.  The copies live as
+     * long as the process. */
+    char cwd[4096];
+    if (argc != NULL && argv != NULL && getcwd(cwd, sizeof cwd) != NULL) {
+        static const char *const path_flags[] = {"-dict=", "-artifact_prefix=",
+                                                 "-exact_artifact_path=", NULL};
+        char **a = calloc((size_t)*argc + 1, sizeof *a);
+        if (a == NULL)
+            abort();
+        for (int i = 0; i < *argc; i++) {
+            const char *w = (*argv)[i];
+            a[i] = (*argv)[i];
+            if (i == 0)
+                continue;
+            if (w[0] != '-') {
+                a[i] = absolute(cwd, "", w);
+                continue;
+            }
+            for (int k = 0; path_flags[k] != NULL; k++)
+                if (strncmp(w, path_flags[k], strlen(path_flags[k])) == 0)
+                    a[i] = absolute(cwd, path_flags[k], w + strlen(path_flags[k]));
+        }
+        *argv = a;
+    }
     if (getenv("SPURDYN_FUZZ_VERBOSE") == NULL) {
         int fd = open("/dev/null", O_WRONLY);
         if (fd >= 0) {
@@ -276,23 +318,25 @@ header_text(const char *text, size_t size, const char *key, size_t *n)
     return b;
 }
 
-/* The grid points a header declares (its "range" line), 0 when unclear. */
+/* The most grid points a "range" line of text declares (the reader takes
+ * the last one), 0 when unclear. */
 static long
 declared_points(const char *text, size_t size)
 {
     const char *p = text, *end = text + size;
+    long most = 0;
     while (p < end) {
         size_t k = line_len(p, end);
         if (k >= 6 && memcmp(p, "range ", 6) == 0) {
             char tmp[200];
             long npts = 0;
             snprintf(tmp, sizeof tmp, "%.*s", (int)(k < 190 ? k : 190), p);
-            if (sscanf(tmp, "range %*f %*f %ld", &npts) == 1)
-                return npts;
+            if (sscanf(tmp, "range %*f %*f %ld", &npts) == 1 && npts > most)
+                most = npts;
         }
         p += k + 1;
     }
-    return 0;
+    return most;
 }
 
 char *

@@ -18,9 +18,7 @@
 int
 LLVMFuzzerInitialize(int *argc, char ***argv)
 {
-    (void)argc;
-    (void)argv;
-    fuzz_setup();
+    fuzz_setup(argc, argv);
     return 0;
 }
 

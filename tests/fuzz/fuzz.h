@@ -22,10 +22,12 @@ struct session;
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-/* Once per process: stdout to /dev/null, gnuplot unreachable (GNUPLOT names
- * no program), and a fresh scratch directory as the working directory
- * (removed at exit), so that files the inputs write stay there. */
-void fuzz_setup(void);
+/* Once per process, from LLVMFuzzerInitialize: stdout to /dev/null,
+ * gnuplot unreachable (GNUPLOT names no program), and a fresh scratch
+ * directory as the working directory (removed at exit), so that files the
+ * inputs write stay there; the relative paths among libFuzzer's arguments
+ * are made absolute first (argc, argv may be NULL). */
+void fuzz_setup(int *argc, char ***argv);
 /* Empty the scratch directory when an input wrote to it (one stat when it
  * did not), so that every input starts from the same files. */
 void fuzz_clean_dir(void);
