@@ -79,5 +79,9 @@ has "ambiguous command lists candidates" err "ambiguous command 's', could be: .
 t "ambiguous parameter" 1 "$S" -c "set imp off"
 has "ambiguous parameter lists candidates" err "could be: impacts, impact_damping, impact_k"
 t "write error on stdout is exit 1" 1 sh -c "'$S' -c help > /dev/full"
+# The bare form of a command with forms (`sweep` alone) is listed as the
+# name alone: its usage text was once left unwritten and printed as garbage.
+t "help sweep" 0 "$S" -b -c "help sweep"
+has "help sweep: the bare form is the name alone" out "^    sweep$"
 echo "1..$n"
 exit $fail

@@ -116,6 +116,8 @@ static size_t
 form_usage(const struct cmd_sub *f, char *buf, size_t n, size_t len)
 {
     size_t at = len;
+    if (len < n)
+        buf[len] = '\0';     /* a bare form (no name, arguments, options) writes nothing */
     if (f->name[0])
         APPEND("%s", f->name);
     if (f->args[0])
