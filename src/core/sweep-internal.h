@@ -40,7 +40,7 @@ sw_hash_d(uint64_t h, double v)
 /* The registry entry of name, or NULL (SD_ENOTFOUND in err). */
 const param_desc *sw_find_param(const char *name, sd_err *err);
 /* The chunk holding grid point i. */
-int sw_chunk_of(const sweep *sw, int i);
+int64_t sw_chunk_of(const sweep *sw, int i);
 /* The grid indices [*lo, *hi] of task j, and its direction slot *d. */
 void sw_task_range(const sweep *sw, int j, int *d, int *lo, int *hi);
 /* Key of a point at value x in direction dir whose chain predecessor has

@@ -197,16 +197,18 @@ sweep_value(const sweep *sw, int i)
     return x;
 }
 
-int
+/* Chunk numbers are absolute (k0 may pass 2^31): int64 throughout; only
+ * differences, which are at most n, are ints. */
+int64_t
 sw_chunk_of(const sweep *sw, int i)
 {
-    return (int)floor_div(sw->grid.k0 + i, sw->spec.chunk);
+    return floor_div(sw->grid.k0 + i, sw->spec.chunk);
 }
 
 static int
 nchunks(const sweep *sw)
 {
-    return sw_chunk_of(sw, sw->grid.n - 1) - sw_chunk_of(sw, 0) + 1;
+    return (int)(sw_chunk_of(sw, sw->grid.n - 1) - sw_chunk_of(sw, 0) + 1);
 }
 
 int
@@ -224,15 +226,16 @@ sweep_task_in_shard(int j, int shard_i, int shard_n)
 int
 sweep_task_of(const sweep *sw, int d, int i)
 {
-    return d * nchunks(sw) + sw_chunk_of(sw, i) - sw_chunk_of(sw, 0);
+    return d * nchunks(sw) + (int)(sw_chunk_of(sw, i) - sw_chunk_of(sw, 0));
 }
 
 /* The grid indices [*lo, *hi] of task j, and its direction slot. */
 void
 sw_task_range(const sweep *sw, int j, int *d, int *lo, int *hi)
 {
-    int nc = nchunks(sw), c = sw_chunk_of(sw, 0) + j % nc;
-    int64_t a = (int64_t)c * sw->spec.chunk - sw->grid.k0;
+    int nc = nchunks(sw);
+    int64_t c = sw_chunk_of(sw, 0) + j % nc;
+    int64_t a = c * sw->spec.chunk - sw->grid.k0;
     int64_t b = a + sw->spec.chunk - 1;
     *d = j / nc;
     *lo = a < 0 ? 0 : (int)a;

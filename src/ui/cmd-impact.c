@@ -50,13 +50,16 @@ add_velocities(struct session *s, const char *word, double *v, int *n)
                 rc = -1;
                 break;
             }
-            long cnt = (long)floor((b - a) / st + 1e-9) + 1;
-            if (cnt + *n > IMPACT_MAX_V) {
-                sess_error(s, "impact: at most %d velocities, range %s gives %ld", IMPACT_MAX_V,
-                           word, cnt);
+            /* Counted in double first: (long) of a count past long's range
+             * (1:1e30:1) is undefined. */
+            double span = floor((b - a) / st + 1e-9) + 1.0;
+            if (!(span + *n <= IMPACT_MAX_V)) {
+                sess_error(s, "impact: at most %d velocities, range %s gives %.6g", IMPACT_MAX_V,
+                           word, span);
                 rc = -1;
                 break;
             }
+            long cnt = (long)span;
             for (long i = 0; i < cnt; i++)
                 v[(*n)++] = a + (double)i * st;
         } else {
