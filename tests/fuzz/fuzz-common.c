@@ -92,7 +92,8 @@ fuzz_setup(int *argc, char ***argv)
     if (argc != NULL && argv != NULL && getcwd(cwd, sizeof cwd) != NULL) {
         static const char *const path_flags[] = {"-dict=", "-artifact_prefix=",
                                                  "-exact_artifact_path=", NULL};
-        char **a = calloc((size_t)*argc + 1, sizeof *a);
+        static char **a;      /* static: reachable to the end, for LeakSanitizer */
+        a = calloc((size_t)*argc + 1, sizeof *a);
         if (a == NULL)
             abort();
         for (int i = 0; i < *argc; i++) {
