@@ -194,8 +194,14 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
         } else if ((v = field(r, "tables")) != NULL) {
             s->tables = atoi(v);
         } else if ((v = field(r, "shard")) != NULL) {
-            if (sscanf(v, "%d %d", shard_i, shard_n) != 2)
+            /* N is at most what --shard accepts: sweep_merge looks for each
+             * of the N shards among the files. */
+            char *end;
+            long a = strtol(v, &end, 10), b = strtol(end, &end, 10);
+            if (*end != '\0' || a < 0 || b < 0 || a > b || b > 1000000 || (b > 0 && a < 1))
                 return bad_line(r, err, "bad shard");
+            *shard_i = (int)a;
+            *shard_n = (int)b;
         } else if ((v = field(r, "par")) != NULL) {
             int mode;
             double x;
