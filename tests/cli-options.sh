@@ -90,5 +90,9 @@ t "write error on stdout is exit 1" 1 sh -c "'$S' -c help > /dev/full"
 if ldd "$S" 2>/dev/null | grep -q 'libasan'; then bigkeep=100000; else bigkeep=1000000; fi
 t "a short run with a huge keep ends at once" 0 timeout 60 "$S" -c "set mem_limit 1048576 keep $bigkeep; run 2000"
 has "... and summarises its motion" out "^run: 2000 periods"
+# The bare form of a command with forms (`sweep` alone) is listed as the
+# name alone: its usage text was once left unwritten and printed as garbage.
+t "help sweep" 0 "$S" -b -c "help sweep"
+has "help sweep: the bare form is the name alone" out "^    sweep$"
 echo "1..$n"
 exit $fail

@@ -232,6 +232,8 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
             if (int_field(v, 0, 1, &s->tables) != 0)
                 return bad_line(r, err, "bad tables");
         } else if ((v = field(r, "shard")) != NULL) {
+            /* N is at most what --shard accepts: sweep_merge looks for each
+             * of the N shards among the files. */
             char *end;
             long a = strtol(v, &end, 10), b = strtol(end, &end, 10);
             if (*end != '\0' || a < 0 || b < 0 || a > b || b > 1000000 || (b > 0 && a < 1))

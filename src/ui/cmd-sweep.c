@@ -11,7 +11,6 @@
 #include "session.h"
 #include "sweepui.h"
 
-#define SWEEP_MAX_POINTS 1000000
 
 /* A tolerance in the swept parameter's display unit. */
 static int
