@@ -127,11 +127,13 @@ stiff_positions(const geom_pair *g, int side, double phi, int zone, double s[2])
 
 /* ===== Integrals of 2.1 ===== */
 
-/* The bending, shear and axial integrands of 2.1 at alpha (without 1/(E L)). */
+/* The bending, shear and axial integrands of 2.1 at alpha (without 1/(E L));
+ * ca1, sa1 are cos and sin of the load angle a1, constant over the integral
+ * (taken out of the node loop: they were 2 of the 5 trigonometric calls per
+ * node, the larger part of a stiffness build). */
 static void
-integrands(double a, double a1, double a2, double nu, double out[3])
+integrands(double a, double ca1, double sa1, double a2, double nu, double out[3])
 {
-    double ca1 = cos(a1), sa1 = sin(a1);
     double w = (a2 - a) * cos(a);
     double den = sin(a) + w;
     double num = 1.0 + ca1 * ((a2 - a) * sin(a) - cos(a));
@@ -150,7 +152,7 @@ qag_fn(double a, void *vp)
 {
     const qag_arg *q = vp;
     double v[3];
-    integrands(a, q->a1, q->a2, q->nu, v);
+    integrands(a, cos(q->a1), sin(q->a1), q->a2, q->nu, v);
     return v[q->which];
 }
 
@@ -161,13 +163,14 @@ involute_integrals(const stiff_model *m, int l, double a1, double out[3], sd_err
     double lo = -a1, hi = m->alpha_up[l], a2 = m->g.alpha2[l];
     out[0] = out[1] = out[2] = 0.0;
     if (m->quad == STIFF_QUAD_GL) {
+        double ca1 = cos(a1), sa1 = sin(a1);
         for (size_t i = 0; i < STIFF_GL_NODES; i++) {
             double x, w, v[3];
             int st = gsl_integration_glfixed_point(lo, hi, i, &x, &w, m->gl);
             if (st != GSL_SUCCESS)
                 return sd_err_set(err, st, "Gauss-Legendre node %zu: %s", i,
                                   gsl_strerror(st));
-            integrands(x, a1, a2, m->nu[l], v);
+            integrands(x, ca1, sa1, a2, m->nu[l], v);
             for (int j = 0; j < 3; j++)
                 out[j] += w * v[j];
         }
