@@ -27,8 +27,8 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/spectrum.h src/core/spectrum.c src/core/orbit.h src/core/orbit.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
-	src/core/map.h src/core/map.c \
-	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
+	src/core/map.h src/core/map.c src/core/basins.h src/core/basins.c \
+	src/core/sweep-early.c src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
 
@@ -73,7 +73,8 @@ src_ui_libspurdyn_ui_a_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCE
 # Sweeps: the commands, their tables, progress, files and the merge mode.
 UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui-int.h src/ui/sweepui.c \
 	src/ui/sweepui-table.c src/ui/sweepui-file.c src/ui/cmd-sweep.c \
-	src/ui/cmd-bifurcation.c src/ui/mapui.h src/ui/mapui.c src/ui/cmd-map.c
+	src/ui/cmd-bifurcation.c src/ui/mapui.h src/ui/mapui.c src/ui/cmd-map.c \
+	src/ui/basinsui.h src/ui/basinsui.c src/ui/cmd-basins.c
 src_ui_libspurdyn_ui_a_SOURCES += $(UI_SWEEP_SOURCES)
 src_spurdyn_LDADD = $(UI_LIBS)
 
@@ -175,6 +176,10 @@ tests_unit_test_sweep_accuracy_LDADD = $(UNIT_LDADD)
 UNIT_TESTS += tests/unit/test-map
 tests_unit_test_map_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_map_LDADD = $(UNIT_LDADD)
+# Basins of attraction: two passes, early exit, attractors, files, shards.
+UNIT_TESTS += tests/unit/test-basins
+tests_unit_test_basins_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_basins_LDADD = $(UNIT_LDADD)
 
 # The command table: declared options complete, appear in help and parse;
 # undeclared ones are refused; `save` follows the forms' flags.  It links

@@ -88,6 +88,20 @@ int sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err);
  * spread over one team of threads; each row's counts are its own. */
 int sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err);
 
+/* ===== Early exit (sweep-early.c) ===== */
+
+/* The transient of a point from the fixed state with env->early set: one
+ * period at a time, stopping at the first match (sweep_early).  On a
+ * match *p is the reference's period, *resid max |P_{m+p} - P_m| over the
+ * last 2p points and *modes the modes visited in the last p periods;
+ * otherwise *p is 0 and the whole transient was run (the same numbers as
+ * one traj_run of it).  traj_run's codes. */
+int sw_early_transient(sweep_ws *w, const sweep *sw, const sweep_env *env, int *p,
+                       double *resid, unsigned *modes, sd_err *err);
+/* The reference matched by the last 2p of the n points pts (sweep_early),
+ * or -1. */
+int sw_early_match(const sweep_early *ea, const traj_point *pts, size_t n);
+
 /* ===== The cache (sweep-cache.c) ===== */
 
 /* The point of key, or NULL; touch (use stamp, hit and miss counts) only

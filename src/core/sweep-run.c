@@ -184,10 +184,19 @@ sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     /* The point keeps the extremes of the kept periods only (t->last after
      * the second run): the transient needs no in-step peaks. */
     t->ws.no_peaks = 1;
-    rc = traj_run(t, &w->m, sw->spec.transient, env->cancel, &e);
+    /* Early exit (basins): the transient period by period against the
+     * reference orbits; a match ends the point there (early_p > 0). */
+    int early_p = 0;
+    double early_resid = 0.0;
+    unsigned early_modes = 0;
+    if (env->early != NULL && start == NULL) {
+        rc = sw_early_transient(w, sw, env, &early_p, &early_resid, &early_modes, &e);
+    } else {
+        rc = traj_run(t, &w->m, sw->spec.transient, env->cancel, &e);
+        w->steps += t->last.steps;
+    }
     t->ws.no_peaks = 0;
-    w->steps += t->last.steps;
-    if (rc == SD_OK) {
+    if (rc == SD_OK && early_p == 0) {
         rc = traj_run(t, &w->m, sw->spec.keep, env->cancel, &e);
         w->steps += t->last.steps;
     }
@@ -196,18 +205,27 @@ sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     if (rc != SD_OK)
         return point_fail(out, rc, e.msg);
 
-    size_t n = traj_npoints(t), keep = (size_t)sw->spec.keep;
+    /* The window: the kept periods, or the last p of an early exit. */
+    size_t n = traj_npoints(t), keep = early_p > 0 ? (size_t)early_p : (size_t)sw->spec.keep;
     const traj_point *pts = traj_points(t), *win = pts + (n - keep);
     double tol = period_tol_abs(&w->m);
     period_fit fit;
-    period_fit_points(win, keep, PERIOD_PMAX, tol, &fit);
+    if (early_p > 0) {
+        memset(&fit, 0, sizeof fit);
+        fit.p = early_p;
+        fit.resid = early_resid;
+    } else {
+        period_fit_points(win, keep, PERIOD_PMAX, tol, &fit);
+    }
     out->period = fit.p;
     out->resid = fit.resid;
-    if (out->period > 0) {
+    if (early_p > 0) {
+        out->settle = t->st.m - m0;
+    } else if (out->period > 0) {
         int64_t i = period_transient(pts, n, out->period, tol, PERIOD_WINDOW);
         out->settle = i >= 0 ? pts[i].m - m0 : -1;
     }
-    out->modes = t->last.modes;
+    out->modes = early_p > 0 ? early_modes : t->last.modes;
     out->pmax = t->last.pmax;
     int64_t m_from = t->st.m - (int64_t)keep;
     traj_istats st;

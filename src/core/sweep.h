@@ -164,6 +164,23 @@ typedef sd_progress sweep_progress;
 
 typedef struct sweep_cache sweep_cache;  /* opaque: points by key */
 
+/* Early exit against known periodic orbits (basins.h, MODEL.md 7.3): a
+ * point started from the fixed state runs its transient one period at a
+ * time and stops at the first period whose last 2p Poincare points lie,
+ * in order, each within tol (max(|dx|, |dx'|)) of the points of a
+ * reference orbit of period p taken cyclically from some shift.  The point
+ * then holds period p, those last p Poincare points (npc = p < keep), its
+ * periods until the exit as `settle` and its end state there.  A point
+ * that never matches runs in full, to the same numbers as without early
+ * exit.  The caller keys such points apart from full ones (basins.c). */
+typedef struct sweep_early {
+    int n;                    /* reference orbits */
+    const int *period;        /* period of orbit r (2 p <= the transient to matter) */
+    const int *off;           /* its points are x[off[r] ..], v[off[r] ..] */
+    const double *x, *v;      /* the points of every orbit, one after the other */
+    double tol;               /* match distance, absolute */
+} sweep_early;
+
 /* What a sweep reads besides its spec; every pointer is borrowed for the call. */
 typedef struct sweep_env {
     const geom_pair *geom;    /* geometry of the base parameters */
@@ -173,6 +190,7 @@ typedef struct sweep_env {
     sweep_cache *cache;       /* NULL: no cache */
     const sd_cancel *cancel;  /* NULL allowed */
     sweep_progress *progress; /* NULL allowed */
+    const sweep_early *early; /* NULL: every point in full (basins.c sets it) */
 } sweep_env;
 
 /* A sweep: the spec, its grid and keys, the base parameters, the points. */

@@ -53,6 +53,8 @@ static const struct plot_spec plot_specs[] = {
      .flags = PF_HIST | PF_EPISODE, .params = DYN_PARAMS},
     {.what = "map", .table = "map", .command = "map", .x = NULL, .y = "code",
      .style = PS_MAP},
+    {.what = "basins", .table = "basins", .command = "basins", .x = NULL, .y = "code",
+     .style = PS_MAP},
 };
 #define NSPECS (sizeof plot_specs / sizeof plot_specs[0])
 
@@ -316,7 +318,7 @@ cmd_plot_exec(struct session *s, const struct cmd_args *a)
 
 static const char *const plot_words[] = {
     "stiffness", "loadshare", "friction", "impact", "meshforce", "meshforce-events",
-    "phase", "history", "poincare", "bifurcation", "episode", "map", NULL
+    "phase", "history", "poincare", "bifurcation", "episode", "map", "basins", NULL
 };
 static const struct cmd_opt plot_opts[] = {
     {"to", OPT_FILE, "FILE.png|FILE.svg|FILE.pdf", "write a figure (the extension picks the "
@@ -351,7 +353,8 @@ const struct cmd_entry cmd_plot_entry = {
         "window or else the one of the largest peak) or of `sweep`\n"
         "(bifurcation: the Poincare x over the swept parameter, the top\n"
         "exponent in a panel beneath) or of `map` (map: the cells coloured by\n"
-        "class, the colour box the legend) with gnuplot, in the house style of\n"
+        "class, the colour box the legend) or of `basins` (basins: the initial\n"
+        "states coloured by attractor) with gnuplot, in the house style of\n"
         "`set figure_style` (paper: text and lines for a figure printed one\n"
         "85 mm journal column wide; screen): the paper's symbols, units, a\n"
         "colour-blind-safe palette, the key inside, a compact parameter line\n"

@@ -34,6 +34,7 @@ extern const struct cmd_entry cmd_history_entry;
 extern const struct cmd_entry cmd_impact_entry;
 extern const struct cmd_entry cmd_loadshare_entry;
 extern const struct cmd_entry cmd_map_entry;
+extern const struct cmd_entry cmd_basins_entry;
 extern const struct cmd_entry cmd_meshforce_entry;
 extern const struct cmd_entry cmd_pause_entry;
 extern const struct cmd_entry cmd_plot_entry;
@@ -48,6 +49,7 @@ extern const struct cmd_entry cmd_sweep_entry;
 extern const struct cmd_entry cmd_view_entry;
 
 const struct cmd_entry *const cmd_table[] = {
+    &cmd_basins_entry,
     &cmd_bifurcation_entry,
     &cmd_echo_entry,
     &cmd_export_entry,

@@ -2,6 +2,7 @@
 #include <config.h>
 #include "session.h"
 #include "core/map.h"
+#include "core/basins.h"
 
 #include <stdarg.h>
 #include <stdlib.h>
@@ -54,6 +55,9 @@ sweeps_free(struct sess_sweeps *w)
     if (w->map != NULL)
         map_free(w->map);
     free(w->map);
+    if (w->basins != NULL)
+        basins_free(w->basins);
+    free(w->basins);
     sweep_cache_free(w->cache);
     pipe_free(&w->pipe);
     free(w->pane_x);

@@ -47,6 +47,7 @@ struct sess_sweeps {
     size_t pane_cap;          /* their allocated length */
     struct map *map;          /* the current map, owned (NULL: none yet; mapui.h) */
     int map_show;             /* what its cells show (MAPUI_SHOW_*) */
+    struct basins *basins;    /* the current basins grid, owned (NULL: none; basinsui.h) */
 };
 
 /* Where the command being executed came from. */

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "mapui.h"
+#include "basinsui.h"
 #include "session.h"
 #include "util.h"
 
@@ -139,9 +140,10 @@ static void
 merge_usage(FILE *f)
 {
     fprintf(f, "Usage: spurdyn merge [-o FILE] SHARD...\n"
-               "Join the shard files of one sweep or map (written by `spurdyn --shard I/N`)\n"
-               "into one file, which `sweep load FILE` (`map load FILE`) reads.  Shards of\n"
-               "different sweeps or maps, a repeated shard or a missing one are refused.\n"
+               "Join the shard files of one sweep, map or basins grid (written by `spurdyn\n"
+               "--shard I/N`) into one file, which `sweep load FILE` (`map load FILE`,\n"
+               "`basins load FILE`) reads.  Shards of different sweeps, maps or grids, a\n"
+               "repeated shard or a missing one are refused.\n"
                "\n"
                "  -o, --output=FILE    write the merged sweep to FILE (default: stdout)\n"
                "  -h, --help           display this help and exit\n"
@@ -225,6 +227,8 @@ sweepui_merge_main(int argc, char **argv)
     /* Shards of a map: the map's merge (the same rules). */
     if (mapui_is_map_file(argv[optind]))
         return mapui_merge_files(out, argv + optind, n);
+    if (basinsui_is_basins_file(argv[optind]))
+        return basinsui_merge_files(out, argv + optind, n);
     sweep **parts = xcalloc((size_t)n, sizeof *parts);
     int status = 0;
     char msg[600];

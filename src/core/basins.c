@@ -1,0 +1,905 @@
+/* basins.c - basins of attraction: a map of (x0, v0) with start fixed, run in two
+ * passes with early exit, its cells grouped into attractors (see basins.h). */
+#include <config.h>
+#include "basins.h"
+#include "sweep-internal.h"
+#include "period.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define EARLY_TAG 0x62617369ull   /* key material of second-pass cells ("basi") */
+
+/* ===================== Set-up ===================== */
+
+int
+basins_init(basins *b, const basins_spec *spec, const sd_params *base, sd_err *err)
+{
+    memset(b, 0, sizeof *b);
+    basins_spec s = *spec;
+    if (s.stride <= 0)
+        s.stride = BASINS_STRIDE;
+    if (s.stride > 1000)
+        return sd_err_set(err, SD_EINVAL, "basins: the stride must be in [1, 1000], got %d",
+                          s.stride);
+    s.early = s.early != 0;
+    s.tables = s.tables != 0;
+    map_spec ms;
+    memset(&ms, 0, sizeof ms);
+    snprintf(ms.row.param, sizeof ms.row.param, "x0");
+    ms.row.from = s.x_from;
+    ms.row.to = s.x_to;
+    ms.row.n = s.nx;
+    ms.row.dirs = SWEEP_UP;
+    ms.row.start = SWEEP_START_FIXED;
+    ms.row.transient = s.transient;
+    ms.row.keep = s.keep;
+    ms.row.chunk = s.chunk;
+    ms.row.tables = s.tables;
+    snprintf(ms.param2, sizeof ms.param2, "v0");
+    ms.from2 = s.v_from;
+    ms.to2 = s.v_to;
+    ms.n2 = s.nv;
+    int rc = map_init(&b->mp, &ms, base, err);
+    if (rc != SD_OK) {
+        if (err != NULL && strncmp(err->msg, "map: ", 5) == 0) {
+            char msg[sizeof err->msg];
+            snprintf(msg, sizeof msg, "%s", err->msg + 5);
+            sd_err_set(err, rc, "basins: %s", msg);
+        }
+        return rc;
+    }
+    s.chunk = b->mp.spec.row.chunk;
+    b->spec = s;
+    b->tol = base->period_tol * (base->D > 0.0 ? base->D : 1.0);
+    size_t cells = (size_t)s.nx * (size_t)s.nv;
+    b->label = malloc(cells * sizeof *b->label);
+    if (b->label == NULL) {
+        basins_free(b);
+        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+    }
+    for (size_t c = 0; c < cells; c++)
+        b->label[c] = BASINS_MISSING;
+    uint64_t h = sw_hash_i(b->mp.key, BASINS_FORMAT);
+    h = sw_hash_i(h, s.stride);
+    b->key = sw_hash_i(h, s.early);
+    return SD_OK;
+}
+
+static void
+refs_free(basins *b)
+{
+    free(b->ref_period);
+    free(b->ref_off);
+    free(b->ref_x);
+    b->ref_period = b->ref_off = NULL;
+    b->ref_x = b->ref_v = NULL;
+    b->nref = 0;
+    b->ref_hash = 0;
+    memset(&b->early, 0, sizeof b->early);
+}
+
+void
+basins_free(basins *b)
+{
+    if (b == NULL)
+        return;
+    map_free(&b->mp);
+    refs_free(b);
+    free(b->attr);
+    free(b->label);
+    b->attr = NULL;
+    b->label = NULL;
+    b->nattr = 0;
+}
+
+double
+basins_x(const basins *b, int i)
+{
+    return map_value1(&b->mp, i);
+}
+
+double
+basins_v(const basins *b, int j)
+{
+    return map_value2(&b->mp, j);
+}
+
+const sweep_point *
+basins_cell(const basins *b, int i, int j)
+{
+    return map_cell(&b->mp, i, j);
+}
+
+static sweep_point *
+cell_rw(basins *b, int i, int j)
+{
+    return &b->mp.rows[j].pts[0][i];
+}
+
+static int
+multiple(int64_t k, int s)
+{
+    return ((k % s) + s) % s == 0;
+}
+
+int
+basins_is_coarse(const basins *b, int i, int j)
+{
+    return multiple(b->mp.rows[0].grid.k0 + i, b->spec.stride)
+           && multiple(b->mp.axis.grid.k0 + j, b->spec.stride);
+}
+
+int
+basins_is_early(const basins *b, int i, int j)
+{
+    const sweep_point *p = basins_cell(b, i, j);
+    return p->status == SWEEP_PT_OK && p->npc < b->spec.keep;
+}
+
+long
+basins_count(const basins *b)
+{
+    return map_count(&b->mp, SWEEP_PT_OK) + map_count(&b->mp, SWEEP_PT_FAILED);
+}
+
+void
+basins_describe(const basins *b, char *buf, size_t n)
+{
+    char m[600];
+    map_describe(&b->mp, m, sizeof m);
+    /* The map's words without its protocol of rows ("up, start fixed"). */
+    char *up = strstr(m, ", up, start fixed");
+    if (up != NULL)
+        memmove(up, up + strlen(", up, start fixed"), strlen(up + strlen(", up, start fixed")) + 1);
+    snprintf(buf, n, "%s, first pass every %d%s", m, b->spec.stride,
+             b->spec.early ? ", early exit" : "");
+}
+
+char
+basins_symbol(const basins *b, int k)
+{
+    static const char syms[] = "ABCDEFGHIJKLMNOPQRSTUVWYZabcdefghijklmnopqrstuvwxyz";
+    if (k < 0 || k >= b->nattr)
+        return ' ';
+    if (b->attr[k].failed)
+        return 'X';
+    return k < (int)sizeof syms - 1 ? syms[k] : '&';
+}
+
+void
+basins_attr_name(const basins *b, int k, char *buf, size_t n)
+{
+    if (k < 0 || k >= b->nattr) {
+        snprintf(buf, n, "-");
+        return;
+    }
+    const basins_attr *a = &b->attr[k];
+    if (a->failed) {
+        snprintf(buf, n, "failed");
+        return;
+    }
+    sweep_point p;
+    memset(&p, 0, sizeof p);
+    p.status = SWEEP_PT_OK;
+    p.cls = a->cls;
+    p.period = a->period;
+    sweep_motion_name(&p, buf, n);
+}
+
+/* ===================== Attractors ===================== */
+
+static double
+dist(double x, double v, double rx, double rv)
+{
+    return fmax(fabs(x - rx), fabs(v - rv));
+}
+
+/* The Poincare points of p taken as its attractor: the first period of a
+ * periodic cell, all of an aperiodic one. */
+static int
+attr_npts(const sweep_point *p)
+{
+    return p->period > 0 && p->period <= p->npc ? p->period : p->npc;
+}
+
+static void
+point_box(const sweep_point *p, double box[4])
+{
+    box[0] = box[2] = HUGE_VAL;
+    box[1] = box[3] = -HUGE_VAL;
+    for (int k = 0; k < attr_npts(p); k++) {
+        box[0] = fmin(box[0], p->x[k]);
+        box[1] = fmax(box[1], p->x[k]);
+        box[2] = fmin(box[2], p->v[k]);
+        box[3] = fmax(box[3], p->v[k]);
+    }
+}
+
+/* Every point of q inside p's box widened by tolm and BASINS_BOX_MARGIN of
+ * its width on each axis. */
+static int
+inside_box(const sweep_point *p, const sweep_point *q, double tolm)
+{
+    double box[4];
+    point_box(p, box);
+    double mx = tolm + BASINS_BOX_MARGIN * (box[1] - box[0]);
+    double mv = tolm + BASINS_BOX_MARGIN * (box[3] - box[2]);
+    for (int k = 0; k < attr_npts(q); k++)
+        if (q->x[k] < box[0] - mx || q->x[k] > box[1] + mx || q->v[k] < box[2] - mv
+            || q->v[k] > box[3] + mv)
+            return 0;
+    return 1;
+}
+
+/* Do two OK cells reach the same attractor (basins.h "Attractors")? */
+static int
+same_attractor(const sweep_point *a, const sweep_point *b, double tolm)
+{
+    if (a->npc <= 0 || b->npc <= 0 || a->x == NULL || b->x == NULL)
+        return 0;
+    if (a->period > 0 || b->period > 0) {
+        int p = a->period;
+        if (b->period != p || a->npc < p || b->npc < p)
+            return 0;
+        for (int s = 0; s < p; s++) {
+            int k = 0;
+            while (k < p && dist(a->x[k], a->v[k], b->x[(k + s) % p], b->v[(k + s) % p]) <= tolm)
+                k++;
+            if (k == p)
+                return 1;
+        }
+        return 0;
+    }
+    return a->cls == b->cls && inside_box(a, b, tolm) && inside_box(b, a, tolm);
+}
+
+/* The index of the cycle point of p with the least x (then x'). */
+static int
+least_point(const sweep_point *p)
+{
+    int best = 0;
+    for (int k = 1; k < attr_npts(p); k++)
+        if (p->x[k] < p->x[best] || (p->x[k] == p->x[best] && p->v[k] < p->v[best]))
+            best = k;
+    return best;
+}
+
+/* Sort order of the kinds: periodic, quasi-periodic, chaos, converging,
+ * unresolved; failed last. */
+static int
+kind_rank(const basins_attr *a)
+{
+    if (a->failed)
+        return 9;
+    if (a->period > 0)
+        return 0;
+    switch (a->cls) {
+    case PERIOD_QUASI: return 1;
+    case PERIOD_CHAOS: return 2;
+    case PERIOD_CONVERGING: return 3;
+    default: return 4;
+    }
+}
+
+static int
+attr_cmp(const void *x, const void *y)
+{
+    const basins_attr *a = x, *b = y;
+    int ra = kind_rank(a), rb = kind_rank(b);
+    if (ra != rb)
+        return ra < rb ? -1 : 1;
+    if (a->period != b->period)
+        return a->period < b->period ? -1 : 1;
+    if (a->px != b->px)
+        return a->px < b->px ? -1 : 1;
+    if (a->pv != b->pv)
+        return a->pv < b->pv ? -1 : 1;
+    /* The same canonical point (never for distinct attractors): grid order. */
+    if (a->rep_j != b->rep_j)
+        return a->rep_j < b->rep_j ? -1 : 1;
+    return (a->rep_i > b->rep_i) - (a->rep_i < b->rep_i);
+}
+
+static void
+attr_from(basins_attr *a, const sweep_point *p, int i, int j)
+{
+    memset(a, 0, sizeof *a);
+    a->cls = p->cls;
+    a->period = p->period;
+    a->have_lambda = p->have_lambda;
+    a->lambda = p->lambda;
+    a->rep_i = i;
+    a->rep_j = j;
+    point_box(p, a->box);
+    if (p->period > 0) {
+        int k = least_point(p);
+        a->px = p->x[k];
+        a->pv = p->v[k];
+    } else {
+        a->px = 0.5 * (a->box[0] + a->box[1]);
+        a->pv = 0.5 * (a->box[2] + a->box[3]);
+    }
+}
+
+/* Group the cells that pass keep (1: full ones, 2: early ones, 3: both)
+ * into attractors of *list (grown), in grid order; lab[c] the group. */
+static int
+group_cells(const basins *b, int which, basins_attr **list, int *n, int *cap, int *lab,
+            double tolm)
+{
+    int nx = b->spec.nx;
+    for (int j = 0; j < b->spec.nv; j++)
+        for (int i = 0; i < nx; i++) {
+            const sweep_point *p = basins_cell(b, i, j);
+            if (p->status != SWEEP_PT_OK || lab[j * nx + i] != BASINS_MISSING)
+                continue;
+            int early = p->npc < b->spec.keep;
+            if (!((which & 1) && !early) && !((which & 2) && early))
+                continue;
+            int k = 0;
+            while (k < *n && ((*list)[k].failed
+                   || !same_attractor(basins_cell(b, (*list)[k].rep_i, (*list)[k].rep_j), p,
+                                      tolm)))
+                k++;
+            if (k == *n) {
+                if (*n == *cap) {
+                    int more = *cap ? 2 * *cap : 8;
+                    basins_attr *g = realloc(*list, (size_t)more * sizeof *g);
+                    if (g == NULL)
+                        return SD_ENOMEM;
+                    *list = g;
+                    *cap = more;
+                }
+                attr_from(&(*list)[(*n)++], p, i, j);
+            }
+            lab[j * nx + i] = k;
+        }
+    return SD_OK;
+}
+
+/* The attractors of the cells (all present ones, or the coarse ones only)
+ * sorted, with each cell's label in lab. */
+static int
+identify(const basins *b, int coarse_only, basins_attr **out, int *nout, int *lab, sd_err *err)
+{
+    int nx = b->spec.nx, nv = b->spec.nv, n = 0, cap = 0;
+    basins_attr *list = NULL;
+    double tolm = BASINS_APART * b->tol;
+    long nfail = 0;
+    for (int c = 0; c < nx * nv; c++) {
+        const sweep_point *p = basins_cell(b, c % nx, c / nx);
+        int skip = coarse_only && !basins_is_coarse(b, c % nx, c / nx);
+        lab[c] = skip ? -3 : BASINS_MISSING;
+        if (!skip && p->status == SWEEP_PT_FAILED) {
+            lab[c] = BASINS_FAILED;
+            nfail++;
+        }
+    }
+    int rc = group_cells(b, 1, &list, &n, &cap, lab, tolm);
+    if (rc == SD_OK)
+        rc = group_cells(b, 2, &list, &n, &cap, lab, tolm);
+    if (rc == SD_OK && nfail > 0) {
+        basins_attr *g = realloc(list, (size_t)(n + 1) * sizeof *g);
+        if (g == NULL) {
+            rc = SD_ENOMEM;
+        } else {
+            list = g;
+            memset(&list[n], 0, sizeof list[n]);
+            list[n].failed = 1;
+            list[n].rep_i = list[n].rep_j = -1;
+            n++;
+        }
+    }
+    if (rc != SD_OK) {
+        free(list);
+        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+    }
+    /* The canonical order; the labels follow it. */
+    int *old = malloc((size_t)(n > 0 ? n : 1) * sizeof *old);
+    basins_attr *sorted = malloc((size_t)(n > 0 ? n : 1) * sizeof *sorted);
+    if (old == NULL || sorted == NULL) {
+        free(old);
+        free(sorted);
+        free(list);
+        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+    }
+    memcpy(sorted, list, (size_t)n * sizeof *list);
+    qsort(sorted, (size_t)n, sizeof *sorted, attr_cmp);
+    for (int k = 0; k < n; k++)
+        for (int q = 0; q < n; q++)
+            if (list[k].rep_i == sorted[q].rep_i && list[k].rep_j == sorted[q].rep_j
+                && list[k].failed == sorted[q].failed)
+                old[k] = q;
+    int failed_at = n > 0 && sorted[n - 1].failed ? n - 1 : -1;
+    for (int c = 0; c < nx * nv; c++) {
+        if (lab[c] >= 0)
+            lab[c] = old[lab[c]];
+        else if (lab[c] == BASINS_FAILED)
+            lab[c] = failed_at;
+        else
+            lab[c] = BASINS_MISSING;
+        if (lab[c] >= 0) {
+            sorted[lab[c]].cells++;
+            sorted[lab[c]].early += basins_is_early(b, c % nx, c / nx);
+        }
+    }
+    free(old);
+    free(list);
+    *out = sorted;
+    *nout = n;
+    return SD_OK;
+}
+
+int
+basins_identify(basins *b, sd_err *err)
+{
+    basins_attr *a;
+    int n;
+    int rc = identify(b, 0, &a, &n, b->label, err);
+    if (rc != SD_OK)
+        return rc;
+    free(b->attr);
+    b->attr = a;
+    b->nattr = n;
+    return SD_OK;
+}
+
+/* ===================== The early-exit references ===================== */
+
+/* x rounded to a multiple of q (q > 0). */
+static double
+round_to(double x, double q)
+{
+    return q * nearbyint(x / q);
+}
+
+/* The references from the coarse cells (all present: a complete first
+ * pass), their hash and the sweep_early over them. */
+static int
+make_refs(basins *b, sd_err *err)
+{
+    refs_free(b);
+    basins_attr *a;
+    int n, total = 0;
+    int *lab = malloc((size_t)b->spec.nx * (size_t)b->spec.nv * sizeof *lab);
+    if (lab == NULL)
+        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+    int rc = identify(b, 1, &a, &n, lab, err);
+    free(lab);
+    if (rc != SD_OK)
+        return rc;
+    for (int k = 0; k < n; k++)
+        if (!a[k].failed && a[k].period > 0)
+            total += a[k].period;
+    int nref = 0;
+    for (int k = 0; k < n; k++)
+        nref += !a[k].failed && a[k].period > 0;
+    b->ref_period = malloc((size_t)(nref > 0 ? nref : 1) * sizeof *b->ref_period);
+    b->ref_off = malloc((size_t)(nref > 0 ? nref : 1) * sizeof *b->ref_off);
+    b->ref_x = malloc(2 * (size_t)(total > 0 ? total : 1) * sizeof *b->ref_x);
+    if (b->ref_period == NULL || b->ref_off == NULL || b->ref_x == NULL) {
+        free(a);
+        refs_free(b);
+        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+    }
+    b->ref_v = b->ref_x + total;
+    /* Already in canonical order (identify sorts by period, then the
+     * least point); each cycle from its least point, rounded to multiples
+     * of tol so that any converged cell of the attractor gives the same
+     * numbers. */
+    uint64_t h = sw_hash_i(SD_HASH_INIT, BASINS_FORMAT);
+    h = sw_hash_d(h, BASINS_EXIT_TOL * b->tol);
+    int r = 0, off = 0;
+    for (int k = 0; k < n; k++) {
+        if (a[k].failed || a[k].period <= 0)
+            continue;
+        const sweep_point *p = basins_cell(b, a[k].rep_i, a[k].rep_j);
+        int per = a[k].period, s0 = least_point(p);
+        b->ref_period[r] = per;
+        b->ref_off[r] = off;
+        h = sw_hash_i(h, per);
+        for (int u = 0; u < per; u++) {
+            b->ref_x[off + u] = round_to(p->x[(s0 + u) % per], b->tol);
+            b->ref_v[off + u] = round_to(p->v[(s0 + u) % per], b->tol);
+            h = sw_hash_d(h, b->ref_x[off + u]);
+            h = sw_hash_d(h, b->ref_v[off + u]);
+        }
+        off += per;
+        r++;
+    }
+    free(a);
+    b->nref = nref;
+    b->ref_hash = nref > 0 ? (h != 0 ? h : 1) : 0;
+    b->early.n = nref;
+    b->early.period = b->ref_period;
+    b->early.off = b->ref_off;
+    b->early.x = b->ref_x;
+    b->early.v = b->ref_v;
+    b->early.tol = BASINS_EXIT_TOL * b->tol;
+    return SD_OK;
+}
+
+/* Key cells of the second pass apart (with references and early exit on);
+ * plain keys otherwise. */
+static void
+set_keys(basins *b)
+{
+    int keyed = b->spec.early && b->ref_hash != 0;
+    for (int j = 0; j < b->spec.nv; j++) {
+        sweep *row = &b->mp.rows[j];
+        for (int i = 0; i < b->spec.nx; i++) {
+            sweep_point *p = cell_rw(b, i, j);
+            uint64_t k = sw_point_key(row, p->value, SWEEP_UP, 0);
+            if (keyed && !basins_is_coarse(b, i, j)) {
+                k = sw_hash_i(k, (int64_t)EARLY_TAG);
+                k = sd_hash_bytes(k, &b->ref_hash, sizeof b->ref_hash);
+                k = k != 0 ? k : 1;
+            }
+            p->key = k;
+        }
+    }
+}
+
+static int
+all_coarse(const basins *b)
+{
+    for (int j = 0; j < b->spec.nv; j++)
+        for (int i = 0; i < b->spec.nx; i++)
+            if (basins_is_coarse(b, i, j) && basins_cell(b, i, j)->status == SWEEP_PT_MISSING)
+                return 0;
+    return 1;
+}
+
+/* ===================== Running ===================== */
+
+static void
+add_counts(basins *b)
+{
+    b->computed += b->mp.computed;
+    b->reused += b->mp.reused;
+    b->steps += b->mp.steps;
+    if (b->mp.threads > b->threads)
+        b->threads = b->mp.threads;
+}
+
+int
+basins_run(basins *b, const sweep_env *env, sd_err *err)
+{
+    int nx = b->spec.nx, nv = b->spec.nv;
+    b->computed = b->reused = b->missing = b->coarse = b->exited = 0;
+    b->steps = 0;
+    b->threads = 0;
+    if (env->shard_n > 0 && (env->shard_i < 1 || env->shard_i > env->shard_n))
+        return sd_err_set(err, SD_EINVAL, "basins: shard %d/%d does not exist", env->shard_i,
+                          env->shard_n);
+    /* Pass 1: the coarse cells, all of them in every shard.  The others are
+     * held out of the runner as if done (failed), then put back. */
+    unsigned char *held = calloc((size_t)nx * (size_t)nv, 1);
+    if (held == NULL)
+        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+    refs_free(b);
+    set_keys(b);
+    for (int j = 0; j < nv; j++)
+        for (int i = 0; i < nx; i++) {
+            sweep_point *p = cell_rw(b, i, j);
+            b->coarse += basins_is_coarse(b, i, j);
+            if (!basins_is_coarse(b, i, j) && p->status == SWEEP_PT_MISSING) {
+                p->status = SWEEP_PT_FAILED;
+                held[j * nx + i] = 1;
+            }
+        }
+    sweep_env e1 = *env;
+    e1.shard_i = e1.shard_n = 0;
+    e1.early = NULL;
+    int rc = map_run(&b->mp, &e1, err);
+    for (int j = 0; j < nv; j++)
+        for (int i = 0; i < nx; i++)
+            if (held[j * nx + i])
+                cell_rw(b, i, j)->status = SWEEP_PT_MISSING;
+    free(held);
+    add_counts(b);
+    /* Pass 2: the rest of the shard, early exit against the references. */
+    if (rc == SD_OK && all_coarse(b)) {
+        if ((rc = make_refs(b, err)) == SD_OK) {
+            set_keys(b);
+            sweep_env e2 = *env;
+            e2.early = b->spec.early && b->nref > 0 ? &b->early : NULL;
+            rc = map_run(&b->mp, &e2, err);
+            add_counts(b);
+        }
+    } else if (rc == SD_OK) {
+        rc = sd_err_set(err, SD_EINVAL, "basins: the first pass left cells missing");
+    }
+    if (rc != SD_OK && rc != SD_EINTR && rc != SD_ENOMEM && err != NULL
+        && strncmp(err->msg, "map: ", 5) == 0) {
+        char msg[sizeof err->msg];
+        snprintf(msg, sizeof msg, "%s", err->msg + 5);
+        sd_err_set(err, rc, "basins: %s", msg);
+    }
+    /* A shard keeps its own cells only (the first pass of the others was
+     * for the references). */
+    int si = env->shard_n > 0 ? env->shard_i : 0, sn = env->shard_n > 0 ? env->shard_n : 0;
+    b->mp.shard_i = si;
+    b->mp.shard_n = sn;
+    for (int j = 0; j < nv; j++) {
+        b->mp.rows[j].shard_i = si;
+        b->mp.rows[j].shard_n = sn;
+        for (int i = 0; i < nx; i++) {
+            sweep_point *p = cell_rw(b, i, j);
+            if (sn > 0 && !sweep_task_in_shard(map_task_of(&b->mp, i, j), si, sn))
+                sw_point_clear(p);
+            else if (p->status == SWEEP_PT_MISSING)
+                b->missing++;
+            b->exited += basins_is_early(b, i, j);
+        }
+    }
+    int irc = basins_identify(b, rc == SD_OK ? err : NULL);
+    return rc != SD_OK ? rc : irc;
+}
+
+int
+basins_classify(const basins *b, const sweep_env *env, double x0, double v0, int *label,
+                sd_err *err)
+{
+    /* A one-cell row: x0 at v0 with the grid's protocol. */
+    sd_params base = b->mp.base;
+    base.v0 = v0;
+    sweep_spec s = b->mp.spec.row;
+    s.from = x0;
+    s.to = x0 + 1.0;
+    s.n = 2;
+    sweep row;
+    int rc = sweep_init(&row, &s, &base, err);
+    if (rc != SD_OK)
+        return rc;
+    sweep_env e = *env;
+    e.early = NULL;
+    sweep_ws w;
+    sw_ws_init(&w);
+    sweep_point p;
+    memset(&p, 0, sizeof p);
+    p.x = NULL;
+    rc = sw_point_compute(&w, &row, &e, x0, NULL, 0, &p, err);
+    sw_ws_free(&w);
+    sweep_free(&row);
+    if (rc != SD_OK) {
+        free(p.x);
+        return rc;
+    }
+    *label = BASINS_MISSING;
+    double tolm = BASINS_APART * b->tol;
+    for (int k = 0; k < b->nattr; k++) {
+        const basins_attr *a = &b->attr[k];
+        if (a->failed ? p.status == SWEEP_PT_FAILED
+            : p.status == SWEEP_PT_OK
+              && same_attractor(basins_cell(b, a->rep_i, a->rep_j), &p, tolm)) {
+            *label = k;
+            break;
+        }
+    }
+    if (p.status == SWEEP_PT_FAILED && *label == BASINS_MISSING)
+        *label = BASINS_FAILED;
+    free(p.x);
+    return SD_OK;
+}
+
+/* ===================== Files ===================== */
+
+int
+basins_write(FILE *f, basins *b, sd_err *err)
+{
+    char desc[800];
+    basins_describe(b, desc, sizeof desc);
+    if (fprintf(f, "spurdyn-basins %d\n# %s\nkey %016" PRIx64 "\nstride %d\nearly %d\n"
+                "refs %d %016" PRIx64 "\n", BASINS_FORMAT, desc, b->key, b->spec.stride,
+                b->spec.early, b->nref, b->ref_hash) < 0)
+        return sd_err_set(err, SD_EIO, "write error: %s", strerror(errno));
+    /* The map file holds the plain point keys (its reader checks them);
+     * the second pass's keys follow from the refs line. */
+    uint64_t ref = b->ref_hash;
+    b->ref_hash = 0;
+    set_keys(b);
+    int rc = map_write(f, &b->mp, err);
+    b->ref_hash = ref;
+    set_keys(b);
+    if (rc != SD_OK)
+        return rc;
+    if (fprintf(f, "end-basins\n") < 0 || ferror(f))
+        return sd_err_set(err, SD_EIO, "write error: %s", strerror(errno));
+    return SD_OK;
+}
+
+/* A basins grid over the cells of m (moved out of m) with the header's
+ * stride, early exit and reference hash. */
+static int
+adopt(basins *b, map *m, int stride, int early, int nref, uint64_t ref_hash, sd_err *err)
+{
+    const map_spec *ms = &m->spec;
+    if (strcmp(ms->row.param, "x0") != 0 || strcmp(ms->param2, "v0") != 0
+        || ms->row.start != SWEEP_START_FIXED || ms->row.dirs != SWEEP_UP || ms->row.lyap)
+        return sd_err_set(err, SD_EINVAL, "the map inside is not a basins grid (x0 by v0, "
+                          "start fixed, up)");
+    basins_spec s;
+    memset(&s, 0, sizeof s);
+    s.x_from = ms->row.from;
+    s.x_to = ms->row.to;
+    s.nx = ms->row.n;
+    s.v_from = ms->from2;
+    s.v_to = ms->to2;
+    s.nv = ms->n2;
+    s.transient = ms->row.transient;
+    s.keep = ms->row.keep;
+    s.chunk = ms->row.chunk;
+    s.tables = ms->row.tables;
+    s.stride = stride;
+    s.early = early;
+    int rc = basins_init(b, &s, &m->base, err);
+    if (rc != SD_OK)
+        return rc;
+    if (b->mp.key != m->key) {
+        basins_free(b);
+        return sd_err_set(err, SD_EINVAL, "the map inside is not the grid its header names");
+    }
+    for (int j = 0; j < s.nv; j++)
+        for (int i = 0; i < s.nx; i++) {
+            sweep_point *p = cell_rw(b, i, j), *q = &m->rows[j].pts[0][i];
+            *p = *q;
+            q->x = q->v = NULL;
+            q->npc = 0;
+            q->status = SWEEP_PT_MISSING;
+        }
+    b->mp.shard_i = m->shard_i;
+    b->mp.shard_n = m->shard_n;
+    for (int j = 0; j < s.nv; j++) {
+        b->mp.rows[j].shard_i = m->shard_i;
+        b->mp.rows[j].shard_n = m->shard_n;
+    }
+    /* A whole grid with its first pass complete: the references follow
+     * from its coarse cells. */
+    if (m->shard_n == 0 && nref > 0 && all_coarse(b)) {
+        if ((rc = make_refs(b, err)) != SD_OK) {
+            basins_free(b);
+            return rc;
+        }
+        if (b->nref != nref || b->ref_hash != ref_hash) {
+            basins_free(b);
+            return sd_err_set(err, SD_EINVAL, "the references (%d, %016" PRIx64 ") do not "
+                              "follow from the coarse cells: edited, or another version",
+                              nref, ref_hash);
+        }
+    } else {
+        b->nref = nref;
+        b->ref_hash = ref_hash;
+    }
+    set_keys(b);
+    if ((rc = basins_identify(b, err)) != SD_OK)
+        basins_free(b);
+    return rc;
+}
+
+int
+basins_read(FILE *f, basins *b, sd_err *err)
+{
+    char line[200];
+    int ver = 0, stride = 0, early = -1, nref = -1;
+    uint64_t key = 0, ref = 0;
+    memset(b, 0, sizeof *b);
+    if (fgets(line, sizeof line, f) == NULL || sscanf(line, "spurdyn-basins %d", &ver) != 1)
+        return sd_err_set(err, SD_EINVAL, "not a spurdyn basins file");
+    if (ver != BASINS_FORMAT)
+        return sd_err_set(err, SD_EINVAL, "basins file format %d; this program reads %d", ver,
+                          BASINS_FORMAT);
+    int got = 0, no = 1;
+    while (got != 15) {
+        if (fgets(line, sizeof line, f) == NULL)
+            return sd_err_set(err, SD_EINVAL, "line %d: unexpected end of the basins header",
+                              no + 1);
+        no++;
+        char *end;
+        if (line[0] == '#' || strchr(line, '\n') == NULL) {
+            if (line[0] != '#')
+                return sd_err_set(err, SD_EINVAL, "line %d: line too long", no);
+            /* A comment longer than the buffer: skip the rest. */
+            int c;
+            if (strchr(line, '\n') == NULL)
+                while ((c = fgetc(f)) != EOF && c != '\n')
+                    ;
+            continue;
+        }
+        line[strcspn(line, "\r\n")] = '\0';
+        if (sscanf(line, "key %" SCNx64, &key) == 1 && strlen(line) == 20) {
+            got |= 1;
+        } else if (strncmp(line, "stride ", 7) == 0) {
+            long v = strtol(line + 7, &end, 10);
+            if (*end != '\0' || v < 1 || v > 1000)
+                goto bad;
+            stride = (int)v;
+            got |= 2;
+        } else if (strncmp(line, "early ", 6) == 0) {
+            long v = strtol(line + 6, &end, 10);
+            if (*end != '\0' || (v != 0 && v != 1))
+                goto bad;
+            early = (int)v;
+            got |= 4;
+        } else if (strncmp(line, "refs ", 5) == 0) {
+            long v = strtol(line + 5, &end, 10);
+            if (end == line + 5 || *end != ' ' || v < 0 || v > MAP_MAX_CELLS
+                || strlen(end + 1) != 16 || sscanf(end + 1, "%" SCNx64, &ref) != 1
+                || (v == 0) != (ref == 0))
+                goto bad;
+            nref = (int)v;
+            got |= 8;
+        } else {
+            goto bad;
+        }
+    }
+    map m;
+    int rc = map_read(f, &m, err);
+    if (rc != SD_OK) {
+        char msg[sizeof err->msg];
+        snprintf(msg, sizeof msg, "%s", err != NULL ? err->msg : "");
+        return sd_err_set(err, rc, "the grid: %s", msg);
+    }
+    if (fgets(line, sizeof line, f) == NULL || strcmp(line, "end-basins\n") != 0) {
+        map_free(&m);
+        return sd_err_set(err, SD_EINVAL, "no 'end-basins' line after the grid: truncated?");
+    }
+    rc = adopt(b, &m, stride, early, nref, ref, err);
+    map_free(&m);
+    if (rc == SD_OK && b->key != key) {
+        basins_free(b);
+        return sd_err_set(err, SD_EINVAL, "the basins key %016" PRIx64 " does not match its "
+                          "contents: edited, or written by another version", key);
+    }
+    return rc;
+
+bad:
+    return sd_err_set(err, SD_EINVAL, "line %d: bad basins header line '%.60s'", no, line);
+}
+
+int
+basins_merge(basins *out, const basins *const *parts, size_t n, sd_err *err)
+{
+    memset(out, 0, sizeof *out);
+    if (n == 0)
+        return sd_err_set(err, SD_EINVAL, "nothing to merge");
+    const basins *p0 = parts[0];
+    const map **maps = malloc(n * sizeof *maps);
+    if (maps == NULL)
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
+    for (size_t k = 0; k < n; k++) {
+        const basins *p = parts[k];
+        if (p->key == p0->key && p->ref_hash != p0->ref_hash) {
+            free(maps);
+            return sd_err_set(err, SD_EINVAL, "file %zu found other attractors in its first "
+                              "pass than file 1 (another version?)", k + 1);
+        }
+        maps[k] = &p->mp;
+    }
+    map m;
+    int rc = map_merge(&m, maps, n, err);
+    free(maps);
+    if (rc != SD_OK)
+        return rc;
+    m.shard_i = m.shard_n = 0;
+    for (int j = 0; j < m.nrows; j++)
+        m.rows[j].shard_i = m.rows[j].shard_n = 0;
+    rc = adopt(out, &m, p0->spec.stride, p0->spec.early, p0->nref, p0->ref_hash, err);
+    map_free(&m);
+    return rc;
+}
+
+int
+basins_equal(const basins *a, const basins *b, int *ndiff)
+{
+    if (a->key != b->key || a->ref_hash != b->ref_hash) {
+        if (ndiff != NULL)
+            *ndiff = -1;
+        return 0;
+    }
+    return map_equal(&a->mp, &b->mp, ndiff);
+}

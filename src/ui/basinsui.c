@@ -1,0 +1,471 @@
+/* basinsui.c - the session's basins of attraction: running, the heat map and
+ * attractor list, the "basins" table, files and merging (see basinsui.h). */
+#include <config.h>
+#include "basinsui.h"
+#include "sweepui.h"
+#include "sweepui-int.h"
+#include "progress.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "core/period.h"
+#include "session.h"
+#include "table.h"
+#include "util.h"
+
+/* Backgrounds as the map's heat map has them (xterm 256 colours). */
+static const int palette[] = {117, 215, 114, 210, 183, 180, 218, 250, 186, 123, 229, 153};
+#define NPALETTE ((int)(sizeof palette / sizeof palette[0]))
+
+static int
+use_colour(const struct session *s)
+{
+    const char *term = getenv("TERM");
+    return !s->batch && isatty(fileno(s->out)) && getenv("NO_COLOR") == NULL && term != NULL
+           && term[0] != '\0' && strcmp(term, "dumb") != 0;
+}
+
+static int
+cell_label(const basins *b, int i, int j)
+{
+    return b->label[j * b->spec.nx + i];
+}
+
+/* "A P-1" of attractor k. */
+static void
+attr_tag(const basins *b, int k, char *buf, size_t n)
+{
+    char name[64];
+    basins_attr_name(b, k, name, sizeof name);
+    snprintf(buf, n, "%c %s", basins_symbol(b, k), name);
+}
+
+static void
+print_attractors(struct session *s, const basins *b, int colour)
+{
+    FILE *o = s->out;
+    long have = basins_count(b), total = (long)b->spec.nx * b->spec.nv;
+    fprintf(o, "attractors (%ld of %ld cells):\n", have, total);
+    for (int k = 0; k < b->nattr; k++) {
+        const basins_attr *a = &b->attr[k];
+        char name[64];
+        basins_attr_name(b, k, name, sizeof name);
+        if (colour)
+            fprintf(o, "  \033[48;5;%dm\033[38;5;16m%c\033[0m", palette[k % NPALETTE],
+                    basins_symbol(b, k));
+        else
+            fprintf(o, "  %c", basins_symbol(b, k));
+        fprintf(o, " %-14s %.4f (%ld cell%s", name, have > 0 ? (double)a->cells / have : 0.0,
+                a->cells, a->cells == 1 ? "" : "s");
+        if (a->early > 0)
+            fprintf(o, ", %ld early", a->early);
+        fprintf(o, ")");
+        if (!a->failed) {
+            fprintf(o, "  x %.7g x' %.7g  from x0 %.6g v0 %.6g", a->px, a->pv,
+                    basins_x(b, a->rep_i), basins_v(b, a->rep_j));
+            if (a->have_lambda && isfinite(a->lambda))
+                fprintf(o, "  lambda %.4g", a->lambda);
+        }
+        fprintf(o, "\n");
+    }
+    if (have < total)
+        fprintf(o, "  (blank: not computed%s)\n", b->mp.shard_n > 0 ? ", another shard's" : "");
+}
+
+static void
+print_heatmap(struct session *s, const basins *b)
+{
+    int nx = b->spec.nx, w = nx <= 60 ? 2 : 1, colour = use_colour(s);
+    FILE *o = s->out;
+    char desc[800];
+    basins_describe(b, desc, sizeof desc);
+    fprintf(o, "basins %s\nrows: v0, columns: x0\n", desc);
+    for (int j = b->spec.nv - 1; j >= 0; j--) {
+        fprintf(o, "%12.6g |", basins_v(b, j));
+        for (int i = 0; i < nx; i++) {
+            int k = cell_label(b, i, j);
+            char sym = basins_symbol(b, k);
+            if (w == 2)
+                fputc(' ', o);
+            if (colour && k >= 0)
+                fprintf(o, "\033[48;5;%dm\033[38;5;16m%c\033[0m", palette[k % NPALETTE], sym);
+            else
+                fputc(sym, o);
+        }
+        fprintf(o, "%s|\n", w == 2 ? " " : "");
+    }
+    fprintf(o, "%12s +", "");
+    for (int i = 0; i < w * nx + (w == 2); i++)
+        fputc('-', o);
+    fprintf(o, "+\n");
+    char a[32], c[32];
+    snprintf(a, sizeof a, "%.6g", basins_x(b, 0));
+    snprintf(c, sizeof c, "%.6g", basins_x(b, nx - 1));
+    int lead = w == 2 ? 1 : 0, span = w * nx - lead - (int)strlen(a);
+    if (span < (int)strlen(c) + 1)
+        span = (int)strlen(c) + 1;
+    fprintf(o, "%12s  %*s%s%*s  x0\n", "", lead, "", a, span, c);
+    print_attractors(s, b, colour);
+}
+
+/* ===================== The "basins" table ===================== */
+
+static struct table *
+table_basins(const basins *b)
+{
+    char desc[800], title[900];
+    basins_describe(b, desc, sizeof desc);
+    snprintf(title, sizeof title, "basins %s", desc);
+    struct table *t = table_new("basins", title);
+    table_col(t, "x0", "", "%.10g");
+    table_col(t, "v0", "", "%.10g");
+    static const char *const cols[] = {"code", "period", "class", "lambda", "early", "periods"};
+    for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
+        table_col(t, cols[c], "", "%.8g");
+    table_tagcol(t, "attractor");
+    for (int j = 0; j < b->spec.nv; j++)
+        for (int i = 0; i < b->spec.nx; i++) {
+            int k = cell_label(b, i, j);
+            if (k < 0)
+                continue;
+            const sweep_point *p = basins_cell(b, i, j);
+            double v[] = {
+                basins_x(b, i), basins_v(b, j), k, p->period, p->cls,
+                p->have_lambda ? p->lambda : NAN, basins_is_early(b, i, j), (double)p->settle
+            };
+            char tag[80];
+            attr_tag(b, k, tag, sizeof tag);
+            table_row(t, v, tag);
+        }
+    table_header_line(t, "code: the cell's attractor (A = 0, B = 1, ...; plot basins colours "
+                      "by it); early 1: the cell stopped at the listed period count on "
+                      "reaching a first-pass attractor");
+    for (int k = 0; k < b->nattr; k++) {
+        char tag[80];
+        attr_tag(b, k, tag, sizeof tag);
+        const basins_attr *a = &b->attr[k];
+        if (a->failed)
+            table_header_line(t, "%s: %ld cells", tag, a->cells);
+        else
+            table_header_line(t, "%s: %ld cells, Poincare point x %.10g x' %.10g, from x0 "
+                              "%.10g v0 %.10g", tag, a->cells, a->px, a->pv,
+                              basins_x(b, a->rep_i), basins_v(b, a->rep_j));
+    }
+    return t;
+}
+
+/* ===================== The session's grid ===================== */
+
+static void
+set_current(struct session *s, basins *b)
+{
+    struct sess_sweeps *w = &s->sweeps;
+    if (w->basins != NULL)
+        basins_free(w->basins);
+    free(w->basins);
+    w->basins = b;
+    sess_keep_table(s, table_basins(b));
+}
+
+static int
+no_basins(struct session *s, const char *what)
+{
+    if (s->sweeps.basins != NULL)
+        return 0;
+    sess_error(s, "%s: no basins yet: run `basins x FROM TO NX v FROM TO NV` first", what);
+    return -1;
+}
+
+static int
+write_file(struct session *s, basins *b, const char *path)
+{
+    afile a;
+    char msg[400];
+    sd_err e;
+    if (afile_open(&a, path, msg, sizeof msg) != 0) {
+        sess_error(s, "basins: %s", msg);
+        return -1;
+    }
+    if (basins_write(a.f, b, &e) != SD_OK) {
+        afile_abort(&a);
+        sess_error(s, "basins: %s: %s", path, e.msg);
+        return -1;
+    }
+    if (afile_commit(&a, msg, sizeof msg) != 0) {
+        sess_error(s, "basins: %s", msg);
+        return -1;
+    }
+    return 0;
+}
+
+int
+basinsui_run(struct session *s, const basins_spec *spec, const char *out)
+{
+    if (sweepui_ready(s) != 0)
+        return -1;
+    basins *b = xcalloc(1, sizeof *b);
+    sd_err e;
+    basins_spec sp = *spec;
+    sp.tables = 1;            /* the session's models always read the contact tables */
+    if (basins_init(b, &sp, &s->params, &e) != SD_OK) {
+        sess_error(s, "%s", e.msg);
+        free(b);
+        return -1;
+    }
+    sweep_env env;
+    struct progress pr;
+    if (sweepui_make_env(s, &b->mp.rows[0], &env, &pr.pg) != 0) {
+        basins_free(b);
+        free(b);
+        return -1;
+    }
+    env.shard_i = s->shard_i;
+    env.shard_n = s->shard_n;
+    progress_begin(s, &pr, "basins", "cells");
+    env.progress = &pr.pg;
+    int rc = basins_run(b, &env, &e);
+    progress_end(&pr);
+    set_current(s, b);
+    long total = (long)b->spec.nx * b->spec.nv, have = basins_count(b);
+    if (rc == SD_EINTR) {
+        sess_error(s, "basins: interrupted: kept %ld of %ld cells, %ld of them computed now "
+                   "(cached: the same grid again computes only the rest)", have, total,
+                   b->computed);
+        return -1;
+    }
+    if (rc != SD_OK) {
+        sess_error(s, "%s", e.msg);
+        return -1;
+    }
+    print_heatmap(s, b);
+    fprintf(s->out, "computed %ld cell%s (%ld exited early), reused %ld from the cache",
+            b->computed, b->computed == 1 ? "" : "s", b->exited, b->reused);
+    if (s->interactive)
+        fprintf(s->out, " (%d thread%s)", b->threads, b->threads == 1 ? "" : "s");
+    fprintf(s->out, "\n");
+    if (s->shard_n > 0) {
+        char *name = out != NULL ? xstrdup(out)
+                     : xasprintf("basins-%08llx-%dof%d.basins",
+                                 (unsigned long long)(b->key >> 32), s->shard_i, s->shard_n);
+        int w = write_file(s, b, name);
+        if (w == 0)
+            fprintf(s->out, "shard %d/%d: %ld of %ld cells, written to %s\n", s->shard_i,
+                    s->shard_n, have, total, name);
+        free(name);
+        return w;
+    }
+    return out != NULL ? write_file(s, b, out) : 0;
+}
+
+int
+basinsui_summary(struct session *s)
+{
+    if (no_basins(s, "basins") != 0)
+        return -1;
+    print_heatmap(s, s->sweeps.basins);
+    if (s->sweeps.basins->mp.shard_n > 0)
+        fprintf(s->out, "shard %d/%d of the grid\n", s->sweeps.basins->mp.shard_i,
+                s->sweeps.basins->mp.shard_n);
+    return 0;
+}
+
+/* The next number of a 64-bit linear congruential generator (Knuth's
+ * MMIX constants), as a double in [0, 1): reproducible on every platform. */
+static double
+lcg_next(unsigned long long *st)
+{
+    *st = *st * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(*st >> 11) * (1.0 / 9007199254740992.0);
+}
+
+int
+basinsui_sample(struct session *s, long n, long seed)
+{
+    if (no_basins(s, "basins sample") != 0)
+        return -1;
+    basins *b = s->sweeps.basins;
+    if (b->nattr == 0) {
+        sess_error(s, "basins sample: the grid has no cells to compare with");
+        return -1;
+    }
+    sweep_env env;
+    if (sweepui_make_env(s, &b->mp.rows[0], &env, NULL) != 0)
+        return -1;
+    long *count = xcalloc((size_t)b->nattr + 1, sizeof *count);
+    unsigned long long st = (unsigned long long)seed;
+    double x0 = basins_x(b, 0), x1 = basins_x(b, b->spec.nx - 1);
+    double v0 = basins_v(b, 0), v1 = basins_v(b, b->spec.nv - 1);
+    for (long q = 0; q < n; q++) {
+        double x = x0 + (x1 - x0) * lcg_next(&st), v = v0 + (v1 - v0) * lcg_next(&st);
+        int lab;
+        sd_err e;
+        int rc = basins_classify(b, &env, x, v, &lab, &e);
+        if (rc != SD_OK) {
+            free(count);
+            sess_error(s, "basins sample: %s", rc == SD_EINTR ? "interrupted" : e.msg);
+            return -1;
+        }
+        count[lab >= 0 ? lab : b->nattr]++;
+    }
+    long have = basins_count(b);
+    fprintf(s->out, "basins sample: %ld random initial states over x0 %.6g..%.6g, v0 %.6g..%.6g "
+            "(seed %ld)\n", n, x0, x1, v0, v1, seed);
+    for (int k = 0; k < b->nattr; k++) {
+        double f = have > 0 ? (double)b->attr[k].cells / have : 0.0;
+        /* The binomial standard deviation of the count's fraction if the
+         * grid's fraction were the true one. */
+        double sd = sqrt(f * (1.0 - f) / (double)n);
+        char tag[80];
+        attr_tag(b, k, tag, sizeof tag);
+        fprintf(s->out, "  %-16s sample %.4f (%ld)  grid %.4f  (%.2f sd)\n", tag,
+                (double)count[k] / (double)n, count[k], f,
+                sd > 0.0 ? fabs((double)count[k] / (double)n - f) / sd : 0.0);
+    }
+    if (count[b->nattr] > 0)
+        fprintf(s->out, "  %-16s sample %.4f (%ld)\n", "none of these",
+                (double)count[b->nattr] / (double)n, count[b->nattr]);
+    free(count);
+    return 0;
+}
+
+/* ===================== Files ===================== */
+
+static basins *
+read_file(const char *path, char *msg, size_t n)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        snprintf(msg, n, "cannot read %s: %s", path, strerror(errno));
+        return NULL;
+    }
+    basins *b = xcalloc(1, sizeof *b);
+    sd_err e;
+    int rc = basins_read(f, b, &e);
+    fclose(f);
+    if (rc != SD_OK) {
+        snprintf(msg, n, "%s: %s", path, e.msg);
+        free(b);
+        return NULL;
+    }
+    return b;
+}
+
+int
+basinsui_is_basins_file(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char head[15] = "";
+    if (f == NULL)
+        return 0;
+    size_t k = fread(head, 1, 14, f);
+    fclose(f);
+    return k == 14 && memcmp(head, "spurdyn-basins", 14) == 0;
+}
+
+int
+basinsui_load(struct session *s, const char *path)
+{
+    if (sweepui_ready(s) != 0)
+        return -1;
+    char msg[600];
+    basins *b = read_file(path, msg, sizeof msg);
+    if (b == NULL) {
+        sess_error(s, "basins load: %s", msg);
+        return -1;
+    }
+    sd_err e;
+    if (map_cache_put_all(s->sweeps.cache, &b->mp, &e) != SD_OK) {
+        basins_free(b);
+        free(b);
+        sess_error(s, "basins load: %s", e.msg);
+        return -1;
+    }
+    fprintf(s->out, "loaded %s: %ld of %ld cells%s\n", path, basins_count(b),
+            (long)b->spec.nx * b->spec.nv, b->mp.shard_n > 0 ? " (a shard)" : "");
+    set_current(s, b);
+    print_heatmap(s, b);
+    return 0;
+}
+
+int
+basinsui_save(struct session *s, const char *path)
+{
+    if (no_basins(s, "basins save") != 0)
+        return -1;
+    return write_file(s, s->sweeps.basins, path);
+}
+
+int
+basinsui_compare(struct session *s, const char *path)
+{
+    if (no_basins(s, "basins compare") != 0)
+        return -1;
+    char msg[600];
+    basins *other = read_file(path, msg, sizeof msg);
+    if (other == NULL) {
+        sess_error(s, "basins compare: %s", msg);
+        return -1;
+    }
+    const basins *cur = s->sweeps.basins;
+    int nd, rc = 0;
+    if (basins_equal(cur, other, &nd)) {
+        fprintf(s->out, "basins compare: %s is identical to the current grid, bit for bit "
+                "(%ld cells)\n", path, basins_count(other));
+    } else if (nd < 0) {
+        char a[800], b[800];
+        basins_describe(cur, a, sizeof a);
+        basins_describe(other, b, sizeof b);
+        sess_error(s, "basins compare: %s is another grid: %s%s (the current one: %s)", path,
+                   b, strcmp(a, b) == 0 ? ", with other parameters" : "", a);
+        rc = -1;
+    } else {
+        sess_error(s, "basins compare: %s differs from the current grid at %d cell%s", path,
+                   nd, nd == 1 ? "" : "s");
+        rc = -1;
+    }
+    basins_free(other);
+    free(other);
+    return rc;
+}
+
+static int
+write_basins_file(FILE *f, const void *b, sd_err *err)
+{
+    /* basins_write puts the plain keys in the file and back (not a change). */
+    return basins_write(f, (basins *)(uintptr_t)b, err);
+}
+
+int
+basinsui_merge_files(const char *out, char *const *files, int n)
+{
+    basins **parts = xcalloc((size_t)n, sizeof *parts);
+    int status = 0;
+    char msg[800];
+    for (int k = 0; k < n && status == 0; k++) {
+        parts[k] = read_file(files[k], msg, sizeof msg);
+        if (parts[k] == NULL) {
+            fprintf(stderr, "spurdyn merge: %s\n", msg);
+            status = 1;
+        }
+    }
+    basins merged;
+    sd_err e;
+    if (status == 0) {
+        int rc = basins_merge(&merged, (const basins *const *)parts, (size_t)n, &e);
+        status = sweepui_merge_finish(rc, &e, files, (size_t)n, out, write_basins_file,
+                                      &merged);
+        if (rc == SD_OK)
+            basins_free(&merged);
+    }
+    for (int k = 0; k < n; k++)
+        if (parts[k] != NULL) {
+            basins_free(parts[k]);
+            free(parts[k]);
+        }
+    free(parts);
+    return status;
+}
