@@ -6,6 +6,7 @@
 #include "period.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdlib.h>
@@ -219,8 +220,10 @@ point_box(const sweep_point *p, double box[4])
     }
 }
 
-/* Every point of q inside p's box widened by tolm and BASINS_BOX_MARGIN of
- * its width on each axis. */
+/* At least BASINS_BOX_SHARE of the points of q inside p's box widened by
+ * tolm and BASINS_BOX_MARGIN of its width on each axis (a share, not all:
+ * keep points sample an aperiodic attractor, and one cell's sample may
+ * reach a little past another's box). */
 static int
 inside_box(const sweep_point *p, const sweep_point *q, double tolm)
 {
@@ -228,11 +231,11 @@ inside_box(const sweep_point *p, const sweep_point *q, double tolm)
     point_box(p, box);
     double mx = tolm + BASINS_BOX_MARGIN * (box[1] - box[0]);
     double mv = tolm + BASINS_BOX_MARGIN * (box[3] - box[2]);
-    for (int k = 0; k < attr_npts(q); k++)
-        if (q->x[k] < box[0] - mx || q->x[k] > box[1] + mx || q->v[k] < box[2] - mv
-            || q->v[k] > box[3] + mv)
-            return 0;
-    return 1;
+    int in = 0, n = attr_npts(q);
+    for (int k = 0; k < n; k++)
+        in += q->x[k] >= box[0] - mx && q->x[k] <= box[1] + mx && q->v[k] >= box[2] - mv
+              && q->v[k] <= box[3] + mv;
+    return in >= BASINS_BOX_SHARE * n;
 }
 
 /* Do two OK cells reach the same attractor (basins.h "Attractors")? */
@@ -641,11 +644,12 @@ basins_run(basins *b, const sweep_env *env, sd_err *err)
     return rc != SD_OK ? rc : irc;
 }
 
-int
-basins_classify(const basins *b, const sweep_env *env, double x0, double v0, int *label,
-                sd_err *err)
+/* One state in full on w: its label against b's attractors. */
+static int
+classify_one(const basins *b, const sweep_env *env, sweep_ws *w, double x0, double v0,
+             int *label, sd_err *err)
 {
-    /* A one-cell row: x0 at v0 with the grid's protocol. */
+    /* A row of x0 at this v0 with the grid's protocol; the point at x0. */
     sd_params base = b->mp.base;
     base.v0 = v0;
     sweep_spec s = b->mp.spec.row;
@@ -656,21 +660,15 @@ basins_classify(const basins *b, const sweep_env *env, double x0, double v0, int
     int rc = sweep_init(&row, &s, &base, err);
     if (rc != SD_OK)
         return rc;
-    sweep_env e = *env;
-    e.early = NULL;
-    sweep_ws w;
-    sw_ws_init(&w);
     sweep_point p;
     memset(&p, 0, sizeof p);
-    p.x = NULL;
-    rc = sw_point_compute(&w, &row, &e, x0, NULL, 0, &p, err);
-    sw_ws_free(&w);
+    rc = sw_point_compute(w, &row, env, x0, NULL, 0, &p, err);
     sweep_free(&row);
     if (rc != SD_OK) {
         free(p.x);
         return rc;
     }
-    *label = BASINS_MISSING;
+    *label = p.status == SWEEP_PT_FAILED ? BASINS_FAILED : BASINS_MISSING;
     double tolm = BASINS_APART * b->tol;
     for (int k = 0; k < b->nattr; k++) {
         const basins_attr *a = &b->attr[k];
@@ -681,9 +679,46 @@ basins_classify(const basins *b, const sweep_env *env, double x0, double v0, int
             break;
         }
     }
-    if (p.status == SWEEP_PT_FAILED && *label == BASINS_MISSING)
-        *label = BASINS_FAILED;
     free(p.x);
+    return SD_OK;
+}
+
+int
+basins_classify(const basins *b, const sweep_env *env, int n, const double *x0,
+                const double *v0, int *label, sd_err *err)
+{
+    sweep_env e = *env;
+    e.early = NULL;
+    int threads = sw_nthreads(&e, n), first = INT_MAX;
+    sd_err first_err;
+    sd_err_clear(&first_err);
+#pragma omp parallel num_threads(threads)
+    {
+        sweep_ws w;
+        sw_ws_init(&w);
+#pragma omp for schedule(dynamic, 1)
+        for (int q = 0; q < n; q++) {
+            sd_err qe;
+            int rc = classify_one(b, &e, &w, x0[q], v0[q], &label[q], &qe);
+            if (rc != SD_OK) {
+#pragma omp critical(basins_first_error)
+                {
+                    if (q < first) {
+                        first = q;
+                        first_err = qe;
+                        first_err.code = rc;
+                    }
+                }
+            }
+            sw_progress_add(&e, 1);
+        }
+        sw_ws_free(&w);
+    }
+    if (first != INT_MAX) {
+        if (err != NULL)
+            *err = first_err;
+        return first_err.code;
+    }
     return SD_OK;
 }
 

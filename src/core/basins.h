@@ -28,8 +28,9 @@
  * with the same period and their cycles match up to a cyclic shift within
  * BASINS_APART tol (the rule that tells coexisting orbits apart in `sweep
  * --both`), or both are aperiodic of the same motion class and each one's
- * Poincare points lie inside the other's bounding box widened on each axis
- * by BASINS_APART tol plus BASINS_BOX_MARGIN of its width.  Full cells are
+ * Poincare points lie, at least BASINS_BOX_SHARE of them, inside the
+ * other's bounding box widened on each axis by BASINS_APART tol plus
+ * BASINS_BOX_MARGIN of its width.  Full cells are
  * grouped first, in grid order (v0 rows, x0 along a row), each group
  * represented by its first cell; early-exited cells then join the group
  * they match (or start one).  Failed cells (runaway, non-finite) are a
@@ -58,6 +59,7 @@
 #define BASINS_EXIT_TOL 10.0  /* early exit within this many period tolerances */
 #define BASINS_APART 1e3      /* attractors apart: this many period tolerances */
 #define BASINS_BOX_MARGIN 0.1 /* aperiodic attractors: box widening, of its width */
+#define BASINS_BOX_SHARE 0.9  /* aperiodic attractors: share of points inside the box */
 
 enum { BASINS_MISSING = -1, BASINS_FAILED = -2 };
 
@@ -135,11 +137,12 @@ void basins_attr_name(const basins *b, int k, char *buf, size_t n);
 int basins_run(basins *b, const sweep_env *env, sd_err *err);
 /* Group the present cells into attractors (after a run, read or merge). */
 int basins_identify(basins *b, sd_err *err);
-/* Integrate the state (x0, v0) in full as a cell is and give the label of
- * the attractor it reaches: an index into b->attr, BASINS_FAILED, or
- * BASINS_MISSING when it matches none of them. */
-int basins_classify(const basins *b, const sweep_env *env, double x0, double v0, int *label,
-                    sd_err *err);
+/* Integrate the states (x0[q], v0[q]), q < n, in full as cells are (over
+ * env's threads, no early exit, no cache) and give each the label of the
+ * attractor it reaches: an index into b->attr (the failed entry for a
+ * failed state), or BASINS_MISSING when it matches none.  SD_EINTR. */
+int basins_classify(const basins *b, const sweep_env *env, int n, const double *x0,
+                    const double *v0, int *label, sd_err *err);
 
 int basins_write(FILE *f, basins *b, sd_err *err);
 int basins_read(FILE *f, basins *b, sd_err *err);

@@ -296,29 +296,44 @@ basinsui_sample(struct session *s, long n, long seed)
     if (sweepui_make_env(s, &b->mp.rows[0], &env, NULL) != 0)
         return -1;
     long *count = xcalloc((size_t)b->nattr + 1, sizeof *count);
+    double *xs = xcalloc((size_t)n, sizeof *xs), *vs = xcalloc((size_t)n, sizeof *vs);
+    int *lab = xcalloc((size_t)n, sizeof *lab);
     unsigned long long st = (unsigned long long)seed;
     double x0 = basins_x(b, 0), x1 = basins_x(b, b->spec.nx - 1);
     double v0 = basins_v(b, 0), v1 = basins_v(b, b->spec.nv - 1);
     for (long q = 0; q < n; q++) {
-        double x = x0 + (x1 - x0) * lcg_next(&st), v = v0 + (v1 - v0) * lcg_next(&st);
-        int lab;
-        sd_err e;
-        int rc = basins_classify(b, &env, x, v, &lab, &e);
-        if (rc != SD_OK) {
-            free(count);
-            sess_error(s, "basins sample: %s", rc == SD_EINTR ? "interrupted" : e.msg);
-            return -1;
-        }
-        count[lab >= 0 ? lab : b->nattr]++;
+        xs[q] = x0 + (x1 - x0) * lcg_next(&st);
+        vs[q] = v0 + (v1 - v0) * lcg_next(&st);
     }
+    struct progress pr;
+    progress_begin(s, &pr, "basins sample", "states");
+    env.progress = &pr.pg;
+    __atomic_store_n(&pr.pg.total, n, __ATOMIC_RELAXED);
+    __atomic_store_n(&pr.pg.active, 1, __ATOMIC_RELAXED);
+    sd_err e;
+    int rc = basins_classify(b, &env, (int)n, xs, vs, lab, &e);
+    __atomic_store_n(&pr.pg.active, 0, __ATOMIC_RELAXED);
+    progress_end(&pr);
+    free(xs);
+    free(vs);
+    if (rc != SD_OK) {
+        free(lab);
+        free(count);
+        sess_error(s, "basins sample: %s", rc == SD_EINTR ? "interrupted" : e.msg);
+        return -1;
+    }
+    for (long q = 0; q < n; q++)
+        count[lab[q] >= 0 ? lab[q] : b->nattr]++;
+    free(lab);
     long have = basins_count(b);
     fprintf(s->out, "basins sample: %ld random initial states over x0 %.6g..%.6g, v0 %.6g..%.6g "
             "(seed %ld)\n", n, x0, x1, v0, v1, seed);
     for (int k = 0; k < b->nattr; k++) {
         double f = have > 0 ? (double)b->attr[k].cells / have : 0.0;
-        /* The binomial standard deviation of the count's fraction if the
-         * grid's fraction were the true one. */
-        double sd = sqrt(f * (1.0 - f) / (double)n);
+        /* The standard deviation of the difference of the two fractions:
+         * binomial for the sample, and the grid taken as a sample of its
+         * cells (doc/MODEL.md 7.3). */
+        double sd = sqrt(f * (1.0 - f) * (1.0 / (double)n + 1.0 / (double)have));
         char tag[80];
         attr_tag(b, k, tag, sizeof tag);
         fprintf(s->out, "  %-16s sample %.4f (%ld)  grid %.4f  (%.2f sd)\n", tag,
