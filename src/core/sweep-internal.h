@@ -88,7 +88,7 @@ int sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err);
  * spread over one team of threads; each row's counts are its own. */
 int sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err);
 
-/* ===== Early exit (sweep-early.c) ===== */
+/* ===== Early exit, sweep-early.c ===== */
 
 /* The transient of a point from the fixed state with env->early set: one
  * period at a time, stopping at the first match (sweep_early).  On a

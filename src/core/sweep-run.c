@@ -184,7 +184,7 @@ sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     /* The point keeps the extremes of the kept periods only (t->last after
      * the second run): the transient needs no in-step peaks. */
     t->ws.no_peaks = 1;
-    /* Early exit (basins): the transient period by period against the
+    /* Basins: the transient period by period, stopping early against the
      * reference orbits; a match ends the point there (early_p > 0). */
     int early_p = 0;
     double early_resid = 0.0;
