@@ -264,7 +264,7 @@ CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/dynamics.sd tests/cli/incremental.sd tests/cli/runaway.sd \
 	tests/cli/textplots.sd tests/cli/save.sd tests/cli/backside.sd \
 	tests/cli/plot.sd tests/cli/reading.sd
-CLI_TESTS += tests/cli/sweep.sd tests/cli/map.sd
+CLI_TESTS += tests/cli/sweep.sd tests/cli/map.sd tests/cli/basins.sd
 # Command arguments once silently accepted (issue 12).
 CLI_TESTS += tests/cli/args.sd
 # Periodic orbits by Newton shooting (issue 15).
@@ -277,6 +277,8 @@ SH_TESTS += tests/sweep.sh
 SH_TESTS += tests/files.sh
 # Two-parameter maps: the acceptance map, -j, shards and merge, extension.
 SH_TESTS += tests/map.sh
+# Basins of attraction: the coexisting P-1 and P-3, random states, -j, shards, extension.
+SH_TESTS += tests/basins.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.
 SH_TESTS += tests/numdiff-test.sh
 # Where gear load looks: the build tree's program and an installed copy.

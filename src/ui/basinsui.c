@@ -242,8 +242,8 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
         return -1;
     }
     print_heatmap(s, b);
-    fprintf(s->out, "computed %ld cell%s (%ld exited early), reused %ld from the cache",
-            b->computed, b->computed == 1 ? "" : "s", b->exited, b->reused);
+    fprintf(s->out, "computed %ld cell%s, reused %ld from the cache; %ld of the cells exited "
+            "early", b->computed, b->computed == 1 ? "" : "s", b->reused, b->exited);
     if (s->interactive)
         fprintf(s->out, " (%d thread%s)", b->threads, b->threads == 1 ? "" : "s");
     fprintf(s->out, "\n");
