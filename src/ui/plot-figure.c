@@ -524,7 +524,7 @@ grid_step(const struct table *t, int c)
 static int
 write_map(struct session *s, struct gp *g, const struct gp_target *tg,
           const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
-          const struct plot_args *a)
+          const struct plot_args *a, struct figure *f)
 {
     const char *lab[MAP_MAX_CLASSES] = {NULL};
     int ncls = 0, cc = pc->y[0];
@@ -585,6 +585,8 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
         gp_data_row(g, v, 3);
     }
     gp_data_end(g);
+    /* The success line counts the cells as the figure's points. */
+    f->points += t->nrows;
     gp_printf(g, "plot $map using 1:2:(%.10g):(%.10g):3 with boxxyerror fillcolor palette "
               "notitle\n", hx / 2, hy / 2);
     return 0;
@@ -597,7 +599,7 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
              const struct plot_args *a, const struct dyn_window *w, struct figure *f)
 {
     if (sp->style == PS_MAP)
-        return write_map(s, g, tg, sp, t, pc, a);
+        return write_map(s, g, tg, sp, t, pc, a, f);
     char label[300], window[120] = "";
     size_t r0 = 0, r1 = t->nrows ? t->nrows - 1 : 0, e0 = 0, e1 = 0;
     if (sp->flags & PF_EPISODE) {
