@@ -78,11 +78,19 @@ ok "the loaded grid exports the same rows" "cmp -s merged.dat j1.dat"
 "$S" merge s1.basins s1.basins > /dev/null 2> em
 ok "merge refuses a repeated shard" "[ $? = 1 ] && grep -q 'repeats shard 1/2' em"
 "$S" merge j1.basins s1.basins > /dev/null 2> em
-ok "merge refuses a whole grid" "[ $? = 1 ] && grep -q 'file 1 is a whole map' em"
+ok "merge refuses a whole grid" "[ $? = 1 ] && grep -q 'file 1 is a whole basins grid' em"
+"$S" -b --no-init --shard 2/2 -c "$P; set xi 0.16; $B --out other.basins" > /dev/null 2>&1
+"$S" merge s1.basins other.basins > /dev/null 2> em
+ok "merge refuses a shard of another grid" \
+   "[ $? = 1 ] && grep -q 'file 2 is another basins grid: .* with other parameters' em"
 awk '/^refs / { $3 = "0123456789abcdef" } { print }' j1.basins > edited.basins
 "$S" -b --no-init -c "basins load edited.basins" > /dev/null 2> em
 ok "load refuses references that do not follow from the cells" \
    "[ $? = 1 ] && grep -q 'do not follow from the coarse cells' em"
+awk '/^early / { $2 = 0 } { print }' j1.basins > noearly.basins
+"$S" -b --no-init -c "basins load noearly.basins" > /dev/null 2> em
+ok "load refuses early-exited cells in a grid without early exit" \
+   "[ $? = 1 ] && grep -q 'stopped early where no early exit was possible' em"
 
 # Extending the grid on the same step: a column more (x0 to 2.2), no new
 # first-pass cell, so only its 21 cells.

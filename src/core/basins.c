@@ -793,9 +793,19 @@ adopt(basins *b, map *m, int stride, int early, int nref, uint64_t ref_hash, sd_
         b->mp.rows[j].shard_i = m->shard_i;
         b->mp.rows[j].shard_n = m->shard_n;
     }
+    /* Early-exited cells only where the second pass had references: never
+     * in the first pass, nor in a grid without early exit. */
+    for (int j = 0; j < s.nv; j++)
+        for (int i = 0; i < s.nx; i++)
+            if (basins_is_early(b, i, j) && (basins_is_coarse(b, i, j) || !early || nref == 0)) {
+                basins_free(b);
+                return sd_err_set(err, SD_EINVAL, "cell %d of row %d stopped early where no "
+                                  "early exit was possible: edited, or another version",
+                                  i + 1, j + 1);
+            }
     /* A whole grid with its first pass complete: the references follow
      * from its coarse cells. */
-    if (m->shard_n == 0 && nref > 0 && all_coarse(b)) {
+    if (m->shard_n == 0 && all_coarse(b)) {
         if ((rc = make_refs(b, err)) != SD_OK) {
             basins_free(b);
             return rc;
@@ -908,7 +918,20 @@ basins_merge(basins *out, const basins *const *parts, size_t n, sd_err *err)
         return sd_err_set(err, SD_ENOMEM, "out of memory");
     for (size_t k = 0; k < n; k++) {
         const basins *p = parts[k];
-        if (p->key == p0->key && p->ref_hash != p0->ref_hash) {
+        if (p->key != p0->key) {
+            char a[800], d[800];
+            basins_describe(p0, a, sizeof a);
+            basins_describe(p, d, sizeof d);
+            free(maps);
+            return sd_err_set(err, SD_EINVAL, "file %zu is another basins grid: %s%s", k + 1, d,
+                              strcmp(a, d) == 0 ? " with other parameters" : "");
+        }
+        if (p->mp.shard_n <= 0) {
+            free(maps);
+            return sd_err_set(err, SD_EINVAL, "file %zu is a whole basins grid, not a shard: "
+                              "nothing to merge", k + 1);
+        }
+        if (p->ref_hash != p0->ref_hash) {
             free(maps);
             return sd_err_set(err, SD_EINVAL, "file %zu found other attractors in its first "
                               "pass than file 1 (another version?)", k + 1);

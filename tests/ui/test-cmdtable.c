@@ -331,7 +331,8 @@ main(void)
     static const char *const computing[] = {
         "stiffness", "loadshare", "friction", "impact", "meshforce --plot", "run 50", "orbit 1",
         "spectrum x", "sweep omega 1 1.2 3 --transient 2 --keep 4", "sweep transitions",
-        "map omega 1 1.2 2 Fm 0.1 0.2 2 --transient 2 --keep 4", NULL
+        "map omega 1 1.2 2 Fm 0.1 0.2 2 --transient 2 --keep 4",
+        "basins x -1 1 2 v -1 1 2 --transient 2 --keep 4", NULL
     };
     int all_ok = 1;
     for (int i = 0; computing[i] != NULL; i++) {
@@ -384,7 +385,7 @@ main(void)
        && rc[1] != NULL && rc[2] == NULL, "export poincare <Tab>: file names and the options");
     cmd_free_list(rc);
     ok(run(&s, "export phase p.csv", &out, &err) == CMD_ERROR
-       && strstr(err, "export: no 'phase' result: choose bifurcation, events, ") != NULL
+       && strstr(err, "export: no 'phase' result: choose basins, bifurcation, events, ") != NULL
        && strstr(err, " trajectory or transitions\n") != NULL && access("p.csv", F_OK) != 0,
        "export of an unknown name lists the results and writes nothing");
     free(out);
