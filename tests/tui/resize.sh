@@ -86,7 +86,7 @@ T resize-window -t sd -x 120 -y 30
 T send-keys -t sd C-u 'export ' Tab Tab
 if skip_unless readline "export <Tab><Tab> lists the results"; then
     desc="export <Tab><Tab> lists the results"
-    check wait_for 'bifurcation +.*history' 5
+    check wait_for 'basins +.*(bifurcation|history)' 5
     desc="... every one, to transitions, not files"
     check all_listed
 fi
@@ -106,7 +106,7 @@ if skip_unless readline "plot pha<Tab> completes to phase"; then
 fi
 T send-keys -t sd C-u 'export phase p.csv' Enter
 desc="an unknown export name lists the results"
-check wait_for "error: export: no 'phase' result: choose bifurcation, events, friction" 5
+check wait_for "error: export: no 'phase' result: choose basins, bifurcation, events, friction" 5
 
 # A long run at the prompt: its progress line on stderr, first the periods,
 # then the exponent its motion type needs (chaotic: keep 25000 periods for
