@@ -847,7 +847,7 @@ basins_read(FILE *f, basins *b, sd_err *err)
         char *end;
         if (line[0] == '#' || strchr(line, '\n') == NULL) {
             if (line[0] != '#')
-                return sd_err_set(err, SD_EINVAL, "line %d: line too long", no);
+                return sd_err_set(err, SD_EINVAL, "line %d: too long, or cut short", no);
             /* A comment longer than the buffer: skip the rest. */
             int c;
             if (strchr(line, '\n') == NULL)
@@ -889,7 +889,10 @@ basins_read(FILE *f, basins *b, sd_err *err)
         snprintf(msg, sizeof msg, "%s", err != NULL ? err->msg : "");
         return sd_err_set(err, rc, "the grid: %s", msg);
     }
-    if (fgets(line, sizeof line, f) == NULL || strcmp(line, "end-basins\n") != 0) {
+    int endok = fgets(line, sizeof line, f) != NULL;
+    if (endok)
+        line[strcspn(line, "\r\n")] = '\0';
+    if (!endok || strcmp(line, "end-basins") != 0) {
         map_free(&m);
         return sd_err_set(err, SD_EINVAL, "no 'end-basins' line after the grid: truncated?");
     }
