@@ -27,8 +27,9 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/spectrum.h src/core/spectrum.c src/core/orbit.h src/core/orbit.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
-	src/core/map.h src/core/map.c src/core/basins.h src/core/basins.c \
-	src/core/sweep-early.c src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
+	src/core/map.h src/core/map.c src/core/basins.h src/core/basins-internal.h \
+	src/core/basins.c src/core/basins-file.c src/core/sweep-early.c \
+	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
 

@@ -170,7 +170,9 @@ typedef struct sweep_cache sweep_cache;  /* opaque: points by key */
  * in order, each within tol (max(|dx|, |dx'|)) of the points of a
  * reference orbit of period p taken cyclically from some shift.  The point
  * then holds period p, those last p Poincare points (npc = p < keep), its
- * periods until the exit as `settle` and its end state there.  A point
+ * periods until the exit as `settle`, its end state there, and window
+ * statistics (modes, impacts, region) over those p periods (the peak force
+ * of the last period, at step ends only).  A point
  * that never matches runs in full, to the same numbers as without early
  * exit.  The caller keys such points apart from full ones (basins.c). */
 typedef struct sweep_early {
