@@ -28,7 +28,8 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 # Sweeps and caches.
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
 	src/core/map.h src/core/map.c \
-	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
+	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c \
+	src/core/sweep-dist.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
 
@@ -37,11 +38,11 @@ src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 bin_PROGRAMS = src/spurdyn
 noinst_LIBRARIES += src/ui/libspurdyn-ui.a
 UI_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
-	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"' \
+	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) $(MPI_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"' \
 	-DSD_SRCDATADIR='"$(abs_top_srcdir)/data"' \
 	-DSD_BUILDBIN='"$(abs_top_builddir)/src/spurdyn$(EXEEXT)"'
 UI_LIBS = src/ui/libspurdyn-ui.a src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) \
-	$(NCURSES_LIBS)
+	$(NCURSES_LIBS) $(MPI_LIBS)
 src_ui_libspurdyn_ui_a_CPPFLAGS = $(UI_CPPFLAGS)
 src_spurdyn_CPPFLAGS = $(UI_CPPFLAGS)
 src_spurdyn_SOURCES = src/ui/main.c
@@ -75,6 +76,12 @@ UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui-int.h src/ui/sweepui.c \
 	src/ui/sweepui-table.c src/ui/sweepui-file.c src/ui/cmd-sweep.c \
 	src/ui/cmd-bifurcation.c src/ui/mapui.h src/ui/mapui.c src/ui/cmd-map.c
 src_ui_libspurdyn_ui_a_SOURCES += $(UI_SWEEP_SOURCES)
+# One batch session over MPI ranks (./configure --with-mpi); mpiui.h alone
+# (rank 0 of 1) otherwise.
+src_ui_libspurdyn_ui_a_SOURCES += src/ui/mpiui.h
+if HAVE_MPI
+src_ui_libspurdyn_ui_a_SOURCES += src/ui/mpiui.c
+endif
 src_spurdyn_LDADD = $(UI_LIBS)
 
 man_MANS = man/spurdyn.1

@@ -114,6 +114,42 @@ AC_SUBST([NCURSES_LIBS])
 AS_IF([test "x$have_ncurses" = xyes], [AC_DEFINE([HAVE_NCURSES], [1], [Full-screen ncurses view.])])
 AM_CONDITIONAL([HAVE_NCURSES], [test "x$have_ncurses" = xyes])
 
+dnl MPI: optional, off by default; --with-mpi runs the chunks of sweeps and
+dnl maps across the ranks of `mpirun -np N spurdyn -b FILE` (src/ui/mpi.c).
+dnl The flags come from pkg-config (Open MPI's ompi-c), else from the
+dnl wrapper compiler (mpicc --showme); everything else builds with $CC.
+AC_ARG_WITH([mpi],
+  [AS_HELP_STRING([--with-mpi], [share sweeps and maps across MPI ranks (Open MPI) @<:@default=no@:>@])],
+  [], [with_mpi=no])
+have_mpi=no
+MPIRUN=
+AS_IF([test "x$with_mpi" != xno], [
+  PKG_CHECK_MODULES([MPI], [ompi-c], [have_mpi=yes],
+    [AC_PATH_PROG([MPICC], [mpicc], [])
+     AS_IF([test -n "$MPICC"], [
+       MPI_CFLAGS=`$MPICC --showme:compile 2>/dev/null`
+       MPI_LIBS=`$MPICC --showme:link 2>/dev/null`
+       AS_IF([test -n "$MPI_LIBS"], [have_mpi=yes])])])
+  AS_IF([test "x$have_mpi" = xyes], [
+    sd_save_CFLAGS=$CFLAGS
+    sd_save_LIBS=$LIBS
+    CFLAGS="$CFLAGS $MPI_CFLAGS"
+    LIBS="$MPI_LIBS $LIBS"
+    AC_MSG_CHECKING([whether an MPI program links])
+    AC_LINK_IFELSE([AC_LANG_PROGRAM([[#include <mpi.h>]],
+        [[int p; return MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &p);]])],
+      [AC_MSG_RESULT([yes])], [AC_MSG_RESULT([no]); have_mpi=no])
+    CFLAGS=$sd_save_CFLAGS
+    LIBS=$sd_save_LIBS])
+  AS_IF([test "x$have_mpi" = xno],
+    [AC_MSG_ERROR([--with-mpi: MPI not found (Debian: libopenmpi-dev openmpi-bin)])])
+  AC_PATH_PROG([MPIRUN], [mpirun], [])])
+AS_IF([test "x$have_mpi" = xyes], [AC_DEFINE([HAVE_MPI], [1], [Share sweeps across MPI ranks.])])
+AM_CONDITIONAL([HAVE_MPI], [test "x$have_mpi" = xyes])
+AC_SUBST([MPI_CFLAGS])
+AC_SUBST([MPI_LIBS])
+AC_SUBST([MPIRUN])
+
 dnl gnuplot is needed at run time only: record a default, $GNUPLOT overrides.
 AC_PATH_PROG([GNUPLOT], [gnuplot], [gnuplot])
 AC_DEFINE_UNQUOTED([GNUPLOT_DEFAULT], ["$GNUPLOT"], [Default gnuplot program.])
@@ -131,6 +167,7 @@ spurdyn $PACKAGE_VERSION configured:
   readline   $have_readline
   ncurses    $have_ncurses
   OpenMP     ${OPENMP_CFLAGS:-no}
+  MPI        $have_mpi
   CFLAGS     $CFLAGS
   warnings   ${WARN_CFLAGS:-none}
   gnuplot    $GNUPLOT

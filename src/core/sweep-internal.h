@@ -83,10 +83,46 @@ int sw_nthreads(const sweep_env *env, int ntasks);
 void sw_progress_add(const sweep_env *env, long k);
 /* SD_EINVAL unless env gives what the sweep reads. */
 int sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err);
+/* A task of a run over several sweeps: the sweep (row) and its task. */
+typedef struct sw_task_ref {
+    int row;                  /* index in rows */
+    int j;                    /* task of that sweep */
+    int work;                 /* its points with work left */
+    int owner;                /* the process that computes it (sw_dist_assign; 0 alone) */
+} sw_task_ref;
 /* sweep_run over nrows sweeps at once (the rows of a map): their tasks
  * numbered across the rows in order (row 0's first) for the shard of env,
  * spread over one team of threads; each row's counts are its own. */
 int sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err);
+
+/* ===== Processes (sweep-dist.c; sweep_dist in sweep.h) ===== */
+
+/* Share the tasks todo[0..ntodo) out among the processes (their owner):
+ * in list order, each to the process with the fewest points so far (the
+ * lowest rank of those), so that every process gets as many points as
+ * whole tasks allow, and the same list gives the same owners everywhere.
+ * SD_ENOMEM: none is this process's (the exchange tells the others). */
+int sw_dist_assign(const sweep_env *env, sw_task_ref *todo, int ntodo);
+/* 1 when task t is this process's (always without env->dist). */
+static inline int
+sw_dist_mine(const sweep_env *env, const sw_task_ref *t)
+{
+    return env->dist == NULL || env->dist->size <= 1 || t->owner == env->dist->rank;
+}
+/* Between points: env->dist's poll, on the thread that called the run only. */
+void sw_dist_poll(const sweep_env *env);
+/* What the run's results are after the processes swapped theirs.  In: the
+ * rows, the list of tasks todo[0..ntodo) (owners assigned) and their
+ * per-task counts, fresh (the points computed here, foff[r] the offset of
+ * row r's flags), *first and *first_err (this process's first failing
+ * task, INT_MAX none, -1 a failure before any).  Out: the points, fresh
+ * flags and counts of every process's tasks, the first failure over all,
+ * *cancelled 1 when any process was interrupted.  SD_OK, else the code of
+ * a failed exchange (every process gets the same). */
+int sw_dist_exchange(sweep *const *rows, int nrows, const sweep_env *env,
+                     const sw_task_ref *todo, int ntodo, unsigned char *fresh, const size_t *foff,
+                     long *tcomp, long *tadd, uint64_t *tsteps, int *first, sd_err *first_err,
+                     int *cancelled, sd_err *err);
 
 /* ===== The cache (sweep-cache.c) ===== */
 

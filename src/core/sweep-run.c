@@ -311,6 +311,8 @@ run_task(sweep_ws *w, sweep *sw, const sweep_env *env, int j, unsigned char *fre
         sweep_point *p = &sw->pts[d][i];
         int need = point_need(sw, p);
         int rc = SD_OK;
+        if (need)
+            sw_dist_poll(env);
         if (need && SD_CANCELLED(env->cancel))
             return sd_err_set(err, SD_EINTR, "interrupted");
         if (need == 1) {
@@ -344,12 +346,6 @@ run_task(sweep_ws *w, sweep *sw, const sweep_env *env, int j, unsigned char *fre
     return SD_OK;
 }
 
-/* A task of a run over several sweeps: the sweep (row) and its task. */
-struct run_task_ref {
-    int row;                  /* index in rows */
-    int j;                    /* task of that sweep */
-};
-
 int
 sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
 {
@@ -372,7 +368,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
         return sd_err_set(err, SD_EINVAL, "sweep: %ld tasks are too many for one run", ntot);
     /* fresh: 2 n flags per row, one block. */
     size_t *foff = malloc((size_t)(nrows + 1) * sizeof *foff);
-    struct run_task_ref *todo = malloc((size_t)(ntot > 0 ? ntot : 1) * sizeof *todo);
+    sw_task_ref *todo = malloc((size_t)(ntot > 0 ? ntot : 1) * sizeof *todo);
     long *tcomp = calloc((size_t)(ntot > 0 ? ntot : 1), sizeof *tcomp);
     long *tadd = calloc((size_t)(ntot > 0 ? ntot : 1), sizeof *tadd);
     uint64_t *tsteps = calloc((size_t)(ntot > 0 ? ntot : 1), sizeof *tsteps);
@@ -414,13 +410,15 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
                     }
                 }
                 if (point_need(sw, p)) {
-                    work = 1;
+                    work++;
                     total++;
                 }
             }
             if (work) {
                 todo[ntodo].row = r;
-                todo[ntodo++].j = j;
+                todo[ntodo].j = j;
+                todo[ntodo].work = work;
+                todo[ntodo++].owner = 0;
             }
         }
         base += nt;
@@ -430,22 +428,31 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
         __atomic_store_n(&env->progress->total, total, __ATOMIC_RELAXED);
         __atomic_store_n(&env->progress->active, 1, __ATOMIC_RELAXED);
     }
-    int threads = sw_nthreads(env, ntodo);
-    for (int r = 0; r < nrows; r++)
-        rows[r]->threads = threads;
-
     /* The tasks, dynamically scheduled; the first failure in task order wins,
      * so the error reported does not depend on the threads either.  Counts
-     * are kept per task and summed per row afterwards. */
+     * are kept per task and summed per row afterwards.  With several
+     * processes, this one's share of them. */
     int first = INT_MAX;
     sd_err first_err;
     sd_err_clear(&first_err);
+    if (sw_dist_assign(env, todo, ntodo) != SD_OK) {
+        first = -1;
+        sd_err_set(&first_err, SD_ENOMEM, "sweep: out of memory");
+    }
+    int nmine = 0;
+    for (int q = 0; q < ntodo; q++)
+        nmine += sw_dist_mine(env, &todo[q]);
+    int threads = sw_nthreads(env, nmine);
+    for (int r = 0; r < nrows; r++)
+        rows[r]->threads = threads;
 #pragma omp parallel num_threads(threads)
     {
         sweep_ws w;
         sw_ws_init(&w);
 #pragma omp for schedule(dynamic, 1)
         for (int q = 0; q < ntodo; q++) {
+            if (!sw_dist_mine(env, &todo[q]))
+                continue;     /* another process's task */
             sd_err e;
             int d, lo, hi;
             sweep *sw = rows[todo[q].row];
@@ -468,6 +475,14 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
         }
         sw_ws_free(&w);
     }
+    /* Several processes: every one gets the others' points and counts. */
+    int cancelled = SD_CANCELLED(env->cancel);
+    if (env->dist != NULL && env->dist->size > 1) {
+        rc = sw_dist_exchange(rows, nrows, env, todo, ntodo, fresh, foff, tcomp, tadd, tsteps,
+                              &first, &first_err, &cancelled, err);
+        if (rc != SD_OK)
+            goto out;
+    }
     for (int q = 0; q < ntodo; q++) {
         sweep *sw = rows[todo[q].row];
         sw->computed += tcomp[q];
@@ -479,7 +494,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
         if (err != NULL)
             *err = first_err;
         /* An interruption takes precedence in the message. */
-        if (SD_CANCELLED(env->cancel) && rc != SD_ENOMEM)
+        if (cancelled && rc != SD_ENOMEM)
             rc = sd_err_set(err, SD_EINTR, "interrupted");
     }
 

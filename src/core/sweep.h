@@ -164,6 +164,34 @@ typedef sd_progress sweep_progress;
 
 typedef struct sweep_cache sweep_cache;  /* opaque: points by key */
 
+/*
+ * Processes sharing the runs (MPI ranks; the transport is the caller's, the
+ * core has none).  Every process runs the same sw_run_rows calls on the
+ * same rows, cache and shard (one command script, the same session state).
+ * The tasks with work left are listed in the same order everywhere; process
+ * `rank` computes those whose place in the list is rank modulo size (its
+ * own threads share them as a lone process does), then the processes swap
+ * what they computed with one gather: every process ends with the same
+ * points, the same cache and the same counts and status, which are those
+ * of a lone process, since a point depends only on its task.
+ */
+typedef struct sweep_dist {
+    int rank, size;           /* this process, the number of processes (1: alone) */
+    void *ctx;                /* the transport's own */
+    /* Called between points on the thread that called the run (never from
+     * another): take note of another process's interruption (by setting the
+     * flag env->cancel points at) and make this one's known.  NULL allowed. */
+    void (*poll)(void *ctx);
+    /* Collective: every process gives len bytes at mine; *all (malloc'd; the
+     * caller frees it) receives every process's bytes one after the other in
+     * rank order, lens[r] (size entries, the caller's) the length of each.
+     * It also settles the interruption: when any process was cancelled, the
+     * flag env->cancel points at is set in all.  SD_OK, or a code and the
+     * reason (every process gets the same code). */
+    int (*gather)(void *ctx, const void *mine, size_t len, unsigned char **all, size_t *lens,
+                  sd_err *err);
+} sweep_dist;
+
 /* What a sweep reads besides its spec; every pointer is borrowed for the call. */
 typedef struct sweep_env {
     const geom_pair *geom;    /* geometry of the base parameters */
@@ -173,6 +201,7 @@ typedef struct sweep_env {
     sweep_cache *cache;       /* NULL: no cache */
     const sd_cancel *cancel;  /* NULL allowed */
     sweep_progress *progress; /* NULL allowed */
+    const sweep_dist *dist;   /* NULL: this process alone (see sweep_dist) */
 } sweep_env;
 
 /* A sweep: the spec, its grid and keys, the base parameters, the points. */

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "mpiui.h"
 #include "session.h"
 #include "util.h"
 
@@ -266,7 +267,9 @@ run_one(struct session *s, int argc, char **argv)
         return CMD_ERROR;
     }
     sd_interrupted = 0;
+    sdmpi_exec_begin();       /* under MPI: signals reach the flag from here... */
     enum cmd_retval rc = e->exec(s, &a);
+    sdmpi_exec_end();         /* ...to here, and every rank ends with the same flag */
     /* `save` replays what changes the state, never what writes a file: not
      * a form flagged CMD_WRITES, nor the file options (--out FILE) of a
      * state-changing form. */

@@ -13,6 +13,7 @@
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "mpiui.h"
 #include "session.h"
 #include "util.h"
 
@@ -20,7 +21,8 @@
 enum gp_kind {
     GP_PIPE,                  /* a gnuplot process */
     GP_SCRIPT,                /* a script file, through afile */
-    GP_STREAM                 /* the caller's stream (script to stdout) */
+    GP_STREAM,                /* the caller's stream (script to stdout) */
+    GP_NULL                   /* a pipe on an MPI rank but the first: /dev/null (mpiui.h) */
 };
 
 struct gp {
@@ -435,6 +437,11 @@ child_exec(const char *prog, int screen, int in, int logfd, int report)
     setpgid(0, 0);
     signal(SIGPIPE, SIG_DFL);
     signal(SIGINT, SIG_DFL);
+    /* A blocked signal stays blocked across exec (under MPI the UI blocks
+     * SIGINT and SIGTERM): gnuplot gets none blocked. */
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, NULL);
     if (dup2(in, 0) < 0 || dup2(logfd, 1) < 0 || dup2(logfd, 2) < 0)
         _exit(127);
     close(in);
@@ -448,8 +455,8 @@ child_exec(const char *prog, int screen, int in, int logfd, int report)
     _exit(127);
 }
 
-struct gp *
-gp_open_pipe(const struct gp_target *t, char *msg, size_t n)
+static struct gp *
+open_pipe_here(const struct gp_target *t, char *msg, size_t n)
 {
     const char *prog = gp_program();
     struct gp *g = gp_new(GP_PIPE, t);
@@ -528,6 +535,25 @@ fail:
     }
     gp_abort(g);
     return NULL;
+}
+
+/* Under MPI only rank 0 runs gnuplot; the others write to /dev/null and
+ * take rank 0's outcome, here and in gp_close. */
+struct gp *
+gp_open_pipe(const struct gp_target *t, char *msg, size_t n)
+{
+    struct gp *g;
+    if (sdmpi_quiet()) {
+        g = gp_new(GP_NULL, t);
+        g->f = sdmpi_devnull();
+    } else {
+        g = open_pipe_here(t, msg, n);
+    }
+    if (sdmpi_agree(g != NULL ? 0 : -1, msg, n) != 0) {
+        gp_abort(g);
+        return NULL;
+    }
+    return g;
 }
 
 /* ===================== Closing ===================== */
@@ -705,6 +731,10 @@ gp_close(struct gp *g, char *msg, size_t n)
         g->f = NULL;
         rc = afile_commit(&g->af, msg, n);
         break;
+    case GP_NULL:
+        fclose(g->f);
+        g->f = NULL;
+        break;
     default:
         if (fflush(g->f) != 0 || ferror(g->f)) {
             snprintf(msg, n, "writing the script: %s", strerror(errno));
@@ -713,6 +743,8 @@ gp_close(struct gp *g, char *msg, size_t n)
         g->f = NULL;
         break;
     }
+    if (g->kind == GP_PIPE || g->kind == GP_NULL)
+        rc = sdmpi_agree(rc, msg, n);
     gp_abort(g);
     return rc;
 }
@@ -735,6 +767,8 @@ gp_abort(struct gp *g)
             remove(g->tmp);
     } else if (g->kind == GP_SCRIPT && g->f != NULL) {
         afile_abort(&g->af);
+    } else if (g->kind == GP_NULL && g->f != NULL) {
+        fclose(g->f);
     }
     free(g->tmp);
     free(g->real);

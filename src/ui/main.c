@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 #include <gsl/gsl_errno.h>
+#include "mpiui.h"
 #include "repl.h"
 #include "session.h"
 #include "sweepui.h"
@@ -75,6 +76,11 @@ static const char *const features_line = "Features:"
     " +openmp"
 #else
     " -openmp"
+#endif
+#ifdef HAVE_MPI
+    " +mpi"
+#else
+    " -mpi"
 #endif
     ;
 
@@ -194,6 +200,20 @@ main(int argc, char **argv)
         }
     }
 
+    /* Under an MPI launcher every rank runs the same commands (mpiui.h): they
+     * must come from files or -c, since standard input reaches rank 0 only. */
+#ifdef HAVE_MPI
+    if (sdmpi_start() != 0)
+        return 2;
+    if (sdmpi_size() > 1 && ((ncmds == 0 && optind >= argc) || force_interactive)) {
+        if (sdmpi_rank() == 0)
+            fprintf(stderr, "spurdyn: with %d MPI ranks the commands come from script files or "
+                    "-c, not from standard input (it reaches rank 0 only)\n", sdmpi_size());
+        sdmpi_finish();
+        free(cmds);
+        return 2;
+    }
+#endif
     sess_init(&s);
     s.batch = batch;
     s.bail = bail;
@@ -231,5 +251,8 @@ main(int argc, char **argv)
     free(cmds);
     if (close_stdout() != 0 && status == 0)
         status = 1;
+#ifdef HAVE_MPI
+    sdmpi_finish();
+#endif
     return status;
 }

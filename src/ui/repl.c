@@ -14,6 +14,7 @@
 #include <readline/history.h>
 #endif
 #include "cmd.h"
+#include "mpiui.h"
 #include "session.h"
 #include "util.h"
 
@@ -201,6 +202,13 @@ repl_run_file(struct session *s, const char *path)
                    "every file stopped", SESS_MAX_NESTING);
         s->nerr++;
         s->src_over = 1;      /* unwind every open file, not only this level */
+        return -1;
+    }
+    if (strcmp(path, "-") == 0 && sdmpi_size() > 1) {
+        /* Every rank must read the same commands. */
+        sess_error(s, "cannot read commands from standard input with %d MPI ranks (it "
+                   "reaches rank 0 only)", sdmpi_size());
+        s->nerr++;
         return -1;
     }
     FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "r");

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "core/pipeline.h"
+#include "mpiui.h"
 #include "progress.h"
 #include "session.h"
 #include "util.h"
@@ -69,6 +70,7 @@ sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progr
     env->cache = s->sweeps.cache;
     env->cancel = &sd_interrupted;
     env->progress = pg;
+    env->dist = sdmpi_sweep_dist();   /* NULL unless several MPI ranks share the runs */
     int same = 1;
     for (int i = 0; i < PIPE_NSTAGES; i++) {
         const pipe_stage *st = pipe_stage_get(&s->pipe, i);

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "mpiui.h"
 
 static void
 oom(size_t n)
@@ -132,10 +133,9 @@ afile_free(afile *a)
     a->path = a->real = a->tmp = NULL;
 }
 
-int
-afile_open(afile *a, const char *path, char *errbuf, size_t n)
+static int
+afile_open_here(afile *a, const char *path, char *errbuf, size_t n)
 {
-    memset(a, 0, sizeof *a);
     if (out_resolve(path, &a->real, &a->kind, errbuf, n) != 0)
         return -1;
     a->path = xstrdup(path);
@@ -161,8 +161,50 @@ afile_open(afile *a, const char *path, char *errbuf, size_t n)
     return 0;
 }
 
+/* Under MPI every rank opens and commits, so that every rank goes on as
+ * rank 0 does; only rank 0 writes (the others to /dev/null), and its
+ * outcome, success or the reason of a failure, is every rank's. */
+int
+afile_open(afile *a, const char *path, char *errbuf, size_t n)
+{
+    memset(a, 0, sizeof *a);
+    int rc;
+    if (sdmpi_quiet()) {
+        a->path = xstrdup(path);
+        a->real = xstrdup("/dev/null");
+        a->kind = OUT_STREAM;
+        a->quiet = 1;
+        a->f = sdmpi_devnull();
+        rc = 0;
+    } else {
+        rc = afile_open_here(a, path, errbuf, n);
+    }
+    if (sdmpi_agree(rc, errbuf, n) != 0) {
+        if (rc == 0)
+            afile_abort(a);
+        return -1;
+    }
+    return 0;
+}
+
+static int afile_commit_here(afile *a, char *errbuf, size_t n);
+
 int
 afile_commit(afile *a, char *errbuf, size_t n)
+{
+    int rc;
+    if (a->quiet) {
+        fclose(a->f);
+        afile_free(a);
+        rc = 0;
+    } else {
+        rc = afile_commit_here(a, errbuf, n);
+    }
+    return sdmpi_agree(rc, errbuf, n);
+}
+
+static int
+afile_commit_here(afile *a, char *errbuf, size_t n)
 {
     /* After a failed buffered write the stream keeps only its error flag;
      * flushing again tries the rest and tells why (ENOSPC, EIO, ...). */

@@ -42,10 +42,13 @@ typedef struct afile {
     char *real;               /* where the data goes (links followed), owned */
     char *tmp;                /* OUT_FILE: the temporary path, owned; else NULL */
     int kind;                 /* enum out_kind */
+    int quiet;                /* an MPI rank but the first: written to /dev/null (mpiui.h) */
 } afile;
 int afile_open(afile *a, const char *path, char *errbuf, size_t n);
 /* Flush, sync (regular files) and close, then rename; on any failed write,
- * flush, sync or close remove the temporary and return -1 with the reason. */
+ * flush, sync or close remove the temporary and return -1 with the reason.
+ * Under MPI (mpiui.h) both are collective: rank 0 writes, the other ranks
+ * write to /dev/null and return what rank 0 returned. */
 int afile_commit(afile *a, char *errbuf, size_t n);
 /* Close and remove the temporary (the old file, if any, stays; what went
  * to a stream is gone). */
