@@ -182,6 +182,10 @@ tests_unit_test_sweep_accuracy_LDADD = $(UNIT_LDADD)
 UNIT_TESTS += tests/unit/test-map
 tests_unit_test_map_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_map_LDADD = $(UNIT_LDADD)
+# Runs shared by processes (threads and an in-memory gather for MPI ranks).
+UNIT_TESTS += tests/unit/test-dist
+tests_unit_test_dist_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_dist_LDADD = $(UNIT_LDADD) -lpthread
 
 # The command table: declared options complete, appear in help and parse;
 # undeclared ones are refused; `save` follows the forms' flags.  It links
