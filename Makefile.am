@@ -86,6 +86,10 @@ src_spurdyn_LDADD = $(UI_LIBS)
 
 man_MANS = man/spurdyn.1
 gearsdir = $(pkgdatadir)/gears
+# Slurm scripts: a command file over MPI ranks, or as a job array of shards
+# (doc/CLUSTER.md).
+clusterdir = $(pkgdatadir)/cluster
+cluster_DATA = data/cluster/mpi.slurm data/cluster/shards.slurm
 gears_DATA = data/gears/reference.gear
 examplesdir = $(pkgdatadir)/examples
 paperdir = $(pkgdatadir)/paper
@@ -297,6 +301,9 @@ SH_TESTS += tests/sweep-readers.sh
 SH_TESTS += tests/check-pow109.sh
 # The fuzz harnesses' saved inputs and seeds, replayed without libFuzzer.
 SH_TESTS += tests/fuzz/regress.sh
+# One batch session over MPI ranks: byte-identical to -j 1, Ctrl-C (skipped
+# without --with-mpi).
+SH_TESTS += tests/mpi.sh
 TESTS = $(UNIT_TESTS) $(UI_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
@@ -307,7 +314,8 @@ SH_LOG_COMPILER = $(SHELL)
 AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	SD_SRCDIR=$(abs_top_srcdir); SD_DATA=$(abs_top_srcdir)/data; \
 	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; COLUMNS=80; VALGRIND='$(VALGRIND)'; \
-	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS VALGRIND;
+	MPIRUN='$(MPIRUN)'; \
+	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS VALGRIND MPIRUN;
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
 	tests/features.sh tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect tests/pngink.py \
