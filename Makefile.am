@@ -398,13 +398,31 @@ bench_bench_dyn_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_dyn_LDADD = $(UNIT_LDADD)
 bench_bench_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_sweep_LDADD = $(UNIT_LDADD)
+bench_bench_map_SOURCES = bench/bench-map.c bench/bench-map-setup.h
 bench_bench_map_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_map_LDADD = $(UNIT_LDADD)
+# The same map across MPI ranks against threads (--with-mpi builds only):
+# it uses the session's MPI transport, so it links the UI library.
+EXTRA_PROGRAMS += bench/bench-map-mpi
+bench_bench_map_mpi_SOURCES = bench/bench-map-mpi.c bench/bench-map-setup.h
+bench_bench_map_mpi_CPPFLAGS = $(UI_CPPFLAGS)
+bench_bench_map_mpi_LDADD = $(UI_LIBS)
+BENCH_MPIRUN_FLAGS = --bind-to none --oversubscribe
 CLEANFILES += $(EXTRA_PROGRAMS) $(FUZZ_PROGS)
 # The XPPAUT model of the sweep benchmark (run when xppaut is installed).
 EXTRA_DIST += bench/sweep.ode
-bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT) bench/bench-map$(EXEEXT)
+if HAVE_MPI
+BENCH_MPI = bench/bench-map-mpi$(EXEEXT)
+endif
+bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT) bench/bench-map$(EXEEXT) $(BENCH_MPI)
 	./bench/bench-dyn$(EXEEXT)
 	./bench/bench-sweep$(EXEEXT) $(srcdir)/bench/sweep.ode
 	./bench/bench-map$(EXEEXT)
+	@if test -n '$(BENCH_MPI)'; then \
+	  if test "`id -u`" = 0; then \
+	    OMPI_ALLOW_RUN_AS_ROOT=1; OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; \
+	    export OMPI_ALLOW_RUN_AS_ROOT OMPI_ALLOW_RUN_AS_ROOT_CONFIRM; fi; \
+	  echo "$(MPIRUN) $(BENCH_MPIRUN_FLAGS) -np 2 ./$(BENCH_MPI)"; \
+	  $(MPIRUN) $(BENCH_MPIRUN_FLAGS) -np 2 ./$(BENCH_MPI); \
+	fi
 .PHONY: bench

@@ -24,19 +24,8 @@
 #include <string.h>
 #include <time.h>
 #include <gsl/gsl_errno.h>
-#include "core/params.h"
-#include "core/geometry.h"
-#include "core/mesh.h"
 #include "core/period.h"
-#include "core/map.h"
-
-static double
-clock_s(clockid_t id)
-{
-    struct timespec ts;
-    clock_gettime(id, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "bench-map-setup.h"
 
 int
 main(int argc, char **argv)
@@ -57,35 +46,13 @@ main(int argc, char **argv)
     sd_params P;
     geom_pair G;
     mesh_tables T;
+    map_spec s;
     sd_err e;
     gsl_set_error_handler_off();
-    params_default(&P);
-    P.xi = 0.15;
-    P.eps = 0.2;
-    P.D = 1.0;
-    P.steps = 256;
-    P.impacts = SD_IMPACTS_BOUNDARY;
-    mesh_tables_init(&T);
-    if (geom_compute(&P, &G, &e) != SD_OK || mesh_build_stiffness(&P, &G, &T, &e) != SD_OK
-        || mesh_build_contact(&P, &G, &T, &e) != SD_OK) {
+    if (bench_map_setup(n1, n2, &P, &G, &T, &s, &e) != SD_OK) {
         fprintf(stderr, "bench-map: %s\n", e.msg);
         return 1;
     }
-    map_spec s;
-    memset(&s, 0, sizeof s);
-    snprintf(s.row.param, sizeof s.row.param, "omega");
-    s.row.from = 0.5;
-    s.row.to = 2.5;
-    s.row.n = n1;
-    s.row.dirs = SWEEP_UP;
-    s.row.start = SWEEP_START_CONTINUE;
-    s.row.transient = 300;
-    s.row.keep = 100;
-    s.row.tables = 1;
-    snprintf(s.param2, sizeof s.param2, "Fm");
-    s.from2 = 0.0;
-    s.to2 = 0.2;
-    s.n2 = n2;
     sweep_env env;
     memset(&env, 0, sizeof env);
     env.geom = &G;

@@ -183,18 +183,40 @@ sdmpi_devnull(void)
 
 /* ===================== Agreement ===================== */
 
+/* Complete r, asleep once it takes more than a moment: a rank waiting for
+ * another (rank 0 writing a file, a rank still computing its share) leaves
+ * the cores to those that work, also when there are more ranks than
+ * cores.  MPI's own blocking calls would spin. */
+static void
+wait_asleep(MPI_Request *r)
+{
+    for (int k = 0;; k++) {
+        int done = 0;
+        MPI_Test(r, &done, MPI_STATUS_IGNORE);
+        if (done)
+            return;
+        if (k >= 100) {
+            struct timespec ts = {0, 1000000};
+            nanosleep(&ts, NULL);
+        }
+    }
+}
+
 int
 sdmpi_agree(int rc, char *msg, size_t n)
 {
     if (!G.on || G.size == 1)
         return rc;
-    MPI_Bcast(&rc, 1, MPI_INT, 0, G.comm);
     /* msg is a NUL-terminated message in n bytes: what rank 0 has. */
-    size_t len = G.rank == 0 && n > 0 ? strnlen(msg, n - 1) + 1 : 0;
-    unsigned long long l = len;
-    MPI_Bcast(&l, 1, MPI_UNSIGNED_LONG_LONG, 0, G.comm);
-    if (l > 0 && l <= n && l <= INT_MAX)
-        MPI_Bcast(msg, (int)l, MPI_CHAR, 0, G.comm);
+    long long h[2] = {rc, G.rank == 0 && n > 0 ? (long long)strnlen(msg, n - 1) + 1 : 0};
+    MPI_Request r;
+    MPI_Ibcast(h, 2, MPI_LONG_LONG, 0, G.comm, &r);
+    wait_asleep(&r);
+    rc = (int)h[0];
+    if (h[1] > 0 && (size_t)h[1] <= n && h[1] <= INT_MAX) {
+        MPI_Ibcast(msg, (int)h[1], MPI_CHAR, 0, G.comm, &r);
+        wait_asleep(&r);
+    }
     return rc;
 }
 
@@ -221,8 +243,11 @@ sdmpi_exec_end(void)
     G.frozen = 1;
     int mine = sd_interrupted != 0, any = mine;
     pthread_mutex_unlock(&G.mu);
-    if (G.size > 1)
-        MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, G.comm);
+    if (G.size > 1) {
+        MPI_Request r;
+        MPI_Iallreduce(&mine, &any, 1, MPI_INT, MPI_MAX, G.comm, &r);
+        wait_asleep(&r);
+    }
     /* Frozen: only this thread writes the flag until the next command. */
     sd_interrupted = any;
 }
@@ -293,14 +318,7 @@ dist_gather(void *ctx, const void *mine, size_t len, unsigned char **all, size_t
      * go to the ranks still computing, and a rank's CPU time is its work. */
     MPI_Request br;
     MPI_Ibarrier(G.comm, &br);
-    for (;;) {
-        int done = 0;
-        MPI_Test(&br, &done, MPI_STATUS_IGNORE);
-        if (done)
-            break;
-        struct timespec ts = {0, 1000000};
-        nanosleep(&ts, NULL);
-    }
+    wait_asleep(&br);
     /* sent[r]: notices sent to rank r; the last entry: interrupted ranks. */
     int n = G.size + 1;
     int *sent = calloc((size_t)n, sizeof *sent), *sum = calloc((size_t)n, sizeof *sum);
