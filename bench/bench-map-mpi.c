@@ -85,6 +85,12 @@ main(int argc, char **argv)
         return 2;
     }
     int size = dist->size, rank = dist->rank;
+    if (size > 64) {
+        if (rank == 0)
+            fprintf(stderr, "bench-map-mpi: at most 64 ranks\n");
+        sdmpi_finish();
+        return 2;
+    }
     sd_params P;
     geom_pair G;
     mesh_tables T;
@@ -110,7 +116,7 @@ main(int argc, char **argv)
                    "geometric stiffness\n", desc);
         }
         /* Odd rounds MPI first, even rounds threads first. */
-        double wall_mpi = 0.0, cpu_mpi = 0.0, wall_j = 0.0, cpu_j = 0.0;
+        double wall_mpi = 0.0, cpu_mpi = 0.0, wall_j = 0.0, cpu_j = 0.0, cpu_rank[64];
         int threads = 0;
         for (int half = 0; half < 2; half++) {
             if ((half == 0) == (round % 2 == 0)) {
@@ -129,6 +135,7 @@ main(int argc, char **argv)
                 sleepy_barrier();
                 wall_mpi = MPI_Wtime() - t0;
                 MPI_Allreduce(&cpu_me, &cpu_mpi, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+                MPI_Gather(&cpu_me, 1, MPI_DOUBLE, cpu_rank, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
                 if (rc != SD_OK) {
                     fprintf(stderr, "bench-map-mpi: %s\n", e.msg);
                     MPI_Abort(MPI_COMM_WORLD, 1);
@@ -163,6 +170,10 @@ main(int argc, char **argv)
             printf("round %d: mpirun -np %d, 1 thread a rank: %.2f s, CPU %.2f s, %.2f M steps "
                    "per CPU s, %.2f per core\n", round + 1, size, wall_mpi, cpu_mpi,
                    st / cpu_mpi * 1e-6, st / wall_mpi / size * 1e-6);
+            printf("round %d: CPU time of each rank:", round + 1);
+            for (int r = 0; r < size && r < 64; r++)
+                printf(" %.2f s", cpu_rank[r]);
+            printf("\n");
             printf("round %d: one process, -j %d:          %.2f s, CPU %.2f s, %.2f M steps "
                    "per CPU s, %.2f per core\n", round + 1, threads, wall_j, cpu_j,
                    st / cpu_j * 1e-6, st / wall_j / threads * 1e-6);
