@@ -115,8 +115,9 @@ sdmpi_start(void)
     if (G.sreq == NULL || pthread_create(&th, NULL, signal_thread, &set) != 0) {
         fprintf(stderr, "spurdyn: rank %d: cannot start: %s\n", G.rank, strerror(errno));
         MPI_Abort(MPI_COMM_WORLD, 2);
+    } else {
+        pthread_detach(th);
     }
-    pthread_detach(th);
     if (G.rank > 0) {
         /* Rank 0 alone prints: the others' output goes nowhere, and their
          * stderr is kept for what only this file says. */
