@@ -29,7 +29,8 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
 	src/core/map.h src/core/map.c src/core/basins.h src/core/basins-internal.h \
 	src/core/basins.c src/core/basins-file.c src/core/sweep-early.c \
-	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c
+	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c \
+	src/core/sweep-dist.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
 
@@ -38,11 +39,11 @@ src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 bin_PROGRAMS = src/spurdyn
 noinst_LIBRARIES += src/ui/libspurdyn-ui.a
 UI_CPPFLAGS = $(AM_CPPFLAGS) -I$(top_srcdir)/src/ui $(GSL_CFLAGS) \
-	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"' \
+	$(READLINE_CFLAGS) $(NCURSES_CFLAGS) $(MPI_CFLAGS) -DSD_DATADIR='"$(pkgdatadir)"' \
 	-DSD_SRCDATADIR='"$(abs_top_srcdir)/data"' \
 	-DSD_BUILDBIN='"$(abs_top_builddir)/src/spurdyn$(EXEEXT)"'
 UI_LIBS = src/ui/libspurdyn-ui.a src/core/libspurdyn.a $(GSL_LIBS) $(READLINE_LIBS) \
-	$(NCURSES_LIBS)
+	$(NCURSES_LIBS) $(MPI_LIBS)
 src_ui_libspurdyn_ui_a_CPPFLAGS = $(UI_CPPFLAGS)
 src_spurdyn_CPPFLAGS = $(UI_CPPFLAGS)
 src_spurdyn_SOURCES = src/ui/main.c
@@ -77,10 +78,20 @@ UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui-int.h src/ui/sweepui.c \
 	src/ui/cmd-bifurcation.c src/ui/mapui.h src/ui/mapui.c src/ui/cmd-map.c \
 	src/ui/basinsui.h src/ui/basinsui.c src/ui/cmd-basins.c
 src_ui_libspurdyn_ui_a_SOURCES += $(UI_SWEEP_SOURCES)
+# One batch session over MPI ranks (./configure --with-mpi); mpiui.h alone
+# (rank 0 of 1) otherwise.
+src_ui_libspurdyn_ui_a_SOURCES += src/ui/mpiui.h
+if HAVE_MPI
+src_ui_libspurdyn_ui_a_SOURCES += src/ui/mpiui.c
+endif
 src_spurdyn_LDADD = $(UI_LIBS)
 
 man_MANS = man/spurdyn.1
 gearsdir = $(pkgdatadir)/gears
+# Slurm scripts: a command file over MPI ranks, or as a job array of shards
+# (doc/CLUSTER.md).
+clusterdir = $(pkgdatadir)/cluster
+cluster_DATA = data/cluster/mpi.slurm data/cluster/shards.slurm
 gears_DATA = data/gears/reference.gear
 examplesdir = $(pkgdatadir)/examples
 paperdir = $(pkgdatadir)/paper
@@ -181,6 +192,10 @@ tests_unit_test_map_LDADD = $(UNIT_LDADD)
 UNIT_TESTS += tests/unit/test-basins
 tests_unit_test_basins_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_basins_LDADD = $(UNIT_LDADD)
+# Runs shared by processes (threads and an in-memory gather for MPI ranks).
+UNIT_TESTS += tests/unit/test-dist
+tests_unit_test_dist_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_dist_LDADD = $(UNIT_LDADD) -lpthread
 
 # The command table: declared options complete, appear in help and parse;
 # undeclared ones are refused; `save` follows the forms' flags.  It links
@@ -294,6 +309,9 @@ SH_TESTS += tests/sweep-readers.sh
 SH_TESTS += tests/check-pow109.sh
 # The fuzz harnesses' saved inputs and seeds, replayed without libFuzzer.
 SH_TESTS += tests/fuzz/regress.sh
+# One batch session over MPI ranks: byte-identical to -j 1, Ctrl-C (skipped
+# without --with-mpi).
+SH_TESTS += tests/mpi.sh
 TESTS = $(UNIT_TESTS) $(UI_TESTS) $(CLI_TESTS) $(SH_TESTS)
 TEST_EXTENSIONS = .sd .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
@@ -304,7 +322,8 @@ SH_LOG_COMPILER = $(SHELL)
 AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	SD_SRCDIR=$(abs_top_srcdir); SD_DATA=$(abs_top_srcdir)/data; \
 	LC_ALL=C; TMUX_BIN='$(TMUX)'; GNUPLOT='$(GNUPLOT)'; COLUMNS=80; VALGRIND='$(VALGRIND)'; \
-	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS VALGRIND;
+	MPIRUN='$(MPIRUN)'; \
+	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS VALGRIND MPIRUN;
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
 	tests/features.sh tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect tests/pngink.py \
@@ -387,13 +406,31 @@ bench_bench_dyn_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_dyn_LDADD = $(UNIT_LDADD)
 bench_bench_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_sweep_LDADD = $(UNIT_LDADD)
+bench_bench_map_SOURCES = bench/bench-map.c bench/bench-map-setup.h
 bench_bench_map_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_map_LDADD = $(UNIT_LDADD)
+# The same map across MPI ranks against threads (--with-mpi builds only):
+# it uses the session's MPI transport, so it links the UI library.
+EXTRA_PROGRAMS += bench/bench-map-mpi
+bench_bench_map_mpi_SOURCES = bench/bench-map-mpi.c bench/bench-map-setup.h
+bench_bench_map_mpi_CPPFLAGS = $(UI_CPPFLAGS)
+bench_bench_map_mpi_LDADD = $(UI_LIBS)
+BENCH_MPIRUN_FLAGS = --bind-to none --oversubscribe
 CLEANFILES += $(EXTRA_PROGRAMS) $(FUZZ_PROGS)
 # The XPPAUT model of the sweep benchmark (run when xppaut is installed).
 EXTRA_DIST += bench/sweep.ode
-bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT) bench/bench-map$(EXEEXT)
+if HAVE_MPI
+BENCH_MPI = bench/bench-map-mpi$(EXEEXT)
+endif
+bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT) bench/bench-map$(EXEEXT) $(BENCH_MPI)
 	./bench/bench-dyn$(EXEEXT)
 	./bench/bench-sweep$(EXEEXT) $(srcdir)/bench/sweep.ode
 	./bench/bench-map$(EXEEXT)
+	@if test -n '$(BENCH_MPI)'; then \
+	  if test "`id -u`" = 0; then \
+	    OMPI_ALLOW_RUN_AS_ROOT=1; OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; \
+	    export OMPI_ALLOW_RUN_AS_ROOT OMPI_ALLOW_RUN_AS_ROOT_CONFIRM; fi; \
+	  echo "$(MPIRUN) $(BENCH_MPIRUN_FLAGS) -np 2 ./$(BENCH_MPI)"; \
+	  $(MPIRUN) $(BENCH_MPIRUN_FLAGS) -np 2 ./$(BENCH_MPI); \
+	fi
 .PHONY: bench
