@@ -2,7 +2,7 @@
 # mpi.sh - one batch session over MPI ranks (./configure --with-mpi; issue
 # 14 item 3): `mpirun --oversubscribe -np 2` and `-np 3`, one thread a rank,
 # and -np 2 with two threads a rank, print the same output and write the
-# same sweep, map and export files, byte for byte, as `-j 1` alone; only
+# same sweep, map, basins and export files, byte for byte, as `-j 1` alone; only
 # rank 0 prints; a write that fails on rank 0 fails on every rank (with
 # -e every rank stops there, none waits for the others); standard input
 # is refused with several ranks; Ctrl-C (SIGINT to mpirun, which sends
@@ -42,8 +42,11 @@ export sweep sw.dat
 map omega 0.8 1.6 9 Fm 0.05 0.15 5 --transient 100 --keep 30 --out m.map
 map show impacts
 export map m.dat
+set omega 2 steps 256 transient 300 keep 100
+basins x -2 2 13 v -2 2 13 --out b.basins
+export basins b.dat
 EOF
-FILES="sw.sweep sw.dat m.map m.dat"
+FILES="sw.sweep sw.dat m.map m.dat b.basins b.dat"
 mkdir j1 && (cd j1 && "$S" -b --no-init -j 1 ../job.sd > out 2> err)
 ok "alone, -j 1: the job runs" "[ $? = 0 ] && [ ! -s j1/err ] && [ -s j1/m.map ]"
 same() {  # same DIR: its output and files are j1's byte for byte
@@ -60,8 +63,8 @@ for run in "2 1" "3 1" "2 2"; do
     ok "mpirun -np $1, $2 thread(s) a rank: output and files byte for byte those of -j 1" \
        "same $d"
 done
-ok "only rank 0 prints: one summary line of the map" \
-   "[ \$(grep -c '^computed [0-9]* cells, reused' np3-j1/out) = 1 ]"
+ok "only rank 0 prints: one summary line each of the map and the basins" \
+   "[ \$(grep -c '^computed [0-9]* cells, reused' np3-j1/out) = 2 ]"
 
 # A failed write on rank 0 fails on every rank: with -e all stop there.
 printf '%s\n' 'map omega 0.8 1.2 3 Fm 0.05 0.1 2 --transient 20 --keep 10' \
