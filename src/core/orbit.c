@@ -20,8 +20,8 @@ orbit_opts_default(orbit_opts *o)
  * (an impact mode always: sections are chosen outside episodes, so only an
  * unperturbed state on the orbit is in one), else taken from x as
  * integ_state_init does. */
-static void
-state_at(const model *m, const integ_state *st0, double x, double v, integ_state *st)
+void
+orbit_state_at(const model *m, const integ_state *st0, double x, double v, integ_state *st)
 {
     *st = *st0;
     st->x = x;
@@ -46,7 +46,7 @@ orbit_map(const model *m, const integ_state *st0, int sec, double x, double v, i
     ws.no_peaks = 1;   /* only the state is read */
     if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) != SD_OK)
         return rc;
-    state_at(m, st0, x, v, out);
+    orbit_state_at(m, st0, x, v, out);
     for (int k = 0; k < N && rc == SD_OK; k++) {
         if (pts_x != NULL)
             pts_x[k] = out->x;
@@ -155,6 +155,37 @@ drain(integ_ring *ring, uint64_t *seen, integ_sample **buf, size_t *n, size_t *c
     return SD_OK;
 }
 
+/* x at the turning point of the cubic Hermite interpolant through (xa, va)
+ * and (xb, vb) over dt: the root of its derivative in [0, 1] nearest s0
+ * (the linear estimate; s0 itself when the quadratic has none there). */
+static double
+hermite_turn(double xa, double va, double xb, double vb, double dt, double s0)
+{
+    double A = 6.0 * (xa - xb) + 3.0 * dt * (va + vb);
+    double B = 6.0 * (xb - xa) - dt * (4.0 * va + 2.0 * vb);
+    double C = dt * va, s = s0;
+    if (fabs(A) > 1e-300) {
+        double disc = B * B - 4.0 * A * C;
+        if (disc >= 0.0) {
+            double q = -0.5 * (B + copysign(sqrt(disc), B));
+            double r1 = q / A, r2 = q != 0.0 ? C / q : r1;
+            double best = HUGE_VAL;
+            for (int k = 0; k < 2; k++) {
+                double r = k ? r2 : r1;
+                if (r >= 0.0 && r <= 1.0 && fabs(r - s0) < best) {
+                    best = fabs(r - s0);
+                    s = r;
+                }
+            }
+        }
+    } else if (B != 0.0 && -C / B >= 0.0 && -C / B <= 1.0) {
+        s = -C / B;
+    }
+    double s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * xa + (s3 - 2 * s2 + s) * dt * va + (-2 * s3 + 3 * s2) * xb
+           + (s3 - s2) * dt * vb;
+}
+
 /* Segments from the samples' modes, and the turning points' distances to
  * the boundaries.  A turning point between samples a and b (x' changes
  * sign) is placed where the linear interpolant of x' vanishes and x there
@@ -194,6 +225,16 @@ analyse(const model *m, const integ_sample *s, size_t n, double tau0, int mode0,
             r->graze_dist[MODEL_DRIVE] = dd;
         if (dk < r->graze_dist[MODEL_BACK])
             r->graze_dist[MODEL_BACK] = dk;
+        /* The signed margin from the cubic Hermite interpolant of x
+         * through (x, x') at both samples, whose error is O(dt^4 x''''),
+         * far below the trapezoid's: it is the test function that
+         * continuation drives to 0, and its error moves the located
+         * grazing.  Its derivative is a quadratic in s = t/dt. */
+        double xh = hermite_turn(a->x, a->v, b->x, b->v, dt, t / dt);
+        if (fabs(m->D - xh) < fabs(r->graze_sdist[MODEL_DRIVE]))
+            r->graze_sdist[MODEL_DRIVE] = m->D - xh;
+        if (fabs(xh + m->D) < fabs(r->graze_sdist[MODEL_BACK]))
+            r->graze_sdist[MODEL_BACK] = xh + m->D;
     }
 }
 
@@ -225,7 +266,7 @@ orbit_trace(const model *m, const integ_state *st, int N, orbit_result *res,
     ws.sink = trace_sink;
     ws.sink_ctx = &tc;
     for (int j = 0; j < 2; j++) {
-        res->graze_dist[j] = res->graze_speed[j] = HUGE_VAL;
+        res->graze_dist[j] = res->graze_speed[j] = res->graze_sdist[j] = HUGE_VAL;
         res->ncross[j] = 0;
     }
     const double tau0 = integ_tau(st, m);
@@ -351,7 +392,7 @@ orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o
                               "(residual %.3g, tolerance %.3g)", it, r, d.tol);
         }
         integ_state cur;
-        state_at(m, &base, z[0], z[1], &cur);
+        orbit_state_at(m, &base, z[0], z[1], &cur);
         double M[2][2];
         if ((rc = orbit_monodromy(m, &cur, sec, N, d.jac, d.fd_h, M, err)) != SD_OK)
             return rc;
@@ -397,7 +438,7 @@ orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o
     }
     res->iters = it;
     res->resid = r;
-    state_at(m, &base, z[0], z[1], &res->sec_st);
+    orbit_state_at(m, &base, z[0], z[1], &res->sec_st);
     if ((rc = orbit_monodromy(m, &res->sec_st, sec, N, d.jac, d.fd_h, res->M, err)) != SD_OK)
         return rc;
     /* The orbit at the period start: from a later section, the rest of

@@ -95,6 +95,10 @@ typedef struct orbit_result {
     double graze_dist[2];
     double graze_speed[2];
     int ncross[2];            /* crossings of each boundary over the orbit */
+    /* The nearest turning point's distance with a sign: + when it lies on
+     * the gap side of b_j (|x| < D), - inside the contact.  It passes
+     * through 0 where graze_dist does: continuation's grazing test. */
+    double graze_sdist[2];
     double pmax, pmin;        /* extremes of the contact force P over the orbit */
 } orbit_result;
 
@@ -118,6 +122,12 @@ int orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opt
  * integ_period, the doubles of a `run`. */
 int orbit_map(const model *m, const integ_state *st0, int sec, double x, double v, int N,
               integ_state *out, double *pts_x, double *pts_v, sd_err *err);
+
+/* The state st0 (at a section) moved to (x, v), the map's start: the mode
+ * kept while it agrees with x (an impact mode always), else taken from x
+ * (x > D drive contact, x < -D back contact, else the gap). */
+void orbit_state_at(const model *m, const integ_state *st0, double x, double v,
+                    integ_state *st);
 
 /* The monodromy of P^N at st (at section sec) by the method jac
  * (ORBIT_JAC_VAR, sec 0 only, or ORBIT_JAC_FD, step fd_h as in orbit_opts). */
