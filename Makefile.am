@@ -24,7 +24,8 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/integrate-mode.c src/core/integrate-general.c src/core/integrate-fast.c \
 	src/core/pow109.h src/core/pow109.c src/core/trajectory.h src/core/trajectory.c \
 	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
-	src/core/spectrum.h src/core/spectrum.c src/core/orbit.h src/core/orbit.c
+	src/core/spectrum.h src/core/spectrum.c src/core/orbit.h src/core/orbit.c \
+	src/core/continue.h src/core/continue.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
 	src/core/map.h src/core/map.c \
@@ -61,7 +62,8 @@ UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 # The dynamics commands and their glue.
 UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
 	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \
-	src/ui/cmd-ic.c src/ui/cmd-save.c src/ui/cmd-orbit.c
+	src/ui/cmd-ic.c src/ui/cmd-save.c src/ui/cmd-orbit.c src/ui/contui.h \
+	src/ui/cmd-continue.c
 # Text plots of the dynamics and of the tables.
 UI_PLOT_SOURCES = src/ui/cmd-phase.c src/ui/cmd-poincare.c src/ui/cmd-spectrum.c \
 	src/ui/tableplot.h src/ui/tableplot.c
@@ -161,6 +163,11 @@ tests_unit_test_lyapunov_LDADD = $(UNIT_LDADD)
 UNIT_TESTS += tests/unit/test-orbit
 tests_unit_test_orbit_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_orbit_LDADD = $(UNIT_LDADD)
+# Continuation of periodic orbits: a period doubling against the sweep's
+# bracket, the switched P-2 branch, a closed-form fold (issue 15).
+UNIT_TESTS += tests/unit/test-continue
+tests_unit_test_continue_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_continue_LDADD = $(UNIT_LDADD)
 # Period detection: convergence tests, the adaptive methods' recurrence.
 UNIT_TESTS += tests/unit/test-period
 tests_unit_test_period_CPPFLAGS = $(UNIT_CPPFLAGS)
@@ -264,6 +271,8 @@ CLI_TESTS += tests/cli/sweep.sd tests/cli/map.sd
 CLI_TESTS += tests/cli/args.sd
 # Periodic orbits by Newton shooting (issue 15).
 CLI_TESTS += tests/cli/orbit.sd
+# Continuation, branches, the refined transitions (issue 15).
+CLI_TESTS += tests/cli/continue.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh tests/tui/resize.sh

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "lyapunov.h"
+#include <stdio.h>
 
 /* ===== Set-up ===== */
 
@@ -386,6 +387,150 @@ analyse(cont_ctx *c, const integ_state *tmpl, int sec, int N, const double z[2],
     return orbit_shoot(m, &st, N, &o, c->cancel, res, err);
 }
 
+/* The orbit through (z, p) at the branch's own section sec: as
+ * orbit_shoot's result (monodromy, multipliers, the Poincare points from
+ * the next period start, the trace) without moving the section, so that
+ * neighbouring points share coordinates.  SD_EAGAIN (the section no longer
+ * serves: the orbit there is inside an impact episode or carries pulses)
+ * sends the caller to analyse(), which picks a section afresh. */
+#define CONT_ESECTION (-1000)
+static int
+analyse_at(cont_ctx *c, const integ_state *tmpl, int sec, int N, const double z[2], double p,
+           orbit_result *res, sd_err *err)
+{
+    int rc;
+    if ((rc = slot_model(c, 0, p, err)) != SD_OK)
+        return rc;
+    const model *m = &c->m[0];
+    integ_state sst, img;
+    orbit_state_at(m, tmpl, z[0], z[1], &sst);
+    if ((rc = orbit_map(m, &sst, sec, z[0], z[1], N, &img, NULL, NULL, err)) != SD_OK)
+        return rc;
+    if (integ_mode_is_impact(img.mode) || img.npulse > 0 || integ_mode_is_impact(sst.mode))
+        return CONT_ESECTION;
+    memset(res, 0, sizeof *res);
+    res->N = N;
+    res->sec = sec;
+    res->sec_u = m->ivl[sec].u0;
+    res->sec_st = sst;
+    res->jac = jac_kind(m, sec);
+    res->resid = fmax(fabs(img.x - z[0]), fabs(img.v - z[1]));
+    if ((rc = orbit_monodromy(m, &sst, sec, N, res->jac, 0.0, res->M, err)) != SD_OK)
+        return rc;
+    res->st = sst;
+    if (sec != 0) {
+        integ_ws ws;
+        integ_ws_init(&ws);
+        ws.no_peaks = 1;
+        if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) == SD_OK)
+            rc = integ_intervals(&ws, m, &res->st, sec, m->nivl, err);
+        integ_ws_free(&ws);
+        if (rc != SD_OK)
+            return rc;
+    }
+    if ((rc = orbit_map(m, &res->st, 0, res->st.x, res->st.v, N, &img, res->x, res->v, err))
+        != SD_OK)
+        return rc;
+    lyap_eig2(res->M, res->mu_re, res->mu_im);
+    double mod0 = hypot(res->mu_re[0], res->mu_im[0]);
+    double mod1 = hypot(res->mu_re[1], res->mu_im[1]);
+    if (!(mod0 > 0.0) || !isfinite(mod0))
+        return sd_err_set(err, SD_EFAILED, "Floquet multiplier of modulus %g", mod0);
+    res->lambda = log(mod0) / (N * m->T);
+    res->stable = mod0 < 1.0 && mod1 < 1.0;
+    integ_sample *smp;
+    size_t ns;
+    if ((rc = orbit_trace(m, &res->st, N, res, &smp, &ns, err)) != SD_OK)
+        return rc;
+    free(smp);
+    return SD_OK;
+}
+
+/* The section for a branch: of the interval starts over one period of the
+ * orbit (st0 at a period start on it), the one outside impact episodes and
+ * pulses whose x is farthest from both boundaries x = +-D, so that the
+ * orbit at the section stays in one mode over many steps (at a boundary
+ * the state's mode, and with it the map of (x, x'), would change).  *sec,
+ * the state there (*out) and that distance (*dist; -1 when none). */
+static int
+choose_section(const model *m, const integ_state *st0, int *sec, integ_state *out,
+               double *dist, sd_err *err)
+{
+    integ_ws ws;
+    integ_state a = *st0;
+    int rc;
+    *dist = -1.0;
+    *sec = 0;
+    *out = a;
+    integ_ws_init(&ws);
+    ws.no_peaks = 1;
+    if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) != SD_OK)
+        return rc;
+    for (int i = 0; i < m->nivl && rc == SD_OK; i++) {
+        if (!integ_mode_is_impact(a.mode) && a.npulse == 0) {
+            double d = fmin(fabs(a.x - m->D), fabs(a.x + m->D));
+            if (d > *dist) {
+                *dist = d;
+                *sec = i;
+                *out = a;
+            }
+        }
+        rc = integ_interval(&ws, m, &a, i, NULL, err);
+    }
+    integ_ws_free(&ws);
+    return rc;
+}
+
+/* The distance of a section state's x from the boundaries. */
+static double
+sec_dist(const model *m, double x)
+{
+    return fmin(fabs(x - m->D), fabs(x + m->D));
+}
+
+/* Below this distance of the section's x from a boundary the branch moves
+ * its section (relative to D, floored for tiny backlash). */
+static double
+sec_thr(const model *m)
+{
+    return 0.1 * fmax(m->D, 0.01);
+}
+
+static int tangent(cont_ctx *c, const orbit_result *r, double p, double t[3], sd_err *err);
+
+/* r analysed at p: when its section is near a boundary, the same orbit at
+ * the best section instead (r replaced, its tangent recomputed with the
+ * sign of sgn_q in its parameter component, or along t_old's parameter
+ * component when that is small).  *moved 1 when it moved. */
+static int
+reseat(cont_ctx *c, orbit_result *r, double p, int force, int *moved, sd_err *err)
+{
+    *moved = 0;
+    int rc;
+    if ((rc = slot_model(c, 0, p, err)) != SD_OK)
+        return rc;
+    const model *m = &c->m[0];
+    if (!force && sec_dist(m, r->sec_st.x) >= sec_thr(m))
+        return SD_OK;
+    int sec;
+    integ_state sst;
+    double d;
+    if ((rc = choose_section(m, &r->st, &sec, &sst, &d, err)) != SD_OK)
+        return rc;
+    if (sec == r->sec || d <= sec_dist(m, r->sec_st.x))
+        return SD_OK;
+    orbit_result r2;
+    double z[2] = {sst.x, sst.v};
+    rc = analyse_at(c, &sst, sec, r->N, z, p, &r2, err);
+    if (rc == CONT_ESECTION)
+        return SD_OK;         /* keep the section it has */
+    if (rc != SD_OK)
+        return rc;
+    *r = r2;
+    *moved = 1;
+    return SD_OK;
+}
+
 /* The unit tangent at an analysed orbit (null vector of [M - I, dG/dq]). */
 static int
 tangent(cont_ctx *c, const orbit_result *r, double p, double t[3], sd_err *err)
@@ -502,24 +647,26 @@ evec2(const double M[2][2], double mu, double e[2])
 }
 
 /* One trial of a location: the orbit at arclength s from point a along
- * its tangent (same section); res its analysis, *p its parameter. */
+ * its tangent (same section), from the secant guess between the bracket's
+ * ends ylo (at slo) and yhi (at shi); res its analysis, y the point. */
 static int
 trial(cont_ctx *c, cont_branch *b, const cont_point *a, const integ_state *tmpl, double s,
-      orbit_result *res, double *p, sd_err *err)
+      const double ylo[3], double slo, const double yhi[3], double shi, orbit_result *res,
+      double y[3], sd_err *err)
 {
-    double y[3] = {a->z[0] + s * a->t[0], a->z[1] + s * a->t[1],
-                   a->p / c->pscale + s * a->t[2]};
-    double rhs = dot3(a->t, y);
+    double w = shi > slo ? (s - slo) / (shi - slo) : 0.0;
+    for (int i = 0; i < 3; i++)
+        y[i] = ylo[i] + w * (yhi[i] - ylo[i]);
+    double ya[3] = {a->z[0], a->z[1], a->p / c->pscale};
+    double rhs = dot3(a->t, ya) + s;
     int it, rc;
     b->orbits++;
     if ((rc = correct(c, tmpl, a->sec, b->N, y, a->t, rhs, &it, err)) != SD_OK)
         return rc;
-    *p = y[2] * c->pscale;
-    if ((rc = analyse(c, tmpl, a->sec, b->N, y, *p, res, err)) != SD_OK)
-        return rc;
-    if (res->sec != a->sec)
+    rc = analyse_at(c, tmpl, a->sec, b->N, y, y[2] * c->pscale, res, err);
+    if (rc == CONT_ESECTION)
         return sd_err_set(err, SD_EFAILED, "the section moved inside the bracket");
-    return SD_OK;
+    return rc;
 }
 
 /* The test function tf of an analysed orbit. */
@@ -545,7 +692,9 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
         d[i] = yb[i] - ya[i];
     double slo = 0.0, shi = dot3(a->t, d);
     double flo = tf >= 0 ? a->tf[tf] : 0.0, fhi = tf >= 0 ? bb->tf[tf] : 1.0;
-    double plo = a->p, phi = bb->p;
+    double plo = a->p, phi = bb->p, ylo[3], yhi[3];
+    memcpy(ylo, ya, sizeof ylo);
+    memcpy(yhi, yb, sizeof yhi);
     unsigned long seq_lo = a->seq;
     orbit_result r, best;
     double pbest = NAN, fbest = HUGE_VAL;
@@ -568,10 +717,18 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
             if (s - slo < 1e-3 * w || shi - s < 1e-3 * w)
                 s = 0.5 * (slo + shi);
         }
-        double p, f;
-        if ((rc = trial(c, b, a, tmpl, s, &r, &p, err)) != SD_OK)
+        double p, f, y[3];
+        if ((rc = trial(c, b, a, tmpl, s, ylo, slo, yhi, shi, &r, y, err)) != SD_OK)
             return rc;
+        p = y[2] * c->pscale;
         trials++;
+        /* Off the arc between the bracket's ends: the corrector found
+         * another sheet of the branch there (the step jumped a fold). */
+        double wb = fabs(phi - plo), lob = fmin(plo, phi), hib = fmax(plo, phi);
+        if (p < lob - 0.5 * wb - 1e-12 || p > hib + 0.5 * wb + 1e-12)
+            return sd_err_set(err, SD_EFAILED, "the branch folds inside the step");
+        if (getenv("SD_CONT_DEBUG"))
+            fprintf(stderr, "  trial tf %d s %.6g [%.6g %.6g] p %.10f seq %d\n", tf, s, slo, shi, p, r.nseg_total);
         if (tf < 0) {
             char tmp[CONT_SEQ_MAX];
             int ns;
@@ -581,9 +738,11 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
             if (f == 0.0) {
                 slo = s;
                 plo = p;
+                memcpy(ylo, y, sizeof ylo);
             } else {
                 shi = s;
                 phi = p;
+                memcpy(yhi, y, sizeof yhi);
                 best = r;
                 pbest = p;
                 have = 1;
@@ -610,6 +769,7 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
             slo = s;
             flo = f;
             plo = p;
+            memcpy(ylo, y, sizeof ylo);
             if (side == -1)
                 fhi *= 0.5;
             side = -1;
@@ -617,6 +777,7 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
             shi = s;
             fhi = f;
             phi = p;
+            memcpy(yhi, y, sizeof yhi);
             if (side == 1)
                 flo *= 0.5;
             side = 1;
@@ -641,78 +802,114 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
     return SD_OK;
 }
 
+/* Returned by detect when a change between the points could not be
+ * followed along the step (the location's trials left the bracket, or did
+ * not narrow it: the step jumped over a fold, or over a grazing where the
+ * map's derivative is singular): the caller takes the step again shorter. */
+#define CONT_EREJECT (-1001)
+
+/* A located event is credible: the critical multiplier at +-1 (PD, fold,
+ * NS: to 1e-3, far above the differenced monodromy's 1e-8 error and far
+ * below what a jump through a singular derivative gives), a grazing margin
+ * at 0 (1e-6: the Hermite margin's error is about 1e-10). */
+static int
+credible(const cont_event *ev)
+{
+    if (!ev->located)
+        return 0;
+    switch (ev->type) {
+    case CONT_EV_PD: return fabs(ev->mu_re + 1.0) < 1e-3;
+    case CONT_EV_FOLD:
+    case CONT_EV_BP: return fabs(ev->mu_re - 1.0) < 1e-3;
+    case CONT_EV_NS: return fabs(hypot(ev->mu_re, ev->mu_im) - 1.0) < 1e-3;
+    case CONT_EV_GRAZE: return fabs(ev->resid) < 1e-6;
+    default: return 1;
+    }
+}
+
+/* One event of type `type` (test function tf, -1 the sequence) between
+ * points k and k + 1: located, checked, appended.  may_reject: a failed
+ * or implausible location returns CONT_EREJECT instead of recording it. */
+static int
+one_event(cont_ctx *c, cont_branch *b, size_t k, int type, int tf, int side,
+          const integ_state *tmpl, double tolp, int may_reject, const char *seq_a,
+          const char *seq_b, int *kept, sd_err *err)
+{
+    const cont_point *a = &b->pt[k], *bb = &b->pt[k + 1];
+    cont_event ev;
+    memset(&ev, 0, sizeof ev);
+    ev.type = type;
+    ev.side = side;
+    *kept = 0;
+    int done = 0, rc;
+    if (a->sec == bb->sec) {
+        rc = locate(c, b, k, tf, tolp, tmpl, &ev, err);
+        if (rc == SD_EINTR || rc == SD_ENOMEM)
+            return rc;
+        done = rc == SD_OK;
+        if (!done)
+            snprintf(ev.why, sizeof ev.why, "%s", err->msg);
+    } else {
+        snprintf(ev.why, sizeof ev.why, "the section moved between the points");
+    }
+    if (!done || !credible(&ev)) {
+        if (may_reject)
+            return CONT_EREJECT;
+        /* A margin that jumps across 0 (another turning point taking
+         * over) is no grazing: the sequence test sees that change.  A
+         * located change whose multiplier is not at +-1 is a jump of the
+         * monodromy through a singular point (next to a grazing), no
+         * bifurcation of a smooth branch. */
+        if (type == CONT_EV_GRAZE || (done && type != CONT_EV_SEQ))
+            return SD_OK;
+    }
+    if (!done) {
+        ev.located = 0;
+        ev.k = k;
+        ev.p = 0.5 * (a->p + bb->p);
+        ev.width = fabs(bb->p - a->p);
+        ev.resid = NAN;
+        ev.mu_re = bb->mu_re[0];
+        ev.mu_im = bb->mu_im[0];
+    }
+    if (type == CONT_EV_SEQ)
+        ev.resid = NAN;
+    if (type == CONT_EV_GRAZE || type == CONT_EV_SEQ) {
+        snprintf(ev.seq_before, sizeof ev.seq_before, "%s", seq_a);
+        snprintf(ev.seq_after, sizeof ev.seq_after, "%s", seq_b);
+    }
+    *kept = 1;
+    return push_event(b, &ev, err);
+}
+
 /* The events between points k and k + 1 of b, located and appended. */
 static int
 detect(cont_ctx *c, cont_branch *b, size_t k, const integ_state *tmpl, double tolp,
-       const char *seq_a, const char *seq_b, sd_err *err)
+       int may_reject, const char *seq_a, const char *seq_b, sd_err *err)
 {
     const cont_point a = b->pt[k], bb = b->pt[k + 1];
-    int graze_found = 0, rc;
+    int graze_found = 0, rc, kept;
     for (int tf = 0; tf < CONT_NTF; tf++) {
         double fa = a.tf[tf], fb = bb.tf[tf];
         if (!isfinite(fa) || !isfinite(fb) || (fa > 0) == (fb > 0) || fa == 0.0)
             continue;
-        cont_event ev;
-        memset(&ev, 0, sizeof ev);
-        ev.type = tf == CONT_TF_PD     ? CONT_EV_PD
-                  : tf == CONT_TF_FOLD ? ((a.t[2] > 0) != (bb.t[2] > 0) ? CONT_EV_FOLD
-                                                                          : CONT_EV_BP)
-                  : tf == CONT_TF_NS   ? CONT_EV_NS
-                                       : CONT_EV_GRAZE;
-        ev.side = tf == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
-        int done = 0;
-        if (a.sec == bb.sec) {
-            rc = locate(c, b, k, tf, tolp, tmpl, &ev, err);
-            if (rc == SD_EINTR || rc == SD_ENOMEM)
-                return rc;
-            done = rc == SD_OK;
-        }
-        if (!done) {
-            ev.located = 0;
-            ev.k = k;
-            ev.p = 0.5 * (a.p + bb.p);
-            ev.width = fabs(bb.p - a.p);
-            ev.resid = NAN;
-            ev.mu_re = bb.mu_re[0];
-            ev.mu_im = bb.mu_im[0];
-        }
-        if (ev.type == CONT_EV_GRAZE) {
-            /* A margin that jumps across 0 (another turning point taking
-             * over) is no grazing: the sequence test below sees the change. */
-            if (ev.located && !(fabs(ev.resid) < 1e-6))
-                continue;
-            graze_found = 1;
-            snprintf(ev.seq_before, sizeof ev.seq_before, "%s", seq_a);
-            snprintf(ev.seq_after, sizeof ev.seq_after, "%s", seq_b);
-        }
-        if ((rc = push_event(b, &ev, err)) != SD_OK)
+        int type = tf == CONT_TF_PD     ? CONT_EV_PD
+                   : tf == CONT_TF_FOLD ? ((a.t[2] > 0) != (bb.t[2] > 0) ? CONT_EV_FOLD
+                                                                           : CONT_EV_BP)
+                   : tf == CONT_TF_NS   ? CONT_EV_NS
+                                        : CONT_EV_GRAZE;
+        int side = tf == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
+        /* A margin may jump across 0 without a grazing: never a reason to
+         * reject the step (the sequence test decides). */
+        rc = one_event(c, b, k, type, tf, side, tmpl, tolp,
+                       type == CONT_EV_GRAZE ? 0 : may_reject, seq_a, seq_b, &kept, err);
+        if (rc != SD_OK)
             return rc;
+        graze_found |= type == CONT_EV_GRAZE && kept;
     }
-    if (a.seq != bb.seq && !graze_found) {
-        cont_event ev;
-        memset(&ev, 0, sizeof ev);
-        ev.type = CONT_EV_SEQ;
-        int done = 0;
-        if (a.sec == bb.sec) {
-            rc = locate(c, b, k, -1, tolp, tmpl, &ev, err);
-            if (rc == SD_EINTR || rc == SD_ENOMEM)
-                return rc;
-            done = rc == SD_OK;
-        }
-        if (!done) {
-            ev.located = 0;
-            ev.k = k;
-            ev.p = 0.5 * (a.p + bb.p);
-            ev.width = fabs(bb.p - a.p);
-            ev.mu_re = bb.mu_re[0];
-            ev.mu_im = bb.mu_im[0];
-        }
-        ev.resid = NAN;
-        snprintf(ev.seq_before, sizeof ev.seq_before, "%s", seq_a);
-        snprintf(ev.seq_after, sizeof ev.seq_after, "%s", seq_b);
-        if ((rc = push_event(b, &ev, err)) != SD_OK)
-            return rc;
-    }
+    if (a.seq != bb.seq && !graze_found)
+        return one_event(c, b, k, CONT_EV_SEQ, -1, 0, tmpl, tolp, may_reject, seq_a, seq_b,
+                         &kept, err);
     return SD_OK;
 }
 
@@ -774,17 +971,21 @@ cont_start(cont_ctx *c, const orbit_result *orb, double target, const cont_opts 
     int rc;
     if ((rc = slot_model(c, 0, p0, err)) != SD_OK)
         return rc;
+    orbit_result r0 = *orb;
+    int moved;
+    if ((rc = reseat(c, &r0, p0, 1, &moved, err)) != SD_OK)
+        return rc;
     double t[3];
-    if ((rc = tangent(c, orb, p0, t, err)) != SD_OK)
+    if ((rc = tangent(c, &r0, p0, t, err)) != SD_OK)
         return rc;
     if ((t[2] > 0) != (target > p0))
         for (int i = 0; i < 3; i++)
             t[i] = -t[i];
     cont_point q;
-    make_point(c, orb, p0, t, 0, &q);
-    b->tmpl = orb->sec_st;
+    make_point(c, &r0, p0, t, 0, &q);
+    b->tmpl = r0.sec_st;
     b->orbits = 1;
-    return push_point(b, &q, orb, err);
+    return push_point(b, &q, &r0, err);
 }
 
 int
@@ -845,10 +1046,13 @@ cont_start_pd(cont_ctx *c, const cont_branch *parent, const cont_event *ev, doub
     if (rc != SD_OK)
         return rc;
     double p1 = y[2] * c->pscale, t[3];
+    int moved;
+    if ((rc = reseat(c, &r, p1, 1, &moved, err)) != SD_OK)
+        return rc;
     if ((rc = tangent(c, &r, p1, t, err)) != SD_OK)
         return rc;
     double dy[3] = {r.sec_st.x - y0[0], r.sec_st.v - y0[1], p1 / c->pscale - y0[2]};
-    if (r.sec != ev->sec)
+    if (r.sec != ev->sec || moved)
         dy[0] = dy[1] = 0.0;
     if (dot3(t, dy) < 0 || (dy[0] == 0.0 && (t[2] > 0) != (target > p0)))
         for (int i = 0; i < 3; i++)
@@ -875,6 +1079,187 @@ merged(const orbit_result *r)
     return d < 1e-6 * s;
 }
 
+/* The orbit at p by Newton at fixed p (orbit_shoot) from the period-start
+ * state st. */
+static int
+shoot_at(cont_ctx *c, const integ_state *st, int N, double p, orbit_result *r, sd_err *err)
+{
+    int rc;
+    if ((rc = slot_model(c, 0, p, err)) != SD_OK)
+        return rc;
+    orbit_opts o;
+    orbit_opts_default(&o);
+    o.tol = c->tol;
+    return orbit_shoot(&c->m[0], st, N, &o, c->cancel, r, err);
+}
+
+/* The branch stalled (the step below hmin) at its last point, next to a
+ * grazing where the map's derivative is singular (a boundary reached at a
+ * vanishing speed: the impact's force, and so the map, varies as a root of
+ * the distance).  Natural-parameter steps go on where pseudo-arclength
+ * cannot: the orbit at p_last + dir delta (delta growing from 1e-5 of the
+ * range) by Newton at fixed p from the last orbit; the change between is
+ * located by bisection in p (every trial an orbit at fixed p) on the
+ * signed margin, or on the contact sequence, and recorded; the branch goes
+ * on from the new orbit.  *jumped 0 when no step converged. */
+static int
+jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
+{
+    const cont_point a = b->pt[b->n - 1];
+    orbit_result ra, rn;
+    int rc;
+    *jumped = 0;
+    rc = analyse_at(c, &b->tmpl, a.sec, b->N, a.z, a.p, &ra, err);
+    if (rc == CONT_ESECTION)
+        rc = analyse(c, &b->tmpl, a.sec, b->N, a.z, a.p, &ra, err);
+    if (rc != SD_OK)
+        return rc == SD_EINTR ? rc : SD_OK;
+    double dir = a.t[2] >= 0 ? 1.0 : -1.0, pn = a.p, pfail = NAN;
+    int found = 0;
+    /* A near orbit: within 1e-2 of the last, as the branch moves little
+     * over these steps (a far one belongs to another branch). */
+    for (double f = 1e-6; f <= 1.1e-3 && !found; f *= 4.0) {
+        pn = a.p + dir * f * c->pscale;
+        if (pn > b->phi || pn < b->plo)
+            break;
+        rc = shoot_at(c, &ra.st, b->N, pn, &rn, err);
+        b->orbits++;
+        if (rc == SD_EINTR)
+            return rc;
+        found = rc == SD_OK && fmax(fabs(rn.st.x - ra.st.x), fabs(rn.st.v - ra.st.v))
+                                   < 1e-2 * fmax(1.0, fabs(ra.st.x));
+        if (!found && isnan(pfail))
+            pfail = pn;
+    }
+    if (!found) {
+        if (isnan(pfail))
+            return SD_OK;
+        /* No orbit of the branch just past its last point: the branch ends
+         * there.  Its end by bisection on the existence of the orbit (each
+         * trial Newton at fixed p from the last orbit); at a grazing (a
+         * margin at 0 there) that is where the turning point touches the
+         * boundary, and the branch folds without a smooth turn. */
+        double plo = a.p, phi = pfail;
+        orbit_result last = ra, rt;
+        int trials = 0;
+        while (fabs(phi - plo) >= tolp && trials < 60) {
+            double pm = 0.5 * (plo + phi);
+            rc = shoot_at(c, &last.st, b->N, pm, &rt, err);
+            trials++;
+            b->orbits++;
+            if (rc == SD_EINTR)
+                return rc;
+            if (rc == SD_OK && fmax(fabs(rt.st.x - last.st.x), fabs(rt.st.v - last.st.v))
+                                   < 1e-2 * fmax(1.0, fabs(last.st.x))) {
+                plo = pm;
+                last = rt;
+            } else
+                phi = pm;
+        }
+        cont_point ql;
+        char sl[CONT_SEQ_MAX];
+        point_tests(&last, &ql, sl, sizeof sl);
+        int j = fabs(ql.tf[CONT_TF_GRAZE_K]) < fabs(ql.tf[CONT_TF_GRAZE_D]) ? CONT_TF_GRAZE_K
+                                                                             : CONT_TF_GRAZE_D;
+        cont_event ev;
+        memset(&ev, 0, sizeof ev);
+        ev.type = fabs(ql.tf[j]) < 1e-3 ? CONT_EV_GRAZE : CONT_EV_FOLD;
+        ev.side = j == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
+        ev.k = b->n - 1;
+        ev.located = fabs(phi - plo) < tolp;
+        ev.p = plo;
+        ev.width = fabs(phi - plo);
+        ev.resid = ev.type == CONT_EV_GRAZE ? ql.tf[j] : ql.tf[CONT_TF_FOLD];
+        ev.trials = trials;
+        crit_mu(&last, ev.type == CONT_EV_FOLD ? 1.0 : NAN, &ev.mu_re, &ev.mu_im);
+        ev.z[0] = last.sec_st.x;
+        ev.z[1] = last.sec_st.v;
+        ev.sec = last.sec;
+        ev.tmpl = last.sec_st;
+        snprintf(ev.seq_before, sizeof ev.seq_before, "%s", sl);
+        snprintf(ev.seq_after, sizeof ev.seq_after, "(no orbit past it)");
+        if ((rc = push_event(b, &ev, err)) != SD_OK)
+            return rc;
+        *jumped = -1;
+        return SD_OK;
+    }
+    /* Which test changed: a margin's sign, else the sequence. */
+    cont_point qa, qn;
+    char sa[CONT_SEQ_MAX], sn[CONT_SEQ_MAX];
+    point_tests(&ra, &qa, sa, sizeof sa);
+    point_tests(&rn, &qn, sn, sizeof sn);
+    int tf = -1, side = MODEL_DRIVE;
+    for (int j = CONT_TF_GRAZE_D; j <= CONT_TF_GRAZE_K; j++)
+        if (isfinite(qa.tf[j]) && isfinite(qn.tf[j]) && (qa.tf[j] > 0) != (qn.tf[j] > 0)) {
+            tf = j;
+            side = j == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
+        }
+    if (tf >= 0 || qa.seq != qn.seq) {
+        double plo = a.p, phi = pn, flo = tf >= 0 ? qa.tf[tf] : 0.0;
+        orbit_result best = rn, rt;
+        int trials = 0;
+        while (fabs(phi - plo) >= tolp && trials < 60) {
+            double pm = 0.5 * (plo + phi);
+            rc = shoot_at(c, &ra.st, b->N, pm, &rt, err);
+            trials++;
+            b->orbits++;
+            if (rc == SD_EINTR)
+                return rc;
+            if (rc != SD_OK)
+                break;
+            cont_point qm;
+            char sm[CONT_SEQ_MAX];
+            point_tests(&rt, &qm, sm, sizeof sm);
+            int same = tf >= 0 ? (qm.tf[tf] > 0) == (flo > 0) : qm.seq == qa.seq;
+            if (same)
+                plo = pm;
+            else {
+                phi = pm;
+                best = rt;
+            }
+        }
+        cont_event ev;
+        memset(&ev, 0, sizeof ev);
+        ev.type = tf >= 0 ? CONT_EV_GRAZE : CONT_EV_SEQ;
+        ev.side = side;
+        ev.k = b->n - 1;
+        ev.located = fabs(phi - plo) < tolp;
+        ev.p = phi;
+        ev.width = fabs(phi - plo);
+        ev.resid = tf >= 0 ? tf_of(&best, tf) : NAN;
+        ev.trials = trials;
+        ev.mu_re = best.mu_re[0];
+        ev.mu_im = best.mu_im[0];
+        ev.z[0] = best.sec_st.x;
+        ev.z[1] = best.sec_st.v;
+        ev.sec = best.sec;
+        ev.tmpl = best.sec_st;
+        if (!ev.located)
+            snprintf(ev.why, sizeof ev.why, "the bisection's orbit failed to converge");
+        snprintf(ev.seq_before, sizeof ev.seq_before, "%s", sa);
+        snprintf(ev.seq_after, sizeof ev.seq_after, "%s", sn);
+        if ((rc = push_event(b, &ev, err)) != SD_OK)
+            return rc;
+    }
+    /* The new orbit as the next point, at a good section. */
+    int moved;
+    if ((rc = reseat(c, &rn, pn, 1, &moved, err)) != SD_OK)
+        return rc == SD_EINTR ? rc : SD_OK;
+    double t[3];
+    if ((rc = tangent(c, &rn, pn, t, err)) != SD_OK)
+        return rc == SD_EINTR ? rc : SD_OK;
+    if ((t[2] >= 0) != (dir > 0))
+        for (int i = 0; i < 3; i++)
+            t[i] = -t[i];
+    cont_point q;
+    make_point(c, &rn, pn, t, 0, &q);
+    if ((rc = push_point(b, &q, &rn, err)) != SD_OK)
+        return rc;
+    b->tmpl = rn.sec_st;
+    *jumped = 1;
+    return SD_OK;
+}
+
 int
 cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress, sd_err *err)
 {
@@ -883,7 +1268,7 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
         return sd_err_set(err, SD_EINVAL, "continuation: no start point");
     resolve_opts(c, b, o, &d);
     double h = b->h > 0.0 ? b->h : d.h0;
-    int rc = SD_OK;
+    int rc = SD_OK, jumps = 0;
     b->stop = CONT_STOP_NONE;
     b->msg[0] = '\0';
     sd_err e;
@@ -892,7 +1277,10 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
         /* The first point's sequence text, from a fresh analysis. */
         orbit_result r0;
         const cont_point *a = &b->pt[b->n - 1];
-        if (analyse(c, &b->tmpl, a->sec, b->N, a->z, a->p, &r0, &e) == SD_OK) {
+        int r0c = analyse_at(c, &b->tmpl, a->sec, b->N, a->z, a->p, &r0, &e);
+        if (r0c == CONT_ESECTION)
+            r0c = analyse(c, &b->tmpl, a->sec, b->N, a->z, a->p, &r0, &e);
+        if (r0c == SD_OK) {
             cont_point q;
             point_tests(&r0, &q, seq_a, sizeof seq_a);
         } else
@@ -911,6 +1299,39 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
             snprintf(b->msg, sizeof b->msg, "%d points reached at %s %.10g (--max)", d.maxpts,
                      c->pd->name, b->pt[b->n - 1].p);
             break;
+        }
+        if (h < d.hmin && jumps < 20) {
+            int jumped;
+            jumps++;
+            rc = jump(c, b, d.tolp, &jumped, &e);
+            if (rc == SD_ENOMEM) {
+                *err = e;
+                return rc;
+            }
+            if (rc == SD_EINTR)
+                continue;
+            if (jumped < 0) {
+                const cont_event *ee = &b->ev[b->nev - 1];
+                b->stop = CONT_STOP_HMIN;
+                snprintf(b->msg, sizeof b->msg, "the branch ends at %s %.10g, %s: no orbit of it "
+                         "past that value (Newton at fixed %s fails beyond; the branch folds "
+                         "there without a smooth turn)", c->pd->name, ee->p,
+                         ee->type == CONT_EV_GRAZE ? "a grazing" : "where its derivative is "
+                         "singular", c->pd->name);
+                break;
+            }
+            if (jumped) {
+                h = d.h0 / 16.0;
+                /* The last sequence text is the new orbit's. */
+                orbit_result rj;
+                const cont_point *qj = &b->pt[b->n - 1];
+                if (analyse_at(c, &b->tmpl, qj->sec, b->N, qj->z, qj->p, &rj, &e) == SD_OK) {
+                    cont_point tmp;
+                    point_tests(&rj, &tmp, seq_a, sizeof seq_a);
+                }
+                sd_progress_add(progress, 1);
+                continue;
+            }
         }
         if (h < d.hmin) {
             b->stop = CONT_STOP_HMIN;
@@ -956,7 +1377,9 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
             at_end = pend == b->target ? 1 : 2;
         }
         orbit_result r;
-        rc = analyse(c, &b->tmpl, a.sec, b->N, y, p, &r, &e);
+        rc = analyse_at(c, &b->tmpl, a.sec, b->N, y, p, &r, &e);
+        if (rc == CONT_ESECTION)
+            rc = analyse(c, &b->tmpl, a.sec, b->N, y, p, &r, &e);
         if (rc == SD_EINTR)
             continue;
         if (rc != SD_OK) {
@@ -988,19 +1411,53 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
         point_tests(&r, &q, seq_b, sizeof seq_b);
         memcpy(q.t, t, sizeof q.t);
         q.iters = it;
+        if (getenv("SD_CONT_DEBUG")) fprintf(stderr, "pt p %.8f sec %d->%d z %.6f %.6f mu %.4f %.4f%+.4fi it %d h %.3g tf %.3g %.3g %.3g seq %d\n", p, a.sec, r.sec, r.sec_st.x, r.sec_st.v, r.mu_re[0], r.mu_re[1], r.mu_im[0], it, h, q.tf[0], q.tf[1], q.tf[3], q.nseq);
         integ_state tmpl_a = b->tmpl;
         if ((rc = push_point(b, &q, &r, err)) != SD_OK)
             return rc;
         b->tmpl = r.sec_st;
         sd_progress_add(progress, 1);
-        rc = detect(c, b, b->n - 2, &tmpl_a, d.tolp, seq_a, seq_b, &e);
+        size_t nev0 = b->nev;
+        rc = detect(c, b, b->n - 2, &tmpl_a, d.tolp, h > 16.0 * d.hmin && !at_end, seq_a,
+                    seq_b, &e);
         if (rc == SD_ENOMEM) {
             *err = e;
             return rc;
         }
         if (rc == SD_EINTR)
             continue;
+        if (rc == CONT_EREJECT) {
+            b->n--;
+            b->nev = nev0;
+            b->tmpl = tmpl_a;
+            h *= 0.5;
+            snprintf(e.msg, sizeof e.msg, "a change between the points could not be followed "
+                     "(a grazing, where the orbit's derivative is singular, or a fold)");
+            continue;
+        }
         memcpy(seq_a, seq_b, sizeof seq_a);
+        /* The section near a boundary: the point again at a better one
+         * (the next interval then has both ends there). */
+        {
+            int moved;
+            orbit_result r2 = r;
+            rc = reseat(c, &r2, p, 0, &moved, &e);
+            if (rc == SD_EINTR)
+                continue;
+            double t2[3];
+            if (rc == SD_OK && moved && tangent(c, &r2, p, t2, &e) == SD_OK) {
+                double ref = t[2];
+                if ((t2[2] > 0) != (ref > 0))
+                    for (int i = 0; i < 3; i++)
+                        t2[i] = -t2[i];
+                cont_point *qn = &b->pt[b->n - 1];
+                qn->z[0] = r2.sec_st.x;
+                qn->z[1] = r2.sec_st.v;
+                qn->sec = r2.sec;
+                memcpy(qn->t, t2, sizeof qn->t);
+                b->tmpl = r2.sec_st;
+            }
+        }
         /* Step control. */
         if (it <= 3)
             h = fmin(1.5 * h, d.hmax);
@@ -1044,7 +1501,8 @@ cont_orbit_at(cont_ctx *c, const cont_branch *b, double p, orbit_result *res, sd
         tmpl = b->tmpl;
         if ((rc = correct(c, &tmpl, a->sec, b->N, y, nrm, y[2], &it, err)) != SD_OK)
             return rc;
-        return analyse(c, &tmpl, a->sec, b->N, y, p, res, err);
+        rc = analyse_at(c, &tmpl, a->sec, b->N, y, p, res, err);
+        return rc == CONT_ESECTION ? analyse(c, &tmpl, a->sec, b->N, y, p, res, err) : rc;
     }
     return sd_err_set(err, SD_EINVAL, "%s %.10g is not on the branch's range", c->pd->name, p);
 }

@@ -119,6 +119,7 @@ typedef struct cont_event {
     double resid;             /* the test function at the located point */
     double mu_re, mu_im;      /* the critical multiplier (GRAZE, SEQ: the largest) */
     int trials;               /* orbits computed to locate it */
+    char why[96];             /* not located: why */
     char seq_before[CONT_SEQ_MAX], seq_after[CONT_SEQ_MAX]; /* GRAZE, SEQ */
     /* The orbit there, for branch switching. */
     double z[2];

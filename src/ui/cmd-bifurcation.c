@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cmd.h"
+#include "contui.h"
 #include "core/sweep.h"
 #include "session.h"
 #include "sweepui.h"
@@ -102,8 +103,40 @@ cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
     o.xmax = sw->pts[0][sw->spec.n - 1].value / f;
     o.vlines = rules;
     o.nv = nr;
-    tplot_series sr = {x, y, k, TPLOT_DENSITY, 0, 0};
-    int rc = textplot_print(s, &o, &sr, 1);
+    /* The continuation branches over it: '#' stable, 'o' unstable, 'X'
+     * their bifurcations. */
+    struct contui_line *bl = NULL;
+    size_t nbl = cmd_flag(a, "--branches") ? contui_lines(s, sw->pd, f, use_v, &bl) : 0;
+    tplot_series *sr = xmalloc((nbl + 1) * sizeof *sr);
+    sr[0] = (tplot_series){x, y, k, TPLOT_DENSITY, 0, 0};
+    for (size_t i = 0; i < nbl; i++)
+        sr[i + 1] = (tplot_series){bl[i].x, bl[i].y, bl[i].n,
+                                   bl[i].stable == 1 ? TPLOT_LINE : TPLOT_SCATTER, 0,
+                                   bl[i].stable == 1 ? '#' : bl[i].stable == 0 ? 'o' : 'X'};
+    if (cmd_flag(a, "--branches") && nbl == 0) {
+        sess_error(s, "bifurcation --branches: no branch in %s yet (`orbit`, then `continue "
+                      "%s TO`)", sw->pd->name, sw->pd->name);
+        free(sr);
+        free(x);
+        free(y);
+        free(lx);
+        free(ly);
+        free(rules);
+        return CMD_ERROR;
+    }
+    int rc = textplot_print(s, &o, sr, nbl + 1);
+    free(sr);
+    if (rc == 0 && nbl > 0) {
+        fprintf(s->out, "branches:");
+        int last = -1;
+        for (size_t i = 0; i < nbl; i++)
+            if (bl[i].id != last) {
+                fprintf(s->out, "%s %d (P-%d)", last < 0 ? "" : ",", bl[i].id, bl[i].N);
+                last = bl[i].id;
+            }
+        fprintf(s->out, "; # stable, o unstable, X their bifurcations\n");
+    }
+    contui_lines_free(bl, nbl);
     if (rc == 0 && nr > 0)
         fprintf(s->out, "rules: up and down differ between them (coexisting attractors)\n");
 
@@ -133,6 +166,8 @@ static const char *const bifurcation_words[] = {"x", "v", NULL};
 static const struct cmd_opt bifurcation_opts[] = {
     {"--up", OPT_FLAG, NULL, "only the upward direction of a --both sweep", 0, 0, 1},
     {"--down", OPT_FLAG, NULL, "only the downward direction", 0, 0, 1},
+    {"--branches", OPT_FLAG, NULL, "the continuation branches over it (# stable, o "
+     "unstable)", 0, 0, 0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 
@@ -148,7 +183,10 @@ const struct cmd_entry cmd_bifurcation_entry = {
         "exponent where it was computed (every point with `sweep ... --lyap`,\n"
         "else the aperiodic ones). A sweep run --both draws both directions,\n"
         "with rules around the ranges where they differ; --up or --down draws\n"
-        "one. `plot bifurcation to FILE.png` draws it with gnuplot.",
+        "one. --branches draws the continuation branches in the swept\n"
+        "parameter over it (`continue`): # stable, o unstable, X the\n"
+        "bifurcations located on them. `plot bifurcation to FILE.png` draws\n"
+        "it with gnuplot (--branches: solid stable, dashed unstable).",
     .min_args = 0, .max_args = 1,
     .complete = CMPL_WORDS,
     .words = bifurcation_words,

@@ -2,6 +2,7 @@
 #include <config.h>
 #include <string.h>
 #include "cmd.h"
+#include "contui.h"
 #include "dyn.h"
 #include "session.h"
 #include "table.h"
@@ -10,6 +11,30 @@ static enum cmd_retval
 cmd_export_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
+    if (a->argc == 4) {
+        /* export branch ID FILE: one of the kept branches. */
+        long id;
+        if (strcmp(argv[1], "branch") != 0) {
+            sess_error(s, "export: only `export branch ID FILE` takes an ID (got '%s')",
+                       argv[1]);
+            return CMD_ERROR;
+        }
+        if (cmd_arg_int(s, argv[2], "export branch: ID", 1, 1000000000, &id) != 0)
+            return CMD_ERROR;
+        struct table *bt = contui_branch_table(s, id);
+        if (bt == NULL)
+            return CMD_ERROR;
+        char bmsg[300];
+        fflush(s->out);
+        int brc = table_export(&s->params, bt, argv[3], cmd_opt(a, "--format"), bmsg,
+                               sizeof bmsg);
+        table_free(bt);
+        if (brc != 0) {
+            sess_error(s, "export: %s", bmsg);
+            return CMD_ERROR;
+        }
+        return CMD_OK;
+    }
     const struct cmd_entry *by = cmd_result_entry(argv[1]);
     struct table *t = by != NULL ? dyn_find_table_all(s, argv[1], cmd_flag(a, "--all")) : NULL;
     if (by == NULL) {
@@ -50,12 +75,13 @@ static const struct cmd_opt export_opts[] = {
 
 const struct cmd_entry cmd_export_entry = {
     .name = "export",
-    .args = "WHAT FILE.csv|FILE.tsv|FILE.dat|-",
+    .args = "WHAT [ID] FILE.csv|FILE.tsv|FILE.dat|-",
     .help = "write the last result of a command (WHAT) to a data file",
     .longhelp =
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
         "friction, impact, meshforce, ...; of the trajectory: trajectory,\n"
-        "poincare, impacts; orbit, the last `orbit` over its periods) to\n"
+        "poincare, impacts; orbit, the last `orbit` over its periods; branch\n"
+        "[ID], a continuation branch, the latest without ID) to\n"
         "FILE: comma-separated for .csv, tab-separated for .tsv,\n"
         "space-separated with '#' comments for .dat (--format picks one\n"
         "whatever the name; `-` writes to standard output, as dat). Tab\n"
@@ -71,7 +97,7 @@ const struct cmd_entry cmd_export_entry = {
         "meshing. The file is written to a temporary name beside it (beside\n"
         "the target of a symbolic link) and renamed, so a failed export never\n"
         "leaves half a file; a device or FIFO is written in place.",
-    .min_args = 2, .max_args = 2,
+    .min_args = 2, .max_args = 3,
     .flags = CMD_WRITES,
     .complete = CMPL_RESULT,
     .opts = export_opts,

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cmd.h"
+#include "contui.h"
 #include "core/orbit.h"
 #include "dyn.h"
 #include "session.h"
@@ -137,6 +138,7 @@ cmd_orbit_exec(struct session *s, const struct cmd_args *a)
     }
     sess_keep_table(s, orbit_table(s, &r, smp, ns));
     free(smp);
+    contui_set_orbit(s, &r);
 
     FILE *f = s->out;
     fprintf(f, "orbit: P-%d (Newton on P^%d: %d steps, residual %.3g; %.3g from the state)\n",

@@ -144,6 +144,12 @@ parse_args(struct session *s, const struct plot_spec *sp, const struct cmd_args 
     a->periods = cmd_opt_long(ca, "--periods", 0);
     a->from = cmd_opt_long(ca, "--from", 0);
     a->all = cmd_flag(ca, "--all");
+    a->branches = cmd_flag(ca, "--branches");
+    if (a->branches && !(sp->flags & PF_LAMBDA)) {
+        sess_error(s, "plot: --branches draws continuation branches over a bifurcation "
+                      "diagram, not over %s", sp->what);
+        return -1;
+    }
     if (ca->argc > 2) {
         const char *w = ca->argv[2];
         if (sp->flags & PF_EPISODE) {
@@ -332,6 +338,8 @@ static const struct cmd_opt plot_opts[] = {
      1000000000, 0},
     {"--all", OPT_FLAG, NULL, "trajectory figures: every period held, not the kept window", 0,
      0, 0},
+    {"--branches", OPT_FLAG, NULL, "bifurcation: the continuation branches over the sweep "
+     "(solid stable, dashed unstable)", 0, 0, 0},
     {"script", OPT_FILE, "FILE.gp|-", "write the gnuplot commands with the data instead", 0, 0,
      0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
@@ -350,7 +358,8 @@ const struct cmd_entry cmd_plot_entry = {
         "the contact force of one boundary-impact episode, the Nth of the\n"
         "window or else the one of the largest peak) or of `sweep`\n"
         "(bifurcation: the Poincare x over the swept parameter, the top\n"
-        "exponent in a panel beneath) or of `map` (map: the cells coloured by\n"
+        "exponent in a panel beneath; --branches overlays the branches of\n"
+        "`continue`, stable solid and unstable dashed) or of `map` (map: the cells coloured by\n"
         "class, the colour box the legend) with gnuplot, in the house style of\n"
         "`set figure_style` (paper: text and lines for a figure printed one\n"
         "85 mm journal column wide; screen): the paper's symbols, units, a\n"

@@ -23,6 +23,8 @@ extern const struct cmd_entry cmd_run_entry;
 extern const struct cmd_entry cmd_period_entry;
 extern const struct cmd_entry cmd_lyap_entry;
 extern const struct cmd_entry cmd_orbit_entry;
+extern const struct cmd_entry cmd_continue_entry;
+extern const struct cmd_entry cmd_branches_entry;
 extern const struct cmd_entry cmd_impacts_entry;
 extern const struct cmd_entry cmd_ic_entry;
 extern const struct cmd_entry cmd_export_entry;
@@ -49,6 +51,8 @@ extern const struct cmd_entry cmd_view_entry;
 
 const struct cmd_entry *const cmd_table[] = {
     &cmd_bifurcation_entry,
+    &cmd_branches_entry,
+    &cmd_continue_entry,
     &cmd_echo_entry,
     &cmd_export_entry,
     &cmd_friction_entry,

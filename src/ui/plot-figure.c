@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cmd.h"
+#include "contui.h"
 #include "plot-int.h"
 #include "util.h"
 
@@ -634,6 +635,8 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     }
     double tau_lo = t->nrows ? cell(t, r0, pc->x) : 0, tau_hi = t->nrows ? cell(t, r1, pc->x) : 0;
     traj_extras(s, f, sp, w, a->var, tau_lo, tau_hi);
+    if (a->branches)
+        contui_figure_series(s, f);
     int lambda = 0;
     if (sp->flags & PF_LAMBDA) {
         lambda_series(f, t, pc->x);
@@ -702,8 +705,9 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
                  "set tmargin at screen %.4f\nset bmargin at screen %.4f\n"
                  "set format x \"\"\nset xlabel \"\"\n", lm, rm, tm, split + gap);
     write_plot(g, f, 0);
+    /* The key's room may have set the diagram's y range: not the exponent's. */
     gp_printf(g, "unset title\nset tmargin at screen %.4f\nset bmargin at screen %.4f\n"
-                 "set format x \"%%h\"\n", split - gap, bm);
+                 "set format x \"%%h\"\nset autoscale y\n", split - gap, bm);
     axis_label(label, sizeof label, sp->xlabel, t, pc->x, 1.0);
     gp_printf(g, "set xlabel ");
     gp_quote(g, label);

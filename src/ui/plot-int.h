@@ -113,6 +113,7 @@ struct plot_args {
     long periods, from;       /* --periods, --from (0: not given) */
     long episode;             /* `plot episode N` (0: the largest peak) */
     int all;                  /* --all */
+    int branches;             /* --branches: the continuation branches (bifurcation) */
 };
 
 /* One drawn series: points (NaN x: a break in the line), how it is drawn

@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include "contui.h"
 #include "table.h"
 #include "util.h"
 
@@ -73,6 +74,7 @@ void
 sess_free(struct session *s)
 {
     sweeps_free(&s->sweeps);
+    contui_free(s);
     traj_free(&s->tr);
     model_free(&s->mdl);
     pipe_free(&s->pipe);

@@ -30,6 +30,7 @@
 #define SESS_MAX_TABLES 32    /* result tables kept for `export` (one per declared result) */
 
 struct table;
+struct sess_cont;
 
 /* The sweeps of a session: the current sweep, the point cache of every
  * sweep run or loaded (up to 256 MB), the transitions of the current one,
@@ -91,6 +92,8 @@ struct session {
     uint64_t lyap_key;        /* model key it was computed with */
     uint64_t lyap_warned_key; /* model key of the last adaptive-Benettin warning (0: none) */
     struct sess_sweeps sweeps; /* sweeps, their cache and transitions (sweepui.h) */
+    struct sess_cont *cont;   /* the last orbit and the continuation branches, owned
+                                 (NULL: none yet; contui.h) */
     struct progress *progress; /* the progress line of the running command (borrowed;
                                   progress.h), or NULL: dyn_lyap adds its stage */
 };

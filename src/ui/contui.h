@@ -1,0 +1,53 @@
+/*
+ * contui.h - the session's periodic orbit and continuation branches
+ * (cmd-continue.c): the last `orbit` as the start of `continue`, the
+ * branches `continue` computed, their export table, the overlays of the
+ * bifurcation diagrams and the refinement of a sweep's transitions.  The
+ * numerics are src/core/continue.c; this file holds none.
+ */
+#ifndef SD_CONTUI_H
+#define SD_CONTUI_H
+
+#include <stddef.h>
+#include "core/orbit.h"
+#include "core/params.h"
+#include "core/sweep.h"
+#include "session.h"
+
+struct table;
+struct figure;
+
+/* Release the session's orbit and branches (sess_free). */
+void contui_free(struct session *s);
+
+/* Remember r, found by `orbit` at the session's current model, as the
+ * orbit `continue` starts from. */
+void contui_set_orbit(struct session *s, const orbit_result *r);
+
+/* The table of branch id (0: the latest) as `export branch` writes it, or
+ * NULL after reporting an error. */
+struct table *contui_branch_table(struct session *s, long id);
+
+/* The branches in parameter pd as lines over the bifurcation diagram:
+ * per branch one line of its stable and one of its unstable points (the
+ * Poincare x, or v with use_v, against the parameter in the display
+ * unit divided by unit), NaN between runs; and the located bifurcations
+ * as points.  The arrays are malloc'd (contui_lines_free). */
+struct contui_line {
+    double *x, *y;
+    size_t n;
+    int id, N;                /* branch and period */
+    int stable;               /* 1 stable, 0 unstable, -1 the bifurcation points */
+};
+size_t contui_lines(struct session *s, const param_desc *pd, double unit, int use_v,
+                    struct contui_line **out);
+void contui_lines_free(struct contui_line *l, size_t n);
+/* The same drawn into a gnuplot figure of the current sweep (plot-figure.c). */
+void contui_figure_series(struct session *s, struct figure *f);
+
+/* `sweep transitions --refine orbit`: each transition of sw refined by
+ * continuation from the periodic point beside it; prints the report.  0,
+ * or -1 after reporting an error. */
+int contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, size_t n);
+
+#endif /* SD_CONTUI_H */
