@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include "lyapunov.h"
-#include <stdio.h>
 
 /* ===== Set-up ===== */
 
@@ -701,7 +700,7 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
     int side = 0, trials = 0, rc, have = 0;
     memset(&best, 0, sizeof best);
     while (trials < 80) {
-        if (fabs(phi - plo) < tolp && fabs(shi - slo) < sqrt(tolp) && have)
+        if (fabs(phi - plo) < tolp && fabs(shi - slo) < 1e-2 * sqrt(tolp) && have)
             break;
         double s;
         if (tf < 0) {
@@ -722,13 +721,20 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
             return rc;
         p = y[2] * c->pscale;
         trials++;
-        /* Off the arc between the bracket's ends: the corrector found
-         * another sheet of the branch there (the step jumped a fold). */
-        double wb = fabs(phi - plo), lob = fmin(plo, phi), hib = fmax(plo, phi);
-        if (p < lob - 0.5 * wb - 1e-12 || p > hib + 0.5 * wb + 1e-12)
-            return sd_err_set(err, SD_EFAILED, "the branch folds inside the step");
-        if (getenv("SD_CONT_DEBUG"))
-            fprintf(stderr, "  trial tf %d s %.6g [%.6g %.6g] p %.10f seq %d\n", tf, s, slo, shi, p, r.nseg_total);
+        /* Far off the chord between the bracket's ends (in (x, x', q)):
+         * the corrector found another sheet of the branch there (the step
+         * jumped over a turn it could not follow). */
+        {
+            double w = shi > slo ? (s - slo) / (shi - slo) : 0.0, off = 0.0, len = 0.0;
+            for (int i = 0; i < 3; i++) {
+                double ch = yhi[i] - ylo[i], dv = y[i] - (ylo[i] + w * ch);
+                off += dv * dv;
+                len += ch * ch;
+            }
+            if (sqrt(off) > 0.5 * sqrt(len) + 1e-12)
+                return sd_err_set(err, SD_EFAILED, "the branch leaves the step's chord "
+                                  "inside it");
+        }
         if (tf < 0) {
             char tmp[CONT_SEQ_MAX];
             int ns;
@@ -1411,7 +1417,6 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
         point_tests(&r, &q, seq_b, sizeof seq_b);
         memcpy(q.t, t, sizeof q.t);
         q.iters = it;
-        if (getenv("SD_CONT_DEBUG")) fprintf(stderr, "pt p %.8f sec %d->%d z %.6f %.6f mu %.4f %.4f%+.4fi it %d h %.3g tf %.3g %.3g %.3g seq %d\n", p, a.sec, r.sec, r.sec_st.x, r.sec_st.v, r.mu_re[0], r.mu_re[1], r.mu_im[0], it, h, q.tf[0], q.tf[1], q.tf[3], q.nseq);
         integ_state tmpl_a = b->tmpl;
         if ((rc = push_point(b, &q, &r, err)) != SD_OK)
             return rc;
@@ -1467,11 +1472,11 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
             b->stop = at_end == 1 ? CONT_STOP_END : CONT_STOP_RANGE;
             snprintf(b->msg, sizeof b->msg, "%s %s %.10g", at_end == 1 ? "reached" :
                      "turned back and left the range at", c->pd->name, p);
-        } else if (b->parent > 0 && merged(&r)) {
+        } else if (merged(&r)) {
             b->stop = CONT_STOP_MERGE;
-            snprintf(b->msg, sizeof b->msg, "the orbit is the period-%d one again at %s %.10g "
-                     "(a period halving back onto the branch it came from)", b->N / 2,
-                     c->pd->name, p);
+            snprintf(b->msg, sizeof b->msg, "the orbit's points repeat after %d periods at %s "
+                     "%.10g: it has merged into the P-%d it doubled from", b->N / 2,
+                     c->pd->name, p, b->N / 2);
         }
     }
     b->h = h;

@@ -39,7 +39,7 @@
  * regula falsi in the arclength from the earlier point (each trial a
  * converged orbit), a change of the contact sequence by bisection, until
  * the parameter bracket is below tolp (default 1e-8) and the arclength
- * bracket below sqrt(tolp) (so a fold, where p is quadratic in s, is placed
+ * bracket below sqrt(tolp)/100 (so a fold, where p is quadratic in s, is placed
  * as well).  The core prints nothing.
  */
 #ifndef SD_CONTINUE_H

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cmd.h"
+#include "contui.h"
 #include "core/params.h"
 #include "core/sweep.h"
 #include "session.h"
@@ -96,7 +97,8 @@ sweep_transitions_cmd(struct session *s, const struct cmd_args *args)
 {
     double tol = -1.0;
     const char *w = cmd_opt(args, "--refine");
-    if (w != NULL && arg_tol(s, w, &tol) != 0)
+    int by_orbit = w != NULL && strcmp(w, "orbit") == 0;
+    if (w != NULL && !by_orbit && arg_tol(s, w, &tol) != 0)
         return CMD_ERROR;
     const sweep_transition *tr;
     size_t n;
@@ -143,6 +145,8 @@ sweep_transitions_cmd(struct session *s, const struct cmd_args *args)
         fprintf(s->out, "*: the later point starts a chunk from rest (start continue restarts "
                 "every %d points), so the change may be a jump to another attractor\n",
                 sw->spec.chunk);
+    if (by_orbit && contui_refine(s, sw, tr, n) != 0)
+        return CMD_ERROR;
     return CMD_OK;
 }
 
@@ -190,8 +194,8 @@ static const struct cmd_opt sweep_opts[] = {
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 static const struct cmd_opt transitions_opts[] = {
-    {"--refine", OPT_NUMBER, "TOL", "bisect each change to TOL (default: the sweep's)", 0, 0,
-     0},
+    {"--refine", OPT_TEXT, "TOL|orbit", "bisect each change to TOL (default: the sweep's); "
+     "orbit: refine each by continuation of the periodic orbit beside it", 0, 0, 0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 static const char *const cache_words[] = {"clear", NULL};
@@ -238,7 +242,10 @@ const struct cmd_entry cmd_sweep_entry = {
         "type, contact states (back-mesh, back-impact named) or impact region\n"
         "change, each bisected to --refine TOL (default: the step/32; 0: none);\n"
         "a midpoint unlike both ends is followed both ways, so every change it\n"
-        "sees is listed, several per grid interval if need be. sweep load|save\n"
+        "sees is listed, several per grid interval if need be; --refine orbit\n"
+        "refines each by continuation of the periodic orbit beside it and names\n"
+        "the bifurcation with its multiplier, or says it is none (chaos onset,\n"
+        "a crisis, a jump between attractors). sweep load|save\n"
         "FILE reads or writes a sweep file; sweep compare FILE checks the current\n"
         "sweep against one bit for bit; sweep cache [clear]. `bifurcation` draws\n"
         "it, `plot bifurcation to FILE.png` too, `export sweep FILE` writes it.",

@@ -1,4 +1,9 @@
-/* test-continue.c - scratch */
+/* test-continue.c - continuation of periodic orbits (issue 15): a period
+ * doubling located by continuation lies inside the sweep's bisected
+ * brackets for it, the P-2 branch switched onto there matches the sweep's
+ * P-2 points, the located values converge (the test function vanishes
+ * there, and a different step finds the same value), a fold is an
+ * extremum of the branch with a multiplier +1, and bad input is refused. */
 #include <config.h>
 #include <math.h>
 #include <stdio.h>
@@ -8,68 +13,284 @@
 #include "core/model.h"
 #include "core/integrate.h"
 #include "core/trajectory.h"
-#include "core/period.h"
 #include "core/orbit.h"
 #include "core/continue.h"
+#include "core/sweep.h"
+#include "core/pipeline.h"
 #include "tap.h"
 
+static geom_pair G;
+
+/* The square-wave stand-in of the issue (impacts on, the default). */
+static void
+stand_in(sd_params *p, double omega)
+{
+    params_default(p);
+    p->mesh_stiffness = SD_KW_SQUARE;
+    p->Fm = 0.1;
+    p->xi = 0.15;
+    p->eps = 0.2;
+    p->omega = omega;
+}
+
+/* The orbit of period N after n periods from rest at p (tab: the contact
+ * tables, as the REPL reads them, or NULL). */
+static int
+orbit_after(const sd_params *p, const mesh_tables *tab, int n, int N, orbit_result *r)
+{
+    model m;
+    traj t;
+    sd_err e;
+    int rc;
+    model_init(&m);
+    traj_init(&t);
+    if ((rc = model_build(&m, p, &G, tab, &e)) == SD_OK && (rc = traj_reset(&t, &m, &e)) == SD_OK
+        && (rc = traj_run(&t, &m, n, NULL, &e)) == SD_OK)
+        rc = orbit_shoot(&m, &t.st, N, NULL, NULL, r, &e);
+    if (rc != SD_OK)
+        printf("# %s\n", e.msg);
+    traj_free(&t);
+    model_free(&m);
+    return rc;
+}
+
+/* A branch in omega from the orbit r found at base, towards target. */
+static int
+branch(cont_ctx *c, const sd_params *base, const mesh_tables *tab, const orbit_result *r,
+       double target, double step, cont_branch *b)
+{
+    sd_err e;
+    cont_opts o;
+    cont_opts_default(&o);
+    o.h0 = step;
+    cont_ctx_init(c, base, cont_find_param("omega", &e), &G, tab, &e);
+    cont_branch_init(b);
+    int rc = cont_start(c, r, target, &o, b, &e);
+    if (rc == SD_OK)
+        rc = cont_run(c, b, &o, NULL, &e);
+    if (rc != SD_OK)
+        printf("# %s\n", e.msg);
+    return rc;
+}
+
+static const cont_event *
+first_event(const cont_branch *b, int type)
+{
+    for (size_t i = 0; i < b->nev; i++)
+        if (b->ev[i].type == type)
+            return &b->ev[i];
+    return NULL;
+}
+
 int
-main(int argc, char **argv)
+main(void)
 {
     sd_params p;
     sd_err e;
-    geom_pair G;
-    model m;
-    traj t;
     orbit_result r;
     gsl_set_error_handler_off();
     params_default(&p);
-    geom_compute(&p, &G, &e);
-    p.mesh_stiffness = SD_KW_SQUARE;
-    p.Fm = 0.1; p.xi = 0.15; p.eps = 0.2;
-    p.omega = argc > 1 ? atof(argv[1]) : 0.6;
-    double to = argc > 2 ? atof(argv[2]) : 0.8;
-    if (argc > 3) p.impacts = SD_IMPACTS_OFF;
-    model_init(&m);
-    model_build(&m, &p, &G, NULL, &e);
-    traj_init(&t);
-    traj_reset(&t, &m, &e);
-    traj_run(&t, &m, 700, NULL, &e);
-    size_t np = traj_npoints(&t);
-    int per = period_detect(traj_points(&t) + np - 200, 200, PERIOD_PMAX, period_tol_abs(&m), NULL);
-    printf("period %d\n", per);
-    int rc = orbit_shoot(&m, &t.st, per, NULL, NULL, &r, &e);
-    printf("shoot %d %s mu %g %g\n", rc, rc ? e.msg : "", r.mu_re[0], r.mu_re[1]);
+    if (geom_compute(&p, &G, &e) != SD_OK) {
+        printf("Bail out! %s\n", e.msg);
+        return 1;
+    }
+
+    /* ===== 1. The period doubling of the P-1 near omega 0.689 ===== */
+    stand_in(&p, 0.686);
+    int rc = orbit_after(&p, NULL, 1500, 1, &r);
+    ok(rc == SD_OK && r.stable && r.mu_im[0] == 0.0, "P-1 at omega 0.686, stable, real "
+       "multipliers (%.6f %.6f)", r.mu_re[0], r.mu_re[1]);
     cont_ctx c;
     cont_branch b;
-    cont_branch_init(&b);
-    cont_ctx_init(&c, &p, cont_find_param("omega", &e), &G, NULL, &e);
-    cont_opts o;
-    cont_opts_default(&o);
-    rc = cont_start(&c, &r, to, &o, &b, &e);
-    printf("start %d %s\n", rc, rc ? e.msg : "");
-    rc = cont_run(&c, &b, &o, NULL, &e);
-    printf("run %d %s: %zu points, stop %s (%s), orbits %ld\n", rc, rc ? e.msg : "", b.n, cont_stop_name(b.stop), b.msg, b.orbits);
-    for (size_t k = 0; k < b.n; k += 10)
-        printf("  p %.6f z %.6f %.6f mu %.5f%+.5fi %.5f stable %d tf %.3g %.3g %.3g %.3g seq %d\n", b.pt[k].p, b.pt[k].z[0], b.pt[k].z[1], b.pt[k].mu_re[0], b.pt[k].mu_im[0], b.pt[k].mu_re[1], b.pt[k].stable, b.pt[k].tf[0], b.pt[k].tf[1], b.pt[k].tf[3], b.pt[k].tf[4], b.pt[k].nseq);
-    for (size_t k = 0; k < b.nev; k++)
-        printf("ev %s p %.12f width %.3g resid %.3g mu %.8f%+.8fi located %d trials %d [%s] -> [%s]\n", cont_event_name(b.ev[k].type), b.ev[k].p, b.ev[k].width, b.ev[k].resid, b.ev[k].mu_re, b.ev[k].mu_im, b.ev[k].located, b.ev[k].trials, b.ev[k].seq_before, b.ev[k].seq_after);
-    for (size_t k = 0; k < b.nev; k++)
-        if (b.ev[k].type == CONT_EV_PD) {
-            cont_branch b2;
-            cont_branch_init(&b2);
-            b2.parent = 1;
-            rc = cont_start_pd(&c, &b, &b.ev[k], to, &o, &b2, &e);
-            printf("pd start %d %s\n", rc, rc ? e.msg : "");
-            if (rc == 0) {
-                rc = cont_run(&c, &b2, &o, NULL, &e);
-                printf("run2 %d: %zu points, stop %s (%s)\n", rc, b2.n, cont_stop_name(b2.stop), b2.msg);
-                for (size_t j = 0; j < b2.n; j += 10)
-                    printf("  p %.6f x %.6f %.6f mu %.5f %.5f\n", b2.pt[j].p, b2.px[j*2], b2.px[j*2+1], b2.pt[j].mu_re[0], b2.pt[j].mu_re[1]);
-                for (size_t j = 0; j < b2.nev; j++)
-                    printf("ev2 %s p %.12f width %.3g resid %.3g mu %.8f%+.8fi\n", cont_event_name(b2.ev[j].type), b2.ev[j].p, b2.ev[j].width, b2.ev[j].resid, b2.ev[j].mu_re, b2.ev[j].mu_im);
-            }
-            break;
+    rc = branch(&c, &p, NULL, &r, 0.692, 0.0, &b);
+    const cont_event *pd = rc == SD_OK ? first_event(&b, CONT_EV_PD) : NULL;
+    ok(pd != NULL, "continue omega 0.686 -> 0.692 finds a period doubling (%zu points, %zu "
+       "events)", b.n, b.nev);
+    double p_pd = pd != NULL ? pd->p : NAN;
+    if (pd != NULL) {
+        printf("# PD at omega %.12f, bracket %.3g, multiplier %.12f, det(M + I) %.3g, %d "
+               "trials\n", pd->p, pd->width, pd->mu_re, pd->resid, pd->trials);
+        ok(pd->located && pd->width < CONT_TOLP, "located to %.3g < 1e-8 in omega", pd->width);
+        /* The test function at the located value, from an orbit solved
+         * there afresh: det(M + I) = (1 + mu1)(1 + mu2) vanishes to the
+         * differenced monodromy's error (about 1e-8 of M, see orbit.h)
+         * plus the location's 1e-8 times its slope (about 10 per unit
+         * omega): 1e-6 leaves room for both and for another rounding. */
+        orbit_result ro;
+        rc = cont_orbit_at(&c, &b, pd->p, &ro, &e);
+        double tf = rc == SD_OK ? 1.0 + ro.M[0][0] + ro.M[1][1]
+                                      + (ro.M[0][0] * ro.M[1][1] - ro.M[0][1] * ro.M[1][0])
+                                : HUGE_VAL;
+        is_abs(tf, 0.0, 1e-6, "det(M + I) at the located omega: %.3g", tf);
+        ok(rc == SD_OK && (fabs(ro.mu_re[1] + 1.0) < 1e-6 || fabs(ro.mu_re[0] + 1.0) < 1e-6),
+           "a multiplier at -1 there (%.10f, %.10f)", ro.mu_re[0], ro.mu_re[1]);
+    }
+    /* Another step size: other points, other trials, the same value to
+     * within twice the tolerance. */
+    {
+        cont_ctx c2;
+        cont_branch b2;
+        rc = branch(&c2, &p, NULL, &r, 0.692, 0.00037, &b2);
+        const cont_event *pd2 = rc == SD_OK ? first_event(&b2, CONT_EV_PD) : NULL;
+        ok(pd2 != NULL && pd != NULL && fabs(pd2->p - p_pd) < 2.0 * CONT_TOLP,
+           "with another step the same period doubling: %.12f (%.3g apart)",
+           pd2 != NULL ? pd2->p : NAN, pd2 != NULL ? pd2->p - p_pd : NAN);
+        cont_branch_free(&b2);
+        cont_ctx_free(&c2);
+    }
+
+    /* The sweep over the same interval, the transitions bisected to
+     * step/32; the period doubling lies between the first change away
+     * from P-1 and the last change into P-2.  Next to the doubling the
+     * P-1's multiplier is near -1 and its alternation decays slowly: with
+     * the default period_tol (1e-6) a sweep calls the alternation a P-2
+     * once its two-period change falls below 1e-6, short of the doubling
+     * (by 5e-5 here at 4000 periods).  period_tol 1e-10 calls the slow
+     * approach on either side "converging" instead, so that the brackets
+     * hold the doubling. */
+    sweep sw;
+    sweep_spec spec = {.from = 0.686, .to = 0.692, .n = 11, .dirs = SWEEP_UP,
+                       .start = SWEEP_START_CONTINUE, .transient = 4000, .keep = 200};
+    snprintf(spec.param, sizeof spec.param, "omega");
+    sweep_env env = {.geom = &G, .threads = 2};
+    sweep_transition *tr = NULL;
+    size_t ntr = 0;
+    sd_params ps = p;
+    ps.period_tol = 1e-10;
+    rc = sweep_init(&sw, &spec, &ps, &e);
+    if (rc == SD_OK)
+        rc = sweep_run(&sw, &env, &e);
+    if (rc == SD_OK)
+        rc = sweep_transitions(&sw, &env, sw.grid.h / 32.0, &tr, &ntr, &e);
+    ok(rc == SD_OK, "the sweep and its transitions: %s", rc == SD_OK ? "yes" : e.msg);
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (size_t i = 0; i < ntr; i++) {
+        if (tr[i].before.period == 1 && lo == HUGE_VAL)
+            lo = tr[i].lo;
+        if (tr[i].after.period == 2)
+            hi = tr[i].hi;
+        printf("# transition %.9f +- %.2g: P-%d -> P-%d\n", tr[i].value,
+               0.5 * (tr[i].hi - tr[i].lo), tr[i].before.period, tr[i].after.period);
+    }
+    ok(lo <= p_pd && p_pd <= hi, "the period doubling %.9f lies in the sweep's [%.9f, %.9f]",
+       p_pd, lo, hi);
+
+    /* ===== 2. The P-2 branch switched onto at the period doubling ===== */
+    cont_branch b2;
+    cont_branch_init(&b2);
+    rc = pd != NULL ? cont_start_pd(&c, &b, pd, 0.692, &(cont_opts){0}, &b2, &e) : SD_EFAILED;
+    if (rc == SD_OK)
+        rc = cont_run(&c, &b2, &(cont_opts){0}, NULL, &e);
+    ok(rc == SD_OK && b2.N == 2 && b2.n > 3, "P-2 branch from the period doubling: %zu points "
+       "(%s)", b2.n, rc == SD_OK ? b2.msg : e.msg);
+    int ncmp = 0;
+    double worst = 0.0;
+    double bmin = HUGE_VAL, bmax = -HUGE_VAL;
+    for (size_t k = 0; k < b2.n; k++) {
+        bmin = fmin(bmin, b2.pt[k].p);
+        bmax = fmax(bmax, b2.pt[k].p);
+    }
+    for (int i = 0; rc == SD_OK && i < sw.spec.n; i++) {
+        const sweep_point *q = &sw.pts[0][i];
+        /* Away from the doubling itself, where the sweep's attractor has
+         * converged (the P-2's multipliers there are far inside the unit
+         * circle), and inside the branch. */
+        if (q->status != SWEEP_PT_OK || q->period != 2 || q->value < p_pd + 1e-3
+            || q->value < bmin || q->value > bmax)
+            continue;
+        orbit_result ro;
+        if (cont_orbit_at(&c, &b2, q->value, &ro, &e) != SD_OK) {
+            ok(0, "branch orbit at omega %g: %s", q->value, e.msg);
+            continue;
         }
-    return 0;
+        double sx0 = q->x[q->npc - 2], sx1 = q->x[q->npc - 1];
+        double sv0 = q->v[q->npc - 2], sv1 = q->v[q->npc - 1];
+        double d1 = fmax(fmax(fabs(ro.x[0] - sx0), fabs(ro.x[1] - sx1)),
+                         fmax(fabs(ro.v[0] - sv0), fabs(ro.v[1] - sv1)));
+        double d2 = fmax(fmax(fabs(ro.x[0] - sx1), fabs(ro.x[1] - sx0)),
+                         fmax(fabs(ro.v[0] - sv1), fabs(ro.v[1] - sv0)));
+        double d = fmin(d1, d2);
+        printf("# omega %.4f: branch (%.9f, %.9f), sweep (%.9f, %.9f), %.3g apart\n", q->value,
+               ro.x[0], ro.x[1], sx0, sx1, d);
+        worst = fmax(worst, d);
+        ncmp++;
+    }
+    /* The sweep's points after 4000 periods sit on the attractor to the
+     * period tolerance (1e-6); the branch's orbits to the Newton tolerance
+     * 1e-10: 1e-6 between them. */
+    ok(ncmp >= 3 && worst < 1e-6, "the branch's P-2 matches the sweep's P-2 points at %d grid "
+       "values (worst %.3g)", ncmp, worst);
+    free(tr);
+    sweep_free(&sw);
+    cont_branch_free(&b2);
+    cont_branch_free(&b);
+    cont_ctx_free(&c);
+
+    /* ===== 3. A fold: the P-7 near omega 0.8944 =====
+     * No closed form is known for it; what makes it a fold is checked: a
+     * multiplier +1 there (to the differenced monodromy's error over seven
+     * periods, 1e-4), the branch turning (points on either side of it in
+     * arclength both below it in omega), the located value the largest of
+     * the branch to the tolerance, and no orbit near it just past it. */
+    stand_in(&p, 0.894);
+    sd_pipeline pl;
+    pipe_init(&pl);
+    rc = pipe_update(&pl, &p, &e);
+    ok(rc == SD_OK, "the contact tables, as the REPL has them");
+    rc = rc == SD_OK ? orbit_after(&p, &pl.mesh, 3000, 7, &r) : rc;
+    ok(rc == SD_OK && r.stable, "P-7 at omega 0.894");
+    rc = rc == SD_OK ? branch(&c, &p, &pl.mesh, &r, 0.8946, 1e-4, &b) : rc;
+    const cont_event *fold = rc == SD_OK ? first_event(&b, CONT_EV_FOLD) : NULL;
+    ok(fold != NULL && fold->located, "a fold located on it (%s)", rc == SD_OK ? b.msg : "");
+    if (fold != NULL) {
+        double pmax = -HUGE_VAL;
+        for (size_t k = 0; k < b.n; k++)
+            pmax = fmax(pmax, b.pt[k].p);
+        printf("# fold at omega %.12f (bracket %.3g), multiplier %.10f, largest point %.12f\n",
+               fold->p, fold->width, fold->mu_re, pmax);
+        is_abs(fold->mu_re, 1.0, 1e-4, "a multiplier +1 at the fold (%.8f)", fold->mu_re);
+        ok(fold->p >= pmax - CONT_TOLP, "the fold is the branch's largest omega");
+        ok(fold->k + 1 < b.n && b.pt[fold->k].p < fold->p && b.pt[fold->k + 1].p < fold->p
+               && b.stop == CONT_STOP_RANGE,
+           "the branch turns there and goes back (%s)", b.msg);
+        /* Newton at fixed omega just past it, from the branch's orbit
+         * nearest to it. */
+        orbit_result at, past;
+        const model *m;
+        int r1 = cont_orbit_at(&c, &b, pmax, &at, &e);
+        int r2 = r1 == SD_OK && cont_model(&c, fold->p + 1e-6, &m, &e) == SD_OK
+                     ? orbit_shoot(m, &at.st, 7, NULL, NULL, &past, &e)
+                     : SD_EFAILED;
+        ok(r1 == SD_OK && (r2 != SD_OK || fmax(fabs(past.st.x - at.st.x),
+                                               fabs(past.st.v - at.st.v)) > 1e-3),
+           "no orbit of the branch 1e-6 past the fold");
+    }
+    cont_branch_free(&b);
+    cont_ctx_free(&c);
+    pipe_free(&pl);
+
+    /* ===== 4. Bad input changes nothing and says why ===== */
+    ok(cont_find_param("z1", &e) == NULL, "z1 (geometry) refused: %s", e.msg);
+    ok(cont_find_param("steps", &e) == NULL, "steps (an integer) refused: %s", e.msg);
+    ok(cont_find_param("charset", &e) == NULL, "charset refused: %s", e.msg);
+    ok(cont_find_param("omega", &e) != NULL && cont_find_param("Fm", &e) != NULL,
+       "omega and Fm accepted");
+    stand_in(&p, 0.686);
+    if (orbit_after(&p, NULL, 300, 1, &r) == SD_OK) {
+        cont_ctx_init(&c, &p, cont_find_param("omega", &e), &G, NULL, &e);
+        cont_branch_init(&b);
+        ok(cont_start(&c, &r, 0.686, &(cont_opts){0}, &b, &e) == SD_EINVAL && b.n == 0,
+           "a target equal to the start refused: %s", e.msg);
+        ok(cont_start(&c, &r, 1e9, &(cont_opts){0}, &b, &e) == SD_EINVAL,
+           "a target outside omega's range refused: %s", e.msg);
+        cont_event ev = {.type = CONT_EV_FOLD, .located = 1};
+        cont_branch b3;
+        cont_branch_init(&b3);
+        ok(cont_start_pd(&c, &b, &ev, 0.7, &(cont_opts){0}, &b3, &e) == SD_EINVAL,
+           "branch switching at a fold refused: %s", e.msg);
+        cont_branch_free(&b);
+        cont_ctx_free(&c);
+    } else
+        ok(0, "P-1 for the bad input");
+    return tap_done();
 }
