@@ -708,9 +708,42 @@ contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, si
             rc = cont_start(&ctx, &orb, target, &o, &b, &e);
         if (rc == SD_OK)
             rc = cont_run(&ctx, &b, &o, NULL, &e);
+        /* A P-2N that merges into the P-N it doubled from (its points
+         * repeat after N periods) met that P-N's period doubling, where a
+         * multiplier of its own only touches +1: continue the P-N from the
+         * merged orbit back towards the transition to locate it. */
+        cont_branch bh;
+        cont_branch_init(&bh);
+        int halved = 0;
+        if (rc == SD_OK && b.stop == CONT_STOP_MERGE && b.N % 2 == 0) {
+            double pm = b.pt[b.n - 1].p;
+            orbit_result om, oh;
+            cont_ctx ch;
+            sd_params bm = sw->base;
+            param_value vm = {pm, 0};
+            params_store(&bm, pd, &vm);
+            cont_ctx_init(&ch, &bm, pd, env.geom, sw->spec.tables ? env.tables : NULL, &e);
+            ch.cancel = &sd_interrupted;
+            const model *mh;
+            cont_opts oh_opts;
+            cont_opts_default(&oh_opts);
+            oh_opts.h0 = fabs(ps - pm) / 16.0;
+            int rh = cont_orbit_at(&ctx, &b, pm, &om, &e);
+            if (rh == SD_OK)
+                rh = cont_model(&ch, pm, &mh, &e);
+            if (rh == SD_OK)
+                rh = orbit_shoot(mh, &om.st, b.N / 2, NULL, &sd_interrupted, &oh, &e);
+            if (rh == SD_OK && ps != pm)
+                rh = cont_start(&ch, &oh, ps, &oh_opts, &bh, &e);
+            if (rh == SD_OK)
+                rh = cont_run(&ch, &bh, &oh_opts, NULL, &e);
+            halved = rh == SD_OK;
+            cont_ctx_free(&ch);
+        }
         cont_ctx_free(&ctx);
         if (rc == SD_EINTR) {
             cont_branch_free(&b);
+            cont_branch_free(&bh);
             sess_error(s, "sweep transitions --refine orbit: interrupted");
             return -1;
         }
@@ -718,18 +751,29 @@ contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, si
             fprintf(f, "%s the P-%d orbit at %.10g could not be followed: %s\n", head,
                     side->period, ps / uf, e.msg);
             cont_branch_free(&b);
+            cont_branch_free(&bh);
             nnot++;
             continue;
         }
         /* The bifurcation of that orbit nearest the transition, within a
          * grid step of its bracket. */
         const cont_event *best = NULL;
-        for (size_t j = 0; j < b.nev; j++) {
-            const cont_event *ev = &b.ev[j];
-            if (ev->p < t->lo - sw->grid.h || ev->p > t->hi + sw->grid.h)
-                continue;
-            if (best == NULL || fabs(ev->p - t->value) < fabs(best->p - t->value))
-                best = ev;
+        int from_half = 0;
+        for (int pass = 0; pass < 2; pass++) {
+            const cont_branch *bb = pass == 0 ? &b : &bh;
+            if (pass == 1 && !halved)
+                break;
+            for (size_t j = 0; j < bb->nev; j++) {
+                const cont_event *ev = &bb->ev[j];
+                if (ev->p < t->lo - sw->grid.h || ev->p > t->hi + sw->grid.h)
+                    continue;
+                if (pass == 1 && ev->type != CONT_EV_PD)
+                    continue;
+                if (best == NULL || fabs(ev->p - t->value) < fabs(best->p - t->value)) {
+                    best = ev;
+                    from_half = pass;
+                }
+            }
         }
         char a[200], bw[200];
         sweepui_point_words(side, a, sizeof a);
@@ -742,9 +786,15 @@ contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, si
                          best->side == MODEL_BACK ? "back" : "drive");
             else
                 snprintf(what, sizeof what, "%s", cont_event_name(best->type));
-            fprintf(f, "%s %s of the P-%d at %s %.12g (%s), multiplier %s", head, what,
-                    side->period, sw->pd->name, best->p / uf,
-                    best->located ? "located to 1e-8" : "not located", mu);
+            if (from_half)
+                fprintf(f, "%s %s of the P-%d at %s %.12g (%s; the P-%d beside the transition "
+                        "merges into it there), multiplier %s", head, what, side->period / 2,
+                        sw->pd->name, best->p / uf,
+                        best->located ? "located to 1e-8" : "not located", side->period, mu);
+            else
+                fprintf(f, "%s %s of the P-%d at %s %.12g (%s), multiplier %s", head, what,
+                        side->period, sw->pd->name, best->p / uf,
+                        best->located ? "located to 1e-8" : "not located", mu);
             if (best->type == CONT_EV_GRAZE || best->type == CONT_EV_SEQ)
                 fprintf(f, ", contacts %s -> %s", best->seq_before, best->seq_after);
             fprintf(f, "\n");
@@ -766,6 +816,7 @@ contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, si
             nnot++;
         }
         cont_branch_free(&b);
+        cont_branch_free(&bh);
     }
     fprintf(f, "%d of %zu transition%s refined to a bifurcation of a periodic orbit, %d not "
             "one\n", nbif, n, n == 1 ? "" : "s", nnot);
