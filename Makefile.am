@@ -25,7 +25,8 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/pow109.h src/core/pow109.c src/core/trajectory.h src/core/trajectory.c \
 	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
 	src/core/spectrum.h src/core/spectrum.c src/core/orbit.h src/core/orbit.c \
-	src/core/continue.h src/core/continue.c
+	src/core/continue.h src/core/continue-internal.h src/core/continue.c \
+	src/core/continue-orbit.c src/core/continue-locate.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
 	src/core/map.h src/core/map.c \

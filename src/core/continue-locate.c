@@ -1,0 +1,499 @@
+/* continue-locate.c - locating the test functions' changes between branch
+ * points, and natural-parameter steps past a grazing (continue.h,
+ * continue-internal.h). */
+#include <config.h>
+#include "continue-internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "lyapunov.h"
+
+/* ===== Location ===== */
+
+/* The real multiplier nearest target (or the largest when both complex). */
+void
+ct_crit_mu(const orbit_result *r, double target, double *re, double *im)
+{
+    if (r->mu_im[0] != 0.0 || isnan(target)) {
+        *re = r->mu_re[0];
+        *im = r->mu_im[0];
+        return;
+    }
+    int k = fabs(r->mu_re[1] - target) < fabs(r->mu_re[0] - target);
+    *re = r->mu_re[k];
+    *im = 0.0;
+}
+
+/* The eigenvector of M for the real eigenvalue mu, unit length. */
+static void
+evec2(const double M[2][2], double mu, double e[2])
+{
+    double a[2] = {M[0][1], mu - M[0][0]}, b[2] = {mu - M[1][1], M[1][0]};
+    double na = hypot(a[0], a[1]), nb = hypot(b[0], b[1]);
+    if (na >= nb && na > 0.0) {
+        e[0] = a[0] / na;
+        e[1] = a[1] / na;
+    } else if (nb > 0.0) {
+        e[0] = b[0] / nb;
+        e[1] = b[1] / nb;
+    } else {
+        e[0] = 1.0;
+        e[1] = 0.0;
+    }
+}
+
+/* One trial of a location: the orbit at arclength s from point a along
+ * its ct_tangent (same section), from the secant guess between the bracket's
+ * ends ylo (at slo) and yhi (at shi); res its analysis, y the point. */
+static int
+trial(cont_ctx *c, cont_branch *b, const cont_point *a, const integ_state *tmpl, double s,
+      const double ylo[3], double slo, const double yhi[3], double shi, orbit_result *res,
+      double y[3], sd_err *err)
+{
+    double w = shi > slo ? (s - slo) / (shi - slo) : 0.0;
+    for (int i = 0; i < 3; i++)
+        y[i] = ylo[i] + w * (yhi[i] - ylo[i]);
+    double ya[3] = {a->z[0], a->z[1], a->p / c->pscale};
+    double rhs = ct_dot3(a->t, ya) + s;
+    int it, rc;
+    b->orbits++;
+    if ((rc = ct_correct(c, tmpl, a->sec, b->N, y, a->t, rhs, &it, err)) != SD_OK)
+        return rc;
+    rc = ct_analyse_at(c, tmpl, a->sec, b->N, y, y[2] * c->pscale, res, err);
+    if (rc == CONT_ESECTION)
+        return sd_err_set(err, SD_EFAILED, "the section moved inside the bracket");
+    return rc;
+}
+
+/* The test function tf of an analysed orbit. */
+double
+ct_tf_of(const orbit_result *r, int tf)
+{
+    cont_point q;
+    ct_point_tests(r, &q, NULL, 0);
+    return q.tf[tf];
+}
+
+/* Locate a sign change of test function tf (tf < 0: a change of the
+ * contact sequence, by bisection) between points a and bb of b.  s_end is
+ * the arclength of bb from a along a's tangent. */
+static int
+locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_state *tmpl,
+       cont_event *ev, sd_err *err)
+{
+    const cont_point *a = &b->pt[k], *bb = &b->pt[k + 1];
+    double ya[3] = {a->z[0], a->z[1], a->p / c->pscale};
+    double yb[3] = {bb->z[0], bb->z[1], bb->p / c->pscale}, d[3];
+    for (int i = 0; i < 3; i++)
+        d[i] = yb[i] - ya[i];
+    double slo = 0.0, shi = ct_dot3(a->t, d);
+    double flo = tf >= 0 ? a->tf[tf] : 0.0, fhi = tf >= 0 ? bb->tf[tf] : 1.0;
+    double plo = a->p, phi = bb->p, ylo[3], yhi[3];
+    memcpy(ylo, ya, sizeof ylo);
+    memcpy(yhi, yb, sizeof yhi);
+    unsigned long seq_lo = a->seq;
+    orbit_result r, best;
+    double pbest = NAN, fbest = HUGE_VAL;
+    int side = 0, trials = 0, rc, have = 0;
+    memset(&best, 0, sizeof best);
+    while (trials < 80) {
+        if (fabs(phi - plo) < tolp && fabs(shi - slo) < 1e-2 * sqrt(tolp) && have)
+            break;
+        double s;
+        if (tf < 0) {
+            s = 0.5 * (slo + shi);
+        } else {
+            /* Illinois: the regula falsi point, the retained end's value
+             * halved when the same end is kept twice. */
+            s = (slo * fhi - shi * flo) / (fhi - flo);
+            if (!(s > slo && s < shi) || fabs(shi - slo) < 1e-15)
+                s = 0.5 * (slo + shi);
+            /* Bisect when the secant point hugs an end of a wide bracket. */
+            double w = shi - slo;
+            if (s - slo < 1e-3 * w || shi - s < 1e-3 * w)
+                s = 0.5 * (slo + shi);
+        }
+        double p, f, y[3];
+        if ((rc = trial(c, b, a, tmpl, s, ylo, slo, yhi, shi, &r, y, err)) != SD_OK)
+            return rc;
+        p = y[2] * c->pscale;
+        trials++;
+        /* Far off the chord between the bracket's ends (in (x, x', q)):
+         * the corrector found another sheet of the branch there (the step
+         * jumped over a turn it could not follow). */
+        {
+            double w = shi > slo ? (s - slo) / (shi - slo) : 0.0, off = 0.0, len = 0.0;
+            for (int i = 0; i < 3; i++) {
+                double ch = yhi[i] - ylo[i], dv = y[i] - (ylo[i] + w * ch);
+                off += dv * dv;
+                len += ch * ch;
+            }
+            if (sqrt(off) > 0.5 * sqrt(len) + 1e-12)
+                return sd_err_set(err, SD_EFAILED, "the branch leaves the step's chord "
+                                  "inside it");
+        }
+        if (tf < 0) {
+            char tmp[CONT_SEQ_MAX];
+            int ns;
+            unsigned long h;
+            cont_seq(&r, tmp, sizeof tmp, &ns, &h);
+            f = h == seq_lo ? 0.0 : 1.0;
+            if (f == 0.0) {
+                slo = s;
+                plo = p;
+                memcpy(ylo, y, sizeof ylo);
+            } else {
+                shi = s;
+                phi = p;
+                memcpy(yhi, y, sizeof yhi);
+                best = r;
+                pbest = p;
+                have = 1;
+            }
+            fbest = 0.0;
+            continue;
+        }
+        f = ct_tf_of(&r, tf);
+        if (!isfinite(f))
+            return sd_err_set(err, SD_EFAILED, "the test function is undefined inside the "
+                              "bracket");
+        if (fabs(f) <= fbest) {
+            fbest = fabs(f);
+            best = r;
+            pbest = p;
+            have = 1;
+        }
+        if (f == 0.0) {
+            plo = phi = p;
+            slo = shi = s;
+            break;
+        }
+        if ((f > 0) == (flo > 0)) {
+            slo = s;
+            flo = f;
+            plo = p;
+            memcpy(ylo, y, sizeof ylo);
+            if (side == -1)
+                fhi *= 0.5;
+            side = -1;
+        } else {
+            shi = s;
+            fhi = f;
+            phi = p;
+            memcpy(yhi, y, sizeof yhi);
+            if (side == 1)
+                flo *= 0.5;
+            side = 1;
+        }
+    }
+    if (!have)
+        return sd_err_set(err, SD_EFAILED, "no trial inside the bracket");
+    ev->k = k;
+    ev->located = fabs(phi - plo) < tolp;
+    ev->p = pbest;
+    ev->width = fabs(phi - plo);
+    ev->resid = tf >= 0 ? ct_tf_of(&best, tf) : 0.0;
+    ev->trials = trials;
+    ev->z[0] = best.sec_st.x;
+    ev->z[1] = best.sec_st.v;
+    ev->sec = best.sec;
+    ev->tmpl = best.sec_st;
+    double target = tf == CONT_TF_PD ? -1.0 : tf == CONT_TF_FOLD ? 1.0 : NAN;
+    ct_crit_mu(&best, target, &ev->mu_re, &ev->mu_im);
+    if (tf == CONT_TF_PD)
+        evec2(best.M, ev->mu_re, ev->evec);
+    return SD_OK;
+}
+
+/* Returned by detect when a change between the points could not be
+ * followed along the step (the location's trials left the bracket, or did
+ * not narrow it: the step jumped over a fold, or over a grazing where the
+ * map's derivative is singular): the caller takes the step again shorter. */
+
+/* A located event is credible: the critical multiplier at +-1 (PD, fold,
+ * NS: to 1e-3, far above the differenced monodromy's 1e-8 error and far
+ * below what a jump through a singular derivative gives), a grazing margin
+ * at 0 (1e-6: the Hermite margin's error is about 1e-10). */
+static int
+credible(const cont_event *ev)
+{
+    if (!ev->located)
+        return 0;
+    switch (ev->type) {
+    case CONT_EV_PD: return fabs(ev->mu_re + 1.0) < 1e-3;
+    case CONT_EV_FOLD:
+    case CONT_EV_BP: return fabs(ev->mu_re - 1.0) < 1e-3;
+    case CONT_EV_NS: return fabs(hypot(ev->mu_re, ev->mu_im) - 1.0) < 1e-3;
+    case CONT_EV_GRAZE: return fabs(ev->resid) < 1e-6;
+    default: return 1;
+    }
+}
+
+/* One event of type `type` (test function tf, -1 the sequence) between
+ * points k and k + 1: located, checked, appended.  may_reject: a failed
+ * or implausible location returns CONT_EREJECT instead of recording it. */
+static int
+one_event(cont_ctx *c, cont_branch *b, size_t k, int type, int tf, int side,
+          const integ_state *tmpl, double tolp, int may_reject, const char *seq_a,
+          const char *seq_b, int *kept, sd_err *err)
+{
+    const cont_point *a = &b->pt[k], *bb = &b->pt[k + 1];
+    cont_event ev;
+    memset(&ev, 0, sizeof ev);
+    ev.type = type;
+    ev.side = side;
+    *kept = 0;
+    int done = 0, rc;
+    if (a->sec == bb->sec) {
+        rc = locate(c, b, k, tf, tolp, tmpl, &ev, err);
+        if (rc == SD_EINTR || rc == SD_ENOMEM)
+            return rc;
+        done = rc == SD_OK;
+        if (!done)
+            snprintf(ev.why, sizeof ev.why, "%s", err->msg);
+    } else {
+        snprintf(ev.why, sizeof ev.why, "the section moved between the points");
+    }
+    if (!done || !credible(&ev)) {
+        if (may_reject)
+            return CONT_EREJECT;
+        /* A margin that jumps across 0 (another turning point taking
+         * over) is no grazing: the sequence test sees that change.  A
+         * located change whose multiplier is not at +-1 is a jump of the
+         * monodromy through a singular point (next to a grazing), no
+         * bifurcation of a smooth branch. */
+        if (type == CONT_EV_GRAZE || (done && type != CONT_EV_SEQ))
+            return SD_OK;
+    }
+    if (!done) {
+        ev.located = 0;
+        ev.k = k;
+        ev.p = 0.5 * (a->p + bb->p);
+        ev.width = fabs(bb->p - a->p);
+        ev.resid = NAN;
+        ev.mu_re = bb->mu_re[0];
+        ev.mu_im = bb->mu_im[0];
+    }
+    if (type == CONT_EV_SEQ)
+        ev.resid = NAN;
+    if (type == CONT_EV_GRAZE || type == CONT_EV_SEQ) {
+        snprintf(ev.seq_before, sizeof ev.seq_before, "%s", seq_a);
+        snprintf(ev.seq_after, sizeof ev.seq_after, "%s", seq_b);
+    }
+    *kept = 1;
+    return ct_push_event(b, &ev, err);
+}
+
+/* The events between points k and k + 1 of b, located and appended. */
+int
+ct_detect(cont_ctx *c, cont_branch *b, size_t k, const integ_state *tmpl, double tolp,
+       int may_reject, const char *seq_a, const char *seq_b, sd_err *err)
+{
+    const cont_point a = b->pt[k], bb = b->pt[k + 1];
+    int graze_found = 0, rc, kept;
+    for (int tf = 0; tf < CONT_NTF; tf++) {
+        double fa = a.tf[tf], fb = bb.tf[tf];
+        if (!isfinite(fa) || !isfinite(fb) || (fa > 0) == (fb > 0) || fa == 0.0)
+            continue;
+        int type = tf == CONT_TF_PD     ? CONT_EV_PD
+                   : tf == CONT_TF_FOLD ? ((a.t[2] > 0) != (bb.t[2] > 0) ? CONT_EV_FOLD
+                                                                           : CONT_EV_BP)
+                   : tf == CONT_TF_NS   ? CONT_EV_NS
+                                        : CONT_EV_GRAZE;
+        int side = tf == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
+        /* A margin may jump across 0 without a grazing: never a reason to
+         * reject the step (the sequence test decides). */
+        rc = one_event(c, b, k, type, tf, side, tmpl, tolp,
+                       type == CONT_EV_GRAZE ? 0 : may_reject, seq_a, seq_b, &kept, err);
+        if (rc != SD_OK)
+            return rc;
+        graze_found |= type == CONT_EV_GRAZE && kept;
+    }
+    if (a.seq != bb.seq && !graze_found)
+        return one_event(c, b, k, CONT_EV_SEQ, -1, 0, tmpl, tolp, may_reject, seq_a, seq_b,
+                         &kept, err);
+    return SD_OK;
+}
+
+/* The orbit at p by Newton at fixed p (orbit_shoot) from the period-start
+ * state st. */
+static int
+shoot_at(cont_ctx *c, const integ_state *st, int N, double p, orbit_result *r, sd_err *err)
+{
+    int rc;
+    if ((rc = ct_slot_model(c, 0, p, err)) != SD_OK)
+        return rc;
+    orbit_opts o;
+    orbit_opts_default(&o);
+    o.tol = c->tol;
+    return orbit_shoot(&c->m[0], st, N, &o, c->cancel, r, err);
+}
+
+/* The branch stalled (the step below hmin) at its last point, next to a
+ * grazing where the map's derivative is singular (a boundary reached at a
+ * vanishing speed: the impact's force, and so the map, varies as a root of
+ * the distance).  Natural-parameter steps go on where pseudo-arclength
+ * cannot: the orbit at p_last + dir delta (delta growing from 1e-5 of the
+ * range) by Newton at fixed p from the last orbit; the change between is
+ * located by bisection in p (every trial an orbit at fixed p) on the
+ * signed margin, or on the contact sequence, and recorded; the branch goes
+ * on from the new orbit.  *jumped 0 when no step converged. */
+int
+ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
+{
+    const cont_point a = b->pt[b->n - 1];
+    orbit_result ra, rn;
+    int rc;
+    *jumped = 0;
+    rc = ct_analyse_at(c, &b->tmpl, a.sec, b->N, a.z, a.p, &ra, err);
+    if (rc == CONT_ESECTION)
+        rc = ct_analyse(c, &b->tmpl, a.sec, b->N, a.z, a.p, &ra, err);
+    if (rc != SD_OK)
+        return rc == SD_EINTR ? rc : SD_OK;
+    double dir = a.t[2] >= 0 ? 1.0 : -1.0, pn = a.p, pfail = NAN;
+    int found = 0;
+    /* A near orbit: within 1e-2 of the last, as the branch moves little
+     * over these steps (a far one belongs to another branch). */
+    for (double f = 1e-6; f <= 1.1e-3 && !found; f *= 4.0) {
+        pn = a.p + dir * f * c->pscale;
+        if (pn > b->phi || pn < b->plo)
+            break;
+        rc = shoot_at(c, &ra.st, b->N, pn, &rn, err);
+        b->orbits++;
+        if (rc == SD_EINTR)
+            return rc;
+        found = rc == SD_OK && fmax(fabs(rn.st.x - ra.st.x), fabs(rn.st.v - ra.st.v))
+                                   < 1e-2 * fmax(1.0, fabs(ra.st.x));
+        if (!found && isnan(pfail))
+            pfail = pn;
+    }
+    if (!found) {
+        if (isnan(pfail))
+            return SD_OK;
+        /* No orbit of the branch just past its last point: the branch ends
+         * there.  Its end by bisection on the existence of the orbit (each
+         * trial Newton at fixed p from the last orbit); at a grazing (a
+         * margin at 0 there) that is where the turning point touches the
+         * boundary, and the branch folds without a smooth turn. */
+        double plo = a.p, phi = pfail;
+        orbit_result last = ra, rt;
+        int trials = 0;
+        while (fabs(phi - plo) >= tolp && trials < 60) {
+            double pm = 0.5 * (plo + phi);
+            rc = shoot_at(c, &last.st, b->N, pm, &rt, err);
+            trials++;
+            b->orbits++;
+            if (rc == SD_EINTR)
+                return rc;
+            if (rc == SD_OK && fmax(fabs(rt.st.x - last.st.x), fabs(rt.st.v - last.st.v))
+                                   < 1e-2 * fmax(1.0, fabs(last.st.x))) {
+                plo = pm;
+                last = rt;
+            } else
+                phi = pm;
+        }
+        cont_point ql;
+        char sl[CONT_SEQ_MAX];
+        ct_point_tests(&last, &ql, sl, sizeof sl);
+        int j = fabs(ql.tf[CONT_TF_GRAZE_K]) < fabs(ql.tf[CONT_TF_GRAZE_D]) ? CONT_TF_GRAZE_K
+                                                                             : CONT_TF_GRAZE_D;
+        cont_event ev;
+        memset(&ev, 0, sizeof ev);
+        ev.type = fabs(ql.tf[j]) < 1e-3 ? CONT_EV_GRAZE : CONT_EV_FOLD;
+        ev.side = j == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
+        ev.k = b->n - 1;
+        ev.located = fabs(phi - plo) < tolp;
+        ev.p = plo;
+        ev.width = fabs(phi - plo);
+        ev.resid = ev.type == CONT_EV_GRAZE ? ql.tf[j] : ql.tf[CONT_TF_FOLD];
+        ev.trials = trials;
+        ct_crit_mu(&last, ev.type == CONT_EV_FOLD ? 1.0 : NAN, &ev.mu_re, &ev.mu_im);
+        ev.z[0] = last.sec_st.x;
+        ev.z[1] = last.sec_st.v;
+        ev.sec = last.sec;
+        ev.tmpl = last.sec_st;
+        snprintf(ev.seq_before, sizeof ev.seq_before, "%s", sl);
+        snprintf(ev.seq_after, sizeof ev.seq_after, "(no orbit past it)");
+        if ((rc = ct_push_event(b, &ev, err)) != SD_OK)
+            return rc;
+        *jumped = -1;
+        return SD_OK;
+    }
+    /* Which test changed: a margin's sign, else the sequence. */
+    cont_point qa, qn;
+    char sa[CONT_SEQ_MAX], sn[CONT_SEQ_MAX];
+    ct_point_tests(&ra, &qa, sa, sizeof sa);
+    ct_point_tests(&rn, &qn, sn, sizeof sn);
+    int tf = -1, side = MODEL_DRIVE;
+    for (int j = CONT_TF_GRAZE_D; j <= CONT_TF_GRAZE_K; j++)
+        if (isfinite(qa.tf[j]) && isfinite(qn.tf[j]) && (qa.tf[j] > 0) != (qn.tf[j] > 0)) {
+            tf = j;
+            side = j == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
+        }
+    if (tf >= 0 || qa.seq != qn.seq) {
+        double plo = a.p, phi = pn, flo = tf >= 0 ? qa.tf[tf] : 0.0;
+        orbit_result best = rn, rt;
+        int trials = 0;
+        while (fabs(phi - plo) >= tolp && trials < 60) {
+            double pm = 0.5 * (plo + phi);
+            rc = shoot_at(c, &ra.st, b->N, pm, &rt, err);
+            trials++;
+            b->orbits++;
+            if (rc == SD_EINTR)
+                return rc;
+            if (rc != SD_OK)
+                break;
+            cont_point qm;
+            char sm[CONT_SEQ_MAX];
+            ct_point_tests(&rt, &qm, sm, sizeof sm);
+            int same = tf >= 0 ? (qm.tf[tf] > 0) == (flo > 0) : qm.seq == qa.seq;
+            if (same)
+                plo = pm;
+            else {
+                phi = pm;
+                best = rt;
+            }
+        }
+        cont_event ev;
+        memset(&ev, 0, sizeof ev);
+        ev.type = tf >= 0 ? CONT_EV_GRAZE : CONT_EV_SEQ;
+        ev.side = side;
+        ev.k = b->n - 1;
+        ev.located = fabs(phi - plo) < tolp;
+        ev.p = phi;
+        ev.width = fabs(phi - plo);
+        ev.resid = tf >= 0 ? ct_tf_of(&best, tf) : NAN;
+        ev.trials = trials;
+        ev.mu_re = best.mu_re[0];
+        ev.mu_im = best.mu_im[0];
+        ev.z[0] = best.sec_st.x;
+        ev.z[1] = best.sec_st.v;
+        ev.sec = best.sec;
+        ev.tmpl = best.sec_st;
+        if (!ev.located)
+            snprintf(ev.why, sizeof ev.why, "the bisection's orbit failed to converge");
+        snprintf(ev.seq_before, sizeof ev.seq_before, "%s", sa);
+        snprintf(ev.seq_after, sizeof ev.seq_after, "%s", sn);
+        if ((rc = ct_push_event(b, &ev, err)) != SD_OK)
+            return rc;
+    }
+    /* The new orbit as the next point, at a good section. */
+    int moved;
+    if ((rc = ct_reseat(c, &rn, pn, 1, &moved, err)) != SD_OK)
+        return rc == SD_EINTR ? rc : SD_OK;
+    double t[3];
+    if ((rc = ct_tangent(c, &rn, pn, t, err)) != SD_OK)
+        return rc == SD_EINTR ? rc : SD_OK;
+    if ((t[2] >= 0) != (dir > 0))
+        for (int i = 0; i < 3; i++)
+            t[i] = -t[i];
+    cont_point q;
+    ct_make_point(c, &rn, pn, t, 0, &q);
+    if ((rc = ct_push_point(b, &q, &rn, err)) != SD_OK)
+        return rc;
+    b->tmpl = rn.sec_st;
+    *jumped = 1;
+    return SD_OK;
+}
+
