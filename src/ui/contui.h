@@ -17,6 +17,9 @@
 struct table;
 struct figure;
 
+/* A multiplier as "-1.0000000012" or "0.310000-0.520000i (|mu| 0.61...)". */
+void contui_mu_text(double re, double im, char *buf, size_t n);
+
 /* Release the session's orbit and branches (sess_free). */
 void contui_free(struct session *s);
 
@@ -45,9 +48,9 @@ void contui_lines_free(struct contui_line *l, size_t n);
 /* The same drawn into a gnuplot figure of the current sweep (plot-figure.c). */
 void contui_figure_series(struct session *s, struct figure *f);
 
-/* `sweep transitions --refine orbit`: each transition of sw refined by
- * continuation from the periodic point beside it; prints the report.  0,
- * or -1 after reporting an error. */
+/* `sweep transitions --refine orbit` (contui-refine.c): each transition of
+ * sw refined by continuation from the periodic point beside it; prints the
+ * report.  0, or -1 after reporting an error. */
 int contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, size_t n);
 
 #endif /* SD_CONTUI_H */
