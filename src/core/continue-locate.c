@@ -251,7 +251,7 @@ one_event(cont_ctx *c, cont_branch *b, size_t k, int type, int tf, int side,
             return rc;
         done = rc == SD_OK;
         if (!done)
-            snprintf(ev.why, sizeof ev.why, "%s", err->msg);
+            snprintf(ev.why, sizeof ev.why, "%.95s", err->msg);
     } else {
         snprintf(ev.why, sizeof ev.why, "the section moved between the points");
     }

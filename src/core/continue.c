@@ -420,7 +420,7 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
         }
         if (h < d.hmin) {
             b->stop = CONT_STOP_HMIN;
-            snprintf(b->msg, sizeof b->msg, "the step fell below %.3g at %s %.10g: %s",
+            snprintf(b->msg, sizeof b->msg, "the step fell below %.3g at %s %.10g: %.120s",
                      d.hmin * c->pscale, c->pd->name, b->pt[b->n - 1].p, e.msg);
             break;
         }
