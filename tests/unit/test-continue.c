@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include "core/params.h"
 #include "core/geometry.h"
 #include "core/model.h"
@@ -269,7 +270,51 @@ main(void)
     cont_ctx_free(&c);
     pipe_free(&pl);
 
-    /* ===== 4. Bad input changes nothing and says why ===== */
+    /* ===== 4. The cyclic contact sequence =====
+     * The same cycle whatever the phase the orbit starts at: gap, drive
+     * impact, gap over a period is the cycle (gap, impact_d), as is
+     * impact_d, gap; a third mode makes another. */
+    {
+        orbit_result q1, q2, q3;
+        memset(&q1, 0, sizeof q1);
+        q1.nseg = q1.nseg_total = 3;
+        q1.seg[0].mode = INTEG_GAP;
+        q1.seg[1].mode = INTEG_IMPACT_D;
+        q1.seg[2].mode = INTEG_GAP;
+        q2 = q1;
+        q2.nseg = q2.nseg_total = 2;
+        q2.seg[0].mode = INTEG_IMPACT_D;
+        q2.seg[1].mode = INTEG_GAP;
+        q3 = q1;
+        q3.seg[2].mode = INTEG_MESH_D;
+        char s1[CONT_SEQ_MAX], s2[CONT_SEQ_MAX], s3[CONT_SEQ_MAX];
+        int n1, n2, n3;
+        unsigned long h1, h2, h3;
+        cont_seq(&q1, s1, sizeof s1, &n1, &h1);
+        cont_seq(&q2, s2, sizeof s2, &n2, &h2);
+        cont_seq(&q3, s3, sizeof s3, &n3, &h3);
+        ok(h1 == h2 && n1 == 2 && n2 == 2 && strcmp(s1, s2) == 0,
+           "gap impact_d gap and impact_d gap are one cycle: '%s', '%s'", s1, s2);
+        ok(h3 != h1 && n3 == 3, "gap impact_d mesh_d is another: '%s'", s3);
+    }
+
+    /* ===== 5. Ctrl-C keeps the points found ===== */
+    stand_in(&p, 0.686);
+    if (orbit_after(&p, NULL, 300, 1, &r) == SD_OK) {
+        sd_cancel stop = 1;
+        cont_ctx_init(&c, &p, cont_find_param("omega", &e), &G, NULL, &e);
+        cont_branch_init(&b);
+        rc = cont_start(&c, &r, 0.692, &(cont_opts){0}, &b, &e);
+        c.cancel = &stop;
+        int rr = rc == SD_OK ? cont_run(&c, &b, &(cont_opts){0}, NULL, &e) : rc;
+        ok(rr == SD_EINTR && b.stop == CONT_STOP_INTR && b.n == 1,
+           "cancelled: SD_EINTR, the first point kept (%zu): %s", b.n, b.msg);
+        cont_branch_free(&b);
+        cont_ctx_free(&c);
+    } else
+        ok(0, "P-1 for the cancel");
+
+    /* ===== 6. Bad input changes nothing and says why ===== */
     ok(cont_find_param("z1", &e) == NULL, "z1 (geometry) refused: %s", e.msg);
     ok(cont_find_param("steps", &e) == NULL, "steps (an integer) refused: %s", e.msg);
     ok(cont_find_param("charset", &e) == NULL, "charset refused: %s", e.msg);
