@@ -106,7 +106,7 @@ if skip_unless readline "plot pha<Tab> completes to phase"; then
 fi
 T send-keys -t sd C-u 'export phase p.csv' Enter
 desc="an unknown export name lists the results"
-check wait_for "error: export: no 'phase' result: choose bifurcation, events, friction" 5
+check wait_for "error: export: no 'phase' result: choose bifurcation, branch, events, friction" 5
 
 # A long run at the prompt: its progress line on stderr, first the periods,
 # then the exponent its motion type needs (chaotic: keep 25000 periods for

@@ -330,6 +330,7 @@ main(void)
      * declared name, and each declared name exports. */
     static const char *const computing[] = {
         "stiffness", "loadshare", "friction", "impact", "meshforce --plot", "run 50", "orbit 1",
+        "continue omega 1.3 --max 3",
         "spectrum x", "sweep omega 1 1.2 3 --transient 2 --keep 4", "sweep transitions",
         "map omega 1 1.2 2 Fm 0.1 0.2 2 --transient 2 --keep 4", NULL
     };
@@ -384,7 +385,7 @@ main(void)
        && rc[1] != NULL && rc[2] == NULL, "export poincare <Tab>: file names and the options");
     cmd_free_list(rc);
     ok(run(&s, "export phase p.csv", &out, &err) == CMD_ERROR
-       && strstr(err, "export: no 'phase' result: choose bifurcation, events, ") != NULL
+       && strstr(err, "export: no 'phase' result: choose bifurcation, branch, events, ") != NULL
        && strstr(err, " trajectory or transitions\n") != NULL && access("p.csv", F_OK) != 0,
        "export of an unknown name lists the results and writes nothing");
     free(out);
