@@ -40,5 +40,9 @@ double ct_tf_of(const orbit_result *r, int tf);
 int ct_detect(cont_ctx *c, cont_branch *b, size_t k, const integ_state *tmpl, double tolp,
               int may_reject, const char *seq_a, const char *seq_b, sd_err *err);
 int ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err);
+/* A P-N found merged into its P-N/2 between points k and k + 1: that
+ * P-N/2's period doubling located and appended (when credible). */
+int ct_halve(cont_ctx *c, cont_branch *b, size_t k, double tolp, const integ_state *tmpl,
+             sd_err *err);
 
 #endif /* SD_CONTINUE_INTERNAL_H */

@@ -9,6 +9,11 @@
 #include <string.h>
 #include "lyapunov.h"
 
+static int shoot_at(cont_ctx *c, const integ_state *st, int N, double p, orbit_result *r,
+                    sd_err *err);
+static int locate_halve(cont_ctx *c, cont_branch *b, size_t k, double tolp,
+                        const integ_state *tmpl, cont_event *ev, sd_err *err);
+
 /* ===== Location ===== */
 
 /* The real multiplier nearest target (or the largest when both complex). */
@@ -199,7 +204,9 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
     ev->z[1] = best.sec_st.v;
     ev->sec = best.sec;
     ev->tmpl = best.sec_st;
-    double target = tf == CONT_TF_PD ? -1.0 : tf == CONT_TF_FOLD ? 1.0 : NAN;
+    double target = tf == CONT_TF_PD                          ? -1.0
+                    : tf == CONT_TF_FOLD || tf == CONT_TF_HALF ? 1.0
+                                                               : NAN;
     ct_crit_mu(&best, target, &ev->mu_re, &ev->mu_im);
     if (tf == CONT_TF_PD)
         evec2(best.M, ev->mu_re, ev->evec);
@@ -226,6 +233,7 @@ credible(const cont_event *ev)
     case CONT_EV_BP: return fabs(ev->mu_re - 1.0) < 1e-3;
     case CONT_EV_NS: return fabs(hypot(ev->mu_re, ev->mu_im) - 1.0) < 1e-3;
     case CONT_EV_GRAZE: return fabs(ev->resid) < 1e-6;
+    case CONT_EV_HALVE: return fabs(ev->mu_re + 1.0) < 1e-3;
     default: return 1;
     }
 }
@@ -245,7 +253,14 @@ one_event(cont_ctx *c, cont_branch *b, size_t k, int type, int tf, int side,
     ev.side = side;
     *kept = 0;
     int done = 0, rc;
-    if (a->sec == bb->sec) {
+    if (type == CONT_EV_HALVE) {
+        rc = locate_halve(c, b, k, tolp, tmpl, &ev, err);
+        if (rc == SD_EINTR || rc == SD_ENOMEM)
+            return rc;
+        done = rc == SD_OK;
+        if (!done)
+            snprintf(ev.why, sizeof ev.why, "%.95s", err->msg);
+    } else if (a->sec == bb->sec) {
         rc = locate(c, b, k, tf, tolp, tmpl, &ev, err);
         if (rc == SD_EINTR || rc == SD_ENOMEM)
             return rc;
@@ -259,11 +274,12 @@ one_event(cont_ctx *c, cont_branch *b, size_t k, int type, int tf, int side,
         if (may_reject)
             return CONT_EREJECT;
         /* A margin that jumps across 0 (another turning point taking
-         * over) is no grazing: the sequence test sees that change.  A
+         * over) is no grazing: the sequence test sees that change.  Two
+         * points crossing in x alone (their x' apart) are no halving.  A
          * located change whose multiplier is not at +-1 is a jump of the
          * monodromy through a singular point (next to a grazing), no
          * bifurcation of a smooth branch. */
-        if (type == CONT_EV_GRAZE || (done && type != CONT_EV_SEQ))
+        if (type == CONT_EV_GRAZE || type == CONT_EV_HALVE || (done && type != CONT_EV_SEQ))
             return SD_OK;
     }
     if (!done) {
@@ -285,6 +301,125 @@ one_event(cont_ctx *c, cont_branch *b, size_t k, int type, int tf, int side,
     return ct_push_event(b, &ev, err);
 }
 
+
+/* det(M + I) of the P-M orbit at p (M = N/2), Newton at fixed p from the
+ * period-start state *st, which the orbit found replaces. */
+static int
+half_pd(cont_ctx *c, integ_state *st, int M, double p, orbit_result *h, double *f, sd_err *err)
+{
+    int rc = shoot_at(c, st, M, p, h, err);
+    if (rc != SD_OK)
+        return rc;
+    *st = h->st;
+    *f = 1.0 + h->M[0][0] + h->M[1][1] + (h->M[0][0] * h->M[1][1] - h->M[0][1] * h->M[1][0]);
+    return SD_OK;
+}
+
+/* The period halving between points k and k + 1, where the P-N turns at
+ * the vertex of its pitchfork (its points swap there): the P-N/2 orbit it
+ * meets is followed at fixed p (Newton from the P-N's state) and its
+ * period doubling, det(M + I) = 0 for P^(N/2), located by the Illinois
+ * regula falsi in p on a bracket about the vertex (widened until the sign
+ * changes).  The corrector itself converges only slowly there (the
+ * Jacobian of the P-N is singular at the vertex: a branch point). */
+static int
+locate_halve(cont_ctx *c, cont_branch *b, size_t k, double tolp, const integ_state *tmpl,
+             cont_event *ev, sd_err *err)
+{
+    const cont_point *a = &b->pt[k], *bb = &b->pt[k + 1];
+    orbit_result ra, h;
+    int rc = ct_analyse_at(c, tmpl, a->sec, b->N, a->z, a->p, &ra, err);
+    if (rc == CONT_ESECTION)
+        rc = ct_analyse(c, tmpl, a->sec, b->N, a->z, a->p, &ra, err);
+    if (rc != SD_OK)
+        return rc;
+    int M = b->N / 2;
+    integ_state st = ra.st;
+    double pc = 0.5 * (a->p + bb->p), d = fmax(fabs(bb->p - a->p), 1e-7 * c->pscale);
+    double plo = NAN, phi = NAN, flo = 0.0, fhi = 0.0;
+    for (int grow = 0; grow < 8 && isnan(plo); grow++, d *= 4.0) {
+        double p1 = fmax(pc - d, c->pd->lo), p2 = fmin(pc + d, c->pd->hi), f1, f2;
+        integ_state s1 = st, s2 = st;
+        if ((rc = half_pd(c, &s1, M, p1, &h, &f1, err)) != SD_OK
+            || (rc = half_pd(c, &s2, M, p2, &h, &f2, err)) != SD_OK) {
+            if (rc == SD_EINTR)
+                return rc;
+            continue;
+        }
+        b->orbits += 2;
+        if ((f1 > 0) != (f2 > 0)) {
+            plo = p1;
+            phi = p2;
+            flo = f1;
+            fhi = f2;
+            st = s1;
+        }
+    }
+    if (isnan(plo))
+        return sd_err_set(err, SD_EFAILED, "no period doubling of the P-%d near the vertex", M);
+    int side = 0, trials = 0;
+    double pbest = plo, fbest = fabs(flo);
+    orbit_result best = h;
+    while (fabs(phi - plo) >= tolp && trials < 80) {
+        double pm = (plo * fhi - phi * flo) / (fhi - flo), f;
+        if (!(pm > plo && pm < phi))
+            pm = 0.5 * (plo + phi);
+        if ((rc = half_pd(c, &st, M, pm, &h, &f, err)) != SD_OK)
+            return rc;
+        trials++;
+        b->orbits++;
+        if (fabs(f) <= fbest) {
+            fbest = fabs(f);
+            pbest = pm;
+            best = h;
+        }
+        if (f == 0.0)
+            break;
+        if ((f > 0) == (flo > 0)) {
+            plo = pm;
+            flo = f;
+            if (side == -1)
+                fhi *= 0.5;
+            side = -1;
+        } else {
+            phi = pm;
+            fhi = f;
+            if (side == 1)
+                flo *= 0.5;
+            side = 1;
+        }
+    }
+    ev->k = k;
+    ev->located = fabs(phi - plo) < tolp || fbest == 0.0;
+    ev->p = pbest;
+    ev->width = fabs(phi - plo);
+    ev->resid = 1.0 + best.M[0][0] + best.M[1][1]
+                + (best.M[0][0] * best.M[1][1] - best.M[0][1] * best.M[1][0]);
+    ev->trials = trials;
+    ct_crit_mu(&best, -1.0, &ev->mu_re, &ev->mu_im);
+    ev->z[0] = best.sec_st.x;
+    ev->z[1] = best.sec_st.v;
+    ev->sec = best.sec;
+    ev->tmpl = best.sec_st;
+    evec2(best.M, ev->mu_re, ev->evec);
+    return SD_OK;
+}
+
+int
+ct_halve(cont_ctx *c, cont_branch *b, size_t k, double tolp, const integ_state *tmpl,
+         sd_err *err)
+{
+    cont_event ev;
+    memset(&ev, 0, sizeof ev);
+    ev.type = CONT_EV_HALVE;
+    int rc = locate_halve(c, b, k, tolp, tmpl, &ev, err);
+    if (rc == SD_EINTR || rc == SD_ENOMEM)
+        return rc;
+    if (rc != SD_OK || !credible(&ev))
+        return SD_OK;
+    return ct_push_event(b, &ev, err);
+}
+
 /* The events between points k and k + 1 of b, located and appended. */
 int
 ct_detect(cont_ctx *c, cont_branch *b, size_t k, const integ_state *tmpl, double tolp,
@@ -296,16 +431,22 @@ ct_detect(cont_ctx *c, cont_branch *b, size_t k, const integ_state *tmpl, double
         double fa = a.tf[tf], fb = bb.tf[tf];
         if (!isfinite(fa) || !isfinite(fb) || (fa > 0) == (fb > 0) || fa == 0.0)
             continue;
+        /* The points of a P-N crossing in x away from the vertex of a
+         * pitchfork are no halving. */
+        if (tf == CONT_TF_HALF && (a.t[2] > 0) == (bb.t[2] > 0))
+            continue;
         int type = tf == CONT_TF_PD     ? CONT_EV_PD
                    : tf == CONT_TF_FOLD ? ((a.t[2] > 0) != (bb.t[2] > 0) ? CONT_EV_FOLD
                                                                            : CONT_EV_BP)
                    : tf == CONT_TF_NS   ? CONT_EV_NS
+                   : tf == CONT_TF_HALF ? CONT_EV_HALVE
                                         : CONT_EV_GRAZE;
         int side = tf == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
         /* A margin may jump across 0 without a grazing: never a reason to
          * reject the step (the sequence test decides). */
         rc = one_event(c, b, k, type, tf, side, tmpl, tolp,
-                       type == CONT_EV_GRAZE ? 0 : may_reject, seq_a, seq_b, &kept, err);
+                       type == CONT_EV_GRAZE || type == CONT_EV_HALVE ? 0 : may_reject, seq_a,
+                       seq_b, &kept, err);
         if (rc != SD_OK)
             return rc;
         graze_found |= type == CONT_EV_GRAZE && kept;

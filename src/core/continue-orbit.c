@@ -176,6 +176,7 @@ ct_point_tests(const orbit_result *r, cont_point *q, char *seq, size_t nseq)
                                  ? r->graze_sdist[MODEL_DRIVE] : NAN;
     q->tf[CONT_TF_GRAZE_K] = r->graze_sdist[MODEL_BACK] < HUGE_VAL
                                  ? r->graze_sdist[MODEL_BACK] : NAN;
+    q->tf[CONT_TF_HALF] = r->N % 2 == 0 ? r->x[0] - r->x[r->N / 2] : NAN;
     for (int i = 0; i < 2; i++) {
         q->mu_re[i] = r->mu_re[i];
         q->mu_im[i] = r->mu_im[i];

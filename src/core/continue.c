@@ -113,14 +113,14 @@ cont_event_name(int type)
 {
     static const char *const n[CONT_EV_NTYPES] = {
         "period doubling", "fold", "branch point", "Neimark-Sacker", "grazing",
-        "contact sequence"};
+        "contact sequence", "period halving"};
     return type >= 0 && type < CONT_EV_NTYPES ? n[type] : "?";
 }
 
 const char *
 cont_event_word(int type)
 {
-    static const char *const n[CONT_EV_NTYPES] = {"pd", "fold", "bp", "ns", "graze", "seq"};
+    static const char *const n[CONT_EV_NTYPES] = {"pd", "fold", "bp", "ns", "graze", "seq", "halve"};
     return type >= 0 && type < CONT_EV_NTYPES ? n[type] : "?";
 }
 
@@ -520,6 +520,10 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
             continue;
         }
         memcpy(seq_a, seq_b, sizeof seq_a);
+        int halved = -1;
+        for (size_t j = nev0; j < b->nev; j++)
+            if (b->ev[j].type == CONT_EV_HALVE)
+                halved = (int)j;
         /* The section near a boundary: the point again at a better one
          * (the next interval then has both ends there). */
         {
@@ -551,11 +555,29 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
             b->stop = at_end == 1 ? CONT_STOP_END : CONT_STOP_RANGE;
             snprintf(b->msg, sizeof b->msg, "%s %s %.10g", at_end == 1 ? "reached" :
                      "turned back and left the range at", c->pd->name, p);
-        } else if (merged(&r)) {
+        } else if (halved >= 0) {
             b->stop = CONT_STOP_MERGE;
-            snprintf(b->msg, sizeof b->msg, "the orbit's points repeat after %d periods at %s "
-                     "%.10g: it has merged into the P-%d it doubled from", b->N / 2,
-                     c->pd->name, p, b->N / 2);
+            snprintf(b->msg, sizeof b->msg, "the P-%d merges at %s %.10g into the P-%d it "
+                     "doubled from (beyond, its points swap: the same orbit again)", b->N,
+                     c->pd->name, b->ev[halved].p, b->N / 2);
+        } else if (merged(&r)) {
+            size_t nev1 = b->nev;
+            rc = ct_halve(c, b, b->n - 2, d.tolp, &tmpl_a, &e);
+            if (rc == SD_ENOMEM) {
+                *err = e;
+                return rc;
+            }
+            if (rc == SD_EINTR)
+                continue;
+            b->stop = CONT_STOP_MERGE;
+            if (b->nev > nev1)
+                snprintf(b->msg, sizeof b->msg, "the P-%d merges at %s %.10g into the P-%d it "
+                         "doubled from (its points repeat after %d periods at %.10g)", b->N,
+                         c->pd->name, b->ev[b->nev - 1].p, b->N / 2, b->N / 2, p);
+            else
+                snprintf(b->msg, sizeof b->msg, "the orbit's points repeat after %d periods at "
+                         "%s %.10g: it has merged into the P-%d it doubled from", b->N / 2,
+                         c->pd->name, p, b->N / 2);
         }
     }
     b->h = h;

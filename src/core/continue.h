@@ -35,6 +35,12 @@
  *   Neimark-Sacker    det M - 1 = |mu|^2 - 1 while the pair is complex
  *   grazing           the signed margin of each boundary (orbit.h graze_sdist)
  *   contact sequence  the cyclic sequence of contact modes over the orbit
+ *   period halving    N even: x_1 - x_(N/2+1) of the Poincare points, which
+ *                     changes sign where a P-N meets the P-N/2 it doubled
+ *                     from (the two arms of the pitchfork of P^N are one
+ *                     orbit, its points swapped) and the branch turns in p:
+ *                     located as the P-N/2's own period doubling, det(M + I)
+ *                     of P^(N/2) by regula falsi in p at fixed p
  * A sign change between neighbours is located by the Illinois variant of
  * regula falsi in the arclength from the earlier point (each trial a
  * converged orbit), a change of the contact sequence by bisection, until
@@ -59,7 +65,11 @@
 #define CONT_SEQ_MAX 96       /* characters of a contact-sequence text */
 
 /* Test functions (cont_point.tf). */
-enum { CONT_TF_PD, CONT_TF_FOLD, CONT_TF_NS, CONT_TF_GRAZE_D, CONT_TF_GRAZE_K, CONT_NTF };
+enum {
+    CONT_TF_PD, CONT_TF_FOLD, CONT_TF_NS, CONT_TF_GRAZE_D, CONT_TF_GRAZE_K,
+    CONT_TF_HALF,             /* N even: x of point 1 minus x of point N/2 + 1 */
+    CONT_NTF
+};
 
 /* Bifurcation types. */
 enum {
@@ -69,6 +79,8 @@ enum {
     CONT_EV_NS,               /* Neimark-Sacker: a complex pair through |mu| = 1 */
     CONT_EV_GRAZE,            /* a grazing margin through 0 */
     CONT_EV_SEQ,              /* the contact sequence changes (no grazing located) */
+    CONT_EV_HALVE,            /* a P-2M merges into the P-M it doubled from (that
+                                 P-M's period doubling, met from the P-2M side) */
     CONT_EV_NTYPES
 };
 

@@ -493,7 +493,8 @@ const struct cmd_entry cmd_branches_entry = {
         "bifurcations on it with their parameter value and critical\n"
         "multiplier (pd period doubling, fold, bp branch point, ns\n"
         "Neimark-Sacker, graze grazing, seq a change of the contact\n"
-        "sequence). `export branch [ID] FILE` writes one.",
+        "sequence, halve a P-2N meeting the P-N it doubled from). `export\n"
+        "branch [ID] FILE` writes one.",
     .min_args = 0, .max_args = 0,
     .exec = cmd_branches_exec
 };

@@ -90,6 +90,9 @@ contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, si
         int halved = 0;
         if (rc == SD_OK && b.stop == CONT_STOP_MERGE && b.N % 2 == 0) {
             double pm = b.pt[b.n - 1].p;
+            for (size_t j = 0; j < b.nev; j++)
+                if (b.ev[j].type == CONT_EV_HALVE)
+                    pm = b.ev[j].p;
             orbit_result om, oh;
             cont_ctx ch;
             sd_params bm = sw->base;
@@ -159,6 +162,10 @@ contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, si
                          best->side == MODEL_BACK ? "back" : "drive");
             else
                 snprintf(what, sizeof what, "%s", cont_event_name(best->type));
+            if (best->type == CONT_EV_HALVE) {
+                from_half = 1;
+                snprintf(what, sizeof what, "%s", cont_event_name(CONT_EV_PD));
+            }
             if (from_half)
                 fprintf(f, "%s %s of the P-%d at %s %.12g (%s; the P-%d beside the transition "
                         "merges into it there), multiplier %s", head, what, side->period / 2,

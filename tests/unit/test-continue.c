@@ -221,6 +221,31 @@ main(void)
      * 1e-10: 1e-6 between them. */
     ok(ncmp >= 3 && worst < 1e-6, "the branch's P-2 matches the sweep's P-2 points at %d grid "
        "values (worst %.3g)", ncmp, worst);
+    /* Back down the P-2 from omega 0.6915: it meets the P-1 it doubled
+     * from at the vertex of its pitchfork, located as the P-1's period
+     * doubling from that side; both locations hold to 1e-8 with test
+     * functions at 1e-9, so they agree to a few 1e-9 (5e-8 allowed). */
+    {
+        orbit_result rd;
+        cont_ctx cd;
+        cont_branch bd;
+        cont_branch_init(&bd);
+        sd_params pdn;
+        stand_in(&pdn, 0.6915);
+        rc = cont_orbit_at(&c, &b2, 0.6915, &rd, &e);
+        if (rc == SD_OK)
+            rc = branch(&cd, &pdn, NULL, &rd, 0.686, 0.0, &bd);
+        else
+            cont_ctx_init(&cd, &pdn, cont_find_param("omega", &e), &G, NULL, &e);
+        const cont_event *hv = rc == SD_OK ? first_event(&bd, CONT_EV_HALVE) : NULL;
+        ok(hv != NULL && hv->located && bd.stop == CONT_STOP_MERGE && fabs(hv->p - p_pd) < 5e-8
+               && fabs(hv->mu_re + 1.0) < 1e-6,
+           "the P-2 continued down merges at the period doubling: %.12f (%.3g from it), "
+           "multiplier %.10f (%s)", hv != NULL ? hv->p : NAN, hv != NULL ? hv->p - p_pd : NAN,
+           hv != NULL ? hv->mu_re : NAN, bd.msg);
+        cont_branch_free(&bd);
+        cont_ctx_free(&cd);
+    }
     free(tr);
     sweep_free(&sw);
     cont_branch_free(&b2);
