@@ -134,7 +134,15 @@ place_key(struct gp *g, const struct gp_target *tg, const struct figure *f, int 
     double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
     double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
     double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
+    /* Above an exponent panel the diagram has 66 % of the frame less the
+     * gap (1.2 em; plot_figure's layout), not the whole: keys measured
+     * against the whole frame there covered the points. */
+    int two = 0;
+    for (int i = 0; i < f->n; i++)
+        two |= f->sr[i].lambda;
     double frame_h = (lambda ? 0.3 : 0.6) * h;
+    if (two && !lambda)
+        frame_h = fmax(0.1 * h, 0.66 * frame_h - 0.6 * em);
     size_t count[4];
     double kw = 0, kh = 0;
     for (int cols = 1; cols <= (entries > 3 ? 2 : 1); cols++) {
