@@ -161,6 +161,8 @@ table_basins(const basins *b)
 
 /* ===================== The session's grid ===================== */
 
+static const struct sweepui_result basins_result;
+
 static void
 set_current(struct session *s, basins *b)
 {
@@ -175,32 +177,7 @@ set_current(struct session *s, basins *b)
 static int
 no_basins(struct session *s, const char *what)
 {
-    if (s->sweeps.basins != NULL)
-        return 0;
-    sess_error(s, "%s: no basins yet: run `basins x FROM TO NX v FROM TO NV` first", what);
-    return -1;
-}
-
-static int
-write_file(struct session *s, basins *b, const char *path)
-{
-    afile a;
-    char msg[400];
-    sd_err e;
-    if (afile_open(&a, path, msg, sizeof msg) != 0) {
-        sess_error(s, "basins: %s", msg);
-        return -1;
-    }
-    if (basins_write(a.f, b, &e) != SD_OK) {
-        afile_abort(&a);
-        sess_error(s, "basins: %s: %s", path, e.msg);
-        return -1;
-    }
-    if (afile_commit(&a, msg, sizeof msg) != 0) {
-        sess_error(s, "basins: %s", msg);
-        return -1;
-    }
-    return 0;
+    return sweepui_no_result(s, &basins_result, what);
 }
 
 int
@@ -248,18 +225,11 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
     if (s->interactive)
         fprintf(s->out, " (%d thread%s)", b->threads, b->threads == 1 ? "" : "s");
     fprintf(s->out, "\n");
-    if (s->shard_n > 0) {
-        char *name = out != NULL ? xstrdup(out)
-                     : xasprintf("basins-%08llx-%dof%d.basins",
-                                 (unsigned long long)(b->key >> 32), s->shard_i, s->shard_n);
-        int w = write_file(s, b, name);
-        if (w == 0)
-            fprintf(s->out, "shard %d/%d: %ld of %ld cells, written to %s\n", s->shard_i,
-                    s->shard_n, have, total, name);
-        free(name);
-        return w;
-    }
-    return out != NULL ? write_file(s, b, out) : 0;
+    char *name = s->shard_n > 0 && out == NULL
+                 ? xasprintf("basins-%08llx-%dof%d.basins", (unsigned long long)(b->key >> 32),
+                             s->shard_i, s->shard_n)
+                 : NULL;
+    return sweepui_write_run(s, &basinsui_basins_kind, b, out, name, have, total);
 }
 
 int
@@ -350,138 +320,89 @@ basinsui_sample(struct session *s, long n, long seed)
 
 /* ===================== Files ===================== */
 
-static basins *
-read_file(const char *path, char *msg, size_t n)
+static int
+read_basins(FILE *f, void *b, sd_err *err)
 {
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        snprintf(msg, n, "cannot read %s: %s", path, strerror(errno));
-        return NULL;
-    }
-    basins *b = xcalloc(1, sizeof *b);
-    sd_err e;
-    int rc = basins_read(f, b, &e);
-    fclose(f);
-    if (rc != SD_OK) {
-        snprintf(msg, n, "%s: %s", path, e.msg);
-        free(b);
-        return NULL;
-    }
-    return b;
-}
-
-int
-basinsui_is_basins_file(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    char head[15] = "";
-    if (f == NULL)
-        return 0;
-    size_t k = fread(head, 1, 14, f);
-    fclose(f);
-    return k == 14 && memcmp(head, "spurdyn-basins", 14) == 0;
-}
-
-int
-basinsui_load(struct session *s, const char *path)
-{
-    if (sweepui_ready(s) != 0)
-        return -1;
-    char msg[600];
-    basins *b = read_file(path, msg, sizeof msg);
-    if (b == NULL) {
-        sess_error(s, "basins load: %s", msg);
-        return -1;
-    }
-    sd_err e;
-    if (map_cache_put_all(s->sweeps.cache, &b->mp, &e) != SD_OK) {
-        basins_free(b);
-        free(b);
-        sess_error(s, "basins load: %s", e.msg);
-        return -1;
-    }
-    fprintf(s->out, "loaded %s: %ld of %ld cells%s\n", path, basins_count(b),
-            (long)b->spec.nx * b->spec.nv, b->mp.shard_n > 0 ? " (a shard)" : "");
-    set_current(s, b);
-    print_heatmap(s, b);
-    return 0;
-}
-
-int
-basinsui_save(struct session *s, const char *path)
-{
-    if (no_basins(s, "basins save") != 0)
-        return -1;
-    return write_file(s, s->sweeps.basins, path);
-}
-
-int
-basinsui_compare(struct session *s, const char *path)
-{
-    if (no_basins(s, "basins compare") != 0)
-        return -1;
-    char msg[600];
-    basins *other = read_file(path, msg, sizeof msg);
-    if (other == NULL) {
-        sess_error(s, "basins compare: %s", msg);
-        return -1;
-    }
-    const basins *cur = s->sweeps.basins;
-    int nd, rc = 0;
-    if (basins_equal(cur, other, &nd)) {
-        fprintf(s->out, "basins compare: %s is identical to the current grid, bit for bit "
-                "(%ld cells)\n", path, basins_count(other));
-    } else if (nd < 0) {
-        char a[800], b[800];
-        basins_describe(cur, a, sizeof a);
-        basins_describe(other, b, sizeof b);
-        sess_error(s, "basins compare: %s is another grid: %s%s (the current one: %s)", path,
-                   b, strcmp(a, b) == 0 ? ", with other parameters" : "", a);
-        rc = -1;
-    } else {
-        sess_error(s, "basins compare: %s differs from the current grid at %d cell%s", path,
-                   nd, nd == 1 ? "" : "s");
-        rc = -1;
-    }
-    basins_free(other);
-    free(other);
-    return rc;
+    return basins_read(f, b, err);
 }
 
 static int
-write_basins_file(FILE *f, const void *b, sd_err *err)
+write_basins(FILE *f, const void *b, sd_err *err)
 {
     /* basins_write puts the plain keys in the file and back (not a change). */
     return basins_write(f, (basins *)(uintptr_t)b, err);
 }
 
-int
-basinsui_merge_files(const char *out, char *const *files, int n)
+static int
+merge_basins(void *out, const void *const *parts, size_t n, sd_err *err)
 {
-    basins **parts = xcalloc((size_t)n, sizeof *parts);
-    int status = 0;
-    char msg[800];
-    for (int k = 0; k < n && status == 0; k++) {
-        parts[k] = read_file(files[k], msg, sizeof msg);
-        if (parts[k] == NULL) {
-            fprintf(stderr, "spurdyn merge: %s\n", msg);
-            status = 1;
-        }
-    }
-    basins merged;
-    sd_err e;
-    if (status == 0) {
-        int rc = basins_merge(&merged, (const basins *const *)parts, (size_t)n, &e);
-        status = sweepui_merge_finish(rc, &e, files, (size_t)n, out, write_basins_file,
-                                      &merged);
-        if (rc == SD_OK)
-            basins_free(&merged);
-    }
-    for (int k = 0; k < n; k++)
-        if (parts[k] != NULL) {
-            basins_free(parts[k]);
-            free(parts[k]);
-        }
-    free(parts);
-    return status;
+    return basins_merge(out, (const basins *const *)parts, n, err);
+}
+
+static void
+free_basins(void *b)
+{
+    basins_free(b);
+}
+
+const struct sweepui_kind basinsui_basins_kind = {
+    .name = "basins", .magic = "spurdyn-basins", .size = sizeof(basins), .read = read_basins,
+    .write = write_basins, .merge = merge_basins, .free = free_basins
+};
+
+static void *
+current_basins(struct session *s)
+{
+    return s->sweeps.basins;
+}
+
+static const map *
+basins_cells(const void *b)
+{
+    return &((const basins *)b)->mp;
+}
+
+static void
+describe_basins(const void *b, char *buf, size_t n)
+{
+    basins_describe(b, buf, n);
+}
+
+static int
+equal_basins(const void *a, const void *b, int *ndiff)
+{
+    return basins_equal(a, b, ndiff);
+}
+
+/* A grid loaded: the current one. */
+static void
+keep_basins(struct session *s, void *b)
+{
+    set_current(s, b);
+    print_heatmap(s, b);
+}
+
+static const struct sweepui_result basins_result = {
+    .kind = &basinsui_basins_kind, .noun = "grid",
+    .none = "no basins yet: run `basins x FROM TO NX v FROM TO NV` first",
+    .current = current_basins, .cells = basins_cells, .describe = describe_basins,
+    .equal = equal_basins, .keep = keep_basins
+};
+
+int
+basinsui_load(struct session *s, const char *path)
+{
+    return sweepui_load_result(s, &basins_result, path);
+}
+
+int
+basinsui_save(struct session *s, const char *path)
+{
+    return sweepui_save_result(s, &basins_result, path);
+}
+
+int
+basinsui_compare(struct session *s, const char *path)
+{
+    return sweepui_compare_result(s, &basins_result, path);
 }

@@ -40,9 +40,4 @@ int basinsui_load(struct session *s, const char *path);
 int basinsui_save(struct session *s, const char *path);
 int basinsui_compare(struct session *s, const char *path);
 
-/* 1 when path starts like a basins file. */
-int basinsui_is_basins_file(const char *path);
-/* `spurdyn merge` of basins shards; the exit status. */
-int basinsui_merge_files(const char *out, char *const *files, int n);
-
 #endif /* SD_BASINSUI_H */

@@ -332,6 +332,8 @@ table_map(const map *mp, int show)
 
 /* ===================== The session's map ===================== */
 
+static const struct sweepui_result map_result;
+
 static void
 set_current(struct session *s, map *mp, int show)
 {
@@ -347,32 +349,7 @@ set_current(struct session *s, map *mp, int show)
 static int
 no_map(struct session *s, const char *what)
 {
-    if (s->sweeps.map != NULL)
-        return 0;
-    sess_error(s, "%s: no map yet: run `map P1 FROM TO N1 P2 FROM TO N2` first", what);
-    return -1;
-}
-
-static int
-write_file(struct session *s, const map *mp, const char *path)
-{
-    afile a;
-    char msg[400];
-    sd_err e;
-    if (afile_open(&a, path, msg, sizeof msg) != 0) {
-        sess_error(s, "map: %s", msg);
-        return -1;
-    }
-    if (map_write(a.f, mp, &e) != SD_OK) {
-        afile_abort(&a);
-        sess_error(s, "map: %s: %s", path, e.msg);
-        return -1;
-    }
-    if (afile_commit(&a, msg, sizeof msg) != 0) {
-        sess_error(s, "map: %s", msg);
-        return -1;
-    }
-    return 0;
+    return sweepui_no_result(s, &map_result, what);
 }
 
 int
@@ -423,18 +400,11 @@ mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
     if (s->interactive)
         fprintf(s->out, " (%d thread%s)", mp->threads, mp->threads == 1 ? "" : "s");
     fprintf(s->out, "\n");
-    if (s->shard_n > 0) {
-        char *name = out != NULL ? xstrdup(out)
-                     : xasprintf("map-%s-%s-%08llx-%dof%d.map", mp->pd1->name, mp->pd2->name,
-                                 (unsigned long long)(mp->key >> 32), s->shard_i, s->shard_n);
-        int w = write_file(s, mp, name);
-        if (w == 0)
-            fprintf(s->out, "shard %d/%d: %ld of %ld cells, written to %s\n", s->shard_i,
-                    s->shard_n, have, total, name);
-        free(name);
-        return w;
-    }
-    return out != NULL ? write_file(s, mp, out) : 0;
+    char *name = s->shard_n > 0 && out == NULL
+                 ? xasprintf("map-%s-%s-%08llx-%dof%d.map", mp->pd1->name, mp->pd2->name,
+                             (unsigned long long)(mp->key >> 32), s->shard_i, s->shard_n)
+                 : NULL;
+    return sweepui_write_run(s, &mapui_map_kind, mp, out, name, have, total);
 }
 
 int
@@ -462,138 +432,88 @@ mapui_show(struct session *s, int show)
 
 /* ===================== Files ===================== */
 
-static map *
-read_file(const char *path, char *msg, size_t n)
+static int
+read_map(FILE *f, void *mp, sd_err *err)
 {
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        snprintf(msg, n, "cannot read %s: %s", path, strerror(errno));
-        return NULL;
-    }
-    map *mp = xcalloc(1, sizeof *mp);
-    sd_err e;
-    int rc = map_read(f, mp, &e);
-    fclose(f);
-    if (rc != SD_OK) {
-        snprintf(msg, n, "%s: %s", path, e.msg);
-        free(mp);
-        return NULL;
-    }
+    return map_read(f, mp, err);
+}
+
+static int
+write_map(FILE *f, const void *mp, sd_err *err)
+{
+    return map_write(f, mp, err);
+}
+
+static int
+merge_maps(void *out, const void *const *parts, size_t n, sd_err *err)
+{
+    return map_merge(out, (const map *const *)parts, n, err);
+}
+
+static void
+free_map(void *mp)
+{
+    map_free(mp);
+}
+
+const struct sweepui_kind mapui_map_kind = {
+    .name = "map", .magic = "spurdyn-map", .size = sizeof(map), .read = read_map,
+    .write = write_map, .merge = merge_maps, .free = free_map
+};
+
+static void *
+current_map(struct session *s)
+{
+    return s->sweeps.map;
+}
+
+static const map *
+map_cells(const void *mp)
+{
     return mp;
 }
 
-int
-mapui_is_map_file(const char *path)
+static void
+describe_map(const void *mp, char *buf, size_t n)
 {
-    FILE *f = fopen(path, "r");
-    char head[12] = "";
-    if (f == NULL)
-        return 0;
-    size_t k = fread(head, 1, 11, f);
-    fclose(f);
-    return k == 11 && memcmp(head, "spurdyn-map", 11) == 0;
+    map_describe(mp, buf, n);
 }
+
+static int
+equal_maps(const void *a, const void *b, int *ndiff)
+{
+    return map_equal(a, b, ndiff);
+}
+
+/* A map loaded: the current one, shown as the last was. */
+static void
+keep_map(struct session *s, void *mp)
+{
+    set_current(s, mp, s->sweeps.map_show);
+    print_heatmap(s, mp, s->sweeps.map_show);
+}
+
+static const struct sweepui_result map_result = {
+    .kind = &mapui_map_kind, .noun = "map",
+    .none = "no map yet: run `map P1 FROM TO N1 P2 FROM TO N2` first",
+    .current = current_map, .cells = map_cells, .describe = describe_map, .equal = equal_maps,
+    .keep = keep_map
+};
 
 int
 mapui_load(struct session *s, const char *path)
 {
-    if (sweepui_ready(s) != 0)
-        return -1;
-    char msg[600];
-    map *mp = read_file(path, msg, sizeof msg);
-    if (mp == NULL) {
-        sess_error(s, "map load: %s", msg);
-        return -1;
-    }
-    sd_err e;
-    if (map_cache_put_all(s->sweeps.cache, mp, &e) != SD_OK) {
-        map_free(mp);
-        free(mp);
-        sess_error(s, "map load: %s", e.msg);
-        return -1;
-    }
-    long have = map_count(mp, SWEEP_PT_OK) + map_count(mp, SWEEP_PT_FAILED);
-    fprintf(s->out, "loaded %s: %ld of %ld cells%s\n", path, have,
-            (long)mp->spec.row.n * mp->nrows, mp->shard_n > 0 ? " (a shard)" : "");
-    set_current(s, mp, s->sweeps.map_show);
-    print_heatmap(s, mp, s->sweeps.map_show);
-    return 0;
+    return sweepui_load_result(s, &map_result, path);
 }
 
 int
 mapui_save(struct session *s, const char *path)
 {
-    if (no_map(s, "map save") != 0)
-        return -1;
-    return write_file(s, s->sweeps.map, path);
+    return sweepui_save_result(s, &map_result, path);
 }
 
 int
 mapui_compare(struct session *s, const char *path)
 {
-    if (no_map(s, "map compare") != 0)
-        return -1;
-    char msg[600];
-    map *other = read_file(path, msg, sizeof msg);
-    if (other == NULL) {
-        sess_error(s, "map compare: %s", msg);
-        return -1;
-    }
-    const map *cur = s->sweeps.map;
-    int nd, rc = 0;
-    if (other->key != cur->key) {
-        char a[600], b[600];
-        map_describe(cur, a, sizeof a);
-        map_describe(other, b, sizeof b);
-        sess_error(s, "map compare: %s is another map: %s%s (the current one: %s)", path, b,
-                   strcmp(a, b) == 0 ? ", with other parameters" : "", a);
-        rc = -1;
-    } else if (map_equal(cur, other, &nd)) {
-        fprintf(s->out, "map compare: %s is identical to the current map, bit for bit (%ld "
-                "cells)\n", path, map_count(other, SWEEP_PT_OK) + map_count(other,
-                SWEEP_PT_FAILED));
-    } else {
-        sess_error(s, "map compare: %s differs from the current map at %d cell%s", path, nd,
-                   nd == 1 ? "" : "s");
-        rc = -1;
-    }
-    map_free(other);
-    free(other);
-    return rc;
-}
-
-static int
-write_map_file(FILE *f, const void *mp, sd_err *err)
-{
-    return map_write(f, mp, err);
-}
-
-int
-mapui_merge_files(const char *out, char *const *files, int n)
-{
-    map **parts = xcalloc((size_t)n, sizeof *parts);
-    int status = 0;
-    char msg[800];
-    for (int k = 0; k < n && status == 0; k++) {
-        parts[k] = read_file(files[k], msg, sizeof msg);
-        if (parts[k] == NULL) {
-            fprintf(stderr, "spurdyn merge: %s\n", msg);
-            status = 1;
-        }
-    }
-    map merged;
-    sd_err e;
-    if (status == 0) {
-        int rc = map_merge(&merged, (const map *const *)parts, (size_t)n, &e);
-        status = sweepui_merge_finish(rc, &e, files, (size_t)n, out, write_map_file, &merged);
-        if (rc == SD_OK)
-            map_free(&merged);
-    }
-    for (int k = 0; k < n; k++)
-        if (parts[k] != NULL) {
-            map_free(parts[k]);
-            free(parts[k]);
-        }
-    free(parts);
-    return status;
+    return sweepui_compare_result(s, &map_result, path);
 }

@@ -52,10 +52,4 @@ int mapui_load(struct session *s, const char *path);
 int mapui_save(struct session *s, const char *path);
 int mapui_compare(struct session *s, const char *path);
 
-/* 1 when path starts like a map file. */
-int mapui_is_map_file(const char *path);
-/* `spurdyn merge` of map shards: files[0..n) into out (NULL: stdout);
- * the exit status. */
-int mapui_merge_files(const char *out, char *const *files, int n);
-
 #endif /* SD_MAPUI_H */

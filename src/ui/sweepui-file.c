@@ -14,24 +14,217 @@
 #include "session.h"
 #include "util.h"
 
-static sweep *
-read_file(const char *path, char *msg, size_t n)
+/* ===================== Files of every kind ===================== */
+
+void *
+sweepui_read_kind(const struct sweepui_kind *k, const char *path, char *msg, size_t n)
 {
     FILE *f = fopen(path, "r");
     if (f == NULL) {
         snprintf(msg, n, "cannot read %s: %s", path, strerror(errno));
         return NULL;
     }
-    sweep *sw = xcalloc(1, sizeof *sw);
+    void *obj = xcalloc(1, k->size);
     sd_err e;
-    int rc = sweep_read(f, sw, &e);
+    int rc = k->read(f, obj, &e);
     fclose(f);
     if (rc != SD_OK) {
         snprintf(msg, n, "%s: %s", path, e.msg);
-        free(sw);
+        free(obj);
         return NULL;
     }
-    return sw;
+    return obj;
+}
+
+void
+sweepui_free_kind(const struct sweepui_kind *k, void *obj)
+{
+    if (obj == NULL)
+        return;
+    k->free(obj);
+    free(obj);
+}
+
+int
+sweepui_write_kind(struct session *s, const struct sweepui_kind *k, const void *obj,
+                   const char *path)
+{
+    afile a;
+    char msg[400];
+    sd_err e;
+    if (afile_open(&a, path, msg, sizeof msg) != 0) {
+        sess_error(s, "%s: %s", k->name, msg);
+        return -1;
+    }
+    if (k->write(a.f, obj, &e) != SD_OK) {
+        afile_abort(&a);
+        sess_error(s, "%s: %s: %s", k->name, path, e.msg);
+        return -1;
+    }
+    if (afile_commit(&a, msg, sizeof msg) != 0) {
+        sess_error(s, "%s: %s", k->name, msg);
+        return -1;
+    }
+    return 0;
+}
+
+/* 1 when path starts with the magic of k. */
+static int
+is_kind_file(const struct sweepui_kind *k, const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char head[32] = "";
+    size_t len = strlen(k->magic);
+    if (f == NULL)
+        return 0;
+    size_t got = fread(head, 1, len, f);
+    fclose(f);
+    return got == len && memcmp(head, k->magic, len) == 0;
+}
+
+/* ===================== A session's current map or grid ===================== */
+
+int
+sweepui_no_result(struct session *s, const struct sweepui_result *r, const char *what)
+{
+    if (r->current(s) != NULL)
+        return 0;
+    sess_error(s, "%s: %s", what, r->none);
+    return -1;
+}
+
+/* The cells present in obj, and of how many. */
+static long
+result_count(const struct sweepui_result *r, const void *obj, long *total)
+{
+    const map *mp = r->cells(obj);
+    if (total != NULL)
+        *total = (long)mp->spec.row.n * mp->nrows;
+    return map_count(mp, SWEEP_PT_OK) + map_count(mp, SWEEP_PT_FAILED);
+}
+
+int
+sweepui_load_result(struct session *s, const struct sweepui_result *r, const char *path)
+{
+    if (sweepui_ready(s) != 0)
+        return -1;
+    char msg[600];
+    void *obj = sweepui_read_kind(r->kind, path, msg, sizeof msg);
+    if (obj == NULL) {
+        sess_error(s, "%s load: %s", r->kind->name, msg);
+        return -1;
+    }
+    sd_err e;
+    if (map_cache_put_all(s->sweeps.cache, r->cells(obj), &e) != SD_OK) {
+        sweepui_free_kind(r->kind, obj);
+        sess_error(s, "%s load: %s", r->kind->name, e.msg);
+        return -1;
+    }
+    long total, have = result_count(r, obj, &total);
+    fprintf(s->out, "loaded %s: %ld of %ld cells%s\n", path, have, total,
+            r->cells(obj)->shard_n > 0 ? " (a shard)" : "");
+    r->keep(s, obj);
+    return 0;
+}
+
+int
+sweepui_save_result(struct session *s, const struct sweepui_result *r, const char *path)
+{
+    char what[64];
+    snprintf(what, sizeof what, "%s save", r->kind->name);
+    if (sweepui_no_result(s, r, what) != 0)
+        return -1;
+    return sweepui_write_kind(s, r->kind, r->current(s), path);
+}
+
+int
+sweepui_compare_result(struct session *s, const struct sweepui_result *r, const char *path)
+{
+    const char *name = r->kind->name, *noun = r->noun;
+    char what[64];
+    snprintf(what, sizeof what, "%s compare", name);
+    if (sweepui_no_result(s, r, what) != 0)
+        return -1;
+    char msg[600];
+    void *other = sweepui_read_kind(r->kind, path, msg, sizeof msg);
+    if (other == NULL) {
+        sess_error(s, "%s compare: %s", name, msg);
+        return -1;
+    }
+    const void *cur = r->current(s);
+    int nd, rc = 0;
+    if (r->equal(cur, other, &nd)) {
+        fprintf(s->out, "%s compare: %s is identical to the current %s, bit for bit (%ld "
+                "cells)\n", name, path, noun, result_count(r, other, NULL));
+    } else if (nd < 0) {
+        char a[800], b[800];
+        r->describe(cur, a, sizeof a);
+        r->describe(other, b, sizeof b);
+        sess_error(s, "%s compare: %s is another %s: %s%s (the current one: %s)", name, path,
+                   noun, b, strcmp(a, b) == 0 ? ", with other parameters" : "", a);
+        rc = -1;
+    } else {
+        sess_error(s, "%s compare: %s differs from the current %s at %d cell%s", name, path,
+                   noun, nd, nd == 1 ? "" : "s");
+        rc = -1;
+    }
+    sweepui_free_kind(r->kind, other);
+    return rc;
+}
+
+int
+sweepui_write_run(struct session *s, const struct sweepui_kind *k, const void *obj,
+                  const char *out, char *name, long have, long total)
+{
+    int w = 0;
+    if (s->shard_n > 0) {
+        const char *to = out != NULL ? out : name;
+        w = sweepui_write_kind(s, k, obj, to);
+        if (w == 0)
+            fprintf(s->out, "shard %d/%d: %ld of %ld cells, written to %s\n", s->shard_i,
+                    s->shard_n, have, total, to);
+    } else if (out != NULL) {
+        w = sweepui_write_kind(s, k, obj, out);
+    }
+    free(name);
+    return w;
+}
+
+/* ===================== Sweep files ===================== */
+
+static int
+read_sweep(FILE *f, void *sw, sd_err *err)
+{
+    return sweep_read(f, sw, err);
+}
+
+static int
+write_sweep(FILE *f, const void *sw, sd_err *err)
+{
+    return sweep_write(f, sw, err);
+}
+
+static int
+merge_sweeps(void *out, const void *const *parts, size_t n, sd_err *err)
+{
+    return sweep_merge(out, (const sweep *const *)parts, n, err);
+}
+
+static void
+free_sweep(void *sw)
+{
+    sweep_free(sw);
+}
+
+const struct sweepui_kind sweepui_sweep_kind = {
+    .name = "sweep", .magic = "spurdyn-sweep", .size = sizeof(sweep), .read = read_sweep,
+    .write = write_sweep, .merge = merge_sweeps, .free = free_sweep
+};
+
+static sweep *
+read_file(const char *path, char *msg, size_t n)
+{
+    return sweepui_read_kind(&sweepui_sweep_kind, path, msg, n);
 }
 
 int
@@ -114,23 +307,7 @@ sweepui_compare(struct session *s, const char *path)
 int
 sweepui_write_file(struct session *s, const sweep *sw, const char *path)
 {
-    afile a;
-    char msg[400];
-    sd_err e;
-    if (afile_open(&a, path, msg, sizeof msg) != 0) {
-        sess_error(s, "sweep: %s", msg);
-        return -1;
-    }
-    if (sweep_write(a.f, sw, &e) != SD_OK) {
-        afile_abort(&a);
-        sess_error(s, "sweep: %s: %s", path, e.msg);
-        return -1;
-    }
-    if (afile_commit(&a, msg, sizeof msg) != 0) {
-        sess_error(s, "sweep: %s", msg);
-        return -1;
-    }
-    return 0;
+    return sweepui_write_kind(s, &sweepui_sweep_kind, sw, path);
 }
 
 
@@ -192,10 +369,34 @@ sweepui_merge_finish(int rc, const sd_err *e, char *const *files, size_t n, cons
     return 0;
 }
 
-static int
-write_sweep(FILE *f, const void *sw, sd_err *err)
+int
+sweepui_merge_kind(const struct sweepui_kind *k, const char *out, char *const *files, int n,
+                   size_t msg_max)
 {
-    return sweep_write(f, sw, err);
+    void **parts = xcalloc((size_t)n, sizeof *parts);
+    int status = 0;
+    char msg[800];
+    for (int q = 0; q < n && status == 0; q++) {
+        parts[q] = sweepui_read_kind(k, files[q], msg, msg_max < sizeof msg ? msg_max
+                                     : sizeof msg);
+        if (parts[q] == NULL) {
+            fprintf(stderr, "spurdyn merge: %s\n", msg);
+            status = 1;
+        }
+    }
+    if (status == 0) {
+        void *merged = xcalloc(1, k->size);
+        sd_err e;
+        int rc = k->merge(merged, (const void *const *)parts, (size_t)n, &e);
+        status = sweepui_merge_finish(rc, &e, files, (size_t)n, out, k->write, merged);
+        if (rc == SD_OK)
+            k->free(merged);
+        free(merged);
+    }
+    for (int q = 0; q < n; q++)
+        sweepui_free_kind(k, parts[q]);
+    free(parts);
+    return status;
 }
 
 int
@@ -224,36 +425,12 @@ sweepui_merge_main(int argc, char **argv)
                         "Try 'spurdyn merge --help' for more information.\n");
         return 2;
     }
-    /* Shards of a map: the map's merge (the same rules). */
-    if (mapui_is_map_file(argv[optind]))
-        return mapui_merge_files(out, argv + optind, n);
-    if (basinsui_is_basins_file(argv[optind]))
-        return basinsui_merge_files(out, argv + optind, n);
-    sweep **parts = xcalloc((size_t)n, sizeof *parts);
-    int status = 0;
-    char msg[600];
-    for (int k = 0; k < n && status == 0; k++) {
-        parts[k] = read_file(argv[optind + k], msg, sizeof msg);
-        if (parts[k] == NULL) {
-            fprintf(stderr, "spurdyn merge: %s\n", msg);
-            status = 1;
-        }
-    }
-    sweep merged;
-    sd_err e;
-    if (status == 0) {
-        int rc = sweep_merge(&merged, (const sweep *const *)parts, (size_t)n, &e);
-        status = sweepui_merge_finish(rc, &e, argv + optind, (size_t)n, out, write_sweep,
-                                      &merged);
-        if (rc == SD_OK)
-            sweep_free(&merged);
-    }
-    for (int k = 0; k < n; k++)
-        if (parts[k] != NULL) {
-            sweep_free(parts[k]);
-            free(parts[k]);
-        }
-    free(parts);
-    return status;
+    /* Shards of a map or a grid: their merge (the same rules); else a
+     * sweep's. */
+    if (is_kind_file(&mapui_map_kind, argv[optind]))
+        return sweepui_merge_kind(&mapui_map_kind, out, argv + optind, n, 800);
+    if (is_kind_file(&basinsui_basins_kind, argv[optind]))
+        return sweepui_merge_kind(&basinsui_basins_kind, out, argv + optind, n, 800);
+    return sweepui_merge_kind(&sweepui_sweep_kind, out, argv + optind, n, 600);
 }
 
