@@ -2,6 +2,7 @@
  * attractor list, the "basins" table, files and merging (see basinsui.h). */
 #include <config.h>
 #include "basinsui.h"
+#include "mapui.h"
 #include "sweepui.h"
 #include "sweepui-int.h"
 #include "progress.h"
@@ -17,18 +18,6 @@
 #include "session.h"
 #include "table.h"
 #include "util.h"
-
-/* Backgrounds as the map's heat map has them (xterm 256 colours). */
-static const int palette[] = {117, 215, 114, 210, 183, 180, 218, 250, 186, 123, 229, 153};
-#define NPALETTE ((int)(sizeof palette / sizeof palette[0]))
-
-static int
-use_colour(const struct session *s)
-{
-    const char *term = getenv("TERM");
-    return !s->batch && isatty(fileno(s->out)) && getenv("NO_COLOR") == NULL && term != NULL
-           && term[0] != '\0' && strcmp(term, "dumb") != 0;
-}
 
 static int
 cell_label(const basins *b, int i, int j)
@@ -55,11 +44,8 @@ print_attractors(struct session *s, const basins *b, int colour)
         const basins_attr *a = &b->attr[k];
         char name[64];
         basins_attr_name(b, k, name, sizeof name);
-        if (colour)
-            fprintf(o, "  \033[48;5;%dm\033[38;5;16m%c\033[0m", palette[k % NPALETTE],
-                    basins_symbol(b, k));
-        else
-            fprintf(o, "  %c", basins_symbol(b, k));
+        fprintf(o, "  ");
+        mapui_print_key(o, k, basins_symbol(b, k), colour);
         fprintf(o, " %-14s %.4f (%ld cell%s", name, have > 0 ? (double)a->cells / have : 0.0,
                 a->cells, a->cells == 1 ? "" : "s");
         if (a->early > 0)
@@ -73,43 +59,36 @@ print_attractors(struct session *s, const basins *b, int colour)
         }
         fprintf(o, "\n");
     }
-    if (have < total)
-        fprintf(o, "  (blank: not computed%s)\n", b->mp.shard_n > 0 ? ", another shard's" : "");
+    mapui_print_blank(o, have, total, b->mp.shard_n);
+}
+
+static double
+heat_row(const void *b, int j)
+{
+    return basins_v(b, j);
+}
+
+static int
+heat_cell(const void *b, int i, int j, char *sym)
+{
+    int k = cell_label(b, i, j);
+    *sym = basins_symbol(b, k);
+    return k;
 }
 
 static void
 print_heatmap(struct session *s, const basins *b)
 {
-    int nx = b->spec.nx, w = nx <= 60 ? 2 : 1, colour = use_colour(s);
-    FILE *o = s->out;
+    int colour = mapui_colour(s);
     char desc[800];
     basins_describe(b, desc, sizeof desc);
-    fprintf(o, "basins %s\nrows: v0, columns: x0\n", desc);
-    for (int j = b->spec.nv - 1; j >= 0; j--) {
-        fprintf(o, "%12.6g |", basins_v(b, j));
-        for (int i = 0; i < nx; i++) {
-            int k = cell_label(b, i, j);
-            char sym = basins_symbol(b, k);
-            if (w == 2)
-                fputc(' ', o);
-            if (colour && k >= 0)
-                fprintf(o, "\033[48;5;%dm\033[38;5;16m%c\033[0m", palette[k % NPALETTE], sym);
-            else
-                fputc(sym, o);
-        }
-        fprintf(o, "%s|\n", w == 2 ? " " : "");
-    }
-    fprintf(o, "%12s +", "");
-    for (int i = 0; i < w * nx + (w == 2); i++)
-        fputc('-', o);
-    fprintf(o, "+\n");
-    char a[32], c[32];
-    snprintf(a, sizeof a, "%.6g", basins_x(b, 0));
-    snprintf(c, sizeof c, "%.6g", basins_x(b, nx - 1));
-    int lead = w == 2 ? 1 : 0, span = w * nx - lead - (int)strlen(a);
-    if (span < (int)strlen(c) + 1)
-        span = (int)strlen(c) + 1;
-    fprintf(o, "%12s  %*s%s%*s  x0\n", "", lead, "", a, span, c);
+    fprintf(s->out, "basins %s\nrows: v0, columns: x0\n", desc);
+    struct mapui_grid g = {
+        .nx = b->spec.nx, .ny = b->spec.nv, .ctx = b, .row_value = heat_row,
+        .cell = heat_cell, .x_first = basins_x(b, 0), .x_last = basins_x(b, b->spec.nx - 1),
+        .x_name = "x0"
+    };
+    mapui_print_grid(s->out, &g, colour);
     print_attractors(s, b, colour);
 }
 

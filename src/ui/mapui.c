@@ -211,12 +211,59 @@ class_index(const struct mclasses *mc, const map *mp, int j, const sweep_point *
 static const int palette[] = {117, 215, 114, 210, 183, 180, 218, 250, 186, 123, 229, 153};
 #define NPALETTE ((int)(sizeof palette / sizeof palette[0]))
 
-static int
-use_colour(const struct session *s)
+int
+mapui_colour(const struct session *s)
 {
     const char *term = getenv("TERM");
     return !s->batch && isatty(fileno(s->out)) && getenv("NO_COLOR") == NULL && term != NULL
            && term[0] != '\0' && strcmp(term, "dumb") != 0;
+}
+
+void
+mapui_print_key(FILE *o, int k, char sym, int colour)
+{
+    if (colour && k >= 0)
+        fprintf(o, "\033[48;5;%dm\033[38;5;16m%c\033[0m", palette[k % NPALETTE], sym);
+    else
+        fputc(sym, o);
+}
+
+void
+mapui_print_grid(FILE *o, const struct mapui_grid *g, int colour)
+{
+    /* A cell is its symbol after a blank (w 2) or the symbol alone (w 1,
+     * wide maps). */
+    int n1 = g->nx, w = n1 <= 60 ? 2 : 1;
+    for (int j = g->ny - 1; j >= 0; j--) {
+        fprintf(o, "%12.6g |", g->row_value(g->ctx, j));
+        for (int i = 0; i < n1; i++) {
+            char sym;
+            int k = g->cell(g->ctx, i, j, &sym);
+            if (w == 2)
+                fputc(' ', o);
+            mapui_print_key(o, k, sym, colour);
+        }
+        fprintf(o, "%s|\n", w == 2 ? " " : "");
+    }
+    fprintf(o, "%12s +", "");
+    for (int i = 0; i < w * n1 + (w == 2); i++)
+        fputc('-', o);
+    fprintf(o, "+\n");
+    /* The first and last column values under the first and last cells. */
+    char a[32], b[32];
+    snprintf(a, sizeof a, "%.6g", g->x_first);
+    snprintf(b, sizeof b, "%.6g", g->x_last);
+    int lead = w == 2 ? 1 : 0, span = w * n1 - lead - (int)strlen(a);
+    if (span < (int)strlen(b) + 1)
+        span = (int)strlen(b) + 1;
+    fprintf(o, "%12s  %*s%s%*s  %s\n", "", lead, "", a, span, b, g->x_name);
+}
+
+void
+mapui_print_blank(FILE *o, long have, long total, int shard_n)
+{
+    if (have < total)
+        fprintf(o, "  (blank: not computed%s)\n", shard_n > 0 ? ", another shard's" : "");
 }
 
 static double
@@ -231,60 +278,56 @@ disp2(const map *mp, double x)
     return x / sweepui_unit(&mp->axis);
 }
 
+/* A map with its classes, for mapui_print_grid. */
+struct heat {
+    const map *mp;
+    const struct mclasses *mc;
+};
+
+static double
+heat_row(const void *ctx, int j)
+{
+    const struct heat *h = ctx;
+    return disp2(h->mp, map_value2(h->mp, j));
+}
+
+static int
+heat_cell(const void *ctx, int i, int j, char *sym)
+{
+    const struct heat *h = ctx;
+    int k = class_index(h->mc, h->mp, j, map_cell(h->mp, i, j));
+    *sym = k >= 0 ? h->mc->c[k].sym : ' ';
+    return k;
+}
+
 static void
 print_heatmap(struct session *s, const map *mp, int show)
 {
     struct mclasses *mc = xcalloc(1, sizeof *mc);
     classes_make(mp, show, mc);
-    int n1 = mp->spec.row.n, w = n1 <= 60 ? 2 : 1, colour = use_colour(s);
+    int n1 = mp->spec.row.n, colour = mapui_colour(s);
     FILE *o = s->out;
     char desc[600];
     map_describe(mp, desc, sizeof desc);
     fprintf(o, "map %s\ncells show %s; rows: %s, columns: %s\n", desc, mapui_show_name(show),
             mp->pd2->name, mp->pd1->name);
-    /* A cell is its symbol after a blank (w 2) or the symbol alone (w 1,
-     * wide maps). */
-    for (int j = mp->nrows - 1; j >= 0; j--) {
-        fprintf(o, "%12.6g |", disp2(mp, map_value2(mp, j)));
-        for (int i = 0; i < n1; i++) {
-            const sweep_point *p = map_cell(mp, i, j);
-            int k = class_index(mc, mp, j, p);
-            char sym = k >= 0 ? mc->c[k].sym : ' ';
-            if (w == 2)
-                fputc(' ', o);
-            if (colour && k >= 0)
-                fprintf(o, "\033[48;5;%dm\033[38;5;16m%c\033[0m", palette[k % NPALETTE], sym);
-            else
-                fputc(sym, o);
-        }
-        fprintf(o, "%s|\n", w == 2 ? " " : "");
-    }
-    fprintf(o, "%12s +", "");
-    for (int i = 0; i < w * n1 + (w == 2); i++)
-        fputc('-', o);
-    fprintf(o, "+\n");
-    /* The first and last P1 values under the first and last cells. */
-    char a[32], b[32];
-    snprintf(a, sizeof a, "%.6g", disp1(mp, map_value1(mp, 0)));
-    snprintf(b, sizeof b, "%.6g", disp1(mp, map_value1(mp, n1 - 1)));
-    int lead = w == 2 ? 1 : 0, span = w * n1 - lead - (int)strlen(a);
-    if (span < (int)strlen(b) + 1)
-        span = (int)strlen(b) + 1;
-    fprintf(o, "%12s  %*s%s%*s  %s\n", "", lead, "", a, span, b, mp->pd1->name);
+    struct heat h = {mp, mc};
+    struct mapui_grid g = {
+        .nx = n1, .ny = mp->nrows, .ctx = &h, .row_value = heat_row, .cell = heat_cell,
+        .x_first = disp1(mp, map_value1(mp, 0)), .x_last = disp1(mp, map_value1(mp, n1 - 1)),
+        .x_name = mp->pd1->name
+    };
+    mapui_print_grid(o, &g, colour);
     long have = 0;
     for (int k = 0; k < mc->n; k++)
         have += mc->c[k].count;
     fprintf(o, "legend (%ld of %d cells):\n", have, n1 * mp->nrows);
     for (int k = 0; k < mc->n; k++) {
-        if (colour)
-            fprintf(o, "  \033[48;5;%dm\033[38;5;16m%c\033[0m", palette[k % NPALETTE],
-                    mc->c[k].sym);
-        else
-            fprintf(o, "  %c", mc->c[k].sym);
+        fprintf(o, "  ");
+        mapui_print_key(o, k, mc->c[k].sym, colour);
         fprintf(o, " %s (%ld)\n", mc->c[k].label, mc->c[k].count);
     }
-    if (have < (long)n1 * mp->nrows)
-        fprintf(o, "  (blank: not computed%s)\n", mp->shard_n > 0 ? ", another shard's" : "");
+    mapui_print_blank(o, have, (long)n1 * mp->nrows, mp->shard_n);
     free(mc);
 }
 

@@ -26,6 +26,7 @@
 #ifndef SD_MAPUI_H
 #define SD_MAPUI_H
 
+#include <stdio.h>
 #include "core/map.h"
 
 struct session;
@@ -38,6 +39,27 @@ enum {
 /* "motion" ... "contacts" and back (-1: unknown). */
 const char *mapui_show_name(int show);
 int mapui_show_parse(const char *word);
+
+/* The frame of a categorical heat map, the map's and the basins' alike: a
+ * row of nx cells per row j (the last on top) labelled row_value(ctx, j),
+ * each cell the symbol cell() gives on the background of its legend entry
+ * (cell()'s value; -1: none, no colour), a rule, and the first and last
+ * column values with x_name under the first and last cells. */
+struct mapui_grid {
+    int nx, ny;
+    const void *ctx;
+    double (*row_value)(const void *ctx, int j);
+    int (*cell)(const void *ctx, int i, int j, char *sym);
+    double x_first, x_last;
+    const char *x_name;
+};
+void mapui_print_grid(FILE *o, const struct mapui_grid *g, int colour);
+/* 1 when the heat maps of s are coloured (see above). */
+int mapui_colour(const struct session *s);
+/* sym on the background of legend entry k (k < 0 or !colour: plain). */
+void mapui_print_key(FILE *o, int k, char sym, int colour);
+/* The legend's "(blank: not computed...)" line when have < total. */
+void mapui_print_blank(FILE *o, long have, long total, int shard_n);
 
 /* Run spec with the session's parameters, threads, shard and cache; keep
  * it as the current map shown as show; print the heat map.  With a shard,
