@@ -199,16 +199,8 @@ ct_analyse(cont_ctx *c, const integ_state *tmpl, int sec, int N, const double z[
     const model *m = &c->m[0];
     integ_state st;
     orbit_state_at(m, tmpl, z[0], z[1], &st);
-    if (sec != 0) {
-        integ_ws ws;
-        integ_ws_init(&ws);
-        ws.no_peaks = 1;
-        if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) == SD_OK)
-            rc = integ_intervals(&ws, m, &st, sec, m->nivl, err);
-        integ_ws_free(&ws);
-        if (rc != SD_OK)
-            return rc;
-    }
+    if ((rc = orbit_to_start(m, &st, sec, 0, err)) != SD_OK)
+        return rc;
     orbit_opts o;
     orbit_opts_default(&o);
     o.tol = c->tol;
@@ -246,32 +238,9 @@ ct_analyse_at(cont_ctx *c, const integ_state *tmpl, int sec, int N, const double
     if ((rc = orbit_monodromy(m, &sst, sec, N, res->jac, 0.0, res->M, err)) != SD_OK)
         return rc;
     res->st = sst;
-    if (sec != 0) {
-        integ_ws ws;
-        integ_ws_init(&ws);
-        ws.no_peaks = 1;
-        if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) == SD_OK)
-            rc = integ_intervals(&ws, m, &res->st, sec, m->nivl, err);
-        integ_ws_free(&ws);
-        if (rc != SD_OK)
-            return rc;
-    }
-    if ((rc = orbit_map(m, &res->st, 0, res->st.x, res->st.v, N, &img, res->x, res->v, err))
-        != SD_OK)
+    if ((rc = orbit_to_start(m, &res->st, sec, 0, err)) != SD_OK)
         return rc;
-    lyap_eig2(res->M, res->mu_re, res->mu_im);
-    double mod0 = hypot(res->mu_re[0], res->mu_im[0]);
-    double mod1 = hypot(res->mu_re[1], res->mu_im[1]);
-    if (!(mod0 > 0.0) || !isfinite(mod0))
-        return sd_err_set(err, SD_EFAILED, "Floquet multiplier of modulus %g", mod0);
-    res->lambda = log(mod0) / (N * m->T);
-    res->stable = mod0 < 1.0 && mod1 < 1.0;
-    integ_sample *smp;
-    size_t ns;
-    if ((rc = orbit_trace(m, &res->st, N, res, &smp, &ns, err)) != SD_OK)
-        return rc;
-    free(smp);
-    return SD_OK;
+    return orbit_finish(m, N, res, err);
 }
 
 /* The section for a branch: of the interval starts over one period of the

@@ -445,22 +445,37 @@ orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o
      * that period and N - 1 more, which returns to the start's phase of the
      * orbit (the start's period + N); its Poincare points from there. */
     res->st = res->sec_st;
-    if (sec != 0) {
-        integ_ws ws;
-        integ_ws_init(&ws);
-        ws.no_peaks = 1;
-        if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) == SD_OK)
-            rc = integ_intervals(&ws, m, &res->st, sec, m->nivl, err);
-        for (int k = 1; k < N && rc == SD_OK; k++)
-            rc = integ_period(&ws, m, &res->st, err);
-        integ_ws_free(&ws);
-        if (rc != SD_OK)
-            return rc;
-    }
+    if ((rc = orbit_to_start(m, &res->st, sec, N - 1, err)) != SD_OK)
+        return rc;
+    res->dz = maxabs2(res->st.x - start->x, res->st.v - start->v);
+    return orbit_finish(m, N, res, err);
+}
+
+int
+orbit_to_start(const model *m, integ_state *st, int sec, int more, sd_err *err)
+{
+    if (sec == 0)
+        return SD_OK;
+    integ_ws ws;
+    int rc;
+    integ_ws_init(&ws);
+    ws.no_peaks = 1;
+    if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) == SD_OK)
+        rc = integ_intervals(&ws, m, st, sec, m->nivl, err);
+    for (int k = 0; k < more && rc == SD_OK; k++)
+        rc = integ_period(&ws, m, st, err);
+    integ_ws_free(&ws);
+    return rc;
+}
+
+int
+orbit_finish(const model *m, int N, orbit_result *res, sd_err *err)
+{
+    integ_state img;
+    int rc;
     if ((rc = orbit_map(m, &res->st, 0, res->st.x, res->st.v, N, &img, res->x, res->v, err))
         != SD_OK)
         return rc;
-    res->dz = maxabs2(res->st.x - start->x, res->st.v - start->v);
     lyap_eig2(res->M, res->mu_re, res->mu_im);
     double mod0 = hypot(res->mu_re[0], res->mu_im[0]);
     double mod1 = hypot(res->mu_re[1], res->mu_im[1]);

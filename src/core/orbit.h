@@ -141,4 +141,14 @@ int orbit_monodromy(const model *m, const integ_state *st, int sec, int N, int j
 int orbit_trace(const model *m, const integ_state *st, int N, orbit_result *res,
                 integ_sample **out, size_t *nout, sd_err *err);
 
+/* st (at the start of interval sec of a period) moved on through the
+ * rest of that period and `more` whole periods after it, to a period
+ * start; with sec 0 st is there already and stays. */
+int orbit_to_start(const model *m, integ_state *st, int sec, int more, sd_err *err);
+
+/* The end of orbit_shoot, from res->st (on the orbit at a period start)
+ * and res->M (the monodromy): the N Poincare points from res->st, the
+ * multipliers, lambda and stability, and the trace's fields. */
+int orbit_finish(const model *m, int N, orbit_result *res, sd_err *err);
+
 #endif /* SD_ORBIT_H */
