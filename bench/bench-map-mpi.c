@@ -61,15 +61,8 @@ cmp_double(const void *a, const void *b)
 int
 main(int argc, char **argv)
 {
-    int n1 = 50, n2 = 25, rounds = 4, k = 1;
-    if (k + 1 < argc && strcmp(argv[k], "-r") == 0) {
-        rounds = atoi(argv[k + 1]);
-        k += 2;
-    }
-    if (k + 1 < argc) {
-        n1 = atoi(argv[k]);
-        n2 = atoi(argv[k + 1]);
-    }
+    int n1 = 50, n2 = 25, rounds = 4;
+    bench_map_args(argc, argv, "-r", &rounds, &n1, &n2);
     if (n1 < 2 || n2 < 2 || rounds < 1 || rounds > ROUNDS_MAX) {
         fprintf(stderr, "usage: mpirun -np 2 bench-map-mpi [-r ROUNDS] [N1 N2]\n");
         return 2;
@@ -122,10 +115,7 @@ main(int argc, char **argv)
             if ((half == 0) == (round % 2 == 0)) {
                 /* Across the ranks, one thread each. */
                 sweep_env env;
-                memset(&env, 0, sizeof env);
-                env.geom = &G;
-                env.tables = &T;
-                env.threads = 1;
+                bench_map_env(&env, &G, &T, 1);
                 env.cancel = &never;
                 env.dist = dist;
                 sleepy_barrier();
@@ -144,10 +134,7 @@ main(int argc, char **argv)
                 /* Rank 0 alone on as many threads; the others wait asleep. */
                 if (rank == 0) {
                     sweep_env env;
-                    memset(&env, 0, sizeof env);
-                    env.geom = &G;
-                    env.tables = &T;
-                    env.threads = size;
+                    bench_map_env(&env, &G, &T, size);
                     env.cancel = &never;
                     double w0 = clock_s(CLOCK_MONOTONIC), q0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
                     int rc = map_run(&b, &env, &e);

@@ -10,6 +10,7 @@
 #define SD_BENCH_MAP_SETUP_H
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include "core/params.h"
@@ -23,6 +24,33 @@ clock_s(clockid_t id)
     struct timespec ts;
     clock_gettime(id, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The command line [FLAG V] [N1 N2] (FLAG "-j" or "-r"): *v, *n1, *n2 as
+ * given, kept when absent. */
+static void
+bench_map_args(int argc, char **argv, const char *flag, int *v, int *n1, int *n2)
+{
+    int k = 1;
+    if (k + 1 < argc && strcmp(argv[k], flag) == 0) {
+        *v = atoi(argv[k + 1]);
+        k += 2;
+    }
+    if (k + 1 < argc) {
+        *n1 = atoi(argv[k]);
+        *n2 = atoi(argv[k + 1]);
+    }
+}
+
+/* An environment of the map's run over G and T with threads threads (0:
+ * all cores); the rest zero. */
+static void
+bench_map_env(sweep_env *env, const geom_pair *G, const mesh_tables *T, int threads)
+{
+    memset(env, 0, sizeof *env);
+    env->geom = G;
+    env->tables = T;
+    env->threads = threads;
 }
 
 /* The parameters, geometry, tables (T initialised here; free them) and the

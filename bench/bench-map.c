@@ -30,15 +30,8 @@
 int
 main(int argc, char **argv)
 {
-    int n1 = 200, n2 = 100, threads = 0, k = 1;
-    if (k + 1 < argc && strcmp(argv[k], "-j") == 0) {
-        threads = atoi(argv[k + 1]);
-        k += 2;
-    }
-    if (k + 1 < argc) {
-        n1 = atoi(argv[k]);
-        n2 = atoi(argv[k + 1]);
-    }
+    int n1 = 200, n2 = 100, threads = 0;
+    bench_map_args(argc, argv, "-j", &threads, &n1, &n2);
     if (n1 < 2 || n2 < 2 || threads < 0) {
         fprintf(stderr, "usage: bench-map [-j THREADS] [N1 N2]\n");
         return 2;
@@ -54,10 +47,7 @@ main(int argc, char **argv)
         return 1;
     }
     sweep_env env;
-    memset(&env, 0, sizeof env);
-    env.geom = &G;
-    env.tables = &T;
-    env.threads = threads;
+    bench_map_env(&env, &G, &T, threads);
     map mp;
     if (map_init(&mp, &s, &P, &e) != SD_OK) {
         fprintf(stderr, "bench-map: %s\n", e.msg);
