@@ -211,6 +211,19 @@ set_scale(cont_ctx *c, double p0, double target, const cont_opts *o)
     c->tol = o->tol > 0.0 ? o->tol : ORBIT_TOL;
 }
 
+/* The first point of b: the orbit r at p with the tangent t; b's section
+ * state from it. */
+static int
+first_point(const cont_ctx *c, cont_branch *b, const orbit_result *r, double p,
+            const double t[3], sd_err *err)
+{
+    cont_point q;
+    ct_make_point(c, r, p, t, 0, &q);
+    b->tmpl = r->sec_st;
+    b->orbits = 1;
+    return ct_push_point(b, &q, r, err);
+}
+
 int
 cont_start(cont_ctx *c, const orbit_result *orb, double target, const cont_opts *o,
            cont_branch *b, sd_err *err)
@@ -247,11 +260,7 @@ cont_start(cont_ctx *c, const orbit_result *orb, double target, const cont_opts 
     if ((t[2] > 0) != (target > p0))
         for (int i = 0; i < 3; i++)
             t[i] = -t[i];
-    cont_point q;
-    ct_make_point(c, &r0, p0, t, 0, &q);
-    b->tmpl = r0.sec_st;
-    b->orbits = 1;
-    return ct_push_point(b, &q, &r0, err);
+    return first_point(c, b, &r0, p0, t, err);
 }
 
 int
@@ -323,11 +332,7 @@ cont_start_pd(cont_ctx *c, const cont_branch *parent, const cont_event *ev, doub
     if (ct_dot3(t, dy) < 0 || (dy[0] == 0.0 && (t[2] > 0) != (target > p0)))
         for (int i = 0; i < 3; i++)
             t[i] = -t[i];
-    cont_point q;
-    ct_make_point(c, &r, p1, t, 0, &q);
-    b->tmpl = r.sec_st;
-    b->orbits = 1;
-    return ct_push_point(b, &q, &r, err);
+    return first_point(c, b, &r, p1, t, err);
 }
 
 /* 1 when the 2N orbit's points repeat after N (it is the N orbit again). */
