@@ -7,13 +7,11 @@
 #include "sweepui-int.h"
 #include "progress.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 #include "core/period.h"
 #include "session.h"
 #include "table.h"
@@ -173,31 +171,15 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
         free(b);
         return -1;
     }
-    sweep_env env;
-    struct progress pr;
-    if (sweepui_make_env(s, &b->mp.rows[0], &env, &pr.pg) != 0) {
-        basins_free(b);
-        free(b);
+    int rc;
+    double dt;
+    if (sweepui_run_kind(s, &basinsui_basins_kind, b, &b->mp.rows[0], "cells", &rc, &dt, &e)
+        != 0)
         return -1;
-    }
-    env.shard_i = s->shard_i;
-    env.shard_n = s->shard_n;
-    progress_begin(s, &pr, "basins", "cells");
-    env.progress = &pr.pg;
-    int rc = basins_run(b, &env, &e);
-    progress_end(&pr);
     set_current(s, b);
     long total = (long)b->spec.nx * b->spec.nv, have = basins_count(b);
-    if (rc == SD_EINTR) {
-        sess_error(s, "basins: interrupted: kept %ld of %ld cells, %ld of them computed now "
-                   "(cached: the same grid again computes only the rest)", have, total,
-                   b->computed);
+    if (sweepui_run_status(s, &basins_result, rc, &e, have, total, b->computed) != 0)
         return -1;
-    }
-    if (rc != SD_OK) {
-        sess_error(s, "%s", e.msg);
-        return -1;
-    }
     print_heatmap(s, b);
     fprintf(s->out, "computed %ld cell%s, reused %ld from the cache; %ld of the cells exited "
             "early", b->computed, b->computed == 1 ? "" : "s", b->reused, b->exited);
@@ -324,9 +306,15 @@ free_basins(void *b)
     basins_free(b);
 }
 
+static int
+run_basins(void *b, const sweep_env *env, sd_err *err)
+{
+    return basins_run(b, env, err);
+}
+
 const struct sweepui_kind basinsui_basins_kind = {
     .name = "basins", .magic = "spurdyn-basins", .size = sizeof(basins), .read = read_basins,
-    .write = write_basins, .merge = merge_basins, .free = free_basins
+    .write = write_basins, .merge = merge_basins, .free = free_basins, .run = run_basins
 };
 
 static void *

@@ -4,9 +4,7 @@
 #include "mapui.h"
 #include "sweepui.h"
 #include "sweepui-int.h"
-#include "progress.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -409,32 +407,15 @@ mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
         free(mp);
         return -1;
     }
-    sweep_env env;
-    struct progress pr;
-    if (sweepui_make_env(s, &mp->rows[0], &env, &pr.pg) != 0) {
-        map_free(mp);
-        free(mp);
+    int rc;
+    double dt;
+    if (sweepui_run_kind(s, &mapui_map_kind, mp, &mp->rows[0], "cells", &rc, &dt, &e) != 0)
         return -1;
-    }
-    env.shard_i = s->shard_i;
-    env.shard_n = s->shard_n;
-    progress_begin(s, &pr, "map", "cells");
-    env.progress = &pr.pg;
-    int rc = map_run(mp, &env, &e);
-    progress_end(&pr);
     set_current(s, mp, show);
     long total = (long)mp->spec.row.n * mp->nrows;
     long have = map_count(mp, SWEEP_PT_OK) + map_count(mp, SWEEP_PT_FAILED);
-    if (rc == SD_EINTR) {
-        sess_error(s, "map: interrupted: kept %ld of %ld cells, %ld of them computed now "
-                   "(cached: the same map again computes only the rest)", have, total,
-                   mp->computed);
+    if (sweepui_run_status(s, &map_result, rc, &e, have, total, mp->computed) != 0)
         return -1;
-    }
-    if (rc != SD_OK) {
-        sess_error(s, "%s", e.msg);
-        return -1;
-    }
     print_heatmap(s, mp, show);
     fprintf(s->out, "computed %ld cell%s, reused %ld from the cache", mp->computed,
             mp->computed == 1 ? "" : "s", mp->reused);
@@ -499,9 +480,15 @@ free_map(void *mp)
     map_free(mp);
 }
 
+static int
+run_map(void *mp, const sweep_env *env, sd_err *err)
+{
+    return map_run(mp, env, err);
+}
+
 const struct sweepui_kind mapui_map_kind = {
     .name = "map", .magic = "spurdyn-map", .size = sizeof(map), .read = read_map,
-    .write = write_map, .merge = merge_maps, .free = free_map
+    .write = write_map, .merge = merge_maps, .free = free_map, .run = run_map
 };
 
 static void *

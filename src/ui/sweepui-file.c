@@ -1,5 +1,7 @@
-/* sweepui-file.c - sweep files: load, save and compare for the session,
- * and `spurdyn merge`, which joins shard files (see sweepui.h). */
+/* sweepui-file.c - the files of sweeps, maps and basins grids read,
+ * written and merged alike (sweepui-int.h); sweep files' load, save and
+ * compare, the same for the session's map or grid, and `spurdyn merge`,
+ * which joins shard files (see sweepui.h). */
 #include <config.h>
 #include "sweepui.h"
 #include "sweepui-int.h"
@@ -173,6 +175,23 @@ sweepui_compare_result(struct session *s, const struct sweepui_result *r, const 
 }
 
 int
+sweepui_run_status(struct session *s, const struct sweepui_result *r, int rc,
+                   const sd_err *e, long have, long total, long computed)
+{
+    if (rc == SD_EINTR) {
+        sess_error(s, "%s: interrupted: kept %ld of %ld cells, %ld of them computed now "
+                   "(cached: the same %s again computes only the rest)", r->kind->name, have,
+                   total, computed, r->noun);
+        return -1;
+    }
+    if (rc != SD_OK) {
+        sess_error(s, "%s", e->msg);
+        return -1;
+    }
+    return 0;
+}
+
+int
 sweepui_write_run(struct session *s, const struct sweepui_kind *k, const void *obj,
                   const char *out, char *name, long have, long total)
 {
@@ -216,9 +235,15 @@ free_sweep(void *sw)
     sweep_free(sw);
 }
 
+static int
+run_sweep(void *sw, const sweep_env *env, sd_err *err)
+{
+    return sweep_run(sw, env, err);
+}
+
 const struct sweepui_kind sweepui_sweep_kind = {
     .name = "sweep", .magic = "spurdyn-sweep", .size = sizeof(sweep), .read = read_sweep,
-    .write = write_sweep, .merge = merge_sweeps, .free = free_sweep
+    .write = write_sweep, .merge = merge_sweeps, .free = free_sweep, .run = run_sweep
 };
 
 static sweep *

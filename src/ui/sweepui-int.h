@@ -49,6 +49,7 @@ struct sweepui_kind {
     int (*write)(FILE *f, const void *obj, sd_err *err);
     int (*merge)(void *out, const void *const *parts, size_t n, sd_err *err);
     void (*free)(void *obj);  /* what obj holds (not obj itself) */
+    int (*run)(void *obj, const sweep_env *env, sd_err *err);
 };
 /* The kinds: sweepui-file.c, mapui.c, basinsui.c. */
 extern const struct sweepui_kind sweepui_sweep_kind, mapui_map_kind, basinsui_basins_kind;
@@ -67,6 +68,14 @@ int sweepui_write_kind(struct session *s, const struct sweepui_kind *k, const vo
  * msg_max - 1 (at most 799) characters.  The exit status, 0 or 1. */
 int sweepui_merge_kind(const struct sweepui_kind *k, const char *out, char *const *files, int n,
                        size_t msg_max);
+
+/* Run obj (row0 its first sweep, or obj itself) by k->run with the
+ * session's environment (sweepui_make_env), shard and a progress line
+ * counting unit ("points", "cells"): the run's status in *rc and its wall
+ * time (s) in *dt.  0, or -1 after reporting that no environment could be
+ * made (nothing run; obj freed). */
+int sweepui_run_kind(struct session *s, const struct sweepui_kind *k, void *obj,
+                     const sweep *row0, const char *unit, int *rc, double *dt, sd_err *err);
 
 /* A kind kept as the session's current result, one at a time (a map, a
  * basins grid; mapui.c, basinsui.c), for its load, save and compare
@@ -88,6 +97,11 @@ int sweepui_no_result(struct session *s, const struct sweepui_result *r, const c
 int sweepui_load_result(struct session *s, const struct sweepui_result *r, const char *path);
 int sweepui_save_result(struct session *s, const struct sweepui_result *r, const char *path);
 int sweepui_compare_result(struct session *s, const struct sweepui_result *r, const char *path);
+/* After a run of a map or grid (its status rc, error e; have of total
+ * cells kept, computed of them now): 0 when rc is SD_OK, else -1 after
+ * reporting the interruption or e. */
+int sweepui_run_status(struct session *s, const struct sweepui_result *r, int rc,
+                       const sd_err *e, long have, long total, long computed);
 /* After a run of obj (have of total cells): with a shard, write it to out
  * or else to name (owned; freed here) and say so; without, to out when
  * given.  0 or -1 after reporting. */

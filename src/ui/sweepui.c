@@ -93,6 +93,27 @@ sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progr
 
 /* ===================== Running ===================== */
 
+int
+sweepui_run_kind(struct session *s, const struct sweepui_kind *k, void *obj,
+                 const sweep *row0, const char *unit, int *rc, double *dt, sd_err *err)
+{
+    sweep_env env;
+    struct progress pr;
+    if (sweepui_make_env(s, row0, &env, &pr.pg) != 0) {
+        sweepui_free_kind(k, obj);
+        return -1;
+    }
+    env.shard_i = s->shard_i;
+    env.shard_n = s->shard_n;
+    progress_begin(s, &pr, k->name, unit);
+    env.progress = &pr.pg;
+    double t0 = progress_now();
+    *rc = k->run(obj, &env, err);
+    *dt = progress_now() - t0;
+    progress_end(&pr);
+    return 0;
+}
+
 static char *
 shard_name(const sweep *sw, int i, int n)
 {
@@ -115,21 +136,10 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
         free(sw);
         return -1;
     }
-    sweep_env env;
-    struct progress pr;
-    if (sweepui_make_env(s, sw, &env, &pr.pg) != 0) {
-        sweep_free(sw);
-        free(sw);
+    int rc;
+    double dt;
+    if (sweepui_run_kind(s, &sweepui_sweep_kind, sw, sw, "points", &rc, &dt, &e) != 0)
         return -1;
-    }
-    env.shard_i = s->shard_i;
-    env.shard_n = s->shard_n;
-    progress_begin(s, &pr, "sweep", "points");
-    env.progress = &pr.pg;
-    double t0 = progress_now();
-    int rc = sweep_run(sw, &env, &e);
-    double dt = progress_now() - t0;
-    progress_end(&pr);
     /* refine: > 0 a tolerance in the display unit, < 0 none, 0 the default. */
     sweepui_set_current(s, sw, refine > 0.0 ? refine * sweepui_unit(sw)
                     : refine < 0.0 ? 0.0 : sw->grid.h / 32.0);
