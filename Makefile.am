@@ -335,7 +335,7 @@ AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	MPIRUN='$(MPIRUN)'; \
 	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS VALGRIND MPIRUN;
 
-EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/lsan.supp \
+EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/fixtures.h tests/lsan.supp \
 	tests/features.sh tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect tests/pngink.py \
 	$(SH_TESTS) .ci/run tests/fuzz/run.sh
 # make check-valgrind: a representative batch session (a run, impacts,

@@ -17,6 +17,7 @@
 #include "core/params.h"
 #include "core/geometry.h"
 #include "core/map.h"
+#include "fixtures.h"
 #include "tap.h"
 
 #define NPROC_MAX 3
@@ -176,39 +177,6 @@ procs_free(struct net *n, struct proc *pr)
     pthread_barrier_destroy(&n->bar);
 }
 
-/* The no-impact model with coarse numerics, as in test-map.c. */
-static void
-base_params(void)
-{
-    params_default(&P);
-    P.mesh_stiffness = SD_KW_SQUARE;
-    P.impacts = SD_IMPACTS_OFF;
-    P.Fm = 0.1;
-    P.xi = 0.15;
-    P.eps = 0.2;
-    P.steps = 128;
-}
-
-/* omega 0.5..2.5 in 9 (chunks of 4: 3 tasks a row) times Fm 0.05..0.15 in 4. */
-static void
-spec_map(map_spec *s)
-{
-    memset(s, 0, sizeof *s);
-    snprintf(s->row.param, sizeof s->row.param, "omega");
-    s->row.from = 0.5;
-    s->row.to = 2.5;
-    s->row.n = 9;
-    s->row.dirs = SWEEP_UP;
-    s->row.start = SWEEP_START_CONTINUE;
-    s->row.transient = 60;
-    s->row.keep = 30;
-    s->row.chunk = 4;
-    snprintf(s->param2, sizeof s->param2, "Fm");
-    s->from2 = 0.05;
-    s->to2 = 0.15;
-    s->n2 = 4;
-}
-
 /* The same map alone. */
 static int
 lone_map(map *mp, const map_spec *s, sweep_cache *c)
@@ -228,7 +196,8 @@ static void
 test_shares(int size)
 {
     map_spec s;
-    spec_map(&s);
+    /* omega 0.5..2.5 in 9 (chunks of 4: 3 tasks a row) times Fm 0.05..0.15 in 4. */
+    fixture_map(&s, 2.5, 9, 0.15, 4);
     map ref;
     int rr = lone_map(&ref, &s, NULL);
     struct net n;
@@ -350,7 +319,8 @@ static void
 test_interrupt(void)
 {
     map_spec s;
-    spec_map(&s);
+    /* omega 0.5..2.5 in 9 (chunks of 4: 3 tasks a row) times Fm 0.05..0.15 in 4. */
+    fixture_map(&s, 2.5, 9, 0.15, 4);
     map ref;
     lone_map(&ref, &s, NULL);
     struct net n;
@@ -403,7 +373,7 @@ main(void)
 {
     sd_err err;
     gsl_set_error_handler_off();
-    base_params();
+    fixture_params(&P);
     if (geom_compute(&P, &G, &err) != SD_OK) {
         printf("Bail out! %s\n", err.msg);
         return 1;

@@ -12,6 +12,7 @@
 #include "core/params.h"
 #include "core/geometry.h"
 #include "core/map.h"
+#include "fixtures.h"
 #include "tap.h"
 
 static geom_pair G;
@@ -22,41 +23,6 @@ static sd_params P;
 #else
 #define HAVE_THREADS 0
 #endif
-
-/* The no-impact model with a square-wave stiffness and coarse numerics, as
- * in test-sweep.c, so that a map takes a fraction of a second. */
-static void
-base_params(void)
-{
-    params_default(&P);
-    P.mesh_stiffness = SD_KW_SQUARE;
-    P.impacts = SD_IMPACTS_OFF;
-    P.Fm = 0.1;
-    P.xi = 0.15;
-    P.eps = 0.2;
-    P.steps = 128;
-}
-
-/* omega FROM..TO in n1 (step 0.25 for the ranges used) times Fm 0.05..0.15
- * in n2, chunks of 4 along omega. */
-static void
-spec_map(map_spec *s, double to1, int n1, double to2, int n2)
-{
-    memset(s, 0, sizeof *s);
-    snprintf(s->row.param, sizeof s->row.param, "omega");
-    s->row.from = 0.5;
-    s->row.to = to1;
-    s->row.n = n1;
-    s->row.dirs = SWEEP_UP;
-    s->row.start = SWEEP_START_CONTINUE;
-    s->row.transient = 60;
-    s->row.keep = 30;
-    s->row.chunk = 4;
-    snprintf(s->param2, sizeof s->param2, "Fm");
-    s->from2 = 0.05;
-    s->to2 = to2;
-    s->n2 = n2;
-}
 
 static void
 env_init(sweep_env *e, int threads, sweep_cache *c)
@@ -122,7 +88,7 @@ test_threads_and_rows(void)
     map_spec s;
     sweep_env e;
     map a, b;
-    spec_map(&s, 2.5, 9, 0.15, 3);
+    fixture_map(&s, 2.5, 9, 0.15, 3);
     sweep_cache *c = sweep_cache_alloc(0);
     env_init(&e, 1, c);
     int ra = run(&a, &s, &e);
@@ -190,7 +156,7 @@ test_threads_and_rows(void)
      * to 0.175 (one more row).  Chunks are aligned to the absolute grid, so
      * the old chains are unchanged: exactly the new cells are computed. */
     map x;
-    spec_map(&s, 3.25, 12, 0.15, 3);
+    fixture_map(&s, 3.25, 12, 0.15, 3);
     env_init(&e, 2, c);
     int rx = run(&x, &s, &e);
     ok(rx == SD_OK && x.computed == 9 && x.reused == 27,
@@ -202,7 +168,7 @@ test_threads_and_rows(void)
             same &= map_cell(&x, i, j)->key == map_cell(&a, i, j)->key;
     ok(same, "the old cells keep their keys");
     map_free(&x);
-    spec_map(&s, 2.5, 9, 0.2, 4);
+    fixture_map(&s, 2.5, 9, 0.2, 4);
     rx = run(&x, &s, &e);
     ok(rx == SD_OK && x.computed == 9 && x.reused == 27,
        "Fm extended by a row: 9 cells computed, 27 reused (%ld, %ld)", x.computed, x.reused);
@@ -217,7 +183,7 @@ test_shards(void)
     map_spec s;
     sweep_env e;
     map whole, sh[3];
-    spec_map(&s, 2.5, 9, 0.15, 3);
+    fixture_map(&s, 2.5, 9, 0.15, 3);
     env_init(&e, 2, NULL);
     int rc = run(&whole, &s, &e);
     long cells = 0;
@@ -276,23 +242,23 @@ test_errors(void)
     map_spec s;
     map mp;
     sd_err err;
-    spec_map(&s, 2.5, 9, 0.15, 3);
+    fixture_map(&s, 2.5, 9, 0.15, 3);
     snprintf(s.param2, sizeof s.param2, "omega");
     ok(map_init(&mp, &s, &P, &err) == SD_EINVAL && strstr(err.msg, "must differ") != NULL,
        "the same parameter twice: %s", err.msg);
-    spec_map(&s, 2.5, 9, 0.15, 3);
+    fixture_map(&s, 2.5, 9, 0.15, 3);
     s.row.dirs = SWEEP_BOTH;
     ok(map_init(&mp, &s, &P, &err) == SD_EINVAL && strstr(err.msg, "one direction") != NULL,
        "both directions: %s", err.msg);
-    spec_map(&s, 2.5, 2000, 0.15, 1000);
+    fixture_map(&s, 2.5, 2000, 0.15, 1000);
     ok(map_init(&mp, &s, &P, &err) == SD_EINVAL && strstr(err.msg, "cells") != NULL,
        "2000 x 1000 cells: %s", err.msg);
-    spec_map(&s, 2.5, 9, 0.15, 3);
+    fixture_map(&s, 2.5, 9, 0.15, 3);
     s.from2 = 0.2;
     ok(map_init(&mp, &s, &P, &err) == SD_EINVAL
        && strstr(err.msg, "Fm (the second parameter): FROM must be below TO, got 0.2 and 0.15") != NULL,
        "a reversed P2 range names P2: %s", err.msg);
-    spec_map(&s, 2.5, 9, 0.15, 3);
+    fixture_map(&s, 2.5, 9, 0.15, 3);
     snprintf(s.param2, sizeof s.param2, "keep");
     s.from2 = 10;
     s.to2 = 20;
@@ -305,7 +271,7 @@ main(void)
 {
     sd_err err;
     gsl_set_error_handler_off();
-    base_params();
+    fixture_params(&P);
     if (geom_compute(&P, &G, &err) != SD_OK) {
         printf("Bail out! %s\n", err.msg);
         return 1;

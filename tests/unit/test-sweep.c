@@ -12,6 +12,7 @@
 #include "core/geometry.h"
 #include "core/period.h"
 #include "core/sweep.h"
+#include "fixtures.h"
 #include "tap.h"
 
 static geom_pair G;
@@ -26,20 +27,6 @@ static sd_params P;
 #define HAVE_THREADS 0
 #endif
 #define NO_THREADS "built without OpenMP"
-
-/* The no-impact model with a square-wave stiffness, coarse numerics so
- * that a sweep takes milliseconds. */
-static void
-base_params(void)
-{
-    params_default(&P);
-    P.mesh_stiffness = SD_KW_SQUARE;
-    P.impacts = SD_IMPACTS_OFF;
-    P.Fm = 0.1;
-    P.xi = 0.15;
-    P.eps = 0.2;
-    P.steps = 128;
-}
 
 static void
 spec_omega(sweep_spec *s, double from, double to, int n)
@@ -821,7 +808,7 @@ main(void)
 {
     sd_err err;
     gsl_set_error_handler_off();
-    base_params();
+    fixture_params(&P);
     if (geom_compute(&P, &G, &err) != SD_OK) {
         printf("Bail out! %s\n", err.msg);
         return 1;
