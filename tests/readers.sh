@@ -157,5 +157,23 @@ run "a refused run changes nothing" 1 -c "run 20; set keep 1000000 mem_limit 64"
 has "refused with the estimate" err "run: 10 periods with keep 1000000 and steps 512 need about 196 MiB, more than mem_limit 64 MiB; nothing run"
 has "the state stays at period 20" out "^period 20, "
 
+# --- And a sweep's, map's or basins grid's (each point keeps its keep
+# Poincare points, and the cache a copy): found by the command fuzzer, a
+# sweep of 783101 points took seconds to allocate before Ctrl-C was seen.
+run "10^6 sweep points at keep 200: refused by mem_limit" 1 -c "sweep omega 0.5 2.5 1000000"
+has "the estimate is given" err "sweep: 1000000 points with keep 200 need about 7690 MiB (each with its Poincare points, and the cache's copy), more than mem_limit 2048 MiB; nothing run"
+run "a map of 10^6 cells: refused" 1 -c "map omega 0.5 2.5 1000 Fm 0 0.2 1000"
+has "... with its estimate" err "map: 1000000 points with keep 200 need about 7690 MiB"
+run "basins of 10^6 cells: refused" 1 -c "basins x -2 2 1000 v -2 2 1000"
+has "... with its estimate" err "basins: 1000000 points with keep 200 need about 7690 MiB"
+run "both directions count twice" 1 -c "set mem_limit 16" -c "sweep omega 0.5 2.5 1100 --both"
+has "2200 points" err "sweep: 2200 points with keep 200 need about 17 MiB"
+run "... one direction once" 1 -c "set mem_limit 16" -c "sweep omega 0.5 2.5 3000 --up"
+has "3000 points" err "sweep: 3000 points with keep 200 need about 23 MiB"
+run "a refused sweep changes nothing: the last sweep stays" 1 \
+    -c "sweep omega 1 2 3 --transient 5 --keep 10" -c "set mem_limit 16" \
+    -c "sweep omega 0.5 2.5 1000000" -c "sweep table"
+has "the table is the 3-point sweep's" out "^sweep omega 1\\.\\.2, 3 points"
+
 echo "1..$n"
 exit $fail

@@ -253,7 +253,7 @@ const param_desc params_table[] = {
     /* Last, so that adding it moved no other line of the files that list
      * every parameter; tagged DI as it changes no result, only what runs. */
     P_INT("mem_limit", "numerics", mem_limit, "MiB", 16, 1 << 20, 2048, DI,
-          "memory a run may allocate, estimated before it starts (larger: refused)"),
+          "memory a run or a sweep, map or basins grid may hold, estimated before it starts (larger: refused)"),
     /* After mem_limit, for the same reason; display only, so no key moves. */
     P_ENUM("figure_style", "display", figure_style, w_figstyle, SD_FIGSTYLE_PAPER, DI,
            "gnuplot figures: paper (text and lines for one 85 mm journal column) or screen"),

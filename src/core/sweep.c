@@ -197,6 +197,13 @@ sweep_value(const sweep *sw, int i)
     return x;
 }
 
+double
+sweep_mem_estimate(double npoints, int keep)
+{
+    double per = (double)sizeof(sweep_point) + 2.0 * (double)(keep > 0 ? keep : 0) * sizeof(double);
+    return 2.0 * npoints * per;
+}
+
 /* Chunk numbers are absolute (k0 may pass 2^31): int64 throughout; only
  * differences, which are at most n, are ints. */
 int64_t

@@ -123,6 +123,13 @@ typedef struct sweep_spec {
                                  as the REPL's always does; 0: h = 1, no tables */
 } sweep_spec;
 
+/* Bytes that npoints sweep points of `keep` kept periods may come to
+ * hold: each point with its keep Poincare points, twice (the grid's and
+ * the cache's copy), the same sizes sw_point_copy allocates.  The bound
+ * the UI checks against mem_limit before a sweep, map or basins grid is
+ * built (its points alone are about 0.8 KB each). */
+double sweep_mem_estimate(double npoints, int keep);
+
 /* The absolute grid of a sweep. */
 typedef struct sweep_grid {
     double h;                 /* step (12 significant digits) */

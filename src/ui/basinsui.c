@@ -162,6 +162,8 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
 {
     if (sweepui_ready(s) != 0)
         return -1;
+    if (sweepui_mem_check(s, "basins", (double)spec->nx * (double)spec->nv, spec->keep) != 0)
+        return -1;
     basins *b = xcalloc(1, sizeof *b);
     sd_err e;
     basins_spec sp = *spec;

@@ -27,6 +27,21 @@ sweepui_ready(struct session *s)
     return 0;
 }
 
+int
+sweepui_mem_check(struct session *s, const char *what, double npoints, int keep)
+{
+    if (keep <= 0)
+        keep = s->params.keep;
+    double need = sweep_mem_estimate(npoints, keep);
+    if (need <= (double)s->params.mem_limit * 1048576.0)
+        return 0;
+    sess_error(s, "%s: %.0f points with keep %d need about %.0f MiB (each with its Poincare "
+               "points, and the cache's copy), more than mem_limit %d MiB; nothing run "
+               "(`set mem_limit N` raises it)", what, npoints, keep, need / 1048576.0,
+               s->params.mem_limit);
+    return -1;
+}
+
 const sweep *
 sweepui_current(const struct session *s)
 {
@@ -126,6 +141,10 @@ int
 sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char *out)
 {
     if (sweepui_ready(s) != 0)
+        return -1;
+    double npts = (double)spec->n * (spec->dirs == SWEEP_BOTH && spec->start != SWEEP_START_FIXED
+                                     ? 2.0 : 1.0);
+    if (sweepui_mem_check(s, "sweep", npts, spec->keep) != 0)
         return -1;
     sweep *sw = xcalloc(1, sizeof *sw);
     sd_err e;
