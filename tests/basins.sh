@@ -119,9 +119,12 @@ ok "basins and basins sample without a grid say what to run" \
    "[ $? = 1 ] && [ \$(grep -c 'no basins yet: run' ee) = 2 ]"
 
 # Ctrl-C keeps the finished cells and says how many.
+# The signal must reach the grid, not the `set` before it (which builds the
+# contact tables: over a second under ASan on a loaded machine, and a Ctrl-C
+# there ends the line); the grid takes minutes, so 3 s is safe both ways.
 "$S" -b --no-init -c "$P; basins x -2 2 300 v -2 2 300 --no-early" > ci 2> ce &
 pid=$!
-sleep 1
+sleep 3
 kill -INT $pid
 wait $pid
 r=$?

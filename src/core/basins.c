@@ -690,6 +690,7 @@ basins_classify(const basins *b, const sweep_env *env, int n, const double *x0,
     sweep_env e = *env;
     e.early = NULL;
     int threads = sw_nthreads(&e, n), first = INT_MAX;
+    (void)threads;            /* read only by the pragma: unused without OpenMP */
     sd_err first_err;
     sd_err_clear(&first_err);
 #pragma omp parallel num_threads(threads)
