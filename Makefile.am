@@ -265,19 +265,22 @@ tests_fuzz_fuzz_cmd_LDADD = $(UI_LIBS)
 tests_fuzz_fuzz_gear_LDADD = $(UI_LIBS)
 tests_fuzz_fuzz_sweep_LDADD = $(UI_LIBS)
 tests_fuzz_fuzz_merge_LDADD = $(UI_LIBS)
-# make fuzz [FUZZ_SECONDS=N] [FUZZ_RUNS=N] [FUZZ_TARGETS='cmd gear']: each
-# target in turn, in one process, for N seconds (default 60) or N executions, on
-# a working corpus under tests/fuzz/corpus/NAME seeded from
-# tests/fuzz/seeds/NAME; findings go to tests/fuzz/findings/.
+# make fuzz [FUZZ_SECONDS=N] [FUZZ_RUNS=N] [FUZZ_TARGETS='cmd gear']
+# [FUZZ_CMD_BUDGET_MS=MS]: each target in turn, in one process, for N seconds
+# (default 60) or N executions, on a working corpus under
+# tests/fuzz/corpus/NAME seeded from tests/fuzz/seeds/NAME; findings go to
+# tests/fuzz/findings/.  The command harness stops a command after MS
+# milliseconds (empty: its default, 100).
 FUZZ_SECONDS = 60
 FUZZ_RUNS =
+FUZZ_CMD_BUDGET_MS =
 FUZZ_TARGETS = $(FUZZ_NAMES)
 fuzz:
 	@if test -z "$(FUZZ_LDFLAGS)"; then \
 	  echo "make fuzz: configure with --enable-fuzz CC=clang first"; exit 1; fi
 	$(MAKE) $(AM_MAKEFLAGS) $(FUZZ_PROGS)
 	FUZZ_SECONDS='$(FUZZ_SECONDS)' FUZZ_RUNS='$(FUZZ_RUNS)' \
-	  $(SHELL) $(srcdir)/tests/fuzz/run.sh $(abs_top_builddir)/tests/fuzz \
+	  FUZZ_CMD_BUDGET_MS='$(FUZZ_CMD_BUDGET_MS)' $(SHELL) $(srcdir)/tests/fuzz/run.sh $(abs_top_builddir)/tests/fuzz \
 	  $(abs_top_srcdir)/tests/fuzz $(FUZZ_TARGETS)
 .PHONY: fuzz
 

@@ -6,8 +6,12 @@
  * separators) of a fresh session.  To keep executions short the session
  * starts with transient 4, keep 8, steps 64 and mem_limit 64 instead of
  * the defaults (an input may set them back), and a command still running
- * after FUZZ_CMD_BUDGET_MS is stopped through sd_interrupted, as Ctrl-C
- * would stop it.  Files: the working directory is a scratch directory
+ * after the budget (FUZZ_CMD_BUDGET_MS, 100 ms unless the environment
+ * variable of that name gives 1 to 10000) is stopped through
+ * sd_interrupted, as Ctrl-C would stop it.  Any budget reaches the
+ * interrupt paths; a smaller one stops more commands before they finish
+ * and makes a run faster (most of the time of a run at 100 ms goes to the
+ * inputs that reach the budget).  Files: the working directory is a scratch directory
  * emptied after every input that wrote to it; a line naming an absolute
  * path or '..' is not run (it could overwrite anything).
  */
@@ -24,10 +28,23 @@
 #define FUZZ_CMD_BUDGET_MS 100
 #define FUZZ_CMD_MAX 4096     /* bytes of the line */
 
+static long budget_ms = FUZZ_CMD_BUDGET_MS;
+
 int
 LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     fuzz_setup(argc, argv);
+    const char *env = getenv("FUZZ_CMD_BUDGET_MS");
+    if (env != NULL && *env != '\0') {
+        char *end;
+        long ms = strtol(env, &end, 10);
+        if (*end != '\0' || ms < 1 || ms > 10000) {
+            fprintf(stderr, "fuzz-cmd: FUZZ_CMD_BUDGET_MS '%s': "
+                    "expected milliseconds from 1 to 10000\n", env);
+            exit(2);
+        }
+        budget_ms = ms;
+    }
     return 0;
 }
 
@@ -84,7 +101,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     s.params.mem_limit = 64;
     FILE *f = fmemopen(line, n + 1, "r");
     if (f != NULL) {
-        fuzz_budget_start(FUZZ_CMD_BUDGET_MS);
+        fuzz_budget_start(budget_ms);
         repl_run_stream(&s, f, "fuzz");
         fuzz_budget_stop();
         fclose(f);

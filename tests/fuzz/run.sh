@@ -14,6 +14,8 @@ build=$1 src=$2
 shift 2
 secs=${FUZZ_SECONDS:-60}
 runs=${FUZZ_RUNS:-}
+# Empty means the harness's own default; it reads the variable itself.
+[ -n "${FUZZ_CMD_BUDGET_MS:-}" ] && export FUZZ_CMD_BUDGET_MS || unset FUZZ_CMD_BUDGET_MS
 status=0
 mkdir -p "$build/findings"
 for name in "$@"; do
@@ -30,7 +32,8 @@ for name in "$@"; do
     # Sweep files are about 3 KB, merges of several shards longer.
     case $name in sweep|merge) maxlen=32768 ;; *) maxlen=4096 ;; esac
     log=$build/fuzz-$name.log
-    # -timeout: the command harness stops a command after 100 ms; 10 s is a hang.
+    # -timeout: the command harness stops a command after 100 ms (or
+    # $FUZZ_CMD_BUDGET_MS, which it reads itself); 10 s is a hang.
     # -close_fd_mask=3: the program's own output and errors are not wanted.
     echo "fuzz $name: $prog $limit (log $log)"
     "$prog" $limit -timeout=10 -rss_limit_mb=2048 -max_len="$maxlen" \
