@@ -410,8 +410,12 @@ identify(const basins *b, int coarse_only, basins_attr **out, int *nout, int *la
         free(list);
         return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
     }
-    memcpy(sorted, list, (size_t)n * sizeof *list);
-    qsort(sorted, (size_t)n, sizeof *sorted, attr_cmp);
+    /* n is 0 (and list NULL) when no cell finished, as after a Ctrl-C
+     * in the first pass; memcpy must not see the NULL. */
+    if (n > 0) {
+        memcpy(sorted, list, (size_t)n * sizeof *list);
+        qsort(sorted, (size_t)n, sizeof *sorted, attr_cmp);
+    }
     for (int k = 0; k < n; k++)
         for (int q = 0; q < n; q++)
             if (list[k].rep_i == sorted[q].rep_i && list[k].rep_j == sorted[q].rep_j

@@ -386,6 +386,36 @@ test_errors(void)
     fclose(f);
 }
 
+/* A run cancelled before its first cell (Ctrl-C in the first pass) keeps
+ * no cell, and identifying the attractors of the empty grid gives none
+ * (the fuzzer found the empty list handed to memcpy as NULL). */
+static void
+test_cancelled_first(void)
+{
+    basins_spec s;
+    basins b;
+    sweep_env e;
+    sd_err err;
+    sd_cancel stop = 1;
+    spec_grid(&s, 2.0, 3, 3, 1);
+    env_init(&e, 1, NULL);
+    e.cancel = &stop;
+    if (basins_init(&b, &s, &P, &err) != SD_OK) {
+        ok(0, "init: %s", err.msg);
+        return;
+    }
+    int rc = basins_run(&b, &e, &err);
+    ok(rc == SD_EINTR, "a run cancelled before it starts: SD_EINTR (%d)", rc);
+    int present = 0;
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 3; i++)
+            present += basins_cell(&b, i, j)->status != SWEEP_PT_MISSING;
+    ok(present == 0, "it keeps no cell (%d)", present);
+    rc = basins_identify(&b, &err);
+    ok(rc == SD_OK && b.nattr == 0, "no attractor in the empty grid (rc %d, %d)", rc, b.nattr);
+    basins_free(&b);
+}
+
 int
 main(void)
 {
@@ -398,6 +428,7 @@ main(void)
     test_no_match();
     test_grid();
     test_errors();
+    test_cancelled_first();
     pipe_free(&PL);
     return tap_done();
 }
