@@ -12,6 +12,13 @@
 #define TRAJ_HIST_SLACK 16
 #define TRAJ_HIST_MAX ((size_t)1 << 22)
 #define TRAJ_RUNS_MIN 4096
+/* The event ring (at least TRAJ_EVENTS_MIN events, about 4 MB) starts at
+ * TRAJ_EVENTS_FIRST and doubles when it fills before it has ever wrapped,
+ * so it keeps exactly the events a ring of its full size would keep.  A
+ * run with few events never touches the rest: under ASan (the sanitizer
+ * build, the fuzzers) each first run of a session spent about 3 ms
+ * poisoning and faulting in the full 4 MB. */
+#define TRAJ_EVENTS_FIRST 256
 
 void
 traj_init(traj *t)
@@ -73,11 +80,30 @@ traj_reset(traj *t, const model *m, sd_err *err)
 
 /* ===== Logs ===== */
 
+/* Doubles a full ring that has never wrapped (its events are then in
+ * order from slot 0); no change when memory is short, and the ring then
+ * wraps at its present size. */
+static void
+grow_events(traj *t)
+{
+    size_t cap = t->cap_ev * 2 < t->max_ev ? t->cap_ev * 2 : t->max_ev;
+    integ_event *p = realloc(t->ev, cap * sizeof *p);
+    if (p == NULL) {
+        t->max_ev = t->cap_ev;
+        return;
+    }
+    t->ev = p;
+    t->ev_head = t->ev_count;
+    t->cap_ev = cap;
+}
+
 static void
 log_event(traj *t, const integ_event *e)
 {
     if (t->cap_ev == 0)
         return;
+    if (t->ev_count == t->cap_ev && t->cap_ev < t->max_ev && t->ev_total == t->ev_count)
+        grow_events(t);
     t->ev[t->ev_head] = *e;
     if (++t->ev_head == t->cap_ev)
         t->ev_head = 0;
@@ -213,13 +239,15 @@ ensure_buffers(traj *t, const model *m, sd_err *err)
         t->hist_nivl = m->nivl;
     }
     if (t->ev == NULL) {
-        size_t cap = (size_t)keep * 64;
-        if (cap < TRAJ_EVENTS_MIN)
-            cap = TRAJ_EVENTS_MIN;
+        size_t max = (size_t)keep * 64;
+        if (max < TRAJ_EVENTS_MIN)
+            max = TRAJ_EVENTS_MIN;
+        size_t cap = max < TRAJ_EVENTS_FIRST ? max : TRAJ_EVENTS_FIRST;
         t->ev = malloc(cap * sizeof *t->ev);
         if (t->ev == NULL)
             return sd_err_set(err, SD_ENOMEM, "out of memory for the event log");
         t->cap_ev = cap;
+        t->max_ev = max;
         t->ev_head = t->ev_count = 0;
     }
     if (t->runs == NULL) {
@@ -248,7 +276,7 @@ traj_mem_estimate(const traj *t, const model *m, int64_t n, int from_rest)
         bytes += cap * (double)sizeof(integ_sample);
     } else
         bytes += (double)t->hist.cap * (double)sizeof(integ_sample);
-    double ev = t->ev != NULL ? (double)t->cap_ev : fmax(keep * 64, TRAJ_EVENTS_MIN);
+    double ev = t->ev != NULL ? (double)t->max_ev : fmax(keep * 64, TRAJ_EVENTS_MIN);
     bytes += ev * (double)sizeof(integ_event);
     double runs = t->runs != NULL ? (double)t->cap_runs : fmax(keep * 8, TRAJ_RUNS_MIN);
     bytes += runs * (double)sizeof(traj_run_rec);
@@ -279,7 +307,7 @@ typedef struct traj_save {
     integ_state st;
     size_t hist_head, hist_count;
     uint64_t hist_total;
-    size_t ev_head, ev_count;
+    size_t ev_head, ev_count, cap_ev;
     uint64_t ev_total;
     size_t run_head, run_count, nfirst;
     uint64_t run_total;
@@ -299,6 +327,7 @@ save_take(const traj *t, traj_save *s)
     s->hist_total = t->hist.total;
     s->ev_head = t->ev_head;
     s->ev_count = t->ev_count;
+    s->cap_ev = t->cap_ev;
     s->ev_total = t->ev_total;
     s->run_head = t->run_head;
     s->run_count = t->run_count;
@@ -331,7 +360,12 @@ save_restore(traj *t, const traj_save *s)
     t->hist.head = s->hist_head;
     t->hist.total = s->hist_total;
     t->ev_count = ring_count_after(s->ev_count, t->cap_ev, t->ev_total - s->ev_total);
-    t->ev_head = s->ev_head;
+    /* A ring grown since the save had never wrapped, so its events were
+     * in order from slot 0 and the write position is their number (the
+     * saved head may have been 0, the wrapped position in the smaller
+     * ring).  ring_count_after holds for it as well: what is overwritten
+     * after the growth is again the oldest. */
+    t->ev_head = t->cap_ev != s->cap_ev ? (size_t)s->ev_total : s->ev_head;
     t->ev_total = s->ev_total;
     t->run_count = ring_count_after(s->run_count, t->cap_runs, t->run_total - s->run_total);
     t->run_head = s->run_head;

@@ -110,6 +110,7 @@ typedef struct traj {
     /* Event log ring. */
     integ_event *ev;          /* cap_ev events, owned */
     size_t cap_ev, ev_head, ev_count;
+    size_t max_ev;            /* the ring's size; cap_ev grows to it while it has not wrapped */
     uint64_t ev_total;        /* events logged since the reset (incl. overwritten) */
     /* Runs. */
     traj_run_rec first_runs[TRAJ_FIRST_RUNS];   /* the first runs after the reset */

@@ -1,9 +1,11 @@
 /* test-trajectory.c - incremental trajectories (300 + 200 == 500 to the
  * last bit), continuation after an omega change, reset, cancellation,
- * runaway and non-finite stops that keep the trajectory, impact runs. */
+ * runaway and non-finite stops that keep the trajectory, impact runs, the
+ * growing event ring (and its rollback). */
 #include <config.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "core/params.h"
 #include "core/geometry.h"
@@ -126,6 +128,122 @@ test_incremental(const char *name, const sd_params *p)
     model_free(&m);
 }
 
+/* The event ring starts small and doubles while it has not wrapped: it
+ * must keep exactly what a ring of its full size keeps.  Two runs that
+ * differ only in keep (8: a ring of TRAJ_EVENTS_MIN events; 400: 25600)
+ * log the same events; once more than TRAJ_EVENTS_MIN have been logged
+ * the small ring holds the last TRAJ_EVENTS_MIN of them, the large one
+ * all, bit for bit the same. */
+static void
+test_event_ring(const sd_params *p0)
+{
+    sd_params p = *p0;
+    model ma, mb;
+    traj a, b;
+    sd_err e;
+    p.keep = 8;
+    model_init(&ma);
+    model_init(&mb);
+    int rc = model_build(&ma, &p, &G, NULL, &e);
+    p.keep = 400;
+    rc |= model_build(&mb, &p, &G, NULL, &e);
+    traj_init(&a);
+    traj_init(&b);
+    int growing = 1, periods = 0;
+    while (rc == SD_OK && a.ev_total <= TRAJ_EVENTS_MIN + 1000 && periods < 40000) {
+        rc |= traj_run(&a, &ma, 100, NULL, &e);
+        rc |= traj_run(&b, &mb, 100, NULL, &e);
+        periods += 100;
+        /* Nothing lost while the small ring grows, and it never holds
+         * more than it needs. */
+        if (a.ev_total <= TRAJ_EVENTS_MIN)
+            growing &= traj_nevents(&a) == a.ev_total && a.cap_ev < 2 * a.ev_total + 512;
+    }
+    ok(rc == SD_OK && a.ev_total > TRAJ_EVENTS_MIN && a.ev_total == b.ev_total,
+       "event ring: %llu events in %d periods, the same for keep 8 and 400",
+       (unsigned long long)a.ev_total, periods);
+    ok(growing, "event ring: while it grows it keeps every event");
+    ok(traj_nevents(&a) == TRAJ_EVENTS_MIN && a.cap_ev == TRAJ_EVENTS_MIN
+       && traj_nevents(&b) == (b.ev_total < b.max_ev ? b.ev_total : b.max_ev),
+       "event ring: %zu and %zu events kept (rings of %zu and %zu)", traj_nevents(&a),
+       traj_nevents(&b), a.max_ev, b.max_ev);
+    ok(same_tail(&a, &b, 0, TRAJ_EVENTS_MIN),
+       "event ring: the last %d events equal bit for bit", TRAJ_EVENTS_MIN);
+    traj_free(&a);
+    traj_free(&b);
+    model_free(&ma);
+    model_free(&mb);
+}
+
+/* A ring of its full size from the start, as it was before it grew
+ * (ensure_buffers leaves an allocated ring alone). */
+static int
+presize_events(traj *t, size_t max)
+{
+    t->ev = malloc(max * sizeof *t->ev);
+    if (t->ev == NULL)
+        return 0;
+    t->cap_ev = t->max_ev = max;
+    return 1;
+}
+
+/* A period that fails (a runaway) is rolled back, events included.  When
+ * the ring was full (never wrapped) at the start of that period and grew
+ * inside it, the saved write position (0, the wrapped slot of the smaller
+ * ring) must be translated to the number of events; traj_event_at reads
+ * through it.  Negative damping with impacts runs away; the trajectory is
+ * run to the period before, its ring is made to look full at exactly the
+ * events it holds (as if it had started at that size: the allocation is at
+ * least that large, and growing reallocates it), and the failing period
+ * runs.  The rolled-back log must equal that of a ring of full size from
+ * the start. */
+static void
+test_event_ring_rollback(const sd_params *p0)
+{
+    sd_params p = *p0;
+    model m;
+    sd_err e;
+    int found = 0, same = 0;
+    size_t nev = 0;
+    double xi_found = 0.0;
+    model_init(&m);
+    for (int k = 0; k < 50 && !found; k++) {
+        p.xi = -0.05 - 0.002 * k;
+        if (model_build(&m, &p, &G, NULL, &e) != SD_OK)
+            break;
+        traj b;
+        traj_init(&b);
+        if (!presize_events(&b, TRAJ_EVENTS_MIN))
+            break;
+        int rc = SD_OK;
+        while (rc == SD_OK && traj_periods(&b) < 20000)
+            rc = traj_run(&b, &m, 1, NULL, &e);
+        int64_t good = traj_periods(&b);
+        traj a;
+        traj_init(&a);
+        if (rc == SD_ERUNAWAY && good > 0 && traj_run(&a, &m, good, NULL, &e) == SD_OK
+            && a.ev_total == traj_nevents(&a) && a.ev_total > 0) {
+            /* If the failing period logs an event, the full ring grows. */
+            size_t c = traj_nevents(&a);
+            a.cap_ev = c;
+            a.ev_head = 0;
+            int ra = traj_run(&a, &m, 1, NULL, &e);
+            if (ra == SD_ERUNAWAY && a.cap_ev > c) {
+                found = 1;
+                xi_found = p.xi;
+                nev = traj_nevents(&a);
+                same = nev == c && a.ev_total == b.ev_total && nev == traj_nevents(&b)
+                       && same_tail(&a, &b, 0, nev);
+            }
+        }
+        traj_free(&a);
+        traj_free(&b);
+    }
+    model_free(&m);
+    ok(found, "event ring: a full ring grew in a period that ran away (xi %g)", xi_found);
+    ok(same, "event ring: rolled back, its %zu events equal a full-size ring's", nev);
+}
+
 int
 main(void)
 {
@@ -160,6 +278,12 @@ main(void)
     p.method = SD_METHOD_RK8PD;
     p.tol = 1e-9;
     test_incremental("rk8pd", &p);
+    base(&p);
+    p.impacts = SD_IMPACTS_BOUNDARY;
+    test_event_ring(&p);
+    base(&p);
+    p.impacts = SD_IMPACTS_BOUNDARY;
+    test_event_ring_rollback(&p);
 
     /* ===== Continuation after an omega change; reset ===== */
     base(&p);
