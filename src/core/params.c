@@ -460,16 +460,21 @@ sd_names_suggest(const sd_names *t, const char *name)
 {
     const char *best = NULL;
     int bestd = 1 << 30;
+    /* Close enough: at most a third of the name, and at least one edit. */
+    size_t len = strlen(name);
+    int limit = (int)(len / 3 + 1);
     for (size_t i = 0; i < t->n; i++) {
+        /* The distance is at least the difference in length: a name
+         * further than the limit that way cannot be suggested. */
+        size_t lc = strlen(name_at(t, i));
+        if ((lc > len ? lc - len : len - lc) > (size_t)limit)
+            continue;
         int dd = sd_edit_distance(name, name_at(t, i));
         if (dd < bestd) {
             bestd = dd;
             best = name_at(t, i);
         }
     }
-    /* Close enough: at most a third of the name, and at least one edit. */
-    size_t len = strlen(name);
-    int limit = (int)(len / 3 + 1);
     return (best != NULL && bestd <= limit) ? best : NULL;
 }
 

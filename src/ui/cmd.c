@@ -123,10 +123,15 @@ cmd_find(const char *name, char *cause, size_t causelen)
             snprintf(cause, causelen, "ambiguous command '%s', could be: %s", name, cands);
         return NULL;
     }
-    /* Nearest name by edit distance, when it is close. */
+    /* Nearest name by edit distance, when it is close (at most a third of
+     * the word; a name whose length alone differs by more is skipped: the
+     * fuzzer spent a tenth of its time here on long unknown words). */
     const char *best = NULL;
     int bestd = 1 << 30;
     for (int i = 0; cmd_table[i] != NULL; i++) {
+        size_t lc = strlen(cmd_table[i]->name);
+        if ((lc > len ? lc - len : len - lc) > len / 3 + 1)
+            continue;
         int d = sd_edit_distance(name, cmd_table[i]->name);
         if (d < bestd) {
             bestd = d;
