@@ -424,15 +424,31 @@ params_is_changed(const sd_params *p, const param_desc *d)
 int
 sd_edit_distance(const char *a, const char *b)
 {
+    return sd_edit_distance_max(a, b, 63);
+}
+
+/* The distance is at least the difference in length, and the smallest
+ * entry of a row never decreases from one row to the next (each entry is
+ * at least an entry of the row before: a transposition's d[i-2][j-2] + 1
+ * is at least d[i-1][j-1]), so a row whose entries all exceed max ends
+ * the computation.  The command fuzzer spent a tenth of its time in the
+ * full table for unknown words. */
+int
+sd_edit_distance_max(const char *a, const char *b, int max)
+{
     size_t la = strlen(a), lb = strlen(b);
+    if (max > 63)
+        max = 63;
     if (la > 63 || lb > 63)
-        return 64;
+        return 64 < max + 1 ? 64 : max + 1;
+    if ((la > lb ? la - lb : lb - la) > (size_t)max)
+        return max + 1;
     int dmat[64][64];
     for (size_t i = 0; i <= la; i++)
         dmat[i][0] = (int)i;
     for (size_t j = 0; j <= lb; j++)
         dmat[0][j] = (int)j;
-    for (size_t i = 1; i <= la; i++)
+    for (size_t i = 1; i <= la; i++) {
         for (size_t j = 1; j <= lb; j++) {
             int cost = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
             int best = dmat[i - 1][j] + 1;
@@ -445,7 +461,14 @@ sd_edit_distance(const char *a, const char *b)
                 best = dmat[i - 2][j - 2] + 1;
             dmat[i][j] = best;
         }
-    return dmat[la][lb];
+        int lo = dmat[i][0];
+        for (size_t j = 1; j <= lb; j++)
+            if (dmat[i][j] < lo)
+                lo = dmat[i][j];
+        if (lo > max)
+            return max + 1;
+    }
+    return dmat[la][lb] <= max ? dmat[la][lb] : max + 1;
 }
 
 /* The name of entry i of a table of structs. */
@@ -466,10 +489,7 @@ sd_names_suggest(const sd_names *t, const char *name)
     for (size_t i = 0; i < t->n; i++) {
         /* The distance is at least the difference in length: a name
          * further than the limit that way cannot be suggested. */
-        size_t lc = strlen(name_at(t, i));
-        if ((lc > len ? lc - len : len - lc) > (size_t)limit)
-            continue;
-        int dd = sd_edit_distance(name, name_at(t, i));
+        int dd = sd_edit_distance_max(name, name_at(t, i), limit);
         if (dd < bestd) {
             bestd = dd;
             best = name_at(t, i);

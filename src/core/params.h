@@ -222,8 +222,11 @@ unsigned params_stage_inputs(unsigned stage);
  * tagged with the stage. */
 uint64_t params_stage_key(const sd_params *p, unsigned stage);
 
-/* Optimal-string-alignment distance between two names (for suggestions). */
+/* Optimal-string-alignment distance between two names (for suggestions).
+ * sd_edit_distance_max gives it when it is at most max (0..63), else max + 1,
+ * stopping as soon as that is certain. */
 int sd_edit_distance(const char *a, const char *b);
+int sd_edit_distance_max(const char *a, const char *b, int max);
 
 /* A table of structs with a name member, as the registry and the readings
  * are: entry i's name is the const char * at base + i stride + off.  what

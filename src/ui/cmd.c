@@ -124,21 +124,18 @@ cmd_find(const char *name, char *cause, size_t causelen)
         return NULL;
     }
     /* Nearest name by edit distance, when it is close (at most a third of
-     * the word; a name whose length alone differs by more is skipped: the
-     * fuzzer spent a tenth of its time here on long unknown words). */
+     * the word, plus one: the distance is only computed that far). */
     const char *best = NULL;
     int bestd = 1 << 30;
+    int limit = len / 3 + 1 < 63 ? (int)(len / 3 + 1) : 63;
     for (int i = 0; cmd_table[i] != NULL; i++) {
-        size_t lc = strlen(cmd_table[i]->name);
-        if ((lc > len ? lc - len : len - lc) > len / 3 + 1)
-            continue;
-        int d = sd_edit_distance(name, cmd_table[i]->name);
+        int d = sd_edit_distance_max(name, cmd_table[i]->name, limit);
         if (d < bestd) {
             bestd = d;
             best = cmd_table[i]->name;
         }
     }
-    if (cause != NULL && best != NULL && bestd <= (int)(len / 3 + 1))
+    if (cause != NULL && best != NULL && bestd <= limit)
         snprintf(cause, causelen, "unknown command '%s'; did you mean '%s'?", name, best);
     else if (cause != NULL)
         snprintf(cause, causelen, "unknown command '%s' (type 'help' for a list)", name);

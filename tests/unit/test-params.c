@@ -64,6 +64,27 @@ main(void)
        "nothing close: no suggestion");
     ok(params_lookup("D", &e) != NULL, "'D' is exact, not ambiguous");
     ok(sd_edit_distance("omgea", "omega") == 1, "transposition counts as one edit");
+    {
+        /* The bounded distance is the distance capped at max + 1, for
+         * every pair of these words and every bound up to 8. */
+        static const char *const w[] = {"", "o", "omega", "omgea", "OMEGA", "mega", "omegas",
+                                        "stiffness", "stifness", "sfitfness", "sweep",
+                                        "swept", "ab", "ba", "abc", "cab", "xyzzy",
+                                        "abcdefghijklmnopqrstuvwxyzabcdefghijklmnopqrstuvwxyz0123456789ab",
+                                        "backlash_mode", "kcablash"};
+        size_t nw = sizeof w / sizeof w[0];
+        int bad = 0, cases = 0;
+        for (size_t i = 0; i < nw; i++)
+            for (size_t j = 0; j < nw; j++)
+                for (int m = 0; m <= 8; m++) {
+                    int d = sd_edit_distance(w[i], w[j]);
+                    int want = d <= m ? d : m + 1;
+                    bad += sd_edit_distance_max(w[i], w[j], m) != want;
+                    cases++;
+                }
+        ok(bad == 0, "bounded edit distance = the distance capped at max + 1 (%d of %d differ)",
+           bad, cases);
+    }
 
     /* Units. */
     ok(parse("backlash", "40um", &v, &e) == 0 && v.x == 40e-6 && v.mode == SD_BACKLASH_VALUE,
