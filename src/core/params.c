@@ -487,8 +487,6 @@ sd_names_suggest(const sd_names *t, const char *name)
     size_t len = strlen(name);
     int limit = (int)(len / 3 + 1);
     for (size_t i = 0; i < t->n; i++) {
-        /* The distance is at least the difference in length: a name
-         * further than the limit that way cannot be suggested. */
         int dd = sd_edit_distance_max(name, name_at(t, i), limit);
         if (dd < bestd) {
             bestd = dd;

@@ -14,8 +14,6 @@ build=$1 src=$2
 shift 2
 secs=${FUZZ_SECONDS:-60}
 runs=${FUZZ_RUNS:-}
-# Empty means the harness's own default; it reads the variable itself.
-[ -n "${FUZZ_CMD_BUDGET_MS:-}" ] && export FUZZ_CMD_BUDGET_MS || unset FUZZ_CMD_BUDGET_MS
 status=0
 mkdir -p "$build/findings"
 for name in "$@"; do
