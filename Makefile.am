@@ -177,6 +177,9 @@ tests_unit_test_lyapunov_LDADD = $(UNIT_LDADD)
 UNIT_TESTS += tests/unit/test-orbit
 tests_unit_test_orbit_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_orbit_LDADD = $(UNIT_LDADD)
+UNIT_TESTS += tests/unit/test-orbit-impact
+tests_unit_test_orbit_impact_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_orbit_impact_LDADD = $(UNIT_LDADD)
 # Continuation of periodic orbits: a period doubling against the sweep's
 # bracket, the switched P-2 branch, a closed-form fold (issue 15).
 UNIT_TESTS += tests/unit/test-continue
@@ -338,7 +341,7 @@ AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 	MPIRUN='$(MPIRUN)'; \
 	export SPURDYN SD_SRCDIR SD_DATA LC_ALL TMUX_BIN GNUPLOT COLUMNS VALGRIND MPIRUN;
 
-EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/fixtures.h tests/lsan.supp \
+EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/fixtures.h tests/mat2.h tests/lsan.supp \
 	tests/features.sh tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect tests/pngink.py \
 	$(SH_TESTS) .ci/run tests/fuzz/run.sh
 # make check-valgrind: a representative batch session (a run, impacts,

@@ -112,7 +112,8 @@ gq(cont_ctx *c, const integ_state *tmpl, int sec, int N, const double z[2], doub
 static int
 jac_kind(const model *m, int sec)
 {
-    return m->impacts == SD_IMPACTS_OFF && sec == 0 ? ORBIT_JAC_VAR : ORBIT_JAC_FD;
+    (void)sec;   /* the variational monodromy starts at any section */
+    return orbit_jac_auto(m);
 }
 
 /* Newton on G(z, p) = 0, nrm . y = rhs from y (updated); *iters the steps. */

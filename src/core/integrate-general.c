@@ -38,23 +38,37 @@
  * interval that starts within H of the entry (run_range).  The adaptive
  * methods need none of this: their error control shrinks the step there. */
 
+/* The grading's points: H q^p for q = j / N (p = 2 written as the state's
+ * grading always evaluated it, so its doubles are unchanged). */
+static inline double
+ep_point(double H, double q, int p)
+{
+    return p == 2 ? H * q * q : H * (q * q) * (q * q);
+}
+
+static inline double
+ep_root(double r, int p)
+{
+    return p == 2 ? sqrt(r) : sqrt(sqrt(r));
+}
+
 /* The length of the next step from local time u (state x, v, x'' = a) when
- * it is less than s, else s. */
+ * it is less than s, else s; p the grading power (2 the state, 4 a tangent). */
 static double
 ep_substep(const model *m, const integ_state *st, double u, double x, double v, double a,
-           double s)
+           double s, int p)
 {
     const double H = ep_span(m);
-    const double N = (double)ep_nsub(m), fine = H / (N * N);
+    const double N = (double)ep_nsub(m, p), fine = p == 2 ? H / (N * N) : ep_point(H, 1.0 / N, p);
     double d, dd, z;
     imp_def(m, st->mode, x, v, &d, &dd);
     /* After the entry. */
     z = ep_since_entry(m, st, u);
     if (z >= 0.0 && z < H) {
-        double j = floor(N * sqrt(z / H)) + 1.0;
-        double l = H * (j / N) * (j / N) - z;
+        double j = floor(N * ep_root(z / H, p)) + 1.0;
+        double l = ep_point(H, j / N, p) - z;
         if (l < EP_TINY * fine)   /* at a point already: the next one, or none */
-            l = j < N ? H * ((j + 1.0) / N) * ((j + 1.0) / N) - z : s;
+            l = j < N ? ep_point(H, (j + 1.0) / N, p) - z : s;
         if (l > 0.0 && l < s)
             s = l;
     }
@@ -65,10 +79,10 @@ ep_substep(const model *m, const integ_state *st, double u, double x, double v, 
         if (disc >= 0.0) {
             z = 2.0 * d / (-dd + sqrt(disc));
             if (z < H) {
-                double j = ceil(N * sqrt(z / H)) - 1.0;
-                double l = j >= 1.0 ? z - H * (j / N) * (j / N) : z + fine;
+                double j = ceil(N * ep_root(z / H, p)) - 1.0;
+                double l = j >= 1.0 ? z - ep_point(H, j / N, p) : z + fine;
                 if (l < EP_TINY * fine)
-                    l = j >= 2.0 ? z - H * ((j - 1.0) / N) * ((j - 1.0) / N) : z + fine;
+                    l = j >= 2.0 ? z - ep_point(H, (j - 1.0) / N, p) : z + fine;
                 if (l > 0.0 && l < s)
                     s = l;
             }
@@ -123,7 +137,7 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
         const double a1 = imp_acc(m, drive, lam, &cu, x, v);
         int last = 1;
         if (graded) {
-            double sub = ep_substep(m, st, u, x, v, a1, s);
+            double sub = ep_substep(m, st, u, x, v, a1, s, 2);
             if (sub < s) {
                 s = sub;
                 last = 0;
@@ -276,10 +290,11 @@ ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w
             s = t - u;
             model_eval(m, iv, last ? uend : t, &c1);
         } else {
-            if (ep_graded(m) && ig_is_impact(st->mode) && !st->clamped) {
+            if ((w == NULL ? ep_graded(m) : ep_graded_tangent(m)) && ig_is_impact(st->mode)
+                && !st->clamped) {
                 double dy[DIM];
                 ig_grhs(&g, &cu, y0, dy);
-                double sub = ep_substep(m, st, u, y0[0], y0[1], dy[1], s);
+                double sub = ep_substep(m, st, u, y0[0], y0[1], dy[1], s, w == NULL ? 2 : 4);
                 if (sub < s) {
                     s = sub;
                     last = 0;

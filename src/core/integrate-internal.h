@@ -127,6 +127,27 @@ imp_bracket(const model *m, const integ_state *st, const model_stage *s, double 
     return k * dn + st->lam * dn * dd + m->cv * m->c * dd;
 }
 
+/* The Jacobian of an unclamped impact mode's x'' = F - h P: ax = h dP/dx,
+ * av = h dP/dx', al = h dP/dlambda-bar.  With d the deformation and d' its
+ * rate, P = +-(k d^n + lam d^n d' + c_v c d') gives on either side
+ * dP/dx = n d^(n-1) (k + lam d'), dP/dx' = lam d^n + c_v c and
+ * dP/dlam = d^n x'.  d^(n-1) is d^n / d (the memo's d^n; n >= 1, so it
+ * tends to 0 as d -> 0 for n > 1 and is 1 for the linear law n = 1). */
+static inline void
+imp_jacobian(const model *m, const integ_state *st, const model_stage *s, double x, double v,
+             double *ax, double *av, double *al)
+{
+    double d, dd;
+    imp_def(m, st->mode, x, v, &d, &dd);
+    const double k = st->mode == INTEG_IMPACT_D ? s->kd : s->kk;
+    const double h = st->mode == INTEG_IMPACT_D ? s->hd : s->hk;
+    const double dn = contact_pow(m, d);
+    const double dn1 = d > 0.0 ? dn / d : m->n == 1.0 ? 1.0 : 0.0;
+    *ax = h * m->n * dn1 * (k + st->lam * dd);
+    *av = h * (st->lam * dn + m->cv * m->c);
+    *al = h * dn * v;
+}
+
 static inline double
 force_xv(const model *m, const integ_state *st, const model_stage *s, double x, double v)
 {
@@ -228,11 +249,23 @@ ep_span(const model *m)
     return EP_SPAN * m->T;
 }
 
-/* N = 2 H / h sub-steps over the span (at least 2). */
+/* The tangent's grading (integrate-general.c, "Graded sub-steps"): points
+ * at H (j/N)^4 instead of H (j/N)^2, for the Jacobian's d^(n-1).  A
+ * tangent is always RK4, so it is graded whatever the method, unless
+ * `impact_steps plain` turns grading off (then its error is O(h^(2n))). */
 static inline int
-ep_nsub(const model *m)
+ep_graded_tangent(const model *m)
 {
-    int n = (int)ceil(2.0 * EP_SPAN * (double)m->steps);
+    return m->impacts != SD_IMPACTS_OFF && m->n != floor(m->n)
+           && m->impact_steps == SD_ISTEP_GRADED;
+}
+
+/* N = p H / h sub-steps over the span (at least 2) for the grading power p
+ * (2 for the state, 4 for the tangent). */
+static inline int
+ep_nsub(const model *m, int p)
+{
+    int n = (int)ceil((double)p * EP_SPAN * (double)m->steps);
     return n > 2 ? n : 2;
 }
 

@@ -59,11 +59,54 @@ pulses_drop_side(integ_state *st, int side)
 }
 
 static void end_impact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv,
-                       double u, int capture, double tau0);
+                       double u, int capture, const model_stage *c, double *w, double tau0);
 
-/* Transitions.  The saltation matrices of MODEL.md 7 act on the tangent
- * w at the contact changes: entering contact S = [[1,0],[-c h_j,1]],
- * leaving S = [[1,0],[+c h_j,1]], h_j at the event. */
+/* lambda-bar of an episode entered on `side` at stiffness k0, friction
+ * factor h0 and approach speed vin (MODEL.md 6.4): under restitution_law
+ * viscous from the restitution of the mesh law's spring-dashpot there
+ * (*cap_now set when it cannot rebound), else from `restitution`. */
+static double
+episode_lambda(const model *m, double k0, double h0, double vin, int *cap_now)
+{
+    double e_ep = m->rlaw == SD_RL_VISCOUS ? model_visc_restitution(m, k0, h0) : m->e;
+    *cap_now = !(e_ep > 0.0);
+    if (m->rlaw == SD_RL_VISCOUS)
+        return *cap_now ? 0.0 : model_lambda_e(m, e_ep, k0, vin);
+    return model_lambda(m, k0, vin);
+}
+
+/* d lambda-bar / d tau0 of an entry at local time u of interval iv, at a
+ * fixed approach speed: the tables are smooth inside an interval, so a
+ * central difference over 1e-6 of the interval (one-sided at its ends)
+ * errs by about 1e-9 of lambda-bar's own scale. */
+static double
+episode_lambda_rate(const model *m, const model_ivl *iv, int side, double u, double vin)
+{
+    const double eta = 1e-6 * iv->h;
+    double ua = u - eta > iv->u0 ? u - eta : iv->u0;
+    double ub = u + eta < iv->u0 + iv->h ? u + eta : iv->u0 + iv->h;
+    if (!(ub > ua))
+        return 0.0;
+    model_stage a, b;
+    int cap;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    model_eval_side(m, iv, ua, side, &a);
+    model_eval_side(m, iv, ub, side, &b);
+    double la = side == MODEL_DRIVE ? episode_lambda(m, a.kd, a.hd, vin, &cap)
+                                    : episode_lambda(m, a.kk, a.hk, vin, &cap);
+    double lb = side == MODEL_DRIVE ? episode_lambda(m, b.kd, b.hd, vin, &cap)
+                                    : episode_lambda(m, b.kk, b.hk, vin, &cap);
+    return (lb - la) / (ub - ua);
+}
+
+/* Transitions.  The saltation matrices of MODEL.md 7.2 act on the tangent
+ * w at the events (S = I + (f+ - f-) grad g^T / (grad g . f-)): entering
+ * a linear mesh S = [[1,0],[-c h_j,1]], leaving it S = [[1,0],[+c h_j,1]],
+ * entering an impact episode S = [[1,0],[-c_v c h_j,1]] with the episode's
+ * lambda-bar variation set from the entry's, a capture S = diag(1, a+/a-)
+ * (x'' after and before it), h_j at the event; a bounce, a clamp switch and
+ * the time events are continuous in the force: S = I. */
 static void
 enter_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, int side,
               double u, const model_stage *c, double *w, double tau0)
@@ -85,12 +128,22 @@ enter_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
         /* restitution_law viscous: the episode's restitution is that of the
          * linear spring-dashpot of the mesh law at this stiffness (6.4);
          * none (overdamped) makes the episode a capture at once. */
-        double e_ep = m->rlaw == SD_RL_VISCOUS ? model_visc_restitution(m, k0, h0) : m->e;
-        cap_now = !(e_ep > 0.0);
-        if (m->rlaw == SD_RL_VISCOUS)
-            st->lam = cap_now ? 0.0 : model_lambda_e(m, e_ep, k0, st->v_in);
-        else
-            st->lam = model_lambda(m, k0, st->v_in);
+        st->lam = episode_lambda(m, k0, h0, st->v_in, &cap_now);
+        if (w != NULL) {
+            /* The entry time moves by -dx/x'; the approach speed by the
+             * speed's change at the crossing (x'' = F in the gap, no pulses
+             * with a tangent); lambda-bar ~ k_j(tau0) / v-, floored at 1e-9. */
+            const double dtau = -w[0] / st->v;
+            const double dvin = (st->v > 0.0 ? 1.0 : -1.0) * (w[1] + c->F * dtau);
+            double dlam = 0.0;
+            if (st->lam != 0.0 && !cap_now) {
+                dlam = episode_lambda_rate(m, iv, side, u, st->v_in) * dtau;
+                if (st->v_in > 1e-9)
+                    dlam -= st->lam / st->v_in * dvin;
+            }
+            w[1] -= (cap_now ? 1.0 : m->cv) * m->c * h0 * w[0];
+            w[2] = dlam;
+        }
         st->tau_in = tau0 + u;
         st->u_in = u;
         st->m_in = st->m;
@@ -122,8 +175,8 @@ enter_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
     }
     ws->modes |= 1u << st->mode;
     emit(ws, &e);
-    if (cap_now)
-        end_impact(ws, m, st, iv, u, 1, tau0);
+    if (cap_now)   /* the entry's saltation above is that of the linear mesh */
+        end_impact(ws, m, st, iv, u, 1, c, NULL, tau0);
 }
 
 static void
@@ -144,7 +197,7 @@ leave_contact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
 
 static void
 end_impact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, double u,
-           int capture, double tau0)
+           int capture, const model_stage *c, double *w, double tau0)
 {
     integ_event e;
     int side = ig_side(st->mode);
@@ -156,6 +209,17 @@ end_impact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, d
         /* The force jumps from h k d^n to h k d (MODEL.md 6.4 rule 3). */
         e.delta = d;
         e.jump = d > 0.0 ? 1.0 - pow(d, m->n - 1.0) : 0.0;
+        if (w != NULL) {
+            /* x'' on the surface d' = 0 before (k d^n) and after (k d). */
+            const double sg = side == MODEL_DRIVE ? 1.0 : -1.0;
+            const double k = mode_k(st->mode, c), h = mode_h(st->mode, c);
+            const double am = c->F - sg * h * k * contact_pow(m, d);
+            const double ap = c->F - sg * h * k * (d > 0.0 ? d : 0.0);
+            if (am != 0.0 && isfinite(ap / am)) {
+                w[1] *= ap / am;
+                w[3] += log(fabs(ap / am));
+            }
+        }
         st->mode = side == MODEL_DRIVE ? INTEG_MESH_D : INTEG_MESH_K;
     } else {
         e.v_out = fabs(st->v);
@@ -163,6 +227,8 @@ end_impact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, d
     }
     st->clamped = 0;
     st->no_capture = 0;
+    if (w != NULL)
+        w[2] = 0.0;   /* no episode: lambda-bar is not read */
     ws->modes |= 1u << st->mode;
     emit(ws, &e);
 }
@@ -196,7 +262,7 @@ ig_resolve(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, d
         default:
             imp_def(m, st->mode, st->x, st->v, &d, &dd);
             if (d < 0.0) {
-                end_impact(ws, m, st, iv, u, 0, tau0);
+                end_impact(ws, m, st, iv, u, 0, c, w, tau0);
                 continue;
             }
             st->clamped = imp_bracket(m, st, c, st->x, st->v) < 0.0;
@@ -218,8 +284,8 @@ ig_transition(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
     case EVF_DOWN: enter_contact(ws, m, st, iv, MODEL_BACK, u, c, w, tau0); break;
     case EVF_LEAVE_D:
     case EVF_LEAVE_K: leave_contact(ws, m, st, iv, u, c, w, tau0); break;
-    case EVF_SEP: end_impact(ws, m, st, iv, u, 0, tau0); break;
-    case EVF_CAPTURE: end_impact(ws, m, st, iv, u, 1, tau0); break;
+    case EVF_SEP: end_impact(ws, m, st, iv, u, 0, c, w, tau0); break;
+    case EVF_CAPTURE: end_impact(ws, m, st, iv, u, 1, c, w, tau0); break;
     case EVF_CLAMP: st->clamped = !st->clamped; break;
     default: pulse_remove(st, k - EVF_PULSE); break;
     }

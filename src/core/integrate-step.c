@@ -51,9 +51,12 @@ ig_grhs(const gctx *g, const model_stage *s, const double *y, double *dy)
     dy[0] = v;
     dy[1] = a;
     if (g->tan) {
-        /* Variational equation w' = Df w; only the mesh modes have a
-         * state-dependent force (the tangent is used with impacts off). */
+        /* Variational equation w' = Df w (MODEL.md 7.2) and the trace of Df
+         * for Liouville's ln det; the gap and a clamped impact have no
+         * state-dependent force. */
+        const int t = g->tan;
         double ax = 0.0, av = 0.0;
+        double w0 = y[t], w1 = y[t + 1];
         if (st->mode == INTEG_MESH_D) {
             ax = s->Ad;
             av = s->Bd;
@@ -61,9 +64,16 @@ ig_grhs(const gctx *g, const model_stage *s, const double *y, double *dy)
             ax = s->Ak;
             av = s->Bk;
         }
-        double w0 = y[g->tan], w1 = y[g->tan + 1];
-        dy[g->tan] = w1;
-        dy[g->tan + 1] = -ax * w0 - av * w1;
+        dy[t] = w1;
+        if (ig_is_impact(st->mode) && !st->clamped) {
+            double al;
+            imp_jacobian(m, st, s, x, v, &ax, &av, &al);
+            dy[t + 1] = -ax * w0 - av * w1 - al * y[t + 2];
+        } else {
+            dy[t + 1] = -ax * w0 - av * w1;
+        }
+        dy[t + 2] = 0.0;
+        dy[t + 3] = -av;
     }
 }
 
@@ -184,9 +194,9 @@ ig_pack(const integ_state *st, const double *w, gctx *g, double *y)
     g->tan = 0;
     if (w != NULL) {
         g->tan = g->dim;
-        y[g->dim] = w[0];
-        y[g->dim + 1] = w[1];
-        g->dim += 2;
+        for (int j = 0; j < INTEG_TAN; j++)
+            y[g->dim + j] = w[j];
+        g->dim += INTEG_TAN;
     }
     for (int j = g->dim; j < DIM; j++)
         y[j] = 0.0;
@@ -201,10 +211,9 @@ ig_unpack(integ_state *st, double *w, const gctx *g, const double *y)
         st->pulse[p].d = y[2 + 2 * p];
         st->pulse[p].dv = y[3 + 2 * p];
     }
-    if (w != NULL) {
-        w[0] = y[g->tan];
-        w[1] = y[g->tan + 1];
-    }
+    if (w != NULL)
+        for (int j = 0; j < INTEG_TAN; j++)
+            w[j] = y[g->tan + j];
 }
 
 /* ===== Events ===== */

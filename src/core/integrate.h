@@ -82,7 +82,16 @@ enum {
 
 #define INTEG_TLOC 1e-13     /* bracket of a located state event in tau (see below) */
 #define INTEG_MAX_PULSE 8     /* S1 pulses alive at once (two per switch, a few switches) */
-#define INTEG_DIM_MAX (2 + 2 * INTEG_MAX_PULSE + 2)   /* x, v, pulses, tangent */
+/* The tangent carried by integ_interval: w[0], w[1] the variations of x and
+ * x'; w[2] that of the current impact episode's lambda-bar (its force depends
+ * on the entry through lambda-bar(v-, k_j(tau0)), so the episode is a state
+ * of (x, x', lambda-bar) and lambda-bar's variation is set at the entry by
+ * the entry's saltation and read by the episode's Jacobian; 0 outside an
+ * episode); w[3] accumulates ln |det| of the tangent flow (Liouville: the
+ * integral of the Jacobian's trace plus ln |det S| of every saltation
+ * matrix), which the caller starts at 0 and may ignore. */
+#define INTEG_TAN 4
+#define INTEG_DIM_MAX (2 + 2 * INTEG_MAX_PULSE + INTEG_TAN)   /* x, v, pulses, tangent */
 
 /* A switching-impact pulse of S1 (impacts full, MODEL.md 6.4). */
 typedef struct integ_pulse {
@@ -229,8 +238,11 @@ void integ_state_init(integ_state *st, const model *m, double x, double v);
 int integ_period(integ_ws *ws, const model *m, integ_state *st, sd_err *err);
 /* Integrate interval i of the current period (st at its start); after the
  * last interval the period counter advances.  w (NULL allowed) is a tangent
- * vector carried along with the variational equation and the saltation
- * matrices at contact changes (impacts off; always RK4). */
+ * of INTEG_TAN components carried along with the variational equation and
+ * the saltation matrices at every event (MODEL.md 7.2): in every mode,
+ * impact episodes included (the contact law's Jacobian), with no
+ * switching-impact pulses (impacts full: the caller refuses); always RK4,
+ * on the same steps and graded sub-steps as the state. */
 int integ_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w,
                    sd_err *err);
 

@@ -9,7 +9,7 @@ int
 lyap_method_for(int asked, int method, int impacts, int *unreliable)
 {
     int adaptive = method != SD_METHOD_RK4, m = asked;
-    if (asked == LYAP_BENETTIN && adaptive && impacts == SD_IMPACTS_OFF)
+    if (asked == LYAP_BENETTIN && adaptive && impacts != SD_IMPACTS_FULL)
         m = LYAP_VARIATIONAL;
     if (unreliable != NULL)
         *unreliable = m == LYAP_BENETTIN && adaptive;
@@ -189,15 +189,16 @@ lyap_variational(const model *m, const integ_state *start, int64_t n,
 {
     integ_ws ws;
     integ_state a = *start;
-    double w[2] = {M_SQRT1_2, M_SQRT1_2}, sum = 0.0;
+    double w[INTEG_TAN] = {M_SQRT1_2, M_SQRT1_2, 0.0, 0.0}, sum = 0.0;
     int rc = SD_OK;
     batches bt;
     memset(res, 0, sizeof *res);
     memset(&bt, 0, sizeof bt);
     res->se = NAN;
-    if (m->impacts != SD_IMPACTS_OFF)
-        return sd_err_set(err, SD_EINVAL, "the variational exponent needs impacts off "
-                          "(use the two-trajectory method with impacts)");
+    if (m->impacts == SD_IMPACTS_FULL)
+        return sd_err_set(err, SD_EINVAL, "the variational exponent needs no switching-impact "
+                          "pulses (impacts off or boundary; use the two-trajectory method with "
+                          "impacts full)");
     if (n <= 0)
         return sd_err_set(err, SD_EINVAL, "the exponent needs at least one period");
     integ_ws_init(&ws);
@@ -221,6 +222,7 @@ lyap_variational(const model *m, const integ_state *start, int64_t n,
         batch_add(&bt, k, n, log(nw), m->T);
         w[0] /= nw;
         w[1] /= nw;
+        w[2] /= nw;   /* the tangent is linear: all of it scales */
         res->periods++;
         res->renorms++;
         sd_progress_add(progress, 1);
@@ -253,32 +255,48 @@ lyap_eig2(const double M[2][2], double re[2], double im[2])
 }
 
 int
-lyap_floquet_of(const model *m, const integ_state *start, int p, lyap_floquet *res,
-                sd_err *err)
+lyap_monodromy(const model *m, const integ_state *start, int sec, int p, double M[2][2],
+               double *ldet, sd_err *err)
 {
     integ_ws ws;
     int rc = SD_OK;
-    memset(res, 0, sizeof *res);
-    if (m->impacts != SD_IMPACTS_OFF)
-        return sd_err_set(err, SD_EINVAL, "the Floquet multipliers need impacts off (the "
-                          "variational equation has no impact episodes)");
+    if (m->impacts == SD_IMPACTS_FULL)
+        return sd_err_set(err, SD_EINVAL, "the variational monodromy needs no switching-impact "
+                          "pulses (impacts off or boundary): their states carry no tangent");
     if (p < 1)
         return sd_err_set(err, SD_EINVAL, "the Floquet multipliers need a period (got %d)", p);
+    if (sec < 0 || sec >= m->nivl)
+        return sd_err_set(err, SD_EINVAL, "section interval %d outside [0, %d)", sec, m->nivl);
+    if (integ_mode_is_impact(start->mode))
+        return sd_err_set(err, SD_EINVAL, "the variational monodromy starts outside impact "
+                          "episodes (the state of an episode includes its entry)");
     integ_ws_init(&ws);
     ws.no_peaks = 1;   /* only the distance or the tangent is read */
     /* One column of the monodromy per unit tangent, each carried from its
-     * own copy of the start state (the copies follow the same orbit). */
+     * own copy of the start state (the copies follow the same orbit) over
+     * the intervals sec .. nivl - 1, 0 .. sec - 1 of p periods. */
     for (int c = 0; c < 2 && rc == SD_OK; c++) {
         integ_state a = *start;
-        double w[2] = {c == 0, c == 1};
+        double w[INTEG_TAN] = {c == 0, c == 1, 0.0, 0.0};
         for (int k = 0; k < p && rc == SD_OK; k++)
-            for (int i = 0; i < m->nivl && rc == SD_OK; i++)
-                rc = integ_interval(&ws, m, &a, i, w, err);
-        res->M[0][c] = w[0];
-        res->M[1][c] = w[1];
+            for (int j = 0; j < m->nivl && rc == SD_OK; j++)
+                rc = integ_interval(&ws, m, &a, (sec + j) % m->nivl, w, err);
+        M[0][c] = w[0];
+        M[1][c] = w[1];
+        if (ldet != NULL)
+            *ldet = w[3];
     }
     integ_ws_free(&ws);
-    if (rc != SD_OK)
+    return rc;
+}
+
+int
+lyap_floquet_of(const model *m, const integ_state *start, int p, lyap_floquet *res,
+                sd_err *err)
+{
+    int rc;
+    memset(res, 0, sizeof *res);
+    if ((rc = lyap_monodromy(m, start, 0, p, res->M, NULL, err)) != SD_OK)
         return rc;
     lyap_eig2(res->M, res->mu_re, res->mu_im);
     double mod = hypot(res->mu_re[0], res->mu_im[0]);

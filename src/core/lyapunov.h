@@ -13,10 +13,11 @@
  * such renormalisations are counted in `inside`.
  * lambda = SUM ln(d/d0) / (time from the start to the last renormalisation).
  *
- * lyap_variational (impacts off only): the tangent vector is carried with
- * the variational equation w' = Df w by RK4 on the model's grid, with the
- * saltation matrices at the contact changes; renormalised every period;
- * lambda = SUM ln|w| / (n T).
+ * lyap_variational (impacts off or boundary): the tangent vector is carried
+ * with the variational equation w' = Df w by RK4 on the model's grid, with
+ * the saltation matrices at every event (integrate.h: impact episodes
+ * included, their lambda-bar's variation with them); renormalised every
+ * period; lambda = SUM ln|w| / (n T).
  *
  * Both start from a copy of `start` (normally the end state of a
  * trajectory after its transient) and leave it untouched.
@@ -26,8 +27,8 @@
  * order of tol per step) enters a separation of only d0 = 1e-8 and biases
  * the estimate upward: at rk8pd, tol 1e-9, omega 0.78 Benettin gave +0.95
  * where the variational method (and Benettin at rk4) give -0.0012 per unit
- * tau.  The variational method needs impacts off.  lyap_method_for makes
- * that choice for every caller.
+ * tau.  The variational method needs no switching-impact pulses (impacts
+ * off or boundary).  lyap_method_for makes that choice for every caller.
  */
 #ifndef SD_LYAPUNOV_H
 #define SD_LYAPUNOV_H
@@ -58,7 +59,16 @@ typedef struct lyap_result {
 
 #define LYAP_NBATCH 10        /* batches for the standard error */
 
-/* The Floquet multipliers of a P-p orbit through `start` (impacts off):
+/* The monodromy d(x, x')(end) / d(x, x')(start) of p forcing periods from
+ * `start`, at the start of interval sec of a period, from the variational
+ * equation with the saltation matrices at every event (integ_interval's
+ * tangent: impacts off or boundary; the start outside impact episodes).
+ * *ldet (NULL allowed) receives ln |det| accumulated along the way (the
+ * trace's integral and the saltation determinants, Liouville). */
+int lyap_monodromy(const model *m, const integ_state *start, int sec, int p, double M[2][2],
+                   double *ldet, sd_err *err);
+
+/* The Floquet multipliers of a P-p orbit through `start` (impacts off or boundary):
  * the monodromy matrix of p periods from the variational equation (two
  * tangent columns, saltation matrices at the contact changes), its
  * eigenvalues, and lambda = ln max |mu| / (p T). */
@@ -71,11 +81,11 @@ typedef struct lyap_floquet {
 
 /* The method that gives the exponent asked for (LYAP_*) under the numerics
  * method (SD_METHOD_*) and the impacts setting (SD_IMPACTS_*): Benettin
- * asked with an adaptive method becomes variational when impacts are off;
- * with impacts on it stays Benettin and *unreliable (NULL allowed) is set
- * to 1 (else 0): no reliable method exists there, the caller should say
- * so.  The variational method is returned as asked (it needs impacts off;
- * lyap_variational refuses them). */
+ * asked with an adaptive method becomes variational unless impacts are
+ * full; with impacts full it stays Benettin and *unreliable (NULL allowed)
+ * is set to 1 (else 0): no reliable method exists there, the caller should
+ * say so.  The variational method is returned as asked (it needs no S1
+ * pulses; lyap_variational refuses impacts full). */
 int lyap_method_for(int asked, int method, int impacts, int *unreliable);
 /* Benettin two-trajectory method over n periods (d0 <= 0: LYAP_D0).  Runs
  * with any impacts setting and method, but is reliable with a fixed-step
@@ -84,7 +94,7 @@ int lyap_method_for(int asked, int method, int impacts, int *unreliable);
 int lyap_benettin(const model *m, const integ_state *start, int64_t n, double d0,
                   const sd_cancel *cancel, sd_progress *progress, lyap_result *res,
                   sd_err *err);
-/* Variational method over n periods; SD_EINVAL unless impacts are off. */
+/* Variational method over n periods; SD_EINVAL with impacts full. */
 int lyap_variational(const model *m, const integ_state *start, int64_t n,
                      const sd_cancel *cancel, sd_progress *progress, lyap_result *res,
                      sd_err *err);

@@ -68,16 +68,8 @@ orbit_monodromy(const model *m, const integ_state *st, int sec, int N, int jac, 
                 double M[2][2], sd_err *err)
 {
     int rc;
-    if (jac == ORBIT_JAC_VAR) {
-        lyap_floquet fq;
-        if (sec != 0)
-            return sd_err_set(err, SD_EINVAL, "the variational monodromy starts at a period "
-                              "start (section %d)", sec);
-        if ((rc = lyap_floquet_of(m, st, N, &fq, err)) != SD_OK)
-            return rc;
-        memcpy(M, fq.M, sizeof fq.M);
-        return SD_OK;
-    }
+    if (jac == ORBIT_JAC_VAR)
+        return lyap_monodromy(m, st, sec, N, M, NULL, err);
     if (!(fd_h > 0.0))
         fd_h = ORBIT_FD_H;
     /* Central differences: the error is O(h^2) from the map's third
@@ -100,6 +92,12 @@ orbit_monodromy(const model *m, const integ_state *st, int sec, int N, int jac, 
         M[1][c] = (a.v - b.v) / dd;
     }
     return SD_OK;
+}
+
+int
+orbit_jac_auto(const model *m)
+{
+    return m->impacts == SD_IMPACTS_FULL ? ORBIT_JAC_FD : ORBIT_JAC_VAR;
 }
 
 static double
@@ -365,11 +363,10 @@ orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o
         return sd_err_set(err, SD_EINVAL, "the orbit's period must be 1 to %d (got %d)",
                           ORBIT_NMAX, N);
     if (d.jac == ORBIT_JAC_AUTO)
-        d.jac = m->impacts == SD_IMPACTS_OFF ? ORBIT_JAC_VAR : ORBIT_JAC_FD;
-    if (d.jac == ORBIT_JAC_VAR && m->impacts != SD_IMPACTS_OFF)
-        return sd_err_set(err, SD_EINVAL, "the variational monodromy needs impacts off (no "
-                          "tangent is carried through an impact episode); use finite "
-                          "differences");
+        d.jac = orbit_jac_auto(m);
+    if (d.jac == ORBIT_JAC_VAR && m->impacts == SD_IMPACTS_FULL)
+        return sd_err_set(err, SD_EINVAL, "the variational monodromy needs no switching-impact "
+                          "pulses (impacts off or boundary); use finite differences");
     if ((rc = find_section(m, start, N, &sec, &base, err)) != SD_OK)
         return rc;
     res->N = N;

@@ -10,14 +10,14 @@
  * monodromy; a step that does not lower max |G| is halved (at most
  * ORBIT_MAXHALF times).  Nothing requires the orbit to be stable.
  *
- * The monodromy:
- *  - impacts off: from the variational equation with the saltation matrices
- *    at every contact change (lyap_floquet_of, the same code as
- *    `lyap --variational`; RK4 on the model's grid whatever the method);
- *  - impacts on: central finite differences of P^N with steps
- *    h_j = fd_h max(1, |z_j|).  The integrator carries no tangent through
- *    an impact episode (its force depends on the entry state through
- *    lambda-bar(v-), MODEL.md 7), so no variational path exists there.
+ * The monodromy: from the variational equation with the saltation matrices
+ * at every event (lyap_monodromy, the tangent of `lyap --variational`; RK4
+ * on the model's grid whatever the method), impact episodes included: the
+ * contact law's Jacobian inside an episode, and the variation of the
+ * episode's lambda-bar(v-, k_j(tau0)) set at its entry (MODEL.md 7.2).
+ * Central finite differences of P^N (steps h_j = fd_h max(1, |z_j|)) are
+ * a check (`orbit --check-fd`), and the method with impacts full, whose
+ * switching-impact pulses carry states of their own with no tangent.
  *
  * The section.  The map acts on (x, x') alone only where no impact
  * episode is running (an episode's force depends on its entry through
@@ -57,7 +57,7 @@ typedef struct orbit_opts {
     double tol;               /* <= 0: ORBIT_TOL */
     int maxit;                /* <= 0: ORBIT_MAXIT */
     double fd_h;              /* <= 0: ORBIT_FD_H */
-    int jac;                  /* ORBIT_JAC_*; VAR with impacts on is refused */
+    int jac;                  /* ORBIT_JAC_*; VAR with impacts full is refused */
 } orbit_opts;
 
 /* One contact segment of the orbit: a mode held over [t0, t1), times from
@@ -104,6 +104,8 @@ typedef struct orbit_result {
 
 /* Set o to the defaults. */
 void orbit_opts_default(orbit_opts *o);
+/* The monodromy method of ORBIT_JAC_AUTO under m: VAR, or FD with impacts full. */
+int orbit_jac_auto(const model *m);
 
 /* The Newton shooting described above, from `start` (at a period start),
  * for N in [1, ORBIT_NMAX]; on success res holds the orbit, its monodromy
@@ -130,7 +132,7 @@ void orbit_state_at(const model *m, const integ_state *st0, double x, double v,
                     integ_state *st);
 
 /* The monodromy of P^N at st (at section sec) by the method jac
- * (ORBIT_JAC_VAR, sec 0 only, or ORBIT_JAC_FD, step fd_h as in orbit_opts). */
+ * (ORBIT_JAC_VAR or ORBIT_JAC_FD, step fd_h as in orbit_opts). */
 int orbit_monodromy(const model *m, const integ_state *st, int sec, int N, int jac,
                     double fd_h, double M[2][2], sd_err *err);
 

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 #include "cmd.h"
+#include "core/orbit.h"
 #include "dyn.h"
 #include "session.h"
 
@@ -25,9 +26,9 @@ cmd_lyap_exec(struct session *s, const struct cmd_args *args)
     }
     if (args->argc > 1 && cmd_arg_int(s, args->argv[1], "lyap: periods", 1, 100000000, &n) != 0)
         return CMD_ERROR;
-    if ((method == 2 || both) && s->params.impacts != SD_IMPACTS_OFF) {
-        sess_error(s, "lyap: the variational method needs impacts off (set impacts off); "
-                      "Benettin works with impacts");
+    if ((method == 2 || both) && s->params.impacts == SD_IMPACTS_FULL) {
+        sess_error(s, "lyap: the variational method needs no switching-impact pulses (set "
+                      "impacts boundary or off); Benettin works with impacts full");
         return CMD_ERROR;
     }
     lyap_result a, b;
@@ -56,7 +57,23 @@ cmd_lyap_exec(struct session *s, const struct cmd_args *args)
         && dm.cls == PERIOD_PERIODIC) {
         lyap_floquet fq;
         sd_err e;
-        if (lyap_floquet_of(&s->mdl, &s->tr.st, dm.pi.p, &fq, &e) == SD_OK)
+        int rc;
+        if (!integ_mode_is_impact(s->tr.st.mode)) {
+            rc = lyap_floquet_of(&s->mdl, &s->tr.st, dm.pi.p, &fq, &e);
+        } else {
+            /* The state is inside an impact episode, whose force depends on
+             * its entry: the orbit through it from a section outside. */
+            orbit_result r;
+            rc = orbit_shoot(&s->mdl, &s->tr.st, dm.pi.p, NULL, &sd_interrupted, &r, &e);
+            if (rc == SD_OK) {
+                memcpy(fq.M, r.M, sizeof fq.M);
+                memcpy(fq.mu_re, r.mu_re, sizeof fq.mu_re);
+                memcpy(fq.mu_im, r.mu_im, sizeof fq.mu_im);
+                fq.lambda = r.lambda;
+                fq.p = r.N;
+            }
+        }
+        if (rc == SD_OK)
             fprintf(s->out, "lambda1 = %.6g per unit tau (Floquet, P-%d: multipliers |mu| = "
                     "%.6g, %.6g%s; the orbit's own exponent, no window)\n", fq.lambda, fq.p,
                     hypot(fq.mu_re[0], fq.mu_im[0]), hypot(fq.mu_re[1], fq.mu_im[1]),
@@ -76,8 +93,8 @@ cmd_lyap_exec(struct session *s, const struct cmd_args *args)
 
 static const struct cmd_opt lyap_opts[] = {
     {"--benettin", OPT_FLAG, NULL, "two trajectories, same event logic (the default)", 0, 0, 1},
-    {"--variational", OPT_FLAG, NULL, "tangent dynamics with saltation matrices (impacts off)",
-     0, 0, 1},
+    {"--variational", OPT_FLAG, NULL, "tangent dynamics with saltation matrices (not with "
+     "impacts full)", 0, 0, 1},
     {"--both", OPT_FLAG, NULL, "both methods and their difference", 0, 0, 1},
     {"--until", OPT_NUMBER, "SE", "double the periods until the standard error is below SE",
      0, 0, 0},
@@ -93,14 +110,15 @@ const struct cmd_entry cmd_lyap_entry = {
         "`keep`) from the current state, without advancing the trajectory:\n"
         "Benettin's two-trajectory method with the same event logic in each\n"
         "copy (default; any impact setting), or the variational method with\n"
-        "saltation matrices at the contact changes (impacts off). --both\n"
+        "saltation matrices at every event, through impact episodes too (not\n"
+        "with impacts full, whose pulses carry no tangent). --both\n"
         "prints both. Negative for a periodic orbit, positive for chaos.\n"
         "The standard error comes from 10 batches of the periods (batch\n"
         "means); --until SE doubles the periods until it is below SE (at\n"
-        "most 1048576 periods; Ctrl-C stops). For a periodic orbit with\n"
-        "impacts off the exponent is also computed from the Floquet\n"
-        "multipliers of the orbit (the monodromy over its period), which\n"
-        "does not depend on where a window starts; with impacts the\n"
+        "most 1048576 periods; Ctrl-C stops). For a periodic orbit the\n"
+        "exponent is also computed from the Floquet multipliers of the orbit\n"
+        "(the variational monodromy over its period, impacts included), which\n"
+        "does not depend on where a window starts; with impacts full the\n"
         "variational path is not available and the windowed estimate stands.",
     .min_args = 0, .max_args = 1,
     .flags = CMD_SLOW,

@@ -101,6 +101,7 @@ cmd_orbit_exec(struct session *s, const struct cmd_args *a)
     }
     if (cmd_flag(a, "--fd"))
         o.jac = ORBIT_JAC_FD;
+    int check_fd = cmd_flag(a, "--check-fd");
     if (a->argc > 1 && cmd_arg_int(s, a->argv[1], "orbit: N", 1, ORBIT_NMAX, &N) != 0)
         return CMD_ERROR;
     if (sess_model(s) != 0)
@@ -149,6 +150,28 @@ cmd_orbit_exec(struct session *s, const struct cmd_args *a)
             r.jac == ORBIT_JAC_VAR ? "variational, saltation matrices"
                                    : "central differences of the map",
             r.M[0][0], r.M[0][1], r.M[1][0], r.M[1][1]);
+    if (check_fd && r.jac == ORBIT_JAC_VAR) {
+        /* The check: central differences of the map at the same section. */
+        double Mf[2][2], d = 0.0, sc = 0.0;
+        if (orbit_monodromy(&s->mdl, &r.sec_st, r.sec, r.N, ORBIT_JAC_FD, o.fd_h, Mf, &e)
+            != SD_OK) {
+            sess_error(s, "orbit: --check-fd: %s", e.msg);
+            return CMD_ERROR;
+        }
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++) {
+                d = fmax(d, fabs(Mf[i][j] - r.M[i][j]));
+                sc = fmax(sc, fabs(r.M[i][j]));
+            }
+        fprintf(f, "monodromy (central differences of the map, step %.3g): [%.10g %.10g; "
+                "%.10g %.10g]\n", o.fd_h, Mf[0][0], Mf[0][1], Mf[1][0], Mf[1][1]);
+        fprintf(f, "difference: max %.3g (%.3g of the monodromy's largest entry)%s\n", d,
+                sc > 0.0 ? d / sc : d,
+                d > 1e-4 * fmax(1.0, sc)
+                    ? "; the differences straddle a change of the map (a grazing nearby) or "
+                      "see its noise: the variational monodromy stands"
+                    : "");
+    }
     if (r.mu_im[0] != 0.0)
         fprintf(f, "multipliers: %.10g +- %.10gi (|mu| %.10g): %s\n", r.mu_re[0], r.mu_im[0],
                 hypot(r.mu_re[0], r.mu_im[0]), stability_text(&r));
@@ -173,8 +196,10 @@ cmd_orbit_exec(struct session *s, const struct cmd_args *a)
 static const struct cmd_opt orbit_opts_decl[] = {
     {"--tol", OPT_NUMBER, "TOL", "Newton tolerance on max |P^N(z) - z| (default 1e-10)", 0, 0,
      0},
-    {"--fd", OPT_FLAG, NULL, "monodromy from central differences even with impacts off", 0, 0,
+    {"--fd", OPT_FLAG, NULL, "monodromy from central differences of the map instead", 0, 0,
      0},
+    {"--check-fd", OPT_FLAG, NULL, "print the central differences beside the variational "
+     "monodromy, and their difference", 0, 0, 0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 
@@ -191,10 +216,14 @@ const struct cmd_entry cmd_orbit_entry = {
         "over the N periods (times from the orbit's start), the grazing margin\n"
         "of each boundary x = +D and x = -D (the nearest turning point of x and\n"
         "the slowest crossing: either at 0 is a grazing) and the peak contact\n"
-        "force. With impacts off the monodromy comes from the variational\n"
-        "equation with saltation matrices (as `lyap --variational`); with\n"
-        "impacts from central differences of the map (no tangent is carried\n"
-        "through an impact episode). `export orbit FILE` writes the orbit\n"
+        "force. The monodromy comes from the variational equation with the\n"
+        "saltation matrices at every event (as `lyap --variational`), through\n"
+        "impact episodes too (the contact law's Jacobian); with `impacts full`\n"
+        "(switching-impact pulses) from central differences of the map.\n"
+        "--fd takes the differences instead; --check-fd prints them beside the\n"
+        "variational monodromy with the difference (well conditioned away from\n"
+        "a grazing: near one the differences straddle the change of the map).\n"
+        "`export orbit FILE` writes the orbit\n"
         "over its N periods (tau, x, v, P, k, mode at every step and event).",
     .min_args = 0, .max_args = 1,
     .flags = CMD_SLOW,

@@ -719,7 +719,7 @@ fast_vs_general(const char *name, int impacts, double Fm, double omega, double x
     for (int k = 0; k < 20 && rc == SD_OK; k++)
         for (int i = 0; i < m.nivl && rc == SD_OK; i++) {
             integ_state a = st, b = st;
-            double w[2] = {1.0, 0.0};
+            double w[INTEG_TAN] = {1.0, 0.0, 0.0, 0.0};
             uint64_t lf = wf.n_loc, lg = wg.n_loc;
             rc = integ_interval(&wf, &m, &a, i, NULL, &e);
             if (rc == SD_OK)

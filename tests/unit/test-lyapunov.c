@@ -189,8 +189,21 @@ main(void)
     ok(per == 2, "reference point with impacts: P-2 (found %d)", per);
     rc = lyap_benettin(&m, &t.st, 200, 0.0, NULL, NULL, &rb, &e);
     ok(rc == SD_OK && rb.lambda < 0.0, "negative exponent with impacts (%.5f)", rb.lambda);
-    ok(lyap_variational(&m, &t.st, 10, NULL, NULL, &rv, &e) == SD_EINVAL,
-       "variational refused with impacts: %s", e.msg);
+    /* The tangent goes through the impact episodes now (saltation matrices
+     * at every event): over the same window both methods estimate the same
+     * exponent, and both scatter about the orbit's own (Floquet) one within
+     * the window's spread (3e-3, as for the windows below). */
+    rc = lyap_variational(&m, &t.st, 200, NULL, NULL, &rv, &e);
+    ok(rc == SD_OK && rv.lambda < 0.0, "variational with impacts: %.5f", rv.lambda);
+    {
+        lyap_floquet fq;
+        int rf = lyap_floquet_of(&m, &t.st, 2, &fq, &e);
+        ok(rf == SD_OK, "Floquet with impacts: %s", rf == SD_OK ? "yes" : e.msg);
+        if (rf == SD_OK && rc == SD_OK)
+            ok(fabs(rv.lambda - fq.lambda) < 3e-3 && fabs(rb.lambda - fq.lambda) < 3e-3,
+               "variational %.6f and Benettin %.6f within 3e-3 of the Floquet exponent %.6f",
+               rv.lambda, rb.lambda, fq.lambda);
+    }
     sd_cancel stop = 1;
     ok(lyap_benettin(&m, &t.st, 200, 0.0, &stop, NULL, &rb, &e) == SD_EINTR, "cancel honoured");
     traj_free(&t);
@@ -270,10 +283,10 @@ main(void)
         /* The windowed estimates scatter about it within their spread. */
         ok(fabs(w1.lambda - f1.lambda) < 3e-3 && fabs(w2.lambda - f1.lambda) < 3e-3,
            "windowed estimates within 3e-3 of the Floquet exponent %.6f", f1.lambda);
-        p.impacts = SD_IMPACTS_BOUNDARY;
+        p.impacts = SD_IMPACTS_FULL;
         model_build(&m, &p, &g3, NULL, &e);
         ok(lyap_floquet_of(&m, &t.st, 3, &f1, &e) == SD_EINVAL,
-           "with impacts the Floquet path is refused: %s", e.msg);
+           "with switching-impact pulses the Floquet path is refused: %s", e.msg);
         traj_free(&t);
         model_free(&m);
     }
@@ -308,7 +321,7 @@ main(void)
         {LYAP_BENETTIN, SD_METHOD_RK4, SD_IMPACTS_FULL, LYAP_BENETTIN, 0},
         {LYAP_BENETTIN, SD_METHOD_RKF45, SD_IMPACTS_OFF, LYAP_VARIATIONAL, 0},
         {LYAP_BENETTIN, SD_METHOD_RK8PD, SD_IMPACTS_OFF, LYAP_VARIATIONAL, 0},
-        {LYAP_BENETTIN, SD_METHOD_RKF45, SD_IMPACTS_BOUNDARY, LYAP_BENETTIN, 1},
+        {LYAP_BENETTIN, SD_METHOD_RKF45, SD_IMPACTS_BOUNDARY, LYAP_VARIATIONAL, 0},
         {LYAP_BENETTIN, SD_METHOD_RK8PD, SD_IMPACTS_FULL, LYAP_BENETTIN, 1},
         {LYAP_VARIATIONAL, SD_METHOD_RK4, SD_IMPACTS_OFF, LYAP_VARIATIONAL, 0},
         {LYAP_VARIATIONAL, SD_METHOD_RK8PD, SD_IMPACTS_OFF, LYAP_VARIATIONAL, 0},
@@ -354,7 +367,8 @@ main(void)
         k = lyap_method_for(LYAP_BENETTIN, m.method, m.impacts, NULL);
         rc = k == LYAP_VARIATIONAL ? lyap_variational(&m, &t.st, 20, NULL, NULL, &rv, &e)
                                    : lyap_benettin(&m, &t.st, 20, 0.0, NULL, NULL, &rv, &e);
-        ok(k == LYAP_BENETTIN && rc == SD_OK, "chosen method runs at %s, impacts on",
+        ok(k == (meth == SD_METHOD_RK4 ? LYAP_BENETTIN : LYAP_VARIATIONAL) && rc == SD_OK,
+           "chosen method runs at %s, impacts on",
            model_method_name(meth));
         traj_free(&t);
         model_free(&m);

@@ -14,6 +14,7 @@
 #include "core/lyapunov.h"
 #include "core/orbit.h"
 #include "tap.h"
+#include "mat2.h"
 
 static geom_pair G;
 
@@ -40,29 +41,6 @@ settle(const model *m, int n, traj *t)
         return -1;
     }
     return 0;
-}
-
-/* C = A B for 2x2 matrices (C may alias neither). */
-static void
-mul2(const double A[2][2], const double B[2][2], double C[2][2])
-{
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++)
-            C[i][j] = A[i][0] * B[0][j] + A[i][1] * B[1][j];
-}
-
-/* exp(A t) for A = [[0, 1], [-a, -b]], underdamped (a > b^2/4): with
- * w = sqrt(a - b^2/4), exp(A t) = e^(-b t/2) [cos(w t) I + sin(w t)/w (A + b/2 I)]
- * (A + b/2 I squares to -w^2 I). */
-static void
-expm_osc(double a, double b, double t, double E[2][2])
-{
-    double w = sqrt(a - b * b / 4.0), g = exp(-b * t / 2.0);
-    double cs = cos(w * t), sn = sin(w * t) / w;
-    E[0][0] = g * (cs + sn * b / 2.0);
-    E[0][1] = g * sn;
-    E[1][0] = g * sn * -a;
-    E[1][1] = g * (cs + sn * (-b + b / 2.0));
 }
 
 /* The Meissner monodromy of w'' + c w' + k(u) w = 0 over one period T, k
@@ -98,28 +76,6 @@ meissner(double c, double k_hi, double k_lo, double phi_s, double phase0, double
             for (int q = 0; q < 2; q++)
                 M[r][q] = P[r][q];
     }
-}
-
-static double
-mat_dist(const double A[2][2], const double B[2][2])
-{
-    double d = 0.0;
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++)
-            if (fabs(A[i][j] - B[i][j]) > d)
-                d = fabs(A[i][j] - B[i][j]);
-    return d;
-}
-
-static double
-mat_max(const double A[2][2])
-{
-    double d = 0.0;
-    for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++)
-            if (fabs(A[i][j]) > d)
-                d = fabs(A[i][j]);
-    return d;
 }
 
 static int
@@ -244,8 +200,9 @@ main(void)
         model_free(&m);
     }
 
-    /* With impacts the monodromy is the central differences themselves;
-     * their exponent ln|mu1|/(N T) must agree with the Benettin exponent
+    /* With impacts the monodromy is variational too (test-orbit-impact
+     * checks it against differences); its exponent ln|mu1|/(N T) must agree
+     * with the Benettin exponent
      * (rk4, the same event logic in both copies) on a stable impacting orbit
      * within the latter's statistical error (4 standard errors). */
     {
@@ -257,8 +214,8 @@ main(void)
         p.omega = 0.75;
         if (build(&p, &m) == 0 && settle(&m, 700, &t) == 0) {
             int rc = orbit_shoot(&m, &t.st, 2, NULL, NULL, &r, &e);
-            ok(rc == SD_OK && r.jac == ORBIT_JAC_FD && count_mode(&r, INTEG_IMPACT_D) > 0,
-               "impacting P-2 shot with the differenced monodromy: %s",
+            ok(rc == SD_OK && r.jac == ORBIT_JAC_VAR && count_mode(&r, INTEG_IMPACT_D) > 0,
+               "impacting P-2 shot with the variational monodromy: %s",
                rc == SD_OK ? "yes" : e.msg);
             lyap_result lb;
             int rb = lyap_benettin(&m, &t.st, 4000, 0.0, NULL, NULL, &lb, &e);
@@ -371,8 +328,14 @@ main(void)
             orbit_opts o;
             orbit_opts_default(&o);
             o.jac = ORBIT_JAC_VAR;
-            ok(orbit_shoot(&m, &st, 1, &o, NULL, &r, &e) == SD_EINVAL,
-               "variational with impacts refused: %s", e.msg);
+            model mf;
+            p.impacts = SD_IMPACTS_FULL;
+            if (build(&p, &mf) == 0)
+                ok(orbit_shoot(&mf, &st, 1, &o, NULL, &r, &e) == SD_EINVAL,
+                   "variational with impacts full refused: %s", e.msg);
+            else
+                ok(0, "model with impacts full");
+            model_free(&mf);
             ok(orbit_map(&m, &st, m.nivl, 0.0, 0.0, 1, &st, NULL, NULL, &e) == SD_EINVAL,
                "a section past the grid refused: %s", e.msg);
         } else
