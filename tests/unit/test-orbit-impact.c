@@ -16,6 +16,7 @@
 #include "core/period.h"
 #include "core/lyapunov.h"
 #include "core/orbit.h"
+#include "core/reading.h"
 #include "tap.h"
 #include "mat2.h"
 
@@ -267,13 +268,24 @@ main(void)
         double x0, v0;   /* start (0 0: from rest, settled) */
         double h;        /* the differences' relative step */
         const char *what;
-    } dr[4] = {{0.1, 0.15, 0.2, 2.0, 1, 0, 0, 1e-4, "P-1, one bounce a period"},
+        const char *reading;   /* NULL: the default */
+    } dr[5] = {{0.1, 0.15, 0.2, 2.0, 1, 0, 0, 1e-4, "P-1, one bounce a period"},
                {0.05, 0.1, 0.5, 1.5, 3, 0, 0, 1e-4, "P-3 with a capture"},
                {0.1, 0.15, 0.2, 1.4, 3, 0, 0, 1e-4, "P-3 with back-side impacts"},
                {0.1, 0.15, 0.2, 0.869, 2, 0.158376591991, 0.0301329614459, 2e-5,
-                "P-2 near grazing"}};
-    for (int k = 0; k < 4; k++) {
+                "P-2 near grazing", NULL},
+               /* reading line: e = 0.8, so lambda-bar(v-, k_j(tau0)) is not 0 and
+                * its variation from the entry enters the episode's tangent. */
+               {0.1, 0.15, 0.2, 2.0, 1, 0, 0, 1e-4, "reading line, P-1 with lambda-bar", "line"}};
+    for (int k = 0; k < 5; k++) {
         params_default(&p);
+        if (dr[k].reading != NULL) {
+            const reading *rd = reading_lookup(dr[k].reading, &e);
+            if (rd == NULL || reading_apply(rd, &p, &e) != SD_OK) {
+                ok(0, "reading %s: %s", dr[k].reading, e.msg);
+                continue;
+            }
+        }
         p.Fm = dr[k].Fm;
         p.xi = dr[k].xi;
         p.eps = dr[k].eps;
@@ -293,6 +305,9 @@ main(void)
         }
         ok(rc == SD_OK && r.jac == ORBIT_JAC_VAR, "%s: orbit with the variational monodromy",
            dr[k].what);
+        if (k == 4)
+            ok(rc == SD_OK && m.e < 1.0 && has_mode(&r, INTEG_IMPACT_D),
+               "%s: impact episodes with e = %g", dr[k].what, m.e);
         if (rc != SD_OK) {
             model_free(&m);
             continue;
@@ -329,7 +344,13 @@ main(void)
         /* Liouville: det M = exp(int tr J) x the saltation determinants,
          * the integral and the capture determinants accumulated on the way
          * (w[3]); RK4's error on the trace's integral is of the state's
-         * order, 1e-10 at this step. */
+         * order, 1e-10 at this step.  It holds where lambda-bar is 0 (e = 1):
+         * otherwise an episode maps (x, x') through its entry's lambda-bar,
+         * a third coordinate, and the (x, x') determinant has no such form. */
+        if (m.e < 1.0) {
+            model_free(&m);
+            continue;
+        }
         double Mv[2][2], ld;
         rc = lyap_monodromy(&m, &r.sec_st, r.sec, r.N, Mv, &ld, &e);
         ok(rc == SD_OK && fabs(det2(Mv) - exp(ld)) <= 1e-9 * fabs(det2(Mv)),
