@@ -198,8 +198,8 @@ static const struct cmd_opt orbit_opts_decl[] = {
      0},
     {"--fd", OPT_FLAG, NULL, "monodromy from central differences of the map instead", 0, 0,
      0},
-    {"--check-fd", OPT_FLAG, NULL, "print the central differences beside the variational "
-     "monodromy, and their difference", 0, 0, 0},
+    {"--check-fd", OPT_FLAG, NULL, "the differences beside the variational monodromy", 0, 0,
+     0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 
@@ -223,8 +223,8 @@ const struct cmd_entry cmd_orbit_entry = {
         "--fd takes the differences instead; --check-fd prints them beside the\n"
         "variational monodromy with the difference (well conditioned away from\n"
         "a grazing: near one the differences straddle the change of the map).\n"
-        "`export orbit FILE` writes the orbit\n"
-        "over its N periods (tau, x, v, P, k, mode at every step and event).",
+        "`export orbit FILE` writes the orbit over its N periods (tau, x, v, P,\n"
+        "k, mode at every step and event).",
     .min_args = 0, .max_args = 1,
     .flags = CMD_SLOW,
     .opts = orbit_opts_decl,
