@@ -269,9 +269,9 @@ main(void)
         double h;        /* the differences' relative step */
         const char *what;
         const char *reading;   /* NULL: the default */
-    } dr[5] = {{0.1, 0.15, 0.2, 2.0, 1, 0, 0, 1e-4, "P-1, one bounce a period"},
-               {0.05, 0.1, 0.5, 1.5, 3, 0, 0, 1e-4, "P-3 with a capture"},
-               {0.1, 0.15, 0.2, 1.4, 3, 0, 0, 1e-4, "P-3 with back-side impacts"},
+    } dr[5] = {{0.1, 0.15, 0.2, 2.0, 1, 0, 0, 1e-4, "P-1, one bounce a period", NULL},
+               {0.05, 0.1, 0.5, 1.5, 3, 0, 0, 1e-4, "P-3 with a capture", NULL},
+               {0.1, 0.15, 0.2, 1.4, 3, 0, 0, 1e-4, "P-3 with back-side impacts", NULL},
                {0.1, 0.15, 0.2, 0.869, 2, 0.158376591991, 0.0301329614459, 2e-5,
                 "P-2 near grazing", NULL},
                /* reading line: e = 0.8, so lambda-bar(v-, k_j(tau0)) is not 0 and
