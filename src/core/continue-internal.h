@@ -14,6 +14,11 @@
 /* ct_detect: a change between the points could not be followed; take the
  * step again, shorter. */
 #define CONT_EREJECT (-1001)
+/* A grazing is located to its margin (the signed distance of the turning
+ * point from the boundary) below this: the trace's Hermite interpolant
+ * errs by about 1e-10 in it (MODEL.md 7.4), so a smaller target means
+ * nothing. */
+#define CONT_GRAZE_TOL 1e-10
 
 /* continue.c */
 int ct_slot_model(cont_ctx *c, int i, double p, sd_err *err);

@@ -102,8 +102,12 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
     double pbest = NAN, fbest = HUGE_VAL;
     int side = 0, trials = 0, rc, have = 0;
     memset(&best, 0, sizeof best);
+    const int graze = tf == CONT_TF_GRAZE_D || tf == CONT_TF_GRAZE_K;
     while (trials < 80) {
-        if (fabs(phi - plo) < tolp && fabs(shi - slo) < 1e-2 * sqrt(tolp) && have)
+        /* A grazing is solved further, to its margin below CONT_GRAZE_TOL
+         * (while the arclength bracket can still shrink). */
+        if (fabs(phi - plo) < tolp && fabs(shi - slo) < 1e-2 * sqrt(tolp) && have
+            && (!graze || fbest < CONT_GRAZE_TOL || fabs(shi - slo) < 1e-14))
             break;
         double s;
         if (tf < 0) {
@@ -251,6 +255,10 @@ one_event(cont_ctx *c, cont_branch *b, size_t k, int type, int tf, int side,
     memset(&ev, 0, sizeof ev);
     ev.type = type;
     ev.side = side;
+    ev.jump = NAN;
+    /* A grazing between two points of the branch: the family goes on past
+     * it, or turns at it when the tangent's q component changes sign. */
+    ev.graze_kind = (a->t[2] > 0) != (bb->t[2] > 0) ? CONT_GK_FOLD : CONT_GK_PERSIST;
     *kept = 0;
     int done = 0, rc;
     if (type == CONT_EV_HALVE) {
@@ -471,6 +479,72 @@ shoot_at(cont_ctx *c, const integ_state *st, int N, double p, orbit_result *r, s
     return orbit_shoot(&c->m[0], st, N, &o, c->cancel, r, err);
 }
 
+/* The grazing at the end of a branch solved, not bisected: the orbit
+ * equations G(z, p) = 0 with the grazing condition psi(z, p) = 0, psi the
+ * signed distance of the turning point (x' = 0, so the gap's rate is 0
+ * there by construction) nearest the boundary of test function tf.  Every
+ * trial is a converged orbit at fixed p (Newton on G from the last one), so
+ * the iteration is Newton on the augmented system reduced to p: the secant
+ * on psi along the branch, psi(p) = psi_p + psi_z dz/dp, with the two
+ * latest orbits.  The branch exists only on one side of the grazing (where
+ * psi has the last orbit's sign): a trial past it, or without an orbit,
+ * becomes the far end of a bracket, and the next trial the secant inside
+ * it (regula falsi, Illinois-weighted).  Stops when |psi| < CONT_GRAZE_TOL
+ * (the trace's Hermite interpolant errs by about 1e-10 in x*, so a smaller
+ * target means nothing), or the bracket is below 1e-14 of p, or after 40
+ * trials.  *last, *plo and *psi_lo are updated to the best orbit. */
+static int
+graze_solve(cont_ctx *c, cont_branch *b, int tf, double pa, double psi_a, orbit_result *last,
+            double *plo, double *psi_lo, double *phi, int *trials, sd_err *err)
+{
+    double p1 = pa, f1 = psi_a;          /* the older orbit of the secant */
+    double far = *phi, ffar = NAN;       /* beyond: no orbit, or psi of the other sign */
+    int keep = 0;                        /* the same end kept twice: Illinois */
+    for (int it = 0; it < 40 && !(fabs(*psi_lo) < CONT_GRAZE_TOL); it++) {
+        double pn;
+        if (isfinite(ffar)) {
+            /* regula falsi on the bracket [plo, far] */
+            double w = keep >= 2 ? 0.5 : 1.0;
+            pn = *plo - *psi_lo * (far - *plo) / (w * ffar - *psi_lo);
+        } else if (f1 != *psi_lo && isfinite(f1)) {
+            pn = *plo - *psi_lo * (*plo - p1) / (*psi_lo - f1);
+        } else {
+            pn = 0.5 * (*plo + far);
+        }
+        /* Inside (plo, far) when far is known; never past it. */
+        if (isfinite(far) && !((pn - *plo) * (pn - far) < 0.0))
+            pn = 0.5 * (*plo + far);
+        if (fabs(pn - *plo) < 1e-14 * fmax(1.0, fabs(*plo)))
+            break;
+        orbit_result rt;
+        int rc = shoot_at(c, &last->st, b->N, pn, &rt, err);
+        (*trials)++;
+        b->orbits++;
+        if (rc == SD_EINTR)
+            return rc;
+        double ft = rc == SD_OK ? ct_tf_of(&rt, tf) : NAN;
+        int near = rc == SD_OK && fmax(fabs(rt.st.x - last->st.x), fabs(rt.st.v - last->st.v))
+                                      < 1e-2 * fmax(1.0, fabs(last->st.x));
+        if (near && isfinite(ft) && (ft > 0.0) == (*psi_lo > 0.0)) {
+            p1 = *plo;
+            f1 = *psi_lo;
+            *plo = pn;
+            *psi_lo = ft;
+            *last = rt;
+            keep = isfinite(ffar) ? keep + 1 : 0;
+        } else {
+            /* Past the grazing: the far end of the bracket.  Without an orbit
+             * there psi is unknown; take it as the mirror of the near end's
+             * (a bisection step) until a trial has one. */
+            far = pn;
+            ffar = near && isfinite(ft) ? ft : -*psi_lo;
+            keep = 0;
+        }
+    }
+    *phi = isfinite(far) ? far : *phi;
+    return SD_OK;
+}
+
 /* The branch stalled (the step below hmin) at its last point, next to a
  * grazing where the map's derivative is singular (a boundary reached at a
  * vanishing speed: the impact's force, and so the map, varies as a root of
@@ -542,12 +616,38 @@ ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
         cont_event ev;
         memset(&ev, 0, sizeof ev);
         ev.type = fabs(ql.tf[j]) < 1e-3 ? CONT_EV_GRAZE : CONT_EV_FOLD;
+        double jump = NAN;
+        if (ev.type == CONT_EV_GRAZE) {
+            /* Solved: psi to CONT_GRAZE_TOL (graze_solve), from the last
+             * orbit and the branch's last point. */
+            double psi = ql.tf[j];
+            cont_point qa0;
+            char s0[CONT_SEQ_MAX];
+            ct_point_tests(&ra, &qa0, s0, sizeof s0);
+            rc = graze_solve(c, b, j, a.p, qa0.tf[j], &last, &plo, &psi, &phi, &trials, err);
+            if (rc == SD_EINTR)
+                return rc;
+            ct_point_tests(&last, &ql, sl, sizeof sl);
+            /* What lies past it: the map at the grazing orbit's state, a
+             * little beyond (1e-9 of the scale).  A continuous map moves by
+             * |dG/dp| dp there; a jump of the map stays finite as dp -> 0. */
+            integ_state img;
+            double pb = plo + (phi > plo ? 1.0 : -1.0) * 1e-9 * c->pscale;
+            if (ct_slot_model(c, 0, pb, err) == SD_OK
+                && orbit_map(&c->m[0], &last.sec_st, last.sec, last.sec_st.x, last.sec_st.v,
+                             b->N, &img, NULL, NULL, err) == SD_OK)
+                jump = fmax(fabs(img.x - last.sec_st.x), fabs(img.v - last.sec_st.v));
+        }
         ev.side = j == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
         ev.k = b->n - 1;
-        ev.located = fabs(phi - plo) < tolp;
+        ev.located = ev.type == CONT_EV_GRAZE ? fabs(ql.tf[j]) < CONT_GRAZE_TOL
+                                              : fabs(phi - plo) < tolp;
         ev.p = plo;
         ev.width = fabs(phi - plo);
         ev.resid = ev.type == CONT_EV_GRAZE ? ql.tf[j] : ql.tf[CONT_TF_FOLD];
+        ev.gres = last.resid;
+        ev.jump = jump;
+        ev.graze_kind = CONT_GK_END;
         ev.trials = trials;
         ct_crit_mu(&last, ev.type == CONT_EV_FOLD ? 1.0 : NAN, &ev.mu_re, &ev.mu_im);
         ev.z[0] = last.sec_st.x;
@@ -555,7 +655,11 @@ ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
         ev.sec = last.sec;
         ev.tmpl = last.sec_st;
         snprintf(ev.seq_before, sizeof ev.seq_before, "%s", sl);
-        snprintf(ev.seq_after, sizeof ev.seq_after, "(no orbit past it)");
+        if (isfinite(jump))
+            snprintf(ev.seq_after, sizeof ev.seq_after, "(no orbit past it: the map jumps by "
+                     "%.2g across it)", jump);
+        else
+            snprintf(ev.seq_after, sizeof ev.seq_after, "(no orbit past it)");
         if ((rc = ct_push_event(b, &ev, err)) != SD_OK)
             return rc;
         *jumped = -1;
@@ -600,6 +704,8 @@ ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
         memset(&ev, 0, sizeof ev);
         ev.type = tf >= 0 ? CONT_EV_GRAZE : CONT_EV_SEQ;
         ev.side = side;
+        ev.graze_kind = CONT_GK_PERSIST;   /* an orbit of it was found past it */
+        ev.jump = NAN;
         ev.k = b->n - 1;
         ev.located = fabs(phi - plo) < tolp;
         ev.p = phi;
@@ -629,6 +735,20 @@ ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
     if ((t[2] >= 0) != (dir > 0))
         for (int i = 0; i < 3; i++)
             t[i] = -t[i];
+    /* Next to a grazing the tangent's dG/dq (central differences in p) can
+     * straddle the change of the map; the secant from the last point, a
+     * short natural step away on the same section, is then the better
+     * tangent: taken when the two disagree by more than 25 degrees. */
+    if (rn.sec == a.sec) {
+        double sc[3] = {rn.sec_st.x - a.z[0], rn.sec_st.v - a.z[1], (pn - a.p) / c->pscale};
+        double ns = sqrt(ct_dot3(sc, sc));
+        if (ns > 0.0) {
+            for (int i = 0; i < 3; i++)
+                sc[i] /= ns;
+            if (ct_dot3(sc, t) < 0.9)
+                memcpy(t, sc, sizeof t);
+        }
+    }
     cont_point q;
     ct_make_point(c, &rn, pn, t, 0, &q);
     if ((rc = ct_push_point(b, &q, &rn, err)) != SD_OK)

@@ -403,11 +403,17 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
             if (jumped < 0) {
                 const cont_event *ee = &b->ev[b->nev - 1];
                 b->stop = CONT_STOP_HMIN;
-                snprintf(b->msg, sizeof b->msg, "the branch ends at %s %.10g, %s: no orbit of it "
-                         "past that value (Newton at fixed %s fails beyond; the branch folds "
-                         "there without a smooth turn)", c->pd->name, ee->p,
-                         ee->type == CONT_EV_GRAZE ? "a grazing" : "where its derivative is "
-                         "singular", c->pd->name);
+                if (ee->type == CONT_EV_GRAZE && isfinite(ee->jump) && ee->jump > 1e-6)
+                    snprintf(b->msg, sizeof b->msg, "the branch ends at %s %.10g, a grazing "
+                             "where the map jumps by %.2g (the contact sequence changes past "
+                             "it): no orbit of it past that value", c->pd->name, ee->p,
+                             ee->jump);
+                else
+                    snprintf(b->msg, sizeof b->msg, "the branch ends at %s %.10g, %s: no orbit "
+                             "of it past that value (Newton at fixed %s fails beyond; the "
+                             "branch folds there without a smooth turn)", c->pd->name, ee->p,
+                             ee->type == CONT_EV_GRAZE ? "a grazing" : "where its derivative "
+                             "is singular", c->pd->name);
                 break;
             }
             if (jumped) {
@@ -445,6 +451,21 @@ cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress,
         if (rc != SD_OK) {
             h *= 0.5;
             continue;
+        }
+        /* The corrector moves the point inside the hyperplane t . (y - ya) = h;
+         * moved farther than the step itself, it has left the branch (across a
+         * discontinuity of the map at a grazing, Newton can land on another
+         * family far away): take the step shorter. */
+        {
+            double dmax = 0.0;
+            for (int i = 0; i < 3; i++)
+                dmax = fmax(dmax, fabs(y[i] - (ya[i] + h * a.t[i])));
+            if (!(dmax <= h)) {
+                h *= 0.5;
+                snprintf(e.msg, sizeof e.msg, "the corrector left the branch (it moved %.3g "
+                         "for a step of %.3g)", dmax, h * 2.0);
+                continue;
+            }
         }
         /* Past an end of the range: the point at the end value itself. */
         double p = y[2] * c->pscale;

@@ -84,6 +84,13 @@ enum {
     CONT_EV_NTYPES
 };
 
+/* What a family does at a grazing (MODEL.md 7.4). */
+enum {
+    CONT_GK_PERSIST,          /* goes on past it with the changed contact sequence */
+    CONT_GK_FOLD,             /* turns there (the tangent's q component changes sign) */
+    CONT_GK_END               /* no orbit of it past it: the map jumps there */
+};
+
 /* Why a branch stopped. */
 enum {
     CONT_STOP_NONE,           /* still running */
@@ -129,6 +136,11 @@ typedef struct cont_event {
     double p;                 /* located value */
     double width;             /* final parameter bracket */
     double resid;             /* the test function at the located point */
+    int graze_kind;           /* GRAZE: CONT_GK_* (what the family does there) */
+    double gres;              /* an end at a grazing: max |G| of its orbit (else 0) */
+    double jump;              /* an end at a grazing: max |G| of that orbit's state just
+                                 past it (a finite value as dp -> 0: the map jumps
+                                 there); NaN when not measured */
     double mu_re, mu_im;      /* the critical multiplier (GRAZE, SEQ: the largest) */
     int trials;               /* orbits computed to locate it */
     char why[96];             /* not located: why */

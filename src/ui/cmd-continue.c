@@ -175,7 +175,13 @@ event_line(FILE *f, const cont_branch *b, const cont_event *e, double uf)
         snprintf(what, sizeof what, "grazing (%s)", e->side == MODEL_BACK ? "back" : "drive");
     else
         snprintf(what, sizeof what, "%s", cont_event_name(e->type));
-    if (e->type == CONT_EV_GRAZE || e->type == CONT_EV_SEQ)
+    if (e->type == CONT_EV_GRAZE)
+        snprintf(tail, sizeof tail, "  %s: %s -> %s",
+                 e->graze_kind == CONT_GK_END    ? "the family ends"
+                 : e->graze_kind == CONT_GK_FOLD ? "the family turns (non-smooth fold)"
+                                                 : "the family persists",
+                 e->seq_before, e->seq_after);
+    else if (e->type == CONT_EV_SEQ)
         snprintf(tail, sizeof tail, "  %s -> %s", e->seq_before, e->seq_after);
     char test[40];
     if (isnan(e->resid))

@@ -339,6 +339,102 @@ main(void)
     } else
         ok(0, "P-1 for the cancel");
 
+    /* ===== 5b. The README's P-2 meets a grazing (issue 21 item 2) =====
+     * Fm 0.1, xi 0.15, eps 0.2 with the REPL's tables: the P-2 from omega 0.8
+     * is followed with the variational monodromy until its two drive
+     * episodes nearly merge (the short gap between them closes).  The
+     * grazing is solved for: the turning point's signed distance psi below
+     * 1e-10 at an orbit whose residual is below 1e-10 (the gap's rate is 0
+     * at a turning point by construction).  Past it the flank is captured
+     * into mesh (rule 3) instead of re-entering with the impact law, so the
+     * map jumps: at the grazing orbit's state, 1e-9 past it, the map moves
+     * by a finite amount, 1e-9 before it by about |dG/dp| 1e-9; and no
+     * orbit of the family exists past it (Newton from it fails or leaves). */
+    {
+        params_default(&p);
+        p.Fm = 0.1;
+        p.xi = 0.15;
+        p.eps = 0.2;
+        p.omega = 0.8;
+        sd_pipeline pg;
+        pipe_init(&pg);
+        rc = pipe_update(&pg, &p, &e);
+        rc = rc == SD_OK ? orbit_after(&p, &pg.mesh, 700, 2, &r) : rc;
+        ok(rc == SD_OK, "README: the P-2 at omega 0.8");
+        rc = rc == SD_OK ? branch(&c, &p, &pg.mesh, &r, 2.5, 0.017, &b) : rc;
+        const cont_event *gz = rc == SD_OK ? first_event(&b, CONT_EV_GRAZE) : NULL;
+        ok(gz != NULL && b.stop == CONT_STOP_HMIN, "a grazing ends the branch: %s",
+           rc == SD_OK ? b.msg : "");
+        if (gz != NULL) {
+            printf("# grazing at omega %.12f, psi %.3g, orbit residual %.3g, jump %.3g: %s -> %s\n",
+                   gz->p, gz->resid, gz->gres, gz->jump, gz->seq_before, gz->seq_after);
+            ok(gz->located && fabs(gz->resid) < 1e-10 && gz->gres < 1e-10,
+               "solved: |psi| %.2g and the orbit's |G| %.2g, both below 1e-10", gz->resid,
+               gz->gres);
+            ok(strcmp(gz->seq_before, "gap impact_d gap impact_d") == 0,
+               "the sequence before: two drive episodes (%s)", gz->seq_before);
+            /* Both sides of the grazing at its orbit's state. */
+            model mg;
+            sd_params q = p;
+            double Gs[2] = {NAN, NAN};
+            for (int side = 0; side < 2; side++) {
+                q.omega = gz->p + (side ? 1e-9 : -1e-9) * fabs(2.5 - 0.8);
+                model_init(&mg);
+                integ_state img;
+                if (model_build(&mg, &q, &G, &pg.mesh, &e) == SD_OK
+                    && orbit_map(&mg, &gz->tmpl, gz->sec, gz->z[0], gz->z[1], 2, &img, NULL,
+                                 NULL, &e) == SD_OK)
+                    Gs[side] = fmax(fabs(img.x - gz->z[0]), fabs(img.v - gz->z[1]));
+                model_free(&mg);
+            }
+            printf("# |G| 1e-9 before %.3g, after %.3g\n", Gs[0], Gs[1]);
+            ok(Gs[0] < 1e-6 && Gs[1] > 1e-3, "the map jumps across it: |G| %.2g before, %.2g "
+               "after", Gs[0], Gs[1]);
+            /* No orbit of it a little past: Newton from the grazing orbit
+             * fails, or lands on another orbit (farther than 1e-2). */
+            q.omega = gz->p + 1e-6;
+            model_init(&mg);
+            orbit_result rp;
+            int found = 0;
+            if (model_build(&mg, &q, &G, &pg.mesh, &e) == SD_OK
+                && orbit_shoot(&mg, &gz->tmpl, 2, NULL, NULL, &rp, &e) == SD_OK)
+                found = fmax(fabs(rp.sec_st.x - gz->z[0]), fabs(rp.sec_st.v - gz->z[1])) < 1e-2;
+            model_free(&mg);
+            ok(!found, "no orbit of the family 1e-6 past it");
+        }
+        cont_branch_free(&b);
+        cont_ctx_free(&c);
+
+        /* A grazing the family goes through: the P-1 at omega 0.6 (one drive
+         * episode a period) followed down in omega meets x = -D with a turning
+         * point near 0.4066.  Past it the orbit has a back-side episode more,
+         * and the family turns there (a non-smooth fold: the tangent's q
+         * component changes sign across it, and stability with it). */
+        p.omega = 0.6;
+        rc = orbit_after(&p, &pg.mesh, 700, 1, &r);
+        rc = rc == SD_OK ? branch(&c, &p, &pg.mesh, &r, 0.3, 0.003, &b) : rc;
+        gz = rc == SD_OK ? first_event(&b, CONT_EV_GRAZE) : NULL;
+        ok(gz != NULL && gz->side == MODEL_BACK, "P-1 from omega 0.6 down: a back grazing (%s)",
+           rc == SD_OK ? b.msg : "");
+        if (gz != NULL) {
+            printf("# grazing at omega %.12f, psi %.3g: %s -> %s\n", gz->p, gz->resid,
+                   gz->seq_before, gz->seq_after);
+            ok(gz->located && fabs(gz->resid) < 1e-10, "solved: |psi| %.2g below 1e-10",
+               gz->resid);
+            ok(strcmp(gz->seq_before, "gap impact_d") == 0
+                   && strcmp(gz->seq_after, "gap impact_d gap impact_k") == 0,
+               "one contact episode more past it (%s -> %s)", gz->seq_before, gz->seq_after);
+            const cont_point *qa = &b.pt[gz->k], *qb = &b.pt[gz->k + 1];
+            ok(gz->graze_kind == CONT_GK_FOLD && (qa->t[2] > 0) != (qb->t[2] > 0)
+                   && qa->p > gz->p && qb->p > gz->p && qa->stable != qb->stable,
+               "the family turns there: q tangents %.3g, %.3g, both points above it, stability "
+               "changes", qa->t[2], qb->t[2]);
+        }
+        cont_branch_free(&b);
+        cont_ctx_free(&c);
+        pipe_free(&pg);
+    }
+
     /* ===== 6. Bad input changes nothing and says why ===== */
     ok(cont_find_param("z1", &e) == NULL, "z1 (geometry) refused: %s", e.msg);
     ok(cont_find_param("steps", &e) == NULL, "steps (an integer) refused: %s", e.msg);
