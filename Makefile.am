@@ -26,7 +26,7 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
 	src/core/spectrum.h src/core/spectrum.c src/core/orbit.h src/core/orbit.c \
 	src/core/continue.h src/core/continue-internal.h src/core/continue.c \
-	src/core/continue-orbit.c src/core/continue-locate.c
+	src/core/continue-orbit.c src/core/continue-locate.c src/core/continue2.c
 # Sweeps and caches.
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
 	src/core/map.h src/core/map.c src/core/basins.h src/core/basins-internal.h \
@@ -66,7 +66,7 @@ UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
 	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \
 	src/ui/cmd-ic.c src/ui/cmd-save.c src/ui/cmd-orbit.c src/ui/contui.h \
-	src/ui/cmd-continue.c src/ui/contui-refine.c
+	src/ui/cmd-continue.c src/ui/cmd-continue2.c src/ui/contui-refine.c
 # Text plots of the dynamics and of the tables.
 UI_PLOT_SOURCES = src/ui/cmd-phase.c src/ui/cmd-poincare.c src/ui/cmd-spectrum.c \
 	src/ui/tableplot.h src/ui/tableplot.c

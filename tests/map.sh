@@ -152,6 +152,35 @@ ok "a reversed P2 range is refused, naming P2" \
 "$S" -b --no-init -c "map show motion" > /dev/null 2> ee
 ok "map show without a map says what to run" "[ $? = 1 ] && grep -q 'no map yet' ee"
 
+# The locus of continue2 over a map in its two parameters (issue 21 item 5):
+# the stand-in's P-1 doubles at omega 0.6891; its locus in Fm drawn over a
+# small map in (omega, Fm), in the script, the PNG and the terminal view.
+loc="set Fm 0.1 xi 0.15 eps 0.2 mesh_stiffness square omega 0.686; run 300 --from-rest; \
+orbit 1; continue omega 0.692; continue2 pd Fm 0.101 --max 4; \
+map omega 0.686 0.692 7 Fm 0.1 0.101 3 --transient 50 --keep 20"
+"$S" -b --no-init -c "$loc; plot map --loci script -" > ol 2> el
+ok "plot map --loci: the locus as a line over the cells, with its key" \
+   "[ $? = 0 ] && grep -q '^\$d1 << EOD' ol && grep -q 'd1 using 1:2 with lines lw 2.5' ol \
+    && grep -q 'PD, P-1 (locus 1)' ol && [ \$(sed -n '/^\$d1 << EOD/,/^EOD/p' ol | wc -l) = 6 ]"
+ok "the terminal map marks the locus's cells and names it" \
+   "grep -q '^ *0.1 |.*\*' ol && grep -q '^  \* locus 1: the period doubling of the P-1' ol"
+if command -v "$GP" > /dev/null 2>&1 && "$GP" -e 'set terminal pngcairo' < /dev/null > /dev/null 2>&1; then
+    "$S" -b --no-init -c "$loc; plot map --loci to l.png" > olp 2> elp
+    ok "plot map --loci to FILE.png" \
+       "[ $? = 0 ] && [ -s l.png ] && grep -q '^wrote l.png (.*1 curve' olp && [ ! -s elp ]"
+else
+    n=$((n + 1)); echo "ok $n - plot map --loci to FILE.png # SKIP gnuplot with pngcairo not found"
+fi
+"$S" -b --no-init -c "map load j1.map; plot map --loci script -" > /dev/null 2> el2
+ok "plot map --loci without a locus in the map's parameters says what to run" \
+   "[ $? = 1 ] && grep -q 'plot: --loci: no locus in (omega, Fm) yet: .continue2' el2"
+"$S" -b --no-init -c "continue2 pd Fm 0.2" > /dev/null 2> el3
+ok "continue2 without a located bifurcation says what to run" \
+   "[ $? = 1 ] && grep -q 'continue2: no period doubling located on any branch yet' el3"
+"$S" -b --no-init -c "continue2 hopf Fm 0.2" > /dev/null 2> el4
+ok "continue2 of an unknown kind is refused" \
+   "[ $? = 1 ] && grep -q \"continue2: follows pd, fold or grazing (got 'hopf')\" el4"
+
 # Ctrl-C keeps the finished cells and says how many.
 "$S" -b --no-init -c "map omega 0.5 2.5 200 Fm 0 0.2 100" > ci 2> ce &
 pid=$!

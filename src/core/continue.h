@@ -225,6 +225,52 @@ int cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progr
 int cont_orbit_at(cont_ctx *c, const cont_branch *b, double p, orbit_result *res,
                   sd_err *err);
 
+/* ===== Two-parameter loci (continue2.c) =====
+ * The locus of a bifurcation located on a branch in p1 (a period doubling,
+ * a fold or a grazing) as a second parameter p2 changes: a point at p2 is
+ * the bifurcation of the same kind located on a short branch in p1 at that
+ * p2 (cont_run's locator, so the same tolerances: 1e-8 in p1, a grazing's
+ * margin below 1e-10), across a window about the p1 the last two points
+ * predict; p2 advances by natural steps (halved when the bifurcation is not
+ * found in the window, the locus stopping below 1/256 of the first). */
+typedef struct cont_locus_pt {
+    double p1, p2;            /* the bifurcation's parameters (storage units) */
+    double z[2];              /* its orbit's state at the section */
+    int sec;
+    double resid;             /* the test function there */
+    double width;             /* its final bracket in p1 */
+    double mu_re, mu_im;      /* the critical multiplier */
+} cont_locus_pt;
+
+typedef struct cont_locus {
+    int id;                   /* set by the caller */
+    int from;                 /* the branch it started from (set by the caller) */
+    int type;                 /* CONT_EV_PD, CONT_EV_FOLD or CONT_EV_GRAZE */
+    int side;                 /* GRAZE: MODEL_DRIVE or MODEL_BACK */
+    double side1;             /* +1: the branch reaches it from below in p1, -1 above */
+    const param_desc *pd1, *pd2;
+    int N;                    /* forcing periods of the orbit */
+    double p2_0, target;      /* p2's start and target */
+    size_t n, cap;
+    cont_locus_pt *pt;
+    int stop;                 /* CONT_STOP_* */
+    char msg[200];
+    long orbits;              /* orbits solved */
+} cont_locus;
+
+void cont_locus_init(cont_locus *L);
+void cont_locus_free(cont_locus *L);
+/* The locus of the located event ev of branch `from` (in pd1, at the base
+ * parameters) as pd2 goes from its base value to target.  o: h0 the first
+ * step in p2 (<= 0: |target - p2|/20), maxpts (<= 0: 200).  SD_OK when it
+ * ran (L->stop says why it stopped), SD_EINTR when cancelled (points
+ * kept), SD_EINVAL for an event of another kind, unlocated, or a bad pd2. */
+int cont_locus_run(const sd_params *base, const param_desc *pd1, const param_desc *pd2,
+                   const geom_pair *g, const mesh_tables *t, const cont_branch *from,
+                   const cont_event *ev, double target, const cont_opts *o,
+                   const sd_cancel *cancel, sd_progress *progress, cont_locus *L,
+                   sd_err *err);
+
 /* The cyclic contact sequence of an orbit as "gap impact_d" (the segment
  * holding the orbit's start merged with the last when they agree), its
  * segment count and a hash of it independent of where the cycle starts. */

@@ -29,7 +29,12 @@ struct sess_cont {
     struct ui_branch *br[CONTUI_MAX_BRANCHES];
     int nbr;
     int next_id;
+    cont_locus *loc[CONTUI_MAX_BRANCHES];   /* the loci of continue2 */
+    int nloc;
+    int next_locus;
 };
+
+static struct ui_branch *find_branch(struct session *s, long id);
 
 static struct sess_cont *
 cont_of(struct session *s)
@@ -49,8 +54,51 @@ contui_free(struct session *s)
         cont_branch_free(&c->br[i]->b);
         free(c->br[i]);
     }
+    for (int i = 0; i < c->nloc; i++) {
+        cont_locus_free(c->loc[i]);
+        free(c->loc[i]);
+    }
     free(c);
     s->cont = NULL;
+}
+
+const cont_branch *
+contui_branch(struct session *s, long id, const sd_params **base)
+{
+    struct ui_branch *u = find_branch(s, id);
+    if (u != NULL && base != NULL)
+        *base = &u->base;
+    return u != NULL ? &u->b : NULL;
+}
+
+int
+contui_keep_locus(struct session *s, cont_locus *L)
+{
+    struct sess_cont *c = cont_of(s);
+    if (c->nloc == CONTUI_MAX_BRANCHES) {
+        cont_locus_free(c->loc[0]);
+        free(c->loc[0]);
+        memmove(c->loc, c->loc + 1, (CONTUI_MAX_BRANCHES - 1) * sizeof c->loc[0]);
+        c->nloc--;
+    }
+    cont_locus *k = xcalloc(1, sizeof *k);
+    *k = *L;
+    cont_locus_init(L);   /* the points now belong to the session */
+    k->id = ++c->next_locus;
+    c->loc[c->nloc++] = k;
+    return k->id;
+}
+
+size_t
+contui_loci(struct session *s, const cont_locus *const **out)
+{
+    struct sess_cont *c = s->cont;
+    if (c == NULL || c->nloc == 0) {
+        *out = NULL;
+        return 0;
+    }
+    *out = (const cont_locus *const *)c->loc;
+    return (size_t)c->nloc;
 }
 
 void
@@ -63,8 +111,8 @@ contui_set_orbit(struct session *s, const orbit_result *r)
 }
 
 /* The display unit's factor of pd (storage = display x f). */
-static double
-unit_of(const param_desc *pd)
+double
+contui_unit_of(const param_desc *pd)
 {
     double f = 1.0;
     if (pd->dim != SD_DIM_NONE && params_unit_factor(pd->dim, pd->unit, &f) != 0)
@@ -114,7 +162,7 @@ static struct table *
 branch_table(const struct ui_branch *u)
 {
     const cont_branch *b = &u->b;
-    double f = unit_of(b->pd);
+    double f = contui_unit_of(b->pd);
     char title[200];
     snprintf(title, sizeof title, "branch %d: P-%d continued in %s from %.10g to %.10g", b->id,
              b->N, b->pd->name, b->p0 / f, b->target / f);
@@ -201,7 +249,7 @@ report(struct session *s, const struct ui_branch *u)
 {
     const cont_branch *b = &u->b;
     FILE *f = s->out;
-    double uf = unit_of(b->pd);
+    double uf = contui_unit_of(b->pd);
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (size_t k = 0; k < b->n; k++) {
         lo = fmin(lo, b->pt[k].p);
@@ -313,7 +361,7 @@ cmd_continue_exec(struct session *s, const struct cmd_args *a)
     } else {
         target = parent->b.target;
     }
-    double uf = unit_of(pd);
+    double uf = contui_unit_of(pd);
     cont_opts o;
     cont_opts_default(&o);
     const char *st = cmd_opt(a, "--step");
@@ -458,7 +506,7 @@ cmd_branches_exec(struct session *s, const struct cmd_args *a)
 {
     (void)a;
     struct sess_cont *c = s->cont;
-    if (c == NULL || c->nbr == 0) {
+    if (c == NULL || (c->nbr == 0 && c->nloc == 0)) {
         fprintf(s->out, "no branches yet: `orbit` then `continue PARAM TO` computes one\n");
         return CMD_OK;
     }
@@ -466,7 +514,7 @@ cmd_branches_exec(struct session *s, const struct cmd_args *a)
             "bifurcations (value, multiplier)");
     for (int i = 0; i < c->nbr; i++) {
         const cont_branch *b = &c->br[i]->b;
-        double uf = unit_of(b->pd), lo = HUGE_VAL, hi = -HUGE_VAL;
+        double uf = contui_unit_of(b->pd), lo = HUGE_VAL, hi = -HUGE_VAL;
         for (size_t k = 0; k < b->n; k++) {
             lo = fmin(lo, b->pt[k].p);
             hi = fmax(hi, b->pt[k].p);
@@ -485,6 +533,23 @@ cmd_branches_exec(struct session *s, const struct cmd_args *a)
         if (b->parent)
             fprintf(s->out, "; from branch %d", b->parent);
         fprintf(s->out, "\n");
+    }
+    if (c->nloc > 0) {
+        fprintf(s->out, "loci (continue2):\n%3s %-6s %-8s %-8s %-32s %5s %6s  %s\n", "id",
+                "kind", "param", "along", "range of the second", "N", "points", "from");
+        for (int i = 0; i < c->nloc; i++) {
+            const cont_locus *L = c->loc[i];
+            double f2 = contui_unit_of(L->pd2), lo = HUGE_VAL, hi = -HUGE_VAL;
+            for (size_t k = 0; k < L->n; k++) {
+                lo = fmin(lo, L->pt[k].p2);
+                hi = fmax(hi, L->pt[k].p2);
+            }
+            char range[64];
+            snprintf(range, sizeof range, "%.10g .. %.10g", lo / f2, hi / f2);
+            fprintf(s->out, "%3d %-6s %-8s %-8s %-32s %5d %6zu  branch %d; %s\n", L->id,
+                    cont_event_word(L->type), L->pd1->name, L->pd2->name, range, L->N, L->n,
+                    L->from, L->msg);
+        }
     }
     return CMD_OK;
 }

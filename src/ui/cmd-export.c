@@ -12,16 +12,18 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
     if (a->argc == 4) {
-        /* export branch ID FILE: one of the kept branches. */
+        /* export branch|locus ID FILE: one of the kept branches or loci. */
         long id;
-        if (strcmp(argv[1], "branch") != 0) {
-            sess_error(s, "export: only `export branch ID FILE` takes an ID (got '%s')",
-                       argv[1]);
+        int locus = strcmp(argv[1], "locus") == 0;
+        if (strcmp(argv[1], "branch") != 0 && !locus) {
+            sess_error(s, "export: only `export branch ID FILE` and `export locus ID FILE` "
+                          "take an ID (got '%s')", argv[1]);
             return CMD_ERROR;
         }
-        if (cmd_arg_int(s, argv[2], "export branch: ID", 1, 1000000000, &id) != 0)
+        if (cmd_arg_int(s, argv[2], locus ? "export locus: ID" : "export branch: ID", 1,
+                        1000000000, &id) != 0)
             return CMD_ERROR;
-        struct table *bt = contui_branch_table(s, id);
+        struct table *bt = locus ? contui_locus_table(s, id) : contui_branch_table(s, id);
         if (bt == NULL)
             return CMD_ERROR;
         char bmsg[300];

@@ -147,6 +147,12 @@ parse_args(struct session *s, const struct plot_spec *sp, const struct cmd_args 
     a->from = cmd_opt_long(ca, "--from", 0);
     a->all = cmd_flag(ca, "--all");
     a->branches = cmd_flag(ca, "--branches");
+    a->loci = cmd_flag(ca, "--loci");
+    if (a->loci && strcmp(sp->what, "map") != 0) {
+        sess_error(s, "plot: --loci draws the loci of `continue2` over a map, not over %s",
+                   sp->what);
+        return -1;
+    }
     if (a->branches && !(sp->flags & PF_LAMBDA)) {
         sess_error(s, "plot: --branches draws continuation branches over a bifurcation "
                       "diagram, not over %s", sp->what);
@@ -342,6 +348,8 @@ static const struct cmd_opt plot_opts[] = {
      0, 0},
     {"--branches", OPT_FLAG, NULL, "bifurcation: the continuation branches over the sweep "
      "(solid stable, dashed unstable)", 0, 0, 0},
+    {"--loci", OPT_FLAG, NULL, "map: the loci of continue2 in the map's two parameters", 0, 0,
+     0},
     {"script", OPT_FILE, "FILE.gp|-", "write the gnuplot commands with the data instead", 0, 0,
      0},
     {NULL, 0, NULL, NULL, 0, 0, 0}

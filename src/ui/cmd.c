@@ -25,6 +25,7 @@ extern const struct cmd_entry cmd_period_entry;
 extern const struct cmd_entry cmd_lyap_entry;
 extern const struct cmd_entry cmd_orbit_entry;
 extern const struct cmd_entry cmd_continue_entry;
+extern const struct cmd_entry cmd_continue2_entry;
 extern const struct cmd_entry cmd_branches_entry;
 extern const struct cmd_entry cmd_impacts_entry;
 extern const struct cmd_entry cmd_ic_entry;
@@ -56,6 +57,7 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_bifurcation_entry,
     &cmd_branches_entry,
     &cmd_continue_entry,
+    &cmd_continue2_entry,
     &cmd_echo_entry,
     &cmd_export_entry,
     &cmd_friction_entry,

@@ -9,6 +9,7 @@
 #define SD_CONTUI_H
 
 #include <stddef.h>
+#include "core/continue.h"
 #include "core/orbit.h"
 #include "core/params.h"
 #include "core/sweep.h"
@@ -26,6 +27,26 @@ void contui_free(struct session *s);
 /* Remember r, found by `orbit` at the session's current model, as the
  * orbit `continue` starts from. */
 void contui_set_orbit(struct session *s, const orbit_result *r);
+
+/* The display unit's factor of pd (storage = display x factor). */
+double contui_unit_of(const param_desc *pd);
+
+/* Branch id (0: the latest), and the parameters it was computed at
+ * (base, NULL allowed), or NULL. */
+const cont_branch *contui_branch(struct session *s, long id, const sd_params **base);
+
+/* Keep the locus L in the session (its points move there; L is left
+ * empty); returns its id.  The oldest goes past CONTUI_MAX_BRANCHES. */
+int contui_keep_locus(struct session *s, cont_locus *L);
+/* The session's loci, oldest first. */
+size_t contui_loci(struct session *s, const cont_locus *const **out);
+/* The table of locus id (0: the latest) as `export locus` writes it, or
+ * NULL after reporting an error (cmd-continue2.c). */
+struct table *contui_locus_table(struct session *s, long id);
+/* The loci whose parameters are a map's (px, py, in either order) as
+ * series of the map's figure, in display units (cmd-continue2.c). */
+void contui_loci_series(struct session *s, const param_desc *px, const param_desc *py,
+                        struct figure *f);
 
 /* The table of branch id (0: the latest) as `export branch` writes it, or
  * NULL after reporting an error. */

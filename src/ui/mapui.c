@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include "contui.h"
 #include "core/period.h"
 #include "session.h"
 #include "table.h"
@@ -276,11 +277,51 @@ disp2(const map *mp, double x)
     return x / sweepui_unit(&mp->axis);
 }
 
-/* A map with its classes, for mapui_print_grid. */
+/* A map with its classes, for mapui_print_grid, and the cells the loci of
+ * continue2 in its two parameters pass through (NULL: none). */
 struct heat {
     const map *mp;
     const struct mclasses *mc;
+    const unsigned char *mark;
 };
+
+/* The cells of mp the loci in its parameters pass through: each segment
+ * between two points sampled finely and taken to the nearest cell.  The
+ * loci drawn are listed in *nl; NULL when there are none. */
+static unsigned char *
+loci_marks(struct session *s, const map *mp, int *nl)
+{
+    const cont_locus *const *L;
+    size_t n = contui_loci(s, &L);
+    int nx = mp->spec.row.n, ny = mp->nrows;
+    unsigned char *mark = NULL;
+    *nl = 0;
+    double x0 = map_value1(mp, 0), x1 = map_value1(mp, nx - 1);
+    double y0 = map_value2(mp, 0), y1 = map_value2(mp, ny - 1);
+    for (size_t i = 0; i < n; i++) {
+        int swap = L[i]->pd1 == mp->pd2 && L[i]->pd2 == mp->pd1;
+        if (!swap && !(L[i]->pd1 == mp->pd1 && L[i]->pd2 == mp->pd2))
+            continue;
+        if (mark == NULL)
+            mark = xcalloc((size_t)nx * (size_t)ny, 1);
+        (*nl)++;
+        for (size_t k = 0; k + 1 < L[i]->n || (k == 0 && L[i]->n == 1); k++) {
+            const cont_locus_pt *a = &L[i]->pt[k], *b = &L[i]->pt[k + 1 < L[i]->n ? k + 1 : k];
+            for (int q = 0; q <= 64; q++) {
+                double t = q / 64.0;
+                double u = a->p1 + t * (b->p1 - a->p1), w = a->p2 + t * (b->p2 - a->p2);
+                double px = swap ? w : u, py = swap ? u : w;
+                double fi = x1 != x0 ? (px - x0) / (x1 - x0) * (nx - 1) : 0.0;
+                double fj = y1 != y0 ? (py - y0) / (y1 - y0) * (ny - 1) : 0.0;
+                long ii = lround(fi), jj = lround(fj);
+                if (ii >= 0 && ii < nx && jj >= 0 && jj < ny && fabs(fi - ii) <= 0.5
+                    && fabs(fj - jj) <= 0.5)
+                    mark[(size_t)jj * (size_t)nx + (size_t)ii] = 1;
+            }
+        }
+    }
+    return mark;
+}
 
 static double
 heat_row(const void *ctx, int j)
@@ -295,6 +336,8 @@ heat_cell(const void *ctx, int i, int j, char *sym)
     const struct heat *h = ctx;
     int k = class_index(h->mc, h->mp, j, map_cell(h->mp, i, j));
     *sym = k >= 0 ? h->mc->c[k].sym : ' ';
+    if (h->mark != NULL && h->mark[(size_t)j * (size_t)h->mp->spec.row.n + (size_t)i])
+        *sym = '*';   /* a locus passes here; the class keeps its colour */
     return k;
 }
 
@@ -309,7 +352,9 @@ print_heatmap(struct session *s, const map *mp, int show)
     map_describe(mp, desc, sizeof desc);
     fprintf(o, "map %s\ncells show %s; rows: %s, columns: %s\n", desc, mapui_show_name(show),
             mp->pd2->name, mp->pd1->name);
-    struct heat h = {mp, mc};
+    int nl;
+    unsigned char *mark = loci_marks(s, mp, &nl);
+    struct heat h = {mp, mc, mark};
     struct mapui_grid g = {
         .nx = n1, .ny = mp->nrows, .ctx = &h, .row_value = heat_row, .cell = heat_cell,
         .x_first = disp1(mp, map_value1(mp, 0)), .x_last = disp1(mp, map_value1(mp, n1 - 1)),
@@ -326,6 +371,17 @@ print_heatmap(struct session *s, const map *mp, int show)
         fprintf(o, " %s (%ld)\n", mc->c[k].label, mc->c[k].count);
     }
     mapui_print_blank(o, have, (long)n1 * mp->nrows, mp->shard_n);
+    if (mark != NULL) {
+        const cont_locus *const *L;
+        size_t nloc = contui_loci(s, &L);
+        for (size_t i = 0; i < nloc; i++)
+            if ((L[i]->pd1 == mp->pd1 && L[i]->pd2 == mp->pd2)
+                || (L[i]->pd1 == mp->pd2 && L[i]->pd2 == mp->pd1))
+                fprintf(o, "  * locus %d: the %s of the P-%d (continue2; the cells it passes, "
+                        "their class's colour kept)\n", L[i]->id, cont_event_name(L[i]->type),
+                        L[i]->N);
+    }
+    free(mark);
     free(mc);
 }
 

@@ -594,10 +594,32 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
         gp_data_row(g, v, 3);
     }
     gp_data_end(g);
+    /* --loci: the loci of continue2 in the map's two parameters. */
+    if (a->loci) {
+        sd_err e;
+        const param_desc *px = params_lookup(t->col[0], &e);
+        const param_desc *py = params_lookup(t->col[1], &e);
+        if (px != NULL && py != NULL)
+            contui_loci_series(s, px, py, f);
+        if (f->n == 0) {
+            sess_error(s, "plot: --loci: no locus in (%s, %s) yet: `continue2 pd|fold|grazing "
+                          "%s TO` from a branch in %s traces one", t->col[0],
+                       t->col[1], t->col[1], t->col[0]);
+            return -1;
+        }
+        write_blocks(g, f);
+        gp_printf(g, "set key outside top left horizontal reverse Left samplen 2\n");
+    }
     /* The success line counts the cells as the figure's points. */
     f->points += t->nrows;
     gp_printf(g, "plot $map using 1:2:(%.10g):(%.10g):3 with boxxyerror fillcolor palette "
-              "notitle\n", hx / 2, hy / 2);
+              "notitle", hx / 2, hy / 2);
+    for (int i = 0; i < f->n; i++) {
+        gp_printf(g, ", \\\n     $d%d using 1:2 %s title ", i + 1, f->sr[i].with);
+        gp_quote(g, f->sr[i].title);
+        f->curves++;
+    }
+    gp_printf(g, "\n");
     return 0;
 }
 

@@ -114,6 +114,7 @@ struct plot_args {
     long episode;             /* `plot episode N` (0: the largest peak) */
     int all;                  /* --all */
     int branches;             /* --branches: the continuation branches (bifurcation) */
+    int loci;                 /* --loci: the two-parameter loci (map) */
 };
 
 /* One drawn series: points (NaN x: a break in the line), how it is drawn

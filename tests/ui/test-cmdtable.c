@@ -333,7 +333,12 @@ main(void)
         "continue omega 1.3 --max 3",
         "spectrum x", "sweep omega 1 1.2 3 --transient 2 --keep 4", "sweep transitions",
         "map omega 1 1.2 2 Fm 0.1 0.2 2 --transient 2 --keep 4",
-        "basins x -1 1 2 v -1 1 2 --transient 2 --keep 4", NULL
+        "basins x -1 1 2 v -1 1 2 --transient 2 --keep 4",
+        /* A locus needs a located bifurcation: the stand-in's P-1 doubles
+         * at omega 0.6891 (continue.sd). */
+        "set Fm 0.1 xi 0.15 eps 0.2 mesh_stiffness square omega 0.686", "run 300 --from-rest",
+        "orbit 1",
+        "continue omega 0.692", "continue2 pd Fm 0.1005 --max 3", NULL
     };
     int all_ok = 1;
     for (int i = 0; computing[i] != NULL; i++) {

@@ -365,6 +365,47 @@ main(void)
         const cont_event *gz = rc == SD_OK ? first_event(&b, CONT_EV_GRAZE) : NULL;
         ok(gz != NULL && b.stop == CONT_STOP_HMIN, "a grazing ends the branch: %s",
            rc == SD_OK ? b.msg : "");
+        /* ===== 5c. The locus of its period doubling in Fm (issue 21 item 5) =====
+         * continue2's points are the doubling located on short branches at
+         * fixed Fm; each must agree with the doubling an independent branch
+         * finds: the P-2 reached from rest 0.01 before it, continued across
+         * with another step (test: within 1e-7, the locator's 1e-8 twice
+         * with room). */
+        const cont_event *pdv = rc == SD_OK ? first_event(&b, CONT_EV_PD) : NULL;
+        ok(pdv != NULL && pdv->located, "README: the P-2's period doubling located");
+        if (pdv != NULL) {
+            cont_locus L;
+            cont_locus_init(&L);
+            cont_opts lopt;
+            cont_opts_default(&lopt);
+            int lr = cont_locus_run(&p, cont_find_param("omega", &e), cont_find_param("Fm", &e),
+                                    &G, &pg.mesh, &b, pdv, 0.12, &lopt, NULL, NULL, &L, &e);
+            ok(lr == SD_OK && L.stop == CONT_STOP_END && L.n >= 4,
+               "continue2 pd Fm 0.12: %zu points, %s", L.n, lr == SD_OK ? L.msg : e.msg);
+            size_t pick[3] = {1, L.n / 2, L.n - 1};
+            for (int q = 0; q < 3 && L.n >= 4; q++) {
+                const cont_locus_pt *lp = &L.pt[pick[q]];
+                sd_params p2 = p;
+                p2.Fm = lp->p2;
+                p2.omega = lp->p1 - 0.01;
+                orbit_result r2;
+                cont_ctx c2;
+                cont_branch bq;
+                int r2c = orbit_after(&p2, &pg.mesh, 700, 2, &r2), inited = r2c == SD_OK;
+                r2c = inited ? branch(&c2, &p2, &pg.mesh, &r2, lp->p1 + 0.01, 0.0013, &bq) : r2c;
+                const cont_event *pe = r2c == SD_OK ? first_event(&bq, CONT_EV_PD) : NULL;
+                printf("# Fm %.10f: locus omega %.12f, one-parameter %.12f\n", lp->p2, lp->p1,
+                       pe != NULL ? pe->p : NAN);
+                ok(pe != NULL && pe->located && fabs(pe->p - lp->p1) < 1e-7,
+                   "Fm %.6f: the locus is within 1e-7 of the branch's doubling (%.2g)", lp->p2,
+                   pe != NULL ? fabs(pe->p - lp->p1) : HUGE_VAL);
+                if (inited) {
+                    cont_branch_free(&bq);
+                    cont_ctx_free(&c2);
+                }
+            }
+            cont_locus_free(&L);
+        }
         if (gz != NULL) {
             printf("# grazing at omega %.12f, psi %.3g, orbit residual %.3g, jump %.3g: %s -> %s\n",
                    gz->p, gz->resid, gz->gres, gz->jump, gz->seq_before, gz->seq_after);
