@@ -11,6 +11,7 @@
 #endif
 #include "period.h"
 #include "lyapunov.h"
+#include "orbit.h"
 
 /* ===================== Points ===================== */
 
@@ -119,14 +120,43 @@ window_events(const traj *t, int64_t m_from, sweep_point *out)
     }
 }
 
-/* The top exponent of p from its end state with the model in w: Benettin
+/* The top exponent of p from its end state with the model in w: for a
+ * periodic point the Floquet exponent of its orbit (Newton from the end
+ * state; accepted when the orbit lies within 1e-3 of it, so that it is the
+ * point's own), else, and where that fails, the windowed estimate: Benettin
  * (MODEL.md 7), or what lyap_method_for puts in its place. */
 int
 sw_point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel *cancel, sd_err *err)
 {
     lyap_result lr;
     sd_err e;
-    int rc;
+    int rc, src = SWEEP_LAMBDA_WINDOW;
+    if (p->period > 0 && p->period <= ORBIT_NMAX && w->m.impacts != SD_IMPACTS_FULL) {
+        orbit_result *r = malloc(sizeof *r);
+        if (r == NULL)
+            return sd_err_set(err, SD_ENOMEM, "out of memory for the point's orbit");
+        rc = orbit_shoot(&w->m, &p->end, p->period, NULL, cancel, r, &e);
+        if (rc == SD_EINTR) {
+            free(r);
+            if (err != NULL)
+                *err = e;
+            return rc;
+        }
+        int own = rc == SD_OK && r->dz < 1e-3 * fmax(1.0, fabs(p->end.x)) && isfinite(r->lambda);
+        double lam = r->lambda;
+        free(r);
+        /* Newton's maps and the monodromy's tangents: about four passes of
+         * the period per iteration, counted as the steps of one. */
+        w->steps += 4ULL * (uint64_t)p->period * (uint64_t)w->m.nivl;
+        if (own) {
+            p->have_lambda = SWEEP_LAMBDA_FLOQUET;
+            p->lambda = lam;
+            if (p->cls != PERIOD_CONVERGING)
+                p->cls = period_classify(p->period, 1, p->lambda, w->m.lyap_tol);
+            return SD_OK;
+        }
+        src = SWEEP_LAMBDA_WINDOW_NONEWTON;
+    }
     int meth = lyap_method_for(LYAP_BENETTIN, w->m.method, w->m.impacts, NULL);
     if (meth == LYAP_VARIATIONAL)
         rc = lyap_variational(&w->m, &p->end, sw->spec.keep, cancel, NULL, &lr, &e);
@@ -137,7 +167,7 @@ sw_point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel *can
             *err = e;
         return rc;
     }
-    p->have_lambda = rc == SD_OK;
+    p->have_lambda = rc == SD_OK ? src : SWEEP_LAMBDA_NONE;
     p->lambda = rc == SD_OK ? lr.lambda : NAN;
     /* Benettin integrates two copies over every interval, the variational
      * method one (with its tangent). */

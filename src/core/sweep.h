@@ -139,6 +139,20 @@ typedef struct sweep_grid {
 } sweep_grid;
 
 /* One point of a sweep. */
+/* How a point's exponent was computed (sweep_point.have_lambda; any
+ * non-zero value means it was).  A periodic point takes the Floquet
+ * exponent of its orbit (Newton from the point's end state, the
+ * variational monodromy: MODEL.md 7.2), exact and independent of where a
+ * window starts; where Newton finds no orbit there, or with impacts full,
+ * the windowed estimate stands and the record says which. */
+enum {
+    SWEEP_LAMBDA_NONE = 0,
+    SWEEP_LAMBDA_WINDOW = 1,          /* windowed (Benettin, or variational) over keep */
+    SWEEP_LAMBDA_FLOQUET = 2,         /* ln max |mu| / (p T) of the point's P-p orbit */
+    SWEEP_LAMBDA_WINDOW_NONEWTON = 3  /* windowed: a periodic point whose orbit Newton
+                                         did not find from its end state */
+};
+
 typedef struct sweep_point {
     double value;             /* swept value, storage unit */
     uint64_t key;             /* cache key */
@@ -148,7 +162,7 @@ typedef struct sweep_point {
     int cls;                  /* PERIOD_* motion type */
     int period;               /* period found, 0 when none within PERIOD_PMAX */
     double resid;             /* period-detection residual (max |P_{m+p} - P_m|) */
-    int have_lambda;          /* 1 when lambda was computed */
+    int have_lambda;          /* SWEEP_LAMBDA_*: 0 when lambda was not computed */
     double lambda;            /* top exponent per unit tau (NaN when not computed) */
     unsigned modes;           /* modes visited in the kept window (bit INTEG_*) */
     unsigned region;          /* SWEEP_RG_* where boundary contacts began in the window */

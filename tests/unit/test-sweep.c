@@ -12,6 +12,8 @@
 #include "core/geometry.h"
 #include "core/period.h"
 #include "core/sweep.h"
+#include "core/lyapunov.h"
+#include "core/model.h"
 #include "fixtures.h"
 #include "tap.h"
 
@@ -212,7 +214,7 @@ test_cache(void)
     run(&l, &s, &P, &e);
     int have = 0, nolam = 0;
     for (int i = 0; i < 21; i++) {
-        have += l.pts[0][i].have_lambda;
+        have += l.pts[0][i].have_lambda != 0;   /* SWEEP_LAMBDA_*: a kind, not a count */
         nolam += b.pts[0][i].have_lambda == 0;
     }
     ok(l.computed == 0 && l.lyap_added == nolam && have == 21,
@@ -223,6 +225,63 @@ test_cache(void)
         if (b.pts[0][i].have_lambda && b.pts[0][i].lambda != l.pts[0][i].lambda)
             consistent = 0;
     ok(consistent, "exponents computed with the point equal those added later");
+
+    /* With impacts (issue 21 item 4): a periodic point's exponent is its
+     * orbit's Floquet exponent (Newton from the point's end state, the
+     * variational monodromy through the impact episodes), recorded as such.
+     * A windowed estimate converges to it as 1/window (the tangent's
+     * oscillation about the decay, 1.2e-3 over 200 periods in
+     * test-lyapunov): over 4000 periods it must lie within 2e-4 of it.
+     * Aperiodic points keep the windowed estimate. */
+    {
+        sd_params pi = P;
+        pi.impacts = SD_IMPACTS_BOUNDARY;
+        pi.Fm = 0.1;
+        pi.xi = 0.15;
+        pi.eps = 0.2;
+        sweep li;
+        sweep_spec si;
+        spec_omega(&si, 0.7, 0.9, 5);
+        si.transient = 400;
+        si.keep = 100;
+        si.lyap = 1;
+        sweep_env ei;
+        env_init(&ei, 1, NULL);
+        int rl = run(&li, &si, &pi, &ei);
+        int nf = 0, nw = 0, good = rl == SD_OK;
+        double worst = 0.0;
+        model mi;
+        model_init(&mi);
+        sd_err me;
+        good &= model_build(&mi, &pi, &G, NULL, &me) == SD_OK;
+        for (int i = 0; good && i < si.n; i++) {
+            sweep_point *q = &li.pts[0][i];
+            if (q->period > 0) {
+                nf += q->have_lambda == SWEEP_LAMBDA_FLOQUET;
+                sd_params pq = pi;
+                pq.omega = q->value;
+                lyap_result lb;
+                if (model_build(&mi, &pq, &G, NULL, &me) == SD_OK
+                    && lyap_benettin(&mi, &q->end, 4000, 0.0, NULL, NULL, &lb, &me) == SD_OK)
+                    worst = fmax(worst, fabs(lb.lambda - q->lambda));
+                good &= q->lambda < 0.0;
+            } else {
+                nw += q->have_lambda == SWEEP_LAMBDA_WINDOW;
+            }
+        }
+        model_free(&mi);
+        int nper = 0;
+        for (int i = 0; i < si.n && rl == SD_OK; i++)
+            nper += li.pts[0][i].period > 0;
+        printf("# impacts: %d periodic points (%d Floquet), %d windowed; worst |windowed(4000) "
+               "- Floquet| %.3g\n", nper, nf, nw, worst);
+        ok(good && nper > 0 && nf == nper && nw == si.n - nper,
+           "--lyap with impacts: the %d periodic points take their orbit's Floquet exponent, "
+           "recorded as such", nper);
+        ok(worst < 2e-4, "windowed estimates over 4000 periods within 2e-4 of them (%.2g)",
+           worst);
+        sweep_free(&li);
+    }
 
     /* Fixed start: up and down share every point. */
     sweep both;
