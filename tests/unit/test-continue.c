@@ -290,6 +290,25 @@ main(void)
         ok(r1 == SD_OK && (r2 != SD_OK || fmax(fabs(past.st.x - at.st.x),
                                                fabs(past.st.v - at.st.v)) > 1e-3),
            "no orbit of the branch 1e-6 past the fold");
+        /* Its locus in Fm (continue2 fold): every point a fold, a
+         * multiplier within 1e-4 of +1 (the location's 1e-8 in omega moves
+         * a multiplier at a fold by its square root), the branch through
+         * it turning. */
+        cont_locus L;
+        cont_locus_init(&L);
+        cont_opts lopt;
+        cont_opts_default(&lopt);
+        lopt.maxpts = 4;
+        int lr = cont_locus_run(&p, cont_find_param("omega", &e), cont_find_param("Fm", &e), &G,
+                                &pl.mesh, &b, fold, 0.102, &lopt, NULL, NULL, &L, &e);
+        double wmu = 0.0;
+        for (size_t k = 0; lr == SD_OK && k < L.n; k++)
+            wmu = fmax(wmu, fabs(L.pt[k].mu_re - 1.0));
+        printf("# fold locus: %zu points to Fm %.6f, worst |mu - 1| %.2g\n", L.n,
+               L.n ? L.pt[L.n - 1].p2 : NAN, wmu);
+        ok(lr == SD_OK && L.n == 4 && L.pt[3].p2 > 0.1 && wmu < 1e-4,
+           "continue2 fold: %zu points, each a multiplier within 1e-4 of +1 (%.2g)", L.n, wmu);
+        cont_locus_free(&L);
     }
     cont_branch_free(&b);
     cont_ctx_free(&c);
@@ -470,6 +489,21 @@ main(void)
                    && qa->p > gz->p && qb->p > gz->p && qa->stable != qb->stable,
                "the family turns there: q tangents %.3g, %.3g, both points above it, stability "
                "changes", qa->t[2], qb->t[2]);
+            /* Its locus in Fm (continue2 grazing): every point solved to a
+             * margin below 1e-10. */
+            cont_locus L;
+            cont_locus_init(&L);
+            cont_opts lopt;
+            cont_opts_default(&lopt);
+            lopt.maxpts = 4;
+            int lr = cont_locus_run(&p, cont_find_param("omega", &e), cont_find_param("Fm", &e),
+                                    &G, &pg.mesh, &b, gz, 0.12, &lopt, NULL, NULL, &L, &e);
+            double wpsi = 0.0;
+            for (size_t k = 0; lr == SD_OK && k < L.n; k++)
+                wpsi = fmax(wpsi, fabs(L.pt[k].resid));
+            ok(lr == SD_OK && L.n == 4 && wpsi < 1e-10,
+               "continue2 grazing: %zu points, margins below 1e-10 (%.2g)", L.n, wpsi);
+            cont_locus_free(&L);
         }
         cont_branch_free(&b);
         cont_ctx_free(&c);
