@@ -706,4 +706,5 @@ contui_figure_series(struct session *s, struct figure *f)
             series_point(sr, L[i].x[k], L[i].y[k]);
     }
     contui_lines_free(L, n);
+    contui_loci_crossings(s, f);
 }

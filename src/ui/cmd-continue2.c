@@ -10,6 +10,7 @@
 #include "core/continue.h"
 #include "plot-int.h"
 #include "progress.h"
+#include "sweepui.h"
 #include "table.h"
 #include "util.h"
 
@@ -117,6 +118,57 @@ contui_loci_series(struct session *s, const param_desc *px, const param_desc *py
         for (size_t j = 0; j < L[i]->n; j++) {
             double a = L[i]->pt[j].p1 / f1, b = L[i]->pt[j].p2 / f2;
             series_point(sr, swap ? b : a, swap ? a : b);
+        }
+    }
+}
+
+void
+contui_loci_crossings(struct session *s, struct figure *f)
+{
+    const sweep *sw = sweepui_current(s);
+    const cont_locus *const *L;
+    size_t n = contui_loci(s, &L);
+    if (sw == NULL || n == 0)
+        return;
+    /* The diagram's x extent of the points: the lines span it. */
+    double ylo = HUGE_VAL, yhi = -HUGE_VAL;
+    for (int d = 0; d < sw->ndir; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            const sweep_point *p = &sw->pts[d][i];
+            for (int k = 0; k < p->npc && p->x != NULL; k++) {
+                ylo = fmin(ylo, p->x[k]);
+                yhi = fmax(yhi, p->x[k]);
+            }
+        }
+    if (!(yhi >= ylo))
+        return;
+    double unit = sweepui_unit(sw);
+    int first = 1;
+    for (size_t i = 0; i < n; i++) {
+        /* The sweep's parameter is the locus's first (the crossing where its
+         * second has the sweep's value) or its second (the reverse). */
+        int along2 = L[i]->pd2 == sw->pd;
+        if (!along2 && L[i]->pd1 != sw->pd)
+            continue;
+        const param_desc *other = along2 ? L[i]->pd1 : L[i]->pd2;
+        param_value ov;
+        params_load(&sw->base, other, &ov);
+        for (size_t k = 0; k + 1 < L[i]->n; k++) {
+            const cont_locus_pt *a = &L[i]->pt[k], *b = &L[i]->pt[k + 1];
+            double oa = along2 ? a->p1 : a->p2, ob = along2 ? b->p1 : b->p2;
+            if (!((oa - ov.x) * (ob - ov.x) <= 0.0) || oa == ob)
+                continue;
+            double t = (ov.x - oa) / (ob - oa);
+            double xa = along2 ? a->p2 : a->p1, xb = along2 ? b->p2 : b->p1;
+            double xc = (xa + t * (xb - xa)) / unit;
+            char title[120];
+            snprintf(title, sizeof title, "%s", first ? "loci of continue2" : "");
+            struct series *sr = series_add(f, title, "with lines lw 1.5 dt 3 lc rgb \"#000000\"");
+            if (sr == NULL)
+                return;
+            series_point(sr, xc, ylo);
+            series_point(sr, xc, yhi);
+            first = 0;
         }
     }
 }

@@ -48,6 +48,11 @@ struct table *contui_locus_table(struct session *s, long id);
 void contui_loci_series(struct session *s, const param_desc *px, const param_desc *py,
                         struct figure *f);
 
+/* Where the loci cross the current sweep's base (the other parameter at
+ * the sweep's value), vertical lines over the bifurcation diagram
+ * (plot bifurcation --branches; cmd-continue2.c). */
+void contui_loci_crossings(struct session *s, struct figure *f);
+
 /* The table of branch id (0: the latest) as `export branch` writes it, or
  * NULL after reporting an error. */
 struct table *contui_branch_table(struct session *s, long id);
