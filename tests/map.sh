@@ -171,6 +171,10 @@ if command -v "$GP" > /dev/null 2>&1 && "$GP" -e 'set terminal pngcairo' < /dev/
 else
     n=$((n + 1)); echo "ok $n - plot map --loci to FILE.png # SKIP gnuplot with pngcairo not found"
 fi
+"$S" -b --no-init -c "$loc; sweep omega 0.686 0.692 4 --transient 50 --keep 20; \
+plot bifurcation --branches script -" > ob 2> eb
+ok "plot bifurcation --branches: a line where the locus crosses the sweep's Fm" \
+   "[ $? = 0 ] && grep -q 'loci of continue2' ob"
 "$S" -b --no-init -c "map load j1.map; plot map --loci script -" > /dev/null 2> el2
 ok "plot map --loci without a locus in the map's parameters says what to run" \
    "[ $? = 1 ] && grep -q 'plot: --loci: no locus in (omega, Fm) yet: .continue2' el2"
