@@ -150,6 +150,10 @@ cmd_orbit_exec(struct session *s, const struct cmd_args *a)
             r.jac == ORBIT_JAC_VAR ? "variational, saltation matrices"
                                    : "central differences of the map",
             r.M[0][0], r.M[0][1], r.M[1][0], r.M[1][1]);
+    if (check_fd && r.jac != ORBIT_JAC_VAR)
+        fprintf(f, "--check-fd: the monodromy above is the central differences already (%s)\n",
+                s->mdl.impacts == SD_IMPACTS_FULL ? "impacts full: the pulses carry no tangent"
+                                                  : "--fd");
     if (check_fd && r.jac == ORBIT_JAC_VAR) {
         /* The check: central differences of the map at the same section. */
         double Mf[2][2], d = 0.0, sc = 0.0;
