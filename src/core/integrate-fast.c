@@ -204,8 +204,8 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
             const double m1 = dk1 * dn1 + h * ((k2 + lam * dv1) * nd1 * dv1
                                                + (lam * dn1 + cvc) * ae);
             if (m0 * m1 < 0.0) {
-                const gctx g = {m, iv, st, 0, 0, 2, NULL};
-                const double y0[DIM] = {x, v};
+                const gctx g = {m, iv, st, 0, 0, 2, NULL, NULL};
+                const double y0[IG_DIM] = {x, v};
                 const double Pe = ig_imp_peak(ws, &g, iv->u0, h, y0, sg * B0, sg * m0, sg * B1,
                                               sg * m1);
                 fpk = fabs(Pe) > fpk ? fabs(Pe) : fpk;

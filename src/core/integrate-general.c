@@ -61,7 +61,7 @@ ep_substep(const model *m, const integ_state *st, double u, double x, double v, 
     const double H = ep_span(m);
     const double N = (double)ep_nsub(m, p), fine = p == 2 ? H / (N * N) : ep_point(H, 1.0 / N, p);
     double d, dd, z;
-    imp_def(m, st->mode, x, v, &d, &dd);
+    impact_deformation(m, st->mode, x, v, &d, &dd);
     /* After the entry. */
     z = ep_since_entry(m, st, u);
     if (z >= 0.0 && z < H) {
@@ -106,13 +106,14 @@ ep_substep(const model *m, const integ_state *st, double u, double x, double v, 
  * loop takes that sub-step as before.  Returns 1 when the interval is done. */
 
 /* x'' of an impact mode (not clamped) at (x, v) and the stage c of its side:
- * grhs's s->F - h force_xv with force_xv = +-imp_bracket. */
+ * grhs's s->F - h force_xv with force_xv = +-impact_bracket. */
 static inline double
-imp_acc(const model *m, int drive, double lam, const model_stage *c, double x, double v)
+imp_acc(integ_pow_memo *pw, const model *m, int drive, double lam, const model_stage *c, double x,
+        double v)
 {
     double d = drive ? x - m->D : -(x + m->D), dd = drive ? v : -v;
     double k = drive ? c->kd : c->kk, h = drive ? c->hd : c->hk;
-    double dn = contact_pow(m, d);
+    double dn = contact_pow(pw, m, d);
     double b = k * dn + lam * dn * dd + m->cv * m->c * dd;
     return c->F - h * (drive ? b : -b);
 }
@@ -134,7 +135,7 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
         if (!(s > 0.0))
             break;
         const double x = st->x, v = st->v;
-        const double a1 = imp_acc(m, drive, lam, &cu, x, v);
+        const double a1 = imp_acc(g->pw, m, drive, lam, &cu, x, v);
         int last = 1;
         if (graded) {
             double sub = ep_substep(m, st, u, x, v, a1, s, 2);
@@ -156,31 +157,31 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
         ws->n_sub++;
         const double s2 = 0.5 * s, s6 = s / 6.0;
         const double xa = x + s2 * v, va = v + s2 * a1;
-        const double a2 = imp_acc(m, drive, lam, p1, xa, va);
+        const double a2 = imp_acc(g->pw, m, drive, lam, p1, xa, va);
         const double xq = x + s2 * va, vq = v + s2 * a2;
-        const double a3 = imp_acc(m, drive, lam, p1, xq, vq);
+        const double a3 = imp_acc(g->pw, m, drive, lam, p1, xq, vq);
         const double xc = x + s * vq, vc = v + s * a3;
-        const double a4 = imp_acc(m, drive, lam, p2, xc, vc);
-        double y0[DIM] = {x, v}, y1[DIM] = {0.0};
+        const double a4 = imp_acc(g->pw, m, drive, lam, p2, xc, vc);
+        double y0[IG_DIM] = {x, v}, y1[IG_DIM] = {0.0};
         y1[0] = x + s6 * (v + 2.0 * (va + vq) + vc);
         y1[1] = v + s6 * (a1 + 2.0 * (a2 + a3) + a4);
         /* The events of the general loop (evf, graze_step) at this end. */
         double d0, dd0, d1, dd1;
-        imp_def(m, st->mode, x, v, &d0, &dd0);
-        imp_def(m, st->mode, y1[0], y1[1], &d1, &dd1);
+        impact_deformation(m, st->mode, x, v, &d0, &dd0);
+        impact_deformation(m, st->mode, y1[0], y1[1], &d1, &dd1);
         if (d1 < 0.0 || (!nocap && -dd1 < 0.0 && -dd0 >= 0.0)
-            || imp_bracket(m, st, p2, y1[0], y1[1]) < 0.0 || (dd0 < 0.0 && dd1 > 0.0)) {
+            || impact_bracket(g->pw, m, st, p2, y1[0], y1[1]) < 0.0 || (dd0 < 0.0 && dd1 > 0.0)) {
             ws->n_sub--;   /* the general loop repeats this trial */
             break;
         }
         /* step_peaks: x'' at the ends is a1 and ae (grhs's), the rates from
          * force_rate; a step with a turn of P goes to step_peaks itself. */
         if (!ws->no_peaks) {
-            const double ae = imp_acc(m, drive, lam, p2, y1[0], y1[1]);
+            const double ae = imp_acc(g->pw, m, drive, lam, p2, y1[0], y1[1]);
             const double kdot = (mode_k(st->mode, p2) - mode_k(st->mode, &cu)) / s;
             double P0, P1, dP0, dP1;
-            ig_force_rate(m, st, &cu, y0, a1, kdot, &P0, &dP0);
-            ig_force_rate(m, st, p2, y1, ae, kdot, &P1, &dP1);
+            ig_force_rate(g->pw, m, st, &cu, y0, a1, kdot, &P0, &dP0);
+            ig_force_rate(g->pw, m, st, p2, y1, ae, kdot, &P1, &dP1);
             if (dP0 * dP1 < 0.0) {
                 ig_step_peaks(ws, g, u, &cu, y0, p2, y1, s);
             } else if (dd0 > 0.0 && dd1 < 0.0) {
@@ -236,8 +237,8 @@ ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w
     model_stage cu = iv->s[0], c1, cb, cbest;
     stage_cache sc;
     sc.n = sc.next = 0;
-    gctx g = {m, iv, st, 0, 0, 0, &sc};
-    double y0[DIM], y1[DIM], yb[DIM], ybest[DIM];
+    gctx g = {m, iv, st, 0, 0, 0, &sc, &ws->pw};
+    double y0[IG_DIM], y1[IG_DIM], yb[IG_DIM], ybest[IG_DIM];
     int list[EVF_PULSE + INTEG_MAX_PULSE];
 
     ig_resolve(ws, m, st, iv, u, &cu, w, tau0);
@@ -292,7 +293,7 @@ ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w
         } else {
             if ((w == NULL ? ep_graded(m) : ep_graded_tangent(m)) && ig_is_impact(st->mode)
                 && !st->clamped) {
-                double dy[DIM];
+                double dy[IG_DIM];
                 ig_grhs(&g, &cu, y0, dy);
                 double sub = ep_substep(m, st, u, y0[0], y0[1], dy[1], s, w == NULL ? 2 : 4);
                 if (sub < s) {

@@ -22,7 +22,7 @@
 #include "integrate.h"
 #include "pow109.h"
 
-#define DIM INTEG_DIM_MAX
+#define IG_DIM INTEG_DIM_MAX  /* components of the general path's packed state */
 
 #ifndef SD_USE_POW109
 #define SD_USE_POW109 1       /* 0: pow() for every contact index (for comparisons) */
@@ -77,35 +77,35 @@ contact_pow_eval(const model *m, double d)
 /* The general path asks for d^n of the same state many times: the end of a
  * step is evaluated by the event functions, the peak search (step_peaks),
  * the sample (after_step), and again as the start of the next step (its
- * first stage, the sub-step length).  A two-entry memo per thread, keyed on
- * the exact (d, n), returns the same double as the evaluation (it is one),
- * so results are unchanged; it removes about half of the powers of the
- * graded sub-steps.  (The fast loops keep their own d^n.) */
-extern __thread double ig_pw_d[2], ig_pw_n[2], ig_pw_r[2];   /* integrate-step.c */
-extern __thread int ig_pw_next;
-
+ * first stage, the sub-step length).  The workspace's two-entry memo
+ * (integ_pow_memo), keyed on the exact (d, n), returns the same double as
+ * the evaluation (it is one), so results are unchanged; it removes about
+ * half of the powers of the graded sub-steps.  pw NULL: no memo.  (The fast
+ * loops keep their own d^n.) */
 static inline double
-contact_pow(const model *m, double d)
+contact_pow(integ_pow_memo *pw, const model *m, double d)
 {
     if (!(d > 0.0))
         return 0.0;   /* both evaluations give 0 for d <= 0 and NaN */
+    if (pw == NULL)
+        return contact_pow_eval(m, d);
     const double n = m->n;
-    if (d == ig_pw_d[0] && n == ig_pw_n[0])
-        return ig_pw_r[0];
-    if (d == ig_pw_d[1] && n == ig_pw_n[1])
-        return ig_pw_r[1];
+    if (d == pw->d[0] && n == pw->n[0])
+        return pw->r[0];
+    if (d == pw->d[1] && n == pw->n[1])
+        return pw->r[1];
     const double r = contact_pow_eval(m, d);
-    const int j = ig_pw_next;
-    ig_pw_d[j] = d;
-    ig_pw_n[j] = n;
-    ig_pw_r[j] = r;
-    ig_pw_next = j ^ 1;
+    const int j = pw->next;
+    pw->d[j] = d;
+    pw->n[j] = n;
+    pw->r[j] = r;
+    pw->next = j ^ 1;
     return r;
 }
 
 /* Deformation d and rate d' of an impact mode. */
 static inline void
-imp_def(const model *m, int mode, double x, double v, double *d, double *dd)
+impact_deformation(const model *m, int mode, double x, double v, double *d, double *dd)
 {
     if (mode == INTEG_IMPACT_D) {
         *d = x - m->D;
@@ -118,12 +118,13 @@ imp_def(const model *m, int mode, double x, double v, double *d, double *dd)
 
 /* The unclamped contact-law bracket k d^n + lam d^n d' + c_v c d'. */
 static inline double
-imp_bracket(const model *m, const integ_state *st, const model_stage *s, double x, double v)
+impact_bracket(integ_pow_memo *pw, const model *m, const integ_state *st, const model_stage *s,
+               double x, double v)
 {
     double d, dd;
-    imp_def(m, st->mode, x, v, &d, &dd);
+    impact_deformation(m, st->mode, x, v, &d, &dd);
     double k = st->mode == INTEG_IMPACT_D ? s->kd : s->kk;
-    double dn = contact_pow(m, d);
+    double dn = contact_pow(pw, m, d);
     return k * dn + st->lam * dn * dd + m->cv * m->c * dd;
 }
 
@@ -134,28 +135,30 @@ imp_bracket(const model *m, const integ_state *st, const model_stage *s, double 
  * dP/dlam = d^n x'.  d^(n-1) is d^n / d (the memo's d^n; n >= 1, so it
  * tends to 0 as d -> 0 for n > 1 and is 1 for the linear law n = 1). */
 static inline void
-imp_jacobian(const model *m, const integ_state *st, const model_stage *s, double x, double v,
-             double *ax, double *av, double *al)
+impact_jacobian(integ_pow_memo *pw, const model *m, const integ_state *st, const model_stage *s,
+                double x, double v, double *ax, double *av, double *al)
 {
     double d, dd;
-    imp_def(m, st->mode, x, v, &d, &dd);
+    impact_deformation(m, st->mode, x, v, &d, &dd);
     const double k = st->mode == INTEG_IMPACT_D ? s->kd : s->kk;
     const double h = st->mode == INTEG_IMPACT_D ? s->hd : s->hk;
-    const double dn = contact_pow(m, d);
+    const double dn = contact_pow(pw, m, d);
     const double dn1 = d > 0.0 ? dn / d : m->n == 1.0 ? 1.0 : 0.0;
     *ax = h * m->n * dn1 * (k + st->lam * dd);
     *av = h * (st->lam * dn + m->cv * m->c);
     *al = h * dn * v;
 }
 
+/* The contact force P of the state's mode at (x, v) (integ_force). */
 static inline double
-force_xv(const model *m, const integ_state *st, const model_stage *s, double x, double v)
+force_xv(integ_pow_memo *pw, const model *m, const integ_state *st, const model_stage *s,
+         double x, double v)
 {
     switch (st->mode) {
     case INTEG_MESH_D: return s->kd * (x - m->D) + m->c * v;
     case INTEG_MESH_K: return s->kk * (x + m->D) + m->c * v;
-    case INTEG_IMPACT_D: return st->clamped ? 0.0 : imp_bracket(m, st, s, x, v);
-    case INTEG_IMPACT_K: return st->clamped ? 0.0 : -imp_bracket(m, st, s, x, v);
+    case INTEG_IMPACT_D: return st->clamped ? 0.0 : impact_bracket(pw, m, st, s, x, v);
+    case INTEG_IMPACT_K: return st->clamped ? 0.0 : -impact_bracket(pw, m, st, s, x, v);
     default: return 0.0;
     }
 }
@@ -221,6 +224,7 @@ typedef struct gctx {
     int tan;                  /* index of the tangent in y, 0 if none */
     int dim;                  /* components in use */
     stage_cache *sc;          /* stages of iv already evaluated, or NULL */
+    integ_pow_memo *pw;       /* the workspace's d^n memo, or NULL */
 } gctx;
 /* With a side for rk4_gen_side's stages: every field (model_eval). */
 #define STAGE_ALL (-2)
@@ -319,8 +323,9 @@ double ig_locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0,
 double ig_herm_ext(double y0, double m0, double y1, double m1);
 double ig_graze_time(double sg, double c, double x0, double v0, double a0, double x1, double v1,
                      double a1, double s);
-void ig_force_rate(const model *m, const integ_state *st, const model_stage *c, const double *y,
-                   double a, double kdot, double *P, double *dP);
+void ig_force_rate(integ_pow_memo *pw, const model *m, const integ_state *st,
+                   const model_stage *c, const double *y, double a, double kdot, double *P,
+                   double *dP);
 double ig_imp_peak(integ_ws *ws, const gctx *g, double u, double s, const double *y0, double P0,
                    double m0, double P1, double m1);
 void ig_step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0,

@@ -202,7 +202,7 @@ end_impact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, d
     integ_event e;
     int side = ig_side(st->mode);
     double d, dd;
-    imp_def(m, st->mode, st->x, st->v, &d, &dd);
+    impact_deformation(m, st->mode, st->x, st->v, &d, &dd);
     ev_fill(&e, m, st, iv, capture ? INTEG_EV_CAPTURE : INTEG_EV_BOUNCE, side, u, tau0);
     ev_episode(&e, st);
     if (capture) {
@@ -213,7 +213,7 @@ end_impact(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, d
             /* x'' on the surface d' = 0 before (k d^n) and after (k d). */
             const double sg = side == MODEL_DRIVE ? 1.0 : -1.0;
             const double k = mode_k(st->mode, c), h = mode_h(st->mode, c);
-            const double am = c->F - sg * h * k * contact_pow(m, d);
+            const double am = c->F - sg * h * k * contact_pow(&ws->pw, m, d);
             const double ap = c->F - sg * h * k * (d > 0.0 ? d : 0.0);
             if (am != 0.0 && isfinite(ap / am)) {
                 w[1] *= ap / am;
@@ -260,12 +260,12 @@ ig_resolve(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv, d
             }
             break;
         default:
-            imp_def(m, st->mode, st->x, st->v, &d, &dd);
+            impact_deformation(m, st->mode, st->x, st->v, &d, &dd);
             if (d < 0.0) {
                 end_impact(ws, m, st, iv, u, 0, c, w, tau0);
                 continue;
             }
-            st->clamped = imp_bracket(m, st, c, st->x, st->v) < 0.0;
+            st->clamped = impact_bracket(&ws->pw, m, st, c, st->x, st->v) < 0.0;
             break;
         }
         break;
@@ -295,10 +295,10 @@ ig_transition(integ_ws *ws, const model *m, integ_state *st, const model_ivl *iv
 void
 ig_after_step(integ_ws *ws, const model *m, integ_state *st, const model_stage *c, double tau)
 {
-    double P = force_xv(m, st, c, st->x, st->v);
+    double P = force_xv(&ws->pw, m, st, c, st->x, st->v);
     if (ig_is_impact(st->mode)) {
         double d, dd;
-        imp_def(m, st->mode, st->x, st->v, &d, &dd);
+        impact_deformation(m, st->mode, st->x, st->v, &d, &dd);
         if (fabs(P) > st->f_peak)
             st->f_peak = fabs(P);
         if (d > st->d_max)
@@ -362,7 +362,7 @@ switch_impacts(integ_ws *ws, const model *m, integ_state *st, const model_ivl *i
                int at, double tau0)
 {
     double u = iv->u0 + iv->h;
-    double P = force_xv(m, st, &iv->s[2], st->x, st->v);   /* just before the switch */
+    double P = force_xv(&ws->pw, m, st, &iv->s[2], st->x, st->v);   /* just before the switch */
     model_pairs L, R;
     if (at == 0) {
         /* phi_j = 0: pair i meshes in; the old pair 1 becomes pair 2. */

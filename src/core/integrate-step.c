@@ -3,10 +3,6 @@
 #include <config.h>
 #include "integrate-internal.h"
 
-/* The memo of contact_pow (integrate-internal.h), one per thread. */
-__thread double ig_pw_d[2] = {-1.0, -1.0}, ig_pw_n[2], ig_pw_r[2];
-__thread int ig_pw_next;
-
 /* ===== General right-hand side (events, impacts, pulses, tangent) ===== */
 
 /* model_eval on the context's interval, through its stage cache. */
@@ -38,11 +34,11 @@ ig_grhs(const gctx *g, const model_stage *s, const double *y, double *dy)
     const model *m = g->m;
     const integ_state *st = g->st;
     double x = y[0], v = y[1];
-    double a = s->F - mode_h(st->mode, s) * force_xv(m, st, s, x, v);
+    double a = s->F - mode_h(st->mode, s) * force_xv(g->pw, m, st, s, x, v);
     for (int p = 0; p < g->np; p++) {
         const integ_pulse *q = &st->pulse[p];
         double d = y[2 + 2 * p], dv = y[3 + 2 * p];
-        double dn = contact_pow(m, d);
+        double dn = contact_pow(g->pw, m, d);
         double f = q->k * dn + q->lam * dn * dv;
         dy[2 + 2 * p] = dv;
         dy[3 + 2 * p] = -f;
@@ -67,7 +63,7 @@ ig_grhs(const gctx *g, const model_stage *s, const double *y, double *dy)
         dy[t] = w1;
         if (ig_is_impact(st->mode) && !st->clamped) {
             double al;
-            imp_jacobian(m, st, s, x, v, &ax, &av, &al);
+            impact_jacobian(g->pw, m, st, s, x, v, &ax, &av, &al);
             dy[t + 1] = -ax * w0 - av * w1 - al * y[t + 2];
         } else {
             dy[t + 1] = -ax * w0 - av * w1;
@@ -97,7 +93,7 @@ static void
 rk4_from(const gctx *g, double s, const double *y0, const double *k1, const model_stage *p1,
          const model_stage *p2, double *y1)
 {
-    double k2[DIM], k3[DIM], k4[DIM], yt[DIM] = {0.0};
+    double k2[IG_DIM], k3[IG_DIM], k4[IG_DIM], yt[IG_DIM] = {0.0};
     const int n = g->dim;
     const double s2 = 0.5 * s, s6 = s / 6.0;
     for (int j = 0; j < n; j++)
@@ -111,7 +107,7 @@ rk4_from(const gctx *g, double s, const double *y0, const double *k1, const mode
     ig_grhs(g, p2, yt, k4);
     for (int j = 0; j < n; j++)
         y1[j] = y0[j] + s6 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
-    for (int j = n; j < DIM; j++)
+    for (int j = n; j < IG_DIM; j++)
         y1[j] = 0.0;
 }
 
@@ -150,7 +146,7 @@ rk4_gen_side(const gctx *g, double u, double s, const double *y0, double *y1,
         p1 = &c1;
         p2 = &c2;
     }
-    double k1[DIM];
+    double k1[IG_DIM];
     ig_grhs(g, p0, y0, k1);
     rk4_from(g, s, y0, k1, p1, p2, y1);
     *cend = *p2;
@@ -173,9 +169,9 @@ ig_trial(integ_ws *ws, const gctx *g, double u, double s, const double *y0, doub
         rk4_gen(g, u, s, y0, y1, cend);
         return;
     }
-    double yerr[DIM];
+    double yerr[IG_DIM];
     gsl_odeiv2_system sys = {ig_gsl_rhs, NULL, (size_t)g->dim, (void *)g};
-    memcpy(y1, y0, sizeof(double) * DIM);
+    memcpy(y1, y0, sizeof(double) * IG_DIM);
     gsl_odeiv2_step_apply(ws->gs[g->np], u, s, y1, yerr, NULL, NULL, &sys);
     model_eval(g->m, g->iv, u + s, cend);
 }
@@ -198,7 +194,7 @@ ig_pack(const integ_state *st, const double *w, gctx *g, double *y)
             y[g->dim + j] = w[j];
         g->dim += INTEG_TAN;
     }
-    for (int j = g->dim; j < DIM; j++)
+    for (int j = g->dim; j < IG_DIM; j++)
         y[j] = 0.0;
 }
 
@@ -230,13 +226,13 @@ ig_evf(const gctx *g, int k, const double *y, const model_stage *s)
     case EVF_LEAVE_D: return x - m->D;
     case EVF_LEAVE_K: return -(x + m->D);
     case EVF_SEP:
-        imp_def(m, st->mode, x, v, &d, &dd);
+        impact_deformation(m, st->mode, x, v, &d, &dd);
         return d;
     case EVF_CAPTURE:
-        imp_def(m, st->mode, x, v, &d, &dd);
+        impact_deformation(m, st->mode, x, v, &d, &dd);
         return -dd;
     case EVF_CLAMP: {
-        double b = imp_bracket(m, st, s, x, v);
+        double b = impact_bracket(g->pw, m, st, s, x, v);
         return st->clamped ? -b : b;
     }
     default:
@@ -411,7 +407,7 @@ double
 ig_locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double fa,
           double b, double fb, double t0, double *yb, model_stage *cb)
 {
-    double a = 0.0, yt[DIM], w1 = 2.0 * b, w2 = 4.0 * b;
+    double a = 0.0, yt[IG_DIM], w1 = 2.0 * b, w2 = 4.0 * b;
     double tol = fmax(INTEG_TLOC, 8.0 * DBL_EPSILON * b);
     model_stage ct;
     int side = 0, cb_part = 0;
@@ -429,7 +425,7 @@ ig_locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double
     const int fixed = !is_adaptive(ws, g);
     model_stage c0, c1, c2;
     const model_stage *p0 = &g->iv->s[0];
-    double k1[DIM];
+    double k1[IG_DIM];
     if (fixed) {
         if (u != g->iv->u0) {
             ig_stage_eval(g, u, &c0);
@@ -500,11 +496,11 @@ ig_locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double
  * stiffness over the step.  The impact law's d^n has the rate
  * n d^(n-1) d' (0 at d = 0, where the episode starts or ends). */
 void
-ig_force_rate(const model *m, const integ_state *st, const model_stage *c, const double *y,
-              double a, double kdot, double *P, double *dP)
+ig_force_rate(integ_pow_memo *pw, const model *m, const integ_state *st, const model_stage *c,
+              const double *y, double a, double kdot, double *P, double *dP)
 {
     double x = y[0], v = y[1];
-    *P = force_xv(m, st, c, x, v);
+    *P = force_xv(pw, m, st, c, x, v);
     switch (st->mode) {
     case INTEG_MESH_D: *dP = kdot * (x - m->D) + c->kd * v + m->c * a; break;
     case INTEG_MESH_K: *dP = kdot * (x + m->D) + c->kk * v + m->c * a; break;
@@ -515,9 +511,9 @@ ig_force_rate(const model *m, const integ_state *st, const model_stage *c, const
             break;
         }
         double d, dd, sg = st->mode == INTEG_IMPACT_D ? 1.0 : -1.0;
-        imp_def(m, st->mode, x, v, &d, &dd);
+        impact_deformation(m, st->mode, x, v, &d, &dd);
         double k = st->mode == INTEG_IMPACT_D ? c->kd : c->kk;
-        double dn = contact_pow(m, d), ndd = d > 0.0 ? m->n * dn / d : 0.0;
+        double dn = contact_pow(pw, m, d), ndd = d > 0.0 ? m->n * dn / d : 0.0;
         double ddd = sg * a;
         *dP = sg * (kdot * dn + (k + st->lam * dd) * ndd * dd + (st->lam * dn + m->cv * m->c) * ddd);
         break;
@@ -540,10 +536,10 @@ ig_imp_peak(integ_ws *ws, const gctx *g, double u, double s, const double *y0, d
             double m0, double P1, double m1)
 {
     double a2 = 3.0 * (P1 - P0) - 2.0 * m0 - m1, a3 = 2.0 * (P0 - P1) + m0 + m1;
-    double th = herm_ext_theta(m0, a2, a3), yt[DIM];
+    double th = herm_ext_theta(m0, a2, a3), yt[IG_DIM];
     model_stage ct;
     ig_trial(ws, g, u, th * s, y0, yt, &ct);
-    return force_xv(g->m, g->st, &ct, yt[0], yt[1]);
+    return force_xv(g->pw, g->m, g->st, &ct, yt[0], yt[1]);
 }
 
 /* Extremes of P (pmax, pmin, the episode's f_peak) and the episode's d_max
@@ -559,21 +555,21 @@ ig_step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0, cons
     integ_state *st = (integ_state *)g->st;
     if (st->mode == INTEG_GAP || !(s > 0.0) || ws->no_peaks)
         return;
-    double dy0[DIM], dy1[DIM];
+    double dy0[IG_DIM], dy1[IG_DIM];
     ig_grhs(g, c0, y0, dy0);
     ig_grhs(g, c1, y1, dy1);
     double kdot = (mode_k(st->mode, c1) - mode_k(st->mode, c0)) / s;
     double P0, P1, dP0, dP1;
-    ig_force_rate(m, st, c0, y0, dy0[1], kdot, &P0, &dP0);
-    ig_force_rate(m, st, c1, y1, dy1[1], kdot, &P1, &dP1);
+    ig_force_rate(g->pw, m, st, c0, y0, dy0[1], kdot, &P0, &dP0);
+    ig_force_rate(g->pw, m, st, c1, y1, dy1[1], kdot, &P1, &dP1);
     if (dP0 * dP1 < 0.0 && ig_is_impact(st->mode) && !st->clamped) {
         /* The rates with the stiffness rate at each end from its values at
          * both ends and the midpoint (see imp_peak). */
         model_stage cm;
         ig_stage_eval(g, u + 0.5 * s, &cm);
         double k0 = mode_k(st->mode, c0), km = mode_k(st->mode, &cm), k1 = mode_k(st->mode, c1);
-        ig_force_rate(m, st, c0, y0, dy0[1], (-3.0 * k0 + 4.0 * km - k1) / s, &P0, &dP0);
-        ig_force_rate(m, st, c1, y1, dy1[1], (k0 - 4.0 * km + 3.0 * k1) / s, &P1, &dP1);
+        ig_force_rate(g->pw, m, st, c0, y0, dy0[1], (-3.0 * k0 + 4.0 * km - k1) / s, &P0, &dP0);
+        ig_force_rate(g->pw, m, st, c1, y1, dy1[1], (k0 - 4.0 * km + 3.0 * k1) / s, &P1, &dP1);
         if (dP0 * dP1 < 0.0) {
             double P = ig_imp_peak(ws, g, u, s, y0, P0, s * dP0, P1, s * dP1);
             if (P > ws->pmax)
@@ -594,8 +590,8 @@ ig_step_peaks(integ_ws *ws, const gctx *g, double u, const model_stage *c0, cons
     }
     if (ig_is_impact(st->mode)) {
         double d0, dd0, d1, dd1;
-        imp_def(m, st->mode, y0[0], y0[1], &d0, &dd0);
-        imp_def(m, st->mode, y1[0], y1[1], &d1, &dd1);
+        impact_deformation(m, st->mode, y0[0], y0[1], &d0, &dd0);
+        impact_deformation(m, st->mode, y1[0], y1[1], &d1, &dd1);
         if (dd0 > 0.0 && dd1 < 0.0) {
             double d = ig_herm_ext(d0, s * dd0, d1, s * dd1);
             if (d > st->d_max)
@@ -614,7 +610,7 @@ ig_graze_step(integ_ws *ws, const gctx *g, const int *list, int nl, double u, co
               double *b, double *yb, model_stage *cb)
 {
     const model *m = g->m;
-    double sg, c, dy0[DIM], dy1[DIM];
+    double sg, c, dy0[IG_DIM], dy1[IG_DIM];
     int have_a = 0;
     for (int j = 0; j < nl; j++) {
         int k = list[j];

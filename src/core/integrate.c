@@ -35,7 +35,7 @@ integ_tau(const integ_state *st, const model *m)
 double
 integ_force(const model *m, const integ_state *st, const model_stage *s)
 {
-    return force_xv(m, st, s, st->x, st->v);
+    return force_xv(NULL, m, st, s, st->x, st->v);
 }
 
 /* ===== Workspace and state ===== */
@@ -165,8 +165,9 @@ static int
 impact_consistent(const model *m, const integ_state *st, int i)
 {
     double d, dd;
-    imp_def(m, st->mode, st->x, st->v, &d, &dd);
-    return d >= 0.0 && (imp_bracket(m, st, &m->ivl[i].s[0], st->x, st->v) < 0.0) == st->clamped;
+    impact_deformation(m, st->mode, st->x, st->v, &d, &dd);
+    return d >= 0.0
+           && (impact_bracket(NULL, m, st, &m->ivl[i].s[0], st->x, st->v) < 0.0) == st->clamped;
 }
 
 static int

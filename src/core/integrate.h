@@ -190,6 +190,14 @@ typedef struct integ_ring {
 
 typedef void (*integ_sink_fn)(void *ctx, const integ_event *ev);
 
+/* The last two d^n of the contact law a workspace evaluated, keyed on the
+ * exact (d, n): a hit is the same double as the evaluation, so results do
+ * not depend on it (integrate-internal.h, contact_pow). */
+typedef struct integ_pow_memo {
+    double d[2], n[2], r[2];
+    int next;
+} integ_pow_memo;
+
 typedef struct integ_ws {
     int method;               /* SD_METHOD_* the workspace is set up for, -1 none */
     double tol;               /* adaptive tolerance in use */
@@ -217,6 +225,7 @@ typedef struct integ_ws {
                                  episode's f_peak, d_max keep step-end samples;
                                  the state and the events' times are the same */
     double t_loc;             /* seconds spent locating (timing on) */
+    integ_pow_memo pw;        /* the contact law's d^n memo (no state of the run) */
 } integ_ws;
 
 /* Zero a workspace (method none, no allocation). */
