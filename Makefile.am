@@ -435,6 +435,20 @@ BENCH_MPIRUN_FLAGS = --bind-to none --oversubscribe
 CLEANFILES += $(EXTRA_PROGRAMS) $(FUZZ_PROGS)
 # The XPPAUT model of the sweep benchmark (run when xppaut is installed).
 EXTRA_DIST += bench/sweep.ode
+# The work-precision study (`make bench-wp`): its table, and the figure in
+# doc/figures drawn by bench/wp.gp.
+EXTRA_PROGRAMS += bench/bench-wp
+bench_bench_wp_CPPFLAGS = $(UNIT_CPPFLAGS)
+bench_bench_wp_LDADD = $(UNIT_LDADD)
+EXTRA_DIST += bench/wp.gp
+bench-wp: bench/bench-wp$(EXEEXT)
+	./bench/bench-wp$(EXEEXT) > bench-wp.dat
+	cat bench-wp.dat
+	@if test -n '$(GNUPLOT)'; then \
+	  LC_ALL=C.UTF-8 $(GNUPLOT) -e "datafile='bench-wp.dat'; outfile='$(srcdir)/doc/figures/work-precision.png'" \
+	    $(srcdir)/bench/wp.gp && echo "wrote $(srcdir)/doc/figures/work-precision.png"; \
+	else echo "bench-wp: gnuplot was not found by configure: no figure"; fi
+.PHONY: bench-wp
 if HAVE_MPI
 BENCH_MPI = bench/bench-map-mpi$(EXEEXT)
 endif
