@@ -298,10 +298,9 @@ cmd_continue2_exec(struct session *s, const struct cmd_args *a)
 static const char *const kind_words[] = {"pd", "fold", "grazing", NULL};
 
 static const struct cmd_opt continue2_opts[] = {
-    {"--branch", OPT_INT, "ID", "the branch whose bifurcation to follow (default: the latest "
-     "with one)", 1, 1000000000, 0},
-    {"--step", OPT_NUMBER, "H", "first step in PARAM (default |TO - start|/20; at most 4 H "
-     "later)", 0, 0, 0},
+    {"--branch", OPT_INT, "ID", "the branch to follow (default: the latest with one)", 1,
+     1000000000, 0},
+    {"--step", OPT_NUMBER, "H", "first step in PARAM (default |TO - start|/20)", 0, 0, 0},
     {"--max", OPT_INT, "N", "most points on the locus (default 200)", 2, CONT_MAXPTS, 0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
