@@ -693,10 +693,10 @@ basins_classify(const basins *b, const sweep_env *env, int n, const double *x0,
 {
     sweep_env e = *env;
     e.early = NULL;
-    int threads = sw_nthreads(&e, n), first = INT_MAX;
+    int threads = sw_nthreads(&e, n);
     (void)threads;            /* read only by the pragma: unused without OpenMP */
-    sd_err first_err;
-    sd_err_clear(&first_err);
+    sw_first first;
+    sw_first_init(&first);
 #pragma omp parallel num_threads(threads)
     {
         sweep_ws w;
@@ -705,24 +705,11 @@ basins_classify(const basins *b, const sweep_env *env, int n, const double *x0,
         for (int q = 0; q < n; q++) {
             sd_err qe;
             int rc = classify_one(b, &e, &w, x0[q], v0[q], &label[q], &qe);
-            if (rc != SD_OK) {
-#pragma omp critical(basins_first_error)
-                {
-                    if (q < first) {
-                        first = q;
-                        first_err = qe;
-                        first_err.code = rc;
-                    }
-                }
-            }
+            if (rc != SD_OK)
+                sw_first_note(&first, q, rc, &qe);
             sw_progress_add(&e, 1);
         }
         sw_ws_free(&w);
     }
-    if (first != INT_MAX) {
-        if (err != NULL)
-            *err = first_err;
-        return first_err.code;
-    }
-    return SD_OK;
+    return sw_first_result(&first, err);
 }

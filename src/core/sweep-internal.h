@@ -81,6 +81,21 @@ int sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double 
 int sw_nthreads(const sweep_env *env, int ntasks);
 /* Count k finished points in env's progress (atomically). */
 void sw_progress_add(const sweep_env *env, long k);
+
+/* The first failure of a parallel loop over tasks, by task index (not by
+ * time), so the error reported does not depend on the threads: q the
+ * failing task (INT_MAX: none), err its code and reason. */
+typedef struct sw_first {
+    int q;
+    sd_err err;
+} sw_first;
+void sw_first_init(sw_first *f);
+/* Task q failed with code rc and reason e: kept when it is the first so
+ * far (callable from the loop's threads). */
+void sw_first_note(sw_first *f, int q, int rc, const sd_err *e);
+/* SD_OK when no task failed; else the first failure's code, its reason
+ * copied to *err (NULL allowed). */
+int sw_first_result(const sw_first *f, sd_err *err);
 /* SD_EINVAL unless env gives what the sweep reads. */
 int sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err);
 /* A task of a run over several sweeps: the sweep (row) and its task. */

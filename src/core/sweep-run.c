@@ -318,6 +318,36 @@ sw_nthreads(const sweep_env *env, int ntasks)
 }
 
 void
+sw_first_init(sw_first *f)
+{
+    f->q = INT_MAX;
+    sd_err_clear(&f->err);
+}
+
+void
+sw_first_note(sw_first *f, int q, int rc, const sd_err *e)
+{
+#pragma omp critical(sweep_first_error)
+    {
+        if (q < f->q) {
+            f->q = q;
+            f->err = *e;
+            f->err.code = rc;
+        }
+    }
+}
+
+int
+sw_first_result(const sw_first *f, sd_err *err)
+{
+    if (f->q == INT_MAX)
+        return SD_OK;
+    if (err != NULL)
+        *err = f->err;
+    return f->err.code;
+}
+
+void
 sw_progress_add(const sweep_env *env, long k)
 {
     sd_progress_add(env->progress, k);
@@ -480,12 +510,11 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
      * so the error reported does not depend on the threads either.  Counts
      * are kept per task and summed per row afterwards.  With several
      * processes, this one's share of them. */
-    int first = INT_MAX;
-    sd_err first_err;
-    sd_err_clear(&first_err);
+    sw_first first;
+    sw_first_init(&first);
     if (sw_dist_assign(env, todo, ntodo) != SD_OK) {
-        first = -1;
-        sd_err_set(&first_err, SD_ENOMEM, "sweep: out of memory");
+        first.q = -1;
+        sd_err_set(&first.err, SD_ENOMEM, "sweep: out of memory");
     }
     int nmine = 0;
     for (int q = 0; q < ntodo; q++)
@@ -510,16 +539,8 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
                                fresh + foff[todo[q].row] + (size_t)d * (size_t)sw->spec.n,
                                &tcomp[q], &tadd[q], &e);
             tsteps[q] = w.steps - s0;
-            if (trc != SD_OK) {
-#pragma omp critical(sweep_first_error)
-                {
-                    if (q < first) {
-                        first = q;
-                        first_err = e;
-                        first_err.code = trc;
-                    }
-                }
-            }
+            if (trc != SD_OK)
+                sw_first_note(&first, q, trc, &e);
         }
         sw_ws_free(&w);
     }
@@ -527,7 +548,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
     int cancelled = SD_CANCELLED(env->cancel);
     if (env->dist != NULL && env->dist->size > 1) {
         rc = sw_dist_exchange(rows, nrows, env, todo, ntodo, fresh, foff, tcomp, tadd, tsteps,
-                              &first, &first_err, &cancelled, err);
+                              &first.q, &first.err, &cancelled, err);
         if (rc != SD_OK)
             goto out;
     }
@@ -537,10 +558,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
         sw->lyap_added += tadd[q];
         sw->steps += tsteps[q];
     }
-    if (first != INT_MAX) {
-        rc = first_err.code;
-        if (err != NULL)
-            *err = first_err;
+    if ((rc = sw_first_result(&first, err)) != SD_OK) {
         /* An interruption takes precedence in the message. */
         if (cancelled && rc != SD_ENOMEM)
             rc = sd_err_set(err, SD_EINTR, "interrupted");

@@ -236,9 +236,9 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
         free(tr);
         return sd_err_set(err, SD_ENOMEM, "out of memory");
     }
-    int rc = SD_OK, first = INT_MAX;
-    sd_err first_err;
-    sd_err_clear(&first_err);
+    int rc;
+    sw_first first;
+    sw_first_init(&first);
     if (env->progress != NULL) {
         __atomic_store_n(&env->progress->done, 0, __ATOMIC_RELAXED);
         __atomic_store_n(&env->progress->total, (long)n, __ATOMIC_RELAXED);
@@ -261,24 +261,12 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
             if (tr[q].chunk_start && found[q].n > 0)
                 found[q].t[tr[q].dir == SWEEP_UP ? found[q].n - 1 : 0].chunk_start = 1;
             sw_progress_add(env, 1);
-            if (trc != SD_OK) {
-#pragma omp critical(sweep_first_error)
-                {
-                    if (q < first) {
-                        first = q;
-                        first_err = e;
-                        first_err.code = trc;
-                    }
-                }
-            }
+            if (trc != SD_OK)
+                sw_first_note(&first, q, trc, &e);
         }
         sw_ws_free(&w);
     }
-    if (first != INT_MAX) {
-        rc = first_err.code;
-        if (err != NULL)
-            *err = first_err;
-    }
+    rc = sw_first_result(&first, err);
     for (size_t q = 0; q < n; q++) {
         for (size_t k = 0; k < fresh[q].n; k++) {
             if (sw_cache_put(env->cache, &fresh[q].p[k]) != SD_OK && rc == SD_OK)
