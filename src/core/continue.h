@@ -260,6 +260,8 @@ typedef struct cont_locus {
 
 void cont_locus_init(cont_locus *L);
 void cont_locus_free(cont_locus *L);
+/* The ranges of the points' p1 and p2 (HUGE_VAL, -HUGE_VAL when empty). */
+void cont_locus_range(const cont_locus *L, double *lo1, double *hi1, double *lo2, double *hi2);
 /* The locus of the located event ev of branch `from` (in pd1, at the base
  * parameters) as pd2 goes from its base value to target.  o: h0 the first
  * step in p2 (<= 0: |target - p2|/20), maxpts (<= 0: 200).  SD_OK when it

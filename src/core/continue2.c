@@ -115,14 +115,26 @@ point_at(const cont_locus *L, const sd_params *base, const geom_pair *g, const m
             q->width = e->width;
             *st_out = r.st;   /* the next start: the orbit at this window's start */
         }
-    } else if (rc == SD_EMAXITER || rc == SD_EFAILED || rc == SD_ERUNAWAY || rc == SD_ENOCONV) {
-        rc = SD_OK;   /* no orbit at the window's start: not found here */
     }
+    /* Any failure here (no orbit at the window's start, a branch that
+     * cannot start) is "not found" to the caller, which halves the step;
+     * SD_EINTR and SD_ENOMEM it passes on. */
     cont_branch_free(&b);
     cont_ctx_free(&c);
-    if (rc == SD_EMAXITER || rc == SD_EFAILED)
-        rc = SD_OK;
     return rc;
+}
+
+void
+cont_locus_range(const cont_locus *L, double *lo1, double *hi1, double *lo2, double *hi2)
+{
+    *lo1 = *lo2 = HUGE_VAL;
+    *hi1 = *hi2 = -HUGE_VAL;
+    for (size_t k = 0; k < L->n; k++) {
+        *lo1 = fmin(*lo1, L->pt[k].p1);
+        *hi1 = fmax(*hi1, L->pt[k].p1);
+        *lo2 = fmin(*lo2, L->pt[k].p2);
+        *hi2 = fmax(*hi2, L->pt[k].p2);
+    }
 }
 
 int

@@ -539,11 +539,8 @@ cmd_branches_exec(struct session *s, const struct cmd_args *a)
                 "kind", "param", "along", "range of the second", "N", "points", "from");
         for (int i = 0; i < c->nloc; i++) {
             const cont_locus *L = c->loc[i];
-            double f2 = contui_unit_of(L->pd2), lo = HUGE_VAL, hi = -HUGE_VAL;
-            for (size_t k = 0; k < L->n; k++) {
-                lo = fmin(lo, L->pt[k].p2);
-                hi = fmax(hi, L->pt[k].p2);
-            }
+            double f2 = contui_unit_of(L->pd2), lo1, hi1, lo, hi;
+            cont_locus_range(L, &lo1, &hi1, &lo, &hi);
             char range[64];
             snprintf(range, sizeof range, "%.10g .. %.10g", lo / f2, hi / f2);
             fprintf(s->out, "%3d %-6s %-8s %-8s %-32s %5d %6zu  branch %d; %s\n", L->id,

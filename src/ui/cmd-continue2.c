@@ -270,13 +270,8 @@ cmd_continue2_exec(struct session *s, const struct cmd_args *a)
     int id = contui_keep_locus(s, &L);
     const cont_locus *K = find_locus(s, id);
     sess_keep_table(s, contui_locus_table(s, id));
-    double lo2 = HUGE_VAL, hi2 = -HUGE_VAL, lo1 = HUGE_VAL, hi1 = -HUGE_VAL;
-    for (size_t k = 0; k < K->n; k++) {
-        lo1 = fmin(lo1, K->pt[k].p1);
-        hi1 = fmax(hi1, K->pt[k].p1);
-        lo2 = fmin(lo2, K->pt[k].p2);
-        hi2 = fmax(hi2, K->pt[k].p2);
-    }
+    double lo1, hi1, lo2, hi2;
+    cont_locus_range(K, &lo1, &hi1, &lo2, &hi2);
     fprintf(s->out, "locus %d: %zu points, %s over [%.10g, %.10g], %s over [%.10g, %.10g] (%ld "
             "orbits solved): %s\n", K->id, K->n, pd2->name, lo2 / f2, hi2 / f2, b->pd->name,
             lo1 / f1, hi1 / f1, K->orbits, K->msg);
