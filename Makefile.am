@@ -2,7 +2,7 @@
 ACLOCAL_AMFLAGS = -I m4
 # WARN_CFLAGS: the warning set of --enable-debug, from configure (empty
 # otherwise); -O and -g are the user's CFLAGS or configure's default.
-AM_CFLAGS = -std=gnu99 $(OPENMP_CFLAGS) $(WARN_CFLAGS)
+AM_CFLAGS = -std=gnu99 $(SD_FP_CFLAGS) $(OPENMP_CFLAGS) $(WARN_CFLAGS)
 AM_CPPFLAGS = -I$(top_srcdir)/src -I$(top_srcdir)/src/core
 ARFLAGS = cr
 
@@ -22,6 +22,7 @@ CORE_MESH_SOURCES = src/core/pcurve.h src/core/pcurve.c src/core/mesh.h src/core
 CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/integrate-internal.h src/core/integrate.c src/core/integrate-step.c \
 	src/core/integrate-mode.c src/core/integrate-general.c src/core/integrate-fast.c \
+	src/core/integrate-batch.c \
 	src/core/pow109.h src/core/pow109.c src/core/trajectory.h src/core/trajectory.c \
 	src/core/period.h src/core/period.c src/core/lyapunov.h src/core/lyapunov.c \
 	src/core/spectrum.h src/core/spectrum.c src/core/orbit.h src/core/orbit.c \
@@ -31,7 +32,7 @@ CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c \
 	src/core/map.h src/core/map.c src/core/basins.h src/core/basins-internal.h \
 	src/core/basins.c src/core/basins-file.c src/core/sweep-early.c \
-	src/core/sweep-run.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c \
+	src/core/sweep-run.c src/core/sweep-lanes.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c \
 	src/core/sweep-dist.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
@@ -166,6 +167,10 @@ tests_unit_test_integrate_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_integrate_LDADD = $(UNIT_LDADD)
 tests_unit_test_trajectory_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_trajectory_LDADD = $(UNIT_LDADD)
+# The lanes against the scalar path, bit for bit (issue 22).
+UNIT_TESTS += tests/unit/test-batch
+tests_unit_test_batch_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_batch_LDADD = $(UNIT_LDADD)
 # Named counts of consecutive boundary impacts against closed-form drops.
 UNIT_TESTS += tests/unit/test-counts
 tests_unit_test_counts_CPPFLAGS = $(UNIT_CPPFLAGS)
@@ -417,7 +422,9 @@ gen-pow109:
 .PHONY: gen-pow109
 
 # Built only by `make bench` (EXTRA_PROGRAMS); they print, so they are not core.
-EXTRA_PROGRAMS = bench/bench-dyn bench/bench-sweep bench/bench-map
+EXTRA_PROGRAMS = bench/bench-dyn bench/bench-sweep bench/bench-map bench/bench-batch
+bench_bench_batch_CPPFLAGS = $(UNIT_CPPFLAGS)
+bench_bench_batch_LDADD = $(UNIT_LDADD)
 bench_bench_dyn_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_dyn_LDADD = $(UNIT_LDADD)
 bench_bench_sweep_CPPFLAGS = $(UNIT_CPPFLAGS)
@@ -452,7 +459,8 @@ bench-wp: bench/bench-wp$(EXEEXT)
 if HAVE_MPI
 BENCH_MPI = bench/bench-map-mpi$(EXEEXT)
 endif
-bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT) bench/bench-map$(EXEEXT) $(BENCH_MPI)
+bench: bench/bench-dyn$(EXEEXT) bench/bench-sweep$(EXEEXT) bench/bench-map$(EXEEXT) bench/bench-batch$(EXEEXT) $(BENCH_MPI)
+	./bench/bench-batch$(EXEEXT)
 	./bench/bench-dyn$(EXEEXT)
 	./bench/bench-sweep$(EXEEXT) $(srcdir)/bench/sweep.ode
 	./bench/bench-map$(EXEEXT)

@@ -23,6 +23,37 @@ AC_SEARCH_LIBS([cos], [m])
 dnl OpenMP: optional, --disable-openmp builds sweeps with one thread.
 AC_OPENMP
 
+dnl Exact arithmetic: no fused multiply-add anywhere, so that the batched
+dnl lanes (src/core/integrate-batch.c, vector code) and the scalar path round
+dnl every operation alike on any target (x86-64's baseline has no FMA, so
+dnl this changes nothing there; on aarch64 or -march=native it keeps the
+dnl results of every build the same).
+SD_FP_CFLAGS=
+AC_MSG_CHECKING([whether $CC accepts -ffp-contract=off])
+sd_save_CFLAGS=$CFLAGS
+CFLAGS="$CFLAGS -Werror -ffp-contract=off"
+AC_COMPILE_IFELSE([AC_LANG_PROGRAM([], [])],
+  [AC_MSG_RESULT([yes]); SD_FP_CFLAGS=-ffp-contract=off], [AC_MSG_RESULT([no])])
+CFLAGS=$sd_save_CFLAGS
+AC_SUBST([SD_FP_CFLAGS])
+dnl The lanes' kernels compiled for SSE2, AVX2 and AVX-512F, picked at run
+dnl time (GCC's target_clones, an ifunc): x86-64 with a compiler and C
+dnl library that have it.
+AC_MSG_CHECKING([for __attribute__((target_clones))])
+sd_save_CFLAGS=$CFLAGS
+CFLAGS="$CFLAGS -Werror"
+AC_LINK_IFELSE([AC_LANG_PROGRAM(
+  [[#if !defined(__x86_64__)
+#error not x86-64
+#endif
+__attribute__((target_clones("avx512f", "avx2", "default"))) int sd_tc(int x);
+__attribute__((target_clones("avx512f", "avx2", "default"))) int sd_tc(int x) { return x + 1; }]],
+  [[__builtin_cpu_init(); return sd_tc(__builtin_cpu_supports("avx2")) == 7;]])],
+  [AC_MSG_RESULT([yes]); AC_DEFINE([HAVE_TARGET_CLONES], [1],
+     [Define to 1 if functions can be cloned per instruction set (target_clones).])],
+  [AC_MSG_RESULT([no])])
+CFLAGS=$sd_save_CFLAGS
+
 dnl The warnings of a debug build: each flag is kept only when the compiler
 dnl accepts it (-Werror: clang only warns about an unknown -W option).
 WARN_CFLAGS=

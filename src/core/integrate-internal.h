@@ -302,7 +302,10 @@ int ig_fast_range(integ_ws *ws, const model *m, integ_state *st, int *pi, int ie
 
 /* ===== Shared between the modules (each is described at its definition) ===== */
 
-/* integrate.c: the adaptive steppers of the workspace. */
+/* integrate.c: the adaptive steppers of the workspace; an impact state
+ * whose clamp agrees with its bracket at the start of interval i (the fast
+ * loops' condition to start, run_range and the lanes). */
+int ig_impact_consistent(const model *m, const integ_state *st, int i);
 int ig_ws_stepper(integ_ws *ws, int np, sd_err *err);
 void ig_ws_evolve_reset(integ_ws *ws);
 

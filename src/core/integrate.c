@@ -161,8 +161,8 @@ integ_state_init(integ_state *st, const model *m, double x, double v)
 
 /* An impact state whose clamp agrees with the bracket at the start of
  * interval i (after a stiffness jump it may not: the general path resolves). */
-static int
-impact_consistent(const model *m, const integ_state *st, int i)
+int
+ig_impact_consistent(const model *m, const integ_state *st, int i)
 {
     double d, dd;
     impact_deformation(m, st->mode, st->x, st->v, &d, &dd);
@@ -190,7 +190,7 @@ run_range(integ_ws *ws, const model *m, integ_state *st, int i, int iend, double
     while (i < iend) {
         if (fast_ok && st->npulse == 0
             && (st->mode <= INTEG_MESH_K
-                || (impact_consistent(m, st, i)
+                || (ig_impact_consistent(m, st, i)
                     && !(graded && ep_near_entry(m, st, m->ivl[i].u0))))) {
             /* per_ivl: the impact loop stops at each interval end and
              * restarts from (x, x'), as a call per interval does; it carries

@@ -263,6 +263,66 @@ int integ_interval(integ_ws *ws, const model *m, integ_state *st, int i, double 
 int integ_intervals(integ_ws *ws, const model *m, integ_state *st, int i, int iend,
                     sd_err *err);
 
+/* ===== Many trajectories in lock-step (integrate-batch.c) =====
+ *
+ * A lane is one trajectory: its own model, state and workspace (sink,
+ * ring, counters, no_peaks, as integ_period reads them).  integ_lanes_period
+ * advances every lane by one period, all lanes through the same interval
+ * index together: the lanes whose interval has no event take it as vector
+ * code (GAP, MESH and IMPACT modes alike), and a lane whose interval has
+ * one takes it by the general path.  Each lane's state, counters, samples
+ * and events are the same doubles as integ_period's on that lane alone,
+ * whatever the other lanes, their number or the vector width.  The batch
+ * keeps each lane's coefficients transposed (lane-minor, so one vector
+ * load reads a block of lanes), rebuilt when a lane's model changes
+ * (model.gen); a lane keeps its column from call to call, so callers pass
+ * the same lanes in the same order, with `skip` set on those that have no
+ * period to run. */
+typedef struct integ_lane {
+    integ_ws *ws;             /* in: the lane's workspace */
+    const model *m;           /* in: its model */
+    integ_state *st;          /* in/out: its state, at a period start */
+    int skip;                 /* in: 1: no period for this lane this time */
+    int rc;                   /* out: SD_OK, or integ_period's failure code */
+    sd_err err;               /* out: its reason */
+} integ_lane;
+
+typedef struct integ_batch {  /* the lanes' tables and vectors (private) */
+    int cap;                  /* lanes the arrays hold (a multiple of 16) */
+    int nivl;                 /* intervals of the tables */
+    double *tab;              /* [nivl][IB_NF][cap] coefficients, owned */
+    double *lv;               /* [IB_NL][cap] per-lane vectors, owned */
+    const model **mod;        /* [cap] the model each column was built from */
+    uint64_t *gen;            /* [cap] its model.gen then */
+    int *col;                 /* [cap] column state (integrate-batch.c) */
+    int *post;                /* [cap] lanes the kernel hands back */
+    double *tau0;             /* [cap] each lane's period start label */
+    double *tabu;             /* [nivl][IB_NF] the fields alike in every lane */
+    unsigned uni;             /* which fields those are (bits) */
+    unsigned char *members;   /* [cap] 1: the lane took the kernel last time */
+    int npost;
+    int (*run)(struct integ_batch *, integ_lane *, int, int, int, int); /* this CPU's kernel */
+    int vw;                   /* its doubles a vector: the lanes of a block */
+    const char *isa;
+} integ_batch;
+
+void integ_batch_init(integ_batch *b);
+void integ_batch_free(integ_batch *b);
+/* Use the kernel of instruction set isa ("sse2" or "generic", "avx2",
+ * "avx512f") instead of the widest the CPU has (the tests run each):
+ * SD_OK, or SD_ENOTFOUND when this build or CPU has none such.  The lanes'
+ * numbers are the same with every kernel. */
+int integ_batch_use(integ_batch *b, const char *isa);
+/* One period of each of the n lanes not skipped.  A failing lane is left
+ * as integ_period leaves it (the caller rolls it back) with rc and err
+ * set; the others go on.  SD_OK, or SD_ENOMEM (b could not grow to n
+ * lanes: nothing was done, every rc says so). */
+int integ_lanes_period(integ_batch *b, integ_lane *lanes, int n);
+/* The instruction set of the lanes' vector code on this CPU ("avx512f",
+ * "avx2", "sse2", "generic"), and in *width (NULL allowed) the doubles
+ * of one vector (the lanes of one block). */
+const char *integ_batch_isa(int *width);
+
 /* tau label of the start of the current period of st in model m. */
 double integ_tau(const integ_state *st, const model *m);
 /* Side of a mode: MODEL_DRIVE, MODEL_BACK, or -1 in the gap. */

@@ -455,5 +455,6 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
     m->inv_kav = tab_k ? 1.0 / t->k_av : 1.0;
     build_grid(m, b);
     free(b);
+    m->gen++;
     return SD_OK;
 }

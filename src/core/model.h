@@ -132,6 +132,8 @@ typedef struct model {
     int nivl;                 /* intervals per period */
     model_ivl *ivl;           /* nivl intervals, owned */
     int cap_ivl;              /* allocated intervals */
+    uint64_t gen;             /* successful builds so far: a lane's tables know
+                                 when its model changed (integrate-batch.c) */
 } model;
 
 /* Zero a model (no allocation). */

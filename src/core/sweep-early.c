@@ -34,12 +34,35 @@ sw_early_match(const sweep_early *ea, const traj_point *pts, size_t n)
 }
 
 int
+sw_early_after(const sweep_early *ea, const traj *t, int k, unsigned *ring, int *p, double *resid,
+               unsigned *modes)
+{
+    enum { RING = 2 * PERIOD_PMAX };
+    ring[k % RING] = t->last.modes;
+    size_t n = traj_npoints(t);
+    int r = sw_early_match(ea, traj_points(t), n);
+    if (r < 0)
+        return 0;
+    int q = ea->period[r];
+    const traj_point *pts = traj_points(t) + (n - 2 * (size_t)q);
+    double res = 0.0;
+    for (int u = 0; u < q; u++)
+        res = fmax(res, dist(pts[u + q].x, pts[u + q].v, pts[u].x, pts[u].v));
+    unsigned md = 0;
+    for (int u = 0; u < q && u <= k; u++)
+        md |= ring[(k - u) % RING];
+    *p = q;
+    *resid = res;
+    *modes = md;
+    return 1;
+}
+
+int
 sw_early_transient(sweep_ws *w, const sweep *sw, const sweep_env *env, int *p, double *resid,
                    unsigned *modes, sd_err *err)
 {
     /* The modes of the latest periods (a match needs 2p <= 2 PERIOD_PMAX). */
-    enum { RING = 2 * PERIOD_PMAX };
-    unsigned ring[RING];
+    unsigned ring[SW_EARLY_RING];
     traj *t = &w->t;
     *p = 0;
     *resid = 0.0;
@@ -51,23 +74,8 @@ sw_early_transient(sweep_ws *w, const sweep *sw, const sweep_env *env, int *p, d
         w->steps += t->last.steps;
         if (rc != SD_OK)
             return rc;
-        ring[k % RING] = t->last.modes;
-        size_t n = traj_npoints(t);
-        int r = sw_early_match(env->early, traj_points(t), n);
-        if (r < 0)
-            continue;
-        int q = env->early->period[r];
-        const traj_point *pts = traj_points(t) + (n - 2 * (size_t)q);
-        double res = 0.0;
-        for (int u = 0; u < q; u++)
-            res = fmax(res, dist(pts[u + q].x, pts[u + q].v, pts[u].x, pts[u].v));
-        unsigned md = 0;
-        for (int u = 0; u < q && u <= k; u++)
-            md |= ring[(k - u) % RING];
-        *p = q;
-        *resid = res;
-        *modes = md;
-        return SD_OK;
+        if (sw_early_after(env->early, t, k, ring, p, resid, modes))
+            return SD_OK;
     }
     return SD_OK;
 }

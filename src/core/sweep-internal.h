@@ -16,6 +16,7 @@
 #include "model.h"
 #include "trajectory.h"
 #include "pipeline.h"
+#include "period.h"
 
 /* Every input that reaches a point's result (its analysis), and every input
  * of the tables (a swept input means own tables), from the registry's tags. */
@@ -77,6 +78,36 @@ int sw_point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel 
  * returned; SD_EINTR and SD_ENOMEM leave out missing. */
 int sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
                      const integ_state *start, int want_lambda, sweep_point *out, sd_err *err);
+/* The modes of an early transient's latest periods (a match needs
+ * 2p <= 2 PERIOD_PMAX). */
+#define SW_EARLY_RING (2 * PERIOD_PMAX)
+/* A point in hand between the parts of its computation (sw_pt_begin, its
+ * runs, sw_pt_end): what sw_point_compute keeps on its stack, and a lane of
+ * the lanes runner in its slot. */
+typedef struct pt_run {
+    uint64_t key;             /* the point's key (out->key on entry) */
+    int64_t m0;               /* the period the point started at */
+    int early;                /* 1: the transient may stop early (basins) */
+    int early_p;              /* > 0: it matched a reference of this period */
+    double early_resid;
+    unsigned early_modes;
+    unsigned ring[SW_EARLY_RING];
+} pt_run;
+/* The point's start: its model, its trajectory from rest or from start,
+ * the transient's settings.  *go 1: its runs follow (the transient, by
+ * sw_early_after period by period when r->early, then the kept periods
+ * after a good transient unless r->early_p, with no_peaks cleared between
+ * them), then sw_pt_end; 0: it is done (stored as failed, SD_OK) or a hard
+ * failure (its code, out missing, e set). */
+int sw_pt_begin(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
+                const integ_state *start, sweep_point *out, pt_run *r, int *go, sd_err *e);
+/* The point from its runs' code rc (the transient's, or the kept periods'
+ * after a good transient) and their reason e: its analysis, its exponent;
+ * sw_point_compute's result (err: a hard failure's reason). */
+int sw_pt_end(sweep_ws *w, const sweep *sw, const sweep_env *env, pt_run *r, int rc,
+              int want_lambda, sweep_point *out, sd_err *e, sd_err *err);
+/* Does the point need work?  1: compute it; 2: only its exponent. */
+int sw_point_need(const sweep *sw, const sweep_point *p);
 /* Threads for ntasks tasks (at least 1). */
 int sw_nthreads(const sweep_env *env, int ntasks);
 /* Count k finished points in env's progress (atomically). */
@@ -110,6 +141,14 @@ typedef struct sw_task_ref {
  * spread over one team of threads; each row's counts are its own. */
 int sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err);
 
+/* The tasks todo[0..ntodo) of rows with env->lanes points per thread in
+ * lock-step (sweep-lanes.c): what sw_run_rows's loop over run_task does,
+ * with the same per-task outputs (fresh flags at foff, counts, first
+ * failure), the same points bit for bit. */
+void sw_run_lanes(sweep *const *rows, const sweep_env *env, const sw_task_ref *todo, int ntodo,
+                  int threads, unsigned char *fresh, const size_t *foff, long *tcomp,
+                  long *tadd, uint64_t *tsteps, sw_first *first);
+
 /* ===== Early exit, sweep-early.c ===== */
 
 /* The transient of a point from the fixed state with env->early set: one
@@ -120,6 +159,11 @@ int sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err
  * one traj_run of it).  traj_run's codes. */
 int sw_early_transient(sweep_ws *w, const sweep *sw, const sweep_env *env, int *p,
                        double *resid, unsigned *modes, sd_err *err);
+/* After period k of an early transient (a traj_run of one period on t):
+ * the period's modes into ring (SW_EARLY_RING entries), and 1 on a match,
+ * with *p, *resid and *modes as sw_early_transient sets them. */
+int sw_early_after(const sweep_early *ea, const traj *t, int k, unsigned *ring, int *p,
+                   double *resid, unsigned *modes);
 /* The reference matched by the last 2p of the n points pts (sweep_early),
  * or -1. */
 int sw_early_match(const sweep_early *ea, const traj_point *pts, size_t n);

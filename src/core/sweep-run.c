@@ -68,6 +68,7 @@ sw_ws_init(sweep_ws *w)
     w->steps = 0;
     model_init(&w->m);
     traj_init(&w->t);
+    w->t.no_hist = 1;   /* a point reads no samples (sw_pt_end) */
     pipe_init(&w->pipe);
 }
 
@@ -180,28 +181,27 @@ sw_point_lyap(sweep_ws *w, const sweep *sw, sweep_point *p, const sd_cancel *can
     return SD_OK;
 }
 
-/*
- * Compute the point at value x into out (out->key already set) from start
- * (NULL: the fixed initial state).  A point that fails is stored as failed
- * and SD_OK returned; SD_EINTR and SD_ENOMEM leave out missing.
- */
 int
-sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
-              const integ_state *start, int want_lambda, sweep_point *out, sd_err *err)
+sw_pt_begin(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, const integ_state *start,
+         sweep_point *out, pt_run *r, int *go, sd_err *e)
 {
-    sd_err e;
     int rc;
-    uint64_t key = out->key;
+    *go = 0;
+    memset(r, 0, sizeof *r);
+    r->key = out->key;
     out->value = x;
     sw_point_clear(out);
-    if ((rc = sw_ws_model(w, sw, env, x, &e)) != SD_OK) {
-        if (rc == SD_ENOMEM)
-            goto hard;
-        return point_fail(out, rc, e.msg);
+    if ((rc = sw_ws_model(w, sw, env, x, e)) != SD_OK) {
+        if (rc == SD_ENOMEM) {
+            sw_point_clear(out);
+            out->key = r->key;
+            return rc;
+        }
+        return point_fail(out, rc, e->msg);
     }
     traj *t = &w->t;
-    if ((rc = traj_reset(t, &w->m, &e)) != SD_OK)
-        return point_fail(out, rc, e.msg);
+    if ((rc = traj_reset(t, &w->m, e)) != SD_OK)
+        return point_fail(out, rc, e->msg);
     /* integrate-general.c resets GSL's evolve at every interval start, so a point
      * never inherits the last derivative of the thread's previous point. */
     if (start != NULL) {
@@ -210,32 +210,29 @@ sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
         t->st = *start;
         t->cnt.modes = 1u << t->st.mode;
     }
-    int64_t m0 = t->st.m;
+    r->m0 = t->st.m;
     /* The point keeps the extremes of the kept periods only (t->last after
      * the second run): the transient needs no in-step peaks. */
     t->ws.no_peaks = 1;
     /* Basins: the transient period by period, stopping early against the
      * reference orbits; a match ends the point there (early_p > 0). */
-    int early_p = 0;
-    double early_resid = 0.0;
-    unsigned early_modes = 0;
-    if (env->early != NULL && start == NULL) {
-        rc = sw_early_transient(w, sw, env, &early_p, &early_resid, &early_modes, &e);
-    } else {
-        rc = traj_run(t, &w->m, sw->spec.transient, env->cancel, &e);
-        w->steps += t->last.steps;
-    }
-    t->ws.no_peaks = 0;
-    if (rc == SD_OK && early_p == 0) {
-        rc = traj_run(t, &w->m, sw->spec.keep, env->cancel, &e);
-        w->steps += t->last.steps;
-    }
+    r->early = env->early != NULL && start == NULL;
+    *go = 1;
+    return SD_OK;
+}
+
+int
+sw_pt_end(sweep_ws *w, const sweep *sw, const sweep_env *env, pt_run *r, int rc, int want_lambda,
+       sweep_point *out, sd_err *e, sd_err *err)
+{
+    traj *t = &w->t;
     if (rc == SD_EINTR || rc == SD_ENOMEM)
         goto hard;
     if (rc != SD_OK)
-        return point_fail(out, rc, e.msg);
+        return point_fail(out, rc, e->msg);
 
     /* The window: the kept periods, or the last p of an early exit. */
+    int early_p = r->early_p;
     size_t n = traj_npoints(t), keep = early_p > 0 ? (size_t)early_p : (size_t)sw->spec.keep;
     const traj_point *pts = traj_points(t), *win = pts + (n - keep);
     double tol = period_tol_abs(&w->m);
@@ -243,19 +240,19 @@ sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     if (early_p > 0) {
         memset(&fit, 0, sizeof fit);
         fit.p = early_p;
-        fit.resid = early_resid;
+        fit.resid = r->early_resid;
     } else {
         period_fit_points(win, keep, PERIOD_PMAX, tol, &fit);
     }
     out->period = fit.p;
     out->resid = fit.resid;
     if (early_p > 0) {
-        out->settle = t->st.m - m0;
+        out->settle = t->st.m - r->m0;
     } else if (out->period > 0) {
         int64_t i = period_transient(pts, n, out->period, tol, PERIOD_WINDOW);
-        out->settle = i >= 0 ? pts[i].m - m0 : -1;
+        out->settle = i >= 0 ? pts[i].m - r->m0 : -1;
     }
-    out->modes = early_p > 0 ? early_modes : t->last.modes;
+    out->modes = early_p > 0 ? r->early_modes : t->last.modes;
     out->pmax = t->last.pmax;
     int64_t m_from = t->st.m - (int64_t)keep;
     traj_istats st;
@@ -272,7 +269,7 @@ sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     out->end = t->st;
     out->x = malloc(2 * keep * sizeof *out->x);
     if (out->x == NULL) {
-        rc = sd_err_set(&e, SD_ENOMEM, "out of memory for the Poincare points");
+        rc = sd_err_set(e, SD_ENOMEM, "out of memory for the Poincare points");
         goto hard;
     }
     out->v = out->x + keep;
@@ -285,19 +282,52 @@ sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
     out->cls = fit.converging ? PERIOD_CONVERGING
                               : period_classify(out->period, 0, NAN, w->m.lyap_tol);
     if (want_lambda || out->period == 0) {
-        rc = sw_point_lyap(w, sw, out, env->cancel, &e);
+        rc = sw_point_lyap(w, sw, out, env->cancel, e);
         if (rc != SD_OK)
             goto hard;
     }
-    out->key = key;
+    out->key = r->key;
     return SD_OK;
 
 hard:
     sw_point_clear(out);
-    out->key = key;
+    out->key = r->key;
     if (err != NULL)
-        *err = e;
+        *err = *e;
     return rc;
+}
+
+/*
+ * Compute the point at value x into out (out->key already set) from start
+ * (NULL: the fixed initial state).  A point that fails is stored as failed
+ * and SD_OK returned; SD_EINTR and SD_ENOMEM leave out missing.  The lanes
+ * runner below takes the same parts with the periods in lock-step.
+ */
+int
+sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
+              const integ_state *start, int want_lambda, sweep_point *out, sd_err *err)
+{
+    sd_err e;
+    pt_run r;
+    int go, rc = sw_pt_begin(w, sw, env, x, start, out, &r, &go, &e);
+    if (!go) {
+        if (rc != SD_OK && err != NULL)
+            *err = e;
+        return rc;
+    }
+    traj *t = &w->t;
+    if (r.early) {
+        rc = sw_early_transient(w, sw, env, &r.early_p, &r.early_resid, &r.early_modes, &e);
+    } else {
+        rc = traj_run(t, &w->m, sw->spec.transient, env->cancel, &e);
+        w->steps += t->last.steps;
+    }
+    t->ws.no_peaks = 0;
+    if (rc == SD_OK && r.early_p == 0) {
+        rc = traj_run(t, &w->m, sw->spec.keep, env->cancel, &e);
+        w->steps += t->last.steps;
+    }
+    return sw_pt_end(w, sw, env, &r, rc, want_lambda, out, &e, err);
 }
 
 /* ===================== Running ===================== */
@@ -364,8 +394,8 @@ sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err)
 }
 
 /* Does the point need work?  1: compute it; 2: only its exponent. */
-static int
-point_need(const sweep *sw, const sweep_point *p)
+int
+sw_point_need(const sweep *sw, const sweep_point *p)
 {
     if (p->status == SWEEP_PT_MISSING)
         return 1;
@@ -387,7 +417,7 @@ run_task(sweep_ws *w, sweep *sw, const sweep_env *env, int j, unsigned char *fre
     const integ_state *prev = NULL;
     for (int i = up ? lo : hi; i >= lo && i <= hi; i += step) {
         sweep_point *p = &sw->pts[d][i];
-        int need = point_need(sw, p);
+        int need = sw_point_need(sw, p);
         int rc = SD_OK;
         if (need)
             sw_dist_poll(env);
@@ -487,7 +517,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
                         sw->reused++;
                     }
                 }
-                if (point_need(sw, p)) {
+                if (sw_point_need(sw, p)) {
                     work++;
                     total++;
                 }
@@ -522,6 +552,9 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
     int threads = sw_nthreads(env, nmine);
     for (int r = 0; r < nrows; r++)
         rows[r]->threads = threads;
+    if (env->lanes > 0)
+        sw_run_lanes(rows, env, todo, ntodo, threads, fresh, foff, tcomp, tadd, tsteps, &first);
+    else
 #pragma omp parallel num_threads(threads)
     {
         sweep_ws w;

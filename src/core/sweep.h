@@ -81,6 +81,8 @@
  * (format 1 started its hashes from a mistyped SD_HASH_INIT, so none of its
  * keys can match; such files are refused). */
 #define SWEEP_FORMAT 2
+#define SWEEP_LANES 16        /* the program's default lanes per thread (bench/bench-batch) */
+#define SWEEP_LANES_MAX 1024  /* at most this many */
 #define SWEEP_MAX_POINTS 1000000 /* grid points of one sweep (the command and the reader) */
 
 enum { SWEEP_UP = 1, SWEEP_DOWN = 2, SWEEP_BOTH = 3 };  /* directions, a bit mask */
@@ -237,6 +239,9 @@ typedef struct sweep_env {
     const geom_pair *geom;    /* geometry of the base parameters */
     const mesh_tables *tables;/* tables of the base parameters (spec.tables 1), or NULL */
     int threads;              /* threads, 0: the OpenMP default (OMP_NUM_THREADS) */
+    int lanes;                /* points each thread advances in lock-step
+                                 (integ_lanes_period); 0: one at a time.  The
+                                 results do not depend on it (SWEEP_LANES) */
     int shard_i, shard_n;     /* compute only shard I of N (N = 0: everything) */
     sweep_cache *cache;       /* NULL: no cache */
     const sd_cancel *cancel;  /* NULL allowed */

@@ -223,7 +223,7 @@ static int
 ensure_buffers(traj *t, const model *m, sd_err *err)
 {
     int keep = m->keep > 0 ? m->keep : 1;
-    if (t->hist.buf == NULL || t->hist_keep != keep || t->hist_nivl != m->nivl) {
+    if (!t->no_hist && (t->hist.buf == NULL || t->hist_keep != keep || t->hist_nivl != m->nivl)) {
         size_t cap = (size_t)keep * (size_t)(m->nivl + TRAJ_HIST_SLACK);
         if (cap > TRAJ_HIST_MAX)
             cap = TRAJ_HIST_MAX;
@@ -302,22 +302,6 @@ grow_points(traj *t, sd_err *err)
     return SD_OK;
 }
 
-/* What a period may change, saved to roll a failed period back. */
-typedef struct traj_save {
-    integ_state st;
-    size_t hist_head, hist_count;
-    uint64_t hist_total;
-    size_t ev_head, ev_count, cap_ev;
-    uint64_t ev_total;
-    size_t run_head, run_count, nfirst;
-    uint64_t run_total;
-    int run_n[2], run_zone[2][2];
-    int64_t run_m0[2];
-    double run_tau0[2];
-    traj_counts cnt;
-    uint64_t last_impacts[2];
-} traj_save;
-
 static void
 save_take(const traj *t, traj_save *s)
 {
@@ -382,7 +366,7 @@ save_restore(traj *t, const traj_save *s)
 /* ===== Running ===== */
 
 int
-traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *err)
+traj_run_begin(traj *t, const model *m, int64_t n, sd_err *err)
 {
     int rc;
     if (n < 0)
@@ -399,34 +383,44 @@ traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *er
     t->ws.sink_ctx = t;
     memset(&t->last, 0, sizeof t->last);
     t->ws.modes = 1u << t->st.mode;
+    return SD_OK;
+}
 
-    traj_save save;
-    int64_t k;
-    for (k = 0; k < n; k++) {
-        if (SD_CANCELLED(cancel)) {
-            rc = sd_err_set(err, SD_EINTR, "interrupted after %lld of %lld periods",
-                            (long long)k, (long long)n);
-            break;
-        }
-        if (t->npts == t->cap_pts && (rc = grow_points(t, err)) != SD_OK)
-            break;
-        /* Only the last `keep` periods of a run can survive in the ring. */
-        t->ws.ring = n - k <= (int64_t)t->hist_keep ? &t->hist : NULL;
-        save_take(t, &save);
-        rc = integ_period(&t->ws, m, &t->st, err);
-        if (rc != SD_OK) {
-            save_restore(t, &save);
-            break;
-        }
-        if (t->st.mode == INTEG_MESH_K)
-            t->cnt.mesh_k_last = t->st.m - 1;   /* in back-side mesh at the period's end */
-        traj_point *p = &t->pts[t->npts++];
-        p->m = t->st.m;
-        p->x = t->st.x;
-        p->v = t->st.v;
-        p->mode = t->st.mode;
-        sd_progress_add(t->progress, 1);
+int
+traj_period_begin(traj *t, int64_t k, int64_t n, const sd_cancel *cancel, sd_err *err)
+{
+    int rc;
+    if (SD_CANCELLED(cancel))
+        return sd_err_set(err, SD_EINTR, "interrupted after %lld of %lld periods",
+                          (long long)k, (long long)n);
+    if (t->npts == t->cap_pts && (rc = grow_points(t, err)) != SD_OK)
+        return rc;
+    /* Only the last `keep` periods of a run can survive in the ring. */
+    t->ws.ring = !t->no_hist && n - k <= (int64_t)t->hist_keep ? &t->hist : NULL;
+    save_take(t, &t->save);
+    return SD_OK;
+}
+
+void
+traj_period_end(traj *t, int rc)
+{
+    if (rc != SD_OK) {
+        save_restore(t, &t->save);
+        return;
     }
+    if (t->st.mode == INTEG_MESH_K)
+        t->cnt.mesh_k_last = t->st.m - 1;   /* in back-side mesh at the period's end */
+    traj_point *p = &t->pts[t->npts++];
+    p->m = t->st.m;
+    p->x = t->st.x;
+    p->v = t->st.v;
+    p->mode = t->st.mode;
+    sd_progress_add(t->progress, 1);
+}
+
+void
+traj_run_end(traj *t, int64_t k)
+{
     t->ws.ring = NULL;
     t->last.periods = k;
     t->last.modes = t->ws.modes;
@@ -436,6 +430,24 @@ traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *er
     t->last.substeps = t->ws.n_sub;
     t->last.located = t->ws.n_loc;
     t->cnt.modes |= t->ws.modes;
+}
+
+int
+traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *err)
+{
+    int rc = traj_run_begin(t, m, n, err);
+    if (rc != SD_OK)
+        return rc;
+    int64_t k;
+    for (k = 0; k < n; k++) {
+        if ((rc = traj_period_begin(t, k, n, cancel, err)) != SD_OK)
+            break;
+        rc = integ_period(&t->ws, m, &t->st, err);
+        traj_period_end(t, rc);
+        if (rc != SD_OK)
+            break;
+    }
+    traj_run_end(t, k);
     return rc;
 }
 

@@ -96,6 +96,24 @@ typedef struct traj_last {
     uint64_t located;         /* state events located */
 } traj_last;
 
+/* What a period may change, saved to roll a failed period back (private
+ * to trajectory.c; here so that a traj can hold one between the parts of
+ * a run). */
+typedef struct traj_save {
+    integ_state st;
+    size_t hist_head, hist_count;
+    uint64_t hist_total;
+    size_t ev_head, ev_count, cap_ev;
+    uint64_t ev_total;
+    size_t run_head, run_count, nfirst;
+    uint64_t run_total;
+    int run_n[2], run_zone[2][2];
+    int64_t run_m0[2];
+    double run_tau0[2];
+    traj_counts cnt;
+    uint64_t last_impacts[2];
+} traj_save;
+
 typedef struct traj {
     integ_state st;           /* end state (always at a period boundary) */
     integ_ws ws;              /* integrator workspace (GSL objects of adaptive methods) */
@@ -104,6 +122,9 @@ typedef struct traj {
     integ_ring hist;          /* samples, owned */
     int hist_keep;            /* periods the ring was sized for */
     int hist_nivl;            /* intervals per period it was sized for */
+    int no_hist;              /* 1: no ring at all (a sweep's point reads no
+                                 samples; 16 lanes of rings of 100 periods are
+                                 21 MB the lanes would write through the cache) */
     /* Poincare points of every period since the reset. */
     traj_point *pts;          /* npts points, owned */
     size_t npts, cap_pts;
@@ -127,6 +148,7 @@ typedef struct traj {
     traj_last last;           /* of the last traj_run */
     sd_progress *progress;    /* NULL, or counters traj_run advances by one per
                                  period (borrowed; the caller sets and clears it) */
+    traj_save save;           /* the period in hand's start (traj_period_begin) */
 } traj;
 
 /* Zero a trajectory (no allocation). */
@@ -142,6 +164,17 @@ int traj_set_state(traj *t, const model *m, double x, double v, sd_err *err);
  * rest when the trajectory was never started.  Each finished period is
  * counted in t->progress when set. */
 int traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *err);
+/* traj_run in its parts, for a caller that integrates the periods itself
+ * (the lanes of a sweep, integ_lanes_period): traj_run_begin, then for
+ * k = 0, 1, ... < n: traj_period_begin (SD_OK, or the code that ends the
+ * run there), integ_period on t->ws and t->st (or a lane of them), and
+ * traj_period_end with its code (a failed period is rolled back and ends
+ * the run); last traj_run_end with the periods done.  The same doubles and
+ * logs as traj_run, which is these parts with integ_period. */
+int traj_run_begin(traj *t, const model *m, int64_t n, sd_err *err);
+int traj_period_begin(traj *t, int64_t k, int64_t n, const sd_cancel *cancel, sd_err *err);
+void traj_period_end(traj *t, int rc);
+void traj_run_end(traj *t, int64_t k);
 
 /* Bytes that t and m will hold after traj_run(t, m, n) (after a reset first
  * when from_rest): the history ring, the event and run rings as
