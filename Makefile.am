@@ -316,6 +316,8 @@ SH_TESTS += tests/files.sh
 SH_TESTS += tests/map.sh
 # Basins of attraction: the coexisting P-1 and P-3, random states, -j, shards, extension.
 SH_TESTS += tests/basins.sh
+# The lanes: byte-identical sweep, map and basins files at any --lanes and -j (issue 22).
+SH_TESTS += tests/lanes.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.
 SH_TESTS += tests/numdiff-test.sh
 # Where gear load looks: the build tree's program and an installed copy.

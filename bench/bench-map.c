@@ -30,10 +30,17 @@
 int
 main(int argc, char **argv)
 {
-    int n1 = 200, n2 = 100, threads = 0;
+    int n1 = 200, n2 = 100, threads = 0, lanes = SWEEP_LANES;
+    /* -l LANES first (0: one point at a time), then bench_map_args's. */
+    if (argc > 2 && strcmp(argv[1], "-l") == 0) {
+        lanes = atoi(argv[2]);
+        argv[2] = argv[0];
+        argv += 2;
+        argc -= 2;
+    }
     bench_map_args(argc, argv, "-j", &threads, &n1, &n2);
-    if (n1 < 2 || n2 < 2 || threads < 0) {
-        fprintf(stderr, "usage: bench-map [-j THREADS] [N1 N2]\n");
+    if (n1 < 2 || n2 < 2 || threads < 0 || lanes < 0) {
+        fprintf(stderr, "usage: bench-map [-l LANES] [-j THREADS] [N1 N2]\n");
         return 2;
     }
     sd_params P;
@@ -48,6 +55,7 @@ main(int argc, char **argv)
     }
     sweep_env env;
     bench_map_env(&env, &G, &T, threads);
+    env.lanes = lanes;
     map mp;
     if (map_init(&mp, &s, &P, &e) != SD_OK) {
         fprintf(stderr, "bench-map: %s\n", e.msg);
@@ -66,6 +74,7 @@ main(int argc, char **argv)
         return 1;
     }
     long cells = (long)n1 * n2;
+    printf("%d lanes a thread; ", lanes);
     printf("%ld cells on %d thread%s: %.2f s, %.1f cells/s, %.2f M RK4 steps/s, %.2f per core "
            "(%.3g steps)\n", cells, mp.threads, mp.threads == 1 ? "" : "s", dt, cells / dt,
            (double)mp.steps / dt * 1e-6, (double)mp.steps / dt / mp.threads * 1e-6,

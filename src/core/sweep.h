@@ -81,7 +81,7 @@
  * (format 1 started its hashes from a mistyped SD_HASH_INIT, so none of its
  * keys can match; such files are refused). */
 #define SWEEP_FORMAT 2
-#define SWEEP_LANES 16        /* the program's default lanes per thread (bench/bench-batch) */
+#define SWEEP_LANES 8         /* the program's default lanes per thread (bench/bench-batch) */
 #define SWEEP_LANES_MAX 1024  /* at most this many */
 #define SWEEP_MAX_POINTS 1000000 /* grid points of one sweep (the command and the reader) */
 

@@ -18,6 +18,8 @@
 #include <string.h>
 #include <unistd.h>
 #include <gsl/gsl_errno.h>
+#include "core/integrate.h"
+#include "core/sweep.h"
 #include "mpiui.h"
 #include "repl.h"
 #include "session.h"
@@ -43,6 +45,9 @@ usage(int status)
            "  -e, --bail           stop at the first failing command\n"
            "  -x, --echo           echo each command before its output\n"
            "  -j, --jobs=N         threads for sweeps (default: all cores)\n"
+           "      --lanes=N        points each thread of a sweep, map or basins run\n"
+           "                       integrates in lock-step (default 8; 0: one at a\n"
+           "                       time); the results do not depend on it\n"
            "      --shard=I/N      compute only shard I of N of every sweep\n"
            "      --init=FILE      start-up file (default $XDG_CONFIG_HOME/spurdyn/init)\n"
            "      --no-init        do not read a start-up file\n"
@@ -87,13 +92,16 @@ static const char *const features_line = "Features:"
 static void
 version(void)
 {
+    int width;
+    const char *isa = integ_batch_isa(&width);
     printf("spurdyn %s\n"
            "%s\n"
+           "Lanes: %s vector code, %d doubles a vector; %d points per thread by default\n"
            "Copyright (C) 2026 the spurdyn authors.\n"
            "License GPLv3+: GNU GPL version 3 or later <https://gnu.org/licenses/gpl.html>.\n"
            "This is free software: you are free to change and redistribute it.\n"
            "There is NO WARRANTY, to the extent permitted by law.\n",
-           PACKAGE_VERSION, features_line);
+           PACKAGE_VERSION, features_line, isa, width, SWEEP_LANES);
     exit(0);
 }
 
@@ -120,7 +128,7 @@ init_path(void)
     return NULL;
 }
 
-enum { OPT_SHARD = 256, OPT_INIT, OPT_NOINIT };
+enum { OPT_SHARD = 256, OPT_INIT, OPT_NOINIT, OPT_LANES };
 
 int
 main(int argc, char **argv)
@@ -133,6 +141,7 @@ main(int argc, char **argv)
         {"echo", no_argument, NULL, 'x'},
         {"jobs", required_argument, NULL, 'j'},
         {"shard", required_argument, NULL, OPT_SHARD},
+        {"lanes", required_argument, NULL, OPT_LANES},
         {"init", required_argument, NULL, OPT_INIT},
         {"no-init", no_argument, NULL, OPT_NOINIT},
         {"help", no_argument, NULL, 'h'},
@@ -141,7 +150,7 @@ main(int argc, char **argv)
     };
     struct session s;
     int batch = 0, force_interactive = 0, bail = 0, echo = 0, jobs = 0, noinit = 0;
-    int shard_i = 0, shard_n = 0;
+    int shard_i = 0, shard_n = 0, lanes = SWEEP_LANES;
     const char *init = NULL;
     char **cmds = xcalloc((size_t)argc + 1, sizeof *cmds);
     int ncmds = 0, c;
@@ -173,6 +182,17 @@ main(int argc, char **argv)
                 usage(2);
             }
             jobs = (int)n;
+            break;
+        }
+        case OPT_LANES: {
+            char *end;
+            long n = strtol(optarg, &end, 10);
+            if (end == optarg || *end != '\0' || n < 0 || n > SWEEP_LANES_MAX) {
+                fprintf(stderr, "spurdyn: --lanes must be an integer in [0, %d], got '%s'\n",
+                        SWEEP_LANES_MAX, optarg);
+                usage(2);
+            }
+            lanes = (int)n;
             break;
         }
         case OPT_SHARD: {
@@ -219,6 +239,7 @@ main(int argc, char **argv)
     s.bail = bail;
     s.echo = echo;
     s.jobs = jobs;
+    s.lanes = lanes;
     s.shard_i = shard_i;
     s.shard_n = shard_n;
     int stdin_tty = isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);

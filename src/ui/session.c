@@ -24,6 +24,7 @@ void
 sess_init_tables(struct session *s, sd_pipeline *tables)
 {
     memset(s, 0, sizeof *s);
+    s->lanes = SWEEP_LANES;
     params_default(&s->params);
     /* The built-in reference pair always passes the checks; its tables are
      * built once at start-up (about 10 ms) and then reused.  Tables handed

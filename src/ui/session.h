@@ -67,6 +67,8 @@ struct session {
     int bail;                 /* -e: stop at the first failing command */
     int echo;                 /* -x: echo each command before its output */
     int jobs;                 /* -j: threads for sweeps (0 = all cores) */
+    int lanes;                /* --lanes: points a thread advances in lock-step
+                                 (0: one at a time; SWEEP_LANES by default) */
     int shard_i, shard_n;     /* --shard=I/N (n = 0: no sharding) */
     int nerr;                 /* failed commands so far */
     int quit;                 /* set by `quit` */

@@ -82,6 +82,7 @@ sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progr
 {
     memset(env, 0, sizeof *env);
     env->threads = s->jobs;
+    env->lanes = s->lanes;
     env->cache = s->sweeps.cache;
     env->cancel = &sd_interrupted;
     env->progress = pg;
