@@ -33,7 +33,7 @@ CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c
 	src/core/map.h src/core/map.c src/core/basins.h src/core/basins-internal.h \
 	src/core/basins.c src/core/basins-file.c src/core/sweep-early.c \
 	src/core/sweep-run.c src/core/sweep-lanes.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c \
-	src/core/sweep-dist.c
+	src/core/sweep-dist.c src/core/study.h src/core/study.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
 

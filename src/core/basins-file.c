@@ -12,8 +12,17 @@
 
 /* ===================== Files ===================== */
 
+/* A cell's plain key (bs_set_keys without the references): the map file
+ * holds those, its reader checks them. */
+static uint64_t
+plain_key(const sweep *row, const sweep_point *p, const void *ctx)
+{
+    (void)ctx;
+    return sw_point_key(row, p->value, SWEEP_UP, 0);
+}
+
 int
-basins_write(FILE *f, basins *b, sd_err *err)
+basins_write(FILE *f, const basins *b, sd_err *err)
 {
     char desc[800];
     basins_describe(b, desc, sizeof desc);
@@ -23,12 +32,7 @@ basins_write(FILE *f, basins *b, sd_err *err)
         return sd_err_set(err, SD_EIO, "write error: %s", strerror(errno));
     /* The map file holds the plain point keys (its reader checks them);
      * the second pass's keys follow from the refs line. */
-    uint64_t ref = b->ref_hash;
-    b->ref_hash = 0;
-    bs_set_keys(b);
-    int rc = map_write(f, &b->mp, err);
-    b->ref_hash = ref;
-    bs_set_keys(b);
+    int rc = sw_map_write_keyed(f, &b->mp, plain_key, NULL, err);
     if (rc != SD_OK)
         return rc;
     if (fprintf(f, "end-basins\n") < 0 || ferror(f))

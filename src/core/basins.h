@@ -144,7 +144,7 @@ int basins_identify(basins *b, sd_err *err);
 int basins_classify(const basins *b, const sweep_env *env, int n, const double *x0,
                     const double *v0, int *label, sd_err *err);
 
-int basins_write(FILE *f, basins *b, sd_err *err);
+int basins_write(FILE *f, const basins *b, sd_err *err);
 int basins_read(FILE *f, basins *b, sd_err *err);
 int basins_merge(basins *out, const basins *const *parts, size_t n, sd_err *err);
 int basins_equal(const basins *a, const basins *b, int *ndiff);

@@ -213,6 +213,12 @@ map_cache_put_all(sweep_cache *c, const map *mp, sd_err *err)
 int
 map_write(FILE *f, const map *mp, sd_err *err)
 {
+    return sw_map_write_keyed(f, mp, NULL, NULL, err);
+}
+
+int
+sw_map_write_keyed(FILE *f, const map *mp, sw_key_fn key, const void *ctx, sd_err *err)
+{
     char desc[600];
     map_describe(mp, desc, sizeof desc);
     if (fprintf(f, "spurdyn-map %d\n# %s\nkey %016" PRIx64 "\nparam2 %s\nrange2 %.17g %.17g %d\n"
@@ -221,7 +227,7 @@ map_write(FILE *f, const map *mp, sd_err *err)
                 mp->nrows) < 0)
         return sd_err_set(err, SD_EIO, "write error: %s", strerror(errno));
     for (int j = 0; j < mp->nrows; j++) {
-        int rc = sweep_write(f, &mp->rows[j], err);
+        int rc = sw_write_keyed(f, &mp->rows[j], key, ctx, err);
         if (rc != SD_OK)
             return rc;
     }

@@ -8,9 +8,10 @@
 #include <string.h>
 #include "reading.h"
 
-/* The text of one point (without the "pt" line's slot and index). */
-void
-sw_point_text(sd_buf *b, const sweep_point *p)
+/* The text of one point (without the "pt" line's slot and index), with
+ * the key written. */
+static void
+point_text_key(sd_buf *b, const sweep_point *p, uint64_t key)
 {
     const integ_state *s = &p->end;
     sd_buf_printf(b, "%d %d %d %d %.17g %d %.17g %u %u %" PRIu64 " %" PRIu64 " %" PRIu64 " %"
@@ -20,7 +21,7 @@ sw_point_text(sd_buf *b, const sweep_point *p)
               p->modes, p->region, p->impacts[0][0], p->impacts[0][1], p->impacts[1][0],
               p->impacts[1][1], p->contacts[0], p->contacts[1], p->run_max[0], p->run_max[1],
               p->run_mean[0], p->run_mean[1], p->no_capture[0], p->no_capture[1],
-              p->per_period[0], p->per_period[1], p->pmax, p->settle, p->npc, p->key);
+              p->per_period[0], p->per_period[1], p->pmax, p->settle, p->npc, key);
     sd_buf_printf(b, "msg %s\n", p->msg[0] ? p->msg : "-");
     sd_buf_printf(b, "end %" PRId64 " %" PRId64 " %d %d %d %d %d %.17g %.17g %.17g %.17g %.17g "
               "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %" PRId64 "\n",
@@ -34,8 +35,20 @@ sw_point_text(sd_buf *b, const sweep_point *p)
         sd_buf_printf(b, "pc %.17g %.17g\n", p->x[k], p->v[k]);
 }
 
+void
+sw_point_text(sd_buf *b, const sweep_point *p)
+{
+    point_text_key(b, p, p->key);
+}
+
 int
 sweep_write(FILE *f, const sweep *sw, sd_err *err)
+{
+    return sw_write_keyed(f, sw, NULL, NULL, err);
+}
+
+int
+sw_write_keyed(FILE *f, const sweep *sw, sw_key_fn key, const void *ctx, sd_err *err)
 {
     sd_buf b = {0};
     const sweep_spec *s = &sw->spec;
@@ -71,7 +84,7 @@ sweep_write(FILE *f, const sweep *sw, sd_err *err)
             if (p->status == SWEEP_PT_MISSING)
                 continue;
             sd_buf_printf(&b, "pt %d %d ", d, i);
-            sw_point_text(&b, p);
+            point_text_key(&b, p, key != NULL ? key(sw, p, ctx) : p->key);
             if (b.bad)
                 break;
         }

@@ -13,6 +13,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "sweep.h"
+#include "map.h"
 #include "model.h"
 #include "trajectory.h"
 #include "pipeline.h"
@@ -211,5 +212,11 @@ int sw_cache_put(sweep_cache *c, const sweep_point *p);
 /* The text of one point as a file holds it (without the "pt" line's slot
  * and index). */
 void sw_point_text(sd_buf *b, const sweep_point *p);
+/* sweep_write with each point's key from key(sw, p, ctx) (NULL: its own):
+ * a basins grid writes its cells' plain keys (basins-file.c). */
+typedef uint64_t (*sw_key_fn)(const sweep *sw, const sweep_point *p, const void *ctx);
+int sw_write_keyed(FILE *f, const sweep *sw, sw_key_fn key, const void *ctx, sd_err *err);
+/* map_write with the rows' keys from key (map.c). */
+int sw_map_write_keyed(FILE *f, const map *mp, sw_key_fn key, const void *ctx, sd_err *err);
 
 #endif /* SD_SWEEP_INTERNAL_H */

@@ -8,7 +8,6 @@
 #include "progress.h"
 
 #include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -175,7 +174,7 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
     }
     int rc;
     double dt;
-    if (sweepui_run_kind(s, &basinsui_basins_kind, b, &b->mp.rows[0], "cells", &rc, &dt, &e)
+    if (sweepui_run_kind(s, &sd_study_basins, b, &b->mp.rows[0], "cells", &rc, &dt, &e)
         != 0)
         return -1;
     set_current(s, b);
@@ -192,7 +191,7 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
                  ? xasprintf("basins-%08llx-%dof%d.basins", (unsigned long long)(b->key >> 32),
                              s->shard_i, s->shard_n)
                  : NULL;
-    return sweepui_write_run(s, &basinsui_basins_kind, b, out, name, have, total);
+    return sweepui_write_run(s, &sd_study_basins, b, out, name, have, total);
 }
 
 int
@@ -283,64 +282,10 @@ basinsui_sample(struct session *s, long n, long seed)
 
 /* ===================== Files ===================== */
 
-static int
-read_basins(FILE *f, void *b, sd_err *err)
-{
-    return basins_read(f, b, err);
-}
-
-static int
-write_basins(FILE *f, const void *b, sd_err *err)
-{
-    /* basins_write puts the plain keys in the file and back (not a change). */
-    return basins_write(f, (basins *)(uintptr_t)b, err);
-}
-
-static int
-merge_basins(void *out, const void *const *parts, size_t n, sd_err *err)
-{
-    return basins_merge(out, (const basins *const *)parts, n, err);
-}
-
-static void
-free_basins(void *b)
-{
-    basins_free(b);
-}
-
-static int
-run_basins(void *b, const sweep_env *env, sd_err *err)
-{
-    return basins_run(b, env, err);
-}
-
-const struct sweepui_kind basinsui_basins_kind = {
-    .name = "basins", .magic = "spurdyn-basins", .size = sizeof(basins), .read = read_basins,
-    .write = write_basins, .merge = merge_basins, .free = free_basins, .run = run_basins
-};
-
 static void *
 current_basins(struct session *s)
 {
     return s->sweeps.basins;
-}
-
-static const map *
-basins_cells(const void *b)
-{
-    return &((const basins *)b)->mp;
-}
-
-static void
-describe_basins(const void *b, char *buf, size_t n)
-{
-    basins_describe(b, buf, n);
-}
-
-static int
-equal_basins(const void *a, const void *b, int *ndiff)
-{
-    return basins_equal(a, b, ndiff);
 }
 
 /* A grid loaded: the current one. */
@@ -352,10 +297,9 @@ keep_basins(struct session *s, void *b)
 }
 
 static const struct sweepui_result basins_result = {
-    .kind = &basinsui_basins_kind, .noun = "grid",
+    .kind = &sd_study_basins, .noun = "grid",
     .none = "no basins yet: run `basins x FROM TO NX v FROM TO NV` first",
-    .current = current_basins, .cells = basins_cells, .describe = describe_basins,
-    .equal = equal_basins, .keep = keep_basins
+    .current = current_basins, .keep = keep_basins
 };
 
 int

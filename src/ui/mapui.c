@@ -467,7 +467,7 @@ mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
     }
     int rc;
     double dt;
-    if (sweepui_run_kind(s, &mapui_map_kind, mp, &mp->rows[0], "cells", &rc, &dt, &e) != 0)
+    if (sweepui_run_kind(s, &sd_study_map, mp, &mp->rows[0], "cells", &rc, &dt, &e) != 0)
         return -1;
     set_current(s, mp, show);
     long total = (long)mp->spec.row.n * mp->nrows;
@@ -486,7 +486,7 @@ mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
                  ? xasprintf("map-%s-%s-%08llx-%dof%d.map", mp->pd1->name, mp->pd2->name,
                              (unsigned long long)(mp->key >> 32), s->shard_i, s->shard_n)
                  : NULL;
-    return sweepui_write_run(s, &mapui_map_kind, mp, out, name, have, total);
+    return sweepui_write_run(s, &sd_study_map, mp, out, name, have, total);
 }
 
 int
@@ -514,63 +514,10 @@ mapui_show(struct session *s, int show)
 
 /* ===================== Files ===================== */
 
-static int
-read_map(FILE *f, void *mp, sd_err *err)
-{
-    return map_read(f, mp, err);
-}
-
-static int
-write_map(FILE *f, const void *mp, sd_err *err)
-{
-    return map_write(f, mp, err);
-}
-
-static int
-merge_maps(void *out, const void *const *parts, size_t n, sd_err *err)
-{
-    return map_merge(out, (const map *const *)parts, n, err);
-}
-
-static void
-free_map(void *mp)
-{
-    map_free(mp);
-}
-
-static int
-run_map(void *mp, const sweep_env *env, sd_err *err)
-{
-    return map_run(mp, env, err);
-}
-
-const struct sweepui_kind mapui_map_kind = {
-    .name = "map", .magic = "spurdyn-map", .size = sizeof(map), .read = read_map,
-    .write = write_map, .merge = merge_maps, .free = free_map, .run = run_map
-};
-
 static void *
 current_map(struct session *s)
 {
     return s->sweeps.map;
-}
-
-static const map *
-map_cells(const void *mp)
-{
-    return mp;
-}
-
-static void
-describe_map(const void *mp, char *buf, size_t n)
-{
-    map_describe(mp, buf, n);
-}
-
-static int
-equal_maps(const void *a, const void *b, int *ndiff)
-{
-    return map_equal(a, b, ndiff);
 }
 
 /* A map loaded: the current one, shown as the last was. */
@@ -582,10 +529,9 @@ keep_map(struct session *s, void *mp)
 }
 
 static const struct sweepui_result map_result = {
-    .kind = &mapui_map_kind, .noun = "map",
+    .kind = &sd_study_map, .noun = "map",
     .none = "no map yet: run `map P1 FROM TO N1 P2 FROM TO N2` first",
-    .current = current_map, .cells = map_cells, .describe = describe_map, .equal = equal_maps,
-    .keep = keep_map
+    .current = current_map, .keep = keep_map
 };
 
 int

@@ -19,7 +19,7 @@
 /* ===================== Files of every kind ===================== */
 
 void *
-sweepui_read_kind(const struct sweepui_kind *k, const char *path, char *msg, size_t n)
+sweepui_read_kind(const sd_study_kind *k, const char *path, char *msg, size_t n)
 {
     FILE *f = fopen(path, "r");
     if (f == NULL) {
@@ -39,7 +39,7 @@ sweepui_read_kind(const struct sweepui_kind *k, const char *path, char *msg, siz
 }
 
 void
-sweepui_free_kind(const struct sweepui_kind *k, void *obj)
+sweepui_free_kind(const sd_study_kind *k, void *obj)
 {
     if (obj == NULL)
         return;
@@ -48,7 +48,7 @@ sweepui_free_kind(const struct sweepui_kind *k, void *obj)
 }
 
 int
-sweepui_write_kind(struct session *s, const struct sweepui_kind *k, const void *obj,
+sweepui_write_kind(struct session *s, const sd_study_kind *k, const void *obj,
                    const char *path)
 {
     afile a;
@@ -72,7 +72,7 @@ sweepui_write_kind(struct session *s, const struct sweepui_kind *k, const void *
 
 /* 1 when path starts with the magic of k. */
 static int
-is_kind_file(const struct sweepui_kind *k, const char *path)
+is_kind_file(const sd_study_kind *k, const char *path)
 {
     FILE *f = fopen(path, "r");
     char head[32] = "";
@@ -99,7 +99,7 @@ sweepui_no_result(struct session *s, const struct sweepui_result *r, const char 
 static long
 result_count(const struct sweepui_result *r, const void *obj, long *total)
 {
-    const map *mp = r->cells(obj);
+    const map *mp = r->kind->cells(obj);
     if (total != NULL)
         *total = (long)mp->spec.row.n * mp->nrows;
     return map_count(mp, SWEEP_PT_OK) + map_count(mp, SWEEP_PT_FAILED);
@@ -117,14 +117,14 @@ sweepui_load_result(struct session *s, const struct sweepui_result *r, const cha
         return -1;
     }
     sd_err e;
-    if (map_cache_put_all(s->sweeps.cache, r->cells(obj), &e) != SD_OK) {
+    if (map_cache_put_all(s->sweeps.cache, r->kind->cells(obj), &e) != SD_OK) {
         sweepui_free_kind(r->kind, obj);
         sess_error(s, "%s load: %s", r->kind->name, e.msg);
         return -1;
     }
     long total, have = result_count(r, obj, &total);
     fprintf(s->out, "loaded %s: %ld of %ld cells%s\n", path, have, total,
-            r->cells(obj)->shard_n > 0 ? " (a shard)" : "");
+            r->kind->cells(obj)->shard_n > 0 ? " (a shard)" : "");
     r->keep(s, obj);
     return 0;
 }
@@ -155,13 +155,13 @@ sweepui_compare_result(struct session *s, const struct sweepui_result *r, const 
     }
     const void *cur = r->current(s);
     int nd, rc = 0;
-    if (r->equal(cur, other, &nd)) {
+    if (r->kind->equal(cur, other, &nd)) {
         fprintf(s->out, "%s compare: %s is identical to the current %s, bit for bit (%ld "
                 "cells)\n", name, path, noun, result_count(r, other, NULL));
     } else if (nd < 0) {
         char a[800], b[800];
-        r->describe(cur, a, sizeof a);
-        r->describe(other, b, sizeof b);
+        r->kind->describe(cur, a, sizeof a);
+        r->kind->describe(other, b, sizeof b);
         sess_error(s, "%s compare: %s is another %s: %s%s (the current one: %s)", name, path,
                    noun, b, strcmp(a, b) == 0 ? ", with other parameters" : "", a);
         rc = -1;
@@ -192,7 +192,7 @@ sweepui_run_status(struct session *s, const struct sweepui_result *r, int rc,
 }
 
 int
-sweepui_write_run(struct session *s, const struct sweepui_kind *k, const void *obj,
+sweepui_write_run(struct session *s, const sd_study_kind *k, const void *obj,
                   const char *out, char *name, long have, long total)
 {
     int w = 0;
@@ -211,45 +211,10 @@ sweepui_write_run(struct session *s, const struct sweepui_kind *k, const void *o
 
 /* ===================== Sweep files ===================== */
 
-static int
-read_sweep(FILE *f, void *sw, sd_err *err)
-{
-    return sweep_read(f, sw, err);
-}
-
-static int
-write_sweep(FILE *f, const void *sw, sd_err *err)
-{
-    return sweep_write(f, sw, err);
-}
-
-static int
-merge_sweeps(void *out, const void *const *parts, size_t n, sd_err *err)
-{
-    return sweep_merge(out, (const sweep *const *)parts, n, err);
-}
-
-static void
-free_sweep(void *sw)
-{
-    sweep_free(sw);
-}
-
-static int
-run_sweep(void *sw, const sweep_env *env, sd_err *err)
-{
-    return sweep_run(sw, env, err);
-}
-
-const struct sweepui_kind sweepui_sweep_kind = {
-    .name = "sweep", .magic = "spurdyn-sweep", .size = sizeof(sweep), .read = read_sweep,
-    .write = write_sweep, .merge = merge_sweeps, .free = free_sweep, .run = run_sweep
-};
-
 static sweep *
 read_file(const char *path, char *msg, size_t n)
 {
-    return sweepui_read_kind(&sweepui_sweep_kind, path, msg, n);
+    return sweepui_read_kind(&sd_study_sweep, path, msg, n);
 }
 
 int
@@ -332,7 +297,7 @@ sweepui_compare(struct session *s, const char *path)
 int
 sweepui_write_file(struct session *s, const sweep *sw, const char *path)
 {
-    return sweepui_write_kind(s, &sweepui_sweep_kind, sw, path);
+    return sweepui_write_kind(s, &sd_study_sweep, sw, path);
 }
 
 
@@ -395,7 +360,7 @@ sweepui_merge_finish(int rc, const sd_err *e, char *const *files, size_t n, cons
 }
 
 int
-sweepui_merge_kind(const struct sweepui_kind *k, const char *out, char *const *files, int n,
+sweepui_merge_kind(const sd_study_kind *k, const char *out, char *const *files, int n,
                    size_t msg_max)
 {
     void **parts = xcalloc((size_t)n, sizeof *parts);
@@ -452,10 +417,10 @@ sweepui_merge_main(int argc, char **argv)
     }
     /* Shards of a map or a grid: their merge (the same rules); else a
      * sweep's. */
-    if (is_kind_file(&mapui_map_kind, argv[optind]))
-        return sweepui_merge_kind(&mapui_map_kind, out, argv + optind, n, 800);
-    if (is_kind_file(&basinsui_basins_kind, argv[optind]))
-        return sweepui_merge_kind(&basinsui_basins_kind, out, argv + optind, n, 800);
-    return sweepui_merge_kind(&sweepui_sweep_kind, out, argv + optind, n, 600);
+    if (is_kind_file(&sd_study_map, argv[optind]))
+        return sweepui_merge_kind(&sd_study_map, out, argv + optind, n, 800);
+    if (is_kind_file(&sd_study_basins, argv[optind]))
+        return sweepui_merge_kind(&sd_study_basins, out, argv + optind, n, 800);
+    return sweepui_merge_kind(&sd_study_sweep, out, argv + optind, n, 600);
 }
 

@@ -7,6 +7,7 @@
 #define SD_SWEEPUI_INT_H
 
 #include "core/sweep.h"
+#include "core/study.h"
 
 struct map;
 struct session;
@@ -42,34 +43,20 @@ int sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_p
 /* Write sw to path atomically; 0 or -1 after reporting. */
 int sweepui_write_file(struct session *s, const sweep *sw, const char *path);
 
-/* One kind of result file -- a sweep, a map, a basins grid -- for the code
- * that reads, writes and merges all three alike (sweepui-file.c). */
-struct sweepui_kind {
-    const char *name;         /* "sweep", "map", "basins": what its messages start with */
-    const char *magic;        /* what its files start with */
-    size_t size;              /* of the object */
-    int (*read)(FILE *f, void *obj, sd_err *err);
-    int (*write)(FILE *f, const void *obj, sd_err *err);
-    int (*merge)(void *out, const void *const *parts, size_t n, sd_err *err);
-    void (*free)(void *obj);  /* what obj holds (not obj itself) */
-    int (*run)(void *obj, const sweep_env *env, sd_err *err);
-};
-/* The kinds: sweepui-file.c, mapui.c, basinsui.c. */
-extern const struct sweepui_kind sweepui_sweep_kind, mapui_map_kind, basinsui_basins_kind;
 
 /* The object in the file path (allocated), or NULL with the reason in
  * msg[0..n). */
-void *sweepui_read_kind(const struct sweepui_kind *k, const char *path, char *msg, size_t n);
+void *sweepui_read_kind(const sd_study_kind *k, const char *path, char *msg, size_t n);
 /* Free obj and what it holds (NULL: nothing). */
-void sweepui_free_kind(const struct sweepui_kind *k, void *obj);
+void sweepui_free_kind(const sd_study_kind *k, void *obj);
 /* Write obj to path atomically ("NAME: ..." on an error); 0 or -1 after
  * reporting. */
-int sweepui_write_kind(struct session *s, const struct sweepui_kind *k, const void *obj,
+int sweepui_write_kind(struct session *s, const sd_study_kind *k, const void *obj,
                        const char *path);
 /* `spurdyn merge` of the kind's shards files[0..n) into out (NULL:
  * standard output), a file that cannot be read named in a message cut at
  * msg_max - 1 (at most 799) characters.  The exit status, 0 or 1. */
-int sweepui_merge_kind(const struct sweepui_kind *k, const char *out, char *const *files, int n,
+int sweepui_merge_kind(const sd_study_kind *k, const char *out, char *const *files, int n,
                        size_t msg_max);
 
 /* Run obj (row0 its first sweep, or obj itself) by k->run with the
@@ -77,20 +64,17 @@ int sweepui_merge_kind(const struct sweepui_kind *k, const char *out, char *cons
  * counting unit ("points", "cells"): the run's status in *rc and its wall
  * time (s) in *dt.  0, or -1 after reporting that no environment could be
  * made (nothing run; obj freed). */
-int sweepui_run_kind(struct session *s, const struct sweepui_kind *k, void *obj,
+int sweepui_run_kind(struct session *s, const sd_study_kind *k, void *obj,
                      const sweep *row0, const char *unit, int *rc, double *dt, sd_err *err);
 
 /* A kind kept as the session's current result, one at a time (a map, a
  * basins grid; mapui.c, basinsui.c), for its load, save and compare
  * (sweepui-file.c). */
 struct sweepui_result {
-    const struct sweepui_kind *kind;
+    const sd_study_kind *kind;
     const char *noun;         /* "map", "grid": "the current map" */
     const char *none;         /* what `NAME ...` says without one ("no map yet: ...") */
     void *(*current)(struct session *s);            /* NULL: none yet */
-    const struct map *(*cells)(const void *obj);     /* its cells (the cache's points) */
-    void (*describe)(const void *obj, char *buf, size_t n);
-    int (*equal)(const void *a, const void *b, int *ndiff);  /* ndiff < 0: another one */
     void (*keep)(struct session *s, void *obj);     /* make obj (owned) current, print it */
 };
 /* 0 when the session has a current r, else -1 after "WHAT: NONE". */
@@ -108,7 +92,7 @@ int sweepui_run_status(struct session *s, const struct sweepui_result *r, int rc
 /* After a run of obj (have of total cells): with a shard, write it to out
  * or else to name (owned; freed here) and say so; without, to out when
  * given.  0 or -1 after reporting. */
-int sweepui_write_run(struct session *s, const struct sweepui_kind *k, const void *obj,
+int sweepui_write_run(struct session *s, const sd_study_kind *k, const void *obj,
                       const char *out, char *name, long have, long total);
 
 /* The end of `spurdyn merge` (sweepui-file.c): report a refusal (rc not

@@ -110,7 +110,7 @@ sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progr
 /* ===================== Running ===================== */
 
 int
-sweepui_run_kind(struct session *s, const struct sweepui_kind *k, void *obj,
+sweepui_run_kind(struct session *s, const sd_study_kind *k, void *obj,
                  const sweep *row0, const char *unit, int *rc, double *dt, sd_err *err)
 {
     sweep_env env;
@@ -158,7 +158,7 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
     }
     int rc;
     double dt;
-    if (sweepui_run_kind(s, &sweepui_sweep_kind, sw, sw, "points", &rc, &dt, &e) != 0)
+    if (sweepui_run_kind(s, &sd_study_sweep, sw, sw, "points", &rc, &dt, &e) != 0)
         return -1;
     /* refine: > 0 a tolerance in the display unit, < 0 none, 0 the default. */
     sweepui_set_current(s, sw, refine > 0.0 ? refine * sweepui_unit(sw)
