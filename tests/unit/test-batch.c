@@ -86,8 +86,13 @@ static int
 same(const world *a, const world *b, char *why, size_t n)
 {
     if (memcmp(&a->st, &b->st, sizeof a->st) != 0) {
-        snprintf(why, n, "state: x %.17g / %.17g, v %.17g / %.17g, mode %d / %d", a->st.x,
-                 b->st.x, a->st.v, b->st.v, a->st.mode, b->st.mode);
+        size_t off = 0;
+        while (off < sizeof a->st && ((const unsigned char *)&a->st)[off]
+                                         == ((const unsigned char *)&b->st)[off])
+            off++;
+        snprintf(why, n, "state (first byte apart: %zu of %zu): x %.17g / %.17g, f_peak %.17g / "
+                 "%.17g, d_max %.17g / %.17g, mode %d / %d", off, sizeof a->st, a->st.x, b->st.x,
+                 a->st.f_peak, b->st.f_peak, a->st.d_max, b->st.d_max, a->st.mode, b->st.mode);
         return 0;
     }
     if (a->ws.n_step != b->ws.n_step || a->ws.n_sub != b->ws.n_sub || a->ws.n_loc != b->ws.n_loc
@@ -154,7 +159,7 @@ check(const scenario *sc, int K, int periods)
         L[k].skip = 0;
     }
     int bad = -1, rca = SD_OK, rcb = SD_OK;
-    char why[200] = "";
+    char why[400] = "";
     for (int t = 0; t < periods && bad < 0; t++) {
         for (int k = 0; k < K; k++) {
             sd_err e;
@@ -221,7 +226,7 @@ check_changes(void)
     }
     sd_err e;
     int good = 1;
-    char why[200] = "";
+    char why[400] = "";
     for (int t = 0; t < 40 && good; t++) {
         if (t == 20) {
             /* Lane 0's model rebuilt at another omega, in both worlds. */
