@@ -3,6 +3,7 @@
 #include "progress.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -16,7 +17,8 @@ progress_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Ticks of 100 ms: the first line after 10 (one second), then every 5. */
+/* Ticks of 100 ms: the first line after p->first (10: one second), then
+ * every 5. */
 static void *
 progress_main(void *arg)
 {
@@ -25,7 +27,8 @@ progress_main(void *arg)
     int n = 0;
     while (!p->stop) {
         nanosleep(&tick, NULL);
-        if (p->stop || ++n % 5 != 0 || n < 10)
+        ++n;
+        if (p->stop || n < p->first || (n - p->first) % 5 != 0)
             continue;
         pthread_mutex_lock(&p->mu);
         long done = __atomic_load_n(&p->pg.done, __ATOMIC_RELAXED);
@@ -57,6 +60,18 @@ progress_begin(struct session *s, struct progress *p, const char *what, const ch
     p->what = what;
     p->unit = unit;
     p->t0 = progress_now();
+    /* The delay before the first line, in seconds (as git's
+     * GIT_PROGRESS_DELAY): 1 by default, so that short commands show none;
+     * a test of the line itself sets 0 rather than depend on how fast the
+     * machine finishes the command. */
+    p->first = 10;
+    const char *d = getenv("SPURDYN_PROGRESS_DELAY");
+    if (d != NULL && *d != '\0') {
+        char *end;
+        double sec = strtod(d, &end);
+        if (*end == '\0' && sec >= 0.0 && sec <= 60.0)
+            p->first = (int)(sec * 10.0 + 0.5) > 0 ? (int)(sec * 10.0 + 0.5) : 1;
+    }
     if (s->interactive && isatty(STDERR_FILENO))
         p->running = pthread_create(&p->th, NULL, progress_main, p) == 0;
 }

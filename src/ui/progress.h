@@ -29,6 +29,7 @@ struct progress {
     const char *stage;        /* NULL, or the stage after the first: "exponent" */
     const char *unit;         /* what is counted: "points", "periods" */
     double t0;                /* start of the stage (for the rate) */
+    int first;                /* ticks of 100 ms before the first line (SPURDYN_PROGRESS_DELAY) */
 };
 
 /* Monotonic seconds. */

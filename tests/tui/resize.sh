@@ -38,7 +38,7 @@ wait_frame() {
 
 : > "$tmp/afile.txt"    # a file in the session's directory, never an export name
 T -f /dev/null new-session -d -s sd -x 100 -y 30 -c "$tmp" \
-    "env SPURDYN_HISTORY=$tmp/hist XDG_CONFIG_HOME=$tmp TERM=screen LC_ALL=C $SPURDYN; echo EXITED \$?; sleep 30"
+    "env SPURDYN_HISTORY=$tmp/hist XDG_CONFIG_HOME=$tmp TERM=screen LC_ALL=C SPURDYN_PROGRESS_DELAY=0 $SPURDYN; echo EXITED \$?; sleep 30"
 desc="prompt appears"; check wait_for '^spurdyn> *$'
 T send-keys -t sd 'run' Enter
 desc="run finishes"; check wait_for '^run: 700 periods' 20
