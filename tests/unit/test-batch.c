@@ -97,7 +97,11 @@ same(const world *a, const world *b, char *why, size_t n)
     }
     if (a->ws.n_step != b->ws.n_step || a->ws.n_sub != b->ws.n_sub || a->ws.n_loc != b->ws.n_loc
         || a->ws.modes != b->ws.modes) {
-        snprintf(why, n, "counters");
+        snprintf(why, n, "counters: steps %llu / %llu, substeps %llu / %llu, located %llu / %llu, "
+                 "modes %#x / %#x", (unsigned long long)a->ws.n_step,
+                 (unsigned long long)b->ws.n_step, (unsigned long long)a->ws.n_sub,
+                 (unsigned long long)b->ws.n_sub, (unsigned long long)a->ws.n_loc,
+                 (unsigned long long)b->ws.n_loc, a->ws.modes, b->ws.modes);
         return 0;
     }
     if (memcmp(&a->ws.pmax, &b->ws.pmax, sizeof a->ws.pmax) != 0
