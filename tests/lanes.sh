@@ -2,7 +2,7 @@
 # lanes.sh - the points of a run in lock-step (issue 22): a sweep (with
 # impacts, both ways, exponents), a map and basins with early exits write
 # byte-identical files at --lanes 0 (one point at a time), 1, 2, 8 and an
-# odd 5, and with -j 1 and -j 2; `spurdyn --version` names the vector code
+# odd 5, and with -j 1 and -j 2, and so does a sweep whose points fail; `spurdyn --version` names the vector code
 # and its width; a bad --lanes is refused.  Built without OpenMP, -j 2 runs
 # one thread and the comparisons still run.  TAP output.
 set -u
@@ -34,6 +34,12 @@ for opt in "-j 1 --lanes 1" "-j 1 --lanes 2" "-j 1 --lanes 8" "-j 1 --lanes 5" \
     ok "$opt: the map file is byte-identical" "[ -s $tag.map ] && cmp -s l0.map $tag.map"
     ok "$opt: the basins file is byte-identical" "[ -s $tag.basins ] && cmp -s l0.basins $tag.basins"
 done
+# Points that fail (a runaway at omega near 0 with few steps) fail alike.
+F='set Fm 0.1 xi 0.15 eps 0.2 steps 64; sweep omega 0.001 0.05 9 --start fixed --transient 20 --keep 10'
+"$S" -b --no-init --lanes 0 -c "$F; sweep save f0.sweep" > /dev/null 2>&1
+"$S" -b --no-init --lanes 3 -j 2 -c "$F; sweep save f3.sweep" > f3.out 2>&1
+ok "failing points: the same file with lanes, and some points did fail" \
+   "[ -s f0.sweep ] && cmp -s f0.sweep f3.sweep && grep -q 'failed [1-9]' f3.out"
 ok "the basins' cells exited early (the lanes' early path ran)" \
    "grep -Eq 'of the cells exited early\$' l0.out && ! grep -q ' 0 of the cells exited early' l0.out"
 "$S" --version > v 2>&1
