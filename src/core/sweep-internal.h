@@ -150,6 +150,22 @@ void sw_run_lanes(sweep *const *rows, const sweep_env *env, const sw_task_ref *t
                   int threads, unsigned char *fresh, const size_t *foff, long *tcomp,
                   long *tadd, uint64_t *tsteps, sw_first *first);
 
+/* The bisection of one grid interval between two different points, as a
+ * machine that asks for its midpoints one at a time (sweep-trans.c):
+ * sw_bis_next gives the next one to compute (its value, the state it
+ * starts from, its key), 0 when the machine is done; sw_bis_take takes
+ * it back computed (sw_point_compute's code and reason); sw_bis_done
+ * finishes the interval's list once the machine is done. */
+typedef struct sw_bis sw_bis;
+int sw_bis_next(sw_bis *c, double *x, const integ_state **start, uint64_t *key);
+void sw_bis_take(sw_bis *c, sweep_point *m, int rc, const sd_err *e);
+void sw_bis_done(sw_bis *c);
+const sweep *sw_bis_sweep(const sw_bis *c);
+const sweep_env *sw_bis_env(const sw_bis *c);
+/* The machines bis[0..n) with env->lanes points per thread in lock-step
+ * (sweep-lanes.c): their midpoints the same as one at a time. */
+void sw_run_lanes_bis(sw_bis *const *bis, int n, const sweep_env *env, int threads);
+
 /* ===== Early exit, sweep-early.c ===== */
 
 /* The transient of a point from the fixed state with env->early set: one

@@ -39,7 +39,7 @@ typedef struct lane_slot {
     sweep_ws w;
     int state;
     int job, kpt;             /* the job in hand and its next point */
-    sweep *sw;
+    const sweep *sw;          /* its sweep */
     int d;                    /* its direction slot */
     sweep_point *p;           /* the point in hand */
     int idx;                  /* its grid index */
@@ -48,12 +48,14 @@ typedef struct lane_slot {
     int keep_phase;           /* 0: the transient, 1: the kept periods */
     int ek;                   /* early transient: its periods done */
     int64_t k, n;             /* period k of a run of n */
+    sweep_point mid;          /* a bisection's midpoint in hand */
     uint64_t s0;              /* w.steps at the point's start */
     int rc;
     sd_err e;
 } lane_slot;
 
 typedef struct lane_run {
+    sw_bis *const *bis;       /* bisections (sw_run_lanes_bis): the jobs; else NULL */
     sweep *const *rows;
     const sweep_env *env;
     const sw_task_ref *todo;
@@ -113,11 +115,58 @@ count_add(long *v, long k)
     __atomic_fetch_add(v, k, __ATOMIC_RELAXED);
 }
 
+/* SL_NEXT of a bisection run: the next midpoint of the machine in hand,
+ * started; or the next machine. */
+static void
+slot_next_bis(lane_run *c, lane_slot *s)
+{
+    const sweep_env *env = c->env;
+    for (;;) {
+        if (s->job < 0) {
+            int j = __atomic_fetch_add(&c->next, 1, __ATOMIC_RELAXED);
+            if (j >= c->njobs) {
+                s->state = SL_IDLE;
+                return;
+            }
+            s->job = j;
+        }
+        sw_bis *bj = c->bis[s->job];
+        const sweep *sw = sw_bis_sweep(bj);
+        double vm;
+        const integ_state *start;
+        uint64_t key;
+        if (!sw_bis_next(bj, &vm, &start, &key)) {
+            sw_bis_done(bj);
+            s->job = -1;
+            continue;
+        }
+        memset(&s->mid, 0, sizeof s->mid);
+        s->mid.key = key;
+        s->p = &s->mid;
+        int go;
+        int rc = sw_pt_begin(&s->w, sw, env, vm, start, s->p, &s->r, &go, &s->e);
+        if (!go) {
+            sw_bis_take(bj, s->p, rc, &s->e);
+            continue;
+        }
+        s->sw = sw;
+        s->keep_phase = 0;
+        s->ek = 0;
+        s->n = sw->spec.transient;
+        s->state = SL_RUN;   /* bisections have no early exit */
+        return;
+    }
+}
+
 /* SL_NEXT: the next point that needs work, started; or the next job. */
 static void
 slot_next(lane_run *c, lane_slot *s)
 {
     const sweep_env *env = c->env;
+    if (c->bis != NULL) {
+        slot_next_bis(c, s);
+        return;
+    }
     for (;;) {
         if (s->job < 0 || s->kpt == c->jobs[s->job].n) {
             s->job = -1;
@@ -138,7 +187,7 @@ slot_next(lane_run *c, lane_slot *s)
             s->prev = NULL;
         }
         const lane_job *jb = &c->jobs[s->job];
-        sweep *sw = s->sw;
+        sweep *sw = c->rows[c->todo[jb->q].row];
         s->idx = jb->i0 + s->kpt * jb->step;
         s->kpt++;
         s->p = &sw->pts[s->d][s->idx];
@@ -265,6 +314,14 @@ slot_drive(lane_run *c, lane_slot *s)
             break;
         case SL_RUN_DONE: slot_run_done(s, env); break;
         case SL_FINISH: {
+            if (c->bis != NULL) {
+                sd_err err;
+                int rc = sw_pt_end(&s->w, s->sw, env, &s->r, s->rc, s->sw->spec.lyap, s->p,
+                                   &s->e, &err);
+                sw_bis_take(c->bis[s->job], s->p, rc, &err);
+                s->state = SL_NEXT;
+                break;
+            }
             const lane_job *jb = &c->jobs[s->job];
             sd_err err;
             int rc = sw_pt_end(&s->w, s->sw, env, &s->r, s->rc, s->sw->spec.lyap, s->p, &s->e,
@@ -298,7 +355,21 @@ lanes_thread(lane_run *c, int nslot)
     if (slot == NULL || lane == NULL) {
         sd_err e;
         sd_err_set(&e, SD_ENOMEM, "sweep: out of memory for %d lanes", nslot);
-        sw_first_note(c->first, -1, SD_ENOMEM, &e);
+        if (c->bis != NULL) {
+            /* Every machine left fails, its brackets listed unrefined. */
+            for (int j; (j = __atomic_fetch_add(&c->next, 1, __ATOMIC_RELAXED)) < c->njobs;) {
+                double vm;
+                const integ_state *start;
+                uint64_t key;
+                sweep_point m;
+                memset(&m, 0, sizeof m);
+                if (sw_bis_next(c->bis[j], &vm, &start, &key))
+                    sw_bis_take(c->bis[j], &m, SD_ENOMEM, &e);
+                sw_bis_done(c->bis[j]);
+            }
+        } else {
+            sw_first_note(c->first, -1, SD_ENOMEM, &e);
+        }
         free(slot);
         free(lane);
         return;
@@ -373,4 +444,18 @@ sw_run_lanes(sweep *const *rows, const sweep_env *env, const sw_task_ref *todo, 
 #pragma omp parallel num_threads(threads)
     lanes_thread(&c, nslot);
     free(c.jobs);
+}
+
+void
+sw_run_lanes_bis(sw_bis *const *bis, int n, const sweep_env *env, int threads)
+{
+    lane_run c;
+    memset(&c, 0, sizeof c);
+    c.bis = bis;
+    c.njobs = n;
+    c.env = env;
+    int nslot = env->lanes > 0 ? env->lanes : 1;
+    (void)threads;            /* read only by the pragma: unused without OpenMP */
+#pragma omp parallel num_threads(threads)
+    lanes_thread(&c, nslot);
 }

@@ -65,21 +65,37 @@ tlist_push(tlist *l, const sweep_transition *t)
  * step: never with a sane --refine. */
 #define SWEEP_SPLIT_MAX 64
 
-/* What the bisection of one grid interval works with. */
-typedef struct bis_ctx {
-    sweep_ws *w;              /* the thread's workspace */
+/* A bracket being narrowed: a on the side swept first. */
+typedef struct bis_frame {
+    sweep_point a, b;         /* summaries */
+    int depth;                /* nested splits above it */
+} bis_frame;
+
+/* The bisection of one grid interval, as a machine that asks for one
+ * midpoint at a time (sw_bis_next) and takes it back (sw_bis_take), so
+ * that one point at a time (sweep_transitions' threads) and the lanes
+ * (sw_run_lanes_bis) run the same steps.  The brackets to narrow are a
+ * stack: a midpoint unlike both ends splits its bracket in two, the half
+ * of lower values on top, so that the transitions come out in order of
+ * value; a failure lists the bracket in hand and every one still on the
+ * stack unrefined, in that order (what the recursive search did). */
+struct sw_bis {
     const sweep *sw;
     const sweep_env *env;
     double tol;               /* bracket width sought (storage unit) */
     const sweep_transition *grid; /* the grid interval: dir, i, chunk_start */
-    plist *fresh;             /* midpoints computed here (for the cache) */
-    tlist *out;               /* transitions located, in order of value */
+    plist fresh;              /* midpoints computed here (for the cache) */
+    tlist out;                /* transitions located, in order of value */
     int pending;              /* midpoints not yet counted in a transition */
-} bis_ctx;
+    bis_frame *st;            /* the stack, owned */
+    size_t n, cap;
+    int done, rc;             /* finished; its first failure (SD_OK: none) */
+    sd_err err;
+};
 
 /* The transition between a (swept first) and b, as bracketed now. */
 static int
-emit(bis_ctx *c, const sweep_point *a, const sweep_point *b)
+emit(sw_bis *c, const sweep_point *a, const sweep_point *b)
 {
     sweep_transition t = *c->grid;
     int integer = c->sw->pd->type == SD_PT_INT;
@@ -95,89 +111,181 @@ emit(bis_ctx *c, const sweep_point *a, const sweep_point *b)
     t.chunk_start = 0;        /* set on one of the interval's (sweep_transitions) */
     t.bisections = c->pending;
     c->pending = 0;
-    return tlist_push(c->out, &t);
+    return tlist_push(&c->out, &t);
 }
 
-/* The midpoint vm of a bracket whose side swept first is a: from the cache,
- * or computed (continuing from a with start continue) and kept in
- * c->fresh.  *m is a summary (no Poincare points). */
 static int
-midpoint(bis_ctx *c, const sweep_point *a, double vm, sweep_point *m, sd_err *err)
+bis_push(sw_bis *c, const sweep_point *a, const sweep_point *b, int depth)
+{
+    void *buf = c->st;
+    int rc = grow_one(&buf, &c->cap, c->n, sizeof *c->st, 8);
+    c->st = buf;
+    if (rc != SD_OK)
+        return rc;
+    c->st[c->n].a = *a;
+    c->st[c->n].b = *b;
+    c->st[c->n].depth = depth;
+    c->n++;
+    return SD_OK;
+}
+
+/* A failure: the bracket in hand and every one on the stack listed
+ * unrefined, the machine finished with rc. */
+static void
+bis_fail(sw_bis *c, int rc, const sd_err *e)
+{
+    while (c->n > 0) {
+        bis_frame *f = &c->st[--c->n];
+        emit(c, &f->a, &f->b);
+    }
+    c->done = 1;
+    if (c->rc == SD_OK) {
+        c->rc = rc;
+        c->err = *e;
+        c->err.code = rc;
+    }
+}
+
+/* The midpoint m (a summary) of the bracket on top: it moves an end, or
+ * splits the bracket. */
+static void
+bis_apply(sw_bis *c, const sweep_point *m)
+{
+    bis_frame *f = &c->st[c->n - 1];
+    if (sweep_compare_points(m, &f->a) == 0) {
+        f->a = *m;
+    } else if (sweep_compare_points(m, &f->b) == 0 || f->depth >= SWEEP_SPLIT_MAX) {
+        f->b = *m;
+    } else {
+        /* A change on each side of m: both halves, the lower first (on top). */
+        const bis_frame g = *f;
+        const int up = g.a.value < g.b.value;
+        c->n--;
+        int rc = up ? bis_push(c, m, &g.b, g.depth + 1) : bis_push(c, &g.a, m, g.depth + 1);
+        if (rc == SD_OK)
+            rc = up ? bis_push(c, &g.a, m, g.depth + 1) : bis_push(c, m, &g.b, g.depth + 1);
+        if (rc != SD_OK) {
+            sd_err e;
+            sd_err_set(&e, SD_ENOMEM, "out of memory");
+            c->n = 0;
+            emit(c, &g.a, &g.b);
+            bis_fail(c, SD_ENOMEM, &e);
+        }
+    }
+}
+
+int
+sw_bis_next(sw_bis *c, double *x, const integ_state **start, uint64_t *key)
 {
     const sweep *sw = c->sw;
-    int cont = sw->spec.start == SWEEP_START_CONTINUE && a->status == SWEEP_PT_OK;
-    memset(m, 0, sizeof *m);
-    m->key = sw_point_key(sw, vm, c->grid->dir, cont ? a->key : 0);
-    const sweep_point *hit = sw_cache_get(c->env->cache, m->key, 0);
-    c->pending++;
-    if (hit != NULL && hit->value == vm) {
-        sw_point_summary(m, hit);
-        return SD_OK;
+    const int integer = sw->pd->type == SD_PT_INT;
+    while (!c->done) {
+        if (c->n == 0) {
+            c->done = 1;
+            break;
+        }
+        bis_frame *f = &c->st[c->n - 1];
+        double vm = 0.5 * (f->a.value + f->b.value);
+        if (integer)
+            vm = floor(vm);
+        if (!(c->tol > 0.0 && fabs(f->b.value - f->a.value) > c->tol) || vm == f->a.value
+            || vm == f->b.value || !isfinite(vm)) {
+            /* As narrow as it gets: listed. */
+            const bis_frame g = *f;
+            c->n--;
+            if (emit(c, &g.a, &g.b) != SD_OK) {
+                sd_err e;
+                sd_err_set(&e, SD_ENOMEM, "out of memory");
+                bis_fail(c, SD_ENOMEM, &e);
+            }
+            continue;
+        }
+        if (SD_CANCELLED(c->env->cancel)) {
+            sd_err e;
+            sd_err_set(&e, SD_EINTR, "interrupted");
+            bis_fail(c, SD_EINTR, &e);
+            break;
+        }
+        /* The midpoint: from the cache, or asked for (continuing from a
+         * with start continue). */
+        const int cont = sw->spec.start == SWEEP_START_CONTINUE && f->a.status == SWEEP_PT_OK;
+        const uint64_t k = sw_point_key(sw, vm, c->grid->dir, cont ? f->a.key : 0);
+        const sweep_point *hit = sw_cache_get(c->env->cache, k, 0);
+        c->pending++;
+        if (hit != NULL && hit->value == vm) {
+            sweep_point m;
+            sw_point_summary(&m, hit);
+            bis_apply(c, &m);
+            continue;
+        }
+        *x = vm;
+        *start = cont ? &f->a.end : NULL;
+        *key = k;
+        return 1;
     }
-    int rc = sw_point_compute(c->w, sw, c->env, vm, cont ? &a->end : NULL, sw->spec.lyap, m, err);
+    return 0;
+}
+
+void
+sw_bis_take(sw_bis *c, sweep_point *m, int rc, const sd_err *e)
+{
     if (rc != SD_OK) {
         c->pending--;
-        return rc;
+        bis_fail(c, rc, e);
+        return;
     }
     sweep_point keep = *m;
-    if (plist_push(c->fresh, &keep) != SD_OK) {
+    if (plist_push(&c->fresh, &keep) != SD_OK) {
         free(m->x);
-        return sd_err_set(err, SD_ENOMEM, "out of memory");
+        sd_err oom;
+        sd_err_set(&oom, SD_ENOMEM, "out of memory");
+        bis_fail(c, SD_ENOMEM, &oom);
+        return;
     }
     m->x = m->v = NULL;
     m->npc = 0;
-    return SD_OK;
+    bis_apply(c, m);
 }
 
-/*
- * Locate every change between a (the side swept first) and b that a
- * midpoint sees.  A midpoint like one end moves that end; a midpoint
- * unlike both ends holds a change on each side, and both halves are
- * followed, the one of lower values first, so that the list stays in
- * order of value.  A change that reverts inside a bracket (A -> B -> A
- * with both ends A) is not seen.  On an error the brackets reached are
- * still listed (unrefined).
- */
-static int
-locate(bis_ctx *c, sweep_point a, sweep_point b, int depth, sd_err *err)
+const sweep *
+sw_bis_sweep(const sw_bis *c)
 {
-    int integer = c->sw->pd->type == SD_PT_INT, rc;
-    while (c->tol > 0.0 && fabs(b.value - a.value) > c->tol) {
-        double vm = 0.5 * (a.value + b.value);
-        if (integer)
-            vm = floor(vm);
-        if (vm == a.value || vm == b.value || !isfinite(vm))
-            break;
+    return c->sw;
+}
+
+const sweep_env *
+sw_bis_env(const sw_bis *c)
+{
+    return c->env;
+}
+
+void
+sw_bis_done(sw_bis *c)
+{
+    /* The midpoints continue from the side swept first, so where the
+     * later grid point starts a chunk from rest, the last change in sweep
+     * order is the one that may be a jump to another attractor (up: the
+     * highest; down: the lowest). */
+    if (c->grid->chunk_start && c->out.n > 0)
+        c->out.t[c->grid->dir == SWEEP_UP ? c->out.n - 1 : 0].chunk_start = 1;
+    sw_progress_add(c->env, 1);
+}
+
+/* One point at a time on w: the machine's midpoints computed in turn. */
+static void
+bis_run(sw_bis *c, sweep_ws *w)
+{
+    double vm;
+    const integ_state *start;
+    uint64_t key;
+    while (sw_bis_next(c, &vm, &start, &key)) {
         sweep_point m;
-        if (SD_CANCELLED(c->env->cancel))
-            rc = sd_err_set(err, SD_EINTR, "interrupted");
-        else
-            rc = midpoint(c, &a, vm, &m, err);
-        if (rc != SD_OK) {
-            emit(c, &a, &b);
-            return rc;
-        }
-        if (sweep_compare_points(&m, &a) == 0) {
-            a = m;
-        } else if (sweep_compare_points(&m, &b) == 0 || depth >= SWEEP_SPLIT_MAX) {
-            b = m;
-        } else {
-            /* A change on each side of m.  The lower half first. */
-            int up = a.value < b.value;
-            rc = up ? locate(c, a, m, depth + 1, err) : locate(c, m, b, depth + 1, err);
-            if (rc != SD_OK) {
-                if (up)
-                    emit(c, &m, &b);
-                else
-                    emit(c, &a, &m);
-                return rc;
-            }
-            return up ? locate(c, m, b, depth + 1, err) : locate(c, a, m, depth + 1, err);
-        }
+        sd_err e;
+        memset(&m, 0, sizeof m);
+        m.key = key;
+        int rc = sw_point_compute(w, c->sw, c->env, vm, start, c->sw->spec.lyap, &m, &e);
+        sw_bis_take(c, &m, rc, &e);
     }
-    if (emit(c, &a, &b) != SD_OK)
-        return sd_err_set(err, SD_ENOMEM, "out of memory");
-    return SD_OK;
 }
 
 int
@@ -224,63 +332,78 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
                              && sw_chunk_of(sw, i) != sw_chunk_of(sw, i + 1);
         }
     }
-    /* One task per grid interval; each lists its changes, which are joined
-     * in interval order afterwards, so the list does not depend on the
-     * threads.  Lookups in the cache do not write; the new midpoints go in
-     * after the parallel region. */
-    plist *fresh = calloc(n > 0 ? n : 1, sizeof *fresh);
-    tlist *found = calloc(n > 0 ? n : 1, sizeof *found);
-    if (fresh == NULL || found == NULL) {
-        free(fresh);
-        free(found);
+    /* One machine per grid interval; each lists its changes, which are
+     * joined in interval order afterwards, so the list does not depend on
+     * the threads or the lanes.  Lookups in the cache do not write; the new
+     * midpoints go in after the runs. */
+    sw_bis *bis = calloc(n > 0 ? n : 1, sizeof *bis);
+    if (bis == NULL) {
         free(tr);
         return sd_err_set(err, SD_ENOMEM, "out of memory");
     }
-    int rc;
-    sw_first first;
-    sw_first_init(&first);
+    int rc = SD_OK;
+    for (size_t q = 0; q < n; q++) {
+        bis[q].sw = sw;
+        bis[q].env = env;
+        bis[q].tol = tol;
+        bis[q].grid = &tr[q];
+        if (rc == SD_OK && bis_push(&bis[q], &tr[q].before, &tr[q].after, 0) != SD_OK)
+            rc = sd_err_set(err, SD_ENOMEM, "out of memory");
+    }
     if (env->progress != NULL) {
         __atomic_store_n(&env->progress->done, 0, __ATOMIC_RELAXED);
         __atomic_store_n(&env->progress->total, (long)n, __ATOMIC_RELAXED);
         __atomic_store_n(&env->progress->active, 1, __ATOMIC_RELAXED);
     }
     int nn = (int)n;
+    if (rc != SD_OK) {
+        nn = 0;
+    } else if (env->lanes > 0) {
+        sw_bis **pb = malloc((size_t)(nn > 0 ? nn : 1) * sizeof *pb);
+        if (pb == NULL) {
+            rc = sd_err_set(err, SD_ENOMEM, "out of memory");
+            nn = 0;
+        } else {
+            for (int q = 0; q < nn; q++)
+                pb[q] = &bis[q];
+            sw_run_lanes_bis(pb, nn, env, sw_nthreads(env, nn));
+            free(pb);
+        }
+    } else {
 #pragma omp parallel num_threads(sw_nthreads(env, nn))
-    {
-        sweep_ws w;
-        sw_ws_init(&w);
+        {
+            sweep_ws w;
+            sw_ws_init(&w);
 #pragma omp for schedule(dynamic, 1)
-        for (int q = 0; q < nn; q++) {
-            sd_err e;
-            bis_ctx c = {&w, sw, env, tol, &tr[q], &fresh[q], &found[q], 0};
-            int trc = locate(&c, tr[q].before, tr[q].after, 0, &e);
-            /* The midpoints continue from the side swept first, so where the
-             * later grid point starts a chunk from rest, the last change in
-             * sweep order is the one that may be a jump to another
-             * attractor (up: the highest; down: the lowest). */
-            if (tr[q].chunk_start && found[q].n > 0)
-                found[q].t[tr[q].dir == SWEEP_UP ? found[q].n - 1 : 0].chunk_start = 1;
-            sw_progress_add(env, 1);
-            if (trc != SD_OK)
-                sw_first_note(&first, q, trc, &e);
+            for (int q = 0; q < nn; q++) {
+                bis_run(&bis[q], &w);
+                sw_bis_done(&bis[q]);
+            }
+            sw_ws_free(&w);
         }
-        sw_ws_free(&w);
     }
-    rc = sw_first_result(&first, err);
+    /* The first failure by interval, not by time. */
+    sw_first first;
+    sw_first_init(&first);
+    for (int q = 0; q < nn; q++)
+        if (bis[q].rc != SD_OK)
+            sw_first_note(&first, q, bis[q].rc, &bis[q].err);
+    if (rc == SD_OK)
+        rc = sw_first_result(&first, err);
     for (size_t q = 0; q < n; q++) {
-        for (size_t k = 0; k < fresh[q].n; k++) {
-            if (sw_cache_put(env->cache, &fresh[q].p[k]) != SD_OK && rc == SD_OK)
+        for (size_t k = 0; k < bis[q].fresh.n; k++) {
+            if (sw_cache_put(env->cache, &bis[q].fresh.p[k]) != SD_OK && rc == SD_OK)
                 rc = sd_err_set(err, SD_ENOMEM, "sweep cache: out of memory");
-            free(fresh[q].p[k].x);
+            free(bis[q].fresh.p[k].x);
         }
-        free(fresh[q].p);
+        free(bis[q].fresh.p);
+        free(bis[q].st);
     }
-    free(fresh);
     /* Join the lists; an interval whose list could not be made (out of
      * memory before its first entry) keeps its grid bracket. */
     size_t total = 0;
     for (size_t q = 0; q < n; q++)
-        total += found[q].n > 0 ? found[q].n : 1;
+        total += bis[q].out.n > 0 ? bis[q].out.n : 1;
     sweep_transition *all = malloc((total > 0 ? total : 1) * sizeof *all);
     if (all == NULL) {
         if (rc == SD_OK)
@@ -291,15 +414,15 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
     } else {
         size_t k = 0;
         for (size_t q = 0; q < n; q++) {
-            if (found[q].n == 0)
+            if (bis[q].out.n == 0)
                 all[k++] = tr[q];
-            for (size_t j = 0; j < found[q].n; j++)
-                all[k++] = found[q].t[j];
+            for (size_t j = 0; j < bis[q].out.n; j++)
+                all[k++] = bis[q].out.t[j];
         }
     }
     for (size_t q = 0; q < n; q++)
-        free(found[q].t);
-    free(found);
+        free(bis[q].out.t);
+    free(bis);
     free(tr);
     if (env->progress != NULL)
         __atomic_store_n(&env->progress->active, 0, __ATOMIC_RELAXED);

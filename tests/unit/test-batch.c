@@ -317,6 +317,52 @@ check_studies(void)
             }
         sweep_free(&ref);
     }
+    /* Transitions bisected in lanes: the same list, bracket for bracket. */
+    {
+        sweep_spec sp;
+        memset(&sp, 0, sizeof sp);
+        snprintf(sp.param, sizeof sp.param, "omega");
+        sp.from = 0.5;
+        sp.to = 2.5;
+        sp.n = 21;
+        sp.dirs = SWEEP_BOTH;
+        sp.start = SWEEP_START_CONTINUE;
+        sp.transient = 40;
+        sp.keep = 20;
+        sweep sw;
+        sd_err e;
+        sweep_transition *t0 = NULL, *t1 = NULL;
+        size_t n0 = 0, n1 = 0;
+        env.lanes = 0;
+        env.threads = 1;
+        int rc = sweep_init(&sw, &sp, &p, &e), inited = rc == SD_OK;
+        if (rc == SD_OK)
+            rc = sweep_run(&sw, &env, &e);
+        if (rc == SD_OK)
+            rc = sweep_transitions(&sw, &env, 1e-3, &t0, &n0, &e);
+        for (int th = 1; th <= 2 && rc == SD_OK; th++) {
+            env.lanes = 3;
+            env.threads = th;
+            int rc1 = sweep_transitions(&sw, &env, 1e-3, &t1, &n1, &e);
+            int same = rc1 == SD_OK && n1 == n0;
+            for (size_t k = 0; same && k < n0; k++)
+                same = t0[k].lo == t1[k].lo && t0[k].hi == t1[k].hi && t0[k].what == t1[k].what
+                       && t0[k].bisections == t1[k].bisections
+                       && t0[k].refined == t1[k].refined
+                       && t0[k].chunk_start == t1[k].chunk_start
+                       && sweep_compare_points(&t0[k].before, &t1[k].before) == 0
+                       && sweep_compare_points(&t0[k].after, &t1[k].after) == 0;
+            ok(same, "sweep transitions --refine 1e-3 at 3 lanes, %d thread%s: the same %zu "
+               "brackets as one point at a time", th, th > 1 ? "s" : "", n0);
+            free(t1);
+            t1 = NULL;
+        }
+        if (rc != SD_OK)
+            ok(0, "the transitions' sweep: %s", e.msg);
+        free(t0);
+        if (inited)
+            sweep_free(&sw);
+    }
     /* A map (rows continue along omega). */
     map_spec ms;
     fixture_map(&ms, 1.5, 5, 0.15, 3);
