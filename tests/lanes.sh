@@ -2,7 +2,8 @@
 # lanes.sh - the points of a run in lock-step (issue 22): a sweep (with
 # impacts, both ways, exponents), a map and basins with early exits write
 # byte-identical files at --lanes 0 (one point at a time), 1, 2, 8 and an
-# odd 5, and with -j 1 and -j 2, and so does a sweep whose points fail; `spurdyn --version` names the vector code
+# odd 5, and with -j 1 and -j 2 (and `basins sample` gives the same
+# counts), and so does a sweep whose points fail; `spurdyn --version` names the vector code
 # and its width; a bad --lanes is refused.  Built without OpenMP, -j 2 runs
 # one thread and the comparisons still run.  TAP output.
 set -u
@@ -21,7 +22,8 @@ B='basins x -2 2 9 v -2 2 7 --transient 200 --keep 30'
 run() {   # run TAG OPTIONS...: the three studies into TAG.*
     tag=$1; shift
     C="$P; $W; sweep save $tag.sweep; $M; map save $tag.map; set omega 2 steps 256; $B"
-    "$S" -b --no-init "$@" -c "$C; basins save $tag.basins" > "$tag.out" 2> "$tag.err"
+    "$S" -b --no-init "$@" -c "$C; basins save $tag.basins; basins sample 40 3" > "$tag.out" \
+        2> "$tag.err"
 }
 run l0 -j 1 --lanes 0
 r=$?
@@ -33,6 +35,8 @@ for opt in "-j 1 --lanes 1" "-j 1 --lanes 2" "-j 1 --lanes 8" "-j 1 --lanes 5" \
     ok "$opt: the sweep file is byte-identical" "[ -s $tag.sweep ] && cmp -s l0.sweep $tag.sweep"
     ok "$opt: the map file is byte-identical" "[ -s $tag.map ] && cmp -s l0.map $tag.map"
     ok "$opt: the basins file is byte-identical" "[ -s $tag.basins ] && cmp -s l0.basins $tag.basins"
+    ok "$opt: basins sample labels the same states alike" \
+       "grep ' sample ' l0.out > s0 && grep ' sample ' $tag.out > s1 && [ -s s0 ] && cmp -s s0 s1"
 done
 # Points that fail (a runaway at omega near 0 with few steps) fail alike.
 F='set Fm 0.1 xi 0.15 eps 0.2 steps 64; sweep omega 0.001 0.05 9 --start fixed --transient 20 --keep 10'

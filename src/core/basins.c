@@ -648,68 +648,72 @@ basins_run(basins *b, const sweep_env *env, sd_err *err)
     return rc != SD_OK ? rc : irc;
 }
 
-/* One state in full on w: its label against b's attractors. */
+/* The label of a state's point p against b's attractors. */
 static int
-classify_one(const basins *b, const sweep_env *env, sweep_ws *w, double x0, double v0,
-             int *label, sd_err *err)
+classify_point(const basins *b, const sweep_point *p)
 {
-    /* A row of x0 at this v0 with the grid's protocol; the point at x0. */
-    sd_params base = b->mp.base;
-    base.v0 = v0;
-    sweep_spec s = b->mp.spec.row;
-    s.from = x0;
-    s.to = x0 + 1.0;
-    s.n = 2;
-    sweep row;
-    int rc = sweep_init(&row, &s, &base, err);
-    if (rc != SD_OK)
-        return rc;
-    sweep_point p;
-    memset(&p, 0, sizeof p);
-    rc = sw_point_compute(w, &row, env, x0, NULL, 0, &p, err);
-    sweep_free(&row);
-    if (rc != SD_OK) {
-        free(p.x);
-        return rc;
-    }
-    *label = p.status == SWEEP_PT_FAILED ? BASINS_FAILED : BASINS_MISSING;
+    int label = p->status == SWEEP_PT_FAILED ? BASINS_FAILED : BASINS_MISSING;
     double tolm = BASINS_APART * b->tol;
     for (int k = 0; k < b->nattr; k++) {
         const basins_attr *a = &b->attr[k];
-        if (a->failed ? p.status == SWEEP_PT_FAILED
-            : p.status == SWEEP_PT_OK
-              && same_attractor(basins_cell(b, a->rep_i, a->rep_j), &p, tolm)) {
-            *label = k;
+        if (a->failed ? p->status == SWEEP_PT_FAILED
+            : p->status == SWEEP_PT_OK
+              && same_attractor(basins_cell(b, a->rep_i, a->rep_j), p, tolm)) {
+            label = k;
             break;
         }
     }
-    free(p.x);
-    return SD_OK;
+    return label;
 }
 
+/* Each state is a row of its own: the grid's row protocol at x0 (its
+ * first point) with v0 in the base; the row's second point is held out
+ * of the run as if done.  The rows run through sw_run_rows, so their
+ * points take the lanes and the threads as cells do; no shards, no
+ * processes, no cache (every state in full, here). */
 int
 basins_classify(const basins *b, const sweep_env *env, int n, const double *x0,
                 const double *v0, int *label, sd_err *err)
 {
     sweep_env e = *env;
     e.early = NULL;
-    int threads = sw_nthreads(&e, n);
-    (void)threads;            /* read only by the pragma: unused without OpenMP */
-    sw_first first;
-    sw_first_init(&first);
-#pragma omp parallel num_threads(threads)
-    {
-        sweep_ws w;
-        sw_ws_init(&w);
-#pragma omp for schedule(dynamic, 1)
-        for (int q = 0; q < n; q++) {
-            sd_err qe;
-            int rc = classify_one(b, &e, &w, x0[q], v0[q], &label[q], &qe);
-            if (rc != SD_OK)
-                sw_first_note(&first, q, rc, &qe);
-            sw_progress_add(&e, 1);
-        }
-        sw_ws_free(&w);
+    e.cache = NULL;
+    e.shard_i = e.shard_n = 0;
+    e.dist = NULL;
+    if (n <= 0)
+        return SD_OK;
+    sweep *rows = calloc((size_t)n, sizeof *rows);
+    sweep **pr = calloc((size_t)n, sizeof *pr);
+    if (rows == NULL || pr == NULL) {
+        free(rows);
+        free(pr);
+        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
     }
-    return sw_first_result(&first, err);
+    int rc = SD_OK, made = 0;
+    for (; made < n && rc == SD_OK; made++) {
+        sd_params base = b->mp.base;
+        base.v0 = v0[made];
+        sweep_spec s = b->mp.spec.row;
+        s.from = x0[made];
+        s.to = x0[made] + 1.0;
+        s.n = 2;
+        s.lyap = 0;   /* a label reads the Poincare points only */
+        rc = sweep_init(&rows[made], &s, &base, err);
+        if (rc != SD_OK)
+            break;
+        /* The state itself, not the grid's rounding of it. */
+        rows[made].pts[0][0].value = x0[made];
+        rows[made].pts[0][1].status = SWEEP_PT_FAILED;   /* held out */
+        pr[made] = &rows[made];
+    }
+    if (rc == SD_OK)
+        rc = sw_run_rows(pr, n, &e, err);
+    for (int q = 0; q < made; q++) {
+        if (rc == SD_OK)
+            label[q] = classify_point(b, &rows[q].pts[0][0]);
+        sweep_free(&rows[q]);
+    }
+    free(rows);
+    free(pr);
+    return rc;
 }
