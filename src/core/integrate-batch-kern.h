@@ -171,7 +171,11 @@ KNAME(init)(integ_batch *b, int l0, KNAME(blk) *kb)
 }
 
 /* Interval i of the block: 1 when a lane needs the scalar code (the
- * lanes with an event, kb->evout, have not taken the interval). */
+ * lanes with an event, kb->evout, have not taken the interval).  It is one
+ * function of about 250 lines on purpose: the three modes' steps, the
+ * events and the extremes share the block's vectors, which the compiler
+ * keeps in registers only while they stay inside one function body; the
+ * parts would pass them through memory at every interval. */
 static inline __attribute__((always_inline)) int
 KNAME(step)(integ_batch *b, integ_lane *L, KNAME(blk) *kb, int i, const int cG, const int cIm,
             const int cBK, const int cPK, const int cR)
