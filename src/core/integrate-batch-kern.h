@@ -90,7 +90,7 @@ KNAME(pown)(KL mask, KV dd, const double *p109, const double *nn)
  * the compiler keeps it in registers). */
 typedef struct KNAME(blk) {
     int l0, hasG, hasM, hasI, hasR, hasPk, hasBK;
-    KL act, isG, isM, isI, back, nopk, ring, peaks, clamped, nocap, graded, evout;
+    KL act, isG, isM, isI, back, ring, peaks, clamped, nocap, graded, evout;
     KV mdv, D, xb, c, negD, off, lam, cvc, Lg, nn, sg;
     const double *p109, *nnp;
     KV x, v, pmax, pmin, fpk, dmx, d, dv, dn, nd0;
@@ -138,7 +138,6 @@ KNAME(init)(integ_batch *b, int l0, KNAME(blk) *kb)
     kb->isM = isM;
     kb->isI = isI;
     kb->back = back;
-    kb->nopk = nopk;
     kb->ring = ring;
     kb->peaks = peaks;
     kb->clamped = clamped;
@@ -447,29 +446,17 @@ KNAME(fini)(integ_batch *b, KNAME(blk) *kb)
     const size_t cap = (size_t)b->cap;
     const int l0 = kb->l0;
     double *lv = b->lv;
-    const KV zero = KNAME(set1)(0.0);
-    const KV x = kb->x;
-    const KV v = kb->v;
-    const KV pmax = kb->pmax;
-    const KV pmin = kb->pmin;
-    const KV fpk = kb->fpk;
-    const KV dmx = kb->dmx;
-    const KV d = kb->d;
-    const KV dv = kb->dv;
-    const KV dn = kb->dn;
-    const KV nd0 = kb->nd0;
-    const KL evout = kb->evout;
-    KNAME(st)(LV(LB_X), x);
-    KNAME(st)(LV(LB_V), v);
-    KNAME(st)(LV(LB_PMAX), pmax);
-    KNAME(st)(LV(LB_PMIN), pmin);
-    KNAME(st)(LV(LB_FPK), fpk);
-    KNAME(st)(LV(LB_DMX), dmx);
-    KNAME(st)(LV(LB_DD), d);
-    KNAME(st)(LV(LB_DDV), dv);
-    KNAME(st)(LV(LB_DN), dn);
-    KNAME(st)(LV(LB_ND0), nd0);
-    KNAME(st)(LV(LB_EV), KNAME(sel)(evout, KNAME(set1)(1.0), zero));
+    KNAME(st)(LV(LB_X), kb->x);
+    KNAME(st)(LV(LB_V), kb->v);
+    KNAME(st)(LV(LB_PMAX), kb->pmax);
+    KNAME(st)(LV(LB_PMIN), kb->pmin);
+    KNAME(st)(LV(LB_FPK), kb->fpk);
+    KNAME(st)(LV(LB_DMX), kb->dmx);
+    KNAME(st)(LV(LB_DD), kb->d);
+    KNAME(st)(LV(LB_DDV), kb->dv);
+    KNAME(st)(LV(LB_DN), kb->dn);
+    KNAME(st)(LV(LB_ND0), kb->nd0);
+    KNAME(st)(LV(LB_EV), KNAME(sel)(kb->evout, KNAME(set1)(1.0), KNAME(set1)(0.0)));
 }
 
 /* The loop over the intervals for one variant (which kinds of lanes the

@@ -59,11 +59,11 @@ enum {
     LB_D, LB_XB, LB_C, LB_CVC, LB_LG, LB_N, LB_P109, /* the model's */
     LB_NOPK, LB_RING,                               /* the workspace's */
     LB_MODE, LB_FAST,                               /* mode; 1: takes the kernel's step */
-    LB_P, LB_K, LB_EV,                              /* out: P, k at the step end; event */
+    LB_EV,                                          /* out: 1, an event in the interval */
     IB_NL
 };
 /* Column states. */
-enum { COL_FAST, COL_FRESH, COL_DONE, COL_SCALAR };
+enum { COL_FAST, COL_FRESH, COL_DONE };
 
 #define VW 2
 #define KNAME(s) ib_gen_##s

@@ -109,6 +109,10 @@ int sw_pt_end(sweep_ws *w, const sweep *sw, const sweep_env *env, pt_run *r, int
               int want_lambda, sweep_point *out, sd_err *e, sd_err *err);
 /* Does the point need work?  1: compute it; 2: only its exponent. */
 int sw_point_need(const sweep *sw, const sweep_point *p);
+/* A point of need 2: its exponent added from its end state (*got 1), or a
+ * hard failure's code. */
+int sw_point_add_lyap(sweep_ws *w, const sweep *sw, const sweep_env *env, sweep_point *p, int *got,
+                      sd_err *err);
 /* Threads for ntasks tasks (at least 1). */
 int sw_nthreads(const sweep_env *env, int ntasks);
 /* Count k finished points in env's progress (atomically). */
@@ -161,7 +165,6 @@ int sw_bis_next(sw_bis *c, double *x, const integ_state **start, uint64_t *key);
 void sw_bis_take(sw_bis *c, sweep_point *m, int rc, const sd_err *e);
 void sw_bis_done(sw_bis *c);
 const sweep *sw_bis_sweep(const sw_bis *c);
-const sweep_env *sw_bis_env(const sw_bis *c);
 /* The machines bis[0..n) with env->lanes points per thread in lock-step
  * (sweep-lanes.c): their midpoints the same as one at a time. */
 void sw_run_lanes_bis(sw_bis *const *bis, int n, const sweep_env *env, int threads);

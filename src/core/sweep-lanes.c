@@ -115,6 +115,24 @@ count_add(long *v, long k)
     __atomic_fetch_add(v, k, __ATOMIC_RELAXED);
 }
 
+/* A started point's runs: its transient in one run, or with the early
+ * exit one period at a time (sw_early_transient). */
+static void
+slot_runs(lane_slot *s)
+{
+    const sweep *sw = s->sw;
+    s->keep_phase = 0;
+    s->ek = 0;
+    if (!s->r.early) {
+        s->n = sw->spec.transient;
+        s->state = SL_RUN;
+    } else {
+        s->rc = SD_OK;
+        s->n = 1;
+        s->state = sw->spec.transient > 0 ? SL_RUN : SL_RUN_DONE;
+    }
+}
+
 /* SL_NEXT of a bisection run: the next midpoint of the machine in hand,
  * started; or the next machine. */
 static void
@@ -150,10 +168,7 @@ slot_next_bis(lane_run *c, lane_slot *s)
             continue;
         }
         s->sw = sw;
-        s->keep_phase = 0;
-        s->ek = 0;
-        s->n = sw->spec.transient;
-        s->state = SL_RUN;   /* bisections have no early exit */
+        slot_runs(s);
         return;
     }
 }
@@ -206,16 +221,7 @@ slot_next(lane_run *c, lane_slot *s)
             s->s0 = s->w.steps;
             int rc = sw_pt_begin(&s->w, sw, env, s->p->value, s->prev, s->p, &s->r, &go, &s->e);
             if (go) {
-                s->keep_phase = 0;
-                s->ek = 0;
-                if (!s->r.early) {
-                    s->n = sw->spec.transient;
-                    s->state = SL_RUN;
-                } else {
-                    s->rc = SD_OK;
-                    s->n = 1;
-                    s->state = sw->spec.transient > 0 ? SL_RUN : SL_RUN_DONE;
-                }
+                slot_runs(s);
                 return;
             }
             if (rc != SD_OK) {
@@ -227,14 +233,9 @@ slot_next(lane_run *c, lane_slot *s)
             __atomic_fetch_add(&c->tsteps[jb->q], s->w.steps - s->s0, __ATOMIC_RELAXED);
         } else if (need == 2) {
             /* A cached point without its exponent (run_task). */
-            sd_err e;
             uint64_t s0 = s->w.steps;
-            int rc = SD_OK, mrc = sw_ws_model(&s->w, sw, env, s->p->value, &e);
-            if (mrc == SD_ENOMEM) {
-                rc = mrc;
-                s->e = e;
-            } else if (mrc == SD_OK
-                       && (rc = sw_point_lyap(&s->w, sw, s->p, env->cancel, &s->e)) == SD_OK) {
+            int got, rc = sw_point_add_lyap(&s->w, sw, env, s->p, &got, &s->e);
+            if (got) {
                 fresh[s->idx] = 1;
                 count_add(&c->tadd[jb->q], 1);
             }

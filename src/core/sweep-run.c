@@ -393,6 +393,29 @@ sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err)
     return SD_OK;
 }
 
+/* A cached point without its exponent: the model again (it was built once
+ * for this value, so it builds), then the exponent from the stored end
+ * state.  *got 1 when the point has it now; a hard failure's code (a model
+ * that is refused leaves the point as it was, SD_OK). */
+int
+sw_point_add_lyap(sweep_ws *w, const sweep *sw, const sweep_env *env, sweep_point *p, int *got,
+                  sd_err *err)
+{
+    sd_err e;
+    *got = 0;
+    int mrc = sw_ws_model(w, sw, env, p->value, &e);
+    if (mrc == SD_ENOMEM) {
+        if (err != NULL)
+            *err = e;
+        return mrc;
+    }
+    if (mrc != SD_OK)
+        return SD_OK;
+    int rc = sw_point_lyap(w, sw, p, env->cancel, err);
+    *got = rc == SD_OK;
+    return rc;
+}
+
 /* Does the point need work?  1: compute it; 2: only its exponent. */
 int
 sw_point_need(const sweep *sw, const sweep_point *p)
@@ -430,16 +453,9 @@ run_task(sweep_ws *w, sweep *sw, const sweep_env *env, int j, unsigned char *fre
                 (*computed)++;
             }
         } else if (need == 2) {
-            /* A cached point without its exponent: the model again (it was
-             * built once for this value, so it builds), then Benettin from
-             * the stored end state. */
-            sd_err e;
-            int mrc = sw_ws_model(w, sw, env, p->value, &e);
-            if (mrc == SD_ENOMEM) {
-                rc = mrc;
-                if (err != NULL)
-                    *err = e;
-            } else if (mrc == SD_OK && (rc = sw_point_lyap(w, sw, p, env->cancel, err)) == SD_OK) {
+            int got;
+            rc = sw_point_add_lyap(w, sw, env, p, &got, err);
+            if (got) {
                 fresh[i] = 1;
                 (*added)++;
             }

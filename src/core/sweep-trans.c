@@ -253,12 +253,6 @@ sw_bis_sweep(const sw_bis *c)
     return c->sw;
 }
 
-const sweep_env *
-sw_bis_env(const sw_bis *c)
-{
-    return c->env;
-}
-
 void
 sw_bis_done(sw_bis *c)
 {
