@@ -33,7 +33,8 @@ CORE_SWEEP_SOURCES = src/core/sweep.h src/core/sweep-internal.h src/core/sweep.c
 	src/core/map.h src/core/map.c src/core/basins.h src/core/basins-internal.h \
 	src/core/basins.c src/core/basins-file.c src/core/sweep-early.c \
 	src/core/sweep-run.c src/core/sweep-lanes.c src/core/sweep-cache.c src/core/sweep-trans.c src/core/sweep-file.c \
-	src/core/sweep-dist.c src/core/study.h src/core/study.c
+	src/core/sweep-dist.c src/core/study.h src/core/study.c \
+	src/core/start.h src/core/start.c
 src_core_libspurdyn_a_SOURCES = $(CORE_SOURCES) $(CORE_MESH_SOURCES) \
 	$(CORE_DYN_SOURCES) $(CORE_SWEEP_SOURCES)
 
@@ -66,7 +67,7 @@ UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
 # The dynamics commands and their glue.
 UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
 	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \
-	src/ui/cmd-ic.c src/ui/cmd-save.c src/ui/cmd-orbit.c src/ui/contui.h \
+	src/ui/cmd-ic.c src/ui/cmd-start.c src/ui/cmd-save.c src/ui/cmd-orbit.c src/ui/contui.h \
 	src/ui/cmd-continue.c src/ui/cmd-continue2.c src/ui/contui-refine.c
 # Text plots of the dynamics and of the tables.
 UI_PLOT_SOURCES = src/ui/cmd-phase.c src/ui/cmd-poincare.c src/ui/cmd-spectrum.c \
@@ -171,6 +172,10 @@ tests_unit_test_trajectory_LDADD = $(UNIT_LDADD)
 UNIT_TESTS += tests/unit/test-batch
 tests_unit_test_batch_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_batch_LDADD = $(UNIT_LDADD)
+# Start protocols, and steady state against a linear oscillator's closed form.
+UNIT_TESTS += tests/unit/test-start
+tests_unit_test_start_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_start_LDADD = $(UNIT_LDADD)
 # Named counts of consecutive boundary impacts against closed-form drops.
 UNIT_TESTS += tests/unit/test-counts
 tests_unit_test_counts_CPPFLAGS = $(UNIT_CPPFLAGS)

@@ -220,3 +220,67 @@ period_analyse(const traj *t, const model *m, period_info *out, sd_err *err)
     }
     return SD_OK;
 }
+
+/* Scaled distance of (x, v) to the nearest of the n points r. */
+static double
+settle_dist(double x, double v, const traj_point *r, size_t n, double ax, double av)
+{
+    double best = HUGE_VAL;
+    for (size_t j = 0; j < n; j++) {
+        double dx = fabs(x - r[j].x) / ax, dv = fabs(v - r[j].v) / av;
+        double d = dx > dv ? dx : dv;
+        if (d < best)
+            best = d;
+    }
+    return best;
+}
+
+int
+period_settle(const traj *t, const model *m, double band, period_settle_info *out,
+              sd_err *err)
+{
+    size_t n = traj_npoints(t), keep = m->keep > 0 ? (size_t)m->keep : n;
+    const traj_point *pts = traj_points(t);
+    out->m = -1;
+    out->band = band;
+    out->ax = out->av = 0.0;
+    out->dlast = HUGE_VAL;
+    out->nref = keep < n / 2 ? keep : n / 2;
+    if (!(band > 0.0) || !isfinite(band))
+        return sd_err_set(err, SD_EINVAL, "the settling band %g is not positive", band);
+    if (out->nref < 2)
+        return sd_err_set(err, SD_EINVAL, "%zu Poincare point%s: steady state needs at least 4 "
+                          "(a reference window and the points before it); run more periods",
+                          n, n == 1 ? "" : "s");
+    /* The motion's extents over the window, from the history ring (which
+     * holds the last keep periods). */
+    size_t nh = traj_hist_count(t);
+    if (nh == 0)
+        return sd_err_set(err, SD_EINVAL, "no time history to measure the attractor's size");
+    double tau1 = traj_hist_at(t, nh - 1)->tau, tau0 = tau1 - (double)out->nref * m->T;
+    double xlo = HUGE_VAL, xhi = -HUGE_VAL, vlo = HUGE_VAL, vhi = -HUGE_VAL;
+    for (size_t i = 0; i < nh; i++) {
+        const integ_sample *q = traj_hist_at(t, i);
+        if (q->tau < tau0 - 1e-9 * m->T)
+            continue;
+        xlo = q->x < xlo ? q->x : xlo;
+        xhi = q->x > xhi ? q->x : xhi;
+        vlo = q->v < vlo ? q->v : vlo;
+        vhi = q->v > vhi ? q->v : vhi;
+    }
+    out->ax = xhi - xlo;
+    out->av = vhi - vlo;
+    if (!(out->ax > 0.0) || !(out->av > 0.0))
+        return sd_err_set(err, SD_EINVAL, "the motion has no extent in its window (a "
+                          "fixed point): steady state is not defined by its size");
+    const traj_point *ref = pts + (n - out->nref);
+    size_t i = n - out->nref;
+    out->dlast = settle_dist(pts[i - 1].x, pts[i - 1].v, ref, out->nref, out->ax, out->av);
+    if (!(out->dlast <= band))
+        return SD_OK;
+    while (i > 0 && settle_dist(pts[i - 1].x, pts[i - 1].v, ref, out->nref, out->ax, out->av)
+                        <= band)
+        i--;
+    out->m = pts[i].m;
+    return SD_OK;
+}

@@ -85,4 +85,25 @@ typedef struct period_info {
 /* SD_EINVAL when the trajectory has fewer than 2 Poincare points. */
 int period_analyse(const traj *t, const model *m, period_info *out, sd_err *err);
 
+/* Steady state by a physical criterion (MODEL.md 7.5), independent of
+ * period_tol.  The attractor is what the trajectory does in its reference
+ * window, the last min(keep, npoints/2) periods: its Poincare points and
+ * the extents ax, av of x and x' over the window's history (the motion's
+ * peak-to-peak size, not that of its Poincare set, which is 0 for a P-1).
+ * A Poincare point before the window is in steady state when it lies
+ * within band of one of the window's points in the norm
+ * max(|dx|/ax, |dv|/av); the trajectory settles at the first period from
+ * which every later point before the window is.  m is -1 when the last
+ * point before the window is not within the band (not settled). */
+#define PERIOD_SETTLE_BAND 0.02   /* the 2 % settling band of control engineering */
+typedef struct period_settle_info {
+    int64_t m;                /* period of steady state from the trajectory's start, -1: not settled */
+    double band;              /* the band used */
+    double ax, av;            /* extents of x and x' in the reference window */
+    size_t nref;              /* Poincare points of the reference window */
+    double dlast;             /* scaled distance of the last point before the window */
+} period_settle_info;
+int period_settle(const traj *t, const model *m, double band, period_settle_info *out,
+                  sd_err *err);
+
 #endif /* SD_PERIOD_H */

@@ -21,6 +21,31 @@ sd_err_set(sd_err *err, int code, const char *fmt, ...)
     return code;
 }
 
+void
+sd_err_prefix(sd_err *err, const char *fmt, ...)
+{
+    if (err == NULL)
+        return;
+    char ctx[sizeof err->msg], old[sizeof err->msg];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(ctx, sizeof ctx, fmt, ap);
+    va_end(ap);
+    memcpy(old, err->msg, sizeof old);
+    /* By hand rather than "%s: %s": the cut at the buffer's end is meant. */
+    size_t n = strlen(ctx), cap = sizeof err->msg - 1;
+    memcpy(err->msg, ctx, n);
+    if (n + 2 <= cap) {
+        memcpy(err->msg + n, ": ", 2);
+        n += 2;
+    }
+    size_t k = strnlen(old, sizeof old);
+    if (k > cap - n)
+        k = cap - n;
+    memcpy(err->msg + n, old, k);
+    err->msg[n + k] = '\0';
+}
+
 unsigned long long
 sd_hash_bytes(unsigned long long h, const void *data, size_t n)
 {

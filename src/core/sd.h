@@ -42,6 +42,14 @@ int sd_err_set(sd_err *err, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+/* Put a context in front of err's message ("CONTEXT: message"), keeping
+ * its code (if not NULL); a message cut at the buffer's end keeps its
+ * start. */
+void sd_err_prefix(sd_err *err, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
 /* Clear err (if not NULL). */
 void sd_err_clear(sd_err *err);
 /* A short description of a status code. */

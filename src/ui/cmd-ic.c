@@ -1,5 +1,6 @@
 /* cmd-ic.c - ic: start the trajectory from a given state. */
 #include <config.h>
+#include <stdio.h>
 #include "cmd.h"
 #include "session.h"
 
@@ -18,6 +19,7 @@ cmd_ic_exec(struct session *s, const struct cmd_args *a)
         return CMD_ERROR;
     }
     s->tr_dirty = 0;
+    snprintf(s->start_desc, sizeof s->start_desc, "state");
     return CMD_OK;
 }
 

@@ -1,5 +1,6 @@
 /* cmd-run.c - run: integrate more forcing periods from the current state. */
 #include <config.h>
+#include <stdio.h>
 #include <string.h>
 #include "cmd.h"
 #include "core/integrate.h"
@@ -38,6 +39,7 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
         }
         s->tr_dirty = 0;
         restarted = 1;
+        snprintf(s->start_desc, sizeof s->start_desc, "rest");
     }
     if (n < 0)
         n = traj_periods(t) == 0 ? (long)s->params.transient + s->params.keep : s->params.keep;

@@ -20,6 +20,7 @@ extern const struct cmd_entry cmd_poincare_entry;
 extern const struct cmd_entry cmd_phase_entry;
 extern const struct cmd_entry cmd_transient_entry;
 extern const struct cmd_entry cmd_state_entry;
+extern const struct cmd_entry cmd_start_entry;
 extern const struct cmd_entry cmd_run_entry;
 extern const struct cmd_entry cmd_period_entry;
 extern const struct cmd_entry cmd_lyap_entry;
@@ -87,6 +88,7 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_show_entry,
     &cmd_source_entry,
     &cmd_spectrum_entry,
+    &cmd_start_entry,
     &cmd_state_entry,
     &cmd_stiffness_entry,
     &cmd_sweep_entry,

@@ -89,6 +89,8 @@ struct session {
     unsigned long mdl_builds; /* models built (cheap; tables are never rebuilt for it) */
     traj tr;                  /* the trajectory, continued by `run` */
     int tr_dirty;             /* 1: restart from rest at the next run (reset) */
+    char start_desc[96];      /* how the trajectory started: a start protocol's
+                                 name ("rest", "state", "noimpact", "ramp in ...") */
     lyap_result lyap;         /* last exponent */
     int lyap_method;          /* 0 none, 1 Benettin, 2 variational */
     int64_t lyap_at;          /* traj_periods when it was computed */
