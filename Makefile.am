@@ -176,6 +176,10 @@ tests_unit_test_batch_LDADD = $(UNIT_LDADD)
 UNIT_TESTS += tests/unit/test-start
 tests_unit_test_start_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_start_LDADD = $(UNIT_LDADD)
+# The S1 pulses' energy against a mesh that supplies none (S1's points TODO).
+UNIT_TESTS += tests/unit/test-s1
+tests_unit_test_s1_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_s1_LDADD = $(UNIT_LDADD)
 # Named counts of consecutive boundary impacts against closed-form drops.
 UNIT_TESTS += tests/unit/test-counts
 tests_unit_test_counts_CPPFLAGS = $(UNIT_CPPFLAGS)

@@ -190,7 +190,7 @@ const param_desc params_table[] = {
     P_REAL("phase0", "model", phase0, SD_DIM_NONE, "", 0.0, 0.999999, 0.0, DY,
            "mesh phase at tau = 0"),
     P_ENUM("impacts", "model", impacts, w_impacts, SD_IMPACTS_BOUNDARY, DY,
-           "tooth impacts: off, boundary (with S0 diagnostics), full (S1 pulses)"),
+           "tooth impacts: off, boundary (with S0 diagnostics), full (S1 pulses; not coherent, MODEL.md 6.6)"),
     P_REAL("restitution", "model", restitution, SD_DIM_NONE, "", 0.01, 1.0, 1.0, DY | S,
            "coefficient of restitution e"),
     P_ENUM("damping_law", "model", damping_law, w_dlaw, SD_DL_PAPER, DY | S,
