@@ -25,12 +25,16 @@ trap 'rm -rf "$tmp"' EXIT
 
 # ---- running and reading the program's output ----
 
-# run READING FILE: run data/paper/FILE under READING in a fresh directory
-# $tmp/w (its exports land there); stdout in $tmp/w/out.  Fails when the
-# program does.
+# run SETUP FILE PROTO: run data/paper/FILE after the commands SETUP (a
+# reading, and for an S1 column `set impacts full`) in a fresh directory
+# $tmp/w (its exports land there); stdout in $tmp/w/out.  PROTO is the
+# start protocol: "rest" runs the file as it declares itself, "noimpact"
+# runs it with every `start rest` replaced by `start noimpact`.  Fails
+# when the program does.
 run() {
     rm -rf "$tmp/w" && mkdir "$tmp/w" || return 1
-    (cd "$tmp/w" && "$SPURDYN" -b -e --no-init -c "reading $1" "$PAPER/$2" \
+    sed "s/^start rest\$/start $3/" "$PAPER/$2" > "$tmp/w/$2" || return 1
+    (cd "$tmp/w" && "$SPURDYN" -b -e --no-init -c "$1" "$2" \
         > out 2> err) || { sed 's/^/# /' "$tmp/w/err" >&2; return 1; }
 }
 # motion N: the motion type of the N-th `period` in the output.
@@ -170,11 +174,12 @@ t10.chp2|Table 10: 1.661 chaos -> P-2 (within 5 %)|table10-omega.sd
 t10.noimpact|Table 10 without impacts: P-1 -> P-2 -> P-4 -> chaos -> reverse doubling -> P-1 (starts P-1 P-2 P-4, chaos, ends P-2 P-1)|table10-omega.sd
 t9.noimpact|Table 9 without impacts: P-1, P-2, chaos with back-side contact, P-3|table9-case1.sd'
 
-# judge_file READING FILE: judge every finding of FILE; prints "ID verdict
-# value" lines.  The no-impact column is gathered from the four case files.
+# judge_file READING SETUP PROTO FILE: judge every finding of FILE; prints
+# "ID verdict value" lines.  The no-impact column is gathered from the four
+# case files.
 judge_file() {
-    r=$1; f=$2
-    run "$r" "$f" || { grep "|$f\$" <<EOF | cut -d'|' -f1 | sed 's/$/ miss (error)/'
+    r=$1; f=$4
+    run "$2" "$f" "$3" || { grep "|$f\$" <<EOF | cut -d'|' -f1 | sed 's/$/ miss (error)/'
 $FINDINGS
 EOF
         return; }
@@ -245,11 +250,13 @@ EOF
     esac
 }
 
-# judge READING [FILES]: every finding of READING into $tmp/res.READING.
+# judge COLUMN SETUP PROTO [FILES]: every finding of the column (a reading,
+# or READING+S1) into $tmp/res.COLUMN.PROTO.
 judge() {
-    r=$1; shift
-    out=$tmp/res.$r; : > "$out"
-    for f in "$@"; do judge_file "$r" "$f" >> "$out"; done
+    col=$1; setup=$2; proto=$3; shift 3
+    r=${col%+S1}
+    out=$tmp/res.$col.$proto; : > "$out"
+    for f in "$@"; do judge_file "$r" "$setup" "$proto" "$f" >> "$out"; done
     # The no-impact column of Table 9 from the four case files.
     if grep -q '^noimp\.' "$out"; then
         set -- $(awk '/^noimp\./ {printf "%s%s ", $2, ($3 ? "+back" : "")}' "$out")
@@ -262,12 +269,12 @@ ALL_FILES='table9-case1.sd table9-case2.sd table9-case3.sd table9-case4.sd s44-s
 
 if [ "${1:-}" = --tap ]; then
     r=$2; expect=$3
-    judge "$r" table9-case1.sd table9-case2.sd table9-case3.sd table9-case4.sd s44-startup.sd
+    judge "$r" "reading $r" rest table9-case1.sd table9-case2.sd table9-case3.sd table9-case4.sd s44-startup.sd
     n=0
     while read -r id want; do
         case $id in ''|'#'*) continue ;; esac
         n=$((n + 1))
-        got=$(awk -v i="$id" '$1 == i {print; exit}' "$tmp/res.$r")
+        got=$(awk -v i="$id" '$1 == i {print; exit}' "$tmp/res.$r.rest")
         v=$(echo "$got" | cut -d' ' -f2); val=$(echo "$got" | cut -d' ' -f3-)
         if [ "$want" = match ]; then
             [ "$v" = match ] && echo "ok $n - $r $id: $val" || echo "not ok $n - $r $id: no longer reproduced: $val"
@@ -287,51 +294,148 @@ if [ $# -eq 0 ]; then
     set -- $("$SPURDYN" -b --no-init -c 'reading list' | awk '{sub(/^\*/, ""); print $1}')
 fi
 readings="$*"
-for r in $readings; do judge "$r" $ALL_FILES; done
+# The S1 columns: every reading with a contact law, with the switching
+# impacts in the equation of motion (`impacts full`, MODEL.md 6.4).
+s1cols=""
+for r in $readings; do [ "$r" = noimpact ] || s1cols="$s1cols $r+S1"; done
+setup_of() { case $1 in *+S1) echo "reading ${1%+S1}; set impacts full" ;; *) echo "reading $1" ;; esac; }
+RUN_FILES='table9-case1.sd table9-case2.sd table9-case3.sd table9-case4.sd s44-startup.sd s47-damping.sd'
+# (The loop's variable is cols_at: judge_file's own variables are global.)
+for cols_at in $readings $s1cols; do
+    judge "$cols_at" "$(setup_of "$cols_at")" rest $ALL_FILES
+    # The second protocol: the run-based findings again; a sweep keeps
+    # its continuation, so its rows are those of the first line.
+    judge "$cols_at" "$(setup_of "$cols_at")" noimpact $RUN_FILES
+    grep '^t10\.' "$tmp/res.$cols_at.rest" >> "$tmp/res.$cols_at.noimpact"
+done
+
+# protocol ID: the start protocol of a finding's first line.
+protocol() { case $1 in t10.*) echo "continuation in omega" ;; *) echo "rest" ;; esac; }
+# cell COLUMN PROTO ID: one cell of the table.
+cell() {
+    got=$(awk -v i="$3" '$1 == i {print; exit}' "$tmp/res.$1.$2")
+    v=$(echo "$got" | cut -d' ' -f2); val=$(echo "$got" | cut -d' ' -f3- | sed 's/|/\\|/g')
+    if [ "$v" = match ]; then printf ' **yes** %s |' "$val"; else printf ' no: %s |' "${val:--}"; fi
+}
+# table COLUMNS...: the findings, a line per protocol, and the scores.
+table() {
+    printf '| finding | file | start |'; for c in "$@"; do printf ' %s |' "$c"; done; echo
+    printf '|---|---|---|'; for c in "$@"; do printf '%s' '---|'; done; echo
+    echo "$FINDINGS" | while IFS='|' read -r id text file; do
+        printf '| %s | %s | %s |' "$text" "$file" "$(protocol "$id")"
+        for c in "$@"; do cell "$c" rest "$id"; done
+        echo
+        case $id in t10.*) continue ;; esac
+        printf '|   (the same, from the no-impact attractor) | | noimpact |'
+        for c in "$@"; do cell "$c" noimpact "$id"; done
+        echo
+    done
+    for pr in rest noimpact; do
+        case $pr in rest) what="from rest (the declared protocol)" ;;
+                    *) what="from the no-impact attractor" ;; esac
+        printf '| **score** %s, of the 13 findings of Table 9, 4.4, 4.7 | | %s |' "$what" "$pr"
+        for c in "$@"; do
+            n=$(grep -E '^(t9\.[1-4]|s44|s47)\.' "$tmp/res.$c.$pr" | grep -c ' match ')
+            printf ' **%s/13** |' "$n"
+        done
+        echo
+    done
+    printf '| Table 10 (P-1 -> P-2, final P-2 -> P-1) | | continuation |'
+    for c in "$@"; do printf ' %s/2 |' "$(grep -E '^t10\.(p1p2|p2p1) ' "$tmp/res.$c.rest" | grep -c ' match ')"; done
+    echo
+    printf '| Table 10, all thirteen critical values | | continuation |'
+    for c in "$@"; do printf ' %s/13 |' "$(grep '^t10\.' "$tmp/res.$c.rest" | grep -v '^t10\.noimpact' | grep -c ' match ')"; done
+    echo
+}
+# coexist COLUMNS...: the Table 9 cases whose motion differs between the
+# two starts: two attractors at one point (a label that is no attractor,
+# unresolved or converging, proves nothing and is left out).  Under the
+# first column (the default reading) the basins of the point follow.
+coexist() {
+    first=$1
+    for c in "$@"; do
+        for k in 1 2 3 4; do
+            a=$(awk -v i="t9.$k.motion" '$1 == i {print $3; exit}' "$tmp/res.$c.rest")
+            b=$(awk -v i="t9.$k.motion" '$1 == i {print $3; exit}' "$tmp/res.$c.noimpact")
+            case "$a $b" in *unresolved*|*converging*|" "*|*" ") continue ;; esac
+            [ "$a" != "$b" ] || continue
+            echo "- Table 9 case $k under \`$c\`: $a from rest, $b from the no-impact attractor."
+            [ "$c" = "$first" ] && basins_of "$c" "table9-case$k.sd"
+        done
+    done
+}
+# basins_of COLUMN FILE: the attractors of a 21 x 21 grid of starts
+# (x0, v0) in [-2, 2]^2 at FILE's point, as an indented list.
+basins_of() {
+    pt=$(grep -m 1 '^set Fm' "$PAPER/$2")
+    cmd="$(setup_of "$1"); $pt; basins x -2 2 21 v -2 2 21 --transient 300 --keep 100"
+    echo "  \`basins x -2 2 21 v -2 2 21 --transient 300 --keep 100\` there:"
+    "$SPURDYN" -b -e --no-init -c "$cmd" 2>/dev/null |
+        awk '/^attractors / {on = 1; next} on && /^  / {sub(/^ +/, ""); sub(/ +from x0.*/, ""); print "  - " $0}'
+}
 
 report() {
     cat <<EOF
 # Reproducing the paper's with-impact findings
 
 Generated by \`make reproduce\` (tests/reproduce.sh) from the command files
-in data/paper, one run per reading: do not edit by hand.  Each row is a
-finding of the paper as stated there; each cell is what spurdyn gives under
-that reading (\`reading NAME\`, doc/MODEL.md "Readings of the impact
-model"), marked **yes** where it reproduces the finding by the rule in the
-row.  To see a cell: \`spurdyn -b -c 'reading NAME' data/paper/FILE\`.
-Counts of consecutive impacts use the count each reading names (doc/MODEL.md
-§7, "Counts of consecutive boundary impacts"; a '+' marks a run still open
-at the end, which never ended); the score counts the thirteen findings of
-Table 9 and sections 4.4 and 4.7.  Which reading is the default and why,
-and what was tried for the findings no reading reaches: doc/MODEL.md §6.6.
-Table 9 case 3 starts from rest in a long chaotic transient: whether a
-reading ends there in chaos changes with the integrator's last digits, so
-read that row as fragile.
+in data/paper, one run per reading and start protocol: do not edit by hand.
+Each row is a finding of the paper as stated there; each cell is what
+spurdyn gives under that reading (\`reading NAME\`, doc/MODEL.md "Readings of
+the impact model"), marked **yes** where it reproduces the finding by the
+rule in the row.  To see a cell: \`spurdyn -b -c 'reading NAME'
+data/paper/FILE\`.  Counts of consecutive impacts use the count each
+reading names (doc/MODEL.md §7, "Counts of consecutive boundary impacts"; a
+'+' marks a run still open at the end, which never ended); the score counts
+the thirteen findings of Table 9 and sections 4.4 and 4.7.  Which reading is
+the default and why, and what was tried for the findings no reading
+reaches: doc/MODEL.md §6.6.  Table 9 case 3 starts from rest in a long
+chaotic transient: whether a reading ends there in chaos changes with the
+integrator's last digits, so read that row as fragile.
+
+**Start protocol** (doc/MODEL.md §7.5, column "start").  The paper never
+states its initial conditions; the only start it describes is the start-up
+of §4.4, gears at rest whose teeth then reach the drive-side boundary.
+Every command file therefore declares \`start rest\` before each run, for
+every finding alike, and the score is taken under it.  The second line of
+each run-based finding starts the same runs from the attractor of the
+no-impact model at the same parameters (\`start noimpact\`: the no-impact
+model's state after \`transient\` periods from rest); the harness makes it
+by replacing each \`start rest\` with \`start noimpact\`.  Table 10 is a
+sweep drawn by continuation in omega (\`--start continue\`) under both.
+
+**Steady state** (§4.4's "steady state after N meshing cycles") is
+\`transient\`'s physical criterion: the first period from which every
+Poincaré point lies within 2 % of the attractor's extent (its peak-to-peak
+x and x' over the last \`keep\` periods), the settling band of control
+engineering, independent of \`period_tol\` (doc/MODEL.md §7.5).
+
+## Readings
 
 EOF
-    printf '| finding | file |'; for r in $readings; do printf ' %s |' "$r"; done; echo
-    printf '|---|---|'; for r in $readings; do printf '%s' '---|'; done; echo
-    echo "$FINDINGS" | while IFS='|' read -r id text file; do
-        printf '| %s | %s |' "$text" "$file"
-        for r in $readings; do
-            got=$(awk -v i="$id" '$1 == i {print; exit}' "$tmp/res.$r")
-            v=$(echo "$got" | cut -d' ' -f2); val=$(echo "$got" | cut -d' ' -f3- | sed 's/|/\\|/g')
-            if [ "$v" = match ]; then printf ' **yes** %s |' "$val"; else printf ' no: %s |' "${val:--}"; fi
-        done
-        echo
-    done
-    printf '| **score** (of the 13 findings of Table 9, 4.4, 4.7) | |'
-    for r in $readings; do
-        s=$(grep -E '^(t9\.[1-4]|s44|s47)\.' "$tmp/res.$r" | grep -c ' match ')
-        printf ' **%s/13** |' "$s"
-    done
+    table $readings
+    cat <<EOF
+
+## The readings with switching impacts in the equation of motion (S1)
+
+Each reading with a contact law, with \`set impacts full\` after it: the S1
+pulses of doc/MODEL.md §6.4 act on the pairs at every switching event.  **S1
+as built is not energetically coherent** (doc/MODEL.md §6.6, "The S1 pulses
+are not coherent": from rest, in a mesh that supplies no energy, one
+switching instant adds 0.0384 and the teeth end up rattling), so no reading
+uses it; it is scored here to show what it changes.  To see a cell:
+\`spurdyn -b -c 'reading NAME; set impacts full' data/paper/FILE\`.
+
+EOF
+    table $s1cols
     echo
-    printf '| Table 10 (P-1 -> P-2, final P-2 -> P-1) | |'
-    for r in $readings; do printf ' %s/2 |' "$(grep -E '^t10\.(p1p2|p2p1) ' "$tmp/res.$r" | grep -c ' match ')"; done
+    echo "## Coexisting attractors"
     echo
-    printf '| Table 10, all thirteen critical values | |'
-    for r in $readings; do printf ' %s/13 |' "$(grep '^t10\.' "$tmp/res.$r" | grep -v '^t10\.noimpact' | grep -c ' match ')"; done
+    echo "Where the two starts end in different motions at a Table 9 point, two"
+    echo "attractors coexist there (\`basins\` maps which starts reach which):"
     echo
+    c=$(coexist $readings $s1cols)
+    if [ -n "$c" ]; then echo "$c"; else echo "- none: both starts reach the same motion everywhere."; fi
 }
 # The paper's figure types, drawn once under the first reading (the
 # defaults) into $FIGDIR when gnuplot is there; the report lists them.
