@@ -30,9 +30,15 @@ list_events(struct session *s, int64_t m_from, int switches)
                     e->no_capture ? " (rule 5: no capture)" : "");
             shown++;
         } else if (switches && e->type == INTEG_EV_SWITCH) {
-            fprintf(s->out, "%12.5f %8lld %8.5f %-6s %-6s %10.5g %10.5g %10.5g switch p%d%s\n",
+            /* The pair's own event (MODEL.md 5.7): at phi = 0 the incoming pair
+             * meshes in (Mi) and the older one goes from single to double (C);
+             * at eps_m - 1 pair 1 goes from double to single (A) and pair 2
+             * meshes out (Mo).  v_in is the velocity of the force mutation. */
+            static const char *const what[2][2] = {{"Mi", "C"}, {"A", "Mo"}};
+            fprintf(s->out, "%12.5f %8lld %8.5f %-6s %-6s %10.5g %10.5g %10.5g switch p%d (%s)\n",
                     e->tau, (long long)e->m, e->phi, side_name[e->side], zone_name[e->zone],
-                    NAN, e->f_sw, e->t_imp, e->pair, e->at_switch ? " (A/C)" : " (Mi/Mo)");
+                    e->v_in, e->f_sw, e->t_imp, e->pair,
+                    what[e->at_switch != 0][e->pair == 2]);
             shown++;
         }
     }

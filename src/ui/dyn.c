@@ -368,7 +368,7 @@ dyn_table_window(struct session *s, const char *name, const struct dyn_window *w
             int sw = e->type == INTEG_EV_SWITCH;
             double v[] = {
                 e->tau, (double)e->m, e->phi, e->zone, e->side,
-                e->type == INTEG_EV_IMPACT || episode ? e->v_in : NAN,
+                e->type == INTEG_EV_IMPACT || episode || sw ? e->v_in : NAN,
                 episode ? e->f_peak : sw ? e->f_sw : NAN,
                 episode ? e->dur : sw ? e->t_imp : NAN,
                 e->type == INTEG_EV_BOUNCE ? e->v_out : NAN
