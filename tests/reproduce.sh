@@ -29,11 +29,15 @@ trap 'rm -rf "$tmp"' EXIT
 # reading, and for an S1 column `set impacts full`) in a fresh directory
 # $tmp/w (its exports land there); stdout in $tmp/w/out.  PROTO is the
 # start protocol: "rest" runs the file as it declares itself, "noimpact"
-# runs it with every `start rest` replaced by `start noimpact`.  Fails
-# when the program does.
+# runs it with every `start rest` replaced by `start noimpact` and every
+# sweep's `--start continue` by `--start noimpact`.  Fails when the
+# program does.
 run() {
     rm -rf "$tmp/w" && mkdir "$tmp/w" || return 1
-    sed "s/^start rest\$/start $3/" "$PAPER/$2" > "$tmp/w/$2" || return 1
+    if [ "$3" = rest ]; then cp "$PAPER/$2" "$tmp/w/$2"
+    else sed -e "s/^start rest\$/start $3/" -e "s/--start continue/--start $3/" \
+             "$PAPER/$2" > "$tmp/w/$2"
+    fi || return 1
     (cd "$tmp/w" && "$SPURDYN" -b -e --no-init -c "$1" "$2" \
         > out 2> err) || { sed 's/^/# /' "$tmp/w/err" >&2; return 1; }
 }
@@ -299,14 +303,10 @@ readings="$*"
 s1cols=""
 for r in $readings; do [ "$r" = noimpact ] || s1cols="$s1cols $r+S1"; done
 setup_of() { case $1 in *+S1) echo "reading ${1%+S1}; set impacts full" ;; *) echo "reading $1" ;; esac; }
-RUN_FILES='table9-case1.sd table9-case2.sd table9-case3.sd table9-case4.sd s44-startup.sd s47-damping.sd'
 # (The loop's variable is cols_at: judge_file's own variables are global.)
 for cols_at in $readings $s1cols; do
     judge "$cols_at" "$(setup_of "$cols_at")" rest $ALL_FILES
-    # The second protocol: the run-based findings again; a sweep keeps
-    # its continuation, so its rows are those of the first line.
-    judge "$cols_at" "$(setup_of "$cols_at")" noimpact $RUN_FILES
-    grep '^t10\.' "$tmp/res.$cols_at.rest" >> "$tmp/res.$cols_at.noimpact"
+    judge "$cols_at" "$(setup_of "$cols_at")" noimpact $ALL_FILES
 done
 
 # protocol ID: the start protocol of a finding's first line.
@@ -317,6 +317,17 @@ cell() {
     v=$(echo "$got" | cut -d' ' -f2); val=$(echo "$got" | cut -d' ' -f3- | sed 's/|/\\|/g')
     if [ "$v" = match ]; then printf ' **yes** %s |' "$val"; else printf ' no: %s |' "${val:--}"; fi
 }
+# t10_score TITLE REGEX OF COLUMNS...: Table 10's matches among the findings
+# whose id matches REGEX, a line per protocol.
+t10_score() {
+    title=$1; re=$2; of=$3; shift 3
+    for pr in rest noimpact; do
+        case $pr in rest) what="continuation" ;; *) what="noimpact" ;; esac
+        printf '| %s | | %s |' "$title" "$what"
+        for c in "$@"; do printf ' %s/%s |' "$(grep -E "$re" "$tmp/res.$c.$pr" | grep -c ' match ')" "$of"; done
+        echo
+    done
+}
 # table COLUMNS...: the findings, a line per protocol, and the scores.
 table() {
     printf '| finding | file | start |'; for c in "$@"; do printf ' %s |' "$c"; done; echo
@@ -325,7 +336,6 @@ table() {
         printf '| %s | %s | %s |' "$text" "$file" "$(protocol "$id")"
         for c in "$@"; do cell "$c" rest "$id"; done
         echo
-        case $id in t10.*) continue ;; esac
         printf '|   (the same, from the no-impact attractor) | | noimpact |'
         for c in "$@"; do cell "$c" noimpact "$id"; done
         echo
@@ -340,12 +350,8 @@ table() {
         done
         echo
     done
-    printf '| Table 10 (P-1 -> P-2, final P-2 -> P-1) | | continuation |'
-    for c in "$@"; do printf ' %s/2 |' "$(grep -E '^t10\.(p1p2|p2p1) ' "$tmp/res.$c.rest" | grep -c ' match ')"; done
-    echo
-    printf '| Table 10, all thirteen critical values | | continuation |'
-    for c in "$@"; do printf ' %s/13 |' "$(grep '^t10\.' "$tmp/res.$c.rest" | grep -v '^t10\.noimpact' | grep -c ' match ')"; done
-    echo
+    t10_score "Table 10 (P-1 -> P-2, final P-2 -> P-1)" '^t10\.(p1p2|p2p1) ' 2 "$@"
+    t10_score "Table 10, all thirteen critical values" '^t10\.(p|r|c)' 13 "$@"
 }
 # coexist COLUMNS...: the Table 9 cases whose motion differs between the
 # two starts: two attractors at one point (a label that is no attractor,
@@ -402,7 +408,10 @@ each run-based finding starts the same runs from the attractor of the
 no-impact model at the same parameters (\`start noimpact\`: the no-impact
 model's state after \`transient\` periods from rest); the harness makes it
 by replacing each \`start rest\` with \`start noimpact\`.  Table 10 is a
-sweep drawn by continuation in omega (\`--start continue\`) under both.
+sweep drawn by continuation in omega (\`--start continue\`, each point from
+the previous one's end state, as a bifurcation diagram is drawn); its second
+line starts every point from the no-impact attractor there (\`--start
+noimpact\`).
 
 **Steady state** (§4.4's "steady state after N meshing cycles") is
 \`transient\`'s physical criterion: the first period from which every

@@ -228,7 +228,8 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
             s->dirs = strcmp(v, "up") == 0 ? SWEEP_UP : strcmp(v, "down") == 0 ? SWEEP_DOWN
                       : strcmp(v, "both") == 0 ? SWEEP_BOTH : 0;
         } else if ((v = field(r, "start")) != NULL) {
-            s->start = strcmp(v, "fixed") == 0 ? SWEEP_START_FIXED : SWEEP_START_CONTINUE;
+            if ((s->start = sweep_start_parse(v)) < 0)
+                return bad_line(r, err, "bad start policy");
         } else if ((v = field(r, "transient")) != NULL) {
             if (int_field(v, 0, 10000000, &s->transient) != 0)
                 return bad_line(r, err, "bad transient");

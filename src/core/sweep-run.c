@@ -10,6 +10,7 @@
 #include <omp.h>
 #endif
 #include "period.h"
+#include "start.h"
 #include "lyapunov.h"
 #include "orbit.h"
 
@@ -82,8 +83,12 @@ sw_ws_free(sweep_ws *w)
 
 /* Build the model of value x in w.  A refused value (bad gear pair, a
  * model that cannot be built) returns its code with the reason in err. */
-int
-sw_ws_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, sd_err *err)
+/* The model of the point at x in w->m; with start noimpact also its start
+ * state, the no-impact model's after `transient` periods from rest at the
+ * same parameters (*x0, *v0; x0 NULL: not wanted). */
+static int
+point_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, double *x0,
+            double *v0, sd_err *err)
 {
     sd_params p = sw->base;
     param_value v = {x, 0};
@@ -100,7 +105,19 @@ sw_ws_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, sd_err
         g = &w->pipe.geom;
         tab = need ? &w->pipe.mesh : NULL;
     }
+    if (x0 != NULL) {
+        sd_start st = {.kind = SD_START_NOIMPACT, .periods = sw->spec.transient};
+        int rc = sd_start_state(&st, &p, g, tab, env->cancel, x0, v0, err);
+        if (rc != SD_OK)
+            return rc;
+    }
     return model_build(&w->m, &p, g, tab, err);
+}
+
+int
+sw_ws_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, sd_err *err)
+{
+    return point_model(w, sw, env, x, NULL, NULL, err);
 }
 
 /* The boundary-contact region and the contact entries of the window from
@@ -191,8 +208,11 @@ sw_pt_begin(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, const 
     r->key = out->key;
     out->value = x;
     sw_point_clear(out);
-    if ((rc = sw_ws_model(w, sw, env, x, e)) != SD_OK) {
-        if (rc == SD_ENOMEM) {
+    /* A point started from the no-impact attractor (never a continued one). */
+    int noimp = start == NULL && sw->spec.start == SWEEP_START_NOIMPACT;
+    double x0 = 0.0, v0 = 0.0;
+    if ((rc = point_model(w, sw, env, x, noimp ? &x0 : NULL, &v0, e)) != SD_OK) {
+        if (rc == SD_ENOMEM || rc == SD_EINTR) {   /* missing, not failed */
             sw_point_clear(out);
             out->key = r->key;
             return rc;
@@ -200,7 +220,7 @@ sw_pt_begin(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, const 
         return point_fail(out, rc, e->msg);
     }
     traj *t = &w->t;
-    if ((rc = traj_reset(t, &w->m, e)) != SD_OK)
+    if ((rc = noimp ? traj_set_state(t, &w->m, x0, v0, e) : traj_reset(t, &w->m, e)) != SD_OK)
         return point_fail(out, rc, e->msg);
     /* integrate-general.c resets GSL's evolve at every interval start, so a point
      * never inherits the last derivative of the thread's previous point. */

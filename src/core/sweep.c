@@ -48,7 +48,18 @@ sweep_dir_name(int dirs)
 const char *
 sweep_start_name(int start)
 {
-    return start == SWEEP_START_FIXED ? "fixed" : "continue";
+    return start == SWEEP_START_FIXED ? "fixed" : start == SWEEP_START_NOIMPACT ? "noimpact"
+                                                                        : "continue";
+}
+
+int
+sweep_start_parse(const char *word)
+{
+    static const int all[] = {SWEEP_START_CONTINUE, SWEEP_START_FIXED, SWEEP_START_NOIMPACT};
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+        if (strcmp(word, sweep_start_name(all[i])) == 0)
+            return all[i];
+    return -1;
 }
 
 void
@@ -256,7 +267,7 @@ sw_point_key(const sweep *sw, double x, int dir, uint64_t pred)
 {
     uint64_t h = sw_hash_d(sw->base_key, x);
     h = sw_hash_i(h, sw->spec.start);
-    h = sw_hash_i(h, sw->spec.start == SWEEP_START_FIXED ? 0 : dir);
+    h = sw_hash_i(h, sweep_start_indep(sw->spec.start) ? 0 : dir);
     h = sd_hash_bytes(h, &pred, sizeof pred);
     return h != 0 ? h : 1;
 }
@@ -332,13 +343,14 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
                           d->name);
     if (s.dirs != SWEEP_UP && s.dirs != SWEEP_DOWN && s.dirs != SWEEP_BOTH)
         return sd_err_set(err, SD_EINVAL, "sweep: unknown direction %d", s.dirs);
-    if (s.start != SWEEP_START_CONTINUE && s.start != SWEEP_START_FIXED)
+    if (s.start != SWEEP_START_CONTINUE && s.start != SWEEP_START_FIXED
+        && s.start != SWEEP_START_NOIMPACT)
         return sd_err_set(err, SD_EINVAL, "sweep: unknown start policy %d", s.start);
     if (s.transient < 0 || s.keep < 2)
         return sd_err_set(err, SD_EINVAL, "sweep: transient must be >= 0 and keep >= 2 "
                           "periods (got %d and %d)", s.transient, s.keep);
     if (s.chunk <= 0)
-        s.chunk = s.start == SWEEP_START_FIXED ? SWEEP_CHUNK_FIXED : SWEEP_CHUNK;
+        s.chunk = sweep_start_indep(s.start) ? SWEEP_CHUNK_FIXED : SWEEP_CHUNK;
     s.lyap = s.lyap != 0;
     s.tables = s.tables != 0;
     int rc = grid_make(&sw->grid, &s, d->type == SD_PT_INT, err);
@@ -368,10 +380,10 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
     h = sw_hash_i(h, s.chunk);
     sw->key = sw_hash_i(h, s.lyap);
 
-    /* With start fixed every point starts from rest: up, down and both
-     * are the same points (their keys do not name a direction), computed
-     * once in the up slot. */
-    int fixed = s.start == SWEEP_START_FIXED;
+    /* With start fixed (or noimpact) every point starts from its own state:
+     * up, down and both are the same points (their keys do not name a
+     * direction), computed once in the up slot. */
+    int fixed = sweep_start_indep(s.start);
     sw->ndir = s.dirs == SWEEP_BOTH && !fixed ? 2 : 1;
     sw->dir[0] = s.dirs == SWEEP_DOWN && !fixed ? SWEEP_DOWN : SWEEP_UP;
     sw->dir[1] = SWEEP_DOWN;

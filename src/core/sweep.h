@@ -86,7 +86,13 @@
 #define SWEEP_MAX_POINTS 1000000 /* grid points of one sweep (the command and the reader) */
 
 enum { SWEEP_UP = 1, SWEEP_DOWN = 2, SWEEP_BOTH = 3 };  /* directions, a bit mask */
-enum { SWEEP_START_CONTINUE = 0, SWEEP_START_FIXED = 1 };
+/* Start policies: continue (each point from its predecessor's end state,
+ * a chunk's first from rest), fixed (every point from rest), noimpact
+ * (every point from the no-impact model's state after `transient` periods
+ * from rest at that point, MODEL.md 7.5).  Under fixed and noimpact the
+ * points are independent of their neighbours (sweep_start_indep). */
+enum { SWEEP_START_CONTINUE = 0, SWEEP_START_FIXED = 1, SWEEP_START_NOIMPACT = 2 };
+#define sweep_start_indep(start) ((start) != SWEEP_START_CONTINUE)
 enum { SWEEP_PT_MISSING = 0, SWEEP_PT_OK = 1, SWEEP_PT_FAILED = 2 };
 
 /* Boundary-contact region bits: side (drive, back) times zone (double, single). */
@@ -358,6 +364,8 @@ void sweep_describe(const sweep *sw, char *buf, size_t n);
 /* "up", "down", "both"; "continue", "fixed". */
 const char *sweep_dir_name(int dirs);
 const char *sweep_start_name(int start);
+/* The policy named word ("continue", "fixed", "noimpact"), -1 if none. */
+int sweep_start_parse(const char *word);
 
 /* ===== The point cache ===== */
 

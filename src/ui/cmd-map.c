@@ -52,8 +52,7 @@ map_new(struct session *s, const struct cmd_args *a)
     spec.n2 = (int)n2;
     spec.row.dirs = cmd_flag(a, "--down") ? SWEEP_DOWN : SWEEP_UP;
     const char *w = cmd_opt(a, "--start");
-    spec.row.start = w != NULL && strcmp(w, "fixed") == 0 ? SWEEP_START_FIXED
-                                                           : SWEEP_START_CONTINUE;
+    spec.row.start = w != NULL ? sweep_start_parse(w) : SWEEP_START_CONTINUE;
     spec.row.lyap = cmd_flag(a, "--lyap");
     spec.row.transient = (int)cmd_opt_long(a, "--transient", s->params.transient);
     spec.row.keep = (int)cmd_opt_long(a, "--keep", s->params.keep);
@@ -94,8 +93,8 @@ cmd_map_exec(struct session *s, const struct cmd_args *a)
 static const struct cmd_opt map_opts[] = {
     {"--up", OPT_FLAG, NULL, "each row from FROM to TO of P1 (the default)", 0, 0, 1},
     {"--down", OPT_FLAG, NULL, "each row from TO down to FROM of P1", 0, 0, 1},
-    {"--start", OPT_WORD, "continue|fixed", "each cell from the previous one's end state "
-     "along its row (default) or from rest", 0, 0, 0},
+    {"--start", OPT_WORD, "continue|fixed|noimpact", "each cell from the previous one's end "
+     "state along its row (default), from rest, or from the no-impact attractor", 0, 0, 0},
     {"--lyap", OPT_FLAG, NULL, "the exponent in every cell, not only the aperiodic ones", 0, 0,
      0},
     {"--transient", OPT_INT, "P", "periods dropped per cell (default `transient`)", 0,

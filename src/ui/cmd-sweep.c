@@ -67,7 +67,7 @@ sweep_new(struct session *s, const struct cmd_args *a)
     spec.n = (int)n;
     spec.dirs = cmd_flag(a, "--down") ? SWEEP_DOWN : cmd_flag(a, "--both") ? SWEEP_BOTH : SWEEP_UP;
     const char *w = cmd_opt(a, "--start");   /* a whole word of the declaration */
-    spec.start = w != NULL && strcmp(w, "fixed") == 0 ? SWEEP_START_FIXED : SWEEP_START_CONTINUE;
+    spec.start = w != NULL ? sweep_start_parse(w) : SWEEP_START_CONTINUE;
     spec.lyap = cmd_flag(a, "--lyap");
     spec.transient = (int)cmd_opt_long(a, "--transient", s->params.transient);
     spec.keep = (int)cmd_opt_long(a, "--keep", s->params.keep);
@@ -178,8 +178,8 @@ static const struct cmd_opt sweep_opts[] = {
     {"--down", OPT_FLAG, NULL, "from TO down to FROM", 0, 0, 1},
     {"--both", OPT_FLAG, NULL, "both directions; where they differ, attractors coexist", 0, 0,
      1},
-    {"--start", OPT_WORD, "continue|fixed", "each point from the previous one's end state "
-     "(default) or from rest", 0, 0, 0},
+    {"--start", OPT_WORD, "continue|fixed|noimpact", "each point from the previous one's end "
+     "state (default), from rest, or from the no-impact attractor at the point", 0, 0, 0},
     {"--lyap", OPT_FLAG, NULL, "the exponent at every point, not only the aperiodic ones", 0, 0,
      0},
     {"--transient", OPT_INT, "P", "periods dropped per point (default `transient`)", 0,

@@ -341,9 +341,10 @@ sweepui_print_summary(struct session *s, const sweep *sw)
     char desc[400], line[2000];
     sweep_describe(sw, desc, sizeof desc);
     fprintf(s->out, "sweep %s\n", desc);
-    if (sw->spec.start == SWEEP_START_FIXED && sw->spec.dirs != SWEEP_UP)
-        fprintf(s->out, "start fixed: every point starts from rest, so up and down are the "
-                "same points (computed once)\n");
+    if (sweep_start_indep(sw->spec.start) && sw->spec.dirs != SWEEP_UP)
+        fprintf(s->out, "start %s: every point starts from %s, so up and down are the "
+                "same points (computed once)\n", sweep_start_name(sw->spec.start),
+                sw->spec.start == SWEEP_START_FIXED ? "rest" : "the no-impact attractor");
     for (int d = 0; d < sw->ndir; d++) {
         census(sw, d, line, sizeof line);
         fprintf(s->out, "%s: %s\n", sw->dir[d] == SWEEP_UP ? "up" : "down", line);

@@ -143,7 +143,7 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
 {
     if (sweepui_ready(s) != 0)
         return -1;
-    double npts = (double)spec->n * (spec->dirs == SWEEP_BOTH && spec->start != SWEEP_START_FIXED
+    double npts = (double)spec->n * (spec->dirs == SWEEP_BOTH && !sweep_start_indep(spec->start)
                                      ? 2.0 : 1.0);
     if (sweepui_mem_check(s, "sweep", npts, spec->keep) != 0)
         return -1;
