@@ -329,6 +329,7 @@ SH_TESTS += tests/basins.sh
 SH_TESTS += tests/lanes.sh
 SH_TESTS += tests/start.sh
 SH_TESTS += tests/readme.sh
+SH_TESTS += tests/verdicts.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.
 SH_TESTS += tests/numdiff-test.sh
 # Where gear load looks: the build tree's program and an installed copy.

@@ -458,3 +458,31 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
     m->gen++;
     return SD_OK;
 }
+
+double
+model_lambda_max(const model *m)
+{
+    double kmax = 0.0;
+    for (int side = 0; side < 2; side++)
+        for (int zone = 0; zone < 2; zone++) {
+            double lo = zone == PC_DOUBLE ? 0.0 : m->phi_s, hi = zone == PC_DOUBLE ? m->phi_s : 1.0;
+            for (int j = 0; j <= 32; j++) {
+                double phi = lo + (hi - lo) * (double)j / 32.0;
+                double k = model_h(m, side, zone, phi) * model_k(m, side, zone, phi);
+                if (k > kmax)
+                    kmax = k;
+            }
+        }
+    /* Underdamped: |lambda| = sqrt(k); overdamped: the larger real root. */
+    double c2 = 0.5 * m->c, lam = sqrt(kmax);
+    if (c2 * c2 > kmax)
+        lam = c2 + sqrt(c2 * c2 - kmax);
+    return lam;
+}
+
+int
+model_rk4_steps_min(const model *m)
+{
+    double n = ceil(m->T * model_lambda_max(m) / RK4_STABLE);
+    return n < 1.0 ? 1 : n > 1e9 ? 1000000000 : (int)n;
+}

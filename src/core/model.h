@@ -173,6 +173,15 @@ double model_visc_restitution(const model *m, double k, double h);
 #define MODEL_E_MIN 0.01      /* smallest restitution the registry accepts */
 /* The interval index containing local time u (binary search). */
 int model_find_ivl(const model *m, double u);
+/* RK4's stability limit on the linear mesh (MODEL.md 7): the largest
+ * |lambda| of x'' + c x' + hk x = 0 over both sides' phases (hk sampled in
+ * each zone), and the fewest steps per forcing period that keep
+ * h |lambda| below RK4_STABLE, where the stability region of RK4 ends on
+ * the negative real axis (2.785; 2.828 on the imaginary one).  Impact
+ * episodes stiffen beyond this (k n d^(n-1) grows with d). */
+#define RK4_STABLE 2.785
+double model_lambda_max(const model *m);
+int model_rk4_steps_min(const model *m);
 
 /* Name of a mode-independent setting, for headers: "rk4" etc. */
 const char *model_method_name(int method);

@@ -487,3 +487,20 @@ orbit_finish(const model *m, int N, orbit_result *res, sd_err *err)
     free(smp);
     return SD_OK;
 }
+
+int
+orbit_least_period(const orbit_result *r, double tol)
+{
+    for (int d = 1; d < r->N; d++) {
+        if (r->N % d != 0)
+            continue;
+        int same = 1;
+        for (int k = 0; k < r->N && same; k++) {
+            int j = (k + d) % r->N;
+            same = fabs(r->x[k] - r->x[j]) < tol && fabs(r->v[k] - r->v[j]) < tol;
+        }
+        if (same)
+            return d;
+    }
+    return r->N;
+}

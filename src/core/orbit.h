@@ -140,6 +140,11 @@ int orbit_monodromy(const model *m, const integ_state *st, int sec, int N, int j
  * into *out (free()), with the events' contact sequence, the grazing
  * margins and the force extremes filled into res (its other fields kept).
  * Sample tau values are from the start of st's period. */
+/* The least period of the orbit r: the smallest divisor d of r->N whose
+ * shift maps its Poincare points onto themselves within tol (max of |dx|
+ * and |dx'|); r->N when none does.  `orbit 64` on a P-1 finds the P-1
+ * traversed 64 times. */
+int orbit_least_period(const orbit_result *r, double tol);
 int orbit_trace(const model *m, const integ_state *st, int N, orbit_result *res,
                 integ_sample **out, size_t *nout, sd_err *err);
 

@@ -131,6 +131,19 @@ cmd_orbit_exec(struct session *s, const struct cmd_args *a)
         sess_error(s, "orbit: %s", e.msg);
         return CMD_ERROR;
     }
+    /* The orbit is reported by its least period: an N given as a multiple
+     * of it finds the same orbit traversed N/d times. */
+    int least = orbit_least_period(&r, period_tol_abs(&s->mdl));
+    if (least < r.N) {
+        fprintf(s->out, "orbit: the orbit found for N = %d repeats every %d period%s: it is "
+                "a P-%d, shot again as one\n", r.N, least, least == 1 ? "" : "s", least);
+        integ_state st = r.st;
+        rc = orbit_shoot(&s->mdl, &st, least, &o, &sd_interrupted, &r, &e);
+        if (rc != SD_OK) {
+            sess_error(s, "orbit: the P-%d: %s", least, e.msg);
+            return CMD_ERROR;
+        }
+    }
     integ_sample *smp;
     size_t ns;
     if (orbit_trace(&s->mdl, &r.st, r.N, &r, &smp, &ns, &e) != SD_OK) {

@@ -27,9 +27,16 @@ cmd_period_exec(struct session *s, const struct cmd_args *a)
                 "max |P(m+%d) - P(m)| falls from %.3g to %.3g across the %zu points: still "
                 "approaching a P-%d or shorter, run longer)\n", name, f->cand, f->resid,
                 dm.pi.tol, at2, f->toward, f->r_first, f->r_last, dm.pi.npts, f->toward);
+    } else if (dm.need > 0) {
+        fprintf(s->out, "motion: %s (%zu < %zu, %s: no period up to %zu among them; run "
+                "%zu more, or `orbit N` for a period N you know)\n", name, dm.pi.npts, dm.need,
+                dm.need == 2 * PERIOD_PMAX ? "twice the longest period sought"
+                                           : "the kept window (`keep`)",
+                dm.pi.npts / 2, dm.need - dm.pi.npts);
     } else
-        fprintf(s->out, "motion: %s (no period <= %d: smallest residual %.3g > period_tol %.3g over "
-                "%zu points; lambda1 = %.6g per unit tau, lyap_tol %g)\n", name, PERIOD_PMAX,
+        fprintf(s->out, "motion: %s (no period <= %zu: smallest residual %.3g > period_tol %.3g over "
+                "%zu points; lambda1 = %.6g per unit tau, lyap_tol %g)\n", name,
+                dm.pi.npts / 2 < PERIOD_PMAX ? dm.pi.npts / 2 : (size_t)PERIOD_PMAX,
                 dm.pi.resid, dm.pi.tol, dm.pi.npts, dm.lambda, s->params.lyap_tol);
     return CMD_OK;
 }
@@ -45,7 +52,9 @@ const struct cmd_entry cmd_period_entry = {
         "may still fall across the points; otherwise the motion is\n"
         "`converging` (the points spiral into an orbit not reached yet: run\n"
         "longer). Without a period, the top Lyapunov exponent decides: chaos\n"
-        "above `lyap_tol`, else quasi-periodic (or a transient still running).",
+        "above `lyap_tol`, else quasi-periodic (or a transient still running).\n"
+        "Fewer points than the kept window (at most 128, twice the longest\n"
+        "period sought) give `too few periods` and how many more to run.",
     .min_args = 0, .max_args = 0,
     .exec = cmd_period_exec
 };

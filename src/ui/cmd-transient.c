@@ -37,10 +37,10 @@ cmd_transient_exec(struct session *s, const struct cmd_args *a)
                 "Poincare point before it lies %.3g of the attractor's extent away, band "
                 "%.3g %%; start: %s)\n", name, si.dlast, 100.0 * band, start);
     else
-        fprintf(s->out, "transient: %lld forcing periods (= mesh periods) to steady state "
+        fprintf(s->out, "transient: %lld forcing period%s (= mesh period%s) to steady state "
                 "(%s; every later Poincare point within %.3g %% of the attractor's extent, "
                 "x %.4g, x' %.4g, over the last %zu periods; start: %s)\n", (long long)si.m,
-                name, 100.0 * band, si.ax, si.av, si.nref, start);
+                si.m == 1 ? "" : "s", si.m == 1 ? "" : "s", name, 100.0 * band, si.ax, si.av, si.nref, start);
     /* The numerical measure beside it: recurrence within period_tol. */
     if (dm.cls != PERIOD_PERIODIC || dm.pi.transient < 0)
         fprintf(s->out, "recurrence: not within period_tol %.3g (%zu points since the start)\n",

@@ -84,6 +84,17 @@ dyn_motion_of(struct session *s, dyn_motion *d)
         d->cls = PERIOD_CONVERGING;
         return 0;
     }
+    /* No period among fewer points than the window the analysis asks for
+     * (keep, at most twice the longest period sought): a long period or a
+     * slow transient is not ruled out, so no aperiodic class is claimed
+     * (`run 5` is not "chaos"). */
+    size_t need = (size_t)s->params.keep < 2 * PERIOD_PMAX ? (size_t)s->params.keep
+                                                           : 2 * PERIOD_PMAX;
+    if (d->pi.npts < need) {
+        d->cls = PERIOD_NONE;
+        d->need = need;
+        return 0;
+    }
     /* The exponent decides over as many periods as the trajectory has run,
      * at most `keep`: a short run is not followed by a far longer exponent
      * (`set keep 1000000; run 2000` took 98 s for 2000 periods). */
@@ -104,6 +115,8 @@ dyn_motion_name(const dyn_motion *d, char *buf, size_t n)
 {
     if (d->cls == PERIOD_PERIODIC)
         snprintf(buf, n, "P-%d", d->pi.p);
+    else if (d->need > 0)
+        snprintf(buf, n, "too few periods");
     else
         snprintf(buf, n, "%s", period_class_name(d->cls));
 }

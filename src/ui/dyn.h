@@ -27,9 +27,12 @@ typedef struct dyn_motion {
     int cls;                  /* PERIOD_* */
     int have_lambda;          /* 1 when lambda was needed and computed */
     double lambda;            /* top exponent per unit tau */
+    size_t need;              /* > 0: too few Poincare points to classify an aperiodic
+                                 motion (cls PERIOD_NONE): the points it needs */
 } dyn_motion;
 int dyn_motion_of(struct session *s, dyn_motion *out);
-/* "P-3", "chaos", "quasi-periodic", "converging", "unresolved". */
+/* "P-3", "chaos", "quasi-periodic", "converging", "unresolved", "too few
+ * periods". */
 void dyn_motion_name(const dyn_motion *d, char *buf, size_t n);
 
 /* Modes visited (bit mask of INTEG_*) as words: "gap, drive mesh, ...". */
