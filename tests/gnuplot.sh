@@ -257,6 +257,16 @@ ok "gnuplot's error text is reported" \
    "[ $rc = 1 ] && grep -q 'exit status 1' err && grep -q \"')' expected\" err" || show_err
 ok "broken plot: old file untouched" "cmp -s keep.png keep.orig"
 
+# gnuplot's warnings of a broken figure fail the command, and nothing is
+# written: text too large for the canvas collapses the plot (issue 24).
+run "stiffness --rows 20; plot stiffness to keep.png --size 200x150 --font ,60"
+ok "canvas too small: the command fails with gnuplot's warning" \
+   "[ $rc = 1 ] && grep -q 'gnuplot drew a broken figure, keep.png not written' err \
+    && grep -q 'Terminal canvas area too small' err && ! grep -q '^wrote' out" || show_err
+ok "canvas too small: old file untouched" "cmp -s keep.png keep.orig"
+run "stiffness --rows 20; plot stiffness to tiny.png --size 200x150 --font ,60"
+ok "canvas too small: no new file" "[ $rc = 1 ] && [ ! -e tiny.png ] && no_tmp" || show_err
+
 run "stiffness --rows 4; plot stiffness to k.jpg"
 ok "bad extension: error, no file" \
    "[ $rc = 1 ] && grep -q 'use .png, .svg or .pdf' err && [ ! -e k.jpg ]" || show_err

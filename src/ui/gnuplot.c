@@ -669,6 +669,27 @@ figure_complete(const char *path, const char *name, int term, char *what, size_t
     return 0;
 }
 
+/* gnuplot's warnings that mean the figure it drew is broken: the plot
+ * collapsed to a strip, or a plot with nothing in it.  gnuplot still
+ * writes such a figure and exits 0; the command fails instead, with
+ * gnuplot's message, and writes nothing. */
+static const char *const gp_broken[] = {
+    "Terminal canvas area too small",
+    "Skipping data file with no valid points",
+    "No data in plot",
+    "No valid points in histogram",
+};
+
+/* The first of gp_broken in gnuplot's messages, or NULL. */
+static const char *
+broken_warning(const char *log)
+{
+    for (size_t i = 0; i < sizeof gp_broken / sizeof gp_broken[0]; i++)
+        if (strstr(log, gp_broken[i]) != NULL)
+            return gp_broken[i];
+    return NULL;
+}
+
 static int
 close_pipe(struct gp *g, char *msg, size_t n)
 {
@@ -694,6 +715,9 @@ close_pipe(struct gp *g, char *msg, size_t n)
         snprintf(what, sizeof what, "gnuplot exited before reading the whole plot");
     else if (werr != 0)
         snprintf(what, sizeof what, "writing to gnuplot: %s", strerror(werr));
+    else if (broken_warning(log) != NULL)
+        snprintf(what, sizeof what, "gnuplot drew a broken figure, %s not written",
+                 g->t.path != NULL ? g->t.path : "nothing");
     else
         bad = 0;
     if (!bad && g->tmp != NULL) {
