@@ -108,6 +108,14 @@ ok "plot basins script: a box per cell, the attractors as colour-box tics" \
    "[ $? = 0 ] && grep -q 'with boxxyerror fillcolor palette' op && grep -q '^set cbtics.*A P-1' op \
     && [ \$(sed -n '/^\$map << EOD/,/^EOD/p' op | wc -l) = 443 ]"
 
+# The unconverged cells are one "unresolved" class, not an attractor each
+# (at omega 2 with a short transient, 109 cells of the grid; before, they
+# were two attractors of 24 and 85 cells, whose boxes did not hold each
+# other's points).
+"$S" -b --no-init -c "set omega 2 steps 256; basins x -2 2 21 v -2 2 21 --transient 200 --keep 30" > ou 2> eu
+ok "one unresolved class in basins" \
+   "[ $? = 0 ] && [ \$(grep -c '^  [A-Za-z] unresolved ' ou) = 1 ] && grep -q '^  [A-Za-z] unresolved  *[0-9.]* (109 cells' ou"
+
 # Errors change nothing.
 "$S" -b --no-init -c "basins v -2 2 21 x -2 2 21" > /dev/null 2> ee
 ok "the axes in the wrong order are refused" \

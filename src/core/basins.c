@@ -242,6 +242,11 @@ inside_box(const sweep_point *p, const sweep_point *q, double tolm)
 static int
 same_attractor(const sweep_point *a, const sweep_point *b, double tolm)
 {
+    /* Unresolved cells (aperiodic, no exponent to type their motion) are
+     * one class, not an attractor each: their points cannot tell one
+     * unresolved motion from another. */
+    if (a->period <= 0 && b->period <= 0 && a->cls == PERIOD_NONE && b->cls == PERIOD_NONE)
+        return 1;
     if (a->npc <= 0 || b->npc <= 0 || a->x == NULL || b->x == NULL)
         return 0;
     if (a->period > 0 || b->period > 0) {

@@ -30,7 +30,8 @@
  * --both`), or both are aperiodic of the same motion class and each one's
  * Poincare points lie, at least BASINS_BOX_SHARE of them, inside the
  * other's bounding box widened on each axis by BASINS_APART tol plus
- * BASINS_BOX_MARGIN of its width.  Full cells are
+ * BASINS_BOX_MARGIN of its width; the unresolved cells (aperiodic with no
+ * exponent, PERIOD_NONE) are one class whatever their points.  Full cells are
  * grouped first, in grid order (v0 rows, x0 along a row), each group
  * represented by its first cell; early-exited cells then join the group
  * they match (or start one).  Failed cells (runaway, non-finite) are a
