@@ -102,11 +102,16 @@ grep -v '^#' j1.dat | sort > a.rows
 grep -v '^#' ext.dat | sort > b.rows
 ok "and the 441 old cells are unchanged" "[ \$(comm -23 a.rows b.rows | wc -l) = 0 ]"
 
-# The plot script: boxes coloured by attractor, the letters in the legend.
+# The plot script: boxes coloured by attractor, the letters in the key (a
+# block of boxes per attractor, one row per cell: 441 rows in all).
 "$S" -b --no-init -c "basins load j1.basins; plot basins script -" > op 2> ep
-ok "plot basins script: a box per cell, the attractors as colour-box tics" \
-   "[ $? = 0 ] && grep -q 'with boxxyerror fillcolor palette' op && grep -q '^set cbtics.*A P-1' op \
-    && [ \$(sed -n '/^\$map << EOD/,/^EOD/p' op | wc -l) = 443 ]"
+cellrows() { awk '/^\$c[0-9]+ << EOD/ { f = 1; next } /^EOD/ { f = 0 } f && NF' "$1" | wc -l; }
+ok "plot basins script: a box per cell, the attractors in the key" \
+   "[ $? = 0 ] && grep -q 'with boxxyerror .*title \"A P-1\"' op && [ \$(cellrows op) = 441 ]"
+xbar="x$(printf '\314\204')"
+ok "plot basins: the axes typeset (x-bar_0 and its derivative), the parameters in the title" \
+   "grep -qF 'set xlabel \"initial displacement {/:Italic $xbar}_0\"' op \
+    && grep -qF 'set ylabel \"initial velocity ~{/:Italic $xbar}' op && grep -q '^set title \".*{/:Italic F}_m = ' op"
 
 # The unconverged cells are one "unresolved" class, not an attractor each
 # (at omega 2 with a short transient, 109 cells of the grid; before, they

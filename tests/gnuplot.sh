@@ -215,6 +215,60 @@ if command -v python3 > /dev/null 2>&1 && python3 -c 'import zlib' 2> /dev/null;
         v=$(ink "fig-$w.png")
         ok "$w: the plot area is inked (share $v > 0.003)" "awk -v v=$v 'BEGIN { exit !(v > 0.003) }'"
     done
+
+    # ---- Maps, basins and branches (issue 24 item 3), at 800x600 in the
+    # paper style and in the screen style ----
+    extent_ok() { python3 "${SD_SRCDIR:-.}/tests/pngink.py" --extent "$1" 2> /dev/null \
+                  | awk '{ exit !($1 > 0.3 && $2 > 0.3) }'; }
+    colour() { python3 "${SD_SRCDIR:-.}/tests/pngink.py" --colour "$1" "$2" 2> /dev/null || echo -1; }
+    MAP="set Fm 0.1 xi 0.15 eps 0.2 steps 128; map omega 0.8 1.6 9 Fm 0.05 0.15 5 --transient 100 --keep 30"
+    run "$MAP; plot map to m.png script m.gp; plot map to m.png; map show lyap; plot map to ml.png script ml.gp; \
+plot map to ml.png; plot map to mn.png --size 400x300 script mn.gp; plot map to mn.png --size 400x300; \
+set figure_style screen; plot map to mls.png"
+    ok "map: motion and lyap figures, paper and screen, no gnuplot warning" "[ $rc = 0 ] && [ ! -s err ]" || show_err
+    for f in m ml mn mls; do
+        ok "map $f.png: the cells fill a frame, not a strip ($(python3 "${SD_SRCDIR:-.}/tests/pngink.py" --extent $f.png))" "extent_ok $f.png"
+    done
+    ok "map: the parameters in the title, not the map's two (omega, Fm)" \
+       "grep -q '^set title \".*= 0.15' ml.gp && ! grep '^set title' ml.gp | grep -q 'F}_m =\|$omega} ='"
+    ok "map: the key outside the frame, one entry per class in the order of the period" \
+       "grep -q '^set key outside' m.gp && grep -o 'title \"[^\"]*\"' m.gp | tr '\n' ' ' \
+        | grep -q 'P-1.*P-2.*P-3.*quasi-periodic.*chaos.*converging.*unresolved'"
+    ok "narrow map: x ticks 0.2 apart or more, no labels run together" \
+       "awk '/^set xtics [0-9.]+\$/ { ok = \$3 >= 0.2 } END { exit !ok }' mn.gp"
+    run "set omega 2 steps 256; basins x -2 2 21 v -2 2 21 --transient 200 --keep 30; plot basins to b.png script b.gp; \
+plot basins to b.png; set figure_style screen; plot basins to bs.png"
+    ok "basins: paper and screen figures, no gnuplot warning" "[ $rc = 0 ] && [ ! -s err ]" || show_err
+    ok "basins b.png: the cells fill a frame" "extent_ok b.png"
+    ok "basins bs.png: the cells fill a frame" "extent_ok bs.png"
+    ok "basins: the unconverged cells are one unresolved class" \
+       "[ \$(grep -c '^  [A-Za-z] unresolved ' out) = 1 ] && [ \$(grep -o 'title \"[A-Za-z] unresolved\"' b.gp | wc -l) = 1 ]"
+    # This grid has 16 attractors: 12 colours, then symbols in light cells.
+    ok "basins: more than 12 classes, no colour twice, symbols past the twelfth" \
+       "[ \$(grep -c '^\$c[0-9]* << EOD' b.gp) -gt 12 ] \
+        && [ -z \"\$(grep -o 'fc rgb \"#[0-9A-Fa-f]*\"' b.gp | grep -v f4f4f4 | sort | uniq -d)\" ] \
+        && [ \$(grep -o 'fc rgb \"#[0-9A-Fa-f]*\"' b.gp | grep -vc f4f4f4) = 12 ] \
+        && grep -q 'with labels center' b.gp"
+    BR="set Fm 0.1 xi 0.15 eps 0.2 steps 256; sweep omega 0.8 1.6 41 --transient 200 --keep 50"
+    run "$BR; plot bifurcation --branches to nob.png"
+    ok "--branches with no branch is refused, saying how to make one" \
+       "[ $rc = 1 ] && grep -q 'no branch of \`continue\` in omega yet: \`set omega X; run; orbit\`.*\`continue omega TO\`' err \
+        && [ ! -e nob.png ]" || show_err
+    run "$BR; set omega 0.8; run 600 --from-rest; orbit; continue omega 1.6; plot bifurcation to plain.png; \
+plot bifurcation --branches to br.png script br.gp; plot bifurcation --branches to br.png; \
+plot bifurcation --branches --xrange 0.8:1.0 --yrange 0:2.5 to brz.png script brz.gp; \
+plot bifurcation --branches --xrange 0.8:1.0 --yrange 0:2.5 to brz.png; set figure_style screen; \
+plot bifurcation --branches to brs.png"
+    ok "branches: figures at paper and screen style, zoomed, no gnuplot warning" "[ $rc = 0 ] && [ ! -s err ]" || show_err
+    vb=$(colour 0072B2 br.png); vs=$(colour 0072B2 brs.png); vp=$(colour 0072B2 plain.png)
+    ok "branches: the branch colour is present (share $vb, $vs > 0.0005; none without: $vp)" \
+       "awk -v a=$vb -v b=$vs -v c=$vp 'BEGIN { exit !(a > 0.0005 && b > 0.0005 && c >= 0 && c < 0.0001) }'"
+    ok "branches: thick coloured lines over the grey sweep, the key outside, y not stretched" \
+       "grep -q '^plot \$d1 using 1:2 with points lc rgb \"#a8a8a8\"' br.gp && grep -q 'with lines lt 2 lw 3.5 dt 1' br.gp \
+        && grep -q '^set key at screen' br.gp && ! grep -q '^set yrange \[\*:' br.gp"
+    ok "--xrange and --yrange zoom the diagram" \
+       "grep -q '^set xrange \[0.8:1\]' brz.gp && grep -q '^set yrange \[0:2.5\]' brz.gp \
+        && [ \$(grep -c '^set xrange' brz.gp) = 1 ]"
 else
     n=$((n + 1)); echo "ok $n - PNG ink # SKIP python3 with zlib not found"
 fi
@@ -266,6 +320,13 @@ ok "canvas too small: the command fails with gnuplot's warning" \
 ok "canvas too small: old file untouched" "cmp -s keep.png keep.orig"
 run "stiffness --rows 20; plot stiffness to tiny.png --size 200x150 --font ,60"
 ok "canvas too small: no new file" "[ $rc = 1 ] && [ ! -e tiny.png ] && no_tmp" || show_err
+
+run "stiffness --rows 4; plot stiffness --xrange 2:1 script -"
+ok "--xrange B below A is refused" "[ $rc = 1 ] && grep -q 'plot: --xrange 2:1: A must be less than B' err" || show_err
+run "stiffness --rows 4; plot stiffness --yrange 0.5 script -"
+ok "--yrange without A:B is refused" "[ $rc = 1 ] && grep -q \"plot: --yrange is A:B, two numbers (e.g. --yrange 0.8:1.2), got '0.5'\" err" || show_err
+run "meshforce; plot meshforce --xrange 0:1 script -"
+ok "--xrange is refused on bars" "[ $rc = 1 ] && grep -q 'meshforce draws bars of categories' err" || show_err
 
 run "stiffness --rows 4; plot stiffness to k.jpg"
 ok "bad extension: error, no file" \

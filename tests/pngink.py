@@ -5,6 +5,13 @@
 # with the standard library only (zlib and the five row filters); 8-bit
 # grey, RGB and RGBA without interlacing, as pngcairo writes them.
 # Usage: python3 pngink.py FILE.png  ->  prints the share, e.g. 0.04010
+#   --colour RRGGBB FILE.png: the share of the whole image within 40 of that
+#     colour on every channel (a branch's colour present, e.g. 0072B2)
+#   --extent FILE.png: "W H", the width and height of the box holding the
+#     pixels of the largest run of columns and of rows that have coloured
+#     pixels (a channel spread above 60: the cells of a map, never the
+#     black or grey text), as shares of the image: a plot collapsed to a
+#     strip is narrow there
 import sys, zlib, struct
 def read_png(path):
     d = open(path, 'rb').read()
@@ -44,7 +51,45 @@ def read_png(path):
                 line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
         rows.append(line); prev = line
     return w, h, bpp, rows
-w, h, bpp, rows = read_png(sys.argv[1])
+def coloured(px):
+    return max(px) - min(px) > 60
+args = sys.argv[1:]
+if args and args[0] == '--colour':
+    want = [int(args[1][i:i + 2], 16) for i in (0, 2, 4)]
+    w, h, bpp, rows = read_png(args[2])
+    if bpp < 3:
+        raise SystemExit('not a colour PNG')
+    hit = 0
+    for r in rows:
+        for x in range(w):
+            if all(abs(r[x * bpp + c] - want[c]) <= 40 for c in range(3)):
+                hit += 1
+    print('%.5f' % (hit / float(w * h)))
+    sys.exit(0)
+if args and args[0] == '--extent':
+    w, h, bpp, rows = read_png(args[1])
+    if bpp < 3:
+        raise SystemExit('not a colour PNG')
+    colx, coly = [0] * w, [0] * h
+    for y in range(h):
+        r = rows[y]
+        for x in range(w):
+            if coloured(r[x * bpp:x * bpp + 3]):
+                colx[x] += 1
+                coly[y] += 1
+    # The longest run of columns (rows) with a coloured pixel in at least
+    # 20 % of the rows (columns) that have any: the frame of cells, not the
+    # key's small samples.
+    def run(c):
+        top = max(c) if c else 0
+        best = cur = 0
+        for v in c:
+            cur = cur + 1 if top > 0 and v >= 0.2 * top else 0
+            best = max(best, cur)
+        return best
+    print('%.3f %.3f' % (run(colx) / float(w), run(coly) / float(h)))
+    sys.exit(0)
+w, h, bpp, rows = read_png(args[0])
 x0, x1, y0, y1 = int(0.25 * w), int(0.90 * w), int(0.15 * h), int(0.80 * h)
 ink = 0
 for y in range(y0, y1):

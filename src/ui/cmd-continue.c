@@ -667,18 +667,20 @@ contui_lines_free(struct contui_line *l, size_t n)
     free(l);
 }
 
-void
+int
 contui_figure_series(struct session *s, struct figure *f)
 {
     const sweep *sw = sweepui_current(s);
     if (sw == NULL)
-        return;
+        return 0;
     struct contui_line *L;
     size_t n = contui_lines(s, sw->pd, sweepui_unit(sw), 0, &L);
-    int nb = 0;
+    int nb = 0, nlines = 0;
     for (size_t i = 0; i < n; i++) {
         char title[200], with[120];
-        int lt = 2 + (L[i].id - 1) % 6;   /* the sweep's dots take the first colour */
+        /* The house colours but black, which the points of bifurcation
+         * take; thick, over the grey sweep. */
+        int lt = 2 + (L[i].id - 1) % 6;
         if (L[i].stable >= 0) {
             int same_n = 0;
             for (size_t j = 0; j < n; j++)
@@ -689,11 +691,12 @@ contui_figure_series(struct session *s, struct figure *f)
             else
                 snprintf(title, sizeof title, "P-%d %s", L[i].N,
                          L[i].stable ? "stable" : "unstable");
-            snprintf(with, sizeof with, "with lines lt %d lw 2 dt %d", lt,
+            snprintf(with, sizeof with, "with lines lt %d lw 3.5 dt %d", lt,
                      L[i].stable ? 1 : 2);
+            nlines++;
         } else {
             snprintf(title, sizeof title, "%s", nb++ ? "" : "bifurcations");
-            snprintf(with, sizeof with, "with points lc rgb \"#000000\" pt 6 ps 1.2 lw 1.5");
+            snprintf(with, sizeof with, "with points lc rgb \"#000000\" pt 6 ps 1.5 lw 2");
         }
         struct series *sr = series_add(f, title, with);
         if (sr == NULL)
@@ -704,4 +707,5 @@ contui_figure_series(struct session *s, struct figure *f)
     }
     contui_lines_free(L, n);
     contui_loci_crossings(s, f);
+    return nlines;
 }

@@ -52,9 +52,10 @@ static const struct plot_spec plot_specs[] = {
      .xlabel = "time " SYM_TAU, .ylabel = "contact force " SYM_F, .style = PS_LINES,
      .flags = PF_HIST | PF_EPISODE, .params = DYN_PARAMS},
     {.what = "map", .table = "map", .command = "map", .x = NULL, .y = "code",
-     .style = PS_MAP},
+     .style = PS_MAP, .params = DYN_PARAMS},
     {.what = "basins", .table = "basins", .command = "basins", .x = NULL, .y = "code",
-     .style = PS_MAP},
+     .xlabel = "initial displacement " SYM_X "_0", .ylabel = "initial velocity " SYM_V "_0",
+     .style = PS_MAP, .params = DYN_PARAMS},
 };
 #define NSPECS (sizeof plot_specs / sizeof plot_specs[0])
 
@@ -133,6 +134,33 @@ script_name_ok(const char *path)
                || strcmp(dot, ".plt") == 0);
 }
 
+/* --xrange A:B or --yrange A:B: two finite numbers, A < B. */
+static int
+parse_range(struct session *s, const char *opt, const char *text, double r[2])
+{
+    char *end;
+    const char *colon = strchr(text, ':');
+    int ok = colon != NULL;
+    if (ok) {
+        r[0] = strtod(text, &end);
+        ok = end == colon && end != text;
+    }
+    if (ok) {
+        r[1] = strtod(colon + 1, &end);
+        ok = end != colon + 1 && *end == '\0';
+    }
+    if (!ok || !isfinite(r[0]) || !isfinite(r[1])) {
+        sess_error(s, "plot: %s is A:B, two numbers (e.g. %s 0.8:1.2), got '%s'", opt, opt,
+                   text);
+        return -1;
+    }
+    if (!(r[0] < r[1])) {
+        sess_error(s, "plot: %s %s: A must be less than B", opt, text);
+        return -1;
+    }
+    return 0;
+}
+
 static int
 parse_args(struct session *s, const struct plot_spec *sp, const struct cmd_args *ca,
            struct plot_args *a)
@@ -148,6 +176,18 @@ parse_args(struct session *s, const struct plot_spec *sp, const struct cmd_args 
     a->all = cmd_flag(ca, "--all");
     a->branches = cmd_flag(ca, "--branches");
     a->loci = cmd_flag(ca, "--loci");
+    const char *xr = cmd_opt(ca, "--xrange"), *yr = cmd_opt(ca, "--yrange");
+    if ((xr != NULL || yr != NULL) && sp->style == PS_BARS) {
+        sess_error(s, "plot: --xrange and --yrange zoom into a figure of x and y; %s draws "
+                      "bars of categories", sp->what);
+        return -1;
+    }
+    if (xr != NULL && parse_range(s, "--xrange", xr, a->xrange) != 0)
+        return -1;
+    if (yr != NULL && parse_range(s, "--yrange", yr, a->yrange) != 0)
+        return -1;
+    a->have_xrange = xr != NULL;
+    a->have_yrange = yr != NULL;
     if (a->loci && strcmp(sp->what, "map") != 0) {
         sess_error(s, "plot: --loci draws the loci of `continue2` over a map, not over %s",
                    sp->what);
@@ -346,10 +386,14 @@ static const struct cmd_opt plot_opts[] = {
      1000000000, 0},
     {"--all", OPT_FLAG, NULL, "trajectory figures: every period held, not the kept window", 0,
      0, 0},
-    {"--branches", OPT_FLAG, NULL, "bifurcation: the continuation branches over the sweep "
-     "(solid stable, dashed unstable)", 0, 0, 0},
+    {"--branches", OPT_FLAG, NULL, "bifurcation: the continuation branches of `continue` in "
+     "colour over the grey sweep (solid stable, dashed unstable), the key outside", 0, 0, 0},
     {"--loci", OPT_FLAG, NULL, "map: the loci of continue2 in the map's two parameters", 0, 0,
      0},
+    {"--xrange", OPT_TEXT, "A:B", "the x axis from A to B (zoom; every figure but meshforce's "
+     "bars)", 0, 0, 0},
+    {"--yrange", OPT_TEXT, "A:B", "the y axis from A to B (the diagram's, over a bifurcation's "
+     "exponent panel)", 0, 0, 0},
     {"script", OPT_FILE, "FILE.gp|-", "write the gnuplot commands with the data instead", 0, 0,
      0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
@@ -369,17 +413,23 @@ const struct cmd_entry cmd_plot_entry = {
         "window or else the one of the largest peak) or of `sweep`\n"
         "(bifurcation: the Poincare x over the swept parameter, the top\n"
         "exponent in a panel beneath; --branches overlays the branches of\n"
-        "`continue`, stable solid and unstable dashed, and where the loci of\n"
-        "`continue2` cross the sweep) or of `map` (map: the cells coloured by\n"
-        "class, the colour box the legend; --loci draws the loci of `continue2`\n"
-        "in its two parameters over it) or of `basins` (basins: the initial\n"
-        "states coloured by attractor) with gnuplot, in the house style of\n"
+        "`continue` in colour over the grey sweep, stable solid and unstable\n"
+        "dashed, the key outside, and where the loci of `continue2` cross the\n"
+        "sweep; refused with no branch: `orbit`, then `continue`, make one) or\n"
+        "of `map` (map: the cells coloured by class, twelve distinct colours\n"
+        "and past twelve a symbol in a light cell, the key in the order of the\n"
+        "period; --loci draws the loci of `continue2` in its two parameters\n"
+        "over it) or of `basins` (basins: the initial states x0, x0' coloured\n"
+        "by attractor) with gnuplot, in the house style of\n"
         "`set figure_style` (paper: text and lines for a figure printed one\n"
         "85 mm journal column wide; screen): the paper's symbols, units, a\n"
         "colour-blind-safe palette, the key inside, a compact parameter line\n"
         "(--title replaces it; the full metadata is in the script's comments).\n"
         "Trajectory figures show the kept window, the last `keep` periods;\n"
         "--periods N and --from M choose others, --all every period held.\n"
+        "--xrange A:B and --yrange A:B zoom (a bifurcation's y range is the\n"
+        "diagram's). A figure gnuplot reports as broken (canvas too small,\n"
+        "no data) fails the command with gnuplot's message; nothing is written.\n"
         "`to FILE` writes a figure whose extension picks the terminal: .png\n"
         "(pngcairo), .svg or .pdf (pdfcairo), and says `wrote FILE (WxH, N\n"
         "curves)`; --size WxH is in pixels for png and svg (default 800x600)\n"

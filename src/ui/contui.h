@@ -71,8 +71,11 @@ struct contui_line {
 size_t contui_lines(struct session *s, const param_desc *pd, double unit, int use_v,
                     struct contui_line **out);
 void contui_lines_free(struct contui_line *l, size_t n);
-/* The same drawn into a gnuplot figure of the current sweep (plot-figure.c). */
-void contui_figure_series(struct session *s, struct figure *f);
+/* The same drawn into a gnuplot figure of the current sweep (plot-figure.c):
+ * the branches in colour and thick, the bifurcation points marked, the
+ * loci's crossings; returns the number of branch lines added (0: the
+ * session has no branch in the sweep's parameter). */
+int contui_figure_series(struct session *s, struct figure *f);
 
 /* `sweep transitions --refine orbit` (contui-refine.c): each transition of
  * sw refined by continuation from the periodic point beside it; prints the

@@ -198,23 +198,19 @@ fixed_range(struct gp *g, const struct figure *f, int axis, int lambda, double s
     }
 }
 
-/* Few enough x ticks that their labels do not run into each other: a
- * label of its digits and a space of 2 more, at 0.55 em a character, along
- * the frame (a share of the width: about 70 %, less with long y tick
- * labels); the step 1, 2 or 5 times a power of ten. */
+/* Few enough ticks over lo..hi that their labels do not run into each
+ * other, on x (y 0) or y (y 1): on x a label of its digits and a space of
+ * 2 more at 0.55 em a character, on y a label of 1 em and a gap of 1 em,
+ * along the frame (frame: its share of the width or height; about 70 % of
+ * the width, less with long y tick labels or a key beside the plot); the
+ * step 1, 2 or 5 times a power of ten. */
 static void
-x_tics(struct gp *g, const struct gp_target *tg, const struct figure *f, double frame)
+tics_range(struct gp *g, const struct gp_target *tg, int y, double lo, double hi, double frame)
 {
-    double lo = INFINITY, hi = -INFINITY;
-    for (int i = 0; i < f->n; i++)
-        for (size_t j = 0; j < f->sr[i].n; j++)
-            if (isfinite(f->sr[i].x[j])) {
-                lo = fmin(lo, f->sr[i].x[j]);
-                hi = fmax(hi, f->sr[i].x[j]);
-            }
-    if (!(hi > lo))
+    if (!(hi > lo) || !isfinite(lo) || !isfinite(hi))
         return;
     double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
     double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
     double range = hi - lo, step = pow(10.0, floor(log10(range / 8.0)));
     static const double mult[] = {1, 2, 5};
@@ -223,19 +219,38 @@ x_tics(struct gp *g, const struct gp_target *tg, const struct figure *f, double 
         /* The widest of the tick labels, and a gap of 2 characters. */
         size_t chars = 0;
         double t0 = floor(lo / st), t1 = ceil(hi / st);
-        for (double q = t0; q <= t1 && q - t0 < 1000; q++) {
+        for (double q = t0; !y && q <= t1 && q - t0 < 1000; q++) {
             char lab[40];
             double v = q * st;
             snprintf(lab, sizeof lab, "%.6g", fabs(v) < 1e-12 * st ? 0.0 : v);
             chars = strlen(lab) > chars ? strlen(lab) : chars;
         }
-        chars += 2;
-        double nmax = frame * w / ((double)chars * 0.55 * em);
+        double nmax = y ? frame * h / (2.0 * em) : frame * w / ((double)(chars + 2) * 0.55 * em);
         if (range / st + 1 <= nmax) {
-            gp_printf(g, "set xtics %.6g\n", st);
+            gp_printf(g, "set %ctics %.6g\n", y ? 'y' : 'x', st);
             return;
         }
     }
+}
+
+/* tics_range over the x values of the figure's series (or the user's
+ * --xrange). */
+static void
+x_tics(struct gp *g, const struct gp_target *tg, const struct figure *f,
+       const struct plot_args *a, double frame)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < f->n; i++)
+        for (size_t j = 0; j < f->sr[i].n; j++)
+            if (isfinite(f->sr[i].x[j])) {
+                lo = fmin(lo, f->sr[i].x[j]);
+                hi = fmax(hi, f->sr[i].x[j]);
+            }
+    if (a->have_xrange) {
+        lo = a->xrange[0];
+        hi = a->xrange[1];
+    }
+    tics_range(g, tg, 0, lo, hi, frame);
 }
 
 /* ===================== Writing the figure ===================== */
@@ -482,8 +497,13 @@ write_title(struct session *s, struct gp *g, const struct gp_target *tg,
             return;
         snprintf(key, sizeof key, "%s", a->title);
     } else {
-        param_key(s, sp, (sp->flags & PF_LAMBDA) && t->ncols > 0 ? t->col[0] : NULL, key,
-                  sizeof key);
+        /* The swept parameter, or a map's two, are on the axes. */
+        char skip[200] = "";
+        if ((sp->flags & PF_LAMBDA) && t->ncols > 0)
+            snprintf(skip, sizeof skip, "%s", t->col[0]);
+        else if (sp->style == PS_MAP && t->ncols > 1)
+            snprintf(skip, sizeof skip, "%s %s", t->col[0], t->col[1]);
+        param_key(s, sp, skip[0] ? skip : NULL, key, sizeof key);
         if (window[0])
             snprintf(key + strlen(key), sizeof key - strlen(key), "%s%s", key[0] ? "; " : "",
                      window);
@@ -497,12 +517,16 @@ write_title(struct session *s, struct gp *g, const struct gp_target *tg,
     gp_printf(g, " font \",%.3g\"\n", 0.85 * gp_font_points(tg));
 }
 
-/* Categorical colours of PS_MAP (the Okabe-Ito set, then four more), one
- * per class in turn. */
+/* Categorical colours of PS_MAP: the Okabe-Ito set, then five more of
+ * Tol's muted set, twelve that differ from each other also for the common
+ * colour deficiencies.  Past twelve classes a class is not given a colour
+ * again: its cells are a light neutral with the class's symbol in each. */
 static const char *const map_colours[] = {
     "#56B4E9", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#0072B2", "#F0E442", "#999999",
     "#882255", "#44AA99", "#117733", "#AA4499"
 };
+#define MAP_NCOLOURS ((int)(sizeof map_colours / sizeof map_colours[0]))
+#define MAP_NEUTRAL "#f4f4f4"
 #define MAP_MAX_CLASSES 256
 
 static int
@@ -527,15 +551,61 @@ grid_step(const struct table *t, int c)
     return isfinite(h) ? h : 1.0;
 }
 
-/* PS_MAP: a box per row at (x, y), one step wide and high, coloured by the
- * class index in pc's column; the colour box is the legend, its tics the
- * class names (the rows' tags). */
+/* Characters of text in an enhanced-text string (markup left out). */
+static size_t
+text_chars(const char *s)
+{
+    size_t l = 0;
+    for (const char *p = s; *p; p++) {
+        if (p[0] == '{' && p[1] == '/') {
+            while (p[1] != '\0' && p[1] != ' ')
+                p++;
+            continue;
+        }
+        l += ((unsigned char)*p & 0xc0) != 0x80 && strchr("{}~_^", *p) == NULL;
+    }
+    return l;
+}
+
+/* The symbol drawn in the cells of a class past the colours: the period
+ * of a P-N class, else the first letter of its name, else a letter not
+ * yet taken; distinct from those already in used (n of them). */
+static void
+class_symbol(const char *label, char used[][8], int n, char *out, size_t size)
+{
+    const char *spare = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz";
+    char want[8] = "";
+    if (label[0] != '\0' && label[1] == ' ')   /* a basins tag, "A P-2": its letter */
+        snprintf(want, sizeof want, "%c", label[0]);
+    else if (strncmp(label, "P-", 2) == 0 && label[2] >= '0' && label[2] <= '9')
+        snprintf(want, sizeof want, "%.5s", label + 2);
+    else if (label[0] >= 'a' && label[0] <= 'z')
+        snprintf(want, sizeof want, "%c", label[0] - 'a' + 'A');
+    else if (label[0] != '\0' && strchr(spare, label[0]) != NULL)
+        snprintf(want, sizeof want, "%c", label[0]);
+    for (const char *p = spare;; p++) {
+        int taken = want[0] == '\0';
+        for (int k = 0; k < n && !taken; k++)
+            taken = strcmp(used[k], want) == 0;
+        if (!taken || *p == '\0')
+            break;
+        snprintf(want, sizeof want, "%c", *p);
+    }
+    snprintf(out, size, "%s", want);
+}
+
+/* PS_MAP: a box per row at (x, y), one step wide and high, filled by the
+ * class index in pc's column: a colour each for the twelve largest
+ * classes, a symbol in a neutral cell for the others; the key, one entry
+ * per class in the class order (the period's), beside the plot or, when
+ * it is too wide for that, beneath. */
 static int
 write_map(struct session *s, struct gp *g, const struct gp_target *tg,
           const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
           const struct plot_args *a, struct figure *f)
 {
     const char *lab[MAP_MAX_CLASSES] = {NULL};
+    long count[MAP_MAX_CLASSES] = {0};
     int ncls = 0, cc = pc->y[0];
     if (t->ncols < 3 || t->nrows == 0) {
         sess_error(s, "plot: the %s table has no cells", t->name);
@@ -546,17 +616,47 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
         if (!(c >= 0.0 && c < MAP_MAX_CLASSES))
             continue;
         lab[(int)c] = tag_of(t, r);
+        count[(int)c]++;
         if ((int)c + 1 > ncls)
             ncls = (int)c + 1;
     }
-    char label[200];
+    /* The colours go to the classes of the most cells (ties: the first). */
+    int colour[MAP_MAX_CLASSES];
+    for (int k = 0; k < ncls; k++) {
+        int rank = 0;
+        for (int q = 0; q < ncls; q++)
+            rank += count[q] > count[k] || (count[q] == count[k] && q < k);
+        colour[k] = count[k] > 0 && rank < MAP_NCOLOURS ? rank : -1;
+    }
+    char (*sym)[8] = xcalloc((size_t)(ncls > 0 ? ncls : 1), sizeof *sym);
+    char (*used)[8] = xcalloc((size_t)(ncls > 0 ? ncls : 1), sizeof *used);
+    int nused = 0;
+    for (int k = 0; k < ncls; k++)
+        if (count[k] > 0 && colour[k] < 0) {
+            class_symbol(lab[k] != NULL ? lab[k] : "", used, nused, sym[k], sizeof sym[k]);
+            snprintf(used[nused++], sizeof used[0], "%s", sym[k]);
+        }
+    free(used);
+    /* A key entry names a symbol the label does not begin with. */
+    char (*title)[300] = xcalloc((size_t)(ncls > 0 ? ncls : 1), sizeof *title);
+    for (int k = 0; k < ncls; k++) {
+        const char *l = lab[k] != NULL ? lab[k] : "";
+        int named = strncmp(l, "P-", 2) == 0 || (l[0] != '\0' && l[1] == ' ');
+        if (count[k] > 0 && colour[k] < 0 && !named)
+            snprintf(title[k], sizeof title[k], "%s = %s", sym[k], l);
+        else
+            snprintf(title[k], sizeof title[k], "%s", l);
+    }
+
+    char label[300];
     write_title(s, g, tg, sp, t, a, "");
-    axis_label(label, sizeof label, NULL, t, 0, 1.0);
-    gp_printf(g, "\nset xlabel ");
+    axis_label(label, sizeof label, sp->xlabel, t, 0, 1.0);
+    gp_printf(g, "set xlabel ");
     gp_quote(g, label);
-    axis_label(label, sizeof label, NULL, t, 1, 1.0);
+    axis_label(label, sizeof label, sp->ylabel, t, 1, 1.0);
     gp_printf(g, "\nset ylabel ");
     gp_quote(g, label);
+    gp_printf(g, "\n");
     double hx = grid_step(t, 0), hy = grid_step(t, 1);
     double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
     for (size_t r = 0; r < t->nrows; r++) {
@@ -565,35 +665,18 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
         y0 = fmin(y0, cell(t, r, 1));
         y1 = fmax(y1, cell(t, r, 1));
     }
-    gp_printf(g, "\nset xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", x0 - hx / 2,
-              x1 + hx / 2, y0 - hy / 2, y1 + hy / 2);
-    int n = ncls > 0 ? ncls : 1;
-    gp_printf(g, "set cbrange [-0.5:%g]\nset palette maxcolors %d\nset palette defined (", n - 0.5,
-              n);
-    int nc = (int)(sizeof map_colours / sizeof map_colours[0]);
-    for (int k = 0; k < n; k++)
-        gp_printf(g, "%s%d \"%s\"", k ? ", " : "", k, map_colours[k % nc]);
-    if (n == 1)
-        gp_printf(g, ", 1 \"%s\"", map_colours[0]);
-    gp_printf(g, ")\nset cbtics scale 0 (");
-    for (int k = 0; k < n; k++) {
-        gp_printf(g, "%s", k ? ", " : "");
-        gp_quote(g, lab[k] != NULL ? lab[k] : "");
-        gp_printf(g, " %d", k);
+    double xr[2] = {x0 - hx / 2, x1 + hx / 2}, yr[2] = {y0 - hy / 2, y1 + hy / 2};
+    if (a->have_xrange) {
+        xr[0] = a->xrange[0];
+        xr[1] = a->xrange[1];
     }
-    /* Room on the right for the longest class name beside the colour box. */
-    size_t wide = 0;
-    for (int k = 0; k < n; k++)
-        if (lab[k] != NULL && strlen(lab[k]) > wide)
-            wide = strlen(lab[k]);
-    gp_printf(g, ")\nset rmargin %d\nset style fill solid 1.0 noborder\nunset key\n",
-              (int)(0.8 * (double)(wide < 60 ? wide : 60)) + 4);
-    gp_data_begin(g, "map");
-    for (size_t r = 0; r < t->nrows; r++) {
-        double v[3] = {cell(t, r, 0), cell(t, r, 1), cell(t, r, cc)};
-        gp_data_row(g, v, 3);
+    if (a->have_yrange) {
+        yr[0] = a->yrange[0];
+        yr[1] = a->yrange[1];
     }
-    gp_data_end(g);
+    gp_printf(g, "set xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", xr[0], xr[1], yr[0],
+              yr[1]);
+
     /* --loci: the loci of continue2 in the map's two parameters. */
     if (a->loci) {
         sd_err e;
@@ -605,21 +688,120 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
             sess_error(s, "plot: --loci: no locus in (%s, %s) yet: `continue2 pd|fold|grazing "
                           "%s TO` from a branch in %s traces one", t->col[0],
                        t->col[1], t->col[1], t->col[0]);
+            free(sym);
+            free(title);
             return -1;
         }
-        write_blocks(g, f);
-        gp_printf(g, "set key outside top left horizontal reverse Left samplen 2\n");
     }
+
+    /* The key: in the key's font (0.85 of the labels', down to 0.55 for
+     * many entries), an entry is its sample (4 em with the gaps) and its
+     * text (0.6 em a character), a line 1.25 em of the labels' font
+     * (gnuplot spaces the key's lines by the terminal's font, not the
+     * key's; measured on 800x600 paper figures).  Beside the plot when
+     * one or two columns of it fit in 40 % of the width and the height of
+     * the frame; beneath otherwise, in as many columns as fit across and
+     * no more than 30 % of the height. */
+    double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
+    double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
+    int entries = 0;
+    size_t longest = 0;
+    for (int k = 0; k < ncls; k++)
+        if (count[k] > 0) {
+            longest = text_chars(title[k]) > longest ? text_chars(title[k]) : longest;
+            entries++;
+        }
+    for (int i = 0; i < f->n; i++) {
+        longest = text_chars(f->sr[i].title) > longest ? text_chars(f->sr[i].title) : longest;
+        entries += f->sr[i].title[0] != '\0';
+    }
+    double frame = 0.7, frame_h = 0.7;
+    for (double ks = 0.85; ks > 0.5; ks -= 0.05) {
+        double kem = ks * em, colw = (0.6 * (double)longest + 4.0) * kem;
+        int rows_fit = (int)((h - 6.5 * em) / (1.25 * em));
+        rows_fit = rows_fit < 1 ? 1 : rows_fit;
+        int cols = (entries + rows_fit - 1) / rows_fit;
+        int across = (int)(0.95 * w / colw);
+        across = across < 1 ? 1 : across;
+        int below = (entries + across - 1) / across;
+        int last = ks - 0.05 <= 0.5;
+        if (cols <= 2 && cols * colw <= 0.4 * w) {
+            gp_printf(g, "set key outside right top vertical Left reverse noopaque nobox "
+                         "samplen 1.5 spacing 1.1 maxrows %d font \",%.3g\"\n",
+                      (entries + cols - 1) / cols, ks * gp_font_points(tg));
+            frame = 1.0 - (6.5 * em + cols * colw) / w;
+            frame_h = 1.0 - 6.0 * em / h;
+            break;
+        }
+        if (below * 1.25 * em <= 0.3 * h || last) {
+            gp_printf(g, "set key outside bottom center vertical Left reverse noopaque nobox "
+                         "samplen 1.5 spacing 1.1 maxrows %d font \",%.3g\"\n", below,
+                      ks * gp_font_points(tg));
+            frame = 1.0 - 7.5 * em / w;
+            frame_h = 1.0 - (6.0 * em + below * 1.25 * em) / h;
+            break;
+        }
+    }
+    tics_range(g, tg, 0, xr[0], xr[1], fmax(0.15, frame));
+    tics_range(g, tg, 1, yr[0], yr[1], fmax(0.1, frame_h));
+    gp_printf(g, "unset colorbox\nunset grid\nset style fill solid 1.0 noborder\n");
+
+    /* A data block per class. */
+    for (int k = 0; k < ncls; k++) {
+        if (count[k] == 0)
+            continue;
+        char name[16];
+        snprintf(name, sizeof name, "c%d", k);
+        gp_data_begin(g, name);
+        for (size_t r = 0; r < t->nrows; r++)
+            if (cell(t, r, cc) == k) {
+                double v[2] = {cell(t, r, 0), cell(t, r, 1)};
+                gp_data_row(g, v, 2);
+            }
+        gp_data_end(g);
+    }
+    if (f->n > 0)
+        write_blocks(g, f);
+    /* The symbols: as large as the labels' font, smaller when a cell is
+     * small (0.7 of its height, 0.8 of its width over the characters). */
+    double cellw = fmax(1.0, frame * w * hx / (xr[1] - xr[0]));
+    double cellh = fmax(1.0, frame_h * h * hy / (yr[1] - yr[0]));
+    double px_pt = tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0;
+
     /* The success line counts the cells as the figure's points. */
     f->points += t->nrows;
-    gp_printf(g, "plot $map using 1:2:(%.10g):(%.10g):3 with boxxyerror fillcolor palette "
-              "notitle", hx / 2, hy / 2);
+    int first = 1;
+    gp_printf(g, "plot ");
+    for (int k = 0; k < ncls; k++) {
+        if (count[k] == 0)
+            continue;
+        /* A border of the fill's colour: no seams between the cells. */
+        const char *fill = colour[k] >= 0 ? map_colours[colour[k]] : MAP_NEUTRAL;
+        gp_printf(g, "%s$c%d using 1:2:(%.10g):(%.10g) with boxxyerror lw 0.5 dt solid "
+                  "fc rgb \"%s\" fs solid 1.0 border lc rgb \"%s\" title ",
+                  first ? "" : ", \\\n     ", k, hx / 2, hy / 2, fill, fill);
+        gp_quote(g, title[k]);
+        first = 0;
+    }
+    for (int k = 0; k < ncls; k++) {
+        if (count[k] == 0 || colour[k] >= 0)
+            continue;
+        double fs = fmin(gp_font_points(tg), fmin(0.7 * cellh,
+                         0.8 * cellw / (0.6 * (double)strlen(sym[k]))) / px_pt);
+        gp_printf(g, ", \\\n     $c%d using 1:2:(", k);
+        gp_quote(g, sym[k]);
+        gp_printf(g, ") with labels center font \",%.3g\" tc rgb \"#000000\" notitle",
+                  fmax(3.0, fs));
+    }
     for (int i = 0; i < f->n; i++) {
         gp_printf(g, ", \\\n     $d%d using 1:2 %s title ", i + 1, f->sr[i].with);
         gp_quote(g, f->sr[i].title);
         f->curves++;
     }
     gp_printf(g, "\n");
+    free(sym);
+    free(title);
     return 0;
 }
 
@@ -667,8 +849,27 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     }
     double tau_lo = t->nrows ? cell(t, r0, pc->x) : 0, tau_hi = t->nrows ? cell(t, r1, pc->x) : 0;
     traj_extras(s, f, sp, w, a->var, tau_lo, tau_hi);
-    if (a->branches)
-        contui_figure_series(s, f);
+    int nsweep = f->n;
+    if (a->branches) {
+        if (contui_figure_series(s, f) == 0) {
+            const char *pn = t->ncols > 0 ? t->col[0] : "P";
+            sess_error(s, "plot: --branches: no branch of `continue` in %s yet: `set %s X; "
+                          "run; orbit` finds a periodic orbit at X, then `continue %s TO` "
+                          "traces its branch", pn, pn, pn);
+            return -1;
+        }
+        /* The sweep's points grey beneath the coloured branches. */
+        for (int i = 0; i < nsweep; i++) {
+            char *lt = strstr(f->sr[i].with, "lt ");
+            if (lt != NULL && f->sr[i].points) {
+                char rest[120];
+                size_t skip = 3 + strspn(lt + 3, "0123456789");
+                snprintf(rest, sizeof rest, "%s", lt + skip);
+                snprintf(lt, sizeof f->sr[i].with - (size_t)(lt - f->sr[i].with),
+                         "lc rgb \"#a8a8a8\"%s", rest);
+            }
+        }
+    }
     int lambda = 0;
     if (sp->flags & PF_LAMBDA) {
         lambda_series(f, t, pc->x);
@@ -701,7 +902,8 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     if (a->var != NULL && strcmp(a->var, "mode") == 0)
         gp_printf(g, "set ytics (\"gap\" 0, \"drive mesh\" 1, \"back mesh\" 2, "
                      "\"drive impact\" 3, \"back impact\" 4)\nunset mytics\n");
-    x_tics(g, tg, f, a->var != NULL && strcmp(a->var, "mode") == 0 ? 0.55 : 0.7);
+    x_tics(g, tg, f, a, a->var != NULL && strcmp(a->var, "mode") == 0 ? 0.55
+                        : a->branches ? 0.5 : 0.7);
     fixed_range(g, f, 0, 0, 1.0);
     fixed_range(g, f, 1, 0, f->scale[0]);
     fixed_range(g, f, 2, 0, f->scale[1]);
@@ -713,7 +915,32 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
         gp_printf(g, "set xzeroaxis lt 0 lc rgb \"#808080\"\n");
     else if (sp->flags & PF_HIST)
         gp_printf(g, "set autoscale xfix\n");   /* time runs edge to edge */
-    key_for(g, tg, sp, f, 0);
+    double fw = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
+    double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
+    double rm = 1.0 - fmin(0.1, 1.2 * em / fw), tm = 1.0 - fmin(0.3, 2.4 * em / h);
+    if (a->branches) {
+        /* The key outside the data, on the right of the frame (of both
+         * panels, which keep their x axes aligned): its widest entry, in
+         * the key's font of 0.85 of the labels', 0.6 em a character and
+         * 4 em of sample and gaps. */
+        size_t longest = 0;
+        for (int i = 0; i < f->n; i++)
+            if (!f->sr[i].lambda && text_chars(f->sr[i].title) > longest)
+                longest = text_chars(f->sr[i].title);
+        double kw = (0.6 * (double)longest + 4.0) * 0.85 * em;
+        rm = fmax(0.45, 1.0 - (kw + 0.5 * em) / fw);
+        gp_printf(g, "set rmargin at screen %.4f\n"
+                     "set key at screen %.4f,%.4f left top vertical Left reverse noopaque "
+                     "nobox samplen 2 spacing 1.1 font \",%.3g\"\n", rm,
+                  rm + 0.5 * em / fw, tm, 0.85 * gp_font_points(tg));
+    } else {
+        key_for(g, tg, sp, f, 0);
+    }
+    if (a->have_xrange && !lambda)   /* two panels: set with their layout below */
+        gp_printf(g, "set xrange [%.10g:%.10g]\n", a->xrange[0], a->xrange[1]);
+    if (a->have_yrange)
+        gp_printf(g, "set yrange [%.10g:%.10g]\n", a->yrange[0], a->yrange[1]);
     if (!lambda) {
         write_plot(g, f, 0);
         return 0;
@@ -725,13 +952,13 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
      * the tick labels and the x label below (4.2 em), the title above. */
     struct extent e;
     panel_extent(f, 0, &e);
-    double fw = tg->width > 0 ? tg->width : GP_PIXELS_W;
-    double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
-    double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
-    double lm = fmin(0.3, 5.6 * em / fw), rm = 1.0 - fmin(0.1, 1.2 * em / fw);
-    double bm = fmin(0.3, 4.2 * em / h), tm = 1.0 - fmin(0.3, 2.4 * em / h);
+    double lm = fmin(0.3, 5.6 * em / fw);
+    double bm = fmin(0.3, 4.2 * em / h);
     double gap = 0.6 * em / h, split = bm + 0.34 * (tm - bm);
-    gp_printf(g, "set xrange [%.10g:%.10g]\n", e.xlo, e.xhi);
+    if (a->have_xrange)
+        gp_printf(g, "set xrange [%.10g:%.10g]\n", a->xrange[0], a->xrange[1]);
+    else
+        gp_printf(g, "set xrange [%.10g:%.10g]\n", e.xlo, e.xhi);
     gp_printf(g, "set multiplot\n"
                  "set lmargin at screen %.4f\nset rmargin at screen %.4f\n"
                  "set tmargin at screen %.4f\nset bmargin at screen %.4f\n"

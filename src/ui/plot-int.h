@@ -115,6 +115,8 @@ struct plot_args {
     int all;                  /* --all */
     int branches;             /* --branches: the continuation branches (bifurcation) */
     int loci;                 /* --loci: the two-parameter loci (map) */
+    int have_xrange, have_yrange;   /* --xrange, --yrange given */
+    double xrange[2], yrange[2];    /* their A and B (A < B) */
 };
 
 /* One drawn series: points (NaN x: a break in the line), how it is drawn

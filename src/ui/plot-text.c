@@ -202,7 +202,7 @@ axis_label(char *buf, size_t n, const char *quantity, const struct table *t, int
 }
 
 /* The compact key: "z_1 = 21, z_2 = 26, m = 5 mm" for the spec's
- * parameters (those named in skip left out; a mode such as impacts only
+ * parameters (those named in skip, a space-separated list, left out; a mode such as impacts only
  * when it is not the default), as enhanced text. */
 void
 param_key(const struct session *s, const struct plot_spec *sp, const char *skip, char *out,
@@ -224,7 +224,7 @@ param_key(const struct session *s, const struct plot_spec *sp, const char *skip,
             *eq = '\0';
             name = eq + 1;
         }
-        if (skip != NULL && strcmp(name, skip) == 0)
+        if (skip != NULL && in_list(skip, name))
             continue;
         const param_desc *d = params_lookup(name, NULL);
         if (d == NULL)
