@@ -321,6 +321,23 @@ ok "canvas too small: old file untouched" "cmp -s keep.png keep.orig"
 run "stiffness --rows 20; plot stiffness to tiny.png --size 200x150 --font ,60"
 ok "canvas too small: no new file" "[ $rc = 1 ] && [ ! -e tiny.png ] && no_tmp" || show_err
 
+# gnuplot's warning of a plot with no valid points is a broken figure too
+# (a wrapper adds the warning gnuplot gives for a block of undefined values
+# to a real gnuplot's run).
+printf '#!/bin/sh\n"%s" "$@"; s=$?\necho "\\"/dev/stdin\\" line 9: warning: Skipping data file with no valid points" >&2\nexit $s\n' "$GP" > undef.sh
+chmod +x undef.sh
+with "$tmp/undef.sh" "run 20; plot phase to undef.png"
+ok "no valid points: the command fails with gnuplot's warning, no file" \
+   "[ $rc = 1 ] && grep -q 'gnuplot drew a broken figure, undef.png not written' err \
+    && grep -q 'Skipping data file with no valid points' err && [ ! -e undef.png ] && no_tmp" || show_err
+run "run 20; plot phase to empty.png --xrange 5:6"
+ok "a zoom holding none of the data is refused, saying where the data are" \
+   "[ $rc = 1 ] && grep -q \"plot: --xrange holds none of the figure's data (x over -1\\.\\.\" err \
+    && [ ! -e empty.png ]" || show_err
+run "stiffness --rows 40; plot stiffness --yrange 6.6:6.9 script zs.gp"
+ok "--yrange is in the axis's units (10^8 N/m for stiffness)" \
+   "[ $rc = 0 ] && grep -q '^set yrange \[6.6:6.9\]' zs.gp && grep -q 'using 1:(\$2/1e+08)' zs.gp" || show_err
+
 run "stiffness --rows 4; plot stiffness --xrange 2:1 script -"
 ok "--xrange B below A is refused" "[ $rc = 1 ] && grep -q 'plot: --xrange 2:1: A must be less than B' err" || show_err
 run "stiffness --rows 4; plot stiffness --yrange 0.5 script -"

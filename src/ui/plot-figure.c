@@ -517,6 +517,41 @@ write_title(struct session *s, struct gp *g, const struct gp_target *tg,
     gp_printf(g, " font \",%.3g\"\n", 0.85 * gp_font_points(tg));
 }
 
+/* --xrange and --yrange must leave some of the figure's data inside: an
+ * empty window is refused, saying where the data are, instead of an empty
+ * frame or gnuplot's "all points y value undefined".  The points (x, y),
+ * n of them; 0, or -1 after reporting the error. */
+static int
+zoom_holds(struct session *s, const struct plot_args *a, const double *x, const double *y,
+           size_t n)
+{
+    if (!a->have_xrange && !a->have_yrange)
+        return 0;
+    double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+    for (size_t j = 0; j < n; j++) {
+        double u = x[j], v = y[j];
+        if (!isfinite(u) || !isfinite(v))
+            continue;
+        if ((!a->have_xrange || (u >= a->xrange[0] && u <= a->xrange[1]))
+            && (!a->have_yrange || (v >= a->yrange[0] && v <= a->yrange[1])))
+            return 0;
+        xlo = fmin(xlo, u);
+        xhi = fmax(xhi, u);
+        ylo = fmin(ylo, v);
+        yhi = fmax(yhi, v);
+    }
+    if (!isfinite(xlo)) {
+        sess_error(s, "plot: the figure has no data to zoom into");
+        return -1;
+    }
+    sess_error(s, "plot: %s%s%s hold%s none of the figure's data (x over %.6g..%.6g, y over "
+               "%.6g..%.6g)", a->have_xrange ? "--xrange" : "",
+               a->have_xrange && a->have_yrange ? " and " : "",
+               a->have_yrange ? "--yrange" : "", a->have_xrange && a->have_yrange ? "" : "s",
+               xlo, xhi, ylo, yhi);
+    return -1;
+}
+
 /* Categorical colours of PS_MAP: the Okabe-Ito set, then five more of
  * Tol's muted set, twelve that differ from each other also for the common
  * colour deficiencies.  Past twelve classes a class is not given a colour
@@ -673,6 +708,21 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
     if (a->have_yrange) {
         yr[0] = a->yrange[0];
         yr[1] = a->yrange[1];
+    }
+    if (a->have_xrange || a->have_yrange) {
+        double *xs = xcalloc(t->nrows, sizeof *xs), *ys = xcalloc(t->nrows, sizeof *ys);
+        for (size_t r = 0; r < t->nrows; r++) {
+            xs[r] = cell(t, r, 0);
+            ys[r] = cell(t, r, 1);
+        }
+        int rc = zoom_holds(s, a, xs, ys, t->nrows);
+        free(xs);
+        free(ys);
+        if (rc != 0) {
+            free(sym);
+            free(title);
+            return -1;
+        }
     }
     gp_printf(g, "set xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", xr[0], xr[1], yr[0],
               yr[1]);
@@ -878,6 +928,25 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     }
     f->scale[0] = axis_scale(f, 0, 0);
     f->scale[1] = axis_scale(f, 1, 0);
+    if (a->have_xrange || a->have_yrange) {
+        /* The main panel's points on its left axis, all series together. */
+        size_t tot = 0, k = 0;
+        for (int i = 0; i < f->n; i++)
+            if (!f->sr[i].lambda && !f->sr[i].y2)
+                tot += f->sr[i].n;
+        double *xs = xcalloc(tot + 1, sizeof *xs), *ys = xcalloc(tot + 1, sizeof *ys);
+        for (int i = 0; i < f->n; i++)
+            if (!f->sr[i].lambda && !f->sr[i].y2)
+                for (size_t j = 0; j < f->sr[i].n; j++, k++) {
+                    xs[k] = f->sr[i].x[j];
+                    ys[k] = f->sr[i].y[j] / f->scale[0];   /* as on the axis */
+                }
+        int rc = zoom_holds(s, a, xs, ys, tot);
+        free(xs);
+        free(ys);
+        if (rc != 0)
+            return -1;
+    }
     write_blocks(g, f);
 
     axis_label(label, sizeof label, sp->xlabel, t, pc->x, 1.0);
