@@ -386,14 +386,13 @@ static const struct cmd_opt plot_opts[] = {
      1000000000, 0},
     {"--all", OPT_FLAG, NULL, "trajectory figures: every period held, not the kept window", 0,
      0, 0},
-    {"--branches", OPT_FLAG, NULL, "bifurcation: the continuation branches of `continue` in "
-     "colour over the grey sweep (solid stable, dashed unstable), the key outside", 0, 0, 0},
+    {"--branches", OPT_FLAG, NULL, "bifurcation: the branches of `continue` in colour over "
+     "the grey sweep", 0, 0, 0},
     {"--loci", OPT_FLAG, NULL, "map: the loci of continue2 in the map's two parameters", 0, 0,
      0},
-    {"--xrange", OPT_TEXT, "A:B", "the x axis from A to B (zoom; every figure but meshforce's "
-     "bars)", 0, 0, 0},
-    {"--yrange", OPT_TEXT, "A:B", "the y axis from A to B (the diagram's, over a bifurcation's "
-     "exponent panel)", 0, 0, 0},
+    {"--xrange", OPT_TEXT, "A:B", "zoom: the x axis from A to B (not on meshforce's bars)", 0,
+     0, 0},
+    {"--yrange", OPT_TEXT, "A:B", "zoom: the y axis from A to B, in the axis's units", 0, 0, 0},
     {"script", OPT_FILE, "FILE.gp|-", "write the gnuplot commands with the data instead", 0, 0,
      0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
