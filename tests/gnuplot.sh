@@ -321,6 +321,18 @@ ok "canvas too small: old file untouched" "cmp -s keep.png keep.orig"
 run "stiffness --rows 20; plot stiffness to tiny.png --size 200x150 --font ,60"
 ok "canvas too small: no new file" "[ $rc = 1 ] && [ ! -e tiny.png ] && no_tmp" || show_err
 
+# A FIFO is written in place: the message says the broken figure went there.
+if mkfifo fifo.png 2> /dev/null; then
+    cat fifo.png > fifo.got &
+    run "stiffness --rows 20; plot stiffness to fifo.png --size 200x150 --font ,60"
+    wait
+    ok "canvas too small into a FIFO: fails, saying the figure went there" \
+       "[ $rc = 1 ] && grep -q 'gnuplot drew a broken figure into fifo.png' err" || show_err
+    rm -f fifo.png fifo.got
+else
+    n=$((n + 1)); echo "ok $n - broken figure into a FIFO # SKIP mkfifo failed"
+fi
+
 # gnuplot's warning of a plot with no valid points is a broken figure too
 # (a wrapper adds the warning gnuplot gives for a block of undefined values
 # to a real gnuplot's run).

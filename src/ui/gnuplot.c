@@ -715,9 +715,13 @@ close_pipe(struct gp *g, char *msg, size_t n)
         snprintf(what, sizeof what, "gnuplot exited before reading the whole plot");
     else if (werr != 0)
         snprintf(what, sizeof what, "writing to gnuplot: %s", strerror(werr));
+    else if (broken_warning(log) != NULL && g->t.path != NULL && g->stream)
+        /* A device or FIFO was written in place: it has the figure. */
+        snprintf(what, sizeof what, "gnuplot drew a broken figure into %s", g->t.path);
     else if (broken_warning(log) != NULL)
-        snprintf(what, sizeof what, "gnuplot drew a broken figure, %s not written",
-                 g->t.path != NULL ? g->t.path : "nothing");
+        snprintf(what, sizeof what, "gnuplot drew a broken figure%s%s%s",
+                 g->t.path != NULL ? ", " : "", g->t.path != NULL ? g->t.path : "",
+                 g->t.path != NULL ? " not written" : "");
     else
         bad = 0;
     if (!bad && g->tmp != NULL) {
