@@ -70,7 +70,8 @@ ok "the loaded map exports the same rows" "cmp -s merged.dat j1.dat"
 "$S" merge s1.map s1.map > /dev/null 2> em
 ok "merge refuses a repeated shard" "[ $? = 1 ] && grep -q 'repeats shard 1/2' em"
 "$S" merge s1.map > /dev/null 2> em
-ok "merge refuses a missing shard" "[ $? = 1 ] && grep -q '1 shard missing' em"
+ok "merge refuses a missing shard, naming it" \
+   "[ $? = 1 ] && grep -q '1 shard missing: 2/2' em && ! grep -q 'first' em"
 "$S" merge j1.map s1.map > /dev/null 2> em
 ok "merge refuses a whole map" "[ $? = 1 ] && grep -q 'file 1 is a whole map' em"
 "$S" -b --no-init --shard 2/2 -c "set xi 0.1; $M --out other.map" > /dev/null 2>&1

@@ -6,6 +6,7 @@
 
 #include <errno.h>
 #include <inttypes.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -433,14 +434,11 @@ map_merge(map *out, const map *const *parts, size_t n, sd_err *err)
                                   k + 1, p->shard_i, N, q + 1);
     }
     if ((int)n != N) {
-        for (int i = 1; i <= N; i++) {
-            size_t k = 0;
-            while (k < n && parts[k]->shard_i != i)
-                k++;
-            if (k == n)
-                return sd_err_set(err, SD_EINVAL, "%d shard%s missing: %d/%d first", N - (int)n,
-                                  N - (int)n > 1 ? "s" : "", i, N);
-        }
+        /* Name the missing shards, as the merge of sweeps does. */
+        int mrc = sw_shards_missing((const void *const *)parts, offsetof(map, shard_i), n, N,
+                                    err);
+        if (mrc != SD_OK)
+            return mrc;
     }
     int rc = map_init(out, &p0->spec, &p0->base, err);
     if (rc != SD_OK)

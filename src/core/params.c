@@ -486,6 +486,8 @@ sd_names_suggest(const sd_names *t, const char *name)
     /* Close enough: at most a third of the name, and at least one edit. */
     size_t len = strlen(name);
     int limit = (int)(len / 3 + 1);
+    if (len == 0)
+        return NULL;          /* "" is one edit from every one-letter name */
     for (size_t i = 0; i < t->n; i++) {
         int dd = sd_edit_distance_max(name, name_at(t, i), limit);
         if (dd < bestd) {
@@ -522,7 +524,9 @@ sd_names_lookup(const sd_names *t, const char *name, sd_err *err)
         return -1;
     }
     const char *s = sd_names_suggest(t, name);
-    if (s != NULL)
+    if (len == 0)
+        sd_err_set(err, SD_ENOTFOUND, "empty %s name (see '%s')", t->what, t->hint);
+    else if (s != NULL)
         sd_err_set(err, SD_ENOTFOUND, "unknown %s '%s'; did you mean '%s'?", t->what, name, s);
     else
         sd_err_set(err, SD_ENOTFOUND, "unknown %s '%s' (see '%s')", t->what, name, t->hint);

@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <inttypes.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include "reading.h"
@@ -422,6 +423,26 @@ param_diff(const sd_params *a, const sd_params *b, char *buf, size_t n)
 }
 
 int
+sw_shards_missing(const void *const *parts, size_t off, size_t n, int N, sd_err *err)
+{
+    char missing[200] = "";
+    size_t len = 0;
+    int nmiss = 0;
+    for (int i = 1; i <= N; i++) {
+        size_t k = 0;
+        while (k < n && *(const int *)((const char *)parts[k] + off) != i)
+            k++;
+        if (k == n && nmiss++ < 10 && len < sizeof missing)
+            len += (size_t)snprintf(missing + len, sizeof missing - len, "%s%d/%d",
+                                    len ? ", " : "", i, N);
+    }
+    if (nmiss > 0)
+        return sd_err_set(err, SD_EINVAL, "%d shard%s missing: %s%s", nmiss,
+                          nmiss > 1 ? "s" : "", missing, nmiss > 10 ? ", ..." : "");
+    return SD_OK;
+}
+
+int
 sweep_merge(sweep *out, const sweep *const *parts, size_t n, sd_err *err)
 {
     memset(out, 0, sizeof *out);
@@ -455,20 +476,9 @@ sweep_merge(sweep *out, const sweep *const *parts, size_t n, sd_err *err)
                 return sd_err_set(err, SD_EINVAL, "file %zu repeats shard %d/%d of file %zu",
                                   k + 1, p->shard_i, N, q + 1);
     }
-    char missing[200] = "";
-    size_t len = 0;
-    int nmiss = 0;
-    for (int i = 1; i <= N; i++) {
-        size_t k = 0;
-        while (k < n && parts[k]->shard_i != i)
-            k++;
-        if (k == n && nmiss++ < 10)
-            len += (size_t)snprintf(missing + len, sizeof missing - len, "%s%d/%d",
-                                    len ? ", " : "", i, N);
-    }
-    if (nmiss > 0)
-        return sd_err_set(err, SD_EINVAL, "%d shard%s missing: %s%s", nmiss,
-                          nmiss > 1 ? "s" : "", missing, nmiss > 10 ? ", ..." : "");
+    int mrc = sw_shards_missing((const void *const *)parts, offsetof(sweep, shard_i), n, N, err);
+    if (mrc != SD_OK)
+        return mrc;
     int rc = sweep_init(out, &p0->spec, &p0->base, err);
     if (rc != SD_OK)
         return rc;

@@ -67,6 +67,10 @@ void sw_ws_free(sweep_ws *w);
 /* Build the model of value x in w; a refused value returns its code with
  * the reason in err. */
 int sw_ws_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, sd_err *err);
+/* Of the shards 1..N of a merge, those that none of the n parts is (each
+ * part's index the int at byte off of it: offsetof(sweep, shard_i)):
+ * SD_EINVAL naming them ("2 shards missing: 2/4, 4/4"), else SD_OK. */
+int sw_shards_missing(const void *const *parts, size_t off, size_t n, int N, sd_err *err);
 /* Deep copy of src into dst (dst's own arrays are not freed); SD_ENOMEM. */
 int sw_point_copy(sweep_point *dst, const sweep_point *src);
 /* The same point without its Poincare points (dst owns nothing). */

@@ -63,6 +63,10 @@ main(void)
     ok(params_lookup("zzzzzz", &e) == NULL && strstr(e.msg, "did you mean") == NULL,
        "nothing close: no suggestion");
     ok(params_lookup("D", &e) != NULL, "'D' is exact, not ambiguous");
+    /* "" is one edit from every one-letter name: it suggests none (issue 24). */
+    ok(params_lookup("", &e) == NULL && e.code == SD_ENOTFOUND
+       && strcmp(e.msg, "empty parameter name (see 'show')") == 0 && params_suggest("") == NULL,
+       "an empty name is named so, with no suggestion: %s", e.msg);
     ok(sd_edit_distance("omgea", "omega") == 1, "transposition counts as one edit");
     {
         /* The bounded distance is the distance capped at max + 1, for
