@@ -37,13 +37,20 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
         }
         return CMD_OK;
     }
-    const struct cmd_entry *by = cmd_result_entry(argv[1]);
-    struct table *t = by != NULL ? dyn_find_table_all(s, argv[1], cmd_flag(a, "--all")) : NULL;
+    /* A result's name, or plot's name of the same data (`export phase`,
+     * as `plot phase`: the trajectory). */
+    const char *name = argv[1];
+    if (cmd_result_entry(name) == NULL && cmd_plot_table(name) != NULL)
+        name = cmd_plot_table(name);
+    const struct cmd_entry *by = cmd_result_entry(name);
+    struct table *t = by != NULL ? dyn_find_table_all(s, name, cmd_flag(a, "--all")) : NULL;
     if (by == NULL) {
         /* Not a result name: the names the commands declare (cmd_entry.results). */
-        char names[1024];
+        char names[1024], near[64], hint[100] = "";
         cmd_results_text(names, sizeof names);
-        sess_error(s, "export: no '%s' result: choose %s", argv[1], names);
+        if (cmd_result_nearest(argv[1], near, sizeof near) == 0)
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+        sess_error(s, "export: no '%s' result%s (choose %s)", argv[1], hint, names);
         return CMD_ERROR;
     }
     if (t == NULL) {
@@ -83,7 +90,8 @@ const struct cmd_entry cmd_export_entry = {
         "Writes the latest result of the command WHAT (stiffness, loadshare,\n"
         "friction, impact, meshforce, ...; of the trajectory: trajectory,\n"
         "poincare, impacts; orbit, the last `orbit` over its periods; branch\n"
-        "[ID], a continuation branch, the latest without ID) to\n"
+        "[ID], a continuation branch, the latest without ID; and the names of\n"
+        "`plot` for the same data: phase and episode are the trajectory) to\n"
         "FILE: comma-separated for .csv, tab-separated for .tsv,\n"
         "space-separated with '#' comments for .dat (--format picks one\n"
         "whatever the name; `-` writes to standard output, as dat). Tab\n"

@@ -86,7 +86,16 @@ cmd_help_exec(struct session *s, const struct cmd_args *a)
             found++;
         }
     if (!found) {
-        sess_error(s, "help: no command, parameter or help text matches '%s'", w);
+        /* The nearest command (cmd_find says it), else the nearest parameter. */
+        char cause[512], hint[100] = "";
+        const char *p = params_suggest(w);
+        if (cmd_find(w, cause, sizeof cause) == NULL && strstr(cause, "did you mean") != NULL) {
+            const char *q = strstr(cause, "did you mean");
+            snprintf(hint, sizeof hint, "; %s", q);
+        } else if (p != NULL)
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", p);
+        sess_error(s, "help: no command, parameter or help text matches '%s'%s (`help` lists "
+                      "the commands, `show` the parameters)", w, hint);
         return CMD_ERROR;
     }
     return CMD_OK;

@@ -82,6 +82,15 @@ find_spec(const char *what, int *ambiguous)
     return nhits == 1 ? hit : NULL;
 }
 
+const char *
+cmd_plot_table(const char *what)
+{
+    for (size_t i = 0; i < NSPECS; i++)
+        if (strcmp(plot_specs[i].what, what) == 0)
+            return plot_specs[i].table;
+    return NULL;
+}
+
 /* The spec names beginning with prefix ("" for all), comma separated. */
 static void
 spec_names(char *buf, size_t n, const char *prefix)
@@ -368,7 +377,7 @@ cmd_plot_exec(struct session *s, const struct cmd_args *a)
     return CMD_OK;
 }
 
-static const char *const plot_words[] = {
+const char *const cmd_plot_words[] = {
     "stiffness", "loadshare", "friction", "impact", "meshforce", "meshforce-events",
     "phase", "history", "poincare", "bifurcation", "episode", "map", "basins", NULL
 };
@@ -442,7 +451,7 @@ const struct cmd_entry cmd_plot_entry = {
         "by configure.",
     .min_args = 1, .max_args = 2,
     .complete = CMPL_WORDS,
-    .words = plot_words,
+    .words = cmd_plot_words,
     .opts = plot_opts,
     .exec = cmd_plot_exec
 };

@@ -123,6 +123,11 @@ cmd_show_exec(struct session *s, const struct cmd_args *a)
             continue;
         }
         if (strcmp(w, "changed") == 0) {
+            int nchanged = 0;
+            for (size_t k = 0; k < params_count; k++)
+                nchanged += params_is_changed(&s->params, &params_table[k]);
+            if (nchanged == 0)
+                fprintf(s->out, "nothing changed: every parameter has its default\n");
             for (int k = 0; fmt_groups[k] != NULL; k++)
                 show_group(s, fmt_groups[k], 1);
         } else if (strcmp(w, "derived") == 0) {

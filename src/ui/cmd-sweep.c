@@ -163,8 +163,11 @@ cmd_sweep_exec(struct session *s, const struct cmd_args *a)
     if (strcmp(sub, "transitions") == 0)
         return sweep_transitions_cmd(s, a);
     if (strcmp(sub, "cache") == 0) {
-        if (argc == 3 && strcmp(argv[2], "clear") != 0)
-            return cmd_usage(s, a->entry, a->sub);
+        if (argc == 3 && strcmp(argv[2], "clear") != 0) {
+            sess_error(s, "sweep cache: unknown word '%s': only 'clear' (usage: sweep cache "
+                          "[clear])", argv[2]);
+            return CMD_ERROR;
+        }
         return sweepui_cache(s, argc == 3) == 0 ? CMD_OK : CMD_ERROR;
     }
     int rc = sub[0] == 'l'   ? sweepui_load(s, argv[2])

@@ -225,7 +225,7 @@ cmd_usage(struct session *s, const struct cmd_entry *e, const struct cmd_sub *su
 {
     char u[1200];
     cmd_usage_text(e, sub, u, sizeof u);
-    sess_error(s, "usage: %s", u);
+    sess_error(s, "%s: wrong arguments (usage: %s)", e->name, u);
     return CMD_ERROR;
 }
 

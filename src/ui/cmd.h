@@ -9,7 +9,8 @@
  * prefix; an ambiguous prefix lists the candidates, an unknown name suggests
  * the nearest.  Each entry declares its options and subcommands (like
  * tmux's argument templates): the line is parsed once here against that
- * declaration (undeclared options are refused with the usage line, values
+ * declaration (an undeclared option or subcommand is refused naming the
+ * nearest and the ones there are, a wrong count naming the word, values
  * are checked by kind, argument counts by form), and usage, completion and
  * the option list of `help NAME` are generated from it.  Tokens are valid
  * only during exec.
@@ -141,6 +142,15 @@ void cmd_help_options(FILE *f, const struct cmd_entry *e);
 const struct cmd_entry *cmd_result_entry(const char *name);
 /* Every declared result name, sorted, as "a, b or c", into buf. */
 void cmd_results_text(char *buf, size_t n);
+/* The name export takes nearest to w (a misspelling) into buf: 0, or -1
+ * when none is close. */
+int cmd_result_nearest(const char *w, char *buf, size_t n);
+
+/* The result table plot draws for `plot what` (exact names: "phase" is
+ * "trajectory"), or NULL; export takes the same names for the same data.
+ * cmd_plot_words: plot's names, NULL-terminated. */
+const char *cmd_plot_table(const char *what);
+extern const char *const cmd_plot_words[];
 
 /* Completion: the candidates for the word being typed (text) after the
  * words of head (the line before it).  Returns a NULL-terminated array of

@@ -104,11 +104,11 @@ cmp_str(const void *a, const void *b)
 
 #define MAX_RESULTS 64        /* result names of all entries */
 
-void
-cmd_results_text(char *buf, size_t n)
+/* Every name export takes, sorted, into words (sorted[] points into words
+ * or at plot's names); their count. */
+static int
+result_names(char words[][32], const char **sorted)
 {
-    char words[MAX_RESULTS][32];
-    const char *sorted[MAX_RESULTS];
     int nw = 0;
     for (int i = 0; cmd_table[i] != NULL; i++)
         for (const char *p = cmd_table[i]->results; p != NULL && *p;) {
@@ -121,12 +121,47 @@ cmd_results_text(char *buf, size_t n)
             }
             p += len;
         }
+    /* plot's names too ("phase": the trajectory), each once. */
+    for (int i = 0; cmd_plot_words[i] != NULL && nw < MAX_RESULTS; i++) {
+        int seen = 0;
+        for (int k = 0; k < nw; k++)
+            seen |= strcmp(sorted[k], cmd_plot_words[i]) == 0;
+        if (!seen)
+            sorted[nw++] = cmd_plot_words[i];
+    }
     qsort(sorted, (size_t)nw, sizeof sorted[0], cmp_str);
+    return nw;
+}
+
+void
+cmd_results_text(char *buf, size_t n)
+{
+    char words[MAX_RESULTS][32];
+    const char *sorted[MAX_RESULTS];
+    int nw = result_names(words, sorted);
     size_t at = 0;
     buf[0] = '\0';
     for (int k = 0; k < nw && at < n; k++)
         at += (size_t)snprintf(buf + at, n - at, "%s%s",
                                k == 0 ? "" : k == nw - 1 ? " or " : ", ", sorted[k]);
+}
+
+int
+cmd_result_nearest(const char *w, char *buf, size_t n)
+{
+    char words[MAX_RESULTS][32];
+    const char *sorted[MAX_RESULTS];
+    int nw = result_names(words, sorted);
+    size_t len = strlen(w);
+    int limit = len / 3 + 1 < 63 ? (int)(len / 3 + 1) : 63, bestd = limit + 1;
+    for (int k = 0; len > 0 && k < nw; k++) {
+        int d = sd_edit_distance_max(w, sorted[k], limit);
+        if (d < bestd) {
+            bestd = d;
+            snprintf(buf, n, "%s", sorted[k]);
+        }
+    }
+    return bestd <= limit ? 0 : -1;
 }
 
 const struct cmd_opt *
@@ -138,6 +173,61 @@ cmd_find_opt(const struct cmd_opt *opts, const char *name, int *index)
             return &opts[i];
         }
     return NULL;
+}
+
+/* The nearest of the '|'-separated words of list to w (at most a third of
+ * w in edits, and at least one, as for command names), into buf; 0, or -1
+ * when none is that close. */
+static int
+nearest_alt(const char *list, const char *w, char *buf, size_t bufn)
+{
+    /* Options are compared without their dashes: "--rows" is not near
+     * "--font" for sharing "--". */
+    const char *bare = w + strspn(w, "-");
+    size_t len = strlen(bare);
+    int limit = len / 3 + 1 < 63 ? (int)(len / 3 + 1) : 63, bestd = limit + 1;
+    if (len == 0)
+        return -1;
+    for (const char *c = list; *c;) {
+        const char *bar = strchr(c, '|');
+        size_t n = bar != NULL ? (size_t)(bar - c) : strlen(c);
+        char one[64];
+        snprintf(one, sizeof one, "%.*s", (int)n, c);
+        int d = sd_edit_distance_max(bare, one + strspn(one, "-"), limit);
+        if (d < bestd) {
+            bestd = d;
+            snprintf(buf, bufn, "%s", one);
+        }
+        c += n + (bar != NULL);
+    }
+    return bestd <= limit ? 0 : -1;
+}
+
+/* Append word to the '|'-separated list buf unless it is there. */
+static void
+alts_add(char *buf, size_t n, const char *word)
+{
+    if (in_alts(buf, word))
+        return;
+    size_t len = strlen(buf);
+    snprintf(buf + len, n - len, "%s%s", len > 0 ? "|" : "", word);
+}
+
+/* The options a word of form sub may be, '|' apart: its own, or for an
+ * unnamed form those of every unnamed form of e. */
+static void
+form_opts(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    if (sub == NULL || sub->name[0] != '\0') {
+        const struct cmd_opt *opts = sub != NULL ? sub->opts : e->opts;
+        for (int i = 0; opts != NULL && opts[i].name != NULL; i++)
+            alts_add(buf, n, opts[i].name);
+        return;
+    }
+    for (const struct cmd_sub *f = e->subs; f->name != NULL; f++)
+        for (int i = 0; f->name[0] == '\0' && f->opts != NULL && f->opts[i].name != NULL; i++)
+            alts_add(buf, n, f->opts[i].name);
 }
 
 /* Append to buf (of n, len used) with printf. */
@@ -201,8 +291,10 @@ cmd_usage_text(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, 
         return;
     }
     int first = 1;
+    int unnamed = sub != NULL && sub->name[0] == '\0';
     for (const struct cmd_sub *f = e->subs; f->name != NULL; f++) {
-        if (sub != NULL && f != sub)
+        /* An unnamed form stands for all of them (`sweep`, `sweep PARAM ...`). */
+        if (sub != NULL && f != sub && !(unnamed && f->name[0] == '\0'))
             continue;
         char one[600];
         size_t l1 = form_usage(f, one, sizeof one, 0);
@@ -297,6 +389,17 @@ is_option(const struct cmd_entry *e, const struct cmd_opt *opts, const char *w)
     return w[0] == '-' && w[1] == '-' && w[2] != '\0' && !(e->flags & CMD_FREE_WORDS);
 }
 
+/* "sweep load" for a named form, else the command's name, into buf. */
+static const char *
+form_title(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, size_t n)
+{
+    if (sub != NULL && sub->name[0] != '\0' && strchr(sub->name, '|') == NULL)
+        snprintf(buf, n, "%s %s", e->name, sub->name);
+    else
+        snprintf(buf, n, "%s", e->name);
+    return buf;
+}
+
 /* Parse against one form (opts, argument counts). */
 static int
 parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub,
@@ -326,8 +429,22 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
         char u[1200];
         if (o == NULL) {
             if (!quiet) {
-                cmd_usage_text(e, named ? sub : NULL, u, sizeof u);
-                sess_error(s, "%s: unknown option '%s' (usage: %s)", e->name, w, u);
+                /* The word, the nearest option, and the options there are. */
+                char all[600], near[64], list[700];
+                form_opts(e, sub, all, sizeof all);
+                alts_words(all, list, sizeof list);
+                cmd_usage_text(e, sub, u, sizeof u);
+                char title[64], hint[100] = "";
+                form_title(e, sub, title, sizeof title);
+                if (all[0] == '\0')
+                    sess_error(s, "%s: unknown option '%s': it takes no options (usage: %s)",
+                               title, w, u);
+                else {
+                    if (nearest_alt(all, w, near, sizeof near) == 0)
+                        snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+                    sess_error(s, "%s: unknown option '%s'%s (options: %s)", title, w, hint,
+                               list);
+                }
             }
             goto fail;
         }
@@ -408,14 +525,84 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
     a->argv[a->argc] = NULL;
     int nargs = a->argc - 1 - named;
     if (nargs < lo || (hi >= 0 && nargs > hi)) {
-        if (!quiet)
-            cmd_usage(s, e, named ? sub : NULL);
+        if (!quiet) {
+            /* Which word is one too many, or that one is missing. */
+            char title[64], u[1200];
+            form_title(e, sub, title, sizeof title);
+            cmd_usage_text(e, sub, u, sizeof u);
+            if (nargs < lo)
+                sess_error(s, "%s: missing argument%s (usage: %s)", title,
+                           lo - nargs > 1 ? "s" : "", u);
+            else
+                sess_error(s, "%s: unexpected argument '%s' (usage: %s)", title,
+                           a->argv[1 + named + hi], u);
+        }
         goto fail;
     }
     return 0;
 fail:
     cmd_args_free(a);
     return -1;
+}
+
+/* Can word w start an unnamed form of e: an option, a number, a
+ * parameter (exactly or by a unique prefix) where a form takes a PARAM, or
+ * the literal first word of a form ("x" of `basins x FROM TO ...`)? */
+static int
+unnamed_word(const struct cmd_entry *e, const char *w)
+{
+    double x;
+    if (w[0] == '-' || params_parse_decimal(w, &x) == 0)
+        return 1;
+    for (const struct cmd_sub *f = e->subs; f->name != NULL; f++) {
+        if (f->name[0] != '\0' || f->args[0] == '\0')
+            continue;
+        size_t n = strcspn(f->args, " ");
+        char first[64];
+        snprintf(first, sizeof first, "%.*s", (int)n, f->args);
+        if (strcmp(first, w) == 0)
+            return 1;
+        /* A PARAM (P1) takes a parameter's name; any other placeholder
+         * ("[NAME]" of `reading`) any word. */
+        int param = strcmp(first, "PARAM") == 0 || strcmp(first, "P1") == 0;
+        if (param && params_lookup(w, NULL) != NULL)
+            return 1;
+        if (!param && (first[0] == '[' || (first[0] >= 'A' && first[0] <= 'Z')))
+            return 1;
+    }
+    return 0;
+}
+
+/* "sweep: unknown subcommand 'tabel'; did you mean 'table'? (subcommands:
+ * table, ... or sweep PARAM FROM TO N)" (w NULL: none given). */
+static void
+unknown_sub(struct session *s, const struct cmd_entry *e, const char *w)
+{
+    char names[400] = "", list[500], near[64], hint[100] = "", forms[700] = "";
+    for (const struct cmd_sub *f = e->subs; f->name != NULL; f++) {
+        if (f->name[0] != '\0') {
+            for (const char *c = f->name; *c;) {
+                size_t n = strcspn(c, "|");
+                char one[64];
+                snprintf(one, sizeof one, "%.*s", (int)n, c);
+                alts_add(names, sizeof names, one);
+                c += n + (c[n] == '|');
+            }
+        } else if (f->args[0] != '\0') {
+            size_t len = strlen(forms);
+            snprintf(forms + len, sizeof forms - len, "%s%s %s", len ? " | " : "", e->name,
+                     f->args);
+        }
+    }
+    alts_words(names, list, sizeof list);
+    if (w != NULL && nearest_alt(names, w, near, sizeof near) == 0)
+        snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+    if (w != NULL)
+        sess_error(s, "%s: unknown subcommand '%s'%s (subcommands: %s%s%s)", e->name, w, hint,
+                   list, forms[0] ? "; or " : "", forms);
+    else
+        sess_error(s, "%s: missing subcommand (subcommands: %s%s%s)", e->name, list,
+                   forms[0] ? "; or " : "", forms);
 }
 
 int
@@ -436,13 +623,9 @@ cmd_parse(struct session *s, const struct cmd_entry *e, int argc, char **argv,
                 return 0;
             last = f;
         }
-    if (last == NULL) {
-        char u[1200];
-        cmd_usage_text(e, NULL, u, sizeof u);
-        if (!quiet && argc > 1)
-            sess_error(s, "%s: unknown subcommand '%s' (usage: %s)", e->name, argv[1], u);
-        else if (!quiet)
-            sess_error(s, "usage: %s", u);
+    if (last == NULL || (argc > 1 && !unnamed_word(e, argv[1]))) {
+        if (!quiet)
+            unknown_sub(s, e, argc > 1 ? argv[1] : NULL);
         return -1;
     }
     return parse_form(s, e, last, argc, argv, a, quiet);
@@ -549,6 +732,7 @@ cand_args(struct cands *c, const struct cmd_entry *e, int complete, const char *
                         cand_add(c, p, len);
                     p += len;
                 }
+            cand_list(c, cmd_plot_words);
         } else
             *files = 1;
         break;

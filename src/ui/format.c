@@ -62,11 +62,30 @@ fmt_resolve(const char *w, const char *const *words, const char **word,
         snprintf(msg, n, "ambiguous '%s', could be: %s", w, cands);
         return 0;
     }
-    sd_err err;
-    if (params_lookup(w, &err) == NULL)
-        snprintf(msg, n, "%s", err.msg);
-    else
-        snprintf(msg, n, "unknown word or parameter '%s'", w);
+    /* Unknown: the nearest of the words and the names together, and the
+     * words there are (the names are many: `show` lists them). */
+    const char *best = NULL;
+    int limit = len / 3 + 1 < 63 ? (int)(len / 3 + 1) : 63, bestd = limit + 1;
+    for (int i = 0; len > 0 && words[i] != NULL; i++) {
+        int d = sd_edit_distance_max(w, words[i], limit);
+        if (d < bestd) {
+            bestd = d;
+            best = words[i];
+        }
+    }
+    const char *pbest = len > 0 ? params_suggest(w) : NULL;
+    if (pbest != NULL && (best == NULL || sd_edit_distance(w, pbest) < bestd))
+        best = pbest;
+    char list[400] = "";
+    for (int i = 0; words[i] != NULL; i++) {
+        size_t at = strlen(list);
+        snprintf(list + at, sizeof list - at, "%s%s", i ? ", " : "", words[i]);
+    }
+    char hint[100] = "";
+    if (best != NULL)
+        snprintf(hint, sizeof hint, "; did you mean '%s'?", best);
+    snprintf(msg, n, "%s '%s'%s (words: %s; or a parameter name, as `show` lists)",
+             len == 0 ? "empty word" : "unknown word or parameter", w, hint, list);
     return 0;
 }
 

@@ -3,6 +3,7 @@
  * compare, the same for the session's map or grid, and `spurdyn merge`,
  * which joins shard files (see sweepui.h). */
 #include <config.h>
+#include <sys/stat.h>
 #include "sweepui.h"
 #include "sweepui-int.h"
 
@@ -24,6 +25,14 @@ sweepui_read_kind(const sd_study_kind *k, const char *path, char *msg, size_t n)
     FILE *f = fopen(path, "r");
     if (f == NULL) {
         snprintf(msg, n, "cannot read %s: %s", path, strerror(errno));
+        return NULL;
+    }
+    /* A directory opens for reading on Linux and fails at the first read:
+     * say so, not "line 1: read error". */
+    struct stat st;
+    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        fclose(f);
+        snprintf(msg, n, "cannot read %s: %s", path, strerror(EISDIR));
         return NULL;
     }
     void *obj = xcalloc(1, k->size);

@@ -104,9 +104,9 @@ T send-keys -t sd C-u 'plot pha' Tab
 if skip_unless readline "plot pha<Tab> completes to phase"; then
     desc="plot pha<Tab> completes to phase"; check wait_for '^spurdyn> plot phase *$' 5
 fi
-T send-keys -t sd C-u 'export phase p.csv' Enter
-desc="an unknown export name lists the results"
-check wait_for "error: export: no 'phase' result: choose basins, bifurcation, branch, events, friction" 5
+T send-keys -t sd C-u 'export phaze p.csv' Enter
+desc="an unknown export name: the nearest and the results"
+check wait_for "error: export: no 'phaze' result; did you mean 'phase'. .choose basins, bifurcation, branch, episode, events" 5
 
 # A long run at the prompt: its progress line on stderr, first the periods,
 # then the exponent its motion type needs (chaotic: keep 25000 periods for

@@ -207,7 +207,8 @@ check_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *f
                e->name, o->name, bad);
         }
     }
-    /* An undeclared option is refused, by name, with the usage line. */
+    /* An undeclared option is refused, by name, with the options there are
+     * (or, when there are none, the usage line): never a bare usage line. */
     if (!(e->flags & CMD_FREE_WORDS)) {
         const char *bx[2] = {"--no-such-option", NULL};
         char store[16][64], *argv[17];
@@ -218,12 +219,21 @@ check_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *f
         capture_begin(s, &cap);
         int rc = cmd_parse(s, e, argc, argv, &a, 0);
         capture_end(s, &cap, &out, &err);
-        char want[200];
-        snprintf(want, sizeof want, "%s: unknown option '--no-such-option' (usage: %s", e->name,
-                 e->name);
-        ok(rc != 0 && strstr(err, want) != NULL, "%s%s%s --no-such-option: refused with usage",
+        char want[200], title[100];
+        /* A named form names itself ("sweep load: ..."), unless it has
+         * alternatives ("history x|v|..."). */
+        int alts = f != NULL && strchr(f->name, '|') != NULL;
+        snprintf(title, sizeof title, "%s%s%s", e->name, fname[0] && !alts ? " " : "",
+                 alts ? "" : fname);
+        snprintf(want, sizeof want, "%s: unknown option '--no-such-option'", title);
+        const char *tail = strstr(err, want) != NULL ? strstr(err, want) + strlen(want) : NULL;
+        int has_opts = tail != NULL && strncmp(tail, " (options: ", 11) == 0;
+        char bare[200];
+        snprintf(bare, sizeof bare, ": it takes no options (usage: %s", e->name);
+        int no_opts = tail != NULL && strncmp(tail, bare, strlen(bare)) == 0;
+        ok(rc != 0 && (has_opts || no_opts), "%s%s%s --no-such-option: refused, with its options",
            e->name, fname[0] ? " " : "", fname);
-        if (rc != 0 && strstr(err, want) == NULL)
+        if (rc != 0 && !has_opts && !no_opts)
             printf("# stderr: %s", err);
         free(out);
         free(err);
@@ -390,10 +400,11 @@ main(void)
     ok(nf == 1 && offers(rc, "--format") && offers(rc, "--all") && rc[0] != NULL
        && rc[1] != NULL && rc[2] == NULL, "export poincare <Tab>: file names and the options");
     cmd_free_list(rc);
-    ok(run(&s, "export phase p.csv", &out, &err) == CMD_ERROR
-       && strstr(err, "export: no 'phase' result: choose basins, bifurcation, branch, events, ") != NULL
-       && strstr(err, " trajectory or transitions\n") != NULL && access("p.csv", F_OK) != 0,
-       "export of an unknown name lists the results and writes nothing");
+    ok(run(&s, "export phaze p.csv", &out, &err) == CMD_ERROR
+       && strstr(err, "export: no 'phaze' result; did you mean 'phase'? (choose basins, "
+                      "bifurcation, branch, episode, events, ") != NULL
+       && strstr(err, " trajectory or transitions)\n") != NULL && access("p.csv", F_OK) != 0,
+       "export of an unknown name: the nearest, the names, and nothing written");
     free(out);
     free(err);
     /* plot completes its figure names, and only the names, first. */
