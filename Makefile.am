@@ -58,7 +58,7 @@ UI_SOURCES = src/ui/util.h src/ui/util.c \
 	src/ui/gnuplot.h src/ui/gnuplot.c src/ui/tplot.h src/ui/tplot.c \
 	src/ui/textplot.h src/ui/textplot.c src/ui/progress.h src/ui/progress.c
 # Commands: one file per command.
-UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c \
+UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c src/ui/cmd-shell.c \
 	src/ui/cmd-help.c src/ui/cmd-history.c src/ui/cmd-pause.c src/ui/cmd-quit.c \
 	src/ui/cmd-reset.c src/ui/cmd-set.c src/ui/cmd-show.c src/ui/cmd-source.c \
 	src/ui/cmd-export.c src/ui/cmd-stiffness.c src/ui/cmd-loadshare.c \
@@ -315,6 +315,8 @@ CLI_TESTS += tests/cli/args.sd
 CLI_TESTS += tests/cli/orbit.sd
 # Continuation, branches, the refined transitions (issue 15).
 CLI_TESTS += tests/cli/continue.sd
+# Unknown words named with the nearest; output, > FILE, !CMD (issue 24).
+CLI_TESTS += tests/cli/words.sd
 SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh tests/tui/resize.sh

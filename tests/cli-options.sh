@@ -94,5 +94,67 @@ has "... and summarises its motion" out "^run: 2000 periods"
 # name alone: its usage text was once left unwritten and printed as garbage.
 t "help sweep" 0 "$S" -b -c "help sweep"
 has "help sweep: the bare form is the name alone" out "^    sweep$"
+# -c and SCRIPT run in the order given, as gnuplot runs -e and files
+# (issue 24); -c before the file stays first (tests/reproduce.sh).
+printf 'echo script\n' > "$tmp/o.sd"
+t "-c, SCRIPT, -c" 0 "$S" -b --no-init -c "echo first" "$tmp/o.sd" -c "echo last"
+n=$((n + 1))
+if [ "$(tr '\n' ' ' < "$tmp/out")" = "first script last " ]; then
+    echo "ok $n - ... run in the order given"
+else echo "not ok $n - ... run in the order given: $(tr '\n' ' ' < "$tmp/out")"; fail=1; fi
+t "SCRIPT before -c" 0 "$S" -b --no-init "$tmp/o.sd" -c "echo after"
+n=$((n + 1))
+if [ "$(tr '\n' ' ' < "$tmp/out")" = "script after " ]; then echo "ok $n - ... the script first"
+else echo "not ok $n - ... the script first: $(tr '\n' ' ' < "$tmp/out")"; fail=1; fi
+t "an error in the second -c" 1 "$S" -b --no-init -c "echo a" "$tmp/o.sd" -c "set z1 -3"
+has "... is -c:2" err "^-c:2: error: z1 must be"
+# getopt's messages name the program, not the path that ran it.
+t "a misspelt long option" 2 "$S" --no-int
+has "... names spurdyn and the nearest option" err "^spurdyn: unknown option '--no-int'; did you mean '--no-init'?"
+t "a command's option given to the program" 2 "$S" --trasient
+has "... names the options there are" err "^spurdyn: unknown option '--trasient' (options: -b, -c"
+t "a short option without its value" 2 "$S" -j
+has "... names the option" err "^spurdyn: option '-j' needs a value"
+t "an unknown short option" 2 "$S" -bZ
+has "... names it alone" err "^spurdyn: unknown option '-Z' (options:"
+t "a value for a flag" 2 "$S" --no-init=yes
+has "... is named" err "^spurdyn: option '--no-init' takes no value"
+t "merge: an unknown option" 2 "$S" merge -Z
+has "... names spurdyn merge" err "^spurdyn merge: invalid option -- 'Z'"
+# Shell escapes and cd: at the prompt only, unless --allow-shell.
+t "!CMD in a -c" 1 "$S" -b --no-init -c "!echo no"
+has "... is refused, naming --allow-shell" err "system: refused outside the interactive prompt (start spurdyn with --allow-shell"
+empty "... and runs nothing" out
+t "system CMD in a script" 1 sh -c "echo 'system echo no' | '$S' -b --no-init"
+has "... is refused" err "^<stdin>:1: error: system: refused"
+t "cd in a script" 1 "$S" -b --no-init -c "cd /"
+has "... is refused" err "cd: refused outside the interactive prompt"
+t "--allow-shell: !CMD, cd and pwd" 0 "$S" -b --no-init --allow-shell -c "cd $tmp; pwd; system echo sys; !echo shell"
+n=$((n + 1))
+if [ "$(tr '\n' ' ' < "$tmp/out")" = "$(cd "$tmp" && pwd -P) sys shell " ]; then
+    echo "ok $n - ... run in turn"
+else echo "not ok $n - ... run in turn: $(tr '\n' ' ' < "$tmp/out")"; fail=1; fi
+t "a failing shell command" 1 "$S" -b --no-init --allow-shell -c "!exit 3"
+has "... is an error with its status" err "system: 'exit 3' exited with status 3"
+t "pwd in batch" 0 "$S" -b --no-init -c pwd
+# timer: each command's time on stderr, never in the output.
+t "timer on" 0 "$S" -b --no-init -c "timer on; geometry > $tmp/g.txt; echo x; timer off; echo y"
+has "... times each command on stderr" err "^time: real [0-9.]* s, cpu [0-9.]* s$"
+n=$((n + 1))
+if [ "$(grep -c '^time:' "$tmp/err")" = 2 ] && [ "$(tr '\n' ' ' < "$tmp/out")" = "x y " ]; then
+    echo "ok $n - ... the two commands between on and off, the output untouched"
+else echo "not ok $n - timer lines: $(grep -c '^time:' "$tmp/err")"; fail=1; fi
+# output FILE: complete (renamed into place) at `output` or at the end.
+t "output FILE to the end of the session" 0 "$S" -b --no-init -c "output $tmp/o.txt; echo kept"
+has "... the file is complete at exit" o.txt "^kept$"
+echo old > "$tmp/keep.txt"
+t "a failing command with > FILE" 1 "$S" -b --no-init -c "run 0 > $tmp/keep.txt"
+has "... keeps the old file" keep.txt "^old$"
+n=$((n + 1))
+if ls "$tmp" | grep -q 'tmp\.'; then echo "not ok $n - ... and leaves no temporary"; fail=1
+else echo "ok $n - ... and leaves no temporary"; fi
+t "output to a directory" 1 "$S" -b --no-init -c "output $tmp; echo still here"
+has "... is refused" err "output: "
+has "... and the text stays on standard output" out "^still here$"
 echo "1..$n"
 exit $fail

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include "mpiui.h"
 #include "session.h"
 #include "util.h"
@@ -52,11 +53,17 @@ extern const struct cmd_entry cmd_source_entry;
 extern const struct cmd_entry cmd_stiffness_entry;
 extern const struct cmd_entry cmd_sweep_entry;
 extern const struct cmd_entry cmd_view_entry;
+extern const struct cmd_entry cmd_cd_entry;
+extern const struct cmd_entry cmd_output_entry;
+extern const struct cmd_entry cmd_pwd_entry;
+extern const struct cmd_entry cmd_system_entry;
+extern const struct cmd_entry cmd_timer_entry;
 
 const struct cmd_entry *const cmd_table[] = {
     &cmd_basins_entry,
     &cmd_bifurcation_entry,
     &cmd_branches_entry,
+    &cmd_cd_entry,
     &cmd_continue_entry,
     &cmd_continue2_entry,
     &cmd_echo_entry,
@@ -74,11 +81,13 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_map_entry,
     &cmd_meshforce_entry,
     &cmd_orbit_entry,
+    &cmd_output_entry,
     &cmd_pause_entry,
     &cmd_period_entry,
     &cmd_phase_entry,
     &cmd_plot_entry,
     &cmd_poincare_entry,
+    &cmd_pwd_entry,
     &cmd_quit_entry,
     &cmd_reading_entry,
     &cmd_reset_entry,
@@ -92,6 +101,8 @@ const struct cmd_entry *const cmd_table[] = {
     &cmd_state_entry,
     &cmd_stiffness_entry,
     &cmd_sweep_entry,
+    &cmd_system_entry,
+    &cmd_timer_entry,
     &cmd_transient_entry,
     &cmd_view_entry,
     NULL
@@ -148,6 +159,9 @@ cmd_find(const char *name, char *cause, size_t causelen)
 
 /* ===================== Tokenizer ===================== */
 
+static char redirect_text[] = ">";
+char *const cmd_redirect_word = redirect_text;
+
 int
 cmd_tokenize(const char *line, char ***argvp)
 {
@@ -196,9 +210,12 @@ cmd_tokenize(const char *line, char ***argvp)
             cap *= 2;
             argv = xrealloc(argv, cap * sizeof *argv);
         }
-        /* A quoted ";" is a word, not a separator: mark separators apart. */
+        /* A quoted ";" is a word, not a separator: mark separators apart;
+         * an unquoted ">" is the redirection of `CMD > FILE`. */
         if (!quoted && strcmp(word, ";") == 0)
             argv[n++] = NULL;
+        else if (!quoted && strcmp(word, ">") == 0)
+            argv[n++] = cmd_redirect_word;
         else
             argv[n++] = xstrdup(word);
     }
@@ -214,7 +231,8 @@ cmd_free_words(int argc, char **argv)
     if (argv == NULL)
         return;
     for (int i = 0; i < argc; i++)
-        free(argv[i]);
+        if (argv[i] != cmd_redirect_word)
+            free(argv[i]);
     free(argv);
 }
 
@@ -279,9 +297,25 @@ run_one(struct session *s, int argc, char **argv)
         return CMD_ERROR;
     }
     sd_interrupted = 0;
+    struct timespec t0, c0;
+    int timing = s->timer;    /* not `timer on` itself */
+    if (timing) {
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+    }
     sdmpi_exec_begin();       /* under MPI: signals reach the flag from here... */
     enum cmd_retval rc = e->exec(s, &a);
     sdmpi_exec_end();         /* ...to here, and every rank ends with the same flag */
+    if (timing && s->timer) {
+        /* On standard error: never in the output or its files (sqlite3's .timer). */
+        struct timespec t1, c1;
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+        fflush(s->out);
+        fprintf(stderr, "time: real %.3f s, cpu %.3f s\n",
+                (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec),
+                (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec));
+    }
     /* `save` replays what changes the state, never what writes a file: not
      * a form flagged CMD_WRITES, nor the file options (--out FILE) of a
      * state-changing form. */
@@ -294,9 +328,110 @@ run_one(struct session *s, int argc, char **argv)
     return rc;
 }
 
+/* Where a command starting with '!' begins in line (at its start or after
+ * an unquoted ';'), or NULL: none before the end or a comment. */
+static const char *
+shell_start(const char *line)
+{
+    int quoted = 0, start = 1;
+    for (const char *c = line; *c; c++) {
+        if (start && (*c == ' ' || *c == '\t'))
+            continue;
+        if (start && *c == '!')
+            return c;
+        start = 0;
+        if (quoted) {
+            if (*c == '\\' && (c[1] == '"' || c[1] == '\\'))
+                c++;
+            else if (*c == '"')
+                quoted = 0;
+        } else if (*c == '"')
+            quoted = 1;
+        else if (*c == '#')
+            return NULL;
+        else if (*c == ';')
+            start = 1;
+    }
+    return NULL;
+}
+
+/* One command with its text output sent to file (`CMD > FILE`): written
+ * to a temporary and renamed when the command succeeds, removed when it
+ * fails (an old file stays as it was). */
+static enum cmd_retval
+run_redirected(struct session *s, int argc, char **argv, const char *file)
+{
+    if (argc == 0) {
+        sess_error(s, "'>' needs a command before it (CMD > FILE)");
+        return CMD_ERROR;
+    }
+    const struct cmd_entry *e = cmd_find(argv[0], NULL, 0);
+    if (e != NULL && strcmp(e->name, "output") == 0) {
+        sess_error(s, "output: not with '> FILE' (`output FILE` is the redirection)");
+        return CMD_ERROR;
+    }
+    afile f;
+    char msg[400];
+    fflush(s->out);
+    if (afile_open(&f, file, msg, sizeof msg) != 0) {
+        sess_error(s, "> %s", msg);
+        return CMD_ERROR;
+    }
+    FILE *saved = s->out;
+    s->out = f.f;
+    enum cmd_retval rc = run_one(s, argc, argv);
+    s->out = saved;
+    if (rc == CMD_ERROR) {
+        afile_abort(&f);
+        return rc;
+    }
+    if (afile_commit(&f, msg, sizeof msg) != 0) {
+        sess_error(s, "> %s", msg);
+        return CMD_ERROR;
+    }
+    return rc;
+}
+
+/* One command of a line: argv[0..argc), a trailing unquoted "> FILE"
+ * taken out. */
+static enum cmd_retval
+run_segment(struct session *s, int argc, char **argv)
+{
+    for (int i = 0; i < argc; i++)
+        if (argv[i] == cmd_redirect_word) {
+            if (i != argc - 2) {
+                sess_error(s, "'>' takes one file name at the end of a command "
+                              "(CMD > FILE)");
+                return CMD_ERROR;
+            }
+            return run_redirected(s, i, argv, argv[i + 1]);
+        }
+    return run_one(s, argc, argv);
+}
+
 enum cmd_retval
 cmd_execute_line(struct session *s, const char *line)
 {
+    /* A command starting with '!' is a shell command, the rest of the line
+     * as it is (gnuplot's `!`): the commands before it run first. */
+    const char *bang = shell_start(line);
+    if (bang != NULL) {
+        enum cmd_retval before = CMD_OK;
+        if (bang > line) {
+            char *head = xmalloc((size_t)(bang - line) + 1);
+            memcpy(head, line, (size_t)(bang - line));
+            head[bang - line] = '\0';
+            before = cmd_execute_line(s, head);
+            free(head);
+            if (before == CMD_EXIT || (before == CMD_ERROR && s->bail)
+                || (sd_interrupted && (!s->interactive || s->depth > 0)))
+                return before;
+        }
+        enum cmd_retval brc = cmd_system(s, bang + 1);
+        if (brc == CMD_ERROR)
+            s->nerr++;
+        return brc == CMD_ERROR ? brc : before;
+    }
     char **argv;
     int argc = cmd_tokenize(line, &argv);
     enum cmd_retval result = CMD_OK;
@@ -311,7 +446,7 @@ cmd_execute_line(struct session *s, const char *line)
         while (end < argc && argv[end] != NULL)
             end++;
         if (end > start) {
-            enum cmd_retval rc = run_one(s, end - start, argv + start);
+            enum cmd_retval rc = run_segment(s, end - start, argv + start);
             if (rc == CMD_EXIT || s->quit) {
                 result = CMD_EXIT;
                 break;

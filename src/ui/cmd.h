@@ -177,6 +177,9 @@ enum cmd_retval cmd_execute_line(struct session *s, const char *line);
  * unterminated quote.  *argv is allocated (free with cmd_free_words). */
 int cmd_tokenize(const char *line, char ***argv);
 void cmd_free_words(int argc, char **argv);
+/* The word an unquoted ">" becomes (compare the pointer): `CMD > FILE`
+ * sends that command's text output to FILE; a quoted ">" is a word. */
+extern char *const cmd_redirect_word;
 
 /* Print "usage: NAME USAGE" as an error (of the form sub, or every form). */
 enum cmd_retval cmd_usage(struct session *s, const struct cmd_entry *e,
@@ -196,6 +199,15 @@ void cmd_args_free(struct cmd_args *a);
  * command that keeps a partial result (an interrupted sweep) calls it
  * itself. */
 void cmd_replay(struct session *s, const struct cmd_args *a);
+
+/* `output FILE` ended: the file committed (renamed into place) and the
+ * text output back where it was; 0, or -1 after reporting.  The abort
+ * removes the temporary instead (a session freed without ending it). */
+int cmd_output_end(struct session *s);
+void cmd_output_abort(struct session *s);
+/* Run a shell command line (`system CMD`, `!CMD`), its output to s->out;
+ * refused unless interactive or --allow-shell. */
+enum cmd_retval cmd_system(struct session *s, const char *command);
 
 /* Parse a number argument; reports its own error naming what. */
 int cmd_arg_double(struct session *s, const char *text, const char *what, double *v);

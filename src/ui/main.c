@@ -3,7 +3,7 @@
  *
  * Start-up (sqlite3 shell): pass 1 over argv; the init file (--init FILE,
  * else $XDG_CONFIG_HOME/spurdyn/init; --no-init skips it); -c commands in
- * order; script operands; then stdin (the prompt when interactive) unless
+ * and script operands in the order given; then stdin (the prompt when interactive) unless
  * -c or scripts were given without -i.  Exit status: 0 all commands
  * succeeded, 1 a command failed, 2 bad usage.  `spurdyn merge FILE...` is
  * a mode of its own: it joins sweep shard files and exits.
@@ -19,7 +19,9 @@
 #include <unistd.h>
 #include <gsl/gsl_errno.h>
 #include "core/integrate.h"
+#include "core/params.h"
 #include "core/sweep.h"
+#include "cmd.h"
 #include "mpiui.h"
 #include "repl.h"
 #include "session.h"
@@ -40,7 +42,8 @@ usage(int status)
            "\n"
            "  -b, --batch          no banner, prompt or full-screen view; plots as text;\n"
            "                       errors are \"FILE:LINE: message\"\n"
-           "  -c, --command=CMDS   run CMDS (';' separates commands), then exit\n"
+           "  -c, --command=CMDS   run CMDS (';' separates commands), then exit; -c and\n"
+           "                       SCRIPT run in the order given\n"
            "  -i, --interactive    stay at the prompt after scripts and -c\n"
            "  -e, --bail           stop at the first failing command\n"
            "  -x, --echo           echo each command before its output\n"
@@ -49,6 +52,8 @@ usage(int status)
            "                       integrates in lock-step (default 8; 0: one at a\n"
            "                       time); the results do not depend on it\n"
            "      --shard=I/N      compute only shard I of N of every sweep\n"
+           "      --allow-shell    let `!CMD` and `system CMD` run shell commands in\n"
+           "                       scripts, -c and piped input (the prompt always may)\n"
            "      --init=FILE      start-up file (default $XDG_CONFIG_HOME/spurdyn/init)\n"
            "      --no-init        do not read a start-up file\n"
            "  -h, --help           display this help and exit\n"
@@ -128,7 +133,48 @@ init_path(void)
     return NULL;
 }
 
-enum { OPT_SHARD = 256, OPT_INIT, OPT_NOINIT, OPT_LANES };
+/* An unknown option, or one without its value (needs_arg): the word, the
+ * nearest long option, and exit status 2. */
+static void
+bad_option(const char *arg, const struct option *longopts, int needs_arg)
+{
+    /* A short option is named alone, not with the cluster it came in (-bZ). */
+    char shortopt[3] = {'-', (char)optopt, '\0'};
+    const char *word = strncmp(arg, "--", 2) != 0 && optopt > ' ' && optopt < 127
+                       ? shortopt : arg;
+    if (needs_arg) {
+        fprintf(stderr, "spurdyn: option '%s' needs a value\n", word);
+        usage(2);
+    }
+    const char *w = word;
+    while (*w == '-')
+        w++;
+    size_t len = strcspn(w, "=");
+    char name[64];
+    snprintf(name, sizeof name, "%.*s", (int)(len < 63 ? len : 63), w);
+    for (int i = 0; w[len] == '=' && longopts[i].name != NULL; i++)
+        if (strcmp(name, longopts[i].name) == 0 && longopts[i].has_arg == no_argument) {
+            fprintf(stderr, "spurdyn: option '--%s' takes no value\n", name);
+            usage(2);
+        }
+    const char *best = NULL;
+    int limit = (int)(strlen(name) / 3 + 1), bestd = limit + 1;
+    for (int i = 0; word[1] == '-' && longopts[i].name != NULL; i++) {
+        int d = sd_edit_distance_max(name, longopts[i].name, limit);
+        if (d < bestd) {
+            bestd = d;
+            best = longopts[i].name;
+        }
+    }
+    if (best != NULL)
+        fprintf(stderr, "spurdyn: unknown option '%s'; did you mean '--%s'?\n", word, best);
+    else
+        fprintf(stderr, "spurdyn: unknown option '%s' (options: -b, -c, -i, -e, -x, -j, "
+                "--lanes, --shard, --allow-shell, --init, --no-init, -h, -V)\n", word);
+    usage(2);
+}
+
+enum { OPT_SHARD = 256, OPT_INIT, OPT_NOINIT, OPT_LANES, OPT_ALLOW_SHELL };
 
 int
 main(int argc, char **argv)
@@ -144,32 +190,47 @@ main(int argc, char **argv)
         {"lanes", required_argument, NULL, OPT_LANES},
         {"init", required_argument, NULL, OPT_INIT},
         {"no-init", no_argument, NULL, OPT_NOINIT},
+        {"allow-shell", no_argument, NULL, OPT_ALLOW_SHELL},
         {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0}
     };
     struct session s;
     int batch = 0, force_interactive = 0, bail = 0, echo = 0, jobs = 0, noinit = 0;
-    int shard_i = 0, shard_n = 0, lanes = SWEEP_LANES;
+    int shard_i = 0, shard_n = 0, lanes = SWEEP_LANES, allow_shell = 0;
     const char *init = NULL;
+    /* -c commands and SCRIPT operands, in the order given: kinds[i] is 'c'
+     * or 'f' (a file). */
     char **cmds = xcalloc((size_t)argc + 1, sizeof *cmds);
+    char *kinds = xcalloc((size_t)argc + 1, 1);
     int ncmds = 0, c;
 
     gsl_set_error_handler_off();
+    /* getopt names the program by argv[0]: `spurdyn`, whatever path ran it. */
+    static char progname[] = "spurdyn", mergename[] = "spurdyn merge";
+    argv[0] = progname;
     /* `spurdyn merge FILE...` joins sweep shards and exits (sweepui.c). */
     if (argc > 1 && strcmp(argv[1], "merge") == 0) {
         free(cmds);
+        free(kinds);
+        argv[1] = mergename;
         return sweepui_merge_main(argc - 1, argv + 1);
     }
     /* The locale decides braille text plots and readline's character set;
      * numbers are always read and written with a '.' (LC_NUMERIC "C"). */
     setlocale(LC_ALL, "");
     setlocale(LC_NUMERIC, "C");
-    /* Pass 1: options only; nothing runs before the init file. */
-    while ((c = getopt_long(argc, argv, "bc:iexj:hV", longopts, NULL)) != -1) {
+    /* Pass 1: options only; nothing runs before the init file.  The
+     * leading '-' keeps -c and the SCRIPT operands in the order given
+     * (getopt returns each operand as 1); ':' lets us word the errors. */
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "-:bc:iexj:hV", longopts, NULL)) != -1) {
         switch (c) {
+        case 1: cmds[ncmds] = optarg; kinds[ncmds++] = 'f'; break;
         case 'b': batch = 1; break;
-        case 'c': cmds[ncmds++] = optarg; break;
+        case 'c': cmds[ncmds] = optarg; kinds[ncmds++] = 'c'; break;
+        case ':': bad_option(argv[optind - 1], longopts, 1); break;
+        case '?': bad_option(argv[optind - 1], longopts, 0); break;
         case 'i': force_interactive = 1; break;
         case 'e': bail = 1; break;
         case 'x': echo = 1; break;
@@ -214,10 +275,16 @@ main(int argc, char **argv)
         }
         case OPT_INIT: init = optarg; break;
         case OPT_NOINIT: noinit = 1; break;
+        case OPT_ALLOW_SHELL: allow_shell = 1; break;
         case 'h': usage(0); break;
         case 'V': version(); break;
         default: usage(2);
         }
+    }
+    /* After "--" every word is a SCRIPT. */
+    for (; optind < argc; optind++) {
+        cmds[ncmds] = argv[optind];
+        kinds[ncmds++] = 'f';
     }
 
     /* Under an MPI launcher every rank runs the same commands (mpiui.h): they
@@ -225,12 +292,13 @@ main(int argc, char **argv)
 #ifdef HAVE_MPI
     if (sdmpi_start() != 0)
         return 2;
-    if (sdmpi_size() > 1 && ((ncmds == 0 && optind >= argc) || force_interactive)) {
+    if (sdmpi_size() > 1 && (ncmds == 0 || force_interactive)) {
         if (sdmpi_rank() == 0)
             fprintf(stderr, "spurdyn: with %d MPI ranks the commands come from script files or "
                     "-c, not from standard input (it reaches rank 0 only)\n", sdmpi_size());
         sdmpi_finish();
         free(cmds);
+        free(kinds);
         return 2;
     }
 #endif
@@ -242,8 +310,9 @@ main(int argc, char **argv)
     s.lanes = lanes;
     s.shard_i = shard_i;
     s.shard_n = shard_n;
+    s.allow_shell = allow_shell;
     int stdin_tty = isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
-    int read_stdin = (ncmds == 0 && optind >= argc) || force_interactive;
+    int read_stdin = ncmds == 0 || force_interactive;
     s.interactive = !batch && stdin_tty && read_stdin;
     repl_signals();
 
@@ -254,10 +323,14 @@ main(int argc, char **argv)
             stop = repl_run_file(&s, path) < 0 && (s.quit || s.bail);
         free(path);
     }
-    for (int i = 0; !stop && i < ncmds; i++)
-        stop = repl_run_string(&s, cmds[i], i + 1) < 0;
-    for (int i = optind; !stop && i < argc; i++)
-        stop = repl_run_file(&s, argv[i]) < 0 && (s.quit || s.bail || sd_interrupted);
+    /* -c and SCRIPT in the order given, as gnuplot runs -e and files; the
+     * Nth -c is "-c:N" in messages. */
+    for (int i = 0, nc = 0; !stop && i < ncmds; i++) {
+        if (kinds[i] == 'c')
+            stop = repl_run_string(&s, cmds[i], ++nc) < 0;
+        else
+            stop = repl_run_file(&s, cmds[i]) < 0 && (s.quit || s.bail || sd_interrupted);
+    }
     if (!stop && read_stdin) {
         if (s.interactive)
             repl_interactive(&s);
@@ -265,11 +338,15 @@ main(int argc, char **argv)
             repl_run_stream(&s, stdin, "<stdin>");
     }
 
+    /* A file of `output FILE` still open is complete now: renamed into place. */
+    if (cmd_output_end(&s) != 0)
+        s.nerr++;
     int status = s.quit ? s.quit_status : (s.nerr > 0 ? 1 : 0);
     if (s.quit && s.quit_status == 0 && s.nerr > 0 && !s.interactive)
         status = 1;
     sess_free(&s);
     free(cmds);
+    free(kinds);
     if (close_stdout() != 0 && status == 0)
         status = 1;
 #ifdef HAVE_MPI

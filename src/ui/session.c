@@ -1,6 +1,7 @@
 /* session.c - session state and error reporting (see session.h). */
 #include <config.h>
 #include "session.h"
+#include "cmd.h"
 #include "core/map.h"
 #include "core/basins.h"
 
@@ -43,6 +44,7 @@ sess_init_tables(struct session *s, sd_pipeline *tables)
     pipe_init(&s->sweeps.pipe);
     s->sweeps.tr_tol = -1.0;
     s->out = stdout;
+    s->out_base = stdout;
     s->hist = xcalloc(SESS_HISTORY_MAX, sizeof *s->hist);
 }
 
@@ -78,6 +80,7 @@ sess_free_tables(struct session *s, sd_pipeline *tables)
 void
 sess_free(struct session *s)
 {
+    cmd_output_abort(s);      /* main ends an `output FILE` first (cmd_output_end) */
     sweeps_free(&s->sweeps);
     contui_free(s);
     traj_free(&s->tr);

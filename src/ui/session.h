@@ -31,6 +31,7 @@
 
 struct table;
 struct sess_cont;
+struct afile;
 
 /* The sweeps of a session: the current sweep, the point cache of every
  * sweep run or loaded (up to 256 MB), the transitions of the current one,
@@ -70,6 +71,10 @@ struct session {
     int lanes;                /* --lanes: points a thread advances in lock-step
                                  (0: one at a time; SWEEP_LANES by default) */
     int shard_i, shard_n;     /* --shard=I/N (n = 0: no sharding) */
+    int allow_shell;          /* --allow-shell: `!CMD` and `system` outside the prompt */
+    int timer;                /* `timer on`: each command's time on stderr */
+    struct afile *output;     /* `output FILE`: where s->out goes (NULL: none), owned */
+    FILE *out_base;           /* s->out before `output FILE` (restored by `output`) */
     int nerr;                 /* failed commands so far */
     int quit;                 /* set by `quit` */
     int quit_status;          /* exit status requested by `quit` */

@@ -66,6 +66,16 @@ if skip_unless readline "Tab completes an option's word"; then
     if wait_for '^spurdyn> stiffness --side back *$' 5; then pass "Tab completes an option's word"
     else flunk "Tab completes an option's word"; fi
 fi
+# At the prompt cd, pwd and !CMD run without --allow-shell (issue 24).
+mkdir -p "$tmp/there"
+T send-keys -t sd C-u "cd $tmp/there" Enter
+T send-keys -t sd 'pwd' Enter
+if wait_for "^$(cd "$tmp/there" && pwd -P)\$" 5; then pass "cd and pwd at the prompt"
+else flunk "cd and pwd at the prompt"; fi
+T send-keys -t sd '!echo from-the-shell > shell.txt; echo done-$((6 * 7))' Enter
+if wait_for '^done-42$' 5 && [ -s "$tmp/there/shell.txt" ]; then
+    pass "!CMD at the prompt runs the rest of the line in the shell, in the new directory"
+else flunk "!CMD at the prompt runs the rest of the line in the shell, in the new directory"; fi
 T send-keys -t sd C-u 'quit' Enter
 if wait_for '^EXITED 0$' 5; then pass "quit exits with status 0"; else flunk "quit exits with status 0"; fi
 if skip_unless readline "history file written"; then
