@@ -39,7 +39,14 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
         }
         const param_desc *d = params_lookup(name, &err);
         if (d == NULL) {
-            sess_error(s, "%s", err.msg);
+            /* `set output FILE` (gnuplot): output is a command of its own. */
+            const struct cmd_entry *c = cmd_find(name, NULL, 0);
+            if (c != NULL && strcmp(c->name, name) == 0)
+                sess_error(s, "set: '%s' is not a parameter but a command of its own "
+                              "(`%s%s%s`; `help %s`)", name, name, c->args[0] ? " " : "",
+                           c->args, name);
+            else
+                sess_error(s, "%s", err.msg);
             return CMD_ERROR;
         }
         /* "set module 4 mm": a unit of the parameter's dimension as the next

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "cmd.h"
+#include "mpiui.h"
 #include "session.h"
 #include "util.h"
 
@@ -185,6 +186,38 @@ const struct cmd_entry cmd_pwd_entry = {
 
 /* ===================== system, !CMD ===================== */
 
+/* Run command on this process, its output to out; 0, or -1 with why in msg. */
+static int
+run_shell(FILE *out, const char *command, char *msg, size_t n)
+{
+    int status;
+    if (out == stdout) {
+        /* Its own terminal: an editor or a pager works. */
+        status = system(command);
+    } else {
+        /* The output goes where the text output goes (output FILE, > FILE). */
+        FILE *p = popen(command, "r");
+        if (p == NULL) {
+            snprintf(msg, n, "system: cannot run '%s': %s", command, strerror(errno));
+            return -1;
+        }
+        char buf[4096];
+        size_t got;
+        while ((got = fread(buf, 1, sizeof buf, p)) > 0)
+            fwrite(buf, 1, got, out);   /* a failed write fails the file's commit */
+        status = pclose(p);
+    }
+    if (status == -1)
+        snprintf(msg, n, "system: cannot run '%s': %s", command, strerror(errno));
+    else if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+        snprintf(msg, n, "system: '%s' exited with status %d", command, WEXITSTATUS(status));
+    else if (WIFSIGNALED(status))
+        snprintf(msg, n, "system: '%s' was killed by signal %d", command, WTERMSIG(status));
+    else
+        return 0;
+    return -1;
+}
+
 enum cmd_retval
 cmd_system(struct session *s, const char *command)
 {
@@ -197,33 +230,12 @@ cmd_system(struct session *s, const char *command)
     }
     fflush(s->out);
     fflush(stdout);
-    int status;
-    if (s->out == stdout) {
-        /* Its own terminal: an editor or a pager works. */
-        status = system(command);
-    } else {
-        /* The output goes where the text output goes (output FILE, > FILE). */
-        FILE *p = popen(command, "r");
-        if (p == NULL) {
-            sess_error(s, "system: cannot run '%s': %s", command, strerror(errno));
-            return CMD_ERROR;
-        }
-        char buf[4096];
-        size_t got;
-        while ((got = fread(buf, 1, sizeof buf, p)) > 0)
-            fwrite(buf, 1, got, s->out);
-        status = pclose(p);
-    }
-    if (status == -1) {
-        sess_error(s, "system: cannot run '%s': %s", command, strerror(errno));
-        return CMD_ERROR;
-    }
-    if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
-        sess_error(s, "system: '%s' exited with status %d", command, WEXITSTATUS(status));
-        return CMD_ERROR;
-    }
-    if (WIFSIGNALED(status)) {
-        sess_error(s, "system: '%s' was killed by signal %d", command, WTERMSIG(status));
+    /* Under MPI the command runs once, on rank 0, and every rank goes on
+     * with its outcome (mpiui.h). */
+    char msg[600] = "";
+    int rc = sdmpi_quiet() ? 0 : run_shell(s->out, command, msg, sizeof msg);
+    if (sdmpi_agree(rc, msg, sizeof msg) != 0) {
+        sess_error(s, "%s", msg);
         return CMD_ERROR;
     }
     return CMD_OK;
