@@ -114,7 +114,7 @@ ok "the sweep of a map's row computes nothing" \
 map show contacts; map show motion; map show sizes" > ov 2> ev
 r=$?
 ok "the five views print" "[ \$(grep -c '^cells show ' ov) = 6 ] && grep -q '^cells show force' ov"
-ok "an unknown view is refused" "[ $r = 1 ] && grep -q \"map show: choose motion.*got 'sizes'\" ev"
+ok "an unknown view is refused" "[ $r = 1 ] && grep -q \"map show: unknown word 'sizes' (choose motion\" ev"
 ok "impacts: the legend names the sides" "grep -q '^  [-dkb] .*impacts' ov"
 ok "force: eight bins at most, 0 the lowest" \
    "[ \$(grep -c '^  [0-7] peak force ' ov) -le 8 ] && grep -q '^  0 peak force ' ov"

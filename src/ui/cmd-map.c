@@ -75,8 +75,12 @@ cmd_map_exec(struct session *s, const struct cmd_args *a)
     if (strcmp(sub, "show") == 0) {
         int show = mapui_show_parse(argv[2]);
         if (show < 0) {
-            sess_error(s, "map show: choose motion, lyap, impacts, force or contacts, got '%s'",
-                       argv[2]);
+            char near[64], hint[100] = "";
+            if (cmd_nearest("motion|lyap|impacts|force|contacts", argv[2], near,
+                            sizeof near) == 0)
+                snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+            sess_error(s, "map show: unknown word '%s'%s (choose motion, lyap, impacts, force "
+                          "or contacts)", argv[2], hint);
             return CMD_ERROR;
         }
         rc = mapui_show(s, show);

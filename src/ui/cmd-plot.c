@@ -316,8 +316,15 @@ cmd_plot_exec(struct session *s, const struct cmd_args *a)
         spec_names(msg, sizeof msg, ambiguous ? argv[1] : "");
         if (ambiguous)
             sess_error(s, "plot: ambiguous '%s', could be: %s", argv[1], msg);
-        else
-            sess_error(s, "plot: cannot plot '%s': choose %s", argv[1], msg);
+        else {
+            char alts[400] = "", near[64], hint[100] = "";
+            for (size_t i = 0; i < NSPECS; i++)
+                snprintf(alts + strlen(alts), sizeof alts - strlen(alts), "%s%s",
+                         i ? "|" : "", plot_specs[i].what);
+            if (cmd_nearest(alts, argv[1], near, sizeof near) == 0)
+                snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+            sess_error(s, "plot: cannot plot '%s'%s (choose %s)", argv[1], hint, msg);
+        }
         return CMD_ERROR;
     }
     struct plot_args pa;

@@ -97,7 +97,7 @@ cmd_timer_exec(struct session *s, const struct cmd_args *a)
     }
     const char *w = a->argv[1];
     if (strcmp(w, "on") != 0 && strcmp(w, "off") != 0) {
-        sess_error(s, "timer: unknown word '%s': on or off", w);
+        sess_error(s, "timer: unknown word '%s' (choose on or off)", w);
         return CMD_ERROR;
     }
     s->timer = strcmp(w, "on") == 0;

@@ -178,8 +178,8 @@ cmd_find_opt(const struct cmd_opt *opts, const char *name, int *index)
 /* The nearest of the '|'-separated words of list to w (at most a third of
  * w in edits, and at least one, as for command names), into buf; 0, or -1
  * when none is that close. */
-static int
-nearest_alt(const char *list, const char *w, char *buf, size_t bufn)
+int
+cmd_nearest(const char *list, const char *w, char *buf, size_t bufn)
 {
     /* Options are compared without their dashes: "--rows" is not near
      * "--font" for sharing "--". */
@@ -440,7 +440,7 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
                     sess_error(s, "%s: unknown option '%s': it takes no options (usage: %s)",
                                title, w, u);
                 else {
-                    if (nearest_alt(all, w, near, sizeof near) == 0)
+                    if (cmd_nearest(all, w, near, sizeof near) == 0)
                         snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
                     sess_error(s, "%s: unknown option '%s'%s (options: %s)", title, w, hint,
                                list);
@@ -510,9 +510,12 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
             char whole[64];
             if (word_of(o->arg, v, whole, sizeof whole) != 0) {
                 if (!quiet) {
-                    char what[200];
+                    char what[200], near[64], hint[100] = "";
                     alts_words(o->arg, what, sizeof what);
-                    sess_error(s, "%s: %s must be %s, got '%s'", e->name, o->name, what, v);
+                    if (cmd_nearest(o->arg, v, near, sizeof near) == 0)
+                        snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+                    sess_error(s, "%s: %s must be %s, got '%s'%s", e->name, o->name, what, v,
+                               hint);
                 }
                 goto fail;
             }
@@ -595,7 +598,7 @@ unknown_sub(struct session *s, const struct cmd_entry *e, const char *w)
         }
     }
     alts_words(names, list, sizeof list);
-    if (w != NULL && nearest_alt(names, w, near, sizeof near) == 0)
+    if (w != NULL && cmd_nearest(names, w, near, sizeof near) == 0)
         snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
     if (w != NULL)
         sess_error(s, "%s: unknown subcommand '%s'%s (subcommands: %s%s%s)", e->name, w, hint,
