@@ -34,7 +34,10 @@ cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
     if (a->argc > 1 && strcmp(a->argv[1], "v") == 0)
         use_v = 1;
     else if (a->argc > 1 && strcmp(a->argv[1], "x") != 0) {
-        sess_error(s, "bifurcation: draws x or v, got '%s'", a->argv[1]);
+        char near[64], hint[100] = "";
+        if (cmd_nearest("x|v", a->argv[1], near, sizeof near) == 0)
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+        sess_error(s, "bifurcation: draws x or v, got '%s'%s", a->argv[1], hint);
         return CMD_ERROR;
     }
     const sweep *sw = sweepui_current(s);

@@ -178,7 +178,10 @@ cmd_continue2_exec(struct session *s, const struct cmd_args *a)
 {
     int kind = kind_of(a->argv[1]);
     if (kind < 0) {
-        sess_error(s, "continue2: follows pd, fold or grazing (got '%s')", a->argv[1]);
+        char near[64], hint[100] = "";
+        if (cmd_nearest("pd|fold|grazing", a->argv[1], near, sizeof near) == 0)
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+        sess_error(s, "continue2: follows pd, fold or grazing (got '%s')%s", a->argv[1], hint);
         return CMD_ERROR;
     }
     sd_err e;

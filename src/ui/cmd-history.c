@@ -97,6 +97,13 @@ cmd_history_exec(struct session *s, const struct cmd_args *a)
             if (strcmp(argv[1], vars[k]) == 0)
                 return plot_history(s, k, a);
     long n = (long)s->hist_n;
+    char near[64];
+    if (argc > 1 && strspn(argv[1], "+-0123456789") == 0
+        && cmd_nearest("x|v|force|k|mode", argv[1], near, sizeof near) == 0) {
+        sess_error(s, "history: unknown word '%s'; did you mean '%s'? (a count N, or x, v, "
+                      "force, k or mode)", argv[1], near);
+        return CMD_ERROR;
+    }
     if (argc > 1 && cmd_arg_int(s, argv[1], "history: count (or x|v|force|k|mode)", 0,
                                 SESS_HISTORY_MAX, &n) != 0)
         return CMD_ERROR;

@@ -87,7 +87,13 @@ cmd_reading_exec(struct session *s, const struct cmd_args *a)
     }
     const reading *r = reading_lookup(argv[1], &err);
     if (r == NULL) {
-        sess_error(s, "reading: %s", err.msg);
+        /* Not a reading: perhaps a misspelt subcommand (`reading shwo`). */
+        char near[64];
+        if (strstr(err.msg, "did you mean") == NULL
+            && cmd_nearest("list|show", argv[1], near, sizeof near) == 0)
+            sess_error(s, "reading: %s; or did you mean the subcommand '%s'?", err.msg, near);
+        else
+            sess_error(s, "reading: %s", err.msg);
         return CMD_ERROR;
     }
     sd_params p = s->params;

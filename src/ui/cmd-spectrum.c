@@ -23,7 +23,10 @@ cmd_spectrum_exec(struct session *s, const struct cmd_args *args)
         if (strcmp(argv[1], vars[k]) == 0)
             var = k;
     if (var < 0) {
-        sess_error(s, "spectrum: VAR must be x, v, force or k, got '%s'", argv[1]);
+        char near[64], hint[100] = "";
+        if (cmd_nearest("x|v|force|k", argv[1], near, sizeof near) == 0)
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+        sess_error(s, "spectrum: VAR must be x, v, force or k, got '%s'%s", argv[1], hint);
         return CMD_ERROR;
     }
     long periods = cmd_opt_long(args, "--periods", 0), harm = cmd_opt_long(args, "--harmonics", 4);

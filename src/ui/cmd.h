@@ -143,7 +143,8 @@ const struct cmd_entry *cmd_result_entry(const char *name);
 /* Every declared result name, sorted, as "a, b or c", into buf. */
 void cmd_results_text(char *buf, size_t n);
 /* The nearest of the '|'-separated words of list to w (at most a third of
- * w in edits, and at least one; an option's dashes do not count) into
+ * w in edits, and at least one, but fewer than w has letters; an option's
+ * dashes do not count) into
  * buf: 0, or -1 when none is that close. */
 int cmd_nearest(const char *list, const char *w, char *buf, size_t bufn);
 /* The name export takes nearest to w (a misspelling) into buf: 0, or -1

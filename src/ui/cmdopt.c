@@ -194,7 +194,8 @@ cmd_nearest(const char *list, const char *w, char *buf, size_t bufn)
         char one[64];
         snprintf(one, sizeof one, "%.*s", (int)n, c);
         int d = sd_edit_distance_max(bare, one + strspn(one, "-"), limit);
-        if (d < bestd) {
+        /* Not when every letter would change: 'y' is not near 'x'. */
+        if (d < bestd && d < (int)len) {
             bestd = d;
             snprintf(buf, bufn, "%s", one);
         }
