@@ -176,7 +176,7 @@ cmd_tokenize(const char *line, char ***argvp)
         if (*c == '\0' || *c == '#')
             break;
         size_t w = 0;
-        int quoted = 0;
+        int quoted = 0, gt = *c == '>';   /* an unquoted '>' starts it: `CMD >FILE` */
         if (*c == ';') {
             word[w++] = ';';
             c++;
@@ -206,7 +206,7 @@ cmd_tokenize(const char *line, char ***argvp)
             }
         }
         word[w] = '\0';
-        if (n + 2 > cap) {
+        if (n + 3 > cap) {
             cap *= 2;
             argv = xrealloc(argv, cap * sizeof *argv);
         }
@@ -216,7 +216,10 @@ cmd_tokenize(const char *line, char ***argvp)
             argv[n++] = NULL;
         else if (!quoted && strcmp(word, ">") == 0)
             argv[n++] = cmd_redirect_word;
-        else
+        else if (gt && w > 1) {
+            argv[n++] = cmd_redirect_word;        /* ">FILE": the file is the rest */
+            argv[n++] = xstrdup(word + 1);
+        } else
             argv[n++] = xstrdup(word);
     }
     free(word);
@@ -298,7 +301,7 @@ run_one(struct session *s, int argc, char **argv)
     }
     sd_interrupted = 0;
     struct timespec t0, c0;
-    int timing = s->timer;    /* not `timer on` itself */
+    int timing = s->timer && !sdmpi_quiet();  /* not `timer on` itself; rank 0 alone */
     if (timing) {
         clock_gettime(CLOCK_MONOTONIC, &t0);
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);

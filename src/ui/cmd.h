@@ -183,7 +183,8 @@ enum cmd_retval cmd_execute_line(struct session *s, const char *line);
 int cmd_tokenize(const char *line, char ***argv);
 void cmd_free_words(int argc, char **argv);
 /* The word an unquoted ">" becomes (compare the pointer): `CMD > FILE`
- * sends that command's text output to FILE; a quoted ">" is a word. */
+ * (or `CMD >FILE`, split in two) sends that command's text output to
+ * FILE; a quoted ">" is a word. */
 extern char *const cmd_redirect_word;
 
 /* Print "usage: NAME USAGE" as an error (of the form sub, or every form). */
