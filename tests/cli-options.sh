@@ -137,6 +137,10 @@ else echo "not ok $n - ... run in turn: $(tr '\n' ' ' < "$tmp/out")"; fail=1; fi
 t "a failing shell command" 1 "$S" -b --no-init --allow-shell -c "!exit 3"
 has "... is an error with its status" err "system: 'exit 3' exited with status 3"
 t "pwd in batch" 0 "$S" -b --no-init -c pwd
+t "-x echoes a shell command too" 0 "$S" -b --no-init -x --allow-shell -c "echo a; !echo b"
+n=$((n + 1))
+if [ "$(tr '\n' ' ' < "$tmp/out")" = "echo a a !echo b b " ]; then echo "ok $n - ... before its output"
+else echo "not ok $n - ... before its output: $(tr '\n' ' ' < "$tmp/out")"; fail=1; fi
 # timer: each command's time on stderr, never in the output.
 t "timer on" 0 "$S" -b --no-init -c "timer on; geometry > $tmp/g.txt; echo x; timer off; echo y"
 has "... times each command on stderr" err "^time: real [0-9.]* s, cpu [0-9.]* s$"

@@ -430,6 +430,8 @@ cmd_execute_line(struct session *s, const char *line)
                 || (sd_interrupted && (!s->interactive || s->depth > 0)))
                 return before;
         }
+        if (s->echo)
+            fprintf(s->out, "%s\n", bang);   /* -x, as run_one echoes */
         enum cmd_retval brc = cmd_system(s, bang + 1);
         if (brc == CMD_ERROR)
             s->nerr++;
