@@ -47,7 +47,8 @@ while [ "$b" -le "$nb" ]; do
     '$ src/spurdyn')
         # The tour.
         sed -n 's/^spurdyn> //p' "$tmp/blk" > "$tmp/w/tour.sd"
-        (cd "$tmp/w" && "$S" -b --no-init tour.sd > tour.out 2> tour.err)
+        # An interactive session, where the shell escapes are allowed.
+        (cd "$tmp/w" && "$S" -b --no-init --allow-shell tour.sd > tour.out 2> tour.err)
         rc=$?
         want=$(grep -n 'refused' "$tmp/w/tour.sd" | cut -d: -f1 | tr '\n' ' ')
         got=$(sed -n 's/^tour\.sd:\([0-9]*\): error: .*/\1/p' "$tmp/w/tour.err" | sort -un | tr '\n' ' ')
