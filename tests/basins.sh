@@ -12,6 +12,7 @@
 # Ctrl-C keeps the finished cells.  Coarse numerics (256 steps, 300 + 100
 # periods) keep it to seconds.  TAP output.
 set -u
+. "$(dirname "$0")/features.sh"
 S="$SPURDYN"
 tmp=$(mktemp -d) || exit 99
 trap 'rm -rf "$tmp"' EXIT
@@ -133,11 +134,11 @@ ok "basins and basins sample without a grid say what to run" \
 
 # Ctrl-C keeps the finished cells and says how many.
 # The signal must reach the grid, not the `set` before it (which builds the
-# contact tables: over a second under ASan on a loaded machine, and a Ctrl-C
-# there ends the line); the grid takes minutes, so 3 s is safe both ways.
+# contact tables: a fraction of a second of CPU, and a Ctrl-C there ends the
+# line); the grid takes minutes of CPU, so it is sent after 3 s of CPU.
 "$S" -b --no-init -c "$P; basins x -2 2 300 v -2 2 300 --no-early" > ci 2> ce &
 pid=$!
-sleep 3
+wait_cpu $pid 3
 kill -INT $pid
 wait $pid
 r=$?

@@ -32,3 +32,18 @@ skip_unless() {
     echo "ok $n - $2 # SKIP built without $1"
     return 1
 }
+# wait_cpu PID SECONDS: wait until process PID has used SECONDS of CPU time
+# (all its threads; /proc), or has ended.  A test that interrupts a long
+# computation waits for it to be computing, not for a time that depends on
+# the machine's speed: the set-up before it takes a small fixed amount of
+# CPU, the computation minutes.  Without /proc it sleeps SECONDS.
+wait_cpu() {
+    if [ ! -r "/proc/$1/stat" ]; then sleep "$2"; return; fi
+    tck=$(getconf CLK_TCK 2>/dev/null || echo 100)
+    while [ -r "/proc/$1/stat" ]; do
+        # utime and stime: fields 14 and 15 after the command name's ')'.
+        t=$(sed 's/.*) //' "/proc/$1/stat" 2>/dev/null | awk -v k="$tck" '{print int(($12 + $13) * 100 / k)}')
+        [ -n "$t" ] && [ "$t" -ge $(( $2 * 100 )) ] && return
+        sleep 0.05
+    done
+}

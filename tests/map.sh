@@ -190,7 +190,7 @@ ok "continue2 of an unknown kind is refused" \
 # Ctrl-C keeps the finished cells and says how many.
 "$S" -b --no-init -c "map omega 0.5 2.5 200 Fm 0 0.2 100" > ci 2> ce &
 pid=$!
-sleep 1
+wait_cpu $pid 2
 kill -INT $pid
 wait $pid
 r=$?

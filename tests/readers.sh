@@ -1,8 +1,7 @@
 #!/bin/sh
 # readers.sh - hostile input for every reader (issue 12): each case must end
-# with the expected exit status and message, within a time bound (5 s, 20 s
-# under a sanitizer) and, in a build without a sanitizer, 100 MiB of address
-# space.  Fixtures are in tests/readers/; big inputs (/dev/zero, long lines,
+# with the expected exit status and message, without hanging (60 s) and,
+# in a build without a sanitizer, within 100 MiB of address space.  Fixtures are in tests/readers/; big inputs (/dev/zero, long lines,
 # fan-outs of `source`) are made here.  TAP output.
 set -u
 S="$SPURDYN"
@@ -12,14 +11,14 @@ trap 'rm -rf "$tmp"' EXIT
 cp "$src"/* "$tmp"/ || exit 99
 cd "$tmp" || exit 99
 
-# ASan reserves terabytes of address space and runs slower: no memory bound
-# there, and a looser time bound (a hang is still caught).
+# ASan reserves terabytes of address space: no memory bound there.
+# No test depends on the machine's speed (issue 24 item 1): a hang is
+# caught by `timeout 60` (exit 124), about 100 times the slowest case
+# (0.5 s); the time each case took is printed, not judged.
 if ldd "$S" 2>/dev/null | grep -q 'libasan\|libubsan'; then
-    mem=unlimited; secs=20
+    mem=unlimited
 else
-    # Alone the slowest case takes about 0.5 s; the bound leaves room for a
-    # loaded machine (make -j2 check beside other builds) yet catches a hang.
-    mem=102400; secs=5
+    mem=102400
 fi
 n=0; fail=0
 
@@ -33,10 +32,10 @@ run() {
     t1=$(date +%s%N)
     ms=$(( (t1 - t0) / 1000000 ))
     n=$((n + 1))
-    if [ "$rc" = "$want" ] && [ "$ms" -le $((secs * 1000)) ]; then
+    if [ "$rc" = "$want" ]; then
         echo "ok $n - $desc (exit $rc, ${ms} ms)"
     else
-        echo "not ok $n - $desc: exit $rc (want $want), ${ms} ms (bound ${secs} s)"
+        echo "not ok $n - $desc: exit $rc (want $want; 124: still running after 60 s), ${ms} ms"
         sed 's/^/# /' err | head -n 5
         fail=1
     fi

@@ -3,19 +3,20 @@
 # (issue 12), and the chunk index past 2^31.  The inputs are made
 # here by mutating a sweep file the program has just saved, so a new format
 # version or key hash does not make them stale; each case must end with
-# exit 1, the message, within 5 s (20 s under a sanitizer) and 100 MiB of
+# exit 1, the message, without hanging (60 s) and within 100 MiB of
 # address space.  TAP output.
 set -u
 S="$SPURDYN"
 tmp=$(mktemp -d) || exit 99
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 99
+# No test depends on the machine's speed (issue 24 item 1): a hang is
+# caught by `timeout 60` (exit 124), about 100 times the slowest case
+# (0.5 s); the time each case took is printed, not judged.
 if ldd "$S" 2>/dev/null | grep -q 'libasan\|libubsan'; then
-    mem=unlimited; secs=20
+    mem=unlimited
 else
-    # Alone the slowest case takes about 0.5 s; the bound leaves room for a
-    # loaded machine (make -j2 check beside other builds) yet catches a hang.
-    mem=102400; secs=5
+    mem=102400
 fi
 n=0; fail=0
 run() {  # run DESCRIPTION WANT_RC ARGS...
@@ -25,10 +26,10 @@ run() {  # run DESCRIPTION WANT_RC ARGS...
     rc=$?
     ms=$(( ($(date +%s%N) - t0) / 1000000 ))
     n=$((n + 1))
-    if [ "$rc" = "$want" ] && [ "$ms" -le $((secs * 1000)) ]; then
+    if [ "$rc" = "$want" ]; then
         echo "ok $n - $desc (exit $rc, ${ms} ms)"
     else
-        echo "not ok $n - $desc: exit $rc (want $want), ${ms} ms (bound ${secs} s)"
+        echo "not ok $n - $desc: exit $rc (want $want; 124: still running after 60 s), ${ms} ms"
         sed 's/^/# /' err | head -n 3; fail=1
     fi
 }

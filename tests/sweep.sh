@@ -103,7 +103,7 @@ ok "bifurcation: a density plot and the exponent strip, 80 columns, ASCII" \
 # Ctrl-C keeps the finished points and says how many.
 "$S" -b --no-init -c "$P; sweep omega 0.5 2.5 4001 --transient 300 --keep 100" > ci 2> ce &
 pid=$!
-sleep 1
+wait_cpu $pid 2
 kill -INT $pid
 wait $pid
 r=$?
