@@ -3,7 +3,8 @@
 # item 4): a run too short to classify says so; `orbit N` reports the
 # least period of the orbit it found; a runaway from RK4's step says so and
 # names the steps that are stable, and those steps do run; the refinement
-# of transitions gives the same lines on one thread and two.  TAP output.
+# of transitions gives the same lines on one thread and two; lyap --until
+# shows its doublings as they end.  TAP output.
 set -u
 S="$SPURDYN"
 tmp=$(mktemp -d) || exit 99
@@ -32,6 +33,10 @@ ok "a runaway from RK4's step says so and names the steps (${need:-none})" \
    "[ $r = 1 ] && grep -q 'beyond RK4.s stability limit' e && [ -n \"$need\" ]"
 "$S" -b --no-init -c "set omega 0.001 steps ${need:-1}; run 1" > o 2> e
 ok "at the steps it names, the same run does not run away" "[ $? = 0 ] && grep -q '^run: 1 periods' o"
+
+"$S" -b --no-init -c 'set Fm 0.1 xi 0.15 eps 0.2 omega 1.5 steps 128; run 300; lyap 50 --until 0.001' > o 2> e
+ok "lyap --until shows each doubling as it ends, then the estimate" \
+   "[ \$(grep -c '^lyap --until 0.001: [0-9]* periods: lambda1 = .*; doubling\$' o) -ge 1 ] && grep -q '^standard error .* per unit tau' o"
 
 R='set Fm 0.1 xi 0.15 eps 0.2 steps 256; sweep omega 0.8 0.9 11 --transient 200 --keep 50; sweep transitions --refine orbit'
 "$S" -b --no-init -j 1 -c "$R" > r1 2>&1

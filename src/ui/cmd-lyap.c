@@ -5,6 +5,7 @@
 #include "cmd.h"
 #include "core/orbit.h"
 #include "dyn.h"
+#include "progress.h"
 #include "session.h"
 
 #define LYAP_UNTIL_CAP 1048576  /* periods --until may reach */
@@ -32,16 +33,26 @@ cmd_lyap_exec(struct session *s, const struct cmd_args *args)
         return CMD_ERROR;
     }
     lyap_result a, b;
-    if (dyn_lyap(s, both ? 1 : method, n, &a) != 0)
-        return CMD_ERROR;
+    /* The progress line at the prompt, each doubling of --until a stage. */
+    struct progress pr;
+    progress_begin(s, &pr, "lyap", "periods");
+    s->progress = &pr;
+    int lrc = dyn_lyap(s, both ? 1 : method, n, &a);
     /* --until: double the periods until the batch-means standard error is
-     * below the target, at most LYAP_UNTIL_CAP periods (Ctrl-C stops). */
+     * below the target, at most LYAP_UNTIL_CAP periods (Ctrl-C stops); a
+     * line per doubling as it ends, so a long estimate shows its way. */
     int64_t nn = a.periods;
-    while (until > 0.0 && !(a.se < until) && nn < LYAP_UNTIL_CAP) {
+    while (lrc == 0 && until > 0.0 && !(a.se < until) && nn < LYAP_UNTIL_CAP) {
+        fprintf(s->out, "lyap --until %g: %lld periods: lambda1 = %.6g, standard error %.3g; "
+                "doubling\n", until, (long long)a.periods, a.lambda, a.se);
+        fflush(s->out);
         nn = 2 * nn < LYAP_UNTIL_CAP ? 2 * nn : LYAP_UNTIL_CAP;
-        if (dyn_lyap(s, both ? 1 : method, nn, &a) != 0)
-            return CMD_ERROR;
+        lrc = dyn_lyap(s, both ? 1 : method, nn, &a);
     }
+    s->progress = NULL;
+    progress_end(&pr);
+    if (lrc != 0)
+        return CMD_ERROR;
     const char *what = a.lambda > s->params.lyap_tol     ? "positive: chaos"
                        : fabs(a.lambda) <= s->params.lyap_tol ? "about zero: quasi-periodic"
                                                              : "negative: a stable orbit";
