@@ -87,6 +87,8 @@ while [ "$b" -le "$nb" ]; do
                 skip "README block $b: '$line'" "builds or runs the suite this test is part of" ;;
             mpirun*)
                 if [ $has_mpi = 1 ]; then
+                    # As written, with more ranks than this machine's cores.
+                    sed -i 's/^mpirun /mpirun --oversubscribe /' "$tmp/cmd"
                     (cd "$tmp/w" && sh "$tmp/cmd" < /dev/null > out 2>&1)
                     ok "README block $b: '$line' runs" "[ $? = 0 ]"
                 else skip "README block $b: '$line'" "built without MPI or no mpirun"; fi ;;
