@@ -12,7 +12,7 @@ sock="sdsize$$"
 check() { if "$@"; then pass "$desc"; else flunk "$desc"; fi; }
 # wait_row ROW PATTERN [SECONDS]: poll until screen row ROW (1-based) matches.
 wait_row() {
-    i=0; lim=$(( ${3:-10} * 10 ))
+    i=0; lim=$(( ${3:-10} * 10 * slack ))
     while [ $i -lt $lim ]; do
         screen | sed -n "$1p" | grep -Eq -- "$2" && return 0
         sleep 0.1; i=$((i + 1))
@@ -29,7 +29,7 @@ frame_width() { screen | grep -E '^ *\+-{20,}' | tail -n 1 | awk '{ print length
 # wait_frame WIDTH: poll until the last frame is WIDTH columns wide.
 wait_frame() {
     i=0
-    while [ $i -lt 50 ]; do
+    while [ $i -lt $(( 50 * slack )) ]; do
         [ "$(frame_width)" = "$1" ] && return 0
         sleep 0.1; i=$((i + 1))
     done

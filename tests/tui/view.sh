@@ -12,7 +12,7 @@ check() { if "$@"; then pass "$desc"; else flunk "$desc"; fi; }
 # wait_file_grep FILE PATTERN: poll until FILE exists and holds PATTERN.
 wait_file_grep() {
     i=0
-    while [ $i -lt 50 ]; do
+    while [ $i -lt $(( 50 * slack )) ]; do
         [ -f "$1" ] && grep -q -- "$2" "$1" && return 0
         sleep 0.1; i=$((i + 1))
     done
@@ -20,7 +20,7 @@ wait_file_grep() {
 }
 # wait_row ROW PATTERN [SECONDS]: poll until screen row ROW (1-based) matches.
 wait_row() {
-    i=0; lim=$(( ${3:-10} * 10 ))
+    i=0; lim=$(( ${3:-10} * 10 * slack ))
     while [ $i -lt $lim ]; do
         screen | sed -n "$1p" | grep -Eq -- "$2" && return 0
         sleep 0.1; i=$((i + 1))
