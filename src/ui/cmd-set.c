@@ -41,10 +41,12 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
         if (d == NULL) {
             /* `set output FILE` (gnuplot): output is a command of its own. */
             const struct cmd_entry *c = cmd_find(name, NULL, 0);
-            if (c != NULL && strcmp(c->name, name) == 0)
+            if (c != NULL && strcmp(c->name, name) == 0) {
+                /* A command with forms (sweep, map) declares no args. */
+                const char *ca = c->args != NULL ? c->args : "";
                 sess_error(s, "set: '%s' is not a parameter but a command of its own "
-                              "(`%s%s%s`; `help %s`)", name, name, c->args[0] ? " " : "",
-                           c->args, name);
+                              "(`%s%s%s`; `help %s`)", name, name, ca[0] ? " " : "", ca, name);
+            }
             else
                 sess_error(s, "%s", err.msg);
             return CMD_ERROR;
