@@ -62,6 +62,10 @@ if have ncurses; then
     desc="a resize redraws: the panes span the new width"
     check wait_row 3 '^.{110,}$' 5
     T resize-window -t sd -x 100 -y 30
+    # The view takes this resize before q: a q read first would leave it for
+    # the next view to find (ASan builds under load saw that race).
+    desc="a second resize redraws: the status line is back on row 30"
+    check wait_row 30 '^period [0-9]+ +motion:' 5
 
     T send-keys -t sd 'q'
     desc="q returns to the prompt with a summary"; check wait_for '^view: .*omega=1\.21.*: P-' 5
