@@ -223,15 +223,16 @@ check_state(const model *m, const integ_state *st, double tau, sd_err *err)
                           "(x = %g, x' = %g) near tau = %.10g", st->x, st->v, tau);
     if (fabs(st->x) > m->xbound) {
         int need = m->method == SD_METHOD_RK4 ? model_rk4_steps_min(m) : 0;
-        if (need > m->steps)
+        if (need > m->steps) {
             /* The step, not the model: RK4 amplifies the mesh's own oscillation. */
+            double h = m->T / m->steps, lam = model_lambda_max(m);
             return sd_err_set(err, SD_ERUNAWAY, "runaway: |x| = %.6g exceeds the bound %.6g "
                               "near tau = %.10g: the RK4 step T/steps = %.4g times the mesh's "
                               "fastest rate %.4g is %.3g, beyond RK4's stability limit %.3g; "
                               "steps >= %d is stable at this omega (`set steps %d`)",
-                              fabs(st->x), m->xbound, tau, m->T / m->steps,
-                              model_lambda_max(m), m->T / m->steps * model_lambda_max(m),
-                              RK4_STABLE, need, need);
+                              fabs(st->x), m->xbound, tau, h, lam, h * lam, RK4_STABLE, need,
+                              need);
+        }
         return sd_err_set(err, SD_ERUNAWAY, "runaway: |x| = %.6g exceeds the bound %.6g "
                           "near tau = %.10g%s", fabs(st->x), m->xbound, tau,
                           m->method == SD_METHOD_RK4 ? " (the RK4 step is within its "

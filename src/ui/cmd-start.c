@@ -13,19 +13,11 @@ cmd_start_exec(struct session *s, const struct cmd_args *a)
     int argc = a->argc;
     sd_start sp = {.kind = SD_START_REST, .periods = s->params.transient,
                    .stages = SD_START_STAGES};
-    const char *w = argv[1];
+    /* The forms declare each protocol's arguments; the parser has counted them. */
+    const char *w = a->sub->name;
     long n;
-    if (strcmp(w, "rest") == 0) {
-        if (argc != 2) {
-            sess_error(s, "start: rest takes no argument");
-            return CMD_ERROR;
-        }
-    } else if (strcmp(w, "noimpact") == 0) {
+    if (strcmp(w, "noimpact") == 0) {
         sp.kind = SD_START_NOIMPACT;
-        if (argc > 3) {
-            sess_error(s, "start: noimpact takes one argument, the periods");
-            return CMD_ERROR;
-        }
         if (argc == 3) {
             if (cmd_arg_int(s, argv[2], "start: periods", 1, 100000000, &n) != 0)
                 return CMD_ERROR;
@@ -33,19 +25,11 @@ cmd_start_exec(struct session *s, const struct cmd_args *a)
         }
     } else if (strcmp(w, "state") == 0) {
         sp.kind = SD_START_STATE;
-        if (argc != 4) {
-            sess_error(s, "start: state takes X and V");
-            return CMD_ERROR;
-        }
         if (cmd_arg_double(s, argv[2], "start: X", &sp.x) != 0
             || cmd_arg_double(s, argv[3], "start: V", &sp.v) != 0)
             return CMD_ERROR;
     } else if (strcmp(w, "ramp") == 0) {
         sp.kind = SD_START_RAMP;
-        if (argc < 4 || argc > 6) {
-            sess_error(s, "start: ramp takes PARAM FROM [STAGES [PERIODS]]");
-            return CMD_ERROR;
-        }
         sd_err err;
         sp.param = params_lookup(argv[2], &err);
         if (sp.param == NULL) {
@@ -74,9 +58,6 @@ cmd_start_exec(struct session *s, const struct cmd_args *a)
                 return CMD_ERROR;
             sp.periods = n;
         }
-    } else {
-        sess_error(s, "start: unknown protocol '%s' (rest, noimpact, state, ramp)", w);
-        return CMD_ERROR;
     }
     if (sess_model(s) != 0)
         return CMD_ERROR;
@@ -120,9 +101,18 @@ cmd_start_exec(struct session *s, const struct cmd_args *a)
     return CMD_OK;
 }
 
+static const struct cmd_sub start_subs[] = {
+    {"rest", "", "(x0, v0), as `run --from-rest`", 0, 0, CMD_STATE, CMPL_NONE, NULL, NULL},
+    {"noimpact", "[N]", "the no-impact model's state after N periods from rest", 0, 1,
+     CMD_STATE, CMPL_NONE, NULL, NULL},
+    {"state", "X V", "the state (X, V), as `ic X V`", 2, 2, CMD_STATE, CMPL_NONE, NULL, NULL},
+    {"ramp", "PARAM FROM [STAGES [PERIODS]]", "continuation in PARAM from FROM to its value",
+     2, 4, CMD_STATE, CMPL_PARAM, NULL, NULL},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+};
+
 const struct cmd_entry cmd_start_entry = {
     .name = "start",
-    .args = "rest | noimpact [N] | state X V | ramp PARAM FROM [STAGES [PERIODS]]",
     .help = "start the trajectory from a named protocol's state (tau = 0; logs cleared)",
     .longhelp =
         "Sets the state the next `run` starts from, at tau = 0, by a start\n"
@@ -139,7 +129,7 @@ const struct cmd_entry cmd_start_entry = {
         "                 10) to its present value, PERIODS periods at each (default\n"
         "                 transient), the state carried over.\n"
         "Where attractors coexist, the protocol decides which one `run` reports.",
-    .min_args = 1, .max_args = 5,
-    .flags = CMD_STATE | CMD_SLOW,
+    .flags = CMD_SLOW,
+    .subs = start_subs,
     .exec = cmd_start_exec
 };

@@ -214,7 +214,7 @@ contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, si
     progress_begin(s, &pr, "sweep transitions --refine orbit", "transitions");
     progress_stage(&pr, NULL, "transitions", (long)n);
     int nbif = 0, nnot = 0;
-    volatile int stop = 0;
+    int stop = 0;             /* set by the first interrupted transition */
     int nt = 1;
 #ifdef _OPENMP
     nt = env.threads > 0 ? env.threads : omp_get_max_threads();
@@ -224,22 +224,36 @@ contui_refine(struct session *s, const sweep *sw, const sweep_transition *tr, si
 #endif
     for (long i = 0; i < (long)n; i++) {
         char line[1600];
-        int kind = 0, rc = SD_EINTR;
-        if (!stop && !SD_CANCELLED(&sd_interrupted))
+        int kind = 0, rc = SD_EINTR, stopped;
+#ifdef _OPENMP
+#pragma omp atomic read
+#endif
+        stopped = stop;
+        if (!stopped && !SD_CANCELLED(&sd_interrupted))
             rc = refine_one(sw, &env, pd, uf, &tr[i], line, sizeof line, &kind);
-        if (rc == SD_EINTR)
+        if (rc == SD_EINTR) {
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
             stop = 1;
+        }
         sd_progress_add(&pr.pg, 1);
 #ifdef _OPENMP
 #pragma omp ordered
 #endif
-        if (!stop) {
-            fputs(line, f);
-            fflush(f);
-            if (kind)
-                nbif++;
-            else
-                nnot++;
+        {
+#ifdef _OPENMP
+#pragma omp atomic read
+#endif
+            stopped = stop;
+            if (!stopped) {
+                fputs(line, f);
+                fflush(f);
+                if (kind)
+                    nbif++;
+                else
+                    nnot++;
+            }
         }
     }
     (void)nt;
