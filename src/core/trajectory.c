@@ -8,7 +8,11 @@
 
 /* The history ring holds keep (nivl + TRAJ_HIST_SLACK) samples: one per
  * interval and up to TRAJ_HIST_SLACK event points per period on average,
- * but never more than TRAJ_HIST_MAX samples (about 200 MB). */
+ * but never more than TRAJ_HIST_MAX samples (about 200 MB).  A period
+ * with more (the graded sub-steps of impact episodes write about 64 a
+ * bounce) grows it while it is written (hist_room), so that the kept
+ * window is whole in it: a phase portrait of the last `keep` periods
+ * draws all of them. */
 #define TRAJ_HIST_SLACK 16
 #define TRAJ_HIST_MAX ((size_t)1 << 22)
 #define TRAJ_RUNS_MIN 4096
@@ -45,6 +49,7 @@ clear_logs(traj *t)
 {
     t->hist.head = t->hist.count = 0;
     t->hist.total = 0;
+    t->hist_marked = 0;
     t->npts = 0;
     t->ev_head = t->ev_count = 0;
     t->ev_total = 0;
@@ -237,6 +242,8 @@ ensure_buffers(traj *t, const model *m, sd_err *err)
         t->hist.total = 0;
         t->hist_keep = keep;
         t->hist_nivl = m->nivl;
+        t->hist_pp = 0;
+        t->hist_marked = 0;
     }
     if (t->ev == NULL) {
         size_t max = (size_t)keep * 64;
@@ -386,6 +393,43 @@ traj_run_begin(traj *t, const model *m, int64_t n, sd_err *err)
     return SD_OK;
 }
 
+/* Before a period written to the ring: room for keep + 1 periods of the
+ * most samples a period has written so far (each of the last keep is at
+ * most that), so that the period does not overwrite any sample of the
+ * keep - 1 before it.  The ring is copied in order into a larger one (at
+ * least half again as large; at most four times its first size, which
+ * traj_mem_estimate counts, and TRAJ_HIST_MAX); when memory is short
+ * it stays, and the window held is then shorter (the figures say which
+ * periods they draw). */
+static void
+hist_room(traj *t)
+{
+    integ_ring *r = &t->hist;
+    if (t->hist_marked && r->total - t->hist_mark > t->hist_pp)
+        t->hist_pp = (size_t)(r->total - t->hist_mark);
+    t->hist_mark = r->total;
+    t->hist_marked = 1;
+    double want = ((double)t->hist_keep + 1.0) * (double)t->hist_pp;
+    size_t first = (size_t)t->hist_keep * (size_t)(t->hist_nivl + TRAJ_HIST_SLACK);
+    size_t most = first <= TRAJ_HIST_MAX / 4 ? 4 * first : TRAJ_HIST_MAX;
+    if (want <= (double)r->cap || r->cap >= most)
+        return;
+    size_t cap = r->cap + r->cap / 2;
+    if ((double)cap < want)
+        cap = want < (double)most ? (size_t)want : most;
+    if (cap > most)
+        cap = most;
+    integ_sample *b = malloc(cap * sizeof *b);
+    if (b == NULL)
+        return;
+    for (size_t i = 0; i < r->count; i++)
+        b[i] = *integ_ring_at(r, i);
+    free(r->buf);
+    r->buf = b;
+    r->cap = cap;
+    r->head = r->count;   /* < cap: the ring grew */
+}
+
 int
 traj_period_begin(traj *t, int64_t k, int64_t n, const sd_cancel *cancel, sd_err *err)
 {
@@ -397,6 +441,10 @@ traj_period_begin(traj *t, int64_t k, int64_t n, const sd_cancel *cancel, sd_err
         return rc;
     /* Only the last `keep` periods of a run can survive in the ring. */
     t->ws.ring = !t->no_hist && n - k <= (int64_t)t->hist_keep ? &t->hist : NULL;
+    if (t->ws.ring != NULL)
+        hist_room(t);
+    else
+        t->hist_marked = 0;
     save_take(t, &t->save);
     return SD_OK;
 }

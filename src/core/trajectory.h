@@ -122,6 +122,9 @@ typedef struct traj {
     integ_ring hist;          /* samples, owned */
     int hist_keep;            /* periods the ring was sized for */
     int hist_nivl;            /* intervals per period it was sized for */
+    uint64_t hist_mark;       /* hist.total at the start of the period in hand */
+    size_t hist_pp;           /* most samples a period has written to it */
+    int hist_marked;          /* hist_mark is of the period before */
     int no_hist;              /* 1: no ring at all (a sweep's point reads no
                                  samples; 16 lanes of rings of 100 periods are
                                  21 MB the lanes would write through the cache) */
@@ -179,7 +182,8 @@ void traj_run_end(traj *t, int64_t k);
 /* Bytes that t and m will hold after traj_run(t, m, n) (after a reset first
  * when from_rest): the history ring, the event and run rings as
  * ensure_buffers sizes them for m, the Poincare points at their doubled
- * capacity, and the model's interval grid.  An
+ * capacity, and the model's interval grid (the ring at its first size: a
+ * run whose periods write more samples grows it, to at most 4 times).  An
  * estimate for refusing a run before it starts (a double: it may exceed
  * size_t's range in the arithmetic, never in a real allocation). */
 double traj_mem_estimate(const traj *t, const model *m, int64_t n, int from_rest);

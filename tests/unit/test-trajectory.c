@@ -128,6 +128,51 @@ test_incremental(const char *name, const sd_params *p)
     model_free(&m);
 }
 
+/* The history ring holds the whole kept window also when impact episodes
+ * write more samples a period than its first size allows (their graded
+ * sub-steps): at omega 1.5 with boundary impacts the P-3 orbit bounces in
+ * every period.  After 130 periods with keep 50 the oldest sample is the
+ * first step's end of period 81 (the window's first period: a run writes
+ * to the ring only in its last `keep` periods), the samples run in time
+ * order across the growth, and after a second run the ring still holds
+ * the whole window (it may hold more: it grew for the largest period). */
+static void
+test_hist_window(const sd_params *p0)
+{
+    sd_params p = *p0;
+    model m;
+    traj t;
+    sd_err e;
+    p.keep = 50;
+    p.omega = 1.5;
+    model_init(&m);
+    traj_init(&t);
+    int rc = model_build(&m, &p, &G, NULL, &e);
+    size_t first = (size_t)p.keep * (size_t)(m.nivl + 16);
+    rc |= traj_run(&t, &m, 130, NULL, &e);
+    size_t nh = traj_hist_count(&t);
+    ok(rc == SD_OK && nh > first,
+       "impact ring: more samples than its first size hold (%zu > %zu)", nh, first);
+    double T = 2.0 * M_PI / m.omega;
+    double h = T / (double)p.steps;   /* the longest step of the grid */
+    ok(nh > 0 && traj_hist_at(&t, 0)->tau > 80.0 * T
+       && traj_hist_at(&t, 0)->tau <= 80.0 * T + 1.000001 * h,
+       "impact ring: the oldest sample is period 81's first step (tau/T %.6f, step %.3g T)",
+       nh > 0 ? traj_hist_at(&t, 0)->tau / T : NAN, h / T);
+    int ordered = 1;
+    for (size_t i = 1; i < nh; i++)
+        ordered &= traj_hist_at(&t, i)->tau >= traj_hist_at(&t, i - 1)->tau;
+    ok(ordered, "impact ring: %zu samples in time order across the growth", nh);
+    rc = traj_run(&t, &m, 70, NULL, &e);
+    nh = traj_hist_count(&t);
+    ok(rc == SD_OK && nh > 0 && traj_hist_at(&t, 0)->tau <= 150.0 * T + 1.000001 * h
+       && traj_hist_at(&t, nh - 1)->tau >= 200.0 * T - 1e-9 * T,
+       "impact ring: after 70 more periods it holds periods 151..200 whole (from tau/T %.6g)",
+       nh > 0 ? traj_hist_at(&t, 0)->tau / T : NAN);
+    traj_free(&t);
+    model_free(&m);
+}
+
 /* The event ring starts small and doubles while it has not wrapped: it
  * must keep exactly what a ring of its full size keeps.  Two runs that
  * differ only in keep (8: a ring of TRAJ_EVENTS_MIN events; 400: 25600)
@@ -278,6 +323,9 @@ main(void)
     p.method = SD_METHOD_RK8PD;
     p.tol = 1e-9;
     test_incremental("rk8pd", &p);
+    base(&p);
+    p.impacts = SD_IMPACTS_BOUNDARY;
+    test_hist_window(&p);
     base(&p);
     p.impacts = SD_IMPACTS_BOUNDARY;
     test_event_ring(&p);
