@@ -129,6 +129,7 @@ ok "the success line: file, size, what was drawn" \
 xbar="x$(printf '\314\204')"; dot=$(printf '\313\231')
 omega=$(printf '\317\211'); tau=$(printf '\317\204'); phi=$(printf '\317\206')
 lambda=$(printf '\316\273'); micro=$(printf '\302\265')
+nu=$(printf '\316\275'); eta=$(printf '\316\267'); le=$(printf '\342\211\244'); pm=$(printf '\302\261')
 has() { grep -qF -- "$2" "fig-$1.gp"; }
 # paper style at 800 pixels: 8/240.9 of the width is 26.6 pixels, 20 points
 # of pngcairo (4/3 pixel a point); lines 0.5/240.9 of it, 1.66 pixels.
@@ -148,7 +149,18 @@ ok "stiffness: phi, k with a power of ten and N/m (no 1e+09 ticks)" \
 ok "impact: micro-seconds as the sign" "has impact '($micro''s)'"
 ok "compact parameter key: symbols, no run metadata in the title" \
    "has phase 'set title \"{/:Italic F}_m = 0.5, {/:Italic $omega} = 1.2' && ! grep '^set title' fig-phase.gp | grep -q 'trajectory:'"
-ok "names from tables escaped (hub_ratio shows its underscore)" "has stiffness 'hub\\\\_ratio = 0.5'"
+ok "parameters typeset as show names them (hub_ratio as r_int/r_f, no code identifier)" \
+   "has stiffness '{/:Italic r}_{int}/{/:Italic r}_f = 0.5' && ! grep '^set title' fig-stiffness.gp | grep -q hub"
+ok "friction: the lubricant as show names it (nu_0, composite RMS roughness S)" \
+   "has friction '{/:Italic $nu}_0 = 30 cP' && has friction '{/:Italic S} = 0.4' \
+    && ! grep '^set title' fig-friction.gp | grep -q 'R}_a\\|$eta'"
+ok "meshforce-events: coinciding curves drawn once, the key naming both" \
+   "has meshforce-events 'title \"meshing-in, meshing-out\"' \
+    && has meshforce-events 'title \"double-to-single, single-to-double\"' \
+    && [ \$(grep -c '^\\\$d[0-9]* << EOD' fig-meshforce-events.gp) = 2 ]"
+ok "phase: only the backlash line the orbit comes near (D, not -D, from rest at x 0)" \
+   "has phase 'title \"backlash {/:Italic' && ! has phase 'backlash $pm' \
+    && has phase 'set offsets graph 0.02'"
 ok "one-entry keys left out, keys inside" \
    "grep -q '^unset key' fig-poincare.gp && grep -q '^set key top' fig-loadshare.gp && ! grep -q 'key below' fig-loadshare.gp"
 
@@ -160,7 +172,8 @@ ok "bifurcation: two panels sharing x (multiplot, one xrange, equal margins)" \
    "has bifurcation 'set multiplot' && has bifurcation 'unset multiplot' \
     && [ \$(grep -c '^plot ' fig-bifurcation.gp) = 2 ] && grep -q '^set xrange \[0.5:2.5\]' fig-bifurcation.gp \
     && [ \$(grep -c '^set lmargin' fig-bifurcation.gp) = 1 ] && has bifurcation '{/:Italic $lambda}_1' \
-    && has bifurcation 'set xlabel \"{/:Italic $omega}\"'"
+    && has bifurcation 'set xlabel \"{/:Italic $omega}\"' \
+    && has bifurcation 'set ylabel \"{/:Italic $lambda}_1 (1/{/:Italic $tau})\"'"
 psof() { sed -n 's/^plot \$d1 using 1:2 with points lt 1 pt 7 ps \([0-9.]*\) .*/\1/p' "$1" | head -n 1; }
 run "set Fm 0.1 xi 0.15 eps 0.2; sweep omega 0.5 2.5 201 --up --transient 5 --keep 2; \
 plot bifurcation to b201.png script b201.gp; plot bifurcation to b.png --size 400x300 script b201n.gp; sweep omega 0.5 2.5 2001 --up --transient 2 --keep 2; \
@@ -234,6 +247,8 @@ set figure_style screen; plot map to mls.png"
     ok "map: the key outside the frame, one entry per class in the order of the period" \
        "grep -q '^set key outside' m.gp && grep -o 'title \"[^\"]*\"' m.gp | tr '\n' ' ' \
         | grep -q 'P-1.*P-2.*P-3.*quasi-periodic.*chaos.*converging.*unresolved'"
+    ok "lyap map: the exponent's classes typeset (lambda_1, the relation as a sign)" \
+       "grep -qF 'title \"|{/:Italic $lambda}_1| $le 0.01\"' ml.gp && ! grep -q 'title \"[^\"]*lambda' ml.gp"
     ok "narrow map: x ticks 0.2 apart or more, no labels run together" \
        "awk '/^set xtics [0-9.]+\$/ { ok = \$3 >= 0.2 } END { exit !ok }' mn.gp"
     run "set omega 2 steps 256; basins x -2 2 21 v -2 2 21 --transient 200 --keep 30; plot basins to b.png script b.gp; \
@@ -344,7 +359,7 @@ ok "no valid points: the command fails with gnuplot's warning, no file" \
     && grep -q 'Skipping data file with no valid points' err && [ ! -e undef.png ] && no_tmp" || show_err
 run "run 20; plot phase to empty.png --xrange 5:6"
 ok "a zoom holding none of the data is refused, saying where the data are" \
-   "[ $rc = 1 ] && grep -q \"plot: --xrange holds none of the figure's data (x over -1\\.\\.\" err \
+   "[ $rc = 1 ] && grep -q \"plot: --xrange holds none of the figure's data (x over 3\\.5[0-9e-]*\\.\\.2\\.37\" err \
     && [ ! -e empty.png ]" || show_err
 run "stiffness --rows 40; plot stiffness --yrange 6.6:6.9 script zs.gp"
 ok "--yrange is in the axis's units (10^8 N/m for stiffness)" \

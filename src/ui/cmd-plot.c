@@ -421,7 +421,8 @@ const struct cmd_entry cmd_plot_entry = {
     .longhelp =
         "Draws the latest result of the command WHAT (stiffness, loadshare,\n"
         "friction, impact, meshforce, meshforce-events) or of `run` (phase:\n"
-        "the phase portrait with its Poincare points and the backlash x = +-D;\n"
+        "the phase portrait with its Poincare points and the backlash lines\n"
+        "x = -D, x = D that the orbit comes near;\n"
         "history [x|v|force|k|mode]: a variable over tau, force with the\n"
         "switching-impact peaks; poincare: the Poincare points; episode [N]:\n"
         "the contact force of one boundary-impact episode, the Nth of the\n"

@@ -629,6 +629,32 @@ class_symbol(const char *label, char used[][8], int n, char *out, size_t size)
     snprintf(out, size, "%s", want);
 }
 
+/* A class's key entry: its label, the exponent's classes ("lambda <= 0.01")
+ * with the symbol and the relation typeset. */
+static void
+class_title(char *out, size_t n, const char *label)
+{
+    static const char *const subst[][2] = {
+        {"lambda", "{/:Italic \xce\xbb}_1"}, {"<=", "\xe2\x89\xa4"}, {">=", "\xe2\x89\xa5"},
+    };
+    size_t len = 0;
+    out[0] = '\0';
+    for (const char *p = label; *p && len + 1 < n;) {
+        size_t k = 0, nsub = sizeof subst / sizeof subst[0];
+        while (k < nsub && strncmp(p, subst[k][0], strlen(subst[k][0])) != 0)
+            k++;
+        if (k < nsub) {
+            len += (size_t)snprintf(out + len, n - len, "%s", subst[k][1]);
+            p += strlen(subst[k][0]);
+        } else {
+            out[len++] = *p++;
+            out[len] = '\0';
+        }
+        if (len >= n)
+            len = n - 1;
+    }
+}
+
 /* PS_MAP: a box per row at (x, y), one step wide and high, filled by the
  * class index in pc's column: a colour each for the twelve largest
  * classes, a symbol in a neutral cell for the others; the key, one entry
@@ -680,7 +706,7 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
         if (count[k] > 0 && colour[k] < 0 && !named)
             snprintf(title[k], sizeof title[k], "%s = %s", sym[k], l);
         else
-            snprintf(title[k], sizeof title[k], "%s", l);
+            class_title(title[k], sizeof title[k], l);
     }
 
     char label[300];
@@ -887,6 +913,7 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     }
     if (table_series(s, f, tg, sp, t, pc, r0, r1) != 0)
         return -1;
+    figure_merge_equal(f);
     if ((sp->flags & PF_EPISODE) && f->n == 1) {
         /* The episode itself over its context (mesh or gap before and
          * after), each sample of it marked. */
@@ -980,8 +1007,9 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
         gp_printf(g, "set logscale x\n");
     if (sp->flags & PF_LOGY)
         gp_printf(g, "set logscale y\n");
-    if (sp->flags & PF_PHASE)
-        gp_printf(g, "set xzeroaxis lt 0 lc rgb \"#808080\"\n");
+    if (sp->flags & PF_PHASE)   /* the offsets keep a backlash line off the frame */
+        gp_printf(g, "set xzeroaxis lt 0 lc rgb \"#808080\"\n"
+                     "set offsets graph 0.02, graph 0.02, 0, 0\n");
     else if (sp->flags & PF_HIST)
         gp_printf(g, "set autoscale xfix\n");   /* time runs edge to edge */
     double fw = tg->width > 0 ? tg->width : GP_PIXELS_W;
@@ -1039,7 +1067,8 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     axis_label(label, sizeof label, sp->xlabel, t, pc->x, 1.0);
     gp_printf(g, "set xlabel ");
     gp_quote(g, label);
-    gp_printf(g, "\nset ylabel \"{/:Italic \xce\xbb}_1\"\n"
+    /* The exponent is a rate per unit of the dimensionless time tau. */
+    gp_printf(g, "\nset ylabel \"{/:Italic \xce\xbb}_1 (1/{/:Italic \xcf\x84})\"\n"
                  "set xzeroaxis lt 0 lc rgb \"#606060\" lw 1\n");
     /* Three or four ticks on the short panel. */
     struct extent le;

@@ -147,6 +147,7 @@ int skip_row(const struct plot_spec *sp, const struct table *t, size_t r);
 double cell(const struct table *t, size_t r, int c);
 const char *tag_of(const struct table *t, size_t r);
 void col_markup(char *buf, size_t n, const char *col);
+void figure_merge_equal(struct figure *f);
 const char *var_label(const char *var);
 void unit_text(char *buf, size_t n, const char *unit);
 void axis_label(char *buf, size_t n, const char *quantity, const struct table *t, int c, double scale);

@@ -33,8 +33,15 @@ static const char *const par_symbols[][2] = {
     {"eps", "{/:Italic \xce\xb5}"}, {"D", "{/:Italic D\xcc\x84}"}, {"z1", "{/:Italic z}_1"},
     {"z2", "{/:Italic z}_2"}, {"module", "{/:Italic m}"}, {"kappa", "{/:Italic \xce\xba}"},
     {"speed", "{/:Italic n}_1"}, {"power", "{/:Italic P}"},
-    {"viscosity", "{/:Italic \xce\xb7}"}, {"roughness", "{/:Italic R}_a"},
+    /* The lubricant as `show` names it (Xu et al.'s nu_0, the inlet
+     * dynamic viscosity, and S, the composite RMS roughness: not R_a,
+     * which is an arithmetic mean). */
+    {"viscosity", "{/:Italic \xce\xbd}_0"}, {"roughness", "{/:Italic S}"},
     {"restitution", "{/:Italic e}"}, {"contact_index", "{/:Italic n}"},
+    {"hub_ratio", "{/:Italic r}_{int}/{/:Italic r}_f"}, {"impact_damping", "{/:Italic c}_v"},
+    {"pulse_scale", "{/:Italic a}_{S1}"}, {"impact_k", "{/:Italic k}_{imp}"},
+    {"lsr", "load sharing"}, {"damping_law", "damping law"}, {"preload", "preload"},
+    {"xi_factor", "{/:Italic c}_{\xce\xbe}"},
 };
 
 /* ===================== Columns ===================== */
@@ -310,6 +317,44 @@ series_count(const struct series *sr)
     return k;
 }
 
+/* Series that coincide (the same points, to 1e-9 of their largest value)
+ * are drawn once, the key naming them all ("meshing-in, meshing-out"): a
+ * key must not promise a curve that lies hidden under another. */
+void
+figure_merge_equal(struct figure *f)
+{
+    for (int i = 0; i < f->n; i++)
+        for (int j = i + 1; j < f->n; j++) {
+            const struct series *a = &f->sr[i], *b = &f->sr[j];
+            if (a->n != b->n || a->n == 0 || a->y2 != b->y2 || a->lambda || b->lambda
+                || a->impulses || b->impulses)
+                continue;
+            double big = 0.0;
+            for (size_t k = 0; k < a->n; k++)
+                if (isfinite(a->y[k]))
+                    big = fmax(big, fabs(a->y[k]));
+            double tol = 1e-9 * big;
+            size_t k = 0;
+            for (; k < a->n; k++) {
+                int fa = isfinite(a->x[k]) && isfinite(a->y[k]);
+                int fb = isfinite(b->x[k]) && isfinite(b->y[k]);
+                if (fa != fb || (fa && (a->x[k] != b->x[k] || fabs(a->y[k] - b->y[k]) > tol)))
+                    break;
+            }
+            if (k < a->n)
+                continue;
+            struct series *keep = &f->sr[i];
+            size_t len = strlen(keep->title);
+            if (len + 2 + strlen(b->title) < sizeof keep->title)
+                snprintf(keep->title + len, sizeof keep->title - len, ", %s", b->title);
+            free(f->sr[j].x);
+            free(f->sr[j].y);
+            memmove(&f->sr[j], &f->sr[j + 1], (size_t)(f->n - j - 1) * sizeof f->sr[0]);
+            f->n--;
+            j--;
+        }
+}
+
 /* ===================== Style ===================== */
 
 /* The "with ..." clause of drawn column kind (0 main, 1 thin, 2 right-hand
@@ -531,25 +576,33 @@ traj_extras(struct session *s, struct figure *f, const struct plot_spec *sp,
                 series_point(pcs, pt[i].x, pt[i].v);
         if (pcs != NULL)
             pcs->points = 1;
-        /* The backlash boundaries x = -D and x = D across the velocities. */
-        double vlo = INFINITY, vhi = -INFINITY;
+        /* The backlash boundaries x = -D and x = D across the velocities,
+         * each where the orbit comes near it (within a quarter of the
+         * orbit's width): a boundary far from the motion would only
+         * stretch the axis to a line at its edge. */
+        double vlo = INFINITY, vhi = -INFINITY, xlo = INFINITY, xhi = -INFINITY;
         for (int i = 0; i < f->n; i++)
             for (size_t j = 0; j < f->sr[i].n; j++)
-                if (isfinite(f->sr[i].y[j])) {
+                if (isfinite(f->sr[i].y[j]) && isfinite(f->sr[i].x[j])) {
                     vlo = fmin(vlo, f->sr[i].y[j]);
                     vhi = fmax(vhi, f->sr[i].y[j]);
+                    xlo = fmin(xlo, f->sr[i].x[j]);
+                    xhi = fmax(xhi, f->sr[i].x[j]);
                 }
-        if (isfinite(vlo)) {
+        double D = s->params.D, room = 0.25 * fmax(xhi - xlo, 1e-3 * fabs(D));
+        int near[2] = {-D >= xlo - room && -D <= xhi + room, D >= xlo - room && D <= xhi + room};
+        if (isfinite(vlo) && (near[0] || near[1])) {
             snprintf(with, sizeof with, "with lines lc rgb \"#808080\" lw 1 dt 3");
-            struct series *b = series_add(f, "backlash \xc2\xb1{/:Italic D\xcc\x84}", with);
-            if (b != NULL) {
-                double D = s->params.D;
-                series_point(b, -D, vlo);
-                series_point(b, -D, vhi);
-                series_break(b);
-                series_point(b, D, vlo);
-                series_point(b, D, vhi);
-            }
+            struct series *b = series_add(f, near[0] && near[1]
+                                             ? "backlash \xc2\xb1{/:Italic D\xcc\x84}"
+                                             : near[0] ? "backlash \xe2\x88\x92{/:Italic D\xcc\x84}"
+                                             : "backlash {/:Italic D\xcc\x84}", with);
+            for (int k = 0; b != NULL && k < 2; k++)
+                if (near[k]) {
+                    series_break(b);
+                    series_point(b, k ? D : -D, vlo);
+                    series_point(b, k ? D : -D, vhi);
+                }
         }
     }
     if ((sp->flags & PF_SWITCHES) && var != NULL && strcmp(var, "force") == 0) {
