@@ -353,18 +353,24 @@ sw_point_compute(sweep_ws *w, const sweep *sw, const sweep_env *env, double x,
 /* ===================== Running ===================== */
 
 int
-sw_nthreads(const sweep_env *env, int ntasks)
+sweep_threads(int requested, long ntasks)
 {
-    int nt = env->threads;
+    int nt = requested;
 #ifdef _OPENMP
     if (nt <= 0)
         nt = omp_get_max_threads();
 #else
     nt = 1;
 #endif
-    if (nt > ntasks)
-        nt = ntasks;
+    if (ntasks > 0 && nt > ntasks)
+        nt = (int)ntasks;
     return nt > 0 ? nt : 1;
+}
+
+int
+sw_nthreads(const sweep_env *env, int ntasks)
+{
+    return sweep_threads(env->threads, ntasks > 0 ? ntasks : 1);
 }
 
 void

@@ -137,6 +137,9 @@ typedef struct sweep_spec {
  * the UI checks against mem_limit before a sweep, map or basins grid is
  * built (its points alone are about 0.8 KB each). */
 double sweep_mem_estimate(double npoints, int keep);
+/* The threads a sweep runner uses for `requested` (-j; 0: the OpenMP
+ * default, 1 without OpenMP) and ntasks tasks (<= 0: no bound). */
+int sweep_threads(int requested, long ntasks);
 
 /* The absolute grid of a sweep. */
 typedef struct sweep_grid {

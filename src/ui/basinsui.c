@@ -163,6 +163,13 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
         return -1;
     if (sweepui_mem_check(s, "basins", (double)spec->nx * (double)spec->nv, spec->keep) != 0)
         return -1;
+    /* At most this: a cell ends early when its motion is settled. */
+    double ncells = (double)spec->nx * (double)spec->nv;
+    char desc[120];
+    snprintf(desc, sizeof desc, "%.0f cells of at most %d periods", ncells,
+             spec->transient + spec->keep);
+    progress_estimate(s, "basins", desc, ncells * (spec->transient + spec->keep),
+                      sweep_threads(s->jobs, (long)ncells));
     basins *b = xcalloc(1, sizeof *b);
     sd_err e;
     basins_spec sp = *spec;

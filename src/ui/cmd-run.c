@@ -32,6 +32,9 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
                    s->params.mem_limit);
         return CMD_ERROR;
     }
+    char desc[80];
+    snprintf(desc, sizeof desc, "%ld periods", want);
+    progress_estimate(s, "run", desc, (double)want, 1);
     if (restart) {
         if (traj_reset(t, &s->mdl, &err) != SD_OK) {
             sess_error(s, "run: %s", err.msg);

@@ -2,6 +2,7 @@
  * "map" table, files and merging (see mapui.h). */
 #include <config.h>
 #include "mapui.h"
+#include "progress.h"
 #include "sweepui.h"
 #include "sweepui-int.h"
 
@@ -456,6 +457,11 @@ mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
         return -1;
     if (sweepui_mem_check(s, "map", (double)spec->row.n * (double)spec->n2, spec->row.keep) != 0)
         return -1;
+    double ncells = (double)spec->row.n * (double)spec->n2;
+    int per = spec->row.transient + spec->row.keep;
+    char desc[120];
+    snprintf(desc, sizeof desc, "%.0f cells of %d periods", ncells, per);
+    progress_estimate(s, "map", desc, ncells * per, sweep_threads(s->jobs, (long)ncells));
     map *mp = xcalloc(1, sizeof *mp);
     sd_err e;
     map_spec sp = *spec;

@@ -2,12 +2,14 @@
 #include <config.h>
 #include "progress.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 #include "session.h"
+#include "core/trajectory.h"
 
 double
 progress_now(void)
@@ -101,4 +103,52 @@ progress_end(struct progress *p)
         }
     }
     pthread_mutex_destroy(&p->mu);
+}
+
+/* The probe: PROBE_PERIODS periods from rest of the session's model on one
+ * thread, about a millisecond, timed twice (the faster counts: the first
+ * may pay for the caches and page faults). */
+#define PROBE_PERIODS 32
+void
+progress_estimate(struct session *s, const char *what, const char *desc, double periods,
+                  int threads)
+{
+    if (!s->interactive || !isatty(STDERR_FILENO) || !(periods > 0))
+        return;
+    if (periods * (double)s->params.steps < 4e8)
+        return;
+    if (sess_model(s) != 0)
+        return;
+    double best = HUGE_VAL;
+    for (int k = 0; k < 2; k++) {
+        traj t;
+        sd_err err;
+        traj_init(&t);
+        t.no_hist = 1;
+        double t0 = progress_now();
+        int rc = traj_reset(&t, &s->mdl, &err);
+        if (rc == SD_OK)
+            rc = traj_run(&t, &s->mdl, PROBE_PERIODS, NULL, &err);
+        double dt = progress_now() - t0;
+        traj_free(&t);
+        if (rc != SD_OK)
+            return;   /* the command itself will say what is wrong */
+        if (dt < best)
+            best = dt;
+    }
+    threads = threads > 0 ? threads : 1;
+    double sec = periods * best / PROBE_PERIODS / threads;
+    if (!(sec >= 5.0))
+        return;
+    char when[40];
+    if (sec < 120)
+        snprintf(when, sizeof when, "%.0f s", sec);
+    else if (sec < 7200)
+        snprintf(when, sizeof when, "%.0f min", sec / 60.0);
+    else
+        snprintf(when, sizeof when, "%.1f h", sec / 3600.0);
+    fprintf(stderr, "%s: %s: about %s on %d thread%s (timed on %d periods from rest; "
+            "Ctrl-C stops it)\n", what, desc, when, threads, threads == 1 ? "" : "s",
+            PROBE_PERIODS);
+    fflush(stderr);
 }

@@ -40,6 +40,14 @@ void progress_begin(struct session *s, struct progress *p, const char *what, con
 /* A new stage (NULL: the command's own), counting unit: the counters from
  * zero to total, the rate from now. */
 void progress_stage(struct progress *p, const char *stage, const char *unit, long total);
+/* Before a long command at the prompt (interactive, stderr a terminal):
+ * "WHAT: DESC: about N s on T threads ...", from `periods` periods of the
+ * current model's kind over `threads` threads, timed on a few periods
+ * from rest here (a rough figure: the motion and the swept parameter
+ * change the cost).  Nothing when the command looks short (under about
+ * 4e8 steps) or the figure is under 5 s. */
+void progress_estimate(struct session *s, const char *what, const char *desc, double periods,
+                       int threads);
 /* Stop the thread and clear the line it printed. */
 void progress_end(struct progress *p);
 

@@ -147,6 +147,10 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
                                      ? 2.0 : 1.0);
     if (sweepui_mem_check(s, "sweep", npts, spec->keep) != 0)
         return -1;
+    char desc[120];
+    snprintf(desc, sizeof desc, "%.0f points of %d periods", npts, spec->transient + spec->keep);
+    progress_estimate(s, "sweep", desc, npts * (spec->transient + spec->keep),
+                      sweep_threads(s->jobs, (long)npts));
     sweep *sw = xcalloc(1, sizeof *sw);
     sd_err e;
     sweep_spec sp = *spec;

@@ -123,6 +123,15 @@ check grep -Eq 'run, exponent: [0-9]+/25000 periods, [0-9.]+ periods/s' "$tmp/pa
 desc="the line is cleared when the run ends"
 check screen_lacks 'periods/s'
 
+# A long sweep says up front about how long it will take (timed on a few
+# periods here: the test reads the form, never the figure), and Ctrl-C
+# stops it; 40001 points of 400 periods are minutes on any machine.
+T send-keys -t sd C-u 'set keep 100 transient 300; sweep omega 0.5 2.5 40001' Enter
+desc="a long sweep: an up-front time estimate"
+check wait_for 'sweep: 40001 points of 400 periods: about [0-9.]+ (s|min|h) on [0-9]+ threads? \(timed on 32 periods' 30
+T send-keys -t sd C-c
+desc="... and Ctrl-C stops the sweep it announced"; check wait_for 'sweep: interrupted: kept' 30
+
 T send-keys -t sd 'quit' Enter
 desc="quit exits with status 0"; check wait_for '^EXITED 0$' 5
 
