@@ -120,5 +120,19 @@ ok "SIGTERM to one rank: both stop at the map, the finished cells reported" \
    "[ -n '$one' ] && [ $r != 0 ] && grep -q 'map: interrupted: kept [0-9]* of 5000 cells' te \
     && ! grep -q after to"
 
+# The shell escape and the timer (issue 24 item 6) run and print once, on
+# rank 0, every rank going on with the outcome; without --allow-shell
+# every rank refuses the escape.
+mpi 2 -b --no-init -j 1 --allow-shell -c '!echo ran >> shell.log' -c 'timer on' \
+    -c 'run 5' -c 'run 5' > so 2> se
+r=$?
+ok "MPI: !CMD runs once over 2 ranks" "[ $r = 0 ] && [ \$(grep -c '^ran\$' shell.log) = 1 ]"
+ok "MPI: timer prints once a command (rank 0)" "[ \$(grep -c '^time: real ' se) = 2 ]"
+mpi 2 -b --no-init -j 1 -c '!echo ran >> refused.log' > /dev/null 2> re
+r=$?
+ok "MPI: without --allow-shell the escape is refused, on every rank, nothing run" \
+   "[ $r != 0 ] && [ ! -e refused.log ] \
+    && [ \$(grep -c 'system: refused outside the interactive prompt' re) = 1 ]"
+
 echo "1..$n"
 exit $fail

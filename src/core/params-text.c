@@ -219,7 +219,20 @@ range_error(const param_desc *d, const char *text, double si, sd_err *err)
                           lim, note, text);
     }
     params_format_range(d, range, sizeof range);
-    return sd_err_set(err, SD_EINVAL, "%s must be %s, got %s", d->name, range, text);
+    /* A word near one of the allowed ones (at most a third of it in edits,
+     * as for command names) is named: "boundry" is "boundary" mistyped. */
+    char hint[96] = "";
+    size_t len = strlen(text);
+    int limit = len / 3 + 1 < 63 ? (int)(len / 3 + 1) : 63, best = limit + 1;
+    for (int i = 0; d->words != NULL && d->words[i] != NULL && len > 0; i++) {
+        int dist = sd_edit_distance_max(text, d->words[i], limit);
+        if (dist < best && dist < (int)len) {
+            best = dist;
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", d->words[i]);
+        }
+    }
+    return sd_err_set(err, SD_EINVAL, "%s must be %s, got %s%s", d->name, range, text,
+                      best <= limit ? hint : "");
 }
 
 /* What follows a number but cannot begin a unit ("1,3", "1.3.4", "2-3"):

@@ -98,6 +98,15 @@ sweep_transitions_cmd(struct session *s, const struct cmd_args *args)
     double tol = -1.0;
     const char *w = cmd_opt(args, "--refine");
     int by_orbit = w != NULL && strcmp(w, "orbit") == 0;
+    if (w != NULL && !by_orbit && (w[0] >= 'a' && w[0] <= 'z')) {
+        /* A word, not a number: the one word --refine takes here. */
+        char near[16];
+        sess_error(s, "sweep transitions: --refine takes a tolerance in the swept parameter "
+                   "or 'orbit', got '%s'%s", w,
+                   cmd_nearest("orbit", w, near, sizeof near) == 0 ? "; did you mean 'orbit'?"
+                                                                   : "");
+        return CMD_ERROR;
+    }
     if (w != NULL && !by_orbit && arg_tol(s, w, &tol) != 0)
         return CMD_ERROR;
     const sweep_transition *tr;
