@@ -52,6 +52,7 @@ src_ui_libspurdyn_ui_a_CPPFLAGS = $(UI_CPPFLAGS)
 src_spurdyn_CPPFLAGS = $(UI_CPPFLAGS)
 src_spurdyn_SOURCES = src/ui/main.c
 UI_SOURCES = src/ui/util.h src/ui/util.c \
+	src/ui/interrupt.h src/ui/interrupt.c \
 	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c src/ui/cmdopt.c \
 	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c \
 	src/ui/table.h src/ui/table.c src/ui/phaserows.h src/ui/phaserows.c \
@@ -68,7 +69,7 @@ UI_CMD_SOURCES = src/ui/cmd-echo.c src/ui/cmd-gear.c src/ui/cmd-geometry.c src/u
 UI_DYN_SOURCES = src/ui/dyn.h src/ui/dyn.c src/ui/cmd-run.c src/ui/cmd-period.c \
 	src/ui/cmd-lyap.c src/ui/cmd-transient.c src/ui/cmd-impacts.c src/ui/cmd-state.c \
 	src/ui/cmd-ic.c src/ui/cmd-start.c src/ui/cmd-save.c src/ui/cmd-orbit.c src/ui/contui.h \
-	src/ui/cmd-continue.c src/ui/cmd-continue2.c src/ui/contui-refine.c
+	src/ui/contui.c src/ui/cmd-continue.c src/ui/cmd-continue2.c src/ui/contui-refine.c
 # Text plots of the dynamics and of the tables.
 UI_PLOT_SOURCES = src/ui/cmd-phase.c src/ui/cmd-poincare.c src/ui/cmd-spectrum.c \
 	src/ui/tableplot.h src/ui/tableplot.c

@@ -1,6 +1,6 @@
 /* cmd-continue.c - continue and branches: continuation of the last orbit in
- * one parameter, the session's branches, their tables and overlays, and the
- * refinement of a sweep's transitions by continuation (contui.h). */
+ * one parameter, and the branches' tables, report and overlays (contui.h;
+ * the session's continuation state is contui.c). */
 #include <config.h>
 #include <math.h>
 #include <stdlib.h>
@@ -14,147 +14,6 @@
 #include "sweepui-int.h"
 #include "table.h"
 #include "util.h"
-
-#define CONTUI_MAX_BRANCHES 64 /* branches kept (the oldest dropped past it) */
-
-struct ui_branch {
-    cont_branch b;
-    sd_params base;           /* the parameters it was computed at (its own varied) */
-};
-
-struct sess_cont {
-    int have_orbit;
-    orbit_result orb;
-    uint64_t orb_key;         /* the model key it was found with */
-    struct ui_branch *br[CONTUI_MAX_BRANCHES];
-    int nbr;
-    int next_id;
-    cont_locus *loc[CONTUI_MAX_BRANCHES];   /* the loci of continue2 */
-    int nloc;
-    int next_locus;
-};
-
-static struct ui_branch *find_branch(struct session *s, long id);
-
-static struct sess_cont *
-cont_of(struct session *s)
-{
-    if (s->cont == NULL)
-        s->cont = xcalloc(1, sizeof *s->cont);
-    return s->cont;
-}
-
-void
-contui_free(struct session *s)
-{
-    struct sess_cont *c = s->cont;
-    if (c == NULL)
-        return;
-    for (int i = 0; i < c->nbr; i++) {
-        cont_branch_free(&c->br[i]->b);
-        free(c->br[i]);
-    }
-    for (int i = 0; i < c->nloc; i++) {
-        cont_locus_free(c->loc[i]);
-        free(c->loc[i]);
-    }
-    free(c);
-    s->cont = NULL;
-}
-
-const cont_branch *
-contui_branch(struct session *s, long id, const sd_params **base)
-{
-    struct ui_branch *u = find_branch(s, id);
-    if (u != NULL && base != NULL)
-        *base = &u->base;
-    return u != NULL ? &u->b : NULL;
-}
-
-int
-contui_keep_locus(struct session *s, cont_locus *L)
-{
-    struct sess_cont *c = cont_of(s);
-    if (c->nloc == CONTUI_MAX_BRANCHES) {
-        cont_locus_free(c->loc[0]);
-        free(c->loc[0]);
-        memmove(c->loc, c->loc + 1, (CONTUI_MAX_BRANCHES - 1) * sizeof c->loc[0]);
-        c->nloc--;
-    }
-    cont_locus *k = xcalloc(1, sizeof *k);
-    *k = *L;
-    cont_locus_init(L);   /* the points now belong to the session */
-    k->id = ++c->next_locus;
-    c->loc[c->nloc++] = k;
-    return k->id;
-}
-
-size_t
-contui_loci(struct session *s, const cont_locus *const **out)
-{
-    struct sess_cont *c = s->cont;
-    if (c == NULL || c->nloc == 0) {
-        *out = NULL;
-        return 0;
-    }
-    *out = (const cont_locus *const *)c->loc;
-    return (size_t)c->nloc;
-}
-
-void
-contui_set_orbit(struct session *s, const orbit_result *r)
-{
-    struct sess_cont *c = cont_of(s);
-    c->orb = *r;
-    c->have_orbit = 1;
-    c->orb_key = s->mdl_key;
-}
-
-/* The display unit's factor of pd (storage = display x f). */
-double
-contui_unit_of(const param_desc *pd)
-{
-    double f = 1.0;
-    if (pd->dim != SD_DIM_NONE && params_unit_factor(pd->dim, pd->unit, &f) != 0)
-        f = 1.0;
-    return f;
-}
-
-static struct ui_branch *
-find_branch(struct session *s, long id)
-{
-    struct sess_cont *c = s->cont;
-    if (c == NULL || c->nbr == 0)
-        return NULL;
-    if (id == 0)
-        return c->br[c->nbr - 1];
-    for (int i = 0; i < c->nbr; i++)
-        if (c->br[i]->b.id == id)
-            return c->br[i];
-    return NULL;
-}
-
-static void
-keep_branch(struct session *s, struct ui_branch *u)
-{
-    struct sess_cont *c = cont_of(s);
-    if (c->nbr == CONTUI_MAX_BRANCHES) {
-        cont_branch_free(&c->br[0]->b);
-        free(c->br[0]);
-        memmove(c->br, c->br + 1, (CONTUI_MAX_BRANCHES - 1) * sizeof c->br[0]);
-        c->nbr--;
-    }
-    c->br[c->nbr++] = u;
-}
-
-void
-contui_mu_text(double re, double im, char *buf, size_t n)
-{
-    if (im == 0.0)
-        snprintf(buf, n, "%.10f", re);
-    else
-        snprintf(buf, n, "%.6f%+.6fi (|mu| %.10f)", re, fabs(im), hypot(re, im));
-}
 
 /* ===================== Tables ===================== */
 
@@ -201,7 +60,7 @@ branch_table(const struct ui_branch *u)
 struct table *
 contui_branch_table(struct session *s, long id)
 {
-    struct ui_branch *u = find_branch(s, id);
+    struct ui_branch *u = contui_find_branch(s, id);
     if (u == NULL) {
         if (s->cont == NULL || s->cont->nbr == 0)
             sess_error(s, "export: no branch yet: run `continue PARAM TO` first");
@@ -318,7 +177,7 @@ cmd_continue_exec(struct session *s, const struct cmd_args *a)
     }
     if (sess_model(s) != 0)
         return CMD_ERROR;
-    struct sess_cont *sc = cont_of(s);
+    struct sess_cont *sc = contui_state(s);
     struct ui_branch *parent = NULL;
     const cont_event *pd_ev = NULL;
     sd_err e;
@@ -397,7 +256,7 @@ cmd_continue_exec(struct session *s, const struct cmd_args *a)
         return CMD_ERROR;
     }
     /* The tables of the branch's base: the session's when they match it. */
-    const geom_pair *g = &s->geom;
+    const geom_pair *g = sess_geom(s);
     const mesh_tables *tab = &s->pipe.mesh;
     if (switching) {
         int same = 1;
@@ -450,7 +309,7 @@ cmd_continue_exec(struct session *s, const struct cmd_args *a)
         free(u);
         return CMD_ERROR;
     }
-    keep_branch(s, u);
+    contui_keep_branch(s, u);
     sess_keep_table(s, branch_table(u));
     report(s, u);
     if (rc == SD_EINTR) {

@@ -261,7 +261,7 @@ cmd_continue2_exec(struct session *s, const struct cmd_args *a)
     cont_locus_init(&L);
     struct progress pr;
     progress_begin(s, &pr, "continue2", "points");
-    int rc = cont_locus_run(base, b->pd, pd2, &s->geom, &s->pipe.mesh, b, ev, tv.x, &o,
+    int rc = cont_locus_run(base, b->pd, pd2, sess_geom(s), &s->pipe.mesh, b, ev, tv.x, &o,
                             &sd_interrupted, &pr.pg, &L, &e);
     progress_end(&pr);
     if (rc != SD_OK && rc != SD_EINTR) {

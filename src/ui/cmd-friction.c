@@ -17,7 +17,7 @@ cmd_friction_exec(struct session *s, const struct cmd_args *a)
 {
     int nrows, side, plot = cmd_flag(a, "--plot");
     phaserows_args(a, &nrows, &side);
-    const geom_pair *g = &s->geom;
+    const geom_pair *g = sess_geom(s);
     const sd_params *p = &s->params;
     double T = geom_mesh_period(g, p->speed);
     char title[240];

@@ -8,7 +8,7 @@ static enum cmd_retval
 cmd_geometry_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
-    const geom_pair *g = &s->geom;
+    const geom_pair *g = sess_geom(s);
     FILE *o = s->out;
     (void)argv;
 

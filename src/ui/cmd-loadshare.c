@@ -25,7 +25,7 @@ cmd_loadshare_exec(struct session *s, const struct cmd_args *a)
               : strcmp(w, "stiffness") == 0 ? SD_LSR_STIFFNESS
                                             : SD_LSR_COUPLED;
 
-    const geom_pair *g = &s->geom;
+    const geom_pair *g = sess_geom(s);
     double T = geom_mesh_period(g, s->params.speed);
     char title[200];
     snprintf(title, sizeof title, "load sharing ratio over one mesh cycle, %s side (%s law%s)",

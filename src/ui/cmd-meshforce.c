@@ -70,7 +70,7 @@ cmd_meshforce_exec(struct session *s, const struct cmd_args *a)
     char title[200];
     snprintf(title, sizeof title,
              "meshing cycle at %g W: seven phases (eps_m = %.6f, preload %s, impact_k %s)",
-             power, s->geom.eps_m, su.preload == SD_ON ? "on" : "off",
+             power, sess_geom(s)->eps_m, su.preload == SD_ON ? "on" : "off",
              s->params.impact_k_mode == SD_IMPK_EVENT ? "event"
              : s->params.impact_k_mode == SD_IMPK_MI  ? "mi" : "value");
     struct table *ph = table_new("meshforce", title);

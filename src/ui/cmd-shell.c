@@ -33,17 +33,6 @@ cmd_output_end(struct session *s)
     return rc;
 }
 
-void
-cmd_output_abort(struct session *s)
-{
-    if (s->output == NULL)
-        return;
-    afile_abort(s->output);
-    free(s->output);
-    s->output = NULL;
-    s->out = s->out_base;
-}
-
 static enum cmd_retval
 cmd_output_exec(struct session *s, const struct cmd_args *a)
 {

@@ -44,7 +44,7 @@ static void
 show_derived(struct session *s)
 {
     const sd_params *p = &s->params;
-    const geom_pair *g = &s->geom;
+    const geom_pair *g = sess_geom(s);
     mesh_derived dv;
     mesh_derive(p, g, &s->pipe.mesh, &dv);
 

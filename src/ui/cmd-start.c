@@ -63,7 +63,7 @@ cmd_start_exec(struct session *s, const struct cmd_args *a)
         return CMD_ERROR;
     sd_err err;
     double x, v;
-    int rc = sd_start_state(&sp, &s->params, &s->geom, &s->pipe.mesh, &sd_interrupted, &x, &v,
+    int rc = sd_start_state(&sp, &s->params, sess_geom(s), &s->pipe.mesh, &sd_interrupted, &x, &v,
                             &err);
     if (rc == SD_EINTR) {
         sess_error(s, "start: interrupted; the trajectory is unchanged");

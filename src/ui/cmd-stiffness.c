@@ -26,7 +26,7 @@ cmd_stiffness_exec(struct session *s, const struct cmd_args *a)
     else if (cmd_flag(a, "--both"))
         mode = K_BOTH;
 
-    const geom_pair *g = &s->geom;
+    const geom_pair *g = sess_geom(s);
     const stiff_model *m = &s->pipe.stiff;
     double kappa = s->params.coupling, T = geom_mesh_period(g, s->params.speed);
     char title[200];

@@ -207,10 +207,9 @@ void cmd_args_free(struct cmd_args *a);
 void cmd_replay(struct session *s, const struct cmd_args *a);
 
 /* `output FILE` ended: the file committed (renamed into place) and the
- * text output back where it was; 0, or -1 after reporting.  The abort
- * removes the temporary instead (a session freed without ending it). */
+ * text output back where it was; 0, or -1 after reporting.  A session
+ * freed without ending it removes the temporary (sess_output_abort). */
 int cmd_output_end(struct session *s);
-void cmd_output_abort(struct session *s);
 /* Run a shell command line (`system CMD`, `!CMD`), its output to s->out;
  * refused unless interactive or --allow-shell. */
 enum cmd_retval cmd_system(struct session *s, const char *command);

@@ -1,9 +1,10 @@
 /*
- * contui.h - the session's periodic orbit and continuation branches
- * (cmd-continue.c): the last `orbit` as the start of `continue`, the
- * branches `continue` computed, their export table, the overlays of the
- * bifurcation diagrams and the refinement of a sweep's transitions.  The
- * numerics are src/core/continue.c; this file holds none.
+ * contui.h - the session's periodic orbit and continuation branches: the
+ * state (contui.c: the last `orbit` as the start of `continue`, the
+ * branches `continue` computed, the loci of `continue2`), their export
+ * tables and the overlays of the bifurcation diagrams (cmd-continue.c,
+ * cmd-continue2.c) and the refinement of a sweep's transitions
+ * (contui-refine.c).  The numerics are src/core/continue.c; none is here.
  */
 #ifndef SD_CONTUI_H
 #define SD_CONTUI_H
@@ -17,6 +18,32 @@
 
 struct table;
 struct figure;
+
+#define CONTUI_MAX_BRANCHES 64 /* branches kept (the oldest dropped past it) */
+
+struct ui_branch {
+    cont_branch b;
+    sd_params base;           /* the parameters it was computed at (its own varied) */
+};
+
+struct sess_cont {
+    int have_orbit;
+    orbit_result orb;
+    uint64_t orb_key;         /* the model key it was found with */
+    struct ui_branch *br[CONTUI_MAX_BRANCHES];
+    int nbr;
+    int next_id;
+    cont_locus *loc[CONTUI_MAX_BRANCHES];   /* the loci of continue2 */
+    int nloc;
+    int next_locus;
+};
+
+/* The session's state, made on first use (never NULL). */
+struct sess_cont *contui_state(struct session *s);
+/* Branch id (0: the latest), or NULL. */
+struct ui_branch *contui_find_branch(struct session *s, long id);
+/* Keep u (the session owns it now); the oldest goes past CONTUI_MAX_BRANCHES. */
+void contui_keep_branch(struct session *s, struct ui_branch *u);
 
 /* A multiplier as "-1.0000000012" or "0.310000-0.520000i (|mu| 0.61...)". */
 void contui_mu_text(double re, double im, char *buf, size_t n);

@@ -23,24 +23,10 @@
 
 /* ===================== Signals ===================== */
 
-static void
-on_sigint(int sig)
-{
-    (void)sig;
-    /* Only a flag: the core polls it between steps (Lua's laction). */
-    sd_interrupted = 1;
-}
-
 void
 repl_signals(void)
 {
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_sigint;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;          /* no SA_RESTART: a blocked read returns EINTR */
-    sigaction(SIGINT, &sa, NULL);
-    signal(SIGPIPE, SIG_IGN); /* a dead gnuplot or a closed pipe is an EPIPE */
+    sd_interrupt_install();
 }
 
 /* ===================== Streams ===================== */

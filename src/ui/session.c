@@ -1,7 +1,6 @@
 /* session.c - session state and error reporting (see session.h). */
 #include <config.h>
 #include "session.h"
-#include "cmd.h"
 #include "core/map.h"
 #include "core/basins.h"
 
@@ -12,8 +11,6 @@
 #include "table.h"
 #include "util.h"
 
-/* Process-wide by nature: set by the SIGINT handler (see session.h). */
-volatile sig_atomic_t sd_interrupted = 0;
 
 void
 sess_init(struct session *s)
@@ -27,11 +24,10 @@ sess_init_tables(struct session *s, sd_pipeline *tables)
     memset(s, 0, sizeof *s);
     s->lanes = SWEEP_LANES;
     params_default(&s->params);
-    /* The built-in reference pair always passes the checks; its tables are
-     * built once at start-up (about 10 ms) and then reused.  Tables handed
-     * over are brought up to date the same way (nothing to do when they
-     * are the defaults'). */
-    geom_compute(&s->params, &s->geom, NULL);
+    /* The built-in reference pair always passes the checks; its geometry
+     * and tables are built once at start-up (about 10 ms) and then reused.
+     * Tables handed over are brought up to date the same way (nothing to
+     * do when they are the defaults'). */
     if (tables != NULL) {
         s->pipe = *tables;
         pipe_init(tables);
@@ -80,7 +76,7 @@ sess_free_tables(struct session *s, sd_pipeline *tables)
 void
 sess_free(struct session *s)
 {
-    cmd_output_abort(s);      /* main ends an `output FILE` first (cmd_output_end) */
+    sess_output_abort(s);     /* main ends an `output FILE` first (cmd_output_end) */
     sweeps_free(&s->sweeps);
     contui_free(s);
     traj_free(&s->tr);
@@ -101,6 +97,23 @@ sess_free(struct session *s)
     s->nreplay = s->cap_replay = 0;
 }
 
+void
+sess_output_abort(struct session *s)
+{
+    if (s->output == NULL)
+        return;
+    afile_abort(s->output);
+    free(s->output);
+    s->output = NULL;
+    s->out = s->out_base;
+}
+
+const geom_pair *
+sess_geom(const struct session *s)
+{
+    return &s->pipe.geom;
+}
+
 int
 sess_model(struct session *s)
 {
@@ -114,7 +127,7 @@ sess_model(struct session *s)
     if (key == s->mdl_key)
         return 0;
     sd_err err;
-    if (model_build(&s->mdl, &s->params, &s->geom, &s->pipe.mesh, &err) != SD_OK) {
+    if (model_build(&s->mdl, &s->params, sess_geom(s), &s->pipe.mesh, &err) != SD_OK) {
         sess_error(s, "model: %s", err.msg);
         return -1;
     }
@@ -182,15 +195,12 @@ sess_warn(struct session *s, const char *fmt, ...)
 int
 sess_commit_params(struct session *s, const sd_params *p, sd_err *err)
 {
-    geom_pair g;
-    int rc = geom_compute(p, &g, err);
-    if (rc != SD_OK)
-        return rc;
-    rc = pipe_update(&s->pipe, p, err);   /* leaves the old tables on error */
+    /* The pipeline checks the pair first (its geometry stage) and commits
+     * all its stages or none, leaving the old ones on error. */
+    int rc = pipe_update(&s->pipe, p, err);
     if (rc != SD_OK)
         return rc;
     s->params = *p;
-    s->geom = g;
     return SD_OK;
 }
 

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <signal.h>
 #include "core/params.h"
+#include "interrupt.h"   /* sd_interrupted, which the commands poll */
 #include "core/geometry.h"
 #include "core/pipeline.h"
 #include "core/model.h"
@@ -60,7 +61,6 @@ struct sess_input {
 
 struct session {
     sd_params params;         /* current parameters (SI) */
-    geom_pair geom;           /* geometry of params (always valid: set refuses bad pairs) */
     sd_pipeline pipe;         /* cached tables of params (kept current by sess_commit_params) */
     FILE *out;                /* results: stdout */
     int interactive;          /* prompt, banner, history, completion */
@@ -108,9 +108,6 @@ struct session {
                                   progress.h), or NULL: dyn_lyap adds its stage */
 };
 
-/* The cancel flag, set by the SIGINT handler only: process-wide by nature
- * (a signal reaches the process, not a session), so not in the session. */
-extern volatile sig_atomic_t sd_interrupted;
 
 void sess_init(struct session *s);
 void sess_free(struct session *s);
@@ -141,6 +138,13 @@ int sess_commit_params(struct session *s, const sd_params *p, sd_err *err);
 /* Bring the dimensionless model up to date with the parameters (the mesh
  * tables are already current); 0 or -1 after reporting an error. */
 int sess_model(struct session *s);
+/* The geometry of the session's parameters: the pipeline's geometry stage,
+ * the one copy (always valid: sess_commit_params refuses a bad pair and
+ * keeps the old one). */
+/* An `output FILE` left open: its temporary removed, the text output
+ * back where it was (sess_free; `output` ends it with cmd_output_end). */
+void sess_output_abort(struct session *s);
+const geom_pair *sess_geom(const struct session *s);
 
 /* Keep t as the latest result of its name (replacing an older one; the
  * session takes ownership), and find a kept one by name (NULL if none; the

@@ -93,7 +93,7 @@ sweepui_make_env(struct session *s, const sweep *sw, sweep_env *env, sweep_progr
         same &= st->held && st->key == pipe_key(&sw->base, i);
     }
     if (same) {
-        env->geom = &s->pipe.geom;
+        env->geom = sess_geom(s);
         env->tables = &s->pipe.mesh;
         return 0;
     }
