@@ -318,7 +318,7 @@ CLI_TESTS += tests/cli/orbit.sd
 CLI_TESTS += tests/cli/continue.sd
 # Unknown words named with the nearest; output, > FILE, !CMD (issue 24).
 CLI_TESTS += tests/cli/words.sd
-SH_TESTS = tests/check-layering.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
+SH_TESTS = tests/check-layering.sh tests/check-architecture.sh tests/cli-options.sh tests/check-docs.sh tests/export.sh \
 	tests/gnuplot.sh tests/textplot.sh tests/examples.sh tests/tui/prompt.sh
 SH_TESTS += tests/tui/view.sh tests/tui/resize.sh
 SH_TESTS += tests/sweep.sh

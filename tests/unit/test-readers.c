@@ -68,7 +68,7 @@ test_getline(void)
            "/dev/zero: refused with a buffer of at most SD_LINE_MAX + 1 (%zu)", cap);
         fclose(f);
     } else
-        ok(1, "# SKIP no /dev/zero");
+        skip("no /dev/zero here", "/dev/zero: refused with a bounded buffer");
 
     /* A directory opens for reading on Linux; the read fails (EISDIR). */
     f = fopen(".", "r");
@@ -78,7 +78,7 @@ test_getline(void)
            "a directory is a read error, not an empty file");
         fclose(f);
     } else
-        ok(1, "# SKIP a directory cannot be opened here");
+        skip("a directory cannot be opened here", "a directory is a read error");
     free(buf);
 }
 
@@ -222,7 +222,7 @@ test_sweep_bad_base(void)
     ok(sweep_init(&a, &sp, &base, &e) == SD_OK, "a sweep over a bad base can be made");
     char desc[400];
     sweep_describe(&a, desc, sizeof desc);
-    ok(1, "described without crashing: %.60s...", desc);
+    ok(strstr(desc, "omega") != NULL, "described, naming its parameter: %.60s...", desc);
 
     /* Written with its key, read back: the reader must refuse it. */
     FILE *f = tmpfile();

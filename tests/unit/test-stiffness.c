@@ -301,8 +301,9 @@ test_errors(void)
     ok(stiff_mesh_at(&m, STIFF_DRIVE, 1.5, PC_SINGLE, &km, &e) == SD_EINVAL,
        "phase 1.5 refused: %s", e.msg);
     stiff_free(&m);
-    stiff_free(&m);
-    ok(1, "stiff_free twice is harmless");
+    ok(m.gl == NULL && m.ws == NULL, "stiff_free releases the quadrature tables");
+    stiff_free(&m);   /* twice: nothing left to free (ASan and valgrind would say) */
+    ok(m.gl == NULL && m.ws == NULL, "stiff_free twice is harmless");
 }
 
 /*
