@@ -59,6 +59,10 @@ ok "a shard's heat map leaves the other shard's cells blank" \
    "grep -q 'blank: not computed, another shard' so1"
 "$S" merge -o merged.map "$s2" s1.map 2> em
 ok "merge joins the map shards (in any order)" "[ $? = 0 ] && [ ! -s em ]"
+"$S" merge "$s2" s1.map > /dev/full 2> em
+ok "merge to a full standard output: exit 1, the reason the write or flush gave" \
+   "[ $? = 1 ] && grep -q '^spurdyn merge: standard output: .*No space left on device\$' em" \
+   || sed 's/^/# /' em
 ok "the merged file is byte for byte the -j 1 map" "cmp -s merged.map j1.map"
 "$S" -b --no-init -c "map load merged.map; export map merged.dat; map compare j2.map" > ol 2> el
 ok "load and compare: identical bit for bit" \

@@ -37,6 +37,10 @@ ok "the shards split the 41 points ($c1 + $c2)" "[ \$(( ${c1:-0} + ${c2:-0} )) =
 ok "merge succeeds" "[ $? = 0 ] && [ -s merged.sweep ] && [ ! -s em ]"
 "$S" merge "$s2" s1.sweep > merged2.sweep 2> em
 ok "merge to stdout, shards in any order" "[ $? = 0 ] && cmp -s merged.sweep merged2.sweep"
+"$S" merge "$s2" s1.sweep > /dev/full 2> em
+ok "merge to a full standard output: exit 1, the reason the write or flush gave" \
+   "[ $? = 1 ] && grep -q '^spurdyn merge: standard output: .*No space left on device\$' em" \
+   || sed 's/^/# /' em
 
 # The unsharded sweep, with one and with two threads.
 "$S" -b --no-init -j 1 -c "$P; $W; sweep save j1.sweep; sweep table; sweep compare merged.sweep" \

@@ -218,17 +218,18 @@ basins_merge(basins *out, const basins *const *parts, size_t n, sd_err *err)
             basins_describe(p0, a, sizeof a);
             basins_describe(p, d, sizeof d);
             free(maps);
-            return sd_err_set(err, SD_EINVAL, "file %zu is another basins grid: %s%s", k + 1, d,
+            return sd_err_at(err, SD_EINVAL, k + 1,
+                             "file %zu is another basins grid: %s%s", k + 1, d,
                               strcmp(a, d) == 0 ? " with other parameters" : "");
         }
         if (p->mp.shard_n <= 0) {
             free(maps);
-            return sd_err_set(err, SD_EINVAL, "file %zu is a whole basins grid, not a shard: "
+            return sd_err_at(err, SD_EINVAL, k + 1, "file %zu is a whole basins grid, not a shard: "
                               "nothing to merge", k + 1);
         }
         if (p->ref_hash != p0->ref_hash) {
             free(maps);
-            return sd_err_set(err, SD_EINVAL, "file %zu found other attractors in its first "
+            return sd_err_at(err, SD_EINVAL, k + 1, "file %zu found other attractors in its first "
                               "pass than file 1 (another version?)", k + 1);
         }
         maps[k] = &p->mp;

@@ -24,7 +24,7 @@ basins_init(basins *b, const basins_spec *spec, const sd_params *base, sd_err *e
     if (s.stride <= 0)
         s.stride = BASINS_STRIDE;
     if (s.stride > 1000)
-        return sd_err_set(err, SD_EINVAL, "basins: the stride must be in [1, 1000], got %d",
+        return sd_err_set(err, SD_EINVAL, "the stride must be in [1, 1000], got %d",
                           s.stride);
     s.early = s.early != 0;
     s.tables = s.tables != 0;
@@ -45,14 +45,8 @@ basins_init(basins *b, const basins_spec *spec, const sd_params *base, sd_err *e
     ms.to2 = s.v_to;
     ms.n2 = s.nv;
     int rc = map_init(&b->mp, &ms, base, err);
-    if (rc != SD_OK) {
-        if (err != NULL && strncmp(err->msg, "map: ", 5) == 0) {
-            char msg[sizeof err->msg];
-            snprintf(msg, sizeof msg, "%s", err->msg + 5);
-            sd_err_set(err, rc, "basins: %s", msg);
-        }
+    if (rc != SD_OK)
         return rc;
-    }
     s.chunk = b->mp.spec.row.chunk;
     b->spec = s;
     b->tol = base->period_tol * (base->D > 0.0 ? base->D : 1.0);
@@ -60,7 +54,7 @@ basins_init(basins *b, const basins_spec *spec, const sd_params *base, sd_err *e
     b->label = malloc(cells * sizeof *b->label);
     if (b->label == NULL) {
         basins_free(b);
-        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     }
     for (size_t c = 0; c < cells; c++)
         b->label[c] = BASINS_MISSING;
@@ -404,7 +398,7 @@ identify(const basins *b, int coarse_only, basins_attr **out, int *nout, int *la
     }
     if (rc != SD_OK) {
         free(list);
-        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     }
     /* The canonical order; the labels follow it. */
     int *old = malloc((size_t)(n > 0 ? n : 1) * sizeof *old);
@@ -413,7 +407,7 @@ identify(const basins *b, int coarse_only, basins_attr **out, int *nout, int *la
         free(old);
         free(sorted);
         free(list);
-        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     }
     /* n is 0 (and list NULL) when no cell finished, as after a Ctrl-C
      * in the first pass; memcpy must not see the NULL. */
@@ -479,7 +473,7 @@ bs_make_refs(basins *b, sd_err *err)
     int n, total = 0;
     int *lab = malloc((size_t)b->spec.nx * (size_t)b->spec.nv * sizeof *lab);
     if (lab == NULL)
-        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     int rc = identify(b, 1, &a, &n, lab, err);
     free(lab);
     if (rc != SD_OK)
@@ -496,7 +490,7 @@ bs_make_refs(basins *b, sd_err *err)
     if (b->ref_period == NULL || b->ref_off == NULL || b->ref_x == NULL) {
         free(a);
         refs_free(b);
-        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     }
     b->ref_v = b->ref_x + total;
     /* Already in canonical order (identify sorts by period, then the
@@ -586,13 +580,13 @@ basins_run(basins *b, const sweep_env *env, sd_err *err)
     b->steps = 0;
     b->threads = 0;
     if (env->shard_n > 0 && (env->shard_i < 1 || env->shard_i > env->shard_n))
-        return sd_err_set(err, SD_EINVAL, "basins: shard %d/%d does not exist", env->shard_i,
+        return sd_err_set(err, SD_EINVAL, "shard %d/%d does not exist", env->shard_i,
                           env->shard_n);
     /* Pass 1: the coarse cells, all of them in every shard.  The others are
      * held out of the runner as if done (failed), then put back. */
     unsigned char *held = calloc((size_t)nx * (size_t)nv, 1);
     if (held == NULL)
-        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     refs_free(b);
     bs_set_keys(b);
     for (int j = 0; j < nv; j++)
@@ -624,13 +618,7 @@ basins_run(basins *b, const sweep_env *env, sd_err *err)
             add_counts(b);
         }
     } else if (rc == SD_OK) {
-        rc = sd_err_set(err, SD_EINVAL, "basins: the first pass left cells missing");
-    }
-    if (rc != SD_OK && rc != SD_EINTR && rc != SD_ENOMEM && err != NULL
-        && strncmp(err->msg, "map: ", 5) == 0) {
-        char msg[sizeof err->msg];
-        snprintf(msg, sizeof msg, "%s", err->msg + 5);
-        sd_err_set(err, rc, "basins: %s", msg);
+        rc = sd_err_set(err, SD_EINVAL, "the first pass left cells missing");
     }
     /* A shard keeps its own cells only (the first pass of the others was
      * for the references). */
@@ -692,7 +680,7 @@ basins_classify(const basins *b, const sweep_env *env, int n, const double *x0,
     if (rows == NULL || pr == NULL) {
         free(rows);
         free(pr);
-        return sd_err_set(err, SD_ENOMEM, "basins: out of memory");
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     }
     int rc = SD_OK, made = 0;
     for (; made < n && rc == SD_OK; made++) {

@@ -10,17 +10,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* "sweep: N must be ..." as "map: P2: N must be ..." (the axis is built as
- * a sweep, whose messages name the sweep). */
+/* An error of the second parameter's axis (built as a sweep) named so:
+ * "Fm (the second parameter): N must be ...". */
 static int
 axis_error(sd_err *err, int rc, const char *name)
 {
-    if (err != NULL) {
-        char msg[sizeof err->msg];
-        const char *m = strncmp(err->msg, "sweep: ", 7) == 0 ? err->msg + 7 : err->msg;
-        snprintf(msg, sizeof msg, "%s", m);
-        sd_err_set(err, rc, "map: %s (the second parameter): %s", name, msg);
-    }
+    sd_err_prefix(err, "%s (the second parameter)", name);
     return rc;
 }
 
@@ -32,16 +27,16 @@ map_init(map *mp, const map_spec *spec, const sd_params *base, sd_err *err)
     s.param2[sizeof s.param2 - 1] = '\0';
     s.row.param[sizeof s.row.param - 1] = '\0';
     if (strcmp(s.row.param, s.param2) == 0)
-        return sd_err_set(err, SD_EINVAL, "map: the two parameters must differ (both are %s)",
+        return sd_err_set(err, SD_EINVAL, "the two parameters must differ (both are %s)",
                           s.param2);
     if (s.row.dirs != SWEEP_UP && s.row.dirs != SWEEP_DOWN)
-        return sd_err_set(err, SD_EINVAL, "map: a map runs its rows in one direction (up "
+        return sd_err_set(err, SD_EINVAL, "a map runs its rows in one direction (up "
                           "or down), not both");
     if (s.n2 < 2 || s.row.n < 2 || (long)s.n2 * s.row.n > MAP_MAX_CELLS)
-        return sd_err_set(err, SD_EINVAL, "map: N1 and N2 must be >= 2 with N1 N2 at most "
+        return sd_err_set(err, SD_EINVAL, "N1 and N2 must be >= 2 with N1 N2 at most "
                           "%d cells, got %d x %d", MAP_MAX_CELLS, s.row.n, s.n2);
     if (!(s.from2 < s.to2))
-        return sd_err_set(err, SD_EINVAL, "map: %s (the second parameter): FROM must be "
+        return sd_err_set(err, SD_EINVAL, "%s (the second parameter): FROM must be "
                           "below TO, got %g and %g", s.param2, s.from2, s.to2);
     /* The P2 grid, validated as a sweep of P2 would be. */
     sweep_spec ax = s.row;
@@ -59,7 +54,7 @@ map_init(map *mp, const map_spec *spec, const sd_params *base, sd_err *err)
     mp->rows = calloc((size_t)s.n2, sizeof *mp->rows);
     if (mp->rows == NULL) {
         map_free(mp);
-        return sd_err_set(err, SD_ENOMEM, "map: out of memory for %d rows", s.n2);
+        return sd_err_set(err, SD_ENOMEM, "out of memory for %d rows", s.n2);
     }
     int p2_tables = (mp->pd2->stages & SWEEP_TABLE_STAGES) != 0;
     for (int j = 0; j < s.n2; j++) {
@@ -69,11 +64,6 @@ map_init(map *mp, const map_spec *spec, const sd_params *base, sd_err *err)
         if ((rc = sweep_init(&mp->rows[j], &s.row, &b, err)) != SD_OK) {
             mp->nrows = j;
             map_free(mp);
-            if (err != NULL && strncmp(err->msg, "sweep: ", 7) == 0) {
-                char msg[sizeof err->msg];
-                snprintf(msg, sizeof msg, "%s", err->msg + 7);
-                sd_err_set(err, rc, "map: %s", msg);
-            }
             return rc;
         }
         /* A P2 that feeds the tables: each row builds its own. */
@@ -172,7 +162,7 @@ map_run(map *mp, const sweep_env *env, sd_err *err)
 {
     sweep **rows = malloc((size_t)mp->nrows * sizeof *rows);
     if (rows == NULL)
-        return sd_err_set(err, SD_ENOMEM, "map: out of memory");
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     for (int j = 0; j < mp->nrows; j++)
         rows[j] = &mp->rows[j];
     int rc = sw_run_rows(rows, mp->nrows, env, err);
@@ -191,11 +181,6 @@ map_run(map *mp, const sweep_env *env, sd_err *err)
     if (rc == SD_OK || rc == SD_EINTR || rc == SD_ENOMEM) {
         mp->shard_i = env->shard_n > 0 ? env->shard_i : 0;
         mp->shard_n = env->shard_n > 0 ? env->shard_n : 0;
-    }
-    if (rc != SD_OK && rc != SD_EINTR && err != NULL && strncmp(err->msg, "sweep: ", 7) == 0) {
-        char msg[sizeof err->msg];
-        snprintf(msg, sizeof msg, "%s", err->msg + 7);
-        sd_err_set(err, rc, "map: %s", msg);
     }
     return rc;
 }
@@ -419,18 +404,19 @@ map_merge(map *out, const map *const *parts, size_t n, sd_err *err)
             char a[600], b[600];
             map_describe(p0, a, sizeof a);
             map_describe(p, b, sizeof b);
-            return sd_err_set(err, SD_EINVAL, "file %zu is another map: %s%s", k + 1, b,
+            return sd_err_at(err, SD_EINVAL, k + 1, "file %zu is another map: %s%s", k + 1, b,
                               strcmp(a, b) == 0 ? " with other parameters" : "");
         }
         if (p->shard_n <= 0)
-            return sd_err_set(err, SD_EINVAL, "file %zu is a whole map, not a shard: nothing "
+            return sd_err_at(err, SD_EINVAL, k + 1, "file %zu is a whole map, not a shard: nothing "
                               "to merge", k + 1);
         if (p->shard_n != N)
-            return sd_err_set(err, SD_EINVAL, "file %zu is a shard of %d, file 1 of %d", k + 1,
+            return sd_err_at(err, SD_EINVAL, k + 1,
+                             "file %zu is a shard of %d, file 1 of %d", k + 1,
                               p->shard_n, N);
         for (size_t q = 0; q < k; q++)
             if (parts[q]->shard_i == p->shard_i)
-                return sd_err_set(err, SD_EINVAL, "file %zu repeats shard %d/%d of file %zu",
+                return sd_err_at(err, SD_EINVAL, k + 1, "file %zu repeats shard %d/%d of file %zu",
                                   k + 1, p->shard_i, N, q + 1);
     }
     if ((int)n != N) {
@@ -451,7 +437,7 @@ map_merge(map *out, const map *const *parts, size_t n, sd_err *err)
                     continue;
                 if (!sweep_task_in_shard(map_task_of(out, i, j), parts[k]->shard_i, N)) {
                     map_free(out);
-                    return sd_err_set(err, SD_EINVAL, "file %zu holds a cell outside its "
+                    return sd_err_at(err, SD_EINVAL, k + 1, "file %zu holds a cell outside its "
                                       "shard %d/%d", k + 1, parts[k]->shard_i, N);
                 }
                 if (sw_point_copy(&out->rows[j].pts[0][i], src) != SD_OK) {

@@ -135,7 +135,7 @@ drain(integ_ring *ring, uint64_t *seen, integ_sample **buf, size_t *n, size_t *c
 {
     uint64_t fresh = ring->total - *seen;
     if (fresh > ring->count)
-        return sd_err_set(err, SD_EFAILED, "orbit: %llu samples in one period overflow the "
+        return sd_err_set(err, SD_EFAILED, "%llu samples in one period overflow the "
                           "trace", (unsigned long long)fresh);
     if (*n + fresh > *cap) {
         size_t nc = *cap ? *cap : 4096;
@@ -143,7 +143,7 @@ drain(integ_ring *ring, uint64_t *seen, integ_sample **buf, size_t *n, size_t *c
             nc *= 2;
         integ_sample *nb = realloc(*buf, nc * sizeof *nb);
         if (nb == NULL)
-            return sd_err_set(err, SD_ENOMEM, "orbit: no memory for %zu samples", nc);
+            return sd_err_set(err, SD_ENOMEM, "no memory for %zu samples", nc);
         *buf = nb;
         *cap = nc;
     }
@@ -253,7 +253,7 @@ orbit_trace(const model *m, const integ_state *st, int N, orbit_result *res,
     memset(&ring, 0, sizeof ring);
     ring.cap = 8 * ((size_t)m->nivl + 1024);
     if ((ring.buf = malloc(ring.cap * sizeof *ring.buf)) == NULL)
-        return sd_err_set(err, SD_ENOMEM, "orbit: no memory for the trace");
+        return sd_err_set(err, SD_ENOMEM, "no memory for the trace");
     integ_ws_init(&ws);
     if ((rc = integ_ws_setup(&ws, m->method, m->tol, err)) != SD_OK) {
         free(ring.buf);
@@ -381,7 +381,7 @@ orbit_shoot(const model *m, const integ_state *start, int N, const orbit_opts *o
     int it = 0;
     while (!(r < d.tol)) {
         if (SD_CANCELLED(cancel))
-            return sd_err_set(err, SD_EINTR, "orbit: interrupted after %d Newton steps", it);
+            return sd_err_set(err, SD_EINTR, "interrupted after %d Newton steps", it);
         if (it >= d.maxit) {
             res->resid = r;
             res->iters = it;

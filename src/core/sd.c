@@ -14,6 +14,21 @@ sd_err_set(sd_err *err, int code, const char *fmt, ...)
     if (err != NULL) {
         va_list ap;
         err->code = code;
+        err->item = 0;
+        va_start(ap, fmt);
+        vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+        va_end(ap);
+    }
+    return code;
+}
+
+int
+sd_err_at(sd_err *err, int code, size_t item, const char *fmt, ...)
+{
+    if (err != NULL) {
+        va_list ap;
+        err->code = code;
+        err->item = item;
         va_start(ap, fmt);
         vsnprintf(err->msg, sizeof err->msg, fmt, ap);
         va_end(ap);

@@ -33,6 +33,8 @@ enum {
 
 typedef struct sd_err {
     int code;                   /* SD_* status, 0 when unset */
+    size_t item;                /* the failing item, 1-based, when the message is about one
+                                   of several the caller passed (a file of a merge); 0: none */
     char msg[256];              /* human-readable reason, no trailing newline */
 } sd_err;
 
@@ -40,6 +42,13 @@ typedef struct sd_err {
 int sd_err_set(sd_err *err, int code, const char *fmt, ...)
 #ifdef __GNUC__
     __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* sd_err_set about item `item` (1-based) of what the caller passed, so that
+ * the caller can name it without reading the message. */
+int sd_err_at(sd_err *err, int code, size_t item, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 4, 5)))
 #endif
     ;
 /* Put a context in front of err's message ("CONTEXT: message"), keeping

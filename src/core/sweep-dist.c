@@ -228,10 +228,10 @@ unpack(const unsigned char *at, const unsigned char *end, int from, sweep *const
     struct dist_head h;
     if (take(&at, end, &h, sizeof h) != 0 || h.magic != DIST_MAGIC || h.ntask < 0
         || h.npts < 0)
-        return sd_err_set(err, SD_EIO, "sweep: process %d sent no results", from);
+        return sd_err_set(err, SD_EIO, "process %d sent no results", from);
     *cancelled |= h.cancelled != 0;
     if (h.first != INT_MAX && (h.first < -1 || h.first >= ntodo))
-        return sd_err_set(err, SD_EIO, "sweep: process %d sent a failure outside the run", from);
+        return sd_err_set(err, SD_EIO, "process %d sent a failure outside the run", from);
     if (h.first < *first) {
         *first = h.first;
         *first_err = h.first_err;
@@ -239,7 +239,7 @@ unpack(const unsigned char *at, const unsigned char *end, int from, sweep *const
     for (int k = 0; k < h.ntask; k++) {
         struct dist_task t;
         if (take(&at, end, &t, sizeof t) != 0 || t.q < 0 || t.q >= ntodo)
-            return sd_err_set(err, SD_EIO, "sweep: process %d sent a task outside the run",
+            return sd_err_set(err, SD_EIO, "process %d sent a task outside the run",
                               from);
         tcomp[t.q] = (long)t.computed;
         tadd[t.q] = (long)t.added;
@@ -251,11 +251,11 @@ unpack(const unsigned char *at, const unsigned char *end, int from, sweep *const
             || rec.d < 0 || rec.d >= rows[rec.row]->ndir || rec.i < 0
             || rec.i >= rows[rec.row]->spec.n || rec.npc < 0
             || (size_t)(end - at) / (2 * sizeof(double)) < (size_t)rec.npc)
-            return sd_err_set(err, SD_EIO, "sweep: process %d sent a point outside the run",
+            return sd_err_set(err, SD_EIO, "process %d sent a point outside the run",
                               from);
         sweep_point *p = &rows[rec.row]->pts[rec.d][rec.i];
         if (rec.p.key != p->key || rec.p.value != p->value)
-            return sd_err_set(err, SD_EIO, "sweep: process %d sent a point of another run",
+            return sd_err_set(err, SD_EIO, "process %d sent a point of another run",
                               from);
         sw_point_clear(p);
         *p = rec.p;
@@ -265,7 +265,7 @@ unpack(const unsigned char *at, const unsigned char *end, int from, sweep *const
             p->x = malloc(2 * (size_t)rec.npc * sizeof *p->x);
             if (p->x == NULL) {
                 p->status = SWEEP_PT_MISSING;
-                return sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
+                return sd_err_set(err, SD_ENOMEM, "out of memory");
             }
             p->v = p->x + rec.npc;
             take(&at, end, p->x, (size_t)rec.npc * sizeof *p->x);
@@ -289,7 +289,7 @@ sw_dist_exchange(sweep *const *rows, int nrows, const sweep_env *env,
     unsigned char *all = NULL;
     int rc = SD_OK;
     if (lens == NULL)
-        return sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     /* A process short of memory still takes part, with nothing to give,
      * so that the others are not left waiting: an empty part is a failure
      * for every process alike. */
@@ -303,7 +303,7 @@ sw_dist_exchange(sweep *const *rows, int nrows, const sweep_env *env,
     free(mine.b);
     for (int r = 0; rc == SD_OK && r < dist->size; r++)
         if (lens[r] == 0)
-            rc = sd_err_set(err, SD_ENOMEM, "sweep: process %d ran out of memory", r);
+            rc = sd_err_set(err, SD_ENOMEM, "process %d ran out of memory", r);
     size_t off = 0;
     for (int r = 0; rc == SD_OK && r < dist->size; r++) {
         if (r != dist->rank)

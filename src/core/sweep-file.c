@@ -341,7 +341,7 @@ read_point(lreader *r, sweep_point *p, int keep, sd_err *err)
 int
 sweep_read(FILE *f, sweep *sw, sd_err *err)
 {
-    lreader r = {f, NULL, 0, 0, {0, ""}};
+    lreader r = {f, NULL, 0, 0, {0, 0, ""}};
     sweep_spec s;
     sd_params base;
     char key[17] = "";
@@ -458,22 +458,22 @@ sweep_merge(sweep *out, const sweep *const *parts, size_t n, sd_err *err)
             sweep_describe(p, b, sizeof b);
             if (strcmp(a, b) == 0) {
                 param_diff(&p0->base, &p->base, diff, sizeof diff);
-                return sd_err_set(err, SD_EINVAL, "file %zu is another sweep: the same "
+                return sd_err_at(err, SD_EINVAL, k + 1, "file %zu is another sweep: the same "
                                   "protocol with other parameters (%s)", k + 1,
                                   diff[0] ? diff : "the swept value of the base");
             }
-            return sd_err_set(err, SD_EINVAL, "file %zu is another sweep: %s, not %s", k + 1,
+            return sd_err_at(err, SD_EINVAL, k + 1, "file %zu is another sweep: %s, not %s", k + 1,
                               b, a);
         }
         if (p->shard_n <= 0)
-            return sd_err_set(err, SD_EINVAL, "file %zu is a whole sweep, not a shard: "
+            return sd_err_at(err, SD_EINVAL, k + 1, "file %zu is a whole sweep, not a shard: "
                               "nothing to merge", k + 1);
         if (p->shard_n != N)
-            return sd_err_set(err, SD_EINVAL, "file %zu is a shard of %d, file 1 of %d",
+            return sd_err_at(err, SD_EINVAL, k + 1, "file %zu is a shard of %d, file 1 of %d",
                               k + 1, p->shard_n, N);
         for (size_t q = 0; q < k; q++)
             if (parts[q]->shard_i == p->shard_i)
-                return sd_err_set(err, SD_EINVAL, "file %zu repeats shard %d/%d of file %zu",
+                return sd_err_at(err, SD_EINVAL, k + 1, "file %zu repeats shard %d/%d of file %zu",
                                   k + 1, p->shard_i, N, q + 1);
     }
     int mrc = sw_shards_missing((const void *const *)parts, offsetof(sweep, shard_i), n, N, err);
@@ -491,7 +491,7 @@ sweep_merge(sweep *out, const sweep *const *parts, size_t n, sd_err *err)
                     continue;
                 if (!sweep_task_in_shard(sweep_task_of(p, d, i), p->shard_i, N)) {
                     sweep_free(out);
-                    return sd_err_set(err, SD_EINVAL, "file %zu holds a point outside its "
+                    return sd_err_at(err, SD_EINVAL, k + 1, "file %zu holds a point outside its "
                                       "shard %d/%d", k + 1, p->shard_i, N);
                 }
                 if (sw_point_copy(&out->pts[d][i], src) != SD_OK) {

@@ -355,7 +355,7 @@ lanes_thread(lane_run *c, int nslot)
     integ_batch_init(&bt);
     if (slot == NULL || lane == NULL) {
         sd_err e;
-        sd_err_set(&e, SD_ENOMEM, "sweep: out of memory for %d lanes", nslot);
+        sd_err_set(&e, SD_ENOMEM, "out of memory for %d lanes", nslot);
         if (c->bis != NULL) {
             /* Every machine left fails, its brackets listed unrefined. */
             for (int j; (j = __atomic_fetch_add(&c->next, 1, __ATOMIC_RELAXED)) < c->njobs;) {
@@ -436,7 +436,7 @@ sw_run_lanes(sweep *const *rows, const sweep_env *env, const sw_task_ref *todo, 
     c.first = first;
     if (make_jobs(&c, rows, todo, ntodo) != SD_OK) {
         sd_err e;
-        sd_err_set(&e, SD_ENOMEM, "sweep: out of memory");
+        sd_err_set(&e, SD_ENOMEM, "out of memory");
         sw_first_note(first, -1, SD_ENOMEM, &e);
         return;
     }

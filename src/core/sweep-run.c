@@ -414,7 +414,7 @@ int
 sw_env_check(const sweep *sw, const sweep_env *env, sd_err *err)
 {
     if (!sw->own_tables && (env->geom == NULL || (sw->spec.tables && env->tables == NULL)))
-        return sd_err_set(err, SD_EINVAL, "sweep: the geometry%s of the base parameters "
+        return sd_err_set(err, SD_EINVAL, "the geometry%s of the base parameters "
                           "must be given", sw->spec.tables ? " and the tables" : "");
     return SD_OK;
 }
@@ -501,7 +501,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
 {
     int rc = SD_OK;
     if (env->shard_n > 0 && (env->shard_i < 1 || env->shard_i > env->shard_n))
-        return sd_err_set(err, SD_EINVAL, "sweep: shard %d/%d does not exist", env->shard_i,
+        return sd_err_set(err, SD_EINVAL, "shard %d/%d does not exist", env->shard_i,
                           env->shard_n);
     long ntot = 0;
     for (int r = 0; r < nrows; r++) {
@@ -515,7 +515,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
         ntot += sweep_ntasks(sw);
     }
     if (ntot > INT_MAX)
-        return sd_err_set(err, SD_EINVAL, "sweep: %ld tasks are too many for one run", ntot);
+        return sd_err_set(err, SD_EINVAL, "%ld tasks are too many for one run", ntot);
     /* fresh: 2 n flags per row, one block. */
     size_t *foff = malloc((size_t)(nrows + 1) * sizeof *foff);
     sw_task_ref *todo = malloc((size_t)(ntot > 0 ? ntot : 1) * sizeof *todo);
@@ -530,7 +530,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
         fresh = calloc(foff[nrows] > 0 ? foff[nrows] : 1, 1);
     }
     if (fresh == NULL || todo == NULL || tcomp == NULL || tadd == NULL || tsteps == NULL) {
-        rc = sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
+        rc = sd_err_set(err, SD_ENOMEM, "out of memory");
         goto out;
     }
 
@@ -553,7 +553,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
                     const sweep_point *c = sw_cache_get(env->cache, p->key, 1);
                     if (c != NULL && c->value == p->value) {
                         if (sw_point_copy(p, c) != SD_OK) {
-                            rc = sd_err_set(err, SD_ENOMEM, "sweep: out of memory");
+                            rc = sd_err_set(err, SD_ENOMEM, "out of memory");
                             goto out;
                         }
                         sw->reused++;
@@ -586,7 +586,7 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
     sw_first_init(&first);
     if (sw_dist_assign(env, todo, ntodo) != SD_OK) {
         first.q = -1;
-        sd_err_set(&first.err, SD_ENOMEM, "sweep: out of memory");
+        sd_err_set(&first.err, SD_ENOMEM, "out of memory");
     }
     int nmine = 0;
     for (int q = 0; q < ntodo; q++)

@@ -171,12 +171,12 @@ grid_make(sweep_grid *g, const sweep_spec *s, int integer, sd_err *err)
 {
     double h = round12((s->to - s->from) / (double)(s->n - 1));
     if (!(h > 0.0) || !isfinite(h))
-        return sd_err_set(err, SD_EINVAL, "sweep: the range %g..%g in %d points has no step",
+        return sd_err_set(err, SD_EINVAL, "the range %g..%g in %d points has no step",
                           s->from, s->to, s->n);
     if (integer) {
         double hr = floor(h + 0.5);
         if (hr < 1.0 || fabs(h - hr) > 1e-9 * hr || s->from != floor(s->from))
-            return sd_err_set(err, SD_EINVAL, "sweep: %s is an integer: the step "
+            return sd_err_set(err, SD_EINVAL, "%s is an integer: the step "
                               "(TO - FROM)/(N - 1) must be a whole number, got %.6g",
                               s->param, h);
         h = hr;
@@ -187,7 +187,7 @@ grid_make(sweep_grid *g, const sweep_spec *s, int integer, sd_err *err)
         off = integer ? s->from - kr * h : round12(s->from - kr * h);
     }
     if (fabs(kr) > 1e15)
-        return sd_err_set(err, SD_EINVAL, "sweep: the step %g is too small for the range", h);
+        return sd_err_set(err, SD_EINVAL, "the step %g is too small for the range", h);
     g->h = h;
     g->off = off;
     g->k0 = (int64_t)kr;
@@ -297,7 +297,7 @@ sw_find_param(const char *name, sd_err *err)
     for (size_t i = 0; i < params_count; i++)
         if (strcmp(params_table[i].name, name) == 0)
             return &params_table[i];
-    sd_err_set(err, SD_ENOTFOUND, "sweep: unknown parameter '%s'", name);
+    sd_err_set(err, SD_ENOTFOUND, "unknown parameter '%s'", name);
     return NULL;
 }
 
@@ -324,30 +324,30 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
     if (d == NULL)
         return SD_ENOTFOUND;
     if (d->type != SD_PT_INT && d->type != SD_PT_REAL)
-        return sd_err_set(err, SD_EINVAL, "sweep: %s is not a number (a sweep needs a scalar "
+        return sd_err_set(err, SD_EINVAL, "%s is not a number (a sweep needs a scalar "
                           "parameter)", d->name);
     if (strcmp(d->name, "transient") == 0 || strcmp(d->name, "keep") == 0)
-        return sd_err_set(err, SD_EINVAL, "sweep: %s is part of the sweep's protocol (use "
+        return sd_err_set(err, SD_EINVAL, "%s is part of the sweep's protocol (use "
                           "--%s), not a swept parameter", d->name, d->name);
     if ((d->stages & SWEEP_STAGES) == 0)
-        return sd_err_set(err, SD_EINVAL, "sweep: %s does not change the dynamics (it feeds "
+        return sd_err_set(err, SD_EINVAL, "%s does not change the dynamics (it feeds "
                           "the dimensional studies or the display only)", d->name);
     if (s.n < 2 || s.n > SWEEP_MAX_POINTS)
-        return sd_err_set(err, SD_EINVAL, "sweep: N must be in [2, %d], got %d",
+        return sd_err_set(err, SD_EINVAL, "N must be in [2, %d], got %d",
                           SWEEP_MAX_POINTS, s.n);
     if (!(s.from < s.to))
-        return sd_err_set(err, SD_EINVAL, "sweep: FROM must be below TO (use --down to sweep "
+        return sd_err_set(err, SD_EINVAL, "FROM must be below TO (use --down to sweep "
                           "downwards)");
     if (s.from < d->lo || s.to > d->hi)
-        return sd_err_set(err, SD_EINVAL, "sweep: the range leaves the allowed values of %s",
+        return sd_err_set(err, SD_EINVAL, "the range leaves the allowed values of %s",
                           d->name);
     if (s.dirs != SWEEP_UP && s.dirs != SWEEP_DOWN && s.dirs != SWEEP_BOTH)
-        return sd_err_set(err, SD_EINVAL, "sweep: unknown direction %d", s.dirs);
+        return sd_err_set(err, SD_EINVAL, "unknown direction %d", s.dirs);
     if (s.start != SWEEP_START_CONTINUE && s.start != SWEEP_START_FIXED
         && s.start != SWEEP_START_NOIMPACT)
-        return sd_err_set(err, SD_EINVAL, "sweep: unknown start policy %d", s.start);
+        return sd_err_set(err, SD_EINVAL, "unknown start policy %d", s.start);
     if (s.transient < 0 || s.keep < 2)
-        return sd_err_set(err, SD_EINVAL, "sweep: transient must be >= 0 and keep >= 2 "
+        return sd_err_set(err, SD_EINVAL, "transient must be >= 0 and keep >= 2 "
                           "periods (got %d and %d)", s.transient, s.keep);
     if (s.chunk <= 0)
         s.chunk = sweep_start_indep(s.start) ? SWEEP_CHUNK_FIXED : SWEEP_CHUNK;
@@ -391,7 +391,7 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
         sw->pts[k] = calloc((size_t)s.n, sizeof *sw->pts[k]);
         if (sw->pts[k] == NULL) {
             sweep_free(sw);
-            return sd_err_set(err, SD_ENOMEM, "sweep: out of memory for %d points", s.n);
+            return sd_err_set(err, SD_ENOMEM, "out of memory for %d points", s.n);
         }
         for (int i = 0; i < s.n; i++) {
             sw->pts[k][i].value = sweep_value(sw, i);

@@ -175,7 +175,7 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
     basins_spec sp = *spec;
     sp.tables = 1;            /* the session's models always read the contact tables */
     if (basins_init(b, &sp, &s->params, &e) != SD_OK) {
-        sess_error(s, "%s", e.msg);
+        sess_error(s, "basins: %s", e.msg);
         free(b);
         return -1;
     }

@@ -467,7 +467,7 @@ mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
     map_spec sp = *spec;
     sp.row.tables = 1;        /* the session's models always read the contact tables */
     if (map_init(mp, &sp, &s->params, &e) != SD_OK) {
-        sess_error(s, "%s", e.msg);
+        sess_error(s, "map: %s", e.msg);
         free(mp);
         return -1;
     }

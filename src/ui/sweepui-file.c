@@ -194,7 +194,7 @@ sweepui_run_status(struct session *s, const struct sweepui_result *r, int rc,
         return -1;
     }
     if (rc != SD_OK) {
-        sess_error(s, "%s", e->msg);
+        sess_error(s, "%s: %s", r->kind->name, e->msg);
         return -1;
     }
     return 0;
@@ -328,8 +328,8 @@ merge_usage(FILE *f)
 }
 
 /* The end of `spurdyn merge` for sweeps and maps alike: a refusal names the
- * file it is about (core messages start "file K"), else the merged result
- * is written to out (a file, atomically) or to standard output.  0 or 1. */
+ * file it is about (the error's item), else the merged result is written
+ * to out (a file, atomically) or to standard output.  0 or 1. */
 int
 sweepui_merge_finish(int rc, const sd_err *e, char *const *files, size_t n, const char *out,
                      int (*write)(FILE *, const void *, sd_err *), const void *merged)
@@ -337,16 +337,21 @@ sweepui_merge_finish(int rc, const sd_err *e, char *const *files, size_t n, cons
     char msg[512];
     sd_err we;
     if (rc != SD_OK) {
-        size_t k = 0;
         fprintf(stderr, "spurdyn merge: refused: %s", e->msg);
-        if (sscanf(e->msg, "file %zu", &k) == 1 && k >= 1 && k <= n)
-            fprintf(stderr, " (file %zu is %s)", k, files[k - 1]);
+        if (e->item >= 1 && e->item <= n)
+            fprintf(stderr, " (file %zu is %s)", e->item, files[e->item - 1]);
         fprintf(stderr, "\n");
         return 1;
     }
     if (out == NULL) {
-        if (write(stdout, merged, &we) != SD_OK || fflush(stdout) != 0) {
+        /* The write's own message, or the flush's errno: never a message
+         * nothing set. */
+        if (write(stdout, merged, &we) != SD_OK) {
             fprintf(stderr, "spurdyn merge: standard output: %s\n", we.msg);
+            return 1;
+        }
+        if (fflush(stdout) != 0) {
+            fprintf(stderr, "spurdyn merge: standard output: %s\n", strerror(errno));
             return 1;
         }
         return 0;

@@ -156,7 +156,7 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
     sweep_spec sp = *spec;
     sp.tables = 1;            /* the session's models always read the contact tables */
     if (sweep_init(sw, &sp, &s->params, &e) != SD_OK) {
-        sess_error(s, "%s", e.msg);
+        sess_error(s, "sweep: %s", e.msg);
         free(sw);
         return -1;
     }

@@ -375,7 +375,9 @@ test_errors(void)
     ok(basins_init(&b, &s, &P, &err) == SD_EINVAL && strstr(err.msg, "stride") != NULL,
        "a stride over 1000: %s", err.msg);
     spec_grid(&s, 2.0, 1, 13, 1);
-    ok(basins_init(&b, &s, &P, &err) == SD_EINVAL && strncmp(err.msg, "basins: ", 8) == 0,
+    /* The core's messages carry no module prefix (the reporter adds it). */
+    ok(basins_init(&b, &s, &P, &err) == SD_EINVAL && strstr(err.msg, "got 1 x 13") != NULL
+       && strncmp(err.msg, "basins: ", 8) != 0 && strncmp(err.msg, "map: ", 5) != 0,
        "one column: %s", err.msg);
     FILE *f = tmpfile();
     fputs("spurdyn-basins 1\nkey 0123456789abcdef\nstride 4\nearly 1\nrefs 2 0000000000000000\n",
