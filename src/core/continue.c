@@ -350,266 +350,334 @@ merged(const orbit_result *r)
     return d < 1e-6 * s;
 }
 
+/* ===================== The run: a loop over steps =====================
+ *
+ * cont_run is a short loop over ct_step, CVODE's cvStep shape: each step
+ * either adds a point, or is refused and shortens the step, or ends the
+ * branch (b->stop with its message), and says which by one of a few
+ * outcomes; what a refused part means is decided once (ct_refused). */
+
+/* The run's state between its steps. */
+typedef struct ct_run {
+    cont_opts d;              /* the options, resolved */
+    double h;                 /* the next step's length */
+    int jumps;                /* natural steps tried at a small h */
+    char seq_a[CONT_SEQ_MAX]; /* the last point's contact sequence */
+    sd_err e;                 /* the last refusal's reason (a stop message quotes it) */
+    sd_progress *progress;    /* one count a point */
+    int rc;                   /* CT_FAIL's status (err holds its message) */
+} ct_run;
+
+/* What a step did.  The loop goes on after CT_NEXT and CT_INTR (the loop
+ * head then finds the cancel flag and ends the branch: interrupted), and
+ * returns after CT_FAIL; CT_NONE: ct_step_jump did not jump, the normal
+ * step follows. */
+enum { CT_NEXT, CT_INTR, CT_FAIL, CT_NONE };
+
+/* A part of a step that failed with rc: interrupted, out of memory (the
+ * run fails), or anything else: the step was too long. */
+static int
+ct_refused(ct_run *r, int rc, sd_err *err)
+{
+    if (rc == SD_EINTR)
+        return CT_INTR;
+    if (rc == SD_ENOMEM) {
+        if (err != NULL)
+            *err = r->e;
+        r->rc = rc;
+        return CT_FAIL;
+    }
+    r->h *= 0.5;
+    return CT_NEXT;
+}
+
+/* The first point's contact sequence text, from a fresh analysis ("?" when
+ * that fails). */
+static void
+ct_first_sequence(cont_ctx *c, cont_branch *b, ct_run *r)
+{
+    orbit_result r0;
+    const cont_point *a = &b->pt[b->n - 1];
+    int rc = ct_analyse_at(c, &b->tmpl, a->sec, b->N, a->z, a->p, &r0, &r->e);
+    if (rc == CONT_ESECTION)
+        rc = ct_analyse(c, &b->tmpl, a->sec, b->N, a->z, a->p, &r0, &r->e);
+    if (rc == SD_OK) {
+        cont_point q;
+        ct_point_tests(&r0, &q, r->seq_a, sizeof r->seq_a);
+    } else {
+        snprintf(r->seq_a, sizeof r->seq_a, "?");
+    }
+}
+
+/* The stops checked before every step: interrupted, or --max points. */
+static int
+ct_limits(const cont_ctx *c, cont_branch *b, const ct_run *r)
+{
+    if (SD_CANCELLED(c->cancel)) {
+        b->stop = CONT_STOP_INTR;
+        snprintf(b->msg, sizeof b->msg, "interrupted at %s %.10g, the %zu points kept",
+                 c->pd->name, b->pt[b->n - 1].p, b->n);
+        return 1;
+    }
+    if (b->n >= (size_t)r->d.maxpts) {
+        b->stop = CONT_STOP_MAXPTS;
+        snprintf(b->msg, sizeof b->msg, "%d points reached at %s %.10g (--max)", r->d.maxpts,
+                 c->pd->name, b->pt[b->n - 1].p);
+        return 1;
+    }
+    return 0;
+}
+
+/* At a step below hmin: a natural step across a grazing or a fold
+ * (ct_jump).  CT_NEXT when it jumped (h starts again small) or found that
+ * the branch ends there (b->stop), CT_NONE when it did not jump. */
+static int
+ct_step_jump(cont_ctx *c, cont_branch *b, ct_run *r, sd_err *err)
+{
+    int jumped;
+    r->jumps++;
+    int rc = ct_jump(c, b, r->d.tolp, &jumped, &r->e);
+    if (rc == SD_EINTR || rc == SD_ENOMEM)
+        return ct_refused(r, rc, err);
+    if (jumped < 0) {
+        const cont_event *ee = &b->ev[b->nev - 1];
+        b->stop = CONT_STOP_HMIN;
+        if (ee->type == CONT_EV_GRAZE && isfinite(ee->jump) && ee->jump > 1e-6)
+            snprintf(b->msg, sizeof b->msg, "the branch ends at %s %.10g, a grazing "
+                     "where the map jumps by %.2g (the contact sequence changes past "
+                     "it): no orbit of it past that value", c->pd->name, ee->p, ee->jump);
+        else
+            snprintf(b->msg, sizeof b->msg, "the branch ends at %s %.10g, %s: no orbit "
+                     "of it past that value (Newton at fixed %s fails beyond; the "
+                     "branch folds there without a smooth turn)", c->pd->name, ee->p,
+                     ee->type == CONT_EV_GRAZE ? "a grazing" : "where its derivative "
+                     "is singular", c->pd->name);
+        return CT_NEXT;
+    }
+    if (!jumped)
+        return CT_NONE;
+    r->h = r->d.h0 / 16.0;
+    /* The last sequence text is the new orbit's. */
+    orbit_result rj;
+    const cont_point *qj = &b->pt[b->n - 1];
+    if (ct_analyse_at(c, &b->tmpl, qj->sec, b->N, qj->z, qj->p, &rj, &r->e) == SD_OK) {
+        cont_point tmp;
+        ct_point_tests(&rj, &tmp, r->seq_a, sizeof r->seq_a);
+    }
+    sd_progress_add(r->progress, 1);
+    return CT_NEXT;
+}
+
+/* After the point p was added: the branch ends there when it reached the
+ * target or left the range (at_end 1 or 2), or when the orbit merged into
+ * the one it doubled from (a halving located in this interval, halved its
+ * event, or its points repeat: then ct_halve locates it). */
+static int
+ct_step_ends(cont_ctx *c, cont_branch *b, ct_run *r, const orbit_result *res, double p,
+             int at_end, int halved, const integ_state *tmpl_a, sd_err *err)
+{
+    if (at_end) {
+        b->stop = at_end == 1 ? CONT_STOP_END : CONT_STOP_RANGE;
+        snprintf(b->msg, sizeof b->msg, "%s %s %.10g", at_end == 1 ? "reached" :
+                 "turned back and left the range at", c->pd->name, p);
+    } else if (halved >= 0) {
+        b->stop = CONT_STOP_MERGE;
+        snprintf(b->msg, sizeof b->msg, "the P-%d merges at %s %.10g into the P-%d it "
+                 "doubled from (beyond, its points swap: the same orbit again)", b->N,
+                 c->pd->name, b->ev[halved].p, b->N / 2);
+    } else if (merged(res)) {
+        size_t nev1 = b->nev;
+        int rc = ct_halve(c, b, b->n - 2, r->d.tolp, tmpl_a, &r->e);
+        if (rc == SD_EINTR || rc == SD_ENOMEM)
+            return ct_refused(r, rc, err);
+        b->stop = CONT_STOP_MERGE;
+        if (b->nev > nev1)
+            snprintf(b->msg, sizeof b->msg, "the P-%d merges at %s %.10g into the P-%d it "
+                     "doubled from (its points repeat after %d periods at %.10g)", b->N,
+                     c->pd->name, b->ev[b->nev - 1].p, b->N / 2, b->N / 2, p);
+        else
+            snprintf(b->msg, sizeof b->msg, "the orbit's points repeat after %d periods at "
+                     "%s %.10g: it has merged into the P-%d it doubled from", b->N / 2,
+                     c->pd->name, p, b->N / 2);
+    }
+    return CT_NEXT;
+}
+
+/* The section of the point just kept (res at p, tangent t) near a
+ * boundary: the point again at a better one (the next interval then has
+ * both ends there); SD_EINTR, or SD_OK (a reseat that fails keeps the
+ * point as it is). */
+static int
+ct_reseat_point(cont_ctx *c, cont_branch *b, ct_run *r, const orbit_result *res, double p,
+                const double t[3])
+{
+    int moved;
+    orbit_result r2 = *res;
+    int rc = ct_reseat(c, &r2, p, 0, &moved, &r->e);
+    if (rc == SD_EINTR)
+        return rc;
+    double t2[3];
+    if (rc == SD_OK && moved && ct_tangent(c, &r2, p, t2, &r->e) == SD_OK) {
+        if ((t2[2] > 0) != (t[2] > 0))
+            for (int i = 0; i < 3; i++)
+                t2[i] = -t2[i];
+        cont_point *qn = &b->pt[b->n - 1];
+        qn->z[0] = r2.sec_st.x;
+        qn->z[1] = r2.sec_st.v;
+        qn->sec = r2.sec;
+        memcpy(qn->t, t2, sizeof qn->t);
+        b->tmpl = r2.sec_st;
+    }
+    return SD_OK;
+}
+
+/* One pseudo-arclength step of length r->h from the last point: predict
+ * along its tangent, correct in the hyperplane, clip at the range's end,
+ * analyse, orient the new tangent, refuse a step that left the branch,
+ * keep the point, locate what changed since the last one (ct_detect),
+ * reseat the section, and control the next step's length. */
+static int
+ct_step(cont_ctx *c, cont_branch *b, ct_run *r, sd_err *err)
+{
+    const cont_opts *d = &r->d;
+    double h = r->h;
+    const cont_point a = b->pt[b->n - 1];
+    double ya[3] = {a.z[0], a.z[1], a.p / c->pscale}, y[3];
+    for (int i = 0; i < 3; i++)
+        y[i] = ya[i] + h * a.t[i];
+    int it, rc;
+    b->orbits++;
+    rc = ct_correct(c, &b->tmpl, a.sec, b->N, y, a.t, ct_dot3(a.t, y), &it, &r->e);
+    if (rc != SD_OK)
+        return ct_refused(r, rc, err);
+    /* The corrector moves the point inside the hyperplane t . (y - ya) = h;
+     * moved farther than the step itself, it has left the branch (across a
+     * discontinuity of the map at a grazing, Newton can land on another
+     * family far away): take the step shorter. */
+    double dmax = 0.0;
+    for (int i = 0; i < 3; i++)
+        dmax = fmax(dmax, fabs(y[i] - (ya[i] + h * a.t[i])));
+    if (!(dmax <= h)) {
+        r->h = h * 0.5;
+        snprintf(r->e.msg, sizeof r->e.msg, "the corrector left the branch (it moved %.3g "
+                 "for a step of %.3g)", dmax, h);
+        return CT_NEXT;
+    }
+    /* Past an end of the range: the point at the end value itself. */
+    double p = y[2] * c->pscale;
+    int at_end = 0;
+    if (p > b->phi || p < b->plo) {
+        double pend = p > b->phi ? b->phi : b->plo;
+        double f = (pend - a.p) / (p - a.p);
+        for (int i = 0; i < 3; i++)
+            y[i] = ya[i] + f * (y[i] - ya[i]);
+        y[2] = pend / c->pscale;
+        double nrm[3] = {0.0, 0.0, 1.0};
+        rc = ct_correct(c, &b->tmpl, a.sec, b->N, y, nrm, y[2], &it, &r->e);
+        if (rc != SD_OK)
+            return ct_refused(r, rc, err);
+        p = pend;
+        at_end = pend == b->target ? 1 : 2;
+    }
+    orbit_result res;
+    rc = ct_analyse_at(c, &b->tmpl, a.sec, b->N, y, p, &res, &r->e);
+    if (rc == CONT_ESECTION)
+        rc = ct_analyse(c, &b->tmpl, a.sec, b->N, y, p, &res, &r->e);
+    if (rc != SD_OK)
+        return ct_refused(r, rc, err);
+    double t[3];
+    if ((rc = ct_tangent(c, &res, p, t, &r->e)) != SD_OK)
+        return ct_refused(r, rc, err);
+    double sec_d[3] = {res.sec_st.x - ya[0], res.sec_st.v - ya[1], p / c->pscale - ya[2]};
+    if (res.sec != a.sec)
+        sec_d[0] = sec_d[1] = 0.0;
+    if (ct_dot3(t, sec_d) < 0.0)
+        for (int i = 0; i < 3; i++)
+            t[i] = -t[i];
+    /* A tangent turning by more than about 70 degrees in one step: the
+     * step may have jumped to another branch; take it shorter (a fold
+     * and a grazing turn it fast but smoothly at small steps). */
+    if (ct_dot3(t, a.t) < 0.35 && h > 8.0 * d->hmin && !at_end) {
+        r->h = h * 0.5;
+        return CT_NEXT;
+    }
+    cont_point q;
+    char seq_b[CONT_SEQ_MAX];
+    ct_make_point(c, &res, p, t, it, &q);
+    ct_point_tests(&res, &q, seq_b, sizeof seq_b);
+    memcpy(q.t, t, sizeof q.t);
+    q.iters = it;
+    integ_state tmpl_a = b->tmpl;
+    if ((rc = ct_push_point(b, &q, &res, err)) != SD_OK) {
+        r->rc = rc;
+        return CT_FAIL;
+    }
+    b->tmpl = res.sec_st;
+    sd_progress_add(r->progress, 1);
+    size_t nev0 = b->nev;
+    rc = ct_detect(c, b, b->n - 2, &tmpl_a, d->tolp, h > 16.0 * d->hmin && !at_end, r->seq_a,
+                   seq_b, &r->e);
+    if (rc == SD_EINTR || rc == SD_ENOMEM)
+        return ct_refused(r, rc, err);
+    if (rc == CONT_EREJECT) {
+        b->n--;
+        b->nev = nev0;
+        b->tmpl = tmpl_a;
+        r->h = h * 0.5;
+        snprintf(r->e.msg, sizeof r->e.msg, "a change between the points could not be "
+                 "followed (a grazing, where the orbit's derivative is singular, or a fold)");
+        return CT_NEXT;
+    }
+    memcpy(r->seq_a, seq_b, sizeof r->seq_a);
+    int halved = -1;
+    for (size_t j = nev0; j < b->nev; j++)
+        if (b->ev[j].type == CONT_EV_HALVE)
+            halved = (int)j;
+    if (ct_reseat_point(c, b, r, &res, p, t) == SD_EINTR)
+        return CT_INTR;
+    /* Step control. */
+    if (it <= 3)
+        r->h = fmin(1.5 * h, d->hmax);
+    else if (it >= 7)
+        r->h = fmax(0.7 * h, d->hmin);
+    return ct_step_ends(c, b, r, &res, p, at_end, halved, &tmpl_a, err);
+}
+
 int
 cont_run(cont_ctx *c, cont_branch *b, const cont_opts *o, sd_progress *progress, sd_err *err)
 {
-    cont_opts d;
     if (b->n == 0)
         return sd_err_set(err, SD_EINVAL, "continuation: no start point");
-    resolve_opts(c, b, o, &d);
-    double h = b->h > 0.0 ? b->h : d.h0;
-    int rc = SD_OK, jumps = 0;
+    ct_run r;
+    memset(&r, 0, sizeof r);
+    resolve_opts(c, b, o, &r.d);
+    r.h = b->h > 0.0 ? b->h : r.d.h0;
+    r.progress = progress;
     b->stop = CONT_STOP_NONE;
     b->msg[0] = '\0';
-    sd_err e;
-    char seq_a[CONT_SEQ_MAX], seq_b[CONT_SEQ_MAX];
-    {
-        /* The first point's sequence text, from a fresh analysis. */
-        orbit_result r0;
-        const cont_point *a = &b->pt[b->n - 1];
-        int r0c = ct_analyse_at(c, &b->tmpl, a->sec, b->N, a->z, a->p, &r0, &e);
-        if (r0c == CONT_ESECTION)
-            r0c = ct_analyse(c, &b->tmpl, a->sec, b->N, a->z, a->p, &r0, &e);
-        if (r0c == SD_OK) {
-            cont_point q;
-            ct_point_tests(&r0, &q, seq_a, sizeof seq_a);
-        } else
-            snprintf(seq_a, sizeof seq_a, "?");
-    }
-    while (b->stop == CONT_STOP_NONE) {
-        if (SD_CANCELLED(c->cancel)) {
-            b->stop = CONT_STOP_INTR;
-            snprintf(b->msg, sizeof b->msg, "interrupted at %s %.10g, the %zu points kept",
-                     c->pd->name, b->pt[b->n - 1].p, b->n);
-            rc = SD_EINTR;
-            break;
-        }
-        if (b->n >= (size_t)d.maxpts) {
-            b->stop = CONT_STOP_MAXPTS;
-            snprintf(b->msg, sizeof b->msg, "%d points reached at %s %.10g (--max)", d.maxpts,
-                     c->pd->name, b->pt[b->n - 1].p);
-            break;
-        }
-        if (h < d.hmin && jumps < 20) {
-            int jumped;
-            jumps++;
-            rc = ct_jump(c, b, d.tolp, &jumped, &e);
-            if (rc == SD_ENOMEM) {
-                *err = e;
-                return rc;
-            }
-            if (rc == SD_EINTR)
-                continue;
-            if (jumped < 0) {
-                const cont_event *ee = &b->ev[b->nev - 1];
-                b->stop = CONT_STOP_HMIN;
-                if (ee->type == CONT_EV_GRAZE && isfinite(ee->jump) && ee->jump > 1e-6)
-                    snprintf(b->msg, sizeof b->msg, "the branch ends at %s %.10g, a grazing "
-                             "where the map jumps by %.2g (the contact sequence changes past "
-                             "it): no orbit of it past that value", c->pd->name, ee->p,
-                             ee->jump);
-                else
-                    snprintf(b->msg, sizeof b->msg, "the branch ends at %s %.10g, %s: no orbit "
-                             "of it past that value (Newton at fixed %s fails beyond; the "
-                             "branch folds there without a smooth turn)", c->pd->name, ee->p,
-                             ee->type == CONT_EV_GRAZE ? "a grazing" : "where its derivative "
-                             "is singular", c->pd->name);
-                break;
-            }
-            if (jumped) {
-                h = d.h0 / 16.0;
-                /* The last sequence text is the new orbit's. */
-                orbit_result rj;
-                const cont_point *qj = &b->pt[b->n - 1];
-                if (ct_analyse_at(c, &b->tmpl, qj->sec, b->N, qj->z, qj->p, &rj, &e) == SD_OK) {
-                    cont_point tmp;
-                    ct_point_tests(&rj, &tmp, seq_a, sizeof seq_a);
-                }
-                sd_progress_add(progress, 1);
-                continue;
-            }
-        }
-        if (h < d.hmin) {
+    ct_first_sequence(c, b, &r);
+    while (b->stop == CONT_STOP_NONE && !ct_limits(c, b, &r)) {
+        int out = CT_NONE;
+        if (r.h < r.d.hmin && r.jumps < 20)
+            out = ct_step_jump(c, b, &r, err);
+        if (out == CT_NONE && r.h < r.d.hmin) {
             b->stop = CONT_STOP_HMIN;
             snprintf(b->msg, sizeof b->msg, "the step fell below %.3g at %s %.10g: %.120s",
-                     d.hmin * c->pscale, c->pd->name, b->pt[b->n - 1].p, e.msg);
+                     r.d.hmin * c->pscale, c->pd->name, b->pt[b->n - 1].p, r.e.msg);
             break;
         }
-        const cont_point a = b->pt[b->n - 1];
-        double ya[3] = {a.z[0], a.z[1], a.p / c->pscale}, y[3];
-        for (int i = 0; i < 3; i++)
-            y[i] = ya[i] + h * a.t[i];
-        int it;
-        b->orbits++;
-        rc = ct_correct(c, &b->tmpl, a.sec, b->N, y, a.t, ct_dot3(a.t, y), &it, &e);
-        if (rc == SD_EINTR)
-            continue;
-        if (rc == SD_ENOMEM) {
-            *err = e;
-            return rc;
-        }
-        if (rc != SD_OK) {
-            h *= 0.5;
-            continue;
-        }
-        /* The corrector moves the point inside the hyperplane t . (y - ya) = h;
-         * moved farther than the step itself, it has left the branch (across a
-         * discontinuity of the map at a grazing, Newton can land on another
-         * family far away): take the step shorter. */
-        {
-            double dmax = 0.0;
-            for (int i = 0; i < 3; i++)
-                dmax = fmax(dmax, fabs(y[i] - (ya[i] + h * a.t[i])));
-            if (!(dmax <= h)) {
-                h *= 0.5;
-                snprintf(e.msg, sizeof e.msg, "the corrector left the branch (it moved %.3g "
-                         "for a step of %.3g)", dmax, h * 2.0);
-                continue;
-            }
-        }
-        /* Past an end of the range: the point at the end value itself. */
-        double p = y[2] * c->pscale;
-        int at_end = 0;
-        if (p > b->phi || p < b->plo) {
-            double pend = p > b->phi ? b->phi : b->plo;
-            double f = (pend - a.p) / (p - a.p);
-            for (int i = 0; i < 3; i++)
-                y[i] = ya[i] + f * (y[i] - ya[i]);
-            y[2] = pend / c->pscale;
-            double nrm[3] = {0.0, 0.0, 1.0};
-            rc = ct_correct(c, &b->tmpl, a.sec, b->N, y, nrm, y[2], &it, &e);
-            if (rc == SD_EINTR)
-                continue;
-            if (rc != SD_OK) {
-                h *= 0.5;
-                continue;
-            }
-            p = pend;
-            at_end = pend == b->target ? 1 : 2;
-        }
-        orbit_result r;
-        rc = ct_analyse_at(c, &b->tmpl, a.sec, b->N, y, p, &r, &e);
-        if (rc == CONT_ESECTION)
-            rc = ct_analyse(c, &b->tmpl, a.sec, b->N, y, p, &r, &e);
-        if (rc == SD_EINTR)
-            continue;
-        if (rc != SD_OK) {
-            h *= 0.5;
-            continue;
-        }
-        double t[3];
-        if ((rc = ct_tangent(c, &r, p, t, &e)) != SD_OK) {
-            if (rc == SD_EINTR)
-                continue;
-            h *= 0.5;
-            continue;
-        }
-        double sec_d[3] = {r.sec_st.x - ya[0], r.sec_st.v - ya[1], p / c->pscale - ya[2]};
-        if (r.sec != a.sec)
-            sec_d[0] = sec_d[1] = 0.0;
-        if (ct_dot3(t, sec_d) < 0.0)
-            for (int i = 0; i < 3; i++)
-                t[i] = -t[i];
-        /* A tangent turning by more than about 70 degrees in one step: the
-         * step may have jumped to another branch; take it shorter (a fold
-         * and a grazing turn it fast but smoothly at small steps). */
-        if (ct_dot3(t, a.t) < 0.35 && h > 8.0 * d.hmin && !at_end) {
-            h *= 0.5;
-            continue;
-        }
-        cont_point q;
-        ct_make_point(c, &r, p, t, it, &q);
-        ct_point_tests(&r, &q, seq_b, sizeof seq_b);
-        memcpy(q.t, t, sizeof q.t);
-        q.iters = it;
-        integ_state tmpl_a = b->tmpl;
-        if ((rc = ct_push_point(b, &q, &r, err)) != SD_OK)
-            return rc;
-        b->tmpl = r.sec_st;
-        sd_progress_add(progress, 1);
-        size_t nev0 = b->nev;
-        rc = ct_detect(c, b, b->n - 2, &tmpl_a, d.tolp, h > 16.0 * d.hmin && !at_end, seq_a,
-                    seq_b, &e);
-        if (rc == SD_ENOMEM) {
-            *err = e;
-            return rc;
-        }
-        if (rc == SD_EINTR)
-            continue;
-        if (rc == CONT_EREJECT) {
-            b->n--;
-            b->nev = nev0;
-            b->tmpl = tmpl_a;
-            h *= 0.5;
-            snprintf(e.msg, sizeof e.msg, "a change between the points could not be followed "
-                     "(a grazing, where the orbit's derivative is singular, or a fold)");
-            continue;
-        }
-        memcpy(seq_a, seq_b, sizeof seq_a);
-        int halved = -1;
-        for (size_t j = nev0; j < b->nev; j++)
-            if (b->ev[j].type == CONT_EV_HALVE)
-                halved = (int)j;
-        /* The section near a boundary: the point again at a better one
-         * (the next interval then has both ends there). */
-        {
-            int moved;
-            orbit_result r2 = r;
-            rc = ct_reseat(c, &r2, p, 0, &moved, &e);
-            if (rc == SD_EINTR)
-                continue;
-            double t2[3];
-            if (rc == SD_OK && moved && ct_tangent(c, &r2, p, t2, &e) == SD_OK) {
-                double ref = t[2];
-                if ((t2[2] > 0) != (ref > 0))
-                    for (int i = 0; i < 3; i++)
-                        t2[i] = -t2[i];
-                cont_point *qn = &b->pt[b->n - 1];
-                qn->z[0] = r2.sec_st.x;
-                qn->z[1] = r2.sec_st.v;
-                qn->sec = r2.sec;
-                memcpy(qn->t, t2, sizeof qn->t);
-                b->tmpl = r2.sec_st;
-            }
-        }
-        /* Step control. */
-        if (it <= 3)
-            h = fmin(1.5 * h, d.hmax);
-        else if (it >= 7)
-            h = fmax(0.7 * h, d.hmin);
-        if (at_end) {
-            b->stop = at_end == 1 ? CONT_STOP_END : CONT_STOP_RANGE;
-            snprintf(b->msg, sizeof b->msg, "%s %s %.10g", at_end == 1 ? "reached" :
-                     "turned back and left the range at", c->pd->name, p);
-        } else if (halved >= 0) {
-            b->stop = CONT_STOP_MERGE;
-            snprintf(b->msg, sizeof b->msg, "the P-%d merges at %s %.10g into the P-%d it "
-                     "doubled from (beyond, its points swap: the same orbit again)", b->N,
-                     c->pd->name, b->ev[halved].p, b->N / 2);
-        } else if (merged(&r)) {
-            size_t nev1 = b->nev;
-            rc = ct_halve(c, b, b->n - 2, d.tolp, &tmpl_a, &e);
-            if (rc == SD_ENOMEM) {
-                *err = e;
-                return rc;
-            }
-            if (rc == SD_EINTR)
-                continue;
-            b->stop = CONT_STOP_MERGE;
-            if (b->nev > nev1)
-                snprintf(b->msg, sizeof b->msg, "the P-%d merges at %s %.10g into the P-%d it "
-                         "doubled from (its points repeat after %d periods at %.10g)", b->N,
-                         c->pd->name, b->ev[b->nev - 1].p, b->N / 2, b->N / 2, p);
-            else
-                snprintf(b->msg, sizeof b->msg, "the orbit's points repeat after %d periods at "
-                         "%s %.10g: it has merged into the P-%d it doubled from", b->N / 2,
-                         c->pd->name, p, b->N / 2);
-        }
+        if (out == CT_NONE)
+            out = ct_step(c, b, &r, err);
+        if (out == CT_FAIL)
+            return r.rc;
     }
-    b->h = h;
-    if (rc == SD_EINTR && err != NULL)
-        sd_err_set(err, SD_EINTR, "%s", b->msg);
-    return rc == SD_EINTR ? SD_EINTR : SD_OK;
+    b->h = r.h;
+    if (b->stop == CONT_STOP_INTR) {
+        if (err != NULL)
+            sd_err_set(err, SD_EINTR, "%s", b->msg);
+        return SD_EINTR;
+    }
+    return SD_OK;
 }
 
 int
