@@ -496,10 +496,37 @@ run_task(sweep_ws *w, sweep *sw, const sweep_env *env, int j, unsigned char *fre
     return SD_OK;
 }
 
-int
-sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
+/* ===== sw_run_rows in its phases: begin, plan, run, gather, keep ===== */
+
+/* The run's tasks and their per-task outputs (counts summed per row at
+ * the end, so nothing a thread does depends on the others). */
+typedef struct sw_plan {
+    size_t *foff;             /* row r's fresh flags start at foff[r] (2 n a row) */
+    unsigned char *fresh;     /* 1: the point was computed now (for the cache) */
+    sw_task_ref *todo;        /* the tasks with work left, in task order */
+    long *tcomp, *tadd;       /* per task: points computed, exponents added */
+    uint64_t *tsteps;         /* per task: RK4 steps */
+    int ntodo;
+    long total;               /* points to compute (the progress line's total) */
+} sw_plan;
+
+static void
+sw_plan_free(sw_plan *pl)
 {
-    int rc = SD_OK;
+    free(pl->fresh);
+    free(pl->foff);
+    free(pl->todo);
+    free(pl->tcomp);
+    free(pl->tadd);
+    free(pl->tsteps);
+}
+
+/* Reset the rows' counts, check them against env, and allocate the plan
+ * for their ntot tasks. */
+static int
+sw_rows_begin(sweep *const *rows, int nrows, const sweep_env *env, sw_plan *pl, sd_err *err)
+{
+    memset(pl, 0, sizeof *pl);
     if (env->shard_n > 0 && (env->shard_i < 1 || env->shard_i > env->shard_n))
         return sd_err_set(err, SD_EINVAL, "shard %d/%d does not exist", env->shard_i,
                           env->shard_n);
@@ -516,29 +543,31 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
     }
     if (ntot > INT_MAX)
         return sd_err_set(err, SD_EINVAL, "%ld tasks are too many for one run", ntot);
-    /* fresh: 2 n flags per row, one block. */
-    size_t *foff = malloc((size_t)(nrows + 1) * sizeof *foff);
-    sw_task_ref *todo = malloc((size_t)(ntot > 0 ? ntot : 1) * sizeof *todo);
-    long *tcomp = calloc((size_t)(ntot > 0 ? ntot : 1), sizeof *tcomp);
-    long *tadd = calloc((size_t)(ntot > 0 ? ntot : 1), sizeof *tadd);
-    uint64_t *tsteps = calloc((size_t)(ntot > 0 ? ntot : 1), sizeof *tsteps);
-    unsigned char *fresh = NULL;
-    if (foff != NULL) {
-        foff[0] = 0;
+    size_t nt = (size_t)(ntot > 0 ? ntot : 1);
+    pl->foff = malloc((size_t)(nrows + 1) * sizeof *pl->foff);
+    pl->todo = malloc(nt * sizeof *pl->todo);
+    pl->tcomp = calloc(nt, sizeof *pl->tcomp);
+    pl->tadd = calloc(nt, sizeof *pl->tadd);
+    pl->tsteps = calloc(nt, sizeof *pl->tsteps);
+    if (pl->foff != NULL) {
+        pl->foff[0] = 0;
         for (int r = 0; r < nrows; r++)
-            foff[r + 1] = foff[r] + 2 * (size_t)rows[r]->spec.n;
-        fresh = calloc(foff[nrows] > 0 ? foff[nrows] : 1, 1);
+            pl->foff[r + 1] = pl->foff[r] + 2 * (size_t)rows[r]->spec.n;
+        pl->fresh = calloc(pl->foff[nrows] > 0 ? pl->foff[nrows] : 1, 1);
     }
-    if (fresh == NULL || todo == NULL || tcomp == NULL || tadd == NULL || tsteps == NULL) {
-        rc = sd_err_set(err, SD_ENOMEM, "out of memory");
-        goto out;
-    }
+    if (pl->fresh == NULL || pl->todo == NULL || pl->tcomp == NULL || pl->tadd == NULL
+        || pl->tsteps == NULL)
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
+    return SD_OK;
+}
 
-    /* Take what the cache holds; list the tasks with work left.  Tasks are
-     * numbered across the rows in order (row 0's first), and the shards
-     * split that numbering. */
-    int ntodo = 0, base = 0;
-    long total = 0;
+/* Take what the cache holds; list the tasks with work left.  Tasks are
+ * numbered across the rows in order (row 0's first), and the shards split
+ * that numbering. */
+static int
+sw_rows_plan(sweep *const *rows, int nrows, const sweep_env *env, sw_plan *pl, sd_err *err)
+{
+    int base = 0;
     for (int r = 0; r < nrows; r++) {
         sweep *sw = rows[r];
         int nt = sweep_ntasks(sw);
@@ -552,101 +581,89 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
                 if (p->status == SWEEP_PT_MISSING) {
                     const sweep_point *c = sw_cache_get(env->cache, p->key, 1);
                     if (c != NULL && c->value == p->value) {
-                        if (sw_point_copy(p, c) != SD_OK) {
-                            rc = sd_err_set(err, SD_ENOMEM, "out of memory");
-                            goto out;
-                        }
+                        if (sw_point_copy(p, c) != SD_OK)
+                            return sd_err_set(err, SD_ENOMEM, "out of memory");
                         sw->reused++;
                     }
                 }
                 if (sw_point_need(sw, p)) {
                     work++;
-                    total++;
+                    pl->total++;
                 }
             }
             if (work) {
-                todo[ntodo].row = r;
-                todo[ntodo].j = j;
-                todo[ntodo].work = work;
-                todo[ntodo++].owner = 0;
+                pl->todo[pl->ntodo].row = r;
+                pl->todo[pl->ntodo].j = j;
+                pl->todo[pl->ntodo].work = work;
+                pl->todo[pl->ntodo++].owner = 0;
             }
         }
         base += nt;
     }
-    if (env->progress != NULL) {
-        __atomic_store_n(&env->progress->done, 0, __ATOMIC_RELAXED);
-        __atomic_store_n(&env->progress->total, total, __ATOMIC_RELAXED);
-        __atomic_store_n(&env->progress->active, 1, __ATOMIC_RELAXED);
-    }
-    /* The tasks, dynamically scheduled; the first failure in task order wins,
-     * so the error reported does not depend on the threads either.  Counts
-     * are kept per task and summed per row afterwards.  With several
-     * processes, this one's share of them. */
-    sw_first first;
-    sw_first_init(&first);
-    if (sw_dist_assign(env, todo, ntodo) != SD_OK) {
-        first.q = -1;
-        sd_err_set(&first.err, SD_ENOMEM, "out of memory");
+    return SD_OK;
+}
+
+/* The tasks, dynamically scheduled over the threads (through the lanes,
+ * or one point at a time); the first failure in task order wins, so the
+ * error reported does not depend on the threads either.  With several
+ * processes, this one's share of them. */
+static void
+sw_rows_compute(sweep *const *rows, int nrows, const sweep_env *env, sw_plan *pl,
+                sw_first *first)
+{
+    if (sw_dist_assign(env, pl->todo, pl->ntodo) != SD_OK) {
+        first->q = -1;
+        sd_err_set(&first->err, SD_ENOMEM, "out of memory");
     }
     int nmine = 0;
-    for (int q = 0; q < ntodo; q++)
-        nmine += sw_dist_mine(env, &todo[q]);
+    for (int q = 0; q < pl->ntodo; q++)
+        nmine += sw_dist_mine(env, &pl->todo[q]);
     int threads = sw_nthreads(env, nmine);
     for (int r = 0; r < nrows; r++)
         rows[r]->threads = threads;
-    if (env->lanes > 0)
-        sw_run_lanes(rows, env, todo, ntodo, threads, fresh, foff, tcomp, tadd, tsteps, &first);
-    else
+    if (env->lanes > 0) {
+        sw_run_lanes(rows, env, pl->todo, pl->ntodo, threads, pl->fresh, pl->foff, pl->tcomp,
+                     pl->tadd, pl->tsteps, first);
+        return;
+    }
 #pragma omp parallel num_threads(threads)
     {
         sweep_ws w;
         sw_ws_init(&w);
 #pragma omp for schedule(dynamic, 1)
-        for (int q = 0; q < ntodo; q++) {
-            if (!sw_dist_mine(env, &todo[q]))
+        for (int q = 0; q < pl->ntodo; q++) {
+            if (!sw_dist_mine(env, &pl->todo[q]))
                 continue;     /* another process's task */
             sd_err e;
             int d, lo, hi;
-            sweep *sw = rows[todo[q].row];
-            sw_task_range(sw, todo[q].j, &d, &lo, &hi);
+            sweep *sw = rows[pl->todo[q].row];
+            sw_task_range(sw, pl->todo[q].j, &d, &lo, &hi);
             uint64_t s0 = w.steps;
-            int trc = run_task(&w, sw, env, todo[q].j,
-                               fresh + foff[todo[q].row] + (size_t)d * (size_t)sw->spec.n,
-                               &tcomp[q], &tadd[q], &e);
-            tsteps[q] = w.steps - s0;
+            int trc = run_task(&w, sw, env, pl->todo[q].j,
+                               pl->fresh + pl->foff[pl->todo[q].row]
+                               + (size_t)d * (size_t)sw->spec.n,
+                               &pl->tcomp[q], &pl->tadd[q], &e);
+            pl->tsteps[q] = w.steps - s0;
             if (trc != SD_OK)
-                sw_first_note(&first, q, trc, &e);
+                sw_first_note(first, q, trc, &e);
         }
         sw_ws_free(&w);
     }
-    /* Several processes: every one gets the others' points and counts. */
-    int cancelled = SD_CANCELLED(env->cancel);
-    if (env->dist != NULL && env->dist->size > 1) {
-        rc = sw_dist_exchange(rows, nrows, env, todo, ntodo, fresh, foff, tcomp, tadd, tsteps,
-                              &first.q, &first.err, &cancelled, err);
-        if (rc != SD_OK)
-            goto out;
-    }
-    for (int q = 0; q < ntodo; q++) {
-        sweep *sw = rows[todo[q].row];
-        sw->computed += tcomp[q];
-        sw->lyap_added += tadd[q];
-        sw->steps += tsteps[q];
-    }
-    if ((rc = sw_first_result(&first, err)) != SD_OK) {
-        /* An interruption takes precedence in the message. */
-        if (cancelled && rc != SD_ENOMEM)
-            rc = sd_err_set(err, SD_EINTR, "interrupted");
-    }
+}
 
-    /* Put the new results in the cache (serially: the cache has no lock). */
-    base = 0;
+/* Put the new results in the cache (serially: the cache has no lock), and
+ * count the points of this shard still missing. */
+static int
+sw_rows_keep(sweep *const *rows, int nrows, const sweep_env *env, const sw_plan *pl, int rc,
+             sd_err *err)
+{
+    int base = 0;
     for (int r = 0; r < nrows; r++) {
         sweep *sw = rows[r];
         int n = sw->spec.n, nt = sweep_ntasks(sw);
         for (int d = 0; d < sw->ndir; d++)
             for (int i = 0; i < n; i++)
-                if (fresh[foff[r] + (size_t)d * (size_t)n + (size_t)i]
+                if (pl->fresh[pl->foff[r] + (size_t)d * (size_t)n + (size_t)i]
                     && sw_cache_put(env->cache, &sw->pts[d][i]) != SD_OK && rc == SD_OK)
                     rc = sd_err_set(err, SD_ENOMEM, "sweep cache: out of memory");
         for (int j = 0; j < nt; j++) {
@@ -659,15 +676,48 @@ sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
         }
         base += nt;
     }
-out:
+    return rc;
+}
+
+int
+sw_run_rows(sweep *const *rows, int nrows, const sweep_env *env, sd_err *err)
+{
+    sw_plan pl;
+    int rc = sw_rows_begin(rows, nrows, env, &pl, err);
+    if (rc == SD_OK)
+        rc = sw_rows_plan(rows, nrows, env, &pl, err);
+    if (rc != SD_OK) {
+        sw_plan_free(&pl);
+        return rc;
+    }
+    if (env->progress != NULL) {
+        __atomic_store_n(&env->progress->done, 0, __ATOMIC_RELAXED);
+        __atomic_store_n(&env->progress->total, pl.total, __ATOMIC_RELAXED);
+        __atomic_store_n(&env->progress->active, 1, __ATOMIC_RELAXED);
+    }
+    sw_first first;
+    sw_first_init(&first);
+    sw_rows_compute(rows, nrows, env, &pl, &first);
+    /* Several processes: every one gets the others' points and counts. */
+    int cancelled = SD_CANCELLED(env->cancel);
+    if (env->dist != NULL && env->dist->size > 1)
+        rc = sw_dist_exchange(rows, nrows, env, pl.todo, pl.ntodo, pl.fresh, pl.foff, pl.tcomp,
+                              pl.tadd, pl.tsteps, &first.q, &first.err, &cancelled, err);
+    if (rc == SD_OK) {
+        for (int q = 0; q < pl.ntodo; q++) {
+            sweep *sw = rows[pl.todo[q].row];
+            sw->computed += pl.tcomp[q];
+            sw->lyap_added += pl.tadd[q];
+            sw->steps += pl.tsteps[q];
+        }
+        /* An interruption takes precedence in the message. */
+        if ((rc = sw_first_result(&first, err)) != SD_OK && cancelled && rc != SD_ENOMEM)
+            rc = sd_err_set(err, SD_EINTR, "interrupted");
+        rc = sw_rows_keep(rows, nrows, env, &pl, rc, err);
+    }
     if (env->progress != NULL)
         __atomic_store_n(&env->progress->active, 0, __ATOMIC_RELAXED);
-    free(fresh);
-    free(foff);
-    free(todo);
-    free(tcomp);
-    free(tadd);
-    free(tsteps);
+    sw_plan_free(&pl);
     return rc;
 }
 
