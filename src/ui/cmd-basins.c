@@ -53,30 +53,41 @@ basins_new(struct session *s, const struct cmd_args *a)
     return basinsui_run(s, &spec, cmd_opt(a, "--out")) == 0 ? CMD_OK : CMD_ERROR;
 }
 
+/* The forms of `basins`, each its own command (basins_subs). */
 static enum cmd_retval
-cmd_basins_exec(struct session *s, const struct cmd_args *a)
+basins_summary_exec(struct session *s, const struct cmd_args *a)
 {
-    int argc = a->argc;
-    char **argv = a->argv;
-    const char *sub = a->sub->name;
-    int rc;
-    if (sub[0] == '\0')
-        return argc == 1 ? (basinsui_summary(s) == 0 ? CMD_OK : CMD_ERROR) : basins_new(s, a);
-    if (strcmp(sub, "sample") == 0) {
-        long n, seed = 1;
-        if (cmd_arg_int(s, argv[2], "basins sample: N", 1, 1000000, &n) != 0
-            || (argc > 3 && cmd_arg_int(s, argv[3], "basins sample: SEED", 0, 2147483647L,
-                                        &seed) != 0))
-            return CMD_ERROR;
-        rc = basinsui_sample(s, n, seed);
-    } else if (strcmp(sub, "load") == 0) {
-        rc = basinsui_load(s, argv[2]);
-    } else if (strcmp(sub, "save") == 0) {
-        rc = basinsui_save(s, argv[2]);
-    } else {
-        rc = basinsui_compare(s, argv[2]);
-    }
-    return rc == 0 ? CMD_OK : CMD_ERROR;
+    (void)a;
+    return basinsui_summary(s) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+basins_sample_exec(struct session *s, const struct cmd_args *a)
+{
+    long n, seed = 1;
+    if (cmd_arg_int(s, a->argv[2], "basins sample: N", 1, 1000000, &n) != 0
+        || (a->argc > 3 && cmd_arg_int(s, a->argv[3], "basins sample: SEED", 0, 2147483647L,
+                                       &seed) != 0))
+        return CMD_ERROR;
+    return basinsui_sample(s, n, seed) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+basins_load_exec(struct session *s, const struct cmd_args *a)
+{
+    return basinsui_load(s, a->argv[2]) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+basins_save_exec(struct session *s, const struct cmd_args *a)
+{
+    return basinsui_save(s, a->argv[2]) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+basins_compare_exec(struct session *s, const struct cmd_args *a)
+{
+    return basinsui_compare(s, a->argv[2]) == 0 ? CMD_OK : CMD_ERROR;
 }
 
 static const struct cmd_opt basins_opts[] = {
@@ -94,17 +105,18 @@ static const struct cmd_opt basins_opts[] = {
 };
 static const struct cmd_sub basins_subs[] = {
     {"", "", "the heat map and attractors of the current grid", 0, 0, 0, CMPL_NONE, NULL,
-     NULL},
+     NULL, basins_summary_exec},
     {"", "x FROM TO NX v FROM TO NV", "the attractors reached from NX x NV initial states", 8,
-     8, CMD_STATE, CMPL_NONE, NULL, basins_opts},
+     8, CMD_STATE, CMPL_NONE, NULL, basins_opts, basins_new},
     {"sample", "N [SEED]", "N random initial states in full, counted by attractor", 1, 2, 0,
-     CMPL_NONE, NULL, NULL},
+     CMPL_NONE, NULL, NULL, basins_sample_exec},
     {"load", "FILE", "read a basins file as the current grid", 1, 1, CMD_STATE, CMPL_FILE, NULL,
-     NULL},
-    {"save", "FILE", "write the current grid to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL, NULL},
+     NULL, basins_load_exec},
+    {"save", "FILE", "write the current grid to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL, NULL,
+     basins_save_exec},
     {"compare", "FILE", "check the current grid against FILE bit for bit", 1, 1, 0, CMPL_FILE,
-     NULL, NULL},
-    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+     NULL, NULL, basins_compare_exec},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL, NULL}
 };
 
 const struct cmd_entry cmd_basins_entry = {
@@ -137,5 +149,5 @@ const struct cmd_entry cmd_basins_entry = {
     .flags = CMD_SLOW,
     .results = "basins",
     .subs = basins_subs,
-    .exec = cmd_basins_exec
+    .exec = NULL              /* every form has its own exec (basins_subs) */
 };

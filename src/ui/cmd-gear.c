@@ -249,10 +249,10 @@ cmd_gear_exec(struct session *s, const struct cmd_args *a)
 static const struct cmd_sub gear_subs[] = {
     /* Not CMD_STATE: gear_load records the values it set for `save`. */
     {"load", "FILE", "apply the name = value lines of FILE (all or nothing)", 1, 1, 0,
-     CMPL_FILE, NULL, NULL},
+     CMPL_FILE, NULL, NULL, NULL},
     {"save", "FILE", "write the gear parameters to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL,
-     NULL},
-    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+     NULL, NULL},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL, NULL}
 };
 
 const struct cmd_entry cmd_gear_entry = {

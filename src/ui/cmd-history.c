@@ -119,10 +119,11 @@ static const struct cmd_opt history_opts[] = {
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 static const struct cmd_sub history_subs[] = {
-    {"", "[N]", "the last N command lines (default: all kept)", 0, 1, 0, CMPL_NONE, NULL, NULL},
+    {"", "[N]", "the last N command lines (default: all kept)", 0, 1, 0, CMPL_NONE, NULL, NULL,
+     NULL},
     {"x|v|force|k|mode", "", "the time history of a variable as a text plot", 0, 0, 0,
-     CMPL_NONE, NULL, history_opts},
-    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+     CMPL_NONE, NULL, history_opts, NULL},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL, NULL}
 };
 
 const struct cmd_entry cmd_history_entry = {

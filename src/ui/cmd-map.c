@@ -63,35 +63,46 @@ map_new(struct session *s, const struct cmd_args *a)
     return mapui_run(s, &spec, show, cmd_opt(a, "--out")) == 0 ? CMD_OK : CMD_ERROR;
 }
 
+/* The forms of `map`, each its own command (map_subs). */
 static enum cmd_retval
-cmd_map_exec(struct session *s, const struct cmd_args *a)
+map_summary_exec(struct session *s, const struct cmd_args *a)
 {
-    int argc = a->argc;
-    char **argv = a->argv;
-    const char *sub = a->sub->name;
-    int rc;
-    if (sub[0] == '\0')
-        return argc == 1 ? (mapui_summary(s) == 0 ? CMD_OK : CMD_ERROR) : map_new(s, a);
-    if (strcmp(sub, "show") == 0) {
-        int show = mapui_show_parse(argv[2]);
-        if (show < 0) {
-            char near[64], hint[100] = "";
-            if (cmd_nearest("motion|lyap|impacts|force|contacts", argv[2], near,
-                            sizeof near) == 0)
-                snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
-            sess_error(s, "map show: unknown word '%s'%s (choose motion, lyap, impacts, force "
-                          "or contacts)", argv[2], hint);
-            return CMD_ERROR;
-        }
-        rc = mapui_show(s, show);
-    } else if (strcmp(sub, "load") == 0) {
-        rc = mapui_load(s, argv[2]);
-    } else if (strcmp(sub, "save") == 0) {
-        rc = mapui_save(s, argv[2]);
-    } else {
-        rc = mapui_compare(s, argv[2]);
+    (void)a;
+    return mapui_summary(s) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+map_show_exec(struct session *s, const struct cmd_args *a)
+{
+    int show = mapui_show_parse(a->argv[2]);
+    if (show < 0) {
+        char near[64], hint[100] = "";
+        if (cmd_nearest("motion|lyap|impacts|force|contacts", a->argv[2], near,
+                        sizeof near) == 0)
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+        sess_error(s, "map show: unknown word '%s'%s (choose motion, lyap, impacts, force "
+                      "or contacts)", a->argv[2], hint);
+        return CMD_ERROR;
     }
-    return rc == 0 ? CMD_OK : CMD_ERROR;
+    return mapui_show(s, show) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+map_load_exec(struct session *s, const struct cmd_args *a)
+{
+    return mapui_load(s, a->argv[2]) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+map_save_exec(struct session *s, const struct cmd_args *a)
+{
+    return mapui_save(s, a->argv[2]) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+map_compare_exec(struct session *s, const struct cmd_args *a)
+{
+    return mapui_compare(s, a->argv[2]) == 0 ? CMD_OK : CMD_ERROR;
 }
 
 static const struct cmd_opt map_opts[] = {
@@ -115,17 +126,18 @@ static const struct cmd_opt map_opts[] = {
 static const char *const show_words[] = {"motion", "lyap", "impacts", "force", "contacts",
                                          NULL};
 static const struct cmd_sub map_subs[] = {
-    {"", "", "the heat map of the current map", 0, 0, 0, CMPL_NONE, NULL, NULL},
+    {"", "", "the heat map of the current map", 0, 0, 0, CMPL_NONE, NULL, NULL, map_summary_exec},
     {"", "P1 FROM TO N1 P2 FROM TO N2", "compute N1 x N2 cells of P1 and P2", 8, 8, CMD_STATE,
-     CMPL_PARAM_FIRST, NULL, map_opts},
+     CMPL_PARAM_FIRST, NULL, map_opts, map_new},
     {"show", "motion|lyap|impacts|force|contacts", "what the cells of the heat map show", 1, 1,
-     CMD_STATE, CMPL_WORDS, show_words, NULL},
+     CMD_STATE, CMPL_WORDS, show_words, NULL, map_show_exec},
     {"load", "FILE", "read a map file as the current map", 1, 1, CMD_STATE, CMPL_FILE, NULL,
-     NULL},
-    {"save", "FILE", "write the current map to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL, NULL},
+     NULL, map_load_exec},
+    {"save", "FILE", "write the current map to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL, NULL,
+     map_save_exec},
     {"compare", "FILE", "check the current map against FILE bit for bit", 1, 1, 0, CMPL_FILE,
-     NULL, NULL},
-    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+     NULL, NULL, map_compare_exec},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL, NULL}
 };
 
 const struct cmd_entry cmd_map_entry = {
@@ -156,5 +168,5 @@ const struct cmd_entry cmd_map_entry = {
     .flags = CMD_SLOW,
     .results = "map",
     .subs = map_subs,
-    .exec = cmd_map_exec
+    .exec = NULL              /* every form has its own exec (map_subs) */
 };

@@ -117,11 +117,11 @@ static const char *const reading_words[] = {"list", "show", NULL};
  * (a prefix typed today could become ambiguous), so no form has CMD_STATE. */
 static const struct cmd_sub reading_subs[] = {
     {"", "[NAME]", "the current reading, or apply the reading NAME", 0, 1, 0, CMPL_READING,
-     reading_words, NULL},
-    {"list", "", "every shipped reading", 0, 0, 0, CMPL_NONE, NULL, NULL},
+     reading_words, NULL, NULL},
+    {"list", "", "every shipped reading", 0, 0, 0, CMPL_NONE, NULL, NULL, NULL},
     {"show", "NAME", "the switches and the reasons of one reading", 1, 1, 0, CMPL_READING, NULL,
-     NULL},
-    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+     NULL, NULL},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL, NULL}
 };
 
 const struct cmd_entry cmd_reading_entry = {

@@ -102,13 +102,13 @@ cmd_start_exec(struct session *s, const struct cmd_args *a)
 }
 
 static const struct cmd_sub start_subs[] = {
-    {"rest", "", "(x0, v0), as `run --from-rest`", 0, 0, CMD_STATE, CMPL_NONE, NULL, NULL},
+    {"rest", "", "(x0, v0), as `run --from-rest`", 0, 0, CMD_STATE, CMPL_NONE, NULL, NULL, NULL},
     {"noimpact", "[N]", "the no-impact model's state after N periods from rest", 0, 1,
-     CMD_STATE, CMPL_NONE, NULL, NULL},
-    {"state", "X V", "the state (X, V), as `ic X V`", 2, 2, CMD_STATE, CMPL_NONE, NULL, NULL},
+     CMD_STATE, CMPL_NONE, NULL, NULL, NULL},
+    {"state", "X V", "the state (X, V), as `ic X V`", 2, 2, CMD_STATE, CMPL_NONE, NULL, NULL, NULL},
     {"ramp", "PARAM FROM [STAGES [PERIODS]]", "continuation in PARAM from FROM to its value",
-     2, 4, CMD_STATE, CMPL_PARAM, NULL, NULL},
-    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+     2, 4, CMD_STATE, CMPL_PARAM, NULL, NULL, NULL},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL, NULL}
 };
 
 const struct cmd_entry cmd_start_entry = {

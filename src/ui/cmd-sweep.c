@@ -159,30 +159,48 @@ sweep_transitions_cmd(struct session *s, const struct cmd_args *args)
     return CMD_OK;
 }
 
+/* The forms of `sweep`, each its own command (sweep_subs). */
 static enum cmd_retval
-cmd_sweep_exec(struct session *s, const struct cmd_args *a)
+sweep_summary_exec(struct session *s, const struct cmd_args *a)
 {
-    int argc = a->argc;
-    char **argv = a->argv;
-    const char *sub = a->sub->name;
-    if (sub[0] == '\0')
-        return argc == 1 ? (sweepui_summary(s) == 0 ? CMD_OK : CMD_ERROR) : sweep_new(s, a);
-    if (strcmp(sub, "table") == 0)
-        return sweepui_table(s) == 0 ? CMD_OK : CMD_ERROR;
-    if (strcmp(sub, "transitions") == 0)
-        return sweep_transitions_cmd(s, a);
-    if (strcmp(sub, "cache") == 0) {
-        if (argc == 3 && strcmp(argv[2], "clear") != 0) {
-            sess_error(s, "sweep cache: unknown word '%s': only 'clear' (usage: sweep cache "
-                          "[clear])", argv[2]);
-            return CMD_ERROR;
-        }
-        return sweepui_cache(s, argc == 3) == 0 ? CMD_OK : CMD_ERROR;
+    (void)a;
+    return sweepui_summary(s) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+sweep_table_exec(struct session *s, const struct cmd_args *a)
+{
+    (void)a;
+    return sweepui_table(s) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+sweep_cache_exec(struct session *s, const struct cmd_args *a)
+{
+    if (a->argc == 3 && strcmp(a->argv[2], "clear") != 0) {
+        sess_error(s, "sweep cache: unknown word '%s': only 'clear' (usage: sweep cache "
+                      "[clear])", a->argv[2]);
+        return CMD_ERROR;
     }
-    int rc = sub[0] == 'l'   ? sweepui_load(s, argv[2])
-             : sub[1] == 'a' ? sweepui_save(s, argv[2])
-                             : sweepui_compare(s, argv[2]);
-    return rc == 0 ? CMD_OK : CMD_ERROR;
+    return sweepui_cache(s, a->argc == 3) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+sweep_load_exec(struct session *s, const struct cmd_args *a)
+{
+    return sweepui_load(s, a->argv[2]) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+sweep_save_exec(struct session *s, const struct cmd_args *a)
+{
+    return sweepui_save(s, a->argv[2]) == 0 ? CMD_OK : CMD_ERROR;
+}
+
+static enum cmd_retval
+sweep_compare_exec(struct session *s, const struct cmd_args *a)
+{
+    return sweepui_compare(s, a->argv[2]) == 0 ? CMD_OK : CMD_ERROR;
 }
 
 static const struct cmd_opt sweep_opts[] = {
@@ -212,20 +230,23 @@ static const struct cmd_opt transitions_opts[] = {
 };
 static const char *const cache_words[] = {"clear", NULL};
 static const struct cmd_sub sweep_subs[] = {
-    {"", "", "the summary of the current sweep", 0, 0, 0, CMPL_NONE, NULL, NULL},
+    {"", "", "the summary of the current sweep", 0, 0, 0, CMPL_NONE, NULL, NULL,
+     sweep_summary_exec},
     {"", "PARAM FROM TO N", "compute N points of PARAM from FROM to TO", 4, 4, CMD_STATE,
-     CMPL_PARAM_FIRST, NULL, sweep_opts},
-    {"table", "", "a row per point of the current sweep", 0, 0, 0, CMPL_NONE, NULL, NULL},
+     CMPL_PARAM_FIRST, NULL, sweep_opts, sweep_new},
+    {"table", "", "a row per point of the current sweep", 0, 0, 0, CMPL_NONE, NULL, NULL,
+     sweep_table_exec},
     {"transitions", "", "where the motion, the contacts or the impact region change", 0, 0,
-     CMD_STATE, CMPL_NONE, NULL, transitions_opts},
+     CMD_STATE, CMPL_NONE, NULL, transitions_opts, sweep_transitions_cmd},
     {"load", "FILE", "read a sweep file as the current sweep", 1, 1, CMD_STATE, CMPL_FILE, NULL,
-     NULL},
-    {"save", "FILE", "write the current sweep to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL, NULL},
+     NULL, sweep_load_exec},
+    {"save", "FILE", "write the current sweep to FILE", 1, 1, CMD_WRITES, CMPL_FILE, NULL, NULL,
+     sweep_save_exec},
     {"compare", "FILE", "check the current sweep against FILE bit for bit", 1, 1, 0, CMPL_FILE,
-     NULL, NULL},
+     NULL, NULL, sweep_compare_exec},
     {"cache", "[clear]", "the point cache's size and lookups, or empty it", 0, 1, 0, CMPL_WORDS,
-     cache_words, NULL},
-    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL}
+     cache_words, NULL, sweep_cache_exec},
+    {NULL, NULL, NULL, 0, 0, 0, 0, NULL, NULL, NULL}
 };
 
 const struct cmd_entry cmd_sweep_entry = {
@@ -264,5 +285,5 @@ const struct cmd_entry cmd_sweep_entry = {
     .flags = CMD_SLOW,
     .subs = sweep_subs,
     .results = "sweep bifurcation transitions",
-    .exec = cmd_sweep_exec
+    .exec = NULL              /* every form has its own exec (sweep_subs) */
 };

@@ -307,7 +307,7 @@ run_one(struct session *s, int argc, char **argv)
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
     }
     sdmpi_exec_begin();       /* under MPI: signals reach the flag from here... */
-    enum cmd_retval rc = e->exec(s, &a);
+    enum cmd_retval rc = (a.sub != NULL && a.sub->exec != NULL ? a.sub->exec : e->exec)(s, &a);
     sdmpi_exec_end();         /* ...to here, and every rank ends with the same flag */
     if (timing && s->timer) {
         /* On standard error: never in the output or its files (sqlite3's .timer). */

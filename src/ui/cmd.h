@@ -87,6 +87,9 @@ struct cmd_sub {
     int complete;             /* enum cmd_complete of the arguments */
     const char *const *words; /* CMPL_WORDS: the words the arguments complete to */
     const struct cmd_opt *opts; /* its options, or NULL */
+    /* The form's own command, or NULL: the entry's exec (which then tells
+     * the forms apart by a->sub). */
+    enum cmd_retval (*exec)(struct session *s, const struct cmd_args *a);
 };
 
 struct cmd_entry {

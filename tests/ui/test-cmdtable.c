@@ -259,10 +259,15 @@ main(void)
         snprintf(line, sizeof line, "help %s", e->name);
         ok(run(&s, line, &out, &err) == CMD_OK && strncmp(out, "usage: ", 7) == 0,
            "help %s prints the usage", e->name);
-        if (e->subs == NULL)
+        if (e->subs == NULL) {
             check_form(&s, e, NULL, out);
+            ok(e->exec != NULL, "%s: has an exec", e->name);
+        }
         for (const struct cmd_sub *f = e->subs; f != NULL && f->name != NULL; f++) {
             check_form(&s, e, f, out);
+            /* The dispatcher runs the form's exec, else the entry's. */
+            ok(f->exec != NULL || e->exec != NULL, "%s %s: a form with an exec to run",
+               e->name, f->name[0] ? f->name : f->args);
             if (f->name[0] != '\0') {
                 /* A form's name completes after the command. */
                 char head[80], one[64];
