@@ -97,32 +97,67 @@ fix_range(double *lo, double *hi, int pad)
     }
 }
 
-char *
-tplot_render(const tplot_opts *o, const tplot_series *s, size_t ns)
+/* ===================== Rendering: raster, then text =====================
+ *
+ * tplot_render in its phases: the frame's size and ranges (raster_frame),
+ * the series drawn into the raster (raster_draw), then the text: the top,
+ * each row of cells (cell_glyph), the x axis and its labels. */
+
+/* The raster of one plot: W x H cells inside the frame, each dx x dy dots
+ * (braille: 2 x 4), over the data ranges x0..x1, y0..y1. */
+typedef struct raster {
+    int width, W, H, dx, dy, DW, DH, braille;
+    double x0, x1, y0, y1;
+    unsigned char *dots;      /* DW x DH: a line or point through the dot */
+    unsigned *hits;           /* W x H: density counts */
+    char *cells;              /* W x H: a cell mark (overrides the rest) */
+    char *dmark;              /* W x H: the ASCII mark of the last series in the cell */
+    int *vcol;                /* W: a vertical rule in the column */
+    size_t npts;              /* points inside the frame */
+    unsigned hmax;            /* the busiest density cell */
+} raster;
+
+static void
+raster_free(raster *R)
 {
-    int width = o->width < 30 ? 30 : o->width;
-    int W = width - YLAB_W - 2;           /* cells inside the frame */
-    int H = o->height;
-    if (H <= 0) {
+    free(R->dots);
+    free(R->hits);
+    free(R->cells);
+    free(R->dmark);
+    free(R->vcol);
+}
+
+/* The frame's size (cells, dots) and the ranges, from the options and the
+ * data (automatic ranges, equal aspect); the raster allocated.  -1 when
+ * out of memory. */
+static int
+raster_frame(const tplot_opts *o, const tplot_series *s, size_t ns, raster *R)
+{
+    memset(R, 0, sizeof *R);
+    R->width = o->width < 30 ? 30 : o->width;
+    R->W = R->width - YLAB_W - 2;         /* cells inside the frame */
+    R->H = o->height;
+    if (R->H <= 0) {
         /* Cells are about twice as tall as wide: W/2 rows would be square;
          * 0.4 W keeps a landscape frame, capped for the screen. */
-        H = (int)(0.4 * W + 0.5);
-        if (H > 24)
-            H = 24;
+        R->H = (int)(0.4 * R->W + 0.5);
+        if (R->H > 24)
+            R->H = 24;
     }
-    if (H < 4)
-        H = 4;
-    int braille = o->charset == TPLOT_BRAILLE;
-    int dx = braille ? 2 : 1, dy = braille ? 4 : 1;
-    int DW = W * dx, DH = H * dy;         /* dot resolution */
+    if (R->H < 4)
+        R->H = 4;
+    R->braille = o->charset == TPLOT_BRAILLE;
+    R->dx = R->braille ? 2 : 1;
+    R->dy = R->braille ? 4 : 1;
+    R->DW = R->W * R->dx;
+    R->DH = R->H * R->dy;                 /* dot resolution */
 
     double x0 = o->xmin, x1 = o->xmax, y0 = o->ymin, y1 = o->ymax;
     double lo, hi;
     data_range(s, ns, 0, &lo, &hi);
-    int xauto0 = isnan(x0), xauto1 = isnan(x1);
-    if (xauto0)
+    if (isnan(x0))
         x0 = lo;
-    if (xauto1)
+    if (isnan(x1))
         x1 = hi;
     fix_range(&x0, &x1, 0);
     data_range(s, ns, 1, &lo, &hi);
@@ -135,32 +170,62 @@ tplot_render(const tplot_opts *o, const tplot_series *s, size_t ns)
     if (o->equal_aspect) {
         /* One data unit spans the same screen length on both axes: a cell is
          * about twice as tall as wide, so W cells across match 2H rows. */
-        double sx = (x1 - x0) / W, sy = (y1 - y0) / (2.0 * H);
+        double sx = (x1 - x0) / R->W, sy = (y1 - y0) / (2.0 * R->H);
         if (sx > sy) {
-            double c = 0.5 * (y0 + y1), h = sx * 2.0 * H;
+            double c = 0.5 * (y0 + y1), h = sx * 2.0 * R->H;
             y0 = c - h / 2;
             y1 = c + h / 2;
         } else {
-            double c = 0.5 * (x0 + x1), w = sy * W;
+            double c = 0.5 * (x0 + x1), w = sy * R->W;
             x0 = c - w / 2;
             x1 = c + w / 2;
         }
     }
-
-    unsigned char *dots = calloc((size_t)DW * DH, 1);
-    unsigned *hits = calloc((size_t)W * H, sizeof *hits);
-    char *cells = calloc((size_t)W * H, 1);
-    char *dmark = calloc((size_t)W * H, 1);
-    if (dots == NULL || hits == NULL || cells == NULL || dmark == NULL) {
-        free(dots);
-        free(hits);
-        free(cells);
-        free(dmark);
-        return NULL;
+    R->x0 = x0;
+    R->x1 = x1;
+    R->y0 = y0;
+    R->y1 = y1;
+    size_t nc = (size_t)R->W * (size_t)R->H;
+    R->dots = calloc((size_t)R->DW * (size_t)R->DH, 1);
+    R->hits = calloc(nc, sizeof *R->hits);
+    R->cells = calloc(nc, 1);
+    R->dmark = calloc(nc, 1);
+    R->vcol = calloc((size_t)R->W, sizeof *R->vcol);
+    if (R->dots == NULL || R->hits == NULL || R->cells == NULL || R->dmark == NULL
+        || R->vcol == NULL) {
+        raster_free(R);
+        return -1;
     }
-    size_t npts = 0;
-#define PX(v) ((v - x0) / (x1 - x0) * DW)
-#define PY(v) ((y1 - v) / (y1 - y0) * DH)
+    return 0;
+}
+
+/* The dot of the data value on the raster's axes. */
+static double
+raster_px(const raster *R, double v)
+{
+    return (v - R->x0) / (R->x1 - R->x0) * R->DW;
+}
+
+static double
+raster_py(const raster *R, double v)
+{
+    return (R->y1 - v) / (R->y1 - R->y0) * R->DH;
+}
+
+/* Dot (jx, jy) of series sr set, and its cell's ASCII mark. */
+static void
+raster_dot(raster *R, const tplot_series *sr, int jx, int jy)
+{
+    R->dots[jy * R->DW + jx] = 1;
+    R->dmark[(jy / R->dy) * R->W + jx / R->dx] = sr->mark ? sr->mark : '*';
+}
+
+/* Every series into the raster: cell marks, density counts, points and
+ * the lines between them (one dot per dot step); the vertical rules. */
+static void
+raster_draw(raster *R, const tplot_opts *o, const tplot_series *s, size_t ns)
+{
+    int DW = R->DW, DH = R->DH, W = R->W;
     for (size_t k = 0; k < ns; k++) {
         const tplot_series *sr = &s[k];
         double px_prev = NAN, py_prev = NAN;
@@ -170,7 +235,7 @@ tplot_render(const tplot_opts *o, const tplot_series *s, size_t ns)
                 px_prev = NAN;
                 continue;
             }
-            double px = PX(X), py = PY(Y);
+            double px = raster_px(R, X), py = raster_py(R, Y);
             int ix = (int)floor(px), iy = (int)floor(py);
             if (ix == DW && px <= DW + 1e-9)
                 ix = DW - 1;
@@ -178,19 +243,18 @@ tplot_render(const tplot_opts *o, const tplot_series *s, size_t ns)
                 iy = DH - 1;
             int inside = ix >= 0 && ix < DW && iy >= 0 && iy < DH;
             if (inside)
-                npts++;
+                R->npts++;
             if (sr->cellmark) {
                 if (inside)
-                    cells[(iy / dy) * W + ix / dx] = sr->cellmark;
+                    R->cells[(iy / R->dy) * W + ix / R->dx] = sr->cellmark;
                 continue;
             }
             if (sr->style == TPLOT_DENSITY) {
                 if (inside)
-                    hits[(iy / dy) * W + ix / dx]++;
+                    R->hits[(iy / R->dy) * W + ix / R->dx]++;
                 continue;
             }
             if (sr->style == TPLOT_LINE && !isnan(px_prev)) {
-                /* Segment from the previous point, one dot per dot step. */
                 double ddx = px - px_prev, ddy = py - py_prev;
                 int nstep = (int)ceil(fmax(fabs(ddx), fabs(ddy)));
                 if (nstep > 4 * (DW + DH))
@@ -198,57 +262,98 @@ tplot_render(const tplot_opts *o, const tplot_series *s, size_t ns)
                 for (int t = 1; t < nstep; t++) {
                     int jx = (int)floor(px_prev + ddx * t / nstep);
                     int jy = (int)floor(py_prev + ddy * t / nstep);
-                    if (jx >= 0 && jx < DW && jy >= 0 && jy < DH) {
-                        dots[jy * DW + jx] = 1;
-                        dmark[(jy / dy) * W + jx / dx] = sr->mark ? sr->mark : '*';
-                    }
+                    if (jx >= 0 && jx < DW && jy >= 0 && jy < DH)
+                        raster_dot(R, sr, jx, jy);
                 }
             }
-            if (inside) {
-                dots[iy * DW + ix] = 1;
-                dmark[(iy / dy) * W + ix / dx] = sr->mark ? sr->mark : '*';
-            }
+            if (inside)
+                raster_dot(R, sr, ix, iy);
             px_prev = px;
             py_prev = py;
         }
     }
-    /* Vertical rules. */
-    int *vcol = calloc((size_t)W, sizeof *vcol);
-    for (size_t k = 0; vcol != NULL && k < o->nv; k++) {
-        double px = PX(o->vlines[k]);
-        int c = (int)floor(px / dx);
+    for (size_t k = 0; k < o->nv; k++) {
+        int c = (int)floor(raster_px(R, o->vlines[k]) / R->dx);
         if (c >= 0 && c < W)
-            vcol[c] = 1;
+            R->vcol[c] = 1;
     }
-#undef PX
-#undef PY
+    for (int i = 0; i < W * R->H; i++)
+        if (R->hits[i] > R->hmax)
+            R->hmax = R->hits[i];
+}
 
-    unsigned hmax = 0;
-    for (int i = 0; i < W * H; i++)
-        if (hits[i] > hmax)
-            hmax = hits[i];
-
-    /* Tick positions. */
-    double xs = tplot_tick_step(x0, x1, W / 12 > 2 ? W / 12 : 2);
-    double ys = tplot_tick_step(y0, y1, H / 4 > 2 ? H / 4 : 2);
-    const char *h_line = braille ? "\xe2\x94\x80" : "-";
-    const char *v_line = braille ? "\xe2\x94\x82" : "|";
-    const char *tl = braille ? "\xe2\x94\x8c" : "+", *tr = braille ? "\xe2\x94\x90" : "+";
-    const char *bl = braille ? "\xe2\x94\x94" : "+", *br = braille ? "\xe2\x94\x98" : "+";
-    const char *xtick = braille ? "\xe2\x94\xac" : "+";
-    const char *ytick = braille ? "\xe2\x94\xa4" : "+";
-    const char *rule = braille ? "\xe2\x94\x8a" : ":";
+/* The text of cell (r, c): a cell mark, a density shade (by the fraction
+ * of the busiest cell, log scale), the braille pattern of its dots or its
+ * ASCII mark, a rule, or a space. */
+static void
+cell_glyph(const raster *R, int r, int c, const char *rule, char one[8])
+{
     static const char shades[] = " .:-=+*#%@";
+    int i = r * R->W + c;
+    if (R->cells[i]) {
+        one[0] = R->cells[i];
+        one[1] = '\0';
+    } else if (R->hits[i]) {
+        double f = log1p((double)R->hits[i]) / log1p((double)R->hmax);
+        int k = 1 + (int)(f * 8.999);
+        one[0] = shades[k > 9 ? 9 : k];
+        one[1] = '\0';
+    } else if (R->braille) {
+        unsigned bits = 0;
+        static const unsigned bit[4][2] = {
+            {0x01, 0x08}, {0x02, 0x10}, {0x04, 0x20}, {0x40, 0x80}};
+        for (int yy = 0; yy < 4; yy++)
+            for (int xx = 0; xx < 2; xx++)
+                if (R->dots[(r * 4 + yy) * R->DW + c * 2 + xx])
+                    bits |= bit[yy][xx];
+        if (bits) {
+            unsigned cp = 0x2800 + bits;
+            one[0] = (char)(0xe0 | (cp >> 12));
+            one[1] = (char)(0x80 | ((cp >> 6) & 0x3f));
+            one[2] = (char)(0x80 | (cp & 0x3f));
+            one[3] = '\0';
+        } else {
+            strcpy(one, R->vcol[c] ? rule : " ");
+        }
+    } else if (R->dmark[i]) {
+        one[0] = R->dmark[i];
+        one[1] = '\0';
+    } else {
+        strcpy(one, R->vcol[c] ? rule : " ");
+    }
+}
 
-    /* Which rows and columns carry a tick. */
+/* The frame's glyphs: box drawing with braille, ASCII otherwise. */
+typedef struct frame_glyphs {
+    const char *h_line, *v_line, *tl, *tr, *bl, *br, *xtick, *ytick, *rule;
+} frame_glyphs;
+
+static frame_glyphs
+glyphs_of(int braille)
+{
+    frame_glyphs g = {"-", "|", "+", "+", "+", "+", "+", "+", ":"};
+    if (braille) {
+        frame_glyphs u = {"\xe2\x94\x80", "\xe2\x94\x82", "\xe2\x94\x8c", "\xe2\x94\x90",
+                          "\xe2\x94\x94", "\xe2\x94\x98", "\xe2\x94\xac", "\xe2\x94\xa4",
+                          "\xe2\x94\x8a"};
+        g = u;
+    }
+    return g;
+}
+
+/* The title, the y label, the top of the frame and the rows, each with its
+ * y tick label where a tick falls. */
+static void
+emit_rows(sd_buf *b, const raster *R, const tplot_opts *o, const frame_glyphs *g)
+{
+    int H = R->H, W = R->W;
+    double ys = tplot_tick_step(R->y0, R->y1, H / 4 > 2 ? H / 4 : 2);
     int *yt = calloc((size_t)H, sizeof *yt);
     char (*ylab)[YLAB_W + 1] = calloc((size_t)H, sizeof *ylab);
-    int *xt = calloc((size_t)W + 1, sizeof *xt);
-    sd_buf b = {0};
-    if (yt == NULL || ylab == NULL || xt == NULL || vcol == NULL)
-        b.bad = 1;
-    for (double v = ceil(y0 / ys) * ys; !b.bad && v <= y1 + 1e-9 * ys; v += ys) {
-        int r = (int)floor((y1 - v) / (y1 - y0) * H);
+    if (yt == NULL || ylab == NULL)
+        b->bad = 1;
+    for (double v = ceil(R->y0 / ys) * ys; !b->bad && v <= R->y1 + 1e-9 * ys; v += ys) {
+        int r = (int)floor((R->y1 - v) / (R->y1 - R->y0) * H);
         if (r == H)
             r = H - 1;
         if (r >= 0 && r < H && !yt[r]) {
@@ -256,77 +361,52 @@ tplot_render(const tplot_opts *o, const tplot_series *s, size_t ns)
             fmt_tick(v, ys, ylab[r], YLAB_W + 1);
         }
     }
-
     if (o->title != NULL)
-        tb_str(&b, o->title), tb_str(&b, "\n");
+        tb_str(b, o->title), tb_str(b, "\n");
     if (o->ylabel != NULL) {
-        tb_rep(&b, " ", YLAB_W - 1 > 0 ? 0 : 0);
-        tb_str(&b, o->ylabel);
-        tb_str(&b, "\n");
+        tb_str(b, o->ylabel);
+        tb_str(b, "\n");
     }
-    tb_rep(&b, " ", YLAB_W);
-    tb_str(&b, tl);
-    tb_rep(&b, h_line, W);
-    tb_str(&b, tr);
-    tb_str(&b, "\n");
-    for (int r = 0; r < H && !b.bad; r++) {
-        char lab[YLAB_W + 2];
+    tb_rep(b, " ", YLAB_W);
+    tb_str(b, g->tl);
+    tb_rep(b, g->h_line, W);
+    tb_str(b, g->tr);
+    tb_str(b, "\n");
+    for (int r = 0; r < H && !b->bad; r++) {
+        char lab[YLAB_W + 2], one[8];
         snprintf(lab, sizeof lab, "%*s", YLAB_W, yt[r] ? ylab[r] : "");
-        tb_str(&b, lab);
-        tb_str(&b, yt[r] ? ytick : v_line);
+        tb_str(b, lab);
+        tb_str(b, yt[r] ? g->ytick : g->v_line);
         for (int c = 0; c < W; c++) {
-            int i = r * W + c;
-            char one[8];
-            if (cells[i]) {
-                one[0] = cells[i];
-                one[1] = '\0';
-            } else if (hits[i]) {
-                /* Shade by the fraction of the busiest cell (log scale). */
-                double f = log1p((double)hits[i]) / log1p((double)hmax);
-                int k = 1 + (int)(f * 8.999);
-                one[0] = shades[k > 9 ? 9 : k];
-                one[1] = '\0';
-            } else if (braille) {
-                unsigned bits = 0;
-                static const unsigned bit[4][2] = {
-                    {0x01, 0x08}, {0x02, 0x10}, {0x04, 0x20}, {0x40, 0x80}};
-                for (int yy = 0; yy < 4; yy++)
-                    for (int xx = 0; xx < 2; xx++)
-                        if (dots[(r * 4 + yy) * DW + c * 2 + xx])
-                            bits |= bit[yy][xx];
-                if (bits) {
-                    unsigned cp = 0x2800 + bits;
-                    one[0] = (char)(0xe0 | (cp >> 12));
-                    one[1] = (char)(0x80 | ((cp >> 6) & 0x3f));
-                    one[2] = (char)(0x80 | (cp & 0x3f));
-                    one[3] = '\0';
-                } else if (vcol[c]) {
-                    strcpy(one, rule);
-                } else {
-                    strcpy(one, " ");
-                }
-            } else if (dmark[i]) {
-                one[0] = dmark[i];
-                one[1] = '\0';
-            } else if (vcol[c]) {
-                strcpy(one, rule);
-            } else {
-                strcpy(one, " ");
-            }
-            tb_str(&b, one);
+            cell_glyph(R, r, c, g->rule, one);
+            tb_str(b, one);
         }
-        tb_str(&b, v_line);
-        tb_str(&b, "\n");
+        tb_str(b, g->v_line);
+        tb_str(b, "\n");
     }
-    /* Bottom frame with x ticks, then their labels without overlaps. */
+    free(yt);
+    free(ylab);
+}
+
+/* The bottom of the frame with the x ticks, their labels without
+ * overlaps, and the x label. */
+static void
+emit_xaxis(sd_buf *b, const raster *R, const tplot_opts *o, const frame_glyphs *g)
+{
+    int W = R->W, width = R->width;
+    double xs = tplot_tick_step(R->x0, R->x1, W / 12 > 2 ? W / 12 : 2);
+    int *xt = calloc((size_t)W + 1, sizeof *xt);
     char *labline = calloc((size_t)width + 32, 1);
-    if (labline == NULL)
-        b.bad = 1;
-    else
-        memset(labline, ' ', (size_t)width + 30);
+    if (xt == NULL || labline == NULL) {
+        b->bad = 1;
+        free(xt);
+        free(labline);
+        return;
+    }
+    memset(labline, ' ', (size_t)width + 30);
     int last_end = -1;
-    for (double v = ceil(x0 / xs) * xs; labline != NULL && v <= x1 + 1e-9 * xs; v += xs) {
-        int c = (int)floor((v - x0) / (x1 - x0) * W);
+    for (double v = ceil(R->x0 / xs) * xs; v <= R->x1 + 1e-9 * xs; v += xs) {
+        int c = (int)floor((v - R->x0) / (R->x1 - R->x0) * W);
         if (c == W)
             c = W - 1;
         if (c < 0 || c >= W)
@@ -341,37 +421,42 @@ tplot_render(const tplot_opts *o, const tplot_series *s, size_t ns)
         memcpy(labline + start, t, (size_t)len);
         last_end = start + len - 1;
     }
-    tb_rep(&b, " ", YLAB_W);
-    tb_str(&b, bl);
+    tb_rep(b, " ", YLAB_W);
+    tb_str(b, g->bl);
     for (int c = 0; c < W; c++)
-        tb_str(&b, xt[c] ? xtick : h_line);
-    tb_str(&b, br);
-    tb_str(&b, "\n");
-    if (labline != NULL) {
-        int end = (int)strlen(labline);
-        while (end > 0 && labline[end - 1] == ' ')
-            end--;
-        labline[end] = '\0';
-        tb_str(&b, labline);
-        tb_str(&b, "\n");
-    }
+        tb_str(b, xt[c] ? g->xtick : g->h_line);
+    tb_str(b, g->br);
+    tb_str(b, "\n");
+    int end = (int)strlen(labline);
+    while (end > 0 && labline[end - 1] == ' ')
+        end--;
+    labline[end] = '\0';
+    tb_str(b, labline);
+    tb_str(b, "\n");
     if (o->xlabel != NULL) {
         int pad = YLAB_W + 1 + (W - (int)strlen(o->xlabel)) / 2;
-        tb_rep(&b, " ", pad > 0 ? pad : 0);
-        tb_str(&b, o->xlabel);
-        tb_str(&b, "\n");
+        tb_rep(b, " ", pad > 0 ? pad : 0);
+        tb_str(b, o->xlabel);
+        tb_str(b, "\n");
     }
-    if (npts == 0)
-        tb_str(&b, "(no points inside the plotted range)\n");
-    free(labline);
-    free(yt);
-    free(ylab);
     free(xt);
-    free(vcol);
-    free(dots);
-    free(hits);
-    free(cells);
-    free(dmark);
+    free(labline);
+}
+
+char *
+tplot_render(const tplot_opts *o, const tplot_series *s, size_t ns)
+{
+    raster R;
+    if (raster_frame(o, s, ns, &R) != 0)
+        return NULL;
+    raster_draw(&R, o, s, ns);
+    frame_glyphs g = glyphs_of(R.braille);
+    sd_buf b = {0};
+    emit_rows(&b, &R, o, &g);
+    emit_xaxis(&b, &R, o, &g);
+    if (R.npts == 0)
+        tb_str(&b, "(no points inside the plotted range)\n");
+    raster_free(&R);
     if (b.bad) {
         free(b.s);
         return NULL;
