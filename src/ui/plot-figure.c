@@ -655,70 +655,64 @@ class_title(char *out, size_t n, const char *label)
     }
 }
 
-/* PS_MAP: a box per row at (x, y), one step wide and high, filled by the
- * class index in pc's column: a colour each for the twelve largest
- * classes, a symbol in a neutral cell for the others; the key, one entry
- * per class in the class order (the period's), beside the plot or, when
- * it is too wide for that, beneath. */
-static int
-write_map(struct session *s, struct gp *g, const struct gp_target *tg,
-          const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
-          const struct plot_args *a, struct figure *f)
+/* The classes of a map's cells: each one's label (the table's tag), cell
+ * count, colour (-1: a symbol in a neutral cell) or symbol, and key entry. */
+struct map_classes {
+    int n;                    /* classes 0..n-1 (some may have no cell) */
+    const char *lab[MAP_MAX_CLASSES];
+    long count[MAP_MAX_CLASSES];
+    int colour[MAP_MAX_CLASSES];
+    char sym[MAP_MAX_CLASSES][8];
+    char title[MAP_MAX_CLASSES][300];
+};
+
+/* The classes of column cc: the colours go to the classes of the most
+ * cells (ties: the first), the others get distinct symbols; a key entry
+ * names a symbol the label does not begin with. */
+static void
+map_classes_make(const struct table *t, int cc, struct map_classes *mc)
 {
-    const char *lab[MAP_MAX_CLASSES] = {NULL};
-    long count[MAP_MAX_CLASSES] = {0};
-    int ncls = 0, cc = pc->y[0];
-    if (t->ncols < 3 || t->nrows == 0) {
-        sess_error(s, "plot: the %s table has no cells", t->name);
-        return -1;
-    }
+    memset(mc, 0, sizeof *mc);
     for (size_t r = 0; r < t->nrows; r++) {
         double c = cell(t, r, cc);
         if (!(c >= 0.0 && c < MAP_MAX_CLASSES))
             continue;
-        lab[(int)c] = tag_of(t, r);
-        count[(int)c]++;
-        if ((int)c + 1 > ncls)
-            ncls = (int)c + 1;
+        mc->lab[(int)c] = tag_of(t, r);
+        mc->count[(int)c]++;
+        if ((int)c + 1 > mc->n)
+            mc->n = (int)c + 1;
     }
-    /* The colours go to the classes of the most cells (ties: the first). */
-    int colour[MAP_MAX_CLASSES];
-    for (int k = 0; k < ncls; k++) {
+    for (int k = 0; k < mc->n; k++) {
         int rank = 0;
-        for (int q = 0; q < ncls; q++)
-            rank += count[q] > count[k] || (count[q] == count[k] && q < k);
-        colour[k] = count[k] > 0 && rank < MAP_NCOLOURS ? rank : -1;
+        for (int q = 0; q < mc->n; q++)
+            rank += mc->count[q] > mc->count[k] || (mc->count[q] == mc->count[k] && q < k);
+        mc->colour[k] = mc->count[k] > 0 && rank < MAP_NCOLOURS ? rank : -1;
     }
-    char (*sym)[8] = xcalloc((size_t)(ncls > 0 ? ncls : 1), sizeof *sym);
-    char (*used)[8] = xcalloc((size_t)(ncls > 0 ? ncls : 1), sizeof *used);
+    char used[MAP_MAX_CLASSES][8];
     int nused = 0;
-    for (int k = 0; k < ncls; k++)
-        if (count[k] > 0 && colour[k] < 0) {
-            class_symbol(lab[k] != NULL ? lab[k] : "", used, nused, sym[k], sizeof sym[k]);
-            snprintf(used[nused++], sizeof used[0], "%s", sym[k]);
+    for (int k = 0; k < mc->n; k++)
+        if (mc->count[k] > 0 && mc->colour[k] < 0) {
+            class_symbol(mc->lab[k] != NULL ? mc->lab[k] : "", used, nused, mc->sym[k],
+                         sizeof mc->sym[k]);
+            snprintf(used[nused++], sizeof used[0], "%s", mc->sym[k]);
         }
-    free(used);
-    /* A key entry names a symbol the label does not begin with. */
-    char (*title)[300] = xcalloc((size_t)(ncls > 0 ? ncls : 1), sizeof *title);
-    for (int k = 0; k < ncls; k++) {
-        const char *l = lab[k] != NULL ? lab[k] : "";
+    for (int k = 0; k < mc->n; k++) {
+        const char *l = mc->lab[k] != NULL ? mc->lab[k] : "";
         int named = strncmp(l, "P-", 2) == 0 || (l[0] != '\0' && l[1] == ' ');
-        if (count[k] > 0 && colour[k] < 0 && !named)
-            snprintf(title[k], sizeof title[k], "%s = %s", sym[k], l);
+        if (mc->count[k] > 0 && mc->colour[k] < 0 && !named)
+            snprintf(mc->title[k], sizeof mc->title[k], "%s = %s", mc->sym[k], l);
         else
-            class_title(title[k], sizeof title[k], l);
+            class_title(mc->title[k], sizeof mc->title[k], l);
     }
+}
 
-    char label[300];
-    write_title(s, g, tg, sp, t, a, "");
-    axis_label(label, sizeof label, sp->xlabel, t, 0, 1.0);
-    gp_printf(g, "set xlabel ");
-    gp_quote(g, label);
-    axis_label(label, sizeof label, sp->ylabel, t, 1, 1.0);
-    gp_printf(g, "\nset ylabel ");
-    gp_quote(g, label);
-    gp_printf(g, "\n");
-    double hx = grid_step(t, 0), hy = grid_step(t, 1);
+/* The map's x and y ranges: the cells' centres a half step out (hx, hy
+ * the grid steps), or the user's --xrange and --yrange, which must hold
+ * some cells (-1 after reporting). */
+static int
+map_ranges(struct session *s, const struct table *t, const struct plot_args *a, double hx,
+           double hy, double xr[2], double yr[2])
+{
     double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
     for (size_t r = 0; r < t->nrows; r++) {
         x0 = fmin(x0, cell(t, r, 0));
@@ -726,73 +720,52 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
         y0 = fmin(y0, cell(t, r, 1));
         y1 = fmax(y1, cell(t, r, 1));
     }
-    double xr[2] = {x0 - hx / 2, x1 + hx / 2}, yr[2] = {y0 - hy / 2, y1 + hy / 2};
-    if (a->have_xrange) {
-        xr[0] = a->xrange[0];
-        xr[1] = a->xrange[1];
+    xr[0] = a->have_xrange ? a->xrange[0] : x0 - hx / 2;
+    xr[1] = a->have_xrange ? a->xrange[1] : x1 + hx / 2;
+    yr[0] = a->have_yrange ? a->yrange[0] : y0 - hy / 2;
+    yr[1] = a->have_yrange ? a->yrange[1] : y1 + hy / 2;
+    if (!a->have_xrange && !a->have_yrange)
+        return 0;
+    double *xs = xcalloc(t->nrows, sizeof *xs), *ys = xcalloc(t->nrows, sizeof *ys);
+    for (size_t r = 0; r < t->nrows; r++) {
+        xs[r] = cell(t, r, 0);
+        ys[r] = cell(t, r, 1);
     }
-    if (a->have_yrange) {
-        yr[0] = a->yrange[0];
-        yr[1] = a->yrange[1];
-    }
-    if (a->have_xrange || a->have_yrange) {
-        double *xs = xcalloc(t->nrows, sizeof *xs), *ys = xcalloc(t->nrows, sizeof *ys);
-        for (size_t r = 0; r < t->nrows; r++) {
-            xs[r] = cell(t, r, 0);
-            ys[r] = cell(t, r, 1);
-        }
-        int rc = zoom_holds(s, a, xs, ys, t->nrows);
-        free(xs);
-        free(ys);
-        if (rc != 0) {
-            free(sym);
-            free(title);
-            return -1;
-        }
-    }
-    gp_printf(g, "set xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", xr[0], xr[1], yr[0],
-              yr[1]);
+    int rc = zoom_holds(s, a, xs, ys, t->nrows);
+    free(xs);
+    free(ys);
+    return rc;
+}
 
-    /* --loci: the loci of continue2 in the map's two parameters. */
-    if (a->loci) {
-        sd_err e;
-        const param_desc *px = params_lookup(t->col[0], &e);
-        const param_desc *py = params_lookup(t->col[1], &e);
-        if (px != NULL && py != NULL)
-            contui_loci_series(s, px, py, f);
-        if (f->n == 0) {
-            sess_error(s, "plot: --loci: no locus in (%s, %s) yet: `continue2 pd|fold|grazing "
-                          "%s TO` from a branch in %s traces one", t->col[0],
-                       t->col[1], t->col[1], t->col[0]);
-            free(sym);
-            free(title);
-            return -1;
-        }
-    }
-
-    /* The key: in the key's font (0.85 of the labels', down to 0.55 for
-     * many entries), an entry is its sample (4 em with the gaps) and its
-     * text (0.6 em a character), a line 1.25 em of the labels' font
-     * (gnuplot spaces the key's lines by the terminal's font, not the
-     * key's; measured on 800x600 paper figures).  Beside the plot when
-     * one or two columns of it fit in 40 % of the width and the height of
-     * the frame; beneath otherwise, in as many columns as fit across and
-     * no more than 30 % of the height. */
+/* The key: in the key's font (0.85 of the labels', down to 0.55 for
+ * many entries), an entry is its sample (4 em with the gaps) and its text
+ * (0.6 em a character), a line 1.25 em of the labels' font (gnuplot
+ * spaces the key's lines by the terminal's font, not the key's; measured
+ * on 800x600 paper figures).  Beside the plot when one or two columns of
+ * it fit in 40 % of the width and the height of the frame; beneath
+ * otherwise, in as many columns as fit across and no more than 30 % of the
+ * height.  The frame's share of the width and height left: *frame,
+ * *frame_h. */
+static void
+map_key(struct gp *g, const struct gp_target *tg, const struct map_classes *mc,
+        const struct figure *f, double *frame, double *frame_h)
+{
     double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
     double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
     double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
     int entries = 0;
     size_t longest = 0;
-    for (int k = 0; k < ncls; k++)
-        if (count[k] > 0) {
-            longest = text_chars(title[k]) > longest ? text_chars(title[k]) : longest;
+    for (int k = 0; k < mc->n; k++)
+        if (mc->count[k] > 0) {
+            longest = text_chars(mc->title[k]) > longest ? text_chars(mc->title[k]) : longest;
             entries++;
         }
     for (int i = 0; i < f->n; i++) {
         longest = text_chars(f->sr[i].title) > longest ? text_chars(f->sr[i].title) : longest;
         entries += f->sr[i].title[0] != '\0';
     }
-    double frame = 0.7, frame_h = 0.7;
+    *frame = 0.7;
+    *frame_h = 0.7;
     for (double ks = 0.85; ks > 0.5; ks -= 0.05) {
         double kem = ks * em, colw = (0.6 * (double)longest + 4.0) * kem;
         int rows_fit = (int)((h - 6.5 * em) / (1.25 * em));
@@ -806,26 +779,32 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
             gp_printf(g, "set key outside right top vertical Left reverse noopaque nobox "
                          "samplen 1.5 spacing 1.1 maxrows %d font \",%.3g\"\n",
                       (entries + cols - 1) / cols, ks * gp_font_points(tg));
-            frame = 1.0 - (6.5 * em + cols * colw) / w;
-            frame_h = 1.0 - 6.0 * em / h;
-            break;
+            *frame = 1.0 - (6.5 * em + cols * colw) / w;
+            *frame_h = 1.0 - 6.0 * em / h;
+            return;
         }
         if (below * 1.25 * em <= 0.3 * h || last) {
             gp_printf(g, "set key outside bottom center vertical Left reverse noopaque nobox "
                          "samplen 1.5 spacing 1.1 maxrows %d font \",%.3g\"\n", below,
                       ks * gp_font_points(tg));
-            frame = 1.0 - 7.5 * em / w;
-            frame_h = 1.0 - (6.0 * em + below * 1.25 * em) / h;
-            break;
+            *frame = 1.0 - 7.5 * em / w;
+            *frame_h = 1.0 - (6.0 * em + below * 1.25 * em) / h;
+            return;
         }
     }
-    tics_range(g, tg, 0, xr[0], xr[1], fmax(0.15, frame));
-    tics_range(g, tg, 1, yr[0], yr[1], fmax(0.1, frame_h));
-    gp_printf(g, "unset colorbox\nunset grid\nset style fill solid 1.0 noborder\n");
+}
 
-    /* A data block per class. */
-    for (int k = 0; k < ncls; k++) {
-        if (count[k] == 0)
+/* The data blocks (one per class, and the figure's series) and the plot
+ * command: the boxes of each class, the symbols of those past the colours
+ * (as large as the labels' font, smaller when a cell is small: 0.7 of its
+ * height, 0.8 of its width over the characters), the series. */
+static void
+map_plot(struct gp *g, const struct gp_target *tg, const struct table *t, int cc,
+         const struct map_classes *mc, struct figure *f, double cellw, double cellh, double hx,
+         double hy)
+{
+    for (int k = 0; k < mc->n; k++) {
+        if (mc->count[k] == 0)
             continue;
         char name[16];
         snprintf(name, sizeof name, "c%d", k);
@@ -839,34 +818,29 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
     }
     if (f->n > 0)
         write_blocks(g, f);
-    /* The symbols: as large as the labels' font, smaller when a cell is
-     * small (0.7 of its height, 0.8 of its width over the characters). */
-    double cellw = fmax(1.0, frame * w * hx / (xr[1] - xr[0]));
-    double cellh = fmax(1.0, frame_h * h * hy / (yr[1] - yr[0]));
     double px_pt = tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0;
-
     /* The success line counts the cells as the figure's points. */
     f->points += t->nrows;
     int first = 1;
     gp_printf(g, "plot ");
-    for (int k = 0; k < ncls; k++) {
-        if (count[k] == 0)
+    for (int k = 0; k < mc->n; k++) {
+        if (mc->count[k] == 0)
             continue;
         /* A border of the fill's colour: no seams between the cells. */
-        const char *fill = colour[k] >= 0 ? map_colours[colour[k]] : MAP_NEUTRAL;
+        const char *fill = mc->colour[k] >= 0 ? map_colours[mc->colour[k]] : MAP_NEUTRAL;
         gp_printf(g, "%s$c%d using 1:2:(%.10g):(%.10g) with boxxyerror lw 0.5 dt solid "
                   "fc rgb \"%s\" fs solid 1.0 border lc rgb \"%s\" title ",
                   first ? "" : ", \\\n     ", k, hx / 2, hy / 2, fill, fill);
-        gp_quote(g, title[k]);
+        gp_quote(g, mc->title[k]);
         first = 0;
     }
-    for (int k = 0; k < ncls; k++) {
-        if (count[k] == 0 || colour[k] >= 0)
+    for (int k = 0; k < mc->n; k++) {
+        if (mc->count[k] == 0 || mc->colour[k] >= 0)
             continue;
         double fs = fmin(gp_font_points(tg), fmin(0.7 * cellh,
-                         0.8 * cellw / (0.6 * (double)strlen(sym[k]))) / px_pt);
+                         0.8 * cellw / (0.6 * (double)strlen(mc->sym[k]))) / px_pt);
         gp_printf(g, ", \\\n     $c%d using 1:2:(", k);
-        gp_quote(g, sym[k]);
+        gp_quote(g, mc->sym[k]);
         gp_printf(g, ") with labels center font \",%.3g\" tc rgb \"#000000\" notitle",
                   fmax(3.0, fs));
     }
@@ -876,8 +850,66 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
         f->curves++;
     }
     gp_printf(g, "\n");
-    free(sym);
-    free(title);
+}
+
+/* PS_MAP: a box per row at (x, y), one step wide and high, filled by the
+ * class index in pc's column: a colour each for the twelve largest
+ * classes, a symbol in a neutral cell for the others; the key, one entry
+ * per class in the class order (the period's), beside the plot or, when
+ * it is too wide for that, beneath. */
+static int
+write_map(struct session *s, struct gp *g, const struct gp_target *tg,
+          const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
+          const struct plot_args *a, struct figure *f)
+{
+    if (t->ncols < 3 || t->nrows == 0) {
+        sess_error(s, "plot: the %s table has no cells", t->name);
+        return -1;
+    }
+    struct map_classes *mc = xcalloc(1, sizeof *mc);
+    map_classes_make(t, pc->y[0], mc);
+    char label[300];
+    write_title(s, g, tg, sp, t, a, "");
+    axis_label(label, sizeof label, sp->xlabel, t, 0, 1.0);
+    gp_printf(g, "set xlabel ");
+    gp_quote(g, label);
+    axis_label(label, sizeof label, sp->ylabel, t, 1, 1.0);
+    gp_printf(g, "\nset ylabel ");
+    gp_quote(g, label);
+    gp_printf(g, "\n");
+    double hx = grid_step(t, 0), hy = grid_step(t, 1), xr[2], yr[2];
+    if (map_ranges(s, t, a, hx, hy, xr, yr) != 0) {
+        free(mc);
+        return -1;
+    }
+    gp_printf(g, "set xrange [%.10g:%.10g]\nset yrange [%.10g:%.10g]\n", xr[0], xr[1], yr[0],
+              yr[1]);
+    /* --loci: the loci of continue2 in the map's two parameters. */
+    if (a->loci) {
+        sd_err e;
+        const param_desc *px = params_lookup(t->col[0], &e);
+        const param_desc *py = params_lookup(t->col[1], &e);
+        if (px != NULL && py != NULL)
+            contui_loci_series(s, px, py, f);
+        if (f->n == 0) {
+            sess_error(s, "plot: --loci: no locus in (%s, %s) yet: `continue2 pd|fold|grazing "
+                          "%s TO` from a branch in %s traces one", t->col[0],
+                       t->col[1], t->col[1], t->col[0]);
+            free(mc);
+            return -1;
+        }
+    }
+    double frame, frame_h;
+    map_key(g, tg, mc, f, &frame, &frame_h);
+    tics_range(g, tg, 0, xr[0], xr[1], fmax(0.15, frame));
+    tics_range(g, tg, 1, yr[0], yr[1], fmax(0.1, frame_h));
+    gp_printf(g, "unset colorbox\nunset grid\nset style fill solid 1.0 noborder\n");
+    double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
+    double cellw = fmax(1.0, frame * w * hx / (xr[1] - xr[0]));
+    double cellh = fmax(1.0, frame_h * h * hy / (yr[1] - yr[0]));
+    map_plot(g, tg, t, pc->y[0], mc, f, cellw, cellh, hx, hy);
+    free(mc);
     return 0;
 }
 
