@@ -4,8 +4,8 @@
 # and every file the page's tree names exists; the core includes only its
 # own headers and has no writable globals (objdump of libspurdyn.a); the
 # session calls only leaves of src/ui (nm of the UI library); OpenMP and
-# MPI appear only in the files the page lists for them; no test point is
-# a constant pass.  TAP output.
+# MPI appear only in the files the page lists for them; no error message
+# is parsed after it is made; no test point is a constant pass.  TAP.
 set -u
 src=${SD_SRCDIR:-.}
 doc="$src/doc/ARCHITECTURE.md"
@@ -154,6 +154,17 @@ only_in() {   # WHAT PATTERN SENTENCE-START
 }
 only_in "OpenMP" '#[ \t]*pragma[ \t]+omp|omp_[a-z_]+\(|<omp\.h>' 'OpenMP pragmas and calls appear only in'
 only_in "MPI" '<mpi\.h>|MPI_[A-Z][a-z_]+\(|HAVE_MPI' 'MPI only in'
+
+# No message is parsed or edited after it is made (issue 25 item 2): no
+# strstr, strncmp, strcmp or sscanf on an error's msg or a cause buffer.
+grep -nE '\b(strstr|strncmp|strcmp|sscanf)\([^;]*(\.msg|->msg|\bcause)\b' \
+    "$src"/src/core/*.c "$src"/src/ui/*.c > "$tmp/parse" 2> /dev/null
+if [ -s "$tmp/parse" ]; then
+    flunk "no error message is parsed after it is made"
+    sed 's/^/# /' "$tmp/parse"
+else
+    pass "no error message is parsed after it is made"
+fi
 
 # No test point is a constant pass: ok(1, ...) in C, ok "..." true in sh.
 grep -nE '\bok\(1[ ]*,' "$src"/tests/unit/*.c "$src"/tests/ui/*.c > "$tmp/const" 2> /dev/null

@@ -87,12 +87,11 @@ cmd_help_exec(struct session *s, const struct cmd_args *a)
         }
     if (!found) {
         /* The nearest command (cmd_find says it), else the nearest parameter. */
-        char cause[512], hint[100] = "";
-        const char *p = params_suggest(w);
-        if (cmd_find(w, cause, sizeof cause) == NULL && strstr(cause, "did you mean") != NULL) {
-            const char *q = strstr(cause, "did you mean");
-            snprintf(hint, sizeof hint, "; %s", q);
-        } else if (p != NULL)
+        char hint[100] = "";
+        const char *c = cmd_nearest_name(w), *p = params_suggest(w);
+        if (c != NULL)
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", c);
+        else if (p != NULL)
             snprintf(hint, sizeof hint, "; did you mean '%s'?", p);
         sess_error(s, "help: no command, parameter or help text matches '%s'%s (`help` lists "
                       "the commands, `show` the parameters)", w, hint);

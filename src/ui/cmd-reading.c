@@ -89,7 +89,7 @@ cmd_reading_exec(struct session *s, const struct cmd_args *a)
     if (r == NULL) {
         /* Not a reading: perhaps a misspelt subcommand (`reading shwo`). */
         char near[64];
-        if (strstr(err.msg, "did you mean") == NULL
+        if (reading_suggest(argv[1]) == NULL
             && cmd_nearest("list|show", argv[1], near, sizeof near) == 0)
             sess_error(s, "reading: %s; or did you mean the subcommand '%s'?", err.msg, near);
         else

@@ -110,6 +110,25 @@ const struct cmd_entry *const cmd_table[] = {
 
 /* ===================== Lookup ===================== */
 
+const char *
+cmd_nearest_name(const char *name)
+{
+    /* Nearest name by edit distance, when it is close (at most a third of
+     * the word, plus one: the distance is only computed that far). */
+    size_t len = strlen(name);
+    const char *best = NULL;
+    int bestd = 1 << 30;
+    int limit = len / 3 + 1 < 63 ? (int)(len / 3 + 1) : 63;
+    for (int i = 0; cmd_table[i] != NULL; i++) {
+        int d = sd_edit_distance_max(name, cmd_table[i]->name, limit);
+        if (d < bestd) {
+            bestd = d;
+            best = cmd_table[i]->name;
+        }
+    }
+    return best != NULL && bestd <= limit ? best : NULL;
+}
+
 const struct cmd_entry *
 cmd_find(const char *name, char *cause, size_t causelen)
 {
@@ -138,19 +157,8 @@ cmd_find(const char *name, char *cause, size_t causelen)
             snprintf(cause, causelen, "ambiguous command '%s', could be: %s", name, cands);
         return NULL;
     }
-    /* Nearest name by edit distance, when it is close (at most a third of
-     * the word, plus one: the distance is only computed that far). */
-    const char *best = NULL;
-    int bestd = 1 << 30;
-    int limit = len / 3 + 1 < 63 ? (int)(len / 3 + 1) : 63;
-    for (int i = 0; cmd_table[i] != NULL; i++) {
-        int d = sd_edit_distance_max(name, cmd_table[i]->name, limit);
-        if (d < bestd) {
-            bestd = d;
-            best = cmd_table[i]->name;
-        }
-    }
-    if (cause != NULL && best != NULL && bestd <= limit)
+    const char *best = cmd_nearest_name(name);
+    if (cause != NULL && best != NULL)
         snprintf(cause, causelen, "unknown command '%s'; did you mean '%s'?", name, best);
     else if (cause != NULL)
         snprintf(cause, causelen, "unknown command '%s' (type 'help' for a list)", name);

@@ -172,6 +172,9 @@ extern const struct cmd_entry *const cmd_table[];
 
 /* Find a command; on failure NULL, and cause (causelen bytes; may be NULL)
  * says why. */
+/* The command name nearest name (as cmd_find's message suggests it), or
+ * NULL when none is near. */
+const char *cmd_nearest_name(const char *name);
 const struct cmd_entry *cmd_find(const char *name, char *cause, size_t causelen);
 
 /* Tokenize and run one logical line (may hold several ';'-separated
