@@ -913,36 +913,16 @@ write_map(struct session *s, struct gp *g, const struct gp_target *tg,
     return 0;
 }
 
-/* Everything after the header: labels, axes, data, the plot command(s). */
-int
-write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
-             const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
-             const struct plot_args *a, const struct dyn_window *w, struct figure *f)
+/* The figure's series: the table's columns (coinciding ones merged), the
+ * episode over its context, the trajectory's extras, --branches over the
+ * grey sweep, the exponent panel's series; *lambda 1 when there is one.
+ * -1 after reporting. */
+static int
+figure_series(struct session *s, const struct gp_target *tg, const struct plot_spec *sp,
+              const struct table *t, const struct plot_cols *pc, const struct plot_args *a,
+              const struct dyn_window *w, size_t r0, size_t r1, size_t e0, size_t e1,
+              struct figure *f, int *lambda)
 {
-    if (sp->style == PS_MAP)
-        return write_map(s, g, tg, sp, t, pc, a, f);
-    char label[300], window[120] = "";
-    size_t r0 = 0, r1 = t->nrows ? t->nrows - 1 : 0, e0 = 0, e1 = 0;
-    if (sp->flags & PF_EPISODE) {
-        if (pick_episode(s, t, a->episode, &r0, &r1, &e0, &e1) != 0)
-            return -1;
-        snprintf(window, sizeof window, "impact episode at %s = %.5g\xe2\x80\x93%.5g (period "
-                 "%lld)", SYM_TAU, cell(t, e0, pc->x), cell(t, e1, pc->x),
-                 (long long)floor(cell(t, e0, pc->x) / s->mdl.T) + 1);
-    } else if (sp->flags & (PF_HIST | PF_POINCARE)) {
-        snprintf(window, sizeof window, "periods %lld\xe2\x80\x93%lld", (long long)w->from,
-                 (long long)w->to);
-    }
-    write_title(s, g, tg, sp, t, a, window);
-    if (sp->style == PS_BARS) {
-        axis_label(label, sizeof label, sp->ylabel, t, pc->y[0], 1.0);
-        gp_printf(g, "set ylabel ");
-        gp_quote(g, label);
-        gp_printf(g, "\n");
-        if (sp->flags & PF_LOGY)
-            gp_printf(g, "set logscale y\nset format y \"10^{%%L}\"\n");
-        return write_bars(s, g, tg, sp, t, pc, f);
-    }
     if (table_series(s, f, tg, sp, t, pc, r0, r1) != 0)
         return -1;
     figure_merge_equal(f);
@@ -979,16 +959,21 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
             }
         }
     }
-    int lambda = 0;
+    *lambda = 0;
     if (sp->flags & PF_LAMBDA) {
         lambda_series(f, t, pc->x);
         for (int i = 0; i < f->n; i++)
-            lambda |= f->sr[i].lambda;
+            *lambda |= f->sr[i].lambda;
     }
-    f->scale[0] = axis_scale(f, 0, 0);
-    f->scale[1] = axis_scale(f, 1, 0);
+    return 0;
+}
+
+/* --xrange and --yrange must hold some of the main panel's points, on its
+ * left axis (0, or -1 after reporting). */
+static int
+figure_zoom_holds(struct session *s, const struct plot_args *a, const struct figure *f)
+{
     if (a->have_xrange || a->have_yrange) {
-        /* The main panel's points on its left axis, all series together. */
         size_t tot = 0, k = 0;
         for (int i = 0; i < f->n; i++)
             if (!f->sr[i].lambda && !f->sr[i].y2)
@@ -1003,11 +988,20 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
         int rc = zoom_holds(s, a, xs, ys, tot);
         free(xs);
         free(ys);
-        if (rc != 0)
-            return -1;
+        return rc;
     }
-    write_blocks(g, f);
+    return 0;
+}
 
+/* The axes: labels (x, y, y2 and its tics), the contact mode's names, the
+ * x tick density, fixed ranges of flat data, log scales, the phase
+ * portrait's zero axis and offsets, time edge to edge. */
+static void
+figure_axes(struct gp *g, const struct gp_target *tg, const struct plot_spec *sp,
+            const struct table *t, const struct plot_cols *pc, const struct plot_args *a,
+            struct figure *f)
+{
+    char label[300];
     axis_label(label, sizeof label, sp->xlabel, t, pc->x, 1.0);
     gp_printf(g, "set xlabel ");
     gp_quote(g, label);
@@ -1044,6 +1038,15 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
                      "set offsets graph 0.02, graph 0.02, 0, 0\n");
     else if (sp->flags & PF_HIST)
         gp_printf(g, "set autoscale xfix\n");   /* time runs edge to edge */
+}
+
+/* The key, and the right and top margins (screen fractions) the panels
+ * share: with --branches outside the data on the right, else where the
+ * data leave room (key_for). */
+static void
+figure_key(struct gp *g, const struct gp_target *tg, const struct plot_spec *sp,
+           const struct plot_args *a, const struct figure *f, double *rm_out, double *tm_out)
+{
     double fw = tg->width > 0 ? tg->width : GP_PIXELS_W;
     double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
     double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
@@ -1066,14 +1069,20 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     } else {
         key_for(g, tg, sp, f, 0);
     }
-    if (a->have_xrange && !lambda)   /* two panels: set with their layout below */
-        gp_printf(g, "set xrange [%.10g:%.10g]\n", a->xrange[0], a->xrange[1]);
-    if (a->have_yrange)
-        gp_printf(g, "set yrange [%.10g:%.10g]\n", a->yrange[0], a->yrange[1]);
-    if (!lambda) {
-        write_plot(g, f, 0);
-        return 0;
-    }
+    *rm_out = rm;
+    *tm_out = tm;
+}
+
+/* The diagram over its exponent panel, on one parameter axis. */
+static void
+figure_two_panels(struct gp *g, const struct gp_target *tg, const struct plot_spec *sp,
+                  const struct table *t, const struct plot_cols *pc, const struct plot_args *a,
+                  struct figure *f, double rm, double tm)
+{
+    char label[300];
+    double fw = tg->width > 0 ? tg->width : GP_PIXELS_W;
+    double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
+    double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
     /* Two panels on one parameter axis: the diagram over the exponent,
      * with the same x range and the same left and right margins so that
      * the axes line up.  Margins in screen fractions from the text size:
@@ -1114,5 +1123,57 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     key_for(g, tg, sp, f, 1);
     write_plot(g, f, 1);
     gp_printf(g, "unset multiplot\n");
+}
+
+/* Everything after the header: labels, axes, data, the plot command(s). */
+int
+write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
+             const struct plot_spec *sp, const struct table *t, const struct plot_cols *pc,
+             const struct plot_args *a, const struct dyn_window *w, struct figure *f)
+{
+    if (sp->style == PS_MAP)
+        return write_map(s, g, tg, sp, t, pc, a, f);
+    char label[300], window[120] = "";
+    int lambda;
+    size_t r0 = 0, r1 = t->nrows ? t->nrows - 1 : 0, e0 = 0, e1 = 0;
+    if (sp->flags & PF_EPISODE) {
+        if (pick_episode(s, t, a->episode, &r0, &r1, &e0, &e1) != 0)
+            return -1;
+        snprintf(window, sizeof window, "impact episode at %s = %.5g\xe2\x80\x93%.5g (period "
+                 "%lld)", SYM_TAU, cell(t, e0, pc->x), cell(t, e1, pc->x),
+                 (long long)floor(cell(t, e0, pc->x) / s->mdl.T) + 1);
+    } else if (sp->flags & (PF_HIST | PF_POINCARE)) {
+        snprintf(window, sizeof window, "periods %lld\xe2\x80\x93%lld", (long long)w->from,
+                 (long long)w->to);
+    }
+    write_title(s, g, tg, sp, t, a, window);
+    if (sp->style == PS_BARS) {
+        axis_label(label, sizeof label, sp->ylabel, t, pc->y[0], 1.0);
+        gp_printf(g, "set ylabel ");
+        gp_quote(g, label);
+        gp_printf(g, "\n");
+        if (sp->flags & PF_LOGY)
+            gp_printf(g, "set logscale y\nset format y \"10^{%%L}\"\n");
+        return write_bars(s, g, tg, sp, t, pc, f);
+    }
+    if (figure_series(s, tg, sp, t, pc, a, w, r0, r1, e0, e1, f, &lambda) != 0)
+        return -1;
+    f->scale[0] = axis_scale(f, 0, 0);
+    f->scale[1] = axis_scale(f, 1, 0);
+    if (figure_zoom_holds(s, a, f) != 0)
+        return -1;
+    write_blocks(g, f);
+    figure_axes(g, tg, sp, t, pc, a, f);
+    double rm, tm;
+    figure_key(g, tg, sp, a, f, &rm, &tm);
+    if (a->have_xrange && !lambda)   /* two panels: set with their layout below */
+        gp_printf(g, "set xrange [%.10g:%.10g]\n", a->xrange[0], a->xrange[1]);
+    if (a->have_yrange)
+        gp_printf(g, "set yrange [%.10g:%.10g]\n", a->yrange[0], a->yrange[1]);
+    if (!lambda) {
+        write_plot(g, f, 0);
+        return 0;
+    }
+    figure_two_panels(g, tg, sp, t, pc, a, f, rm, tm);
     return 0;
 }
