@@ -176,8 +176,56 @@ bad_option(const char *arg, const struct option *longopts, int needs_arg)
 
 enum { OPT_SHARD = 256, OPT_INIT, OPT_NOINIT, OPT_LANES, OPT_ALLOW_SHELL };
 
-int
-main(int argc, char **argv)
+/* What the command line asked for: the options, then the -c commands and
+ * SCRIPT operands in the order given (kinds[i] 'c' or 'f'). */
+struct cli {
+    int batch, force_interactive, bail, echo, jobs, noinit, shard_i, shard_n, lanes;
+    int allow_shell;
+    const char *init;
+    char **cmds;
+    char *kinds;
+    int ncmds;
+};
+
+/* An integer option's value in [lo, hi], or usage(2) with the message. */
+static int
+int_option(const char *name, const char *arg, long lo, long hi)
+{
+    char *end;
+    long n = strtol(arg, &end, 10);
+    if (end == arg || *end != '\0' || n < lo || n > hi) {
+        fprintf(stderr, "spurdyn: --%s must be an integer in [%ld, %ld], got '%s'\n", name, lo,
+                hi, arg);
+        usage(2);
+    }
+    return (int)n;
+}
+
+/* --shard I/N: strtol, not sscanf's %d (undefined past int), and nothing
+ * after N. */
+static void
+shard_option(const char *arg, struct cli *o)
+{
+    char *end = NULL, *mid;
+    errno = 0;
+    long a = strtol(arg, &mid, 10), b = -1;
+    if (mid != arg && *mid == '/')
+        b = strtol(mid + 1, &end, 10);
+    if (b < 0 || end == mid + 1 || *end != '\0' || errno == ERANGE || b > 1000000 || a < 1
+        || a > b) {
+        fprintf(stderr, "spurdyn: --shard must be I/N with 1 <= I <= N, got '%s'\n", arg);
+        usage(2);
+    }
+    o->shard_i = (int)a;
+    o->shard_n = (int)b;
+}
+
+/* Pass 1 over the command line: options only; nothing runs before the
+ * init file.  The leading '-' keeps -c and the SCRIPT operands in the
+ * order given (getopt returns each operand as 1); ':' lets us word the
+ * errors.  Bad usage exits 2 (usage). */
+static void
+parse_cli(int argc, char **argv, struct cli *o)
 {
     static const struct option longopts[] = {
         {"batch", no_argument, NULL, 'b'},
@@ -195,87 +243,24 @@ main(int argc, char **argv)
         {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0}
     };
-    struct session s;
-    int batch = 0, force_interactive = 0, bail = 0, echo = 0, jobs = 0, noinit = 0;
-    int shard_i = 0, shard_n = 0, lanes = SWEEP_LANES, allow_shell = 0;
-    const char *init = NULL;
-    /* -c commands and SCRIPT operands, in the order given: kinds[i] is 'c'
-     * or 'f' (a file). */
-    char **cmds = xcalloc((size_t)argc + 1, sizeof *cmds);
-    char *kinds = xcalloc((size_t)argc + 1, 1);
-    int ncmds = 0, c;
-
-    gsl_set_error_handler_off();
-    /* getopt names the program by argv[0]: `spurdyn`, whatever path ran it. */
-    static char progname[] = "spurdyn", mergename[] = "spurdyn merge";
-    argv[0] = progname;
-    /* `spurdyn merge FILE...` joins sweep shards and exits (sweepui.c). */
-    if (argc > 1 && strcmp(argv[1], "merge") == 0) {
-        free(cmds);
-        free(kinds);
-        argv[1] = mergename;
-        return sweepui_merge_main(argc - 1, argv + 1);
-    }
-    /* The locale decides braille text plots and readline's character set;
-     * numbers are always read and written with a '.' (LC_NUMERIC "C"). */
-    setlocale(LC_ALL, "");
-    setlocale(LC_NUMERIC, "C");
-    /* Pass 1: options only; nothing runs before the init file.  The
-     * leading '-' keeps -c and the SCRIPT operands in the order given
-     * (getopt returns each operand as 1); ':' lets us word the errors. */
+    int c;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "-:bc:iexj:hV", longopts, NULL)) != -1) {
         switch (c) {
-        case 1: cmds[ncmds] = optarg; kinds[ncmds++] = 'f'; break;
-        case 'b': batch = 1; break;
-        case 'c': cmds[ncmds] = optarg; kinds[ncmds++] = 'c'; break;
+        case 1: o->cmds[o->ncmds] = optarg; o->kinds[o->ncmds++] = 'f'; break;
+        case 'b': o->batch = 1; break;
+        case 'c': o->cmds[o->ncmds] = optarg; o->kinds[o->ncmds++] = 'c'; break;
         case ':': bad_option(argv[optind - 1], longopts, 1); break;
         case '?': bad_option(argv[optind - 1], longopts, 0); break;
-        case 'i': force_interactive = 1; break;
-        case 'e': bail = 1; break;
-        case 'x': echo = 1; break;
-        case 'j': {
-            char *end;
-            long n = strtol(optarg, &end, 10);
-            if (*end != '\0' || n < 1 || n > 1024) {
-                fprintf(stderr, "spurdyn: --jobs must be an integer in [1, 1024], got '%s'\n",
-                        optarg);
-                usage(2);
-            }
-            jobs = (int)n;
-            break;
-        }
-        case OPT_LANES: {
-            char *end;
-            long n = strtol(optarg, &end, 10);
-            if (end == optarg || *end != '\0' || n < 0 || n > SWEEP_LANES_MAX) {
-                fprintf(stderr, "spurdyn: --lanes must be an integer in [0, %d], got '%s'\n",
-                        SWEEP_LANES_MAX, optarg);
-                usage(2);
-            }
-            lanes = (int)n;
-            break;
-        }
-        case OPT_SHARD: {
-            /* strtol, not sscanf's %d (undefined past int), and nothing after N. */
-            char *end = NULL, *mid;
-            errno = 0;
-            long a = strtol(optarg, &mid, 10), b = -1;
-            if (mid != optarg && *mid == '/')
-                b = strtol(mid + 1, &end, 10);
-            if (b < 0 || end == mid + 1 || *end != '\0' || errno == ERANGE || b > 1000000
-                || a < 1 || a > b) {
-                fprintf(stderr, "spurdyn: --shard must be I/N with 1 <= I <= N, got '%s'\n",
-                        optarg);
-                usage(2);
-            }
-            shard_i = (int)a;
-            shard_n = (int)b;
-            break;
-        }
-        case OPT_INIT: init = optarg; break;
-        case OPT_NOINIT: noinit = 1; break;
-        case OPT_ALLOW_SHELL: allow_shell = 1; break;
+        case 'i': o->force_interactive = 1; break;
+        case 'e': o->bail = 1; break;
+        case 'x': o->echo = 1; break;
+        case 'j': o->jobs = int_option("jobs", optarg, 1, 1024); break;
+        case OPT_LANES: o->lanes = int_option("lanes", optarg, 0, SWEEP_LANES_MAX); break;
+        case OPT_SHARD: shard_option(optarg, o); break;
+        case OPT_INIT: o->init = optarg; break;
+        case OPT_NOINIT: o->noinit = 1; break;
+        case OPT_ALLOW_SHELL: o->allow_shell = 1; break;
         case 'h': usage(0); break;
         case 'V': version(); break;
         default: usage(2);
@@ -283,60 +268,94 @@ main(int argc, char **argv)
     }
     /* After "--" every word is a SCRIPT. */
     for (; optind < argc; optind++) {
-        cmds[ncmds] = argv[optind];
-        kinds[ncmds++] = 'f';
+        o->cmds[o->ncmds] = argv[optind];
+        o->kinds[o->ncmds++] = 'f';
     }
+}
+
+/* The session's run: the init file, then -c and SCRIPT in the order given
+ * (as gnuplot runs -e and files; the Nth -c is "-c:N" in messages), then
+ * standard input (the prompt when interactive). */
+static void
+run_session(struct session *s, const struct cli *o, int read_stdin)
+{
+    int stop = 0;
+    if (!o->noinit) {
+        char *path = o->init != NULL ? xstrdup(o->init) : init_path();
+        if (path != NULL && (o->init != NULL || access(path, R_OK) == 0))
+            stop = repl_run_file(s, path) < 0 && (s->quit || s->bail);
+        free(path);
+    }
+    for (int i = 0, nc = 0; !stop && i < o->ncmds; i++) {
+        if (o->kinds[i] == 'c')
+            stop = repl_run_string(s, o->cmds[i], ++nc) < 0;
+        else
+            stop = repl_run_file(s, o->cmds[i]) < 0 && (s->quit || s->bail || sd_interrupted);
+    }
+    if (!stop && read_stdin) {
+        if (s->interactive)
+            repl_interactive(s);
+        else
+            repl_run_stream(s, stdin, "<stdin>");
+    }
+}
+
+int
+main(int argc, char **argv)
+{
+    struct cli o = {0};
+    o.lanes = SWEEP_LANES;
+    /* -c commands and SCRIPT operands, in the order given. */
+    o.cmds = xcalloc((size_t)argc + 1, sizeof *o.cmds);
+    o.kinds = xcalloc((size_t)argc + 1, 1);
+
+    gsl_set_error_handler_off();
+    /* getopt names the program by argv[0]: `spurdyn`, whatever path ran it. */
+    static char progname[] = "spurdyn", mergename[] = "spurdyn merge";
+    argv[0] = progname;
+    /* `spurdyn merge FILE...` joins sweep shards and exits (sweepui.c). */
+    if (argc > 1 && strcmp(argv[1], "merge") == 0) {
+        free(o.cmds);
+        free(o.kinds);
+        argv[1] = mergename;
+        return sweepui_merge_main(argc - 1, argv + 1);
+    }
+    /* The locale decides braille text plots and readline's character set;
+     * numbers are always read and written with a '.' (LC_NUMERIC "C"). */
+    setlocale(LC_ALL, "");
+    setlocale(LC_NUMERIC, "C");
+    parse_cli(argc, argv, &o);
 
     /* Under an MPI launcher every rank runs the same commands (mpiui.h): they
      * must come from files or -c, since standard input reaches rank 0 only. */
 #ifdef HAVE_MPI
     if (sdmpi_start() != 0)
         return 2;
-    if (sdmpi_size() > 1 && (ncmds == 0 || force_interactive)) {
+    if (sdmpi_size() > 1 && (o.ncmds == 0 || o.force_interactive)) {
         if (sdmpi_rank() == 0)
             fprintf(stderr, "spurdyn: with %d MPI ranks the commands come from script files or "
                     "-c, not from standard input (it reaches rank 0 only)\n", sdmpi_size());
         sdmpi_finish();
-        free(cmds);
-        free(kinds);
+        free(o.cmds);
+        free(o.kinds);
         return 2;
     }
 #endif
+    struct session s;
     sess_init(&s);
-    s.batch = batch;
-    s.bail = bail;
-    s.echo = echo;
-    s.jobs = jobs;
-    s.lanes = lanes;
-    s.shard_i = shard_i;
-    s.shard_n = shard_n;
-    s.allow_shell = allow_shell;
+    s.batch = o.batch;
+    s.bail = o.bail;
+    s.echo = o.echo;
+    s.jobs = o.jobs;
+    s.lanes = o.lanes;
+    s.shard_i = o.shard_i;
+    s.shard_n = o.shard_n;
+    s.allow_shell = o.allow_shell;
     int stdin_tty = isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
-    int read_stdin = ncmds == 0 || force_interactive;
-    s.interactive = !batch && stdin_tty && read_stdin;
+    int read_stdin = o.ncmds == 0 || o.force_interactive;
+    s.interactive = !o.batch && stdin_tty && read_stdin;
     repl_signals();
-
-    int stop = 0;
-    if (!noinit) {
-        char *path = init != NULL ? xstrdup(init) : init_path();
-        if (path != NULL && (init != NULL || access(path, R_OK) == 0))
-            stop = repl_run_file(&s, path) < 0 && (s.quit || s.bail);
-        free(path);
-    }
-    /* -c and SCRIPT in the order given, as gnuplot runs -e and files; the
-     * Nth -c is "-c:N" in messages. */
-    for (int i = 0, nc = 0; !stop && i < ncmds; i++) {
-        if (kinds[i] == 'c')
-            stop = repl_run_string(&s, cmds[i], ++nc) < 0;
-        else
-            stop = repl_run_file(&s, cmds[i]) < 0 && (s.quit || s.bail || sd_interrupted);
-    }
-    if (!stop && read_stdin) {
-        if (s.interactive)
-            repl_interactive(&s);
-        else
-            repl_run_stream(&s, stdin, "<stdin>");
-    }
+    run_session(&s, &o, read_stdin);
 
     /* A file of `output FILE` still open is complete now: renamed into place. */
     if (cmd_output_end(&s) != 0)
@@ -345,8 +364,8 @@ main(int argc, char **argv)
     if (s.quit && s.quit_status == 0 && s.nerr > 0 && !s.interactive)
         status = 1;
     sess_free(&s);
-    free(cmds);
-    free(kinds);
+    free(o.cmds);
+    free(o.kinds);
     if (close_stdout() != 0 && status == 0)
         status = 1;
 #ifdef HAVE_MPI
