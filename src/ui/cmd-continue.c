@@ -161,127 +161,152 @@ last_pd(struct session *s, struct ui_branch **from)
     return NULL;
 }
 
-static enum cmd_retval
-cmd_continue_exec(struct session *s, const struct cmd_args *a)
+/* What `continue` was asked: the parameter and target, the options, the
+ * base it starts at, and with --branch pd the parent branch and its
+ * period doubling. */
+struct cont_req {
+    int switching;
+    const param_desc *pd;
+    double target, uf, p0;
+    cont_opts o;
+    const sd_params *base;
+    struct ui_branch *parent;
+    const cont_event *pd_ev;
+};
+
+/* PARAM and TO (or --branch pd's): the parameter, and the target in its
+ * storage unit; -1 after reporting. */
+static int
+continue_param(struct session *s, const struct cmd_args *a, struct cont_req *q)
 {
-    const char *bw = cmd_opt(a, "--branch");
-    int switching = bw != NULL;
-    if (!switching && a->argc != 3) {
+    sd_err e;
+    if (q->switching) {
+        q->pd_ev = last_pd(s, &q->parent);
+        if (q->pd_ev == NULL) {
+            sess_error(s, "continue --branch pd: no period doubling located on any branch yet "
+                          "(`continue PARAM TO` finds them)");
+            return -1;
+        }
+        if (2 * q->parent->b.N > ORBIT_NMAX) {
+            sess_error(s, "continue --branch pd: the doubled period %d is past %d",
+                       2 * q->parent->b.N, ORBIT_NMAX);
+            return -1;
+        }
+        q->pd = q->parent->b.pd;
+        q->target = q->parent->b.target;
+    }
+    if (a->argc != 3)
+        return 0;
+    const param_desc *named = cont_find_param(a->argv[1], &e);
+    if (named == NULL) {
+        sess_error(s, "continue: %s", e.msg);
+        return -1;
+    }
+    if (q->pd != NULL && named != q->pd) {
+        sess_error(s, "continue --branch pd: the period doubling is on a branch in %s, "
+                      "not %s", q->pd->name, named->name);
+        return -1;
+    }
+    q->pd = named;
+    param_value v;
+    if (params_parse(q->pd, a->argv[2], &v, &e) != SD_OK) {
+        sess_error(s, "continue: TO: %s", e.msg);
+        return -1;
+    }
+    q->target = v.x;
+    return 0;
+}
+
+/* The request checked: the arguments, the options, the orbit to start
+ * from (or the parent's tables) and the step; -1 after reporting. */
+static int
+continue_request(struct session *s, const struct cmd_args *a, struct cont_req *q)
+{
+    memset(q, 0, sizeof *q);
+    q->switching = cmd_opt(a, "--branch") != NULL;
+    if (!q->switching && a->argc != 3) {
         sess_error(s, "continue: give PARAM TO (or --branch pd to switch at the last period "
                       "doubling)");
-        return CMD_ERROR;
+        return -1;
     }
     if (a->argc == 2) {
         sess_error(s, "continue: give PARAM and TO, or neither with --branch pd");
-        return CMD_ERROR;
+        return -1;
     }
-    if (sess_model(s) != 0)
-        return CMD_ERROR;
-    struct sess_cont *sc = contui_state(s);
-    struct ui_branch *parent = NULL;
-    const cont_event *pd_ev = NULL;
-    sd_err e;
-    const param_desc *pd = NULL;
-    if (switching) {
-        pd_ev = last_pd(s, &parent);
-        if (pd_ev == NULL) {
-            sess_error(s, "continue --branch pd: no period doubling located on any branch yet "
-                          "(`continue PARAM TO` finds them)");
-            return CMD_ERROR;
-        }
-        if (2 * parent->b.N > ORBIT_NMAX) {
-            sess_error(s, "continue --branch pd: the doubled period %d is past %d",
-                       2 * parent->b.N, ORBIT_NMAX);
-            return CMD_ERROR;
-        }
-        pd = parent->b.pd;
-    }
-    if (a->argc == 3) {
-        const param_desc *q = cont_find_param(a->argv[1], &e);
-        if (q == NULL) {
-            sess_error(s, "continue: %s", e.msg);
-            return CMD_ERROR;
-        }
-        if (pd != NULL && q != pd) {
-            sess_error(s, "continue --branch pd: the period doubling is on a branch in %s, "
-                          "not %s", pd->name, q->name);
-            return CMD_ERROR;
-        }
-        pd = q;
-    }
-    double target;
-    if (a->argc == 3) {
-        param_value v;
-        if (params_parse(pd, a->argv[2], &v, &e) != SD_OK) {
-            sess_error(s, "continue: TO: %s", e.msg);
-            return CMD_ERROR;
-        }
-        target = v.x;
-    } else {
-        target = parent->b.target;
-    }
-    double uf = contui_unit_of(pd);
-    cont_opts o;
-    cont_opts_default(&o);
+    if (sess_model(s) != 0 || continue_param(s, a, q) != 0)
+        return -1;
+    q->uf = contui_unit_of(q->pd);
+    cont_opts_default(&q->o);
     const char *st = cmd_opt(a, "--step");
     if (st != NULL) {
-        if (cmd_arg_double(s, st, "continue: --step", &o.h0) != 0)
-            return CMD_ERROR;
-        o.h0 *= uf;
+        if (cmd_arg_double(s, st, "continue: --step", &q->o.h0) != 0)
+            return -1;
+        q->o.h0 *= q->uf;
     }
-    o.maxpts = (int)cmd_opt_long(a, "--max", 0);
-    const sd_params *base = switching ? &parent->base : &s->params;
+    q->o.maxpts = (int)cmd_opt_long(a, "--max", 0);
+    q->base = q->switching ? &q->parent->base : &s->params;
     param_value p0v;
-    params_load(base, pd, &p0v);
-    double p0 = switching ? pd_ev->p : p0v.x;
-    if (!switching) {
+    params_load(q->base, q->pd, &p0v);
+    q->p0 = q->switching ? q->pd_ev->p : p0v.x;
+    struct sess_cont *sc = contui_state(s);
+    if (!q->switching) {
         if (!sc->have_orbit) {
             sess_error(s, "continue: no orbit yet: `orbit [N]` finds the periodic orbit to "
                           "continue");
-            return CMD_ERROR;
+            return -1;
         }
         if (sc->orb_key != s->mdl_key) {
             sess_error(s, "continue: the parameters changed since the last `orbit`: run "
                           "`orbit` again at these parameters");
-            return CMD_ERROR;
+            return -1;
         }
     }
-    if (!(target != p0)) {
-        sess_error(s, "continue: TO equals the start value %.10g of %s", p0 / uf, pd->name);
-        return CMD_ERROR;
+    if (!(q->target != q->p0)) {
+        sess_error(s, "continue: TO equals the start value %.10g of %s", q->p0 / q->uf,
+                   q->pd->name);
+        return -1;
     }
-    if (st != NULL && !(o.h0 > 0.0 && o.h0 <= fabs(target - p0))) {
+    if (st != NULL && !(q->o.h0 > 0.0 && q->o.h0 <= fabs(q->target - q->p0))) {
         sess_error(s, "continue: --step needs a value in (0, |TO - %s|] = (0, %.6g] (got %g)",
-                   pd->name, fabs(target - p0) / uf, o.h0 / uf);
-        return CMD_ERROR;
+                   q->pd->name, fabs(q->target - q->p0) / q->uf, q->o.h0 / q->uf);
+        return -1;
     }
     /* The tables of the branch's base: the session's when they match it. */
-    const geom_pair *g = sess_geom(s);
-    const mesh_tables *tab = &s->pipe.mesh;
-    if (switching) {
+    if (q->switching) {
         int same = 1;
         for (int i = 0; i < PIPE_NSTAGES; i++) {
             const pipe_stage *ps = pipe_stage_get(&s->pipe, i);
-            same &= ps->held && ps->key == pipe_key(base, i);
+            same &= ps->held && ps->key == pipe_key(q->base, i);
         }
         if (!same) {
             sess_error(s, "continue --branch pd: the gear pair or tables changed since branch "
-                          "%d was computed", parent->b.id);
-            return CMD_ERROR;
+                          "%d was computed", q->parent->b.id);
+            return -1;
         }
     }
+    return 0;
+}
+
+static enum cmd_retval
+cmd_continue_exec(struct session *s, const struct cmd_args *a)
+{
+    struct cont_req q;
+    if (continue_request(s, a, &q) != 0)
+        return CMD_ERROR;
+    struct sess_cont *sc = contui_state(s);
+    sd_err e;
     cont_ctx ctx;
-    cont_ctx_init(&ctx, base, pd, g, tab, &e);
+    cont_ctx_init(&ctx, q.base, q.pd, sess_geom(s), &s->pipe.mesh, &e);
     ctx.cancel = &sd_interrupted;
     struct ui_branch *u = xcalloc(1, sizeof *u);
     cont_branch_init(&u->b);
-    u->base = *base;
+    u->base = *q.base;
     int rc;
-    if (switching) {
-        u->b.parent = parent->b.id;
-        rc = cont_start_pd(&ctx, &parent->b, pd_ev, target, &o, &u->b, &e);
+    if (q.switching) {
+        u->b.parent = q.parent->b.id;
+        rc = cont_start_pd(&ctx, &q.parent->b, q.pd_ev, q.target, &q.o, &u->b, &e);
     } else {
-        rc = cont_start(&ctx, &sc->orb, target, &o, &u->b, &e);
+        rc = cont_start(&ctx, &sc->orb, q.target, &q.o, &u->b, &e);
     }
     if (rc != SD_OK) {
         sess_error(s, "continue: %s", e.msg);
@@ -290,17 +315,18 @@ cmd_continue_exec(struct session *s, const struct cmd_args *a)
         free(u);
         return CMD_ERROR;
     }
-    u->b.parent = switching ? parent->b.id : 0;
+    u->b.parent = q.switching ? q.parent->b.id : 0;
     u->b.id = ++sc->next_id;
-    if (switching)
+    if (q.switching)
         fprintf(s->out, "continue: P-%d from the period doubling of branch %d at %s %.10g "
-                "towards %.10g\n", u->b.N, parent->b.id, pd->name, p0 / uf, target / uf);
+                "towards %.10g\n", u->b.N, q.parent->b.id, q.pd->name, q.p0 / q.uf,
+                q.target / q.uf);
     else
-        fprintf(s->out, "continue: P-%d in %s from %.10g to %.10g\n", u->b.N, pd->name,
-                p0 / uf, target / uf);
+        fprintf(s->out, "continue: P-%d in %s from %.10g to %.10g\n", u->b.N, q.pd->name,
+                q.p0 / q.uf, q.target / q.uf);
     struct progress pr;
     progress_begin(s, &pr, "continue", "points");
-    rc = cont_run(&ctx, &u->b, &o, &pr.pg, &e);
+    rc = cont_run(&ctx, &u->b, &q.o, &pr.pg, &e);
     progress_end(&pr);
     cont_ctx_free(&ctx);
     if (rc == SD_ENOMEM) {
