@@ -84,6 +84,102 @@ orbit_table(struct session *s, const orbit_result *r, const integ_sample *smp, s
     return t;
 }
 
+/* The orbit of period N (0: the kept points' period) through the current
+ * state, reported by its least period (an N given as a multiple of it
+ * finds the same orbit traversed N/d times); -1 after reporting. */
+static int
+orbit_find(struct session *s, long N, const orbit_opts *o, orbit_result *out)
+{
+    if (N == 0) {
+        period_info pi;
+        sd_err e;
+        if (period_analyse(&s->tr, &s->mdl, &pi, &e) != SD_OK) {
+            sess_error(s, "orbit: %s", e.msg);
+            return -1;
+        }
+        if (pi.p <= 0) {
+            sess_error(s, "orbit: no period in the kept Poincare points (see `period`); give "
+                          "the period: orbit N");
+            return -1;
+        }
+        N = pi.p;
+    }
+    orbit_result r;
+    sd_err e;
+    int rc = orbit_shoot(&s->mdl, &s->tr.st, (int)N, o, &sd_interrupted, &r, &e);
+    if (rc != SD_OK) {
+        sess_error(s, "orbit: %s", e.msg);
+        return -1;
+    }
+    int least = orbit_least_period(&r, period_tol_abs(&s->mdl));
+    if (least < r.N) {
+        fprintf(s->out, "orbit: the orbit found for N = %d repeats every %d period%s: it is "
+                "a P-%d, shot again as one\n", r.N, least, least == 1 ? "" : "s", least);
+        integ_state st = r.st;
+        rc = orbit_shoot(&s->mdl, &st, least, o, &sd_interrupted, &r, &e);
+        if (rc != SD_OK) {
+            sess_error(s, "orbit: the P-%d: %s", least, e.msg);
+            return -1;
+        }
+    }
+    *out = r;
+    return 0;
+}
+
+/* --check-fd: central differences of the map at the same section against
+ * the variational monodromy; -1 after reporting. */
+static int
+orbit_check_fd(struct session *s, const orbit_result *r, const orbit_opts *o, FILE *f)
+{
+    sd_err e;
+    /* The check: central differences of the map at the same section. */
+    double Mf[2][2], d = 0.0, sc = 0.0;
+    if (orbit_monodromy(&s->mdl, &r->sec_st, r->sec, r->N, ORBIT_JAC_FD, o->fd_h, Mf, &e)
+        != SD_OK) {
+        sess_error(s, "orbit: --check-fd: %s", e.msg);
+        return -1;
+    }
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            d = fmax(d, fabs(Mf[i][j] - r->M[i][j]));
+            sc = fmax(sc, fabs(r->M[i][j]));
+        }
+    fprintf(f, "monodromy (central differences of the map, step %.3g): [%.10g %.10g; "
+            "%.10g %.10g]\n", o->fd_h, Mf[0][0], Mf[0][1], Mf[1][0], Mf[1][1]);
+    fprintf(f, "difference: max %.3g (%.3g of the monodromy's largest entry)%s\n", d,
+            sc > 0.0 ? d / sc : d,
+            d > 1e-4 * fmax(1.0, sc)
+                ? "; the differences straddle a change of the map (a grazing nearby) or "
+                  "see its noise: the variational monodromy stands"
+                : "");
+    return 0;
+}
+
+/* The report of the orbit: its points, monodromy, multipliers, exponent,
+ * contact sequence, grazing margins and peak force. */
+static void
+orbit_report(const struct session *s, const orbit_result *r, FILE *f)
+{
+    if (r->mu_im[0] != 0.0)
+        fprintf(f, "multipliers: %.10g +- %.10gi (|mu| %.10g): %s\n", r->mu_re[0], r->mu_im[0],
+                hypot(r->mu_re[0], r->mu_im[0]), stability_text(r));
+    else
+        fprintf(f, "multipliers: %.10g, %.10g: %s\n", r->mu_re[0], r->mu_re[1],
+                stability_text(r));
+    fprintf(f, "exponent: lambda1 = %.6g per unit tau (ln max |mu| / %d T)\n", r->lambda, r->N);
+    char seq[2048];
+    seq_text(r, seq, sizeof seq);
+    fprintf(f, "contact sequence (%d segments over %d T = %.6g): %s\n", r->nseg_total, r->N,
+            r->N * s->mdl.T, seq);
+    char mt[200];
+    margin_text(r, MODEL_DRIVE, mt, sizeof mt);
+    fprintf(f, "grazing margin, drive boundary x = +D: %s\n", mt);
+    margin_text(r, MODEL_BACK, mt, sizeof mt);
+    fprintf(f, "grazing margin, back boundary x = -D: %s\n", mt);
+    double pk = fabs(r->pmax) > fabs(r->pmin) ? r->pmax : r->pmin;
+    fprintf(f, "peak force: P max %.8g, min %.8g (peak |P| %.8g)\n", r->pmax, r->pmin, fabs(pk));
+}
+
 static enum cmd_retval
 cmd_orbit_exec(struct session *s, const struct cmd_args *a)
 {
@@ -110,42 +206,12 @@ cmd_orbit_exec(struct session *s, const struct cmd_args *a)
         sess_error(s, "orbit: no state yet: `run` (or `ic X V`) first");
         return CMD_ERROR;
     }
-    if (N == 0) {
-        period_info pi;
-        sd_err e;
-        if (period_analyse(&s->tr, &s->mdl, &pi, &e) != SD_OK) {
-            sess_error(s, "orbit: %s", e.msg);
-            return CMD_ERROR;
-        }
-        if (pi.p <= 0) {
-            sess_error(s, "orbit: no period in the kept Poincare points (see `period`); give "
-                          "the period: orbit N");
-            return CMD_ERROR;
-        }
-        N = pi.p;
-    }
     orbit_result r;
-    sd_err e;
-    int rc = orbit_shoot(&s->mdl, &s->tr.st, (int)N, &o, &sd_interrupted, &r, &e);
-    if (rc != SD_OK) {
-        sess_error(s, "orbit: %s", e.msg);
+    if (orbit_find(s, N, &o, &r) != 0)
         return CMD_ERROR;
-    }
-    /* The orbit is reported by its least period: an N given as a multiple
-     * of it finds the same orbit traversed N/d times. */
-    int least = orbit_least_period(&r, period_tol_abs(&s->mdl));
-    if (least < r.N) {
-        fprintf(s->out, "orbit: the orbit found for N = %d repeats every %d period%s: it is "
-                "a P-%d, shot again as one\n", r.N, least, least == 1 ? "" : "s", least);
-        integ_state st = r.st;
-        rc = orbit_shoot(&s->mdl, &st, least, &o, &sd_interrupted, &r, &e);
-        if (rc != SD_OK) {
-            sess_error(s, "orbit: the P-%d: %s", least, e.msg);
-            return CMD_ERROR;
-        }
-    }
     integ_sample *smp;
     size_t ns;
+    sd_err e;
     if (orbit_trace(&s->mdl, &r.st, r.N, &r, &smp, &ns, &e) != SD_OK) {
         sess_error(s, "orbit: %s", e.msg);
         return CMD_ERROR;
@@ -167,46 +233,9 @@ cmd_orbit_exec(struct session *s, const struct cmd_args *a)
         fprintf(f, "--check-fd: the monodromy above is the central differences already (%s)\n",
                 s->mdl.impacts == SD_IMPACTS_FULL ? "impacts full: the pulses carry no tangent"
                                                   : "--fd");
-    if (check_fd && r.jac == ORBIT_JAC_VAR) {
-        /* The check: central differences of the map at the same section. */
-        double Mf[2][2], d = 0.0, sc = 0.0;
-        if (orbit_monodromy(&s->mdl, &r.sec_st, r.sec, r.N, ORBIT_JAC_FD, o.fd_h, Mf, &e)
-            != SD_OK) {
-            sess_error(s, "orbit: --check-fd: %s", e.msg);
-            return CMD_ERROR;
-        }
-        for (int i = 0; i < 2; i++)
-            for (int j = 0; j < 2; j++) {
-                d = fmax(d, fabs(Mf[i][j] - r.M[i][j]));
-                sc = fmax(sc, fabs(r.M[i][j]));
-            }
-        fprintf(f, "monodromy (central differences of the map, step %.3g): [%.10g %.10g; "
-                "%.10g %.10g]\n", o.fd_h, Mf[0][0], Mf[0][1], Mf[1][0], Mf[1][1]);
-        fprintf(f, "difference: max %.3g (%.3g of the monodromy's largest entry)%s\n", d,
-                sc > 0.0 ? d / sc : d,
-                d > 1e-4 * fmax(1.0, sc)
-                    ? "; the differences straddle a change of the map (a grazing nearby) or "
-                      "see its noise: the variational monodromy stands"
-                    : "");
-    }
-    if (r.mu_im[0] != 0.0)
-        fprintf(f, "multipliers: %.10g +- %.10gi (|mu| %.10g): %s\n", r.mu_re[0], r.mu_im[0],
-                hypot(r.mu_re[0], r.mu_im[0]), stability_text(&r));
-    else
-        fprintf(f, "multipliers: %.10g, %.10g: %s\n", r.mu_re[0], r.mu_re[1],
-                stability_text(&r));
-    fprintf(f, "exponent: lambda1 = %.6g per unit tau (ln max |mu| / %d T)\n", r.lambda, r.N);
-    char seq[2048];
-    seq_text(&r, seq, sizeof seq);
-    fprintf(f, "contact sequence (%d segments over %d T = %.6g): %s\n", r.nseg_total, r.N,
-            r.N * s->mdl.T, seq);
-    char mt[200];
-    margin_text(&r, MODEL_DRIVE, mt, sizeof mt);
-    fprintf(f, "grazing margin, drive boundary x = +D: %s\n", mt);
-    margin_text(&r, MODEL_BACK, mt, sizeof mt);
-    fprintf(f, "grazing margin, back boundary x = -D: %s\n", mt);
-    double pk = fabs(r.pmax) > fabs(r.pmin) ? r.pmax : r.pmin;
-    fprintf(f, "peak force: P max %.8g, min %.8g (peak |P| %.8g)\n", r.pmax, r.pmin, fabs(pk));
+    if (check_fd && r.jac == ORBIT_JAC_VAR && orbit_check_fd(s, &r, &o, f) != 0)
+        return CMD_ERROR;
+    orbit_report(s, &r, f);
     return CMD_OK;
 }
 
