@@ -43,5 +43,14 @@ R='set Fm 0.1 xi 0.15 eps 0.2 steps 256; sweep omega 0.8 0.9 11 --transient 200 
 "$S" -b --no-init -j 2 -c "$R" > r2 2>&1
 ok "sweep transitions --refine orbit: the same lines on one thread and two" \
    "grep -q 'refined to a bifurcation' r1 && cmp -s r1 r2"
+# orbit --check-fd: the central differences of the map beside the
+# variational monodromy; on a P-1 with a bounce a period (omega 2) the two
+# agree far inside the 1e-4 the message treats as a disagreement.
+"$S" -b --no-init -c 'set Fm 0.1 xi 0.15 eps 0.2 omega 2; run 700; orbit 1 --check-fd' > o 2> e
+d=$(sed -n 's/^difference: max \([0-9.e+-]*\) (.*/\1/p' o)
+ok "orbit --check-fd: variational and differenced monodromy agree (max difference $d)" \
+   "grep -q '^monodromy (variational, saltation matrices)' o \
+    && grep -q '^monodromy (central differences of the map, step ' o \
+    && awk -v d='$d' 'BEGIN { exit !(d != \"\" && d + 0 < 1e-4) }'"
 echo "1..$n"
 exit $fail
