@@ -13,27 +13,12 @@
 
 enum { K_MODEL, K_COUPLED, K_UNCOUPLED, K_BOTH };
 
-static enum cmd_retval
-cmd_stiffness_exec(struct session *s, const struct cmd_args *a)
+/* The table's columns: phase, time, positions, the pairs' stiffness, the
+ * mesh stiffness of the mode (both: uncoupled, coupled and their ratio),
+ * the components with --components, the zone. */
+static struct table *
+stiffness_table(const char *title, int side, int mode, int comps)
 {
-    int nrows, side, mode = K_MODEL;
-    int comps = cmd_flag(a, "--components"), plot = cmd_flag(a, "--plot");
-    phaserows_args(a, &nrows, &side);
-    if (cmd_flag(a, "--coupled"))
-        mode = K_COUPLED;
-    else if (cmd_flag(a, "--uncoupled"))
-        mode = K_UNCOUPLED;
-    else if (cmd_flag(a, "--both"))
-        mode = K_BOTH;
-
-    const geom_pair *g = sess_geom(s);
-    const stiff_model *m = &s->pipe.stiff;
-    double kappa = s->params.coupling, T = geom_mesh_period(g, s->params.speed);
-    char title[200];
-    snprintf(title, sizeof title,
-             "mesh stiffness over one mesh cycle, %s side (kappa = %g, hub_ratio %g, "
-             "%d/%d teeth)", side == MESH_DRIVE ? "drive" : "back", kappa,
-             s->params.hub_ratio, g->z[0], g->z[1]);
     struct table *t = table_new("stiffness", title);
     table_col(t, side == MESH_DRIVE ? "phi" : "phi_k", "", "%.5f");
     table_col(t, "t", "us", "%.2f");
@@ -56,18 +41,26 @@ cmd_stiffness_exec(struct session *s, const struct cmd_args *a)
     }
     table_tagcol(t, "zone");
 
+    return t;
+}
+
+/* A row per phase of the cycle into t, with the zones' extremes of the
+ * mesh stiffness (zmin, zmax); -1 after reporting. */
+static int
+stiffness_rows(struct session *s, struct table *t, int side, int mode, int comps, int nrows,
+               double T, double zmin[2], double zmax[2])
+{
+    const geom_pair *g = sess_geom(s);
     struct phaserow *rows = xmalloc(PHASEROWS_MAX * sizeof *rows);
     size_t nr = phaserows_make(g, side, nrows, rows);
-    double zmin[2] = {INFINITY, INFINITY}, zmax[2] = {-INFINITY, -INFINITY};
     sd_err err;
     for (size_t r = 0; r < nr; r++) {
         mesh_point mp;
         if (pipe_eval(&s->pipe, side, rows[r].phi, rows[r].zone,
                       comps ? MESH_EVAL_COMPONENTS : 0, &mp, &err) != SD_OK) {
             sess_error(s, "stiffness: %s", err.msg);
-            table_free(t);
             free(rows);
-            return CMD_ERROR;
+            return -1;
         }
         double v[TABLE_MAX_COLS];
         int c = 0;
@@ -104,12 +97,24 @@ cmd_stiffness_exec(struct session *s, const struct cmd_args *a)
     }
     free(rows);
 
+    return 0;
+}
+
+/* The notes: the zones' ranges, the means over a mesh period with and
+ * without the coupling, the model's k_av, m_e and omega_n; -1 after
+ * reporting. */
+static int
+stiffness_notes(struct session *s, struct table *t, int side, int mode, const double zmin[2],
+                const double zmax[2])
+{
+    const stiff_model *m = &s->pipe.stiff;
+    double kappa = s->params.coupling;
+    sd_err err;
     double mean_unc, mean_cpl;
     if (stiff_mean(m, side, 0.0, &mean_unc, &err) != SD_OK
         || stiff_mean(m, side, kappa, &mean_cpl, &err) != SD_OK) {
         sess_error(s, "stiffness: %s", err.msg);
-        table_free(t);
-        return CMD_ERROR;
+        return -1;
     }
     const char *kname = mode == K_UNCOUPLED ? "uncoupled" : "coupled";
     table_note(t, "double-tooth zone k (%s): %.5g .. %.5g N/m", mode == K_BOTH ? "coupled" : kname,
@@ -123,6 +128,36 @@ cmd_stiffness_exec(struct session *s, const struct cmd_args *a)
                    s->pipe.mesh.k_av, s->pipe.mesh.m_e, s->pipe.mesh.omega_n);
     if (kappa == 0.0 && mode != K_UNCOUPLED)
         table_note(t, "coupling = 0: the coupled model equals the uncoupled one");
+    return 0;
+}
+
+static enum cmd_retval
+cmd_stiffness_exec(struct session *s, const struct cmd_args *a)
+{
+    int nrows, side, mode = K_MODEL;
+    int comps = cmd_flag(a, "--components"), plot = cmd_flag(a, "--plot");
+    phaserows_args(a, &nrows, &side);
+    if (cmd_flag(a, "--coupled"))
+        mode = K_COUPLED;
+    else if (cmd_flag(a, "--uncoupled"))
+        mode = K_UNCOUPLED;
+    else if (cmd_flag(a, "--both"))
+        mode = K_BOTH;
+
+    const geom_pair *g = sess_geom(s);
+    double kappa = s->params.coupling, T = geom_mesh_period(g, s->params.speed);
+    char title[200];
+    snprintf(title, sizeof title,
+             "mesh stiffness over one mesh cycle, %s side (kappa = %g, hub_ratio %g, "
+             "%d/%d teeth)", side == MESH_DRIVE ? "drive" : "back", kappa,
+             s->params.hub_ratio, g->z[0], g->z[1]);
+    struct table *t = stiffness_table(title, side, mode, comps);
+    double zmin[2] = {INFINITY, INFINITY}, zmax[2] = {-INFINITY, -INFINITY};
+    if (stiffness_rows(s, t, side, mode, comps, nrows, T, zmin, zmax) != 0
+        || stiffness_notes(s, t, side, mode, zmin, zmax) != 0) {
+        table_free(t);
+        return CMD_ERROR;
+    }
     int rc = 0;
     if (plot) {
         static const char *const both[] = {"k_uncoupled", "k_coupled"};
