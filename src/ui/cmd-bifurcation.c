@@ -26,6 +26,96 @@ main_rows(const struct session *s, int width)
     return h < 10 ? 10 : h > 40 ? 40 : h;
 }
 
+/* The diagram's points: the Poincare x (or v) of directions d0..d1 over
+ * the parameter in its display unit (f), the exponents, and the rules
+ * where up and down differ (coexisting attractors). */
+struct bif_data {
+    double *x, *y, *lx, *ly, *rules;
+    size_t k, kl, nr;
+};
+
+static void
+bif_collect(const sweep *sw, int d0, int d1, int use_v, int want, double f,
+            struct bif_data *bd)
+{
+    size_t npts = 0, nlam = 0;
+    for (int d = d0; d <= d1; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            npts += (size_t)sw->pts[d][i].npc;
+            nlam += sw->pts[d][i].have_lambda != 0;
+        }
+    bd->x = xmalloc((npts + 1) * sizeof *bd->x);
+    bd->y = xmalloc((npts + 1) * sizeof *bd->y);
+    bd->lx = xmalloc((nlam + 1) * sizeof *bd->lx);
+    bd->ly = xmalloc((nlam + 1) * sizeof *bd->ly);
+    bd->k = bd->kl = bd->nr = 0;
+    for (int d = d0; d <= d1; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            const sweep_point *p = &sw->pts[d][i];
+            for (int j = 0; j < p->npc; j++) {
+                bd->x[bd->k] = p->value / f;
+                bd->y[bd->k++] = use_v ? p->v[j] : p->x[j];
+            }
+            if (p->have_lambda) {
+                bd->lx[bd->kl] = p->value / f;
+                bd->ly[bd->kl++] = p->lambda;
+            }
+        }
+    bd->rules = xmalloc(2 * (size_t)sw->spec.n * sizeof *bd->rules);
+    for (int i = 0; sw->ndir > 1 && want == 0 && i < sw->spec.n; i++)
+        if (sweep_dirs_differ(sw, i) && (i == 0 || !sweep_dirs_differ(sw, i - 1)))
+            bd->rules[bd->nr++] = sw->pts[0][i].value / f;
+        else if (!sweep_dirs_differ(sw, i) && i > 0 && sweep_dirs_differ(sw, i - 1))
+            bd->rules[bd->nr++] = sw->pts[0][i - 1].value / f;
+}
+
+static void
+bif_free(struct bif_data *bd)
+{
+    free(bd->x);
+    free(bd->y);
+    free(bd->lx);
+    free(bd->ly);
+    free(bd->rules);
+}
+
+/* After the diagram: the branches drawn over it, and what the rules mean. */
+static void
+bif_legend(struct session *s, const struct contui_line *bl, size_t nbl, size_t nr)
+{
+    if (nbl > 0) {
+        fprintf(s->out, "branches:");
+        int last = -1;
+        for (size_t i = 0; i < nbl; i++)
+            if (bl[i].id != last) {
+                fprintf(s->out, "%s %d (P-%d)", last < 0 ? "" : ",", bl[i].id, bl[i].N);
+                last = bl[i].id;
+            }
+        fprintf(s->out, "; # stable, o unstable, X their bifurcations\n");
+    }
+    if (nr > 0)
+        fprintf(s->out, "rules: up and down differ between them (coexisting attractors)\n");
+}
+
+/* The exponent strip, on the diagram's x range and width. */
+static int
+bif_strip(struct session *s, const tplot_opts *o, const struct bif_data *bd)
+{
+    if (bd->kl == 0) {
+        fprintf(s->out, "(no exponent computed: every point is periodic; `sweep ... --lyap` "
+                "computes it everywhere)\n");
+        return 0;
+    }
+    tplot_opts ol = *o;
+    ol.title = NULL;
+    ol.ylabel = "top Lyapunov exponent (per unit tau)";
+    ol.height = BIF_STRIP_ROWS;
+    ol.vlines = NULL;
+    ol.nv = 0;
+    tplot_series sl = {bd->lx, bd->ly, bd->kl, TPLOT_SCATTER, 0, '*'};
+    return textplot_print(s, &ol, &sl, 1);
+}
+
 static enum cmd_retval
 cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
 {
@@ -55,37 +145,8 @@ cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
         }
     }
     double f = sweepui_unit(sw);
-    size_t npts = 0, nlam = 0;
-    for (int d = d0; d <= d1; d++)
-        for (int i = 0; i < sw->spec.n; i++) {
-            npts += (size_t)sw->pts[d][i].npc;
-            nlam += sw->pts[d][i].have_lambda != 0;
-        }
-    double *x = xmalloc((npts + 1) * sizeof *x), *y = xmalloc((npts + 1) * sizeof *y);
-    double *lx = xmalloc((nlam + 1) * sizeof *lx), *ly = xmalloc((nlam + 1) * sizeof *ly);
-    size_t k = 0, kl = 0;
-    for (int d = d0; d <= d1; d++)
-        for (int i = 0; i < sw->spec.n; i++) {
-            const sweep_point *p = &sw->pts[d][i];
-            for (int j = 0; j < p->npc; j++) {
-                x[k] = p->value / f;
-                y[k++] = use_v ? p->v[j] : p->x[j];
-            }
-            if (p->have_lambda) {
-                lx[kl] = p->value / f;
-                ly[kl++] = p->lambda;
-            }
-        }
-
-    /* Rules where up and down differ (coexisting attractors). */
-    double *rules = xmalloc(2 * (size_t)sw->spec.n * sizeof *rules);
-    size_t nr = 0;
-    for (int i = 0; sw->ndir > 1 && want == 0 && i < sw->spec.n; i++)
-        if (sweep_dirs_differ(sw, i) && (i == 0 || !sweep_dirs_differ(sw, i - 1)))
-            rules[nr++] = sw->pts[0][i].value / f;
-        else if (!sweep_dirs_differ(sw, i) && i > 0 && sweep_dirs_differ(sw, i - 1))
-            rules[nr++] = sw->pts[0][i - 1].value / f;
-
+    struct bif_data bd;
+    bif_collect(sw, d0, d1, use_v, want, f, &bd);
     char desc[400], title[600];
     sweep_describe(sw, desc, sizeof desc);
     snprintf(title, sizeof title, "bifurcation diagram: Poincare %s over %s", use_v ? "v" : "x",
@@ -104,14 +165,14 @@ cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
     o.xlabel = xlabel;
     o.xmin = sw->pts[0][0].value / f;
     o.xmax = sw->pts[0][sw->spec.n - 1].value / f;
-    o.vlines = rules;
-    o.nv = nr;
+    o.vlines = bd.rules;
+    o.nv = bd.nr;
     /* The continuation branches over it: '#' stable, 'o' unstable, 'X'
      * their bifurcations. */
     struct contui_line *bl = NULL;
     size_t nbl = cmd_flag(a, "--branches") ? contui_lines(s, sw->pd, f, use_v, &bl) : 0;
     tplot_series *sr = xmalloc((nbl + 1) * sizeof *sr);
-    sr[0] = (tplot_series){x, y, k, TPLOT_DENSITY, 0, 0};
+    sr[0] = (tplot_series){bd.x, bd.y, bd.k, TPLOT_DENSITY, 0, 0};
     for (size_t i = 0; i < nbl; i++)
         sr[i + 1] = (tplot_series){bl[i].x, bl[i].y, bl[i].n,
                                    bl[i].stable == 1 ? TPLOT_LINE : TPLOT_SCATTER, 0,
@@ -120,48 +181,17 @@ cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
         sess_error(s, "bifurcation --branches: no branch in %s yet (`orbit`, then `continue "
                       "%s TO`)", sw->pd->name, sw->pd->name);
         free(sr);
-        free(x);
-        free(y);
-        free(lx);
-        free(ly);
-        free(rules);
+        bif_free(&bd);
         return CMD_ERROR;
     }
     int rc = textplot_print(s, &o, sr, nbl + 1);
     free(sr);
-    if (rc == 0 && nbl > 0) {
-        fprintf(s->out, "branches:");
-        int last = -1;
-        for (size_t i = 0; i < nbl; i++)
-            if (bl[i].id != last) {
-                fprintf(s->out, "%s %d (P-%d)", last < 0 ? "" : ",", bl[i].id, bl[i].N);
-                last = bl[i].id;
-            }
-        fprintf(s->out, "; # stable, o unstable, X their bifurcations\n");
-    }
+    if (rc == 0)
+        bif_legend(s, bl, nbl, bd.nr);
     contui_lines_free(bl, nbl);
-    if (rc == 0 && nr > 0)
-        fprintf(s->out, "rules: up and down differ between them (coexisting attractors)\n");
-
-    /* The exponent strip, on the same x range and width. */
-    if (rc == 0 && kl > 0) {
-        tplot_opts ol = o;
-        ol.title = NULL;
-        ol.ylabel = "top Lyapunov exponent (per unit tau)";
-        ol.height = BIF_STRIP_ROWS;
-        ol.vlines = NULL;
-        ol.nv = 0;
-        tplot_series sl = {lx, ly, kl, TPLOT_SCATTER, 0, '*'};
-        rc = textplot_print(s, &ol, &sl, 1);
-    } else if (rc == 0) {
-        fprintf(s->out, "(no exponent computed: every point is periodic; `sweep ... --lyap` "
-                "computes it everywhere)\n");
-    }
-    free(x);
-    free(y);
-    free(lx);
-    free(ly);
-    free(rules);
+    if (rc == 0)
+        rc = bif_strip(s, &o, &bd);
+    bif_free(&bd);
     return rc == 0 ? CMD_OK : CMD_ERROR;
 }
 
