@@ -103,6 +103,93 @@ add_velocities(struct session *s, const char *word, double *v, int *n)
     return rc;
 }
 
+/* The table's columns of the methods asked (and --check's). */
+static void
+impact_cols(struct table *t, int method, int check)
+{
+    table_col(t, "v", "m/s", "%.4g");
+    if (method & M_ENERGY) {
+        table_col(t, "F_energy", "N", "%.5g");
+        table_col(t, "delta_energy", "um", "%.5g");
+        table_col(t, "T_imp", "us", "%.5g");
+        table_col(t, "T_el", "us", "%.5g");
+    }
+    if (method & M_IMPULSE) {
+        table_col(t, "F_impulse", "N", "%.5g");
+        table_col(t, "delta_impulse", "um", "%.5g");
+        table_col(t, "t_impulse", "us", "%.5g");
+    }
+    if (method == M_BOTH) {
+        table_col(t, "F_ratio", "", "%.4f");
+        table_col(t, "t_ratio", "", "%.4f");
+    }
+    if (check) {
+        table_col(t, "F_ode", "N", "%.5g");
+        table_col(t, "T_ode", "us", "%.5g");
+        table_col(t, "e_real", "", "%.4f");
+    }
+}
+
+/* A row per approach velocity; -1 after reporting. */
+static int
+impact_rows(struct session *s, struct table *t, const imp_spec *spec, double m_e, double k,
+            const double *vel, int nv, int method, int check)
+{
+    sd_err err;
+    for (int i = 0; i < nv; i++) {
+        imp_result er;
+        imp_impulse_result ir;
+        imp_ode_result od;
+        double v[TABLE_MAX_COLS];
+        int c = 0;
+        if (((method & M_ENERGY) && imp_energy(spec, vel[i], &er, &err) != SD_OK)
+            || ((method & M_IMPULSE) && imp_impulse(m_e, k, vel[i], &ir, &err) != SD_OK)
+            || (check && imp_integrate(spec, vel[i], &od, &err) != SD_OK)) {
+            sess_error(s, "impact: %s", err.msg);
+            return -1;
+        }
+        v[c++] = vel[i];
+        if (method & M_ENERGY) {
+            v[c++] = er.F_max;
+            v[c++] = er.delta_max * 1e6;
+            v[c++] = er.T_imp * 1e6;
+            v[c++] = er.T_el * 1e6;
+        }
+        if (method & M_IMPULSE) {
+            v[c++] = ir.F_max;
+            v[c++] = ir.delta_max * 1e6;
+            v[c++] = ir.t_imp * 1e6;
+        }
+        if (method == M_BOTH) {
+            v[c++] = er.F_max / ir.F_max;
+            v[c++] = ir.t_imp / er.T_imp;
+        }
+        if (check) {
+            v[c++] = od.F_max;
+            v[c++] = od.duration * 1e6;
+            v[c++] = od.e_real;
+        }
+        table_row(t, v, NULL);
+    }
+    return 0;
+}
+
+/* What each method's columns mean. */
+static void
+impact_notes(struct table *t, const imp_spec *spec, int method, int check)
+{
+    if (method & M_ENERGY)
+        table_note(t, "energy method (n = %.6g): F ~ v^(2n/(n+1)), T ~ v^(-(n-1)/(n+1)); "
+                      "T_imp = 1.5 d/v + 1.5 d/(e v), T_el = 2 I d/v", spec->n);
+    if (method & M_IMPULSE)
+        table_note(t, "impulse method (Hertz, n = 3/2, undamped): F ~ v^(6/5), t ~ v^(-1/5)");
+    if (method == M_BOTH)
+        table_note(t, "F_ratio = F_energy/F_impulse, t_ratio = t_impulse/T_imp");
+    if (check)
+        table_note(t, "F_ode, T_ode, e_real: direct integration of m_e d'' = -(k d^n + "
+                      "lambda d^n d')");
+}
+
 static enum cmd_retval
 cmd_impact_exec(struct session *s, const struct cmd_args *a)
 {
@@ -156,72 +243,10 @@ cmd_impact_exec(struct session *s, const struct cmd_args *a)
              "tooth impact: m_e = %.6g kg, k = %.6g N/m (%s), n = %.6g, e = %g, %s law",
              m_e, k, ksrc, spec.n, spec.e, imp_law_name(spec.law));
     t = table_new("impact", title);
-    table_col(t, "v", "m/s", "%.4g");
-    if (method & M_ENERGY) {
-        table_col(t, "F_energy", "N", "%.5g");
-        table_col(t, "delta_energy", "um", "%.5g");
-        table_col(t, "T_imp", "us", "%.5g");
-        table_col(t, "T_el", "us", "%.5g");
-    }
-    if (method & M_IMPULSE) {
-        table_col(t, "F_impulse", "N", "%.5g");
-        table_col(t, "delta_impulse", "um", "%.5g");
-        table_col(t, "t_impulse", "us", "%.5g");
-    }
-    if (method == M_BOTH) {
-        table_col(t, "F_ratio", "", "%.4f");
-        table_col(t, "t_ratio", "", "%.4f");
-    }
-    if (check) {
-        table_col(t, "F_ode", "N", "%.5g");
-        table_col(t, "T_ode", "us", "%.5g");
-        table_col(t, "e_real", "", "%.4f");
-    }
-    for (int i = 0; i < nv; i++) {
-        imp_result er;
-        imp_impulse_result ir;
-        imp_ode_result od;
-        double v[TABLE_MAX_COLS];
-        int c = 0;
-        if (((method & M_ENERGY) && imp_energy(&spec, vel[i], &er, &err) != SD_OK)
-            || ((method & M_IMPULSE) && imp_impulse(m_e, k, vel[i], &ir, &err) != SD_OK)
-            || (check && imp_integrate(&spec, vel[i], &od, &err) != SD_OK)) {
-            sess_error(s, "impact: %s", err.msg);
-            goto out;
-        }
-        v[c++] = vel[i];
-        if (method & M_ENERGY) {
-            v[c++] = er.F_max;
-            v[c++] = er.delta_max * 1e6;
-            v[c++] = er.T_imp * 1e6;
-            v[c++] = er.T_el * 1e6;
-        }
-        if (method & M_IMPULSE) {
-            v[c++] = ir.F_max;
-            v[c++] = ir.delta_max * 1e6;
-            v[c++] = ir.t_imp * 1e6;
-        }
-        if (method == M_BOTH) {
-            v[c++] = er.F_max / ir.F_max;
-            v[c++] = ir.t_imp / er.T_imp;
-        }
-        if (check) {
-            v[c++] = od.F_max;
-            v[c++] = od.duration * 1e6;
-            v[c++] = od.e_real;
-        }
-        table_row(t, v, NULL);
-    }
-    if (method & M_ENERGY)
-        table_note(t, "energy method (n = %.6g): F ~ v^(2n/(n+1)), T ~ v^(-(n-1)/(n+1)); "
-                      "T_imp = 1.5 d/v + 1.5 d/(e v), T_el = 2 I d/v", spec.n);
-    if (method & M_IMPULSE)
-        table_note(t, "impulse method (Hertz, n = 3/2, undamped): F ~ v^(6/5), t ~ v^(-1/5)");
-    if (method == M_BOTH)
-        table_note(t, "F_ratio = F_energy/F_impulse, t_ratio = t_impulse/T_imp");
-    if (check)
-        table_note(t, "F_ode, T_ode, e_real: direct integration of m_e d'' = -(k d^n + "
-                      "lambda d^n d')");
+    impact_cols(t, method, check);
+    if (impact_rows(s, t, &spec, m_e, k, vel, nv, method, check) != 0)
+        goto out;
+    impact_notes(t, &spec, method, check);
     if (plot) {
         static const char *const both[] = {"F_energy", "F_impulse"};
         static const char *const en[] = {"F_energy"}, *const im[] = {"F_impulse"};
