@@ -249,73 +249,93 @@ header_line(FILE *f, char **line, size_t *cap, long *no, sd_err *err)
     }
 }
 
-int
-map_read(FILE *f, map *mp, sd_err *err)
+/* What a map file's header says. */
+struct map_header {
+    char name[40], key[17];
+    double from2, to2;
+    int n2, si, sn, nrows;
+};
+
+/* The header: the format line, then key, param2, range2, shard and rows
+ * (each once, in any order); -1 with err set. */
+static int
+map_read_header(FILE *f, struct map_header *h, sd_err *err)
 {
-    char *line = NULL, name[40] = "", key[17] = "";
+    char *line = NULL;
     size_t cap = 0;
     long no = 0;
-    int ver = 0, si = -1, sn = -1, nrows = -1, got = 0, rc = SD_OK, used = 0;
-    double from2 = 0.0, to2 = 0.0;
-    int n2 = 0;
-    memset(mp, 0, sizeof *mp);
+    int ver = 0, got = 0, used = 0;
+    memset(h, 0, sizeof *h);
+    h->si = h->sn = h->nrows = -1;
     if (header_line(f, &line, &cap, &no, err) != 0) {
         free(line);
-        return SD_EINVAL;
+        return -1;
     }
     if (sscanf(line, "spurdyn-map %d", &ver) != 1) {
         free(line);
-        return sd_err_set(err, SD_EINVAL, "not a spurdyn map file");
+        sd_err_set(err, SD_EINVAL, "not a spurdyn map file");
+        return -1;
     }
     if (ver != MAP_FORMAT) {
         free(line);
-        return sd_err_set(err, SD_EINVAL, "map file format %d; this program reads %d", ver,
-                          MAP_FORMAT);
+        sd_err_set(err, SD_EINVAL, "map file format %d; this program reads %d", ver,
+                   MAP_FORMAT);
+        return -1;
     }
     while (got != 0x1f) {
         if (header_line(f, &line, &cap, &no, err) != 0) {
             free(line);
-            return SD_EINVAL;
+            return -1;
         }
         char *end;
+        int ok = 1;
         if (strncmp(line, "key ", 4) == 0 && strlen(line + 4) == 16) {
-            snprintf(key, sizeof key, "%s", line + 4);
+            snprintf(h->key, sizeof h->key, "%s", line + 4);
             got |= 1;
-        } else if (sscanf(line, "param2 %39s", name) == 1) {
+        } else if (sscanf(line, "param2 %39s", h->name) == 1) {
             got |= 2;
-        } else if (sscanf(line, "range2 %lf %lf %n", &from2, &to2, &used) == 2 && used > 0) {
+        } else if (sscanf(line, "range2 %lf %lf %n", &h->from2, &h->to2, &used) == 2
+                   && used > 0) {
             errno = 0;
             long v = strtol(line + used, &end, 10);
-            if (end == line + used || *end != '\0' || errno != 0 || v < 2 || v > MAP_MAX_CELLS / 2)
-                goto bad;
-            n2 = (int)v;
+            ok = !(end == line + used || *end != '\0' || errno != 0 || v < 2
+                   || v > MAP_MAX_CELLS / 2);
+            h->n2 = (int)v;
             got |= 4;
         } else if (strncmp(line, "shard ", 6) == 0) {
             long a = strtol(line + 6, &end, 10), b = strtol(end, &end, 10);
-            if (*end != '\0' || a < 0 || b < 0 || a > b || b > 1000000 || (b > 0 && a < 1))
-                goto bad;
-            si = (int)a;
-            sn = (int)b;
+            ok = !(*end != '\0' || a < 0 || b < 0 || a > b || b > 1000000 || (b > 0 && a < 1));
+            h->si = (int)a;
+            h->sn = (int)b;
             got |= 8;
         } else if (strncmp(line, "rows ", 5) == 0) {
             long v = strtol(line + 5, &end, 10);
-            if (*end != '\0' || v != n2)
-                goto bad;
-            nrows = (int)v;
+            ok = !(*end != '\0' || v != h->n2);
+            h->nrows = (int)v;
             got |= 16;
         } else {
-            goto bad;
+            ok = 0;
+        }
+        if (!ok) {
+            sd_err_set(err, SD_EINVAL, "line %ld: bad map header line '%.60s'", no, line);
+            free(line);
+            return -1;
         }
     }
     free(line);
-    line = NULL;
-    cap = 0;
-    /* The rows array grows with the rows read, so a header promising many
-     * rows costs nothing before they are there. */
+    return 0;
+}
+
+/* The rows, as sweep files; the array grows with the rows read, so a
+ * header promising many rows costs nothing before they are there.
+ * *nread rows are read (to free) whatever the outcome. */
+static int
+map_read_rows(FILE *f, int nrows, sweep **out, int *nread, sd_err *err)
+{
     sweep *rows = NULL;
-    int nread = 0, have = 0;
-    for (; nread < nrows; nread++) {
-        if (nread == have) {
+    int have = 0, rc = SD_OK;
+    for (*nread = 0; *nread < nrows; (*nread)++) {
+        if (*nread == have) {
             int more = have == 0 ? (nrows < 16 ? nrows : 16)
                        : have < nrows / 2 ? 2 * have : nrows;
             sweep *g = realloc(rows, (size_t)more * sizeof *rows);
@@ -326,24 +346,30 @@ map_read(FILE *f, map *mp, sd_err *err)
             rows = g;
             have = more;
         }
-        if ((rc = sweep_read(f, &rows[nread], err)) != SD_OK) {
-            char msg[sizeof err->msg];
-            snprintf(msg, sizeof msg, "%s", err != NULL ? err->msg : "");
-            sd_err_set(err, rc, "row %d: %s", nread + 1, msg);
+        if ((rc = sweep_read(f, &rows[*nread], err)) != SD_OK) {
+            sd_err_prefix(err, "row %d", *nread + 1);
             break;
         }
     }
-    if (rc == SD_OK) {
-        map_spec s;
-        memset(&s, 0, sizeof s);
-        s.row = rows[0].spec;
-        snprintf(s.param2, sizeof s.param2, "%s", name);
-        s.from2 = from2;
-        s.to2 = to2;
-        s.n2 = n2;
-        rc = map_init(mp, &s, &rows[0].base, err);
-    }
-    for (int j = 0; rc == SD_OK && j < nrows; j++) {
+    *out = rows;
+    return rc;
+}
+
+/* The map the header and rows describe: made as map_init makes it, each
+ * row's key checked against it and its points moved in, the map's key
+ * checked, then the end line. */
+static int
+map_read_assemble(FILE *f, map *mp, const struct map_header *h, sweep *rows, sd_err *err)
+{
+    map_spec s;
+    memset(&s, 0, sizeof s);
+    s.row = rows[0].spec;
+    snprintf(s.param2, sizeof s.param2, "%.*s", (int)sizeof s.param2 - 1, h->name);
+    s.from2 = h->from2;
+    s.to2 = h->to2;
+    s.n2 = h->n2;
+    int rc = map_init(mp, &s, &rows[0].base, err);
+    for (int j = 0; rc == SD_OK && j < h->nrows; j++) {
         if (rows[j].key != mp->rows[j].key) {
             rc = sd_err_set(err, SD_EINVAL, "row %d is not the map's row %d (another sweep: "
                             "edited, or another map)", j + 1, j + 1);
@@ -358,36 +384,48 @@ map_read(FILE *f, map *mp, sd_err *err)
     if (rc == SD_OK) {
         char mine[17];
         snprintf(mine, sizeof mine, "%016" PRIx64, mp->key);
-        if (strcmp(mine, key) != 0)
+        if (strcmp(mine, h->key) != 0)
             rc = sd_err_set(err, SD_EINVAL, "the map key %s does not match its contents (%s): "
-                            "edited, or written by another version", key, mine);
+                            "edited, or written by another version", h->key, mine);
     }
     if (rc == SD_OK) {
         /* The end line. */
+        char *line = NULL;
+        size_t cap = 0;
         long k = sd_getline(f, &line, &cap, 64);
         if (k < 0 || strcmp(line, "end-map") != 0)
             rc = sd_err_set(err, SD_EINVAL, "no 'end-map' line after the rows: truncated?");
+        free(line);
     }
+    return rc;
+}
+
+int
+map_read(FILE *f, map *mp, sd_err *err)
+{
+    struct map_header h;
+    memset(mp, 0, sizeof *mp);
+    if (map_read_header(f, &h, err) != 0)
+        return SD_EINVAL;
+    sweep *rows = NULL;
+    int nread = 0;
+    int rc = map_read_rows(f, h.nrows, &rows, &nread, err);
+    if (rc == SD_OK)
+        rc = map_read_assemble(f, mp, &h, rows, err);
     for (int j = 0; j < nread; j++)
         sweep_free(&rows[j]);
     free(rows);
-    free(line);
-    if (rc == SD_OK) {
-        mp->shard_i = si;
-        mp->shard_n = sn;
-        for (int j = 0; j < mp->nrows; j++) {
-            mp->rows[j].shard_i = si;
-            mp->rows[j].shard_n = sn;
-        }
-    } else {
+    if (rc != SD_OK) {
         map_free(mp);
+        return rc;
     }
-    return rc;
-
-bad:
-    rc = sd_err_set(err, SD_EINVAL, "line %ld: bad map header line '%.60s'", no, line);
-    free(line);
-    return rc;
+    mp->shard_i = h.si;
+    mp->shard_n = h.sn;
+    for (int j = 0; j < mp->nrows; j++) {
+        mp->rows[j].shard_i = h.si;
+        mp->rows[j].shard_n = h.sn;
+    }
+    return SD_OK;
 }
 
 int
