@@ -401,6 +401,146 @@ form_title(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, size
     return buf;
 }
 
+/* An option the form does not have: the word, the nearest option and
+ * the options there are. */
+static void
+opt_unknown(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub,
+            const char *w)
+{
+    char all[600], near[64], list[700], u[1200];
+    form_opts(e, sub, all, sizeof all);
+    alts_words(all, list, sizeof list);
+    cmd_usage_text(e, sub, u, sizeof u);
+    char title[64], hint[100] = "";
+    form_title(e, sub, title, sizeof title);
+    if (all[0] == '\0') {
+        sess_error(s, "%s: unknown option '%s': it takes no options (usage: %s)", title, w, u);
+        return;
+    }
+    if (cmd_nearest(all, w, near, sizeof near) == 0)
+        snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+    sess_error(s, "%s: unknown option '%s'%s (options: %s)", title, w, hint, list);
+}
+
+/* 1 when option o (k in opts) excludes one already given: `stiffness
+ * --both --coupled` asks for two things at once. */
+static int
+opt_excluded(struct session *s, const struct cmd_entry *e, const struct cmd_opt *opts,
+             const struct cmd_args *a, const struct cmd_opt *o, int k, int quiet)
+{
+    if (o->group <= 0)
+        return 0;
+    for (int j = 0; opts[j].name != NULL; j++)
+        if (j != k && opts[j].group == o->group && a->val[j] != NULL) {
+            if (!quiet)
+                sess_error(s, "%s: %s and %s exclude each other: give one", e->name,
+                           opts[j].name, o->name);
+            return 1;
+        }
+    return 0;
+}
+
+/* An option at the end of the line without its value. */
+static void
+opt_missing_value(struct session *s, const struct cmd_entry *e, const struct cmd_opt *o)
+{
+    char what[200];
+    switch (o->kind) {
+    case OPT_INT: snprintf(what, sizeof what, "an integer"); break;
+    case OPT_NUMBER: snprintf(what, sizeof what, "a number"); break;
+    case OPT_FILE: snprintf(what, sizeof what, "a file name"); break;
+    case OPT_WORD: alts_words(o->arg, what, sizeof what); break;
+    case OPT_LIST: snprintf(what, sizeof what, "a comma-separated list"); break;
+    default: snprintf(what, sizeof what, "%s", o->arg); break;
+    }
+    sess_error(s, "%s: %s needs %s", e->name, o->name, what);
+}
+
+/* Option o's value v checked for its kind: an integer in range, a
+ * decimal number, a list without empty items, one of the words (*out then
+ * the whole word, held in a); -1 (after reporting unless quiet). */
+static int
+opt_value(struct session *s, const struct cmd_entry *e, const struct cmd_opt *o,
+          const char *v, int quiet, struct cmd_args *a, int k, const char **out)
+{
+    if (o->kind == OPT_INT) {
+        char what[80];
+        long x;
+        snprintf(what, sizeof what, "%s: %s", e->name, o->name);
+        if (quiet) {
+            char *end;
+            errno = 0;
+            x = strtol(v, &end, 10);
+            return end == v || *end != '\0' || errno == ERANGE || x < o->lo || x > o->hi
+                       ? -1 : 0;
+        }
+        return cmd_arg_int(s, v, what, o->lo, o->hi, &x) != 0 ? -1 : 0;
+    }
+    if (o->kind == OPT_NUMBER) {
+        double x;
+        if (params_parse_decimal(v, &x) != 0) {
+            if (!quiet)
+                sess_error(s, "%s: %s must be a decimal number, got '%s'", e->name, o->name, v);
+            return -1;
+        }
+        return 0;
+    }
+    if (o->kind == OPT_LIST) {
+        /* "1,,2", ",1" and "1," hold an empty item: not a list of values. */
+        size_t len = strlen(v);
+        if (len == 0 || v[0] == ',' || v[len - 1] == ',' || strstr(v, ",,") != NULL) {
+            if (!quiet)
+                sess_error(s, "%s: %s has an empty item in '%s' (a comma-separated list "
+                              "of values)", e->name, o->name, v);
+            return -1;
+        }
+        return 0;
+    }
+    if (o->kind == OPT_WORD) {
+        char whole[64];
+        if (word_of(o->arg, v, whole, sizeof whole) != 0) {
+            if (!quiet) {
+                char what[200], near[64], hint[100] = "";
+                alts_words(o->arg, what, sizeof what);
+                if (cmd_nearest(o->arg, v, near, sizeof near) == 0)
+                    snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+                sess_error(s, "%s: %s must be %s, got '%s'%s", e->name, o->name, what, v,
+                           hint);
+            }
+            return -1;
+        }
+        free(a->held[k]);
+        a->held[k] = xstrdup(whole);
+        *out = a->held[k];
+    }
+    return 0;
+}
+
+/* The form's argument count (options and the form's name left out):
+ * which word is one too many, or that one is missing. */
+static int
+form_count(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub,
+           const struct cmd_args *a, int named, int quiet)
+{
+    int lo = sub != NULL ? sub->min_args : e->min_args;
+    int hi = sub != NULL ? sub->max_args : e->max_args;
+    int nargs = a->argc - 1 - named;
+    if (nargs >= lo && (hi < 0 || nargs <= hi))
+        return 0;
+    if (!quiet) {
+        char title[64], u[1200];
+        form_title(e, sub, title, sizeof title);
+        cmd_usage_text(e, sub, u, sizeof u);
+        if (nargs < lo)
+            sess_error(s, "%s: missing argument%s (usage: %s)", title,
+                       lo - nargs > 1 ? "s" : "", u);
+        else
+            sess_error(s, "%s: unexpected argument '%s' (usage: %s)", title,
+                       a->argv[1 + named + hi], u);
+    }
+    return -1;
+}
+
 /* Parse against one form (opts, argument counts). */
 static int
 parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub,
@@ -408,8 +548,6 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
 {
     const struct cmd_opt *opts = sub != NULL ? sub->opts : e->opts;
     int named = sub != NULL && sub->name[0] != '\0';
-    int lo = sub != NULL ? sub->min_args : e->min_args;
-    int hi = sub != NULL ? sub->max_args : e->max_args;
     memset(a, 0, sizeof *a);
     a->entry = e;
     a->sub = sub;
@@ -427,122 +565,30 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
             a->argv[a->argc++] = argv[i];
             continue;
         }
-        char u[1200];
         if (o == NULL) {
-            if (!quiet) {
-                /* The word, the nearest option, and the options there are. */
-                char all[600], near[64], list[700];
-                form_opts(e, sub, all, sizeof all);
-                alts_words(all, list, sizeof list);
-                cmd_usage_text(e, sub, u, sizeof u);
-                char title[64], hint[100] = "";
-                form_title(e, sub, title, sizeof title);
-                if (all[0] == '\0')
-                    sess_error(s, "%s: unknown option '%s': it takes no options (usage: %s)",
-                               title, w, u);
-                else {
-                    if (cmd_nearest(all, w, near, sizeof near) == 0)
-                        snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
-                    sess_error(s, "%s: unknown option '%s'%s (options: %s)", title, w, hint,
-                               list);
-                }
-            }
+            if (!quiet)
+                opt_unknown(s, e, sub, w);
             goto fail;
         }
-        if (o->group > 0)
-            for (int j = 0; opts[j].name != NULL; j++)
-                if (j != k && opts[j].group == o->group && a->val[j] != NULL) {
-                    /* `stiffness --both --coupled` asks for two things at once. */
-                    if (!quiet)
-                        sess_error(s, "%s: %s and %s exclude each other: give one", e->name,
-                                   opts[j].name, o->name);
-                    goto fail;
-                }
+        if (opt_excluded(s, e, opts, a, o, k, quiet))
+            goto fail;
         if (o->kind == OPT_FLAG) {
             a->val[k] = "";
             continue;
         }
         if (i + 1 >= argc) {
-            if (!quiet) {
-                char what[200];
-                switch (o->kind) {
-                case OPT_INT: snprintf(what, sizeof what, "an integer"); break;
-                case OPT_NUMBER: snprintf(what, sizeof what, "a number"); break;
-                case OPT_FILE: snprintf(what, sizeof what, "a file name"); break;
-                case OPT_WORD: alts_words(o->arg, what, sizeof what); break;
-                case OPT_LIST: snprintf(what, sizeof what, "a comma-separated list"); break;
-                default: snprintf(what, sizeof what, "%s", o->arg); break;
-                }
-                sess_error(s, "%s: %s needs %s", e->name, o->name, what);
-            }
+            if (!quiet)
+                opt_missing_value(s, e, o);
             goto fail;
         }
         const char *v = argv[++i];
-        if (o->kind == OPT_INT) {
-            char what[80];
-            long x;
-            snprintf(what, sizeof what, "%s: %s", e->name, o->name);
-            if (quiet) {
-                char *end;
-                errno = 0;
-                x = strtol(v, &end, 10);
-                if (end == v || *end != '\0' || errno == ERANGE || x < o->lo || x > o->hi)
-                    goto fail;
-            } else if (cmd_arg_int(s, v, what, o->lo, o->hi, &x) != 0)
-                goto fail;
-        } else if (o->kind == OPT_NUMBER) {
-            double x;
-            if (params_parse_decimal(v, &x) != 0) {
-                if (!quiet)
-                    sess_error(s, "%s: %s must be a decimal number, got '%s'", e->name,
-                               o->name, v);
-                goto fail;
-            }
-        } else if (o->kind == OPT_LIST) {
-            /* "1,,2", ",1" and "1," hold an empty item: not a list of values. */
-            size_t len = strlen(v);
-            if (len == 0 || v[0] == ',' || v[len - 1] == ',' || strstr(v, ",,") != NULL) {
-                if (!quiet)
-                    sess_error(s, "%s: %s has an empty item in '%s' (a comma-separated list "
-                                  "of values)", e->name, o->name, v);
-                goto fail;
-            }
-        } else if (o->kind == OPT_WORD) {
-            char whole[64];
-            if (word_of(o->arg, v, whole, sizeof whole) != 0) {
-                if (!quiet) {
-                    char what[200], near[64], hint[100] = "";
-                    alts_words(o->arg, what, sizeof what);
-                    if (cmd_nearest(o->arg, v, near, sizeof near) == 0)
-                        snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
-                    sess_error(s, "%s: %s must be %s, got '%s'%s", e->name, o->name, what, v,
-                               hint);
-                }
-                goto fail;
-            }
-            free(a->held[k]);
-            a->held[k] = xstrdup(whole);
-            v = a->held[k];
-        }
+        if (opt_value(s, e, o, v, quiet, a, k, &v) != 0)
+            goto fail;
         a->val[k] = v;
     }
     a->argv[a->argc] = NULL;
-    int nargs = a->argc - 1 - named;
-    if (nargs < lo || (hi >= 0 && nargs > hi)) {
-        if (!quiet) {
-            /* Which word is one too many, or that one is missing. */
-            char title[64], u[1200];
-            form_title(e, sub, title, sizeof title);
-            cmd_usage_text(e, sub, u, sizeof u);
-            if (nargs < lo)
-                sess_error(s, "%s: missing argument%s (usage: %s)", title,
-                           lo - nargs > 1 ? "s" : "", u);
-            else
-                sess_error(s, "%s: unexpected argument '%s' (usage: %s)", title,
-                           a->argv[1 + named + hi], u);
-        }
+    if (form_count(s, e, sub, a, named, quiet) != 0)
         goto fail;
-    }
     return 0;
 fail:
     cmd_args_free(a);
