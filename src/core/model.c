@@ -319,12 +319,14 @@ check_finite(const char *name, double v, sd_err *err)
     return SD_OK;
 }
 
-int
-model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables *t,
-            sd_err *err)
+/* The parameters a model reads, checked (finite, in range, a known mode)
+ * with the geometry and tables it would borrow: *tab_k and *tab_c say
+ * which tables it reads.  Nothing is changed. */
+static int
+model_check(const sd_params *p, const geom_pair *g, const mesh_tables *t, int *tab_k,
+            int *tab_c, sd_err *err)
 {
     int rc;
-    /* Validate first: a failed build leaves m as it was. */
     const struct { const char *name; double v; } fin[] = {
         {"Fm", p->Fm}, {"omega", p->omega}, {"xi", p->xi}, {"eps", p->eps},
         {"D", p->D}, {"phase0", p->phase0}, {"restitution", p->restitution},
@@ -373,7 +375,7 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
     double phi_s = g->eps_m - 1.0;
     if (!(phi_s > 0.0 && phi_s < 1.0))
         return sd_err_set(err, SD_EINVAL, "contact ratio %g outside (1, 2)", g->eps_m);
-    int tab_k = 0, tab_c = 0;
+    *tab_k = *tab_c = 0;
     if (p->mesh_stiffness == SD_KW_TABLE) {
         if (t == NULL || !t->have_stiffness)
             return sd_err_set(err, SD_EINVAL,
@@ -381,33 +383,27 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
         if (!(t->k_av > 0.0) || !isfinite(t->k_av))
             return sd_err_set(err, SD_EINVAL, "mean mesh stiffness k_av = %g is not "
                               "positive", t->k_av);
-        tab_k = 1;
+        *tab_k = 1;
     }
     if (t != NULL && t->have_contact)
-        tab_c = 1;
-    if ((tab_k || tab_c)) {
-        const pcurve *c = tab_k ? &t->drive.k : &t->drive.h;
+        *tab_c = 1;
+    if (*tab_k || *tab_c) {
+        const pcurve *c = *tab_k ? &t->drive.k : &t->drive.h;
         if (fabs(c->phi_s - phi_s) > 1e-9)
             return sd_err_set(err, SD_EINVAL, "mesh tables were built for a zone boundary "
                               "%.12g, the geometry has %.12g", c->phi_s, phi_s);
     }
 
-    /* Allocate: at most steps + 4 intervals (four time events). */
-    int need = p->steps + 4;
-    bp *b = malloc((size_t)need * sizeof *b);
-    if (b == NULL)
-        return sd_err_set(err, SD_ENOMEM, "out of memory for a %d-point grid", need);
-    if (need > m->cap_ivl) {
-        model_ivl *iv = malloc((size_t)need * sizeof *iv);
-        if (iv == NULL) {
-            free(b);
-            return sd_err_set(err, SD_ENOMEM, "out of memory for a %d-interval grid", need);
-        }
-        free(m->ivl);
-        m->ivl = iv;
-        m->cap_ivl = need;
-    }
+    return SD_OK;
+}
 
+/* Every dynamic input copied into the model, with the constants derived
+ * from them (T, the forcing amplitude, the square wave's levels, ...). */
+static void
+model_copy(model *m, const sd_params *p, const geom_pair *g, const mesh_tables *t,
+           int tab_k, int tab_c)
+{
+    double phi_s = g->eps_m - 1.0;
     m->Fm = p->Fm;
     m->omega = p->omega;
     m->xi = p->xi;
@@ -453,6 +449,33 @@ model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables 
     m->tab_k = tab_k;
     m->tab_c = tab_c;
     m->inv_kav = tab_k ? 1.0 / t->k_av : 1.0;
+}
+
+int
+model_build(model *m, const sd_params *p, const geom_pair *g, const mesh_tables *t,
+            sd_err *err)
+{
+    /* Validate first: a failed build leaves m as it was. */
+    int tab_k, tab_c, rc = model_check(p, g, t, &tab_k, &tab_c, err);
+    if (rc != SD_OK)
+        return rc;
+    /* Allocate: at most steps + 4 intervals (four time events). */
+    int need = p->steps + 4;
+    bp *b = malloc((size_t)need * sizeof *b);
+    if (b == NULL)
+        return sd_err_set(err, SD_ENOMEM, "out of memory for a %d-point grid", need);
+    if (need > m->cap_ivl) {
+        model_ivl *iv = malloc((size_t)need * sizeof *iv);
+        if (iv == NULL) {
+            free(b);
+            return sd_err_set(err, SD_ENOMEM, "out of memory for a %d-interval grid", need);
+        }
+        free(m->ivl);
+        m->ivl = iv;
+        m->cap_ivl = need;
+    }
+
+    model_copy(m, p, g, t, tab_k, tab_c);
     build_grid(m, b);
     free(b);
     m->gen++;
