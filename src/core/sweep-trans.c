@@ -282,19 +282,15 @@ bis_run(sw_bis *c, sweep_ws *w)
     }
 }
 
-int
-sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_transition **list,
-                  size_t *nlist, sd_err *err)
+/* The grid intervals whose ends differ, each a transition bracketed by
+ * its ends, into *out (n of them); -1 when out of memory. */
+static int
+trans_grid(const sweep *sw, sweep_transition **out, size_t *nout)
 {
     size_t cap = 16, n = 0;
-    *list = NULL;
-    *nlist = 0;
-    if (sw_env_check(sw, env, err) != SD_OK)
-        return SD_EINVAL;
-    /* The grid intervals whose ends differ. */
     sweep_transition *tr = malloc(cap * sizeof *tr);
     if (tr == NULL)
-        return sd_err_set(err, SD_ENOMEM, "out of memory");
+        return -1;
     for (int d = 0; d < sw->ndir; d++) {
         int up = sw->dir[d] == SWEEP_UP;
         for (int i = 0; i + 1 < sw->spec.n; i++) {
@@ -307,7 +303,7 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
                 sweep_transition *t2 = realloc(tr, 2 * cap * sizeof *tr);
                 if (t2 == NULL) {
                     free(tr);
-                    return sd_err_set(err, SD_ENOMEM, "out of memory");
+                    return -1;
                 }
                 tr = t2;
                 cap *= 2;
@@ -326,6 +322,99 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
                              && sw_chunk_of(sw, i) != sw_chunk_of(sw, i + 1);
         }
     }
+    *out = tr;
+    *nout = n;
+    return 0;
+}
+
+/* The nn machines, through the lanes or one midpoint at a time over the
+ * threads; the number run (0 when out of memory, *rc then set). */
+static int
+trans_run(sw_bis *bis, int nn, const sweep_env *env, int *rc, sd_err *err)
+{
+    if (env->lanes > 0) {
+        sw_bis **pb = malloc((size_t)(nn > 0 ? nn : 1) * sizeof *pb);
+        if (pb == NULL) {
+            *rc = sd_err_set(err, SD_ENOMEM, "out of memory");
+            return 0;
+        }
+        for (int q = 0; q < nn; q++)
+            pb[q] = &bis[q];
+        sw_run_lanes_bis(pb, nn, env, sw_nthreads(env, nn));
+        free(pb);
+        return nn;
+    }
+#pragma omp parallel num_threads(sw_nthreads(env, nn))
+    {
+        sweep_ws w;
+        sw_ws_init(&w);
+#pragma omp for schedule(dynamic, 1)
+        for (int q = 0; q < nn; q++) {
+            bis_run(&bis[q], &w);
+            sw_bis_done(&bis[q]);
+        }
+        sw_ws_free(&w);
+    }
+    return nn;
+}
+
+/* The machines' new midpoints into the cache (serially: the cache has no
+ * lock), their work freed. */
+static int
+trans_keep(sw_bis *bis, size_t n, const sweep_env *env, int rc, sd_err *err)
+{
+    for (size_t q = 0; q < n; q++) {
+        for (size_t k = 0; k < bis[q].fresh.n; k++) {
+            if (sw_cache_put(env->cache, &bis[q].fresh.p[k]) != SD_OK && rc == SD_OK)
+                rc = sd_err_set(err, SD_ENOMEM, "sweep cache: out of memory");
+            free(bis[q].fresh.p[k].x);
+        }
+        free(bis[q].fresh.p);
+        free(bis[q].st);
+    }
+    return rc;
+}
+
+/* The machines' lists joined in interval order; an interval whose list
+ * could not be made (out of memory before its first entry) keeps its grid
+ * bracket.  *tr is taken over when the joined list cannot be allocated. */
+static sweep_transition *
+trans_join(sw_bis *bis, size_t n, sweep_transition **tr, size_t *total, int *rc, sd_err *err)
+{
+    *total = 0;
+    for (size_t q = 0; q < n; q++)
+        *total += bis[q].out.n > 0 ? bis[q].out.n : 1;
+    sweep_transition *all = malloc((*total > 0 ? *total : 1) * sizeof *all);
+    if (all == NULL) {
+        if (*rc == SD_OK)
+            *rc = sd_err_set(err, SD_ENOMEM, "out of memory");
+        all = *tr;            /* the grid brackets */
+        *total = n;
+        *tr = NULL;
+        return all;
+    }
+    size_t k = 0;
+    for (size_t q = 0; q < n; q++) {
+        if (bis[q].out.n == 0)
+            all[k++] = (*tr)[q];
+        for (size_t j = 0; j < bis[q].out.n; j++)
+            all[k++] = bis[q].out.t[j];
+    }
+    return all;
+}
+
+int
+sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_transition **list,
+                  size_t *nlist, sd_err *err)
+{
+    size_t n = 0;
+    *list = NULL;
+    *nlist = 0;
+    if (sw_env_check(sw, env, err) != SD_OK)
+        return SD_EINVAL;
+    sweep_transition *tr;
+    if (trans_grid(sw, &tr, &n) != 0)
+        return sd_err_set(err, SD_ENOMEM, "out of memory");
     /* One machine per grid interval; each lists its changes, which are
      * joined in interval order afterwards, so the list does not depend on
      * the threads or the lanes.  Lookups in the cache do not write; the new
@@ -349,33 +438,7 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
         __atomic_store_n(&env->progress->total, (long)n, __ATOMIC_RELAXED);
         __atomic_store_n(&env->progress->active, 1, __ATOMIC_RELAXED);
     }
-    int nn = (int)n;
-    if (rc != SD_OK) {
-        nn = 0;
-    } else if (env->lanes > 0) {
-        sw_bis **pb = malloc((size_t)(nn > 0 ? nn : 1) * sizeof *pb);
-        if (pb == NULL) {
-            rc = sd_err_set(err, SD_ENOMEM, "out of memory");
-            nn = 0;
-        } else {
-            for (int q = 0; q < nn; q++)
-                pb[q] = &bis[q];
-            sw_run_lanes_bis(pb, nn, env, sw_nthreads(env, nn));
-            free(pb);
-        }
-    } else {
-#pragma omp parallel num_threads(sw_nthreads(env, nn))
-        {
-            sweep_ws w;
-            sw_ws_init(&w);
-#pragma omp for schedule(dynamic, 1)
-            for (int q = 0; q < nn; q++) {
-                bis_run(&bis[q], &w);
-                sw_bis_done(&bis[q]);
-            }
-            sw_ws_free(&w);
-        }
-    }
+    int nn = rc == SD_OK ? trans_run(bis, (int)n, env, &rc, err) : 0;
     /* The first failure by interval, not by time. */
     sw_first first;
     sw_first_init(&first);
@@ -384,36 +447,9 @@ sweep_transitions(const sweep *sw, const sweep_env *env, double tol, sweep_trans
             sw_first_note(&first, q, bis[q].rc, &bis[q].err);
     if (rc == SD_OK)
         rc = sw_first_result(&first, err);
-    for (size_t q = 0; q < n; q++) {
-        for (size_t k = 0; k < bis[q].fresh.n; k++) {
-            if (sw_cache_put(env->cache, &bis[q].fresh.p[k]) != SD_OK && rc == SD_OK)
-                rc = sd_err_set(err, SD_ENOMEM, "sweep cache: out of memory");
-            free(bis[q].fresh.p[k].x);
-        }
-        free(bis[q].fresh.p);
-        free(bis[q].st);
-    }
-    /* Join the lists; an interval whose list could not be made (out of
-     * memory before its first entry) keeps its grid bracket. */
-    size_t total = 0;
-    for (size_t q = 0; q < n; q++)
-        total += bis[q].out.n > 0 ? bis[q].out.n : 1;
-    sweep_transition *all = malloc((total > 0 ? total : 1) * sizeof *all);
-    if (all == NULL) {
-        if (rc == SD_OK)
-            rc = sd_err_set(err, SD_ENOMEM, "out of memory");
-        all = tr;             /* the grid brackets */
-        total = n;
-        tr = NULL;
-    } else {
-        size_t k = 0;
-        for (size_t q = 0; q < n; q++) {
-            if (bis[q].out.n == 0)
-                all[k++] = tr[q];
-            for (size_t j = 0; j < bis[q].out.n; j++)
-                all[k++] = bis[q].out.t[j];
-        }
-    }
+    rc = trans_keep(bis, n, env, rc, err);
+    size_t total;
+    sweep_transition *all = trans_join(bis, n, &tr, &total, &rc, err);
     for (size_t q = 0; q < n; q++)
         free(bis[q].out.t);
     free(bis);
