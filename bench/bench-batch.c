@@ -11,8 +11,9 @@
  * through the sweep file's text (sweep_equal: %.17g round-trips every
  * double): they must be the same, point for point.
  *
- * Usage: bench-batch [-q] [LANES...]   (default: 1 8 16 32; -q: one run of
- * each, impacts off only, for a profiler)
+ * Usage: bench-batch [-q|-Q] [LANES...]   (default: 1 8 16 32; -q: one run
+ * of each, impacts off only, for a profiler; -Q: the same with boundary
+ * impacts only)
  */
 #include <config.h>
 #include <stdio.h>
@@ -79,11 +80,12 @@ run(sweep *sw, int impacts, int lanes)
 int
 main(int argc, char **argv)
 {
-    int lanes[MAXL] = {0, 1, 8, 16, 32}, nl = 5, nrep = NREP, ncase = 2, k0 = 1;
+    int lanes[MAXL] = {0, 1, 8, 16, 32}, nl = 5, nrep = NREP, c0 = 0, ncase = 2, k0 = 1;
     double Fm = 0.1;
-    if (argc > 1 && strcmp(argv[1], "-q") == 0) {
+    if (argc > 1 && (strcmp(argv[1], "-q") == 0 || strcmp(argv[1], "-Q") == 0)) {
         nrep = 1;
-        ncase = 1;
+        c0 = argv[1][1] == 'Q';
+        ncase = c0 + 1;
         k0 = 2;
     }
     if (argc > k0 + 1 && strcmp(argv[k0], "-F") == 0) {
@@ -125,7 +127,7 @@ main(int argc, char **argv)
             same[c][l] = 1;
         }
     for (int r = 0; r < nrep; r++)
-        for (int c = 0; c < ncase; c++) {
+        for (int c = c0; c < ncase; c++) {
             sweep ref;
             for (int l = 0; l < nl; l++) {
                 sweep sw;
@@ -147,18 +149,18 @@ main(int argc, char **argv)
         }
     printf("%-18s %6s %8s %9s %8s %s\n", "case", "lanes", "s", "Msteps/s", "speed-up",
            "points");
-    for (int c = 0; c < ncase; c++)
+    for (int c = c0; c < ncase; c++)
         for (int l = 0; l < nl; l++)
             printf("%-18s %6d %8.3f %9.1f %7.2fx %s\n", l == 0 ? name[c] : "", lanes[l],
                    best[c][l], steps[c] / best[c][l] * 1e-6, best[c][0] / best[c][l],
                    l == 0 ? "(the scalar path)" : same[c][l] ? "the same" : "DIFFERENT");
-    if (ncase == 2) {
+    if (c0 == 0 && ncase == 2) {
         printf("impacts boundary / impacts off, same lanes:");
         for (int l = 0; l < nl; l++)
             printf(" %d: %.2fx", lanes[l], best[1][l] / best[0][l]);
         printf("\n");
     }
-    for (int c = 0; c < ncase; c++)
+    for (int c = c0; c < ncase; c++)
         for (int l = 1; l < nl; l++)
             if (!same[c][l])
                 return 1;

@@ -68,14 +68,78 @@ KNAME(bracket)(KL clamped, KV k, KV lam, KV cvc, KV dd, KV ddv, KV dn)
     return KNAME(sel)(clamped, KNAME(set1)(0.0), KNAME(sel)(dd > 0.0, r, r0));
 }
 
-/* d^n of the lanes in mask (0 for d <= 0), lane by lane (SD_POWN). */
+/* Row j of table t at the lanes' indices k (a gather, lane by lane). */
+static inline __attribute__((always_inline)) KV
+KNAME(gather)(const double *t, KL k)
+{
+    KV r;
+    for (int j = 0; j < VW; j++)
+        r[j] = t[k[j]];
+    return r;
+}
+
+/* sd_pow109 (pow109.h) of every lane whose d is in [2^-900, 2^900], in its
+ * operations in its order, so that each lane's value is the scalar one's
+ * bit for bit (test-batch checks this over a million d); the caller
+ * selects the lanes outside the range, whose d is replaced by 1 here so
+ * that every table index stays in the table.  The two integer steps the
+ * vector units lack are exact rewrites: floor(eo / 9) is (eo * 7282) >> 16
+ * for every eo in [900, 2700] (7282 / 2^16 exceeds 1/9 by 3e-5 of itself,
+ * less than the 1/9 - 8/9 margin there), and the double of e comes from
+ * the bits of 2^52 + 2^20 + e, from which 2^52 + 2^20 is subtracted:
+ * both values are exact, so (double)e is matched exactly. */
+static inline __attribute__((always_inline)) KV
+KNAME(pow109)(KL in, KV d0)
+{
+    const KV d = KNAME(sel)(in, d0, KNAME(set1)(1.0));
+    KL b;
+    memcpy(&b, &d, sizeof b);
+    const KL e = (b >> 52) - 1023;
+    const KL eo = e + 1800, q9 = (eo * 7282) >> 16;
+    const KL q = q9 - 200, r = eo - ((q9 << 3) + q9);
+    const KL i = (b >> 45) & (SD_POW109_N - 1);
+    const KL mb = (b & 0x000fffffffffffffLL) | 0x3ff0000000000000LL;
+    const KL cb = (b & 0x000fe00000000000LL) | 0x3ff0100000000000LL;
+    const KL sb = (e + q + 1023) << 52;
+    const KL eb = (e + (1LL << 20)) | 0x4330000000000000LL;
+    KV m, c, s, ed;
+    memcpy(&m, &mb, sizeof m);
+    memcpy(&c, &cb, sizeof c);
+    memcpy(&s, &sb, sizeof s);
+    memcpy(&ed, &eb, sizeof ed);
+    ed -= 0x1p52 + 0x1p20;
+    const KV t = (m - c) * KNAME(gather)(sd_pow109_ic, i);
+    const KV x = m - 1.0;
+    const KV lnd = ed * 0x1.62e42fefa39efp-1 + x * (1.0 - x * (0.5 - x * (1.0 / 3.0)));
+    const KL ai = (r * SD_POW109_N + i) << 1;
+    const KV Ah = KNAME(gather)(&sd_pow109_a[0][0][0], ai);
+    const KV Al = KNAME(gather)(&sd_pow109_a[0][0][1], ai);
+    const KV dl = 0x1.c71c71c71c71cp-55 * lnd;
+    const KV ah = Ah * s;
+    const KV al = Al * s + ah * dl;
+    const KV aht = (ah * (1.0 + dl)) * t;
+    const KV t2 = t * t, t4 = t2 * t2;
+    const KV Q = ((0x1.1c71c71c71c72p+0 + t * 0x1.f9add3c0ca458p-5)
+                  + t2 * (-0x1.2ba96109f31fcp-6 + t * 0x1.1b038650820fcp-7))
+                 + t4 * (-0x1.4709c307b2bcep-8 + t * 0x1.a7f035b4a553ap-9);
+    return ah + (al + aht * Q);
+}
+
+/* d^n of the lanes in mask (0 for d <= 0, SD_POWN): sd_pow109 of the lanes
+ * with the default index in its range as vectors, the others lane by lane.
+ * Measured (bench-batch, boundary impacts, 8 lanes): the lane-by-lane form
+ * for every lane was a sixth of the whole sweep's time. */
 static inline __attribute__((always_inline)) KV
 KNAME(pown)(KL mask, KV dd, const double *p109, const double *nn)
 {
-    KV r = KNAME(set1)(0.0);
-    for (int j = 0; j < VW; j++)
-        if (mask[j] && dd[j] > 0.0)
-            r[j] = p109[j] != 0.0 ? sd_pow109(dd[j]) : pow(dd[j], nn[j]);
+    const KL pos = mask & (dd > 0.0);
+    const KL in = pos & (KNAME(ld)(p109) != 0.0) & (dd >= 0x1p-900) & (dd <= 0x1p900);
+    KV r = KNAME(sel)(in, KNAME(pow109)(in, dd), KNAME(set1)(0.0));
+    const KL rest = pos & ~in;
+    if (KNAME(any)(rest))
+        for (int j = 0; j < VW; j++)
+            if (rest[j])
+                r[j] = p109[j] != 0.0 ? sd_pow109(dd[j]) : pow(dd[j], nn[j]);
     return r;
 }
 
@@ -522,6 +586,26 @@ KNAME(run)(integ_batch *b, integ_lane *L, int l0, int two, int i, int iend)
     return i;
 }
 #undef KNAME_LOOP
+
+/* integ_batch_pow109 by this kernel's pown. */
+static void
+KNAME(pow109_n)(const double *d, double *out, int n)
+{
+    double one[VW], nn[VW], dd[VW];
+    for (int j = 0; j < VW; j++) {
+        one[j] = 1.0;
+        nn[j] = SD_N109;
+    }
+    const KL all = (KL)KNAME(set1)(0.0) == 0;
+    for (int k0 = 0; k0 < n; k0 += VW) {
+        const int w = n - k0 < VW ? n - k0 : VW;
+        for (int j = 0; j < VW; j++)
+            dd[j] = j < w ? d[k0 + j] : 0.0;
+        const KV r = KNAME(pown)(all, KNAME(ld)(dd), one, nn);
+        for (int j = 0; j < w; j++)
+            out[k0 + j] = r[j];
+    }
+}
 
 #undef LV
 #undef LDL

@@ -121,12 +121,22 @@ integ_batch_init(integ_batch *b)
     b->isa = integ_batch_isa(&w);
     b->vw = w;
     b->run = ib_gen_run;
+    b->pow109 = ib_gen_pow109_n;
 #ifdef IB_X86
-    if (w == 8)
+    if (w == 8) {
         b->run = ib_avx512_run;
-    else if (w == 4)
+        b->pow109 = ib_avx512_pow109_n;
+    } else if (w == 4) {
         b->run = ib_avx2_run;
+        b->pow109 = ib_avx2_pow109_n;
+    }
 #endif
+}
+
+void
+integ_batch_pow109(const integ_batch *b, const double *d, double *out, int n)
+{
+    b->pow109(d, out, n);
 }
 
 int
@@ -136,6 +146,7 @@ integ_batch_use(integ_batch *b, const char *isa)
     const char *best = integ_batch_isa(&w);
     if (strcmp(isa, "generic") == 0 || strcmp(isa, "sse2") == 0) {
         b->run = ib_gen_run;
+        b->pow109 = ib_gen_pow109_n;
         b->vw = 2;
         b->isa = strcmp(best, "generic") == 0 ? "generic" : "sse2";
         return SD_OK;
@@ -143,12 +154,14 @@ integ_batch_use(integ_batch *b, const char *isa)
 #ifdef IB_X86
     if (strcmp(isa, "avx2") == 0 && w >= 4) {
         b->run = ib_avx2_run;
+        b->pow109 = ib_avx2_pow109_n;
         b->vw = 4;
         b->isa = "avx2";
         return SD_OK;
     }
     if (strcmp(isa, "avx512f") == 0 && w >= 8) {
         b->run = ib_avx512_run;
+        b->pow109 = ib_avx512_pow109_n;
         b->vw = 8;
         b->isa = "avx512f";
         return SD_OK;
@@ -172,10 +185,12 @@ integ_batch_free(integ_batch *b)
     free(b->tabu);
     free(b->members);
     int (*run)(integ_batch *, integ_lane *, int, int, int, int) = b->run;
+    void (*pw)(const double *, double *, int) = b->pow109;
     const char *isa = b->isa;
     const int vw = b->vw;
     memset(b, 0, sizeof *b);
     b->run = run;
+    b->pow109 = pw;
     b->isa = isa;
     b->vw = vw;
 }
@@ -194,6 +209,7 @@ ib_reserve(integ_batch *b, int n, int nivl)
     integ_batch nb;
     memset(&nb, 0, sizeof nb);
     nb.run = b->run;
+    nb.pow109 = b->pow109;
     nb.isa = b->isa;
     nb.vw = b->vw;
     nb.cap = cap;

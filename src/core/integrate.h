@@ -302,6 +302,7 @@ typedef struct integ_batch {  /* the lanes' tables and vectors (private) */
     unsigned char *members;   /* [cap] 1: the lane took the kernel last time */
     int npost;
     int (*run)(struct integ_batch *, integ_lane *, int, int, int, int); /* this CPU's kernel */
+    void (*pow109)(const double *, double *, int);   /* its d^(10/9) (integ_batch_pow109) */
     int vw;                   /* its doubles a vector: the lanes of a block */
     const char *isa;
 } integ_batch;
@@ -322,6 +323,11 @@ int integ_lanes_period(integ_batch *b, integ_lane *lanes, int n);
  * "avx2", "sse2", "generic"), and in *width (NULL allowed) the doubles
  * of one vector (the lanes of one block). */
 const char *integ_batch_isa(int *width);
+/* out[k] = d^n of d[k] (n = 10/9 as a double, 0 for d <= 0 or NaN) for
+ * k < n by the vector code of b's kernel, which the lanes use for their
+ * impact steps: the same doubles as sd_pow109 (pow109.h) bit for bit
+ * (test-batch compares them). */
+void integ_batch_pow109(const integ_batch *b, const double *d, double *out, int n);
 
 /* tau label of the start of the current period of st in model m. */
 double integ_tau(const integ_state *st, const model *m);

@@ -421,6 +421,60 @@ check_studies(void)
     }
 }
 
+/* The kernel's d^(10/9) against sd_pow109, bit for bit: d log-uniform
+ * over [2^-905, 2^905] (both ends of sd_pow109's range and beyond, where
+ * it calls pow), uniform on [0, 2] (where impacts live), every cell and
+ * exponent residue at their edges, and the special values. */
+static void
+check_pow109(integ_batch *b)
+{
+    enum { N = 1 << 20 };
+    double *d = malloc(N * sizeof *d), *y = malloc(N * sizeof *y);
+    if (d == NULL || y == NULL) {
+        ok(0, "%s: d^(10/9): out of memory", b->isa);
+        free(d);
+        free(y);
+        return;
+    }
+    uint64_t s = 0x9e3779b97f4a7c15ULL;
+    int k = 0;
+    static const double special[] = {0.0, -0.0, -1.0, 1.0, 0x1p-900, 0x1p900, 0x1.fffffffffffffp-901,
+                                     0x1.0000000000001p900, 0x1p-1074, 0x1p-1022, HUGE_VAL, -HUGE_VAL,
+                                     NAN, 2.0, 0.5, 1e-300, 1e300};
+    for (size_t j = 0; j < sizeof special / sizeof special[0]; j++)
+        d[k++] = special[j];
+    for (int ex = -905; ex <= 905 && k < N; ex++)
+        for (int c = 0; c < 128 && k + 2 < N; c += 5) {
+            const double m = 1.0 + c / 128.0;
+            d[k++] = ldexp(m, ex);
+            d[k++] = ldexp(nextafter(m, 0.0), ex);
+        }
+    while (k < N) {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        const double u = (double)(s >> 11) * 0x1p-53;
+        d[k] = (k & 1) ? 2.0 * u : exp2(-905.0 + 1810.0 * u);
+        k++;
+    }
+    integ_batch_pow109(b, d, y, N);
+    long bad = 0, first = -1;
+    for (int j = 0; j < N; j++) {
+        const double r = sd_pow109(d[j]);
+        if (memcmp(&r, &y[j], sizeof r) != 0 && !(isnan(r) && isnan(y[j]))) {
+            if (first < 0)
+                first = j;
+            bad++;
+        }
+    }
+    if (first >= 0)
+        printf("# first difference at d = %.17g\n", d[first]);
+    ok(bad == 0, "%s: d^(10/9) of %d values is sd_pow109's bit for bit (%ld differ)", b->isa, N,
+       bad);
+    free(d);
+    free(y);
+}
+
 int
 main(void)
 {
@@ -470,6 +524,7 @@ main(void)
             continue;
         }
         ISA = isas[a];
+        check_pow109(&t);
         integ_batch_free(&t);
         for (size_t s = 0; s < sizeof sc / sizeof sc[0]; s++)
             for (size_t k = 0; k < sizeof Ks / sizeof Ks[0]; k++) {
