@@ -54,6 +54,7 @@ src_spurdyn_SOURCES = src/ui/main.c
 UI_SOURCES = src/ui/util.h src/ui/util.c \
 	src/ui/interrupt.h src/ui/interrupt.c \
 	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c src/ui/cmdopt.c \
+	src/ui/dispatch.h src/ui/dispatch.c src/ui/commands.h src/ui/commands.c \
 	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c \
 	src/ui/table.h src/ui/table.c src/ui/phaserows.h src/ui/phaserows.c \
 	src/ui/gnuplot.h src/ui/gnuplot.c src/ui/tplot.h src/ui/tplot.c \
@@ -80,7 +81,7 @@ src_ui_libspurdyn_ui_a_SOURCES = $(UI_SOURCES) $(UI_CMD_SOURCES) $(UI_DYN_SOURCE
 	$(UI_PLOT_SOURCES) $(UI_VIEW_SOURCES)
 # Sweeps: the commands, their tables, progress, files and the merge mode.
 UI_SWEEP_SOURCES = src/ui/sweepui.h src/ui/sweepui-int.h src/ui/sweepui.c \
-	src/ui/sweepui-table.c src/ui/sweepui-file.c src/ui/cmd-sweep.c \
+	src/ui/sweepui-run.c src/ui/sweepui-table.c src/ui/sweepui-file.c src/ui/cmd-sweep.c \
 	src/ui/cmd-bifurcation.c src/ui/mapui.h src/ui/mapui.c src/ui/cmd-map.c \
 	src/ui/basinsui.h src/ui/basinsui.c src/ui/cmd-basins.c
 src_ui_libspurdyn_ui_a_SOURCES += $(UI_SWEEP_SOURCES)

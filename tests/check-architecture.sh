@@ -3,7 +3,8 @@
 # item 8): every source file of src/core and src/ui is named on the page
 # and every file the page's tree names exists; the core includes only its
 # own headers and has no writable globals (objdump of libspurdyn.a); the
-# session calls only leaves of src/ui (nm of the UI library); OpenMP and
+# session calls only leaves of src/ui and no two files of src/ui call
+# each other, directly or around a circle (nm of the UI library); OpenMP and
 # MPI appear only in the files the page lists for them; no error message
 # is parsed after it is made; no test point is a constant pass.  TAP.
 set -u
@@ -131,6 +132,55 @@ else
         sed 's/^/# /' "$tmp/back"
     else
         pass "the session calls only leaves of src/ui"
+    fi
+fi
+
+# No circle of files in src/ui (issue 25's acceptance): in the call graph
+# of the UI library's members (o -> p when o calls or reads a name p alone
+# defines, nm), no two files reach each other.
+if ! command -v nm > /dev/null 2>&1 || [ ! -f "$uilib" ]; then
+    skipt "no circle of files in src/ui" "no nm or no $uilib here"
+else
+    nm -A "$uilib" 2> /dev/null | awk '
+        { split($1, a, ":"); m = a[2]; sub(/^libspurdyn_ui_a-/, "", m); node[m] = 1 }
+        NF == 3 && $2 ~ /^[TDRB]$/ { def[$3] = m }
+        NF >= 2 && $(NF-1) == "U" { use[m] = use[m] " " $NF }
+        END {
+            for (m in use) {
+                n = split(use[m], u, " ")
+                for (k = 1; k <= n; k++) {
+                    p = def[u[k]]
+                    if (p != "" && p != m && !((m, p) in edge)) {
+                        edge[m, p] = 1
+                        adj[m] = adj[m] " " p
+                    }
+                }
+            }
+            for (m in node) {         # what m reaches
+                delete seen
+                top = 0
+                stack[++top] = m
+                while (top > 0) {
+                    q = stack[top--]
+                    n = split(adj[q], nx, " ")
+                    for (k = 1; k <= n; k++)
+                        if (!(nx[k] in seen)) {
+                            seen[nx[k]] = 1
+                            reach[m, nx[k]] = 1
+                            stack[++top] = nx[k]
+                        }
+                }
+            }
+            for (m in node)
+                for (p in node)
+                    if (m < p && ((m, p) in reach) && ((p, m) in reach))
+                        print m " and " p " reach each other"
+        }' | sort > "$tmp/circle"
+    if [ -s "$tmp/circle" ]; then
+        flunk "no circle of files in src/ui"
+        sed 's/^/# /' "$tmp/circle"
+    else
+        pass "no circle of files in src/ui (the calls between the members of $uilib)"
     fi
 fi
 

@@ -40,15 +40,15 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
     /* A result's name, or plot's name of the same data (`export phase`,
      * as `plot phase`: the trajectory). */
     const char *name = argv[1];
-    if (cmd_result_entry(name) == NULL && cmd_plot_table(name) != NULL)
+    if (cmd_result_entry(s->cmds, name) == NULL && cmd_plot_table(name) != NULL)
         name = cmd_plot_table(name);
-    const struct cmd_entry *by = cmd_result_entry(name);
+    const struct cmd_entry *by = cmd_result_entry(s->cmds, name);
     struct table *t = by != NULL ? dyn_find_table_all(s, name, cmd_flag(a, "--all")) : NULL;
     if (by == NULL) {
         /* Not a result name: the names the commands declare (cmd_entry.results). */
         char names[1024], near[64], hint[100] = "";
-        cmd_results_text(names, sizeof names);
-        if (cmd_result_nearest(argv[1], near, sizeof near) == 0)
+        cmd_results_text(s->cmds, names, sizeof names);
+        if (cmd_result_nearest(s->cmds, argv[1], near, sizeof near) == 0)
             snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
         sess_error(s, "export: no '%s' result%s (choose %s)", argv[1], hint, names);
         return CMD_ERROR;

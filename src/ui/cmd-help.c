@@ -48,21 +48,21 @@ cmd_help_exec(struct session *s, const struct cmd_args *a)
     int argc = a->argc;
     char **argv = a->argv;
     if (cmd_flag(a, "-names")) {
-        for (int i = 0; cmd_table[i] != NULL; i++)
-            fprintf(s->out, "%s\n", cmd_table[i]->name);
+        for (int i = 0; s->cmds[i] != NULL; i++)
+            fprintf(s->out, "%s\n", s->cmds[i]->name);
         return CMD_OK;
     }
     if (argc == 1) {
         fprintf(s->out, "Commands (any unique prefix works; `help NAME` for details):\n");
-        for (int i = 0; cmd_table[i] != NULL; i++)
-            fprintf(s->out, "  %-12s %s\n", cmd_table[i]->name, cmd_table[i]->help);
+        for (int i = 0; s->cmds[i] != NULL; i++)
+            fprintf(s->out, "  %-12s %s\n", s->cmds[i]->name, s->cmds[i]->help);
         fprintf(s->out, "Lines: ';' separates commands, '#' starts a comment, a trailing\n"
                         "'\\' continues the line, double quotes group words.\n"
                         "`help NAME` also explains a parameter; `show` lists them all.\n");
         return CMD_OK;
     }
     const char *w = argv[1];
-    const struct cmd_entry *e = cmd_find(w, NULL, 0);
+    const struct cmd_entry *e = cmd_find(s->cmds, w, NULL, 0);
     if (e != NULL) {
         help_entry(s, e);
         return CMD_OK;
@@ -74,9 +74,9 @@ cmd_help_exec(struct session *s, const struct cmd_args *a)
     }
     /* Substring search over the one-line help texts (sqlite3's showHelp). */
     int found = 0;
-    for (int i = 0; cmd_table[i] != NULL; i++)
-        if (strstr(cmd_table[i]->help, w) != NULL || strstr(cmd_table[i]->name, w) != NULL) {
-            fprintf(s->out, "  %-12s %s\n", cmd_table[i]->name, cmd_table[i]->help);
+    for (int i = 0; s->cmds[i] != NULL; i++)
+        if (strstr(s->cmds[i]->help, w) != NULL || strstr(s->cmds[i]->name, w) != NULL) {
+            fprintf(s->out, "  %-12s %s\n", s->cmds[i]->name, s->cmds[i]->help);
             found++;
         }
     for (size_t i = 0; i < params_count; i++)
@@ -88,7 +88,7 @@ cmd_help_exec(struct session *s, const struct cmd_args *a)
     if (!found) {
         /* The nearest command (cmd_find says it), else the nearest parameter. */
         char hint[100] = "";
-        const char *c = cmd_nearest_name(w), *p = params_suggest(w);
+        const char *c = cmd_nearest_name(s->cmds, w), *p = params_suggest(w);
         if (c != NULL)
             snprintf(hint, sizeof hint, "; did you mean '%s'?", c);
         else if (p != NULL)

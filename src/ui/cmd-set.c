@@ -40,7 +40,7 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
         const param_desc *d = params_lookup(name, &err);
         if (d == NULL) {
             /* `set output FILE` (gnuplot): output is a command of its own. */
-            const struct cmd_entry *c = cmd_find(name, NULL, 0);
+            const struct cmd_entry *c = cmd_find(s->cmds, name, NULL, 0);
             if (c != NULL && strcmp(c->name, name) == 0) {
                 /* A command with forms (sweep, map) declares no args. */
                 const char *ca = c->args != NULL ? c->args : "";

@@ -2,7 +2,12 @@
  * cmd.h - the command table, lookup, the tokenizer, and dispatch.
  *
  * One file per command (cmd-NAME.c) exports one const struct cmd_entry; the
- * table in cmd.c lists them alphabetically.  Lines are tokenized once here:
+ * table in commands.c lists them alphabetically, and the session holds it
+ * (s->cmds) for whoever looks a name up.  The files are layers: cmd.c (the
+ * tokenizer, lookup, replay record, argument helpers) at the bottom,
+ * cmdopt.c (parsing, usage, completion) on it, the cmd-*.c commands on
+ * both, dispatch.c (running a line) and commands.c (the table) on top.
+ * Lines are tokenized once here:
  * double quotes group words, '#' outside quotes starts a comment, ';'
  * outside quotes separates commands (a trailing '\' continuation is joined
  * by the reader before this).  Names match exactly, by alias, or by unique
@@ -141,10 +146,12 @@ void cmd_usage_text(const struct cmd_entry *e, const struct cmd_sub *sub, char *
 /* The option list of `help NAME` (every form's), on f. */
 void cmd_help_options(FILE *f, const struct cmd_entry *e);
 
-/* The entry whose results declare name, or NULL (not a result). */
-const struct cmd_entry *cmd_result_entry(const char *name);
-/* Every declared result name, sorted, as "a, b or c", into buf. */
-void cmd_results_text(char *buf, size_t n);
+/* The entry of the table tab (the session's s->cmds) whose results
+ * declare name, or NULL (not a result). */
+const struct cmd_entry *cmd_result_entry(const struct cmd_entry *const *tab, const char *name);
+/* Every result name tab declares, and plot's names, sorted, as "a, b or
+ * c", into buf. */
+void cmd_results_text(const struct cmd_entry *const *tab, char *buf, size_t n);
 /* The nearest of the '|'-separated words of list to w (at most a third of
  * w in edits, and at least one, but fewer than w has letters; an option's
  * dashes do not count) into
@@ -152,7 +159,7 @@ void cmd_results_text(char *buf, size_t n);
 int cmd_nearest(const char *list, const char *w, char *buf, size_t bufn);
 /* The name export takes nearest to w (a misspelling) into buf: 0, or -1
  * when none is close. */
-int cmd_result_nearest(const char *w, char *buf, size_t n);
+int cmd_result_nearest(const struct cmd_entry *const *tab, const char *w, char *buf, size_t n);
 
 /* The result table plot draws for `plot what` (exact names: "phase" is
  * "trajectory"), or NULL; export takes the same names for the same data.
@@ -161,27 +168,22 @@ const char *cmd_plot_table(const char *what);
 extern const char *const cmd_plot_words[];
 
 /* Completion: the candidates for the word being typed (text) after the
- * words of head (the line before it).  Returns a NULL-terminated array of
+ * words of head (the line before it), from the commands of tab.  Returns a NULL-terminated array of
  * allocated strings (free with cmd_free_list) and sets *files to 1 when
  * file names should be offered as well. */
-char **cmd_candidates(const char *head, const char *text, int *files);
+char **cmd_candidates(const struct cmd_entry *const *tab, const char *head, const char *text,
+                      int *files);
 void cmd_free_list(char **list);
 
-/* NULL-terminated, sorted by name. */
-extern const struct cmd_entry *const cmd_table[];
-
-/* Find a command; on failure NULL, and cause (causelen bytes; may be NULL)
- * says why. */
-/* The command name nearest name (as cmd_find's message suggests it), or
- * NULL when none is near. */
-const char *cmd_nearest_name(const char *name);
-const struct cmd_entry *cmd_find(const char *name, char *cause, size_t causelen);
-
-/* Tokenize and run one logical line (may hold several ';'-separated
- * commands).  Returns CMD_EXIT when `quit` ran, CMD_ERROR if any command
- * failed (counted in s->nerr), else CMD_OK.  With -e a failure stops the
- * rest of the line. */
-enum cmd_retval cmd_execute_line(struct session *s, const char *line);
+/* A command table (commands.h has the program's, which the session
+ * holds as s->cmds) is NULL-terminated and sorted by name.  Find a
+ * command in tab: by name, alias or unique prefix; on failure NULL, and
+ * cause (causelen bytes; may be NULL) says why. */
+const struct cmd_entry *cmd_find(const struct cmd_entry *const *tab, const char *name,
+                                 char *cause, size_t causelen);
+/* The command name of tab nearest name (as cmd_find's message suggests
+ * it), or NULL when none is near. */
+const char *cmd_nearest_name(const struct cmd_entry *const *tab, const char *name);
 
 /* Split line into words (quotes removed, comment dropped); ';' becomes the
  * token ";" when it separates commands.  Returns the count, -1 on an

@@ -88,11 +88,11 @@ in_words(const char *list, const char *w)
 }
 
 const struct cmd_entry *
-cmd_result_entry(const char *name)
+cmd_result_entry(const struct cmd_entry *const *tab, const char *name)
 {
-    for (int i = 0; cmd_table[i] != NULL; i++)
-        if (cmd_table[i]->results != NULL && in_words(cmd_table[i]->results, name))
-            return cmd_table[i];
+    for (int i = 0; tab[i] != NULL; i++)
+        if (tab[i]->results != NULL && in_words(tab[i]->results, name))
+            return tab[i];
     return NULL;
 }
 
@@ -104,14 +104,24 @@ cmp_str(const void *a, const void *b)
 
 #define MAX_RESULTS 64        /* result names of all entries */
 
+/* The names `plot` draws (its entry's words), which export takes too;
+ * read from the table so that this file names no command. */
+static const char *const *
+plot_words(const struct cmd_entry *const *tab)
+{
+    static const char *const none[] = {NULL};
+    const struct cmd_entry *e = cmd_find(tab, "plot", NULL, 0);
+    return e != NULL && e->words != NULL ? e->words : none;
+}
+
 /* Every name export takes, sorted, into words (sorted[] points into words
  * or at plot's names); their count. */
 static int
-result_names(char words[][32], const char **sorted)
+result_names(const struct cmd_entry *const *tab, char words[][32], const char **sorted)
 {
     int nw = 0;
-    for (int i = 0; cmd_table[i] != NULL; i++)
-        for (const char *p = cmd_table[i]->results; p != NULL && *p;) {
+    for (int i = 0; tab[i] != NULL; i++)
+        for (const char *p = tab[i]->results; p != NULL && *p;) {
             p += strspn(p, " ");
             size_t len = strcspn(p, " ");
             if (len > 0 && nw < MAX_RESULTS) {
@@ -122,23 +132,24 @@ result_names(char words[][32], const char **sorted)
             p += len;
         }
     /* plot's names too ("phase": the trajectory), each once. */
-    for (int i = 0; cmd_plot_words[i] != NULL && nw < MAX_RESULTS; i++) {
+    const char *const *pw = plot_words(tab);
+    for (int i = 0; pw[i] != NULL && nw < MAX_RESULTS; i++) {
         int seen = 0;
         for (int k = 0; k < nw; k++)
-            seen |= strcmp(sorted[k], cmd_plot_words[i]) == 0;
+            seen |= strcmp(sorted[k], pw[i]) == 0;
         if (!seen)
-            sorted[nw++] = cmd_plot_words[i];
+            sorted[nw++] = pw[i];
     }
     qsort(sorted, (size_t)nw, sizeof sorted[0], cmp_str);
     return nw;
 }
 
 void
-cmd_results_text(char *buf, size_t n)
+cmd_results_text(const struct cmd_entry *const *tab, char *buf, size_t n)
 {
     char words[MAX_RESULTS][32];
     const char *sorted[MAX_RESULTS];
-    int nw = result_names(words, sorted);
+    int nw = result_names(tab, words, sorted);
     size_t at = 0;
     buf[0] = '\0';
     for (int k = 0; k < nw && at < n; k++)
@@ -147,11 +158,11 @@ cmd_results_text(char *buf, size_t n)
 }
 
 int
-cmd_result_nearest(const char *w, char *buf, size_t n)
+cmd_result_nearest(const struct cmd_entry *const *tab, const char *w, char *buf, size_t n)
 {
     char words[MAX_RESULTS][32];
     const char *sorted[MAX_RESULTS];
-    int nw = result_names(words, sorted);
+    int nw = result_names(tab, words, sorted);
     size_t len = strlen(w);
     int limit = len / 3 + 1 < 63 ? (int)(len / 3 + 1) : 63, bestd = limit + 1;
     for (int k = 0; len > 0 && k < nw; k++) {
@@ -304,6 +315,15 @@ cmd_usage_text(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, 
         APPEND("%s%s", first ? " " : " | ", one);
         first = 0;
     }
+}
+
+enum cmd_retval
+cmd_usage(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub)
+{
+    char u[1200];
+    cmd_usage_text(e, sub, u, sizeof u);
+    sess_error(s, "%s: wrong arguments (usage: %s)", e->name, u);
+    return CMD_ERROR;
 }
 
 /* "  --rows N              grid rows per mesh period" lines. */
@@ -687,6 +707,7 @@ struct cands {
     char **v;
     size_t n, cap;
     const char *text;
+    const struct cmd_entry *const *tab;   /* the command table */
 };
 
 static void
@@ -745,8 +766,8 @@ cand_args(struct cands *c, const struct cmd_entry *e, int complete, const char *
         for (size_t i = 0; i < params_count; i++)
             cand_add(c, params_table[i].name, strlen(params_table[i].name));
         if (strcmp(e->name, "help") == 0)
-            for (int i = 0; cmd_table[i] != NULL; i++)
-                cand_add(c, cmd_table[i]->name, strlen(cmd_table[i]->name));
+            for (int i = 0; c->tab[i] != NULL; i++)
+                cand_add(c, c->tab[i]->name, strlen(c->tab[i]->name));
         break;
     case CMPL_PARAM_VALUE: {
         const param_desc *d = NULL;
@@ -774,15 +795,15 @@ cand_args(struct cands *c, const struct cmd_entry *e, int complete, const char *
         break;
     case CMPL_RESULT:
         if (pos == 1) {
-            for (int i = 0; cmd_table[i] != NULL; i++)
-                for (const char *p = cmd_table[i]->results; p != NULL && *p;) {
+            for (int i = 0; c->tab[i] != NULL; i++)
+                for (const char *p = c->tab[i]->results; p != NULL && *p;) {
                     p += strspn(p, " ");
                     size_t len = strcspn(p, " ");
                     if (len > 0)
                         cand_add(c, p, len);
                     p += len;
                 }
-            cand_list(c, cmd_plot_words);
+            cand_list(c, plot_words(c->tab));
         } else
             *files = 1;
         break;
@@ -799,9 +820,9 @@ cand_args(struct cands *c, const struct cmd_entry *e, int complete, const char *
 }
 
 char **
-cmd_candidates(const char *head, const char *text, int *files)
+cmd_candidates(const struct cmd_entry *const *tab, const char *head, const char *text, int *files)
 {
-    struct cands c = {NULL, 0, 0, text};
+    struct cands c = {NULL, 0, 0, text, tab};
     char **argv;
     int argc = cmd_tokenize(head, &argv);
     int first = 0;
@@ -812,10 +833,10 @@ cmd_candidates(const char *head, const char *text, int *files)
     *files = 0;
     c.v = xcalloc(1, sizeof *c.v);
     c.cap = 1;
-    const struct cmd_entry *e = nw > 0 ? cmd_find(argv[first], NULL, 0) : NULL;
+    const struct cmd_entry *e = nw > 0 ? cmd_find(tab, argv[first], NULL, 0) : NULL;
     if (nw <= 0) {
-        for (int i = 0; cmd_table[i] != NULL; i++)
-            cand_add(&c, cmd_table[i]->name, strlen(cmd_table[i]->name));
+        for (int i = 0; tab[i] != NULL; i++)
+            cand_add(&c, tab[i]->name, strlen(tab[i]->name));
     } else if (e != NULL && !(e->flags & CMD_FREE_WORDS && e->opts == NULL)) {
         char **w = argv + first;
         /* The form: a named one from the first argument, else the unnamed. */

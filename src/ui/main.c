@@ -22,6 +22,8 @@
 #include "core/params.h"
 #include "core/sweep.h"
 #include "cmd.h"
+#include "commands.h"
+#include "dispatch.h"
 #include "mpiui.h"
 #include "repl.h"
 #include "session.h"
@@ -343,6 +345,7 @@ main(int argc, char **argv)
 #endif
     struct session s;
     sess_init(&s);
+    s.cmds = cmd_table;
     s.batch = o.batch;
     s.bail = o.bail;
     s.echo = o.echo;

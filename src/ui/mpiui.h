@@ -48,7 +48,7 @@ int sdmpi_quiet(void);
 /* Collective: rank 0's status rc (0 or -1) and its message msg (n bytes,
  * the same n on every rank) on every rank; returns rank 0's rc. */
 int sdmpi_agree(int rc, char *msg, size_t n);
-/* Around a command's work (cmd.c): signals reach sd_interrupted only in
+/* Around a command's work (dispatch.c): signals reach sd_interrupted only in
  * between; sdmpi_exec_end makes the flag the same on every rank. */
 void sdmpi_exec_begin(void);
 void sdmpi_exec_end(void);

@@ -14,6 +14,7 @@
 #include <readline/history.h>
 #endif
 #include "cmd.h"
+#include "dispatch.h"
 #include "mpiui.h"
 #include "session.h"
 #include "util.h"
@@ -271,6 +272,7 @@ banner(struct session *s)
  * process-wide by nature (one prompt per process), not in the session. */
 static char **cand;
 static size_t cand_idx;
+static const struct cmd_entry *const *cand_tab;   /* the session's command table */
 
 static char *
 gen(const char *text, int state)
@@ -292,7 +294,7 @@ complete(const char *text, int start, int end)
     memcpy(head, rl_line_buffer, (size_t)start);
     head[start] = '\0';
     int files;
-    cand = cmd_candidates(head, text, &files);
+    cand = cmd_candidates(cand_tab, head, text, &files);
     free(head);
     rl_attempted_completion_over = !files;
     char **matches = cand[0] != NULL ? rl_completion_matches(text, gen) : NULL;
@@ -315,7 +317,7 @@ on_winch(int sig)
 static void
 rl_setup(struct session *s)
 {
-    (void)s;
+    cand_tab = s->cmds;
     rl_readline_name = "spurdyn";
     rl_attempted_completion_function = complete;
     rl_catch_signals = 0;     /* our handler only sets the flag; see read_prompt */

@@ -36,7 +36,7 @@ struct afile;
 
 /* The sweeps of a session: the current sweep, the point cache of every
  * sweep run or loaded (up to 256 MB), the transitions of the current one,
- * and the buffers of the full-screen view's sweep pane.  sweepui.c fills
+ * and the buffers of the full-screen view's sweep pane.  the sweepui files fill
  * them; sess_free releases them. */
 struct sess_sweeps {
     sweep *cur;               /* the current sweep, owned (NULL: none yet) */
@@ -59,7 +59,12 @@ struct sess_input {
     int line;                 /* line number (1-based) of the command */
 };
 
+struct cmd_entry;
+
 struct session {
+    /* The command table (commands.h), set by whoever makes the session
+     * (main, the tests): the session itself names no command. */
+    const struct cmd_entry *const *cmds;
     sd_params params;         /* current parameters (SI) */
     sd_pipeline pipe;         /* cached tables of params (kept current by sess_commit_params) */
     FILE *out;                /* results: stdout */

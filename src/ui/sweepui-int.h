@@ -1,7 +1,8 @@
 /*
- * sweepui-int.h - what the three files of the sweep commands share
- * (sweepui.c runs, sweepui-table.c words and tables, sweepui-file.c
- * files); not for other modules, which use sweepui.h.
+ * sweepui-int.h - what the four files of the sweep commands share, from
+ * the bottom up: sweepui.c the state, sweepui-table.c words and tables,
+ * sweepui-file.c files, sweepui-run.c runs (each uses only those below
+ * it); not for other modules, which use sweepui.h.
  */
 #ifndef SD_SWEEPUI_INT_H
 #define SD_SWEEPUI_INT_H

@@ -5,8 +5,9 @@
  * threads from -j, shards from --shard, Ctrl-C), the progress line on
  * stderr, the tables that `export` and `plot` read ("sweep",
  * "bifurcation", "transitions"), the sweep pane of `view`, sweep files, and
- * `spurdyn merge`.  sweepui.c runs sweeps, sweepui-table.c words and
- * tables them, sweepui-file.c reads, writes, compares and merges files.
+ * `spurdyn merge`.  sweepui.c holds the state, sweepui-run.c runs
+ * sweeps, sweepui-table.c words and tables them, sweepui-file.c reads,
+ * writes, compares and merges files.
  *
  * Values shown to the user are in the swept parameter's display unit
  * (the unit `show` prints); the core works in the storage unit.

@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+#include "commands.h"
 #include "session.h"
 
 static char scratch[256];
@@ -159,6 +160,7 @@ fuzz_session_begin(struct session *s)
     if (devnull == NULL && (devnull = fopen("/dev/null", "w")) == NULL)
         abort();
     sess_init_tables(s, &tables);
+    s->cmds = cmd_table;
     s->batch = 1;
     s->interactive = 0;
     s->jobs = 1;

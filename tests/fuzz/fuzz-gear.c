@@ -6,6 +6,8 @@
 #include <stdio.h>
 #include <string.h>
 #include "cmd.h"
+#include "commands.h"
+#include "dispatch.h"
 #include "fuzz.h"
 #include "session.h"
 

@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cmd.h"
+#include "commands.h"
+#include "dispatch.h"
 #include "fuzz.h"
 #include "session.h"
 

@@ -15,6 +15,8 @@
 #include <unistd.h>
 #include "tap.h"
 #include "cmd.h"
+#include "commands.h"
+#include "dispatch.h"
 #include "session.h"
 #include "table.h"
 
@@ -150,7 +152,7 @@ check_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *f
          * the form's name). */
         snprintf(head, sizeof head, "%s %s%s", e->name, fname, fname[0] ? " " : "");
         snprintf(text, sizeof text, "%.*s", (int)strlen(o->name) - 1, o->name);
-        char **c = cmd_candidates(head, text, &files);
+        char **c = cmd_candidates(cmd_table, head, text, &files);
         ok(offers(c, o->name), "%s%s%s: completion of '%s' offers %s", e->name,
            fname[0] ? " " : "", fname, text, o->name);
         cmd_free_list(c);
@@ -158,7 +160,7 @@ check_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *f
         if (o->kind == OPT_WORD) {
             char h2[300];
             snprintf(h2, sizeof h2, "%s%s ", head, o->name);
-            c = cmd_candidates(h2, "", &files);
+            c = cmd_candidates(cmd_table, h2, "", &files);
             int all = 1;
             for (const char *w = o->arg; *w;) {
                 size_t n = strcspn(w, "|");
@@ -172,7 +174,7 @@ check_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *f
         } else if (o->kind == OPT_FILE) {
             char h2[300];
             snprintf(h2, sizeof h2, "%s%s ", head, o->name);
-            cmd_free_list(cmd_candidates(h2, "", &files));
+            cmd_free_list(cmd_candidates(cmd_table, h2, "", &files));
             ok(files == 1, "%s %s: file names complete after it", e->name, o->name);
         }
         ok(strstr(usage, o->name) != NULL, "%s: usage names %s", e->name, o->name);
@@ -250,6 +252,7 @@ main(void)
         return 99;
     }
     sess_init(&s);
+    s.cmds = cmd_table;
     s.batch = 1;
 
     /* Every command, every form, every option. */
@@ -273,7 +276,7 @@ main(void)
                 char head[80], one[64];
                 int files;
                 snprintf(head, sizeof head, "%s ", e->name);
-                char **c = cmd_candidates(head, "", &files);
+                char **c = cmd_candidates(cmd_table, head, "", &files);
                 ok(offers(c, first_alt(f->name, one, sizeof one)), "%s: form %s completes",
                    e->name, one);
                 cmd_free_list(c);
@@ -364,13 +367,13 @@ main(void)
     ok(all_ok, "every computing command ran");
     int declared = 1;
     for (int i = 0; i < SESS_MAX_TABLES; i++)
-        if (s.tables[i] != NULL && cmd_result_entry(s.tables[i]->name) == NULL) {
+        if (s.tables[i] != NULL && cmd_result_entry(cmd_table, s.tables[i]->name) == NULL) {
             printf("# kept table '%s' is in no entry's results\n", s.tables[i]->name);
             declared = 0;
         }
     ok(declared, "every kept table is a declared result");
     int nf;
-    char **rc = cmd_candidates("export ", "", &nf);
+    char **rc = cmd_candidates(cmd_table, "export ", "", &nf);
     int nres = 0, exported = 1, offered = 1;
     for (int i = 0; cmd_table[i] != NULL; i++)
         for (const char *p = cmd_table[i]->results; p != NULL && *p;) {
@@ -396,11 +399,11 @@ main(void)
        nres);
     cmd_free_list(rc);
     ok(exported, "each declared result exports once computed");
-    rc = cmd_candidates("export ", "meshforce-", &nf);
+    rc = cmd_candidates(cmd_table, "export ", "meshforce-", &nf);
     ok(offers(rc, "meshforce-events") && offers(rc, "meshforce-peaks") && !offers(rc, "meshforce"),
        "export meshforce-<Tab>: the two names with that prefix");
     cmd_free_list(rc);
-    rc = cmd_candidates("export poincare ", "", &nf);
+    rc = cmd_candidates(cmd_table, "export poincare ", "", &nf);
     /* After the name: file names, and export's declared options. */
     ok(nf == 1 && offers(rc, "--format") && offers(rc, "--all") && rc[0] != NULL
        && rc[1] != NULL && rc[2] == NULL, "export poincare <Tab>: file names and the options");
@@ -413,7 +416,7 @@ main(void)
     free(out);
     free(err);
     /* plot completes its figure names, and only the names, first. */
-    rc = cmd_candidates("plot ", "p", &nf);
+    rc = cmd_candidates(cmd_table, "plot ", "p", &nf);
     ok(offers(rc, "phase") && offers(rc, "poincare") && !offers(rc, "history") && !nf,
        "plot p<Tab>: phase and poincare");
     cmd_free_list(rc);

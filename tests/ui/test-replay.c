@@ -20,6 +20,8 @@
 #include <unistd.h>
 #include "tap.h"
 #include "cmd.h"
+#include "commands.h"
+#include "dispatch.h"
 #include "core/params.h"
 #include "session.h"
 
@@ -283,6 +285,7 @@ main(void)
         char log[COMMANDS][160];
         struct session a, b;
         sess_init(&a);
+        a.cmds = cmd_table;
         a.batch = 1;
         FILE *out = tmpfile();
         a.out = out;
@@ -305,6 +308,8 @@ main(void)
         cmd_execute_line(&a, "save replay.sd");
 
         sess_init(&b);
+
+        b.cmds = cmd_table;
         b.batch = 1;
         b.out = out;
         int nerr = b.nerr;
