@@ -80,6 +80,94 @@ ct_tf_of(const orbit_result *r, int tf)
     return q.tf[tf];
 }
 
+/* locate's bracket: the arclength s along the first point's tangent, the
+ * test function f, the parameter p and the point y in (x, x', q) at each
+ * end, and which end the last trial replaced (Illinois). */
+typedef struct loc_bracket {
+    double slo, shi, flo, fhi, plo, phi, ylo[3], yhi[3];
+    int side;
+} loc_bracket;
+
+/* The next trial's arclength: the bisection for a contact sequence (tf <
+ * 0); else the Illinois point (the regula falsi point, the retained end's
+ * value halved when the same end is kept twice), bisecting when it falls
+ * outside or hugs an end of a wide bracket. */
+static double
+loc_next(const loc_bracket *q, int tf)
+{
+    if (tf < 0)
+        return 0.5 * (q->slo + q->shi);
+    double s = (q->slo * q->fhi - q->shi * q->flo) / (q->fhi - q->flo);
+    if (!(s > q->slo && s < q->shi) || fabs(q->shi - q->slo) < 1e-15)
+        s = 0.5 * (q->slo + q->shi);
+    double w = q->shi - q->slo;
+    if (s - q->slo < 1e-3 * w || q->shi - s < 1e-3 * w)
+        s = 0.5 * (q->slo + q->shi);
+    return s;
+}
+
+/* 1 when the trial y at s is far off the chord between the bracket's ends
+ * (in (x, x', q)): the corrector found another sheet of the branch there
+ * (the step jumped over a turn it could not follow). */
+static int
+loc_off_chord(const loc_bracket *q, double s, const double y[3])
+{
+    double w = q->shi > q->slo ? (s - q->slo) / (q->shi - q->slo) : 0.0, off = 0.0, len = 0.0;
+    for (int i = 0; i < 3; i++) {
+        double ch = q->yhi[i] - q->ylo[i], dv = y[i] - (q->ylo[i] + w * ch);
+        off += dv * dv;
+        len += ch * ch;
+    }
+    return sqrt(off) > 0.5 * sqrt(len) + 1e-12;
+}
+
+/* The trial (s, f, p, y) replaces the end of its sign (Illinois). */
+static void
+loc_take(loc_bracket *q, double s, double f, double p, const double y[3])
+{
+    if ((f > 0) == (q->flo > 0)) {
+        q->slo = s;
+        q->flo = f;
+        q->plo = p;
+        memcpy(q->ylo, y, sizeof q->ylo);
+        if (q->side == -1)
+            q->fhi *= 0.5;
+        q->side = -1;
+    } else {
+        q->shi = s;
+        q->fhi = f;
+        q->phi = p;
+        memcpy(q->yhi, y, sizeof q->yhi);
+        if (q->side == 1)
+            q->flo *= 0.5;
+        q->side = 1;
+    }
+}
+
+/* The event ev located at the best trial's orbit (at pbest) of a bracket
+ * now plo..phi wide. */
+static void
+loc_event(cont_event *ev, size_t k, int tf, double tolp, const loc_bracket *q,
+          const orbit_result *best, double pbest, int trials)
+{
+    ev->k = k;
+    ev->located = fabs(q->phi - q->plo) < tolp;
+    ev->p = pbest;
+    ev->width = fabs(q->phi - q->plo);
+    ev->resid = tf >= 0 ? ct_tf_of(best, tf) : 0.0;
+    ev->trials = trials;
+    ev->z[0] = best->sec_st.x;
+    ev->z[1] = best->sec_st.v;
+    ev->sec = best->sec;
+    ev->tmpl = best->sec_st;
+    double target = tf == CONT_TF_PD                          ? -1.0
+                    : tf == CONT_TF_FOLD || tf == CONT_TF_HALF ? 1.0
+                                                               : NAN;
+    ct_crit_mu(best, target, &ev->mu_re, &ev->mu_im);
+    if (tf == CONT_TF_PD)
+        evec2(best->M, ev->mu_re, ev->evec);
+}
+
 /* Locate a sign change of test function tf (tf < 0: a change of the
  * contact sequence, by bisection) between points a and bb of b.  s_end is
  * the arclength of bb from a along a's tangent. */
@@ -92,70 +180,49 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
     double yb[3] = {bb->z[0], bb->z[1], bb->p / c->pscale}, d[3];
     for (int i = 0; i < 3; i++)
         d[i] = yb[i] - ya[i];
-    double slo = 0.0, shi = ct_dot3(a->t, d);
-    double flo = tf >= 0 ? a->tf[tf] : 0.0, fhi = tf >= 0 ? bb->tf[tf] : 1.0;
-    double plo = a->p, phi = bb->p, ylo[3], yhi[3];
-    memcpy(ylo, ya, sizeof ylo);
-    memcpy(yhi, yb, sizeof yhi);
+    loc_bracket q;
+    q.slo = 0.0;
+    q.shi = ct_dot3(a->t, d);
+    q.flo = tf >= 0 ? a->tf[tf] : 0.0;
+    q.fhi = tf >= 0 ? bb->tf[tf] : 1.0;
+    q.plo = a->p;
+    q.phi = bb->p;
+    memcpy(q.ylo, ya, sizeof q.ylo);
+    memcpy(q.yhi, yb, sizeof q.yhi);
+    q.side = 0;
     unsigned long seq_lo = a->seq;
     orbit_result r, best;
     double pbest = NAN, fbest = HUGE_VAL;
-    int side = 0, trials = 0, rc, have = 0;
+    int trials = 0, rc, have = 0;
     memset(&best, 0, sizeof best);
     const int graze = tf == CONT_TF_GRAZE_D || tf == CONT_TF_GRAZE_K;
     while (trials < 80) {
         /* A grazing is solved further, to its margin below CONT_GRAZE_TOL
          * (while the arclength bracket can still shrink). */
-        if (fabs(phi - plo) < tolp && fabs(shi - slo) < 1e-2 * sqrt(tolp) && have
-            && (!graze || fbest < CONT_GRAZE_TOL || fabs(shi - slo) < 1e-14))
+        if (fabs(q.phi - q.plo) < tolp && fabs(q.shi - q.slo) < 1e-2 * sqrt(tolp) && have
+            && (!graze || fbest < CONT_GRAZE_TOL || fabs(q.shi - q.slo) < 1e-14))
             break;
-        double s;
-        if (tf < 0) {
-            s = 0.5 * (slo + shi);
-        } else {
-            /* Illinois: the regula falsi point, the retained end's value
-             * halved when the same end is kept twice. */
-            s = (slo * fhi - shi * flo) / (fhi - flo);
-            if (!(s > slo && s < shi) || fabs(shi - slo) < 1e-15)
-                s = 0.5 * (slo + shi);
-            /* Bisect when the secant point hugs an end of a wide bracket. */
-            double w = shi - slo;
-            if (s - slo < 1e-3 * w || shi - s < 1e-3 * w)
-                s = 0.5 * (slo + shi);
-        }
+        double s = loc_next(&q, tf);
         double p, f, y[3];
-        if ((rc = trial(c, b, a, tmpl, s, ylo, slo, yhi, shi, &r, y, err)) != SD_OK)
+        if ((rc = trial(c, b, a, tmpl, s, q.ylo, q.slo, q.yhi, q.shi, &r, y, err)) != SD_OK)
             return rc;
         p = y[2] * c->pscale;
         trials++;
-        /* Far off the chord between the bracket's ends (in (x, x', q)):
-         * the corrector found another sheet of the branch there (the step
-         * jumped over a turn it could not follow). */
-        {
-            double w = shi > slo ? (s - slo) / (shi - slo) : 0.0, off = 0.0, len = 0.0;
-            for (int i = 0; i < 3; i++) {
-                double ch = yhi[i] - ylo[i], dv = y[i] - (ylo[i] + w * ch);
-                off += dv * dv;
-                len += ch * ch;
-            }
-            if (sqrt(off) > 0.5 * sqrt(len) + 1e-12)
-                return sd_err_set(err, SD_EFAILED, "the branch leaves the step's chord "
-                                  "inside it");
-        }
+        if (loc_off_chord(&q, s, y))
+            return sd_err_set(err, SD_EFAILED, "the branch leaves the step's chord inside it");
         if (tf < 0) {
             char tmp[CONT_SEQ_MAX];
             int ns;
             unsigned long h;
             cont_seq(&r, tmp, sizeof tmp, &ns, &h);
-            f = h == seq_lo ? 0.0 : 1.0;
-            if (f == 0.0) {
-                slo = s;
-                plo = p;
-                memcpy(ylo, y, sizeof ylo);
+            if (h == seq_lo) {
+                q.slo = s;
+                q.plo = p;
+                memcpy(q.ylo, y, sizeof q.ylo);
             } else {
-                shi = s;
-                phi = p;
-                memcpy(yhi, y, sizeof yhi);
+                q.shi = s;
+                q.phi = p;
+                memcpy(q.yhi, y, sizeof q.yhi);
                 best = r;
                 pbest = p;
                 have = 1;
@@ -174,46 +241,15 @@ locate(cont_ctx *c, cont_branch *b, size_t k, int tf, double tolp, const integ_s
             have = 1;
         }
         if (f == 0.0) {
-            plo = phi = p;
-            slo = shi = s;
+            q.plo = q.phi = p;
+            q.slo = q.shi = s;
             break;
         }
-        if ((f > 0) == (flo > 0)) {
-            slo = s;
-            flo = f;
-            plo = p;
-            memcpy(ylo, y, sizeof ylo);
-            if (side == -1)
-                fhi *= 0.5;
-            side = -1;
-        } else {
-            shi = s;
-            fhi = f;
-            phi = p;
-            memcpy(yhi, y, sizeof yhi);
-            if (side == 1)
-                flo *= 0.5;
-            side = 1;
-        }
+        loc_take(&q, s, f, p, y);
     }
     if (!have)
         return sd_err_set(err, SD_EFAILED, "no trial inside the bracket");
-    ev->k = k;
-    ev->located = fabs(phi - plo) < tolp;
-    ev->p = pbest;
-    ev->width = fabs(phi - plo);
-    ev->resid = tf >= 0 ? ct_tf_of(&best, tf) : 0.0;
-    ev->trials = trials;
-    ev->z[0] = best.sec_st.x;
-    ev->z[1] = best.sec_st.v;
-    ev->sec = best.sec;
-    ev->tmpl = best.sec_st;
-    double target = tf == CONT_TF_PD                          ? -1.0
-                    : tf == CONT_TF_FOLD || tf == CONT_TF_HALF ? 1.0
-                                                               : NAN;
-    ct_crit_mu(&best, target, &ev->mu_re, &ev->mu_im);
-    if (tf == CONT_TF_PD)
-        evec2(best.M, ev->mu_re, ev->evec);
+    loc_event(ev, k, tf, tolp, &q, &best, pbest, trials);
     return SD_OK;
 }
 
@@ -554,122 +590,104 @@ graze_solve(cont_ctx *c, cont_branch *b, int tf, double pa, double psi_a, orbit_
  * located by bisection in p (every trial an orbit at fixed p) on the
  * signed margin, or on the contact sequence, and recorded; the branch goes
  * on from the new orbit.  *jumped 0 when no step converged. */
-int
-ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
+/* ct_jump found no orbit of the branch just past its last point a (its
+ * orbit ra; pfail the first parameter tried without one): the branch ends
+ * there.  Its end by bisection on the existence of the orbit (each trial
+ * Newton at fixed p from the last orbit), recorded as an event: at a
+ * grazing (a margin at 0 there) that is where the turning point touches
+ * the boundary, and the branch folds without a smooth turn. */
+static int
+jump_end(cont_ctx *c, cont_branch *b, const cont_point *a, const orbit_result *ra,
+         double pfail, double tolp, sd_err *err)
 {
-    const cont_point a = b->pt[b->n - 1];
-    orbit_result ra, rn;
     int rc;
-    *jumped = 0;
-    rc = ct_analyse_at(c, &b->tmpl, a.sec, b->N, a.z, a.p, &ra, err);
-    if (rc == CONT_ESECTION)
-        rc = ct_analyse(c, &b->tmpl, a.sec, b->N, a.z, a.p, &ra, err);
-    if (rc != SD_OK)
-        return rc == SD_EINTR ? rc : SD_OK;
-    double dir = a.t[2] >= 0 ? 1.0 : -1.0, pn = a.p, pfail = NAN;
-    int found = 0;
-    /* A near orbit: within 1e-2 of the last, as the branch moves little
-     * over these steps (a far one belongs to another branch). */
-    for (double f = 1e-6; f <= 1.1e-3 && !found; f *= 4.0) {
-        pn = a.p + dir * f * c->pscale;
-        if (pn > b->phi || pn < b->plo)
-            break;
-        rc = shoot_at(c, &ra.st, b->N, pn, &rn, err);
+    double plo = a->p, phi = pfail;
+    orbit_result last = *ra, rt;
+    int trials = 0;
+    while (fabs(phi - plo) >= tolp && trials < 60) {
+        double pm = 0.5 * (plo + phi);
+        rc = shoot_at(c, &last.st, b->N, pm, &rt, err);
+        trials++;
         b->orbits++;
         if (rc == SD_EINTR)
             return rc;
-        found = rc == SD_OK && fmax(fabs(rn.st.x - ra.st.x), fabs(rn.st.v - ra.st.v))
-                                   < 1e-2 * fmax(1.0, fabs(ra.st.x));
-        if (!found && isnan(pfail))
-            pfail = pn;
+        if (rc == SD_OK && fmax(fabs(rt.st.x - last.st.x), fabs(rt.st.v - last.st.v))
+                               < 1e-2 * fmax(1.0, fabs(last.st.x))) {
+            plo = pm;
+            last = rt;
+        } else
+            phi = pm;
     }
-    if (!found) {
-        if (isnan(pfail))
-            return SD_OK;
-        /* No orbit of the branch just past its last point: the branch ends
-         * there.  Its end by bisection on the existence of the orbit (each
-         * trial Newton at fixed p from the last orbit); at a grazing (a
-         * margin at 0 there) that is where the turning point touches the
-         * boundary, and the branch folds without a smooth turn. */
-        double plo = a.p, phi = pfail;
-        orbit_result last = ra, rt;
-        int trials = 0;
-        while (fabs(phi - plo) >= tolp && trials < 60) {
-            double pm = 0.5 * (plo + phi);
-            rc = shoot_at(c, &last.st, b->N, pm, &rt, err);
-            trials++;
-            b->orbits++;
-            if (rc == SD_EINTR)
-                return rc;
-            if (rc == SD_OK && fmax(fabs(rt.st.x - last.st.x), fabs(rt.st.v - last.st.v))
-                                   < 1e-2 * fmax(1.0, fabs(last.st.x))) {
-                plo = pm;
-                last = rt;
-            } else
-                phi = pm;
-        }
-        cont_point ql;
-        char sl[CONT_SEQ_MAX];
-        ct_point_tests(&last, &ql, sl, sizeof sl);
-        int j = fabs(ql.tf[CONT_TF_GRAZE_K]) < fabs(ql.tf[CONT_TF_GRAZE_D]) ? CONT_TF_GRAZE_K
-                                                                             : CONT_TF_GRAZE_D;
-        cont_event ev;
-        memset(&ev, 0, sizeof ev);
-        ev.type = fabs(ql.tf[j]) < 1e-3 ? CONT_EV_GRAZE : CONT_EV_FOLD;
-        double jump = NAN;
-        if (ev.type == CONT_EV_GRAZE) {
-            /* Solved: psi to CONT_GRAZE_TOL (graze_solve), from the last
-             * orbit and the branch's last point. */
-            double psi = ql.tf[j];
-            cont_point qa0;
-            char s0[CONT_SEQ_MAX];
-            ct_point_tests(&ra, &qa0, s0, sizeof s0);
-            rc = graze_solve(c, b, j, a.p, qa0.tf[j], &last, &plo, &psi, &phi, &trials, err);
-            if (rc == SD_EINTR)
-                return rc;
-            ct_point_tests(&last, &ql, sl, sizeof sl);
-            /* What lies past it: the map at the grazing orbit's state, a
-             * little beyond (1e-9 of the scale).  A continuous map moves by
-             * |dG/dp| dp there; a jump of the map stays finite as dp -> 0. */
-            integ_state img;
-            double pb = plo + (phi > plo ? 1.0 : -1.0) * 1e-9 * c->pscale;
-            if (ct_slot_model(c, 0, pb, err) == SD_OK
-                && orbit_map(&c->m[0], &last.sec_st, last.sec, last.sec_st.x, last.sec_st.v,
-                             b->N, &img, NULL, NULL, err) == SD_OK)
-                jump = fmax(fabs(img.x - last.sec_st.x), fabs(img.v - last.sec_st.v));
-        }
-        ev.side = j == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
-        ev.k = b->n - 1;
-        ev.located = ev.type == CONT_EV_GRAZE ? fabs(ql.tf[j]) < CONT_GRAZE_TOL
-                                              : fabs(phi - plo) < tolp;
-        ev.p = plo;
-        ev.width = fabs(phi - plo);
-        ev.resid = ev.type == CONT_EV_GRAZE ? ql.tf[j] : ql.tf[CONT_TF_FOLD];
-        ev.gres = last.resid;
-        ev.jump = jump;
-        ev.graze_kind = CONT_GK_END;
-        ev.trials = trials;
-        ct_crit_mu(&last, ev.type == CONT_EV_FOLD ? 1.0 : NAN, &ev.mu_re, &ev.mu_im);
-        ev.z[0] = last.sec_st.x;
-        ev.z[1] = last.sec_st.v;
-        ev.sec = last.sec;
-        ev.tmpl = last.sec_st;
-        snprintf(ev.seq_before, sizeof ev.seq_before, "%s", sl);
-        if (isfinite(jump))
-            snprintf(ev.seq_after, sizeof ev.seq_after, "(no orbit past it: the map jumps by "
-                     "%.2g across it)", jump);
-        else
-            snprintf(ev.seq_after, sizeof ev.seq_after, "(no orbit past it)");
-        if ((rc = ct_push_event(b, &ev, err)) != SD_OK)
+    cont_point ql;
+    char sl[CONT_SEQ_MAX];
+    ct_point_tests(&last, &ql, sl, sizeof sl);
+    int j = fabs(ql.tf[CONT_TF_GRAZE_K]) < fabs(ql.tf[CONT_TF_GRAZE_D]) ? CONT_TF_GRAZE_K
+                                                                         : CONT_TF_GRAZE_D;
+    cont_event ev;
+    memset(&ev, 0, sizeof ev);
+    ev.type = fabs(ql.tf[j]) < 1e-3 ? CONT_EV_GRAZE : CONT_EV_FOLD;
+    double jump = NAN;
+    if (ev.type == CONT_EV_GRAZE) {
+        /* Solved: psi to CONT_GRAZE_TOL (graze_solve), from the last
+         * orbit and the branch's last point. */
+        double psi = ql.tf[j];
+        cont_point qa0;
+        char s0[CONT_SEQ_MAX];
+        ct_point_tests(ra, &qa0, s0, sizeof s0);
+        rc = graze_solve(c, b, j, a->p, qa0.tf[j], &last, &plo, &psi, &phi, &trials, err);
+        if (rc == SD_EINTR)
             return rc;
-        *jumped = -1;
-        return SD_OK;
+        ct_point_tests(&last, &ql, sl, sizeof sl);
+        /* What lies past it: the map at the grazing orbit's state, a
+         * little beyond (1e-9 of the scale).  A continuous map moves by
+         * |dG/dp| dp there; a jump of the map stays finite as dp -> 0. */
+        integ_state img;
+        double pb = plo + (phi > plo ? 1.0 : -1.0) * 1e-9 * c->pscale;
+        if (ct_slot_model(c, 0, pb, err) == SD_OK
+            && orbit_map(&c->m[0], &last.sec_st, last.sec, last.sec_st.x, last.sec_st.v,
+                         b->N, &img, NULL, NULL, err) == SD_OK)
+            jump = fmax(fabs(img.x - last.sec_st.x), fabs(img.v - last.sec_st.v));
     }
-    /* Which test changed: a margin's sign, else the sequence. */
+    ev.side = j == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
+    ev.k = b->n - 1;
+    ev.located = ev.type == CONT_EV_GRAZE ? fabs(ql.tf[j]) < CONT_GRAZE_TOL
+                                          : fabs(phi - plo) < tolp;
+    ev.p = plo;
+    ev.width = fabs(phi - plo);
+    ev.resid = ev.type == CONT_EV_GRAZE ? ql.tf[j] : ql.tf[CONT_TF_FOLD];
+    ev.gres = last.resid;
+    ev.jump = jump;
+    ev.graze_kind = CONT_GK_END;
+    ev.trials = trials;
+    ct_crit_mu(&last, ev.type == CONT_EV_FOLD ? 1.0 : NAN, &ev.mu_re, &ev.mu_im);
+    ev.z[0] = last.sec_st.x;
+    ev.z[1] = last.sec_st.v;
+    ev.sec = last.sec;
+    ev.tmpl = last.sec_st;
+    snprintf(ev.seq_before, sizeof ev.seq_before, "%s", sl);
+    if (isfinite(jump))
+        snprintf(ev.seq_after, sizeof ev.seq_after, "(no orbit past it: the map jumps by "
+                 "%.2g across it)", jump);
+    else
+        snprintf(ev.seq_after, sizeof ev.seq_after, "(no orbit past it)");
+    if ((rc = ct_push_event(b, &ev, err)) != SD_OK)
+        return rc;
+    return SD_OK;
+}
+
+/* ct_jump's natural step from the last point a (orbit ra) to the orbit rn
+ * at pn: which test changed between them, a margin's sign or else the
+ * contact sequence, located by bisection in p (every trial an orbit at
+ * fixed p) and recorded as an event; nothing when none changed. */
+static int
+jump_change(cont_ctx *c, cont_branch *b, const cont_point *a, const orbit_result *ra,
+            const orbit_result *rn, double pn, double tolp, sd_err *err)
+{
+    int rc;
     cont_point qa, qn;
     char sa[CONT_SEQ_MAX], sn[CONT_SEQ_MAX];
-    ct_point_tests(&ra, &qa, sa, sizeof sa);
-    ct_point_tests(&rn, &qn, sn, sizeof sn);
+    ct_point_tests(ra, &qa, sa, sizeof sa);
+    ct_point_tests(rn, &qn, sn, sizeof sn);
     int tf = -1, side = MODEL_DRIVE;
     for (int j = CONT_TF_GRAZE_D; j <= CONT_TF_GRAZE_K; j++)
         if (isfinite(qa.tf[j]) && isfinite(qn.tf[j]) && (qa.tf[j] > 0) != (qn.tf[j] > 0)) {
@@ -677,12 +695,12 @@ ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
             side = j == CONT_TF_GRAZE_K ? MODEL_BACK : MODEL_DRIVE;
         }
     if (tf >= 0 || qa.seq != qn.seq) {
-        double plo = a.p, phi = pn, flo = tf >= 0 ? qa.tf[tf] : 0.0;
-        orbit_result best = rn, rt;
+        double plo = a->p, phi = pn, flo = tf >= 0 ? qa.tf[tf] : 0.0;
+        orbit_result best = *rn, rt;
         int trials = 0;
         while (fabs(phi - plo) >= tolp && trials < 60) {
             double pm = 0.5 * (plo + phi);
-            rc = shoot_at(c, &ra.st, b->N, pm, &rt, err);
+            rc = shoot_at(c, &ra->st, b->N, pm, &rt, err);
             trials++;
             b->orbits++;
             if (rc == SD_EINTR)
@@ -725,12 +743,21 @@ ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
         if ((rc = ct_push_event(b, &ev, err)) != SD_OK)
             return rc;
     }
-    /* The new orbit as the next point, at a good section. */
+    return SD_OK;
+}
+
+/* The new orbit rn at pn as the branch's next point after a (direction
+ * dir in p), at a good section: *jumped 1 when it was pushed. */
+static int
+jump_next(cont_ctx *c, cont_branch *b, const cont_point *a, orbit_result *rn, double pn,
+          double dir, int *jumped, sd_err *err)
+{
+    int rc;
     int moved;
-    if ((rc = ct_reseat(c, &rn, pn, 1, &moved, err)) != SD_OK)
+    if ((rc = ct_reseat(c, rn, pn, 1, &moved, err)) != SD_OK)
         return rc == SD_EINTR ? rc : SD_OK;
     double t[3];
-    if ((rc = ct_tangent(c, &rn, pn, t, err)) != SD_OK)
+    if ((rc = ct_tangent(c, rn, pn, t, err)) != SD_OK)
         return rc == SD_EINTR ? rc : SD_OK;
     if ((t[2] >= 0) != (dir > 0))
         for (int i = 0; i < 3; i++)
@@ -739,8 +766,8 @@ ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
      * straddle the change of the map; the secant from the last point, a
      * short natural step away on the same section, is then the better
      * tangent: taken when the two disagree by more than 25 degrees. */
-    if (rn.sec == a.sec) {
-        double sc[3] = {rn.sec_st.x - a.z[0], rn.sec_st.v - a.z[1], (pn - a.p) / c->pscale};
+    if (rn->sec == a->sec) {
+        double sc[3] = {rn->sec_st.x - a->z[0], rn->sec_st.v - a->z[1], (pn - a->p) / c->pscale};
         double ns = sqrt(ct_dot3(sc, sc));
         if (ns > 0.0) {
             for (int i = 0; i < 3; i++)
@@ -750,11 +777,53 @@ ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
         }
     }
     cont_point q;
-    ct_make_point(c, &rn, pn, t, 0, &q);
-    if ((rc = ct_push_point(b, &q, &rn, err)) != SD_OK)
+    ct_make_point(c, rn, pn, t, 0, &q);
+    if ((rc = ct_push_point(b, &q, rn, err)) != SD_OK)
         return rc;
-    b->tmpl = rn.sec_st;
+    b->tmpl = rn->sec_st;
     *jumped = 1;
     return SD_OK;
+}
+
+int
+ct_jump(cont_ctx *c, cont_branch *b, double tolp, int *jumped, sd_err *err)
+{
+    const cont_point a = b->pt[b->n - 1];
+    orbit_result ra, rn;
+    int rc;
+    *jumped = 0;
+    rc = ct_analyse_at(c, &b->tmpl, a.sec, b->N, a.z, a.p, &ra, err);
+    if (rc == CONT_ESECTION)
+        rc = ct_analyse(c, &b->tmpl, a.sec, b->N, a.z, a.p, &ra, err);
+    if (rc != SD_OK)
+        return rc == SD_EINTR ? rc : SD_OK;
+    double dir = a.t[2] >= 0 ? 1.0 : -1.0, pn = a.p, pfail = NAN;
+    int found = 0;
+    /* A near orbit: within 1e-2 of the last, as the branch moves little
+     * over these steps (a far one belongs to another branch). */
+    for (double f = 1e-6; f <= 1.1e-3 && !found; f *= 4.0) {
+        pn = a.p + dir * f * c->pscale;
+        if (pn > b->phi || pn < b->plo)
+            break;
+        rc = shoot_at(c, &ra.st, b->N, pn, &rn, err);
+        b->orbits++;
+        if (rc == SD_EINTR)
+            return rc;
+        found = rc == SD_OK && fmax(fabs(rn.st.x - ra.st.x), fabs(rn.st.v - ra.st.v))
+                                   < 1e-2 * fmax(1.0, fabs(ra.st.x));
+        if (!found && isnan(pfail))
+            pfail = pn;
+    }
+    if (!found) {
+        if (isnan(pfail))
+            return SD_OK;
+        rc = jump_end(c, b, &a, &ra, pfail, tolp, err);
+        if (rc == SD_OK)
+            *jumped = -1;
+        return rc;
+    }
+    if ((rc = jump_change(c, b, &a, &ra, &rn, pn, tolp, err)) != SD_OK)
+        return rc;
+    return jump_next(c, b, &a, &rn, pn, dir, jumped, err);
 }
 

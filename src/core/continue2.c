@@ -137,13 +137,12 @@ cont_locus_range(const cont_locus *L, double *lo1, double *hi1, double *lo2, dou
     }
 }
 
-int
-cont_locus_run(const sd_params *base, const param_desc *pd1, const param_desc *pd2,
-               const geom_pair *g, const mesh_tables *t, const cont_branch *from,
-               const cont_event *ev, double target, const cont_opts *o,
-               const sd_cancel *cancel, sd_progress *progress, cont_locus *L, sd_err *err)
+/* The checks of cont_locus_run's arguments; the second parameter's start
+ * value in *p20. */
+static int
+locus_check(const sd_params *base, const param_desc *pd1, const param_desc *pd2,
+            const cont_event *ev, double target, double *p20, sd_err *err)
 {
-    cont_locus_free(L);
     if (ev->type != CONT_EV_PD && ev->type != CONT_EV_FOLD && ev->type != CONT_EV_GRAZE)
         return sd_err_set(err, SD_EINVAL, "a locus follows a period doubling, a fold or a "
                           "grazing (not a %s)", cont_event_name(ev->type));
@@ -155,13 +154,23 @@ cont_locus_run(const sd_params *base, const param_desc *pd1, const param_desc *p
                           "(%s)", pd1->name);
     param_value v;
     params_load(base, pd2, &v);
-    const double p20 = v.x;
-    if (!(target != p20))
-        return sd_err_set(err, SD_EINVAL, "the target equals the start value %.10g of %s", p20,
+    *p20 = v.x;
+    if (!(target != *p20))
+        return sd_err_set(err, SD_EINVAL, "the target equals the start value %.10g of %s", *p20,
                           pd2->name);
     if (!(target >= pd2->lo && target <= pd2->hi))
         return sd_err_set(err, SD_EINVAL, "%s %.10g is outside its allowed values", pd2->name,
                           target);
+    return SD_OK;
+}
+
+/* The locus's first point, the event itself, and a period-start state on
+ * its orbit in *st. */
+static int
+locus_begin(cont_locus *L, const sd_params *base, const param_desc *pd1, const param_desc *pd2,
+            const geom_pair *g, const mesh_tables *t, const cont_branch *from,
+            const cont_event *ev, double target, double p20, integ_state *st, sd_err *err)
+{
     L->type = ev->type;
     L->side = ev->side;
     L->pd1 = pd1;
@@ -176,8 +185,6 @@ cont_locus_run(const sd_params *base, const param_desc *pd1, const param_desc *p
         L->side1 = -1.0;
     if (ev->type == CONT_EV_GRAZE && ev->k < from->n && from->pt[ev->k].p > ev->p)
         L->side1 = -1.0;
-
-    /* The start: the event itself, and a period-start state on its orbit. */
     cont_locus_pt q0;
     memset(&q0, 0, sizeof q0);
     q0.p1 = ev->p;
@@ -192,91 +199,133 @@ cont_locus_run(const sd_params *base, const param_desc *pd1, const param_desc *p
     int rc = push(L, &q0, err);
     if (rc != SD_OK)
         return rc;
-    integ_state st = ev->tmpl;
-    {
-        sd_params bp = *base;
-        param_value v1 = {ev->p, 0};
-        params_store(&bp, pd1, &v1);
-        model m;
-        model_init(&m);
-        rc = model_build(&m, &bp, g, t, err);
-        if (rc == SD_OK)
-            rc = orbit_to_start(&m, &st, ev->sec, 0, err);
-        model_free(&m);
-        if (rc != SD_OK)
-            return rc;
+    *st = ev->tmpl;
+    sd_params bp = *base;
+    param_value v1 = {ev->p, 0};
+    params_store(&bp, pd1, &v1);
+    model m;
+    model_init(&m);
+    rc = model_build(&m, &bp, g, t, err);
+    if (rc == SD_OK)
+        rc = orbit_to_start(&m, st, ev->sec, 0, err);
+    model_free(&m);
+    return rc;
+}
+
+/* A locus on its way: the step in p2 and its bounds, where it is, the
+ * orbit's period-start state there. */
+typedef struct locus_walk {
+    double h, hmin, hmax;     /* the step in p2 */
+    double p2, dir, target;   /* where it is, the direction, where it ends */
+    double w0;                /* the narrowest window in p1 */
+    size_t maxpts;
+    integ_state st;
+} locus_walk;
+
+/* The walk stopped by Ctrl-C where it is. */
+static int
+locus_interrupted(cont_locus *L, const locus_walk *w)
+{
+    L->stop = CONT_STOP_INTR;
+    snprintf(L->msg, sizeof L->msg, "interrupted at %s %.10g, the %zu points kept",
+             L->pd2->name, w->p2, L->n);
+    return SD_EINTR;
+}
+
+/* One step of the walk: the next point found and pushed (the step grows),
+ * or not found (the step halves), or the walk stopped (L->stop and L->msg
+ * set): SD_OK, or SD_EINTR (stopped), SD_ENOMEM. */
+static int
+locus_step(cont_locus *L, locus_walk *w, const sd_params *base, const geom_pair *g,
+           const mesh_tables *t, const sd_cancel *cancel, sd_progress *progress, sd_err *err)
+{
+    const param_desc *pd1 = L->pd1, *pd2 = L->pd2;
+    if (SD_CANCELLED(cancel))
+        return locus_interrupted(L, w);
+    if (L->n >= w->maxpts) {
+        L->stop = CONT_STOP_MAXPTS;
+        snprintf(L->msg, sizeof L->msg, "%zu points reached at %s %.10g (--max)", w->maxpts,
+                 pd2->name, w->p2);
+        return SD_OK;
     }
-    const double span = fabs(target - p20), dir = target > p20 ? 1.0 : -1.0;
-    double h = o != NULL && o->h0 > 0.0 ? o->h0 : span / 20.0;
-    const double hmin = h / 256.0, hmax = 4.0 * h;
-    const size_t maxpts = o != NULL && o->maxpts > 0 ? (size_t)o->maxpts : 200;
+    if (w->h < w->hmin) {
+        L->stop = CONT_STOP_HMIN;
+        snprintf(L->msg, sizeof L->msg, "the %s is lost past %s %.10g (no %s of the P-%d "
+                 "near the predicted %s at a step of %.3g)", cont_event_name(L->type),
+                 pd2->name, w->p2, cont_event_name(L->type), L->N, pd1->name, w->h);
+        return SD_OK;
+    }
+    double p2n = w->p2 + w->dir * w->h;
+    int at_end = 0;
+    if ((p2n - w->target) * w->dir >= 0.0) {
+        p2n = w->target;
+        at_end = 1;
+    }
+    /* The predicted p1: the secant through the last two points. */
+    const cont_locus_pt *a = &L->pt[L->n - 1];
+    double p1p = a->p1, slope = 0.0;
+    if (L->n >= 2) {
+        const cont_locus_pt *a0 = &L->pt[L->n - 2];
+        slope = (a->p1 - a0->p1) / (a->p2 - a0->p2);
+        p1p = a->p1 + slope * (p2n - a->p2);
+    }
+    double win = fmax(w->w0, 2.0 * fabs(p1p - a->p1));
+    cont_locus_pt q;
+    memset(&q, 0, sizeof q);
+    integ_state stn = w->st;
+    int found = 0;
+    int rc = point_at(L, base, g, t, &w->st, p2n, p1p, win, cancel, &q, &stn, &found,
+                      &L->orbits, err);
+    if (rc == SD_EINTR)       /* point_at stops only for cancel */
+        return locus_interrupted(L, w);
+    if (rc == SD_ENOMEM)
+        return rc;
+    if (rc != SD_OK || !found) {
+        w->h *= 0.5;
+        return SD_OK;
+    }
+    if ((rc = push(L, &q, err)) != SD_OK)
+        return rc;
+    w->st = stn;
+    w->p2 = p2n;
+    sd_progress_add(progress, 1);
+    if (at_end) {
+        L->stop = CONT_STOP_END;
+        snprintf(L->msg, sizeof L->msg, "reached %s %.10g", pd2->name, w->p2);
+    }
+    w->h = fmin(1.5 * w->h, w->hmax);
+    return SD_OK;
+}
+
+int
+cont_locus_run(const sd_params *base, const param_desc *pd1, const param_desc *pd2,
+               const geom_pair *g, const mesh_tables *t, const cont_branch *from,
+               const cont_event *ev, double target, const cont_opts *o,
+               const sd_cancel *cancel, sd_progress *progress, cont_locus *L, sd_err *err)
+{
+    cont_locus_free(L);
+    double p20 = 0.0;
+    int rc = locus_check(base, pd1, pd2, ev, target, &p20, err);
+    if (rc != SD_OK)
+        return rc;
+    locus_walk w;
+    if ((rc = locus_begin(L, base, pd1, pd2, g, t, from, ev, target, p20, &w.st, err)) != SD_OK)
+        return rc;
+    const double span = fabs(target - p20);
+    w.dir = target > p20 ? 1.0 : -1.0;
+    w.h = o != NULL && o->h0 > 0.0 ? o->h0 : span / 20.0;
+    w.hmin = w.h / 256.0;
+    w.hmax = 4.0 * w.h;
+    w.maxpts = o != NULL && o->maxpts > 0 ? (size_t)o->maxpts : 200;
     /* The window in p1: a fraction of the p1 scale, widened with the
      * predicted change. */
-    const double w0 = 1e-3 * fmax(1.0, fabs(ev->p));
-    double p2 = p20;
+    w.w0 = 1e-3 * fmax(1.0, fabs(ev->p));
+    w.p2 = p20;
+    w.target = target;
     L->stop = CONT_STOP_NONE;
-    while (L->stop == CONT_STOP_NONE) {
-        if (SD_CANCELLED(cancel)) {
-            L->stop = CONT_STOP_INTR;
-            snprintf(L->msg, sizeof L->msg, "interrupted at %s %.10g, the %zu points kept",
-                     pd2->name, p2, L->n);
-            rc = SD_EINTR;
-            break;
-        }
-        if (L->n >= maxpts) {
-            L->stop = CONT_STOP_MAXPTS;
-            snprintf(L->msg, sizeof L->msg, "%zu points reached at %s %.10g (--max)", maxpts,
-                     pd2->name, p2);
-            break;
-        }
-        if (h < hmin) {
-            L->stop = CONT_STOP_HMIN;
-            snprintf(L->msg, sizeof L->msg, "the %s is lost past %s %.10g (no %s of the P-%d "
-                     "near the predicted %s at a step of %.3g)", cont_event_name(L->type),
-                     pd2->name, p2, cont_event_name(L->type), L->N, pd1->name, h);
-            break;
-        }
-        double p2n = p2 + dir * h;
-        int at_end = 0;
-        if ((p2n - target) * dir >= 0.0) {
-            p2n = target;
-            at_end = 1;
-        }
-        /* The predicted p1: the secant through the last two points. */
-        const cont_locus_pt *a = &L->pt[L->n - 1];
-        double p1p = a->p1, slope = 0.0;
-        if (L->n >= 2) {
-            const cont_locus_pt *a0 = &L->pt[L->n - 2];
-            slope = (a->p1 - a0->p1) / (a->p2 - a0->p2);
-            p1p = a->p1 + slope * (p2n - a->p2);
-        }
-        double w = fmax(w0, 2.0 * fabs(p1p - a->p1));
-        cont_locus_pt q;
-        memset(&q, 0, sizeof q);
-        integ_state stn = st;
-        int found = 0;
-        rc = point_at(L, base, g, t, &st, p2n, p1p, w, cancel, &q, &stn, &found, &L->orbits,
-                      err);
-        if (rc == SD_EINTR)
-            continue;
-        if (rc == SD_ENOMEM)
-            return rc;
-        if (rc != SD_OK || !found) {
-            h *= 0.5;
-            continue;
-        }
-        if ((rc = push(L, &q, err)) != SD_OK)
-            return rc;
-        st = stn;
-        p2 = p2n;
-        sd_progress_add(progress, 1);
-        if (at_end) {
-            L->stop = CONT_STOP_END;
-            snprintf(L->msg, sizeof L->msg, "reached %s %.10g", pd2->name, p2);
-        }
-        h = fmin(1.5 * h, hmax);
-    }
+    while (L->stop == CONT_STOP_NONE && rc == SD_OK)
+        rc = locus_step(L, &w, base, g, t, cancel, progress, err);
     if (rc == SD_EINTR && err != NULL)
         sd_err_set(err, SD_EINTR, "%s", L->msg);
-    return rc == SD_EINTR ? SD_EINTR : SD_OK;
+    return rc;
 }

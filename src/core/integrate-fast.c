@@ -113,6 +113,36 @@ fast_run(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, const
     return why;
 }
 
+/* fast_impact's extreme of the bracket inside a step of interval iv from
+ * (x, v): from its slopes h dB/dtau = h (k' d^n + (k + lam d') n d^(n-1)
+ * d' + (lam d^n + c_v c) d'') at the ends (de: d^n, n d^(n-1), d', d'' at
+ * the start, de1 at the end; k at the three stages, B0 and B1 the bracket
+ * at the ends), when they differ in sign (imp_peak), into the extremes.
+ * Inlined: the loop's values stay in registers (bench-batch's scalar
+ * impact sweep runs at the same speed as with the lines in the loop). */
+static inline __attribute__((always_inline)) void
+impact_step_peak(integ_ws *ws, const model *m, const model_ivl *iv, integ_state *st, double x,
+                 double v, double sg, double lam, double cvc, const double kk[3],
+                 const double de0[4], const double de1[4], double B0, double B1, double *fpk,
+                 double *pmax, double *pmin)
+{
+    const double h = iv->h, k0 = kk[0], k1 = kk[1], k2 = kk[2];
+    const double dn = de0[0], nd0 = de0[1], dv = de0[2], a1 = de0[3];
+    const double dn1 = de1[0], nd1 = de1[1], dv1 = de1[2], ae = de1[3];
+    /* h k' at both ends from the three stage values (imp_peak). */
+    const double dk0 = 4.0 * k1 - 3.0 * k0 - k2, dk1 = k0 - 4.0 * k1 + 3.0 * k2;
+    const double m0 = dk0 * dn + h * ((k0 + lam * dv) * nd0 * dv + (lam * dn + cvc) * a1);
+    const double m1 = dk1 * dn1 + h * ((k2 + lam * dv1) * nd1 * dv1 + (lam * dn1 + cvc) * ae);
+    if (m0 * m1 < 0.0) {
+        const gctx g = {m, iv, st, 0, 0, 2, NULL, NULL};
+        const double y0[IG_DIM] = {x, v};
+        const double Pe = ig_imp_peak(ws, &g, iv->u0, h, y0, sg * B0, sg * m0, sg * B1, sg * m1);
+        *fpk = fabs(Pe) > *fpk ? fabs(Pe) : *fpk;
+        *pmax = Pe > *pmax ? Pe : *pmax;
+        *pmin = Pe < *pmin ? Pe : *pmin;
+    }
+}
+
 /* The same for an impact episode without pulses, in the deformation
  * coordinates of the side: d'' = s F - h B(d, d') with s = +1 (drive) or -1
  * (back) and B the contact-law bracket (0 while clamped).  Events: d < 0
@@ -198,20 +228,10 @@ fast_impact(integ_ws *ws, const model *m, integ_state *st, int *pi, int iend, co
          * as they are (only f_peak, d_max, pmax and pmin see less). */
         const double nd1 = !no_peaks && d1 > 0.0 ? n * dn1 / d1 : 0.0;
         if (!clamped && !no_peaks) {
-            /* h k' at both ends from the three stage values (imp_peak). */
-            const double dk0 = 4.0 * k1 - 3.0 * k0 - k2, dk1 = k0 - 4.0 * k1 + 3.0 * k2;
-            const double m0 = dk0 * dn + h * ((k0 + lam * dv) * nd0 * dv + (lam * dn + cvc) * a1);
-            const double m1 = dk1 * dn1 + h * ((k2 + lam * dv1) * nd1 * dv1
-                                               + (lam * dn1 + cvc) * ae);
-            if (m0 * m1 < 0.0) {
-                const gctx g = {m, iv, st, 0, 0, 2, NULL, NULL};
-                const double y0[IG_DIM] = {x, v};
-                const double Pe = ig_imp_peak(ws, &g, iv->u0, h, y0, sg * B0, sg * m0, sg * B1,
-                                              sg * m1);
-                fpk = fabs(Pe) > fpk ? fabs(Pe) : fpk;
-                pmax = Pe > pmax ? Pe : pmax;
-                pmin = Pe < pmin ? Pe : pmin;
-            }
+            const double kk[3] = {k0, k1, k2}, de0[4] = {dn, nd0, dv, a1};
+            const double de1[4] = {dn1, nd1, dv1, ae};
+            impact_step_peak(ws, m, iv, st, x, v, sg, lam, cvc, kk, de0, de1, B0, B1, &fpk,
+                             &pmax, &pmin);
         }
         if (dv > 0.0 && dv1 < 0.0 && !no_peaks) {
             const double de = ig_herm_ext(d, h * dv, d1, h * dv1);

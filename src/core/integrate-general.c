@@ -241,6 +241,119 @@ check_state(const model *m, const integ_state *st, double tau, sd_err *err)
     return SD_OK;
 }
 
+/* The step of ig_slow_interval from u, at most *s to the interval's end
+ * uend: the adaptive method's step, else one RK4 step, shortened to the
+ * graded sub-step inside an impact episode.  y1 and c1 at its end, its
+ * length in *s, *last 1 when it reaches uend.  SD_OK, or the adaptive
+ * stepper's failure. */
+static int
+slow_trial(integ_ws *ws, gctx *g, integ_state *st, const model_ivl *iv, double u, double uend,
+           const double *w, const double *y0, const model_stage *cu, double *s, double *y1,
+           model_stage *c1, int *last, double tau0, sd_err *err)
+{
+    const model *m = g->m;
+    *last = 1;
+    if (is_adaptive(ws, g)) {
+        double t = u, h = st->h_ad;
+        if (!(h > 0.0) || h > *s)
+            h = *s;
+        int rc = ig_ws_stepper(ws, g->np, err);
+        if (rc != SD_OK)
+            return rc;
+        gsl_odeiv2_system sys = {ig_gsl_rhs, NULL, (size_t)g->dim, g};
+        memcpy(y1, y0, IG_DIM * sizeof *y1);
+        rc = gsl_odeiv2_evolve_apply(ws->ge[g->np], ws->gc, ws->gs[g->np], &sys, &t, uend, &h,
+                                     y1);
+        if (rc != GSL_SUCCESS)
+            return sd_err_set(err, SD_ENOCONV, "%s step failed near tau = %.10g (%s)",
+                              model_method_name(ws->method), tau0 + u, gsl_strerror(rc));
+        st->h_ad = h;
+        ws->n_adapt++;
+        *last = t >= uend;
+        *s = t - u;
+        model_eval(m, iv, *last ? uend : t, c1);
+        return SD_OK;
+    }
+    if ((w == NULL ? ep_graded(m) : ep_graded_tangent(m)) && ig_is_impact(st->mode)
+        && !st->clamped) {
+        double dy[IG_DIM];
+        ig_grhs(g, cu, y0, dy);
+        double sub = ep_substep(m, st, u, y0[0], y0[1], dy[1], *s, w == NULL ? 2 : 4);
+        if (sub < *s) {
+            *s = sub;
+            *last = 0;
+        }
+    }
+    ig_trial(ws, g, u, *s, y0, y1, c1);
+    return SD_OK;
+}
+
+/* The earliest event of the step of length s from u (y0, cu at its start,
+ * y1, c1 at its end), located: its event function, or -1 for none; its
+ * time from u in *bbest, the state and stage there in ybest, cbest. */
+static int
+earliest_event(integ_ws *ws, const gctx *g, const integ_state *st, double u, const double *y0,
+               const model_stage *cu, const double *y1, const model_stage *c1, double s,
+               double *bbest, double *ybest, model_stage *cbest)
+{
+    const model *m = g->m;
+    int list[EVF_PULSE + INTEG_MAX_PULSE];
+    double yb[IG_DIM];
+    model_stage cb;
+    int nl = ig_active_events(st, list), kbest = -1;
+    double t0 = ws->timing ? now_s() : 0.0;
+    *bbest = 0.0;
+    for (int j = 0; j < nl; j++) {
+        int k = list[j];
+        double f1 = ig_evf(g, k, y1, c1);
+        if (!(f1 < 0.0))
+            continue;
+        double f0 = ig_evf(g, k, y0, cu);
+        if (!(f0 >= 0.0)) {
+            if (k == EVF_CAPTURE)
+                continue;
+            f0 = 0.0;   /* invariant violated by rounding: the event is at u */
+        }
+        double b;
+        if (kbest < 0) {
+            memcpy(yb, y1, sizeof yb);
+            cb = *c1;
+            b = ig_locate(ws, g, k, u, y0, f0, s, f1, ig_hermite_guess(m, k, y0, y1, s), yb,
+                          &cb);
+        } else {
+            double fb = ig_evf(g, k, ybest, cbest);
+            if (!(fb < 0.0))
+                continue;   /* its root lies after the earliest one */
+            memcpy(yb, ybest, sizeof yb);
+            cb = *cbest;
+            b = ig_locate(ws, g, k, u, y0, f0, *bbest, fb, -1.0, yb, &cb);
+        }
+        kbest = k;
+        *bbest = b;
+        memcpy(ybest, yb, sizeof yb);
+        *cbest = cb;
+    }
+    /* No sign change at the ends: a dip of a boundary event function
+     * inside the step (grazing contact or contact loss). */
+    if (kbest < 0) {
+        int k = ig_graze_step(ws, g, list, nl, u, y0, cu, y1, c1, s, bbest, yb, &cb);
+        if (k >= 0) {
+            double f0 = ig_evf(g, k, y0, cu);
+            if (!(f0 >= 0.0))
+                f0 = 0.0;
+            double fb = ig_evf(g, k, yb, &cb);
+            *bbest = ig_locate(ws, g, k, u, y0, f0, *bbest, fb,
+                               ig_hermite_guess(m, k, y0, yb, *bbest), yb, &cb);
+            kbest = k;
+            memcpy(ybest, yb, sizeof yb);
+            *cbest = cb;
+        }
+    }
+    if (ws->timing && kbest >= 0)
+        ws->t_loc += now_s() - t0;
+    return kbest;
+}
+
 int
 ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w, double tau0,
                  sd_err *err)
@@ -248,12 +361,11 @@ ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w
     const model_ivl *iv = &m->ivl[i];
     const double uend = iv->u0 + iv->h;
     double u = iv->u0;
-    model_stage cu = iv->s[0], c1, cb, cbest;
+    model_stage cu = iv->s[0], c1, cbest;
     stage_cache sc;
     sc.n = sc.next = 0;
     gctx g = {m, iv, st, 0, 0, 0, &sc, &ws->pw};
-    double y0[IG_DIM], y1[IG_DIM], yb[IG_DIM], ybest[IG_DIM];
-    int list[EVF_PULSE + INTEG_MAX_PULSE];
+    double y0[IG_DIM], y1[IG_DIM], ybest[IG_DIM];
 
     ig_resolve(ws, m, st, iv, u, &cu, w, tau0);
     /* GSL's evolve reuses the derivative at the end of its last step as the
@@ -283,92 +395,13 @@ ig_slow_interval(integ_ws *ws, const model *m, integ_state *st, int i, double *w
             s = uend - u;
             ig_pack(st, w, &g, y0);
         }
-        int last = 1;
-        if (is_adaptive(ws, &g)) {
-            double t = u, h = st->h_ad;
-            if (!(h > 0.0) || h > s)
-                h = s;
-            int rc = ig_ws_stepper(ws, g.np, err);
-            if (rc != SD_OK)
-                return rc;
-            gsl_odeiv2_system sys = {ig_gsl_rhs, NULL, (size_t)g.dim, &g};
-            memcpy(y1, y0, sizeof y1);
-            rc = gsl_odeiv2_evolve_apply(ws->ge[g.np], ws->gc, ws->gs[g.np], &sys, &t, uend, &h,
-                                         y1);
-            if (rc != GSL_SUCCESS)
-                return sd_err_set(err, SD_ENOCONV, "%s step failed near tau = %.10g (%s)",
-                                  model_method_name(ws->method), tau0 + u,
-                                  gsl_strerror(rc));
-            st->h_ad = h;
-            ws->n_adapt++;
-            last = t >= uend;
-            s = t - u;
-            model_eval(m, iv, last ? uend : t, &c1);
-        } else {
-            if ((w == NULL ? ep_graded(m) : ep_graded_tangent(m)) && ig_is_impact(st->mode)
-                && !st->clamped) {
-                double dy[IG_DIM];
-                ig_grhs(&g, &cu, y0, dy);
-                double sub = ep_substep(m, st, u, y0[0], y0[1], dy[1], s, w == NULL ? 2 : 4);
-                if (sub < s) {
-                    s = sub;
-                    last = 0;
-                }
-            }
-            ig_trial(ws, &g, u, s, y0, y1, &c1);
-        }
-
-        /* The earliest event of the step, if any. */
-        int nl = ig_active_events(st, list), kbest = -1;
-        double bbest = 0.0, t0 = ws->timing ? now_s() : 0.0;
-        for (int j = 0; j < nl; j++) {
-            int k = list[j];
-            double f1 = ig_evf(&g, k, y1, &c1);
-            if (!(f1 < 0.0))
-                continue;
-            double f0 = ig_evf(&g, k, y0, &cu);
-            if (!(f0 >= 0.0)) {
-                if (k == EVF_CAPTURE)
-                    continue;
-                f0 = 0.0;   /* invariant violated by rounding: the event is at u */
-            }
-            double b;
-            if (kbest < 0) {
-                memcpy(yb, y1, sizeof yb);
-                cb = c1;
-                b = ig_locate(ws, &g, k, u, y0, f0, s, f1, ig_hermite_guess(m, k, y0, y1, s), yb,
-                              &cb);
-            } else {
-                double fb = ig_evf(&g, k, ybest, &cbest);
-                if (!(fb < 0.0))
-                    continue;   /* its root lies after the earliest one */
-                memcpy(yb, ybest, sizeof yb);
-                cb = cbest;
-                b = ig_locate(ws, &g, k, u, y0, f0, bbest, fb, -1.0, yb, &cb);
-            }
-            kbest = k;
-            bbest = b;
-            memcpy(ybest, yb, sizeof ybest);
-            cbest = cb;
-        }
-        /* No sign change at the ends: a dip of a boundary event function
-         * inside the step (grazing contact or contact loss). */
-        if (kbest < 0) {
-            int k = ig_graze_step(ws, &g, list, nl, u, y0, &cu, y1, &c1, s, &bbest, yb, &cb);
-            if (k >= 0) {
-                double f0 = ig_evf(&g, k, y0, &cu);
-                if (!(f0 >= 0.0))
-                    f0 = 0.0;
-                double fb = ig_evf(&g, k, yb, &cb);
-                bbest = ig_locate(ws, &g, k, u, y0, f0, bbest, fb,
-                                  ig_hermite_guess(m, k, y0, yb, bbest), yb, &cb);
-                kbest = k;
-                memcpy(ybest, yb, sizeof ybest);
-                cbest = cb;
-            }
-        }
-        if (ws->timing && kbest >= 0)
-            ws->t_loc += now_s() - t0;
+        int last, rc = slow_trial(ws, &g, st, iv, u, uend, w, y0, &cu, &s, y1, &c1, &last,
+                                  tau0, err);
+        if (rc != SD_OK)
+            return rc;
+        double bbest;
+        const int kbest = earliest_event(ws, &g, st, u, y0, &cu, y1, &c1, s, &bbest, ybest,
+                                         &cbest);
 
         if (kbest < 0) {
             ig_step_peaks(ws, &g, u, &cu, y0, &c1, y1, s);
