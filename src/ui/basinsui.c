@@ -98,8 +98,11 @@ table_basins(const basins *b)
     basins_describe(b, desc, sizeof desc);
     snprintf(title, sizeof title, "basins %s", desc);
     struct table *t = table_new("basins", title);
-    table_col(t, "x0", "", "%.10g");
-    table_col(t, "v0", "", "%.10g");
+    static const struct table_coldef columns[] = {
+        {"x0", "", "%.10g"},
+        {"v0", "", "%.10g"},
+        {NULL, NULL, NULL}};
+    table_cols(t, columns);
     static const char *const cols[] = {"code", "period", "class", "lambda", "early", "periods"};
     for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
         table_col(t, cols[c], "", "%.8g");

@@ -27,14 +27,17 @@ branch_table(const struct ui_branch *u)
              b->N, b->pd->name, b->p0 / f, b->target / f);
     struct table *t = table_new("branch", title);
     table_col(t, b->pd->name, b->pd->dim != SD_DIM_NONE ? b->pd->unit : "", "%.12g");
-    table_col(t, "point", "", "%.0f");
-    table_col(t, "x", "", "%.12g");
-    table_col(t, "v", "", "%.12g");
-    table_col(t, "mu1_re", "", "%.10g");
-    table_col(t, "mu1_im", "", "%.10g");
-    table_col(t, "mu2_re", "", "%.10g");
-    table_col(t, "mu2_im", "", "%.10g");
-    table_col(t, "stable", "", "%.0f");
+    static const struct table_coldef columns[] = {
+        {"point", "", "%.0f"},
+        {"x", "", "%.12g"},
+        {"v", "", "%.12g"},
+        {"mu1_re", "", "%.10g"},
+        {"mu1_im", "", "%.10g"},
+        {"mu2_re", "", "%.10g"},
+        {"mu2_im", "", "%.10g"},
+        {"stable", "", "%.0f"},
+        {NULL, NULL, NULL}};
+    table_cols(t, columns);
     table_tagcol(t, "stability");
     for (size_t k = 0; k < b->n; k++) {
         const cont_point *q = &b->pt[k];

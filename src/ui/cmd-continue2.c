@@ -71,12 +71,15 @@ contui_locus_table(struct session *s, long id)
     struct table *t = table_new("locus", title);
     table_col(t, L->pd1->name, L->pd1->dim != SD_DIM_NONE ? L->pd1->unit : "", "%.12g");
     table_col(t, L->pd2->name, L->pd2->dim != SD_DIM_NONE ? L->pd2->unit : "", "%.12g");
-    table_col(t, "x", "", "%.12g");
-    table_col(t, "v", "", "%.12g");
-    table_col(t, "test", "", "%.6g");
-    table_col(t, "bracket", "", "%.3g");
-    table_col(t, "mu_re", "", "%.10g");
-    table_col(t, "mu_im", "", "%.10g");
+    static const struct table_coldef columns[] = {
+        {"x", "", "%.12g"},
+        {"v", "", "%.12g"},
+        {"test", "", "%.6g"},
+        {"bracket", "", "%.3g"},
+        {"mu_re", "", "%.10g"},
+        {"mu_im", "", "%.10g"},
+        {NULL, NULL, NULL}};
+    table_cols(t, columns);
     for (size_t k = 0; k < L->n; k++) {
         const cont_locus_pt *q = &L->pt[k];
         double v[8] = {q->p1 / f1, q->p2 / f2, q->z[0], q->z[1], q->resid, q->width / f1,

@@ -28,21 +28,24 @@ cmd_friction_exec(struct session *s, const struct cmd_args *a)
              p->friction == SD_ON ? "" : " (friction off: mu = 0)");
     struct table *t = table_new("friction", title);
     table_col(t, side == MESH_DRIVE ? "phi" : "phi_k", "", "%.5f");
-    table_col(t, "t", "us", "%.2f");
-    table_col(t, "s1", "mm", "%.4f");
-    table_col(t, "s2", "mm", "%.4f");
-    table_col(t, "L1", "", "%.4f");
-    table_col(t, "L2", "", "%.4f");
-    table_col(t, "mu1", "", "%.5f");
-    table_col(t, "mu2", "", "%.5f");
-    table_col(t, "sig1", "", "%+.0f");
-    table_col(t, "sig2", "", "%+.0f");
-    table_col(t, "SR1", "", "%.4f");
-    table_col(t, "Ve1", "m/s", "%.4f");
-    table_col(t, "Ph1", "GPa", "%.4f");
-    table_col(t, "f1", "", "%.6f");
-    table_col(t, "f2", "", "%.6f");
-    table_col(t, "h", "", "%.6f");
+    static const struct table_coldef columns[] = {
+        {"t", "us", "%.2f"},
+        {"s1", "mm", "%.4f"},
+        {"s2", "mm", "%.4f"},
+        {"L1", "", "%.4f"},
+        {"L2", "", "%.4f"},
+        {"mu1", "", "%.5f"},
+        {"mu2", "", "%.5f"},
+        {"sig1", "", "%+.0f"},
+        {"sig2", "", "%+.0f"},
+        {"SR1", "", "%.4f"},
+        {"Ve1", "m/s", "%.4f"},
+        {"Ph1", "GPa", "%.4f"},
+        {"f1", "", "%.6f"},
+        {"f2", "", "%.6f"},
+        {"h", "", "%.6f"},
+        {NULL, NULL, NULL}};
+    table_cols(t, columns);
     table_tagcol(t, "zone");
 
     struct phaserow *rows = xmalloc(PHASEROWS_MAX * sizeof *rows);

@@ -107,26 +107,41 @@ add_velocities(struct session *s, const char *word, double *v, int *n)
 static void
 impact_cols(struct table *t, int method, int check)
 {
-    table_col(t, "v", "m/s", "%.4g");
+    static const struct table_coldef v_col[] = {
+        {"v", "m/s", "%.4g"},
+        {NULL, NULL, NULL}};
+    table_cols(t, v_col);
     if (method & M_ENERGY) {
-        table_col(t, "F_energy", "N", "%.5g");
-        table_col(t, "delta_energy", "um", "%.5g");
-        table_col(t, "T_imp", "us", "%.5g");
-        table_col(t, "T_el", "us", "%.5g");
+        static const struct table_coldef energy_cols[] = {
+            {"F_energy", "N", "%.5g"},
+            {"delta_energy", "um", "%.5g"},
+            {"T_imp", "us", "%.5g"},
+            {"T_el", "us", "%.5g"},
+            {NULL, NULL, NULL}};
+        table_cols(t, energy_cols);
     }
     if (method & M_IMPULSE) {
-        table_col(t, "F_impulse", "N", "%.5g");
-        table_col(t, "delta_impulse", "um", "%.5g");
-        table_col(t, "t_impulse", "us", "%.5g");
+        static const struct table_coldef impulse_cols[] = {
+            {"F_impulse", "N", "%.5g"},
+            {"delta_impulse", "um", "%.5g"},
+            {"t_impulse", "us", "%.5g"},
+            {NULL, NULL, NULL}};
+        table_cols(t, impulse_cols);
     }
     if (method == M_BOTH) {
-        table_col(t, "F_ratio", "", "%.4f");
-        table_col(t, "t_ratio", "", "%.4f");
+        static const struct table_coldef ratio_cols[] = {
+            {"F_ratio", "", "%.4f"},
+            {"t_ratio", "", "%.4f"},
+            {NULL, NULL, NULL}};
+        table_cols(t, ratio_cols);
     }
     if (check) {
-        table_col(t, "F_ode", "N", "%.5g");
-        table_col(t, "T_ode", "us", "%.5g");
-        table_col(t, "e_real", "", "%.4f");
+        static const struct table_coldef check_cols[] = {
+            {"F_ode", "N", "%.5g"},
+            {"T_ode", "us", "%.5g"},
+            {"e_real", "", "%.4f"},
+            {NULL, NULL, NULL}};
+        table_cols(t, check_cols);
     }
 }
 

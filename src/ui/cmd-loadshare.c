@@ -33,20 +33,29 @@ cmd_loadshare_exec(struct session *s, const struct cmd_args *a)
              all ? "" : "");
     struct table *t = table_new("loadshare", title);
     table_col(t, side == MESH_DRIVE ? "phi" : "phi_k", "", "%.5f");
-    table_col(t, "t", "us", "%.2f");
-    table_col(t, "s1", "mm", "%.4f");
-    table_col(t, "s2", "mm", "%.4f");
+    static const struct table_coldef position_cols[] = {
+        {"t", "us", "%.2f"},
+        {"s1", "mm", "%.4f"},
+        {"s2", "mm", "%.4f"},
+        {NULL, NULL, NULL}};
+    table_cols(t, position_cols);
     if (all) {
-        table_col(t, "L1_linear", "", "%.5f");
-        table_col(t, "L1_stiffness", "", "%.5f");
-        table_col(t, "L1_coupled", "", "%.5f");
-        table_col(t, "L2_linear", "", "%.5f");
-        table_col(t, "L2_stiffness", "", "%.5f");
-        table_col(t, "L2_coupled", "", "%.5f");
+        static const struct table_coldef method_cols[] = {
+            {"L1_linear", "", "%.5f"},
+            {"L1_stiffness", "", "%.5f"},
+            {"L1_coupled", "", "%.5f"},
+            {"L2_linear", "", "%.5f"},
+            {"L2_stiffness", "", "%.5f"},
+            {"L2_coupled", "", "%.5f"},
+            {NULL, NULL, NULL}};
+        table_cols(t, method_cols);
     } else {
-        table_col(t, "L1", "", "%.5f");
-        table_col(t, "L2", "", "%.5f");
-        table_col(t, "L1+L2", "", "%.5f");
+        static const struct table_coldef share_cols[] = {
+            {"L1", "", "%.5f"},
+            {"L2", "", "%.5f"},
+            {"L1+L2", "", "%.5f"},
+            {NULL, NULL, NULL}};
+        table_cols(t, share_cols);
     }
     table_tagcol(t, "zone");
 

@@ -74,24 +74,30 @@ cmd_meshforce_exec(struct session *s, const struct cmd_args *a)
              s->params.impact_k_mode == SD_IMPK_EVENT ? "event"
              : s->params.impact_k_mode == SD_IMPK_MI  ? "mi" : "value");
     struct table *ph = table_new("meshforce", title);
-    table_col(ph, "speed", "rpm", "%.6g");
-    table_col(ph, "duration", "us", "%.4f");
-    table_col(ph, "share", "%", "%.4f");
+    static const struct table_coldef phase_cols[] = {
+        {"speed", "rpm", "%.6g"},
+        {"duration", "us", "%.4f"},
+        {"share", "%", "%.4f"},
+        {NULL, NULL, NULL}};
+    table_cols(ph, phase_cols);
     table_tagcol(ph, "phase");
     struct table *ev = table_new("meshforce-events",
                                  "switching impacts (force mutation rule): one pair's cycle");
-    table_col(ev, "speed", "rpm", "%.6g");
-    table_col(ev, "s", "mm", "%.4f");
-    table_col(ev, "L-", "", "%.4f");
-    table_col(ev, "L+", "", "%.4f");
-    table_col(ev, "k", "N/m", "%.5g");
-    table_col(ev, "dF", "N", "%.5g");
-    table_col(ev, "F_pre", "N", "%.5g");
-    table_col(ev, "v-", "m/s", "%.5g");
-    table_col(ev, "F_peak", "N", "%.5g");
-    table_col(ev, "F_inc", "N", "%.5g");
-    table_col(ev, "T_imp", "us", "%.5g");
-    table_col(ev, "T_el", "us", "%.5g");
+    static const struct table_coldef event_cols[] = {
+        {"speed", "rpm", "%.6g"},
+        {"s", "mm", "%.4f"},
+        {"L-", "", "%.4f"},
+        {"L+", "", "%.4f"},
+        {"k", "N/m", "%.5g"},
+        {"dF", "N", "%.5g"},
+        {"F_pre", "N", "%.5g"},
+        {"v-", "m/s", "%.5g"},
+        {"F_peak", "N", "%.5g"},
+        {"F_inc", "N", "%.5g"},
+        {"T_imp", "us", "%.5g"},
+        {"T_el", "us", "%.5g"},
+        {NULL, NULL, NULL}};
+    table_cols(ev, event_cols);
     table_tagcol(ev, "event");
 
     for (int i = 0; i < ns; i++) {
@@ -123,7 +129,10 @@ cmd_meshforce_exec(struct session *s, const struct cmd_args *a)
         /* One row per speed, one column per event: the peaks against speed. */
         struct table *pk = table_new("meshforce-peaks", "switching-impact peaks against speed");
         static const char *const cols[] = {"F_in", "F_ds", "F_sd", "F_out"};
-        table_col(pk, "speed", "rpm", "%.6g");
+        static const struct table_coldef speed_col[] = {
+            {"speed", "rpm", "%.6g"},
+            {NULL, NULL, NULL}};
+        table_cols(pk, speed_col);
         for (int k = 0; k < 4; k++)
             table_col(pk, cols[k], "N", "%.5g");
         for (int i = 0; i < ns; i++) {

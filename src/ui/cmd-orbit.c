@@ -67,11 +67,14 @@ orbit_table(struct session *s, const orbit_result *r, const integ_sample *smp, s
     snprintf(title, sizeof title, "orbit P-%d over %d forcing periods (tau from its start)", r->N,
              r->N);
     struct table *t = table_new("orbit", title);
-    table_col(t, "tau", "", "%.10g");
-    table_col(t, "x", "", "%.12g");
-    table_col(t, "v", "", "%.12g");
-    table_col(t, "P", "", "%.10g");
-    table_col(t, "k", "", "%.8g");
+    static const struct table_coldef columns[] = {
+        {"tau", "", "%.10g"},
+        {"x", "", "%.12g"},
+        {"v", "", "%.12g"},
+        {"P", "", "%.10g"},
+        {"k", "", "%.8g"},
+        {NULL, NULL, NULL}};
+    table_cols(t, columns);
     table_tagcol(t, "mode");
     double tau0 = integ_tau(&r->st, &s->mdl);
     for (size_t i = 0; i < ns; i++) {

@@ -86,8 +86,11 @@ cmd_spectrum_exec(struct session *s, const struct cmd_args *args)
             nb = k + 1;
     }
     struct table *tb = table_new("spectrum", "amplitude spectrum");
-    table_col(tb, "f", "w_h", "%.6g");
-    table_col(tb, "amplitude", "", "%.6g");
+    static const struct table_coldef columns[] = {
+        {"f", "w_h", "%.6g"},
+        {"amplitude", "", "%.6g"},
+        {NULL, NULL, NULL}};
+    table_cols(tb, columns);
     for (size_t k = 0; k < nb; k++) {
         double row[2] = {f[k], a[k]};
         table_row(tb, row, NULL);

@@ -21,15 +21,21 @@ stiffness_table(const char *title, int side, int mode, int comps)
 {
     struct table *t = table_new("stiffness", title);
     table_col(t, side == MESH_DRIVE ? "phi" : "phi_k", "", "%.5f");
-    table_col(t, "t", "us", "%.2f");
-    table_col(t, "s1", "mm", "%.4f");
-    table_col(t, "s2", "mm", "%.4f");
-    table_col(t, "k1", "N/m", "%.5g");
-    table_col(t, "k2", "N/m", "%.5g");
+    static const struct table_coldef position_cols[] = {
+        {"t", "us", "%.2f"},
+        {"s1", "mm", "%.4f"},
+        {"s2", "mm", "%.4f"},
+        {"k1", "N/m", "%.5g"},
+        {"k2", "N/m", "%.5g"},
+        {NULL, NULL, NULL}};
+    table_cols(t, position_cols);
     if (mode == K_BOTH) {
-        table_col(t, "k_uncoupled", "N/m", "%.5g");
-        table_col(t, "k_coupled", "N/m", "%.5g");
-        table_col(t, "ratio", "", "%.4f");
+        static const struct table_coldef both_cols[] = {
+            {"k_uncoupled", "N/m", "%.5g"},
+            {"k_coupled", "N/m", "%.5g"},
+            {"ratio", "", "%.4f"},
+            {NULL, NULL, NULL}};
+        table_cols(t, both_cols);
     } else {
         table_col(t, mode == K_UNCOUPLED ? "k_uncoupled" : "k", "N/m", "%.5g");
     }

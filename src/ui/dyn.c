@@ -318,12 +318,15 @@ dyn_table_window(struct session *s, const char *name, const struct dyn_window *w
         double T = sess_model(s) == 0 ? s->mdl.T : 0.0;
         double lo = (double)(w.from - 1) * T, hi = (double)w.to * T, eps = 1e-9 * T;
         struct table *tb = table_new(name, "");
-        table_col(tb, "tau", "", "%.6f");
-        table_col(tb, "x", "", "%.8g");
-        table_col(tb, "v", "", "%.8g");
-        table_col(tb, "force", "", "%.8g");
-        table_col(tb, "k", "", "%.6g");
-        table_col(tb, "mode", "", "%.0f");
+        static const struct table_coldef sample_cols[] = {
+            {"tau", "", "%.6f"},
+            {"x", "", "%.8g"},
+            {"v", "", "%.8g"},
+            {"force", "", "%.8g"},
+            {"k", "", "%.6g"},
+            {"mode", "", "%.0f"},
+            {NULL, NULL, NULL}};
+        table_cols(tb, sample_cols);
         table_tagcol(tb, "state");
         for (size_t i = 0; i < traj_hist_count(t); i++) {
             const integ_sample *sm = traj_hist_at(t, i);
@@ -344,9 +347,12 @@ dyn_table_window(struct session *s, const char *name, const struct dyn_window *w
         else
             dyn_window_choose(s, 0, 0, 0, 0, &w, msg, sizeof msg);
         struct table *tb = table_new(name, "");
-        table_col(tb, "m", "", "%.0f");
-        table_col(tb, "x", "", "%.10g");
-        table_col(tb, "v", "", "%.10g");
+        static const struct table_coldef poincare_cols[] = {
+            {"m", "", "%.0f"},
+            {"x", "", "%.10g"},
+            {"v", "", "%.10g"},
+            {NULL, NULL, NULL}};
+        table_cols(tb, poincare_cols);
         table_tagcol(tb, "mode");
         const traj_point *pt = traj_points(t);
         for (size_t i = 0; i < traj_npoints(t); i++) {
@@ -365,15 +371,18 @@ dyn_table_window(struct session *s, const char *name, const struct dyn_window *w
     if (strcmp(name, "impacts") == 0 || strcmp(name, "events") == 0) {
         struct table *tb = table_new(name, "event log: boundary impacts, contacts, switching "
                                            "diagnostics (dimensionless)");
-        table_col(tb, "tau", "", "%.6f");
-        table_col(tb, "m", "", "%.0f");
-        table_col(tb, "phi", "", "%.5f");
-        table_col(tb, "zone", "", "%.0f");
-        table_col(tb, "side", "", "%.0f");
-        table_col(tb, "v_in", "", "%.6g");
-        table_col(tb, "f_peak", "", "%.6g");
-        table_col(tb, "duration", "", "%.6g");
-        table_col(tb, "v_out", "", "%.6g");
+        static const struct table_coldef event_cols[] = {
+            {"tau", "", "%.6f"},
+            {"m", "", "%.0f"},
+            {"phi", "", "%.5f"},
+            {"zone", "", "%.0f"},
+            {"side", "", "%.0f"},
+            {"v_in", "", "%.6g"},
+            {"f_peak", "", "%.6g"},
+            {"duration", "", "%.6g"},
+            {"v_out", "", "%.6g"},
+            {NULL, NULL, NULL}};
+        table_cols(tb, event_cols);
         table_tagcol(tb, "event");
         for (size_t i = 0; i < traj_nevents(t); i++) {
             const integ_event *e = traj_event_at(t, i);

@@ -234,10 +234,13 @@ table_bifurcation(const sweep *sw)
 {
     struct table *t = sweep_table_new(sw, "bifurcation", "bifurcation diagram: ");
     table_col(t, sw->pd->name, unit_of(sw), "%.10g");
-    table_col(t, "x", "", "%.10g");
-    table_col(t, "v", "", "%.10g");
-    table_col(t, "dir", "", "%.0f");
-    table_col(t, "lambda", "", "%.6g");
+    static const struct table_coldef bif_cols[] = {
+        {"x", "", "%.10g"},
+        {"v", "", "%.10g"},
+        {"dir", "", "%.0f"},
+        {"lambda", "", "%.6g"},
+        {NULL, NULL, NULL}};
+    table_cols(t, bif_cols);
     for (int d = 0; d < sw->ndir; d++)
         for (int i = 0; i < sw->spec.n; i++) {
             const sweep_point *p = &sw->pts[d][i];
@@ -294,13 +297,16 @@ sweepui_table(struct session *s)
     }
     struct table *t = sweep_table_new(sw, "sweep-view", "sweep ");
     table_col(t, sw->pd->name, unit_of(sw), "%.10g");
-    table_col(t, "lambda", "", "%.4g");
-    table_col(t, "x_min", "", "%.6g");
-    table_col(t, "x_max", "", "%.6g");
-    table_col(t, "imp_d/T", "", "%.4g");
-    table_col(t, "imp_k/T", "", "%.4g");
-    table_col(t, "run_d", "", "%.4g");
-    table_col(t, "pmax", "", "%.5g");
+    static const struct table_coldef view_cols[] = {
+        {"lambda", "", "%.4g"},
+        {"x_min", "", "%.6g"},
+        {"x_max", "", "%.6g"},
+        {"imp_d/T", "", "%.4g"},
+        {"imp_k/T", "", "%.4g"},
+        {"run_d", "", "%.4g"},
+        {"pmax", "", "%.5g"},
+        {NULL, NULL, NULL}};
+    table_cols(t, view_cols);
     table_tagcol(t, sw->ndir > 1 ? "dir  motion  contact  region  [back]  [differs]"
                                  : "motion  contact  region  [back]");
     for (int d = 0; d < sw->ndir; d++)
@@ -372,11 +378,14 @@ sweepui_table_transitions(const sweep *sw, const sweep_transition *tr, size_t n,
     struct table *t = table_new("transitions", title);
     table_col(t, sw->pd->name, unit_of(sw), "%.10g");
     table_col(t, "half_width", unit_of(sw), "%.3g");
-    table_col(t, "dir", "", "%.0f");
-    table_col(t, "what", "", "%.0f");
-    table_col(t, "refined", "", "%.0f");
-    table_col(t, "midpoints", "", "%.0f");
-    table_col(t, "chunk_start", "", "%.0f");
+    static const struct table_coldef transition_cols[] = {
+        {"dir", "", "%.0f"},
+        {"what", "", "%.0f"},
+        {"refined", "", "%.0f"},
+        {"midpoints", "", "%.0f"},
+        {"chunk_start", "", "%.0f"},
+        {NULL, NULL, NULL}};
+    table_cols(t, transition_cols);
     table_tagcol(t, "change");
     for (size_t k = 0; k < n; k++) {
         char a[200], b[200], what[80], tag[600];

@@ -52,6 +52,13 @@ table_col(struct table *t, const char *name, const char *unit, const char *fmt)
 }
 
 void
+table_cols(struct table *t, const struct table_coldef *defs)
+{
+    for (const struct table_coldef *d = defs; d->name != NULL; d++)
+        table_col(t, d->name, d->unit, d->fmt);
+}
+
+void
 table_tagcol(struct table *t, const char *name)
 {
     free(t->tagname);

@@ -32,6 +32,14 @@ struct table {
 
 struct table *table_new(const char *name, const char *title);
 void table_free(struct table *t);
+/* A numeric column as declared: its name, unit ("" none) and the printf
+ * format of the text view.  A table's columns are a static array of these,
+ * ended by a {NULL} entry, added by table_cols; table_col adds one whose
+ * name is known only at run time (the swept parameter's). */
+struct table_coldef {
+    const char *name, *unit, *fmt;
+};
+void table_cols(struct table *t, const struct table_coldef *defs);
 /* Add a numeric column; fmt is the text-view format ("%.6g" if NULL). */
 void table_col(struct table *t, const char *name, const char *unit, const char *fmt);
 void table_tagcol(struct table *t, const char *name);
