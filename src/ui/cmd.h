@@ -201,10 +201,12 @@ enum cmd_retval cmd_usage(struct session *s, const struct cmd_entry *e,
 
 /* Parse the words argv[0..argc) (argv[0] the command's name) against the
  * declaration of e into a; *a owns only its argv array (free with
- * cmd_args_free).  0, or -1 after reporting (unless quiet) an undeclared
- * option, a missing or bad value, or a wrong argument count. */
-int cmd_parse(struct session *s, const struct cmd_entry *e, int argc, char **argv,
-              struct cmd_args *a, int quiet);
+ * cmd_args_free).  0, or -1 with the reason in cause (n bytes; NULL: not
+ * wanted), as tmux's args_parse gives its cause: an undeclared option or
+ * subcommand (naming the nearest and the ones there are), a missing or
+ * bad value, or a wrong argument count.  The caller reports it. */
+int cmd_parse(const struct cmd_entry *e, int argc, char **argv, struct cmd_args *a, char *cause,
+              size_t n);
 void cmd_args_free(struct cmd_args *a);
 
 /* Record the command a (parsed, run) for `save`: its arguments and the

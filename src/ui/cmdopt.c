@@ -424,8 +424,8 @@ form_title(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, size
 /* An option the form does not have: the word, the nearest option and
  * the options there are. */
 static void
-opt_unknown(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub,
-            const char *w)
+opt_unknown(const struct cmd_entry *e, const struct cmd_sub *sub, const char *w, char *cause,
+            size_t n)
 {
     char all[600], near[64], list[700], u[1200];
     form_opts(e, sub, all, sizeof all);
@@ -434,27 +434,28 @@ opt_unknown(struct session *s, const struct cmd_entry *e, const struct cmd_sub *
     char title[64], hint[100] = "";
     form_title(e, sub, title, sizeof title);
     if (all[0] == '\0') {
-        sess_error(s, "%s: unknown option '%s': it takes no options (usage: %s)", title, w, u);
+        snprintf(cause, n, "%s: unknown option '%s': it takes no options (usage: %s)", title, w,
+                 u);
         return;
     }
     if (cmd_nearest(all, w, near, sizeof near) == 0)
         snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
-    sess_error(s, "%s: unknown option '%s'%s (options: %s)", title, w, hint, list);
+    snprintf(cause, n, "%s: unknown option '%s'%s (options: %s)", title, w, hint, list);
 }
 
 /* 1 when option o (k in opts) excludes one already given: `stiffness
  * --both --coupled` asks for two things at once. */
 static int
-opt_excluded(struct session *s, const struct cmd_entry *e, const struct cmd_opt *opts,
-             const struct cmd_args *a, const struct cmd_opt *o, int k, int quiet)
+opt_excluded(const struct cmd_entry *e, const struct cmd_opt *opts, const struct cmd_args *a,
+             const struct cmd_opt *o, int k, char *cause, size_t n)
 {
     if (o->group <= 0)
         return 0;
     for (int j = 0; opts[j].name != NULL; j++)
         if (j != k && opts[j].group == o->group && a->val[j] != NULL) {
-            if (!quiet)
-                sess_error(s, "%s: %s and %s exclude each other: give one", e->name,
-                           opts[j].name, o->name);
+            if (cause != NULL)
+                snprintf(cause, n, "%s: %s and %s exclude each other: give one", e->name,
+                         opts[j].name, o->name);
             return 1;
         }
     return 0;
@@ -462,7 +463,7 @@ opt_excluded(struct session *s, const struct cmd_entry *e, const struct cmd_opt 
 
 /* An option at the end of the line without its value. */
 static void
-opt_missing_value(struct session *s, const struct cmd_entry *e, const struct cmd_opt *o)
+opt_missing_value(const struct cmd_entry *e, const struct cmd_opt *o, char *cause, size_t n)
 {
     char what[200];
     switch (o->kind) {
@@ -473,34 +474,35 @@ opt_missing_value(struct session *s, const struct cmd_entry *e, const struct cmd
     case OPT_LIST: snprintf(what, sizeof what, "a comma-separated list"); break;
     default: snprintf(what, sizeof what, "%s", o->arg); break;
     }
-    sess_error(s, "%s: %s needs %s", e->name, o->name, what);
+    snprintf(cause, n, "%s: %s needs %s", e->name, o->name, what);
 }
 
 /* Option o's value v checked for its kind: an integer in range, a
  * decimal number, a list without empty items, one of the words (*out then
- * the whole word, held in a); -1 (after reporting unless quiet). */
+ * the whole word, held in a); -1 with the reason in cause (NULL: none
+ * wanted). */
 static int
-opt_value(struct session *s, const struct cmd_entry *e, const struct cmd_opt *o,
-          const char *v, int quiet, struct cmd_args *a, int k, const char **out)
+opt_value(const struct cmd_entry *e, const struct cmd_opt *o, const char *v, struct cmd_args *a,
+          int k, const char **out, char *cause, size_t n)
 {
     if (o->kind == OPT_INT) {
-        char what[80];
-        long x;
-        snprintf(what, sizeof what, "%s: %s", e->name, o->name);
-        if (quiet) {
-            char *end;
-            errno = 0;
-            x = strtol(v, &end, 10);
-            return end == v || *end != '\0' || errno == ERANGE || x < o->lo || x > o->hi
-                       ? -1 : 0;
+        char *end;
+        errno = 0;
+        long x = strtol(v, &end, 10);
+        if (end == v || *end != '\0' || errno == ERANGE || x < o->lo || x > o->hi) {
+            if (cause != NULL)
+                snprintf(cause, n, "%s: %s must be an integer in [%ld, %ld], got '%s'", e->name,
+                         o->name, o->lo, o->hi, v);
+            return -1;
         }
-        return cmd_arg_int(s, v, what, o->lo, o->hi, &x) != 0 ? -1 : 0;
+        return 0;
     }
     if (o->kind == OPT_NUMBER) {
         double x;
         if (params_parse_decimal(v, &x) != 0) {
-            if (!quiet)
-                sess_error(s, "%s: %s must be a decimal number, got '%s'", e->name, o->name, v);
+            if (cause != NULL)
+                snprintf(cause, n, "%s: %s must be a decimal number, got '%s'", e->name,
+                         o->name, v);
             return -1;
         }
         return 0;
@@ -509,9 +511,9 @@ opt_value(struct session *s, const struct cmd_entry *e, const struct cmd_opt *o,
         /* "1,,2", ",1" and "1," hold an empty item: not a list of values. */
         size_t len = strlen(v);
         if (len == 0 || v[0] == ',' || v[len - 1] == ',' || strstr(v, ",,") != NULL) {
-            if (!quiet)
-                sess_error(s, "%s: %s has an empty item in '%s' (a comma-separated list "
-                              "of values)", e->name, o->name, v);
+            if (cause != NULL)
+                snprintf(cause, n, "%s: %s has an empty item in '%s' (a comma-separated list "
+                         "of values)", e->name, o->name, v);
             return -1;
         }
         return 0;
@@ -519,13 +521,13 @@ opt_value(struct session *s, const struct cmd_entry *e, const struct cmd_opt *o,
     if (o->kind == OPT_WORD) {
         char whole[64];
         if (word_of(o->arg, v, whole, sizeof whole) != 0) {
-            if (!quiet) {
+            if (cause != NULL) {
                 char what[200], near[64], hint[100] = "";
                 alts_words(o->arg, what, sizeof what);
                 if (cmd_nearest(o->arg, v, near, sizeof near) == 0)
                     snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
-                sess_error(s, "%s: %s must be %s, got '%s'%s", e->name, o->name, what, v,
-                           hint);
+                snprintf(cause, n, "%s: %s must be %s, got '%s'%s", e->name, o->name, what, v,
+                         hint);
             }
             return -1;
         }
@@ -539,32 +541,32 @@ opt_value(struct session *s, const struct cmd_entry *e, const struct cmd_opt *o,
 /* The form's argument count (options and the form's name left out):
  * which word is one too many, or that one is missing. */
 static int
-form_count(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub,
-           const struct cmd_args *a, int named, int quiet)
+form_count(const struct cmd_entry *e, const struct cmd_sub *sub, const struct cmd_args *a,
+           int named, char *cause, size_t n)
 {
     int lo = sub != NULL ? sub->min_args : e->min_args;
     int hi = sub != NULL ? sub->max_args : e->max_args;
     int nargs = a->argc - 1 - named;
     if (nargs >= lo && (hi < 0 || nargs <= hi))
         return 0;
-    if (!quiet) {
+    if (cause != NULL) {
         char title[64], u[1200];
         form_title(e, sub, title, sizeof title);
         cmd_usage_text(e, sub, u, sizeof u);
         if (nargs < lo)
-            sess_error(s, "%s: missing argument%s (usage: %s)", title,
-                       lo - nargs > 1 ? "s" : "", u);
+            snprintf(cause, n, "%s: missing argument%s (usage: %s)", title,
+                     lo - nargs > 1 ? "s" : "", u);
         else
-            sess_error(s, "%s: unexpected argument '%s' (usage: %s)", title,
-                       a->argv[1 + named + hi], u);
+            snprintf(cause, n, "%s: unexpected argument '%s' (usage: %s)", title,
+                     a->argv[1 + named + hi], u);
     }
     return -1;
 }
 
 /* Parse against one form (opts, argument counts). */
 static int
-parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *sub,
-           int argc, char **argv, struct cmd_args *a, int quiet)
+parse_form(const struct cmd_entry *e, const struct cmd_sub *sub, int argc, char **argv,
+           struct cmd_args *a, char *cause, size_t n)
 {
     const struct cmd_opt *opts = sub != NULL ? sub->opts : e->opts;
     int named = sub != NULL && sub->name[0] != '\0';
@@ -586,28 +588,28 @@ parse_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *s
             continue;
         }
         if (o == NULL) {
-            if (!quiet)
-                opt_unknown(s, e, sub, w);
+            if (cause != NULL)
+                opt_unknown(e, sub, w, cause, n);
             goto fail;
         }
-        if (opt_excluded(s, e, opts, a, o, k, quiet))
+        if (opt_excluded(e, opts, a, o, k, cause, n))
             goto fail;
         if (o->kind == OPT_FLAG) {
             a->val[k] = "";
             continue;
         }
         if (i + 1 >= argc) {
-            if (!quiet)
-                opt_missing_value(s, e, o);
+            if (cause != NULL)
+                opt_missing_value(e, o, cause, n);
             goto fail;
         }
         const char *v = argv[++i];
-        if (opt_value(s, e, o, v, quiet, a, k, &v) != 0)
+        if (opt_value(e, o, v, a, k, &v, cause, n) != 0)
             goto fail;
         a->val[k] = v;
     }
     a->argv[a->argc] = NULL;
-    if (form_count(s, e, sub, a, named, quiet) != 0)
+    if (form_count(e, sub, a, named, cause, n) != 0)
         goto fail;
     return 0;
 fail:
@@ -646,17 +648,17 @@ unnamed_word(const struct cmd_entry *e, const char *w)
 /* "sweep: unknown subcommand 'tabel'; did you mean 'table'? (subcommands:
  * table, ... or sweep PARAM FROM TO N)" (w NULL: none given). */
 static void
-unknown_sub(struct session *s, const struct cmd_entry *e, const char *w)
+unknown_sub(const struct cmd_entry *e, const char *w, char *cause, size_t n)
 {
     char names[400] = "", list[500], near[64], hint[100] = "", forms[700] = "";
     for (const struct cmd_sub *f = e->subs; f->name != NULL; f++) {
         if (f->name[0] != '\0') {
             for (const char *c = f->name; *c;) {
-                size_t n = strcspn(c, "|");
+                size_t len = strcspn(c, "|");
                 char one[64];
-                snprintf(one, sizeof one, "%.*s", (int)n, c);
+                snprintf(one, sizeof one, "%.*s", (int)len, c);
                 alts_add(names, sizeof names, one);
-                c += n + (c[n] == '|');
+                c += len + (c[len] == '|');
             }
         } else if (f->args[0] != '\0') {
             size_t len = strlen(forms);
@@ -668,37 +670,37 @@ unknown_sub(struct session *s, const struct cmd_entry *e, const char *w)
     if (w != NULL && cmd_nearest(names, w, near, sizeof near) == 0)
         snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
     if (w != NULL)
-        sess_error(s, "%s: unknown subcommand '%s'%s (subcommands: %s%s%s)", e->name, w, hint,
-                   list, forms[0] ? "; or " : "", forms);
+        snprintf(cause, n, "%s: unknown subcommand '%s'%s (subcommands: %s%s%s)", e->name, w,
+                 hint, list, forms[0] ? "; or " : "", forms);
     else
-        sess_error(s, "%s: missing subcommand (subcommands: %s%s%s)", e->name, list,
-                   forms[0] ? "; or " : "", forms);
+        snprintf(cause, n, "%s: missing subcommand (subcommands: %s%s%s)", e->name, list,
+                 forms[0] ? "; or " : "", forms);
 }
 
 int
-cmd_parse(struct session *s, const struct cmd_entry *e, int argc, char **argv,
-          struct cmd_args *a, int quiet)
+cmd_parse(const struct cmd_entry *e, int argc, char **argv, struct cmd_args *a, char *cause,
+          size_t n)
 {
     if (e->subs == NULL)
-        return parse_form(s, e, NULL, argc, argv, a, quiet);
+        return parse_form(e, NULL, argc, argv, a, cause, n);
     if (argc > 1)
         for (const struct cmd_sub *f = e->subs; f->name != NULL; f++)
             if (f->name[0] != '\0' && in_alts(f->name, argv[1]))
-                return parse_form(s, e, f, argc, argv, a, quiet);
+                return parse_form(e, f, argc, argv, a, cause, n);
     /* The unnamed forms: the first that fits, else the last one's error. */
     const struct cmd_sub *last = NULL;
     for (const struct cmd_sub *f = e->subs; f->name != NULL; f++)
         if (f->name[0] == '\0') {
-            if (parse_form(s, e, f, argc, argv, a, 1) == 0)
+            if (parse_form(e, f, argc, argv, a, NULL, 0) == 0)
                 return 0;
             last = f;
         }
     if (last == NULL || (argc > 1 && !unnamed_word(e, argv[1]))) {
-        if (!quiet)
-            unknown_sub(s, e, argc > 1 ? argv[1] : NULL);
+        if (cause != NULL)
+            unknown_sub(e, argc > 1 ? argv[1] : NULL, cause, n);
         return -1;
     }
-    return parse_form(s, e, last, argc, argv, a, quiet);
+    return parse_form(e, last, argc, argv, a, cause, n);
 }
 
 /* ===================== Completion ===================== */

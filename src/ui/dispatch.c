@@ -39,7 +39,9 @@ run_one(struct session *s, int argc, char **argv)
         fputc('\n', s->out);
     }
     struct cmd_args a;
-    if (cmd_parse(s, e, argc, argv, &a, 0) != 0) {
+    char why[4096];
+    if (cmd_parse(e, argc, argv, &a, why, sizeof why) != 0) {
+        sess_error(s, "%s", why);
         argv[0] = typed;
         return CMD_ERROR;
     }

@@ -186,7 +186,7 @@ check_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *f
         char store[16][64], *argv[17];
         int argc = words_of(e, f, extra, store, argv);
         struct cmd_args a;
-        int rc = cmd_parse(s, e, argc, argv, &a, 1);
+        int rc = cmd_parse(e, argc, argv, &a, NULL, 0);
         ok(rc == 0 && cmd_flag(&a, o->name), "%s%s%s %s: parsed", e->name, fname[0] ? " " : "",
            fname, o->name);
         if (rc == 0)
@@ -197,7 +197,7 @@ check_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *f
             snprintf(bad, sizeof bad, "%s", o->kind == OPT_INT ? "1e99x" : "no-such-word");
             const char *bx[3] = {o->name, bad, NULL};
             argc = words_of(e, f, bx, store, argv);
-            ok(cmd_parse(s, e, argc, argv, &a, 1) != 0, "%s %s %s: refused", e->name, o->name,
+            ok(cmd_parse(e, argc, argv, &a, NULL, 0) != 0, "%s %s %s: refused", e->name, o->name,
                bad);
         }
         if (o->kind == OPT_INT && o->lo > -1000000000L) {
@@ -205,7 +205,7 @@ check_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *f
             snprintf(bad, sizeof bad, "%ld", o->lo - 1);
             const char *bx[3] = {o->name, bad, NULL};
             argc = words_of(e, f, bx, store, argv);
-            ok(cmd_parse(s, e, argc, argv, &a, 1) != 0, "%s %s %s: below the range, refused",
+            ok(cmd_parse(e, argc, argv, &a, NULL, 0) != 0, "%s %s %s: below the range, refused",
                e->name, o->name, bad);
         }
     }
@@ -219,7 +219,10 @@ check_form(struct session *s, const struct cmd_entry *e, const struct cmd_sub *f
         struct capture cap;
         char *out, *err;
         capture_begin(s, &cap);
-        int rc = cmd_parse(s, e, argc, argv, &a, 0);
+        char why[4096];
+        int rc = cmd_parse(e, argc, argv, &a, why, sizeof why);
+        if (rc != 0)
+            sess_error(s, "%s", why);
         capture_end(s, &cap, &out, &err);
         char want[200], title[100];
         /* A named form names itself ("sweep load: ..."), unless it has
