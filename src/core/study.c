@@ -7,6 +7,18 @@
 /* ===== sweep ===== */
 
 static int
+sweep_init_obj(void *obj, const void *spec, const sd_params *base, sd_err *err)
+{
+    return sweep_init(obj, spec, base, err);
+}
+
+static const sweep *
+sweep_row0_obj(const void *obj)
+{
+    return obj;
+}
+
+static int
 sweep_read_obj(FILE *f, void *obj, sd_err *err)
 {
     return sweep_read(f, obj, err);
@@ -49,13 +61,26 @@ sweep_equal_obj(const void *a, const void *b, int *ndiff)
 }
 
 const sd_study_kind sd_study_sweep = {
-    .name = "sweep", .magic = "spurdyn-sweep", .size = sizeof(sweep), .read = sweep_read_obj,
+    .name = "sweep", .magic = "spurdyn-sweep", .size = sizeof(sweep), .init = sweep_init_obj,
+    .row0 = sweep_row0_obj, .read = sweep_read_obj,
     .write = sweep_write_obj, .merge = sweep_merge_obj, .free = sweep_free_obj,
     .run = sweep_run_obj, .describe = sweep_describe_obj, .equal = sweep_equal_obj,
     .cells = NULL
 };
 
 /* ===== map ===== */
+
+static int
+map_init_obj(void *obj, const void *spec, const sd_params *base, sd_err *err)
+{
+    return map_init(obj, spec, base, err);
+}
+
+static const sweep *
+map_row0_obj(const void *obj)
+{
+    return &((const map *)obj)->rows[0];
+}
 
 static int
 map_read_obj(FILE *f, void *obj, sd_err *err)
@@ -106,12 +131,25 @@ map_cells_obj(const void *obj)
 }
 
 const sd_study_kind sd_study_map = {
-    .name = "map", .magic = "spurdyn-map", .size = sizeof(map), .read = map_read_obj,
+    .name = "map", .magic = "spurdyn-map", .size = sizeof(map), .init = map_init_obj,
+    .row0 = map_row0_obj, .read = map_read_obj,
     .write = map_write_obj, .merge = map_merge_obj, .free = map_free_obj, .run = map_run_obj,
     .describe = map_describe_obj, .equal = map_equal_obj, .cells = map_cells_obj
 };
 
 /* ===== basins ===== */
+
+static int
+basins_init_obj(void *obj, const void *spec, const sd_params *base, sd_err *err)
+{
+    return basins_init(obj, spec, base, err);
+}
+
+static const sweep *
+basins_row0_obj(const void *obj)
+{
+    return &((const basins *)obj)->mp.rows[0];
+}
 
 static int
 basins_read_obj(FILE *f, void *obj, sd_err *err)
@@ -163,7 +201,7 @@ basins_cells_obj(const void *obj)
 
 const sd_study_kind sd_study_basins = {
     .name = "basins", .magic = "spurdyn-basins", .size = sizeof(basins),
-    .read = basins_read_obj, .write = basins_write_obj, .merge = basins_merge_obj,
+    .init = basins_init_obj, .row0 = basins_row0_obj, .read = basins_read_obj, .write = basins_write_obj, .merge = basins_merge_obj,
     .free = basins_free_obj, .run = basins_run_obj, .describe = basins_describe_obj,
     .equal = basins_equal_obj, .cells = basins_cells_obj
 };

@@ -19,6 +19,13 @@ typedef struct sd_study_kind {
     const char *name;         /* "sweep", "map", "basins": what its messages start with */
     const char *magic;        /* the first word of its files */
     size_t size;              /* of the object */
+    /* Set obj (size bytes, zeroed) up for the study of spec, a const
+     * sweep_spec *, map_spec * or basins_spec * as the kind is, from the
+     * parameters base (free it with free). */
+    int (*init)(void *obj, const void *spec, const sd_params *base, sd_err *err);
+    /* Its first sweep: whose gear pair and tables its environment is made
+     * for (the sweep itself, a map's or a grid's first row). */
+    const sweep *(*row0)(const void *obj);
     /* Read a file into obj (initialised here; free it with free). */
     int (*read)(FILE *f, void *obj, sd_err *err);
     int (*write)(FILE *f, const void *obj, sd_err *err);

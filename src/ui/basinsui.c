@@ -173,19 +173,13 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
              spec->transient + spec->keep);
     progress_estimate(s, "basins", desc, ncells * (spec->transient + spec->keep),
                       sweep_threads(s->jobs, (long)ncells));
-    basins *b = xcalloc(1, sizeof *b);
     sd_err e;
     basins_spec sp = *spec;
     sp.tables = 1;            /* the session's models always read the contact tables */
-    if (basins_init(b, &sp, &s->params, &e) != SD_OK) {
-        sess_error(s, "basins: %s", e.msg);
-        free(b);
-        return -1;
-    }
     int rc;
     double dt;
-    if (sweepui_run_kind(s, &sd_study_basins, b, &b->mp.rows[0], "cells", &rc, &dt, &e)
-        != 0)
+    basins *b = sweepui_run_kind(s, &sd_study_basins, &sp, "cells", &rc, &dt, &e);
+    if (b == NULL)
         return -1;
     set_current(s, b);
     long total = (long)b->spec.nx * b->spec.nv, have = basins_count(b);

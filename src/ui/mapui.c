@@ -462,18 +462,13 @@ mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
     char desc[120];
     snprintf(desc, sizeof desc, "%.0f cells of %d periods", ncells, per);
     progress_estimate(s, "map", desc, ncells * per, sweep_threads(s->jobs, (long)ncells));
-    map *mp = xcalloc(1, sizeof *mp);
     sd_err e;
     map_spec sp = *spec;
     sp.row.tables = 1;        /* the session's models always read the contact tables */
-    if (map_init(mp, &sp, &s->params, &e) != SD_OK) {
-        sess_error(s, "map: %s", e.msg);
-        free(mp);
-        return -1;
-    }
     int rc;
     double dt;
-    if (sweepui_run_kind(s, &sd_study_map, mp, &mp->rows[0], "cells", &rc, &dt, &e) != 0)
+    map *mp = sweepui_run_kind(s, &sd_study_map, &sp, "cells", &rc, &dt, &e);
+    if (mp == NULL)
         return -1;
     set_current(s, mp, show);
     long total = (long)mp->spec.row.n * mp->nrows;

@@ -60,13 +60,14 @@ int sweepui_write_kind(struct session *s, const sd_study_kind *k, const void *ob
 int sweepui_merge_kind(const sd_study_kind *k, const char *out, char *const *files, int n,
                        size_t msg_max);
 
-/* Run obj (row0 its first sweep, or obj itself) by k->run with the
- * session's environment (sweepui_make_env), shard and a progress line
- * counting unit ("points", "cells"): the run's status in *rc and its wall
- * time (s) in *dt.  0, or -1 after reporting that no environment could be
- * made (nothing run; obj freed). */
-int sweepui_run_kind(struct session *s, const sd_study_kind *k, void *obj,
-                     const sweep *row0, const char *unit, int *rc, double *dt, sd_err *err);
+/* A study of kind k made for spec from the session's parameters (k->init)
+ * and run (k->run) with the session's environment (sweepui_make_env, for
+ * its first sweep k->row0), shard and a progress line counting unit
+ * ("points", "cells"): the run's status in *rc, its wall time (s) in *dt,
+ * and the study, allocated, whatever the status.  NULL after reporting
+ * that it could not be made (bad spec, no environment: nothing run). */
+void *sweepui_run_kind(struct session *s, const sd_study_kind *k, const void *spec,
+                       const char *unit, int *rc, double *dt, sd_err *err);
 
 /* A kind kept as the session's current result, one at a time (a map, a
  * basins grid; mapui.c, basinsui.c), for its load, save and compare

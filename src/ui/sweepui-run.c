@@ -16,15 +16,21 @@
 
 /* ===================== Running ===================== */
 
-int
-sweepui_run_kind(struct session *s, const sd_study_kind *k, void *obj,
-                 const sweep *row0, const char *unit, int *rc, double *dt, sd_err *err)
+void *
+sweepui_run_kind(struct session *s, const sd_study_kind *k, const void *spec, const char *unit,
+                 int *rc, double *dt, sd_err *err)
 {
+    void *obj = xcalloc(1, k->size);
+    if (k->init(obj, spec, &s->params, err) != SD_OK) {
+        sess_error(s, "%s: %s", k->name, err->msg);
+        free(obj);
+        return NULL;
+    }
     sweep_env env;
     struct progress pr;
-    if (sweepui_make_env(s, row0, &env, &pr.pg) != 0) {
+    if (sweepui_make_env(s, k->row0(obj), &env, &pr.pg) != 0) {
         sweepui_free_kind(k, obj);
-        return -1;
+        return NULL;
     }
     env.shard_i = s->shard_i;
     env.shard_n = s->shard_n;
@@ -34,7 +40,7 @@ sweepui_run_kind(struct session *s, const sd_study_kind *k, void *obj,
     *rc = k->run(obj, &env, err);
     *dt = progress_now() - t0;
     progress_end(&pr);
-    return 0;
+    return obj;
 }
 
 static char *
@@ -58,18 +64,13 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
     snprintf(desc, sizeof desc, "%.0f points of %d periods", npts, spec->transient + spec->keep);
     progress_estimate(s, "sweep", desc, npts * (spec->transient + spec->keep),
                       sweep_threads(s->jobs, (long)npts));
-    sweep *sw = xcalloc(1, sizeof *sw);
     sd_err e;
     sweep_spec sp = *spec;
     sp.tables = 1;            /* the session's models always read the contact tables */
-    if (sweep_init(sw, &sp, &s->params, &e) != SD_OK) {
-        sess_error(s, "sweep: %s", e.msg);
-        free(sw);
-        return -1;
-    }
     int rc;
     double dt;
-    if (sweepui_run_kind(s, &sd_study_sweep, sw, sw, "points", &rc, &dt, &e) != 0)
+    sweep *sw = sweepui_run_kind(s, &sd_study_sweep, &sp, "points", &rc, &dt, &e);
+    if (sw == NULL)
         return -1;
     /* refine: > 0 a tolerance in the display unit, < 0 none, 0 the default. */
     sweepui_set_current(s, sw, refine > 0.0 ? refine * sweepui_unit(sw)
