@@ -52,7 +52,7 @@ src_ui_libspurdyn_ui_a_CPPFLAGS = $(UI_CPPFLAGS)
 src_spurdyn_CPPFLAGS = $(UI_CPPFLAGS)
 src_spurdyn_SOURCES = src/ui/main.c
 UI_SOURCES = src/ui/util.h src/ui/util.c \
-	src/ui/interrupt.h src/ui/interrupt.c \
+	src/ui/interrupt.h src/ui/interrupt.c src/ui/tempname.h src/ui/tempname.c \
 	src/ui/session.h src/ui/session.c src/ui/cmd.h src/ui/cmd.c src/ui/cmdopt.c \
 	src/ui/dispatch.h src/ui/dispatch.c src/ui/commands.h src/ui/commands.c \
 	src/ui/repl.h src/ui/repl.c src/ui/format.h src/ui/format.c \
@@ -325,6 +325,8 @@ SH_TESTS += tests/tui/view.sh tests/tui/resize.sh
 SH_TESTS += tests/sweep.sh
 # Files: a full disk, devices, FIFOs, symbolic links and `-` (issue 12).
 SH_TESTS += tests/files.sh
+# Temporaries that cannot be hijacked, long names, signals, devices that refuse (issue 26).
+SH_TESTS += tests/tempfiles.sh
 # Two-parameter maps: the acceptance map, -j, shards and merge, extension.
 SH_TESTS += tests/map.sh
 # Basins of attraction: the coexisting P-1 and P-3, random states, -j, shards, extension.

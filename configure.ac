@@ -54,6 +54,10 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) int sd_tc(int x) { 
   [AC_MSG_RESULT([no])])
 CFLAGS=$sd_save_CFLAGS
 
+dnl fopencookie (GNU): the atomic writer's stream keeps the errno of its
+dnl first failed write (ENOSPC, not a later EIO); without it, fdopen.
+AC_CHECK_FUNCS([fopencookie])
+
 dnl The warnings of a debug build: each flag is kept only when the compiler
 dnl accepts it (-Werror: clang only warns about an unknown -W option).
 WARN_CFLAGS=

@@ -36,7 +36,7 @@ skip() { n=$((n + 1)); echo "ok $n - $1 # SKIP $2"; }
 # out and err stay outside the small disk: they must not free or take its space.
 run() { "$S" -b --no-init -c "$1" > "$tmp/out" 2> "$tmp/err" < /dev/null; rc=$?; }
 show_err() { echo "# exit status $rc"; sed "s/^/# /" "$tmp/err" | head -n 5; }
-no_tmp() { [ -z "$(ls -a "$1" | grep '\.tmp\.')" ]; }
+no_tmp() { [ -z "$(ls -a "$1" | grep -e '\.tmp\.' -e '\.sd~')" ]; }
 
 # ---------- A device node, a FIFO, a symbolic link, standard output ----------
 run "stiffness --rows 4; export stiffness /dev/null --format csv; save /dev/null"
@@ -167,6 +167,12 @@ if [ $have_gp = 1 ]; then
     run "stiffness --rows 8; plot stiffness script k.gp"
     ok "plot script on a full disk: exit 1, nothing left" \
        "[ $rc = 1 ] && grep -q 'No space left on device' $tmp/err && [ ! -e k.gp ] && no_tmp ." || show_err
+    # A script larger than stdio's buffer fails at an earlier write: the
+    # reason is still that one (it read "Input/output error").
+    run "set keep 30; run 40; plot phase script big.gp"
+    ok "a long plot script on a full disk: No space left on device" \
+       "[ $rc = 1 ] && grep -q 'No space left on device' $tmp/err && [ ! -e big.gp ] && no_tmp ." \
+       || show_err
 else
     skip "plot on a full disk" "gnuplot with pngcairo not found"
 fi

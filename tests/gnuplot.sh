@@ -336,13 +336,16 @@ ok "canvas too small: old file untouched" "cmp -s keep.png keep.orig"
 run "stiffness --rows 20; plot stiffness to tiny.png --size 200x150 --font ,60"
 ok "canvas too small: no new file" "[ $rc = 1 ] && [ ! -e tiny.png ] && no_tmp" || show_err
 
-# A FIFO is written in place: the message says the broken figure went there.
+# A FIFO gets the figure only when it is complete and sound (it is copied
+# in afterwards): a broken one is not written, and the reader gets end of
+# file instead of waiting.
 if mkfifo fifo.png 2> /dev/null; then
     cat fifo.png > fifo.got &
     run "stiffness --rows 20; plot stiffness to fifo.png --size 200x150 --font ,60"
     wait
-    ok "canvas too small into a FIFO: fails, saying the figure went there" \
-       "[ $rc = 1 ] && grep -q 'gnuplot drew a broken figure into fifo.png' err" || show_err
+    ok "canvas too small into a FIFO: fails, nothing written, the reader sees end of file" \
+       "[ $rc = 1 ] && grep -q 'gnuplot drew a broken figure, fifo.png not written' err \
+        && [ -e fifo.got ] && [ ! -s fifo.got ]" || show_err
     rm -f fifo.png fifo.got
 else
     n=$((n + 1)); echo "ok $n - broken figure into a FIFO # SKIP mkfifo failed"

@@ -15,6 +15,7 @@
 #include <unistd.h>
 #include "mpiui.h"
 #include "session.h"
+#include "tempname.h"
 #include "util.h"
 
 /* What a handle writes into. */
@@ -29,9 +30,13 @@ struct gp {
     int kind;                 /* enum gp_kind */
     FILE *f;                  /* commands and data; owned unless GP_STREAM */
     struct gp_target t;       /* the figure (t.path belongs to the caller) */
-    char *tmp;                /* GP_PIPE regular-file target: the name gnuplot writes, owned */
+    char *tmp;                /* GP_PIPE regular-file target: its temporary's name, owned */
     char *real;               /* GP_PIPE file target: the path with links followed, owned */
-    int stream;               /* GP_PIPE: the target is a device or FIFO, written in place */
+    int stream;               /* GP_PIPE: the target is a device or FIFO */
+    int fig;                  /* GP_PIPE file target: the figure's file (the temporary,
+                                 or an unlinked one for a stream), open; else -1 */
+    int byfd;                 /* gnuplot writes the figure to its fd 3 (= fig) */
+    unsigned mode;            /* regular file: the permission bits it gets */
     pid_t pid;                /* GP_PIPE: the gnuplot process, 0 once reaped */
     FILE *log;                /* GP_PIPE: gnuplot's stdout and stderr (unlinked), owned */
     afile af;                 /* GP_SCRIPT: the script being written */
@@ -324,7 +329,13 @@ gp_output(struct gp *g)
         return;
     }
     gp_printf(g, "set output ");
-    gp_quote(g, g->kind != GP_PIPE ? t->path : g->tmp != NULL ? g->tmp : g->real);
+    /* gnuplot writes the figure into the file we opened (its fd 3), so no
+     * name is looked up again; without /dev/fd, to the temporary's name,
+     * or to the device itself. */
+    gp_quote(g, g->kind != GP_PIPE ? t->path
+                : g->byfd         ? "/dev/fd/3"
+                : g->tmp != NULL  ? g->tmp
+                                  : g->real);
     gp_printf(g, "\n");
     gp_house_style(g);
 }
@@ -367,6 +378,7 @@ gp_new(int kind, const struct gp_target *t)
     struct gp *g = xcalloc(1, sizeof *g);
     g->kind = kind;
     g->t = *t;
+    g->fig = -1;
     return g;
 }
 
@@ -427,7 +439,7 @@ reap(pid_t pid)
  * faster.  Where /dev/stdin does not exist, plain standard input works too.
  */
 static void
-child_exec(const char *prog, int screen, int in, int logfd, int report)
+child_exec(const char *prog, int screen, int in, int logfd, int report, int fig)
 {
     char *argv[4];
     int argc = 0;
@@ -445,6 +457,9 @@ child_exec(const char *prog, int screen, int in, int logfd, int report)
     if (dup2(in, 0) < 0 || dup2(logfd, 1) < 0 || dup2(logfd, 2) < 0)
         _exit(127);
     close(in);
+    /* The figure's file as fd 3, kept open across exec. */
+    if (fig >= 0 && (fig == 3 ? fcntl(3, F_SETFD, 0) : dup2(fig, 3)) < 0)
+        _exit(127);
     if (access("/dev/stdin", R_OK) == 0)
         argv[argc++] = (char *)"/dev/stdin";
     argv[argc] = NULL;
@@ -462,25 +477,35 @@ open_pipe_here(const struct gp_target *t, char *msg, size_t n)
     struct gp *g = gp_new(GP_PIPE, t);
     int in[2] = {-1, -1}, rep[2] = {-1, -1};
 
-    /* Create the temporary figure first, so an unwritable directory is
-     * reported before any process starts.  It goes beside the target of
-     * a symbolic link; a device or a FIFO is written in place. */
+    /* Create the figure's file first, so an unwritable directory is
+     * reported before any process starts: for a regular file its
+     * temporary beside the target of a symbolic link (tempname.h), for a
+     * device or a FIFO an unlinked file that is copied into it when
+     * gnuplot is done, every write checked (gnuplot reports no failed
+     * write of its own). */
     if (t->path != NULL) {
         int kind;
         if (out_resolve(t->path, &g->real, &kind, msg, n) != 0)
             goto fail;
         g->stream = kind != OUT_FILE;
+        g->byfd = access("/dev/fd", F_OK) == 0;
+        int e = 0;
         if (!g->stream) {
-            g->tmp = xasprintf("%s.tmp.%ld", g->real, (long)getpid());
-            int fd = open(g->tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-            if (fd < 0) {
-                snprintf(msg, n, "cannot write %s: %s", t->path, strerror(errno));
-                free(g->tmp);
-                g->tmp = NULL;
-                goto fail;
-            }
-            close(fd);
+            g->mode = out_mode(g->real);
+            e = tempname_create(g->real, &g->tmp, &g->fig);
+        } else if (g->byfd) {
+            FILE *tf = tmpfile();
+            g->fig = tf != NULL ? dup(fileno(tf)) : -1;
+            e = g->fig < 0 ? errno : 0;
+            if (tf != NULL)
+                fclose(tf);
         }
+        if (e != 0) {
+            snprintf(msg, n, "cannot write %s: %s", t->path, strerror(e));
+            goto fail;
+        }
+        if (g->fig >= 0)
+            set_cloexec(g->fig);
     }
     g->log = tmpfile();
     if (g->log == NULL || pipe(in) != 0 || pipe(rep) != 0) {
@@ -501,7 +526,8 @@ open_pipe_here(const struct gp_target *t, char *msg, size_t n)
         goto fail;
     }
     if (g->pid == 0)
-        child_exec(prog, t->term == GP_TERM_SCREEN, in[0], fileno(g->log), rep[1]);
+        child_exec(prog, t->term == GP_TERM_SCREEN, in[0], fileno(g->log), rep[1],
+                   g->byfd ? g->fig : -1);
     close(in[0]);
     close(rep[1]);
     in[0] = rep[1] = -1;
@@ -621,28 +647,23 @@ with_log(char *msg, size_t n, const char *what, const char *log)
  * IEND chunk, an SVG's closing tag, a PDF's %%EOF marker.  0 when
  * complete, else -1 with the reason in what. */
 static int
-figure_complete(const char *path, const char *name, int term, char *what, size_t n)
+figure_complete(int fd, const char *name, int term, char *what, size_t n)
 {
     static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D',
                                            0xae, 0x42, 0x60, 0x82};
-    FILE *f = fopen(path, "rb");
     struct stat st;
-    if (f == NULL || fstat(fileno(f), &st) != 0) {
+    if (fstat(fd, &st) != 0) {
         snprintf(what, n, "%s: cannot read the figure gnuplot wrote: %s", name,
                  strerror(errno));
-        if (f != NULL)
-            fclose(f);
         return -1;
     }
     if (st.st_size == 0) {
-        fclose(f);
         snprintf(what, n, "gnuplot wrote nothing to %s", name);
         return -1;
     }
     unsigned char tail[64];
     long len = st.st_size < (off_t)sizeof tail ? (long)st.st_size : (long)sizeof tail;
-    int ok = fseek(f, -len, SEEK_END) == 0 && fread(tail, 1, (size_t)len, f) == (size_t)len;
-    fclose(f);
+    int ok = pread(fd, tail, (size_t)len, st.st_size - len) == (ssize_t)len;
     while (ok && len > 0 && (tail[len - 1] == '\n' || tail[len - 1] == '\r'
                              || tail[len - 1] == ' ' || tail[len - 1] == '\t'))
         len--;
@@ -690,6 +711,45 @@ broken_warning(const char *log)
     return NULL;
 }
 
+/* The figure gnuplot wrote into g->fig, complete, to its target: the
+ * temporary synced, given its mode and renamed over a regular file; or
+ * copied into a device or FIFO.  0, or 1 with the reason in what. */
+static int
+figure_commit(struct gp *g, char *what, size_t n)
+{
+    if (figure_complete(g->fig, g->t.path, g->t.term, what, n) != 0)
+        return 1;
+    int e;
+    if (g->stream) {
+        long long bytes;
+        e = copy_to_stream(g->fig, g->real, &bytes);
+    } else {
+        e = temp_finish(g->fig, g->tmp, g->mode);
+        if (e == EEXIST) {
+            snprintf(what, n, "cannot write %s: its temporary %s was replaced while gnuplot "
+                     "wrote it", g->t.path, g->tmp);
+            tempname_forget(g->tmp);   /* not ours to remove now */
+            free(g->tmp);
+            g->tmp = NULL;
+            return 1;
+        }
+    }
+    close(g->fig);
+    g->fig = -1;
+    if (e == 0 && !g->stream && rename(g->tmp, g->real) != 0)
+        e = errno;
+    if (e != 0) {
+        snprintf(what, n, "cannot write %s: %s", g->t.path, strerror(e));
+        return 1;
+    }
+    if (g->tmp != NULL) {
+        tempname_forget(g->tmp);
+        free(g->tmp);
+        g->tmp = NULL;
+    }
+    return 0;
+}
+
 static int
 close_pipe(struct gp *g, char *msg, size_t n)
 {
@@ -715,8 +775,8 @@ close_pipe(struct gp *g, char *msg, size_t n)
         snprintf(what, sizeof what, "gnuplot exited before reading the whole plot");
     else if (werr != 0)
         snprintf(what, sizeof what, "writing to gnuplot: %s", strerror(werr));
-    else if (broken_warning(log) != NULL && g->t.path != NULL && g->stream)
-        /* A device or FIFO was written in place: it has the figure. */
+    else if (broken_warning(log) != NULL && g->t.path != NULL && g->stream && g->fig < 0)
+        /* A device or FIFO written in place (no /dev/fd): it has the figure. */
         snprintf(what, sizeof what, "gnuplot drew a broken figure into %s", g->t.path);
     else if (broken_warning(log) != NULL)
         snprintf(what, sizeof what, "gnuplot drew a broken figure%s%s%s",
@@ -724,17 +784,8 @@ close_pipe(struct gp *g, char *msg, size_t n)
                  g->t.path != NULL ? " not written" : "");
     else
         bad = 0;
-    if (!bad && g->tmp != NULL) {
-        if (figure_complete(g->tmp, g->t.path, g->t.term, what, sizeof what) != 0) {
-            bad = 1;
-        } else if (rename(g->tmp, g->real) != 0) {
-            snprintf(what, sizeof what, "cannot write %s: %s", g->t.path, strerror(errno));
-            bad = 1;
-        } else {
-            free(g->tmp);
-            g->tmp = NULL;
-        }
-    }
+    if (!bad && g->fig >= 0)
+        bad = figure_commit(g, what, sizeof what);
     if (bad)
         with_log(msg, n, what, log);
     else
@@ -791,8 +842,19 @@ gp_abort(struct gp *g)
         }
         if (g->log != NULL)
             fclose(g->log);
+        if (g->fig >= 0) {
+            close(g->fig);
+            /* Nothing goes into a device or FIFO; a FIFO's reader, if
+             * there is one, gets end of file instead of waiting. */
+            struct stat st;
+            if (g->stream && stat(g->real, &st) == 0 && S_ISFIFO(st.st_mode)) {
+                int fd = open(g->real, O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+                if (fd >= 0)
+                    close(fd);
+            }
+        }
         if (g->tmp != NULL)
-            remove(g->tmp);
+            tempname_remove(g->tmp);
     } else if (g->kind == GP_SCRIPT && g->f != NULL) {
         afile_abort(&g->af);
     } else if (g->kind == GP_NULL && g->f != NULL) {

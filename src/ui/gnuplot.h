@@ -16,12 +16,15 @@
  * (1/72 inch) for pdf.  Every text is enhanced text (sub- and superscripts,
  * Greek letters as UTF-8); gp_text escapes names that must show as they are.
  *
- * Figures are atomic.  gnuplot writes to FILE.tmp.PID in the directory of
- * FILE; gp_close renames it over FILE only when gnuplot exited with status
- * 0 and the file is not empty, and otherwise removes it and reports the
- * exit status with what gnuplot printed (its stdout and stderr go to an
- * unlinked temporary file, never to the terminal).  An existing FILE is
- * therefore never lost.  A write to a gnuplot that has exited fails with
+ * Figures are atomic.  gnuplot writes, as its /dev/fd/3, into a file we
+ * opened: for a regular FILE its temporary beside it (tempname.h), for a
+ * device or FIFO an unlinked file.  gp_close renames the temporary over
+ * FILE (or copies the figure into the device, every write checked) only
+ * when gnuplot exited with status 0, warned of no broken figure and the
+ * file ends as its format does, and otherwise removes it and reports why
+ * with what gnuplot printed (its stdout and stderr go to an unlinked
+ * temporary file, never to the terminal).  An existing FILE is therefore
+ * never lost.  A write to a gnuplot that has exited fails with
  * EPIPE (SIGPIPE is ignored by the UI) and is reported as "gnuplot exited".
  *
  * The program is $GNUPLOT when set and not empty, else GNUPLOT_DEFAULT

@@ -28,6 +28,7 @@
 #include "repl.h"
 #include "session.h"
 #include "sweepui.h"
+#include "interrupt.h"
 #include "util.h"
 
 static void
@@ -360,9 +361,15 @@ main(int argc, char **argv)
     repl_signals();
     run_session(&s, &o, read_stdin);
 
-    /* A file of `output FILE` still open is complete now: renamed into place. */
-    if (cmd_output_end(&s) != 0)
+    /* A file of `output FILE` still open is complete now: renamed into
+     * place; unless Ctrl-C ended the script, which leaves it unfinished:
+     * the old file stays and the temporary goes, as on SIGTERM. */
+    if (sd_interrupted && !s.interactive && s.output != NULL) {
+        sess_error(&s, "output: %s not written: interrupted", s.output->path);
+        sess_output_abort(&s);
+    } else if (cmd_output_end(&s) != 0) {
         s.nerr++;
+    }
     int status = s.quit ? s.quit_status : (s.nerr > 0 ? 1 : 0);
     if (s.quit && s.quit_status == 0 && s.nerr > 0 && !s.interactive)
         status = 1;

@@ -17,6 +17,7 @@
 #include "dispatch.h"
 #include "mpiui.h"
 #include "session.h"
+#include "tempname.h"
 #include "util.h"
 
 #define PROMPT "spurdyn> "
@@ -28,6 +29,7 @@ void
 repl_signals(void)
 {
     sd_interrupt_install();
+    tempname_signals();       /* SIGTERM, SIGHUP: no temporary left behind */
 }
 
 /* ===================== Streams ===================== */

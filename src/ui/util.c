@@ -1,14 +1,17 @@
 /* util.c - allocation, strings, atomic files (see util.h). */
+#define _GNU_SOURCE 1         /* fopencookie */
 #include <config.h>
 #include "util.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include "mpiui.h"
+#include "tempname.h"
 
 static void
 oom(size_t n)
@@ -123,14 +126,152 @@ out_resolve(const char *path, char **real, int *kind, char *errbuf, size_t n)
     return 0;
 }
 
+/* ===================== Atomic files ===================== */
+
+/* The stream of a file or device we write: each write(2) checked, the
+ * errno of the first that failed kept, the bytes that reached it counted.
+ * A stdio stream keeps only its error flag after a failed write, and a
+ * later fflush of an empty buffer sets no errno, so a full disk used to
+ * read "Input/output error". */
+struct afile_sink {
+    int fd;
+    int err;                  /* errno of the first failed write, or 0 */
+    long long bytes;          /* written */
+};
+
+static ssize_t
+sink_write(void *cookie, const char *buf, size_t len)
+{
+    struct afile_sink *k = cookie;
+    size_t done = 0;
+    while (done < len) {
+        ssize_t w = write(k->fd, buf + done, len - done);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0) {
+            if (k->err == 0)
+                k->err = w < 0 ? errno : EIO;
+            return done > 0 ? (ssize_t)done : -1;
+        }
+        done += (size_t)w;
+        k->bytes += w;
+    }
+    return (ssize_t)done;
+}
+
+static int
+sink_close(void *cookie)
+{
+    struct afile_sink *k = cookie;
+    int rc = 0;
+    if (k->fd >= 0 && close(k->fd) != 0) {
+        if (k->err == 0)
+            k->err = errno;
+        rc = -1;
+    }
+    k->fd = -1;
+    return rc;
+}
+
+/* A stream on fd (owned from now on) through sink k, or NULL. */
+static FILE *
+sink_open(struct afile_sink *k, int fd)
+{
+    k->fd = fd;
+    k->err = 0;
+    k->bytes = 0;
+#ifdef HAVE_FOPENCOOKIE
+    cookie_io_functions_t io = {NULL, sink_write, NULL, sink_close};
+    FILE *f = fopencookie(k, "w", io);
+#else
+    FILE *f = fdopen(fd, "w");
+#endif
+    if (f == NULL)
+        close(fd);
+    return f;
+}
+
 static void
 afile_free(afile *a)
 {
+    if (a->tmp != NULL)
+        tempname_forget(a->tmp);
     free(a->path);
     free(a->real);
     free(a->tmp);
+    free(a->sink);
     a->f = NULL;
     a->path = a->real = a->tmp = NULL;
+    a->sink = NULL;
+}
+
+/* The permission bits a new file gets (0666 less the umask), read
+ * without changing it for longer than the call. */
+static mode_t
+new_file_mode(void)
+{
+    mode_t m = umask(0);
+    umask(m);
+    return 0666 & ~m;
+}
+
+unsigned
+out_mode(const char *real)
+{
+    struct stat st;
+    return stat(real, &st) == 0 ? (unsigned)(st.st_mode & 07777) : (unsigned)new_file_mode();
+}
+
+/* 0 when the directory entry tmp is still the file open on fd (nobody
+ * renamed it away and put something else there), else an errno value. */
+static int
+still_ours(const char *tmp, int fd)
+{
+    struct stat a, b;
+    if (fstat(fd, &a) != 0 || lstat(tmp, &b) != 0)
+        return errno;
+    return a.st_dev == b.st_dev && a.st_ino == b.st_ino ? 0 : EEXIST;
+}
+
+int
+temp_finish(int fd, const char *tmp, unsigned mode)
+{
+    if (fsync(fd) != 0 && errno != EINVAL && errno != ENOTSUP)
+        return errno;
+    if (fchmod(fd, (mode_t)mode) != 0)
+        return errno;
+    return still_ours(tmp, fd);
+}
+
+int
+copy_to_stream(int from, const char *real, long long *bytes)
+{
+    *bytes = 0;
+    if (lseek(from, 0, SEEK_SET) != 0)
+        return errno;
+    int to = open(real, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (to < 0)
+        return errno;
+    struct afile_sink k = {to, 0, 0};
+    char buf[65536];
+    int e = 0;
+    for (;;) {
+        ssize_t r = read(from, buf, sizeof buf);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r < 0) {
+            e = errno;
+            break;
+        }
+        if (r == 0 || sink_write(&k, buf, (size_t)r) != r)
+            break;
+    }
+    if (e == 0)
+        e = k.err;
+    if (close(to) != 0 && e == 0)
+        e = errno;
+    *bytes = k.bytes;
+    return e;
 }
 
 static int
@@ -143,18 +284,27 @@ afile_open_here(afile *a, const char *path, char *errbuf, size_t n)
         a->f = stdout;
         return 0;
     }
+    int fd, e = 0;
     if (a->kind == OUT_STREAM) {
-        a->f = fopen(a->real, "w");
+        fd = open(a->real, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+        e = fd < 0 ? errno : 0;
     } else {
-        struct stat st;
-        int had = stat(a->real, &st) == 0;
-        a->tmp = xasprintf("%s.tmp.%ld", a->real, (long)getpid());
-        a->f = fopen(a->tmp, "w");
-        if (a->f != NULL && had)
-            (void)fchmod(fileno(a->f), st.st_mode & 07777);   /* keep its permissions */
+        /* The old file's permission bits, else a new file's, given to the
+         * temporary (created 0600) when it is complete. */
+        a->mode = out_mode(a->real);
+        e = tempname_create(a->real, &a->tmp, &fd);
+        if (e == 0)
+            (void)fcntl(fd, F_SETFD, FD_CLOEXEC);
     }
-    if (a->f == NULL) {
-        snprintf(errbuf, n, "cannot write %s: %s", path, strerror(errno));
+    if (e == 0) {
+        a->sink = xmalloc(sizeof *a->sink);
+        a->f = sink_open(a->sink, fd);
+        e = a->f == NULL ? errno : 0;
+    }
+    if (e != 0) {
+        snprintf(errbuf, n, "cannot write %s: %s", path, strerror(e));
+        if (a->tmp != NULL)
+            tempname_remove(a->tmp);
         afile_free(a);
         return -1;
     }
@@ -206,25 +356,27 @@ afile_commit(afile *a, char *errbuf, size_t n)
 static int
 afile_commit_here(afile *a, char *errbuf, size_t n)
 {
-    /* After a failed buffered write the stream keeps only its error flag;
-     * flushing again tries the rest and tells why (ENOSPC, EIO, ...). */
+    /* The first failed write's errno (the sink's), else the flush's. */
     int bad = ferror(a->f) != 0;
     errno = 0;
     if (fflush(a->f) != 0)
         bad = 1;
-    int err = bad ? (errno != 0 ? errno : EIO) : 0;
-    /* A regular file reaches the disk before it replaces the old one; a
-     * device or FIFO may not sync (EINVAL), which is no error. */
-    if (!bad && a->kind == OUT_FILE && fsync(fileno(a->f)) != 0 && errno != EINVAL
-        && errno != ENOTSUP) {
-        bad = 1;
-        err = errno;
+    int err = 0;
+    if (bad)
+        err = a->sink != NULL && a->sink->err != 0 ? a->sink->err : errno != 0 ? errno : EIO;
+    if (!bad && a->kind == OUT_FILE) {
+        /* A regular file reaches the disk, with its permission bits, before
+         * it replaces the old one, and only if its name is still ours. */
+        err = temp_finish(a->sink->fd, a->tmp, a->mode);
+        bad = err != 0;
     }
     if (a->kind != OUT_STDOUT) {
         errno = 0;
         if (fclose(a->f) != 0 && !bad) {
             bad = 1;
-            err = errno != 0 ? errno : EIO;
+            err = a->sink != NULL && a->sink->err != 0 ? a->sink->err
+                  : errno != 0                          ? errno
+                                                        : EIO;
         }
     }
     a->f = NULL;
@@ -235,10 +387,13 @@ afile_commit_here(afile *a, char *errbuf, size_t n)
     if (bad) {
         if (a->kind == OUT_STDOUT)
             snprintf(errbuf, n, "cannot write to standard output: %s", strerror(err));
+        else if (err == EEXIST && a->tmp != NULL)
+            snprintf(errbuf, n, "cannot write %s: its temporary %s was replaced while it was "
+                     "written", a->path, a->tmp);
         else
             snprintf(errbuf, n, "cannot write %s: %s", a->path, strerror(err));
-        if (a->tmp != NULL)
-            remove(a->tmp);
+        if (a->tmp != NULL && err != EEXIST)
+            tempname_remove(a->tmp);
     }
     afile_free(a);
     return bad ? -1 : 0;
@@ -254,7 +409,7 @@ afile_abort(afile *a)
             fclose(a->f);
     }
     if (a->tmp != NULL)
-        remove(a->tmp);
+        tempname_remove(a->tmp);
     afile_free(a);
 }
 

@@ -22,10 +22,13 @@ char *xasprintf(const char *fmt, ...)
  * "-", standard output; an existing file that is not a regular file (a
  * device node, a FIFO, a socket), which is written in place and never
  * replaced; or a regular file, existing or not, reached after following
- * symbolic links.  A regular file is written atomically: to TARGET.tmp.PID
- * beside the link's target, then renamed over the target on commit (with
- * the old file's permission bits), so a link stays a link, a failing
- * command never leaves half a file, and an old file is never lost. */
+ * symbolic links.  A regular file is written atomically: to a temporary
+ * TARGET.sd~XXXXXX beside the link's target, created 0600 and never
+ * through a link (tempname.h), which gets the old file's permission bits
+ * (a new file's: 0666 less the umask) when it is complete and is renamed
+ * over the target on commit, so a link stays a link, a failing command
+ * never leaves half a file, and an old file is never lost.  Every write
+ * is checked (the errno of the first failure is the one reported). */
 enum out_kind {
     OUT_FILE,                 /* a regular file: temporary, then rename */
     OUT_STREAM,               /* a device, FIFO or socket: written in place */
@@ -35,12 +38,25 @@ enum out_kind {
  * followed (a dangling link gives the file it would create), *kind what
  * it names.  0, or -1 with a message (a directory, a loop of links). */
 int out_resolve(const char *path, char **real, int *kind, char *errbuf, size_t n);
+/* The permission bits a regular file written to real gets: the old
+ * file's, else a new file's (0666 less the umask). */
+unsigned out_mode(const char *real);
+/* A complete temporary tmp open on fd made ready to be renamed: synced,
+ * given mode, and still the entry tmp names (else EEXIST: someone put
+ * another there).  0 or an errno value. */
+int temp_finish(int fd, const char *tmp, unsigned mode);
+/* Copy the file open on from, from its start, to the device or FIFO real,
+ * every write checked: 0 or the errno of the first failure; *bytes the
+ * bytes that reached it. */
+int copy_to_stream(int from, const char *real, long long *bytes);
 
 typedef struct afile {
     FILE *f;                  /* stream to write to */
     char *path;               /* the path as given (for messages), owned */
     char *real;               /* where the data goes (links followed), owned */
     char *tmp;                /* OUT_FILE: the temporary path, owned; else NULL */
+    struct afile_sink *sink;  /* the checked writes under f (util.c), owned */
+    unsigned mode;            /* OUT_FILE: the permission bits it gets on commit */
     int kind;                 /* enum out_kind */
     int quiet;                /* an MPI rank but the first: written to /dev/null (mpiui.h) */
 } afile;
