@@ -157,18 +157,41 @@ has "refused with the estimate" err "run: 10 periods with keep 1000000 and steps
 has "the state stays at period 20" out "^period 20, "
 
 # --- And a sweep's, map's or basins grid's (each point keeps its keep
-# Poincare points, and the cache a copy): found by the command fuzzer, a
-# sweep of 783101 points took seconds to allocate before Ctrl-C was seen.
-run "10^6 sweep points at keep 200: refused by mem_limit" 1 -c "sweep omega 0.5 2.5 1000000"
-has "the estimate is given" err "sweep: 1000000 points with keep 200 need about 7690 MiB (each with its Poincare points, and the cache's copy), more than mem_limit 2048 MiB; nothing run"
-run "a map of 10^6 cells: refused" 1 -c "map omega 0.5 2.5 1000 Fm 0 0.2 1000"
-has "... with its estimate" err "map: 1000000 points with keep 200 need about 7690 MiB"
-run "basins of 10^6 cells: refused" 1 -c "basins x -2 2 1000 v -2 2 1000"
-has "... with its estimate" err "basins: 1000000 points with keep 200 need about 7690 MiB"
-run "both directions count twice" 1 -c "set mem_limit 16" -c "sweep omega 0.5 2.5 1100 --both"
-has "2200 points" err "sweep: 2200 points with keep 200 need about 17 MiB"
-run "... one direction once" 1 -c "set mem_limit 16" -c "sweep omega 0.5 2.5 3000 --up"
-has "3000 points" err "sweep: 3000 points with keep 200 need about 23 MiB"
+# Poincare points, and the cache a copy; each of the points computed at a
+# time, -j times --lanes of them, its trajectory's logs at their largest):
+# found by the command fuzzer, a sweep of 783101 points took seconds to
+# allocate before Ctrl-C was seen.  -j 2 --lanes 8 pins the points in
+# flight (16), so the figures are the same on every machine.
+pin="-j 2 --lanes 8"
+run "10^6 sweep points at keep 200: refused by mem_limit" 1 $pin -c "sweep omega 0.5 2.5 1000000"
+has "the estimate is given" err "sweep: 1000000 points with keep 200 need about 7754 MiB (each with its Poincare points, and the cache's copy; 64 MiB of it the event logs of the 16 computed at a time), more than mem_limit 2048 MiB; nothing run"
+run "a map of 10^6 cells: refused" 1 $pin -c "map omega 0.5 2.5 1000 Fm 0 0.2 1000"
+has "... with its estimate" err "map: 1000000 points with keep 200 need about 7754 MiB"
+run "basins of 10^6 cells: refused" 1 $pin -c "basins x -2 2 1000 v -2 2 1000"
+has "... with its estimate" err "basins: 1000000 points with keep 200 need about 7754 MiB"
+run "both directions count twice" 1 $pin -c "set mem_limit 16" -c "sweep omega 0.5 2.5 1100 --both"
+has "2200 points" err "sweep: 2200 points with keep 200 need about 81 MiB"
+run "... one direction once" 1 $pin -c "set mem_limit 16" -c "sweep omega 0.5 2.5 3000 --up"
+has "3000 points" err "sweep: 3000 points with keep 200 need about 87 MiB"
+# A few points of a long keep: their logs are the peak (issue 26: this
+# sweep was accepted and grew past 1.19 GB in 20 s).
+run "2 points of keep 10^6 under mem_limit 64: refused at once" 1 $pin -c "set mem_limit 64" \
+    -c "sweep omega 0.5 1 2 --transient 1 --keep 1000000"
+has "... with the logs of its 2 points in flight" err "sweep: 2 points with keep 1000000 need about 30276 MiB (each with its Poincare points, and the cache's copy; 30215 MiB of it the event logs of the 2 computed at a time), more than mem_limit 64 MiB"
+run "a map of keep 10^5: refused" 1 $pin -c "set mem_limit 64" \
+    -c "map omega 0.5 1 4 Fm 0.1 0.2 4 --transient 1 --keep 100000"
+has "... with the logs of its 16 cells in flight" err "map: 16 points with keep 100000 need about 24234 MiB"
+run "basins of keep 10^5: refused" 1 $pin -c "set mem_limit 64" \
+    -c "basins x -1 1 4 v -1 1 4 --transient 1 --keep 100000"
+has "... the same" err "basins: 16 points with keep 100000 need about 24234 MiB"
+run "fewer points in flight need less: -j 1 --lanes 1" 1 -j 1 --lanes 1 -c "set mem_limit 64" \
+    -c "map omega 0.5 1 4 Fm 0.1 0.2 4 --transient 1 --keep 100000"
+has "... the logs of 1 point" err "map: 16 points with keep 100000 need about 1560 MiB (each with its Poincare points, and the cache's copy; 1512 MiB of it the event logs of the 1 computed at a time)"
+run "sweep transitions of a long keep: refused, the sweep stays" 1 $pin \
+    -c "sweep omega 0.5 1 3 --transient 5 --keep 20000" -c "set mem_limit 64" \
+    -c "sweep transitions" -c "sweep table"
+has "... with its estimate" err "sweep transitions: 3 points with keep 20000 need about 909 MiB"
+has "... and the sweep is still there" out "^omega  *lambda  *x_min"
 run "a refused sweep changes nothing: the last sweep stays" 1 \
     -c "sweep omega 1 2 3 --transient 5 --keep 10" -c "set mem_limit 16" \
     -c "sweep omega 0.5 2.5 1000000" -c "sweep table"

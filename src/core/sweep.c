@@ -209,10 +209,11 @@ sweep_value(const sweep *sw, int i)
 }
 
 double
-sweep_mem_estimate(double npoints, int keep)
+sweep_mem_estimate(double npoints, int keep, int64_t periods, double inflight)
 {
     double per = (double)sizeof(sweep_point) + 2.0 * (double)(keep > 0 ? keep : 0) * sizeof(double);
-    return 2.0 * npoints * per;
+    double fly = inflight < npoints ? inflight : npoints;
+    return 2.0 * npoints * per + (fly > 0 ? fly : 0) * traj_point_mem_bound(keep, periods);
 }
 
 /* Chunk numbers are absolute (k0 may pass 2^31): int64 throughout; only

@@ -131,12 +131,15 @@ typedef struct sweep_spec {
                                  as the REPL's always does; 0: h = 1, no tables */
 } sweep_spec;
 
-/* Bytes that npoints sweep points of `keep` kept periods may come to
- * hold: each point with its keep Poincare points, twice (the grid's and
- * the cache's copy), the same sizes sw_point_copy allocates.  The bound
- * the UI checks against mem_limit before a sweep, map or basins grid is
- * built (its points alone are about 0.8 KB each). */
-double sweep_mem_estimate(double npoints, int keep);
+/* Bytes that a study of npoints sweep points of `periods` periods, `keep`
+ * of them kept, with `inflight` points computed at a time (threads times
+ * lanes) may come to hold: each point with its keep Poincare points,
+ * twice (the grid's and the cache's copy: the sizes sw_point_copy
+ * allocates; about 0.8 KB a point besides), and each point in flight with
+ * its trajectory's logs at their largest (traj_point_mem_bound).  The
+ * bound the UI checks against mem_limit before a sweep, map or basins
+ * grid is built. */
+double sweep_mem_estimate(double npoints, int keep, int64_t periods, double inflight);
 /* The threads a sweep runner uses for `requested` (-j; 0: the OpenMP
  * default, 1 without OpenMP) and ntasks tasks (<= 0: no bound). */
 int sweep_threads(int requested, long ntasks);

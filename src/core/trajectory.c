@@ -501,6 +501,18 @@ traj_run(traj *t, const model *m, int64_t n, const sd_cancel *cancel, sd_err *er
 
 /* ===== Access ===== */
 
+double
+traj_point_mem_bound(int keep, int64_t periods)
+{
+    double k = keep > 0 ? keep : 1;
+    double bytes = fmax(k * 64, TRAJ_EVENTS_MIN) * (double)sizeof(integ_event);
+    bytes += fmax(k * 8, TRAJ_RUNS_MIN) * (double)sizeof(traj_run_rec);
+    double cap = 1024.0;
+    while (cap < (double)periods + 1.0)
+        cap *= 2;
+    return bytes + cap * (double)sizeof(traj_point);
+}
+
 int64_t
 traj_periods(const traj *t)
 {

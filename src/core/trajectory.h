@@ -187,6 +187,14 @@ void traj_run_end(traj *t, int64_t k);
  * estimate for refusing a run before it starts (a double: it may exceed
  * size_t's range in the arithmetic, never in a real allocation). */
 double traj_mem_estimate(const traj *t, const model *m, int64_t n, int from_rest);
+/* The most a study's point (a fresh trajectory without a history ring,
+ * as the sweep runner keeps one) of `periods` periods keeping `keep` may
+ * come to hold: the event ring at its largest (64 events a kept period,
+ * at least TRAJ_EVENTS_MIN: the ring doubles while it has not wrapped, so
+ * a run with that many events, transient included, reaches it), the
+ * impact runs and the Poincare points at their doubled capacity, the
+ * sizes ensure_buffers and grow_points allocate. */
+double traj_point_mem_bound(int keep, int64_t periods);
 
 /* Periods integrated since the reset (index of the next Poincare point). */
 int64_t traj_periods(const traj *t);

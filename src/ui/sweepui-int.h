@@ -17,9 +17,12 @@ struct table;
 /* Allocate the session's point cache on first use; 0 or -1 after
  * reporting. */
 int sweepui_ready(struct session *s);
-/* Refuse (an error naming what, 0 or -1) a grid of npoints points of keep
- * kept periods whose estimate (sweep_mem_estimate) exceeds mem_limit. */
-int sweepui_mem_check(struct session *s, const char *what, double npoints, int keep);
+/* Refuse (an error naming what, 0 or -1) a grid of npoints points of
+ * transient + keep periods (transient < 0, keep <= 0: the session's)
+ * whose estimate (sweep_mem_estimate, with the points -j and --lanes
+ * compute at a time) exceeds mem_limit. */
+int sweepui_mem_check(struct session *s, const char *what, double npoints, int transient,
+                      int keep);
 /* Make sw (owned from now on) the session's current sweep with bisection
  * tolerance refine (storage unit); the old one and its transitions go. */
 void sweepui_set_current(struct session *s, sweep *sw, double refine);

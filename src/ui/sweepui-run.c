@@ -58,7 +58,7 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
         return -1;
     double npts = (double)spec->n * (spec->dirs == SWEEP_BOTH && !sweep_start_indep(spec->start)
                                      ? 2.0 : 1.0);
-    if (sweepui_mem_check(s, "sweep", npts, spec->keep) != 0)
+    if (sweepui_mem_check(s, "sweep", npts, spec->transient, spec->keep) != 0)
         return -1;
     char desc[120];
     snprintf(desc, sizeof desc, "%.0f points of %d periods", npts, spec->transient + spec->keep);
@@ -141,6 +141,12 @@ sweepui_transitions(struct session *s, double tol, const sweep_transition **list
         return -1;
     }
     double t = tol >= 0.0 ? tol * sweepui_unit(sw) : w->refine;
+    /* The midpoints go into the cache (bounded on its own); the points
+     * computed at a time hold their logs as a sweep's do. */
+    if ((w->tr == NULL || w->tr_tol != t)
+        && sweepui_mem_check(s, "sweep transitions", (double)sw->spec.n, sw->spec.transient,
+                             sw->spec.keep) != 0)
+        return -1;
     if (w->tr == NULL || w->tr_tol != t) {
         sweep_env env;
         struct progress pr;

@@ -29,17 +29,26 @@ sweepui_ready(struct session *s)
 }
 
 int
-sweepui_mem_check(struct session *s, const char *what, double npoints, int keep)
+sweepui_mem_check(struct session *s, const char *what, double npoints, int transient, int keep)
 {
     if (keep <= 0)
         keep = s->params.keep;
-    double need = sweep_mem_estimate(npoints, keep);
+    if (transient < 0)
+        transient = s->params.transient;
+    /* The points in flight: each thread's lanes (one without lanes). */
+    int threads = sweep_threads(s->jobs, npoints < 1e9 ? (long)npoints : 1000000000L);
+    double fly = (double)threads * (double)(s->lanes > 0 ? s->lanes : 1);
+    if (fly > npoints)
+        fly = npoints;
+    double need = sweep_mem_estimate(npoints, keep, (int64_t)transient + keep, fly);
     if (need <= (double)s->params.mem_limit * 1048576.0)
         return 0;
+    double logs = fly * traj_point_mem_bound(keep, (int64_t)transient + keep);
     sess_error(s, "%s: %.0f points with keep %d need about %.0f MiB (each with its Poincare "
-               "points, and the cache's copy), more than mem_limit %d MiB; nothing run "
-               "(`set mem_limit N` raises it)", what, npoints, keep, need / 1048576.0,
-               s->params.mem_limit);
+               "points, and the cache's copy; %.0f MiB of it the event logs of the %.0f "
+               "computed at a time), more than mem_limit %d MiB; nothing run (`set mem_limit "
+               "N` raises it; fewer threads or lanes, or a smaller keep, need less)", what,
+               npoints, keep, need / 1048576.0, logs / 1048576.0, fly, s->params.mem_limit);
     return -1;
 }
 
