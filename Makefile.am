@@ -233,6 +233,7 @@ tests_ui_test_cmdtable_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
 tests_ui_test_cmdtable_LDADD = $(UI_LIBS)
 # Random sessions, interrupted runs included, replay from `save` (issue 12).
 UI_TESTS += tests/ui/test-replay
+tests_ui_test_replay_SOURCES = tests/ui/test-replay.c tests/ui/cmdgen.h tests/ui/cmdgen.c
 tests_ui_test_replay_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
 tests_ui_test_replay_LDADD = $(UI_LIBS)
 
@@ -379,6 +380,18 @@ check-valgrind: all
 	$(MAKE) $(AM_MAKEFLAGS) check TESTS='$(VALGRIND_TESTS)' \
 	  TEST_SUITE_LOG=tests/valgrind-suite.log
 .PHONY: check-valgrind
+
+# A long session (issue 26 item 5): 10^5 random commands in one session,
+# its resident size sampled; not part of `make check` (minutes, longer
+# under ASan: configure with CFLAGS=-fsanitize=address to run it there).
+# SOAK_N=N sets the number of commands, SD_SEED=N the sequence.
+EXTRA_PROGRAMS_SOAK = tests/ui/soak
+tests_ui_soak_SOURCES = tests/ui/soak.c tests/ui/cmdgen.h tests/ui/cmdgen.c
+tests_ui_soak_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
+tests_ui_soak_LDADD = $(UI_LIBS)
+soak: tests/ui/soak$(EXEEXT)
+	tests/ui/soak$(EXEEXT)
+.PHONY: soak
 # The test scripts, expected outputs and fixtures are copied from the source
 # tree only (a directory in EXTRA_DIST would also take the build tree's logs).
 dist-hook:
@@ -442,7 +455,8 @@ gen-pow109:
 .PHONY: gen-pow109
 
 # Built only by `make bench` (EXTRA_PROGRAMS); they print, so they are not core.
-EXTRA_PROGRAMS = bench/bench-dyn bench/bench-sweep bench/bench-map bench/bench-batch
+EXTRA_PROGRAMS = bench/bench-dyn bench/bench-sweep bench/bench-map bench/bench-batch \
+	$(EXTRA_PROGRAMS_SOAK)
 bench_bench_batch_CPPFLAGS = $(UNIT_CPPFLAGS)
 bench_bench_batch_LDADD = $(UNIT_LDADD)
 bench_bench_dyn_CPPFLAGS = $(UNIT_CPPFLAGS)
