@@ -397,10 +397,10 @@ traj_run_begin(traj *t, const model *m, int64_t n, sd_err *err)
  * most samples a period has written so far (each of the last keep is at
  * most that), so that the period does not overwrite any sample of the
  * keep - 1 before it.  The ring is copied in order into a larger one (at
- * least half again as large; at most four times its first size, which
- * traj_mem_estimate counts, and TRAJ_HIST_MAX); when memory is short
- * it stays, and the window held is then shorter (the figures say which
- * periods they draw). */
+ * least half again as large, at most four times its first size and
+ * TRAJ_HIST_MAX; traj_mem_estimate counts the first size only, as its
+ * comment says); when memory is short it stays, and the window held is
+ * then shorter (the figures say which periods they draw). */
 static void
 hist_room(traj *t)
 {

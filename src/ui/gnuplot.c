@@ -457,7 +457,10 @@ child_exec(const char *prog, int screen, int in, int logfd, int report, int fig)
     if (dup2(in, 0) < 0 || dup2(logfd, 1) < 0 || dup2(logfd, 2) < 0)
         _exit(127);
     close(in);
-    /* The figure's file as fd 3, kept open across exec. */
+    /* The figure's file as fd 3, kept open across exec (the report pipe
+     * moved off 3 first, should it be there). */
+    if (fig >= 0 && report == 3 && (report = fcntl(3, F_DUPFD_CLOEXEC, 4)) < 0)
+        _exit(127);
     if (fig >= 0 && (fig == 3 ? fcntl(3, F_SETFD, 0) : dup2(fig, 3)) < 0)
         _exit(127);
     if (access("/dev/stdin", R_OK) == 0)

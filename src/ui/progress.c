@@ -117,25 +117,34 @@ progress_estimate(struct session *s, const char *what, const char *desc, double 
         return;
     if (periods * (double)s->params.steps < 4e8)
         return;
-    if (sess_model(s) != 0)
+    /* A model of its own: a failing build is the command's to report
+     * (sess_model would print it here, and the command again). */
+    model m;
+    sd_err err;
+    model_init(&m);
+    if (model_build(&m, &s->params, sess_geom(s), &s->pipe.mesh, &err) != SD_OK) {
+        model_free(&m);
         return;
+    }
     double best = HUGE_VAL;
     for (int k = 0; k < 2; k++) {
         traj t;
-        sd_err err;
         traj_init(&t);
         t.no_hist = 1;
         double t0 = progress_now();
-        int rc = traj_reset(&t, &s->mdl, &err);
+        int rc = traj_reset(&t, &m, &err);
         if (rc == SD_OK)
-            rc = traj_run(&t, &s->mdl, PROBE_PERIODS, NULL, &err);
+            rc = traj_run(&t, &m, PROBE_PERIODS, NULL, &err);
         double dt = progress_now() - t0;
         traj_free(&t);
-        if (rc != SD_OK)
+        if (rc != SD_OK) {
+            model_free(&m);
             return;   /* the command itself will say what is wrong */
+        }
         if (dt < best)
             best = dt;
     }
+    model_free(&m);
     threads = threads > 0 ? threads : 1;
     double sec = periods * best / PROBE_PERIODS / threads;
     if (!(sec >= 5.0))
