@@ -187,11 +187,11 @@ has "... the same" err "basins: 16 points with keep 100000 need about 24234 MiB"
 run "fewer points in flight need less: -j 1 --lanes 1" 1 -j 1 --lanes 1 -c "set mem_limit 64" \
     -c "map omega 0.5 1 4 Fm 0.1 0.2 4 --transient 1 --keep 100000"
 has "... the logs of 1 point" err "map: 16 points with keep 100000 need about 1560 MiB (each with its Poincare points, and the cache's copy; 1512 MiB of it the event logs of the 1 computed at a time)"
-run "sweep transitions of a long keep: refused, the sweep stays" 1 $pin \
-    -c "sweep omega 0.5 1 3 --transient 5 --keep 20000" -c "set mem_limit 64" \
+run "sweep transitions of 16 points in flight: refused, the sweep stays" 1 $pin \
+    -c "sweep omega 0.5 1 20 --transient 5 --keep 400" -c "set mem_limit 64" \
     -c "sweep transitions" -c "sweep table"
-has "... with its estimate" err "sweep transitions: 3 points with keep 20000 need about 909 MiB"
-has "... and the sweep is still there" out "^omega  *lambda  *x_min"
+has "... with its estimate" err "sweep transitions: 20 points with keep 400 need about 98 MiB (each with its Poincare points, and the cache's copy; 98 MiB of it the event logs of the 16 computed at a time)"
+has "... and the sweep is still there" out "^ *omega  *lambda  *x_min"
 run "a refused sweep changes nothing: the last sweep stays" 1 \
     -c "sweep omega 1 2 3 --transient 5 --keep 10" -c "set mem_limit 16" \
     -c "sweep omega 0.5 2.5 1000000" -c "sweep table"
