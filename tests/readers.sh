@@ -160,9 +160,9 @@ has "the state stays at period 20" out "^period 20, "
 # Poincare points, and the cache a copy; each of the points computed at a
 # time, -j times --lanes of them, its trajectory's logs at their largest):
 # found by the command fuzzer, a sweep of 783101 points took seconds to
-# allocate before Ctrl-C was seen.  -j 2 --lanes 8 pins the points in
+# allocate before Ctrl-C was seen.  -j 1 --lanes 16 pins the points in
 # flight (16), so the figures are the same on every machine.
-pin="-j 2 --lanes 8"
+pin="-j 1 --lanes 16"
 run "10^6 sweep points at keep 200: refused by mem_limit" 1 $pin -c "sweep omega 0.5 2.5 1000000"
 has "the estimate is given" err "sweep: 1000000 points with keep 200 need about 7754 MiB (each with its Poincare points, and the cache's copy; 64 MiB of it the event logs of the 16 computed at a time), more than mem_limit 2048 MiB; nothing run"
 run "a map of 10^6 cells: refused" 1 $pin -c "map omega 0.5 2.5 1000 Fm 0 0.2 1000"
