@@ -94,6 +94,21 @@ ok "load refuses a truncated file, naming the row" "[ $? = 1 ] && grep -q 'map l
 "$S" -b --no-init -c "map load many.map" > /dev/null 2> em
 ok "a header promising 400000 rows fails at the first missing one" \
    "[ $? = 1 ] && grep -q 'map load: many.map: row 6: not a spurdyn sweep file' em"
+# The header's lines come in any order, each once: a rows line before
+# range2 is checked against it when the header is complete (it read 0 rows
+# and crashed, found by fuzz-map), a repeated line is refused.
+(sed -n '1,2p' j1.map; echo "rows 0"; sed -n '3,6p' j1.map; sed -n '8,$p' j1.map) > zero.map
+"$S" -b --no-init -c "map load zero.map" > /dev/null 2> em
+ok "load refuses a map of 0 rows before it reads one" \
+   "[ $? = 1 ] && grep -q \"map load: zero.map: line 3: bad map header line 'rows 0'\" em"
+(sed -n '1,2p' j1.map; echo "rows 2"; sed -n '3,6p' j1.map; sed -n '8,$p' j1.map) > early.map
+"$S" -b --no-init -c "map load early.map" > /dev/null 2> em
+ok "load refuses a rows line that is not range2's, whatever its place" \
+   "[ $? = 1 ] && grep -q \"map load: early.map: line 7: the header's rows (2) are not range2's 5\" em"
+(sed -n '1,3p' j1.map; sed -n '3,$p' j1.map) > twice.map
+"$S" -b --no-init -c "map load twice.map" > /dev/null 2> em
+ok "load refuses a repeated header line" \
+   "[ $? = 1 ] && grep -q \"map load: twice.map: line 4: bad map header line 'key \" em"
 
 # Extending N1 on the same step: only the new cells (2 columns x 5 rows).
 "$S" -b --no-init -c "map load j1.map; map omega 0.8 1.8 11 Fm 0.05 0.15 5; export map ext.dat" \

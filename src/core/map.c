@@ -288,7 +288,7 @@ map_read_header(FILE *f, struct map_header *h, sd_err *err)
             return -1;
         }
         char *end;
-        int ok = 1;
+        int ok = 1, had = got;
         if (strncmp(line, "key ", 4) == 0 && strlen(line + 4) == 16) {
             snprintf(h->key, sizeof h->key, "%s", line + 4);
             got |= 1;
@@ -309,13 +309,19 @@ map_read_header(FILE *f, struct map_header *h, sd_err *err)
             h->sn = (int)b;
             got |= 8;
         } else if (strncmp(line, "rows ", 5) == 0) {
+            errno = 0;
             long v = strtol(line + 5, &end, 10);
-            ok = !(*end != '\0' || v != h->n2);
+            /* Checked against range2 below: the lines come in any order. */
+            ok = !(end == line + 5 || *end != '\0' || errno != 0 || v < 2
+                   || v > MAP_MAX_CELLS / 2);
             h->nrows = (int)v;
             got |= 16;
         } else {
             ok = 0;
         }
+        /* Each line once: a second one would be read over the first. */
+        if (ok && got == had)
+            ok = 0;
         if (!ok) {
             sd_err_set(err, SD_EINVAL, "line %ld: bad map header line '%.60s'", no, line);
             free(line);
@@ -323,6 +329,11 @@ map_read_header(FILE *f, struct map_header *h, sd_err *err)
         }
     }
     free(line);
+    if (h->nrows != h->n2) {
+        sd_err_set(err, SD_EINVAL, "line %ld: the header's rows (%d) are not range2's %d",
+                   no, h->nrows, h->n2);
+        return -1;
+    }
     return 0;
 }
 
