@@ -238,53 +238,73 @@ tests_ui_test_replay_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests
 tests_ui_test_replay_LDADD = $(UI_LIBS)
 
 # ===================== Fuzzing (tests/fuzz) =====================
-# Four libFuzzer harnesses: one command line of a batch session, the
-# gear-file reader, the sweep-file reader, `spurdyn merge`.  Every build
-# links each with tests/fuzz/regress-main.c into tests/fuzz/regress-NAME,
-# which make check runs over the saved inputs (tests/fuzz/regress.sh);
-# ./configure --enable-fuzz CC=clang also links them with libFuzzer into
-# tests/fuzz/fuzz-NAME, which `make fuzz` runs (tests/fuzz/run.sh).
-FUZZ_NAMES = cmd gear sweep merge
-FUZZ_COMMON = tests/fuzz/fuzz.h tests/fuzz/fuzz-common.c
+# Seven libFuzzer harnesses: one command line of a batch session, the
+# gear-file reader, the sweep-, map- and basins-file readers (mutated field
+# by field, keys made whole: tests/fuzz/fuzz-files.c), `spurdyn merge`, and
+# one session across many commands.  Every build links each with
+# tests/fuzz/regress-main.c into tests/fuzz/regress-NAME, which make check
+# runs over the saved inputs (tests/fuzz/regress.sh); ./configure
+# --enable-fuzz CC=clang also links them with libFuzzer into
+# tests/fuzz/fuzz-NAME, which `make fuzz` and `make fuzz-long` run
+# (tests/fuzz/run.sh, tests/fuzz/long.sh).
+FUZZ_NAMES = cmd gear sweep merge map basins session
+FUZZ_COMMON = tests/fuzz/fuzz.h tests/fuzz/fuzz-common.c tests/fuzz/fuzz-files.c
 FUZZ_CPPFLAGS = $(UI_CPPFLAGS) -I$(top_srcdir)/tests/fuzz
-FUZZ_REGRESS = tests/fuzz/regress-cmd tests/fuzz/regress-gear tests/fuzz/regress-sweep \
-	tests/fuzz/regress-merge
+FUZZ_REGRESS = tests/fuzz/regress-cmd tests/fuzz/regress-gear tests/fuzz/regress-sweep tests/fuzz/regress-merge tests/fuzz/regress-map tests/fuzz/regress-basins tests/fuzz/regress-session
 check_PROGRAMS += $(FUZZ_REGRESS)
-tests_fuzz_regress_cmd_SOURCES = tests/fuzz/fuzz-cmd.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
-tests_fuzz_regress_gear_SOURCES = tests/fuzz/fuzz-gear.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
-tests_fuzz_regress_sweep_SOURCES = tests/fuzz/fuzz-sweep.c tests/fuzz/regress-main.c \
-	$(FUZZ_COMMON)
-tests_fuzz_regress_merge_SOURCES = tests/fuzz/fuzz-merge.c tests/fuzz/regress-main.c \
-	$(FUZZ_COMMON)
-tests_fuzz_regress_cmd_CPPFLAGS = $(FUZZ_CPPFLAGS)
-tests_fuzz_regress_gear_CPPFLAGS = $(FUZZ_CPPFLAGS)
-tests_fuzz_regress_sweep_CPPFLAGS = $(FUZZ_CPPFLAGS)
-tests_fuzz_regress_merge_CPPFLAGS = $(FUZZ_CPPFLAGS)
-tests_fuzz_regress_cmd_LDADD = $(UI_LIBS)
-tests_fuzz_regress_gear_LDADD = $(UI_LIBS)
-tests_fuzz_regress_sweep_LDADD = $(UI_LIBS)
-tests_fuzz_regress_merge_LDADD = $(UI_LIBS)
-FUZZ_PROGS = tests/fuzz/fuzz-cmd tests/fuzz/fuzz-gear tests/fuzz/fuzz-sweep \
-	tests/fuzz/fuzz-merge
+FUZZ_PROGS = tests/fuzz/fuzz-cmd tests/fuzz/fuzz-gear tests/fuzz/fuzz-sweep tests/fuzz/fuzz-merge tests/fuzz/fuzz-map tests/fuzz/fuzz-basins tests/fuzz/fuzz-session
 if ENABLE_FUZZ
 noinst_PROGRAMS = $(FUZZ_PROGS)
 endif
+tests_fuzz_regress_cmd_SOURCES = tests/fuzz/fuzz-cmd.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
+tests_fuzz_regress_cmd_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_cmd_LDADD = $(UI_LIBS)
 tests_fuzz_fuzz_cmd_SOURCES = tests/fuzz/fuzz-cmd.c $(FUZZ_COMMON)
-tests_fuzz_fuzz_gear_SOURCES = tests/fuzz/fuzz-gear.c $(FUZZ_COMMON)
-tests_fuzz_fuzz_sweep_SOURCES = tests/fuzz/fuzz-sweep.c $(FUZZ_COMMON)
-tests_fuzz_fuzz_merge_SOURCES = tests/fuzz/fuzz-merge.c $(FUZZ_COMMON)
 tests_fuzz_fuzz_cmd_CPPFLAGS = $(FUZZ_CPPFLAGS)
-tests_fuzz_fuzz_gear_CPPFLAGS = $(FUZZ_CPPFLAGS)
-tests_fuzz_fuzz_sweep_CPPFLAGS = $(FUZZ_CPPFLAGS)
-tests_fuzz_fuzz_merge_CPPFLAGS = $(FUZZ_CPPFLAGS)
 tests_fuzz_fuzz_cmd_LDFLAGS = $(FUZZ_LDFLAGS)
-tests_fuzz_fuzz_gear_LDFLAGS = $(FUZZ_LDFLAGS)
-tests_fuzz_fuzz_sweep_LDFLAGS = $(FUZZ_LDFLAGS)
-tests_fuzz_fuzz_merge_LDFLAGS = $(FUZZ_LDFLAGS)
 tests_fuzz_fuzz_cmd_LDADD = $(UI_LIBS)
+tests_fuzz_regress_gear_SOURCES = tests/fuzz/fuzz-gear.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
+tests_fuzz_regress_gear_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_gear_LDADD = $(UI_LIBS)
+tests_fuzz_fuzz_gear_SOURCES = tests/fuzz/fuzz-gear.c $(FUZZ_COMMON)
+tests_fuzz_fuzz_gear_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_gear_LDFLAGS = $(FUZZ_LDFLAGS)
 tests_fuzz_fuzz_gear_LDADD = $(UI_LIBS)
+tests_fuzz_regress_sweep_SOURCES = tests/fuzz/fuzz-sweep.c tests/fuzz/fuzz-filemut.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
+tests_fuzz_regress_sweep_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_sweep_LDADD = $(UI_LIBS)
+tests_fuzz_fuzz_sweep_SOURCES = tests/fuzz/fuzz-sweep.c tests/fuzz/fuzz-filemut.c $(FUZZ_COMMON)
+tests_fuzz_fuzz_sweep_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_sweep_LDFLAGS = $(FUZZ_LDFLAGS)
 tests_fuzz_fuzz_sweep_LDADD = $(UI_LIBS)
+tests_fuzz_regress_merge_SOURCES = tests/fuzz/fuzz-merge.c tests/fuzz/fuzz-filemut.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
+tests_fuzz_regress_merge_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_merge_LDADD = $(UI_LIBS)
+tests_fuzz_fuzz_merge_SOURCES = tests/fuzz/fuzz-merge.c tests/fuzz/fuzz-filemut.c $(FUZZ_COMMON)
+tests_fuzz_fuzz_merge_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_merge_LDFLAGS = $(FUZZ_LDFLAGS)
 tests_fuzz_fuzz_merge_LDADD = $(UI_LIBS)
+tests_fuzz_regress_map_SOURCES = tests/fuzz/fuzz-map.c tests/fuzz/fuzz-filemut.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
+tests_fuzz_regress_map_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_map_LDADD = $(UI_LIBS)
+tests_fuzz_fuzz_map_SOURCES = tests/fuzz/fuzz-map.c tests/fuzz/fuzz-filemut.c $(FUZZ_COMMON)
+tests_fuzz_fuzz_map_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_map_LDFLAGS = $(FUZZ_LDFLAGS)
+tests_fuzz_fuzz_map_LDADD = $(UI_LIBS)
+tests_fuzz_regress_basins_SOURCES = tests/fuzz/fuzz-basins.c tests/fuzz/fuzz-filemut.c tests/fuzz/regress-main.c $(FUZZ_COMMON)
+tests_fuzz_regress_basins_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_basins_LDADD = $(UI_LIBS)
+tests_fuzz_fuzz_basins_SOURCES = tests/fuzz/fuzz-basins.c tests/fuzz/fuzz-filemut.c $(FUZZ_COMMON)
+tests_fuzz_fuzz_basins_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_basins_LDFLAGS = $(FUZZ_LDFLAGS)
+tests_fuzz_fuzz_basins_LDADD = $(UI_LIBS)
+tests_fuzz_regress_session_SOURCES = tests/fuzz/fuzz-session.c tests/fuzz/regress-main.c $(FUZZ_COMMON) tests/ui/cmdgen.c tests/ui/cmdgen.h
+tests_fuzz_regress_session_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_regress_session_LDADD = $(UI_LIBS)
+tests_fuzz_fuzz_session_SOURCES = tests/fuzz/fuzz-session.c $(FUZZ_COMMON) tests/ui/cmdgen.c tests/ui/cmdgen.h
+tests_fuzz_fuzz_session_CPPFLAGS = $(FUZZ_CPPFLAGS)
+tests_fuzz_fuzz_session_LDFLAGS = $(FUZZ_LDFLAGS)
+tests_fuzz_fuzz_session_LDADD = $(UI_LIBS)
 # make fuzz [FUZZ_SECONDS=N] [FUZZ_RUNS=N] [FUZZ_TARGETS='cmd gear']
 # [FUZZ_CMD_BUDGET_MS=MS]: each target in turn, in one process, for N seconds
 # (default 60) or N executions, on a working corpus under
@@ -303,6 +323,29 @@ fuzz:
 	  FUZZ_CMD_BUDGET_MS='$(FUZZ_CMD_BUDGET_MS)' $(SHELL) $(srcdir)/tests/fuzz/run.sh $(abs_top_builddir)/tests/fuzz \
 	  $(abs_top_srcdir)/tests/fuzz $(FUZZ_TARGETS)
 .PHONY: fuzz
+# make fuzz-long [FUZZ_LONG_GOAL=N] [FUZZ_LONG_TURN=S] [FUZZ_LONG_HOURS=H]
+# [FUZZ_TARGETS=...] [FUZZ_LONG_FG=1]: every target in turns of S seconds
+# (default 900) until each has N executions (default 10^7) in all, the
+# totals, coverage and findings kept in tests/fuzz/STATUS.md of the source
+# tree (tests/fuzz/long.sh); in the background under nice -n 19 (log:
+# tests/fuzz/fuzz-long.log), in the foreground with FUZZ_LONG_FG=1.
+FUZZ_LONG_GOAL = 10000000
+FUZZ_LONG_TURN = 900
+FUZZ_LONG_HOURS = 0
+FUZZ_LONG_FG =
+fuzz-long:
+	@if test -z "$(FUZZ_LDFLAGS)"; then \
+	  echo "make fuzz-long: configure with --enable-fuzz CC=clang first"; exit 1; fi
+	$(MAKE) $(AM_MAKEFLAGS) $(FUZZ_PROGS)
+	@set -- $(SHELL) $(srcdir)/tests/fuzz/long.sh $(abs_top_builddir)/tests/fuzz \
+	  $(abs_top_srcdir)/tests/fuzz $(FUZZ_TARGETS); \
+	export FUZZ_LONG_GOAL='$(FUZZ_LONG_GOAL)' FUZZ_LONG_TURN='$(FUZZ_LONG_TURN)' \
+	  FUZZ_LONG_HOURS='$(FUZZ_LONG_HOURS)' FUZZ_CMD_BUDGET_MS='$(FUZZ_CMD_BUDGET_MS)'; \
+	if test -n "$(FUZZ_LONG_FG)"; then nice -n 19 "$$@"; else \
+	  nohup nice -n 19 "$$@" > tests/fuzz/fuzz-long.log 2>&1 < /dev/null & \
+	  echo "make fuzz-long: running in the background (pid $$!), log tests/fuzz/fuzz-long.log;" \
+	    "tests/fuzz/STATUS.md is updated after every turn"; fi
+.PHONY: fuzz-long
 
 CLI_TESTS = tests/cli/set-show.sd tests/cli/atomic.sd tests/cli/units.sd \
 	tests/cli/gear.sd tests/cli/source.sd tests/cli/help.sd \
@@ -369,7 +412,7 @@ AM_TESTS_ENVIRONMENT = SPURDYN=$(abs_top_builddir)/src/spurdyn; \
 
 EXTRA_DIST = bootstrap README.md COPYING doc man/spurdyn.1.in data tests/tap.h tests/fixtures.h tests/mat2.h tests/lsan.supp \
 	tests/features.sh tests/tui/lib.sh tests/reproduce.sh tests/paper-default.expect tests/pngink.py \
-	$(SH_TESTS) .ci/run tests/fuzz/run.sh
+	$(SH_TESTS) .ci/run tests/fuzz/run.sh tests/fuzz/long.sh tests/fuzz/STATUS.md
 # make check-valgrind: a representative batch session (a run, impacts,
 # exports, a sweep on -j 2, save and replay) under valgrind memcheck, which
 # must be clean; the suppressions and their reasons are in tests/valgrind.supp.

@@ -103,10 +103,12 @@ adopt(basins *b, map *m, int stride, int early, int nref, uint64_t ref_hash, sd_
             return rc;
         }
         if (b->nref != nref || b->ref_hash != ref_hash) {
+            const int mine = b->nref;
+            const uint64_t mine_hash = b->ref_hash;
             basins_free(b);
             return sd_err_set(err, SD_EINVAL, "the references (%d, %016" PRIx64 ") do not "
-                              "follow from the coarse cells: edited, or another version",
-                              nref, ref_hash);
+                              "follow from the coarse cells (%d, %016" PRIx64 "): edited, or "
+                              "another version", nref, ref_hash, mine, mine_hash);
         }
     } else {
         b->nref = nref;
@@ -191,9 +193,11 @@ basins_read(FILE *f, basins *b, sd_err *err)
     rc = adopt(b, &m, stride, early, nref, ref, err);
     map_free(&m);
     if (rc == SD_OK && b->key != key) {
+        const uint64_t mine = b->key;
         basins_free(b);
         return sd_err_set(err, SD_EINVAL, "the basins key %016" PRIx64 " does not match its "
-                          "contents: edited, or written by another version", key);
+                          "contents (%016" PRIx64 "): edited, or written by another version",
+                          key, mine);
     }
     return rc;
 

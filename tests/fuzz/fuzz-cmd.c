@@ -95,10 +95,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
     struct session s;
     fuzz_session_begin(&s);
-    s.params.transient = 4;
-    s.params.keep = 8;
-    s.params.steps = 64;
-    s.params.mem_limit = 64;
+    fuzz_session_small(&s);
     FILE *f = fmemopen(line, n + 1, "r");
     if (f != NULL) {
         fuzz_budget_start(budget_ms);

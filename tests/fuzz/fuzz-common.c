@@ -144,6 +144,15 @@ fuzz_strict(void)
     return e != NULL && e[0] != '\0';
 }
 
+/* The harnesses' LLVMFuzzerInitialize unless one defines its own (weak):
+ * fuzz_setup alone. */
+__attribute__((weak)) int
+LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    fuzz_setup(argc, argv);
+    return 0;
+}
+
 /* ===================== Sessions ===================== */
 
 static sd_pipeline tables;
@@ -166,6 +175,15 @@ fuzz_session_begin(struct session *s)
     s->jobs = 1;
     s->out = devnull;
     sd_interrupted = 0;
+}
+
+void
+fuzz_session_small(struct session *s)
+{
+    s->params.transient = 4;
+    s->params.keep = 8;
+    s->params.steps = 64;
+    s->params.mem_limit = 64;
 }
 
 void

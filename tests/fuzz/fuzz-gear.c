@@ -12,13 +12,6 @@
 #include "session.h"
 
 int
-LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    fuzz_setup(argc, argv);
-    return 0;
-}
-
-int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char line[80];

@@ -19,6 +19,8 @@
 
 struct session;
 
+/* fuzz-common.c defines LLVMFuzzerInitialize (fuzz_setup) for the harnesses
+ * that need no more; fuzz-filemut.c the file harnesses' custom mutator. */
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -40,6 +42,9 @@ int fuzz_strict(void);
  * tables kept from the previous one; fuzz_session_end frees it and keeps
  * its tables (updated to the defaults at the next begin). */
 void fuzz_session_begin(struct session *s);
+/* Short runs for the command harnesses: transient 4, keep 8, steps 64 and
+ * mem_limit 64 instead of the defaults (an input may set them back). */
+void fuzz_session_small(struct session *s);
 void fuzz_session_end(struct session *s);
 
 /* From fuzz_budget_start on, once ms milliseconds of wall time have passed,
@@ -62,5 +67,30 @@ const char *fuzz_file(int k, const void *data, size_t size);
  * grid, and a million-point header would only measure calloc. */
 #define FUZZ_MAX_SWEEP_POINTS 20000
 char *fuzz_sweep_fix_keys(const char *text, size_t size, size_t *n);
+
+/* ===== fuzz-files.c: sweep, map and basins files ===== */
+
+enum { FUZZ_SWEEP, FUZZ_MAP, FUZZ_BASINS };
+/* The kind a file's first line names, -1 for none. */
+int fuzz_file_kind(const char *text, size_t size);
+/* fuzz_sweep_fix_keys for any kind: a map's or basins file's rows each
+ * as a sweep, then its outer keys (the map's; the basins file's grid key,
+ * references and key) from what its reader computes.  NULL: skip it. */
+char *fuzz_fix_file(const char *text, size_t size, size_t *n);
+/* The harnesses' LLVMFuzzerCustomMutator: one to three edits of the lines
+ * and fields of a file (a field set to an edge value, another word of the
+ * file or a near number, in every row's header alike half of the time; a
+ * line deleted, repeated, swapped, moved; the file cut short; a word
+ * dropped or added; libFuzzer's byte mutations on one line), or, one time
+ * in ten and for what is not such a file, libFuzzer's own mutation.  The
+ * harness makes the keys whole before it loads the result. */
+size_t fuzz_mutate_fields(uint8_t *data, size_t size, size_t max, unsigned seed);
+/* Make the keys of a file whole, write it to a file of the scratch
+ * directory's memory and run `cmds` (';'-separated) with every %s replaced
+ * by its path in a fresh session.  Returns 1 when the first command (the load)
+ * succeeded; counts those in fuzz_loaded.  With SPURDYN_FUZZ_STRICT set, a
+ * load that fails aborts, named by `who`. */
+int fuzz_load_file(const uint8_t *data, size_t size, const char *cmds, const char *who);
+extern long fuzz_loaded;
 
 #endif /* SD_FUZZ_H */

@@ -4,7 +4,13 @@
  * LLVMFuzzerTestOneInput, in name order.  make check replays
  * tests/fuzz/regress/ and the seeds this way (tests/fuzz/regress.sh); a
  * crash or a sanitizer report fails the test.  Prints one line per input
- * on stderr and "N inputs" at the end.
+ * on stderr and "N inputs, L loaded" at the end (L: the inputs a file
+ * harness loaded).
+ *
+ * With SPURDYN_FUZZ_MUTATE=K in the environment, each input is then also
+ * run K times more, mutated by the harness's LLVMFuzzerCustomMutator (seeds
+ * 1..K, each from the input itself): the field mutator and the key repair
+ * run in every make check, without libFuzzer.
  */
 #include <config.h>
 #include <dirent.h>
@@ -13,6 +19,11 @@
 #include <string.h>
 #include <sys/stat.h>
 #include "fuzz.h"
+
+size_t LLVMFuzzerCustomMutator(uint8_t *data, size_t size, size_t max, unsigned seed)
+    __attribute__((weak));
+
+static int mutations;
 
 static int
 run_file(const char *path)
@@ -47,12 +58,32 @@ run_file(const char *path)
     fprintf(stderr, "input %s (%zu bytes)\n", path, n);
     /* A copy of exactly n bytes, so that ASan sees a read past the end. */
     unsigned char *exact = malloc(n ? n : 1);
-    if (exact == NULL)
+    if (exact == NULL) {
+        free(buf);
         return -1;
+    }
     memcpy(exact, buf, n);
-    free(buf);
     LLVMFuzzerTestOneInput(exact, n);
     free(exact);
+    if (mutations > 0 && LLVMFuzzerCustomMutator != NULL) {
+        size_t max = 2 * n + 65536;
+        unsigned char *m = malloc(max);
+        if (m == NULL) {
+            free(buf);
+            return -1;
+        }
+        for (int j = 1; j <= mutations; j++) {
+            memcpy(m, buf, n);
+            size_t len = LLVMFuzzerCustomMutator(m, n, max, (unsigned)j);
+            if ((exact = malloc(len ? len : 1)) == NULL)
+                break;
+            memcpy(exact, m, len);
+            LLVMFuzzerTestOneInput(exact, len);
+            free(exact);
+        }
+        free(m);
+    }
+    free(buf);
     return 0;
 }
 
@@ -70,6 +101,8 @@ main(int argc, char **argv)
     char **paths = calloc((size_t)argc, sizeof *paths);
     for (int i = 1; i < argc; i++)
         paths[i] = realpath(argv[i], NULL);
+    const char *mu = getenv("SPURDYN_FUZZ_MUTATE");
+    mutations = mu != NULL ? atoi(mu) : 0;
     LLVMFuzzerInitialize(&argc, &argv);
     for (int i = 1; i < argc; i++) {
         struct stat st;
@@ -109,6 +142,6 @@ main(int argc, char **argv)
     for (int i = 1; i < argc; i++)
         free(paths[i]);
     free(paths);
-    fprintf(stderr, "%d inputs\n", count);
+    fprintf(stderr, "%d inputs, %ld loaded\n", count, fuzz_loaded);
     return status;
 }

@@ -26,9 +26,14 @@ for name in "$@"; do
     limit="-max_total_time=$secs${runs:+ -runs=$runs}"
     dict=
     [ -f "$src/$name.dict" ] && dict="-dict=$src/$name.dict"
-    [ "$name" = merge ] && [ -f "$src/sweep.dict" ] && dict="-dict=$src/sweep.dict"
-    # Sweep files are about 3 KB, merges of several shards longer.
-    case $name in sweep|merge) maxlen=32768 ;; *) maxlen=4096 ;; esac
+    case $name in merge|map|basins) dict="-dict=$src/grid.dict" ;; esac
+    # Sweep files are about 3 KB, maps and basins grids up to 30 KB, merges
+    # of several shards longer.
+    case $name in
+        sweep) maxlen=32768 ;;
+        map|basins|merge) maxlen=65536 ;;
+        *) maxlen=4096 ;;
+    esac
     log=$build/fuzz-$name.log
     # -timeout: the command harness stops a command after 100 ms (or
     # $FUZZ_CMD_BUDGET_MS, which it reads itself); 10 s is a hang.

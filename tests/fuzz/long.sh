@@ -1,0 +1,98 @@
+#!/bin/sh
+# long.sh - `make fuzz-long`: fuzz every target to a goal of executions,
+# in turns, and keep the record in tests/fuzz/STATUS.md.
+#   long.sh BUILD_FUZZ_DIR SRC_FUZZ_DIR NAME...
+#
+# The goal is $FUZZ_LONG_GOAL executions per target (default 10^7),
+# counted over every run: STATUS.md holds each target's total so far, so a
+# run that is stopped (or a machine that is rebooted) goes on from there,
+# and the working corpus BUILD/corpus/NAME (what run.sh uses) keeps what
+# the earlier runs found.  Each turn gives one target that is short of the
+# goal $FUZZ_LONG_TURN seconds (default 900) through run.sh, then writes
+# STATUS.md: the executions so far, the edges and features covered at the
+# end of the turn, the corpus, the findings (BUILD/findings/NAME-*, each an
+# open finding until it is fixed and moved to SRC/regress/NAME), the
+# seconds spent and the date.  $FUZZ_LONG_HOURS (default 0: none) ends the
+# run after that many hours even if some target is short.
+#
+# make fuzz-long starts this in the background with nice -n 19; its log is
+# BUILD/fuzz-long.log.  Exit status: 1 if any target has open findings.
+set -u
+build=$1 src=$2
+shift 2
+goal=${FUZZ_LONG_GOAL:-10000000}
+turn=${FUZZ_LONG_TURN:-900}
+hours=${FUZZ_LONG_HOURS:-0}
+status_md=$src/STATUS.md
+started=$(date +%s)
+
+# The field N (2: executions, 7: seconds) of NAME's row in STATUS.md, 0 if none.
+field() {
+    [ -f "$status_md" ] || { echo 0; return; }
+    v=$(awk -F'|' -v n="$1" -v f="$2" \
+        '{ t = $2; gsub(/[ `]/, "", t); if (t == n) { v = $(f + 1); gsub(/[ ,]/, "", v); print v; exit } }' \
+        "$status_md")
+    echo "${v:-0}"
+}
+
+# STATUS.md with NAME's row replaced (written beside it and renamed).
+update() {  # NAME EXECS COV FT CORPUS FINDINGS SECONDS
+    tmp=$status_md.tmp.$$
+    {
+        echo "# Fuzzing status"
+        echo
+        echo "Written by \`make fuzz-long\` (tests/fuzz/long.sh) after each turn of a"
+        echo "target; do not edit by hand. Executions and seconds are totals over every"
+        echo "run since the table was started; edges (libFuzzer's \`cov\`) and features"
+        echo "(\`ft\`) are those of the working corpus at the end of the target's last"
+        echo "turn; findings are the crash, leak, timeout and out-of-memory inputs of"
+        echo "that build not yet fixed and moved to tests/fuzz/regress/. Goal: $goal"
+        echo "executions per target. Build: $(cat "$build/../../config.log" 2>/dev/null \
+            | sed -n 's/^  \$ .*configure /configure /p' | head -n 1)"
+        echo
+        echo "| target | executions | edges | features | corpus | findings | seconds | updated |"
+        echo "|---|---|---|---|---|---|---|---|"
+        for t in $all; do
+            if [ "$t" = "$1" ]; then
+                echo "| $t | $2 | $3 | $4 | $5 | $6 | $7 | $(date -u +%Y-%m-%dT%H:%MZ) |"
+            elif [ -f "$status_md" ] && grep -q "^| $t |" "$status_md"; then
+                grep "^| $t |" "$status_md" | head -n 1
+            fi
+        done
+    } > "$tmp" && mv -f "$tmp" "$status_md"
+}
+
+all="$*"
+open=0
+while :; do
+    short=
+    for name in $all; do
+        [ "$(field "$name" 2)" -lt "$goal" ] && short="$short $name"
+    done
+    [ -z "$short" ] && break
+    for name in $short; do
+        if [ "$hours" != 0 ] && [ $(( $(date +%s) - started )) -ge $(( hours * 3600 )) ]; then
+            echo "long.sh: $hours h reached; short of the goal:$short"
+            exit $open
+        fi
+        before=$(ls "$build/findings" 2>/dev/null | grep -c "^$name-")
+        t0=$(date +%s)
+        FUZZ_SECONDS=$turn FUZZ_RUNS= sh "$(dirname "$0")/run.sh" "$build" "$src" "$name"
+        secs=$(( $(date +%s) - t0 ))
+        log=$build/fuzz-$name.log
+        ran=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+        last=$(grep -E '^#[0-9]+' "$log" | tail -n 1)
+        cov=$(echo "$last" | sed -n 's/.* cov: \([0-9]*\).*/\1/p')
+        ft=$(echo "$last" | sed -n 's/.* ft: \([0-9]*\).*/\1/p')
+        corpus=$(ls "$build/corpus/$name" | wc -l)
+        found=$(ls "$build/findings" 2>/dev/null | grep -c "^$name-")
+        [ "$found" -gt 0 ] && open=1
+        execs=$(( $(field "$name" 2) + ${ran:-0} ))
+        total=$(( $(field "$name" 7) + secs ))
+        update "$name" "$execs" "${cov:-?}" "${ft:-?}" "$corpus" "$found" "$total"
+        echo "long.sh: $name: +${ran:-0} executions ($execs of $goal), cov ${cov:-?}," \
+            "$((found - before)) new findings"
+    done
+done
+echo "long.sh: every target has $goal executions"
+exit $open
