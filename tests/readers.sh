@@ -155,6 +155,14 @@ run "a refused run changes nothing" 1 -c "run 20; set keep 1000000 mem_limit 64"
     -c "state"
 has "refused with the estimate" err "run: 10 periods with keep 1000000 and steps 512 need about 196 MiB, more than mem_limit 64 MiB; nothing run"
 has "the state stays at period 20" out "^period 20, "
+# What cannot be estimated is bounded as it grows: the history ring grows
+# while impact episodes write more samples a period than its first size
+# holds; at mem_limit it stops (a shorter window, a warning), the run goes on.
+B="set mesh_stiffness square Fm 0.1 xi 0.15 eps 0.2 omega 1.5 keep 2000"
+run "the ring's growth stops at mem_limit" 0 -c "$B mem_limit 80; run 2100"
+has "with a warning that names mem_limit" err "warning: run: the time history holds fewer than the last 2000 periods: its samples reached what mem_limit 80 MiB leaves it"
+run "with room it grows, silently" 0 -c "$B mem_limit 200; run 2100"
+hasnt "no warning" err "warning"
 
 # --- And a sweep's, map's or basins grid's (each point keeps its keep
 # Poincare points, and the cache a copy; each of the points computed at a

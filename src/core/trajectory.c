@@ -297,6 +297,26 @@ traj_mem_estimate(const traj *t, const model *m, int64_t n, int from_rest)
     return bytes;
 }
 
+void
+traj_set_budget(traj *t, const model *m, int64_t n, int from_rest, double bytes)
+{
+    t->hist_short = 0;
+    t->hist_most = 0;
+    if (!(bytes > 0.0))
+        return;
+    /* The ring's part of the estimate is its present or first size; what
+     * the rest leaves is the most it may hold. */
+    double keep = m->keep > 0 ? m->keep : 1;
+    double ring = t->hist.buf == NULL || t->hist_keep != (int)keep || t->hist_nivl != m->nivl
+                      ? fmin(keep * ((double)m->nivl + TRAJ_HIST_SLACK), (double)TRAJ_HIST_MAX)
+                      : (double)t->hist.cap;
+    double left = bytes - (traj_mem_estimate(t, m, n, from_rest)
+                           - ring * (double)sizeof(integ_sample));
+    double most = left / (double)sizeof(integ_sample);
+    t->hist_most = most < ring ? (size_t)ring : most >= (double)TRAJ_HIST_MAX
+                                                    ? TRAJ_HIST_MAX : (size_t)most;
+}
+
 static int
 grow_points(traj *t, sd_err *err)
 {
@@ -399,8 +419,9 @@ traj_run_begin(traj *t, const model *m, int64_t n, sd_err *err)
  * keep - 1 before it.  The ring is copied in order into a larger one (at
  * least half again as large, at most four times its first size and
  * TRAJ_HIST_MAX; traj_mem_estimate counts the first size only, as its
- * comment says); when memory is short it stays, and the window held is
- * then shorter (the figures say which periods they draw). */
+ * comment says, and traj_set_budget may bound it lower); when memory is
+ * short it stays, and the window held is then shorter (the figures say
+ * which periods they draw). */
 static void
 hist_room(traj *t)
 {
@@ -412,6 +433,12 @@ hist_room(traj *t)
     double want = ((double)t->hist_keep + 1.0) * (double)t->hist_pp;
     size_t first = (size_t)t->hist_keep * (size_t)(t->hist_nivl + TRAJ_HIST_SLACK);
     size_t most = first <= TRAJ_HIST_MAX / 4 ? 4 * first : TRAJ_HIST_MAX;
+    if (t->hist_most > 0 && t->hist_most < most) {
+        /* mem_limit's share (traj_set_budget). */
+        most = t->hist_most > r->cap ? t->hist_most : r->cap;
+        if (want > (double)most)
+            t->hist_short = 1;
+    }
     if (want <= (double)r->cap || r->cap >= most)
         return;
     size_t cap = r->cap + r->cap / 2;

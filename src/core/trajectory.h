@@ -125,6 +125,11 @@ typedef struct traj {
     uint64_t hist_mark;       /* hist.total at the start of the period in hand */
     size_t hist_pp;           /* most samples a period has written to it */
     int hist_marked;          /* hist_mark is of the period before */
+    size_t hist_most;         /* the most samples mem_limit leaves the ring
+                                 (traj_set_budget; 0: no bound but its own) */
+    int hist_short;           /* 1: the ring stopped short of what a period
+                                 wanted because of hist_most (since the
+                                 last traj_set_budget) */
     int no_hist;              /* 1: no ring at all (a sweep's point reads no
                                  samples; 16 lanes of rings of 100 periods are
                                  21 MB the lanes would write through the cache) */
@@ -187,6 +192,14 @@ void traj_run_end(traj *t, int64_t k);
  * estimate for refusing a run before it starts (a double: it may exceed
  * size_t's range in the arithmetic, never in a real allocation). */
 double traj_mem_estimate(const traj *t, const model *m, int64_t n, int from_rest);
+/* The bound the estimate cannot give up front: the history ring grows
+ * while periods write more samples than its first size holds (impact
+ * episodes' sub-steps, to at most 4 times).  After traj_set_budget(t, m, n,
+ * from_rest, bytes) it grows only as far as leaves the rest of what
+ * traj_mem_estimate counts within `bytes` (the window held is then
+ * shorter, as when memory is short, and t->hist_short says so); bytes <= 0
+ * removes the bound. */
+void traj_set_budget(traj *t, const model *m, int64_t n, int from_rest, double bytes);
 /* The most a study's point (a fresh trajectory without a history ring,
  * as the sweep runner keeps one) of `periods` periods keeping `keep` may
  * come to hold: the event ring at its largest (64 events a kept period,

@@ -32,6 +32,9 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
                    s->params.mem_limit);
         return CMD_ERROR;
     }
+    /* And what cannot be estimated, bounded as it grows: the history
+     * ring's growth (impact episodes' sub-steps) stops at mem_limit. */
+    traj_set_budget(t, &s->mdl, want, restart, (double)s->params.mem_limit * 1048576.0);
     char desc[80];
     snprintf(desc, sizeof desc, "%ld periods", want);
     progress_estimate(s, "run", desc, (double)want, 1);
@@ -66,6 +69,10 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
         s->progress = NULL;
         progress_end(&pr);
     }
+    if (t->hist_short)
+        sess_warn(s, "run: the time history holds fewer than the last %d periods: its "
+                  "samples reached what mem_limit %d MiB leaves it (`set mem_limit N` raises "
+                  "it)", s->params.keep, s->params.mem_limit);
     if (rc == SD_EINTR) {
         sess_error(s, "run: interrupted after %lld of %ld periods (kept; `run` continues)",
                    (long long)done, n);

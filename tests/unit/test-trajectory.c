@@ -173,6 +173,43 @@ test_hist_window(const sd_params *p0)
     model_free(&m);
 }
 
+/* mem_limit binds what the estimate cannot foresee: the same growing ring
+ * under traj_set_budget with a budget that leaves it only its first size
+ * stops there (its window is then shorter, and hist_short says so), while
+ * a budget of twice the estimate lets it grow as before; bytes <= 0 lifts
+ * the bound. */
+static void
+test_hist_budget(const sd_params *p0)
+{
+    sd_params p = *p0;
+    model m;
+    traj t, u;
+    sd_err e;
+    p.keep = 50;
+    p.omega = 1.5;
+    model_init(&m);
+    traj_init(&t);
+    traj_init(&u);
+    int rc = model_build(&m, &p, &G, NULL, &e);
+    size_t first = (size_t)p.keep * (size_t)(m.nivl + 16);
+    double need = traj_mem_estimate(&t, &m, 130, 1);
+    traj_set_budget(&t, &m, 130, 1, need);
+    rc |= traj_run(&t, &m, 130, NULL, &e);
+    ok(rc == SD_OK && t.hist.cap == first && traj_hist_count(&t) == first && t.hist_short,
+       "budget: the ring stays at its first size (%zu of %zu samples), and says so",
+       t.hist.cap, first);
+    traj_set_budget(&u, &m, 130, 1, 2.0 * need);
+    rc = traj_run(&u, &m, 130, NULL, &e);
+    ok(rc == SD_OK && u.hist.cap > first && !u.hist_short,
+       "budget: twice the estimate lets it grow (%zu samples)", u.hist.cap);
+    ok(memcmp(&t.st, &u.st, sizeof t.st) == 0, "budget: the motion is the same to the bit");
+    traj_set_budget(&t, &m, 70, 0, 0.0);
+    ok(t.hist_most == 0 && !t.hist_short, "budget: 0 lifts the bound");
+    traj_free(&t);
+    traj_free(&u);
+    model_free(&m);
+}
+
 /* The event ring starts small and doubles while it has not wrapped: it
  * must keep exactly what a ring of its full size keeps.  Two runs that
  * differ only in keep (8: a ring of TRAJ_EVENTS_MIN events; 400: 25600)
@@ -326,6 +363,7 @@ main(void)
     base(&p);
     p.impacts = SD_IMPACTS_BOUNDARY;
     test_hist_window(&p);
+    test_hist_budget(&p);
     base(&p);
     p.impacts = SD_IMPACTS_BOUNDARY;
     test_event_ring(&p);
