@@ -13,7 +13,11 @@
 # end of the turn, the corpus, the findings (BUILD/findings/NAME-*, each an
 # open finding until it is fixed and moved to SRC/regress/NAME), the
 # seconds spent and the date.  $FUZZ_LONG_HOURS (default 0: none) ends the
-# run after that many hours even if some target is short.
+# run after that many hours even if some target is short.  An input is a
+# hang after $FUZZ_TIMEOUT seconds of wall time (default 60 here, 10 in
+# make fuzz): under nice -n 19 beside a build, 10 s of wall time can pass
+# without a slice of the processor (the first run found such a "timeout"
+# that takes 0.2 s alone; it is kept in tests/fuzz/regress/basins/).
 #
 # make fuzz-long starts this in the background with nice -n 19; its log is
 # BUILD/fuzz-long.log.  Exit status: 1 if any target has open findings.
@@ -77,7 +81,8 @@ while :; do
         fi
         before=$(ls "$build/findings" 2>/dev/null | grep -c "^$name-")
         t0=$(date +%s)
-        FUZZ_SECONDS=$turn FUZZ_RUNS= sh "$(dirname "$0")/run.sh" "$build" "$src" "$name"
+        FUZZ_SECONDS=$turn FUZZ_RUNS= FUZZ_TIMEOUT=${FUZZ_TIMEOUT:-60} \
+            sh "$(dirname "$0")/run.sh" "$build" "$src" "$name"
         secs=$(( $(date +%s) - t0 ))
         log=$build/fuzz-$name.log
         ran=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)

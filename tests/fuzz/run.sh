@@ -13,6 +13,10 @@ set -u
 build=$1 src=$2
 shift 2
 secs=${FUZZ_SECONDS:-60}
+# A hang: no input takes a second on an idle machine; long.sh, niced beside
+# other work, allows more (FUZZ_TIMEOUT=60), as a starved process can wait
+# that long for the processor.
+tmo=${FUZZ_TIMEOUT:-10}
 runs=${FUZZ_RUNS:-}
 status=0
 mkdir -p "$build/findings"
@@ -39,7 +43,7 @@ for name in "$@"; do
     # $FUZZ_CMD_BUDGET_MS, which it reads itself); 10 s is a hang.
     # -close_fd_mask=3: the program's own output and errors are not wanted.
     echo "fuzz $name: $prog $limit (log $log)"
-    "$prog" $limit -timeout=10 -rss_limit_mb=2048 -max_len="$maxlen" \
+    "$prog" $limit -timeout="$tmo" -rss_limit_mb=2048 -max_len="$maxlen" \
         -close_fd_mask=3 -print_final_stats=1 $dict \
         -artifact_prefix="$build/findings/$name-" "$corpus" > "$log" 2>&1
     rc=$?
