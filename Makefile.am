@@ -17,7 +17,8 @@ CORE_SOURCES = src/core/sd.h src/core/sd.c \
 CORE_MESH_SOURCES = src/core/pcurve.h src/core/pcurve.c src/core/mesh.h src/core/mesh.c \
 	src/core/stiffness.h src/core/stiffness.c src/core/loadshare.h src/core/loadshare.c \
 	src/core/friction.h src/core/friction.c src/core/impact.h src/core/impact.c \
-	src/core/meshforce.h src/core/meshforce.c src/core/pipeline.h src/core/pipeline.c
+	src/core/meshforce.h src/core/meshforce.c src/core/pipeline.h src/core/pipeline.c \
+	src/core/operating.h src/core/operating.c
 # Dynamics (model, integrator, trajectory, analyses).
 CORE_DYN_SOURCES = src/core/model.h src/core/model.c src/core/integrate.h \
 	src/core/integrate-internal.h src/core/integrate.c src/core/integrate-step.c \
@@ -99,13 +100,14 @@ gearsdir = $(pkgdatadir)/gears
 # (doc/CLUSTER.md).
 clusterdir = $(pkgdatadir)/cluster
 cluster_DATA = data/cluster/mpi.slurm data/cluster/shards.slurm
-gears_DATA = data/gears/reference.gear
+gears_DATA = data/gears/reference.gear data/gears/industrial.gear
 examplesdir = $(pkgdatadir)/examples
 paperdir = $(pkgdatadir)/paper
 paper_DATA = data/paper/table9-case1.sd data/paper/table9-case2.sd data/paper/table9-case3.sd \
 	data/paper/table9-case4.sd data/paper/s44-startup.sd data/paper/s47-damping.sd \
 	data/paper/table10-omega.sd
 examples_DATA = data/examples/mesh.sd data/examples/impact.sd data/examples/meshcycle.sd \
+	data/examples/industrial.sd \
 	data/examples/operating-points.sd data/examples/startup.sd data/examples/figures.sd \
 	$(FIGURE_EXAMPLES)
 # One command file per figure type, each writing its PNGs in the current
@@ -119,7 +121,7 @@ FIGURE_EXAMPLES = data/examples/fig-stiffness.sd data/examples/fig-loadshare.sd 
 UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params tests/unit/test-reading
 UNIT_TESTS += tests/unit/test-stiffness tests/unit/test-loadshare tests/unit/test-friction \
 	tests/unit/test-impact tests/unit/test-meshforce tests/unit/test-pipeline \
-	tests/unit/test-keys
+	tests/unit/test-keys tests/unit/test-operating
 check_PROGRAMS = $(UNIT_TESTS) tests/numdiff
 tests_numdiff_LDADD = -lm
 UNIT_CPPFLAGS = $(AM_CPPFLAGS) $(GSL_CFLAGS) -I$(top_srcdir)/tests
@@ -145,6 +147,8 @@ tests_unit_test_pipeline_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_pipeline_LDADD = $(UNIT_LDADD)
 tests_unit_test_keys_CPPFLAGS = $(UNIT_CPPFLAGS)
 tests_unit_test_keys_LDADD = $(UNIT_LDADD)
+tests_unit_test_operating_CPPFLAGS = $(UNIT_CPPFLAGS)
+tests_unit_test_operating_LDADD = $(UNIT_LDADD)
 # Readers of hostile input: bounded lines, invisible bytes, stored values (issue 12).
 UNIT_TESTS += tests/unit/test-readers
 tests_unit_test_readers_CPPFLAGS = $(UNIT_CPPFLAGS)
@@ -378,6 +382,8 @@ SH_TESTS += tests/basins.sh
 # The lanes: byte-identical sweep, map and basins files at any --lanes and -j (issue 22).
 SH_TESTS += tests/lanes.sh
 SH_TESTS += tests/start.sh
+# The operating point: rpm, N m, um to omega, Fm, eps (issue 27).
+SH_TESTS += tests/operating.sh
 SH_TESTS += tests/readme.sh
 SH_TESTS += tests/verdicts.sh
 # The golden comparator of the CLI tests: numbers within tolerance, layout exact.

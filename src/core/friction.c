@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <string.h>
+#include "operating.h"
 #include "stiffness.h"
 
 const double fric_xu_b[9] = {
@@ -31,9 +32,11 @@ fric_op_init(fric_op *op, const sd_params *p, const geom_pair *g, sd_err *err)
     if (!(p->roughness > 0.0))
         return sd_err_set(err, SD_EINVAL, "roughness must be positive, got %g m",
                           p->roughness);
-    if (!(p->I1 > 0.0 && p->I2 > 0.0))
+    double I[2];
+    stiff_inertia(p, g, I);
+    if (!(I[0] > 0.0 && I[1] > 0.0))
         return sd_err_set(err, SD_EINVAL, "inertias must be positive (I1 %g, I2 %g kg m^2)",
-                          p->I1, p->I2);
+                          I[0], I[1]);
     if (!(p->E1 > 0.0 && p->E2 > 0.0 && p->face1 > 0.0 && p->face2 > 0.0))
         return sd_err_set(err, SD_EINVAL, "moduli and face widths must be positive");
     op->g = *g;
@@ -42,14 +45,17 @@ fric_op_init(fric_op *op, const sd_params *p, const geom_pair *g, sd_err *err)
     op->power = p->power;
     op->Omega[0] = 2.0 * M_PI * p->speed / 60.0;
     op->Omega[1] = op->Omega[0] * g->z[0] / g->z[1];
-    op->F = p->power / (op->Omega[0] * g->rb[0]);
+    /* The load of the given torque, or as it always was (P/(Omega rb), in
+     * that order: the same doubles as before torque existed). */
+    op->F = p->torque_mode == SD_TORQUE_VALUE ? p->torque / g->rb[0]
+                                               : p->power / (op->Omega[0] * g->rb[0]);
     op->Estar = fric_estar(p->E1, p->nu1, p->E2, p->nu2);
     op->Bc = p->face1 < p->face2 ? p->face1 : p->face2;
     op->nu0 = p->viscosity;
     op->S = p->roughness;
-    op->I[0] = p->I1;
-    op->I[1] = p->I2;
-    op->m_e = stiff_m_e(g, p->I1, p->I2);
+    op->I[0] = I[0];
+    op->I[1] = I[1];
+    op->m_e = stiff_m_e(g, I[0], I[1]);
     return SD_OK;
 }
 

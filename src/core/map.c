@@ -59,7 +59,7 @@ map_init(map *mp, const map_spec *spec, const sd_params *base, sd_err *err)
     int p2_tables = (mp->pd2->stages & SWEEP_TABLE_STAGES) != 0;
     for (int j = 0; j < s.n2; j++) {
         sd_params b = *base;
-        param_value v = {sweep_value(&mp->axis, j), 0};
+        param_value v = params_number(mp->pd2, sweep_value(&mp->axis, j));
         params_store(&b, mp->pd2, &v);
         if ((rc = sweep_init(&mp->rows[j], &s.row, &b, err)) != SD_OK) {
             mp->nrows = j;

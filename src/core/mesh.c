@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 #include "loadshare.h"
+#include "operating.h"
 
 void
 mesh_tables_init(mesh_tables *t)
@@ -187,9 +188,11 @@ mesh_build_stiffness(const sd_params *p, const geom_pair *g, mesh_tables *t, sd_
     int st = check_table_size(p, g, err);
     if (st != SD_OK)
         return st;
-    if (!(p->I1 > 0.0 && p->I2 > 0.0))
+    double I[2];
+    stiff_inertia(p, g, I);
+    if (!(I[0] > 0.0 && I[1] > 0.0))
         return sd_err_set(err, SD_EINVAL, "inertias must be positive (I1 %g, I2 %g kg m^2)",
-                          p->I1, p->I2);
+                          I[0], I[1]);
     st = stiff_init(&m, p, g, err);
     if (st != SD_OK)
         return st;
@@ -217,7 +220,7 @@ mesh_build_stiffness(const sd_params *p, const geom_pair *g, mesh_tables *t, sd_
         free_aside(nw, idx, n);
         return st;
     }
-    m_e = stiff_m_e(g, p->I1, p->I2);
+    m_e = stiff_m_e(g, I[0], I[1]);
     commit_aside(t, nw, idx, n);
     t->k_av = k_av;
     t->m_e = m_e;
@@ -283,7 +286,9 @@ mesh_build_contact(const sd_params *p, const geom_pair *g, mesh_tables *t, sd_er
         return st;
     }
     commit_aside(t, nw, idx, n);
-    t->Lambda = fric_lambda(g, p->I1, p->I2, g->s[GEOM_P]);
+    double I[2];
+    stiff_inertia(p, g, I);
+    t->Lambda = fric_lambda(g, I[0], I[1], g->s[GEOM_P]);
     t->have_contact = 1;
     return SD_OK;
 }
@@ -295,7 +300,7 @@ mesh_derive(const sd_params *p, const geom_pair *g, const mesh_tables *t, mesh_d
     out->m_e = t->m_e;
     out->k_av = t->k_av;
     out->omega_n = t->omega_n;
-    out->torque = p->power / Om;
+    out->torque = op_torque(p);
     out->force = out->torque / g->rb[0];
     out->T = geom_mesh_period(g, p->speed);
     out->w_h = Om * g->z[0];

@@ -44,9 +44,11 @@ mforce_prepare(mforce_setup *su, const sd_params *p, const stiff_model *m, sd_er
 
     memset(su, 0, sizeof *su);
     su->g = *g;
-    if (!(p->I1 > 0.0 && p->I2 > 0.0))
+    double I[2];
+    stiff_inertia(p, g, I);
+    if (!(I[0] > 0.0 && I[1] > 0.0))
         return sd_err_set(err, SD_EINVAL, "inertias must be positive");
-    su->m_e = stiff_m_e(g, p->I1, p->I2);
+    su->m_e = stiff_m_e(g, I[0], I[1]);
     su->n = p->contact_index;
     su->e = p->restitution;
     su->preload = p->preload;

@@ -59,6 +59,11 @@ static const unit_def units[] = {
     {SD_DIM_STIFFNESS, "N/um", 1e6},
     {SD_DIM_STIFFNESS, "MN/m", 1e6},
     {SD_DIM_STIFFNESS, "GN/m", 1e9},
+    {SD_DIM_TORQUE, "Nm", 1.0},
+    {SD_DIM_TORQUE, "N.m", 1.0},
+    {SD_DIM_TORQUE, "kNm", 1e3},
+    {SD_DIM_DENSITY, "kg/m3", 1.0},
+    {SD_DIM_DENSITY, "g/cm3", 1e3},
 };
 #define N_UNITS (sizeof units / sizeof units[0])
 
@@ -86,6 +91,8 @@ params_units(int dim)
         [SD_DIM_VISCOSITY] = "Pas Pa.s mPas cP",
         [SD_DIM_INERTIA] = "kgm2 kgmm2 gmm2",
         [SD_DIM_STIFFNESS] = "N/m N/um MN/m GN/m",
+        [SD_DIM_TORQUE] = "Nm N.m kNm",
+        [SD_DIM_DENSITY] = "kg/m3 g/cm3",
     };
     return (dim >= 0 && dim < SD_DIM_COUNT) ? lists[dim] : "";
 }
@@ -108,6 +115,10 @@ static const char *const w_figstyle[] = {"paper", "screen", NULL};
 static const char *const w_tip[] = {"derived", NULL};
 static const char *const w_backlash[] = {"unset", NULL};
 static const char *const w_impk[] = {"event", "mi", NULL};
+static const char *const w_mapping[] = {"dimensionless", "operating", NULL};
+static const char *const w_torque[] = {"derived", NULL};
+static const char *const w_ste[] = {"unset", NULL};
+static const char *const w_inertia[] = {"given", "solid", NULL};
 
 #define G SD_ST_GEOM
 #define M SD_ST_MESH
@@ -120,14 +131,22 @@ static const char *const w_impk[] = {"event", "mi", NULL};
 /* Copied by model_build, and reaching both the trajectory and its analysis. */
 #define DY (SD_ST_MODEL | SD_ST_TRAJ | SD_ST_ANALYSIS)
 
+/* The last argument of X_*: 1 for the parameters added after the file
+ * formats (late), through L_*. */
+#define X_REAL(n, g, f, dim, u, lo, hi, d, st, h, late) \
+    {n, g, SD_PT_REAL, OFF(f), 0, dim, u, lo, hi, NULL, d, 0, st, h, late}
+#define X_ENUM(n, g, f, w, d, st, h, late) \
+    {n, g, SD_PT_ENUM, OFF(f), 0, SD_DIM_NONE, "", 0, 0, w, d, 0, st, h, late}
+#define X_RENUM(n, g, f, fm, w, dim, u, lo, hi, d, dm, st, h, late) \
+    {n, g, SD_PT_REALENUM, OFF(f), OFF(fm), dim, u, lo, hi, w, d, dm, st, h, late}
 #define P_INT(n, g, f, u, lo, hi, d, st, h) \
-    {n, g, SD_PT_INT, OFF(f), 0, SD_DIM_NONE, u, lo, hi, NULL, d, 0, st, h}
-#define P_REAL(n, g, f, dim, u, lo, hi, d, st, h) \
-    {n, g, SD_PT_REAL, OFF(f), 0, dim, u, lo, hi, NULL, d, 0, st, h}
-#define P_ENUM(n, g, f, w, d, st, h) \
-    {n, g, SD_PT_ENUM, OFF(f), 0, SD_DIM_NONE, "", 0, 0, w, d, 0, st, h}
-#define P_RENUM(n, g, f, fm, w, dim, u, lo, hi, d, dm, st, h) \
-    {n, g, SD_PT_REALENUM, OFF(f), OFF(fm), dim, u, lo, hi, w, d, dm, st, h}
+    {n, g, SD_PT_INT, OFF(f), 0, SD_DIM_NONE, u, lo, hi, NULL, d, 0, st, h, 0}
+#define P_REAL(...) X_REAL(__VA_ARGS__, 0)
+#define P_ENUM(...) X_ENUM(__VA_ARGS__, 0)
+#define P_RENUM(...) X_RENUM(__VA_ARGS__, 0)
+#define L_REAL(...) X_REAL(__VA_ARGS__, 1)
+#define L_ENUM(...) X_ENUM(__VA_ARGS__, 1)
+#define L_RENUM(...) X_RENUM(__VA_ARGS__, 1)
 
 const param_desc params_table[] = {
     /* gear */
@@ -257,6 +276,21 @@ const param_desc params_table[] = {
     /* After mem_limit, for the same reason; display only, so no key moves. */
     P_ENUM("figure_style", "display", figure_style, w_figstyle, SD_FIGSTYLE_PAPER, DI,
            "gnuplot figures: paper (text and lines for one 85 mm journal column) or screen"),
+    /* Added after the file formats (late: at their defaults they change no
+     * key and no file).  The operating point and real masses (MODEL.md 6.7):
+     * under mapping operating, omega follows speed, Fm the torque and
+     * backlash, eps the static TE (when given) and backlash. */
+    L_ENUM("mapping", "operating", mapping, w_mapping, SD_MAP_DIMENSIONLESS, S,
+           "omega, Fm, eps as set (dimensionless), or from speed, torque, static_te, backlash"),
+    L_RENUM("torque", "operating", torque, torque_mode, w_torque, SD_DIM_TORQUE, "Nm", 1e-6,
+            1e9, 0.0, SD_TORQUE_DERIVED, C | S,
+            "pinion torque T_p (derived: power/speed)"),
+    L_RENUM("static_te", "operating", ste, ste_mode, w_ste, SD_DIM_LENGTH, "um", 0.0, 10e-3, 0.0,
+            SD_STE_UNSET, S, "static transmission error amplitude e_a (mapping operating)"),
+    L_ENUM("inertia", "gear", inertia, w_inertia, SD_INERTIA_GIVEN, M | C | S,
+           "polar inertias: I1 and I2 as given, or of solid steel blanks from the geometry"),
+    L_REAL("blank_density", "gear", density, SD_DIM_DENSITY, "kg/m3", 1e3, 3e4, 7850.0, M | C | S,
+           "density of the blanks for inertia solid"),
 };
 const size_t params_count = sizeof params_table / sizeof params_table[0];
 
@@ -398,6 +432,13 @@ int
 pr_realenum_is_value(const param_desc *d, int mode)
 {
     return mode >= pr_nwords(d->words);
+}
+
+param_value
+params_number(const param_desc *d, double x)
+{
+    param_value v = {x, d->type == SD_PT_REALENUM ? pr_nwords(d->words) : 0};
+    return v;
 }
 
 int
@@ -589,7 +630,7 @@ params_hash(const sd_params *p, unsigned mask)
     uint64_t h = SD_HASH_INIT;
     for (size_t i = 0; i < params_count; i++) {
         const param_desc *d = &params_table[i];
-        if ((d->stages & mask) == 0)
+        if ((d->stages & mask) == 0 || (d->late && !params_is_changed(p, d)))
             continue;
         param_value v;
         params_load(p, d, &v);

@@ -35,6 +35,10 @@ enum { SD_FIGSTYLE_PAPER, SD_FIGSTYLE_SCREEN };
 enum { SD_TIP_DERIVED = 0, SD_TIP_VALUE = 1 };
 enum { SD_BACKLASH_UNSET = 0, SD_BACKLASH_VALUE = 1 };
 enum { SD_IMPK_EVENT = 0, SD_IMPK_MI = 1, SD_IMPK_VALUE = 2 };
+enum { SD_TORQUE_DERIVED = 0, SD_TORQUE_VALUE = 1 };
+enum { SD_STE_UNSET = 0, SD_STE_VALUE = 1 };
+enum { SD_MAP_DIMENSIONLESS, SD_MAP_OPERATING };
+enum { SD_INERTIA_GIVEN, SD_INERTIA_SOLID };
 
 typedef struct sd_params {
     /* gear */
@@ -104,6 +108,15 @@ typedef struct sd_params {
     int mem_limit;            /* MiB a run may allocate (checked before it starts) */
     /* display, after mem_limit for the same reason */
     int figure_style;         /* SD_FIGSTYLE_*: gnuplot figures sized for print or screen */
+    /* Added after the file formats (param_desc.late): the operating point
+     * and real masses (MODEL.md 6.7). */
+    int mapping;              /* SD_MAP_*: omega, Fm, eps set, or from speed, torque, ste */
+    int torque_mode;          /* SD_TORQUE_DERIVED (power/speed) or SD_TORQUE_VALUE */
+    double torque;            /* pinion torque T_p, N m (used when torque_mode is VALUE) */
+    int ste_mode;             /* SD_STE_UNSET or SD_STE_VALUE */
+    double ste;               /* static transmission error amplitude e_a, m */
+    int inertia;              /* SD_INERTIA_*: I1, I2 as given, or of solid blanks */
+    double density;           /* blank density for inertia solid, kg/m^3 */
 } sd_params;
 
 /* Pipeline stages (bit masks).  A parameter's tags in the registry are
@@ -132,6 +145,7 @@ enum { SD_PT_INT, SD_PT_REAL, SD_PT_ENUM, SD_PT_REALENUM };
 enum {
     SD_DIM_NONE, SD_DIM_LENGTH, SD_DIM_ANGLE, SD_DIM_PRESSURE, SD_DIM_SPEED,
     SD_DIM_POWER, SD_DIM_VISCOSITY, SD_DIM_INERTIA, SD_DIM_STIFFNESS,
+    SD_DIM_TORQUE, SD_DIM_DENSITY,
     SD_DIM_COUNT
 };
 
@@ -149,6 +163,10 @@ typedef struct param_desc {
     int def_mode;             /* REALENUM default mode */
     unsigned stages;          /* SD_ST_* read by */
     const char *help;         /* one line */
+    int late;                 /* 1: added after the file formats; at its default
+                                 it is neither hashed into a key nor written to
+                                 a sweep file, so the keys and files of before
+                                 hold (params_is_default) */
 } param_desc;
 
 /* A parsed value, before it is stored. */
@@ -166,6 +184,9 @@ void params_default(sd_params *p);
 /* Find a parameter by exact name or unique prefix.  On failure returns NULL,
  * fills err (SD_EAMBIG listing candidates, SD_ENOTFOUND with a suggestion). */
 const param_desc *params_lookup(const char *name, sd_err *err);
+/* The value x of d as a number: for a word-or-value parameter (torque,
+ * backlash, ...) with the mode that makes it a value (a swept point). */
+param_value params_number(const param_desc *d, double x);
 /* Nearest parameter name to a misspelling, or NULL if nothing is close. */
 const char *params_suggest(const char *name);
 

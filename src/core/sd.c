@@ -147,6 +147,7 @@ sd_strerror(int code)
     case SD_EIO: return "input/output error";
     case SD_EAMBIG: return "ambiguous name";
     case SD_ENOTFOUND: return "unknown name";
+    case SD_EPOINT: return "operating point out of the model's range";
     case SD_EVENT: return "event";
     default: return gsl_strerror(code);
     }

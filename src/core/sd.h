@@ -28,6 +28,7 @@ enum {
     SD_EIO = 1029,              /* file could not be read or written */
     SD_EAMBIG = 1030,           /* ambiguous name */
     SD_ENOTFOUND = 1031,        /* unknown name */
+    SD_EPOINT = 1032,           /* an operating point the model cannot take (op_resolve) */
     SD_EVENT = 1100             /* informational: an event ended the step */
 };
 

@@ -385,6 +385,23 @@ stiff_mean(const stiff_model *m, int side, double kappa, double *mean, sd_err *e
     return SD_OK;
 }
 
+void
+stiff_inertia(const sd_params *p, const geom_pair *g, double I[2])
+{
+    I[0] = p->I1;
+    I[1] = p->I2;
+    if (p->inertia != SD_INERTIA_SOLID)
+        return;
+    const double B[2] = {p->face1, p->face2};
+    for (int l = 0; l < 2; l++) {
+        /* A disc of the pitch radius with the bore the foundation term
+         * assumes (r_int = hub_ratio r_f): the teeth's missing and added
+         * material about the pitch circle roughly cancel (MODEL.md 5.2). */
+        const double r = g->r[l], ri = p->hub_ratio * g->rf[l];
+        I[l] = 0.5 * M_PI * p->density * B[l] * (r * r * r * r - ri * ri * ri * ri);
+    }
+}
+
 double
 stiff_m_e(const geom_pair *g, double I1, double I2)
 {

@@ -114,6 +114,11 @@ int stiff_mean(const stiff_model *m, int side, double kappa, double *mean, sd_er
 double stiff_double_k(double c11, double c22, double c12);
 double stiff_double_L1(double c11, double c22, double c12);
 
+/* The polar inertias the model uses, kg m^2 (MODEL.md 5.2): I1, I2 as given
+ * (inertia given), or those of solid blanks (inertia solid): discs of the
+ * pitch radius r and face width B with the bore r_int = hub_ratio r_f,
+ * I = pi rho B (r^4 - r_int^4)/2. */
+void stiff_inertia(const sd_params *p, const geom_pair *g, double I[2]);
 /* Equivalent mass m_e = 1/(rb_p^2/I_p + rb_g^2/I_g), kg (MODEL.md 5.2). */
 double stiff_m_e(const geom_pair *g, double I1, double I2);
 

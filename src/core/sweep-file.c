@@ -75,6 +75,10 @@ sw_write_keyed(FILE *f, const sweep *sw, sw_key_fn key, const void *ctx, sd_err 
               s->transient, s->keep, s->lyap, s->chunk, s->tables, sw->shard_i, sw->shard_n);
     for (size_t k = 0; k < params_count; k++) {
         param_value v;
+        /* A late parameter at its default is not written (the reader
+         * starts from the defaults): files of before stay as they were. */
+        if (params_table[k].late && !params_is_changed(&sw->base, &params_table[k]))
+            continue;
         params_load(&sw->base, &params_table[k], &v);
         sd_buf_printf(&b, "par %s %d %.17g\n", params_table[k].name, v.mode, v.x);
     }

@@ -10,6 +10,7 @@
 #include <omp.h>
 #endif
 #include "period.h"
+#include "operating.h"
 #include "start.h"
 #include "lyapunov.h"
 #include "orbit.h"
@@ -91,7 +92,7 @@ point_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, double
             double *v0, sd_err *err)
 {
     sd_params p = sw->base;
-    param_value v = {x, 0};
+    param_value v = params_number(sw->pd, x);
     params_store(&p, sw->pd, &v);
     p.transient = sw->spec.transient;
     p.keep = sw->spec.keep;
@@ -105,6 +106,11 @@ point_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, double
         g = &w->pipe.geom;
         tab = need ? &w->pipe.mesh : NULL;
     }
+    /* Under mapping operating the point's speed, torque, backlash and
+     * static TE give its omega, Fm and eps (MODEL.md 6.7). */
+    int orc = op_resolve(&p, g, tab, err);
+    if (orc != SD_OK)
+        return orc;
     if (x0 != NULL) {
         sd_start st = {.kind = SD_START_NOIMPACT, .periods = sw->spec.transient};
         int rc = sd_start_state(&st, &p, g, tab, env->cancel, x0, v0, err);

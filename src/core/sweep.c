@@ -324,7 +324,7 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
     const param_desc *d = sw_find_param(s.param, err);
     if (d == NULL)
         return SD_ENOTFOUND;
-    if (d->type != SD_PT_INT && d->type != SD_PT_REAL)
+    if (d->type != SD_PT_INT && d->type != SD_PT_REAL && d->type != SD_PT_REALENUM)
         return sd_err_set(err, SD_EINVAL, "%s is not a number (a sweep needs a scalar "
                           "parameter)", d->name);
     if (strcmp(d->name, "transient") == 0 || strcmp(d->name, "keep") == 0)
@@ -370,6 +370,10 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
     q.transient = s.transient;
     q.keep = s.keep;
     uint64_t h = sw_hash_i(params_hash(&q, SWEEP_STAGES), SWEEP_FORMAT);
+    /* Under mapping operating the backlash is an input of every point (the
+     * length unit of Fm and eps), not only of what they mean. */
+    if (q.mapping == SD_MAP_OPERATING)
+        h = sw_hash_d(sw_hash_i(h, q.backlash_mode), q.backlash);
     h = sw_hash_i(h, s.tables);
     sw->base_key = sd_hash_bytes(h, d->name, strlen(d->name));
     h = sw_hash_d(sw->base_key, sw->grid.h);
@@ -458,7 +462,7 @@ static double
 tol_at(const sweep *sw, double x)
 {
     sd_params p = sw->base;
-    param_value v = {x, 0};
+    param_value v = params_number(sw->pd, x);
     params_store(&p, sw->pd, &v);
     return p.period_tol * (p.D > 0.0 ? p.D : 1.0);
 }

@@ -22,12 +22,16 @@ arg_axis(struct session *s, char **argv, char *name, size_t n, double *from, dou
     snprintf(name, n, "%s", d->name);
     /* The core names a parameter that cannot be mapped; parse values only
      * for those that can. */
-    if (d->type != SD_PT_INT && d->type != SD_PT_REAL)
+    if (d->type != SD_PT_INT && d->type != SD_PT_REAL && d->type != SD_PT_REALENUM)
         return 0;
     param_value v;
     for (int k = 0; k < 2; k++) {
         if (params_parse(d, argv[1 + k], &v, &e) != SD_OK) {
             sess_error(s, "map: %s", e.msg);
+            return -1;
+        }
+        if (d->type == SD_PT_REALENUM && v.mode != params_number(d, 0.0).mode) {
+            sess_error(s, "map: %s takes numbers here, got '%s'", d->name, argv[1 + k]);
             return -1;
         }
         *(k == 0 ? from : to) = v.x;

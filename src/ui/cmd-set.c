@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cmd.h"
+#include "core/operating.h"
 #include "session.h"
 #include "util.h"
 
@@ -15,6 +16,8 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
     char **argv = a->argv;
     sd_params p = s->params, before = s->params;
     sd_err err;
+    const param_desc **named = xmalloc((size_t)argc * sizeof *named);
+    int nnamed = 0;
 
     for (int i = 1; i < argc; i++) {
         char *name, *value;
@@ -35,6 +38,7 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
         } else {
             sess_error(s, "set: parameter '%s' has no value (usage: set NAME VALUE...)",
                        argv[i]);
+            free(named);
             return CMD_ERROR;
         }
         const param_desc *d = params_lookup(name, &err);
@@ -49,6 +53,7 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
             }
             else
                 sess_error(s, "%s", err.msg);
+            free(named);
             return CMD_ERROR;
         }
         /* "set module 4 mm": a unit of the parameter's dimension as the next
@@ -65,12 +70,31 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
         free(joined);
         if (prc != SD_OK) {
             sess_error(s, "%s", err.msg);
+            free(named);
             return CMD_ERROR;
         }
         params_store(&p, d, &v);
+        named[nnamed++] = d;
     }
-    if (sess_commit_params(s, &p, &err) != SD_OK) {
-        sess_error(s, "gear pair refused: %s; nothing changed", err.msg);
+    /* Under mapping operating omega, Fm (and eps with ste given) follow from
+     * the operating point: setting one is refused, naming its inputs. */
+    for (int i = 0; i < nnamed; i++) {
+        const param_desc *d = named[i];
+        if (op_follows(&p, d)) {
+            free(named);
+            sess_error(s, "set: %s follows from the operating point under mapping operating "
+                       "(set %s instead, or mapping dimensionless); nothing changed", d->name,
+                       strcmp(d->name, "omega") == 0 ? "speed"
+                       : strcmp(d->name, "Fm") == 0 ? "torque or power" : "static_te");
+            return CMD_ERROR;
+        }
+    }
+    free(named);
+    int rc = sess_commit_params(s, &p, &err);
+    if (rc != SD_OK) {
+        /* The operating point's own refusals (SD_EPOINT) name themselves. */
+        sess_error(s, rc == SD_EPOINT ? "set: %s; nothing changed"
+                                      : "gear pair refused: %s; nothing changed", err.msg);
         return CMD_ERROR;
     }
     sess_replay_params(s, &before);

@@ -51,8 +51,12 @@ show_derived(struct session *s)
     fprintf(s->out, "contact ratio eps_m      %.6f\n", g->eps_m);
     fprintf(s->out, "base pitch pb            %.6f mm\n", g->pb * 1e3);
     fprintf(s->out, "equivalent mass m_e      %.6e kg\n", dv.m_e);
-    fprintf(s->out, "pinion torque T_p        %.6f N m   (at %g W, %g rpm)\n", dv.torque,
-            p->power, p->speed);
+    if (p->torque_mode == SD_TORQUE_VALUE)
+        fprintf(s->out, "pinion torque T_p        %.6f N m   (given, at %g rpm)\n", dv.torque,
+                p->speed);
+    else
+        fprintf(s->out, "pinion torque T_p        %.6f N m   (at %g W, %g rpm)\n", dv.torque,
+                p->power, p->speed);
     fprintf(s->out, "mesh force F = T_p/rb_p  %.6f N\n", dv.force);
     fprintf(s->out, "mesh period T            %.6f us\n", dv.T * 1e6);
     fprintf(s->out, "mesh frequency w_h       %.6e rad/s\n", dv.w_h);
@@ -70,6 +74,10 @@ show_derived(struct session *s)
         fprintf(s->out, "half backlash D_c        unset (set backlash to give Fm, eps, D a "
                         "dimensional meaning)\n");
     }
+    if (p->mapping == SD_MAP_OPERATING)
+        fprintf(s->out, "mapping operating        omega %.10g from %g rpm, Fm %.10g from %g N m, "
+                "eps %.10g%s (MODEL.md 6.7)\n", p->omega, p->speed, p->Fm, dv.torque, p->eps,
+                p->ste_mode == SD_STE_VALUE ? " from static_te" : " as set");
     show_convention(s);
 }
 

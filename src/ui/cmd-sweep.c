@@ -36,6 +36,10 @@ arg_value(struct session *s, const param_desc *d, const char *text, double *x)
         sess_error(s, "sweep: %s", e.msg);
         return -1;
     }
+    if (d->type == SD_PT_REALENUM && v.mode != params_number(d, 0.0).mode) {
+        sess_error(s, "sweep: %s takes numbers here, got '%s'", d->name, text);
+        return -1;
+    }
     *x = v.x;
     return 0;
 }
@@ -58,7 +62,7 @@ sweep_new(struct session *s, const struct cmd_args *a)
     snprintf(spec.param, sizeof spec.param, "%s", d->name);
     /* The core names a parameter that cannot be swept; parse values only
      * for those that can. */
-    if ((d->type == SD_PT_INT || d->type == SD_PT_REAL)
+    if ((d->type == SD_PT_INT || d->type == SD_PT_REAL || d->type == SD_PT_REALENUM)
         && (arg_value(s, d, argv[2], &spec.from) != 0 || arg_value(s, d, argv[3], &spec.to) != 0))
         return CMD_ERROR;
     long n;
@@ -258,7 +262,11 @@ const struct cmd_entry cmd_sweep_entry = {
         "(--keep) whose Poincare points are kept, the period or else the motion\n"
         "type by the top exponent (--lyap: the exponent everywhere), the\n"
         "contact states visited, where boundary impacts begin (side, single or\n"
-        "double zone) and the runs of consecutive impacts. The points come in\n"
+        "double zone) and the runs of consecutive impacts. Under `mapping\n"
+        "operating` a sweep of speed (rpm), torque (N m) or power gives each\n"
+        "point its omega, Fm and eps from them (doc/MODEL.md 6.7), and `sweep\n"
+        "table` adds the peak force in N (F_max) and the dynamic factor Kv.\n"
+        "The points come in\n"
         "chunks of 16 (--chunk) aligned to the grid: the first point of a chunk\n"
         "starts from rest, the others from the state the previous point ended in\n"
         "(--start continue, the default; --start fixed: every point from rest).\n"

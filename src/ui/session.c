@@ -3,6 +3,7 @@
 #include "session.h"
 #include "core/map.h"
 #include "core/basins.h"
+#include "core/operating.h"
 
 #include <stdarg.h>
 #include <stdlib.h>
@@ -200,7 +201,16 @@ sess_commit_params(struct session *s, const sd_params *p, sd_err *err)
     int rc = pipe_update(&s->pipe, p, err);
     if (rc != SD_OK)
         return rc;
-    s->params = *p;
+    /* Under mapping operating omega, Fm and eps follow from the operating
+     * point and the new tables (MODEL.md 6.7); if they cannot, the old
+     * tables come back with the old parameters. */
+    sd_params q = *p;
+    if ((rc = op_resolve(&q, &s->pipe.geom, &s->pipe.mesh, err)) != SD_OK) {
+        sd_err e2;
+        pipe_update(&s->pipe, &s->params, &e2);
+        return rc;
+    }
+    s->params = q;
     return SD_OK;
 }
 
@@ -318,8 +328,8 @@ sess_replay_params(struct session *s, const sd_params *before)
         param_value a, b;
         params_load(before, d, &a);
         params_load(&s->params, d, &b);
-        if (same_value(d, &a, &b))
-            continue;
+        if (same_value(d, &a, &b) || op_follows(&s->params, d))
+            continue;             /* (under mapping operating omega, Fm, eps follow) */
         char val[64];
         sess_param_text(&s->params, d, val, sizeof val);
         size_t need = len + strlen(d->name) + strlen(val) + 3;

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/operating.h"
 #include "core/period.h"
 #include "core/reading.h"
 #include "session.h"
@@ -307,6 +308,16 @@ sweepui_table(struct session *s)
         {"pmax", "", "%.5g"},
         {NULL, NULL, NULL}};
     table_cols(t, view_cols);
+    /* Under mapping operating: the peak force in newtons and the dynamic
+     * factor, from each point's own resolved parameters (with the
+     * session's k_av and geometry: not for sweeps of a parameter they
+     * depend on). */
+    const int eng = sw->base.mapping == SD_MAP_OPERATING
+                    && (sw->pd->stages & (SD_ST_GEOM | SD_ST_MESH)) == 0;
+    if (eng) {
+        table_col(t, "F_max", "N", "%.5g");
+        table_col(t, "Kv", "", "%.4g");
+    }
     table_tagcol(t, sw->ndir > 1 ? "dir  motion  contact  region  [back]  [differs]"
                                  : "motion  contact  region  [back]");
     for (int d = 0; d < sw->ndir; d++)
@@ -318,7 +329,17 @@ sweepui_table(struct session *s)
             xv_range(p, &xmin, &xmax, &vmin, &vmax);
             double v[] = {sweepui_disp(sw, p->value), p->have_lambda ? p->lambda : NAN, xmin, xmax,
                           p->per_period[0], p->per_period[1],
-                          p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax};
+                          p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax, NAN, NAN};
+            if (eng) {
+                sd_params q = sw->base;
+                param_value pv = params_number(sw->pd, p->value);
+                sd_err e;
+                params_store(&q, sw->pd, &pv);
+                if (op_resolve(&q, sess_geom(s), &s->pipe.mesh, &e) == SD_OK) {
+                    v[8] = op_force_N(&q, &s->pipe.mesh, p->pmax);
+                    v[9] = op_kv(&q, p->pmax);
+                }
+            }
             char words[200], tag[240];
             sweepui_point_words(p, words, sizeof words);
             if (sw->ndir > 1)
@@ -333,6 +354,9 @@ sweepui_table(struct session *s)
                "back; run_d: mean run of consecutive drive impacts; pmax: peak contact force; "
                "[back]: the back flanks touch: by impacts (impact_k), by meshing (mesh_k), "
                "or both");
+    if (eng)
+        table_note(t, "F_max: pmax in newtons (pmax k_av D_c); Kv: dynamic factor pmax/Fm, "
+                   "the peak over the static mesh force (mapping operating)");
     table_print(s->out, t);
     table_free(t);
     return 0;

@@ -32,6 +32,7 @@
 #include "core/geometry.h"
 #include "core/mesh.h"
 #include "core/model.h"
+#include "core/operating.h"
 #include "core/trajectory.h"
 #include "core/period.h"
 #include "core/lyapunov.h"
@@ -78,6 +79,27 @@ hgeom(const geom_pair *g)
     for (int i = 0; i < GEOM_NPOS; i++)
         h = hd(h, g->s[i]);
     return hi(hi(h, g->root_above_base[0]), g->root_above_base[1]);
+}
+
+/* p as the program keys and builds it: under mapping operating omega, Fm
+ * and eps follow from the operating point and p's tables (op_resolve, as
+ * the session's commit and a sweep's points do before anything is keyed
+ * or built); -1 when that fails. */
+static int
+resolve(sd_params *p)
+{
+    if (p->mapping != SD_MAP_OPERATING)
+        return 0;
+    sd_err e;
+    geom_pair g;
+    mesh_tables t;
+    mesh_tables_init(&t);
+    int rc = geom_compute(p, &g, &e) == SD_OK && mesh_build_stiffness(p, &g, &t, &e) == SD_OK
+                     && op_resolve(p, &g, &t, &e) == SD_OK
+                 ? 0
+                 : -1;
+    mesh_tables_free(&t);
+    return rc;
 }
 
 /* Digests of every stage result for p; -1 when a build fails. */
@@ -258,11 +280,11 @@ main(void)
     base.transient = 20;
     base.keep = 20;
     base.table_size = 400;
-    enum { NCTX = 8 };
+    enum { NCTX = 9 };
     sd_params ctx[NCTX];
     const char *ctx_name[NCTX] = {"default", "lsr stiffness", "square wave", "sine wave",
                                   "impacts full, rkf45", "impacts off, rk8pd",
-                                  "impacting, both sides", "paper's case 3"};
+                                  "impacting, both sides", "paper's case 3", "solid blanks"};
     for (int c = 0; c < NCTX; c++)
         ctx[c] = base;
     ctx[1].lsr = SD_LSR_STIFFNESS;
@@ -287,13 +309,25 @@ main(void)
     ctx[7].omega = 1.2;
     ctx[7].xi = 0.3;
     ctx[7].eps = 0.12;
+    /* Solid blanks (density is read only then) at an operating point
+     * (mapping operating: omega from the speed through w_n, Fm from the
+     * torque and backlash): 13000 rpm and 100 N m on 80 um of backlash are
+     * omega 1.17, Fm 0.079 for the reference pair. */
+    ctx[8].inertia = SD_INERTIA_SOLID;
+    ctx[8].mapping = SD_MAP_OPERATING;
+    ctx[8].backlash_mode = SD_BACKLASH_VALUE;
+    ctx[8].backlash = 80e-6;
+    ctx[8].speed = 13000.0;
+    ctx[8].torque_mode = SD_TORQUE_VALUE;
+    ctx[8].torque = 100.0;
 
     static unsigned key_seen[256], out_seen[256];
     int stale = 0, untested = 0;
     ok(params_count <= 256, "registry fits the test's tables (%zu)", params_count);
     for (int c = 0; c < NCTX; c++) {
         uint64_t d0[K_N];
-        ok(digests(&ctx[c], d0) == 0, "context %s builds", ctx_name[c]);
+        ok(resolve(&ctx[c]) == 0 && digests(&ctx[c], d0) == 0, "context %s builds",
+           ctx_name[c]);
         for (size_t i = 0; i < params_count && i < 256; i++) {
             const param_desc *d = &params_table[i];
             for (int k = 0;; k++) {
@@ -304,7 +338,7 @@ main(void)
                     break;
                 }
                 uint64_t d1[K_N];
-                if (digests(&q, d1) != 0)
+                if (resolve(&q) != 0 || digests(&q, d1) != 0)
                     continue;     /* not buildable: try the next value */
                 for (int s = 0; s < K_N; s++) {
                     int kc = params_stage_key(&ctx[c], stage_bit[s])

@@ -1,0 +1,110 @@
+/* operating.c - the operating point in the model's variables (see
+ * operating.h; MODEL.md 6.7). */
+#include <config.h>
+#include "operating.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+double
+op_torque(const sd_params *p)
+{
+    if (p->torque_mode == SD_TORQUE_VALUE)
+        return p->torque;
+    return p->power / (2.0 * M_PI * p->speed / 60.0);
+}
+
+double
+op_omega_of_speed(const geom_pair *g, double omega_n, double rpm)
+{
+    return g->z[0] * (2.0 * M_PI * rpm / 60.0) / omega_n;
+}
+
+double
+op_speed_of_omega(const geom_pair *g, double omega_n, double omega)
+{
+    return omega * omega_n * 60.0 / (2.0 * M_PI * g->z[0]);
+}
+
+double
+op_Fm_of_torque(const geom_pair *g, double k_av, double D_c, double T)
+{
+    return T / g->rb[0] / (k_av * D_c);
+}
+
+double
+op_torque_of_Fm(const geom_pair *g, double k_av, double D_c, double Fm)
+{
+    return Fm * (k_av * D_c) * g->rb[0];
+}
+
+/* v within d's range, else the reason in err. */
+static int
+in_range(const char *name, double v, const char *from, sd_err *err)
+{
+    const param_desc *d = params_lookup(name, NULL);
+    if (d != NULL && isfinite(v) && v >= d->lo && v <= d->hi)
+        return SD_OK;
+    return sd_err_set(err, SD_EPOINT, "mapping operating: %s gives %s %.6g, outside %g..%g",
+                      from, name, v, d != NULL ? d->lo : 0.0, d != NULL ? d->hi : 0.0);
+}
+
+int
+op_resolve(sd_params *p, const geom_pair *g, const mesh_tables *t, sd_err *err)
+{
+    if (p->mapping != SD_MAP_OPERATING)
+        return SD_OK;
+    if (p->backlash_mode != SD_BACKLASH_VALUE || !(p->backlash > 0.0))
+        return sd_err_set(err, SD_EPOINT, "mapping operating needs a backlash (it is the "
+                          "length unit: Fm = F/(k_av D_c), D_c = backlash/2)");
+    if (t == NULL || !(t->k_av > 0.0) || !(t->omega_n > 0.0))
+        return sd_err_set(err, SD_EPOINT, "mapping operating needs the mesh tables (k_av, "
+                          "w_n)");
+    const double D_c = 0.5 * p->backlash;
+    char from[80];
+    const double omega = op_omega_of_speed(g, t->omega_n, p->speed);
+    snprintf(from, sizeof from, "speed %g rpm", p->speed);
+    int rc = in_range("omega", omega, from, err);
+    const double T = op_torque(p);
+    const double Fm = op_Fm_of_torque(g, t->k_av, D_c, T);
+    snprintf(from, sizeof from, "torque %g N m", T);
+    if (rc == SD_OK)
+        rc = in_range("Fm", Fm, from, err);
+    double eps = p->eps;
+    if (p->ste_mode == SD_STE_VALUE) {
+        eps = p->ste / D_c;
+        snprintf(from, sizeof from, "static_te %g um", p->ste * 1e6);
+        if (rc == SD_OK)
+            rc = in_range("eps", eps, from, err);
+    }
+    if (rc != SD_OK)
+        return rc;
+    p->omega = omega;
+    p->Fm = Fm;
+    p->eps = eps;
+    return SD_OK;
+}
+
+int
+op_follows(const sd_params *p, const param_desc *d)
+{
+    if (p->mapping != SD_MAP_OPERATING)
+        return 0;
+    return strcmp(d->name, "omega") == 0 || strcmp(d->name, "Fm") == 0
+           || (strcmp(d->name, "eps") == 0 && p->ste_mode == SD_STE_VALUE);
+}
+
+double
+op_force_N(const sd_params *p, const mesh_tables *t, double pbar)
+{
+    if (p->backlash_mode != SD_BACKLASH_VALUE || t == NULL)
+        return NAN;
+    return pbar * t->k_av * (0.5 * p->backlash);
+}
+
+double
+op_kv(const sd_params *p, double pbar)
+{
+    return p->Fm > 0.0 ? pbar / p->Fm : NAN;
+}

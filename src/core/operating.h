@@ -1,0 +1,50 @@
+/*
+ * operating.h - the gear pair at its operating point: from a pinion speed
+ * in rpm, a torque in N m, a backlash and a static transmission error in
+ * um to the dimensionless (omega, Fm, eps) of the model, and back
+ * (MODEL.md 6.7).
+ *
+ * With n_p the pinion speed and Omega_p = 2 pi n_p/60:
+ *     omega = z_p Omega_p / w_n,   w_n = sqrt(k_av/m_e)
+ *     Fm    = (T_p/rb_p) / (k_av D_c),   D_c = backlash/2
+ *     eps   = e_a / D_c
+ * with T_p the torque (or power/Omega_p when torque is derived) and e_a the
+ * amplitude of the static transmission error.  k_av and m_e come from the
+ * mesh tables (mesh_build_stiffness), so every gear parameter, the
+ * coupling and the inertias (given or solid) reach omega through them.
+ */
+#ifndef SD_OPERATING_H
+#define SD_OPERATING_H
+
+#include "sd.h"
+#include "params.h"
+#include "geometry.h"
+#include "mesh.h"
+
+/* The pinion torque T_p, N m: torque, or power/Omega_p when derived. */
+double op_torque(const sd_params *p);
+
+/* omega of pinion speed n_p (rpm), and n_p of omega, for w_n (rad/s). */
+double op_omega_of_speed(const geom_pair *g, double omega_n, double rpm);
+double op_speed_of_omega(const geom_pair *g, double omega_n, double omega);
+/* Fm of pinion torque T (N m), and T of Fm, for k_av (N/m) and D_c (m). */
+double op_Fm_of_torque(const geom_pair *g, double k_av, double D_c, double T);
+double op_torque_of_Fm(const geom_pair *g, double k_av, double D_c, double Fm);
+
+/* Under mapping operating, set p->omega from the speed, p->Fm from the
+ * torque and p->eps from static_te (when given; otherwise eps stays), for
+ * the tables t of p; the other parameters stay.  Under mapping
+ * dimensionless, nothing.  SD_EPOINT (p unchanged) without a backlash or
+ * tables, or when a value falls outside its parameter's range. */
+int op_resolve(sd_params *p, const geom_pair *g, const mesh_tables *t, sd_err *err);
+/* A dimensionless force pbar (a peak mesh force) of a point with
+ * parameters p (already resolved) in newtons, pbar k_av D_c, and as the
+ * dynamic factor K_v = pbar/Fm (the static mesh force is Fm k_av D_c);
+ * NaN where p has no backlash or no load. */
+double op_force_N(const sd_params *p, const mesh_tables *t, double pbar);
+double op_kv(const sd_params *p, double pbar);
+/* 1 when d is one of the values op_resolve sets under p's mapping (omega,
+ * Fm, and eps when static_te is given): a result, not an input, there. */
+int op_follows(const sd_params *p, const param_desc *d);
+
+#endif /* SD_OPERATING_H */

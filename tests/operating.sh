@@ -1,0 +1,88 @@
+#!/bin/sh
+# operating.sh - the operating point end to end (MODEL.md 6.7): under
+# mapping operating omega follows the speed, Fm the torque and backlash,
+# eps the static TE; `sweep speed` gives point by point the motion classes
+# of the equivalent `sweep omega`; a sweep over speed reports the peak
+# force in N and the dynamic factor; what follows cannot be set, and a
+# state saved under the mapping replays.  TAP output.
+set -u
+S="$SPURDYN"
+tmp=$(mktemp -d) || exit 99
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp" || exit 99
+n=0; fail=0
+ok() { n=$((n + 1)); if eval "$2"; then echo "ok $n - $1"; else echo "not ok $n - $1"; fail=1; fi; }
+G='gear load industrial'
+O='set mapping operating torque 200 Nm static_te 8 um xi 0.07 steps 128 transient 100 keep 40'
+
+# The relations, as `show` prints them: 3000 rpm on the industrial pair.
+"$S" -b --no-init -c "$G; $O speed 3000; show omega Fm eps; show derived" > a 2> ae
+om=$(awk '$2 == "omega" {print $3}' a)
+wn=$(awk '/^natural frequency w_n/ {print $4}' a)
+kav=$(awk '/^mean mesh stiffness k_av/ {print $5}' a)
+want=$(awk -v wn="$wn" 'BEGIN {printf "%.6g", 25 * 2 * 3.141592653589793 * 3000 / 60 / wn}')
+ok "omega follows the speed: z1 Omega/w_n = $want at 3000 rpm ($om)" \
+   "[ ! -s ae ] && [ \"\$(printf '%.6g' $om)\" = \"$want\" ]"
+fm=$(awk '$2 == "Fm" {print $3}' a)
+want=$(awk -v k="$kav" 'BEGIN {printf "%.6g", 200 / (0.05 * cos(20 * 3.141592653589793 / 180)) / (k * 40e-6)}')
+ok "Fm follows the torque: (T/rb)/(k_av D_c) = $want ($fm)" "[ \"\$(printf '%.6g' $fm)\" = \"$want\" ]"
+ok "eps follows the static TE: 8 um over 40 um" "grep -q '^\* eps  *0.2 ' a"
+
+# What follows cannot be set; without a backlash there is no mapping.
+"$S" -b --no-init -c "$G; $O; set omega 1.2" > /dev/null 2> e1; r1=$?
+ok "set omega under mapping operating is refused, naming speed" \
+   "[ $r1 = 1 ] && grep -q 'set: omega follows from the operating point under mapping operating (set speed instead' e1"
+"$S" -b --no-init -c "set mapping operating" > /dev/null 2> e2; r2=$?
+ok "mapping operating without a backlash is refused" "[ $r2 = 1 ] && grep -q 'needs a backlash' e2"
+"$S" -b --no-init -c "$G; $O speed 5" > /dev/null 2> e3; r3=$?
+ok "a speed whose omega is out of range is refused, named" \
+   "[ $r3 = 1 ] && grep -q 'set: mapping operating: speed 5 rpm gives omega 0.000587058, outside 0.001..100; nothing changed' e3"
+
+# sweep speed = sweep omega over the omega the speeds mean, point by point:
+# the same motion, extremes and peak force to the 5-6 digits printed
+# (friction off: with friction on the speed also moves the friction
+# coefficient, which the omega sweep keeps).  Up to 4000 rpm: at omega 0.5
+# (4250 rpm) a large impacting orbit coexists with the small one, and
+# which one a continuation sweep follows there depends on the last bits of
+# omega, which the two grids (c n_i and a + i h) do not share.
+F='set friction off'
+"$S" -b --no-init -c "$G; $O speed 1000; $F; show omega" -c "$G; $O speed 4000; $F; show omega" > ab
+o1=$(awk '$2 == "omega" {print $3}' ab | sed -n 1p)
+o2=$(awk '$2 == "omega" {print $3}' ab | sed -n 2p)
+"$S" -b --no-init -c "$G; $O; $F; sweep speed 1000 4000 13; sweep table" > sp 2> spe
+"$S" -b --no-init -c "$G; $F; set backlash 80 um xi 0.07 steps 128 transient 100 keep 40" \
+    -c "set Fm $fm eps 0.2; sweep omega $o1 $o2 13; sweep table" > so 2> soe
+awk 'NF > 8 && $1 ~ /^[0-9]/ {print $3, $4, $5, $6, $8, $11, $12}' sp > cp
+awk 'NF > 8 && $1 ~ /^[0-9]/ {print $3, $4, $5, $6, $8, $9, $10}' so > co
+ok "sweep speed 1000 4000 13: the points of sweep omega $o1 $o2 13, one by one" \
+   "[ ! -s spe ] && [ ! -s soe ] && [ \$(wc -l < cp) = 13 ] && cmp -s cp co"
+ok "the speed sweep's table is in rpm, with F_max in N and Kv" \
+   "grep -q '^speed .* F_max  *Kv ' sp && grep -q '^(rpm)' sp"
+
+# The run-up of the example: the dynamic factor near 1 at low speed, the
+# separation (impacts) at the top of the range.
+"$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; sweep table" > ru 2> rue
+kv0=$(awk '$1 == "500" {print $10}' ru)
+ok "Kv at 500 rpm is near 1 (quasi-static: $kv0)" \
+   "[ ! -s rue ] && awk -v k=$kv0 'BEGIN {exit !(k > 1 && k < 1.3)}'"
+ok "above 5500 rpm the teeth separate and impact" "awk '\$1 == \"6000\"' ru | grep -q 'impact_d'"
+
+# A torque sweep maps each point's Fm: F_max/Kv is the static mesh force
+# T/rb_p (rb_p = 0.05 cos 20 deg), to the 4-5 digits printed.
+"$S" -b --no-init -c "$G; $O speed 3000; sweep torque 100 300 5; sweep table" > tq 2> tqe
+bad=$(awk 'NF > 10 && $1 ~ /^[0-9]/ {f = $1 / (0.05 * cos(20 * 3.141592653589793 / 180));
+           r = $9 / $10 / f; if (r < 0.998 || r > 1.002) print $1}' tq)
+ok "sweep torque 100 300 5: F_max/Kv is T/rb_p at every point" \
+   "[ ! -s tqe ] && [ \$(grep -c '^ *[0-9].* P-' tq) = 5 ] && [ -z \"$bad\" ]"
+"$S" -b --no-init -c "$G; $O; sweep torque derived 300 5" > /dev/null 2> tqe2; r4=$?
+ok "a sweep of torque takes numbers only" "[ $r4 = 1 ] && grep -q \"sweep: torque takes numbers here, got 'derived'\" tqe2"
+
+# A state saved under the mapping replays: the followed values are not
+# written, the operating ones are.
+"$S" -b --no-init -c "$G; $O speed 2500; run 10; save s.sd; state" > st1 2>&1
+"$S" -b --no-init -c "source s.sd; state" > st2 2>&1
+ok "save under mapping operating replays the same state" \
+   "[ -s st1 ] && [ \"\$(tail -n 1 st1)\" = \"\$(tail -n 1 st2)\" ] && ! grep -q 'omega=' s.sd"
+
+echo "1..$n"
+exit $fail
