@@ -77,6 +77,22 @@ ok "sweep torque 100 300 5: F_max/Kv is T/rb_p at every point" \
 "$S" -b --no-init -c "$G; $O; sweep torque derived 300 5" > /dev/null 2> tqe2; r4=$?
 ok "a sweep of torque takes numbers only" "[ $r4 = 1 ] && grep -q \"sweep: torque takes numbers here, got 'derived'\" tqe2"
 
+# The figure and its numbers: plot kv draws Kv with the separated points
+# as their own series; export kv writes them.
+"$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; export kv kv.csv" > ke 2> kee
+ok "export kv: speed, Kv, F_max, pmax and the contact, 23 rows" \
+   "[ ! -s kee ] && grep -q '^speed\[rpm\],Kv,F_max\[N\],pmax,contact\$' kv.csv && [ \$(grep -c 'in mesh\|teeth separate' kv.csv) = 23 ]"
+if command -v gnuplot > /dev/null 2>&1; then
+    "$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; plot kv to kv.png" > kp 2> kpe
+    ok "plot kv to kv.png: two series, in mesh and separated" \
+       "[ ! -s kpe ] && grep -q '^wrote kv.png (800x600, 2 curves)' kp && [ \"\$(head -c 4 kv.png | od -An -c | tr -d ' ')\" = '211PNG' ]"
+else
+    n=$((n + 1)); echo "ok $n - plot kv to kv.png # SKIP gnuplot not installed"
+fi
+"$S" -b --no-init -c "sweep omega 1 1.2 3 --transient 2 --keep 2; plot kv" > /dev/null 2> kn; r5=$?
+ok "plot kv of a dimensionless sweep says what to run" \
+   "[ $r5 = 1 ] && grep -q 'no kv result yet: run .sweep. of speed, torque or power under .mapping operating. first' kn"
+
 # A state saved under the mapping replays: the followed values are not
 # written, the operating ones are.
 "$S" -b --no-init -c "$G; $O speed 2500; run 10; save s.sd; state" > st1 2>&1

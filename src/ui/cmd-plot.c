@@ -48,6 +48,9 @@ static const struct plot_spec plot_specs[] = {
     {.what = "bifurcation", .table = "bifurcation", .command = "sweep", .x = NULL, .y = "x",
      .ylabel = "Poincar\xc3\xa9 " SYM_X, .style = PS_DOTS, .flags = PF_LAMBDA,
      .params = DYN_PARAMS},
+    {.what = "kv", .table = "kv", .command = "sweep` of speed, torque or power under `mapping "
+     "operating", .x = NULL, .y = "Kv", .ylabel = "dynamic factor {/:Italic K}_v",
+     .style = PS_LINESPOINTS, .flags = PF_BY_TAG, .params = "torque static_te backlash xi"},
     {.what = "episode", .table = "trajectory", .command = "run", .x = "tau", .y = "force",
      .xlabel = "time " SYM_TAU, .ylabel = "contact force " SYM_F, .style = PS_LINES,
      .flags = PF_HIST | PF_EPISODE, .params = DYN_PARAMS},
@@ -386,7 +389,7 @@ cmd_plot_exec(struct session *s, const struct cmd_args *a)
 
 const char *const cmd_plot_words[] = {
     "stiffness", "loadshare", "friction", "impact", "meshforce", "meshforce-events",
-    "phase", "history", "poincare", "bifurcation", "episode", "map", "basins", NULL
+    "phase", "history", "poincare", "bifurcation", "kv", "episode", "map", "basins", NULL
 };
 static const struct cmd_opt plot_opts[] = {
     {"to", OPT_FILE, "FILE.png|FILE.svg|FILE.pdf", "write a figure (the extension picks the "
@@ -431,7 +434,10 @@ const struct cmd_entry cmd_plot_entry = {
         "exponent in a panel beneath; --branches overlays the branches of\n"
         "`continue` in colour over the grey sweep, stable solid and unstable\n"
         "dashed, the key outside, and where the loci of `continue2` cross the\n"
-        "sweep; refused with no branch: `orbit`, then `continue`, make one) or\n"
+        "sweep; refused with no branch: `orbit`, then `continue`, make one; kv:\n"
+        "under `mapping operating`, for a sweep of speed, torque or power, the\n"
+        "dynamic factor Kv, the points in mesh and those where the teeth\n"
+        "separate as two series, `export kv` its numbers) or\n"
         "of `map` (map: the cells coloured by class, twelve distinct colours\n"
         "and past twelve a symbol in a light cell, the key in the order of the\n"
         "period; --loci draws the loci of `continue2` in its two parameters\n"

@@ -292,6 +292,6 @@ const struct cmd_entry cmd_sweep_entry = {
         "it, `plot bifurcation to FILE.png` too, `export sweep FILE` writes it.",
     .flags = CMD_SLOW,
     .subs = sweep_subs,
-    .results = "sweep bifurcation transitions",
+    .results = "sweep bifurcation transitions kv",
     .exec = NULL              /* every form has its own exec (sweep_subs) */
 };

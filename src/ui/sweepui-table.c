@@ -255,6 +255,59 @@ table_bifurcation(const sweep *sw)
     return t;
 }
 
+/* Under mapping operating, for a sweep of a parameter that leaves k_av and
+ * the geometry as the session has them: 1 (the F_max and Kv columns). */
+static int
+eng_sweep(const sweep *sw)
+{
+    return sw->base.mapping == SD_MAP_OPERATING
+           && (sw->pd->stages & (SD_ST_GEOM | SD_ST_MESH)) == 0;
+}
+
+/* Point p's peak force in N and dynamic factor, from its own resolved
+ * parameters (NaN where they do not resolve). */
+static void
+eng_point(struct session *s, const sweep *sw, const sweep_point *p, double *fN, double *kv)
+{
+    sd_params q = sw->base;
+    param_value pv = params_number(sw->pd, p->value);
+    sd_err e;
+    params_store(&q, sw->pd, &pv);
+    *fN = *kv = NAN;
+    if (op_resolve(&q, sess_geom(s), &s->pipe.mesh, &e) == SD_OK) {
+        *fN = op_force_N(&q, &s->pipe.mesh, p->pmax);
+        *kv = op_kv(&q, p->pmax);
+    }
+}
+
+/* "kv" (what `plot kv` draws): the dynamic factor and the peak force along
+ * the swept operating variable, each point tagged by whether the teeth
+ * stayed in mesh or separated (the gap visited: contact loss, impacts), so
+ * that the figure marks the separation onset. */
+static struct table *
+table_kv(struct session *s, const sweep *sw)
+{
+    struct table *t = sweep_table_new(sw, "kv", "dynamic factor: ");
+    table_col(t, sw->pd->name, unit_of(sw), "%.10g");
+    static const struct table_coldef kv_cols[] = {
+        {"Kv", "", "%.6g"},
+        {"F_max", "N", "%.6g"},
+        {"pmax", "", "%.6g"},
+        {NULL, NULL, NULL}};
+    table_cols(t, kv_cols);
+    table_tagcol(t, "contact");
+    for (int d = 0; d < sw->ndir; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            const sweep_point *p = &sw->pts[d][i];
+            if (p->status != SWEEP_PT_OK)
+                continue;
+            double v[4] = {sweepui_disp(sw, p->value), NAN, NAN, p->pmax};
+            eng_point(s, sw, p, &v[2], &v[1]);
+            table_row(t, v, (p->modes >> INTEG_GAP) & 1u ? "teeth separate" : "in mesh");
+        }
+    return t;
+}
+
 int
 sweepui_pane_get(struct session *s, sweepui_pane *out)
 {
@@ -286,6 +339,8 @@ sweepui_keep_tables(struct session *s, const sweep *sw)
 {
     sess_keep_table(s, table_sweep(sw));
     sess_keep_table(s, table_bifurcation(sw));
+    if (eng_sweep(sw))
+        sess_keep_table(s, table_kv(s, sw));
 }
 
 int
@@ -312,8 +367,7 @@ sweepui_table(struct session *s)
      * factor, from each point's own resolved parameters (with the
      * session's k_av and geometry: not for sweeps of a parameter they
      * depend on). */
-    const int eng = sw->base.mapping == SD_MAP_OPERATING
-                    && (sw->pd->stages & (SD_ST_GEOM | SD_ST_MESH)) == 0;
+    const int eng = eng_sweep(sw);
     if (eng) {
         table_col(t, "F_max", "N", "%.5g");
         table_col(t, "Kv", "", "%.4g");
@@ -330,16 +384,8 @@ sweepui_table(struct session *s)
             double v[] = {sweepui_disp(sw, p->value), p->have_lambda ? p->lambda : NAN, xmin, xmax,
                           p->per_period[0], p->per_period[1],
                           p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax, NAN, NAN};
-            if (eng) {
-                sd_params q = sw->base;
-                param_value pv = params_number(sw->pd, p->value);
-                sd_err e;
-                params_store(&q, sw->pd, &pv);
-                if (op_resolve(&q, sess_geom(s), &s->pipe.mesh, &e) == SD_OK) {
-                    v[8] = op_force_N(&q, &s->pipe.mesh, p->pmax);
-                    v[9] = op_kv(&q, p->pmax);
-                }
-            }
+            if (eng)
+                eng_point(s, sw, p, &v[8], &v[9]);
             char words[200], tag[240];
             sweepui_point_words(p, words, sizeof words);
             if (sw->ndir > 1)

@@ -353,6 +353,11 @@ main(void)
         "stiffness", "loadshare", "friction", "impact", "meshforce --plot", "run 50", "orbit 1",
         "continue omega 1.3 --max 3",
         "spectrum x", "sweep omega 1 1.2 3 --transient 2 --keep 4", "sweep transitions",
+        /* kv: a speed sweep under mapping operating (solid blanks: 13000 rpm
+         * is omega 1.17 on the reference pair). */
+        "set inertia solid backlash 80um mapping operating speed 13000 torque 100Nm",
+        "sweep speed 12000 13000 2 --transient 2 --keep 4",
+        "set mapping dimensionless inertia given backlash unset",
         "map omega 1 1.2 2 Fm 0.1 0.2 2 --transient 2 --keep 4",
         "basins x -1 1 2 v -1 1 2 --transient 2 --keep 4",
         /* A locus needs a located bifurcation: the stand-in's P-1 doubles
