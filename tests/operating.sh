@@ -93,6 +93,24 @@ fi
 ok "plot kv of a dimensionless sweep says what to run" \
    "[ $r5 = 1 ] && grep -q 'no kv result yet: run .sweep. of speed, torque or power under .mapping operating. first' kn"
 
+# The closed form of the linear case: constant stiffness, impacts and
+# friction off, a TE small enough that the teeth never separate
+# (e_a = 0.5 um, eps 0.0125 < Fm): x'' + xi x' + x = Fm + eps w^2 cos(w tau)
+# in mesh, P = Fm + A sqrt(1 + (xi w)^2) cos(...), A = eps w^2 /
+# sqrt((1 - w^2)^2 + (xi w)^2), so Kv = 1 + A sqrt(1 + (xi w)^2)/Fm.
+# Through resonance (5000..12000 rpm is omega 0.59..1.41) the sweep's Kv
+# is that to 1e-6 (RK4 at 512 steps gives about 1e-9; the transient of 400
+# periods leaves e^(-xi/2 tau) below that).
+L='set mesh_stiffness constant impacts off friction off xi 0.1 static_te 0.5 um'
+"$S" -b --no-init -c "$G; $O; $L transient 400 keep 50 steps 512; sweep speed 5000 12000 15" \
+    -c "export kv lin.csv" > li 2> lie
+worst=$(awk -F, '!/^#/ && $1+0 > 0 && $7 == "in mesh" {w = $5; fm = $6;
+        A = 0.0125 * w * w / sqrt((1 - w * w) ^ 2 + (0.1 * w) ^ 2);
+        k = 1 + A * sqrt(1 + (0.1 * w) ^ 2) / fm; d = ($2 - k) / k; if (d < 0) d = -d;
+        if (d > m) m = d; n++} END {printf "%d %.3g", n, m}' lin.csv)
+ok "linear case: Kv through resonance is the closed form's to 1e-6 (points, worst: $worst)" \
+   "[ ! -s lie ] && awk -v w=\"$worst\" 'BEGIN {split(w, a, \" \"); exit !(a[1] == 15 && a[2] < 1e-6)}'"
+
 # A state saved under the mapping replays: the followed values are not
 # written, the operating ones are.
 "$S" -b --no-init -c "$G; $O speed 2500; run 10; save s.sd; state" > st1 2>&1

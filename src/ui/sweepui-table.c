@@ -265,23 +265,27 @@ eng_sweep(const sweep *sw)
 }
 
 /* Point p's peak force in N and dynamic factor, from its own resolved
- * parameters (NaN where they do not resolve). */
+ * parameters, into q (NaN where they do not resolve). */
 static void
-eng_point(struct session *s, const sweep *sw, const sweep_point *p, double *fN, double *kv)
+eng_point(struct session *s, const sweep *sw, const sweep_point *p, double *fN, double *kv,
+          sd_params *q)
 {
-    sd_params q = sw->base;
+    *q = sw->base;
     param_value pv = params_number(sw->pd, p->value);
     sd_err e;
-    params_store(&q, sw->pd, &pv);
+    params_store(q, sw->pd, &pv);
     *fN = *kv = NAN;
-    if (op_resolve(&q, sess_geom(s), &s->pipe.mesh, &e) == SD_OK) {
-        *fN = op_force_N(&q, &s->pipe.mesh, p->pmax);
-        *kv = op_kv(&q, p->pmax);
+    if (op_resolve(q, sess_geom(s), &s->pipe.mesh, &e) == SD_OK) {
+        *fN = op_force_N(q, &s->pipe.mesh, p->pmax);
+        *kv = op_kv(q, p->pmax);
+    } else {
+        q->omega = q->Fm = NAN;
     }
 }
 
 /* "kv" (what `plot kv` draws): the dynamic factor and the peak force along
- * the swept operating variable, each point tagged by whether the teeth
+ * the swept operating variable (with the omega and Fm it means), each
+ * point tagged by whether the teeth
  * stayed in mesh or separated (the gap visited: contact loss, impacts), so
  * that the figure marks the separation onset. */
 static struct table *
@@ -290,9 +294,11 @@ table_kv(struct session *s, const sweep *sw)
     struct table *t = sweep_table_new(sw, "kv", "dynamic factor: ");
     table_col(t, sw->pd->name, unit_of(sw), "%.10g");
     static const struct table_coldef kv_cols[] = {
-        {"Kv", "", "%.6g"},
-        {"F_max", "N", "%.6g"},
-        {"pmax", "", "%.6g"},
+        {"Kv", "", "%.10g"},
+        {"F_max", "N", "%.10g"},
+        {"pmax", "", "%.17g"},
+        {"omega", "", "%.17g"},
+        {"Fm", "", "%.17g"},
         {NULL, NULL, NULL}};
     table_cols(t, kv_cols);
     table_tagcol(t, "contact");
@@ -301,8 +307,11 @@ table_kv(struct session *s, const sweep *sw)
             const sweep_point *p = &sw->pts[d][i];
             if (p->status != SWEEP_PT_OK)
                 continue;
-            double v[4] = {sweepui_disp(sw, p->value), NAN, NAN, p->pmax};
-            eng_point(s, sw, p, &v[2], &v[1]);
+            double v[6] = {sweepui_disp(sw, p->value), NAN, NAN, p->pmax, NAN, NAN};
+            sd_params q;
+            eng_point(s, sw, p, &v[2], &v[1], &q);
+            v[4] = q.omega;
+            v[5] = q.Fm;
             table_row(t, v, (p->modes >> INTEG_GAP) & 1u ? "teeth separate" : "in mesh");
         }
     return t;
@@ -384,8 +393,9 @@ sweepui_table(struct session *s)
             double v[] = {sweepui_disp(sw, p->value), p->have_lambda ? p->lambda : NAN, xmin, xmax,
                           p->per_period[0], p->per_period[1],
                           p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax, NAN, NAN};
+            sd_params q;
             if (eng)
-                eng_point(s, sw, p, &v[8], &v[9]);
+                eng_point(s, sw, p, &v[8], &v[9], &q);
             char words[200], tag[240];
             sweepui_point_words(p, words, sizeof words);
             if (sw->ndir > 1)
