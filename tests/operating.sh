@@ -80,8 +80,8 @@ ok "a sweep of torque takes numbers only" "[ $r4 = 1 ] && grep -q \"sweep: torqu
 # The figure and its numbers: plot kv draws Kv with the separated points
 # as their own series; export kv writes them.
 "$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; export kv kv.csv" > ke 2> kee
-ok "export kv: speed, Kv, F_max, pmax and the contact, 23 rows" \
-   "[ ! -s kee ] && grep -q '^speed\[rpm\],Kv,F_max\[N\],pmax,contact\$' kv.csv && [ \$(grep -c 'in mesh\|teeth separate' kv.csv) = 23 ]"
+ok "export kv: speed, Kv, F_max, pmax, omega, Fm and the contact, 23 rows" \
+   "[ ! -s kee ] && grep -q '^speed\[rpm\],Kv,F_max\[N\],pmax,omega,Fm,contact\$' kv.csv && [ \$(grep -c 'in mesh\|teeth separate' kv.csv) = 23 ]"
 if command -v gnuplot > /dev/null 2>&1; then
     "$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; plot kv to kv.png" > kp 2> kpe
     ok "plot kv to kv.png: two series, in mesh and separated" \
@@ -110,6 +110,20 @@ worst=$(awk -F, '!/^#/ && $1+0 > 0 && $7 == "in mesh" {w = $5; fm = $6;
         if (d > m) m = d; n++} END {printf "%d %.3g", n, m}' lin.csv)
 ok "linear case: Kv through resonance is the closed form's to 1e-6 (points, worst: $worst)" \
    "[ ! -s lie ] && awk -v w=\"$worst\" 'BEGIN {split(w, a, \" \"); exit !(a[1] == 15 && a[2] < 1e-6)}'"
+
+# And run's line in engineering units, over the kept window: in the linear
+# case at 8500 rpm the DTE is 2 A D_c peak to peak and A D_c/sqrt 2 rms,
+# Kv the closed form's, to 1e-4 (the samples are the step ends: a sine's
+# peak is missed by at most 1 - cos(pi/512) = 1.9e-5 of its amplitude).
+"$S" -b --no-init -c "$G; $O; $L steps 512 speed 8500 x0 1.18; show omega; run 700" > lr 2> lre
+w=$(awk '$2 == "omega" {print $3}' lr)
+line=$(grep '^run: at 8500 rpm, 200 N m, the last 40 periods: dynamic transmission error' lr)
+got=$(echo "$line" | sed 's/.*error \([^ ]*\) um peak to peak, \([^ ]*\) um rms; peak mesh force \([^ ]*\) N, Kv \([^ ]*\)$/\1 \2 \4/')
+ok "run at 8500 rpm: DTE peak to peak and rms in um and Kv, as the closed form ($got)" \
+   "[ ! -s lre ] && [ -n \"$line\" ] && echo $w $got | awk '{w = \$1; A = 0.0125 * w * w / sqrt((1 - w * w) ^ 2 + (0.1 * w) ^ 2);
+        fm = 200 / (0.05 * cos(20 * 3.141592653589793 / 180)) / 5.812158e8 / 40e-6;
+        k = 1 + A * sqrt(1 + (0.1 * w) ^ 2) / fm; e1 = \$2 / (2 * A * 40) - 1; e2 = \$3 / (A * 40 / sqrt(2)) - 1; e3 = \$4 / k - 1;
+        exit !(e1 < 1e-4 && e1 > -1e-4 && e2 < 1e-4 && e2 > -1e-4 && e3 < 1e-4 && e3 > -1e-4)}'"
 
 # A state saved under the mapping replays: the followed values are not
 # written, the operating ones are.

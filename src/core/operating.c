@@ -108,3 +108,11 @@ op_kv(const sd_params *p, double pbar)
 {
     return p->Fm > 0.0 ? pbar / p->Fm : NAN;
 }
+
+double
+op_length_m(const sd_params *p, double x)
+{
+    if (p->backlash_mode != SD_BACKLASH_VALUE)
+        return NAN;
+    return x * (0.5 * p->backlash);
+}

@@ -43,6 +43,9 @@ int op_resolve(sd_params *p, const geom_pair *g, const mesh_tables *t, sd_err *e
  * NaN where p has no backlash or no load. */
 double op_force_N(const sd_params *p, const mesh_tables *t, double pbar);
 double op_kv(const sd_params *p, double pbar);
+/* A dimensionless length (a displacement x-bar, a dynamic transmission
+ * error) in metres: x D_c; NaN without a backlash. */
+double op_length_m(const sd_params *p, double x);
 /* 1 when d is one of the values op_resolve sets under p's mapping (omega,
  * Fm, and eps when static_te is given): a result, not an input, there. */
 int op_follows(const sd_params *p, const param_desc *d);

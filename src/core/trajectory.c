@@ -750,3 +750,40 @@ traj_named_counts(const traj *t, int64_t m_from, int settle, traj_ncounts *o)
         o->entry_rate[j] = o->m_to > 0 ? (double)n / (double)o->m_to : 0.0;
     }
 }
+
+int
+traj_hist_stats_of(const traj *t, traj_hist_stats *out)
+{
+    size_t n = traj_hist_count(t);
+    if (n < 2)
+        return -1;
+    const integ_sample *a = traj_hist_at(t, 0);
+    double lo = a->x, hi = a->x, pk = a->P, w = 0.0, s1 = 0.0;
+    for (size_t i = 1; i < n; i++) {
+        const integ_sample *b = traj_hist_at(t, i);
+        const double dt = b->tau - a->tau;
+        s1 += 0.5 * dt * (a->x + b->x);
+        w += dt;
+        lo = fmin(lo, b->x);
+        hi = fmax(hi, b->x);
+        pk = fmax(pk, b->P);
+        a = b;
+    }
+    if (!(w > 0.0))
+        return -1;
+    const double m = s1 / w;
+    double s2 = 0.0;
+    a = traj_hist_at(t, 0);
+    for (size_t i = 1; i < n; i++) {
+        const integ_sample *b = traj_hist_at(t, i);
+        const double da = a->x - m, db = b->x - m;
+        s2 += 0.5 * (b->tau - a->tau) * (da * da + db * db);
+        a = b;
+    }
+    out->xmin = lo;
+    out->xmax = hi;
+    out->mean = m;
+    out->rms = sqrt(s2 / w);
+    out->pmax = pk;
+    return 0;
+}

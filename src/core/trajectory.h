@@ -211,6 +211,17 @@ double traj_point_mem_bound(int keep, int64_t periods);
 
 /* Periods integrated since the reset (index of the next Poincare point). */
 int64_t traj_periods(const traj *t);
+/* The displacement and contact force over the history ring's samples (the
+ * kept window): the least and largest sampled x, its time-weighted mean
+ * and RMS about that mean (trapezoids between consecutive samples; two
+ * samples at one instant weigh nothing), and the largest sampled contact
+ * force.  Extremes between samples are missed: at h = T/steps a sine's
+ * peak is undersampled by at most 1 - cos(pi/steps) of its amplitude
+ * (2e-5 at 512 steps).  -1 with fewer than 2 samples. */
+typedef struct traj_hist_stats {
+    double xmin, xmax, mean, rms, pmax;
+} traj_hist_stats;
+int traj_hist_stats_of(const traj *t, traj_hist_stats *out);
 /* Time-history samples, oldest first (i < traj_hist_count). */
 size_t traj_hist_count(const traj *t);
 const integ_sample *traj_hist_at(const traj *t, size_t i);

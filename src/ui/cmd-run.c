@@ -4,6 +4,7 @@
 #include <string.h>
 #include "cmd.h"
 #include "core/integrate.h"
+#include "core/operating.h"
 #include "core/trajectory.h"
 #include "dyn.h"
 #include "progress.h"
@@ -101,6 +102,16 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
             (long long)done, (long long)traj_periods(t), integ_tau(&t->st, &s->mdl), motion,
             modes, (unsigned long long)t->last.impacts[0], (unsigned long long)t->last.impacts[1],
             (unsigned long long)t->last.impacts[1], back_mesh ? "yes" : "no", t->last.pmax);
+    /* Under mapping operating: the kept window in engineering units (the
+     * peak above is the run's, its transient included). */
+    traj_hist_stats hs;
+    if (s->params.mapping == SD_MAP_OPERATING && traj_hist_stats_of(t, &hs) == 0)
+        fprintf(s->out, "run: at %g rpm, %g N m, the last %d periods: dynamic transmission "
+                "error %.6g um peak to peak, %.6g um rms; peak mesh force %.6g N, Kv %.6g\n",
+                s->params.speed, op_torque(&s->params), s->params.keep,
+                op_length_m(&s->params, hs.xmax - hs.xmin) * 1e6,
+                op_length_m(&s->params, hs.rms) * 1e6,
+                op_force_N(&s->params, &s->pipe.mesh, hs.pmax), op_kv(&s->params, hs.pmax));
     return CMD_OK;
 }
 
@@ -123,7 +134,9 @@ const struct cmd_entry cmd_run_entry = {
         "boundary impacts per side, the back side's impacts and whether it\n"
         "meshed (`back side: impacts N, meshing yes|no`: a flank can be hit\n"
         "without meshing, see `backside literal`) and the peak dynamic mesh\n"
-        "force. Ctrl-C\n"
+        "force; under `mapping operating` a second line gives the kept window\n"
+        "in engineering units (the dynamic transmission error peak to peak and\n"
+        "rms in um, the peak mesh force in N, Kv). Ctrl-C\n"
         "stops at a period boundary and keeps what was done. A run whose memory\n"
         "(history, event log, Poincare points) would exceed mem_limit MiB is\n"
         "refused before it starts, with the estimate. At the prompt a run\n"
