@@ -125,6 +125,12 @@ ok "run at 8500 rpm: DTE peak to peak and rms in um and Kv, as the closed form (
         k = 1 + A * sqrt(1 + (0.1 * w) ^ 2) / fm; e1 = \$2 / (2 * A * 40) - 1; e2 = \$3 / (A * 40 / sqrt(2)) - 1; e3 = \$4 / k - 1;
         exit !(e1 < 1e-4 && e1 > -1e-4 && e2 < 1e-4 && e2 > -1e-4 && e3 < 1e-4 && e3 > -1e-4)}'"
 
+# A map of speed by torque maps every cell, and names its torque range in
+# numbers.
+"$S" -b --no-init -c "$G; $O; map speed 2000 6000 3 torque 100 300 2" > mp 2> mpe
+ok "map speed 2000 6000 3 torque 100 300 2 under the mapping: 6 cells, the range in N m" \
+   "[ ! -s mpe ] && grep -q '^map speed 2000..6000 rpm (3) x torque 100..300 Nm (2)' mp && grep -q '^computed 6 cells' mp"
+
 # A state saved under the mapping replays: the followed values are not
 # written, the operating ones are.
 "$S" -b --no-init -c "$G; $O speed 2500; run 10; save s.sd; state" > st1 2>&1

@@ -140,7 +140,7 @@ void
 map_describe(const map *mp, char *buf, size_t n)
 {
     char a[40], b[40], row[400];
-    param_value v = {map_value2(mp, 0), 0};
+    param_value v = params_number(mp->pd2, map_value2(mp, 0));
     params_format_value(mp->pd2, &v, a, sizeof a);
     v.x = map_value2(mp, mp->nrows - 1);
     params_format_value(mp->pd2, &v, b, sizeof b);

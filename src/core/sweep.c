@@ -142,7 +142,7 @@ sweep_change_name(unsigned what, char *buf, size_t n)
 static void
 fmt_value(const param_desc *d, double x, char *buf, size_t n)
 {
-    param_value v = {x, 0};
+    param_value v = params_number(d, x);
     params_format_value(d, &v, buf, n);
 }
 
