@@ -131,6 +131,11 @@ ok "run at 8500 rpm: DTE peak to peak and rms in um and Kv, as the closed form (
 ok "map speed 2000 6000 3 torque 100 300 2 under the mapping: 6 cells, the range in N m" \
    "[ ! -s mpe ] && grep -q '^map speed 2000..6000 rpm (3) x torque 100..300 Nm (2)' mp && grep -q '^computed 6 cells' mp"
 
+# What follows cannot be swept either.
+"$S" -b --no-init -c "$G; $O; sweep omega 0.5 1 3" > /dev/null 2> sw1; r6=$?
+ok "sweep omega under mapping operating is refused, naming speed" \
+   "[ $r6 = 1 ] && grep -q 'omega follows from the operating point under mapping operating: sweep speed instead' sw1"
+
 # A state saved under the mapping replays: the followed values are not
 # written, the operating ones are.
 "$S" -b --no-init -c "$G; $O speed 2500; run 10; save s.sd; state" > st1 2>&1

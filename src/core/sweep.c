@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "model.h"
+#include "operating.h"
 #include "period.h"
 
 /* Coexisting periodic orbits: Poincare points further apart than this many
@@ -333,6 +334,11 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
     if ((d->stages & SWEEP_STAGES) == 0)
         return sd_err_set(err, SD_EINVAL, "%s does not change the dynamics (it feeds "
                           "the dimensional studies or the display only)", d->name);
+    if (op_follows(base, d))
+        return sd_err_set(err, SD_EINVAL, "%s follows from the operating point under mapping "
+                          "operating: sweep %s instead (or set mapping dimensionless)", d->name,
+                          strcmp(d->name, "omega") == 0 ? "speed"
+                          : strcmp(d->name, "Fm") == 0 ? "torque or power" : "static_te");
     if (s.n < 2 || s.n > SWEEP_MAX_POINTS)
         return sd_err_set(err, SD_EINVAL, "N must be in [2, %d], got %d",
                           SWEEP_MAX_POINTS, s.n);
