@@ -39,9 +39,16 @@ field() {
     echo "${v:-0}"
 }
 
+# The targets STATUS.md has rows for, in its order.
+known() {
+    [ -f "$status_md" ] || return 0
+    sed -n 's/^| \([a-z]*\) | [0-9].*/\1/p' "$status_md"
+}
+
 # STATUS.md with NAME's row replaced (written beside it and renamed).
 update() {  # NAME EXECS COV FT CORPUS FINDINGS SECONDS
     tmp=$status_md.tmp.$$
+    seen=
     {
         echo "# Fuzzing status"
         echo
@@ -56,7 +63,11 @@ update() {  # NAME EXECS COV FT CORPUS FINDINGS SECONDS
         echo
         echo "| target | executions | edges | features | corpus | findings | seconds | updated |"
         echo "|---|---|---|---|---|---|---|---|"
-        for t in $all; do
+        # Every target the table has, then those of this run it lacks: a run
+        # of some targets keeps the others' rows.
+        for t in $(known) $all; do
+            case " $seen " in *" $t "*) continue ;; esac
+            seen="$seen $t"
             if [ "$t" = "$1" ]; then
                 echo "| $t | $2 | $3 | $4 | $5 | $6 | $7 | $(date -u +%Y-%m-%dT%H:%MZ) |"
             elif [ -f "$status_md" ] && grep -q "^| $t |" "$status_md"; then
