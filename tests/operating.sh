@@ -28,6 +28,12 @@ want=$(awk -v k="$kav" 'BEGIN {printf "%.6g", 200 / (0.05 * cos(20 * 3.141592653
 ok "Fm follows the torque: (T/rb)/(k_av D_c) = $want ($fm)" "[ \"\$(printf '%.6g' $fm)\" = \"$want\" ]"
 ok "eps follows the static TE: 8 um over 40 um" "grep -q '^\* eps  *0.2 ' a"
 
+# A torque in N m as `show` prints it, two words, and in kN m.
+"$S" -b --no-init -c "$G; set torque 200 N m; show torque" -c "set torque 0.2 kN m; show torque" \
+    -c "set torque 200 N" > nm 2> nme; rq=$?
+ok "set torque 200 N m and 0.2 kN m read as 200 N m; a lone N is no torque unit" \
+   "[ \$(grep -c '^\* torque  *200 ' nm) = 2 ] && [ $rq = 1 ] && grep -q \"'N'\" nme"
+
 # What follows cannot be set; without a backlash there is no mapping.
 "$S" -b --no-init -c "$G; $O; set omega 1.2" > /dev/null 2> e1; r1=$?
 ok "set omega under mapping operating is refused, naming speed" \

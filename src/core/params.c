@@ -61,7 +61,9 @@ static const unit_def units[] = {
     {SD_DIM_STIFFNESS, "GN/m", 1e9},
     {SD_DIM_TORQUE, "Nm", 1.0},
     {SD_DIM_TORQUE, "N.m", 1.0},
+    {SD_DIM_TORQUE, "N m", 1.0},      /* as `show` prints it */
     {SD_DIM_TORQUE, "kNm", 1e3},
+    {SD_DIM_TORQUE, "kN m", 1e3},
     {SD_DIM_DENSITY, "kg/m3", 1.0},
     {SD_DIM_DENSITY, "g/cm3", 1e3},
 };

@@ -62,9 +62,18 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
         double f;
         size_t vn = strlen(value);
         if (i + 1 < argc && d->dim != SD_DIM_NONE && vn > 0
-            && strchr("0123456789.", value[vn - 1]) != NULL
-            && params_unit_factor(d->dim, argv[i + 1], &f) == 0)
-            value = joined = xasprintf("%s %s", value, argv[++i]);
+            && strchr("0123456789.", value[vn - 1]) != NULL) {
+            /* A unit of two words, as `show` prints N m: "set torque 200 N m". */
+            char *two = i + 2 < argc ? xasprintf("%s %s", argv[i + 1], argv[i + 2]) : NULL;
+            if (params_unit_factor(d->dim, argv[i + 1], &f) == 0) {
+                value = joined = xasprintf("%s %s", value, argv[i + 1]);
+                i++;
+            } else if (two != NULL && params_unit_factor(d->dim, two, &f) == 0) {
+                value = joined = xasprintf("%s %s", value, two);
+                i += 2;
+            }
+            free(two);
+        }
         param_value v;
         int prc = params_parse(d, value, &v, &err);
         free(joined);
