@@ -58,7 +58,7 @@ o2=$(awk '$2 == "omega" {print $3}' ab | sed -n 2p)
 "$S" -b --no-init -c "$G; $O; $F; sweep speed 1000 4000 13; sweep table" > sp 2> spe
 "$S" -b --no-init -c "$G; $F; set backlash 80 um xi 0.07 steps 128 transient 100 keep 40" \
     -c "set Fm $fm eps 0.2; sweep omega $o1 $o2 13; sweep table" > so 2> soe
-awk 'NF > 8 && $1 ~ /^[0-9]/ {print $3, $4, $5, $6, $8, $11, $12}' sp > cp
+awk 'NF > 8 && $1 ~ /^[0-9]/ {print $3, $4, $5, $6, $8, $12, $13}' sp > cp
 awk 'NF > 8 && $1 ~ /^[0-9]/ {print $3, $4, $5, $6, $8, $9, $10}' so > co
 ok "sweep speed 1000 4000 13: the points of sweep omega $o1 $o2 13, one by one" \
    "[ ! -s spe ] && [ ! -s soe ] && [ \$(wc -l < cp) = 13 ] && cmp -s cp co"
@@ -86,8 +86,8 @@ ok "a sweep of torque takes numbers only" "[ $r4 = 1 ] && grep -q \"sweep: torqu
 # The figure and its numbers: plot kv draws Kv with the separated points
 # as their own series; export kv writes them.
 "$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; export kv kv.csv" > ke 2> kee
-ok "export kv: speed, Kv, F_max, pmax, omega, Fm and the contact, 23 rows" \
-   "[ ! -s kee ] && grep -q '^speed\[rpm\],Kv,F_max\[N\],pmax,omega,Fm,contact\$' kv.csv && [ \$(grep -c 'in mesh\|teeth separate' kv.csv) = 23 ]"
+ok "export kv: speed, Kv, F_max, pmax, omega, Fm, impacts per s and the contact, 23 rows" \
+   "[ ! -s kee ] && grep -q '^speed\[rpm\],Kv,F_max\[N\],pmax,omega,Fm,impacts\[1/s\],contact\$' kv.csv && [ \$(grep -c 'in mesh\|teeth separate' kv.csv) = 23 ]"
 if command -v gnuplot > /dev/null 2>&1; then
     "$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; plot kv to kv.png" > kp 2> kpe
     ok "plot kv to kv.png: two series, in mesh and separated" \
@@ -110,7 +110,7 @@ ok "plot kv of a dimensionless sweep says what to run" \
 L='set mesh_stiffness constant impacts off friction off xi 0.1 static_te 0.5 um'
 "$S" -b --no-init -c "$G; $O; $L transient 400 keep 50 steps 512; sweep speed 5000 12000 15" \
     -c "export kv lin.csv" > li 2> lie
-worst=$(awk -F, '!/^#/ && $1+0 > 0 && $7 == "in mesh" {w = $5; fm = $6;
+worst=$(awk -F, '!/^#/ && $1+0 > 0 && $8 == "in mesh" {w = $5; fm = $6;
         A = 0.0125 * w * w / sqrt((1 - w * w) ^ 2 + (0.1 * w) ^ 2);
         k = 1 + A * sqrt(1 + (0.1 * w) ^ 2) / fm; d = ($2 - k) / k; if (d < 0) d = -d;
         if (d > m) m = d; n++} END {printf "%d %.3g", n, m}' lin.csv)
@@ -148,6 +148,24 @@ ok "sweep omega under mapping operating is refused, naming speed" \
 "$S" -b --no-init -c "source s.sd; state" > st2 2>&1
 ok "save under mapping operating replays the same state" \
    "[ -s st1 ] && [ \"\$(tail -n 1 st1)\" = \"\$(tail -n 1 st2)\" ] && ! grep -q 'omega=' s.sd"
+
+# Boundary impacts in real time: at 6000 rpm the pair bounces once a
+# forcing period (P-1 on the drive flank), so the rate is the mesh
+# frequency z1 n/60 = 25 x 100 = 2500 per s exactly, in run, impacts, the
+# sweep table and export kv; forces in N are the dimensionless peak times
+# k_av D_c (kav from show derived, D_c 40 um), to the 6 digits printed.
+"$S" -b --no-init -c "$G; $O speed 6000; run; impacts; show derived" \
+    -c "sweep speed 5500 6000 3; sweep table; export kv -" > ir 2> ire
+fp=$(awk '/^drive: .* largest peak force/ {print $NF}' ir)
+kav2=$(awk '/^mean mesh stiffness k_av/ {print $5}' ir)
+want=$(awk -v f="$fp" -v k="$kav2" 'BEGIN {printf "%.6g", f * k * 40e-6}')
+ok "run and impacts at 6000 rpm: 2500 boundary impacts per s, peak force $want N" \
+   "[ ! -s ire ] && grep -q '^run: boundary impacts 2500 per s (drive 2500, back 0), largest impact force $want N' ir \
+    && grep -q '^drive in real time: 2500 impacts per s, largest peak force $want N' ir"
+ok "sweep table and export kv give impacts per second (2500 at 6000 rpm)" \
+   "grep -q '^# speed\[rpm\] Kv F_max\[N\] pmax omega Fm impacts\[1/s\] contact' ir \
+    && grep -q '^6000 .* 2500 teeth_separate' ir && grep -q ' imp/s ' ir \
+    && awk '\$1 == 6000 && NF > 11 && \$11 == 2500 {f = 1} END {exit !f}' ir"
 
 echo "1..$n"
 exit $fail

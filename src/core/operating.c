@@ -110,6 +110,20 @@ op_kv(const sd_params *p, double pbar)
 }
 
 double
+op_hz(const mesh_tables *t, double wbar)
+{
+    if (t == NULL || !(t->omega_n > 0.0))
+        return NAN;
+    return wbar * t->omega_n / (2.0 * M_PI);
+}
+
+double
+op_rate_per_s(const sd_params *p, const mesh_tables *t, double per_period)
+{
+    return per_period * op_hz(t, p->omega);
+}
+
+double
 op_length_m(const sd_params *p, double x)
 {
     if (p->backlash_mode != SD_BACKLASH_VALUE)

@@ -46,6 +46,11 @@ double op_kv(const sd_params *p, double pbar);
 /* A dimensionless length (a displacement x-bar, a dynamic transmission
  * error) in metres: x D_c; NaN without a backlash. */
 double op_length_m(const sd_params *p, double x);
+/* Real time: a dimensionless angular frequency wbar (per unit tau, tau =
+ * w_n t) in Hz, wbar w_n/(2 pi); and a count per forcing period (of
+ * p->omega, resolved) per second, n omega w_n/(2 pi).  NaN without tables. */
+double op_hz(const mesh_tables *t, double wbar);
+double op_rate_per_s(const sd_params *p, const mesh_tables *t, double per_period);
 /* 1 when d is one of the values op_resolve sets under p's mapping (omega,
  * Fm, and eps when static_te is given): a result, not an input, there. */
 int op_follows(const sd_params *p, const param_desc *d);

@@ -7,6 +7,7 @@
 #include "core/trajectory.h"
 #include "dyn.h"
 #include "session.h"
+#include "core/operating.h"
 
 static const char *const side_name[2] = {"drive", "back"};
 static const char *const zone_name[2] = {"double", "single"};
@@ -80,6 +81,12 @@ cmd_impacts_exec(struct session *s, const struct cmd_args *a)
         fprintf(s->out, "%s: %llu captures, %llu bounces, largest approach velocity %.6g, "
                 "largest peak force %.6g\n", side_name[j], (unsigned long long)st.capture[j],
                 (unsigned long long)st.bounce[j], st.vin_max[j], st.fpeak_max[j]);
+        /* With a backlash the model's time and force have real units
+         * (MODEL.md 6.7): tau = w_n t, forces times k_av D_c. */
+        if (s->params.backlash_mode == SD_BACKLASH_VALUE && np > 0)
+            fprintf(s->out, "%s in real time: %.6g impacts per s, largest peak force %.6g N\n",
+                    side_name[j], op_rate_per_s(&s->params, &s->pipe.mesh, (double)tot / np),
+                    op_force_N(&s->params, &s->pipe.mesh, st.fpeak_max[j]));
         if (st.runs[j] > 0)
             fprintf(s->out, "%s runs of consecutive impacts: %llu ended in the window, length "
                     "min %d max %d mean %.4g; open run %d\n", side_name[j],
@@ -141,7 +148,8 @@ const struct cmd_entry cmd_impacts_entry = {
         "double-tooth) where they began, per forcing period, captures and\n"
         "bounces, the runs of consecutive impacts (ended by a capture or an\n"
         "impact on the other side) in the window and at start-up, and the\n"
-        "switching-impact diagnostics (S0).\n"
+        "switching-impact diagnostics (S0). With a backlash set, each side's\n"
+        "impacts per second and largest peak force in N (MODEL.md 6.7).\n"
         "The named counts of consecutive boundary impacts (MODEL.md 7.1), one\n"
         "line each, drive then back (N+: still going at the end; -: does not\n"
         "apply): episode_startup, episode_max (bounces in one impact sequence),\n"

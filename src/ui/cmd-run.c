@@ -10,6 +10,40 @@
 #include "progress.h"
 #include "session.h"
 
+/* Under mapping operating: the kept window in engineering units (MODEL.md
+ * 6.7; the peak of the first line is the run's, its transient included),
+ * and its boundary impacts in real time. */
+static void
+run_engineering(struct session *s, const traj *t)
+{
+    traj_hist_stats hs;
+    if (s->params.mapping == SD_MAP_OPERATING && traj_hist_stats_of(t, &hs) == 0)
+        fprintf(s->out, "run: at %g rpm, %g N m, the last %d periods: dynamic transmission "
+                "error %.6g um peak to peak, %.6g um rms; peak mesh force %.6g N, Kv %.6g\n",
+                s->params.speed, op_torque(&s->params), s->params.keep,
+                op_length_m(&s->params, hs.xmax - hs.xmin) * 1e6,
+                op_length_m(&s->params, hs.rms) * 1e6,
+                op_force_N(&s->params, &s->pipe.mesh, hs.pmax), op_kv(&s->params, hs.pmax));
+    /* ... and the boundary impacts of that window in real time. */
+    if (s->params.mapping == SD_MAP_OPERATING && s->params.impacts != SD_IMPACTS_OFF) {
+        int64_t m_from = traj_periods(t) - s->params.keep;
+        traj_istats is;
+        traj_impact_stats(t, m_from > 0 ? m_from : 0, &is);
+        double np = (double)(is.m_to - is.m_from);
+        uint64_t nimp = is.impact[0][0] + is.impact[0][1] + is.impact[1][0] + is.impact[1][1];
+        if (np > 0 && nimp > 0)
+            fprintf(s->out, "run: boundary impacts %.6g per s (drive %.6g, back %.6g), largest "
+                    "impact force %.6g N\n",
+                    op_rate_per_s(&s->params, &s->pipe.mesh, (double)nimp / np),
+                    op_rate_per_s(&s->params, &s->pipe.mesh,
+                                  (double)(is.impact[0][0] + is.impact[0][1]) / np),
+                    op_rate_per_s(&s->params, &s->pipe.mesh,
+                                  (double)(is.impact[1][0] + is.impact[1][1]) / np),
+                    op_force_N(&s->params, &s->pipe.mesh,
+                               fmax(is.fpeak_max[0], is.fpeak_max[1])));
+    }
+}
+
 static enum cmd_retval
 cmd_run_exec(struct session *s, const struct cmd_args *a)
 {
@@ -102,16 +136,7 @@ cmd_run_exec(struct session *s, const struct cmd_args *a)
             (long long)done, (long long)traj_periods(t), integ_tau(&t->st, &s->mdl), motion,
             modes, (unsigned long long)t->last.impacts[0], (unsigned long long)t->last.impacts[1],
             (unsigned long long)t->last.impacts[1], back_mesh ? "yes" : "no", t->last.pmax);
-    /* Under mapping operating: the kept window in engineering units (the
-     * peak above is the run's, its transient included). */
-    traj_hist_stats hs;
-    if (s->params.mapping == SD_MAP_OPERATING && traj_hist_stats_of(t, &hs) == 0)
-        fprintf(s->out, "run: at %g rpm, %g N m, the last %d periods: dynamic transmission "
-                "error %.6g um peak to peak, %.6g um rms; peak mesh force %.6g N, Kv %.6g\n",
-                s->params.speed, op_torque(&s->params), s->params.keep,
-                op_length_m(&s->params, hs.xmax - hs.xmin) * 1e6,
-                op_length_m(&s->params, hs.rms) * 1e6,
-                op_force_N(&s->params, &s->pipe.mesh, hs.pmax), op_kv(&s->params, hs.pmax));
+    run_engineering(s, t);
     return CMD_OK;
 }
 
@@ -136,7 +161,8 @@ const struct cmd_entry cmd_run_entry = {
         "without meshing, see `backside literal`) and the peak dynamic mesh\n"
         "force; under `mapping operating` a second line gives the kept window\n"
         "in engineering units (the dynamic transmission error peak to peak and\n"
-        "rms in um, the peak mesh force in N, Kv). Ctrl-C\n"
+        "rms in um, the peak mesh force in N, Kv) and a third its boundary\n"
+        "impacts per second and largest impact force in N. Ctrl-C\n"
         "stops at a period boundary and keeps what was done. A run whose memory\n"
         "(history, event log, Poincare points) would exceed mem_limit MiB is\n"
         "refused before it starts, with the estimate. At the prompt a run\n"

@@ -264,23 +264,29 @@ eng_sweep(const sweep *sw)
            && (sw->pd->stages & (SD_ST_GEOM | SD_ST_MESH)) == 0;
 }
 
-/* Point p's peak force in N and dynamic factor, from its own resolved
- * parameters, into q (NaN where they do not resolve). */
-static void
-eng_point(struct session *s, const sweep *sw, const sweep_point *p, double *fN, double *kv,
-          sd_params *q)
+/* Point p in engineering units, from its own resolved parameters q: the
+ * peak force in N, the dynamic factor and the boundary impacts (both
+ * sides) per second (NaN where they do not resolve). */
+typedef struct eng_vals {
+    double fN, kv, rate;
+} eng_vals;
+
+static eng_vals
+eng_point(struct session *s, const sweep *sw, const sweep_point *p, sd_params *q)
 {
+    eng_vals e = {NAN, NAN, NAN};
     *q = sw->base;
     param_value pv = params_number(sw->pd, p->value);
-    sd_err e;
+    sd_err err;
     params_store(q, sw->pd, &pv);
-    *fN = *kv = NAN;
-    if (op_resolve(q, sess_geom(s), &s->pipe.mesh, &e) == SD_OK) {
-        *fN = op_force_N(q, &s->pipe.mesh, p->pmax);
-        *kv = op_kv(q, p->pmax);
+    if (op_resolve(q, sess_geom(s), &s->pipe.mesh, &err) == SD_OK) {
+        e.fN = op_force_N(q, &s->pipe.mesh, p->pmax);
+        e.kv = op_kv(q, p->pmax);
+        e.rate = op_rate_per_s(q, &s->pipe.mesh, p->per_period[0] + p->per_period[1]);
     } else {
         q->omega = q->Fm = NAN;
     }
+    return e;
 }
 
 /* "kv" (what `plot kv` draws): the dynamic factor and the peak force along
@@ -299,6 +305,7 @@ table_kv(struct session *s, const sweep *sw)
         {"pmax", "", "%.17g"},
         {"omega", "", "%.17g"},
         {"Fm", "", "%.17g"},
+        {"impacts", "1/s", "%.10g"},
         {NULL, NULL, NULL}};
     table_cols(t, kv_cols);
     table_tagcol(t, "contact");
@@ -307,11 +314,9 @@ table_kv(struct session *s, const sweep *sw)
             const sweep_point *p = &sw->pts[d][i];
             if (p->status != SWEEP_PT_OK)
                 continue;
-            double v[6] = {sweepui_disp(sw, p->value), NAN, NAN, p->pmax, NAN, NAN};
             sd_params q;
-            eng_point(s, sw, p, &v[2], &v[1], &q);
-            v[4] = q.omega;
-            v[5] = q.Fm;
+            eng_vals e = eng_point(s, sw, p, &q);
+            double v[7] = {sweepui_disp(sw, p->value), e.kv, e.fN, p->pmax, q.omega, q.Fm, e.rate};
             table_row(t, v, (p->modes >> INTEG_GAP) & 1u ? "teeth separate" : "in mesh");
         }
     return t;
@@ -380,6 +385,7 @@ sweepui_table(struct session *s)
     if (eng) {
         table_col(t, "F_max", "N", "%.5g");
         table_col(t, "Kv", "", "%.4g");
+        table_col(t, "imp/s", "", "%.5g");
     }
     table_tagcol(t, sw->ndir > 1 ? "dir  motion  contact  region  [back]  [differs]"
                                  : "motion  contact  region  [back]");
@@ -392,10 +398,14 @@ sweepui_table(struct session *s)
             xv_range(p, &xmin, &xmax, &vmin, &vmax);
             double v[] = {sweepui_disp(sw, p->value), p->have_lambda ? p->lambda : NAN, xmin, xmax,
                           p->per_period[0], p->per_period[1],
-                          p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax, NAN, NAN};
+                          p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax, NAN, NAN, NAN};
             sd_params q;
-            if (eng)
-                eng_point(s, sw, p, &v[8], &v[9], &q);
+            if (eng) {
+                eng_vals e = eng_point(s, sw, p, &q);
+                v[8] = e.fN;
+                v[9] = e.kv;
+                v[10] = e.rate;
+            }
             char words[200], tag[240];
             sweepui_point_words(p, words, sizeof words);
             if (sw->ndir > 1)
@@ -412,7 +422,8 @@ sweepui_table(struct session *s)
                "or both");
     if (eng)
         table_note(t, "F_max: pmax in newtons (pmax k_av D_c); Kv: dynamic factor pmax/Fm, "
-                   "the peak over the static mesh force (mapping operating)");
+                   "the peak over the static mesh force; imp/s: boundary impacts per second, both "
+                   "sides (mapping operating)");
     table_print(s->out, t);
     table_free(t);
     return 0;
