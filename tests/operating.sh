@@ -167,5 +167,15 @@ ok "sweep table and export kv give impacts per second (2500 at 6000 rpm)" \
     && grep -q '^6000 .* 2500 teeth_separate' ir && grep -q ' imp/s ' ir \
     && awk '\$1 == 6000 && NF > 11 && \$11 == 2500 {f = 1} END {exit !f}' ir"
 
+# Spectra in Hz: the mesh frequency at 6000 rpm is 25 x 100 = 2500 Hz, so
+# harmonic h is at 2500 h Hz; amplitudes of x in um are x-bar D_c (40 um).
+"$S" -b --no-init -c "$G; $O speed 6000; run; spectrum x; export spectrum sp.csv" > sx 2> sxe
+ok "spectrum x under the mapping: mesh harmonics in Hz, amplitudes in um (x-bar 40 um)" \
+   "[ ! -s sxe ] && grep -q 'mesh frequency w_h 2500 Hz' sx \
+    && grep -q '^largest components:  1 w_h = 2500 Hz (0.8[0-9]*, 33.[0-9]* um)  2 w_h = 5000 Hz' sx \
+    && grep -q '^f\[w_h\],amplitude,f\[Hz\],amplitude\[um\]\$' sp.csv \
+    && awk -F, '!/^[#f]/ {d = \$3 - 2500 * \$1; e = \$4 - 40 * \$2; if (d < 0) d = -d; if (e < 0) e = -e;
+       if (d > 1e-9 * (\$3 + 1) || e > 1e-12 + 1e-12 * \$4) bad = 1; n++} END {exit bad || n < 100}' sp.csv"
+
 echo "1..$n"
 exit $fail

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cmd.h"
+#include "core/operating.h"
 #include "core/spectrum.h"
 #include "core/trajectory.h"
 #include "dyn.h"
@@ -13,6 +14,24 @@
 #include "util.h"
 
 static const char *const vars[] = {"x", "v", "force", "k", NULL};
+
+/* Under mapping operating (MODEL.md 6.7) the mesh frequency f_h in Hz and
+ * the factor from VAR's dimensionless amplitude to its real one (x: um,
+ * v: m/s, force: N, k: N/m) with that unit; 0 when not under the mapping
+ * or without the scales. */
+static int
+spec_scales(struct session *s, int var, double *fh, double *amp, const char **unit)
+{
+    static const char *const units[] = {"um", "m/s", "N", "N/m"};
+    const mesh_tables *mt = &s->pipe.mesh;
+    if (s->params.mapping != SD_MAP_OPERATING)
+        return 0;
+    double Dc = op_length_m(&s->params, 1.0);
+    *fh = op_hz(mt, s->params.omega);
+    *amp = var == 0 ? Dc * 1e6 : var == 1 ? Dc * mt->omega_n : var == 2 ? op_force_N(&s->params, mt, 1.0) : mt->k_av;
+    *unit = units[var];
+    return isfinite(*fh) && isfinite(*amp);
+}
 
 static enum cmd_retval
 cmd_spectrum_exec(struct session *s, const struct cmd_args *args)
@@ -91,15 +110,27 @@ cmd_spectrum_exec(struct session *s, const struct cmd_args *args)
         {"amplitude", "", "%.6g"},
         {NULL, NULL, NULL}};
     table_cols(tb, columns);
+    /* Both units where both exist: the frequency in Hz and the amplitude
+     * in VAR's real unit as further columns. */
+    double fh = NAN, amp = NAN;
+    const char *unit = "";
+    const int eng = spec_scales(s, var, &fh, &amp, &unit);
+    if (eng) {
+        table_col(tb, "f", "Hz", "%.6g");
+        table_col(tb, "amplitude", unit, "%.6g");
+    }
     for (size_t k = 0; k < nb; k++) {
-        double row[2] = {f[k], a[k]};
+        double row[4] = {f[k], a[k], f[k] * fh, a[k] * amp};
         table_row(tb, row, NULL);
     }
     tplot_series sr = {f, a, nb, TPLOT_LINE, 0, '*'};
     char pars[200], title[300];
     textplot_title_params(s, pars, sizeof pars);
+    char hz[80] = "";
+    if (eng)
+        snprintf(hz, sizeof hz, "; mesh frequency w_h %.6g Hz", fh);
     snprintf(title, sizeof title, "amplitude spectrum of %s over %ld periods (resolution %.4g "
-             "w_h), %s", vars[var], periods, 1.0 / periods, pars);
+             "w_h%s), %s", vars[var], periods, 1.0 / periods, hz, pars);
     tplot_opts o;
     tplot_opts_init(&o);
     textplot_setup(s, &o);
@@ -125,7 +156,11 @@ cmd_spectrum_exec(struct session *s, const struct cmd_args *args)
                     best = k;
             if (a[best] <= 0)
                 break;
-            fprintf(s->out, "  %.4g w_h (%.4g)", f[best], a[best]);
+            if (eng)
+                fprintf(s->out, "  %.4g w_h = %.6g Hz (%.4g, %.4g %s)", f[best], f[best] * fh,
+                        a[best], a[best] * amp, unit);
+            else
+                fprintf(s->out, "  %.4g w_h (%.4g)", f[best], a[best]);
             a[best] = -a[best];  /* mark as taken */
         }
         fputc('\n', s->out);
@@ -154,7 +189,11 @@ const struct cmd_entry cmd_spectrum_entry = {
         "draws the one-sided amplitude spectrum against frequency in units of\n"
         "the mesh frequency, up to harmonic H (default 4), with rules at the\n"
         "mesh harmonics; subharmonics (1/n) reveal P-n motion. Prints the\n"
-        "largest components; `export spectrum FILE` writes the bins.",
+        "largest components; `export spectrum FILE` writes the bins. Under\n"
+        "`mapping operating` the frequencies are also in Hz (the mesh\n"
+        "frequency w_h = z1 n/60) and the amplitudes in real units (x in um,\n"
+        "v in m/s, force in N, k in N/m; MODEL.md 6.7), in the table and the\n"
+        "largest components.",
     .min_args = 1, .max_args = 1,
     .opts = spectrum_opts,
     .complete = CMPL_WORDS,
