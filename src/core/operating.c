@@ -109,6 +109,13 @@ op_kv(const sd_params *p, double pbar)
     return p->Fm > 0.0 ? pbar / p->Fm : NAN;
 }
 
+const char *
+op_input_of(const param_desc *d)
+{
+    return strcmp(d->name, "omega") == 0 ? "speed"
+           : strcmp(d->name, "Fm") == 0 ? "torque or power" : "static_te";
+}
+
 double
 op_hz(const mesh_tables *t, double wbar)
 {

@@ -54,5 +54,8 @@ double op_rate_per_s(const sd_params *p, const mesh_tables *t, double per_period
 /* 1 when d is one of the values op_resolve sets under p's mapping (omega,
  * Fm, and eps when static_te is given): a result, not an input, there. */
 int op_follows(const sd_params *p, const param_desc *d);
+/* What to set or sweep instead of d, which follows: "speed" for omega,
+ * "torque or power" for Fm, "static_te" for eps. */
+const char *op_input_of(const param_desc *d);
 
 #endif /* SD_OPERATING_H */

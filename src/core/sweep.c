@@ -337,8 +337,7 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
     if (op_follows(base, d))
         return sd_err_set(err, SD_EINVAL, "%s follows from the operating point under mapping "
                           "operating: sweep %s instead (or set mapping dimensionless)", d->name,
-                          strcmp(d->name, "omega") == 0 ? "speed"
-                          : strcmp(d->name, "Fm") == 0 ? "torque or power" : "static_te");
+                          op_input_of(d));
     if (s.n < 2 || s.n > SWEEP_MAX_POINTS)
         return sd_err_set(err, SD_EINVAL, "N must be in [2, %d], got %d",
                           SWEEP_MAX_POINTS, s.n);

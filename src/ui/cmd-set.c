@@ -93,8 +93,7 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
             free(named);
             sess_error(s, "set: %s follows from the operating point under mapping operating "
                        "(set %s instead, or mapping dimensionless); nothing changed", d->name,
-                       strcmp(d->name, "omega") == 0 ? "speed"
-                       : strcmp(d->name, "Fm") == 0 ? "torque or power" : "static_te");
+                       op_input_of(d));
             return CMD_ERROR;
         }
     }

@@ -86,6 +86,15 @@ main(void)
     /* Forces: pbar k_av D_c, K_v = pbar/Fm. */
     ok(rel(op_force_N(&r, t, 0.5), 0.5 * t->k_av * 40e-6, 1e-15) && rel(op_kv(&r, 2.0 * r.Fm), 2.0, 1e-15),
        "peak force in N and K_v");
+    /* Real time: the forcing frequency of omega is the mesh frequency z1 n/60
+     * (21 teeth at 2e6 rpm: 7e5 Hz); 3 impacts a period are 3 f_h per s. */
+    ok(rel(op_hz(t, r.omega), 21.0 * 2e6 / 60.0, 1e-12)
+       && rel(op_rate_per_s(&r, t, 3.0), 3.0 * 21.0 * 2e6 / 60.0, 1e-12),
+       "omega in Hz is the mesh frequency z1 n/60 (%.12g), rates per s", op_hz(t, r.omega));
+    ok(strcmp(op_input_of(params_lookup("omega", NULL)), "speed") == 0
+       && strcmp(op_input_of(params_lookup("Fm", NULL)), "torque or power") == 0
+       && strcmp(op_input_of(params_lookup("eps", NULL)), "static_te") == 0,
+       "what to set instead of what follows: speed, torque or power, static_te");
 
     /* Solid blanks: I = pi rho B (r^4 - r_int^4)/2, r the pitch radius,
      * r_int = hub_ratio r_f (r_f = r - 1.25 m). Pinion: r 52.5 mm,
