@@ -177,5 +177,25 @@ ok "spectrum x under the mapping: mesh harmonics in Hz, amplitudes in um (x-bar 
     && awk -F, '!/^[#f]/ {d = \$3 - 2500 * \$1; e = \$4 - 40 * \$2; if (d < 0) d = -d; if (e < 0) e = -e;
        if (d > 1e-9 * (\$3 + 1) || e > 1e-12 + 1e-12 * \$4) bad = 1; n++} END {exit bad || n < 100}' sp.csv"
 
+# Mesh damping as C in N s/m: xi = C/(c_xi m_e w_n), so that the model's
+# term c_xi xi x' is the force C x'; show derived then gives C back (to the
+# 7 digits printed), with either convention; xi follows and cannot be set;
+# a saved state replays.
+"$S" -b --no-init -c "$G; $O; set mesh_damping 2000 N s/m; show derived; show xi; save md.sd" \
+    -c "set xi_factor 2; show derived" -c "set xi 0.1" > md 2> mde; rd=$?
+me=$(awk '/^equivalent mass m_e/ {print $4; exit}' md)
+wn2=$(awk '/^natural frequency w_n/ {print $4; exit}' md)
+xi=$(awk '$2 == "xi" {print $3; exit}' md)
+want=$(awk -v m="$me" -v w="$wn2" 'BEGIN {printf "%.6g", 2000 / (m * w)}')
+ok "mesh_damping 2000 N s/m: xi = C/(m_e w_n) = $want ($xi), C back in show derived" \
+   "[ \"\$(printf '%.6g' $xi)\" = \"$want\" ] \
+    && [ \$(grep -c '^damping the model applies C = 2.000000e+03 N s/m' md) = 2 ] \
+    && grep -q 'xi [0-9.]* from mesh_damping' md"
+ok "set xi under mesh_damping is refused, naming mesh_damping" \
+   "[ $rd = 1 ] && grep -q 'set: xi follows from the operating point under mapping operating (set mesh_damping instead' mde"
+"$S" -b --no-init -c "source md.sd; show xi" > md2 2> md2e
+ok "a state saved with mesh_damping replays the same xi" \
+   "[ ! -s md2e ] && grep -q 'mesh_damping=2000Ns/m' md.sd && [ \"\$(awk '\$2 == \"xi\" {print \$3}' md2)\" = \"$xi\" ]"
+
 echo "1..$n"
 exit $fail

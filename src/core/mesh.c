@@ -307,6 +307,7 @@ mesh_derive(const sd_params *p, const geom_pair *g, const mesh_tables *t, mesh_d
     out->omega_here = out->w_h / t->omega_n;
     out->speed_of_omega = p->omega * t->omega_n * 60.0 / (2.0 * M_PI * g->z[0]);
     out->C = 2.0 * t->m_e * t->omega_n * p->xi;
+    out->C_model = (double)p->xi_factor * t->m_e * t->omega_n * p->xi;
     out->have_backlash = p->backlash_mode == SD_BACKLASH_VALUE;
     out->D_c = out->F_m = out->Fm_here = out->e_a = NAN;
     if (out->have_backlash) {

@@ -111,6 +111,8 @@ typedef struct mesh_derived {
     double speed_of_omega;    /* pinion speed whose omega is p->omega: omega w_n 60/(2 pi z_p),
                                  r/min */
     double C;                 /* damping meant by xi: C = 2 m_e w_n xi, N s/m */
+    double C_model;           /* damping the model's term c_xi xi x' applies:
+                                 c_xi m_e w_n xi, N s/m (= C with c_xi 2) */
     int have_backlash;        /* 1: backlash given (the four below; NaN otherwise) */
     double D_c;               /* half backlash D_c = backlash/2, m */
     double F_m;               /* load meant by Fm: F_m = Fm k_av D_c, N */

@@ -78,11 +78,21 @@ op_resolve(sd_params *p, const geom_pair *g, const mesh_tables *t, sd_err *err)
         if (rc == SD_OK)
             rc = in_range("eps", eps, from, err);
     }
+    /* The model's damping term c_xi xi x' is the force C x' over
+     * m_e D_c w_n^2 (tau = w_n t), so xi = C/(c_xi m_e w_n). */
+    double xi = p->xi;
+    if (p->cmesh_mode == SD_CMESH_VALUE) {
+        xi = p->cmesh / ((double)p->xi_factor * t->m_e * t->omega_n);
+        snprintf(from, sizeof from, "mesh_damping %g N s/m", p->cmesh);
+        if (rc == SD_OK)
+            rc = in_range("xi", xi, from, err);
+    }
     if (rc != SD_OK)
         return rc;
     p->omega = omega;
     p->Fm = Fm;
     p->eps = eps;
+    p->xi = xi;
     return SD_OK;
 }
 
@@ -92,7 +102,8 @@ op_follows(const sd_params *p, const param_desc *d)
     if (p->mapping != SD_MAP_OPERATING)
         return 0;
     return strcmp(d->name, "omega") == 0 || strcmp(d->name, "Fm") == 0
-           || (strcmp(d->name, "eps") == 0 && p->ste_mode == SD_STE_VALUE);
+           || (strcmp(d->name, "eps") == 0 && p->ste_mode == SD_STE_VALUE)
+           || (strcmp(d->name, "xi") == 0 && p->cmesh_mode == SD_CMESH_VALUE);
 }
 
 double
@@ -113,7 +124,8 @@ const char *
 op_input_of(const param_desc *d)
 {
     return strcmp(d->name, "omega") == 0 ? "speed"
-           : strcmp(d->name, "Fm") == 0 ? "torque or power" : "static_te";
+           : strcmp(d->name, "Fm") == 0 ? "torque or power"
+           : strcmp(d->name, "xi") == 0 ? "mesh_damping" : "static_te";
 }
 
 double

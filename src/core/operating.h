@@ -8,8 +8,9 @@
  *     omega = z_p Omega_p / w_n,   w_n = sqrt(k_av/m_e)
  *     Fm    = (T_p/rb_p) / (k_av D_c),   D_c = backlash/2
  *     eps   = e_a / D_c
- * with T_p the torque (or power/Omega_p when torque is derived) and e_a the
- * amplitude of the static transmission error.  k_av and m_e come from the
+ *     xi    = C / (c_xi m_e w_n)   (the model's term c_xi xi x' is C x')
+ * with T_p the torque (or power/Omega_p when torque is derived), e_a the
+ * amplitude of the static transmission error and C the mesh damping.  k_av and m_e come from the
  * mesh tables (mesh_build_stiffness), so every gear parameter, the
  * coupling and the inertias (given or solid) reach omega through them.
  */
@@ -32,7 +33,8 @@ double op_Fm_of_torque(const geom_pair *g, double k_av, double D_c, double T);
 double op_torque_of_Fm(const geom_pair *g, double k_av, double D_c, double Fm);
 
 /* Under mapping operating, set p->omega from the speed, p->Fm from the
- * torque and p->eps from static_te (when given; otherwise eps stays), for
+ * torque, p->eps from static_te and p->xi from mesh_damping (each when
+ * given; otherwise it stays), for
  * the tables t of p; the other parameters stay.  Under mapping
  * dimensionless, nothing.  SD_EPOINT (p unchanged) without a backlash or
  * tables, or when a value falls outside its parameter's range. */
@@ -55,7 +57,7 @@ double op_rate_per_s(const sd_params *p, const mesh_tables *t, double per_period
  * Fm, and eps when static_te is given): a result, not an input, there. */
 int op_follows(const sd_params *p, const param_desc *d);
 /* What to set or sweep instead of d, which follows: "speed" for omega,
- * "torque or power" for Fm, "static_te" for eps. */
+ * "torque or power" for Fm, "static_te" for eps, "mesh_damping" for xi. */
 const char *op_input_of(const param_desc *d);
 
 #endif /* SD_OPERATING_H */

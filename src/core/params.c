@@ -65,6 +65,10 @@ static const unit_def units[] = {
     {SD_DIM_TORQUE, "kNm", 1e3},
     {SD_DIM_TORQUE, "kN m", 1e3},
     {SD_DIM_DENSITY, "kg/m3", 1.0},
+    {SD_DIM_DAMPING, "Ns/m", 1.0},
+    {SD_DIM_DAMPING, "N.s/m", 1.0},
+    {SD_DIM_DAMPING, "N s/m", 1.0},   /* as `show` prints it */
+    {SD_DIM_DAMPING, "kNs/m", 1e3},
     {SD_DIM_DENSITY, "g/cm3", 1e3},
 };
 #define N_UNITS (sizeof units / sizeof units[0])
@@ -95,6 +99,7 @@ params_units(int dim)
         [SD_DIM_STIFFNESS] = "N/m N/um MN/m GN/m",
         [SD_DIM_TORQUE] = "Nm N.m kNm",
         [SD_DIM_DENSITY] = "kg/m3 g/cm3",
+        [SD_DIM_DAMPING] = "Ns/m N.s/m kNs/m",
     };
     return (dim >= 0 && dim < SD_DIM_COUNT) ? lists[dim] : "";
 }
@@ -120,6 +125,7 @@ static const char *const w_impk[] = {"event", "mi", NULL};
 static const char *const w_mapping[] = {"dimensionless", "operating", NULL};
 static const char *const w_torque[] = {"derived", NULL};
 static const char *const w_ste[] = {"unset", NULL};
+static const char *const w_cmesh[] = {"ratio", NULL};
 static const char *const w_inertia[] = {"given", "solid", NULL};
 
 #define G SD_ST_GEOM
@@ -293,6 +299,9 @@ const param_desc params_table[] = {
            "polar inertias: I1 and I2 as given, or of solid steel blanks from the geometry"),
     L_REAL("blank_density", "gear", density, SD_DIM_DENSITY, "kg/m3", 1e3, 3e4, 7850.0, M | C | S,
            "density of the blanks for inertia solid"),
+    L_RENUM("mesh_damping", "operating", cmesh, cmesh_mode, w_cmesh, SD_DIM_DAMPING, "Ns/m", 0.0,
+            1e9, 0.0, SD_CMESH_RATIO, S,
+            "mesh damping C (mapping operating: xi = C/(c_xi m_e w_n)); ratio: xi as set"),
 };
 const size_t params_count = sizeof params_table / sizeof params_table[0];
 

@@ -37,6 +37,7 @@ enum { SD_BACKLASH_UNSET = 0, SD_BACKLASH_VALUE = 1 };
 enum { SD_IMPK_EVENT = 0, SD_IMPK_MI = 1, SD_IMPK_VALUE = 2 };
 enum { SD_TORQUE_DERIVED = 0, SD_TORQUE_VALUE = 1 };
 enum { SD_STE_UNSET = 0, SD_STE_VALUE = 1 };
+enum { SD_CMESH_RATIO = 0, SD_CMESH_VALUE = 1 };
 enum { SD_MAP_DIMENSIONLESS, SD_MAP_OPERATING };
 enum { SD_INERTIA_GIVEN, SD_INERTIA_SOLID };
 
@@ -117,6 +118,8 @@ typedef struct sd_params {
     double ste;               /* static transmission error amplitude e_a, m */
     int inertia;              /* SD_INERTIA_*: I1, I2 as given, or of solid blanks */
     double density;           /* blank density for inertia solid, kg/m^3 */
+    int cmesh_mode;           /* SD_CMESH_RATIO (xi as set) or SD_CMESH_VALUE */
+    double cmesh;             /* mesh damping C, N s/m (mapping operating: xi follows) */
 } sd_params;
 
 /* Pipeline stages (bit masks).  A parameter's tags in the registry are
@@ -145,7 +148,7 @@ enum { SD_PT_INT, SD_PT_REAL, SD_PT_ENUM, SD_PT_REALENUM };
 enum {
     SD_DIM_NONE, SD_DIM_LENGTH, SD_DIM_ANGLE, SD_DIM_PRESSURE, SD_DIM_SPEED,
     SD_DIM_POWER, SD_DIM_VISCOSITY, SD_DIM_INERTIA, SD_DIM_STIFFNESS,
-    SD_DIM_TORQUE, SD_DIM_DENSITY,
+    SD_DIM_TORQUE, SD_DIM_DENSITY, SD_DIM_DAMPING,
     SD_DIM_COUNT
 };
 

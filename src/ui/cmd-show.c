@@ -65,6 +65,8 @@ show_derived(struct session *s)
     fprintf(s->out, "omega at this speed      %.6e (w_h/w_n)\n", dv.omega_here);
     fprintf(s->out, "speed meant by omega=%g  %.6e rpm\n", p->omega, dv.speed_of_omega);
     fprintf(s->out, "damping meant by xi=%g   C = %.6e N s/m (C = 2 m_e w_n xi)\n", p->xi, dv.C);
+    fprintf(s->out, "damping the model applies C = %.6e N s/m (c_xi m_e w_n xi, its term c_xi xi "
+            "x')\n", dv.C_model);
     if (dv.have_backlash) {
         fprintf(s->out, "half backlash D_c        %.6f um\n", dv.D_c * 1e6);
         fprintf(s->out, "load meant by Fm=%g     F_m = %.6g N (Fm k_av D_c)\n", p->Fm, dv.F_m);
@@ -76,8 +78,9 @@ show_derived(struct session *s)
     }
     if (p->mapping == SD_MAP_OPERATING)
         fprintf(s->out, "mapping operating        omega %.10g from %g rpm, Fm %.10g from %g N m, "
-                "eps %.10g%s (MODEL.md 6.7)\n", p->omega, p->speed, p->Fm, dv.torque, p->eps,
-                p->ste_mode == SD_STE_VALUE ? " from static_te" : " as set");
+                "eps %.10g%s, xi %.10g%s (MODEL.md 6.7)\n", p->omega, p->speed, p->Fm,
+                dv.torque, p->eps, p->ste_mode == SD_STE_VALUE ? " from static_te" : " as set",
+                p->xi, p->cmesh_mode == SD_CMESH_VALUE ? " from mesh_damping" : " as set");
     show_convention(s);
 }
 

@@ -176,9 +176,9 @@ table_header(FILE *f, const sd_params *p, const char *what)
     for (size_t i = 0; i < params_count; i++) {
         char val[48], item[96];
         params_format(p, &params_table[i], val, sizeof val);
+        /* The unit after a number, not after a word (derived, unset, ratio). */
         snprintf(item, sizeof item, " %s=%s%s", params_table[i].name, val,
-                 params_table[i].dim != SD_DIM_NONE && val[0] != 'u' && val[0] != 'd'
-                         && val[0] != 'e' && val[0] != 'm'
+                 params_table[i].dim != SD_DIM_NONE && strchr("0123456789-.", val[0]) != NULL
                      ? params_table[i].unit
                      : "");
         if (col + (int)strlen(item) > 78) {

@@ -91,6 +91,28 @@ main(void)
     ok(rel(op_hz(t, r.omega), 21.0 * 2e6 / 60.0, 1e-12)
        && rel(op_rate_per_s(&r, t, 3.0), 3.0 * 21.0 * 2e6 / 60.0, 1e-12),
        "omega in Hz is the mesh frequency z1 n/60 (%.12g), rates per s", op_hz(t, r.omega));
+    /* Mesh damping C: the model's term c_xi xi x' is C x' over m_e D_c w_n^2,
+     * so xi = C/(c_xi m_e w_n), for either convention; out of range named. */
+    sd_params c = q;
+    c.cmesh_mode = SD_CMESH_VALUE;
+    c.cmesh = 1000.0;
+    int crc = op_resolve(&c, g, t, &e);
+    ok(crc == SD_OK && rel(c.xi, 1000.0 / (t->m_e * t->omega_n), 1e-14)
+       && op_follows(&c, params_lookup("xi", NULL)) && !op_follows(&q, params_lookup("xi", NULL)),
+       "mesh_damping 1000 N s/m, c_xi 1: xi = C/(m_e w_n) = %.10g, and xi follows (%s)", c.xi,
+       crc == SD_OK ? "resolved" : e.msg);
+    c = q;
+    c.cmesh_mode = SD_CMESH_VALUE;
+    c.cmesh = 2000.0;
+    c.xi_factor = 2;
+    ok(op_resolve(&c, g, t, &e) == SD_OK && rel(c.xi, 1000.0 / (t->m_e * t->omega_n), 1e-14),
+       "c_xi 2, 2000 N s/m: xi = C/(2 m_e w_n), the textbook ratio, the same xi");
+    c.cmesh = 1e9;
+    const double xi_was = c.xi;
+    ok(op_resolve(&c, g, t, &e) == SD_EPOINT && strstr(e.msg, "mesh_damping 1e+09 N s/m gives xi")
+       && c.xi == xi_was, "a C whose xi is out of range: refused, named, p unchanged (%s)", e.msg);
+    ok(strcmp(op_input_of(params_lookup("xi", NULL)), "mesh_damping") == 0,
+       "what to set instead of xi: mesh_damping");
     ok(strcmp(op_input_of(params_lookup("omega", NULL)), "speed") == 0
        && strcmp(op_input_of(params_lookup("Fm", NULL)), "torque or power") == 0
        && strcmp(op_input_of(params_lookup("eps", NULL)), "static_te") == 0,
