@@ -58,7 +58,7 @@ o2=$(awk '$2 == "omega" {print $3}' ab | sed -n 2p)
 "$S" -b --no-init -c "$G; $O; $F; sweep speed 1000 4000 13; sweep table" > sp 2> spe
 "$S" -b --no-init -c "$G; $F; set backlash 80 um xi 0.07 steps 128 transient 100 keep 40" \
     -c "set Fm $fm eps 0.2; sweep omega $o1 $o2 13; sweep table" > so 2> soe
-awk 'NF > 8 && $1 ~ /^[0-9]/ {print $3, $4, $5, $6, $8, $12, $13}' sp > cp
+awk 'NF > 8 && $1 ~ /^[0-9]/ {print $3, $4, $5, $6, $8, $13, $14}' sp > cp
 awk 'NF > 8 && $1 ~ /^[0-9]/ {print $3, $4, $5, $6, $8, $9, $10}' so > co
 ok "sweep speed 1000 4000 13: the points of sweep omega $o1 $o2 13, one by one" \
    "[ ! -s spe ] && [ ! -s soe ] && [ \$(wc -l < cp) = 13 ] && cmp -s cp co"
@@ -86,8 +86,8 @@ ok "a sweep of torque takes numbers only" "[ $r4 = 1 ] && grep -q \"sweep: torqu
 # The figure and its numbers: plot kv draws Kv with the separated points
 # as their own series; export kv writes them.
 "$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; export kv kv.csv" > ke 2> kee
-ok "export kv: speed, Kv, F_max, pmax, omega, Fm, impacts per s and the contact, 23 rows" \
-   "[ ! -s kee ] && grep -q '^speed\[rpm\],Kv,F_max\[N\],pmax,omega,Fm,impacts\[1/s\],contact\$' kv.csv && [ \$(grep -c 'in mesh\|teeth separate' kv.csv) = 23 ]"
+ok "export kv: speed, Kv, F_max, pmax, omega, Fm, impacts per s, DTE and the contact, 23 rows" \
+   "[ ! -s kee ] && grep -q '^speed\[rpm\],Kv,F_max\[N\],pmax,omega,Fm,impacts\[1/s\],DTE_pp\[um\],DTE_rms\[um\],contact\$' kv.csv && [ \$(grep -c 'in mesh\|teeth separate' kv.csv) = 23 ]"
 if command -v gnuplot > /dev/null 2>&1; then
     "$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; plot kv to kv.png" > kp 2> kpe
     ok "plot kv to kv.png: two series, in mesh and separated" \
@@ -110,12 +110,25 @@ ok "plot kv of a dimensionless sweep says what to run" \
 L='set mesh_stiffness constant impacts off friction off xi 0.1 static_te 0.5 um'
 "$S" -b --no-init -c "$G; $O; $L transient 400 keep 50 steps 512; sweep speed 5000 12000 15" \
     -c "export kv lin.csv" > li 2> lie
-worst=$(awk -F, '!/^#/ && $1+0 > 0 && $8 == "in mesh" {w = $5; fm = $6;
+worst=$(awk -F, '!/^#/ && $1+0 > 0 && $10 == "in mesh" {w = $5; fm = $6;
         A = 0.0125 * w * w / sqrt((1 - w * w) ^ 2 + (0.1 * w) ^ 2);
         k = 1 + A * sqrt(1 + (0.1 * w) ^ 2) / fm; d = ($2 - k) / k; if (d < 0) d = -d;
         if (d > m) m = d; n++} END {printf "%d %.3g", n, m}' lin.csv)
 ok "linear case: Kv through resonance is the closed form's to 1e-6 (points, worst: $worst)" \
    "[ ! -s lie ] && awk -v w=\"$worst\" 'BEGIN {split(w, a, \" \"); exit !(a[1] == 15 && a[2] < 1e-6)}'"
+
+# The sweep's DTE (export kv: DTE_pp, DTE_rms, each P-1 point's orbit
+# integrated again over a period from its end state) is the closed form's:
+# 2 A D_c peak to peak and A D_c/sqrt 2 rms, to 1e-4 (step-end samples
+# miss a sine's peak by at most 1.9e-5 of its amplitude at 512 steps, and
+# the trapezoids' rms errs by O(1/steps^2)).
+dworst=$(awk -F, '!/^#/ && $1+0 > 0 && $10 == "in mesh" {w = $5;
+        A = 0.0125 * w * w / sqrt((1 - w * w) ^ 2 + (0.1 * w) ^ 2);
+        p = 2 * A * 40; r = A * 40 / sqrt(2); d1 = ($8 - p) / p; d2 = ($9 - r) / r;
+        if (d1 < 0) d1 = -d1; if (d2 < 0) d2 = -d2; if (d1 > m) m = d1; if (d2 > m) m = d2; n++}
+        END {printf "%d %.3g", n, m}' lin.csv)
+ok "linear case: the sweep's DTE peak to peak and rms in um are the closed form's to 1e-4 ($dworst)" \
+   "awk -v w=\"$dworst\" 'BEGIN {split(w, a, \" \"); exit !(a[1] == 15 && a[2] < 1e-4)}'"
 
 # And run's line in engineering units, over the kept window: in the linear
 # case at 8500 rpm the DTE is 2 A D_c peak to peak and A D_c/sqrt 2 rms,
@@ -163,8 +176,8 @@ ok "run and impacts at 6000 rpm: 2500 boundary impacts per s, peak force $want N
    "[ ! -s ire ] && grep -q '^run: boundary impacts 2500 per s (drive 2500, back 0), largest impact force $want N' ir \
     && grep -q '^drive in real time: 2500 impacts per s, largest peak force $want N' ir"
 ok "sweep table and export kv give impacts per second (2500 at 6000 rpm)" \
-   "grep -q '^# speed\[rpm\] Kv F_max\[N\] pmax omega Fm impacts\[1/s\] contact' ir \
-    && grep -q '^6000 .* 2500 teeth_separate' ir && grep -q ' imp/s ' ir \
+   "grep -q '^# speed\[rpm\] Kv F_max\[N\] pmax omega Fm impacts\[1/s\] DTE_pp\[um\] DTE_rms\[um\] contact' ir \
+    && grep -q '^6000 .* 2500 [0-9.]* [0-9.]* teeth_separate' ir && grep -q ' imp/s ' ir \
     && awk '\$1 == 6000 && NF > 11 && \$11 == 2500 {f = 1} END {exit !f}' ir"
 
 # Spectra in Hz: the mesh frequency at 6000 rpm is 25 x 100 = 2500 Hz, so

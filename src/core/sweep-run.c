@@ -126,6 +126,75 @@ sw_ws_model(sweep_ws *w, const sweep *sw, const sweep_env *env, double x, sd_err
     return point_model(w, sw, env, x, NULL, NULL, err);
 }
 
+/* Integrate n periods from st with samples into the accumulator a; the
+ * ring is emptied after each period and must hold a period's samples. */
+static int
+xstats_run(integ_ws *ws, const model *m, integ_state *st, int n, const sd_cancel *cancel,
+           traj_xacc *a, sd_err *err)
+{
+    integ_ring *r = ws->ring;
+    for (int k = 0; k < n; k++) {
+        if (cancel != NULL && *cancel)
+            return sd_err_set(err, SD_EINTR, "interrupted");
+        r->head = r->count = 0;
+        const uint64_t t0 = r->total;
+        int rc = integ_period(ws, m, st, err);
+        if (rc != SD_OK)
+            return rc;
+        if (r->total - t0 > r->cap)
+            return sd_err_set(err, SD_ENOMEM, "more than %zu samples in one period", r->cap);
+        traj_xacc_add(a, r);
+    }
+    return SD_OK;
+}
+
+int
+sweep_point_xstats(const sweep *sw, const sweep_env *env, int d, int i, sweep_xstats *out,
+                   sd_err *err)
+{
+    if (d < 0 || d >= sw->ndir || i < 0 || i >= sw->spec.n || sw->pts[d][i].status != SWEEP_PT_OK)
+        return sd_err_set(err, SD_EINVAL, "point %d has no result", i + 1);
+    const sweep_point *p = &sw->pts[d][i];
+    sweep_ws w;
+    sw_ws_init(&w);
+    integ_ws ws;
+    integ_ws_init(&ws);
+    integ_ring ring;
+    memset(&ring, 0, sizeof ring);
+    int rc = sw_ws_model(&w, sw, env, p->value, err);
+    if (rc == SD_OK)
+        rc = integ_ws_setup(&ws, w.m.method, w.m.tol, err);
+    if (rc == SD_OK) {
+        /* Events and graded sub-steps add samples: room for many per step. */
+        ring.cap = 16 * (size_t)w.m.nivl + 4096;
+        ring.buf = malloc(ring.cap * sizeof *ring.buf);
+        if (ring.buf == NULL)
+            rc = sd_err_set(err, SD_ENOMEM, "out of memory for the point's samples");
+    }
+    traj_xacc a;
+    traj_xacc_init(&a);
+    const int n = p->cls == PERIOD_PERIODIC && p->period > 0 ? p->period : sw->spec.keep;
+    if (rc == SD_OK) {
+        /* The end state is the first sample: the window closes there. */
+        integ_state st = p->end;
+        ring.buf[0] = (integ_sample){.tau = integ_tau(&st, &w.m), .x = st.x, .v = st.v,
+                                     .mode = st.mode};
+        ring.head = ring.count = ring.total = 1;
+        traj_xacc_add(&a, &ring);
+        ws.ring = &ring;
+        rc = xstats_run(&ws, &w.m, &st, n, env->cancel, &a, err);
+    }
+    traj_hist_stats hs;
+    if (rc == SD_OK && traj_xacc_done(&a, &hs) != 0)
+        rc = sd_err_set(err, SD_EINVAL, "point %d: no samples", i + 1);
+    if (rc == SD_OK)
+        *out = (sweep_xstats){hs.xmin, hs.xmax, hs.mean, hs.rms, n};
+    free(ring.buf);
+    integ_ws_free(&ws);
+    sw_ws_free(&w);
+    return rc;
+}
+
 /* The boundary-contact region and the contact entries of the window from
  * the event log. */
 static void

@@ -396,6 +396,22 @@ int sweep_read(FILE *f, sweep *sw, sd_err *err);
  * the same shard count, each shard once and none missing; otherwise
  * SD_EINVAL saying which part ("file K", counted from 1) differs and how. */
 int sweep_merge(sweep *out, const sweep *const *parts, size_t n, sd_err *err);
+/* The motion of point i of direction d of a computed sweep in x (the
+ * dynamic transmission error is x D_c, MODEL.md 6.7): its extremes, mean
+ * and RMS about the mean over one period of the orbit of a periodic point,
+ * else over the `keep` periods after its window, integrated again from its
+ * end state with the point's own model (samples at every step end and
+ * event, as `run` takes them; trapezoids in time).  For a periodic point
+ * that is its window's motion (it repeats to period_tol); for any other the
+ * same attractor's next window.  SD_EINVAL for a point without a result;
+ * the model's or the integration's error otherwise. */
+typedef struct sweep_xstats {
+    double xmin, xmax, mean, rms;
+    int periods;              /* forcing periods integrated */
+} sweep_xstats;
+int sweep_point_xstats(const sweep *sw, const sweep_env *env, int d, int i, sweep_xstats *out,
+                       sd_err *err);
+
 /* 1 when two sweeps hold the same points bit for bit (same key, same
  * statuses, every field and Poincare point equal); *ndiff counts points
  * that differ, *nmotion those whose motion type differs (NULL allowed). */

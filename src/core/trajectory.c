@@ -751,6 +751,48 @@ traj_named_counts(const traj *t, int64_t m_from, int settle, traj_ncounts *o)
     }
 }
 
+void
+traj_xacc_init(traj_xacc *a)
+{
+    memset(a, 0, sizeof *a);
+}
+
+void
+traj_xacc_add(traj_xacc *a, const integ_ring *r)
+{
+    for (size_t i = 0; i < r->count; i++) {
+        const integ_sample *b = integ_ring_at(r, i);
+        if (a->n == 0) {
+            a->lo = a->hi = a->k = b->x;
+            a->pk = b->P;
+        } else {
+            const double dt = b->tau - a->last.tau, ya = a->last.x - a->k, yb = b->x - a->k;
+            a->s1 += 0.5 * dt * (ya + yb);
+            a->s2 += 0.5 * dt * (ya * ya + yb * yb);
+            a->w += dt;
+            a->lo = fmin(a->lo, b->x);
+            a->hi = fmax(a->hi, b->x);
+            a->pk = fmax(a->pk, b->P);
+        }
+        a->last = *b;
+        a->n++;
+    }
+}
+
+int
+traj_xacc_done(const traj_xacc *a, traj_hist_stats *out)
+{
+    if (a->n < 2 || !(a->w > 0.0))
+        return -1;
+    const double m = a->s1 / a->w;
+    out->xmin = a->lo;
+    out->xmax = a->hi;
+    out->mean = a->k + m;
+    out->rms = sqrt(fmax(0.0, a->s2 / a->w - m * m));
+    out->pmax = a->pk;
+    return 0;
+}
+
 int
 traj_hist_stats_of(const traj *t, traj_hist_stats *out)
 {

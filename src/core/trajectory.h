@@ -222,6 +222,22 @@ typedef struct traj_hist_stats {
     double xmin, xmax, mean, rms, pmax;
 } traj_hist_stats;
 int traj_hist_stats_of(const traj *t, traj_hist_stats *out);
+/* The same statistics gathered over samples that arrive in pieces (a
+ * ring emptied after each period): traj_xacc_add for each piece in time
+ * order, traj_xacc_done for the result (-1 with fewer than two samples or
+ * no time between them).  The RMS about the mean is the trapezoid rule's
+ * int y^2 - (int y)^2/w for y = x - x_first, which is int (x - m)^2 in exact
+ * arithmetic; the shift keeps the cancellation at the scale of the
+ * fluctuation, not of the mean. */
+typedef struct traj_xacc {
+    integ_sample last;        /* the last sample added */
+    size_t n;                 /* samples added */
+    double k;                 /* the shift: the first sample's x */
+    double lo, hi, pk, w, s1, s2;
+} traj_xacc;
+void traj_xacc_init(traj_xacc *a);
+void traj_xacc_add(traj_xacc *a, const integ_ring *r);
+int traj_xacc_done(const traj_xacc *a, traj_hist_stats *out);
 /* Time-history samples, oldest first (i < traj_hist_count). */
 size_t traj_hist_count(const traj *t);
 const integ_sample *traj_hist_at(const traj *t, size_t i);

@@ -264,17 +264,20 @@ eng_sweep(const sweep *sw)
            && (sw->pd->stages & (SD_ST_GEOM | SD_ST_MESH)) == 0;
 }
 
-/* Point p in engineering units, from its own resolved parameters q: the
- * peak force in N, the dynamic factor and the boundary impacts (both
- * sides) per second (NaN where they do not resolve). */
+/* Point i of direction d in engineering units, from its own resolved
+ * parameters q: the peak force in N, the dynamic factor, the boundary
+ * impacts (both sides) per second and, with env, the dynamic transmission
+ * error peak to peak and RMS in um (the core integrates the point's orbit
+ * again: sweep_point_xstats); NaN where they do not resolve. */
 typedef struct eng_vals {
-    double fN, kv, rate;
+    double fN, kv, rate, dte_pp, dte_rms;
 } eng_vals;
 
 static eng_vals
-eng_point(struct session *s, const sweep *sw, const sweep_point *p, sd_params *q)
+eng_point(struct session *s, const sweep *sw, int d, int i, const sweep_env *env, sd_params *q)
 {
-    eng_vals e = {NAN, NAN, NAN};
+    const sweep_point *p = &sw->pts[d][i];
+    eng_vals e = {NAN, NAN, NAN, NAN, NAN};
     *q = sw->base;
     param_value pv = params_number(sw->pd, p->value);
     sd_err err;
@@ -283,6 +286,12 @@ eng_point(struct session *s, const sweep *sw, const sweep_point *p, sd_params *q
         e.fN = op_force_N(q, &s->pipe.mesh, p->pmax);
         e.kv = op_kv(q, p->pmax);
         e.rate = op_rate_per_s(q, &s->pipe.mesh, p->per_period[0] + p->per_period[1]);
+        sweep_xstats xs;
+        if (env != NULL && p->status == SWEEP_PT_OK
+            && sweep_point_xstats(sw, env, d, i, &xs, &err) == SD_OK) {
+            e.dte_pp = op_length_m(q, xs.xmax - xs.xmin) * 1e6;
+            e.dte_rms = op_length_m(q, xs.rms) * 1e6;
+        }
     } else {
         q->omega = q->Fm = NAN;
     }
@@ -306,17 +315,23 @@ table_kv(struct session *s, const sweep *sw)
         {"omega", "", "%.17g"},
         {"Fm", "", "%.17g"},
         {"impacts", "1/s", "%.10g"},
+        {"DTE_pp", "um", "%.10g"},
+        {"DTE_rms", "um", "%.10g"},
         {NULL, NULL, NULL}};
     table_cols(t, kv_cols);
     table_tagcol(t, "contact");
+    sweep_env env;
+    sweep_progress pg;
+    const int have_env = sweepui_make_env(s, sw, &env, &pg) == 0;
     for (int d = 0; d < sw->ndir; d++)
         for (int i = 0; i < sw->spec.n; i++) {
             const sweep_point *p = &sw->pts[d][i];
             if (p->status != SWEEP_PT_OK)
                 continue;
             sd_params q;
-            eng_vals e = eng_point(s, sw, p, &q);
-            double v[7] = {sweepui_disp(sw, p->value), e.kv, e.fN, p->pmax, q.omega, q.Fm, e.rate};
+            eng_vals e = eng_point(s, sw, d, i, have_env ? &env : NULL, &q);
+            double v[9] = {sweepui_disp(sw, p->value), e.kv, e.fN, p->pmax, q.omega, q.Fm, e.rate,
+                           e.dte_pp, e.dte_rms};
             table_row(t, v, (p->modes >> INTEG_GAP) & 1u ? "teeth separate" : "in mesh");
         }
     return t;
@@ -386,7 +401,11 @@ sweepui_table(struct session *s)
         table_col(t, "F_max", "N", "%.5g");
         table_col(t, "Kv", "", "%.4g");
         table_col(t, "imp/s", "", "%.5g");
+        table_col(t, "DTE_pp", "um", "%.5g");
     }
+    sweep_env env;
+    sweep_progress pg;
+    const int have_env = eng && sweepui_make_env(s, sw, &env, &pg) == 0;
     table_tagcol(t, sw->ndir > 1 ? "dir  motion  contact  region  [back]  [differs]"
                                  : "motion  contact  region  [back]");
     for (int d = 0; d < sw->ndir; d++)
@@ -398,13 +417,15 @@ sweepui_table(struct session *s)
             xv_range(p, &xmin, &xmax, &vmin, &vmax);
             double v[] = {sweepui_disp(sw, p->value), p->have_lambda ? p->lambda : NAN, xmin, xmax,
                           p->per_period[0], p->per_period[1],
-                          p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax, NAN, NAN, NAN};
+                          p->run_mean[0] > 0 ? p->run_mean[0] : NAN, p->pmax, NAN, NAN, NAN,
+                          NAN};
             sd_params q;
             if (eng) {
-                eng_vals e = eng_point(s, sw, p, &q);
+                eng_vals e = eng_point(s, sw, d, i, have_env ? &env : NULL, &q);
                 v[8] = e.fN;
                 v[9] = e.kv;
                 v[10] = e.rate;
+                v[11] = e.dte_pp;
             }
             char words[200], tag[240];
             sweepui_point_words(p, words, sizeof words);
@@ -423,7 +444,9 @@ sweepui_table(struct session *s)
     if (eng)
         table_note(t, "F_max: pmax in newtons (pmax k_av D_c); Kv: dynamic factor pmax/Fm, "
                    "the peak over the static mesh force; imp/s: boundary impacts per second, both "
-                   "sides (mapping operating)");
+                   "sides; DTE_pp: dynamic transmission error peak to peak, x D_c over one "
+                   "period of the orbit (else the keep periods after the window), integrated "
+                   "again from the point's end (mapping operating)");
     table_print(s->out, t);
     table_free(t);
     return 0;

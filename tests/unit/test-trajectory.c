@@ -169,6 +169,24 @@ test_hist_window(const sd_params *p0)
        && traj_hist_at(&t, nh - 1)->tau >= 200.0 * T - 1e-9 * T,
        "impact ring: after 70 more periods it holds periods 151..200 whole (from tau/T %.6g)",
        nh > 0 ? traj_hist_at(&t, 0)->tau / T : NAN);
+    /* The same window's statistics gathered in two pieces (as a sweep
+     * point's are, a period at a time) equal run's two-pass ones: the
+     * extremes exactly, the mean and RMS to rounding. */
+    traj_hist_stats h2, hx;
+    traj_xacc acc;
+    traj_xacc_init(&acc);
+    integ_ring r1 = t.hist, r2 = t.hist;
+    r1.count = nh / 3;
+    r1.head = (t.hist.head + t.hist.cap - nh + r1.count) % t.hist.cap;
+    r2.count = nh - r1.count;
+    traj_xacc_add(&acc, &r1);
+    traj_xacc_add(&acc, &r2);
+    int got = traj_hist_stats_of(&t, &h2) == 0 && traj_xacc_done(&acc, &hx) == 0;
+    ok(got && hx.xmin == h2.xmin
+       && hx.xmax == h2.xmax && hx.pmax == h2.pmax && fabs(hx.mean - h2.mean) < 1e-13
+       && fabs(hx.rms - h2.rms) < 1e-12 * h2.rms,
+       "window statistics in two pieces: extremes equal, mean %.3g and rms %.3g apart",
+       got ? hx.mean - h2.mean : NAN, got ? hx.rms - h2.rms : NAN);
     traj_free(&t);
     model_free(&m);
 }
