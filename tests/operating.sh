@@ -210,5 +210,22 @@ ok "set xi under mesh_damping is refused, naming mesh_damping" \
 ok "a state saved with mesh_damping replays the same xi" \
    "[ ! -s md2e ] && grep -q 'mesh_damping=2000Ns/m' md.sd && [ \"\$(awk '\$2 == \"xi\" {print \$3}' md2)\" = \"$xi\" ]"
 
+# Onsets: at 200 N m the teeth separate from 5750 rpm and the back flanks
+# never touch; at a light 30 N m they separate earlier and reach the back
+# side, which export kv tags and plot kv draws as a third series.
+"$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; sweep table" \
+    -c "set torque 30 Nm; sweep speed 500 6000 23; sweep table; export kv lt.csv" > on 2> one
+ok "sweep table names the onsets: 200 N m separates from 5750 rpm, no back-side contact; 30 N m reaches the back side" \
+   "[ ! -s one ] && grep -q '^onsets (up): teeth separate from 5750 rpm, back-side contact from none\$' on \
+    && grep '^onsets (up)' on | sed -n 2p | grep -q 'back-side contact from [0-9]* rpm\$' \
+    && grep -q ',back-side contact\$' lt.csv"
+if command -v gnuplot > /dev/null 2>&1; then
+    "$S" -b --no-init -c "$G; $O; set torque 30 Nm; sweep speed 500 6000 23; plot kv to lt.png" > lp 2> lpe
+    ok "plot kv at 30 N m: three series (in mesh, separated, back-side contact)" \
+       "[ ! -s lpe ] && grep -q 'wrote lt.png (800x600, 3 curves)' lp"
+else
+    n=$((n + 1)); echo "ok $n - plot kv at 30 N m # SKIP gnuplot not installed"
+fi
+
 echo "1..$n"
 exit $fail

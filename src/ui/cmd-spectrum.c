@@ -28,7 +28,10 @@ spec_scales(struct session *s, int var, double *fh, double *amp, const char **un
         return 0;
     double Dc = op_length_m(&s->params, 1.0);
     *fh = op_hz(mt, s->params.omega);
-    *amp = var == 0 ? Dc * 1e6 : var == 1 ? Dc * mt->omega_n : var == 2 ? op_force_N(&s->params, mt, 1.0) : mt->k_av;
+    *amp = var == 0   ? Dc * 1e6
+           : var == 1 ? Dc * mt->omega_n
+           : var == 2 ? op_force_N(&s->params, mt, 1.0)
+                      : mt->k_av;
     *unit = units[var];
     return isfinite(*fh) && isfinite(*amp);
 }

@@ -298,6 +298,42 @@ eng_point(struct session *s, const sweep *sw, int d, int i, const sweep_env *env
     return e;
 }
 
+/* How a point's teeth met in its window, the kv table's tag: on the back
+ * flanks too (back-side mesh or impacts), separated (the gap visited), or
+ * in mesh throughout. */
+static const char *
+contact_tag(const sweep_point *p)
+{
+    const unsigned back = (1u << INTEG_MESH_K) | (1u << INTEG_IMPACT_K);
+    if (p->modes & back)
+        return "back-side contact";
+    return (p->modes >> INTEG_GAP) & 1u ? "teeth separate" : "in mesh";
+}
+
+/* The onsets along direction d: the first point (in the direction's own
+ * order) whose teeth separate, and the first with back-side contact, as
+ * a note ("none" where no point has it). */
+static void
+onset_note(struct table *t, const sweep *sw, int d)
+{
+    char sep[40] = "none", back[40] = "none";
+    const int up = sw->dir[d] == SWEEP_UP;
+    for (int k = 0; k < sw->spec.n; k++) {
+        const sweep_point *p = &sw->pts[d][up ? k : sw->spec.n - 1 - k];
+        if (p->status != SWEEP_PT_OK)
+            continue;
+        const char *tag = contact_tag(p);
+        if (strcmp(sep, "none") == 0 && strcmp(tag, "in mesh") != 0)
+            snprintf(sep, sizeof sep, "%g %s", sweepui_disp(sw, p->value), unit_of(sw));
+        if (strcmp(back, "none") == 0 && strcmp(tag, "back-side contact") == 0)
+            snprintf(back, sizeof back, "%g %s", sweepui_disp(sw, p->value), unit_of(sw));
+    }
+    char note[160];
+    snprintf(note, sizeof note, "onsets (%s): teeth separate from %s, back-side contact from %s",
+             up ? "up" : "down", sep, back);
+    table_note(t, "%s", note);
+}
+
 /* "kv" (what `plot kv` draws): the dynamic factor and the peak force along
  * the swept operating variable (with the omega and Fm it means), each
  * point tagged by whether the teeth
@@ -332,8 +368,10 @@ table_kv(struct session *s, const sweep *sw)
             eng_vals e = eng_point(s, sw, d, i, have_env ? &env : NULL, &q);
             double v[9] = {sweepui_disp(sw, p->value), e.kv, e.fN, p->pmax, q.omega, q.Fm, e.rate,
                            e.dte_pp, e.dte_rms};
-            table_row(t, v, (p->modes >> INTEG_GAP) & 1u ? "teeth separate" : "in mesh");
+            table_row(t, v, contact_tag(p));
         }
+    for (int d = 0; d < sw->ndir; d++)
+        onset_note(t, sw, d);
     return t;
 }
 
@@ -447,6 +485,9 @@ sweepui_table(struct session *s)
                    "sides; DTE_pp: dynamic transmission error peak to peak, x D_c over one "
                    "period of the orbit (else the keep periods after the window), integrated "
                    "again from the point's end (mapping operating)");
+    if (eng)
+        for (int d = 0; d < sw->ndir; d++)
+            onset_note(t, sw, d);
     table_print(s->out, t);
     table_free(t);
     return 0;
