@@ -88,13 +88,16 @@ ok "a sweep of torque takes numbers only" "[ $r4 = 1 ] && grep -q \"sweep: torqu
 "$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; export kv kv.csv" > ke 2> kee
 ok "export kv: speed, Kv, F_max, pmax, omega, Fm, impacts per s, DTE and the contact, 23 rows" \
    "[ ! -s kee ] && grep -q '^speed\[rpm\],Kv,F_max\[N\],pmax,omega,Fm,impacts\[1/s\],DTE_pp\[um\],DTE_rms\[um\],contact\$' kv.csv && [ \$(grep -c 'in mesh\|teeth separate' kv.csv) = 23 ]"
-if command -v gnuplot > /dev/null 2>&1; then
-    "$S" -b --no-init -c "$G; $O; sweep speed 500 6000 23; plot kv to kv.png" > kp 2> kpe
-    ok "plot kv to kv.png: two series, in mesh and separated" \
-       "[ ! -s kpe ] && grep -q '^wrote kv.png (800x600, 2 curves)' kp && [ \"\$(head -c 4 kv.png | od -An -c | tr -d ' ')\" = '211PNG' ]"
-else
-    n=$((n + 1)); echo "ok $n - plot kv to kv.png # SKIP gnuplot not installed"
-fi
+# plot kv to FILE.png with the session SET: the figure written with N curves, a PNG.
+plot_kv() {  # NAME SET FILE N
+    if ! command -v gnuplot > /dev/null 2>&1; then
+        n=$((n + 1)); echo "ok $n - $1 # SKIP gnuplot not installed"; return
+    fi
+    "$S" -b --no-init -c "$G; $O; $2; sweep speed 500 6000 23; plot kv to $3" > kp 2> kpe
+    ok "$1" "[ ! -s kpe ] && grep -q '^wrote $3 (800x600, $4 curves)' kp \
+        && [ \"\$(head -c 4 $3 | od -An -c | tr -d ' ')\" = '211PNG' ]"
+}
+plot_kv "plot kv to kv.png: two series, in mesh and separated" "set torque 200 Nm" kv.png 2
 "$S" -b --no-init -c "sweep omega 1 1.2 3 --transient 2 --keep 2; plot kv" > /dev/null 2> kn; r5=$?
 ok "plot kv of a dimensionless sweep says what to run" \
    "[ $r5 = 1 ] && grep -q 'no kv result yet: run .sweep. of speed, torque or power under .mapping operating. first' kn"
@@ -219,13 +222,8 @@ ok "sweep table names the onsets: 200 N m separates from 5750 rpm, no back-side 
    "[ ! -s one ] && grep -q '^onsets (up): teeth separate from 5750 rpm, back-side contact from none\$' on \
     && grep '^onsets (up)' on | sed -n 2p | grep -q 'back-side contact from [0-9]* rpm\$' \
     && grep -q ',back-side contact\$' lt.csv"
-if command -v gnuplot > /dev/null 2>&1; then
-    "$S" -b --no-init -c "$G; $O; set torque 30 Nm; sweep speed 500 6000 23; plot kv to lt.png" > lp 2> lpe
-    ok "plot kv at 30 N m: three series (in mesh, separated, back-side contact)" \
-       "[ ! -s lpe ] && grep -q 'wrote lt.png (800x600, 3 curves)' lp"
-else
-    n=$((n + 1)); echo "ok $n - plot kv at 30 N m # SKIP gnuplot not installed"
-fi
+plot_kv "plot kv at 30 N m: three series (in mesh, separated, back-side contact)" \
+    "set torque 30 Nm" lt.png 3
 
 echo "1..$n"
 exit $fail
