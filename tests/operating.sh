@@ -152,6 +152,19 @@ ok "run at 8500 rpm: DTE peak to peak and rms in um and Kv, as the closed form (
 "$S" -b --no-init -c "$G; $O; map speed 2000 6000 3 torque 100 300 2" > mp 2> mpe
 ok "map speed 2000 6000 3 torque 100 300 2 under the mapping: 6 cells, the range in N m" \
    "[ ! -s mpe ] && grep -q '^map speed 2000..6000 rpm (3) x torque 100..300 Nm (2)' mp && grep -q '^computed 6 cells' mp"
+# map show kv bins each cell's K_v = pmax/Fm(T), Fm(T) = (T/rb)/(k_av D_c)
+# with rb = 50 mm cos 20 deg: the legend's lowest and highest ends are the
+# smallest and largest of the cells' pmax/Fm (export map) to the 4 digits
+# printed; a map without the mapping has no K_v, and says so.
+"$S" -b --no-init -c "$G; $O; show derived; map speed 2000 6000 3 torque 100 300 2; map show kv; export map mk.csv" \
+    -c "set mapping dimensionless; map omega 1 2 2 Fm 0.1 0.2 2 --transient 2 --keep 2; map show kv" > mk 2> mke; rk=$?
+kav3=$(awk '/^mean mesh stiffness k_av/ {print $5; exit}' mk)
+kvr=$(awk -F, -v k="$kav3" '!/^#/ && $1+0 > 0 {fm = $2 / (0.05 * cos(20 * 3.141592653589793 / 180)) / (k * 40e-6);
+      kv = $15 / fm; if (n == 0 || kv < lo) lo = kv; if (n == 0 || kv > hi) hi = kv; n++}
+      END {printf "%.4g..", lo; printf "%.4g", hi}' mk.csv)
+ok "map show kv: K_v in bins from the cells' pmax/Fm ($kvr); none without the mapping" \
+   "grep -q '^cells show kv' mk && grep -q '^  0 K_v ${kvr%%..*}\\.\\.' mk && grep -q '^  7 K_v .*\\.\\.${kvr##*..} (' mk \
+    && [ $rk = 1 ] && grep -q 'map show kv: K_v needs a map under mapping operating' mke"
 
 # What follows cannot be swept either.
 "$S" -b --no-init -c "$G; $O; sweep omega 0.5 1 3" > /dev/null 2> sw1; r6=$?

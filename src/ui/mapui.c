@@ -12,6 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "contui.h"
+#include "core/operating.h"
 #include "core/period.h"
 #include "session.h"
 #include "table.h"
@@ -21,7 +22,7 @@
 #define MAPUI_FORCE_BINS 8
 
 static const char *const show_names[MAPUI_NSHOW] = {
-    "motion", "lyap", "impacts", "force", "contacts"
+    "motion", "lyap", "impacts", "force", "contacts", "kv"
 };
 
 const char *
@@ -52,16 +53,17 @@ struct mclasses {
     int show;                 /* MAPUI_SHOW_* */
     struct mclass c[MAPUI_MAX_CLASSES];
     int n;
-    double fmin, fmax;        /* force: the range binned */
+    double fmin, fmax;        /* force (or kv): the range binned */
+    const double *kv;         /* kv: each cell's K_v, row after row (NaN: none) */
 };
 
 #define KEY_FAILED 1000000L
 
 /* The class of cell p (key, symbol, label); 0, or -1 for a missing cell. */
 static int
-cell_class(const struct mclasses *mc, const map *mp, int j, const sweep_point *p,
-           struct mclass *out)
+cell_class(const struct mclasses *mc, const map *mp, int i, int j, struct mclass *out)
 {
+    const sweep_point *p = map_cell(mp, i, j);
     memset(out, 0, sizeof *out);
     if (p->status == SWEEP_PT_MISSING)
         return -1;
@@ -116,9 +118,19 @@ cell_class(const struct mclasses *mc, const map *mp, int j, const sweep_point *p
         snprintf(out->label, sizeof out->label, "%s", words[out->key]);
         break;
     }
-    case MAPUI_SHOW_FORCE: {
+    case MAPUI_SHOW_FORCE:
+    case MAPUI_SHOW_KV: {
+        const int kv = mc->show == MAPUI_SHOW_KV;
+        const double f = kv ? mc->kv[(size_t)j * (size_t)mp->spec.row.n + (size_t)i] : p->pmax;
+        if (!isfinite(f)) {
+            out->key = MAPUI_FORCE_BINS;
+            out->sym = '?';
+            snprintf(out->label, sizeof out->label, "no K_v (the cell does not resolve)");
+            break;
+        }
+        const char *what = kv ? "K_v" : "peak force";
         double w = (mc->fmax - mc->fmin) / MAPUI_FORCE_BINS;
-        int b = w > 0.0 ? (int)floor((p->pmax - mc->fmin) / w) : 0;
+        int b = w > 0.0 ? (int)floor((f - mc->fmin) / w) : 0;
         if (b >= MAPUI_FORCE_BINS)
             b = MAPUI_FORCE_BINS - 1;
         if (b < 0)
@@ -126,10 +138,10 @@ cell_class(const struct mclasses *mc, const map *mp, int j, const sweep_point *p
         out->key = b;
         out->sym = (char)('0' + b);
         if (w > 0.0)
-            snprintf(out->label, sizeof out->label, "peak force %.4g..%.4g",
+            snprintf(out->label, sizeof out->label, "%s %.4g..%.4g", what,
                      mc->fmin + b * w, mc->fmin + (b + 1) * w);
         else
-            snprintf(out->label, sizeof out->label, "peak force %.4g", mc->fmin);
+            snprintf(out->label, sizeof out->label, "%s %.4g", what, mc->fmin);
         break;
     }
     default: /* contacts */
@@ -150,24 +162,27 @@ class_cmp(const void *a, const void *b)
 
 /* The classes present in mp for show, counted and in legend order. */
 static void
-classes_make(const map *mp, int show, struct mclasses *mc)
+classes_make(const map *mp, int show, const double *kv, struct mclasses *mc)
 {
     memset(mc, 0, sizeof *mc);
     mc->show = show;
+    mc->kv = kv;
     mc->fmin = HUGE_VAL;
     mc->fmax = -HUGE_VAL;
     for (int j = 0; j < mp->nrows; j++)
         for (int i = 0; i < mp->spec.row.n; i++) {
             const sweep_point *p = map_cell(mp, i, j);
-            if (p->status == SWEEP_PT_OK && isfinite(p->pmax)) {
-                mc->fmin = fmin(mc->fmin, p->pmax);
-                mc->fmax = fmax(mc->fmax, p->pmax);
+            double f = show == MAPUI_SHOW_KV ? kv[(size_t)j * (size_t)mp->spec.row.n + (size_t)i]
+                                             : p->pmax;
+            if (p->status == SWEEP_PT_OK && isfinite(f)) {
+                mc->fmin = fmin(mc->fmin, f);
+                mc->fmax = fmax(mc->fmax, f);
             }
         }
     for (int j = 0; j < mp->nrows; j++)
         for (int i = 0; i < mp->spec.row.n; i++) {
             struct mclass c;
-            if (cell_class(mc, mp, j, map_cell(mp, i, j), &c) != 0)
+            if (cell_class(mc, mp, i, j, &c) != 0)
                 continue;
             int k = 0;
             while (k < mc->n && mc->c[k].key != c.key)
@@ -191,12 +206,52 @@ classes_make(const map *mp, int show, struct mclasses *mc)
     }
 }
 
+/* Each cell's dynamic factor K_v = pmax/Fm with the cell's own resolved
+ * Fm (MODEL.md 6.7), row after row, for a map under mapping operating of
+ * parameters that leave the geometry and the tables as the map's base has
+ * them; NULL (err says why) otherwise.  Owned by the caller. */
+static double *
+map_kv(struct session *s, const map *mp, sd_err *err)
+{
+    const sweep *r0 = &mp->rows[0];
+    if (r0->base.mapping != SD_MAP_OPERATING) {
+        sd_err_set(err, SD_EINVAL, "K_v needs a map under mapping operating (each cell's Fm "
+                   "from its torque and backlash)");
+        return NULL;
+    }
+    if (((mp->pd1->stages | mp->pd2->stages) & (SD_ST_GEOM | SD_ST_MESH)) != 0) {
+        sd_err_set(err, SD_EINVAL, "K_v of a map over a gear parameter is not drawn (k_av "
+                   "changes from cell to cell)");
+        return NULL;
+    }
+    sweep_env env;
+    sweep_progress pg;
+    if (sweepui_make_env(s, r0, &env, &pg) != 0) {
+        sd_err_set(err, SD_EINVAL, "the map's gear pair does not build");
+        return NULL;
+    }
+    const int n1 = mp->spec.row.n;
+    double *kv = xmalloc((size_t)n1 * (size_t)mp->nrows * sizeof *kv);
+    for (int j = 0; j < mp->nrows; j++)
+        for (int i = 0; i < n1; i++) {
+            const sweep_point *p = map_cell(mp, i, j);
+            sd_params q = mp->rows[j].base;
+            param_value pv = params_number(mp->pd1, p->value);
+            params_store(&q, mp->pd1, &pv);
+            sd_err e;
+            kv[(size_t)j * (size_t)n1 + (size_t)i] =
+                p->status == SWEEP_PT_OK && op_resolve(&q, env.geom, env.tables, &e) == SD_OK
+                    ? op_kv(&q, p->pmax) : NAN;
+        }
+    return kv;
+}
+
 /* The legend index of cell p, or -1 (missing). */
 static int
-class_index(const struct mclasses *mc, const map *mp, int j, const sweep_point *p)
+class_index(const struct mclasses *mc, const map *mp, int i, int j)
 {
     struct mclass c;
-    if (cell_class(mc, mp, j, p, &c) != 0)
+    if (cell_class(mc, mp, i, j, &c) != 0)
         return -1;
     for (int k = 0; k < mc->n; k++)
         if (mc->c[k].key == c.key)
@@ -335,18 +390,30 @@ static int
 heat_cell(const void *ctx, int i, int j, char *sym)
 {
     const struct heat *h = ctx;
-    int k = class_index(h->mc, h->mp, j, map_cell(h->mp, i, j));
+    int k = class_index(h->mc, h->mp, i, j);
     *sym = k >= 0 ? h->mc->c[k].sym : ' ';
     if (h->mark != NULL && h->mark[(size_t)j * (size_t)h->mp->spec.row.n + (size_t)i])
         *sym = '*';   /* a locus passes here; the class keeps its colour */
     return k;
 }
 
-static void
-print_heatmap(struct session *s, const map *mp, int show)
+/* The view to draw for show and, for kv, the cells' K_v into *kv (owned):
+ * a map that has no K_v is drawn by motion. */
+static int
+view_of(struct session *s, const map *mp, int show, double **kv)
 {
+    sd_err e;
+    *kv = show == MAPUI_SHOW_KV ? map_kv(s, mp, &e) : NULL;
+    return show == MAPUI_SHOW_KV && *kv == NULL ? MAPUI_SHOW_MOTION : show;
+}
+
+static void
+print_heatmap(struct session *s, const map *mp, int want)
+{
+    double *kv;
+    const int show = view_of(s, mp, want, &kv);
     struct mclasses *mc = xcalloc(1, sizeof *mc);
-    classes_make(mp, show, mc);
+    classes_make(mp, show, kv, mc);
     int n1 = mp->spec.row.n, colour = mapui_colour(s);
     FILE *o = s->out;
     char desc[600];
@@ -384,15 +451,18 @@ print_heatmap(struct session *s, const map *mp, int show)
     }
     free(mark);
     free(mc);
+    free(kv);
 }
 
 /* ===================== The "map" table ===================== */
 
 static struct table *
-table_map(const map *mp, int show)
+table_map(struct session *s, const map *mp, int want)
 {
+    double *kv;
+    const int show = view_of(s, mp, want, &kv);
     struct mclasses *mc = xcalloc(1, sizeof *mc);
-    classes_make(mp, show, mc);
+    classes_make(mp, show, kv, mc);
     char desc[600], title[700];
     map_describe(mp, desc, sizeof desc);
     snprintf(title, sizeof title, "map %s; cells show %s", desc, mapui_show_name(show));
@@ -410,7 +480,7 @@ table_map(const map *mp, int show)
     for (int j = 0; j < mp->nrows; j++)
         for (int i = 0; i < mp->spec.row.n; i++) {
             const sweep_point *p = map_cell(mp, i, j);
-            int k = class_index(mc, mp, j, p);
+            int k = class_index(mc, mp, i, j);
             if (k < 0)
                 continue;
             double v[] = {
@@ -425,6 +495,7 @@ table_map(const map *mp, int show)
     table_header_line(t, "code: the legend index of the cell's %s class (plot map colours "
                       "by it)", mapui_show_name(show));
     free(mc);
+    free(kv);
     return t;
 }
 
@@ -441,7 +512,7 @@ set_current(struct session *s, map *mp, int show)
     free(w->map);
     w->map = mp;
     w->map_show = show;
-    sess_keep_table(s, table_map(mp, show));
+    sess_keep_table(s, table_map(s, mp, show));
 }
 
 static int
@@ -508,8 +579,15 @@ mapui_show(struct session *s, int show)
 {
     if (no_map(s, "map show") != 0)
         return -1;
+    sd_err e;
+    double *kv = show == MAPUI_SHOW_KV ? map_kv(s, s->sweeps.map, &e) : NULL;
+    if (show == MAPUI_SHOW_KV && kv == NULL) {
+        sess_error(s, "map show kv: %s", e.msg);
+        return -1;
+    }
+    free(kv);
     s->sweeps.map_show = show;
-    sess_keep_table(s, table_map(s->sweeps.map, show));
+    sess_keep_table(s, table_map(s, s->sweeps.map, show));
     print_heatmap(s, s->sweeps.map, show);
     return 0;
 }

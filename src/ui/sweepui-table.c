@@ -282,10 +282,13 @@ eng_point(struct session *s, const sweep *sw, int d, int i, const sweep_env *env
     param_value pv = params_number(sw->pd, p->value);
     sd_err err;
     params_store(q, sw->pd, &pv);
-    if (op_resolve(q, sess_geom(s), &s->pipe.mesh, &err) == SD_OK) {
-        e.fN = op_force_N(q, &s->pipe.mesh, p->pmax);
+    /* The sweep's own gear (a loaded sweep may not be the session's). */
+    const geom_pair *g = env != NULL ? env->geom : sess_geom(s);
+    const mesh_tables *t = env != NULL && env->tables != NULL ? env->tables : &s->pipe.mesh;
+    if (op_resolve(q, g, t, &err) == SD_OK) {
+        e.fN = op_force_N(q, t, p->pmax);
         e.kv = op_kv(q, p->pmax);
-        e.rate = op_rate_per_s(q, &s->pipe.mesh, p->per_period[0] + p->per_period[1]);
+        e.rate = op_rate_per_s(q, t, p->per_period[0] + p->per_period[1]);
         sweep_xstats xs;
         if (env != NULL && p->status == SWEEP_PT_OK
             && sweep_point_xstats(sw, env, d, i, &xs, &err) == SD_OK) {
