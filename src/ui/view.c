@@ -8,6 +8,7 @@
 #include <string.h>
 #include <time.h>
 #include "core/integrate.h"
+#include "core/operating.h"
 #include "core/params.h"
 #include "core/trajectory.h"
 #include "dyn.h"
@@ -29,6 +30,13 @@ static const char *const pane_names[PANE_N] = {"phase", "poincare", "force", "sw
 #define VIEW_NKNOBS 6
 static const char *const knob_names[VIEW_NKNOBS] = {"Fm", "omega", "xi", "eps", "D", "impacts"};
 static const double knob_step0[VIEW_NKNOBS] = {0.05, 0.01, 0.01, 0.01, 0.05, 1.0};
+/* Under mapping operating omega, Fm and eps (and xi with mesh_damping)
+ * follow from the operating point (MODEL.md 6.7): the keys nudge what they
+ * follow from, in storage units (N m, rpm, m, N s/m). */
+static const char *const knob_op_names[VIEW_NKNOBS] = {"torque", "speed", "xi", "static_te", "D",
+                                                       "impacts"};
+static const double knob_op_step0[VIEW_NKNOBS] = {10.0, 100.0, 0.01, 0.5e-6, 0.05, 1.0};
+#define VIEW_CMESH_STEP0 100.0  /* mesh_damping, N s/m */
 
 #define VIEW_FORCE_PERIODS 8  /* forcing periods shown by the force pane */
 #define VIEW_PHASE_MAX 200000 /* latest history samples drawn by the phase pane */
@@ -41,6 +49,27 @@ static const double knob_step0[VIEW_NKNOBS] = {0.05, 0.01, 0.01, 0.01, 0.05, 1.0
 #define VIEW_MIN_COLS 30      /* smallest usable screen */
 #define VIEW_MIN_LINES 12
 #define CTRL(c) ((c) & 0x1f)
+
+/* A parameter's display unit over its storage unit. */
+static double
+unit_factor(const param_desc *d)
+{
+    double f = 1.0;
+    if (d->dim != SD_DIM_NONE && d->unit[0] != '\0' && params_unit_factor(d->dim, d->unit, &f) != 0)
+        f = 1.0;
+    return f;
+}
+
+/* The words of an enum or a REALENUM (a REALENUM holds a number at this
+ * mode). */
+static int
+word_count(const param_desc *d)
+{
+    int n = 0;
+    while (d->words != NULL && d->words[n] != NULL)
+        n++;
+    return n;
+}
 
 /* The explorer's state for one `view` command. */
 struct view {
@@ -308,9 +337,9 @@ draw_status(const struct view *v)
         char val[64], item[96];
         params_format(&s->params, v->knob[i], val, sizeof val);
         if (i == v->sel)
-            snprintf(item, sizeof item, "[%s %s]", knob_names[i], val);
+            snprintf(item, sizeof item, "[%s %s]", v->knob[i]->name, val);
         else
-            snprintf(item, sizeof item, " %s %s ", knob_names[i], val);
+            snprintf(item, sizeof item, " %s %s ", v->knob[i]->name, val);
         if (i == v->sel)
             attron(A_REVERSE);
         addnstr(item, COLS - getcurx(stdscr) - 1 > 0 ? COLS - getcurx(stdscr) - 1 : 0);
@@ -320,6 +349,9 @@ draw_status(const struct view *v)
     char tail[64];
     if (v->knob[v->sel]->type == SD_PT_ENUM)
         snprintf(tail, sizeof tail, " step: next setting");
+    else if (v->knob[v->sel]->dim != SD_DIM_NONE)
+        snprintf(tail, sizeof tail, " step %g %s", v->step[v->sel] / unit_factor(v->knob[v->sel]),
+                 v->knob[v->sel]->unit);
     else
         snprintf(tail, sizeof tail, " step %g", v->step[v->sel]);
     if (getcurx(stdscr) < COLS - 1)
@@ -501,6 +533,24 @@ changed(struct view *v)
     v->goal = settle_periods(v->s);
 }
 
+/* The value a knob starts from: its own, or for a word of an operating
+ * knob the value in use (the torque derived from power and speed, the TE
+ * amplitude eps D_c, the damping the model applies); storage units. */
+static double
+knob_value(const struct session *s, const param_desc *d, const param_value *pv)
+{
+    const sd_params *p = &s->params;
+    if (d->type != SD_PT_REALENUM || pv->mode == word_count(d))
+        return pv->x;
+    if (strcmp(d->name, "torque") == 0)
+        return op_torque(p);
+    if (strcmp(d->name, "static_te") == 0)
+        return op_length_m(p, p->eps);
+    if (strcmp(d->name, "mesh_damping") == 0)
+        return (double)p->xi_factor * s->pipe.mesh.m_e * s->pipe.mesh.omega_n * p->xi;
+    return pv->x;
+}
+
 /* Move the selected knob one step up (dir 1) or down (dir -1), within the
  * range of the parameter; the change is committed like `set`. */
 static void
@@ -521,18 +571,23 @@ nudge(struct view *v, int dir)
             nw++;
         pv.mode = (pv.mode + dir + nw) % nw;
     } else {
-        double x = pv.x + dir * v->step[v->sel];
+        const double x0 = knob_value(s, d, &pv);
+        double x = x0 + dir * v->step[v->sel];
         if (x > d->hi)
             x = d->hi;
         if (x < d->lo)
             x = d->lo;
-        if (x == pv.x) {
+        if (x == x0 && (d->type != SD_PT_REALENUM || pv.mode == word_count(d))) {
             say(v, "%s is at its %s, %s", d->name, dir > 0 ? "maximum" : "minimum", cur);
             return;
         }
-        /* Through text, as `set` reads it: 1.2 + 0.01 is stored as 1.21. */
-        char text[40];
-        snprintf(text, sizeof text, "%.12g", x);
+        /* Through text, as `set` reads it: 1.2 + 0.01 is stored as 1.21;
+         * a dimensional value in its display unit, named. */
+        char text[64];
+        if (d->dim != SD_DIM_NONE)
+            snprintf(text, sizeof text, "%.12g %s", x / unit_factor(d), d->unit);
+        else
+            snprintf(text, sizeof text, "%.12g", x);
         if (params_parse(d, text, &pv, &err) != SD_OK) {
             say(v, "%s", err.msg);
             return;
@@ -678,11 +733,17 @@ view_run(struct session *s, const char *what)
             return -1;
         }
     }
+    const int op = s->params.mapping == SD_MAP_OPERATING;
     for (int i = 0; i < VIEW_NKNOBS; i++) {
-        v.knob[i] = params_lookup(knob_names[i], NULL);
-        v.step[i] = knob_step0[i];
+        const char *name = op ? knob_op_names[i] : knob_names[i];
+        v.step[i] = op ? knob_op_step0[i] : knob_step0[i];
+        if (op && i == 2 && s->params.cmesh_mode == SD_CMESH_VALUE) {
+            name = "mesh_damping";
+            v.step[i] = VIEW_CMESH_STEP0;
+        }
+        v.knob[i] = params_lookup(name, NULL);
         if (v.knob[i] == NULL) {
-            sess_error(s, "view: no parameter '%s'", knob_names[i]);
+            sess_error(s, "view: no parameter '%s'", name);
             return -1;
         }
     }

@@ -2,8 +2,9 @@
 # view.sh - the full-screen explorer, driven through tmux: `view` opens with
 # its four panes, a key nudges omega and the status line follows, `?` lists
 # the keys, a resize redraws, `q` returns to a working prompt with the new
-# value kept, Ctrl-C in the view also returns to a sane prompt, and batch
-# mode refuses `view`.  Built without ncurses, `view` must say so and the
+# value kept, Ctrl-C in the view also returns to a sane prompt, under
+# mapping operating the keys nudge speed and torque, and batch mode
+# refuses `view`.  Built without ncurses, `view` must say so and the
 # screen checks SKIP.  TAP output.
 set -u
 sock="sdview$$"
@@ -96,6 +97,22 @@ if have ncurses; then
     desc="after Ctrl-C the terminal is sane and a command works"
     check wait_for '^spurdyn> echo still alive$' 5
     desc="... and prints its output"; check wait_for '^still alive$' 5
+
+    # Under mapping operating omega, Fm and eps follow: the keys nudge the
+    # speed, the torque and the static TE instead, in their units.
+    T send-keys -t sd 'gear load industrial; set mapping operating torque 200 Nm static_te 8 um' Enter
+    T send-keys -t sd 'view' Enter
+    desc="under mapping operating the knobs are torque, speed, xi, static_te, speed selected"
+    check wait_for '^ torque 200 \[speed 1000\] xi 0\.05 +static_te 8 +D 1 +impacts boundary +step 100 rpm' 5
+    T send-keys -t sd '+'
+    desc="+ raises the speed by 100 rpm"; check wait_for '\[speed 1100\]' 5
+    T send-keys -t sd BTab '-'
+    desc="the torque steps by 10 N m"; check wait_for '\[torque 190\].*step 10 Nm' 5
+    T send-keys -t sd 'q'
+    desc="q after nudging the operating point"; check wait_for '^view: .*omega=0\.129153' 5
+    T send-keys -t sd 'show speed omega' Enter
+    desc="omega follows the nudged speed: 1100/1000 of 0.1174116366"
+    check wait_for '^\* omega +0\.1291528003 ' 5
 
     T send-keys -t sd 'quit' Enter
     desc="quit exits with status 0"; check wait_for '^EXITED 0$' 5
