@@ -100,7 +100,7 @@ plot_kv() {  # NAME SET FILE N
 plot_kv "plot kv to kv.png: two series, in mesh and separated" "set torque 200 Nm" kv.png 2
 "$S" -b --no-init -c "sweep omega 1 1.2 3 --transient 2 --keep 2; plot kv" > /dev/null 2> kn; r5=$?
 ok "plot kv of a dimensionless sweep says what to run" \
-   "[ $r5 = 1 ] && grep -q 'no kv result yet: run .sweep. of speed, torque or power under .mapping operating. first' kn"
+   "[ $r5 = 1 ] && grep -q 'no kv result yet: run .sweep. with a backlash under .mapping operating. or .units engineering. first' kn"
 
 # The closed form of the linear case: constant stiffness, impacts and
 # friction off, a TE small enough that the teeth never separate
@@ -237,6 +237,31 @@ ok "sweep table names the onsets: 200 N m separates from 5750 rpm, no back-side 
     && grep -q ',back-side contact\$' lt.csv"
 plot_kv "plot kv at 30 N m: three series (in mesh, separated, back-side contact)" \
     "set torque 30 Nm" lt.png 3
+
+# units engineering: the same results in um, m/s, N and ms without the
+# mapping (the reference pair at backlash 80 um): run's lines, the
+# trajectory's and Poincare points' engineering columns (x D_c, tau/w_n,
+# x' D_c w_n, P k_av D_c, to 1e-6: the 7 digits show derived prints of w_n
+# and k_av), the sweep table's columns and the kv
+# table; with units dimensionless (the default) none of them.
+U='set backlash 80 um steps 128 transient 100 keep 20'
+"$S" -b --no-init -c "$U units engineering; show derived; run; export trajectory ue.csv; export poincare up.csv" \
+    -c "sweep omega 1 1.5 3; sweep table; export kv uk.csv" > ue 2> uee
+"$S" -b --no-init -c "$U; run; export trajectory ud.csv; sweep omega 1 1.5 3; sweep table" > ud 2> ude
+wn4=$(awk '/^natural frequency w_n/ {print $4; exit}' ue)
+kav4=$(awk '/^mean mesh stiffness k_av/ {print $5; exit}' ue)
+bad=$(awk -F, -v w="$wn4" -v k="$kav4" '!/^#/ && $1 + 0 > 0 {
+        if (!(r($7, $1 * 1e3 / w) && r($8, $2 * 40) && r($9, $3 * 40e-6 * w) && r($10, $4 * k * 40e-6))) b++; n++}
+        function r(a, e) { d = a - e; if (d < 0) d = -d; return d <= 1e-6 * (e < 0 ? -e : e) + 1e-300 }
+        END {print (n > 100 ? b + 0 : "few")}' ue.csv)
+ok "units engineering: trajectory columns t[ms], dte[um], vel[m/s], F[N] from tau, x, v, force" \
+   "[ ! -s uee ] && grep -q '^tau,x,v,force,k,mode,t\\[ms\\],dte\\[um\\],vel\\[m/s\\],F\\[N\\],state\$' ue.csv && [ \"$bad\" = 0 ] \
+    && grep -q '^m,x,v,dte\\[um\\],vel\\[m/s\\],mode\$' up.csv"
+ok "units engineering: run's line at the speed and torque omega and Fm mean, sweep table and kv" \
+   "grep -q '^run: at 2.22489e+06 rpm, 632.376 N m, the last 20 periods: dynamic transmission error' ue \
+    && grep -q ' F_max .* Kv .* DTE_pp ' ue && grep -q '^omega,Kv,F_max\\[N\\]' uk.csv"
+ok "units dimensionless (the default): none of them" \
+   "[ ! -s ude ] && ! grep -q '^run: at ' ud && ! grep -q 'F_max' ud && grep -q '^tau,x,v,force,k,mode,state\$' ud.csv"
 
 echo "1..$n"
 exit $fail

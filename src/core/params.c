@@ -126,6 +126,7 @@ static const char *const w_mapping[] = {"dimensionless", "operating", NULL};
 static const char *const w_torque[] = {"derived", NULL};
 static const char *const w_ste[] = {"unset", NULL};
 static const char *const w_cmesh[] = {"ratio", NULL};
+static const char *const w_units[] = {"dimensionless", "engineering", NULL};
 static const char *const w_inertia[] = {"given", "solid", NULL};
 
 #define G SD_ST_GEOM
@@ -302,6 +303,8 @@ const param_desc params_table[] = {
     L_RENUM("mesh_damping", "operating", cmesh, cmesh_mode, w_cmesh, SD_DIM_DAMPING, "Ns/m", 0.0,
             1e9, 0.0, SD_CMESH_RATIO, S,
             "mesh damping C (mapping operating: xi = C/(c_xi m_e w_n)); ratio: xi as set"),
+    L_ENUM("units", "display", units, w_units, SD_UNITS_DIMENSIONLESS, DI,
+           "results also in engineering units (um, m/s, N, s; needs a backlash), or not"),
 };
 const size_t params_count = sizeof params_table / sizeof params_table[0];
 

@@ -38,6 +38,7 @@ enum { SD_IMPK_EVENT = 0, SD_IMPK_MI = 1, SD_IMPK_VALUE = 2 };
 enum { SD_TORQUE_DERIVED = 0, SD_TORQUE_VALUE = 1 };
 enum { SD_STE_UNSET = 0, SD_STE_VALUE = 1 };
 enum { SD_CMESH_RATIO = 0, SD_CMESH_VALUE = 1 };
+enum { SD_UNITS_DIMENSIONLESS, SD_UNITS_ENGINEERING };
 enum { SD_MAP_DIMENSIONLESS, SD_MAP_OPERATING };
 enum { SD_INERTIA_GIVEN, SD_INERTIA_SOLID };
 
@@ -120,6 +121,8 @@ typedef struct sd_params {
     double density;           /* blank density for inertia solid, kg/m^3 */
     int cmesh_mode;           /* SD_CMESH_RATIO (xi as set) or SD_CMESH_VALUE */
     double cmesh;             /* mesh damping C, N s/m (mapping operating: xi follows) */
+    int units;                /* SD_UNITS_*: results in the model's units only, or also
+                                 in um, m/s, N, s (display) */
 } sd_params;
 
 /* Pipeline stages (bit masks).  A parameter's tags in the registry are

@@ -48,8 +48,8 @@ static const struct plot_spec plot_specs[] = {
     {.what = "bifurcation", .table = "bifurcation", .command = "sweep", .x = NULL, .y = "x",
      .ylabel = "Poincar\xc3\xa9 " SYM_X, .style = PS_DOTS, .flags = PF_LAMBDA,
      .params = DYN_PARAMS},
-    {.what = "kv", .table = "kv", .command = "sweep` of speed, torque or power under `mapping "
-     "operating", .x = NULL, .y = "Kv", .ylabel = "dynamic factor {/:Italic K}_v",
+    {.what = "kv", .table = "kv", .command = "sweep` with a backlash under `mapping operating` "
+     "or `units engineering", .x = NULL, .y = "Kv", .ylabel = "dynamic factor {/:Italic K}_v",
      .style = PS_LINESPOINTS, .flags = PF_BY_TAG, .params = "torque static_te backlash xi"},
     {.what = "episode", .table = "trajectory", .command = "run", .x = "tau", .y = "force",
      .xlabel = "time " SYM_TAU, .ylabel = "contact force " SYM_F, .style = PS_LINES,
@@ -435,7 +435,8 @@ const struct cmd_entry cmd_plot_entry = {
         "`continue` in colour over the grey sweep, stable solid and unstable\n"
         "dashed, the key outside, and where the loci of `continue2` cross the\n"
         "sweep; refused with no branch: `orbit`, then `continue`, make one; kv:\n"
-        "under `mapping operating`, for a sweep of speed, torque or power, the\n"
+        "under `mapping operating` for a sweep of speed, torque or power (or\n"
+        "any sweep with a backlash under `units engineering`), the\n"
         "dynamic factor Kv, the points in mesh, those where the teeth\n"
         "separate and those with back-side contact as three series, `export\n"
         "kv` its numbers) or\n"

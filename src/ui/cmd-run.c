@@ -10,22 +10,31 @@
 #include "progress.h"
 #include "session.h"
 
-/* Under mapping operating: the kept window in engineering units (MODEL.md
- * 6.7; the peak of the first line is the run's, its transient included),
- * and its boundary impacts in real time. */
+/* Under mapping operating or units engineering, with a backlash: the kept
+ * window in engineering units (MODEL.md 6.7; the peak of the first line is
+ * the run's, its transient included), and its boundary impacts in real
+ * time. */
 static void
 run_engineering(struct session *s, const traj *t)
 {
+    const sd_params *p = &s->params;
+    if (!sess_units_eng(s) || p->backlash_mode != SD_BACKLASH_VALUE)
+        return;
+    /* The speed and torque omega and Fm mean (under the mapping: the
+     * operating point's own, to rounding). */
+    const mesh_tables *mt = &s->pipe.mesh;
+    const double rpm = op_speed_of_omega(sess_geom(s), mt->omega_n, p->omega);
+    const double Nm = op_torque_of_Fm(sess_geom(s), mt->k_av, 0.5 * p->backlash, p->Fm);
     traj_hist_stats hs;
-    if (s->params.mapping == SD_MAP_OPERATING && traj_hist_stats_of(t, &hs) == 0)
-        fprintf(s->out, "run: at %g rpm, %g N m, the last %d periods: dynamic transmission "
+    if (traj_hist_stats_of(t, &hs) == 0)
+        fprintf(s->out, "run: at %.6g rpm, %.6g N m, the last %d periods: dynamic transmission "
                 "error %.6g um peak to peak, %.6g um rms; peak mesh force %.6g N, Kv %.6g\n",
-                s->params.speed, op_torque(&s->params), s->params.keep,
+                rpm, Nm, s->params.keep,
                 op_length_m(&s->params, hs.xmax - hs.xmin) * 1e6,
                 op_length_m(&s->params, hs.rms) * 1e6,
                 op_force_N(&s->params, &s->pipe.mesh, hs.pmax), op_kv(&s->params, hs.pmax));
     /* ... and the boundary impacts of that window in real time. */
-    if (s->params.mapping == SD_MAP_OPERATING && s->params.impacts != SD_IMPACTS_OFF) {
+    if (s->params.impacts != SD_IMPACTS_OFF) {
         int64_t m_from = traj_periods(t) - s->params.keep;
         traj_istats is;
         traj_impact_stats(t, m_from > 0 ? m_from : 0, &is);

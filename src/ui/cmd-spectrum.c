@@ -24,7 +24,7 @@ spec_scales(struct session *s, int var, double *fh, double *amp, const char **un
 {
     static const char *const units[] = {"um", "m/s", "N", "N/m"};
     const mesh_tables *mt = &s->pipe.mesh;
-    if (s->params.mapping != SD_MAP_OPERATING)
+    if (!sess_units_eng(s) || s->params.backlash_mode != SD_BACKLASH_VALUE)
         return 0;
     double Dc = op_length_m(&s->params, 1.0);
     *fh = op_hz(mt, s->params.omega);

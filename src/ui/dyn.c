@@ -8,6 +8,7 @@
 #include <string.h>
 #include "core/integrate.h"
 #include "core/lyapunov.h"
+#include "core/operating.h"
 #include "core/trajectory.h"
 #include "progress.h"
 #include "session.h"
@@ -295,6 +296,26 @@ outside:
     return -1;
 }
 
+/* With results in engineering units and a backlash (sess_units_eng), the
+ * factors from tau, x-bar, x-bar' and a force P-bar to ms, um, m/s and N:
+ * tau = w_n t, x = x-bar D_c, x' = x-bar' D_c w_n, F = P-bar k_av D_c
+ * (MODEL.md 6.7); 1, else 0 (the factors NaN). */
+static int
+eng_scales(struct session *s, double sc[4])
+{
+    const mesh_tables *mt = &s->pipe.mesh;
+    sc[0] = sc[1] = sc[2] = sc[3] = NAN;
+    if (!sess_units_eng(s) || s->params.backlash_mode != SD_BACKLASH_VALUE
+        || !(mt->omega_n > 0.0) || !(mt->k_av > 0.0))
+        return 0;
+    const double Dc = op_length_m(&s->params, 1.0);
+    sc[0] = 1e3 / mt->omega_n;
+    sc[1] = Dc * 1e6;
+    sc[2] = Dc * mt->omega_n;
+    sc[3] = op_force_N(&s->params, mt, 1.0);
+    return 1;
+}
+
 struct table *
 dyn_table(struct session *s, const char *name)
 {
@@ -327,12 +348,24 @@ dyn_table_window(struct session *s, const char *name, const struct dyn_window *w
             {"mode", "", "%.0f"},
             {NULL, NULL, NULL}};
         table_cols(tb, sample_cols);
+        double sc[4];
+        const int eng = eng_scales(s, sc);
+        if (eng) {
+            static const struct table_coldef eng_cols[] = {
+                {"t", "ms", "%.9g"},
+                {"dte", "um", "%.8g"},
+                {"vel", "m/s", "%.8g"},
+                {"F", "N", "%.8g"},
+                {NULL, NULL, NULL}};
+            table_cols(tb, eng_cols);
+        }
         table_tagcol(tb, "state");
         for (size_t i = 0; i < traj_hist_count(t); i++) {
             const integ_sample *sm = traj_hist_at(t, i);
             if (T > 0 && (sm->tau < lo - eps || sm->tau > hi + eps))
                 continue;
-            double v[] = {sm->tau, sm->x, sm->v, sm->P, sm->k, sm->mode};
+            double v[] = {sm->tau, sm->x, sm->v, sm->P, sm->k, sm->mode, sm->tau * sc[0],
+                          sm->x * sc[1], sm->v * sc[2], sm->P * sc[3]};
             table_row(tb, v, integ_mode_name(sm->mode));
         }
         snprintf(title, sizeof title, "trajectory: periods %lld..%lld (%zu samples)",
@@ -353,12 +386,20 @@ dyn_table_window(struct session *s, const char *name, const struct dyn_window *w
             {"v", "", "%.10g"},
             {NULL, NULL, NULL}};
         table_cols(tb, poincare_cols);
+        double sc[4];
+        if (eng_scales(s, sc)) {
+            static const struct table_coldef eng_cols[] = {
+                {"dte", "um", "%.10g"},
+                {"vel", "m/s", "%.10g"},
+                {NULL, NULL, NULL}};
+            table_cols(tb, eng_cols);
+        }
         table_tagcol(tb, "mode");
         const traj_point *pt = traj_points(t);
         for (size_t i = 0; i < traj_npoints(t); i++) {
             if (pt[i].m < w.from || pt[i].m > w.to)
                 continue;
-            double v[] = {(double)pt[i].m, pt[i].x, pt[i].v};
+            double v[] = {(double)pt[i].m, pt[i].x, pt[i].v, pt[i].x * sc[1], pt[i].v * sc[2]};
             table_row(tb, v, integ_mode_name(pt[i].mode));
         }
         snprintf(title, sizeof title, "Poincare points at tau = m 2 pi/omega, periods "

@@ -113,6 +113,15 @@ struct session {
                                   progress.h), or NULL: dyn_lyap adds its stage */
 };
 
+/* 1 when results are given in engineering units too: under mapping
+ * operating, or with `units engineering` (MODEL.md 6.7; lengths and forces
+ * also need a backlash, times only the tables' w_n). */
+static inline int
+sess_units_eng(const struct session *s)
+{
+    return s->params.mapping == SD_MAP_OPERATING || s->params.units == SD_UNITS_ENGINEERING;
+}
+
 
 void sess_init(struct session *s);
 void sess_free(struct session *s);

@@ -255,12 +255,14 @@ table_bifurcation(const sweep *sw)
     return t;
 }
 
-/* Under mapping operating, for a sweep of a parameter that leaves k_av and
- * the geometry as the session has them: 1 (the F_max and Kv columns). */
+/* Under mapping operating or units engineering, with a backlash, for a
+ * sweep of a parameter that leaves k_av and the geometry as the sweep's
+ * base has them: 1 (the engineering columns and the kv table). */
 static int
-eng_sweep(const sweep *sw)
+eng_sweep(const struct session *s, const sweep *sw)
 {
-    return sw->base.mapping == SD_MAP_OPERATING
+    return (sw->base.mapping == SD_MAP_OPERATING || s->params.units == SD_UNITS_ENGINEERING)
+           && sw->base.backlash_mode == SD_BACKLASH_VALUE
            && (sw->pd->stages & (SD_ST_GEOM | SD_ST_MESH)) == 0;
 }
 
@@ -409,7 +411,7 @@ sweepui_keep_tables(struct session *s, const sweep *sw)
 {
     sess_keep_table(s, table_sweep(sw));
     sess_keep_table(s, table_bifurcation(sw));
-    if (eng_sweep(sw))
+    if (eng_sweep(s, sw))
         sess_keep_table(s, table_kv(s, sw));
 }
 
@@ -437,7 +439,7 @@ sweepui_table(struct session *s)
      * factor, from each point's own resolved parameters (with the
      * session's k_av and geometry: not for sweeps of a parameter they
      * depend on). */
-    const int eng = eng_sweep(sw);
+    const int eng = eng_sweep(s, sw);
     if (eng) {
         table_col(t, "F_max", "N", "%.5g");
         table_col(t, "Kv", "", "%.4g");
