@@ -61,6 +61,25 @@ load "par tip_radius -1" par-neg.sweep "line [0-9]*: .*tip_radius"
 # An int parameter beyond int (UB in the cast).
 mut par-int 's/^par steps 0 .*/par steps 0 1e300/'
 load "par steps 1e300" par-int.sweep "line [0-9]*: .*steps"
+# Fields that are not whole tokens (found by fuzz-sweep: sscanf's "%d %lf"
+# read "4.9e-324 0.33" as mode 4 and value .9e-324, and ignored what
+# followed the number), and a mode or value the writer never puts there.
+mut par-split 's/^par nu2 0 /par nu2 4.9406564584124654e-324 /'
+load "par nu2 4.9e-324 0.33: no whole mode" par-split.sweep "line [0-9]*: bad parameter line"
+mut par-tail 's/^\(par I2 0 [^ ]*\)$/\1par I2 0 2.6e-/'
+load "par I2 0 2.6e-07par ...: junk after the value" par-tail.sweep "line [0-9]*: bad parameter line"
+mut par-realmode 's/^par lyap_tol 0 /par lyap_tol -1 /'
+load "par lyap_tol -1 0.01: a number's mode" par-realmode.sweep "line [0-9]*: a number's mode must be 0"
+mut par-enumval 's/^par charset \([0-9]*\) .*/par charset \1 2.2250738585072014e-308/'
+load "par charset 0 2.2e-308: a word's value" par-enumval.sweep "line [0-9]*: a word's value must be 0"
+# The same for the points' lines: junk after a Poincare point's last
+# number, a split token in a point line, an extra number in an end state.
+mut pc-tail '0,/^pc /s/^\(pc [^ ]* [^ ]*\)$/\1junk/'
+load "pc X Vjunk" pc-tail.sweep "line [0-9]*: bad Poincare point"
+mut pt-split '0,/^pt /s/^pt \([0-9]*\) \([0-9]*\) \([0-9]*\) /pt \1 \2 \3.5e-3 /'
+load "pt line with a split token" pt-split.sweep "line [0-9]*: bad point line"
+mut end-extra '0,/^end /s/^\(end .*\)$/\1 7/'
+load "end state with a number too many" end-extra.sweep "line [0-9]*: bad end state"
 # Counts: the header's points line, the range's N, the protocol's ints.
 mut points-huge 's/^points 3$/points 99999999999/'
 load "points 99999999999" points-huge.sweep "line [0-9]*: .*points"

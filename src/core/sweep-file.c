@@ -4,6 +4,8 @@
 
 #include <errno.h>
 #include <inttypes.h>
+#include <limits.h>
+#include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
@@ -177,6 +179,33 @@ int_field(const char *v, long lo, long hi, int *out)
     return 0;
 }
 
+/* "NAME MODE VALUE" of a par line, each a whole token (MODE a decimal
+ * int, VALUE a finite number, single blanks between, nothing after); -1
+ * otherwise: sscanf's "%d %lf" would read "4.9e-324" as mode 4 and value
+ * .9e-324, and "2.6par ..." as 2.6. */
+static int
+par_fields(const char *v, char *name, size_t n, int *mode, double *x)
+{
+    const char *sp = strchr(v, ' ');
+    if (sp == NULL || sp == v || (size_t)(sp - v) >= n)
+        return -1;
+    memcpy(name, v, (size_t)(sp - v));
+    name[sp - v] = '\0';
+    char *end;
+    errno = 0;
+    long m = strtol(sp + 1, &end, 10);
+    if (end == sp + 1 || *end != ' ' || errno == ERANGE || m < INT_MIN || m > INT_MAX)
+        return -1;
+    const char *xs = end + 1;
+    errno = 0;
+    double d = strtod(xs, &end);
+    if (end == xs || *end != '\0' || errno == ERANGE || !isfinite(d) || *xs == ' ')
+        return -1;
+    *mode = (int)m;
+    *x = d;
+    return 0;
+}
+
 /* The value after "word " on the current line, or NULL. */
 static const char *
 field(const lreader *r, const char *word)
@@ -262,11 +291,18 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
         } else if ((v = field(r, "par")) != NULL) {
             int mode;
             double x;
-            if (sscanf(v, "%39s %d %lf", word, &mode, &x) != 3)
-                return bad_line(r, err, "bad parameter line");
+            if (par_fields(v, word, sizeof word, &mode, &x) != 0)
+                return bad_line(r, err, "bad parameter line (NAME MODE VALUE: a whole integer "
+                                "and a whole number)");
             const param_desc *d = sw_find_param(word, NULL);
             if (d == NULL)
                 return bad_line(r, err, "unknown parameter (written by another version?)");
+            /* As the writer puts them (params_load): a number has mode 0, a
+             * word has value 0. */
+            if (((d->type == SD_PT_INT || d->type == SD_PT_REAL) && mode != 0)
+                || (d->type == SD_PT_ENUM && x != 0.0))
+                return bad_line(r, err, d->type == SD_PT_ENUM ? "a word's value must be 0"
+                                                              : "a number's mode must be 0");
             param_value pv = {x, mode};
             sd_err e;
             if (params_check_value(d, &pv, &e) != SD_OK || params_store(base, d, &pv) != SD_OK)
@@ -281,22 +317,61 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
     }
 }
 
+/* The blank-separated tokens of v.  A line read with sscanf must have as
+ * many tokens as conversions and end where the last one ends (used, from
+ * %n): "%d %lf" takes "4.9e-324" as two numbers, and "%lf" stops before
+ * "2.6junk"'s junk. */
+static int
+ntok(const char *v)
+{
+    int n = 0;
+    for (const char *c = v; *c != '\0'; c++)
+        n += *c != ' ' && (c == v || c[-1] == ' ');
+    return n;
+}
+
+/* The end line's last token read whole: k numbers, the last one ending
+ * the line (its text parses to its end). */
+static int
+end_whole(const char *v, int k)
+{
+    const char *last = v;
+    for (int t = 1; t < k; t++) {
+        last = strchr(last, ' ');
+        if (last == NULL)
+            return 0;
+        last++;
+    }
+    char *e;
+    (void)strtod(last, &e);
+    return e != last && *e == '\0';
+}
+
+static int
+whole(const char *v, int used, int nconv, int k)
+{
+    return k == nconv && used > 0 && v[used] == '\0' && ntok(v) == nconv;
+}
+
 static int
 read_point(lreader *r, sweep_point *p, int keep, sd_err *err)
 {
     integ_state *s = &p->end;
     const char *v;
     uint64_t key;
+    int used = 0;
     int k = sscanf(r->line + 3, "%*d %*d %d %d %d %d %lf %d %lf %u %u %" SCNu64 " %" SCNu64
                    " %" SCNu64 " %" SCNu64 " %" SCNu64 " %" SCNu64 " %d %d %lf %lf %d %d %lf %lf "
-                   "%lf %" SCNd64 " %d %" SCNx64,
+                   "%lf %" SCNd64 " %d %" SCNx64 "%n",
                    &p->status, &p->err, &p->cls, &p->period, &p->resid, &p->have_lambda,
                    &p->lambda, &p->modes, &p->region, &p->impacts[0][0], &p->impacts[0][1],
                    &p->impacts[1][0], &p->impacts[1][1], &p->contacts[0], &p->contacts[1],
                    &p->run_max[0], &p->run_max[1], &p->run_mean[0], &p->run_mean[1],
                    &p->no_capture[0], &p->no_capture[1], &p->per_period[0], &p->per_period[1],
-                   &p->pmax, &p->settle, &p->npc, &key);
-    if (k != 27 || (p->status != SWEEP_PT_OK && p->status != SWEEP_PT_FAILED) || p->npc < 0
+                   &p->pmax, &p->settle, &p->npc, &key, &used);
+    /* 27 conversions and the two skipped ints: 29 tokens. */
+    if (k != 27 || used == 0 || r->line[3 + used] != '\0' || ntok(r->line + 3) != 29
+        || (p->status != SWEEP_PT_OK && p->status != SWEEP_PT_FAILED) || p->npc < 0
         || p->npc > keep)
         return bad_line(r, err, "bad point line");
     if (key != p->key)
@@ -312,7 +387,7 @@ read_point(lreader *r, sweep_point *p, int keep, sd_err *err)
                        &s->no_capture, &s->zone_in, &s->npulse, &s->tau_org, &s->T_org, &s->x,
                        &s->v, &s->lam, &s->v_in, &s->tau_in, &s->phi_in, &s->f_peak,
                        &s->d_max, &s->h_ad, &s->u_in, &s->m_in)) < 18
-        || k == 19
+        || k == 19 || ntok(v) != k || !end_whole(v, k)
         || s->npulse < 0 || s->npulse > INTEG_MAX_PULSE || s->mode < 0
         || s->mode >= INTEG_NMODES)
         return bad_line(r, err, "bad end state");
@@ -324,9 +399,11 @@ read_point(lreader *r, sweep_point *p, int keep, sd_err *err)
     }
     for (int j = 0; j < s->npulse; j++) {
         integ_pulse *q = &s->pulse[j];
+        int u = 0, kp;
         if (next_line(r) != 0 || (v = field(r, "pulse")) == NULL
-            || sscanf(v, "%lf %lf %lf %lf %lf %d", &q->d, &q->dv, &q->k, &q->lam, &q->g,
-                      &q->side) != 6)
+            || (kp = sscanf(v, "%lf %lf %lf %lf %lf %d%n", &q->d, &q->dv, &q->k, &q->lam, &q->g,
+                            &q->side, &u)) != 6
+            || !whole(v, u, 6, kp))
             return bad_line(r, err, "bad pulse line");
     }
     if (p->npc > 0) {
@@ -334,10 +411,13 @@ read_point(lreader *r, sweep_point *p, int keep, sd_err *err)
         if (p->x == NULL)
             return sd_err_set(err, SD_ENOMEM, "out of memory");
         p->v = p->x + p->npc;
-        for (int j = 0; j < p->npc; j++)
+        for (int j = 0; j < p->npc; j++) {
+            int u = 0, kc = 0;
             if (next_line(r) != 0 || (v = field(r, "pc")) == NULL
-                || sscanf(v, "%lf %lf", &p->x[j], &p->v[j]) != 2)
+                || (kc = sscanf(v, "%lf %lf%n", &p->x[j], &p->v[j], &u)) != 2
+                || !whole(v, u, 2, kc))
                 return bad_line(r, err, "bad Poincare point");
+        }
     }
     return SD_OK;
 }

@@ -516,6 +516,14 @@ fuzz_load_file(const uint8_t *data, size_t size, const char *cmds, const char *w
     if (text == NULL)
         return 0;
     const char *path = fuzz_file(0, text, n);
+    /* SPURDYN_FUZZ_DUMP=FILE: the repaired file as loaded, to replay a
+     * finding in spurdyn itself (`sweep load FILE; ...`). */
+    const char *dump = getenv("SPURDYN_FUZZ_DUMP");
+    FILE *df = dump != NULL ? fopen(dump, "wb") : NULL;
+    if (df != NULL) {
+        fwrite(text, 1, n, df);
+        fclose(df);
+    }
     free(text);
     /* The load alone first, so that its success is known, then the rest. */
     char line[1000];
