@@ -164,7 +164,18 @@ kvr=$(awk -F, -v k="$kav3" '!/^#/ && $1+0 > 0 {fm = $2 / (0.05 * cos(20 * 3.1415
       END {printf "%.4g..", lo; printf "%.4g", hi}' mk.csv)
 ok "map show kv: K_v in bins from the cells' pmax/Fm ($kvr); none without the mapping" \
    "grep -q '^cells show kv' mk && grep -q '^  0 K_v ${kvr%%..*}\\.\\.' mk && grep -q '^  7 K_v .*\\.\\.${kvr##*..} (' mk \
-    && [ $rk = 1 ] && grep -q 'map show kv: K_v needs a map under mapping operating' mke"
+    && [ $rk = 1 ] && grep -q 'map show kv: K_v needs a map with a backlash under mapping operating or units engineering' mke"
+
+# map show dte: each cell's DTE peak to peak in um, its orbit integrated
+# again from its end as a sweep point's is; a map's row is a sweep, so the
+# row at 300 N m gives the very doubles of sweep speed at 300 N m.
+"$S" -b --no-init -c "$G; $O; map speed 2000 6000 3 torque 100 300 2; map show dte; export map md.csv" \
+    -c "set torque 300; sweep speed 2000 6000 3; export kv sk.csv" > md3 2> md3e
+awk -F, '!/^#/ && $2 == 300 {print $1, $17}' md.csv > mdr
+awk -F, '!/^[#s]/ {print $1, $8}' sk.csv > skr
+ok "map show dte: the row at 300 N m is sweep speed's DTE_pp, double for double" \
+   "[ ! -s md3e ] && grep -q '^cells show dte' md3 && grep -q 'pmax,code,DTE_pp\\[um\\],cell\$' md.csv \
+    && [ \$(wc -l < mdr) = 3 ] && cmp -s mdr skr"
 
 # What follows cannot be swept either.
 "$S" -b --no-init -c "$G; $O; sweep omega 0.5 1 3" > /dev/null 2> sw1; r6=$?

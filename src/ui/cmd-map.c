@@ -81,11 +81,11 @@ map_show_exec(struct session *s, const struct cmd_args *a)
     int show = mapui_show_parse(a->argv[2]);
     if (show < 0) {
         char near[64], hint[100] = "";
-        if (cmd_nearest("motion|lyap|impacts|force|contacts|kv", a->argv[2], near,
+        if (cmd_nearest("motion|lyap|impacts|force|contacts|kv|dte", a->argv[2], near,
                         sizeof near) == 0)
             snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
         sess_error(s, "map show: unknown word '%s'%s (choose motion, lyap, impacts, force, "
-                      "contacts or kv)", a->argv[2], hint);
+                      "contacts, kv or dte)", a->argv[2], hint);
         return CMD_ERROR;
     }
     return mapui_show(s, show) == 0 ? CMD_OK : CMD_ERROR;
@@ -121,7 +121,7 @@ static const struct cmd_opt map_opts[] = {
     {"--keep", OPT_INT, "P", "periods kept per cell (default `keep`)", 2, 1000000, 0},
     {"--chunk", OPT_INT, "N", "cells per chunk of a row started from rest (default 16)", 1,
      10000000, 0},
-    {"--show", OPT_WORD, "motion|lyap|impacts|force|contacts|kv", "what the cells show "
+    {"--show", OPT_WORD, "motion|lyap|impacts|force|contacts|kv|dte", "what the cells show "
      "(default: as last time, motion at first)", 0, 0, 0},
     {"--out", OPT_FILE, "FILE", "also write the map (with --shard: the shard) to FILE", 0, 0,
      0},
@@ -133,7 +133,7 @@ static const struct cmd_sub map_subs[] = {
     {"", "", "the heat map of the current map", 0, 0, 0, CMPL_NONE, NULL, NULL, map_summary_exec},
     {"", "P1 FROM TO N1 P2 FROM TO N2", "compute N1 x N2 cells of P1 and P2", 8, 8, CMD_STATE,
      CMPL_PARAM_FIRST, NULL, map_opts, map_new},
-    {"show", "motion|lyap|impacts|force|contacts|kv", "what the cells of the heat map show", 1, 1,
+    {"show", "motion|lyap|impacts|force|contacts|kv|dte", "what the cells of the heat map show", 1, 1,
      CMD_STATE, CMPL_WORDS, show_words, NULL, map_show_exec},
     {"load", "FILE", "read a map file as the current map", 1, 1, CMD_STATE, CMPL_FILE, NULL,
      NULL, map_load_exec},
@@ -167,8 +167,10 @@ const struct cmd_entry cmd_map_entry = {
         "unresolved), lyap (- 0 + against lyap_tol, ? not computed), impacts\n"
         "(- none, d drive, k back, b both sides), force (peak force in 8 bins,\n"
         "0-7), contacts (A, B, ...: the contact states visited) or kv (under\n"
-        "`mapping operating`: the dynamic factor pmax/Fm of each cell's own\n"
-        "torque, in 8 bins, 0-7); X a failed\n"
+        "`mapping operating` or `units engineering`, with a backlash: the\n"
+        "dynamic factor pmax/Fm of each cell's own torque, in 8 bins, 0-7) or\n"
+        "dte (the same: the dynamic transmission error peak to peak in um,\n"
+        "each cell's orbit integrated again from its end); X a failed\n"
         "cell. map load|save|compare FILE reads, writes or checks a map file.\n"
         "`export map FILE` writes a row per cell, `plot map to FILE.png` draws it.",
     .flags = CMD_SLOW,

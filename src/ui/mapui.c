@@ -22,7 +22,7 @@
 #define MAPUI_FORCE_BINS 8
 
 static const char *const show_names[MAPUI_NSHOW] = {
-    "motion", "lyap", "impacts", "force", "contacts", "kv"
+    "motion", "lyap", "impacts", "force", "contacts", "kv", "dte"
 };
 
 const char *
@@ -54,7 +54,7 @@ struct mclasses {
     struct mclass c[MAPUI_MAX_CLASSES];
     int n;
     double fmin, fmax;        /* force (or kv): the range binned */
-    const double *kv;         /* kv: each cell's K_v, row after row (NaN: none) */
+    const double *val;        /* kv, dte: each cell's value, row after row (NaN: none) */
 };
 
 #define KEY_FAILED 1000000L
@@ -119,16 +119,17 @@ cell_class(const struct mclasses *mc, const map *mp, int i, int j, struct mclass
         break;
     }
     case MAPUI_SHOW_FORCE:
-    case MAPUI_SHOW_KV: {
-        const int kv = mc->show == MAPUI_SHOW_KV;
-        const double f = kv ? mc->kv[(size_t)j * (size_t)mp->spec.row.n + (size_t)i] : p->pmax;
+    case MAPUI_SHOW_KV:
+    case MAPUI_SHOW_DTE: {
+        const int eng = mc->show != MAPUI_SHOW_FORCE;
+        const double f = eng ? mc->val[(size_t)j * (size_t)mp->spec.row.n + (size_t)i] : p->pmax;
+        const char *what = mc->show == MAPUI_SHOW_KV ? "K_v" : eng ? "DTE (um)" : "peak force";
         if (!isfinite(f)) {
             out->key = MAPUI_FORCE_BINS;
             out->sym = '?';
-            snprintf(out->label, sizeof out->label, "no K_v (the cell does not resolve)");
+            snprintf(out->label, sizeof out->label, "no %s (the cell does not resolve)", what);
             break;
         }
-        const char *what = kv ? "K_v" : "peak force";
         double w = (mc->fmax - mc->fmin) / MAPUI_FORCE_BINS;
         int b = w > 0.0 ? (int)floor((f - mc->fmin) / w) : 0;
         if (b >= MAPUI_FORCE_BINS)
@@ -162,18 +163,18 @@ class_cmp(const void *a, const void *b)
 
 /* The classes present in mp for show, counted and in legend order. */
 static void
-classes_make(const map *mp, int show, const double *kv, struct mclasses *mc)
+classes_make(const map *mp, int show, const double *val, struct mclasses *mc)
 {
     memset(mc, 0, sizeof *mc);
     mc->show = show;
-    mc->kv = kv;
+    mc->val = val;
     mc->fmin = HUGE_VAL;
     mc->fmax = -HUGE_VAL;
     for (int j = 0; j < mp->nrows; j++)
         for (int i = 0; i < mp->spec.row.n; i++) {
             const sweep_point *p = map_cell(mp, i, j);
-            double f = show == MAPUI_SHOW_KV ? kv[(size_t)j * (size_t)mp->spec.row.n + (size_t)i]
-                                             : p->pmax;
+            double f = val != NULL ? val[(size_t)j * (size_t)mp->spec.row.n + (size_t)i]
+                                   : p->pmax;
             if (p->status == SWEEP_PT_OK && isfinite(f)) {
                 mc->fmin = fmin(mc->fmin, f);
                 mc->fmax = fmax(mc->fmax, f);
@@ -206,22 +207,27 @@ classes_make(const map *mp, int show, const double *kv, struct mclasses *mc)
     }
 }
 
-/* Each cell's dynamic factor K_v = pmax/Fm with the cell's own resolved
- * Fm (MODEL.md 6.7), row after row, for a map under mapping operating of
- * parameters that leave the geometry and the tables as the map's base has
- * them; NULL (err says why) otherwise.  Owned by the caller. */
+/* Each cell's K_v = pmax/Fm with the cell's own resolved Fm (show kv), or
+ * its dynamic transmission error peak to peak in um (show dte: the core
+ * integrates the cell's orbit again, sweep_point_xstats), row after row
+ * (MODEL.md 6.7), for a map with a backlash under mapping operating or
+ * units engineering, of parameters that leave the geometry and the tables
+ * as the map's base has them; NULL (err says why) otherwise.  Owned by
+ * the caller. */
 static double *
-map_kv(struct session *s, const map *mp, sd_err *err)
+map_eng(struct session *s, const map *mp, int show, sd_err *err)
 {
     const sweep *r0 = &mp->rows[0];
-    if (r0->base.mapping != SD_MAP_OPERATING) {
-        sd_err_set(err, SD_EINVAL, "K_v needs a map under mapping operating (each cell's Fm "
-                   "from its torque and backlash)");
+    const char *what = show == MAPUI_SHOW_KV ? "K_v" : "the DTE";
+    if ((r0->base.mapping != SD_MAP_OPERATING && s->params.units != SD_UNITS_ENGINEERING)
+        || r0->base.backlash_mode != SD_BACKLASH_VALUE) {
+        sd_err_set(err, SD_EINVAL, "%s needs a map with a backlash under mapping operating or "
+                   "units engineering", what);
         return NULL;
     }
     if (((mp->pd1->stages | mp->pd2->stages) & (SD_ST_GEOM | SD_ST_MESH)) != 0) {
-        sd_err_set(err, SD_EINVAL, "K_v of a map over a gear parameter is not drawn (k_av "
-                   "changes from cell to cell)");
+        sd_err_set(err, SD_EINVAL, "%s of a map over a gear parameter is not drawn (k_av "
+                   "changes from cell to cell)", what);
         return NULL;
     }
     sweep_env env;
@@ -231,7 +237,7 @@ map_kv(struct session *s, const map *mp, sd_err *err)
         return NULL;
     }
     const int n1 = mp->spec.row.n;
-    double *kv = xmalloc((size_t)n1 * (size_t)mp->nrows * sizeof *kv);
+    double *val = xmalloc((size_t)n1 * (size_t)mp->nrows * sizeof *val);
     for (int j = 0; j < mp->nrows; j++)
         for (int i = 0; i < n1; i++) {
             const sweep_point *p = map_cell(mp, i, j);
@@ -239,11 +245,17 @@ map_kv(struct session *s, const map *mp, sd_err *err)
             param_value pv = params_number(mp->pd1, p->value);
             params_store(&q, mp->pd1, &pv);
             sd_err e;
-            kv[(size_t)j * (size_t)n1 + (size_t)i] =
-                p->status == SWEEP_PT_OK && op_resolve(&q, env.geom, env.tables, &e) == SD_OK
-                    ? op_kv(&q, p->pmax) : NAN;
+            sweep_xstats xs;
+            double *out = &val[(size_t)j * (size_t)n1 + (size_t)i];
+            *out = NAN;
+            if (p->status != SWEEP_PT_OK || op_resolve(&q, env.geom, env.tables, &e) != SD_OK)
+                continue;
+            if (show == MAPUI_SHOW_KV)
+                *out = op_kv(&q, p->pmax);
+            else if (sweep_point_xstats(&mp->rows[j], &env, 0, i, &xs, &e) == SD_OK)
+                *out = op_length_m(&q, xs.xmax - xs.xmin) * 1e6;
         }
-    return kv;
+    return val;
 }
 
 /* The legend index of cell p, or -1 (missing). */
@@ -403,8 +415,9 @@ static int
 view_of(struct session *s, const map *mp, int show, double **kv)
 {
     sd_err e;
-    *kv = show == MAPUI_SHOW_KV ? map_kv(s, mp, &e) : NULL;
-    return show == MAPUI_SHOW_KV && *kv == NULL ? MAPUI_SHOW_MOTION : show;
+    const int eng = show == MAPUI_SHOW_KV || show == MAPUI_SHOW_DTE;
+    *kv = eng ? map_eng(s, mp, show, &e) : NULL;
+    return eng && *kv == NULL ? MAPUI_SHOW_MOTION : show;
 }
 
 static void
@@ -476,6 +489,10 @@ table_map(struct session *s, const map *mp, int want)
     };
     for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
         table_col(t, cols[c], "", "%.8g");
+    /* The kv and dte views add the value they bin. */
+    if (kv != NULL)
+        table_col(t, show == MAPUI_SHOW_KV ? "Kv" : "DTE_pp", show == MAPUI_SHOW_KV ? "" : "um",
+                  "%.10g");
     table_tagcol(t, "cell");
     for (int j = 0; j < mp->nrows; j++)
         for (int i = 0; i < mp->spec.row.n; i++) {
@@ -488,7 +505,8 @@ table_map(struct session *s, const map *mp, int want)
                 p->cls, p->have_lambda ? p->lambda : NAN, p->modes, p->region,
                 (double)(p->impacts[0][0] + p->impacts[0][1]),
                 (double)(p->impacts[1][0] + p->impacts[1][1]), p->per_period[0],
-                p->per_period[1], (double)p->contacts[0], (double)p->contacts[1], p->pmax, k
+                p->per_period[1], (double)p->contacts[0], (double)p->contacts[1], p->pmax, k,
+                kv != NULL ? kv[(size_t)j * (size_t)mp->spec.row.n + (size_t)i] : NAN
             };
             table_row(t, v, mc->c[k].label);
         }
@@ -580,9 +598,10 @@ mapui_show(struct session *s, int show)
     if (no_map(s, "map show") != 0)
         return -1;
     sd_err e;
-    double *kv = show == MAPUI_SHOW_KV ? map_kv(s, s->sweeps.map, &e) : NULL;
-    if (show == MAPUI_SHOW_KV && kv == NULL) {
-        sess_error(s, "map show kv: %s", e.msg);
+    const int eng = show == MAPUI_SHOW_KV || show == MAPUI_SHOW_DTE;
+    double *kv = eng ? map_eng(s, s->sweeps.map, show, &e) : NULL;
+    if (eng && kv == NULL) {
+        sess_error(s, "map show %s: %s", mapui_show_name(show), e.msg);
         return -1;
     }
     free(kv);

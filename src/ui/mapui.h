@@ -33,7 +33,7 @@ struct session;
 
 enum {
     MAPUI_SHOW_MOTION, MAPUI_SHOW_LYAP, MAPUI_SHOW_IMPACTS, MAPUI_SHOW_FORCE,
-    MAPUI_SHOW_CONTACTS, MAPUI_SHOW_KV, MAPUI_NSHOW
+    MAPUI_SHOW_CONTACTS, MAPUI_SHOW_KV, MAPUI_SHOW_DTE, MAPUI_NSHOW
 };
 
 /* "motion" ... "contacts" and back (-1: unknown). */
