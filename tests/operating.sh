@@ -177,6 +177,23 @@ ok "map show dte: the row at 300 N m is sweep speed's DTE_pp, double for double"
    "[ ! -s md3e ] && grep -q '^cells show dte' md3 && grep -q 'pmax,code,DTE_pp\\[um\\],cell\$' md.csv \
     && [ \$(wc -l < mdr) = 3 ] && cmp -s mdr skr"
 
+# static_te and mesh_damping act through the operating point: under the
+# mapping they can be swept (each point's own eps or xi), and a sweep's
+# first point starts from rest, so the 8 um point of a static_te sweep at
+# 4250 rpm is the 4250 rpm point of a speed sweep at 8 um; without the
+# mapping the sweep is refused as changing nothing, saying why.
+"$S" -b --no-init -c "$G; $O speed 4250; sweep static_te 8 12 2; sweep table" \
+    -c "sweep speed 4250 4500 2; sweep table" -c "set mesh_damping 2000 N s/m; sweep mesh_damping 1000 3000 3" \
+    -c "set mapping dimensionless; sweep static_te 4 12 3" > sts 2> stse; rs=$?
+p1=$(awk '$1 == 8 && NF > 10 {print $8}' sts); p2=$(awk '$1 == 4250 && NF > 10 {print $8}' sts)
+ok "sweep static_te under the mapping: its 8 um point is sweep speed's 4250 rpm point ($p1 = $p2); mesh_damping sweeps too" \
+   "[ -n \"$p1\" ] && [ \"$p1\" = \"$p2\" ] && grep -q '^sweep mesh_damping 1000..3000 Ns/m' sts \
+    && [ $rs = 1 ] && grep -q 'static_te does not change the dynamics (.*under mapping operating it sets the model' stse"
+# Nor can a branch be continued in what follows.
+"$S" -b --no-init -c "$G; $O speed 3000; run; orbit; continue omega 0.3" > co1 2> co1e; rc1=$?
+ok "continue omega under the mapping is refused, naming speed" \
+   "[ $rc1 = 1 ] && grep -q 'continue: omega follows from the operating point under mapping operating (speed sets it)' co1e"
+
 # What follows cannot be swept either.
 "$S" -b --no-init -c "$G; $O; sweep omega 0.5 1 3" > /dev/null 2> sw1; r6=$?
 ok "sweep omega under mapping operating is refused, naming speed" \

@@ -76,10 +76,17 @@ load "par charset 0 2.2e-308: a word's value" par-enumval.sweep "line [0-9]*: a 
 # number, a split token in a point line, an extra number in an end state.
 mut pc-tail '0,/^pc /s/^\(pc [^ ]* [^ ]*\)$/\1junk/'
 load "pc X Vjunk" pc-tail.sweep "line [0-9]*: bad Poincare point"
-mut pt-split '0,/^pt /s/^pt \([0-9]*\) \([0-9]*\) \([0-9]*\) /pt \1 \2 \3.5e-3 /'
+# (the period, an int, before the residual, a double: the old reader read
+# "1.5" as period 1 and residual .5, shifted the rest and met the key
+# mismatch last; now the line itself is refused)
+mut pt-split '0,/^pt /s/^pt \([0-9]*\) \([0-9]*\) \([0-9]*\) \([0-9]*\) \([0-9]*\) \([0-9]*\) /pt \1 \2 \3 \4 \5 \6.5 /'
 load "pt line with a split token" pt-split.sweep "line [0-9]*: bad point line"
 mut end-extra '0,/^end /s/^\(end .*\)$/\1 7/'
 load "end state with a number too many" end-extra.sweep "line [0-9]*: bad end state"
+mut end-split '0,/^end /s/^end \([^ ]*\) \([^ ]*\) \([^ ]*\) \([^ ]*\) \([^ ]*\) \([^ ]*\) \([^ ]*\) /end \1 \2 \3 \4 \5 \6 \7.5 /'
+load "end state with a split npulse (int, then doubles)" end-split.sweep "line [0-9]*: bad end state"
+mut end-lastint '0,/^end /s/^\(end .*\) \([0-9]*\)$/\1 \2.7/'
+load "end state whose last int is 3.7" end-lastint.sweep "line [0-9]*: bad end state"
 # Counts: the header's points line, the range's N, the protocol's ints.
 mut points-huge 's/^points 3$/points 99999999999/'
 load "points 99999999999" points-huge.sweep "line [0-9]*: .*points"

@@ -2,6 +2,7 @@
  * set-up, names, and the branches. */
 #include <config.h>
 #include "continue-internal.h"
+#include "operating.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -54,7 +55,12 @@ cont_ctx_init(cont_ctx *c, const sd_params *base, const param_desc *pd, const ge
     }
     c->pscale = 1.0;
     c->tol = ORBIT_TOL;
-    (void)err;
+    /* Under mapping operating omega, Fm (eps, xi) follow from the
+     * operating point, which a branch in them would leave behind. */
+    if (op_follows(base, pd))
+        return sd_err_set(err, SD_EINVAL, "%s follows from the operating point under mapping "
+                          "operating (%s sets it); continue in it under mapping dimensionless",
+                          pd->name, op_input_of(pd));
     return SD_OK;
 }
 

@@ -120,6 +120,12 @@ op_kv(const sd_params *p, double pbar)
     return p->Fm > 0.0 ? pbar / p->Fm : NAN;
 }
 
+int
+op_sets_model(const param_desc *d)
+{
+    return strcmp(d->name, "static_te") == 0 || strcmp(d->name, "mesh_damping") == 0;
+}
+
 const char *
 op_input_of(const param_desc *d)
 {

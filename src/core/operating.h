@@ -56,6 +56,9 @@ double op_rate_per_s(const sd_params *p, const mesh_tables *t, double per_period
 /* 1 when d is one of the values op_resolve sets under p's mapping (omega,
  * Fm, and eps when static_te is given): a result, not an input, there. */
 int op_follows(const sd_params *p, const param_desc *d);
+/* 1 when d reaches the model only through op_resolve, under mapping
+ * operating (static_te: eps; mesh_damping: xi). */
+int op_sets_model(const param_desc *d);
 /* What to set or sweep instead of d, which follows: "speed" for omega,
  * "torque or power" for Fm, "static_te" for eps, "mesh_damping" for xi. */
 const char *op_input_of(const param_desc *d);

@@ -381,13 +381,17 @@ read_point(lreader *r, sweep_point *p, int keep, sd_err *err)
     if ((v = field(r, "msg")) == NULL)
         return bad_line(r, err, "missing msg line");
     snprintf(p->msg, sizeof p->msg, "%s", strcmp(v, "-") == 0 ? "" : v);
+    int eu = 0;
     if (next_line(r) != 0 || (v = field(r, "end")) == NULL
         || (k = sscanf(v, "%" SCNd64 " %" SCNd64 " %d %d %d %d %d %lf %lf %lf %lf %lf %lf %lf "
-                       "%lf %lf %lf %lf %lf %" SCNd64, &s->m, &s->m_org, &s->mode, &s->clamped,
-                       &s->no_capture, &s->zone_in, &s->npulse, &s->tau_org, &s->T_org, &s->x,
-                       &s->v, &s->lam, &s->v_in, &s->tau_in, &s->phi_in, &s->f_peak,
-                       &s->d_max, &s->h_ad, &s->u_in, &s->m_in)) < 18
-        || k == 19 || ntok(v) != k || !end_whole(v, k)
+                       "%lf %lf %lf %lf %lf %" SCNd64 "%n", &s->m, &s->m_org, &s->mode,
+                       &s->clamped, &s->no_capture, &s->zone_in, &s->npulse, &s->tau_org,
+                       &s->T_org, &s->x, &s->v, &s->lam, &s->v_in, &s->tau_in, &s->phi_in,
+                       &s->f_peak, &s->d_max, &s->h_ad, &s->u_in, &s->m_in, &eu)) < 18
+        || k == 19 || ntok(v) != k
+        /* 20 fields: sscanf ended at the line's end; 18 (older files, the
+         * last a number): that last token is a number whole. */
+        || (k == 20 ? !(eu > 0 && v[eu] == '\0') : !end_whole(v, k))
         || s->npulse < 0 || s->npulse > INTEG_MAX_PULSE || s->mode < 0
         || s->mode >= INTEG_NMODES)
         return bad_line(r, err, "bad end state");

@@ -195,6 +195,28 @@ sweep_point_xstats(const sweep *sw, const sweep_env *env, int d, int i, sweep_xs
     return rc;
 }
 
+int
+sweep_points_xstats(const sweep *sw, const sweep_env *env, sweep_xstats *out)
+{
+    const int n = sw->ndir * sw->spec.n;
+    int cancelled = 0;
+    const int threads = sw_nthreads(env, n);
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1) reduction(|| : cancelled)
+    for (int q = 0; q < n; q++) {
+        sd_err e;
+        const int d = q / sw->spec.n, i = q % sw->spec.n;
+        sweep_xstats *o = &out[q];
+        *o = (sweep_xstats){NAN, NAN, NAN, NAN, 0};
+        if (sw->pts[d][i].status != SWEEP_PT_OK)
+            continue;
+        int rc = sweep_point_xstats(sw, env, d, i, o, &e);
+        if (rc != SD_OK)
+            *o = (sweep_xstats){NAN, NAN, NAN, NAN, 0};
+        cancelled = cancelled || rc == SD_EINTR;
+    }
+    return cancelled ? SD_EINTR : SD_OK;
+}
+
 /* The boundary-contact region and the contact entries of the window from
  * the event log. */
 static void

@@ -331,9 +331,13 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
     if (strcmp(d->name, "transient") == 0 || strcmp(d->name, "keep") == 0)
         return sd_err_set(err, SD_EINVAL, "%s is part of the sweep's protocol (use "
                           "--%s), not a swept parameter", d->name, d->name);
-    if ((d->stages & SWEEP_STAGES) == 0)
+    /* static_te and mesh_damping act through the operating point only. */
+    const int via_point = op_sets_model(d);
+    if ((d->stages & SWEEP_STAGES) == 0 && !(via_point && base->mapping == SD_MAP_OPERATING))
         return sd_err_set(err, SD_EINVAL, "%s does not change the dynamics (it feeds "
-                          "the dimensional studies or the display only)", d->name);
+                          "the dimensional studies or the display only%s)", d->name,
+                          via_point ? "; under mapping operating it sets the model's value"
+                                    : "");
     if (op_follows(base, d))
         return sd_err_set(err, SD_EINVAL, "%s follows from the operating point under mapping "
                           "operating: sweep %s instead (or set mapping dimensionless)", d->name,

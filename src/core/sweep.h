@@ -411,6 +411,11 @@ typedef struct sweep_xstats {
 } sweep_xstats;
 int sweep_point_xstats(const sweep *sw, const sweep_env *env, int d, int i, sweep_xstats *out,
                        sd_err *err);
+/* The same for every point, out[d * n + i] (ndir * n entries), on
+ * env->threads threads; a point without a result, or whose integration
+ * fails, gets periods 0 and NaN.  SD_EINTR when cancelled (out then
+ * partly filled), else SD_OK. */
+int sweep_points_xstats(const sweep *sw, const sweep_env *env, sweep_xstats *out);
 
 /* 1 when two sweeps hold the same points bit for bit (same key, same
  * statuses, every field and Poincare point equal); *ndiff counts points

@@ -299,7 +299,11 @@ cmd_continue_exec(struct session *s, const struct cmd_args *a)
     struct sess_cont *sc = contui_state(s);
     sd_err e;
     cont_ctx ctx;
-    cont_ctx_init(&ctx, q.base, q.pd, sess_geom(s), &s->pipe.mesh, &e);
+    if (cont_ctx_init(&ctx, q.base, q.pd, sess_geom(s), &s->pipe.mesh, &e) != SD_OK) {
+        sess_error(s, "continue: %s", e.msg);
+        cont_ctx_free(&ctx);
+        return CMD_ERROR;
+    }
     ctx.cancel = &sd_interrupted;
     struct ui_branch *u = xcalloc(1, sizeof *u);
     cont_branch_init(&u->b);

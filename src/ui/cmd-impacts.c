@@ -83,7 +83,7 @@ cmd_impacts_exec(struct session *s, const struct cmd_args *a)
                 (unsigned long long)st.bounce[j], st.vin_max[j], st.fpeak_max[j]);
         /* With a backlash the model's time and force have real units
          * (MODEL.md 6.7): tau = w_n t, forces times k_av D_c. */
-        if (s->params.backlash_mode == SD_BACKLASH_VALUE && np > 0)
+        if (sess_units_eng(s) && s->params.backlash_mode == SD_BACKLASH_VALUE && np > 0)
             fprintf(s->out, "%s in real time: %.6g impacts per s, largest peak force %.6g N\n",
                     side_name[j], op_rate_per_s(&s->params, &s->pipe.mesh, (double)tot / np),
                     op_force_N(&s->params, &s->pipe.mesh, st.fpeak_max[j]));
@@ -148,8 +148,9 @@ const struct cmd_entry cmd_impacts_entry = {
         "double-tooth) where they began, per forcing period, captures and\n"
         "bounces, the runs of consecutive impacts (ended by a capture or an\n"
         "impact on the other side) in the window and at start-up, and the\n"
-        "switching-impact diagnostics (S0). With a backlash set, each side's\n"
-        "impacts per second and largest peak force in N (MODEL.md 6.7).\n"
+        "switching-impact diagnostics (S0). With a backlash, under `mapping\n"
+        "operating` or `units engineering`, each side's impacts per second\n"
+        "and largest peak force in N (MODEL.md 6.7).\n"
         "The named counts of consecutive boundary impacts (MODEL.md 7.1), one\n"
         "line each, drive then back (N+: still going at the end; -: does not\n"
         "apply): episode_startup, episode_max (bounces in one impact sequence),\n"

@@ -128,7 +128,7 @@ static const struct cmd_opt map_opts[] = {
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 static const char *const show_words[] = {"motion", "lyap", "impacts", "force", "contacts",
-                                         "kv", NULL};
+                                         "kv", "dte", NULL};
 static const struct cmd_sub map_subs[] = {
     {"", "", "the heat map of the current map", 0, 0, 0, CMPL_NONE, NULL, NULL, map_summary_exec},
     {"", "P1 FROM TO N1 P2 FROM TO N2", "compute N1 x N2 cells of P1 and P2", 8, 8, CMD_STATE,

@@ -231,30 +231,38 @@ map_eng(struct session *s, const map *mp, int show, sd_err *err)
         return NULL;
     }
     sweep_env env;
-    sweep_progress pg;
-    if (sweepui_make_env(s, r0, &env, &pg) != 0) {
+    if (sweepui_make_env(s, r0, &env, NULL) != 0) {
         sd_err_set(err, SD_EINVAL, "the map's gear pair does not build");
         return NULL;
     }
     const int n1 = mp->spec.row.n;
     double *val = xmalloc((size_t)n1 * (size_t)mp->nrows * sizeof *val);
-    for (int j = 0; j < mp->nrows; j++)
+    sweep_xstats *xs = show == MAPUI_SHOW_DTE ? xmalloc((size_t)n1 * sizeof *xs) : NULL;
+    for (int j = 0; j < mp->nrows; j++) {
+        /* A row's points on the session's threads (a row is a sweep). */
+        if (xs != NULL && sweep_points_xstats(&mp->rows[j], &env, xs) != SD_OK) {
+            sd_err_set(err, SD_EINTR, "interrupted");
+            free(xs);
+            free(val);
+            return NULL;
+        }
         for (int i = 0; i < n1; i++) {
             const sweep_point *p = map_cell(mp, i, j);
             sd_params q = mp->rows[j].base;
             param_value pv = params_number(mp->pd1, p->value);
             params_store(&q, mp->pd1, &pv);
             sd_err e;
-            sweep_xstats xs;
             double *out = &val[(size_t)j * (size_t)n1 + (size_t)i];
             *out = NAN;
             if (p->status != SWEEP_PT_OK || op_resolve(&q, env.geom, env.tables, &e) != SD_OK)
                 continue;
             if (show == MAPUI_SHOW_KV)
                 *out = op_kv(&q, p->pmax);
-            else if (sweep_point_xstats(&mp->rows[j], &env, 0, i, &xs, &e) == SD_OK)
-                *out = op_length_m(&q, xs.xmax - xs.xmin) * 1e6;
+            else if (xs[i].periods > 0)
+                *out = op_length_m(&q, xs[i].xmax - xs[i].xmin) * 1e6;
         }
+    }
+    free(xs);
     return val;
 }
 
@@ -409,22 +417,32 @@ heat_cell(const void *ctx, int i, int j, char *sym)
     return k;
 }
 
-/* The view to draw for show and, for kv, the cells' K_v into *kv (owned):
- * a map that has no K_v is drawn by motion. */
+/* The view to draw for show of the session's current map and, for kv and
+ * dte, the cells' values into *val (borrowed: the session keeps them until
+ * the map changes, so a view is integrated once); a map that has none is
+ * drawn by motion, and err (NULL allowed) says why. */
 static int
-view_of(struct session *s, const map *mp, int show, double **kv)
+view_of(struct session *s, int show, double **val, sd_err *err)
 {
-    sd_err e;
-    const int eng = show == MAPUI_SHOW_KV || show == MAPUI_SHOW_DTE;
-    *kv = eng ? map_eng(s, mp, show, &e) : NULL;
-    return eng && *kv == NULL ? MAPUI_SHOW_MOTION : show;
+    struct sess_sweeps *w = &s->sweeps;
+    *val = NULL;
+    if (show != MAPUI_SHOW_KV && show != MAPUI_SHOW_DTE)
+        return show;
+    if (w->map_val == NULL || w->map_val_show != show) {
+        sd_err e;
+        free(w->map_val);
+        w->map_val = map_eng(s, w->map, show, err != NULL ? err : &e);
+        w->map_val_show = show;
+    }
+    *val = w->map_val;
+    return *val != NULL ? show : MAPUI_SHOW_MOTION;
 }
 
 static void
 print_heatmap(struct session *s, const map *mp, int want)
 {
     double *kv;
-    const int show = view_of(s, mp, want, &kv);
+    const int show = view_of(s, want, &kv, NULL);
     struct mclasses *mc = xcalloc(1, sizeof *mc);
     classes_make(mp, show, kv, mc);
     int n1 = mp->spec.row.n, colour = mapui_colour(s);
@@ -464,7 +482,6 @@ print_heatmap(struct session *s, const map *mp, int want)
     }
     free(mark);
     free(mc);
-    free(kv);
 }
 
 /* ===================== The "map" table ===================== */
@@ -473,7 +490,7 @@ static struct table *
 table_map(struct session *s, const map *mp, int want)
 {
     double *kv;
-    const int show = view_of(s, mp, want, &kv);
+    const int show = view_of(s, want, &kv, NULL);
     struct mclasses *mc = xcalloc(1, sizeof *mc);
     classes_make(mp, show, kv, mc);
     char desc[600], title[700];
@@ -513,7 +530,6 @@ table_map(struct session *s, const map *mp, int want)
     table_header_line(t, "code: the legend index of the cell's %s class (plot map colours "
                       "by it)", mapui_show_name(show));
     free(mc);
-    free(kv);
     return t;
 }
 
@@ -530,6 +546,12 @@ set_current(struct session *s, map *mp, int show)
     free(w->map);
     w->map = mp;
     w->map_show = show;
+    free(w->map_val);          /* the kv or dte values were the old map's */
+    w->map_val = NULL;
+    double *val;
+    sd_err e;
+    if (view_of(s, show, &val, &e) != show)
+        sess_warn(s, "map: cells show motion: %s", e.msg);
     sess_keep_table(s, table_map(s, mp, show));
 }
 
@@ -598,13 +620,11 @@ mapui_show(struct session *s, int show)
     if (no_map(s, "map show") != 0)
         return -1;
     sd_err e;
-    const int eng = show == MAPUI_SHOW_KV || show == MAPUI_SHOW_DTE;
-    double *kv = eng ? map_eng(s, s->sweeps.map, show, &e) : NULL;
-    if (eng && kv == NULL) {
+    double *val;
+    if (view_of(s, show, &val, &e) != show) {
         sess_error(s, "map show %s: %s", mapui_show_name(show), e.msg);
         return -1;
     }
-    free(kv);
     s->sweeps.map_show = show;
     sess_keep_table(s, table_map(s, s->sweeps.map, show));
     print_heatmap(s, s->sweeps.map, show);

@@ -56,6 +56,8 @@ sweeps_free(struct sess_sweeps *w)
     if (w->map != NULL)
         map_free(w->map);
     free(w->map);
+    free(w->map_val);
+    free(w->xs);
     if (w->basins != NULL)
         basins_free(w->basins);
     free(w->basins);

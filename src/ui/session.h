@@ -50,6 +50,12 @@ struct sess_sweeps {
     size_t pane_cap;          /* their allocated length */
     struct map *map;          /* the current map, owned (NULL: none yet; mapui.h) */
     int map_show;             /* what its cells show (MAPUI_SHOW_*) */
+    double *map_val;          /* the current map's kv or dte values, owned (NULL: none) */
+    int map_val_show;         /* the view they are of */
+    struct sweep_xstats *xs;  /* x statistics of a sweep's points (its DTE), owned, for the
+                                 sweep of key xs_key with xs_ok points of result (NULL: none) */
+    uint64_t xs_key;
+    long xs_ok;
     struct basins *basins;    /* the current basins grid, owned (NULL: none; basinsui.h) */
 };
 

@@ -275,8 +275,33 @@ typedef struct eng_vals {
     double fN, kv, rate, dte_pp, dte_rms;
 } eng_vals;
 
+/* The x statistics of every point of sw (sweep_points_xstats, on the
+ * session's threads), kept by the session for that sweep so that the kv
+ * table and `sweep table` integrate them once; NULL when cancelled. */
+static const sweep_xstats *
+sweep_dte(struct session *s, const sweep *sw, const sweep_env *env)
+{
+    struct sess_sweeps *w = &s->sweeps;
+    long ok = 0;
+    for (int d = 0; d < sw->ndir; d++)
+        ok += sweep_count(sw, d, SWEEP_PT_OK);
+    if (w->xs != NULL && w->xs_key == sw->key && w->xs_ok == ok)
+        return w->xs;
+    free(w->xs);
+    w->xs = xmalloc((size_t)sw->ndir * (size_t)sw->spec.n * sizeof *w->xs);
+    if (sweep_points_xstats(sw, env, w->xs) != SD_OK) {
+        free(w->xs);
+        w->xs = NULL;
+        return NULL;
+    }
+    w->xs_key = sw->key;
+    w->xs_ok = ok;
+    return w->xs;
+}
+
 static eng_vals
-eng_point(struct session *s, const sweep *sw, int d, int i, const sweep_env *env, sd_params *q)
+eng_point(struct session *s, const sweep *sw, int d, int i, const sweep_env *env,
+          const sweep_xstats *all, sd_params *q)
 {
     const sweep_point *p = &sw->pts[d][i];
     eng_vals e = {NAN, NAN, NAN, NAN, NAN};
@@ -291,11 +316,11 @@ eng_point(struct session *s, const sweep *sw, int d, int i, const sweep_env *env
         e.fN = op_force_N(q, t, p->pmax);
         e.kv = op_kv(q, p->pmax);
         e.rate = op_rate_per_s(q, t, p->per_period[0] + p->per_period[1]);
-        sweep_xstats xs;
-        if (env != NULL && p->status == SWEEP_PT_OK
-            && sweep_point_xstats(sw, env, d, i, &xs, &err) == SD_OK) {
-            e.dte_pp = op_length_m(q, xs.xmax - xs.xmin) * 1e6;
-            e.dte_rms = op_length_m(q, xs.rms) * 1e6;
+        const sweep_xstats *xs = all != NULL ? &all[(size_t)d * (size_t)sw->spec.n + (size_t)i]
+                                              : NULL;
+        if (xs != NULL && xs->periods > 0) {
+            e.dte_pp = op_length_m(q, xs->xmax - xs->xmin) * 1e6;
+            e.dte_rms = op_length_m(q, xs->rms) * 1e6;
         }
     } else {
         q->omega = q->Fm = NAN;
@@ -329,9 +354,11 @@ onset_note(struct table *t, const sweep *sw, int d)
             continue;
         const char *tag = contact_tag(p);
         if (strcmp(sep, "none") == 0 && strcmp(tag, "in mesh") != 0)
-            snprintf(sep, sizeof sep, "%g %s", sweepui_disp(sw, p->value), unit_of(sw));
+            snprintf(sep, sizeof sep, "%g%s%s", sweepui_disp(sw, p->value),
+                     unit_of(sw)[0] ? " " : "", unit_of(sw));
         if (strcmp(back, "none") == 0 && strcmp(tag, "back-side contact") == 0)
-            snprintf(back, sizeof back, "%g %s", sweepui_disp(sw, p->value), unit_of(sw));
+            snprintf(back, sizeof back, "%g%s%s", sweepui_disp(sw, p->value),
+                     unit_of(sw)[0] ? " " : "", unit_of(sw));
     }
     char note[160];
     snprintf(note, sizeof note, "onsets (%s): teeth separate from %s, back-side contact from %s",
@@ -362,15 +389,15 @@ table_kv(struct session *s, const sweep *sw)
     table_cols(t, kv_cols);
     table_tagcol(t, "contact");
     sweep_env env;
-    sweep_progress pg;
-    const int have_env = sweepui_make_env(s, sw, &env, &pg) == 0;
+    const int have_env = sweepui_make_env(s, sw, &env, NULL) == 0;
+    const sweep_xstats *xs = have_env ? sweep_dte(s, sw, &env) : NULL;
     for (int d = 0; d < sw->ndir; d++)
         for (int i = 0; i < sw->spec.n; i++) {
             const sweep_point *p = &sw->pts[d][i];
             if (p->status != SWEEP_PT_OK)
                 continue;
             sd_params q;
-            eng_vals e = eng_point(s, sw, d, i, have_env ? &env : NULL, &q);
+            eng_vals e = eng_point(s, sw, d, i, have_env ? &env : NULL, xs, &q);
             double v[9] = {sweepui_disp(sw, p->value), e.kv, e.fN, p->pmax, q.omega, q.Fm, e.rate,
                            e.dte_pp, e.dte_rms};
             table_row(t, v, contact_tag(p));
@@ -447,8 +474,8 @@ sweepui_table(struct session *s)
         table_col(t, "DTE_pp", "um", "%.5g");
     }
     sweep_env env;
-    sweep_progress pg;
-    const int have_env = eng && sweepui_make_env(s, sw, &env, &pg) == 0;
+    const int have_env = eng && sweepui_make_env(s, sw, &env, NULL) == 0;
+    const sweep_xstats *xs = have_env ? sweep_dte(s, sw, &env) : NULL;
     table_tagcol(t, sw->ndir > 1 ? "dir  motion  contact  region  [back]  [differs]"
                                  : "motion  contact  region  [back]");
     for (int d = 0; d < sw->ndir; d++)
@@ -464,7 +491,7 @@ sweepui_table(struct session *s)
                           NAN};
             sd_params q;
             if (eng) {
-                eng_vals e = eng_point(s, sw, d, i, have_env ? &env : NULL, &q);
+                eng_vals e = eng_point(s, sw, d, i, have_env ? &env : NULL, xs, &q);
                 v[8] = e.fN;
                 v[9] = e.kv;
                 v[10] = e.rate;

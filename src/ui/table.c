@@ -178,7 +178,8 @@ table_header(FILE *f, const sd_params *p, const char *what)
         params_format(p, &params_table[i], val, sizeof val);
         /* The unit after a number, not after a word (derived, unset, ratio). */
         snprintf(item, sizeof item, " %s=%s%s", params_table[i].name, val,
-                 params_table[i].dim != SD_DIM_NONE && strchr("0123456789-.", val[0]) != NULL
+                 params_table[i].dim != SD_DIM_NONE && val[0] != '\0'
+                         && strchr("0123456789-.", val[0]) != NULL
                      ? params_table[i].unit
                      : "");
         if (col + (int)strlen(item) > 78) {
