@@ -54,7 +54,8 @@ double op_length_m(const sd_params *p, double x);
 double op_hz(const mesh_tables *t, double wbar);
 double op_rate_per_s(const sd_params *p, const mesh_tables *t, double per_period);
 /* 1 when d is one of the values op_resolve sets under p's mapping (omega,
- * Fm, and eps when static_te is given): a result, not an input, there. */
+ * Fm, eps when static_te is given, xi when mesh_damping is): a result, not
+ * an input, there. */
 int op_follows(const sd_params *p, const param_desc *d);
 /* 1 when d reaches the model only through op_resolve, under mapping
  * operating (static_te: eps; mesh_damping: xi). */

@@ -15,10 +15,10 @@
 
 static const char *const vars[] = {"x", "v", "force", "k", NULL};
 
-/* Under mapping operating (MODEL.md 6.7) the mesh frequency f_h in Hz and
+/* With results in engineering units (sess_units_eng) and a backlash
+ * (MODEL.md 6.7): the mesh frequency f_h in Hz and
  * the factor from VAR's dimensionless amplitude to its real one (x: um,
- * v: m/s, force: N, k: N/m) with that unit; 0 when not under the mapping
- * or without the scales. */
+ * v: m/s, force: N, k: N/m) with that unit; 0 otherwise. */
 static int
 spec_scales(struct session *s, int var, double *fh, double *amp, const char **unit)
 {
@@ -192,8 +192,9 @@ const struct cmd_entry cmd_spectrum_entry = {
         "draws the one-sided amplitude spectrum against frequency in units of\n"
         "the mesh frequency, up to harmonic H (default 4), with rules at the\n"
         "mesh harmonics; subharmonics (1/n) reveal P-n motion. Prints the\n"
-        "largest components; `export spectrum FILE` writes the bins. Under\n"
-        "`mapping operating` the frequencies are also in Hz (the mesh\n"
+        "largest components; `export spectrum FILE` writes the bins. With a\n"
+        "backlash under `mapping operating` or `units engineering` the\n"
+        "frequencies are also in Hz (the mesh\n"
         "frequency w_h = z1 n/60) and the amplitudes in real units (x in um,\n"
         "v in m/s, force in N, k in N/m; MODEL.md 6.7), in the table and the\n"
         "largest components.",

@@ -462,7 +462,7 @@ sweepui_table(struct session *s)
         {"pmax", "", "%.5g"},
         {NULL, NULL, NULL}};
     table_cols(t, view_cols);
-    /* Under mapping operating: the peak force in newtons and the dynamic
+    /* In engineering units (eng_sweep): the peak force in newtons and the dynamic
      * factor, from each point's own resolved parameters (with the
      * session's k_av and geometry: not for sweeps of a parameter they
      * depend on). */
@@ -516,7 +516,7 @@ sweepui_table(struct session *s)
                    "the peak over the static mesh force; imp/s: boundary impacts per second, both "
                    "sides; DTE_pp: dynamic transmission error peak to peak, x D_c over one "
                    "period of the orbit (else the keep periods after the window), integrated "
-                   "again from the point's end (mapping operating)");
+                   "again from the point's end (mapping operating or units engineering)");
     if (eng)
         for (int d = 0; d < sw->ndir; d++)
             onset_note(t, sw, d);
