@@ -201,6 +201,7 @@ sweep_points_xstats(const sweep *sw, const sweep_env *env, sweep_xstats *out)
     const int n = sw->ndir * sw->spec.n;
     int cancelled = 0;
     const int threads = sw_nthreads(env, n);
+    (void)threads;            /* without OpenMP the pragma below is ignored */
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1) reduction(|| : cancelled)
     for (int q = 0; q < n; q++) {
         sd_err e;
