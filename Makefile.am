@@ -116,7 +116,7 @@ FIGURE_EXAMPLES = data/examples/fig-stiffness.sd data/examples/fig-loadshare.sd 
 	data/examples/fig-friction.sd data/examples/fig-force.sd data/examples/fig-phase.sd \
 	data/examples/fig-poincare.sd data/examples/fig-history.sd data/examples/fig-bifurcation.sd \
 	data/examples/fig-episode.sd data/examples/fig-impact.sd data/examples/fig-meshcycle.sd \
-	data/examples/fig-kv.sd
+	data/examples/fig-kv.sd data/examples/fig-phase-eng.sd
 
 # ===================== Tests =====================
 UNIT_TESTS = tests/unit/test-geometry tests/unit/test-params tests/unit/test-reading
@@ -471,7 +471,7 @@ reproduce: src/spurdyn$(EXEEXT)
 # data/examples named after them; `make figures` regenerates them in the
 # source tree (gnuplot needed) and says which changed.
 README_FIGURES = doc/figures/fig-phase.png doc/figures/fig-poincare.png \
-	doc/figures/fig-bifurcation.png doc/figures/fig-kv.png
+	doc/figures/fig-bifurcation.png doc/figures/fig-kv.png doc/figures/fig-phase-eng.png
 figures: src/spurdyn$(EXEEXT)
 	@test -n '$(GNUPLOT)' || { echo "make figures: gnuplot was not found by configure"; exit 1; }
 	$(MKDIR_P) figures.tmp

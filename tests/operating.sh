@@ -291,5 +291,63 @@ ok "units engineering: run's line at the speed and torque omega and Fm mean, swe
 ok "units dimensionless (the default): none of them" \
    "[ ! -s ude ] && ! grep -q '^run: at ' ud && ! grep -q 'F_max' ud && grep -q '^tau,x,v,force,k,mode,state\$' ud.csv"
 
+# Figures in engineering units (sess_units_eng with a backlash): the
+# trajectory figures draw the columns t [ms], dte [um], vel [m/s], F [N],
+# and their extras are scaled alike: the backlash line of the phase
+# portrait at x = D_c = b/2 = 40 um, the Poincare points on the orbit at
+# the Poincare table's dte and vel, the bifurcation diagram's points at
+# x D_c; with the paper's units none of this.  Read from the scripts (the
+# data blocks are what gnuplot draws).
+P="$G; set mapping operating torque 200 Nm static_te 8 um xi 0.07 steps 128 transient 100 keep 5 speed 6000"
+"$S" -b --no-init -c "$P; run; plot phase script ph.gp; export poincare pp.csv; plot history script hi.gp" \
+    -c "plot history force script hf.gp; plot episode script ep.gp" > pe 2> pee
+"$S" -b --no-init -c "$G; set mapping operating torque 200 Nm static_te 8 um xi 0.07 speed 6000 keep 20" \
+    -c "run; plot poincare script pc.gp" > /dev/null 2>&1
+# The blocks of a script: block K's rows as "x y".
+blk() { awk -v k="$2" '/^\$d[0-9]+ << EOD$/ {b++; on = 1; next} /^EOD$/ {on = 0; next}
+             on && b == k && NF >= 2 {print $1, $2}' "$1"; }
+blk ph.gp 3 > ph3
+blk ph.gp 2 > ph2
+ok "plot phase in engineering units: x in um, x' in m/s, the backlash line at b/2 = 40 um" \
+   "[ ! -s pee ] && grep -q '^set xlabel \"transmission error {/:Italic x} (µm)\"' ph.gp \
+    && grep -q '^set ylabel \"velocity {/:Italic x.*} (m/s)\"' ph.gp \
+    && [ \"\$(awk '{print \$1}' ph3 | sort -u)\" = 40 ] && grep -q 'title \"backlash {/:Italic b}/2\"' ph.gp"
+bad=$(awk -F, 'NR == FNR { if (!/^#/ && $1 + 0 > 0) { x[++n] = $4; v[n] = $5 }; next }
+        { m++; if (m > n || d($1, x[m]) > 1e-9 * (1 + (x[m] < 0 ? -x[m] : x[m])) \
+                  || d($2, v[m]) > 1e-9 * (1 + (v[m] < 0 ? -v[m] : v[m]))) b++ }
+        function d(a, e) { a -= e; return a < 0 ? -a : a }
+        END { print (n > 0 && m == n ? b + 0 : "count " m " of " n) }' pp.csv FS=' ' ph2)
+ok "plot phase: its Poincare points are the Poincare table's dte and vel ($bad)" "[ \"$bad\" = 0 ]"
+ok "plot history in engineering units: time in ms, dte in um; force in N" \
+   "grep -q '^set xlabel \"time {/:Italic t} (ms)\"' hi.gp && grep -q '(µm)\"\$' hi.gp \
+    && grep -q '^set ylabel \"force {/:Italic F} (.*N)\"' hf.gp"
+ok "plot episode in engineering units: contact force in N over t in ms, the instants in ms" \
+   "grep -q '^set ylabel \"contact force {/:Italic F} (.*N)\"' ep.gp \
+    && grep -q 'impact episode at {/:Italic t} = [0-9.]*–[0-9.]* ms (period [0-9]*)' ep.gp"
+# A P-1 orbit's Poincare points (512 steps, 500 periods of transient)
+# differ in their last bits only: the figure
+# gets a range around them (gnuplot would take the range for an empty one).
+ok "plot poincare of a P-1 orbit: in um and m/s, with ranges about its one point" \
+   "grep -q '(µm)' pc.gp && grep -q '^set xrange \[' pc.gp && grep -q '^set yrange \[' pc.gp"
+"$S" -b --no-init -c "$P; sweep speed 5000 6000 5; plot bifurcation script bf.gp; export bifurcation bf.csv" > be 2> bee
+bad=$(awk -F, 'NR == FNR { if (!/^#/ && $1 + 0 > 0) { x[++n] = $2 * 40 }; next }
+        { m++; d = $2 - x[m]; if (d < 0) d = -d; if (m > n || d > 1e-9 * (1 + (x[m] < 0 ? -x[m] : x[m]))) b++ }
+        END { print (n > 0 && m == n ? b + 0 : "count " m " of " n) }' bf.csv FS=' ' \
+        "$(blk bf.gp 1 > bf1; echo bf1)")
+ok "plot bifurcation in engineering units: the Poincare x times D_c = 40 um, over the speed ($bad)" \
+   "[ ! -s bee ] && grep -q '^set ylabel \"Poincaré {/:Italic x} (µm)\"' bf.gp && [ \"$bad\" = 0 ] \
+    && grep -q '^set xlabel \"{/:Italic n}_1 (rpm)\"' bf.gp"
+"$S" -b --no-init -c "set backlash 80 um steps 128 transient 100 keep 5; run; plot phase script pd.gp" > /dev/null 2>&1
+ok "the paper's units (units dimensionless, no mapping): the phase portrait in x-bar" \
+   "grep -q '^set xlabel \"displacement ' pd.gp && ! grep -q 'µm' pd.gp"
+if command -v gnuplot > /dev/null 2>&1; then
+    "$S" -b --no-init -c "$P; run; plot phase to ph.png; plot episode to ep.png" > pg 2> pge
+    ok "plot phase and episode to PNG in engineering units: real PNG files" \
+       "[ ! -s pge ] && [ \"\$(head -c 4 ph.png | od -An -c | tr -d ' ')\" = '211PNG' ] \
+        && [ \"\$(head -c 4 ep.png | od -An -c | tr -d ' ')\" = '211PNG' ]"
+else
+    n=$((n + 1)); echo "ok $n - PNG figures in engineering units # SKIP gnuplot not installed"
+fi
+
 echo "1..$n"
 exit $fail

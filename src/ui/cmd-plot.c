@@ -50,7 +50,8 @@ static const struct plot_spec plot_specs[] = {
      .params = DYN_PARAMS},
     {.what = "kv", .table = "kv", .command = "sweep` with a backlash under `mapping operating` "
      "or `units engineering", .x = NULL, .y = "Kv", .ylabel = "dynamic factor {/:Italic K}_v",
-     .style = PS_LINESPOINTS, .flags = PF_BY_TAG, .params = "torque static_te backlash xi"},
+     .style = PS_LINESPOINTS, .flags = PF_BY_TAG | PF_TAG_GAPS,
+     .params = "torque static_te backlash xi"},
     {.what = "episode", .table = "trajectory", .command = "run", .x = "tau", .y = "force",
      .xlabel = "time " SYM_TAU, .ylabel = "contact force " SYM_F, .style = PS_LINES,
      .flags = PF_HIST | PF_EPISODE, .params = DYN_PARAMS},
@@ -61,6 +62,55 @@ static const struct plot_spec plot_specs[] = {
      .style = PS_MAP, .params = DYN_PARAMS},
 };
 #define NSPECS (sizeof plot_specs / sizeof plot_specs[0])
+
+/* The trajectory figures and the bifurcation diagram in engineering units:
+ * drawn from the columns t [ms], dte [um], vel [m/s] and F [N] that their
+ * tables carry with results in engineering units and a backlash
+ * (dyn_eng_scales, and the bifurcation table's dte), their extras scaled
+ * alike (traj_extras).  The key names the operating point under `mapping
+ * operating` (ENG_OP_PARAMS), else the dimensionless one and the backlash. */
+#define ENG_OP_PARAMS "speed torque backlash static_te xi impacts"
+#define ENG_DIM_PARAMS DYN_PARAMS " backlash"
+static const struct plot_spec eng_specs[] = {
+    {.what = "phase", .table = "trajectory", .command = "run", .x = "dte", .y = "vel",
+     .xlabel = "transmission error " SYM_XE, .ylabel = "velocity " SYM_VE, .style = PS_LINES,
+     .flags = PF_HIST | PF_PHASE | PF_ENG},
+    {.what = "history", .table = "trajectory", .command = "run", .x = "t", .y = "dte",
+     .vars = "x v force k mode", .xlabel = "time " SYM_T, .style = PS_LINES,
+     .flags = PF_HIST | PF_SWITCHES | PF_ENG},
+    {.what = "poincare", .table = "poincare", .command = "run", .x = "dte", .y = "vel",
+     .xlabel = "transmission error " SYM_XE, .ylabel = "velocity " SYM_VE, .style = PS_POINTS,
+     .flags = PF_POINCARE | PF_ENG},
+    {.what = "bifurcation", .table = "bifurcation", .command = "sweep", .x = NULL, .y = "dte",
+     .ylabel = "Poincar\xc3\xa9 " SYM_XE, .style = PS_DOTS, .flags = PF_LAMBDA | PF_ENG},
+    {.what = "episode", .table = "trajectory", .command = "run", .x = "t", .y = "F",
+     .xlabel = "time " SYM_T, .ylabel = "contact force " SYM_FE, .style = PS_LINES,
+     .flags = PF_HIST | PF_EPISODE | PF_ENG},
+};
+
+/* The engineering twin of sp in *out when table t carries the columns it
+ * draws (and the history's VAR, *var, renamed to its column there); else
+ * sp itself. */
+static const struct plot_spec *
+eng_twin(const struct session *s, const struct plot_spec *sp, const struct table *t,
+         const char **var, struct plot_spec *out)
+{
+    for (size_t i = 0; i < sizeof eng_specs / sizeof eng_specs[0]; i++) {
+        const struct plot_spec *e = &eng_specs[i];
+        if (strcmp(e->what, sp->what) != 0 || col_alt(t, e->y) < 0)
+            continue;
+        *out = *e;
+        out->params = s->params.mapping == SD_MAP_OPERATING ? ENG_OP_PARAMS : ENG_DIM_PARAMS;
+        static const char *const ren[][2] = {{"x", "dte"}, {"v", "vel"}, {"force", "F"}};
+        for (size_t k = 0; *var != NULL && k < sizeof ren / sizeof ren[0]; k++)
+            if (strcmp(*var, ren[k][0]) == 0) {
+                *var = ren[k][1];
+                break;
+            }
+        return out;
+    }
+    return sp;
+}
 
 /* ===================== The command ===================== */
 
@@ -353,6 +403,8 @@ cmd_plot_exec(struct session *s, const struct cmd_args *a)
     }
     if ((sp->flags & PF_HIST) && sess_model(s) != 0)
         return CMD_ERROR;
+    struct plot_spec twin;
+    sp = eng_twin(s, sp, t, &pa.var, &twin);
     struct plot_cols pc;
     struct gp_target tg;
     struct gp *g;
@@ -451,6 +503,11 @@ const struct cmd_entry cmd_plot_entry = {
         "(--title replaces it; the full metadata is in the script's comments).\n"
         "Trajectory figures show the kept window, the last `keep` periods;\n"
         "--periods N and --from M choose others, --all every period held.\n"
+        "With a backlash under `mapping operating` or `units engineering`\n"
+        "phase, history, poincare, episode and bifurcation are drawn in\n"
+        "engineering units: x in um, x' in m/s, force in N, time in ms, the\n"
+        "backlash lines at +-b/2, the key naming the operating point\n"
+        "(history x|v|force name the same variables).\n"
         "--xrange A:B and --yrange A:B zoom (a bifurcation's y range is the\n"
         "diagram's). A figure gnuplot reports as broken (canvas too small,\n"
         "no data) fails the command with gnuplot's message; nothing is written.\n"

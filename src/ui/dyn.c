@@ -300,8 +300,8 @@ outside:
  * factors from tau, x-bar, x-bar' and a force P-bar to ms, um, m/s and N:
  * tau = w_n t, x = x-bar D_c, x' = x-bar' D_c w_n, F = P-bar k_av D_c
  * (MODEL.md 6.7); 1, else 0 (the factors NaN). */
-static int
-eng_scales(struct session *s, double sc[4])
+int
+dyn_eng_scales(const struct session *s, double sc[4])
 {
     const mesh_tables *mt = &s->pipe.mesh;
     sc[0] = sc[1] = sc[2] = sc[3] = NAN;
@@ -349,7 +349,7 @@ dyn_table_window(struct session *s, const char *name, const struct dyn_window *w
             {NULL, NULL, NULL}};
         table_cols(tb, sample_cols);
         double sc[4];
-        const int eng = eng_scales(s, sc);
+        const int eng = dyn_eng_scales(s, sc);
         if (eng) {
             static const struct table_coldef eng_cols[] = {
                 {"t", "ms", "%.9g"},
@@ -387,7 +387,7 @@ dyn_table_window(struct session *s, const char *name, const struct dyn_window *w
             {NULL, NULL, NULL}};
         table_cols(tb, poincare_cols);
         double sc[4];
-        if (eng_scales(s, sc)) {
+        if (dyn_eng_scales(s, sc)) {
             static const struct table_coldef eng_cols[] = {
                 {"dte", "um", "%.10g"},
                 {"vel", "m/s", "%.10g"},

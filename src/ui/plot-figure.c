@@ -171,6 +171,16 @@ place_key(struct gp *g, const struct gp_target *tg, const struct figure *f, int 
               entries > 3 ? (entries + 1) / 2 : entries);
 }
 
+/* Values lo <= hi that a figure cannot tell apart: the Poincare points
+ * of a periodic orbit differ in their last bits, 1e-14 of their size,
+ * and gnuplot takes such a range for an empty one (and asks for 1e12
+ * ticks over it); 1e-9 is far below a pixel of any figure. */
+static int
+flat(double lo, double hi)
+{
+    return hi - lo <= 1e-9 * fmax(fabs(lo), fabs(hi));
+}
+
 /* When every value on an axis is the same (meshforce at one speed, impact
  * at one velocity), give gnuplot a range around it: it would widen the
  * empty range itself, with a warning.  axis 0 x, 1 y, 2 y2 (lambda panel
@@ -191,10 +201,10 @@ fixed_range(struct gp *g, const struct figure *f, int axis, int lambda, double s
             }
         }
     }
-    if (lo == hi) {
+    if (isfinite(lo) && flat(lo, hi)) {
         static const char *const name[] = {"x", "y", "y2"};
-        double d = lo != 0.0 ? 0.1 * fabs(lo) : 1.0;
-        gp_printf(g, "set %srange [%.10g:%.10g]\n", name[axis], lo - d, lo + d);
+        double c = 0.5 * (lo + hi), d = c != 0.0 ? 0.1 * fabs(c) : 1.0;
+        gp_printf(g, "set %srange [%.10g:%.10g]\n", name[axis], c - d, c + d);
     }
 }
 
@@ -207,7 +217,7 @@ fixed_range(struct gp *g, const struct figure *f, int axis, int lambda, double s
 static void
 tics_range(struct gp *g, const struct gp_target *tg, int y, double lo, double hi, double frame)
 {
-    if (!(hi > lo) || !isfinite(lo) || !isfinite(hi))
+    if (!(hi > lo) || !isfinite(lo) || !isfinite(hi) || flat(lo, hi))
         return;
     double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
     double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
@@ -1139,9 +1149,12 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
     if (sp->flags & PF_EPISODE) {
         if (pick_episode(s, t, a->episode, &r0, &r1, &e0, &e1) != 0)
             return -1;
-        snprintf(window, sizeof window, "impact episode at %s = %.5g\xe2\x80\x93%.5g (period "
-                 "%lld)", SYM_TAU, cell(t, e0, pc->x), cell(t, e1, pc->x),
-                 (long long)floor(cell(t, e0, pc->x) / s->mdl.T) + 1);
+        /* The period from tau (the table's first column), the instants
+         * in the x axis's units. */
+        const int eng = (sp->flags & PF_ENG) != 0;
+        snprintf(window, sizeof window, "impact episode at %s = %.5g\xe2\x80\x93%.5g%s (period "
+                 "%lld)", eng ? SYM_T : SYM_TAU, cell(t, e0, pc->x), cell(t, e1, pc->x),
+                 eng ? " ms" : "", (long long)floor(cell(t, e0, 0) / s->mdl.T) + 1);
     } else if (sp->flags & (PF_HIST | PF_POINCARE)) {
         snprintf(window, sizeof window, "periods %lld\xe2\x80\x93%lld", (long long)w->from,
                  (long long)w->to);

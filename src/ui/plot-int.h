@@ -38,7 +38,9 @@ enum {
     PF_PHASE = 1 << 7,        /* overlay the window's Poincare points and the backlash x = +-D */
     PF_SWITCHES = 1 << 8,     /* force history: the switching-impact peaks of the window */
     PF_LAMBDA = 1 << 9,       /* bifurcation: the top exponent in a panel beneath */
-    PF_EPISODE = 1 << 10      /* one boundary-impact episode of the window */
+    PF_EPISODE = 1 << 10,     /* one boundary-impact episode of the window */
+    PF_ENG = 1 << 11,         /* in engineering units: the columns t, dte, vel, F (dyn_eng_scales) */
+    PF_TAG_GAPS = 1 << 12     /* with PF_BY_TAG: a row of another tag breaks the line */
 };
 
 /*
@@ -89,6 +91,13 @@ struct plot_spec {
 #define SYM_F "{/:Italic F\xcc\x84}"
 #define SYM_TAU "{/:Italic \xcf\x84}"
 #define SYM_PHI "{/:Italic \xcf\x86}"
+/* The same quantities in engineering units: x and its rate without the
+ * bar (one combining mark, the dot above, which common fonts place), and
+ * the time t. */
+#define SYM_XE "{/:Italic x}"
+#define SYM_VE "{/:Italic x\xcc\x87}"
+#define SYM_FE "{/:Italic F}"
+#define SYM_T "{/:Italic t}"
 
 
 #define PLOT_MAX_SERIES 64    /* drawn columns times tags */

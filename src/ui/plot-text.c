@@ -25,6 +25,7 @@ static const char *const col_symbols[][2] = {
     {"mode", "contact mode"}, {"omega", "{/:Italic \xcf\x89}"}, {"xi", "{/:Italic \xce\xbe}"},
     {"eps", "{/:Italic \xce\xb5}"}, {"Fm", "{/:Italic F}_m"}, {"D", "{/:Italic D\xcc\x84}"},
     {"lambda", "{/:Italic \xce\xbb}_1"}, {"speed", "{/:Italic n}_1"},
+    {"t", SYM_T}, {"dte", SYM_XE}, {"vel", SYM_VE}, {"F", "force " SYM_FE},
 };
 
 /* Symbols of the key parameters. */
@@ -32,7 +33,8 @@ static const char *const par_symbols[][2] = {
     {"Fm", "{/:Italic F}_m"}, {"omega", "{/:Italic \xcf\x89}"}, {"xi", "{/:Italic \xce\xbe}"},
     {"eps", "{/:Italic \xce\xb5}"}, {"D", "{/:Italic D\xcc\x84}"}, {"z1", "{/:Italic z}_1"},
     {"z2", "{/:Italic z}_2"}, {"module", "{/:Italic m}"}, {"kappa", "{/:Italic \xce\xba}"},
-    {"speed", "{/:Italic n}_1"}, {"power", "{/:Italic P}"},
+    {"speed", "{/:Italic n}_1"}, {"power", "{/:Italic P}"}, {"torque", "{/:Italic T}_1"},
+    {"backlash", "{/:Italic b}"}, {"static_te", "{/:Italic e}_a"},
     /* The lubricant as `show` names it (Xu et al.'s nu_0, the inlet
      * dynamic viscosity, and S, the composite RMS roughness: not R_a,
      * which is an arithmetic mean). */
@@ -173,6 +175,8 @@ var_label(const char *var)
     static const char *const labels[][2] = {
         {"x", "displacement " SYM_X}, {"v", "velocity " SYM_V}, {"force", "force " SYM_F},
         {"k", "mesh stiffness {/:Italic k}/{/:Italic k}_{av}"}, {"mode", "contact mode"},
+        {"dte", "transmission error " SYM_XE}, {"vel", "velocity " SYM_VE},
+        {"F", "force " SYM_FE},
     };
     const char *l = symbol_of(labels, sizeof labels / sizeof labels[0], var);
     return l;
@@ -538,9 +542,15 @@ table_series(struct session *s, struct figure *f, const struct gp_target *tg,
                 double xprev = NAN, dir0 = cdir >= 0 ? cell(t, r0, cdir) : 0;
                 int gap = 0;
                 for (size_t r = r0; r <= r1 && r < t->nrows; r++) {
-                    if (skip_row(sp, t, r)
-                        || ((sp->flags & PF_BY_TAG) && strcmp(tag_of(t, r), tags[k]) != 0))
+                    if (skip_row(sp, t, r))
                         continue;
+                    if ((sp->flags & PF_BY_TAG) && strcmp(tag_of(t, r), tags[k]) != 0) {
+                        /* The kv figure's classes share the speed axis: a
+                         * stretch of another class is a gap in this one. */
+                        if (sp->flags & PF_TAG_GAPS)
+                            gap = 1;
+                        continue;
+                    }
                     if (ndir == 2 && (cell(t, r, cdir) == dir0) != (d == 0))
                         continue;
                     double x = cell(t, r, pc->x), y = cell(t, r, pc->y[i]);
@@ -566,6 +576,12 @@ traj_extras(struct session *s, struct figure *f, const struct plot_spec *sp,
 {
     const traj *tr = &s->tr;
     char with[120];
+    /* In engineering units the extras are scaled as the table's columns:
+     * tau to ms, x to um, x' to m/s, a force to N. */
+    double sc[4] = {1.0, 1.0, 1.0, 1.0};
+    const int eng = (sp->flags & PF_ENG) != 0;
+    if (eng && !dyn_eng_scales(s, sc))
+        return;
     if (sp->flags & PF_PHASE) {
         /* The Poincare points of the window on the orbit. */
         snprintf(with, sizeof with, "with points lt 3 pt 7 ps 0.9");
@@ -573,7 +589,7 @@ traj_extras(struct session *s, struct figure *f, const struct plot_spec *sp,
         const traj_point *pt = traj_points(tr);
         for (size_t i = 0; pcs != NULL && i < traj_npoints(tr); i++)
             if (pt[i].m >= w->from && pt[i].m <= w->to)
-                series_point(pcs, pt[i].x, pt[i].v);
+                series_point(pcs, pt[i].x * sc[1], pt[i].v * sc[2]);
         if (pcs != NULL)
             pcs->points = 1;
         /* The backlash boundaries x = -D and x = D across the velocities,
@@ -589,14 +605,19 @@ traj_extras(struct session *s, struct figure *f, const struct plot_spec *sp,
                     xlo = fmin(xlo, f->sr[i].x[j]);
                     xhi = fmax(xhi, f->sr[i].x[j]);
                 }
-        double D = s->params.D, room = 0.25 * fmax(xhi - xlo, 1e-3 * fabs(D));
+        double D = s->params.D * sc[1], room = 0.25 * fmax(xhi - xlo, 1e-3 * fabs(D));
         int near[2] = {-D >= xlo - room && -D <= xhi + room, D >= xlo - room && D <= xhi + room};
         if (isfinite(vlo) && (near[0] || near[1])) {
             snprintf(with, sizeof with, "with lines lc rgb \"#808080\" lw 1 dt 3");
-            struct series *b = series_add(f, near[0] && near[1]
-                                             ? "backlash \xc2\xb1{/:Italic D\xcc\x84}"
-                                             : near[0] ? "backlash \xe2\x88\x92{/:Italic D\xcc\x84}"
-                                             : "backlash {/:Italic D\xcc\x84}", with);
+            /* x = -+D-bar D_c, D_c = b/2: in engineering units the
+             * half-backlash b/2 when D-bar is 1. */
+            const char *sym = !eng ? "{/:Italic D\xcc\x84}"
+                              : s->params.D == 1.0 ? "{/:Italic b}/2"
+                                                   : "{/:Italic D\xcc\x84 b}/2";
+            char title[120];
+            snprintf(title, sizeof title, "backlash %s%s",
+                     near[0] && near[1] ? "\xc2\xb1" : near[0] ? "\xe2\x88\x92" : "", sym);
+            struct series *b = series_add(f, title, with);
             for (int k = 0; b != NULL && k < 2; k++)
                 if (near[k]) {
                     series_break(b);
@@ -605,7 +626,8 @@ traj_extras(struct session *s, struct figure *f, const struct plot_spec *sp,
                 }
         }
     }
-    if ((sp->flags & PF_SWITCHES) && var != NULL && strcmp(var, "force") == 0) {
+    if ((sp->flags & PF_SWITCHES) && var != NULL
+        && strcmp(var, eng ? "F" : "force") == 0) {
         /* The switching-impact peaks (S0 diagnostics) of the window, as
          * impulses at their instants. */
         snprintf(with, sizeof with, "with impulses lt 3 lw 1.25 dt 1");
@@ -614,9 +636,9 @@ traj_extras(struct session *s, struct figure *f, const struct plot_spec *sp,
             e->impulses = 1;
         for (size_t i = 0; e != NULL && i < traj_nevents(tr); i++) {
             const integ_event *ev = traj_event_at(tr, i);
-            if (ev->type == INTEG_EV_SWITCH && ev->tau >= tau_lo && ev->tau <= tau_hi
-                && isfinite(ev->f_sw))
-                series_point(e, ev->tau, ev->f_sw);
+            if (ev->type == INTEG_EV_SWITCH && ev->tau * sc[0] >= tau_lo
+                && ev->tau * sc[0] <= tau_hi && isfinite(ev->f_sw))
+                series_point(e, ev->tau * sc[0], ev->f_sw * sc[3]);
         }
         if (e != NULL && e->n == 0)
             f->n--;

@@ -228,32 +228,6 @@ table_sweep(const sweep *sw)
     return t;
 }
 
-/* "bifurcation": one row per Poincare point (what `plot bifurcation`
- * draws); the exponent on the first row of each point. */
-static struct table *
-table_bifurcation(const sweep *sw)
-{
-    struct table *t = sweep_table_new(sw, "bifurcation", "bifurcation diagram: ");
-    table_col(t, sw->pd->name, unit_of(sw), "%.10g");
-    static const struct table_coldef bif_cols[] = {
-        {"x", "", "%.10g"},
-        {"v", "", "%.10g"},
-        {"dir", "", "%.0f"},
-        {"lambda", "", "%.6g"},
-        {NULL, NULL, NULL}};
-    table_cols(t, bif_cols);
-    for (int d = 0; d < sw->ndir; d++)
-        for (int i = 0; i < sw->spec.n; i++) {
-            const sweep_point *p = &sw->pts[d][i];
-            for (int k = 0; k < p->npc; k++) {
-                double v[] = {sweepui_disp(sw, p->value), p->x[k], p->v[k],
-                              sw->dir[d] == SWEEP_UP ? 1 : -1,
-                              k == 0 && p->have_lambda ? p->lambda : NAN};
-                table_row(t, v, NULL);
-            }
-        }
-    return t;
-}
 
 /* Under mapping operating or units engineering, with a backlash, for a
  * sweep of a parameter that leaves k_av and the geometry as the sweep's
@@ -264,6 +238,44 @@ eng_sweep(const struct session *s, const sweep *sw)
     return (sw->base.mapping == SD_MAP_OPERATING || s->params.units == SD_UNITS_ENGINEERING)
            && sw->base.backlash_mode == SD_BACKLASH_VALUE
            && (sw->pd->stages & (SD_ST_GEOM | SD_ST_MESH)) == 0;
+}
+
+/* "bifurcation": one row per Poincare point (what `plot bifurcation`
+ * draws); the exponent on the first row of each point; in engineering
+ * units (eng_sweep) also x-bar D_c in um, D_c of the point's own backlash. */
+static struct table *
+table_bifurcation(const struct session *s, const sweep *sw)
+{
+    struct table *t = sweep_table_new(sw, "bifurcation", "bifurcation diagram: ");
+    table_col(t, sw->pd->name, unit_of(sw), "%.10g");
+    static const struct table_coldef bif_cols[] = {
+        {"x", "", "%.10g"},
+        {"v", "", "%.10g"},
+        {"dir", "", "%.0f"},
+        {"lambda", "", "%.6g"},
+        {NULL, NULL, NULL}};
+    table_cols(t, bif_cols);
+    const int eng = eng_sweep(s, sw);
+    if (eng)
+        table_col(t, "dte", "um", "%.10g");
+    for (int d = 0; d < sw->ndir; d++)
+        for (int i = 0; i < sw->spec.n; i++) {
+            const sweep_point *p = &sw->pts[d][i];
+            double Dc = NAN;
+            if (eng && p->npc > 0) {
+                sd_params q = sw->base;
+                param_value pv = params_number(sw->pd, p->value);
+                params_store(&q, sw->pd, &pv);
+                Dc = op_length_m(&q, 1.0) * 1e6;
+            }
+            for (int k = 0; k < p->npc; k++) {
+                double v[] = {sweepui_disp(sw, p->value), p->x[k], p->v[k],
+                              sw->dir[d] == SWEEP_UP ? 1 : -1,
+                              k == 0 && p->have_lambda ? p->lambda : NAN, p->x[k] * Dc};
+                table_row(t, v, NULL);
+            }
+        }
+    return t;
 }
 
 /* Point i of direction d in engineering units, from its own resolved
@@ -437,7 +449,7 @@ void
 sweepui_keep_tables(struct session *s, const sweep *sw)
 {
     sess_keep_table(s, table_sweep(sw));
-    sess_keep_table(s, table_bifurcation(sw));
+    sess_keep_table(s, table_bifurcation(s, sw));
     if (eng_sweep(s, sw))
         sess_keep_table(s, table_kv(s, sw));
 }
