@@ -8,6 +8,7 @@
 #include "cmd.h"
 #include "core/integrate.h"
 #include "core/trajectory.h"
+#include "dyn.h"
 #include "session.h"
 #include "textplot.h"
 #include "util.h"
@@ -40,6 +41,11 @@ plot_history(struct session *s, int var, const struct cmd_args *a)
         return CMD_ERROR;
     double tau_end = traj_hist_at(t, nh - 1)->tau;
     double tau_from = tau_end - (double)periods * s->mdl.T;
+    /* In engineering units (dyn_eng_scales) time in ms, x in um, x' in m/s
+     * and the force in N; k and the mode as they are. */
+    double sc[4];
+    const int eng = dyn_eng_scales(s, sc);
+    const double kt = eng ? sc[0] : 1.0, ky = eng && var < 3 ? sc[1 + var] : 1.0;
     double *x = xmalloc(2 * nh * sizeof *x), *y = xmalloc(2 * nh * sizeof *y);
     size_t n = 0;
     for (size_t i = 0; i < nh; i++) {
@@ -48,12 +54,12 @@ plot_history(struct session *s, int var, const struct cmd_args *a)
             continue;
         /* The mode is piecewise constant: draw it as steps. */
         if (var == 4 && n > 0 && y[n - 1] != sm->mode) {
-            x[n] = sm->tau;
+            x[n] = sm->tau * kt;
             y[n] = y[n - 1];
             n++;
         }
-        x[n] = sm->tau;
-        y[n] = value(sm, var);
+        x[n] = sm->tau * kt;
+        y[n] = value(sm, var) * ky;
         n++;
     }
     tplot_series sr = {x, y, n, TPLOT_LINE, 0, '*'};
@@ -69,15 +75,16 @@ plot_history(struct session *s, int var, const struct cmd_args *a)
     textplot_setup(s, &o);
     o.height = s->params.plot_height;
     o.title = title;
-    o.xlabel = "tau = omega_n t";
-    o.ylabel = vars[var];
+    static const char *const eng_units[] = {"x (um)", "x' (m/s)", "force (N)"};
+    o.xlabel = eng ? "t (ms)" : "tau = omega_n t";
+    o.ylabel = eng && var < 3 ? eng_units[var] : vars[var];
     /* Forcing-period boundaries as rules. */
     double *vl = xmalloc((size_t)(periods + 2) * sizeof *vl);
     size_t nv = 0;
     double T = s->mdl.T;
     for (double b = ceil(tau_from / T - 1e-9) * T; b <= tau_end + 1e-9 && nv < (size_t)periods + 2;
          b += T)
-        vl[nv++] = b;
+        vl[nv++] = b * kt;
     o.vlines = vl;
     o.nv = nv;
     int rc = textplot_print(s, &o, &sr, 1);
@@ -137,7 +144,9 @@ const struct cmd_entry cmd_history_entry = {
         "periods (default 5) of the kept trajectory: x, v (x'), force (the\n"
         "dynamic mesh force P), k (the normalised stiffness of the side in\n"
         "contact) or mode (the contact state); forcing-period boundaries are\n"
-        "dotted rules.",
+        "dotted rules. In engineering units (a backlash under `mapping\n"
+        "operating` or `units engineering`) over t in ms, x in um, x' in m/s\n"
+        "and the force in N.",
     .subs = history_subs,
     .exec = cmd_history_exec
 };

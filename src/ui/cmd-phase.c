@@ -25,14 +25,19 @@ cmd_phase_exec(struct session *s, const struct cmd_args *a)
         return CMD_ERROR;
     double tau_end = traj_hist_at(t, nh - 1)->tau;
     double tau_from = periods > 0 ? tau_end - (double)periods * s->mdl.T : -INFINITY;
+    /* In engineering units (dyn_eng_scales) x in um and x' in m/s, as the
+     * figure draws them. */
+    double sc[4];
+    const int eng = dyn_eng_scales(s, sc);
+    const double kx = eng ? sc[1] : 1.0, kv = eng ? sc[2] : 1.0;
     double *x = xmalloc(nh * sizeof *x), *v = xmalloc(nh * sizeof *v);
     size_t n = 0;
     for (size_t i = 0; i < nh; i++) {
         const integ_sample *sm = traj_hist_at(t, i);
         if (sm->tau < tau_from - 1e-9)
             continue;
-        x[n] = sm->x;
-        v[n] = sm->v;
+        x[n] = sm->x * kx;
+        v[n] = sm->v * kv;
         n++;
     }
     /* The Poincare points inside the same window, marked over the orbit. */
@@ -41,8 +46,8 @@ cmd_phase_exec(struct session *s, const struct cmd_args *a)
     size_t p0 = np > keep ? np - keep : 0;
     double *px = xmalloc((np - p0 + 1) * sizeof *px), *pv = xmalloc((np - p0 + 1) * sizeof *pv);
     for (size_t i = p0; i < np; i++) {
-        px[i - p0] = pt[i].x;
-        pv[i - p0] = pt[i].v;
+        px[i - p0] = pt[i].x * kx;
+        pv[i - p0] = pt[i].v * kv;
     }
     /* --orbit: the last `orbit` (columns x and v of its table) over it. */
     const struct table *ot = NULL;
@@ -60,8 +65,8 @@ cmd_phase_exec(struct session *s, const struct cmd_args *a)
         ox = xmalloc(ot->nrows * sizeof *ox);
         ov = xmalloc(ot->nrows * sizeof *ov);
         for (size_t i = 0; i < ot->nrows; i++) {
-            ox[i] = ot->v[i * (size_t)ot->ncols + 1];
-            ov[i] = ot->v[i * (size_t)ot->ncols + 2];
+            ox[i] = ot->v[i * (size_t)ot->ncols + 1] * kx;
+            ov[i] = ot->v[i * (size_t)ot->ncols + 2] * kv;
         }
     }
     tplot_series sr[3] = {
@@ -81,9 +86,9 @@ cmd_phase_exec(struct session *s, const struct cmd_args *a)
     textplot_setup(s, &o);
     o.height = s->params.plot_height;
     o.title = title;
-    o.xlabel = "x (displacement / D_c)";
-    o.ylabel = "v = x'";
-    double vl[2] = {-s->params.D, s->params.D};
+    o.xlabel = eng ? "x (transmission error, um)" : "x (displacement / D_c)";
+    o.ylabel = eng ? "x' (m/s)" : "v = x'";
+    double vl[2] = {-s->params.D * kx, s->params.D * kx};
     o.vlines = vl;
     o.nv = s->params.D > 0 ? 2 : 1;
     int rc = textplot_print(s, &o, sr, ot != NULL ? 3 : 2);
@@ -110,7 +115,9 @@ const struct cmd_entry cmd_phase_entry = {
         "Draws x' against x over the kept history (the last `keep` periods, or\n"
         "the last N), with the Poincare points marked 'o' and the backlash\n"
         "boundaries x = +-D as dotted rules; --orbit draws the orbit the last\n"
-        "`orbit` found over it in '*' cells (an unstable one too). Braille cells\n"
+        "`orbit` found over it in '*' cells (an unstable one too). In\n"
+        "engineering units (a backlash under `mapping operating` or `units\n"
+        "engineering`) x in um and x' in m/s, the rules at +-b/2. Braille cells\n"
         "in a UTF-8 locale, ASCII otherwise (`set charset`); the width is the\n"
         "terminal's at the time (COLUMNS when not at a terminal), the height\n"
         "`plot_height`.",

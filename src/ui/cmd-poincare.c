@@ -21,10 +21,13 @@ cmd_poincare_exec(struct session *s, const struct cmd_args *a)
     size_t keep = (size_t)(periods > 0 ? periods : s->params.keep);
     size_t p0 = np > keep ? np - keep : 0;
     const traj_point *pt = traj_points(t);
+    /* In engineering units x in um and x' in m/s (dyn_eng_scales). */
+    double sc[4];
+    const int eng = dyn_eng_scales(s, sc);
     double *x = xmalloc((np - p0) * sizeof *x), *v = xmalloc((np - p0) * sizeof *v);
     for (size_t i = p0; i < np; i++) {
-        x[i - p0] = pt[i].x;
-        v[i - p0] = pt[i].v;
+        x[i - p0] = eng ? pt[i].x * sc[1] : pt[i].x;
+        v[i - p0] = eng ? pt[i].v * sc[2] : pt[i].v;
     }
     tplot_series sr = {x, v, np - p0, TPLOT_SCATTER, 0, '*'};
     dyn_motion dm;
@@ -39,8 +42,8 @@ cmd_poincare_exec(struct session *s, const struct cmd_args *a)
     textplot_setup(s, &o);
     o.height = s->params.plot_height;
     o.title = title;
-    o.xlabel = "x";
-    o.ylabel = "v = x'";
+    o.xlabel = eng ? "x (um)" : "x";
+    o.ylabel = eng ? "x' (m/s)" : "v = x'";
     int rc = textplot_print(s, &o, &sr, 1);
     free(x);
     free(v);
@@ -60,7 +63,9 @@ const struct cmd_entry cmd_poincare_entry = {
     .longhelp =
         "Draws the Poincare points (x, x') sampled once per forcing period\n"
         "over the last `keep` periods (or the last N). A P-n orbit shows n\n"
-        "points; chaos a fractal cloud.",
+        "points; chaos a fractal cloud. In engineering units (a backlash\n"
+        "under `mapping operating` or `units engineering`) x in um and x' in\n"
+        "m/s.",
     .min_args = 0, .max_args = 0,
     .opts = poincare_opts,
     .exec = cmd_poincare_exec

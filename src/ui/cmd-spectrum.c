@@ -23,15 +23,11 @@ static int
 spec_scales(struct session *s, int var, double *fh, double *amp, const char **unit)
 {
     static const char *const units[] = {"um", "m/s", "N", "N/m"};
-    const mesh_tables *mt = &s->pipe.mesh;
-    if (!sess_units_eng(s) || s->params.backlash_mode != SD_BACKLASH_VALUE)
+    double sc[4];
+    if (!dyn_eng_scales(s, sc))
         return 0;
-    double Dc = op_length_m(&s->params, 1.0);
-    *fh = op_hz(mt, s->params.omega);
-    *amp = var == 0   ? Dc * 1e6
-           : var == 1 ? Dc * mt->omega_n
-           : var == 2 ? op_force_N(&s->params, mt, 1.0)
-                      : mt->k_av;
+    *fh = op_hz(&s->pipe.mesh, s->params.omega);
+    *amp = var < 3 ? sc[1 + var] : s->pipe.mesh.k_av;
     *unit = units[var];
     return isfinite(*fh) && isfinite(*amp);
 }
