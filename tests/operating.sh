@@ -291,6 +291,14 @@ ok "units engineering: run's line at the speed and torque omega and Fm mean, swe
 ok "units dimensionless (the default): none of them" \
    "[ ! -s ude ] && ! grep -q '^run: at ' ud && ! grep -q 'F_max' ud && grep -q '^tau,x,v,force,k,mode,state\$' ud.csv"
 
+# The issue's line without the mapping: sweep speed then moves only the
+# friction law (omega and Fm held), and says so; no kv table to draw.
+"$S" -b --no-init -c "$G; set torque 200 N m backlash 80 um; sweep speed 500 6000 3 --transient 2 --keep 2" \
+    -c "map speed 500 600 2 torque 100 200 2 --transient 2 --keep 2" -c "plot kv script -" > nm1 2> nm1e; r=$?
+ok "sweep speed and map speed torque under mapping dimensionless say that only friction moves" \
+   "[ $r = 1 ] && [ \$(grep -c '^note: under mapping dimensionless speed reaches the model only through the friction law (omega 1.2 and Fm 0.5 held)' nm1) = 2 ] \
+    && grep -q '^note: under mapping dimensionless torque' nm1 && grep -q 'plot: no kv result yet' nm1e"
+
 # Figures in engineering units (sess_units_eng with a backlash): the
 # trajectory figures draw the columns t [ms], dte [um], vel [m/s], F [N],
 # and their extras are scaled alike: the backlash line of the phase

@@ -92,6 +92,9 @@ int sweepui_compare_result(struct session *s, const struct sweepui_result *r, co
 /* After a run of a map or grid (its status rc, error e; have of total
  * cells kept, computed of them now): 0 when rc is SD_OK, else -1 after
  * reporting the interruption or e. */
+/* After a study over speed, torque or power under mapping dimensionless:
+ * the note that only the friction law moves. */
+void sweepui_op_note(struct session *s, const sd_params *base, const param_desc *d);
 int sweepui_run_status(struct session *s, const struct sweepui_result *r, int rc,
                        const sd_err *e, long have, long total, long computed);
 /* After a run of obj (have of total cells): with a shard, write it to out

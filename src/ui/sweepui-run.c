@@ -51,6 +51,20 @@ shard_name(const sweep *sw, int i, int n)
 }
 
 
+/* An operating variable swept in the paper's variables moves the friction
+ * law's inputs only: say so, and how the model follows. */
+void
+sweepui_op_note(struct session *s, const sd_params *base, const param_desc *d)
+{
+    const char *pn = d->name;
+    if (base->mapping != SD_MAP_OPERATING
+        && (strcmp(pn, "speed") == 0 || strcmp(pn, "torque") == 0 || strcmp(pn, "power") == 0))
+        fprintf(s->out, "note: under mapping dimensionless %s reaches the model only through "
+                "the friction law (omega %g and Fm %g held); `set mapping operating` makes "
+                "each point's omega and Fm follow it (MODEL.md 6.7)\n", pn, base->omega,
+                base->Fm);
+}
+
 int
 sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char *out)
 {
@@ -98,6 +112,7 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
     if (s->interactive)
         fprintf(s->out, " (%d thread%s, %.3g s)", sw->threads, sw->threads == 1 ? "" : "s", dt);
     fprintf(s->out, "\n");
+    sweepui_op_note(s, &sw->base, sw->pd);
     if (s->shard_n > 0) {
         char *name = out != NULL ? xstrdup(out) : shard_name(sw, s->shard_i, s->shard_n);
         int have = 0;
