@@ -72,6 +72,16 @@ mut par-realmode 's/^par lyap_tol 0 /par lyap_tol -1 /'
 load "par lyap_tol -1 0.01: a number's mode" par-realmode.sweep "line [0-9]*: a number's mode must be 0"
 mut par-enumval 's/^par charset \([0-9]*\) .*/par charset \1 2.2250738585072014e-308/'
 load "par charset 0 2.2e-308: a word's value" par-enumval.sweep "line [0-9]*: a word's value must be 0"
+# Blanks, signs and bases the writer never puts (%d and %.17g): strtol
+# and strtod skip a second blank and read a '+' and hexadecimal.
+mut par-blank2 's/^par nu2 0 /par nu2 0  /'
+load "par nu2 0  0.3: two blanks" par-blank2.sweep "line [0-9]*: bad parameter line"
+mut par-plus 's/^par nu2 0 /par nu2 +0 /'
+load "par nu2 +0 0.3: a sign on the mode" par-plus.sweep "line [0-9]*: bad parameter line"
+mut par-hex 's/^par nu2 0 .*/par nu2 0 0x1.3333333333333p-2/'
+load "par nu2 0 0x1.33p-2: hexadecimal" par-hex.sweep "line [0-9]*: bad parameter line"
+mut par-vplus 's/^par nu2 0 /par nu2 0 +/'
+load "par nu2 0 +0.3: a sign on the value" par-vplus.sweep "line [0-9]*: bad parameter line"
 # The same for the points' lines: junk after a Poincare point's last
 # number, a split token in a point line, an extra number in an end state.
 mut pc-tail '0,/^pc /s/^\(pc [^ ]* [^ ]*\)$/\1junk/'

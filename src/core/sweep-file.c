@@ -1,5 +1,6 @@
 /* sweep-file.c - sweeps: the sweep and shard file format, merge and exact comparison. */
 #include <config.h>
+#include <ctype.h>
 #include "sweep-internal.h"
 
 #include <errno.h>
@@ -191,15 +192,21 @@ par_fields(const char *v, char *name, size_t n, int *mode, double *x)
         return -1;
     memcpy(name, v, (size_t)(sp - v));
     name[sp - v] = '\0';
+    /* As the writer puts them (%d and %.17g): no second blank, no '+'
+     * sign, no hexadecimal (strtol and strtod would take all three). */
     char *end;
+    if (!(sp[1] == '-' || isdigit((unsigned char)sp[1])))
+        return -1;
     errno = 0;
     long m = strtol(sp + 1, &end, 10);
     if (end == sp + 1 || *end != ' ' || errno == ERANGE || m < INT_MIN || m > INT_MAX)
         return -1;
     const char *xs = end + 1;
+    if (!(xs[0] == '-' || xs[0] == '.' || isdigit((unsigned char)xs[0])) || strpbrk(xs, "xX"))
+        return -1;
     errno = 0;
     double d = strtod(xs, &end);
-    if (end == xs || *end != '\0' || errno == ERANGE || !isfinite(d) || *xs == ' ')
+    if (end == xs || *end != '\0' || errno == ERANGE || !isfinite(d))
         return -1;
     *mode = (int)m;
     *x = d;
