@@ -294,10 +294,15 @@ ok "units dimensionless (the default): none of them" \
 # The issue's line without the mapping: sweep speed then moves only the
 # friction law (omega and Fm held), and says so; no kv table to draw.
 "$S" -b --no-init -c "$G; set torque 200 N m backlash 80 um; sweep speed 500 6000 3 --transient 2 --keep 2" \
-    -c "map speed 500 600 2 torque 100 200 2 --transient 2 --keep 2" -c "plot kv script -" > nm1 2> nm1e; r=$?
+    -c "map speed 500 600 2 torque 100 200 2 --transient 2 --keep 2" \
+    -c "map speed 500 600 2 omega 1 2 2 --transient 2 --keep 2" \
+    -c "set friction off; sweep torque 100 200 2 --transient 2 --keep 2" -c "plot kv script -" > nm1 2> nm1e; r=$?
 ok "sweep speed and map speed torque under mapping dimensionless say that only friction moves" \
-   "[ $r = 1 ] && [ \$(grep -c '^note: under mapping dimensionless speed reaches the model only through the friction law (omega 1.2 and Fm 0.5 held)' nm1) = 2 ] \
-    && grep -q '^note: under mapping dimensionless torque' nm1 && grep -q 'plot: no kv result yet' nm1e"
+   "[ $r = 1 ] && grep -q '^note: under mapping dimensionless speed reaches the model only through the friction law (omega 1.2 and Fm 0.5 held)' nm1 \
+    && grep -q '^note: under mapping dimensionless speed and torque reach the model only through the friction law (omega 1.2 and Fm 0.5 held)' nm1 \
+    && grep -q '^note: under mapping dimensionless speed reaches the model only through the friction law (Fm 0.5 held)' nm1 \
+    && grep -q '^note: under mapping dimensionless and friction off torque changes nothing in the model' nm1 \
+    && [ \$(grep -c '^note:' nm1) = 4 ] && grep -q 'plot: no kv result yet' nm1e"
 
 # Figures in engineering units (sess_units_eng with a backlash): the
 # trajectory figures draw the columns t [ms], dte [um], vel [m/s], F [N],
@@ -345,6 +350,14 @@ bad=$(awk -F, 'NR == FNR { if (!/^#/ && $1 + 0 > 0) { x[++n] = $2 * 40 }; next }
 ok "plot bifurcation in engineering units: the Poincare x times D_c = 40 um, over the speed ($bad)" \
    "[ ! -s bee ] && grep -q '^set ylabel \"Poincaré {/:Italic x} (µm)\"' bf.gp && [ \"$bad\" = 0 ] \
     && grep -q '^set xlabel \"{/:Italic n}_1 (rpm)\"' bf.gp"
+# --branches over a bifurcation diagram in um: the branches (continue, in
+# x-bar) scaled by the same D_c as the sweep's points; the branch starts at
+# the orbit of the sweep's point at xi 0.07, so at its dte.
+"$S" -b --no-init -c "$G; set mapping operating torque 200 Nm static_te 8 um xi 0.07 speed 6000" \
+    -c "sweep xi 0.05 0.09 3 --keep 5; run; orbit; continue xi 0.09; plot bifurcation --branches script br.gp" > /dev/null 2>&1
+ys=$(blk br.gp 1 | awk '$1 == 0.07 {print $2; exit}'); yb=$(blk br.gp 2 | awk 'NR == 1 && $1 == 0.07 {print $2}')
+ok "plot bifurcation --branches in um: the branch at the sweep's point ($yb, $ys um)" \
+   "[ -n \"$ys\" ] && [ -n \"$yb\" ] && awk -v a=\"$ys\" -v b=\"$yb\" 'BEGIN { d = a - b; exit !(a > 1 && (d < 0 ? -d : d) < 1e-6 * a) }'"
 "$S" -b --no-init -c "set backlash 80 um steps 128 transient 100 keep 5; run; plot phase script pd.gp" > /dev/null 2>&1
 ok "the paper's units (units dimensionless, no mapping): the phase portrait in x-bar" \
    "grep -q '^set xlabel \"displacement ' pd.gp && ! grep -q 'µm' pd.gp"

@@ -117,7 +117,8 @@ const struct cmd_entry cmd_phase_entry = {
         "boundaries x = +-D as dotted rules; --orbit draws the orbit the last\n"
         "`orbit` found over it in '*' cells (an unstable one too). In\n"
         "engineering units (a backlash under `mapping operating` or `units\n"
-        "engineering`) x in um and x' in m/s, the rules at +-b/2. Braille cells\n"
+        "engineering`) x in um and x' in m/s, the rules at +-D D_c (b/2 at\n"
+        "D = 1). Braille cells\n"
         "in a UTF-8 locale, ASCII otherwise (`set charset`); the width is the\n"
         "terminal's at the time (COLUMNS when not at a terminal), the height\n"
         "`plot_height`.",

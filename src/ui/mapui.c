@@ -595,8 +595,7 @@ mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
     if (s->interactive)
         fprintf(s->out, " (%d thread%s)", mp->threads, mp->threads == 1 ? "" : "s");
     fprintf(s->out, "\n");
-    sweepui_op_note(s, &mp->rows[0].base, mp->pd1);
-    sweepui_op_note(s, &mp->rows[0].base, mp->pd2);
+    sweepui_op_note(s, &mp->rows[0].base, mp->pd1, mp->pd2);
     char *name = s->shard_n > 0 && out == NULL
                  ? xasprintf("map-%s-%s-%08llx-%dof%d.map", mp->pd1->name, mp->pd2->name,
                              (unsigned long long)(mp->key >> 32), s->shard_i, s->shard_n)

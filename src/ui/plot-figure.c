@@ -6,7 +6,9 @@
 #include <string.h>
 #include "cmd.h"
 #include "contui.h"
+#include "core/operating.h"
 #include "plot-int.h"
+#include "sweepui.h"
 #include "util.h"
 
 /* ===================== Axes and key ===================== */
@@ -957,6 +959,15 @@ figure_series(struct session *s, const struct gp_target *tg, const struct plot_s
                           "traces its branch", pn, pn, pn);
             return -1;
         }
+        /* The branches (and their bifurcations and the loci's crossings)
+         * are in x-bar: in engineering units scaled as the sweep's points,
+         * by the sweep's D_c in um (the bifurcation table's dte). */
+        const sweep *sw = sweepui_current(s);
+        const double kx = (sp->flags & PF_ENG) && sw != NULL ? op_length_m(&sw->base, 1.0) * 1e6
+                                                             : 1.0;
+        for (int i = nsweep; kx != 1.0 && i < f->n; i++)
+            for (size_t j = 0; j < f->sr[i].n; j++)
+                f->sr[i].y[j] *= kx;
         /* The sweep's points grey beneath the coloured branches. */
         for (int i = 0; i < nsweep; i++) {
             char *lt = strstr(f->sr[i].with, "lt ");

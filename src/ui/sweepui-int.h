@@ -89,12 +89,13 @@ int sweepui_no_result(struct session *s, const struct sweepui_result *r, const c
 int sweepui_load_result(struct session *s, const struct sweepui_result *r, const char *path);
 int sweepui_save_result(struct session *s, const struct sweepui_result *r, const char *path);
 int sweepui_compare_result(struct session *s, const struct sweepui_result *r, const char *path);
+/* After a study over speed, torque or power (d, a map's other axis d2 or
+ * NULL) under mapping dimensionless: the note that only friction moves. */
+void sweepui_op_note(struct session *s, const sd_params *base, const param_desc *d,
+                     const param_desc *d2);
 /* After a run of a map or grid (its status rc, error e; have of total
  * cells kept, computed of them now): 0 when rc is SD_OK, else -1 after
  * reporting the interruption or e. */
-/* After a study over speed, torque or power under mapping dimensionless:
- * the note that only the friction law moves. */
-void sweepui_op_note(struct session *s, const sd_params *base, const param_desc *d);
 int sweepui_run_status(struct session *s, const struct sweepui_result *r, int rc,
                        const sd_err *e, long have, long total, long computed);
 /* After a run of obj (have of total cells): with a shard, write it to out

@@ -51,18 +51,48 @@ shard_name(const sweep *sw, int i, int n)
 }
 
 
-/* An operating variable swept in the paper's variables moves the friction
- * law's inputs only: say so, and how the model follows. */
-void
-sweepui_op_note(struct session *s, const sd_params *base, const param_desc *d)
+static int
+op_var(const param_desc *d)
 {
-    const char *pn = d->name;
-    if (base->mapping != SD_MAP_OPERATING
-        && (strcmp(pn, "speed") == 0 || strcmp(pn, "torque") == 0 || strcmp(pn, "power") == 0))
-        fprintf(s->out, "note: under mapping dimensionless %s reaches the model only through "
-                "the friction law (omega %g and Fm %g held); `set mapping operating` makes "
-                "each point's omega and Fm follow it (MODEL.md 6.7)\n", pn, base->omega,
-                base->Fm);
+    return d != NULL
+           && (strcmp(d->name, "speed") == 0 || strcmp(d->name, "torque") == 0
+               || strcmp(d->name, "power") == 0);
+}
+
+/* An operating variable swept in the paper's variables (d, and a map's
+ * other axis d2, or NULL) reaches the model only through the friction law,
+ * or not at all with friction off: say so, what stays as set (not a
+ * parameter the study sweeps itself), and how the model follows. */
+void
+sweepui_op_note(struct session *s, const sd_params *base, const param_desc *d,
+                const param_desc *d2)
+{
+    if (base->mapping == SD_MAP_OPERATING || !(op_var(d) || op_var(d2)))
+        return;
+    char what[40], held[80] = "";
+    if (op_var(d) && op_var(d2))
+        snprintf(what, sizeof what, "%s and %s", d->name, d2->name);
+    else
+        snprintf(what, sizeof what, "%s", op_var(d) ? d->name : d2->name);
+    const param_desc *other = op_var(d) ? d2 : d;
+    const int om = other == NULL || strcmp(other->name, "omega") != 0;
+    const int fm = other == NULL || strcmp(other->name, "Fm") != 0;
+    if (om && fm)
+        snprintf(held, sizeof held, " (omega %.6g and Fm %.6g held)", base->omega, base->Fm);
+    else if (om)
+        snprintf(held, sizeof held, " (omega %.6g held)", base->omega);
+    else if (fm)
+        snprintf(held, sizeof held, " (Fm %.6g held)", base->Fm);
+    if (base->friction == SD_OFF)
+        fprintf(s->out, "note: under mapping dimensionless and friction off %s change%s nothing "
+                "in the model%s; `set mapping operating` makes each point's omega and Fm "
+                "follow %s (MODEL.md 6.7)\n", what, op_var(d) && op_var(d2) ? "" : "s", held,
+                op_var(d) && op_var(d2) ? "them" : "it");
+    else
+        fprintf(s->out, "note: under mapping dimensionless %s reach%s the model only through "
+                "the friction law%s; `set mapping operating` makes each point's omega and Fm "
+                "follow %s (MODEL.md 6.7)\n", what, op_var(d) && op_var(d2) ? "" : "es", held,
+                op_var(d) && op_var(d2) ? "them" : "it");
 }
 
 int
@@ -112,7 +142,7 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
     if (s->interactive)
         fprintf(s->out, " (%d thread%s, %.3g s)", sw->threads, sw->threads == 1 ? "" : "s", dt);
     fprintf(s->out, "\n");
-    sweepui_op_note(s, &sw->base, sw->pd);
+    sweepui_op_note(s, &sw->base, sw->pd, NULL);
     if (s->shard_n > 0) {
         char *name = out != NULL ? xstrdup(out) : shard_name(sw, s->shard_i, s->shard_n);
         int have = 0;
