@@ -363,11 +363,12 @@ ok "the paper's units (units dimensionless, no mapping): the phase portrait in x
    "grep -q '^set xlabel \"displacement ' pd.gp && ! grep -q 'µm' pd.gp"
 # The text plots alike: phase and poincare in um and m/s, history over ms
 # (its x axis ends at the run's last instant, 105 periods of 0.4 ms).
-COLUMNS=80 "$S" -b --no-init -c "$P plot_height 10; run; phase; history x --periods 2; history force; poincare" > tp 2> tpe
-ok "the text plots in engineering units: phase and poincare in um and m/s, history in ms" \
+COLUMNS=80 "$S" -b --no-init -c "$P plot_height 10; run; phase; history x --periods 2; history force; poincare" \
+    -c "sweep speed 5000 6000 3; bifurcation; bifurcation v" > tp 2> tpe
+ok "the text plots in engineering units: phase, poincare, bifurcation in um and m/s, history in ms" \
    "[ ! -s tpe ] && grep -q '^ *x (transmission error, um)\$' tp && grep -q '^ *t (ms)\$' tp \
     && grep -q '^force (N)\$' tp && grep -q '^ *x (um)\$' tp && [ \$(grep -c \"^x' (m/s)\$\" tp) = 2 ] \
-    && grep -q ' 42.0\$' tp"
+    && grep -q ' 42.0\$' tp && grep -q '^x (um) at t = m/f_h\$' tp && grep -q \"^x' (m/s) at t = m/f_h\$\" tp"
 if command -v gnuplot > /dev/null 2>&1; then
     "$S" -b --no-init -c "$P; run; plot phase to ph.png; plot episode to ep.png" > pg 2> pge
     ok "plot phase and episode to PNG in engineering units: real PNG files" \

@@ -147,6 +147,10 @@ cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
     double f = sweepui_unit(sw);
     struct bif_data bd;
     bif_collect(sw, d0, d1, use_v, want, f, &bd);
+    /* In engineering units x in um or x' in m/s, as plot bifurcation. */
+    const double ke = sweepui_eng_factor(s, sw, use_v);
+    for (size_t i = 0; ke > 0.0 && i < bd.k; i++)
+        bd.y[i] *= ke;
     char desc[400], title[600];
     sweep_describe(sw, desc, sizeof desc);
     snprintf(title, sizeof title, "bifurcation diagram: Poincare %s over %s", use_v ? "v" : "x",
@@ -161,7 +165,8 @@ cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
     textplot_setup(s, &o);
     o.height = main_rows(s, o.width);
     o.title = title;
-    o.ylabel = use_v ? "v = x' at tau = m 2pi/omega" : "x at tau = m 2pi/omega";
+    o.ylabel = ke > 0.0 ? (use_v ? "x' (m/s) at t = m/f_h" : "x (um) at t = m/f_h")
+               : use_v ? "v = x' at tau = m 2pi/omega" : "x at tau = m 2pi/omega";
     o.xlabel = xlabel;
     o.xmin = sw->pts[0][0].value / f;
     o.xmax = sw->pts[0][sw->spec.n - 1].value / f;
@@ -171,6 +176,9 @@ cmd_bifurcation_exec(struct session *s, const struct cmd_args *a)
      * their bifurcations. */
     struct contui_line *bl = NULL;
     size_t nbl = cmd_flag(a, "--branches") ? contui_lines(s, sw->pd, f, use_v, &bl) : 0;
+    for (size_t i = 0; ke > 0.0 && i < nbl; i++)
+        for (size_t j = 0; j < bl[i].n; j++)
+            bl[i].y[j] *= ke;
     tplot_series *sr = xmalloc((nbl + 1) * sizeof *sr);
     sr[0] = (tplot_series){bd.x, bd.y, bd.k, TPLOT_DENSITY, 0, 0};
     for (size_t i = 0; i < nbl; i++)
@@ -218,8 +226,10 @@ const struct cmd_entry cmd_bifurcation_entry = {
         "with rules around the ranges where they differ; --up or --down draws\n"
         "one. --branches draws the continuation branches in the swept\n"
         "parameter over it (`continue`): # stable, o unstable, X the\n"
-        "bifurcations located on them. `plot bifurcation to FILE.png` draws\n"
-        "it with gnuplot (--branches: solid stable, dashed unstable).",
+        "bifurcations located on them. In engineering units (a backlash under\n"
+        "`mapping operating` or `units engineering`) x in um and v in m/s.\n"
+        "`plot bifurcation to FILE.png` draws it with gnuplot (--branches:\n"
+        "solid stable, dashed unstable).",
     .min_args = 0, .max_args = 1,
     .complete = CMPL_WORDS,
     .words = bifurcation_words,

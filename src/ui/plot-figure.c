@@ -6,7 +6,6 @@
 #include <string.h>
 #include "cmd.h"
 #include "contui.h"
-#include "core/operating.h"
 #include "plot-int.h"
 #include "sweepui.h"
 #include "util.h"
@@ -963,8 +962,8 @@ figure_series(struct session *s, const struct gp_target *tg, const struct plot_s
          * are in x-bar: in engineering units scaled as the sweep's points,
          * by the sweep's D_c in um (the bifurcation table's dte). */
         const sweep *sw = sweepui_current(s);
-        const double kx = (sp->flags & PF_ENG) && sw != NULL ? op_length_m(&sw->base, 1.0) * 1e6
-                                                             : 1.0;
+        const double ke = (sp->flags & PF_ENG) && sw != NULL ? sweepui_eng_factor(s, sw, 0) : 0.0;
+        const double kx = ke > 0.0 ? ke : 1.0;
         for (int i = nsweep; kx != 1.0 && i < f->n; i++)
             for (size_t j = 0; j < f->sr[i].n; j++)
                 f->sr[i].y[j] *= kx;

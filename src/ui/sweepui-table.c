@@ -278,6 +278,18 @@ table_bifurcation(const struct session *s, const sweep *sw)
     return t;
 }
 
+double
+sweepui_eng_factor(struct session *s, const sweep *sw, int use_v)
+{
+    sweep_env env;
+    if (!eng_sweep(s, sw) || sweepui_make_env(s, sw, &env, NULL) != 0)
+        return 0.0;
+    const mesh_tables *t = env.tables != NULL ? env.tables : &s->pipe.mesh;
+    const double f = use_v ? op_length_m(&sw->base, 1.0) * t->omega_n
+                           : op_length_m(&sw->base, 1.0) * 1e6;
+    return isfinite(f) && f > 0.0 ? f : 0.0;
+}
+
 /* Point i of direction d in engineering units, from its own resolved
  * parameters q: the peak force in N, the dynamic factor, the boundary
  * impacts (both sides) per second and, with env, the dynamic transmission
@@ -432,16 +444,20 @@ sweepui_pane_get(struct session *s, sweepui_pane *out)
         w->pane_x = xrealloc(w->pane_x, w->pane_cap * sizeof *w->pane_x);
         w->pane_y = xrealloc(w->pane_y, w->pane_cap * sizeof *w->pane_y);
     }
+    /* In engineering units the table's dte column (x D_c in um), as plot
+     * bifurcation draws it. */
+    const int cy = t->ncols > 5 && strcmp(t->col[5], "dte") == 0 ? 5 : 1;
     for (size_t r = 0; r < t->nrows; r++) {
         w->pane_x[r] = t->v[r * (size_t)t->ncols];
-        w->pane_y[r] = t->v[r * (size_t)t->ncols + 1];
+        w->pane_y[r] = t->v[r * (size_t)t->ncols + (size_t)cy];
     }
     out->x = w->pane_x;
     out->y = w->pane_y;
     out->n = t->nrows;
     out->style = TPLOT_DENSITY;
-    snprintf(out->title, sizeof out->title, "Sweep: Poincare x over %s %g..%g",
-             sw->pd->name, t->v[0], t->v[(t->nrows - 1) * (size_t)t->ncols]);
+    snprintf(out->title, sizeof out->title, "Sweep: Poincare x%s over %s %g..%g",
+             cy == 5 ? " [um]" : "", sw->pd->name, t->v[0],
+             t->v[(t->nrows - 1) * (size_t)t->ncols]);
     return 1;
 }
 

@@ -22,6 +22,11 @@ struct session;
 
 /* The session's current sweep, or NULL. */
 const sweep *sweepui_current(const struct session *s);
+/* In engineering units (a backlash under mapping operating or units
+ * engineering, a sweep that keeps the gear): the factor from the Poincare
+ * x-bar to um (use_v 0) or from x-bar' to m/s (1) for sw's points, its
+ * own D_c and w_n; 0 otherwise. */
+double sweepui_eng_factor(struct session *s, const sweep *sw, int use_v);
 /* Factor from the storage unit to the display unit of the swept parameter. */
 double sweepui_unit(const sweep *sw);
 

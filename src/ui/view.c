@@ -200,7 +200,12 @@ static void
 draw_phase(const struct view *v, int y, int x, int h, int w)
 {
     const struct session *s = v->s;
-    const char *title = "Phase portrait v(x), o: Poincare points";
+    /* In engineering units (dyn_eng_scales) x in um, x' in m/s. */
+    double sc[4];
+    const int eng = dyn_eng_scales(s, sc);
+    const double kx = eng ? sc[1] : 1.0, kv = eng ? sc[2] : 1.0;
+    const char *title = eng ? "Phase portrait x' [m/s] over x [um], o: Poincare points"
+                            : "Phase portrait v(x), o: Poincare points";
     size_t nh = traj_hist_count(&s->tr), h0 = 0;
     if (nh == 0) {
         pane_note(y, x, w, title, "no trajectory yet");
@@ -217,12 +222,12 @@ draw_phase(const struct view *v, int y, int x, int h, int w)
     double *hx = buf, *hv = buf + nh, *px = buf + 2 * nh, *pv = buf + 2 * nh + np;
     for (size_t i = 0; i < nh; i++) {
         const integ_sample *smp = traj_hist_at(&s->tr, h0 + i);
-        hx[i] = smp->x;
-        hv[i] = smp->v;
+        hx[i] = smp->x * kx;
+        hv[i] = smp->v * kv;
     }
     for (size_t i = 0; i < np; i++) {
-        px[i] = pt[i].x;
-        pv[i] = pt[i].v;
+        px[i] = pt[i].x * kx;
+        pv[i] = pt[i].v * kv;
     }
     tplot_series sr[2] = {
         {.x = hx, .y = hv, .n = nh, .style = TPLOT_LINE},
@@ -241,15 +246,19 @@ draw_poincare(const struct view *v, int y, int x, int h, int w)
     const traj_point *pt;
     size_t np = kept_points(s, &pt);
     char title[96];
-    snprintf(title, sizeof title, "Poincare map v(x), %zu points", np);
+    double sc[4];
+    const int eng = dyn_eng_scales(s, sc);
+    const double kx = eng ? sc[1] : 1.0, kv = eng ? sc[2] : 1.0;
+    snprintf(title, sizeof title, eng ? "Poincare map x' [m/s] over x [um], %zu points"
+                                      : "Poincare map v(x), %zu points", np);
     if (np == 0) {
         pane_note(y, x, w, title, "no periods yet");
         return;
     }
     double *buf = xmalloc(2 * np * sizeof *buf);
     for (size_t i = 0; i < np; i++) {
-        buf[i] = pt[i].x;
-        buf[np + i] = pt[i].v;
+        buf[i] = pt[i].x * kx;
+        buf[np + i] = pt[i].v * kv;
     }
     tplot_series sr = {.x = buf, .y = buf + np, .n = np, .style = TPLOT_SCATTER, .mark = 'o'};
     tplot_opts o;
@@ -263,7 +272,12 @@ draw_force(const struct view *v, int y, int x, int h, int w)
 {
     const struct session *s = v->s;
     char title[96];
-    snprintf(title, sizeof title, "Force history P(tau), last %d periods", VIEW_FORCE_PERIODS);
+    double sc[4];
+    const int eng = dyn_eng_scales(s, sc);
+    const double kt = eng ? sc[0] : 1.0, kf = eng ? sc[3] : 1.0;
+    snprintf(title, sizeof title, eng ? "Force history F [N] over t [ms], last %d periods"
+                                      : "Force history P(tau), last %d periods",
+             VIEW_FORCE_PERIODS);
     size_t nh = traj_hist_count(&s->tr);
     if (nh == 0) {
         pane_note(y, x, w, title, "no trajectory yet");
@@ -279,8 +293,8 @@ draw_force(const struct view *v, int y, int x, int h, int w)
     double *buf = xmalloc((2 * n + 1) * sizeof *buf);
     for (size_t i = 0; i < n; i++) {
         const integ_sample *smp = traj_hist_at(&s->tr, i0 + i);
-        buf[i] = smp->tau;
-        buf[n + i] = smp->P;
+        buf[i] = smp->tau * kt;
+        buf[n + i] = smp->P * kf;
     }
     tplot_series sr = {.x = buf, .y = buf + n, .n = n, .style = TPLOT_LINE};
     tplot_opts o;

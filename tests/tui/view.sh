@@ -104,6 +104,8 @@ if have ncurses; then
     T send-keys -t sd 'view' Enter
     desc="under mapping operating the knobs are torque, speed, xi, static_te, speed selected"
     check wait_for '^ torque 200 \[speed 1000\] xi 0\.05 +static_te 8 +D 1 +impacts boundary +step 100 rpm' 5
+    desc="under mapping operating the panes are in engineering units (um, m/s, N, ms)"
+    check wait_for "^Phase portrait x' \\[m/s\\] over x \\[um\\].*Poincare map x' \\[m/s\\] over x \\[um\\]" 5
     T send-keys -t sd '+'
     desc="+ raises the speed by 100 rpm"; check wait_for '\[speed 1100\]' 5
     T send-keys -t sd BTab '-'
