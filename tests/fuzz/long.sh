@@ -10,8 +10,9 @@
 # the earlier runs found.  Each turn gives one target that is short of the
 # goal $FUZZ_LONG_TURN seconds (default 900) through run.sh, then writes
 # STATUS.md: the executions so far, the edges and features covered at the
-# end of the turn, the corpus, the findings (BUILD/findings/NAME-*, each an
-# open finding until it is fixed and moved to SRC/regress/NAME), the
+# end of the turn, the corpus, the findings (BUILD/findings/NAME-crash-*,
+# -leak-, -timeout-, -oom-, each an open finding until it is fixed and
+# moved to SRC/regress/NAME; not libFuzzer's slow-unit-* files), the
 # seconds spent and the date.  $FUZZ_LONG_HOURS (default 0: none) ends the
 # run after that many hours even if some target is short.  An input is a
 # hang after $FUZZ_TIMEOUT seconds of wall time (default 60 here, 10 in
@@ -77,6 +78,14 @@ update() {  # NAME EXECS COV FT CORPUS FINDINGS SECONDS
     } > "$tmp" && mv -f "$tmp" "$status_md"
 }
 
+# The open findings of target NAME: its crash, leak, timeout and
+# out-of-memory inputs.  libFuzzer also writes slow-unit-* files there (an
+# input over 10 s), which a loaded machine produces from any input; they
+# are kept for a look but are not findings.
+findings() {
+    ls "$build/findings" 2>/dev/null | grep -c -E "^$1-(crash|leak|timeout|oom)-"
+}
+
 all="$*"
 open=0
 while :; do
@@ -90,7 +99,7 @@ while :; do
             echo "long.sh: $hours h reached; short of the goal:$short"
             exit $open
         fi
-        before=$(ls "$build/findings" 2>/dev/null | grep -c "^$name-")
+        before=$(findings "$name")
         t0=$(date +%s)
         FUZZ_SECONDS=$turn FUZZ_RUNS= FUZZ_TIMEOUT=${FUZZ_TIMEOUT:-60} \
             sh "$(dirname "$0")/run.sh" "$build" "$src" "$name"
@@ -101,7 +110,7 @@ while :; do
         cov=$(echo "$last" | sed -n 's/.* cov: \([0-9]*\).*/\1/p')
         ft=$(echo "$last" | sed -n 's/.* ft: \([0-9]*\).*/\1/p')
         corpus=$(ls "$build/corpus/$name" | wc -l)
-        found=$(ls "$build/findings" 2>/dev/null | grep -c "^$name-")
+        found=$(findings "$name")
         [ "$found" -gt 0 ] && open=1
         execs=$(( $(field "$name" 2) + ${ran:-0} ))
         total=$(( $(field "$name" 7) + secs ))
