@@ -457,14 +457,15 @@ write_bars(struct session *s, struct gp *g, const struct gp_target *tg,
     return 0;
 }
 
-/* Characters of the title's font that fit across the target: a character
- * is about 0.55 em wide, the title's em 0.85 of the labels'. */
+/* Characters of the title's font that fit across a share frac of the
+ * target: a character is about 0.55 em wide, the title's em 0.85 of the
+ * labels'. */
 static int
-title_chars(const struct gp_target *tg)
+title_chars(const struct gp_target *tg, double frac)
 {
     double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
     double em = 0.85 * gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
-    return (int)(0.92 * w / (0.55 * em));
+    return (int)(frac * w / (0.55 * em));
 }
 
 /* Break the key into lines at ", " or "; " so that no line is longer than
@@ -521,8 +522,12 @@ write_title(struct session *s, struct gp *g, const struct gp_target *tg,
     }
     if (key[0] == '\0')
         return;
+    /* gnuplot centres the title over the plot area: the contact mode's
+     * tick names ("drive impact") push that area right, so its lines are
+     * kept to 0.75 of the width instead of 0.92. */
     if (a->title == NULL)
-        wrap_key(key, title_chars(tg));
+        wrap_key(key, title_chars(tg, a->var != NULL && strcmp(a->var, "mode") == 0 ? 0.75
+                                                                                     : 0.92));
     gp_printf(g, "set title ");
     gp_quote(g, key);
     gp_printf(g, " font \",%.3g\"\n", 0.85 * gp_font_points(tg));
