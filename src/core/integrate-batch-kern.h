@@ -34,21 +34,18 @@ KNAME(sel)(KL m, KV a, KV b)
     return (KV)(((KL)a & m) | ((KL)b & ~m));
 }
 
-/* 1 when a lane of m is set: the lanes' OR folded in halves. */
+/* 1 when a lane of m is set: one test of the lanes' sign bits on x86-64
+ * (a mask is all ones or all zeros in each lane), else the lanes' OR. */
 static inline __attribute__((always_inline)) int
 KNAME(any)(KL m)
 {
-#if VW == 8
-    m |= __builtin_shuffle(m, (KL){4, 5, 6, 7, 0, 1, 2, 3});
-#endif
-#if VW >= 4
-    m |= __builtin_shuffle(m, (KL){2, 3, 0, 1
-#if VW == 8
-                                       , 6, 7, 4, 5
-#endif
-                                   });
-#endif
+#if VW == 8 && defined(IB_X86)
+    return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) != 0;
+#elif VW == 4 && defined(IB_X86)
+    return _mm256_movemask_pd((__m256d)m) != 0;
+#else
     return (m[0] | m[1]) != 0;
+#endif
 }
 
 static inline __attribute__((always_inline)) KV

@@ -73,6 +73,7 @@ enum { COL_FAST, COL_FRESH, COL_DONE };
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define IB_X86 1
+#include <immintrin.h>
 #pragma GCC push_options
 #pragma GCC target("avx2")
 #define VW 4
