@@ -159,6 +159,15 @@ main(int argc, char **argv)
         for (int l = 0; l < nl; l++)
             printf(" %d: %.2fx", lanes[l], best[1][l] / best[0][l]);
         printf("\n");
+        /* Issue 22's goals, against the best lanes of the run. */
+        int lb = 0;
+        for (int l = 1; l < nl; l++)
+            if (lb == 0 || best[0][l] < best[0][lb])
+                lb = l;
+        if (lb > 0)
+            printf("goals (issue 22, one thread): impacts off >= 3x the scalar path "
+                   "(%d lanes: %.2fx); boundary impacts <= 1.5x impacts off (%d lanes: %.2fx)\n",
+                   lanes[lb], best[0][0] / best[0][lb], lanes[lb], best[1][lb] / best[0][lb]);
     }
     for (int c = c0; c < ncase; c++)
         for (int l = 1; l < nl; l++)

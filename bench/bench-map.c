@@ -16,7 +16,8 @@
  * core (the integration intervals of the trajectories and of the exponent
  * copies, divided by the wall time and the threads), the same per second
  * of CPU time (what the work costs whatever else runs), and the census of
- * the motion types.  The goal of the issue on a 2-core machine: under 30 s.
+ * the motion types.  The goals on a 2-core machine: under 30 s (issue 14),
+ * under 25 s (issue 22).
  */
 #include <config.h>
 #include <stdio.h>
@@ -100,7 +101,7 @@ main(int argc, char **argv)
            100.0 * cpu / dt / mp.threads, mp.threads, (double)mp.steps / cpu * 1e-6);
     printf("cells: %ld periodic, %ld quasi-periodic, %ld chaotic, %ld other (converging, "
            "unresolved), %ld failed\n", per, quasi, chaos, other, failed);
-    printf("goal (issue 14, 2 cores, 200 x 100): under 30 s\n");
+    printf("goal (2 cores, 200 x 100): under 30 s (issue 14), under 25 s (issue 22)\n");
     map_free(&mp);
     mesh_tables_free(&T);
     return 0;
