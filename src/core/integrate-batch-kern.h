@@ -34,8 +34,12 @@ KNAME(sel)(KL m, KV a, KV b)
     return (KV)(((KL)a & m) | ((KL)b & ~m));
 }
 
-/* 1 when a lane of m is set: one test of the lanes' sign bits on x86-64
- * (a mask is all ones or all zeros in each lane), else the lanes' OR. */
+/* 1 when a lane of m is set.  A mask is all ones or all zeros in each
+ * lane, so on x86-64 one instruction says it: vptestmq (any bit) on
+ * AVX-512, vmovmskpd (the sign bits) on AVX2; elsewhere the lanes' OR,
+ * folded in halves.  Measured (bench-batch, 8 lanes, AVX-512): the fold's
+ * three shuffles and ORs, three times a step, were 3-4 % of the lanes'
+ * time without impacts. */
 static inline __attribute__((always_inline)) int
 KNAME(any)(KL m)
 {
@@ -44,6 +48,16 @@ KNAME(any)(KL m)
 #elif VW == 4 && defined(IB_X86)
     return _mm256_movemask_pd((__m256d)m) != 0;
 #else
+#if VW == 8
+    m |= __builtin_shuffle(m, (KL){4, 5, 6, 7, 0, 1, 2, 3});
+#endif
+#if VW >= 4
+    m |= __builtin_shuffle(m, (KL){2, 3, 0, 1
+#if VW == 8
+                                       , 6, 7, 4, 5
+#endif
+                                   });
+#endif
     return (m[0] | m[1]) != 0;
 #endif
 }

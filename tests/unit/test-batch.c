@@ -378,8 +378,11 @@ check_studies(void)
             int nd = -1, rc = map_init(&b2, &ms, &p, &e);
             if (rc == SD_OK)
                 rc = map_run(&b2, &env, &e);
-            ok(rc == SD_OK && map_equal(&a, &b2, &nd), "map at 3 lanes, %d thread%s: the same "
-               "cells (%d differ)", th, th > 1 ? "s" : "", nd);
+            /* The comparison before the message reads nd (the order in
+             * which a call's arguments are evaluated is unspecified). */
+            const int eq = rc == SD_OK && map_equal(&a, &b2, &nd);
+            ok(eq, "map at 3 lanes, %d thread%s: the same cells (%d differ)", th,
+               th > 1 ? "s" : "", nd);
             if (rc == SD_OK)
                 map_free(&b2);
         }
@@ -411,8 +414,9 @@ check_studies(void)
         int nd = -1, rc = basins_init(&bb, &bs, &pb, &e);
         if (rc == SD_OK)
             rc = basins_run(&bb, &env, &e);
-        ok(rc == SD_OK && basins_equal(&ba, &bb, &nd), "basins with early exits at 8 lanes, 2 "
-           "threads: the same cells (%d differ, %ld exited early)", nd, (long)ba.exited);
+        const int eq = rc == SD_OK && basins_equal(&ba, &bb, &nd);
+        ok(eq, "basins with early exits at 8 lanes, 2 threads: the same cells (%d differ, %ld "
+           "exited early)", nd, (long)ba.exited);
         if (rc == SD_OK)
             basins_free(&bb);
         basins_free(&ba);
