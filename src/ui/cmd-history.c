@@ -45,7 +45,7 @@ plot_history(struct session *s, int var, const struct cmd_args *a)
      * and the force in N; k and the mode as they are. */
     double sc[4];
     const int eng = dyn_eng_scales(s, sc);
-    const double kt = eng ? sc[0] : 1.0, ky = eng && var < 3 ? sc[1 + var] : 1.0;
+    const double kt = sc[0], ky = var < 3 ? sc[1 + var] : 1.0;
     double *x = xmalloc(2 * nh * sizeof *x), *y = xmalloc(2 * nh * sizeof *y);
     size_t n = 0;
     for (size_t i = 0; i < nh; i++) {

@@ -29,7 +29,7 @@ cmd_phase_exec(struct session *s, const struct cmd_args *a)
      * figure draws them. */
     double sc[4];
     const int eng = dyn_eng_scales(s, sc);
-    const double kx = eng ? sc[1] : 1.0, kv = eng ? sc[2] : 1.0;
+    const double kx = sc[1], kv = sc[2];
     double *x = xmalloc(nh * sizeof *x), *v = xmalloc(nh * sizeof *v);
     size_t n = 0;
     for (size_t i = 0; i < nh; i++) {

@@ -26,8 +26,8 @@ cmd_poincare_exec(struct session *s, const struct cmd_args *a)
     const int eng = dyn_eng_scales(s, sc);
     double *x = xmalloc((np - p0) * sizeof *x), *v = xmalloc((np - p0) * sizeof *v);
     for (size_t i = p0; i < np; i++) {
-        x[i - p0] = eng ? pt[i].x * sc[1] : pt[i].x;
-        v[i - p0] = eng ? pt[i].v * sc[2] : pt[i].v;
+        x[i - p0] = pt[i].x * sc[1];
+        v[i - p0] = pt[i].v * sc[2];
     }
     tplot_series sr = {x, v, np - p0, TPLOT_SCATTER, 0, '*'};
     dyn_motion dm;

@@ -304,7 +304,7 @@ int
 dyn_eng_scales(const struct session *s, double sc[4])
 {
     const mesh_tables *mt = &s->pipe.mesh;
-    sc[0] = sc[1] = sc[2] = sc[3] = NAN;
+    sc[0] = sc[1] = sc[2] = sc[3] = 1.0;
     if (!sess_units_eng(s) || s->params.backlash_mode != SD_BACKLASH_VALUE
         || !(mt->omega_n > 0.0) || !(mt->k_av > 0.0))
         return 0;

@@ -81,7 +81,8 @@ struct table *dyn_table(struct session *s, const char *name);
 struct table *dyn_table_window(struct session *s, const char *name, const struct dyn_window *w);
 /* With results in engineering units and a backlash (sess_units_eng): the
  * factors from tau, x-bar, x-bar' and a force P-bar to ms, um, m/s and N
- * (MODEL.md 6.7), and 1; else 0 and the factors NaN.  The trajectory and
+ * (MODEL.md 6.7), and 1; else 0 and the factors 1 (the dimensionless
+ * values unchanged, so that a caller multiplies either way).  The trajectory and
  * Poincare tables carry the columns t, dte, vel and F exactly then. */
 int dyn_eng_scales(const struct session *s, double sc[4]);
 

@@ -446,7 +446,7 @@ sweepui_pane_get(struct session *s, sweepui_pane *out)
     }
     /* In engineering units the table's dte column (x D_c in um), as plot
      * bifurcation draws it. */
-    const int cy = t->ncols > 5 && strcmp(t->col[5], "dte") == 0 ? 5 : 1;
+    const int cd = table_column(t, "dte"), cy = cd >= 0 ? cd : 1;
     for (size_t r = 0; r < t->nrows; r++) {
         w->pane_x[r] = t->v[r * (size_t)t->ncols];
         w->pane_y[r] = t->v[r * (size_t)t->ncols + (size_t)cy];
@@ -456,7 +456,7 @@ sweepui_pane_get(struct session *s, sweepui_pane *out)
     out->n = t->nrows;
     out->style = TPLOT_DENSITY;
     snprintf(out->title, sizeof out->title, "Sweep: Poincare x%s over %s %g..%g",
-             cy == 5 ? " [um]" : "", sw->pd->name, t->v[0],
+             cd >= 0 ? " [um]" : "", sw->pd->name, t->v[0],
              t->v[(t->nrows - 1) * (size_t)t->ncols]);
     return 1;
 }

@@ -58,6 +58,15 @@ table_cols(struct table *t, const struct table_coldef *defs)
         table_col(t, d->name, d->unit, d->fmt);
 }
 
+int
+table_column(const struct table *t, const char *name)
+{
+    for (int c = 0; c < t->ncols; c++)
+        if (strcmp(t->col[c], name) == 0)
+            return c;
+    return -1;
+}
+
 void
 table_tagcol(struct table *t, const char *name)
 {

@@ -42,6 +42,8 @@ struct table_coldef {
 void table_cols(struct table *t, const struct table_coldef *defs);
 /* Add a numeric column; fmt is the text-view format ("%.6g" if NULL). */
 void table_col(struct table *t, const char *name, const char *unit, const char *fmt);
+/* The index of numeric column name, or -1. */
+int table_column(const struct table *t, const char *name);
 void table_tagcol(struct table *t, const char *name);
 /* Append a row of ncols values and an optional tag. */
 void table_row(struct table *t, const double *vals, const char *tag);

@@ -10,21 +10,12 @@
 #include "textplot.h"
 #include "util.h"
 
-static int
-column(const struct table *t, const char *name)
-{
-    for (int c = 0; c < t->ncols; c++)
-        if (strcmp(t->col[c], name) == 0)
-            return c;
-    return -1;
-}
-
 int
 tableplot(struct session *s, const struct table *t, const char *xcol, const char *const *ycols,
           int ny, const char *tagprefix)
 {
     static const char marks[] = "*+ox#%";
-    int xc = column(t, xcol);
+    int xc = table_column(t, xcol);
     if (xc < 0 || ny < 1 || ny > 6) {
         sess_error(s, "internal: no column '%s' to plot", xcol);
         return -1;
@@ -40,7 +31,7 @@ tableplot(struct session *s, const struct table *t, const char *xcol, const char
     tplot_series sr[6];
     char legend[400] = "", ylab[200] = "", xlab[80], title[400], pars[200];
     for (int k = 0; k < ny; k++) {
-        int yc = column(t, ycols[k]);
+        int yc = table_column(t, ycols[k]);
         if (yc < 0) {
             free(xs);
             free(ys);

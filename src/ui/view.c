@@ -203,7 +203,7 @@ draw_phase(const struct view *v, int y, int x, int h, int w)
     /* In engineering units (dyn_eng_scales) x in um, x' in m/s. */
     double sc[4];
     const int eng = dyn_eng_scales(s, sc);
-    const double kx = eng ? sc[1] : 1.0, kv = eng ? sc[2] : 1.0;
+    const double kx = sc[1], kv = sc[2];
     const char *title = eng ? "Phase portrait x' [m/s] over x [um], o: Poincare points"
                             : "Phase portrait v(x), o: Poincare points";
     size_t nh = traj_hist_count(&s->tr), h0 = 0;
@@ -248,7 +248,7 @@ draw_poincare(const struct view *v, int y, int x, int h, int w)
     char title[96];
     double sc[4];
     const int eng = dyn_eng_scales(s, sc);
-    const double kx = eng ? sc[1] : 1.0, kv = eng ? sc[2] : 1.0;
+    const double kx = sc[1], kv = sc[2];
     snprintf(title, sizeof title, eng ? "Poincare map x' [m/s] over x [um], %zu points"
                                       : "Poincare map v(x), %zu points", np);
     if (np == 0) {
@@ -274,7 +274,7 @@ draw_force(const struct view *v, int y, int x, int h, int w)
     char title[96];
     double sc[4];
     const int eng = dyn_eng_scales(s, sc);
-    const double kt = eng ? sc[0] : 1.0, kf = eng ? sc[3] : 1.0;
+    const double kt = sc[0], kf = sc[3];
     snprintf(title, sizeof title, eng ? "Force history F [N] over t [ms], last %d periods"
                                       : "Force history P(tau), last %d periods",
              VIEW_FORCE_PERIODS);
