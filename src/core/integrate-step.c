@@ -28,13 +28,20 @@ ig_stage_eval(const gctx *g, double u, model_stage *s)
         c->n++;
 }
 
+/* x'' of the gear pair alone (no pulses, no tangent): ig_grhs's first line. */
+static inline double
+grhs_acc(const gctx *g, const model_stage *s, double x, double v)
+{
+    return s->F - mode_h(g->st->mode, s) * force_xv(g->pw, g->m, g->st, s, x, v);
+}
+
 void
 ig_grhs(const gctx *g, const model_stage *s, const double *y, double *dy)
 {
     const model *m = g->m;
     const integ_state *st = g->st;
     double x = y[0], v = y[1];
-    double a = s->F - mode_h(st->mode, s) * force_xv(g->pw, m, st, s, x, v);
+    double a = grhs_acc(g, s, x, v);
     for (int p = 0; p < g->np; p++) {
         const integ_pulse *q = &st->pulse[p];
         double d = y[2 + 2 * p], dv = y[3 + 2 * p];
@@ -93,9 +100,27 @@ static void
 rk4_from(const gctx *g, double s, const double *y0, const double *k1, const model_stage *p1,
          const model_stage *p2, double *y1)
 {
+    const double s2 = 0.5 * s, s6 = s / 6.0;
+    if (g->dim == 2) {
+        /* The gear pair alone (most trials of the event locator): the same
+         * operations as the loops below for n = 2, without them.  Measured
+         * (bench-batch, perf): the loops and ig_grhs's calls were a third
+         * of the general path's RK4 arithmetic. */
+        const double x = y0[0], v = y0[1];
+        const double xa = x + s2 * k1[0], va = v + s2 * k1[1];
+        const double a2 = grhs_acc(g, p1, xa, va);
+        const double xq = x + s2 * va, vq = v + s2 * a2;
+        const double a3 = grhs_acc(g, p1, xq, vq);
+        const double xc = x + s * vq, vc = v + s * a3;
+        const double a4 = grhs_acc(g, p2, xc, vc);
+        y1[0] = x + s6 * (k1[0] + 2.0 * (va + vq) + vc);
+        y1[1] = v + s6 * (k1[1] + 2.0 * (a2 + a3) + a4);
+        for (int j = 2; j < IG_DIM; j++)
+            y1[j] = 0.0;
+        return;
+    }
     double k2[IG_DIM], k3[IG_DIM], k4[IG_DIM], yt[IG_DIM] = {0.0};
     const int n = g->dim;
-    const double s2 = 0.5 * s, s6 = s / 6.0;
     for (int j = 0; j < n; j++)
         yt[j] = y0[j] + s2 * k1[j];
     ig_grhs(g, p1, yt, k2);
@@ -411,15 +436,14 @@ ig_locate(integ_ws *ws, const gctx *g, int k, double u, const double *y0, double
     double tol = fmax(INTEG_TLOC, 8.0 * DBL_EPSILON * b);
     model_stage ct;
     int side = 0, cb_part = 0;
-    /* The trials of rk4 in the gap or an impact mode without pulses or
-     * tangent need only F (gap) or the mode's side of the stages, and the
-     * event functions read no more; the stage at the final bracket end is
-     * made whole below (the same doubles model_eval gives there). */
+    /* The trials of rk4 without pulses or tangent need only F (the gap) or
+     * the mode's side of the stages (a mesh or an impact mode: its k and
+     * h), and the event functions read no more; the stage at the final
+     * bracket end is made whole below (the same doubles model_eval gives
+     * there).  Measured (bench-batch, perf): a mesh mode's whole stages
+     * were a sixth of the locator's time without impacts. */
     const int st_side = !is_adaptive(ws, g) && g->tan == 0 && g->np == 0
-                                ? (g->st->mode == INTEG_GAP ? -1
-                                   : ig_is_impact(g->st->mode)
-                                       ? ig_side(g->st->mode)
-                                       : STAGE_ALL)
+                                ? ig_side(g->st->mode)   /* -1 in the gap: F alone */
                                 : STAGE_ALL;
     /* rk4's trials share the first stage at (u, y0). */
     const int fixed = !is_adaptive(ws, g);
