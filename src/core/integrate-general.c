@@ -129,13 +129,17 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
     double u = *pu;
     model_stage cu = *pcu, cs1 = cu, cs2 = cu;   /* other side: defined, unused */
     const model_stage *p1, *p2;
-    int done = 0, partial = 0;
+    int done = 0, partial = 0, have_a1 = 0;
+    double a1n = 0.0;
     for (;;) {
         double s = uend - u;
         if (!(s > 0.0))
             break;
         const double x = st->x, v = st->v;
-        const double a1 = imp_acc(g->pw, m, drive, lam, &cu, x, v);
+        /* x'' at the start: the last sub-step's at its end when it was
+         * evaluated there (the same call on the same stage and state). */
+        const double a1 = have_a1 ? a1n : imp_acc(g->pw, m, drive, lam, &cu, x, v);
+        have_a1 = 0;
         int last = 1;
         if (graded) {
             double sub = ep_substep(m, st, u, x, v, a1, s, 2);
@@ -169,15 +173,20 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
         double d0, dd0, d1, dd1;
         impact_deformation(m, st->mode, x, v, &d0, &dd0);
         impact_deformation(m, st->mode, y1[0], y1[1], &d1, &dd1);
-        if (d1 < 0.0 || (!nocap && -dd1 < 0.0 && -dd0 >= 0.0)
-            || impact_bracket(g->pw, m, st, p2, y1[0], y1[1]) < 0.0 || (dd0 < 0.0 && dd1 > 0.0)) {
+        const double br1 = impact_bracket(g->pw, m, st, p2, y1[0], y1[1]);
+        if (d1 < 0.0 || (!nocap && -dd1 < 0.0 && -dd0 >= 0.0) || br1 < 0.0
+            || (dd0 < 0.0 && dd1 > 0.0)) {
             ws->n_sub--;   /* the general loop repeats this trial */
             break;
         }
         /* step_peaks: x'' at the ends is a1 and ae (grhs's), the rates from
          * force_rate; a step with a turn of P goes to step_peaks itself. */
         if (!ws->no_peaks) {
-            const double ae = imp_acc(g->pw, m, drive, lam, p2, y1[0], y1[1]);
+            /* imp_acc at the end, from the bracket just computed there
+             * (impact_bracket and imp_acc's bracket are one expression). */
+            const double ae = p2->F - (drive ? p2->hd : p2->hk) * (drive ? br1 : -br1);
+            a1n = ae;
+            have_a1 = 1;
             const double kdot = (mode_k(st->mode, p2) - mode_k(st->mode, &cu)) / s;
             double P0, P1, dP0, dP1;
             ig_force_rate(g->pw, m, st, &cu, y0, a1, kdot, &P0, &dP0);
