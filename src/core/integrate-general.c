@@ -131,6 +131,12 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
     const model_stage *p1, *p2;
     int done = 0, partial = 0, have_a1 = 0;
     double a1n = 0.0;
+    /* The sub-steps' ends as the general path's packed states.  Their
+     * dimension is 2 here (no pulses, no tangent: ig_pack's g->dim), so
+     * what they are passed to reads x and x' alone; the rest is left
+     * unset.  Zeroing all IG_DIM doubles (rep stos, twice a sub-step) was
+     * a sixth of this loop's time (perf, bench-batch, boundary impacts). */
+    double y0[IG_DIM], y1[IG_DIM];
     for (;;) {
         double s = uend - u;
         if (!(s > 0.0))
@@ -166,7 +172,8 @@ graded_run(integ_ws *ws, const gctx *g, integ_state *st, const model_ivl *iv, do
         const double a3 = imp_acc(g->pw, m, drive, lam, p1, xq, vq);
         const double xc = x + s * vq, vc = v + s * a3;
         const double a4 = imp_acc(g->pw, m, drive, lam, p2, xc, vc);
-        double y0[IG_DIM] = {x, v}, y1[IG_DIM] = {0.0};
+        y0[0] = x;
+        y0[1] = v;
         y1[0] = x + s6 * (v + 2.0 * (va + vq) + vc);
         y1[1] = v + s6 * (a1 + 2.0 * (a2 + a3) + a4);
         /* The events of the general loop (evf, graze_step) at this end. */
