@@ -757,11 +757,19 @@ map_ranges(struct session *s, const struct table *t, const struct plot_args *a, 
  * many entries), an entry is its sample (4 em with the gaps) and its text
  * (0.6 em a character), a line 1.25 em of the labels' font (gnuplot
  * spaces the key's lines by the terminal's font, not the key's; measured
- * on 800x600 paper figures).  Beside the plot when one or two columns of
- * it fit in 40 % of the width and the height of the frame; beneath
- * otherwise, in as many columns as fit across and no more than 30 % of the
- * height.  The frame's share of the width and height left: *frame,
- * *frame_h. */
+ * on 800x600 paper figures).  Those are pngcairo's, which measures the
+ * font.  gnuplot's svg terminal cannot measure it and takes a character
+ * as 0.7 em wide and a line as 1.5 em high (ascent 0.9, descent 0.25,
+ * leading 0.35: svg.trm), so there a character is 0.7 em and a line
+ * 1.25 * 1.5 / 1.14 em, 1.14 em being pngcairo's line (1.25 / 1.1, the
+ * key's spacing).  With pngcairo's sizes, a key of ten classes that fits
+ * in a PNG was too tall for the same SVG: gnuplot split it into two
+ * columns, the columns took the frame's width and gnuplot refused the
+ * figure ("canvas area too small").  Beside the plot when one or two
+ * columns of it fit in 40 % of the width and the height of the frame;
+ * beneath otherwise, in as many columns as fit across and no more than
+ * 30 % of the height.  The frame's share of the width and height left:
+ * *frame, *frame_h. */
 static void
 map_key(struct gp *g, const struct gp_target *tg, const struct map_classes *mc,
         const struct figure *f, double *frame, double *frame_h)
@@ -780,11 +788,13 @@ map_key(struct gp *g, const struct gp_target *tg, const struct map_classes *mc,
         longest = text_chars(f->sr[i].title) > longest ? text_chars(f->sr[i].title) : longest;
         entries += f->sr[i].title[0] != '\0';
     }
+    const int svg = tg->term == GP_TERM_SVG;
+    const double cw = svg ? 0.7 : 0.6, lh = svg ? 1.25 * 1.5 / (1.25 / 1.1) : 1.25;
     *frame = 0.7;
     *frame_h = 0.7;
     for (double ks = 0.85; ks > 0.5; ks -= 0.05) {
-        double kem = ks * em, colw = (0.6 * (double)longest + 4.0) * kem;
-        int rows_fit = (int)((h - 6.5 * em) / (1.25 * em));
+        double kem = ks * em, colw = (cw * (double)longest + 4.0) * kem;
+        int rows_fit = (int)((h - 6.5 * em) / (lh * em));
         rows_fit = rows_fit < 1 ? 1 : rows_fit;
         int cols = (entries + rows_fit - 1) / rows_fit;
         int across = (int)(0.95 * w / colw);
@@ -799,12 +809,12 @@ map_key(struct gp *g, const struct gp_target *tg, const struct map_classes *mc,
             *frame_h = 1.0 - 6.0 * em / h;
             return;
         }
-        if (below * 1.25 * em <= 0.3 * h || last) {
+        if (below * lh * em <= 0.3 * h || last) {
             gp_printf(g, "set key outside bottom center vertical Left reverse noopaque nobox "
                          "samplen 1.5 spacing 1.1 maxrows %d font \",%.3g\"\n", below,
                       ks * gp_font_points(tg));
             *frame = 1.0 - 7.5 * em / w;
-            *frame_h = 1.0 - (6.0 * em + below * 1.25 * em) / h;
+            *frame_h = 1.0 - (6.0 * em + below * lh * em) / h;
             return;
         }
     }
