@@ -244,9 +244,17 @@ set figure_style screen; plot map to mls.png"
     done
     ok "map: the parameters in the title, not the map's two (omega, Fm)" \
        "grep -q '^set title \".*= 0.15' ml.gp && ! grep '^set title' ml.gp | grep -q 'F}_m =\|$omega} ='"
-    ok "map: the key outside the frame, one entry per class in the order of the period" \
-       "grep -q '^set key outside' m.gp && grep -o 'title \"[^\"]*\"' m.gp | tr '\n' ' ' \
-        | grep -q 'P-1.*P-2.*P-3.*quasi-periodic.*chaos.*converging.*unresolved'"
+    # The classes of the map's own legend (the first block `map` printed)
+    # against the figure's key: the same entries, in the order of the
+    # period (P-n by n, then quasi-periodic, chaos, converging, unresolved).
+    awk '/^legend \(/ { n++; next } n == 1 && /^  [^ ] / { sub(/^  [^ ] /, ""); sub(/ \([0-9]+\)$/, ""); print; next }
+         n == 1 { exit }' out > legend.txt
+    grep -v '^set title' m.gp | grep -o 'title "[^"]*"' | sed 's/^title "//; s/"$//' > key.txt
+    ranked() { awk '/^P-[0-9]+$/ { r = substr($0, 3) + 0 } $0 == "quasi-periodic" { r = 1e6 }
+                    $0 == "chaos" { r = 2e6 } $0 == "converging" { r = 3e6 } $0 == "unresolved" { r = 4e6 }
+                    { if (NR > 1 && r <= last) bad = 1; last = r } END { exit bad || NR < 3 }' "$1"; }
+    ok "map: the key outside the frame, one entry per class of the map in the order of the period ($(tr '\n' ',' < key.txt))" \
+       "grep -q '^set key outside' m.gp && cmp -s legend.txt key.txt && ranked key.txt"
     ok "lyap map: the exponent's classes typeset (lambda_1, the relation as a sign)" \
        "grep -qF 'title \"|{/:Italic $lambda}_1| $le 0.01\"' ml.gp && ! grep -q 'title \"[^\"]*lambda' ml.gp"
     ok "narrow map: x ticks 0.2 apart or more, no labels run together" \

@@ -155,6 +155,7 @@ main(void)
         return 1;
     }
     traj_init(&t);
+    double r3 = NAN;   /* the P-3's own residual */
     if (analyse(&p, &pl.mesh, 700, &m, &t, &pi) == 0) {
         printf("# item 4: p %d resid %.3g (period_tol %.3g)\n", pi.p, pi.resid, pi.tol);
         ok(pi.p == 3, "rk8pd tol 1e-12: P-3 at the default period_tol");
@@ -163,25 +164,33 @@ main(void)
          * step carried over).  1e-11 leaves a factor 10 and fails the old
          * behaviour by a factor 17. */
         ok(pi.resid < 1e-11, "the P-3 recurs to %.3g < 1e-11", pi.resid);
+        if (pi.p == 3)
+            r3 = pi.resid;
     } else {
         ok(0, "item 4 trajectory");
     }
     /* period_tol is the period tolerance, tol is not.  With the spline
-     * tables this P-3 recurs to round-off (4.4e-16 measured; 9.7e-13 with the
-     * linear tables), below even the smallest period_tol, so the check is
-     * that the decision follows period_tol: the tolerance applied is
-     * period_tol D whatever tol says, and P-3 is reported exactly when its
-     * residual is below it. */
-    p.period_tol = 1e-15;
-    p.tol = 1e-3;             /* the integrator's tolerance: not read here */
-    rc = model_build(&m, &p, &pl.geom, &pl.mesh, &e);
-    if (rc == SD_OK)
-        rc = period_analyse(&t, &m, &pi, &e);
-    printf("# period_tol 1e-15: rc %d p %d tol %.3g resid %.3g converging %d\n", rc, pi.p,
-           pi.tol, pi.resid, pi.fit.converging);
-    ok(rc == SD_OK && pi.tol == 1e-15 * m.D && (pi.p == 3) == (pi.resid < pi.tol),
-       "period_tol 1e-15 (tol 1e-3) is the tolerance applied; P-3 iff its residual %.3g is "
-       "below it (found %d)", pi.resid, pi.p);
+     * tables this P-3 recurs to round-off (4.4e-16 measured; 2.3e-15 with
+     * a first guess of the event locator that differed in its last bits;
+     * 9.7e-13 with the linear tables), at or below the smallest
+     * period_tols, so the check is that the decision follows period_tol:
+     * the tolerance applied is period_tol D whatever tol says, and P-3 is
+     * reported exactly when its own residual r3 is below it.  Two
+     * period_tols on either side of round-off: the test held for one only
+     * while r3 happened to fall below 1e-15. */
+    const double ptol[2] = {1e-15, 1e-13};
+    for (int k = 0; k < 2; k++) {
+        p.period_tol = ptol[k];
+        p.tol = 1e-3;             /* the integrator's tolerance: not read here */
+        rc = model_build(&m, &p, &pl.geom, &pl.mesh, &e);
+        if (rc == SD_OK)
+            rc = period_analyse(&t, &m, &pi, &e);
+        printf("# period_tol %g: rc %d p %d tol %.3g resid %.3g converging %d (P-3's %.3g)\n",
+               ptol[k], rc, pi.p, pi.tol, pi.resid, pi.fit.converging, r3);
+        ok(rc == SD_OK && pi.tol == ptol[k] * m.D && isfinite(r3) && (pi.p == 3) == (r3 < pi.tol),
+           "period_tol %g (tol 1e-3) is the tolerance applied; P-3 iff its residual %.3g is "
+           "below it (found %d)", ptol[k], r3, pi.p);
+    }
     p.period_tol = 0.0;
     ok(model_build(&m, &p, &pl.geom, &pl.mesh, &e) == SD_EINVAL, "period_tol 0 refused: %s", e.msg);
     traj_free(&t);
