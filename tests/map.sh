@@ -151,10 +151,10 @@ if command -v "$GP" > /dev/null 2>&1 && "$GP" -e 'set terminal pngcairo' < /dev/
     # was too tall for the SVG, gnuplot split it into columns too wide for
     # the canvas and refused the figure (900x400 and 1200x500 did).
     "$S" -b --no-init -c "map load j1.map; plot map to w1.svg --size 900x400; \
-plot map to w2.svg --size 1200x500; plot map to w3.svg --size 400x300; \
+plot map to w2.svg --size 1200x500; plot map to w3.svg --size 400x300; plot map to w4.svg --size 700x350; \
 plot map to w1.png --size 900x400; plot map to w2.png --size 1200x500" > /dev/null 2> ep
     ok "plot map to SVG and PNG, wide and small: the key fits, no refused figure" \
-       "[ $? = 0 ] && [ -s w1.svg ] && [ -s w2.svg ] && [ -s w3.svg ] && [ -s w1.png ] && [ ! -s ep ]" \
+       "[ $? = 0 ] && [ -s w1.svg ] && [ -s w2.svg ] && [ -s w3.svg ] && [ -s w4.svg ] && [ -s w1.png ] && [ ! -s ep ]" \
         || sed 's/^/# /' ep
 else
     n=$((n + 1)); echo "ok $n - plot map to FILE.png and .svg # SKIP gnuplot with pngcairo not found"

@@ -757,12 +757,13 @@ map_ranges(struct session *s, const struct table *t, const struct plot_args *a, 
  * many entries), an entry is its sample (4 em with the gaps) and its text
  * (0.6 em a character), a line 1.25 em of the labels' font (gnuplot
  * spaces the key's lines by the terminal's font, not the key's; measured
- * on 800x600 paper figures).  Those are pngcairo's, which measures the
- * font.  gnuplot's svg terminal cannot measure it and takes a character
- * as 0.7 em wide and a line as 1.5 em high (ascent 0.9, descent 0.25,
- * leading 0.35: svg.trm), so there a character is 0.7 em and a line
- * 1.25 * 1.5 / 1.14 em, 1.14 em being pngcairo's line (1.25 / 1.1, the
- * key's spacing).  With pngcairo's sizes, a key of ten classes that fits
+ * on 800x600 paper figures), the title, tick labels and axis labels
+ * 6.5 em of the height.  Those are pngcairo's, which measures the font.
+ * gnuplot's svg terminal cannot measure it and takes a character as 0.7
+ * em wide and a line as 1.5 em high (ascent 0.9, descent 0.25, leading
+ * 0.35: svg.trm), against pngcairo's 0.6 em and 1.14 em (1.25 / 1.1, the
+ * key's spacing), so for SVG every width in characters is 0.7 / 0.6 of
+ * pngcairo's and every height in lines 1.5 / 1.14 of it.  With pngcairo's sizes, a key of ten classes that fits
  * in a PNG was too tall for the same SVG: gnuplot split it into two
  * columns, the columns took the frame's width and gnuplot refused the
  * figure ("canvas area too small").  Beside the plot when one or two
@@ -788,13 +789,20 @@ map_key(struct gp *g, const struct gp_target *tg, const struct map_classes *mc,
         longest = text_chars(f->sr[i].title) > longest ? text_chars(f->sr[i].title) : longest;
         entries += f->sr[i].title[0] != '\0';
     }
+    /* svg: every line (the key's, the title's, the tick labels' and the
+     * axis labels') vs times pngcairo's height, every character hs times
+     * its width. */
     const int svg = tg->term == GP_TERM_SVG;
-    const double cw = svg ? 0.7 : 0.6, lh = svg ? 1.25 * 1.5 / (1.25 / 1.1) : 1.25;
+    const double vs = svg ? 1.5 / (1.25 / 1.1) : 1.0, hs = svg ? 0.7 / 0.6 : 1.0;
+    const double cw = 0.6 * hs, lh = 1.25 * vs;
     *frame = 0.7;
     *frame_h = 0.7;
     for (double ks = 0.85; ks > 0.5; ks -= 0.05) {
         double kem = ks * em, colw = (cw * (double)longest + 4.0) * kem;
-        int rows_fit = (int)((h - 6.5 * em) / (lh * em));
+        /* svg: one line more of slack, as these are svg.trm's sizes
+         * scaled, not measured (700x350 with four classes was refused
+         * without it). */
+        int rows_fit = (int)((h - 6.5 * vs * em - (svg ? lh * em : 0.0)) / (lh * em));
         rows_fit = rows_fit < 1 ? 1 : rows_fit;
         int cols = (entries + rows_fit - 1) / rows_fit;
         int across = (int)(0.95 * w / colw);
@@ -805,16 +813,16 @@ map_key(struct gp *g, const struct gp_target *tg, const struct map_classes *mc,
             gp_printf(g, "set key outside right top vertical Left reverse noopaque nobox "
                          "samplen 1.5 spacing 1.1 maxrows %d font \",%.3g\"\n",
                       (entries + cols - 1) / cols, ks * gp_font_points(tg));
-            *frame = 1.0 - (6.5 * em + cols * colw) / w;
-            *frame_h = 1.0 - 6.0 * em / h;
+            *frame = 1.0 - (6.5 * hs * em + cols * colw) / w;
+            *frame_h = 1.0 - 6.0 * vs * em / h;
             return;
         }
         if (below * lh * em <= 0.3 * h || last) {
             gp_printf(g, "set key outside bottom center vertical Left reverse noopaque nobox "
                          "samplen 1.5 spacing 1.1 maxrows %d font \",%.3g\"\n", below,
                       ks * gp_font_points(tg));
-            *frame = 1.0 - 7.5 * em / w;
-            *frame_h = 1.0 - (6.0 * em + below * lh * em) / h;
+            *frame = 1.0 - 7.5 * hs * em / w;
+            *frame_h = 1.0 - (6.0 * vs * em + below * lh * em) / h;
             return;
         }
     }
