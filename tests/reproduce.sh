@@ -395,9 +395,14 @@ reading names (doc/MODEL.md §7, "Counts of consecutive boundary impacts"; a
 '+' marks a run still open at the end, which never ended); the score counts
 the thirteen findings of Table 9 and sections 4.4 and 4.7.  Which reading is
 the default and why, and what was tried for the findings no reading
-reaches: doc/MODEL.md §6.6.  Table 9 case 3 starts from rest in a long
-chaotic transient: whether a reading ends there in chaos changes with the
-integrator's last digits, so read that row as fragile.
+reaches: doc/MODEL.md §6.6.  Some verdicts depend on the integrator's
+last digits: a change of the located event times below 1e-13 (a fix to
+the event locator's first guess) changed 64 rows of this report and one
+**yes**.  Those were the runs that end in a long chaotic transient or in
+one of several coexisting attractors: Table 9 cases 3 and 4, the counts of
+4.4 and 4.7 from the no-impact attractor, and most of Table 10's critical
+values.  Read those rows as fragile: their verdicts say which attractor
+one run reached, not what the model does.
 
 **Start protocol** (doc/MODEL.md §7.5, column "start").  The paper never
 states its initial conditions; the only start it describes is the start-up

@@ -315,13 +315,23 @@ ig_hermite_guess(const model *m, int k, const double *y0, const double *y1, doub
     for (int it = 0; it < 30; it++) {
         double f = ((a3 * th + a2) * th + a1) * th + a0;
         double df = (3.0 * a3 * th + 2.0 * a2) * th + a1;
+        /* At the root, or a Newton step below the tolerance: done.  (Both
+         * used to fall to the bisection below, because th itself had just
+         * become the bracket's end, and the guess then crept back by
+         * halvings: at 256 steps half of all guesses took 10 to 30
+         * iterations and ended up to 1e-12 of the step short of the root
+         * they had already found.) */
+        if (f == 0.0)
+            return th * s;
+        double tn = df != 0.0 ? th - f / df : -1.0;
+        if (df != 0.0 && fabs(tn - th) < 1e-14 && tn >= 0.0 && tn <= 1.0)
+            return tn * s;
         if ((f < 0.0) == (flo < 0.0)) {
             lo = th;
             flo = f;
         } else {
             hi = th;
         }
-        double tn = df != 0.0 ? th - f / df : -1.0;
         if (!(tn > lo && tn < hi))
             tn = 0.5 * (lo + hi);
         if (fabs(tn - th) < 1e-14)
