@@ -91,7 +91,10 @@ ok "load, export and plot script succeed" "[ $r = 0 ] && [ ! -s e5 ]"
 sed -n '/^sweep omega.*(Fm=/,$p' lt | grep -v '^wrote b.gp (gnuplot script, ' > lt2
 sed -n '/^sweep omega.*(Fm=/,$p' t2 > t22
 ok "the loaded sweep prints the same table" "cmp -s lt2 t22"
-ok "plot script says what it wrote" "[ \"\$(tail -n 1 lt)\" = 'wrote b.gp (gnuplot script, 1 curve, 1230 points)' ]"
+# 41 x 30 Poincare points, and the exponents of the two non-periodic points
+# that lie between periodic ones, drawn as points (a line of one value is
+# not drawn).
+ok "plot script says what it wrote" "[ \"\$(tail -n 1 lt)\" = 'wrote b.gp (gnuplot script, 1 curve, 1232 points)' ]"
 ok "export sweep: 41 rows, the swept value first" \
    "[ \$(grep -vc '^#\|^omega' s.csv) = 41 ] && grep -q '^omega,dir,status,period,class,lambda' s.csv"
 ok "export bifurcation: 30 Poincare points per point" "[ \$(grep -vc '^#' b.dat) = 1230 ]"

@@ -296,9 +296,9 @@ write_plot(struct gp *g, struct figure *f, int lambda)
         struct series *sr = &f->sr[i];
         if (sr->lambda != lambda)
             continue;
-        double sc = f->scale[sr->y2];
+        double sc = lambda ? f->lscale : f->scale[sr->y2];
         char using[48];
-        if (sc != 1.0 && !lambda)
+        if (sc != 1.0)
             snprintf(using, sizeof using, "1:($2/%.0e)", sc);
         else
             snprintf(using, sizeof using, "1:2");
@@ -1151,13 +1151,29 @@ figure_two_panels(struct gp *g, const struct gp_target *tg, const struct plot_sp
     axis_label(label, sizeof label, sp->xlabel, t, pc->x, 1.0);
     gp_printf(g, "set xlabel ");
     gp_quote(g, label);
-    /* The exponent is a rate per unit of the dimensionless time tau. */
-    gp_printf(g, "\nset ylabel \"{/:Italic \xce\xbb}_1 (1/{/:Italic \xcf\x84})\"\n"
-                 "set xzeroaxis lt 0 lc rgb \"#606060\" lw 1\n");
+    /* The exponent is a rate per unit of the dimensionless time tau; below
+     * 0.01 (or from 10^4) in a power of ten, as the diagram's axis is, so
+     * that its tick labels leave the label room. */
+    const double ls = f->lscale;
+    char unit[40] = "1";
+    if (ls != 1.0)
+        snprintf(unit, sizeof unit, "10^{%d}", (int)lround(log10(ls)));
+    gp_printf(g, "\nset ylabel \"{/:Italic \xce\xbb}_1 (%s/{/:Italic \xcf\x84})\"\n"
+                 "set xzeroaxis lt 0 lc rgb \"#606060\" lw 1\n", unit);
     /* Three or four ticks on the short panel. */
     struct extent le;
     panel_extent(f, 1, &le);
+    le.ylo[0] /= ls;
+    le.yhi[0] /= ls;
     double lr = fmax(le.yhi[0], 0.0) - fmin(le.ylo[0], 0.0);
+    if (le.ylo[0] == le.yhi[0]) {
+        /* One value (or one for all): its range from 0, whose line is
+         * drawn, as gnuplot cannot scale to a range of no height. */
+        double c = le.yhi[0], pad = 0.15 * (lr > 0 ? lr : 1.0);
+        gp_printf(g, "set yrange [%.6g:%.6g]\n", fmin(c, 0.0) - pad, fmax(c, 0.0) + pad);
+        if (lr == 0)
+            lr = 2.0 * pad;
+    }
     if (lr > 0) {
         double raw = lr / 3.0, p = pow(10.0, floor(log10(raw)));
         double st = raw / p < 1.5 ? p : raw / p < 3.5 ? 2 * p : raw / p < 7.5 ? 5 * p : 10 * p;
@@ -1206,6 +1222,7 @@ write_figure(struct session *s, struct gp *g, const struct gp_target *tg,
         return -1;
     f->scale[0] = axis_scale(f, 0, 0);
     f->scale[1] = axis_scale(f, 1, 0);
+    f->lscale = axis_scale(f, 0, 1);
     if (figure_zoom_holds(s, a, f) != 0)
         return -1;
     write_blocks(g, f);

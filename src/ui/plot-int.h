@@ -145,6 +145,7 @@ struct figure {
     struct series sr[PLOT_MAX_SERIES];
     int n;
     double scale[2];          /* the y and y2 values are divided by these (powers of ten) */
+    double lscale;            /* and the exponent panel's (write_figure sets all three) */
     int curves;               /* drawn as lines */
     size_t points;            /* drawn as points */
 };

@@ -680,5 +680,23 @@ lambda_series(struct figure *f, const struct table *t, int cx)
             else
                 series_break(sr);
         }
+        /* Without --lyap a sweep has exponents only at its non-periodic
+         * points: one between periodic ones is a line of no length, so the
+         * values with no neighbour are also drawn as points. */
+        struct series *iso = NULL;
+        for (size_t j = 0; j < sr->n; j++) {
+            if (!isfinite(sr->x[j]) || (j > 0 && isfinite(sr->x[j - 1]))
+                || (j + 1 < sr->n && isfinite(sr->x[j + 1])))
+                continue;
+            if (iso == NULL) {
+                char pw[80];
+                snprintf(pw, sizeof pw, "with points lt %d pt 7 ps 0.6", k + 1);
+                if ((iso = series_add(f, "", pw)) == NULL)
+                    return;
+                iso->lambda = 1;
+                iso->points = 1;
+            }
+            series_point(iso, sr->x[j], sr->y[j]);
+        }
     }
 }
