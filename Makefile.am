@@ -452,9 +452,13 @@ dist-hook:
 	  $(distdir)/tests/fuzz/
 	chmod -R u+w $(distdir)/tests
 CLEANFILES = tests/valgrind-suite.log
+# The fuzzers' working corpus and findings are hours of machine time, not
+# build products: make clean keeps them (a rebuild with other flags needs a
+# clean), make distclean removes them.
 clean-local:
-	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out paper-figures tests/fuzz/corpus \
-	  tests/fuzz/findings
+	-rm -rf tests/cli/*.out tests/cli/*.stderr tests/out paper-figures
+distclean-local:
+	-rm -rf tests/fuzz/corpus tests/fuzz/findings
 
 # ===================== The reproduction report =====================
 # doc/REPRODUCTION.md: every finding of data/paper under every shipped
