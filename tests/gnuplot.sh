@@ -190,13 +190,18 @@ ok "bifurcation: 201 values on half the width, the smallest point (ps 0.2)" \
 # from 0 (gnuplot cannot scale to one value: "empty y range"), in units of
 # 10^-3 so that its tick labels leave the axis label room.
 run "set Fm 0.1 xi 0.15 eps 0.2 mesh_stiffness square; sweep omega 0.686 0.692 7; \
-plot bifurcation to b7.png; plot bifurcation to b7.png script b7.gp"
+plot bifurcation to b7.png; plot bifurcation to b7.png script b7.gp; plot bifurcation to b7.svg"
 ok "bifurcation, one exponent: rendered without gnuplot's warnings" \
    "[ $rc = 0 ] && is_png b7.png && ! grep -q 'empty' err && [ ! -s err ]" || show_err
 ok "bifurcation, one exponent: drawn as a point, range from 0, in 10^-3" \
    "grep -q '^set ylabel \"{/:Italic $lambda}_1 (10^{-3}/{/:Italic $tau})\"' b7.gp \
     && grep -q '^set yrange \[-0.1588[0-9]*:1.2176[0-9]*\]' b7.gp \
     && grep -q 'using 1:(\$2/1e-03) with points lt 1 pt 7 ps 0.6 title \"\"' b7.gp"
+# gnuplot's svg terminal leaves out text that falls off the canvas: the
+# two panels' margins must hold svg.trm's wider characters and taller lines
+# (with pngcairo's, the x label and the exponent's label were missing).
+ok "bifurcation in SVG: the x label and the exponent's label are drawn" \
+   "svg_ok b7.svg && grep -q '>$omega<' b7.svg && grep -q '>$lambda<' b7.svg"
 
 # The window of histories: the kept periods by default, --periods N the
 # last N, --from M --periods N those; the title says which, and the data

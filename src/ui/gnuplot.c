@@ -239,6 +239,23 @@ gp_font_points(const struct gp_target *t)
     return floor(2.0 * w * GP_PAPER_EM / GP_COLUMN_POINTS / px_per_pt + 0.5) / 2.0;
 }
 
+/* gnuplot's svg terminal cannot measure text: it takes a character as
+ * 0.7 em wide and a line as 1.5 em high (ascent 0.9, descent 0.25, leading
+ * 0.35: svg.trm), where pngcairo and pdfcairo measure the font, about
+ * 0.6 em a character and 1.25 / 1.1 em a line at the key's spacing 1.1.
+ * The viewer then draws the text in its font, but gnuplot has placed it
+ * by those sizes: on svg a key's box and the room left of a y axis's tick
+ * labels for its label are that much larger than the layouts (measured
+ * on pngcairo) expect.  Centred text (a title, x tick labels) is not:
+ * only its centre is placed. */
+void
+gp_text_scale(const struct gp_target *t, double *hs, double *vs)
+{
+    const int svg = t->term == GP_TERM_SVG;
+    *hs = svg ? 0.7 / 0.6 : 1.0;
+    *vs = svg ? 1.5 / (1.25 / 1.1) : 1.0;
+}
+
 double
 gp_line_scale(const struct gp_target *t)
 {

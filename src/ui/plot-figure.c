@@ -145,11 +145,12 @@ place_key(struct gp *g, const struct gp_target *tg, const struct figure *f, int 
     if (two && !lambda)
         frame_h = fmax(0.1 * h, 0.66 * frame_h - 0.6 * em);
     size_t count[4];
-    double kw = 0, kh = 0;
+    double kw = 0, kh = 0, hs, vs;
+    gp_text_scale(tg, &hs, &vs);
     for (int cols = 1; cols <= (entries > 3 ? 2 : 1); cols++) {
         int rows = (entries + cols - 1) / cols;
-        kw = fmin(0.95, cols * (0.55 * (double)longest + 3.0) * em / (0.75 * w));
-        kh = fmin(0.9, (1.25 * rows + 0.5) * em / frame_h);
+        kw = fmin(0.95, cols * (0.55 * hs * (double)longest + 3.0) * em / (0.75 * w));
+        kh = fmin(0.9, (1.25 * rows * vs + 0.5) * em / frame_h);
         corner_counts(f, lambda, &e, kw, kh, count);
         for (int c = 0; c < 4; c++)
             if (count[c] == 0) {
@@ -459,7 +460,8 @@ write_bars(struct session *s, struct gp *g, const struct gp_target *tg,
 
 /* Characters of the title's font that fit across a share frac of the
  * target: a character is about 0.55 em wide, the title's em 0.85 of the
- * labels'. */
+ * labels'.  Also on svg: the title is centred, so its width is the
+ * viewer's font's, not svg.trm's guess (gp_text_scale). */
 static int
 title_chars(const struct gp_target *tg, double frac)
 {
@@ -758,15 +760,12 @@ map_ranges(struct session *s, const struct table *t, const struct plot_args *a, 
  * (0.6 em a character), a line 1.25 em of the labels' font (gnuplot
  * spaces the key's lines by the terminal's font, not the key's; measured
  * on 800x600 paper figures), the title, tick labels and axis labels
- * 6.5 em of the height.  Those are pngcairo's, which measures the font.
- * gnuplot's svg terminal cannot measure it and takes a character as 0.7
- * em wide and a line as 1.5 em high (ascent 0.9, descent 0.25, leading
- * 0.35: svg.trm), against pngcairo's 0.6 em and 1.14 em (1.25 / 1.1, the
- * key's spacing), so for SVG every width in characters is 0.7 / 0.6 of
- * pngcairo's and every height in lines 1.5 / 1.14 of it.  With pngcairo's sizes, a key of ten classes that fits
- * in a PNG was too tall for the same SVG: gnuplot split it into two
- * columns, the columns took the frame's width and gnuplot refused the
- * figure ("canvas area too small").  Beside the plot when one or two
+ * 6.5 em of the height.  Those are pngcairo's, which measures the font;
+ * on svg every width in characters and every height in lines is scaled
+ * by gp_text_scale (gnuplot.c).  With pngcairo's sizes, a key of ten
+ * classes that fits in a PNG was too tall for the same SVG: gnuplot split
+ * it into two columns, the columns took the frame's width and gnuplot
+ * refused the figure ("canvas area too small").  Beside the plot when one or two
  * columns of it fit in 40 % of the width and the height of the frame;
  * beneath otherwise, in as many columns as fit across and no more than
  * 30 % of the height.  The frame's share of the width and height left:
@@ -793,7 +792,8 @@ map_key(struct gp *g, const struct gp_target *tg, const struct map_classes *mc,
      * axis labels') vs times pngcairo's height, every character hs times
      * its width. */
     const int svg = tg->term == GP_TERM_SVG;
-    const double vs = svg ? 1.5 / (1.25 / 1.1) : 1.0, hs = svg ? 0.7 / 0.6 : 1.0;
+    double hs, vs;
+    gp_text_scale(tg, &hs, &vs);
     const double cw = 0.6 * hs, lh = 1.25 * vs;
     *frame = 0.7;
     *frame_h = 0.7;
@@ -1133,9 +1133,14 @@ figure_two_panels(struct gp *g, const struct gp_target *tg, const struct plot_sp
      * the tick labels and the x label below (4.2 em), the title above. */
     struct extent e;
     panel_extent(f, 0, &e);
-    double lm = fmin(0.3, 5.6 * em / fw);
-    double bm = fmin(0.3, 4.2 * em / h);
-    double gap = 0.6 * em / h, split = bm + 0.34 * (tm - bm);
+    /* On svg wider and taller, as svg.trm lays text out (gp_text_scale):
+     * with pngcairo's margins gnuplot's svg terminal left out the x label
+     * and the exponent's y label, which fell off the canvas. */
+    double hs, vs;
+    gp_text_scale(tg, &hs, &vs);
+    double lm = fmin(0.3, 5.6 * hs * em / fw);
+    double bm = fmin(0.3, 4.2 * vs * em / h);
+    double gap = 0.6 * vs * em / h, split = bm + 0.34 * (tm - bm);
     if (a->have_xrange)
         gp_printf(g, "set xrange [%.10g:%.10g]\n", a->xrange[0], a->xrange[1]);
     else
