@@ -62,20 +62,34 @@ update() {  # NAME EXECS COV FT CORPUS FINDINGS SECONDS
         echo "executions per target. Build: $(cat "$build/../../config.log" 2>/dev/null \
             | sed -n 's/^  \$ .*configure /configure /p' | head -n 1)"
         echo
-        echo "| target | executions | edges | features | corpus | findings | seconds | updated |"
-        echo "|---|---|---|---|---|---|---|---|"
+        echo "The last column is the machine time the goal still needs at the"
+        echo "target's mean rate so far (executions / seconds), in hours of one core."
+        echo
+        echo "| target | executions | edges | features | corpus | findings | seconds | updated | to goal (h) |"
+        echo "|---|---|---|---|---|---|---|---|---|"
         # Every target the table has, then those of this run it lacks: a run
-        # of some targets keeps the others' rows.
+        # of some targets keeps the others' rows (their hours to the goal
+        # recomputed, as the goal may have changed).
         for t in $(known) $all; do
             case " $seen " in *" $t "*) continue ;; esac
             seen="$seen $t"
             if [ "$t" = "$1" ]; then
-                echo "| $t | $2 | $3 | $4 | $5 | $6 | $7 | $(date -u +%Y-%m-%dT%H:%MZ) |"
+                row "$t" "$2" "$3" "$4" "$5" "$6" "$7" "$(date -u +%Y-%m-%dT%H:%MZ)"
             elif [ -f "$status_md" ] && grep -q "^| $t |" "$status_md"; then
-                grep "^| $t |" "$status_md" | head -n 1
+                # shellcheck disable=SC2046
+                row $(grep "^| $t |" "$status_md" | head -n 1 \
+                      | awk -F'|' '{ for (i = 2; i <= 9; i++) { v = $i; gsub(/ /, "", v); printf "%s ", v } }')
             fi
         done
     } > "$tmp" && mv -f "$tmp" "$status_md"
+}
+
+# A row of the table: NAME EXECS COV FT CORPUS FINDINGS SECONDS UPDATED, and
+# the hours of one core to the goal at EXECS / SECONDS.
+row() {
+    togo=$(awk -v e="$2" -v s="$7" -v g="$goal" 'BEGIN {
+        if (e >= g) print "0"; else if (e > 0 && s > 0) printf "%.1f", (g - e) / (e / s) / 3600; else print "?" }')
+    echo "| $1 | $2 | $3 | $4 | $5 | $6 | $7 | $8 | $togo |"
 }
 
 # The open findings of target NAME: its crash, leak, timeout and
