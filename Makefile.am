@@ -331,8 +331,8 @@ fuzz:
 # make fuzz-long [FUZZ_LONG_GOAL=N] [FUZZ_LONG_TURN=S] [FUZZ_LONG_HOURS=H]
 # [FUZZ_TARGETS=...] [FUZZ_LONG_FG=1]: every target in turns of S seconds
 # (default 900) until each has N executions (default 10^7) in all, the
-# totals, coverage and findings kept in tests/fuzz/STATUS.md of the source
-# tree (tests/fuzz/long.sh); in the background under nice -n 19 (log:
+# totals, coverage, findings and hours to the goal kept in
+# tests/fuzz/STATUS.md of the source tree (tests/fuzz/long.sh); in the background under nice -n 19 (log:
 # tests/fuzz/fuzz-long.log), in the foreground with FUZZ_LONG_FG=1.
 FUZZ_LONG_GOAL = 10000000
 FUZZ_LONG_TURN = 900

@@ -90,12 +90,12 @@ int gp_target_style(struct gp_target *t, int style, const char *font, char *msg,
 /* The text size of t in the terminal's points, and the factor applied to
  * every line width (the terminal's linewidth). */
 double gp_font_points(const struct gp_target *t);
+double gp_line_scale(const struct gp_target *t);
 /* How much wider (*hs) and taller (*vs) than the cairo terminals' the
  * target's terminal lays out text: 1 and 1 but for svg (gnuplot.c says
  * why).  Layouts measured on pngcairo multiply their character widths and
  * line heights by these. */
 void gp_text_scale(const struct gp_target *t, double *hs, double *vs);
-double gp_line_scale(const struct gp_target *t);
 
 /* The gnuplot program ($GNUPLOT or GNUPLOT_DEFAULT). */
 const char *gp_program(void);

@@ -131,7 +131,8 @@ place_key(struct gp *g, const struct gp_target *tg, const struct figure *f, int 
      * its sample (3 em with the gaps) across a frame of about 75 % of the
      * width; a line of 1.25 em per entry (spacing 1.1 and the line gap)
      * down a frame of about 60 % of the height (measured on 800x600 paper
-     * figures: six entries take 57 % of the frame). */
+     * figures: six entries take 57 % of the frame).  On svg the text's
+     * width and the lines' height by gp_text_scale. */
     double w = tg->width > 0 ? tg->width : GP_PIXELS_W;
     double h = tg->height > 0 ? tg->height : GP_PIXELS_H;
     double em = gp_font_points(tg) * (tg->term == GP_TERM_PNG ? 4.0 / 3.0 : 1.0);
@@ -1171,7 +1172,7 @@ figure_two_panels(struct gp *g, const struct gp_target *tg, const struct plot_sp
     le.ylo[0] /= ls;
     le.yhi[0] /= ls;
     double lr = fmax(le.yhi[0], 0.0) - fmin(le.ylo[0], 0.0);
-    if (le.ylo[0] == le.yhi[0]) {
+    if (isfinite(le.ylo[0]) && flat(le.ylo[0], le.yhi[0])) {
         /* One value (or one for all): its range from 0, whose line is
          * drawn, as gnuplot cannot scale to a range of no height. */
         double c = le.yhi[0], pad = 0.15 * (lr > 0 ? lr : 1.0);

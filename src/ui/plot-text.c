@@ -660,12 +660,16 @@ lambda_series(struct figure *f, const struct table *t, int cx)
         if (ndir == 0 || d != dirs[0])
             dirs[ndir++] = d;
     }
+    /* The line of each direction first, then their isolated points, so
+     * that a figure short of series keeps the lines. */
+    struct series *line[2] = {NULL, NULL};
     for (int k = 0; k < ndir; k++) {
         char with[80];
         snprintf(with, sizeof with, "with lines lt %d lw 1.25", k + 1);
         struct series *sr = series_add(f, ndir == 2 ? (k == 0 ? "up" : "down") : "", with);
         if (sr == NULL)
-            return;
+            break;
+        line[k] = sr;
         sr->lambda = 1;
         double xprev = NAN;
         for (size_t r = 0; r < t->nrows; r++) {
@@ -680,9 +684,12 @@ lambda_series(struct figure *f, const struct table *t, int cx)
             else
                 series_break(sr);
         }
-        /* Without --lyap a sweep has exponents only at its non-periodic
-         * points: one between periodic ones is a line of no length, so the
-         * values with no neighbour are also drawn as points. */
+    }
+    /* Without --lyap a sweep has exponents only at its non-periodic
+     * points: one between periodic ones is a line of no length, so the
+     * values with no neighbour are also drawn as points. */
+    for (int k = 0; k < ndir && line[k] != NULL; k++) {
+        const struct series *sr = line[k];
         struct series *iso = NULL;
         for (size_t j = 0; j < sr->n; j++) {
             if (!isfinite(sr->x[j]) || (j > 0 && isfinite(sr->x[j - 1]))

@@ -23,6 +23,9 @@
 # make fuzz-long starts this in the background with nice -n 19; its log is
 # BUILD/fuzz-long.log.  Exit status: 1 if any target has open findings.
 set -u
+# No pathname expansion: the table's fields are split unquoted (row), and
+# a field may be '?'.
+set -f
 build=$1 src=$2
 shift 2
 goal=${FUZZ_LONG_GOAL:-10000000}
@@ -60,7 +63,8 @@ update() {  # NAME EXECS COV FT CORPUS FINDINGS SECONDS
         echo "turn; findings are the crash, leak, timeout and out-of-memory inputs of"
         echo "that build not yet fixed and moved to tests/fuzz/regress/. Goal: $goal"
         echo "executions per target. Build: $(cat "$build/../../config.log" 2>/dev/null \
-            | sed -n 's/^  \$ .*configure /configure /p' | head -n 1)"
+            | sed -n -e 's/ --no-create --no-recursion//' -e 's/^  \$ .*configure /configure /p' \
+            | head -n 1)"
         echo
         echo "The last column is the machine time the goal still needs at the"
         echo "target's mean rate so far (executions / seconds), in hours of one core."
