@@ -197,6 +197,15 @@ ok "bifurcation, one exponent: drawn as a point, range from 0, in 10^-3" \
    "grep -q '^set ylabel \"{/:Italic $lambda}_1 (10^{-3}/{/:Italic $tau})\"' b7.gp \
     && grep -q '^set yrange \[-0.1588[0-9]*:1.2176[0-9]*\]' b7.gp \
     && grep -q 'using 1:(\$2/1e-03) with points lt 1 pt 7 ps 0.6 title \"\"' b7.gp"
+# Both directions: each has one exponent, so the key's entries are the
+# points' (a line of one value draws nothing, and its key sample would be
+# a line that is nowhere in the panel).
+run "set Fm 0.1 xi 0.15 eps 0.2 mesh_stiffness square; sweep omega 0.686 0.692 7 --both; \
+plot bifurcation to b8.png script b8.gp"
+ok "bifurcation, one exponent a direction: the key names the points" \
+   "[ $rc = 0 ] && grep -q 'with points lt 1 pt 7 ps 0.6 title \"up\"' b8.gp \
+    && grep -q 'with points lt 2 pt 7 ps 0.6 title \"down\"' b8.gp \
+    && grep -q 'with lines lt 1 lw 1.25 title \"\"' b8.gp" || show_err
 # gnuplot's svg terminal leaves out text that falls off the canvas: the
 # two panels' margins must hold svg.trm's wider characters and taller lines
 # (with pngcairo's, the x label and the exponent's label were missing).

@@ -705,5 +705,14 @@ lambda_series(struct figure *f, const struct table *t, int cx)
             }
             series_point(iso, sr->x[j], sr->y[j]);
         }
+        /* A line of isolated values alone draws nothing: its key entry
+         * goes to the points, with their marker. */
+        int segment = 0;
+        for (size_t j = 1; j < sr->n && !segment; j++)
+            segment = isfinite(sr->x[j - 1]) && isfinite(sr->x[j]);
+        if (iso != NULL && !segment) {
+            snprintf(iso->title, sizeof iso->title, "%s", sr->title);
+            line[k]->title[0] = '\0';
+        }
     }
 }
