@@ -97,6 +97,12 @@ mut end-split '0,/^end /s/^end \([^ ]*\) \([^ ]*\) \([^ ]*\) \([^ ]*\) \([^ ]*\)
 load "end state with a split npulse (int, then doubles)" end-split.sweep "line [0-9]*: bad end state"
 mut end-lastint '0,/^end /s/^\(end .*\) \([0-9]*\)$/\1 \2.7/'
 load "end state whose last int is 3.7" end-lastint.sweep "line [0-9]*: bad end state"
+# A period count past 2^53 (fuzz-sweep: 10^20, read as INT64_MAX, made a
+# continued sweep's m + 1 overflow), and a negative one.
+mut end-m-huge '0,/^end /s/^end [0-9]* /end 100000000000000000000 /'
+load "end state at period 10^20" end-m-huge.sweep "line [0-9]*: bad end state: a period count outside \[0, 2^53\]"
+mut end-m-neg '0,/^end /s/^end [0-9]* [0-9]* /end 5 -3 /'
+load "end state whose labels' period is -3" end-m-neg.sweep "line [0-9]*: bad end state: a period count outside"
 # Counts: the header's points line, the range's N, the protocol's ints.
 mut points-huge 's/^points 3$/points 99999999999/'
 load "points 99999999999" points-huge.sweep "line [0-9]*: .*points"

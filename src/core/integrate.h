@@ -102,6 +102,11 @@ typedef struct integ_pulse {
     int side;                 /* MODEL_DRIVE or MODEL_BACK */
 } integ_pulse;
 
+/* The most periods a state may count (m, m_org, m_in): 2^53, so that a
+ * count converts to a double exactly and m + 1 never overflows.  A state
+ * read from a file is refused beyond it. */
+#define INTEG_M_MAX ((int64_t)1 << 53)
+
 typedef struct integ_state {
     int64_t m;                /* forcing periods completed; the state is at tau_m */
     double tau_org;           /* tau label of period m_org (labels survive an omega change) */

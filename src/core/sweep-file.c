@@ -402,6 +402,13 @@ read_point(lreader *r, sweep_point *p, int keep, sd_err *err)
         || s->npulse < 0 || s->npulse > INTEG_MAX_PULSE || s->mode < 0
         || s->mode >= INTEG_NMODES)
         return bad_line(r, err, "bad end state");
+    /* The period counts (fuzz-sweep: an end state at period 10^20, read as
+     * INT64_MAX, made the next period's m + 1 overflow in a continued
+     * sweep), before integ_tau takes their difference. */
+    const int64_t mx = INTEG_M_MAX;
+    if (s->m < 0 || s->m > mx || s->m_org < 0 || s->m_org > mx
+        || (k == 20 && (s->m_in < 0 || s->m_in > mx)))
+        return bad_line(r, err, "bad end state: a period count outside [0, 2^53]");
     if (k == 18) {
         /* A file from before the episode's local entry time was kept: the
          * entry relative to the state's period, from the labels. */
