@@ -7,7 +7,9 @@
 # counted over every run: STATUS.md holds each target's total so far, so a
 # run that is stopped (or a machine that is rebooted) goes on from there,
 # and the working corpus BUILD/corpus/NAME (what run.sh uses) keeps what
-# the earlier runs found.  Each turn gives one target that is short of the
+# the earlier runs found (merged to a minimal set after a turn that left it
+# with more than twice the fuzzer's own corpus: run.sh, FUZZ_MINIMISE).
+# Each turn gives one target that is short of the
 # goal $FUZZ_LONG_TURN seconds (default 900) through run.sh, then writes
 # STATUS.md: the executions so far, the edges and features covered at the
 # end of the turn, the corpus, the findings (BUILD/findings/NAME-crash-*,
@@ -119,7 +121,7 @@ while :; do
         fi
         before=$(findings "$name")
         t0=$(date +%s)
-        FUZZ_SECONDS=$turn FUZZ_RUNS= FUZZ_TIMEOUT=${FUZZ_TIMEOUT:-60} \
+        FUZZ_SECONDS=$turn FUZZ_RUNS= FUZZ_TIMEOUT=${FUZZ_TIMEOUT:-60} FUZZ_MINIMISE=1 \
             sh "$(dirname "$0")/run.sh" "$build" "$src" "$name"
         secs=$(( $(date +%s) - t0 ))
         log=$build/fuzz-$name.log

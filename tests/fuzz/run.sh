@@ -9,6 +9,19 @@
 # SRC/regress/NAME/ once it is fixed, so that make check replays it.
 # Exit status: 1 if any target found something.  The last stats line of
 # each target (execs, exec/s, cov, ft) is echoed as "fuzz NAME: ...".
+#
+# With $FUZZ_MINIMISE set (make fuzz-long sets it), a run that ended well
+# and left the corpus directory with more than twice the files of the
+# fuzzer's own corpus is followed by a merge (-merge=1) of that directory
+# into a fresh one, which then takes its place: libFuzzer writes every
+# smaller input with the features of one it loaded (a REDUCE) as a new
+# file and keeps the old one, and with the field mutator of the file
+# harnesses that is most of what it writes (fuzz-map: about 1900 a minute,
+# a 600 s turn taking the directory from 878 files to 19413, 355 MB, which
+# the next turn reads and runs again; merged, 782 files, 8 MB, every
+# feature kept).  The merge's executions are not counted (its log is
+# BUILD/fuzz-NAME-merge.log); a merge that fails leaves the directory as
+# it was.
 set -u
 build=$1 src=$2
 shift 2
@@ -54,6 +67,24 @@ for name in "$@"; do
     if [ $rc != 0 ]; then
         status=1
         grep -E 'ERROR|SUMMARY|runtime error|Test unit written' "$log" | head -n 20
+    elif [ -n "${FUZZ_MINIMISE:-}" ]; then
+        mem=$(echo "$last" | sed -n 's/.* corp: \([0-9]*\)\/.*/\1/p')
+        files=$(ls "$corpus" | wc -l)
+        if [ -n "$mem" ] && [ "$files" -gt $((2 * mem)) ]; then
+            new=$corpus.min.$$
+            rm -rf "$new" && mkdir -p "$new"
+            if "$prog" -merge=1 -timeout="$tmo" -rss_limit_mb=2048 -max_len="$maxlen" \
+                   -close_fd_mask=3 "$new" "$corpus" > "$build/fuzz-$name-merge.log" 2>&1 \
+               && [ -n "$(ls "$new")" ] \
+               && mv "$corpus" "$corpus.old.$$" && mv "$new" "$corpus"; then
+                rm -rf "$corpus.old.$$"
+                echo "fuzz $name: corpus merged from $files files to $(ls "$corpus" | wc -l)"
+            else
+                [ -d "$corpus" ] || mv "$corpus.old.$$" "$corpus"
+                rm -rf "$new"
+                echo "fuzz $name: corpus not merged (log $build/fuzz-$name-merge.log)"
+            fi
+        fi
     fi
 done
 exit $status
