@@ -311,21 +311,24 @@ tests_fuzz_fuzz_session_CPPFLAGS = $(FUZZ_CPPFLAGS)
 tests_fuzz_fuzz_session_LDFLAGS = $(FUZZ_LDFLAGS)
 tests_fuzz_fuzz_session_LDADD = $(UI_LIBS)
 # make fuzz [FUZZ_SECONDS=N] [FUZZ_RUNS=N] [FUZZ_TARGETS='cmd gear']
-# [FUZZ_CMD_BUDGET_MS=MS]: each target in turn, in one process, for N seconds
-# (default 60) or N executions, on a working corpus under
-# tests/fuzz/corpus/NAME seeded from tests/fuzz/seeds/NAME; findings go to
-# tests/fuzz/findings/.  The command harness stops a command after MS
-# milliseconds (empty: its default, 100).
+# [FUZZ_CMD_BUDGET_MS=MS] [FUZZ_SESSION_BUDGET_MS=MS]: each target in turn,
+# in one process, for N seconds (default 60) or N executions, on a working
+# corpus under tests/fuzz/corpus/NAME seeded from tests/fuzz/seeds/NAME;
+# findings go to tests/fuzz/findings/.  The command harness stops a command
+# after MS milliseconds (empty: its default, 100), the session harness each
+# of its commands (empty: 40).
 FUZZ_SECONDS = 60
 FUZZ_RUNS =
 FUZZ_CMD_BUDGET_MS =
+FUZZ_SESSION_BUDGET_MS =
 FUZZ_TARGETS = $(FUZZ_NAMES)
 fuzz:
 	@if test -z "$(FUZZ_LDFLAGS)"; then \
 	  echo "make fuzz: configure with --enable-fuzz CC=clang first"; exit 1; fi
 	$(MAKE) $(AM_MAKEFLAGS) $(FUZZ_PROGS)
 	FUZZ_SECONDS='$(FUZZ_SECONDS)' FUZZ_RUNS='$(FUZZ_RUNS)' \
-	  FUZZ_CMD_BUDGET_MS='$(FUZZ_CMD_BUDGET_MS)' $(SHELL) $(srcdir)/tests/fuzz/run.sh $(abs_top_builddir)/tests/fuzz \
+	  FUZZ_CMD_BUDGET_MS='$(FUZZ_CMD_BUDGET_MS)' FUZZ_SESSION_BUDGET_MS='$(FUZZ_SESSION_BUDGET_MS)' \
+	  $(SHELL) $(srcdir)/tests/fuzz/run.sh $(abs_top_builddir)/tests/fuzz \
 	  $(abs_top_srcdir)/tests/fuzz $(FUZZ_TARGETS)
 .PHONY: fuzz
 # make fuzz-long [FUZZ_LONG_GOAL=N] [FUZZ_LONG_TURN=S] [FUZZ_LONG_HOURS=H]
@@ -345,7 +348,8 @@ fuzz-long:
 	@set -- $(SHELL) $(srcdir)/tests/fuzz/long.sh $(abs_top_builddir)/tests/fuzz \
 	  $(abs_top_srcdir)/tests/fuzz $(FUZZ_TARGETS); \
 	export FUZZ_LONG_GOAL='$(FUZZ_LONG_GOAL)' FUZZ_LONG_TURN='$(FUZZ_LONG_TURN)' \
-	  FUZZ_LONG_HOURS='$(FUZZ_LONG_HOURS)' FUZZ_CMD_BUDGET_MS='$(FUZZ_CMD_BUDGET_MS)'; \
+	  FUZZ_LONG_HOURS='$(FUZZ_LONG_HOURS)' FUZZ_CMD_BUDGET_MS='$(FUZZ_CMD_BUDGET_MS)' \
+	  FUZZ_SESSION_BUDGET_MS='$(FUZZ_SESSION_BUDGET_MS)'; \
 	if test -n "$(FUZZ_LONG_FG)"; then nice -n 19 "$$@"; else \
 	  nohup nice -n 19 "$$@" > tests/fuzz/fuzz-long.log 2>&1 < /dev/null & \
 	  echo "make fuzz-long: running in the background (pid $$!), log tests/fuzz/fuzz-long.log;" \

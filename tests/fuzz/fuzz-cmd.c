@@ -34,17 +34,7 @@ int
 LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     fuzz_setup(argc, argv);
-    const char *env = getenv("FUZZ_CMD_BUDGET_MS");
-    if (env != NULL && *env != '\0') {
-        char *end;
-        long ms = strtol(env, &end, 10);
-        if (*end != '\0' || ms < 1 || ms > 10000) {
-            fprintf(stderr, "fuzz-cmd: FUZZ_CMD_BUDGET_MS '%s': "
-                    "expected milliseconds from 1 to 10000\n", env);
-            exit(2);
-        }
-        budget_ms = ms;
-    }
+    budget_ms = fuzz_env_ms("fuzz-cmd", "FUZZ_CMD_BUDGET_MS", budget_ms);
     return 0;
 }
 

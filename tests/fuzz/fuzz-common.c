@@ -196,6 +196,22 @@ fuzz_session_end(struct session *s)
 
 /* ===================== The time budget ===================== */
 
+long
+fuzz_env_ms(const char *prog, const char *name, long dflt)
+{
+    const char *env = getenv(name);
+    if (env == NULL || *env == '\0')
+        return dflt;
+    char *end;
+    long ms = strtol(env, &end, 10);
+    if (*end != '\0' || ms < 1 || ms > 10000) {
+        fprintf(stderr, "%s: %s '%s': expected milliseconds from 1 to 10000\n", prog, name,
+                env);
+        exit(2);
+    }
+    return ms;
+}
+
 static timer_t budget_timer;
 static int have_timer;
 

@@ -15,7 +15,8 @@
  *
  * The session starts as fuzz-cmd's (transient 4, keep 8, steps 64,
  * mem_limit 64); every command has FUZZ_SESSION_BUDGET_MS of wall time
- * before it is stopped as Ctrl-C stops it.  Files: g1.gear and g2.gear
+ * (40, or the environment's FUZZ_SESSION_BUDGET_MS, 1 to 10000) before it
+ * is stopped as Ctrl-C stops it.  Files: g1.gear and g2.gear
  * (cmdgen's) in the scratch directory, emptied after each input; no
  * command names a path outside it.  With SPURDYN_FUZZ_ECHO set, each line
  * is printed on standard error before it runs (to read what a finding did).
@@ -31,6 +32,16 @@
 
 #define FUZZ_SESSION_MAX 24
 #define FUZZ_SESSION_BUDGET_MS 40
+
+static long budget_ms = FUZZ_SESSION_BUDGET_MS;
+
+int
+LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    fuzz_setup(argc, argv);
+    budget_ms = fuzz_env_ms("fuzz-session", "FUZZ_SESSION_BUDGET_MS", budget_ms);
+    return 0;
+}
 
 /* Slots: {i:LO:HI} an integer, {f:LO:HI} a number, {w:A|B|C} a word. */
 static const char *const templ[] = {
@@ -171,7 +182,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         if (echo)
             fprintf(stderr, "fuzz-session: %s\n", line);
-        fuzz_budget_start(FUZZ_SESSION_BUDGET_MS);
+        fuzz_budget_start(budget_ms);
         cmd_execute_line(&s, line);
         fuzz_budget_stop();
     }

@@ -47,6 +47,11 @@ void fuzz_session_begin(struct session *s);
 void fuzz_session_small(struct session *s);
 void fuzz_session_end(struct session *s);
 
+/* The milliseconds of the environment's NAME (1 to 10000), or dflt when it
+ * is unset or empty; a value outside that exits 2 with a message naming
+ * prog and NAME (a harness's LLVMFuzzerInitialize reads its budget so). */
+long fuzz_env_ms(const char *prog, const char *name, long dflt);
+
 /* From fuzz_budget_start on, once ms milliseconds of wall time have passed,
  * sd_interrupted is set and then set again every millisecond (a command
  * clears it when it starts), until fuzz_budget_stop. */
