@@ -18,7 +18,7 @@
 # file and keeps the old one, and with the field mutator of the file
 # harnesses that is most of what it writes (fuzz-map: about 1900 a minute,
 # a 600 s turn taking the directory from 878 files to 19413, 355 MB, which
-# the next turn reads and runs again; merged, 782 files, 8 MB, every
+# the next turn reads and runs again; merged, 785 files, 8 MB, every
 # feature kept).  The merge's executions are not counted (its log is
 # BUILD/fuzz-NAME-merge.log); a merge that fails leaves the directory as
 # it was.
