@@ -16,13 +16,19 @@ on_sigint(int sig)
 }
 
 void
-sd_interrupt_install(void)
+sd_interrupt_on(int sig)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_sigint;
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = 0;          /* no SA_RESTART: a blocked read returns EINTR */
-    sigaction(SIGINT, &sa, NULL);
+    sigaction(sig, &sa, NULL);
+}
+
+void
+sd_interrupt_install(void)
+{
+    sd_interrupt_on(SIGINT);
     signal(SIGPIPE, SIG_IGN);
 }

@@ -18,5 +18,7 @@ extern volatile sig_atomic_t sd_interrupted;
  * EINTR; never exits), and ignore SIGPIPE (a dead gnuplot or a closed
  * pipe is then an EPIPE). */
 void sd_interrupt_install(void);
+/* The same handler for signal sig (the UI tests' timers stand for Ctrl-C). */
+void sd_interrupt_on(int sig);
 
 #endif /* SD_INTERRUPT_H */

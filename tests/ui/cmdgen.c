@@ -33,15 +33,15 @@ uniform(double lo, double hi)
     return lo + (hi - lo) * (double)(rng() >> 11) / 9007199254740992.0;
 }
 
-/* The timer's handler: what the SIGINT handler does at the terminal. */
+/* What Ctrl-C does at the terminal, from the timer's signal. */
 void
-on_alarm(int sig)
+timer_install(void)
 {
-    (void)sig;
-    sd_interrupted = 1;
+    sd_interrupt_on(SIGPROF);
 }
 
-/* Arm a repeating timer of ms milliseconds (0: disarm). */
+/* ITIMER_PROF: the process's user and system time, all threads together.
+ * Neither libFuzzer nor the sanitizers use SIGPROF. */
 void
 timer_ms(int ms)
 {
@@ -49,7 +49,7 @@ timer_ms(int ms)
     memset(&it, 0, sizeof it);
     it.it_value.tv_usec = ms * 1000;
     it.it_interval.tv_usec = ms * 1000;
-    setitimer(ITIMER_REAL, &it, NULL);
+    setitimer(ITIMER_PROF, &it, NULL);
 }
 
 /* The parameters the sessions change, with the ranges their values are

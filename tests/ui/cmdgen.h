@@ -16,9 +16,12 @@ uint64_t rng(void);
 /* 0 .. n-1. */
 int pick(int n);
 double uniform(double lo, double hi);
-/* The SIGALRM handler: what the SIGINT handler does at the terminal. */
-void on_alarm(int sig);
-/* Arm a repeating timer of ms milliseconds (0: disarm). */
+/* Install the timer's signal handler (SIGPROF), which does what the SIGINT
+ * handler does at the terminal: sets sd_interrupted. */
+void timer_install(void);
+/* Arm a repeating timer of ms milliseconds of this process's CPU time
+ * (0: disarm).  CPU time, not wall time: on a loaded machine a wall-clock
+ * timer lets a run advance fewer periods before it stops it. */
 void timer_ms(int ms);
 /* One random state-changing command into buf; *interrupt set when the
  * command is a long run to be stopped by the timer.  It reads g1.gear and

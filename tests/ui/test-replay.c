@@ -86,11 +86,7 @@ main(void)
     printf("# seed %llu (SD_SEED=N to repeat one)\n", (unsigned long long)seed);
     cmdgen_files();
 
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_alarm;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGALRM, &sa, NULL);
+    timer_install();
 
     /* Commands' messages (the refused ones, the interrupted runs) go to
      * stderr; they are kept out of the TAP stream. */
