@@ -92,6 +92,19 @@ awk '/^early / { $2 = 0 } { print }' j1.basins > noearly.basins
 "$S" -b --no-init -c "basins load noearly.basins" > /dev/null 2> em
 ok "load refuses early-exited cells in a grid without early exit" \
    "[ $? = 1 ] && grep -q 'stopped early where no early exit was possible' em"
+# A cell's period is checked against the classifier's range and against
+# its own Poincare points (fuzz-basins: a period of 2^31 - 1 over its
+# points made the early exit's references ask for 32 GB, and would have
+# read past the points).
+awk '!done && /^pt / && $4 == 1 { $7 = 2147483647; done = 1 } { print }' j1.basins > bigper.basins
+"$S" -b --no-init -c "basins load bigper.basins" > /dev/null 2> em
+ok "load refuses a period outside the classifier's range" \
+   "[ $? = 1 ] && grep -q 'bad point line: a period outside \[0, 64\]' em"
+awk '!done && /^pt / && $4 == 1 { $7 = $(NF - 1) + 1; done = 1 } { print }' j1.basins \
+    > fewpc.basins
+"$S" -b --no-init -c "basins load fewpc.basins" > /dev/null 2> em
+ok "load refuses a period longer than the cell's Poincare points" \
+   "[ $? = 1 ] && grep -q 'cell 1 of row 1: period 2 with 1 Poincare points' em"
 
 # Extending the grid on the same step: a column more (x0 to 2.2), no new
 # first-pass cell, so only its 21 cells.

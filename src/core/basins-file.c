@@ -85,6 +85,22 @@ adopt(basins *b, map *m, int stride, int early, int nref, uint64_t ref_hash, sd_
         b->mp.rows[j].shard_i = m->shard_i;
         b->mp.rows[j].shard_n = m->shard_n;
     }
+    /* A computed cell has its Poincare points, a whole period of them at
+     * least: the attractors are told apart, and the early exit's
+     * references built, from its first period (fuzz-basins: a period of
+     * 2^31 - 1 over 4 points asked bs_make_refs for 32 GB, and would have
+     * read past the points). */
+    for (int j = 0; j < s.nv; j++)
+        for (int i = 0; i < s.nx; i++) {
+            const sweep_point *p = basins_cell(b, i, j);
+            if (p->status == SWEEP_PT_OK && (p->npc < 1 || p->period > p->npc)) {
+                const int per = p->period, npc = p->npc;
+                basins_free(b);
+                return sd_err_set(err, SD_EINVAL, "cell %d of row %d: period %d with %d "
+                                  "Poincare points: edited, or another version", i + 1, j + 1,
+                                  per, npc);
+            }
+        }
     /* Early-exited cells only where the second pass had references: never
      * in the first pass, nor in a grid without early exit. */
     for (int j = 0; j < s.nv; j++)

@@ -381,6 +381,11 @@ read_point(lreader *r, sweep_point *p, int keep, sd_err *err)
         || (p->status != SWEEP_PT_OK && p->status != SWEEP_PT_FAILED) || p->npc < 0
         || p->npc > keep)
         return bad_line(r, err, "bad point line");
+    /* The classifier looks for periods up to PERIOD_PMAX, and an early
+     * exit stops on one of those. */
+    if (p->period < 0 || p->period > PERIOD_PMAX)
+        return sd_err_set(err, SD_EINVAL, "line %ld: bad point line: a period outside [0, %d]",
+                          r->no, PERIOD_PMAX);
     if (key != p->key)
         return bad_line(r, err, "the point's key does not match the sweep (edited file?)");
     if (next_line(r) != 0)
