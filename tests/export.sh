@@ -50,6 +50,29 @@ ok "unknown extension is an error" "[ $rc = 1 ] && grep -q 'use .csv, .tsv or .d
 rc=$?
 ok "unwritable path is an error" "[ $rc = 1 ] && grep -q 'cannot write' $tmp/err"
 ok "no temporary files left behind" "[ -z \"\$(ls $tmp | grep tmp)\" ]"
+# A file that exists in a directory where no temporary can be created:
+# the error says it is the temporary's (the errno alone, ENOENT from
+# /proc, named a missing file that is there).  As root a directory's
+# mode does not bind, so the case is /proc's, where nothing can be created.
+if [ -f /proc/self/comm ]; then
+  "$S" -b --no-init -c "stiffness --rows 2; export stiffness /proc/self/comm --format csv" \
+    > /dev/null 2> "$tmp/err"
+  rc=$?
+  ok "an existing file whose directory takes no temporary: the temporary named" \
+     "[ $rc = 1 ] && grep -q 'cannot write /proc/self/comm: cannot create a temporary file in /proc/self: ' $tmp/err"
+else
+  n=$((n + 1)); echo "ok $n - # SKIP no /proc/self/comm"
+fi
+if [ "$(id -u)" != 0 ]; then
+  mkdir "$tmp/ro" && : > "$tmp/ro/k.csv" && chmod a-w "$tmp/ro"
+  "$S" -b --no-init -c "stiffness --rows 2; export stiffness $tmp/ro/k.csv" > /dev/null 2> "$tmp/err"
+  rc=$?
+  chmod u+w "$tmp/ro"
+  ok "a writable file in a read-only directory: the temporary named" \
+     "[ $rc = 1 ] && grep -q 'cannot create a temporary file in $tmp/ro: Permission denied' $tmp/err && [ ! -s $tmp/ro/k.csv ]"
+else
+  n=$((n + 1)); echo "ok $n - # SKIP root: a directory's mode does not bind"
+fi
 "$S" -b --no-init -c "set keep 20; run 100; export trajectory $tmp/t.csv; export poincare $tmp/p.csv; \
   export poincare $tmp/pall.csv --all; export impacts $tmp/ev.csv" > /dev/null 2> "$tmp/err"
 rc=$?

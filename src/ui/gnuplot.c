@@ -521,7 +521,10 @@ open_pipe_here(const struct gp_target *t, char *msg, size_t n)
                 fclose(tf);
         }
         if (e != 0) {
-            snprintf(msg, n, "cannot write %s: %s", t->path, strerror(e));
+            if (!g->stream)
+                out_temp_error(msg, n, t->path, g->real, e);
+            else
+                snprintf(msg, n, "cannot write %s: %s", t->path, strerror(e));
             goto fail;
         }
         if (g->fig >= 0)

@@ -222,6 +222,21 @@ out_mode(const char *real)
     return stat(real, &st) == 0 ? (unsigned)(st.st_mode & 07777) : (unsigned)new_file_mode();
 }
 
+void
+out_temp_error(char *errbuf, size_t n, const char *path, const char *real, int e)
+{
+    struct stat st;
+    if (lstat(real, &st) != 0) {
+        snprintf(errbuf, n, "cannot write %s: %s", path, strerror(e));
+        return;
+    }
+    const char *slash = strrchr(real, '/');
+    int dl = slash == NULL ? 1 : slash == real ? 1 : (int)(slash - real);
+    snprintf(errbuf, n, "cannot write %s: cannot create a temporary file in %.*s: %s (a file "
+             "is replaced by renaming a complete copy over it)", path, dl,
+             slash == NULL ? "." : real, strerror(e));
+}
+
 /* 0 when the directory entry tmp is still the file open on fd (nobody
  * renamed it away and put something else there), else an errno value. */
 static int
@@ -302,7 +317,10 @@ afile_open_here(afile *a, const char *path, char *errbuf, size_t n)
         e = a->f == NULL ? errno : 0;
     }
     if (e != 0) {
-        snprintf(errbuf, n, "cannot write %s: %s", path, strerror(e));
+        if (a->kind == OUT_FILE && a->tmp == NULL)
+            out_temp_error(errbuf, n, path, a->real, e);
+        else
+            snprintf(errbuf, n, "cannot write %s: %s", path, strerror(e));
         if (a->tmp != NULL)
             tempname_remove(a->tmp);
         afile_free(a);

@@ -41,6 +41,12 @@ int out_resolve(const char *path, char **real, int *kind, char *errbuf, size_t n
 /* The permission bits a regular file written to real gets: the old
  * file's, else a new file's (0666 less the umask). */
 unsigned out_mode(const char *real);
+/* The message of a temporary for real (path as the user wrote it) that
+ * could not be created, errno e: when real exists, it says that the
+ * failure was the temporary's in that directory (a file that can be
+ * written in a directory that cannot is refused, and the errno alone, as
+ * the kernel's ENOENT in /proc, named the wrong cause). */
+void out_temp_error(char *errbuf, size_t n, const char *path, const char *real, int e);
 /* A complete temporary tmp open on fd made ready to be renamed: synced,
  * given mode, and still the entry tmp names (else EEXIST: someone put
  * another there).  0 or an errno value. */

@@ -34,7 +34,6 @@
 
 #include <malloc.h>
 #include <sys/resource.h>
-#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
