@@ -332,12 +332,14 @@ fuzz:
 	  $(abs_top_srcdir)/tests/fuzz $(FUZZ_TARGETS)
 .PHONY: fuzz
 # make fuzz-long [FUZZ_LONG_GOAL=N] [FUZZ_LONG_TURN=S] [FUZZ_LONG_HOURS=H]
-# [FUZZ_TARGETS=...] [FUZZ_LONG_FG=1]: every target in turns of S seconds
+# [FUZZ_LONG_JOBS=J] [FUZZ_TARGETS=...] [FUZZ_LONG_FG=1]: every target in turns of S seconds
 # (default 900) until each has N executions (default 10^7) in all, the
 # totals, coverage, findings and hours to the goal kept in
 # tests/fuzz/STATUS.md of the source tree (tests/fuzz/long.sh); in the background under nice -n 19 (log:
-# tests/fuzz/fuzz-long.log), in the foreground with FUZZ_LONG_FG=1.
+# tests/fuzz/fuzz-long.log), in the foreground with FUZZ_LONG_FG=1; each
+# turn on J processes (libFuzzer's fork mode) with FUZZ_LONG_JOBS=J.
 FUZZ_LONG_GOAL = 10000000
+FUZZ_LONG_JOBS = 1
 FUZZ_LONG_TURN = 900
 FUZZ_LONG_HOURS = 0
 FUZZ_LONG_FG =
@@ -348,7 +350,7 @@ fuzz-long:
 	@set -- $(SHELL) $(srcdir)/tests/fuzz/long.sh $(abs_top_builddir)/tests/fuzz \
 	  $(abs_top_srcdir)/tests/fuzz $(FUZZ_TARGETS); \
 	export FUZZ_LONG_GOAL='$(FUZZ_LONG_GOAL)' FUZZ_LONG_TURN='$(FUZZ_LONG_TURN)' \
-	  FUZZ_LONG_HOURS='$(FUZZ_LONG_HOURS)' FUZZ_CMD_BUDGET_MS='$(FUZZ_CMD_BUDGET_MS)' \
+	  FUZZ_LONG_HOURS='$(FUZZ_LONG_HOURS)' FUZZ_LONG_JOBS='$(FUZZ_LONG_JOBS)' FUZZ_CMD_BUDGET_MS='$(FUZZ_CMD_BUDGET_MS)' \
 	  FUZZ_SESSION_BUDGET_MS='$(FUZZ_SESSION_BUDGET_MS)'; \
 	if test -n "$(FUZZ_LONG_FG)"; then nice -n 19 "$$@"; else \
 	  nohup nice -n 19 "$$@" > tests/fuzz/fuzz-long.log 2>&1 < /dev/null & \

@@ -22,6 +22,16 @@
 # without a slice of the processor (the first run found such a "timeout"
 # that takes 0.2 s alone; it is kept in tests/fuzz/regress/basins/).
 #
+# $FUZZ_LONG_JOBS (default 1) is the number of processes a turn fuzzes its
+# target with: above 1, libFuzzer's fork mode (run.sh, FUZZ_FORK), so that
+# a machine of many cores can bring the slow targets to the goal (fuzz-
+# session runs about 15 inputs a second on one core: 10^7 is 180 hours of
+# one core, 6 on 32).  A turn's seconds are then counted as that many
+# cores' (wall time times the jobs), so that the hours to the goal stay
+# hours of one core; its edges and features are those of the merge that
+# follows it (run.sh).  Several long.sh runs with disjoint targets may
+# share one STATUS.md: each update of it is made under flock(1).
+#
 # make fuzz-long starts this in the background with nice -n 19; its log is
 # BUILD/fuzz-long.log.  Exit status: 1 if any target has open findings.
 set -u
@@ -33,6 +43,8 @@ shift 2
 goal=${FUZZ_LONG_GOAL:-10000000}
 turn=${FUZZ_LONG_TURN:-900}
 hours=${FUZZ_LONG_HOURS:-0}
+jobs=${FUZZ_LONG_JOBS:-1}
+case $jobs in ''|0|*[!0-9]*) echo "long.sh: FUZZ_LONG_JOBS must be a number of processes, got '$jobs'"; exit 2 ;; esac
 status_md=$src/STATUS.md
 started=$(date +%s)
 
@@ -49,6 +61,16 @@ field() {
 known() {
     [ -f "$status_md" ] || return 0
     sed -n 's/^| \([a-z]*\) | [0-9].*/\1/p' "$status_md"
+}
+
+# update under a lock (another long.sh may write STATUS.md too): the
+# lock is on STATUS.md's directory, which leaves no lock file behind.
+locked_update() {
+    if command -v flock > /dev/null 2>&1; then
+        ( flock 9 && update "$@" ) 9< "$src"
+    else
+        update "$@"
+    fi
 }
 
 # STATUS.md with NAME's row replaced (written beside it and renamed).
@@ -122,19 +144,27 @@ while :; do
         before=$(findings "$name")
         t0=$(date +%s)
         FUZZ_SECONDS=$turn FUZZ_RUNS= FUZZ_TIMEOUT=${FUZZ_TIMEOUT:-60} FUZZ_MINIMISE=1 \
-            sh "$(dirname "$0")/run.sh" "$build" "$src" "$name"
-        secs=$(( $(date +%s) - t0 ))
+            FUZZ_FORK=$jobs sh "$(dirname "$0")/run.sh" "$build" "$src" "$name"
+        secs=$(( ($(date +%s) - t0) * jobs ))
         log=$build/fuzz-$name.log
-        ran=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
         last=$(grep -E '^#[0-9]+' "$log" | tail -n 1)
-        cov=$(echo "$last" | sed -n 's/.* cov: \([0-9]*\).*/\1/p')
-        ft=$(echo "$last" | sed -n 's/.* ft: \([0-9]*\).*/\1/p')
+        if [ "$jobs" -gt 1 ]; then
+            # Fork mode: the parent's count, the merge's coverage.
+            ran=$(echo "$last" | sed -n 's/^#\([0-9]*\):.*/\1/p')
+            mo=$(sed -n 's/^MERGE-OUTER: .* with \([0-9]*\) new features added; \([0-9]*\) new coverage edges.*/\2 \1/p' \
+                 "$build/fuzz-$name-merge.log" 2>/dev/null | tail -n 1)
+            cov=${mo% *} ft=${mo#* }
+        else
+            ran=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+            cov=$(echo "$last" | sed -n 's/.* cov: \([0-9]*\).*/\1/p')
+            ft=$(echo "$last" | sed -n 's/.* ft: \([0-9]*\).*/\1/p')
+        fi
         corpus=$(ls "$build/corpus/$name" | wc -l)
         found=$(findings "$name")
         [ "$found" -gt 0 ] && open=1
         execs=$(( $(field "$name" 2) + ${ran:-0} ))
         total=$(( $(field "$name" 7) + secs ))
-        update "$name" "$execs" "${cov:-?}" "${ft:-?}" "$corpus" "$found" "$total"
+        locked_update "$name" "$execs" "${cov:-?}" "${ft:-?}" "$corpus" "$found" "$total"
         echo "long.sh: $name: +${ran:-0} executions ($execs of $goal), cov ${cov:-?}," \
             "$((found - before)) new findings"
     done

@@ -22,6 +22,15 @@
 # feature kept).  The merge's executions are not counted (its log is
 # BUILD/fuzz-NAME-merge.log); a merge that fails leaves the directory as
 # it was.
+#
+# With $FUZZ_FORK set to N > 1 (make fuzz-long's FUZZ_LONG_JOBS), the
+# target runs in libFuzzer's fork mode: N processes fuzz the one corpus at
+# once, the parent merging what they find into it.  That mode prints no
+# final stats: the executions are the parent's last "#N:" line (the jobs
+# still running when the time is up are not counted), and its "cov" is
+# another measure than a single process's, so every fork run that ended
+# well is followed by the merge above, whose MERGE-OUTER line gives the
+# edges and features of the whole corpus in the usual measure.
 set -u
 build=$1 src=$2
 shift 2
@@ -31,6 +40,10 @@ secs=${FUZZ_SECONDS:-60}
 # that long for the processor.
 tmo=${FUZZ_TIMEOUT:-10}
 runs=${FUZZ_RUNS:-}
+fork=${FUZZ_FORK:-1}
+case $fork in ''|*[!0-9]*) echo "run.sh: FUZZ_FORK must be a number of processes, got '$fork'"; exit 2 ;; esac
+forkopt=
+[ "$fork" -gt 1 ] && forkopt="-fork=$fork"
 status=0
 mkdir -p "$build/findings"
 for name in "$@"; do
@@ -56,7 +69,7 @@ for name in "$@"; do
     # $FUZZ_CMD_BUDGET_MS, which it reads itself); 10 s is a hang.
     # -close_fd_mask=3: the program's own output and errors are not wanted.
     echo "fuzz $name: $prog $limit (log $log)"
-    "$prog" $limit -timeout="$tmo" -rss_limit_mb=2048 -max_len="$maxlen" \
+    "$prog" $limit $forkopt -timeout="$tmo" -rss_limit_mb=2048 -max_len="$maxlen" \
         -close_fd_mask=3 -print_final_stats=1 $dict \
         -artifact_prefix="$build/findings/$name-" "$corpus" > "$log" 2>&1
     rc=$?
@@ -70,8 +83,9 @@ for name in "$@"; do
     elif [ -n "${FUZZ_MINIMISE:-}" ]; then
         mem=$(echo "$last" | sed -n 's/.* corp: \([0-9]*\)\/.*/\1/p')
         files=$(ls "$corpus" | wc -l)
-        if [ -n "$mem" ] && [ "$files" -gt $((2 * mem)) ]; then
+        if [ "$fork" -gt 1 ] || { [ -n "$mem" ] && [ "$files" -gt $((2 * mem)) ]; }; then
             new=$corpus.min.$$
+            rm -f "$build/fuzz-$name-merge.log"
             rm -rf "$new" && mkdir -p "$new"
             if "$prog" -merge=1 -timeout="$tmo" -rss_limit_mb=2048 -max_len="$maxlen" \
                    -close_fd_mask=3 "$new" "$corpus" > "$build/fuzz-$name-merge.log" 2>&1 \
@@ -79,6 +93,8 @@ for name in "$@"; do
                && mv "$corpus" "$corpus.old.$$" && mv "$new" "$corpus"; then
                 rm -rf "$corpus.old.$$"
                 echo "fuzz $name: corpus merged from $files files to $(ls "$corpus" | wc -l)"
+                sed -n "s/^MERGE-OUTER: \(.* new coverage edges\)/fuzz $name: \1/p" \
+                    "$build/fuzz-$name-merge.log"
             else
                 [ -d "$corpus" ] || mv "$corpus.old.$$" "$corpus"
                 rm -rf "$new"
