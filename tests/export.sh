@@ -49,7 +49,9 @@ ok "unknown extension is an error" "[ $rc = 1 ] && grep -q 'use .csv, .tsv or .d
 "$S" -b --no-init -c "stiffness --rows 2; export stiffness $tmp/nodir/k.csv" > /dev/null 2> "$tmp/err"
 rc=$?
 ok "unwritable path is an error" "[ $rc = 1 ] && grep -q 'cannot write' $tmp/err"
-ok "no temporary files left behind" "[ -z \"\$(ls $tmp | grep tmp)\" ]"
+# Temporaries are named FILE.sd~XXXXXX (tests/tempfiles.sh); the check
+# once looked for "tmp", which no temporary's name holds any more.
+ok "no temporary files left behind" "[ -z \"\$(ls -a $tmp | grep -e '\\.sd~' -e '\\.tmp\\.')\" ]"
 # A file that exists in a directory where no temporary can be created:
 # the error says it is the temporary's (the errno alone, ENOENT from
 # /proc, named a missing file that is there).  As root a directory's
