@@ -119,9 +119,10 @@ ok "and the 441 old cells are unchanged" "[ \$(comm -23 a.rows b.rows | wc -l) =
 # The plot script: boxes coloured by attractor, the letters in the key (a
 # block of boxes per attractor, one row per cell: 441 rows in all).
 "$S" -b --no-init -c "basins load j1.basins; plot basins script -" > op 2> ep
+rp=$?   # (not $? in the check: the function definition below resets it)
 cellrows() { awk '/^\$c[0-9]+ << EOD/ { f = 1; next } /^EOD/ { f = 0 } f && NF' "$1" | wc -l; }
 ok "plot basins script: a box per cell, the attractors in the key" \
-   "[ $? = 0 ] && grep -q 'with boxxyerror .*title \"A P-1\"' op && [ \$(cellrows op) = 441 ]"
+   "[ $rp = 0 ] && grep -q 'with boxxyerror .*title \"A P-1\"' op && [ \$(cellrows op) = 441 ]"
 xbar="x$(printf '\314\204')"
 ok "plot basins: the axes typeset (x-bar_0 and its derivative), the parameters in the title" \
    "grep -qF 'set xlabel \"initial displacement {/:Italic $xbar}_0\"' op \

@@ -155,7 +155,8 @@ echo old > "$tmp/keep.txt"
 t "a failing command with > FILE" 1 "$S" -b --no-init -c "run 0 > $tmp/keep.txt"
 has "... keeps the old file" keep.txt "^old$"
 n=$((n + 1))
-if ls "$tmp" | grep -q 'tmp\.'; then echo "not ok $n - ... and leaves no temporary"; fail=1
+# Temporaries are FILE.sd~XXXXXX (once FILE.tmp.PID): both names.
+if ls -a "$tmp" | grep -q -e '\.sd~' -e '\.tmp\.'; then echo "not ok $n - ... and leaves no temporary"; fail=1
 else echo "ok $n - ... and leaves no temporary"; fi
 t "output to a directory" 1 "$S" -b --no-init -c "output $tmp; echo still here"
 has "... is refused" err "output: "

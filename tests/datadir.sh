@@ -45,8 +45,9 @@ sed 's/^z1 *=.*/z1 = 31/' "$src/gears/reference.gear" > d/gears/reference.gear
 ok "the test gear file differs from the shipped one" "grep -q '^z1 = 31' d/gears/reference.gear"
 for p in "$S" ./spurdyn-copy; do
     SPURDYN_DATA=$tmp/d "$p" -b --no-init -c "gear load reference; show z1" > o 2> e3
+    r=$?   # (bash sets $? to the basename's status before the check is expanded)
     ok "\$SPURDYN_DATA comes first ($(basename "$p"))" \
-       "[ $? = 0 ] && [ ! -s e3 ] && grep -q '^\* z1 *31 ' o"
+       "[ $r = 0 ] && [ ! -s e3 ] && grep -q '^\* z1 *31 ' o"
 done
 SPURDYN_DATA=$tmp/d looked "$S" > env.dirs
 ok "... and is listed first, before the other two" \

@@ -96,7 +96,9 @@ ok "trajectory export header names the window" "grep -q 'trajectory: periods 81.
 ok "trajectory export holds the kept history (20 periods of 512 steps or more)" \
    "[ \$(grep -vc '^#\|^tau' $tmp/t.csv) -ge 10240 ]"
 ok "trajectory columns" "grep -q '^tau,x,v,force,k,mode,state' $tmp/t.csv"
-ok "impact log export" "grep -q '^tau,m,phi,zone,side,v_in,f_peak,duration,v_out,event' $tmp/ev.csv && grep -q 'impact,drive' $tmp/ev.csv || grep -q 'impact drive' $tmp/ev.csv"
+# (Once 'A && B || C', which the last grep alone decided: the header was
+# never checked.)  The event column reads 'impact drive double'.
+ok "impact log export" "grep -q '^tau,m,phi,zone,side,v_in,f_peak,duration,v_out,event\$' $tmp/ev.csv && grep -q ',impact drive \(single\|double\)\$' $tmp/ev.csv"
 # The named counts (MODEL.md 7.1) in the header of export impacts, the
 # same values as the lines of `impacts`.
 "$S" -b --no-init -c "set keep 20; run 100; impacts; export impacts $tmp/ev.dat" \

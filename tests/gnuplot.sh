@@ -39,7 +39,8 @@ svg_ok() {
     if command -v xmllint > /dev/null 2>&1; then xmllint --noout "$1" 2> /dev/null || return 1; fi
     head -c 100 "$1" | grep -q '^<?xml\|^<svg' && tail -n 2 "$1" | grep -q '</svg>' && grep -q '<path' "$1"
 }
-no_tmp() { [ -z "$(ls | grep '\.tmp\.')" ]; }
+# No temporary of ours in DIR (default .): FILE.sd~XXXXXX, or the old FILE.tmp.PID.
+no_tmp() { [ -z "$(ls -a "${1:-.}" | grep -e '\.sd~' -e '\.tmp\.')" ]; }
 
 # ---- Real figures ----
 run "stiffness --rows 40; plot stiffness to k.png; plot stiffness to k640.png --size 640x480"
@@ -419,7 +420,7 @@ ok "unwritable directory: error" "[ $rc = 1 ] && grep -q 'cannot write nodir/k.p
 run "plot stiffness to k2.png"
 ok "nothing computed: names the command" \
    "[ $rc = 1 ] && grep -q 'run \`stiffness\` first' err && [ ! -e k2.png ]" || show_err
-ok "no temporary files left behind" "no_tmp && [ -z \"\$(ls sc | grep '\.tmp\.')\" ]"
+ok "no temporary files left behind" "no_tmp && no_tmp sc"
 
 # ---- The screen ----
 (unset DISPLAY; exec "$S" -b --no-init -c "stiffness --rows 4; plot stiffness") \

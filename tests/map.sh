@@ -138,9 +138,10 @@ ok "impacts: the legend names the sides" "grep -q '^  [-dkb] .*impacts' ov"
 ok "force: eight bins at most, 0 the lowest" \
    "[ \$(grep -c '^  [0-7] peak force ' ov) -le 8 ] && grep -q '^  0 peak force ' ov"
 "$S" -b --no-init -c "map load j1.map; map show contacts; plot map script -" > op 2> ep
+rp=$?   # (not $? in the check: the function definition below resets it)
 cellrows() { awk '/^\$c[0-9]+ << EOD/ { f = 1; next } /^EOD/ { f = 0 } f && NF' "$1" | wc -l; }
 ok "plot map script: a box per cell coloured by class, the classes in the key" \
-   "[ $? = 0 ] && grep -q 'with boxxyerror .* fc rgb \"#[0-9A-Fa-f]*\" .*title \"' op \
+   "[ $rp = 0 ] && grep -q 'with boxxyerror .* fc rgb \"#[0-9A-Fa-f]*\" .*title \"' op \
     && grep -q '^set key outside' op && [ \$(cellrows op) = 45 ]"
 GP=${GNUPLOT:-gnuplot}
 if command -v "$GP" > /dev/null 2>&1 && "$GP" -e 'set terminal pngcairo' < /dev/null > /dev/null 2>&1; then

@@ -107,7 +107,9 @@ load "end state whose labels' period is -3" end-m-neg.sweep "line [0-9]*: bad en
 mut points-huge 's/^points 3$/points 99999999999/'
 load "points 99999999999" points-huge.sweep "line [0-9]*: .*points"
 mut points-two 's/^points 3$/points 2/'
-load "points 2 with 3 pt lines" points-two.sweep "points"
+# (The reason, not "points": the file's name has that word, and every
+# message names the file.)
+load "points 2 with 3 pt lines" points-two.sweep "line [0-9]*: the header's points count does not match"
 mut range-5e6 's/^range \([^ ]*\) \([^ ]*\) 3$/range \1 \2 5000000/; s/^dirs up$/dirs both/'
 load "5e6 points in both directions (1.5 KB file)" range-5e6.sweep "5000000"
 mut range-huge 's/^range \([^ ]*\) \([^ ]*\) 3$/range \1 \2 99999999999/'

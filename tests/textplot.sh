@@ -12,7 +12,8 @@ ok "UTF-8 locale: braille cells (U+28xx)" "grep -q '$(printf '\342\240')\|$(prin
 ok "UTF-8 locale: box-drawing frame" "grep -q '$(printf '\342\224\214')' $tmp/utf8"
 LC_ALL=C "$S" -b --no-init -c 'run 400; phase' > "$tmp/c" 2>&1
 ok "C locale: pure ASCII" "! LC_ALL=C grep -q '[^ -~]' $tmp/c"
-ok "C locale: ASCII frame and Poincare marks" "grep -q '^ *+-----' $tmp/c && grep -q 'o' $tmp/c"
+# The marks inside the frame's rows (an 'o' anywhere matched the run line).
+ok "C locale: ASCII frame and Poincare marks" "grep -q '^ *+-----' $tmp/c && grep '^ *[-0-9.]*[|+].*[|+]\$' $tmp/c | grep -q 'o'"
 COLUMNS=60 LC_ALL=C "$S" -b --no-init -c 'run 100; poincare' > "$tmp/w60" 2>&1
 ok "COLUMNS=60: no line wider than 60" "[ \$(awk '{ if (length > m) m = length } END { print m }' $tmp/w60 | tr -d ' ') -le 60 ] || [ \$(grep -v '^Poincare\|^run' $tmp/w60 | awk '{ if (length > m) m = length } END { print m }') -le 60 ]"
 COLUMNS=120 LC_ALL=C "$S" -b --no-init -c 'run 100; poincare' > "$tmp/w120" 2>&1

@@ -39,7 +39,12 @@ run() {  # NAME DIR STRICT [MUTATIONS]
     if [ $rc = 0 ] && [ -z "$why" ] \
         && ! grep -q 'runtime error\|ERROR: AddressSanitizer\|ERROR: LeakSanitizer' "$log"
     then
-        echo "ok $n - $1: $2${4:+ x $4 mutations} ($count, ${secs} s)"
+        # A directory with no input (regress/gear holds only .keep) tested
+        # nothing: a SKIP, not a pass.
+        case $count in
+            "0 inputs"*) echo "ok $n - $1: $2${4:+ x $4 mutations} # SKIP no saved inputs" ;;
+            *) echo "ok $n - $1: $2${4:+ x $4 mutations} ($count, ${secs} s)" ;;
+        esac
         rm -f "$log"
     else
         echo "not ok $n - $1: $2${4:+ x $4 mutations} (exit $rc$why; log $log)"

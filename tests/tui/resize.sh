@@ -135,8 +135,22 @@ desc="... and Ctrl-C stops the sweep it announced"; check wait_for 'sweep: inter
 T send-keys -t sd 'quit' Enter
 desc="quit exits with status 0"; check wait_for '^EXITED 0$' 5
 
-out=$("$SPURDYN" -b --no-init -c 'run 3000' 2>&1)
-desc="no progress line in batch mode"
-check sh -c '! printf "%s\n" "$1" | grep -q "periods/s"' sh "$out"
+# Batch mode shows no progress line, on a terminal too.  (A short run
+# with standard error a pipe, as once here, shows none in any mode.)  The
+# same run of about 2 s at a prompt is the control; both on a pty of
+# script(1), the delay 0 as above.
+if command -v script > /dev/null 2>&1; then
+    for b in "" -b; do
+        printf 'run 200000\nquit\n' | env SPURDYN_HISTORY=$tmp/hist XDG_CONFIG_HOME=$tmp \
+            SPURDYN_PROGRESS_DELAY=0 script -qec "$SPURDYN $b --no-init" /dev/null \
+            > "$tmp/pty$b.txt" 2>&1
+    done
+    desc="control: at a prompt on a terminal the run shows its progress line"
+    check grep -q 'run: [0-9]*/200000 periods, .*periods/s' "$tmp/pty.txt"
+    desc="no progress line in batch mode, on a terminal too"
+    check sh -c 'grep -q "^run: 200000 periods" "$1" && ! grep -q "periods/s" "$1"' sh "$tmp/pty-b.txt"
+else
+    desc="no progress line in batch mode # SKIP no script(1)"; pass "$desc"
+fi
 echo "1..$n"
 exit $fail
