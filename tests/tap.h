@@ -4,6 +4,7 @@
  *   is_rel(got, want, rtol, ...)  |got - want| <= rtol |want|
  *   is_abs(got, want, atol, ...)  |got - want| <= atol
  *   skip(reason, fmt, ...)        a point this build cannot check (# SKIP reason)
+ *   w = tap_worst(w, err)         a running worst error that keeps a NaN
  *   return tap_done();            prints the plan, exit status 1 on failure
  * A failure prints "# got %.17g want %.17g".
  */
@@ -87,6 +88,18 @@ is_abs(double got, double want, double atol, const char *fmt, ...)
     if (!pass)
         printf("# got %.17g want %.17g (atol %g)\n", got, want, atol);
     return pass;
+}
+
+/* The larger of a running worst error w and a new one d, NaN as soon as
+ * either is NaN: fmax(w, NaN) is w, so a worst error kept with fmax
+ * dropped every NaN it met and a test of it passed whatever the code gave. */
+#ifdef __GNUC__
+__attribute__((unused))
+#endif
+static double
+tap_worst(double w, double d)
+{
+    return isnan(w) || isnan(d) ? NAN : d > w ? d : w;
 }
 
 #ifdef __GNUC__

@@ -213,7 +213,7 @@ main(void)
         double d = fmin(d1, d2);
         printf("# omega %.4f: branch (%.9f, %.9f), sweep (%.9f, %.9f), %.3g apart\n", q->value,
                ro.x[0], ro.x[1], sx0, sx1, d);
-        worst = fmax(worst, d);
+        worst = tap_worst(worst, d);
         ncmp++;
     }
     /* The sweep's points after 4000 periods sit on the attractor to the
@@ -303,7 +303,7 @@ main(void)
                                 &pl.mesh, &b, fold, 0.102, &lopt, NULL, NULL, &L, &e);
         double wmu = 0.0;
         for (size_t k = 0; lr == SD_OK && k < L.n; k++)
-            wmu = fmax(wmu, fabs(L.pt[k].mu_re - 1.0));
+            wmu = tap_worst(wmu, fabs(L.pt[k].mu_re - 1.0));
         printf("# fold locus: %zu points to Fm %.6f, worst |mu - 1| %.2g\n", L.n,
                L.n ? L.pt[L.n - 1].p2 : NAN, wmu);
         ok(lr == SD_OK && L.n == 4 && L.pt[3].p2 > 0.1 && wmu < 1e-4,
@@ -500,7 +500,7 @@ main(void)
                                     &G, &pg.mesh, &b, gz, 0.12, &lopt, NULL, NULL, &L, &e);
             double wpsi = 0.0;
             for (size_t k = 0; lr == SD_OK && k < L.n; k++)
-                wpsi = fmax(wpsi, fabs(L.pt[k].resid));
+                wpsi = tap_worst(wpsi, fabs(L.pt[k].resid));
             ok(lr == SD_OK && L.n == 4 && wpsi < 1e-10,
                "continue2 grazing: %zu points, margins below 1e-10 (%.2g)", L.n, wpsi);
             cont_locus_free(&L);

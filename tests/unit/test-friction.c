@@ -64,7 +64,7 @@ test_lambda(void)
     double worst = 0.0;
     for (int i = 0; i <= 10; i++) {
         double s = g.s[GEOM_MI] + (g.s[GEOM_MO] - g.s[GEOM_MI]) * i / 10.0;
-        worst = fmax(worst, fabs(fric_lambda(&g, p.I1, p.I2, s) - tan(g.alpha0)));
+        worst = tap_worst(worst, fabs(fric_lambda(&g, p.I1, p.I2, s) - tan(g.alpha0)));
     }
     ok(worst < 1e-12, "Lambda = tan(alpha0) = 0.36397 along the path (%.1e)", worst);
     double a = fric_lambda(&g, 2.0 * p.I1, p.I2, g.s[GEOM_MI]);
@@ -115,7 +115,7 @@ test_tables(void)
        "pair 2 curves are 0 in the single zone");
     double worst = 0.0;
     for (size_t i = 0; i < n; i++)
-        worst = fmax(worst, fabs(d->h.v[i] - (d->L1.v[i] * d->f1.v[i]
+        worst = tap_worst(worst, fabs(d->h.v[i] - (d->L1.v[i] * d->f1.v[i]
                                               + d->L2.v[i] * d->f2.v[i])));
     ok(worst < 1e-15, "h = L1 f1 + L2 f2 on every node");
     is_rel(t.Lambda, tan(g.alpha0), 1e-12, "mesh Lambda = tan(alpha0)");
@@ -134,7 +134,7 @@ test_tables(void)
     ok(mesh_build_contact(&q, &g, &t, &e) == SD_OK, "contact tables, friction off");
     worst = 0.0;
     for (size_t i = 0; i < n; i++)
-        worst = fmax(worst, fabs(t.drive.h.v[i] - 1.0) + fabs(t.back.h.v[i] - 1.0)
+        worst = tap_worst(worst, fabs(t.drive.h.v[i] - 1.0) + fabs(t.back.h.v[i] - 1.0)
                                 + t.drive.mu1.v[i]);
     ok(worst < 1e-15, "friction off: mu = 0 and h = 1 (linear law)");
     /* A failed rebuild leaves the curves untouched. */

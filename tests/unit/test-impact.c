@@ -162,8 +162,12 @@ test_bar(void)
     is_rel(imp_bar_fmax(k, v, n) / imp_bar_flin(k, v),
            pow(19.0 / 18.0, 10.0 / 19.0) * pow(k, -1.0 / 38.0) * pow(v, 1.0 / 19.0), 1e-12,
            "F_ikmax/F_k closed form");
+    /* The threshold of rule 5, v = (18/19)^10 sqrt(k) = 0.5824 sqrt(k) (the
+     * paper's figure): there the two peaks are equal.  (This check once
+     * divided the test's own vt by sqrt(k) and called no library code.) */
     double vt = pow(18.0 / 19.0, 10.0) * sqrt(k);
-    is_rel(vt / sqrt(k), 0.5824, 1e-4, "threshold 0.5824 sqrt(k)");
+    is_rel(imp_bar_fmax(k, vt, n) / imp_bar_flin(k, vt), 1.0, 1e-12,
+           "at v = (18/19)^10 sqrt(k) = %.4f sqrt(k) the two peaks are equal", vt / sqrt(k));
     ok(imp_bar_rule5(k, vt * 0.999, n) && !imp_bar_rule5(k, vt * 1.001, n),
        "rule 5 fires below the threshold only");
 }

@@ -87,7 +87,7 @@ test_linear(void)
         traj_set_state(&u, &m, starts[s][0], starts[s][1], &e);
         traj_run(&u, &m, 300, NULL, &e);
         const traj_point *q = traj_points(&u) + traj_npoints(&u) - 1;
-        maxd = fmax(maxd, fmax(fabs(q->x - pt->x), fabs(q->v - pt->v)));
+        maxd = tap_worst(maxd, tap_worst(fabs(q->x - pt->x), fabs(q->v - pt->v)));
         if (period_detect(traj_points(&u) + 100, 200, PERIOD_PMAX, 1e-9, NULL) != 1)
             p1 = 0;
         traj_free(&u);
@@ -127,7 +127,7 @@ test_energy(void)
         double E0 = energy(&p, p.x0, p.v0), dmax = 0.0;
         for (size_t i = 0; i < traj_hist_count(&t); i++) {
             const integ_sample *s = traj_hist_at(&t, i);
-            dmax = fmax(dmax, fabs(energy(&p, s->x, s->v) - E0));
+            dmax = tap_worst(dmax, fabs(energy(&p, s->x, s->v) - E0));
         }
         uint64_t changes = t.cnt.contact[0] + t.cnt.contact[1] + t.cnt.separate[0]
                            + t.cnt.separate[1];
@@ -729,7 +729,7 @@ fast_vs_general(const char *name, int impacts, double Fm, double omega, double x
                 double h = m.ivl[i].h, sx = fabs(st.x) + m.D, sv = fabs(st.v) + 4.0 * h * sx;
                 double ex = fabs(a.x - b.x) / (8.0 * DBL_EPSILON * sx);
                 double ev = fabs(a.v - b.v) / (8.0 * DBL_EPSILON * sv);
-                worst = fmax(worst, fmax(ex, ev));
+                worst = tap_worst(worst, tap_worst(ex, ev));
                 nmode[st.mode]++;
             }
             st = a;

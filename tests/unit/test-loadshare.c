@@ -32,7 +32,7 @@ test_positions(void)
     double worst = 0.0;
     for (int i = 0; i < 50; i++) {
         double x = s[GEOM_MI] + (s[GEOM_A] - s[GEOM_MI]) * i / 50.0;
-        worst = fmax(worst, fabs(lsr_linear(&g, x) + lsr_linear(&g, x + g.pb) - 1.0));
+        worst = tap_worst(worst, fabs(lsr_linear(&g, x) + lsr_linear(&g, x + g.pb) - 1.0));
     }
     ok(worst < EXACT, "L(zeta) + L(zeta+1) = 1 (worst %.1e)", worst);
 }
@@ -47,7 +47,7 @@ test_phase(const stiff_model *m)
             double worst = 0.0;
             for (int i = 0; i <= 40; i++) {
                 lsr_at(m, &g, law, side, phis * i / 40.0, PC_DOUBLE, L, &e);
-                worst = fmax(worst, fabs(L[0] + L[1] - 1.0));
+                worst = tap_worst(worst, fabs(L[0] + L[1] - 1.0));
             }
             ok(worst < 1e-15, "%s law, %s side: L1 + L2 = 1 in the double zone",
                lsr_name(law), side ? "back" : "drive");
@@ -84,7 +84,7 @@ test_phase(const stiff_model *m)
             double f = phis * i / 20.0;
             lsr_at(m, &g, law, STIFF_BACK, f, PC_DOUBLE, L, &e);
             lsr_at(m, &g, law, STIFF_DRIVE, phis - f, PC_DOUBLE, R, &e);
-            worst = fmax(worst, fabs(L[0] - R[1]));
+            worst = tap_worst(worst, fabs(L[0] - R[1]));
         }
     ok(worst < 1e-10, "back shares mirror the drive shares (worst %.1e)", worst);
 }
@@ -108,7 +108,7 @@ test_stiffness_laws(const stiff_model *m)
         double R[2];
         lsr_at(m, &g, SD_LSR_COUPLED, STIFF_DRIVE, phis * i / 40.0, PC_DOUBLE, L, &e);
         lsr_at(m, &g, SD_LSR_LINEAR, STIFF_DRIVE, phis * i / 40.0, PC_DOUBLE, R, &e);
-        worst = fmax(worst, fabs(L[0] - R[0]));
+        worst = tap_worst(worst, fabs(L[0] - R[0]));
     }
     ok(worst < 0.025, "coupled LSR within 0.025 of the linear law (%.4f)", worst);
     lsr_at(m, &g, SD_LSR_COUPLED, STIFF_DRIVE, 0.7, PC_SINGLE, L, &e);
@@ -128,7 +128,7 @@ test_tables(void)
         size_t n1 = t.drive.L1.n1, n = n1 + t.drive.L1.n2;
         double worst = 0.0;
         for (size_t i = 0; i < n1; i++)
-            worst = fmax(worst, fabs(t.drive.L1.v[i] + t.drive.L2.v[i] - 1.0));
+            worst = tap_worst(worst, fabs(t.drive.L1.v[i] + t.drive.L2.v[i] - 1.0));
         ok(worst < 1e-15, "table: L1 + L2 = 1 on the double-zone nodes");
         ok(t.drive.L1.v[n1] == 1.0 && t.drive.L2.v[n1] == 0.0 && t.drive.L1.v[n - 1] == 1.0,
            "table: single zone 1, 0");

@@ -125,8 +125,8 @@ test_scaling(void)
         mforce_cycle_at(&su, speeds[j], 800.0, &c, &e);
         double wp = 0.0, wt = 0.0;
         for (int i = 0; i < MF_NEVENTS; i++) {
-            wp = fmax(wp, fabs(c.ev[i].F_peak * h / c0.ev[i].F_peak - 1.0));
-            wt = fmax(wt, fabs(c.ev[i].T_imp / c0.ev[i].T_imp / pow(h, 0.05) - 1.0));
+            wp = tap_worst(wp, fabs(c.ev[i].F_peak * h / c0.ev[i].F_peak - 1.0));
+            wt = tap_worst(wt, fabs(c.ev[i].T_imp / c0.ev[i].T_imp / pow(h, 0.05) - 1.0));
         }
         ok(wp < 1e-12, "%g r/min: peaks x 1/%g (worst %.1e)", speeds[j], h, wp);
         ok(wt < 1e-12, "%g r/min: durations x %g^(1/20) (worst %.1e)", speeds[j], h, wt);

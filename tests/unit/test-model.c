@@ -228,10 +228,11 @@ main(void)
     if (rc == SD_OK) {
         ok(model_build(&m, &p, &g, &t, &e) == SD_OK, "model on the tables");
         ok(m.tab_k && m.tab_c, "stiffness and contact tables in use");
-        /* The tables are linear inside the cells; 2000 trapezoid points per
-         * zone reproduce the table mean to ~1e-6 (k_av itself is a
-         * Gauss-Legendre mean of the exact curve). */
-        is_abs(mean_k(&m, MODEL_DRIVE, 2000), 1.0, 1e-4, "table: drive k/k_av has mean 1");
+        /* 2000 trapezoid points per zone reproduce the table mean to ~1e-6
+         * (k_av itself is a Gauss-Legendre mean of the exact curve):
+         * measured 3.3e-9, checked to the 1e-6 this comment always gave
+         * (the code said 1e-4). */
+        is_abs(mean_k(&m, MODEL_DRIVE, 2000), 1.0, 1e-6, "table: drive k/k_av has mean 1");
         double hmin = 1e9, hmax = -1e9;
         for (int i = 0; i < 200; i++) {
             double ph = (i + 0.5) / 200.0;

@@ -41,7 +41,7 @@ test_spline(void)
     for (int j = 0; j <= 1000; j++) {
         double p = j / 1000.0;
         double w = p < phis ? 1.0 + p - 2.0 * p * p + 3.0 * p * p * p : 0.5 - p * p * p;
-        maxd = fmax(maxd, fabs(pcurve_eval(&c, p) - w));
+        maxd = tap_worst(maxd, fabs(pcurve_eval(&c, p) - w));
     }
     /* Round-off only: values O(1), 1e-13 allows the elimination's growth. */
     is_abs(maxd, 0.0, 1e-13, "spline reproduces a cubic per zone (max error %.2g)", maxd);

@@ -165,11 +165,11 @@ test_back(const stiff_model *m)
         double f = phis * i / 20.0;
         stiff_mesh_at(m, STIFF_BACK, f, PC_DOUBLE, &kb, NULL);
         stiff_mesh_at(m, STIFF_DRIVE, phis - f, PC_DOUBLE, &kd, NULL);
-        worst = fmax(worst, fabs(kb.k_cpl - kd.k_cpl) / kd.k_cpl);
+        worst = tap_worst(worst, fabs(kb.k_cpl - kd.k_cpl) / kd.k_cpl);
         f = phis + (1.0 - phis) * i / 20.0;
         stiff_mesh_at(m, STIFF_BACK, f, PC_SINGLE, &kb, NULL);
         stiff_mesh_at(m, STIFF_DRIVE, g.eps_m - f, PC_SINGLE, &kd, NULL);
-        worst = fmax(worst, fabs(kb.k_cpl - kd.k_cpl) / kd.k_cpl);
+        worst = tap_worst(worst, fabs(kb.k_cpl - kd.k_cpl) / kd.k_cpl);
     }
     ok(worst < 1e-10, "back side mirrors the drive side (worst %.2e)", worst);
     stiff_mesh k;
@@ -191,9 +191,12 @@ test_tables(void)
     is_rel(t.k_av, kav, 1e-15, "k_av is the Gauss-Legendre mean");
     is_rel(t.m_e, 3.85523e-5, 1e-6, "m_e = 3.85523e-5 kg (5.2)");
     is_rel(t.omega_n, 4.08e6, R3, "omega_n about 4.08e6 rad/s (6.1)");
-    /* The trapezoid mean of a 500-node table differs from the exact mean by
-     * O(h^2) ~ 1e-5 here (MODEL.md: a sample mean moves by ~1e-3). */
-    is_rel(pcurve_mean(&t.drive.k), t.k_av, 1e-4, "table mean close to k_av");
+    /* The table is a spline whose exact integral (pcurve_mean, with the
+     * spline's correction to the trapezoid sum) is the Gauss-Legendre mean
+     * to rounding: measured 1.1e-14.  (The tolerance was 1e-4, from the
+     * days of a linear table, and let a mean without the correction, off by
+     * 2.3e-7, pass.) */
+    is_rel(pcurve_mean(&t.drive.k), t.k_av, 1e-12, "table mean equals k_av");
     size_t n1 = t.drive.k.n1;
     ok(t.drive.k.n1 + t.drive.k.n2 >= (size_t)p.table_size, "at least table_size nodes");
     stiff_mesh a, b;
@@ -206,7 +209,9 @@ test_tables(void)
        "zone evaluation returns the one-sided limits");
     ok(t.drive.kp2.v[n1] == 0.0 && t.drive.kp2.v[0] > 0.0, "pair 2 only in the double zone");
     stiff_mesh_at(&m, STIFF_BACK, 0.3, PC_DOUBLE, &a, &e);
-    is_rel(pcurve_eval(&t.back.k, 0.3), a.k_cpl, 1e-4, "back table interpolates k_k");
+    /* A cubic spline on the table's nodes: error O(h^4), about 1e-11 at
+     * 500 nodes; measured 7.8e-14 at this phase (was checked to 1e-4). */
+    is_rel(pcurve_eval(&t.back.k, 0.3), a.k_cpl, 1e-10, "back table interpolates k_k");
 
     /* Failure leaves the tables as they were. */
     sd_params q = p;
@@ -271,7 +276,7 @@ test_variants(void)
         lo = fmin(lo, kk.k_unc);
         hi = fmax(hi, kk.k_unc);
         if (i > 0)
-            step = fmax(step, fabs(kk.k_unc - prev) / kk.k_unc);
+            step = tap_worst(step, fabs(kk.k_unc - prev) / kk.k_unc);
         prev = kk.k_unc;
     }
     ok(step < 2e-3 && lo > 0.0, "45/60 single zone smooth and positive");

@@ -106,12 +106,20 @@ main(void)
     ok(sweep_init(&b, &s, &q, &err) == SD_OK && sweep_run(&b, &e, &err) == SD_OK,
        "rk8pd sweep at tol %g", REF_TOL);
     ok(a.computed == s.n && b.computed == s.n, "%d points each", s.n);
+    /* computed counts failed points too, and two failed points name the
+     * same "motion": every point must have succeeded, and only points that
+     * did are counted as agreeing. */
+    int okp = 0;
+    for (int i = 0; i < s.n; i++)
+        okp += a.pts[0][i].status == SWEEP_PT_OK && b.pts[0][i].status == SWEEP_PT_OK;
+    ok(okp == s.n, "every point of both sweeps succeeded (%d of %d)", okp, s.n);
     int agree = 0, periodic = 0;
     for (int i = 0; i < s.n; i++) {
         char ma[32], mb[32];
         motion(&a.pts[0][i], p.lyap_tol, ma, sizeof ma);
         motion(&b.pts[0][i], p.lyap_tol, mb, sizeof mb);
-        agree += strcmp(ma, mb) == 0;
+        agree += strcmp(ma, mb) == 0 && a.pts[0][i].status == SWEEP_PT_OK
+                 && b.pts[0][i].status == SWEEP_PT_OK;
         periodic += ma[0] == 'P';
         if (strcmp(ma, mb) != 0)
             printf("# omega %.4g: rk4 %s, rk8pd %s\n", a.pts[0][i].value, ma, mb);

@@ -263,7 +263,7 @@ test_cache(void)
                 lyap_result lb;
                 if (model_build(&mi, &pq, &G, NULL, &me) == SD_OK
                     && lyap_benettin(&mi, &q->end, 4000, 0.0, NULL, NULL, &lb, &me) == SD_OK)
-                    worst = fmax(worst, fabs(lb.lambda - q->lambda));
+                    worst = tap_worst(worst, fabs(lb.lambda - q->lambda));
                 good &= q->lambda < 0.0;
             } else {
                 nw += q->have_lambda == SWEEP_LAMBDA_WINDOW;

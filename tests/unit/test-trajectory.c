@@ -508,7 +508,8 @@ main(void)
             continue;
         double n = p.contact_index;
         double want = pow(pow(ev->dF, 1.0 / n) + pow(ev->f_pre, 1.0 / n), n);
-        if (fabs(ev->f_sw - want) > 1e-12 * want || fabs(fabs(ev->dL) - 1.0 / 3.0) > 1e-12)
+        /* A pass must be shown: a NaN peak (or want) is bad. */
+        if (!(fabs(ev->f_sw - want) <= 1e-12 * want) || !(fabs(fabs(ev->dL) - 1.0 / 3.0) <= 1e-12))
             bad++;
         nsw++;
     }
