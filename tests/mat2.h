@@ -33,14 +33,19 @@ expm_osc(double a, double b, double t, double E[2][2])
     E[1][1] = g * (cs + sn * (-b + b / 2.0));
 }
 
+/* The largest |A - B| and |A| entries; NaN when an entry is NaN (an
+ * 'if (e > d)' maximum skipped NaN, so a matrix of NaN was at distance 0
+ * from any other and every check of it passed). */
 static inline double
 mat_dist(const double A[2][2], const double B[2][2])
 {
     double d = 0.0;
     for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++)
-            if (fabs(A[i][j] - B[i][j]) > d)
-                d = fabs(A[i][j] - B[i][j]);
+        for (int j = 0; j < 2; j++) {
+            double e = fabs(A[i][j] - B[i][j]);
+            if (!(e <= d))
+                d = e;
+        }
     return d;
 }
 
@@ -49,9 +54,11 @@ mat_max(const double A[2][2])
 {
     double d = 0.0;
     for (int i = 0; i < 2; i++)
-        for (int j = 0; j < 2; j++)
-            if (fabs(A[i][j]) > d)
-                d = fabs(A[i][j]);
+        for (int j = 0; j < 2; j++) {
+            double e = fabs(A[i][j]);
+            if (!(e <= d))
+                d = e;
+        }
     return d;
 }
 

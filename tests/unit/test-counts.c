@@ -402,9 +402,12 @@ test_hertz(void)
     if (im != NULL && b != NULL) {
         is_abs(im->v_in, v, 1e-12, "hertz: approach velocity sqrt(2 Fm (D - x0)) = %.6f", v);
         printf("# hertz: d_max %.9f (small-load form %.9f)\n", d, d0);
-        /* d_max is sampled at step ends (h = T/512 = 0.0102): an error of
-         * about d''(h/2)^2/2 ~ 1e-5 d^n at most; 1e-4 relative covers it. */
-        is_rel(b->d_max, d, 1e-4, "hertz: largest deformation from the energy balance");
+        /* d_max is the extreme of the cubic Hermite interpolant of the step
+         * that holds it (integrate-fast.c, -general.c, -step.c), not a step
+         * end's sample: measured 7.8e-11 relative.  (This check once allowed
+         * 1e-4, as for a step end's sample, and passed with the interpolation
+         * switched off, 4.8e-7.) */
+        is_rel(b->d_max, d, 1e-9, "hertz: largest deformation from the energy balance");
         /* The load's work Fm d deepens it, to first order by the fraction
          * e1 = Fm d0/((n+1) v^2/2) of the small-load form (6 % here). */
         double e1 = p.Fm * d0 / ((n + 1.0) * 0.5 * v * v), r = b->d_max / d0 - 1.0;

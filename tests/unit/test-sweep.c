@@ -94,13 +94,16 @@ test_threads(void)
     ok(run(&a, &s, &P, &e) == SD_OK && a.computed == 21 && a.threads == 1,
        "1 thread: 21 points computed");
     census(&a, "omega 0.5..2.5");
+    /* run() first: the order in which ok()'s arguments are evaluated is
+     * unspecified, and the messages printed the threads before the run. */
     env_init(&e, 2, NULL);
-    ok(run(&b, &s, &P, &e) == SD_OK && b.computed == 21
-           && b.threads == (HAVE_THREADS ? 2 : 1),
+    int rb = run(&b, &s, &P, &e);
+    ok(rb == SD_OK && b.computed == 21 && b.threads == (HAVE_THREADS ? 2 : 1),
        "2 threads asked: 21 points computed on %d", b.threads);
     env_init(&e, 3, NULL);
-    ok(run(&c, &s, &P, &e) == SD_OK && c.threads == (HAVE_THREADS ? 3 : 1),
-       "3 threads asked: run on %d", c.threads);
+    int rc3 = run(&c, &s, &P, &e);
+    ok(rc3 == SD_OK && c.threads == (HAVE_THREADS ? 3 : 1), "3 threads asked: run on %d",
+       c.threads);
     int nd = -2, nm = -2, same_ab, same_ac;
     if (HAVE_THREADS) {
         same_ab = sweep_equal(&a, &b, &nd, &nm);
@@ -129,12 +132,18 @@ test_threads(void)
     s.keep = 12;
     s.start = SWEEP_START_FIXED;
     env_init(&e, 1, NULL);
-    run(&r1, &s, &q, &e);
+    int rr1 = run(&r1, &s, &q, &e);
     env_init(&e, 2, NULL);
-    run(&r2, &s, &q, &e);
+    int rr2 = run(&r2, &s, &q, &e);
+    /* Two sweeps whose points all failed compare equal: every point must
+     * have been computed first. */
+    int ok12 = rr1 == SD_OK && rr2 == SD_OK;
+    for (int i = 0; ok12 && i < 12; i++)
+        ok12 = r1.pts[0][i].status == SWEEP_PT_OK && r2.pts[0][i].status == SWEEP_PT_OK;
+    ok(ok12, "rk8pd, 1 and 2 threads: every point computed");
     if (HAVE_THREADS) {
         same_ab = sweep_equal(&r1, &r2, &nd, &nm);
-        ok(same_ab, "rk8pd, 1 and 2 threads: identical bit for bit (%d differ)", nd);
+        ok(ok12 && same_ab, "rk8pd, 1 and 2 threads: identical bit for bit (%d differ)", nd);
     } else {
         skip(NO_THREADS, "rk8pd, 1 and 2 threads: identical bit for bit");
     }
@@ -248,7 +257,7 @@ test_cache(void)
         sweep_env ei;
         env_init(&ei, 1, NULL);
         int rl = run(&li, &si, &pi, &ei);
-        int nf = 0, nw = 0, good = rl == SD_OK;
+        int nf = 0, nw = 0, ncmp = 0, good = rl == SD_OK;
         double worst = 0.0;
         model mi;
         model_init(&mi);
@@ -262,8 +271,10 @@ test_cache(void)
                 pq.omega = q->value;
                 lyap_result lb;
                 if (model_build(&mi, &pq, &G, NULL, &me) == SD_OK
-                    && lyap_benettin(&mi, &q->end, 4000, 0.0, NULL, NULL, &lb, &me) == SD_OK)
+                    && lyap_benettin(&mi, &q->end, 4000, 0.0, NULL, NULL, &lb, &me) == SD_OK) {
                     worst = tap_worst(worst, fabs(lb.lambda - q->lambda));
+                    ncmp++;
+                }
                 good &= q->lambda < 0.0;
             } else {
                 nw += q->have_lambda == SWEEP_LAMBDA_WINDOW;
@@ -278,8 +289,10 @@ test_cache(void)
         ok(good && nper > 0 && nf == nper && nw == si.n - nper,
            "--lyap with impacts: the %d periodic points take their orbit's Floquet exponent, "
            "recorded as such", nper);
-        ok(worst < 2e-4, "windowed estimates over 4000 periods within 2e-4 of them (%.2g)",
-           worst);
+        /* Every periodic point compared (a failed estimate once left worst 0). */
+        ok(ncmp == nper && nper > 0 && worst < 2e-4,
+           "windowed estimates over 4000 periods within 2e-4 of them (%.2g, %d of %d compared)",
+           worst, ncmp, nper);
         sweep_free(&li);
     }
 

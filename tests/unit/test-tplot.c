@@ -93,8 +93,17 @@ main(void)
     o.ymin = 0;
     o.ymax = 1;
     t = tplot_render(&o, &de, 1);
-    ok(t != NULL && strstr(t, "@") != NULL && strstr(t, "-") != NULL,
-       "density: the busy cell is '@', the single hit lighter");
+    /* The whole grid: the single hit's shade '-' is also the frame's
+     * character, so a search for it anywhere (as once here) always matched. */
+    same(t,
+         "          +------------------+\n"
+         "       1.0+                 -|\n"
+         "          |                  |\n"
+         "       0.5+                  |\n"
+         "       0.0+@                 |\n"
+         "          ++--------+-------++\n"
+         "          0.0      0.5     1.0\n",
+         "density: the busy cell is '@', the single hit lighter ('-')");
     free(t);
 
     /* Cell marks override dots; vertical rules. */
@@ -127,7 +136,8 @@ main(void)
         } else
             w++;
     }
-    ok(maxw <= 50, "ASCII lines fit the width (%d <= 50)", maxw);
+    /* (A failed render once passed as 0 <= 50.)  The frame fills the width. */
+    ok(t != NULL && maxw == 50, "ASCII lines fill the width and no more (%d = 50)", maxw);
     free(t);
 
     /* Equal aspect: a circle spans about twice as many columns as rows. */
