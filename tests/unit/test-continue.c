@@ -216,10 +216,11 @@ main(void)
         worst = tap_worst(worst, d);
         ncmp++;
     }
-    /* The sweep's points after 4000 periods sit on the attractor to the
-     * period tolerance (1e-6); the branch's orbits to the Newton tolerance
-     * 1e-10: 1e-6 between them. */
-    ok(ncmp >= 3 && worst < 1e-6, "the branch's P-2 matches the sweep's P-2 points at %d grid "
+    /* The sweep's points after 4000 periods sit on the attractor to its
+     * period tolerance (ps.period_tol, 1e-10 here, not the default 1e-6
+     * this check once assumed); the branch's orbits to the Newton
+     * tolerance 1e-10: measured 6.7e-11 apart, 1e-8 allowed (it was 1e-6). */
+    ok(ncmp >= 3 && worst < 1e-8, "the branch's P-2 matches the sweep's P-2 points at %d grid "
        "values (worst %.3g)", ncmp, worst);
     /* Back down the P-2 from omega 0.6915: it meets the P-1 it doubled
      * from at the vertex of its pitchfork, located as the P-1's period
