@@ -64,6 +64,14 @@ n=$((n + 1))
 if [ "$rc" = 3 ] && grep -q piped "$tmp/out" && ! grep -q never "$tmp/out"; then
     echo "ok $n - stdin commands, quit STATUS"
 else echo "not ok $n - stdin commands, quit STATUS (rc $rc)"; fail=1; fi
+# After a failure `quit` alone exits 1, `quit STATUS` with STATUS, 0 too
+# (it once gave 1 for 0 only).
+t "a failure, then quit: exit 1" 1 "$S" -b --no-init -c "set nosuch 1; quit"
+t "a failure, then quit 0: exit 0" 0 "$S" -b --no-init -c "set nosuch 1; quit 0"
+t "a failure, then quit 4: exit 4" 4 "$S" -b --no-init -c "set nosuch 1; quit 4"
+mkdir "$tmp/gone"
+t "quit 0, then the output file fails at the end: exit 1" 1 "$S" -b --no-init --allow-shell \
+    -c "output $tmp/gone/o.txt; echo x; system rm -r $tmp/gone; quit 0"
 printf 'set omega 1.7\n' > "$tmp/init"
 t "--init runs a start-up file" 0 "$S" --init "$tmp/init" -c "show omega"
 has "init file applied before -c" out "1.7"
@@ -158,6 +166,11 @@ n=$((n + 1))
 # Temporaries are FILE.sd~XXXXXX (once FILE.tmp.PID): both names.
 if ls -a "$tmp" | grep -q -e '\.sd~' -e '\.tmp\.'; then echo "not ok $n - ... and leaves no temporary"; fail=1
 else echo "ok $n - ... and leaves no temporary"; fi
+# An empty name: refused at once (it was taken, and failed only at the
+# rename, with every later command's text).
+t 'output "" is refused' 1 "$S" -b --no-init -c 'echo a; output ""; echo b'
+has "... saying the name is empty" err "output: cannot write '': the file name is empty"
+has "... and the next command's text stays on standard output" out "^b$"
 t "output to a directory" 1 "$S" -b --no-init -c "output $tmp; echo still here"
 has "... is refused" err "output: "
 has "... and the text stays on standard output" out "^still here$"

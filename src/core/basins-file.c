@@ -29,14 +29,14 @@ basins_write(FILE *f, const basins *b, sd_err *err)
     if (fprintf(f, "spurdyn-basins %d\n# %s\nkey %016" PRIx64 "\nstride %d\nearly %d\n"
                 "refs %d %016" PRIx64 "\n", BASINS_FORMAT, desc, b->key, b->spec.stride,
                 b->spec.early, b->nref, b->ref_hash) < 0)
-        return sd_err_set(err, SD_EIO, "write error: %s", strerror(errno));
+        return sd_err_set(err, SD_EIO, "%s", strerror(errno));   /* the caller names the file */
     /* The map file holds the plain point keys (its reader checks them);
      * the second pass's keys follow from the refs line. */
     int rc = sw_map_write_keyed(f, &b->mp, plain_key, NULL, err);
     if (rc != SD_OK)
         return rc;
     if (fprintf(f, "end-basins\n") < 0 || ferror(f))
-        return sd_err_set(err, SD_EIO, "write error: %s", strerror(errno));
+        return sd_err_set(err, SD_EIO, "%s", strerror(errno));   /* the caller names the file */
     return SD_OK;
 }
 

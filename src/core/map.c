@@ -211,14 +211,14 @@ sw_map_write_keyed(FILE *f, const map *mp, sw_key_fn key, const void *ctx, sd_er
                 "shard %d %d\nrows %d\n", MAP_FORMAT, desc, mp->key, mp->pd2->name,
                 mp->spec.from2, mp->spec.to2, mp->nrows, mp->shard_i, mp->shard_n,
                 mp->nrows) < 0)
-        return sd_err_set(err, SD_EIO, "write error: %s", strerror(errno));
+        return sd_err_set(err, SD_EIO, "%s", strerror(errno));   /* the caller names the file */
     for (int j = 0; j < mp->nrows; j++) {
         int rc = sw_write_keyed(f, &mp->rows[j], key, ctx, err);
         if (rc != SD_OK)
             return rc;
     }
     if (fprintf(f, "end-map\n") < 0 || ferror(f))
-        return sd_err_set(err, SD_EIO, "write error: %s", strerror(errno));
+        return sd_err_set(err, SD_EIO, "%s", strerror(errno));   /* the caller names the file */
     return SD_OK;
 }
 

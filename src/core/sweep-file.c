@@ -104,7 +104,7 @@ sw_write_keyed(FILE *f, const sweep *sw, sw_key_fn key, const void *ctx, sd_err 
     size_t w = fwrite(b.s, 1, b.n, f);
     free(b.s);
     if (w != b.n || ferror(f))
-        return sd_err_set(err, SD_EIO, "write error: %s", strerror(errno));
+        return sd_err_set(err, SD_EIO, "%s", strerror(errno));   /* the caller names the file */
     return SD_OK;
 }
 

@@ -13,6 +13,8 @@ cmd_quit_exec(struct session *s, const struct cmd_args *a)
         return CMD_ERROR;
     s->quit = 1;
     s->quit_status = (int)code;
+    s->quit_given = argc > 1;
+    s->quit_nerr = s->nerr;
     return CMD_EXIT;
 }
 

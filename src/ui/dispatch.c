@@ -123,7 +123,7 @@ run_redirected(struct session *s, int argc, char **argv, const char *file)
     char msg[400];
     fflush(s->out);
     if (afile_open(&f, file, msg, sizeof msg) != 0) {
-        sess_error(s, "> %s", msg);
+        sess_error(s, "%s: %s", e != NULL ? e->name : argv[0], msg);
         return CMD_ERROR;
     }
     FILE *saved = s->out;
@@ -135,7 +135,7 @@ run_redirected(struct session *s, int argc, char **argv, const char *file)
         return rc;
     }
     if (afile_commit(&f, msg, sizeof msg) != 0) {
-        sess_error(s, "> %s", msg);
+        sess_error(s, "%s: %s", e != NULL ? e->name : argv[0], msg);
         return CMD_ERROR;
     }
     return rc;

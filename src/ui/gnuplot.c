@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -664,6 +665,18 @@ with_log(char *msg, size_t n, const char *what, const char *log)
     }
 }
 
+/* 1 when the file system of fd has no block left for this process (root
+ * may use the reserved ones): gnuplot reports no failed write, so a
+ * figure cut short is put down to a full disk only when the disk is. */
+static int
+fs_full(int fd)
+{
+    struct statvfs v;
+    if (fstatvfs(fd, &v) != 0)
+        return 0;
+    return (geteuid() == 0 ? v.f_bfree : v.f_bavail) == 0;
+}
+
 /* Does the figure file end as a complete file of its format does?
  * gnuplot's terminals do not report a failed write (a full disk leaves a
  * truncated figure and exit status 0), so the end is checked: a PNG's
@@ -681,7 +694,8 @@ figure_complete(int fd, const char *name, int term, char *what, size_t n)
         return -1;
     }
     if (st.st_size == 0) {
-        snprintf(what, n, "gnuplot wrote nothing to %s", name);
+        snprintf(what, n, "gnuplot wrote nothing to %s%s%s", name, fs_full(fd) ? ": " : "",
+                 fs_full(fd) ? strerror(ENOSPC) : "");
         return -1;
     }
     unsigned char tail[64];
@@ -706,8 +720,12 @@ figure_complete(int fd, const char *name, int term, char *what, size_t n)
         }
     }
     if (!ok) {
-        snprintf(what, n, "%s: gnuplot's figure is incomplete (%lld bytes; is the disk "
-                 "full?)", name, (long long)st.st_size);
+        if (fs_full(fd))
+            snprintf(what, n, "%s: gnuplot's figure is incomplete (%lld bytes): %s", name,
+                     (long long)st.st_size, strerror(ENOSPC));
+        else
+            snprintf(what, n, "%s: gnuplot's figure is incomplete (%lld bytes; is the disk "
+                     "full?)", name, (long long)st.st_size);
         return -1;
     }
     return 0;

@@ -371,7 +371,11 @@ main(int argc, char **argv)
         s.nerr++;
     }
     int status = s.quit ? s.quit_status : (s.nerr > 0 ? 1 : 0);
-    if (s.quit && s.quit_status == 0 && s.nerr > 0 && !s.interactive)
+    /* `quit 0` is the status asked for, whatever failed before it (as
+     * `quit 5` is); a failure after it (the output file's rename at the
+     * end) still makes the exit 1. */
+    if (s.quit && s.quit_status == 0 && !s.interactive
+        && (s.quit_given ? s.nerr > s.quit_nerr : s.nerr > 0))
         status = 1;
     sess_free(&s);
     free(o.cmds);

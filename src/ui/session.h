@@ -89,6 +89,8 @@ struct session {
     int nerr;                 /* failed commands so far */
     int quit;                 /* set by `quit` */
     int quit_status;          /* exit status requested by `quit` */
+    int quit_given;           /* 1: `quit STATUS` named it; nerr was quit_nerr then */
+    int quit_nerr;
     int depth;                /* source nesting depth */
     long src_lines;           /* lines read at depth >= 2 since the top-level file began */
     int src_over;             /* 1: SESS_MAX_SOURCED_LINES passed, every file stops */

@@ -67,7 +67,7 @@ sweepui_write_kind(struct session *s, const sd_study_kind *k, const void *obj,
     }
     if (k->write(a.f, obj, &e) != SD_OK) {
         afile_abort(&a);
-        sess_error(s, "%s: %s: %s", k->name, path, e.msg);
+        sess_error(s, "%s: cannot write %s: %s", k->name, path, e.msg);
         return -1;
     }
     if (afile_commit(&a, msg, sizeof msg) != 0) {
@@ -361,7 +361,7 @@ sweepui_merge_finish(int rc, const sd_err *e, char *const *files, size_t n, cons
     }
     if (write(a.f, merged, &we) != SD_OK) {
         afile_abort(&a);
-        fprintf(stderr, "spurdyn merge: %s: %s\n", out, we.msg);
+        fprintf(stderr, "spurdyn merge: cannot write %s: %s\n", out, we.msg);
         return 1;
     }
     if (afile_commit(&a, msg, sizeof msg) != 0) {

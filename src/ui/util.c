@@ -75,6 +75,13 @@ int
 out_resolve(const char *path, char **real, int *kind, char *errbuf, size_t n)
 {
     *real = NULL;
+    if (path[0] == '\0') {
+        /* lstat("") fails as a missing file would, and the temporary went
+         * to the working directory, to fail only at the rename: `output ""`
+         * then took every later command's text with it. */
+        snprintf(errbuf, n, "cannot write '': the file name is empty");
+        return -1;
+    }
     if (strcmp(path, "-") == 0) {
         *kind = OUT_STDOUT;
         *real = xstrdup(path);
