@@ -141,7 +141,8 @@ ok "one unresolved class in basins" \
 ok "the axes in the wrong order are refused" \
    "[ $? = 1 ] && grep -q \"basins: expected x0 (or x) for the first axis, got 'v'\" ee"
 "$S" -b --no-init -c "basins x 2 -2 21 v -2 2 21" > /dev/null 2> ee
-ok "a reversed range is refused" "[ $? = 1 ] && grep -q 'basins: .*FROM must be below TO' ee"
+# Named, with its values, and no advice of an option basins lacks (--down).
+ok "a reversed range is refused" "[ $? = 1 ] && grep -q 'basins: x0: FROM must be below TO, got 2 and -2\$' ee"
 "$S" -b --no-init -c "basins; basins sample 10" > /dev/null 2> ee
 ok "basins and basins sample without a grid say what to run" \
    "[ $? = 1 ] && [ \$(grep -c 'no basins yet: run' ee) = 2 ]"

@@ -182,6 +182,12 @@ ok "the same parameter twice is refused" "[ $? = 1 ] && grep -q 'the two paramet
 "$S" -b --no-init -c "map omega 0.8 1.6 9 Fm 0.15 0.05 5" > /dev/null 2> ee
 ok "a reversed P2 range is refused, naming P2" \
    "[ $? = 1 ] && grep -q 'map: Fm (the second parameter): FROM must be below TO' ee"
+"$S" -b --no-init -c "map omega 1 2 3 impacts 0 1 2" > /dev/null 2> ee
+ok "a P2 that is no number is named so (it read 'FROM must be below TO, got 0 and 0')" \
+   "[ $? = 1 ] && grep -q 'map: impacts (the second parameter) is not a number' ee"
+"$S" -b --no-init -c "map omega 1.6 0.8 9 Fm 0.05 0.15 5" > /dev/null 2> ee
+ok "a reversed P1 range is refused, naming P1 and its values" \
+   "[ $? = 1 ] && grep -q 'map: omega: FROM must be below TO, got 1.6 and 0.8\$' ee"
 "$S" -b --no-init -c "map show motion" > /dev/null 2> ee
 ok "map show without a map says what to run" "[ $? = 1 ] && grep -q 'no map yet' ee"
 

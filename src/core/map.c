@@ -35,6 +35,14 @@ map_init(map *mp, const map_spec *spec, const sd_params *base, sd_err *err)
     if (s.n2 < 2 || s.row.n < 2 || (long)s.n2 * s.row.n > MAP_MAX_CELLS)
         return sd_err_set(err, SD_EINVAL, "N1 and N2 must be >= 2 with N1 N2 at most "
                           "%d cells, got %d x %d", MAP_MAX_CELLS, s.row.n, s.n2);
+    /* A second parameter that is no number is named as such before its
+     * range is read (its FROM and TO were never parsed: "got 0 and 0"). */
+    const param_desc *d2 = sw_find_param(s.param2, err);
+    if (d2 == NULL)
+        return axis_error(err, SD_ENOTFOUND, s.param2);
+    if (d2->type != SD_PT_INT && d2->type != SD_PT_REAL && d2->type != SD_PT_REALENUM)
+        return sd_err_set(err, SD_EINVAL, "%s (the second parameter) is not a number (a map "
+                          "needs a scalar parameter)", d2->name);
     if (!(s.from2 < s.to2))
         return sd_err_set(err, SD_EINVAL, "%s (the second parameter): FROM must be "
                           "below TO, got %g and %g", s.param2, s.from2, s.to2);

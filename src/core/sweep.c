@@ -346,8 +346,8 @@ sweep_init(sweep *sw, const sweep_spec *spec, const sd_params *base, sd_err *err
         return sd_err_set(err, SD_EINVAL, "N must be in [2, %d], got %d",
                           SWEEP_MAX_POINTS, s.n);
     if (!(s.from < s.to))
-        return sd_err_set(err, SD_EINVAL, "FROM must be below TO (use --down to sweep "
-                          "downwards)");
+        return sd_err_set(err, SD_EINVAL, "%s: FROM must be below TO, got %.10g and %.10g",
+                          d->name, s.from, s.to);
     if (s.from < d->lo || s.to > d->hi)
         return sd_err_set(err, SD_EINVAL, "the range leaves the allowed values of %s",
                           d->name);

@@ -65,6 +65,15 @@ sweep_new(struct session *s, const struct cmd_args *a)
     if ((d->type == SD_PT_INT || d->type == SD_PT_REAL || d->type == SD_PT_REALENUM)
         && (arg_value(s, d, argv[2], &spec.from) != 0 || arg_value(s, d, argv[3], &spec.to) != 0))
         return CMD_ERROR;
+    /* The range is low to high whatever the direction (it once said "use
+     * --down" to a user who had). */
+    if ((d->type == SD_PT_INT || d->type == SD_PT_REAL || d->type == SD_PT_REALENUM)
+        && !(spec.from < spec.to)) {
+        sess_error(s, "sweep: %s: FROM must be below TO, got %s and %s (the range goes from "
+                   "low to high; --down runs it from TO down to FROM)", d->name, argv[2],
+                   argv[3]);
+        return CMD_ERROR;
+    }
     long n;
     if (cmd_arg_int(s, argv[4], "sweep: N", 2, SWEEP_MAX_POINTS, &n) != 0)
         return CMD_ERROR;
