@@ -117,5 +117,21 @@ r=$?
 ok "an interrupted sweep fails with the count of kept points" \
    "[ $r = 1 ] && grep -q 'sweep: interrupted: kept [0-9]* of 4001 points' ce"
 
+# --out FILE is checked before the points are computed (it was after
+# every point, and the failed command had replaced the current sweep).
+"$S" -b --no-init -c "set keep 5 transient 5; sweep omega 1 2 3; \
+  sweep omega 1 2 4 --out nodir/x.sweep; sweep table" > oo 2> oe
+r=$?
+ok "sweep --out to a missing directory: refused before any point, nothing run" \
+   "[ $r = 1 ] && grep -q 'sweep: --out: cannot write nodir/x.sweep: No such file or directory; nothing run' oe \
+    && [ \$(grep -c '^computed ' oo) = 1 ]"
+ok "... and the sweep before it is still the current one" "grep -q '^sweep omega 1..2, 3 points.*(Fm=' oo"
+"$S" -b --no-init -c "map omega 1 2 2 Fm 0.1 0.2 2 --transient 3 --keep 3 --out .; \
+  basins x -1 1 2 v -1 1 2 --transient 3 --keep 3 --out nodir/b" > /dev/null 2> oe
+ok "map and basins --out: refused before any cell" \
+   "grep -q 'map: --out: cannot write .: Is a directory; nothing run' oe \
+    && grep -q 'basins: --out: cannot write nodir/b: No such file or directory; nothing run' oe"
+ok "... leaving no temporary behind" "[ -z \"\$(ls -a | grep -e '\\.sd~')\" ]"
+
 echo "1..$n"
 exit $fail

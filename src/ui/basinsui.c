@@ -165,7 +165,8 @@ basinsui_run(struct session *s, const basins_spec *spec, const char *out)
     if (sweepui_ready(s) != 0)
         return -1;
     if (sweepui_mem_check(s, "basins", (double)spec->nx * (double)spec->nv, spec->transient,
-                          spec->keep) != 0)
+                          spec->keep) != 0
+        || sweepui_out_check(s, "basins", out) != 0)
         return -1;
     /* At most this: a cell ends early when its motion is settled. */
     double ncells = (double)spec->nx * (double)spec->nv;

@@ -567,7 +567,8 @@ mapui_run(struct session *s, const map_spec *spec, int show, const char *out)
     if (sweepui_ready(s) != 0)
         return -1;
     if (sweepui_mem_check(s, "map", (double)spec->row.n * (double)spec->n2, spec->row.transient,
-                          spec->row.keep) != 0)
+                          spec->row.keep) != 0
+        || sweepui_out_check(s, "map", out) != 0)
         return -1;
     double ncells = (double)spec->row.n * (double)spec->n2;
     int per = spec->row.transient + spec->row.keep;

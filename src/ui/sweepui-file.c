@@ -55,6 +55,16 @@ sweepui_free_kind(const sd_study_kind *k, void *obj)
 }
 
 int
+sweepui_out_check(struct session *s, const char *who, const char *out)
+{
+    char msg[400];
+    if (out == NULL || out_probe(out, msg, sizeof msg) == 0)
+        return 0;
+    sess_error(s, "%s: --out: %s; nothing run", who, msg);
+    return -1;
+}
+
+int
 sweepui_write_kind(struct session *s, const sd_study_kind *k, const void *obj,
                    const char *path)
 {

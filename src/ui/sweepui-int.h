@@ -55,6 +55,10 @@ void *sweepui_read_kind(const sd_study_kind *k, const char *path, char *msg, siz
 void sweepui_free_kind(const sd_study_kind *k, void *obj);
 /* Write obj to path atomically ("NAME: ..." on an error); 0 or -1 after
  * reporting. */
+/* The --out FILE of a study (NULL: none) can be written: checked before
+ * the study runs (out_probe), so that an unwritable name is refused at
+ * once, not after every point is computed.  0, or -1 with the error. */
+int sweepui_out_check(struct session *s, const char *who, const char *out);
 int sweepui_write_kind(struct session *s, const sd_study_kind *k, const void *obj,
                        const char *path);
 /* `spurdyn merge` of the kind's shards files[0..n) into out (NULL:

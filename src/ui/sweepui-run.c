@@ -102,7 +102,8 @@ sweepui_run(struct session *s, const sweep_spec *spec, double refine, const char
         return -1;
     double npts = (double)spec->n * (spec->dirs == SWEEP_BOTH && !sweep_start_indep(spec->start)
                                      ? 2.0 : 1.0);
-    if (sweepui_mem_check(s, "sweep", npts, spec->transient, spec->keep) != 0)
+    if (sweepui_mem_check(s, "sweep", npts, spec->transient, spec->keep) != 0
+        || sweepui_out_check(s, "sweep", out) != 0)
         return -1;
     char desc[120];
     snprintf(desc, sizeof desc, "%.0f points of %d periods", npts, spec->transient + spec->keep);

@@ -244,6 +244,33 @@ out_temp_error(char *errbuf, size_t n, const char *path, const char *real, int e
              slash == NULL ? "." : real, strerror(e));
 }
 
+int
+out_probe(const char *path, char *errbuf, size_t n)
+{
+    char *real;
+    int kind;
+    if (out_resolve(path, &real, &kind, errbuf, n) != 0)
+        return -1;
+    int rc = 0;
+    if (kind == OUT_FILE) {
+        char *tmp;
+        int fd, e = tempname_create(real, &tmp, &fd);
+        if (e != 0) {
+            out_temp_error(errbuf, n, path, real, e);
+            rc = -1;
+        } else {
+            close(fd);
+            tempname_remove(tmp);
+            free(tmp);
+        }
+    } else if (kind == OUT_STREAM && access(real, W_OK) != 0) {
+        snprintf(errbuf, n, "cannot write %s: %s", path, strerror(errno));
+        rc = -1;
+    }
+    free(real);
+    return rc;
+}
+
 /* 0 when the directory entry tmp is still the file open on fd (nobody
  * renamed it away and put something else there), else an errno value. */
 static int

@@ -47,6 +47,12 @@ unsigned out_mode(const char *real);
  * written in a directory that cannot is refused, and the errno alone, as
  * the kernel's ENOENT in /proc, named the wrong cause). */
 void out_temp_error(char *errbuf, size_t n, const char *path, const char *real, int e);
+/* Can path be written, as afile_open would write it?  A regular file's
+ * temporary is created beside it and removed again; a device or FIFO
+ * must be writable (access(2)), and is not opened (a FIFO would wait for
+ * its reader).  For the --out of a study, checked before hours of work
+ * rather than after.  0, or -1 with afile_open's message. */
+int out_probe(const char *path, char *errbuf, size_t n);
 /* A complete temporary tmp open on fd made ready to be renamed: synced,
  * given mode, and still the entry tmp names (else EEXIST: someone put
  * another there).  0 or an errno value. */
