@@ -200,6 +200,9 @@ range_error(const param_desc *d, const char *text, double si, sd_err *err)
     double f = display_factor(d);
     unit_note(d, note, sizeof note);
     const char *what = d->type == SD_PT_INT ? "an integer" : "a number";
+    /* An empty value is shown as '' (it read "got " and nothing). */
+    if (text[0] == '\0')
+        text = "''";
     /* si is NaN when the text was not a number of the right kind: then the
      * whole range is the useful answer. */
     if (d->type != SD_PT_REALENUM && !isnan(si) && si < d->lo) {

@@ -168,9 +168,9 @@ gear_load(struct session *s, const char *arg)
             break;
         }
         if (strcmp(d->group, "gear") != 0) {
-            sess_error(s, "%s:%d: %s is a %s parameter: a gear file holds only the gear "
+            sess_error(s, "%s:%d: %s is %s %s parameter: a gear file holds only the gear "
                        "group (`show gear`); `source` runs command files", path, lineno,
-                       d->name, d->group);
+                       d->name, strchr("aeiou", d->group[0]) != NULL ? "an" : "a", d->group);
             bad = 1;
             break;
         }

@@ -18,6 +18,8 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
     sd_err err;
     const param_desc **named = xmalloc((size_t)argc * sizeof *named);
     int nnamed = 0;
+    const param_desc *prev = NULL;   /* the last parameter set, and its value */
+    const char *prev_value = NULL;
 
     for (int i = 1; i < argc; i++) {
         char *name, *value;
@@ -36,8 +38,16 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
             name = argv[i];
             value = argv[++i];
         } else {
-            sess_error(s, "set: parameter '%s' has no value (usage: set NAME VALUE...)",
-                       argv[i]);
+            /* A last word that is no parameter, after a parameter that takes
+             * no unit ("set mem_limit 2048 MiB"): the word, not a missing
+             * value (a unit word of a dimension is handled below). */
+            if (prev != NULL && params_lookup(argv[i], NULL) == NULL)
+                sess_error(s, "set: '%s' after '%s %s' is not a parameter (%s takes a plain "
+                           "number, no unit word)", argv[i], prev->name, prev_value,
+                           prev->name);
+            else
+                sess_error(s, "set: parameter '%s' has no value (usage: set NAME VALUE...)",
+                           argv[i]);
             free(named);
             return CMD_ERROR;
         }
@@ -56,6 +66,7 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
             free(named);
             return CMD_ERROR;
         }
+        const char *raw = value;
         /* "set module 4 mm": a unit of the parameter's dimension as the next
          * word belongs to the number before it (gear files write it so). */
         char *joined = NULL;
@@ -71,6 +82,15 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
             } else if (two != NULL && params_unit_factor(d->dim, two, &f) == 0) {
                 value = joined = xasprintf("%s %s", value, two);
                 i += 2;
+            } else if (params_lookup(argv[i + 1], NULL) == NULL) {
+                /* A next word that is no parameter and no unit: read as this
+                 * value's unit, so that the error names the units ("set
+                 * power 0.8 kw": power: unknown unit 'kw' (use W kW MW)),
+                 * not a parameter 'kw' without a value, nor the number
+                 * alone in the default unit ("set viscosity 0.03 Pa s" was
+                 * 0.03 cP, out of range). */
+                value = joined = xasprintf("%s %s", value, argv[i + 1]);
+                i++;
             }
             free(two);
         }
@@ -84,6 +104,8 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
         }
         params_store(&p, d, &v);
         named[nnamed++] = d;
+        prev = d;
+        prev_value = raw;
     }
     /* Under mapping operating omega, Fm (and eps with ste given) follow from
      * the operating point: setting one is refused, naming its inputs. */
