@@ -9,7 +9,8 @@ cmd_ic_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
     double x, v;
-    if (cmd_arg_double(s, argv[1], "ic: X", &x) != 0 || cmd_arg_double(s, argv[2], "ic: V", &v) != 0)
+    /* The ranges of x0 and v0 (it took 1e308, which then ran to NaN). */
+    if (cmd_arg_param(s, "ic", "x0", argv[1], &x) != 0 || cmd_arg_param(s, "ic", "v0", argv[2], &v) != 0)
         return CMD_ERROR;
     if (sess_model(s) != 0)
         return CMD_ERROR;

@@ -25,8 +25,8 @@ cmd_start_exec(struct session *s, const struct cmd_args *a)
         }
     } else if (strcmp(w, "state") == 0) {
         sp.kind = SD_START_STATE;
-        if (cmd_arg_double(s, argv[2], "start: X", &sp.x) != 0
-            || cmd_arg_double(s, argv[3], "start: V", &sp.v) != 0)
+        if (cmd_arg_param(s, "start: state", "x0", argv[2], &sp.x) != 0
+            || cmd_arg_param(s, "start: state", "v0", argv[3], &sp.v) != 0)
             return CMD_ERROR;
     } else if (strcmp(w, "ramp") == 0) {
         sp.kind = SD_START_RAMP;

@@ -191,6 +191,20 @@ cmd_arg_double(struct session *s, const char *text, const char *what, double *v)
 }
 
 int
+cmd_arg_param(struct session *s, const char *who, const char *name, const char *text, double *v)
+{
+    sd_err e;
+    param_value pv;
+    const param_desc *d = params_lookup(name, &e);
+    if (d == NULL || params_parse(d, text, &pv, &e) != SD_OK) {
+        sess_error(s, "%s: %s", who, e.msg);
+        return -1;
+    }
+    *v = pv.x;
+    return 0;
+}
+
+int
 cmd_arg_int(struct session *s, const char *text, const char *what, long lo, long hi, long *v)
 {
     char *end;

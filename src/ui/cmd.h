@@ -226,6 +226,10 @@ enum cmd_retval cmd_system(struct session *s, const char *command);
 
 /* Parse a number argument; reports its own error naming what. */
 int cmd_arg_double(struct session *s, const char *text, const char *what, double *v);
+/* text as a value of the real parameter NAME: its range and units, the
+ * error "WHO: NAME must be ..." (ic's X and V are x0's and v0's). */
+int cmd_arg_param(struct session *s, const char *who, const char *name, const char *text,
+                  double *v);
 int cmd_arg_int(struct session *s, const char *text, const char *what, long lo, long hi,
                 long *v);
 
