@@ -61,7 +61,11 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
                     strncat(have, ", ", sizeof have - strlen(have) - 1);
                 strncat(have, s->tables[i]->name, sizeof have - strlen(have) - 1);
             }
-        sess_error(s, "export: no '%s' result yet: run `%s` first (%s%s)", argv[1], by->name,
+        /* The figure's condition where it has one (kv: a sweep with a
+         * backlash under ...; "run `sweep` first" to a user who had). */
+        const char *what = cmd_plot_command(argv[1]);
+        sess_error(s, "export: no '%s' result yet: run `%s` first (%s%s)", argv[1],
+                   what != NULL ? what : by->name,
                    have[0] ? "available: " : "nothing computed yet", have);
         return CMD_ERROR;
     }

@@ -32,6 +32,10 @@ cmd_lyap_exec(struct session *s, const struct cmd_args *args)
                       "impacts boundary or off); Benettin works with impacts full");
         return CMD_ERROR;
     }
+    if (!s->tr.started) {
+        sess_error(s, "lyap: no trajectory yet: use `run` first");
+        return CMD_ERROR;
+    }
     lyap_result a, b;
     /* The progress line at the prompt, each doubling of --until a stage. */
     struct progress pr;

@@ -9,7 +9,7 @@ cmd_pause_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
     double sec;
-    if (cmd_arg_double(s, argv[1], "seconds", &sec) != 0)
+    if (cmd_arg_double(s, argv[1], "pause: seconds", &sec) != 0)
         return CMD_ERROR;
     if (sec < 0 || sec > 86400) {
         sess_error(s, "pause: seconds must be in [0, 86400], got %s", argv[1]);

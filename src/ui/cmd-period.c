@@ -11,6 +11,10 @@ cmd_period_exec(struct session *s, const struct cmd_args *a)
     char **argv = a->argv;
     (void)argv;
     dyn_motion dm;
+    if (!s->tr.started) {   /* (it said "0 Poincare points: run the trajectory first") */
+        sess_error(s, "period: no trajectory yet: use `run` first");
+        return CMD_ERROR;
+    }
     if (dyn_motion_of(s, &dm) != 0)
         return CMD_ERROR;
     char name[40];

@@ -144,6 +144,15 @@ cmd_plot_table(const char *what)
     return NULL;
 }
 
+const char *
+cmd_plot_command(const char *what)
+{
+    for (size_t i = 0; i < NSPECS; i++)
+        if (strcmp(plot_specs[i].what, what) == 0)
+            return plot_specs[i].command;
+    return NULL;
+}
+
 /* The spec names beginning with prefix ("" for all), comma separated. */
 static void
 spec_names(char *buf, size_t n, const char *prefix)

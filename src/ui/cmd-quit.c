@@ -9,7 +9,7 @@ cmd_quit_exec(struct session *s, const struct cmd_args *a)
     int argc = a->argc;
     char **argv = a->argv;
     long code = s->nerr > 0 && !s->interactive ? 1 : 0;
-    if (argc > 1 && cmd_arg_int(s, argv[1], "exit status", 0, 255, &code) != 0)
+    if (argc > 1 && cmd_arg_int(s, argv[1], "quit: exit status", 0, 255, &code) != 0)
         return CMD_ERROR;
     s->quit = 1;
     s->quit_status = (int)code;

@@ -21,6 +21,10 @@ cmd_transient_exec(struct session *s, const struct cmd_args *a)
         band /= 100.0;
     }
     dyn_motion dm;
+    if (!s->tr.started) {
+        sess_error(s, "transient: no trajectory yet: use `run` first");
+        return CMD_ERROR;
+    }
     if (dyn_motion_of(s, &dm) != 0)
         return CMD_ERROR;
     char name[40];

@@ -165,6 +165,9 @@ int cmd_result_nearest(const struct cmd_entry *const *tab, const char *w, char *
  * "trajectory"), or NULL; export takes the same names for the same data.
  * cmd_plot_words: plot's names, NULL-terminated. */
 const char *cmd_plot_table(const char *what);
+/* What makes the figure WHAT's data ("run", or "sweep` with a backlash
+ * under ..."), for the message of a result not there yet; NULL if none. */
+const char *cmd_plot_command(const char *what);
 extern const char *const cmd_plot_words[];
 
 /* Completion: the candidates for the word being typed (text) after the
