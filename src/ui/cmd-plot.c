@@ -135,22 +135,28 @@ find_spec(const char *what, int *ambiguous)
     return nhits == 1 ? hit : NULL;
 }
 
-const char *
-cmd_plot_table(const char *what)
+/* The spec named exactly what, or NULL. */
+static const struct plot_spec *
+spec_named(const char *what)
 {
     for (size_t i = 0; i < NSPECS; i++)
         if (strcmp(plot_specs[i].what, what) == 0)
-            return plot_specs[i].table;
+            return &plot_specs[i];
     return NULL;
+}
+
+const char *
+cmd_plot_table(const char *what)
+{
+    const struct plot_spec *sp = spec_named(what);
+    return sp != NULL ? sp->table : NULL;
 }
 
 const char *
 cmd_plot_command(const char *what)
 {
-    for (size_t i = 0; i < NSPECS; i++)
-        if (strcmp(plot_specs[i].what, what) == 0)
-            return plot_specs[i].command;
-    return NULL;
+    const struct plot_spec *sp = spec_named(what);
+    return sp != NULL ? sp->command : NULL;
 }
 
 /* The spec names beginning with prefix ("" for all), comma separated. */
