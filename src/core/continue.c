@@ -16,19 +16,34 @@ cont_find_param(const char *name, sd_err *err)
     const param_desc *d = params_lookup(name, err);
     if (d == NULL)
         return NULL;
-    if (d->type != SD_PT_REAL) {
+    /* In this order, so that each parameter gets its own reason: E1 feeds
+     * the tables (it was told it "does not change the dynamics"), backlash
+     * changes no model (it was told it is no real number), and the
+     * numerics and the initial state are no parameters of the orbit (tol,
+     * x0, period_tol were continued, giving flat, meaningless branches). */
+    if (d->type != SD_PT_REAL && d->type != SD_PT_REALENUM) {
         sd_err_set(err, SD_EINVAL, "%s is not a real number (continuation needs a continuous "
                    "parameter)", d->name);
-        return NULL;
-    }
-    if ((d->stages & SD_ST_MODEL) == 0) {
-        sd_err_set(err, SD_EINVAL, "%s does not change the dynamics", d->name);
         return NULL;
     }
     if (d->stages & (SD_ST_GEOM | SD_ST_MESH | SD_ST_CONTACT)) {
         sd_err_set(err, SD_EINVAL, "%s feeds the geometry or the mesh tables, which would be "
                    "rebuilt at every step: continue in a parameter of the dimensionless "
                    "model (omega, Fm, xi, eps, D, ...)", d->name);
+        return NULL;
+    }
+    if (strcmp(d->group, "numerics") == 0) {
+        sd_err_set(err, SD_EINVAL, "%s is a numerics setting or an initial state, not a "
+                   "parameter of the model: continue in omega, Fm, xi, eps, D, ...", d->name);
+        return NULL;
+    }
+    if ((d->stages & SD_ST_MODEL) == 0) {
+        sd_err_set(err, SD_EINVAL, "%s does not change the dynamics", d->name);
+        return NULL;
+    }
+    if (d->type != SD_PT_REAL) {
+        sd_err_set(err, SD_EINVAL, "%s is not a real number (continuation needs a continuous "
+                   "parameter)", d->name);
         return NULL;
     }
     return d;
