@@ -131,6 +131,13 @@ ok "... and the sweep before it is still the current one" "grep -q '^sweep omega
 ok "map and basins --out: refused before any cell" \
    "grep -q 'map: --out: cannot write .: Is a directory; nothing run' oe \
     && grep -q 'basins: --out: cannot write nodir/b: No such file or directory; nothing run' oe"
+"$S" -b --no-init --shard=2/2 -c "set keep 5 transient 5; sweep omega 1 2 3; sweep transitions" \
+    > so 2> /dev/null
+ok "sweep transitions on a shard without points says so (it said the neighbours share all)" \
+   "grep -q '^none found: only 0 of the 3 points are computed here (a shard' so"
+"$S" -b --no-init -c "run 3; export trajectory t.csv extra" > /dev/null 2> oe
+ok "export WHAT FILE WORD: the extra word is named (it blamed WHAT)" \
+   "grep -q \"export: unexpected argument 'extra' after 'trajectory t.csv'\" oe"
 ok "... leaving no temporary behind" "[ -z \"\$(ls -a | grep -e '\\.sd~')\" ]"
 
 echo "1..$n"

@@ -16,8 +16,14 @@ cmd_export_exec(struct session *s, const struct cmd_args *a)
         long id;
         int locus = strcmp(argv[1], "locus") == 0;
         if (strcmp(argv[1], "branch") != 0 && !locus) {
-            sess_error(s, "export: only `export branch ID FILE` and `export locus ID FILE` "
-                          "take an ID (got '%s')", argv[1]);
+            /* WHAT ID FILE for another WHAT: only those two take an ID;
+             * WHAT FILE WORD: the word too many is the last (it blamed WHAT). */
+            if (strspn(argv[2], "0123456789") == strlen(argv[2]))
+                sess_error(s, "export: only `export branch ID FILE` and `export locus ID FILE` "
+                              "take an ID (got '%s')", argv[1]);
+            else
+                sess_error(s, "export: unexpected argument '%s' after '%s %s' (usage: export "
+                              "WHAT FILE)", argv[3], argv[1], argv[2]);
             return CMD_ERROR;
         }
         if (cmd_arg_int(s, argv[2], locus ? "export locus: ID" : "export branch: ID", 1,

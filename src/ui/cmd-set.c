@@ -82,7 +82,9 @@ cmd_set_exec(struct session *s, const struct cmd_args *a)
             } else if (two != NULL && params_unit_factor(d->dim, two, &f) == 0) {
                 value = joined = xasprintf("%s %s", value, two);
                 i += 2;
-            } else if (params_lookup(argv[i + 1], NULL) == NULL) {
+            } else if (strchr(argv[i + 1], '=') == NULL
+                       && !(i + 2 < argc && strcmp(argv[i + 2], "=") == 0)
+                       && params_lookup(argv[i + 1], NULL) == NULL) {
                 /* A next word that is no parameter and no unit: read as this
                  * value's unit, so that the error names the units ("set
                  * power 0.8 kw": power: unknown unit 'kw' (use W kW MW)),

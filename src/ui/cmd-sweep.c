@@ -134,8 +134,20 @@ sweep_transitions_cmd(struct session *s, const struct cmd_args *args)
         used = fmax(used, tr[k].hi - tr[k].lo);
     fprintf(s->out, "transitions of %s\n", desc);
     if (n == 0) {
-        fprintf(s->out, "none: neighbouring points share the motion type, the contact states "
-                "and the impact region\n");
+        /* Say so when too few points were computed to compare (a shard
+         * that holds none of them said the neighbours "share" it all). */
+        int have = 0, all = 0;
+        for (int d = 0; d < sw->ndir; d++) {
+            have += sweep_count(sw, d, SWEEP_PT_OK);
+            all += sw->spec.n;
+        }
+        if (have < 2)
+            fprintf(s->out, "none found: only %d of the %d points %s computed here%s\n", have,
+                    all, have == 1 ? "is" : "are",
+                    s->shard_n > 0 ? " (a shard: `spurdyn merge` joins the shards)" : "");
+        else
+            fprintf(s->out, "none: neighbouring points share the motion type, the contact "
+                    "states and the impact region\n");
         return CMD_OK;
     }
     fprintf(s->out, "%14s %10s %s%-21s %s\n", sw->pd->name, "+-", sw->ndir > 1 ? "dir  " : "",
