@@ -378,5 +378,11 @@ else
     n=$((n + 1)); echo "ok $n - PNG figures in engineering units # SKIP gnuplot not installed"
 fi
 
+# A reset the operating point refuses names it, not the gear pair.
+"$S" -b --no-init -c "set backlash 40um speed 3000; set mapping operating; reset speed" \
+    > /dev/null 2> rse
+ok "reset refused by mapping operating: named so (it said 'gear pair refused')" \
+   "grep -q 'reset: mapping operating: speed 1000 rpm gives omega' rse && ! grep -q 'gear pair' rse"
+
 echo "1..$n"
 exit $fail

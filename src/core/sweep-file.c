@@ -268,6 +268,10 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
         } else if ((v = field(r, "dirs")) != NULL) {
             s->dirs = strcmp(v, "up") == 0 ? SWEEP_UP : strcmp(v, "down") == 0 ? SWEEP_DOWN
                       : strcmp(v, "both") == 0 ? SWEEP_BOTH : 0;
+            /* Named here, with its line (sweep_init said "unknown direction 0"). */
+            if (s->dirs == 0)
+                return sd_err_set(err, SD_EINVAL, "line %ld: bad direction '%.40s' (up, down or "
+                                  "both)", r->no, v);
         } else if ((v = field(r, "start")) != NULL) {
             if ((s->start = sweep_start_parse(v)) < 0)
                 return bad_line(r, err, "bad start policy");

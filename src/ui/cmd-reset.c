@@ -44,8 +44,13 @@ cmd_reset_exec(struct session *s, const struct cmd_args *a)
     }
     if (all)
         params_default(&p);
-    if (sess_commit_params(s, &p, &err) != SD_OK) {
-        sess_error(s, "reset: gear pair refused: %s; nothing changed", err.msg);
+    int crc = sess_commit_params(s, &p, &err);
+    if (crc != SD_OK) {
+        /* As set: the operating point's refusals (SD_EPOINT) name
+         * themselves; it was "gear pair refused" for them too. */
+        sess_error(s, crc == SD_EPOINT ? "reset: %s; nothing changed"
+                                       : "reset: gear pair refused: %s; nothing changed",
+                   err.msg);
         return CMD_ERROR;
     }
     if (all) {
