@@ -20,5 +20,9 @@ COLUMNS=120 LC_ALL=C "$S" -b --no-init -c 'run 100; poincare' > "$tmp/w120" 2>&1
 ok "COLUMNS=120: the frame is wider" "[ \$(grep -c '' $tmp/w120) -gt 0 ] && [ \$(grep '^ *+--' $tmp/w120 | head -n 1 | awk '{print length}') -gt 100 ]"
 LC_ALL=C.UTF-8 "$S" -b --no-init -c 'set charset ascii; run 100; poincare' > "$tmp/forced" 2>&1
 ok "set charset ascii wins over the locale" "! LC_ALL=C grep -q '[^ -~]' $tmp/forced"
+# A history window longer than what is kept says so (it claimed 1000).
+LC_ALL=C "$S" -b --no-init -c 'set keep 50 transient 100; run; history x --periods 1000' > "$tmp/h" 2>&1
+ok "history --periods beyond the kept: the title says what it shows" \
+   "grep -q 'over the last 50 periods (all that is kept; --periods 1000 asked)' $tmp/h"
 echo "1..$n"
 exit $fail

@@ -69,7 +69,15 @@ plot_history(struct session *s, int var, const struct cmd_args *a)
         "contact mode (0 gap, 1 drive mesh, 2 back mesh, 3 drive impact, 4 back impact)"
     };
     textplot_title_params(s, pars, sizeof pars);
-    snprintf(title, sizeof title, "%s over the last %ld periods, %s", what[var], periods, pars);
+    /* A window longer than the kept history shows what is kept, and says
+     * so (the title claimed the periods asked for). */
+    double held = (tau_end - traj_hist_at(t, 0)->tau) / s->mdl.T;
+    if ((double)periods > held + 1e-6)
+        snprintf(title, sizeof title, "%s over the last %.0f periods (all that is kept; "
+                 "--periods %ld asked), %s", what[var], floor(held + 0.5), periods, pars);
+    else
+        snprintf(title, sizeof title, "%s over the last %ld periods, %s", what[var], periods,
+                 pars);
     tplot_opts o;
     tplot_opts_init(&o);
     textplot_setup(s, &o);

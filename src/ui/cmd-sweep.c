@@ -15,12 +15,14 @@
 
 /* A tolerance in the swept parameter's display unit. */
 static int
-arg_tol(struct session *s, const char *text, double *tol)
+arg_tol(struct session *s, const char *who, const char *text, double *tol)
 {
-    if (cmd_arg_double(s, text, "sweep: --refine", tol) != 0)
+    char what[64];
+    snprintf(what, sizeof what, "%s: --refine", who);
+    if (cmd_arg_double(s, text, what, tol) != 0)
         return -1;
     if (*tol < 0.0) {
-        sess_error(s, "sweep: --refine must be >= 0 (0: no bisection), got %s", text);
+        sess_error(s, "%s: --refine must be >= 0 (0: no bisection), got %s", who, text);
         return -1;
     }
     return 0;
@@ -87,7 +89,7 @@ sweep_new(struct session *s, const struct cmd_args *a)
     spec.chunk = (int)cmd_opt_long(a, "--chunk", 0);
     double refine = 0.0;
     if ((w = cmd_opt(a, "--refine")) != NULL) {
-        if (arg_tol(s, w, &refine) != 0)
+        if (arg_tol(s, "sweep", w, &refine) != 0)
             return CMD_ERROR;
         if (refine == 0.0)
             refine = -1.0;   /* explicit 0: no bisection */
@@ -120,7 +122,7 @@ sweep_transitions_cmd(struct session *s, const struct cmd_args *args)
                                                                    : "");
         return CMD_ERROR;
     }
-    if (w != NULL && !by_orbit && arg_tol(s, w, &tol) != 0)
+    if (w != NULL && !by_orbit && arg_tol(s, "sweep transitions", w, &tol) != 0)
         return CMD_ERROR;
     const sweep_transition *tr;
     size_t n;
