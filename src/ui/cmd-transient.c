@@ -25,6 +25,11 @@ cmd_transient_exec(struct session *s, const struct cmd_args *a)
         sess_error(s, "transient: no trajectory yet: use `run` first");
         return CMD_ERROR;
     }
+    if (traj_npoints(&s->tr) < 2) {
+        sess_error(s, "transient: %zu Poincare point%s: the period needs at least 2; run more "
+                   "periods", traj_npoints(&s->tr), traj_npoints(&s->tr) == 1 ? "" : "s");
+        return CMD_ERROR;
+    }
     if (dyn_motion_of(s, &dm) != 0)
         return CMD_ERROR;
     char name[40];

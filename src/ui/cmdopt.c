@@ -645,6 +645,26 @@ unnamed_word(const struct cmd_entry *e, const char *w)
     return 0;
 }
 
+/* The one subcommand name of e that w begins (w shorter), into out:
+ * 0, or -1 for none or several.  Only for a hint: a prefix is never taken
+ * as the subcommand (`sweep tab` could be a parameter's prefix). */
+static int
+sub_prefix(const struct cmd_entry *e, const char *w, char *out, size_t n)
+{
+    size_t wl = strlen(w);
+    int found = 0;
+    for (const struct cmd_sub *f = e->subs; wl > 0 && f->name != NULL; f++)
+        for (const char *c = f->name; *c;) {
+            size_t len = strcspn(c, "|");
+            if (len > wl && strncmp(c, w, wl) == 0) {
+                if (found++ == 0)
+                    snprintf(out, n, "%.*s", (int)len, c);
+            }
+            c += len + (c[len] == '|');
+        }
+    return found == 1 ? 0 : -1;
+}
+
 /* "sweep: unknown subcommand 'tabel'; did you mean 'table'? (subcommands:
  * table, ... or sweep PARAM FROM TO N)" (w NULL: none given). */
 static void
@@ -667,7 +687,8 @@ unknown_sub(const struct cmd_entry *e, const char *w, char *cause, size_t n)
         }
     }
     alts_words(names, list, sizeof list);
-    if (w != NULL && cmd_nearest(names, w, near, sizeof near) == 0)
+    if (w != NULL && (cmd_nearest(names, w, near, sizeof near) == 0
+                      || sub_prefix(e, w, near, sizeof near) == 0))
         snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
     if (w != NULL)
         snprintf(cause, n, "%s: unknown subcommand '%s'%s (subcommands: %s%s%s)", e->name, w,
@@ -695,7 +716,12 @@ cmd_parse(const struct cmd_entry *e, int argc, char **argv, struct cmd_args *a, 
                 return 0;
             last = f;
         }
-    if (last == NULL || (argc > 1 && !unnamed_word(e, argv[1]))) {
+    /* A word that begins one subcommand's name and fits no unnamed form
+     * ("sweep tab", read as a parameter's prefix: "missing arguments") is
+     * answered as a mistyped subcommand, with that name. */
+    char pre[64];
+    if (last == NULL || (argc > 1 && !unnamed_word(e, argv[1]))
+        || (argc > 1 && sub_prefix(e, argv[1], pre, sizeof pre) == 0)) {
         if (cause != NULL)
             unknown_sub(e, argc > 1 ? argv[1] : NULL, cause, n);
         return -1;
