@@ -128,7 +128,10 @@ has "... names it alone" err "^spurdyn: unknown option '-Z' (options:"
 t "a value for a flag" 2 "$S" --no-init=yes
 has "... is named" err "^spurdyn: option '--no-init' takes no value"
 t "merge: an unknown option" 2 "$S" merge -Z
-has "... names spurdyn merge" err "^spurdyn merge: invalid option -- 'Z'"
+# In the main program's words (it was getopt's "invalid option -- 'Z'").
+has "... names spurdyn merge and the option" err "^spurdyn merge: unknown option '-Z' (options: -o FILE"
+t "merge: -o without its file" 2 "$S" merge -o
+has "... says it needs a value" err "^spurdyn merge: option '-o' needs a value"
 # Shell escapes and cd: at the prompt only, unless --allow-shell.
 t "!CMD in a -c" 1 "$S" -b --no-init -c "!echo no"
 has "... is refused, naming --allow-shell" err "system: refused outside the interactive prompt (start spurdyn with --allow-shell"

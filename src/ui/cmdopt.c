@@ -242,6 +242,21 @@ form_opts(const struct cmd_entry *e, const struct cmd_sub *sub, char *buf, size_
             alts_add(buf, n, f->opts[i].name);
 }
 
+/* The option named name of the form sub (as form_opts gathers them), or NULL. */
+static const struct cmd_opt *
+form_opt(const struct cmd_entry *e, const struct cmd_sub *sub, const char *name)
+{
+    int i;
+    if (sub == NULL || sub->name[0] != '\0')
+        return cmd_find_opt(sub != NULL ? sub->opts : e->opts, name, &i);
+    for (const struct cmd_sub *f = e->subs; f->name != NULL; f++) {
+        const struct cmd_opt *o = f->name[0] == '\0' ? cmd_find_opt(f->opts, name, &i) : NULL;
+        if (o != NULL)
+            return o;
+    }
+    return NULL;
+}
+
 /* Append to buf (of n, len used) with printf. */
 #define APPEND(...) \
     do { \
@@ -437,6 +452,24 @@ opt_unknown(const struct cmd_entry *e, const struct cmd_sub *sub, const char *w,
         snprintf(cause, n, "%s: unknown option '%s': it takes no options (usage: %s)", title, w,
                  u);
         return;
+    }
+    /* "--start=fixed": an option of the form written with '=' (edit
+     * distance found '--lyap' for '--lyap=1' but nothing for a longer
+     * value); its value, if it takes one, is the next word. */
+    const char *eq = strchr(w, '=');
+    char name[64];
+    if (eq != NULL && eq > w && (size_t)(eq - w) < sizeof name) {
+        snprintf(name, sizeof name, "%.*s", (int)(eq - w), w);
+        const struct cmd_opt *o = form_opt(e, sub, name);
+        if (o != NULL && o->kind == OPT_FLAG) {
+            snprintf(cause, n, "%s: unknown option '%s': %s takes no value", title, w, name);
+            return;
+        }
+        if (o != NULL) {
+            snprintf(cause, n, "%s: unknown option '%s'; did you mean '%s %s'? (an option's "
+                     "value is the next word)", title, w, name, eq + 1);
+            return;
+        }
     }
     if (cmd_nearest(all, w, near, sizeof near) == 0)
         snprintf(hint, sizeof hint, "; did you mean '%s'?", near);

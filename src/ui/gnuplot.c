@@ -14,6 +14,7 @@
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "core/params.h"
 #include "mpiui.h"
 #include "session.h"
 #include "tempname.h"
@@ -62,14 +63,16 @@ ext_of(const char *path)
 static int
 parse_size(const char *size, double *w, double *h, const char *unit, char *msg, size_t n)
 {
-    char *end;
-    errno = 0;
-    double a = strtod(size, &end);
-    if (end == size || (*end != 'x' && *end != 'X' && *end != ','))
+    /* Split at the separator first, then read two decimals: strtod took
+     * "0x0" for the hexadecimal 0 and refused it as not WIDTHxHEIGHT. */
+    size_t cut = strcspn(size, "xX,");
+    if (cut == 0 || size[cut] == '\0' || cut >= 64)
         goto bad;
-    const char *rest = end + 1;
-    double b = strtod(rest, &end);
-    if (end == rest || *end != '\0' || errno != 0)
+    char first[64];
+    memcpy(first, size, cut);
+    first[cut] = '\0';
+    double a, b;
+    if (params_parse_decimal(first, &a) != 0 || params_parse_decimal(size + cut + 1, &b) != 0)
         goto bad;
     if (!(a >= GP_SIZE_MIN && a <= GP_SIZE_MAX && b >= GP_SIZE_MIN && b <= GP_SIZE_MAX)) {
         snprintf(msg, n, "--size %s: width and height must be in [%d, %d] %s", size,

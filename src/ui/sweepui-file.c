@@ -422,12 +422,22 @@ sweepui_merge_main(int argc, char **argv)
     const char *out = NULL;
     int c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:h", longopts, NULL)) != -1) {
+    opterr = 0;   /* its own words, as the main program's (getopt said "unrecognized") */
+    while ((c = getopt_long(argc, argv, ":o:h", longopts, NULL)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
         case 'h': merge_usage(stdout); return 0;
+        case ':':
+            fprintf(stderr, "spurdyn merge: option '%s' needs a value (the output file)\n"
+                            "Try 'spurdyn merge --help' for more information.\n",
+                    argv[optind - 1]);
+            return 2;
         default:
-            fprintf(stderr, "Try 'spurdyn merge --help' for more information.\n");
+            fprintf(stderr, "spurdyn merge: unknown option '%s' (options: -o FILE, "
+                            "--output=FILE, -h, --help)\n"
+                            "Try 'spurdyn merge --help' for more information.\n",
+                    optopt > ' ' && optopt < 127 && strncmp(argv[optind - 1], "--", 2) != 0
+                        ? (char[]){'-', (char)optopt, '\0'} : argv[optind - 1]);
             return 2;
         }
     }
