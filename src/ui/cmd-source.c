@@ -1,5 +1,8 @@
 /* cmd-source.c - source: run a command file. */
 #include <config.h>
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
 #include "cmd.h"
 #include "repl.h"
 #include "session.h"
@@ -8,6 +11,16 @@ static enum cmd_retval
 cmd_source_exec(struct session *s, const struct cmd_args *a)
 {
     char **argv = a->argv;
+    /* A file that cannot be opened, in the command's words (repl_run_file
+     * also runs the program's own scripts, and said "cannot open" alone). */
+    if (strcmp(argv[1], "-") != 0) {
+        FILE *f = fopen(argv[1], "r");
+        if (f == NULL) {
+            sess_error(s, "source: cannot open %s: %s", argv[1], strerror(errno));
+            return CMD_ERROR;
+        }
+        fclose(f);
+    }
     return repl_run_file(s, argv[1]) == 0 ? CMD_OK : CMD_ERROR;
 }
 
