@@ -174,6 +174,14 @@ else echo "ok $n - ... and leaves no temporary"; fi
 t 'output "" is refused' 1 "$S" -b --no-init -c 'echo a; output ""; echo b'
 has "... saying the name is empty" err "output: cannot write '': the file name is empty"
 has "... and the next command's text stays on standard output" out "^b$"
+t 'source "" is refused' 1 "$S" -b --no-init -c 'source ""'
+has "... saying the name is empty" err "source: the file name is empty"
+t "an option where a value should be" 1 "$S" -b --no-init -c "sweep omega 1 2 2 --keep --lyap"
+has "... says the value is missing" err "sweep: --keep needs a value before the option --lyap"
+t "a named form's missing value" 1 "$S" -b --no-init -c "sweep transitions --refine"
+has "... names the form" err "sweep transitions: --refine needs TOL|orbit"
+t "--periods beyond the kept history" 1 "$S" -b --no-init -c "set keep 20 transient 10; run; plot phase --periods 1000 script -"
+has "... in the user's terms" err "plot: --periods 1000: the kept history holds 20 periods (11..30"
 t "output to a directory" 1 "$S" -b --no-init -c "output $tmp; echo still here"
 has "... is refused" err "output: "
 has "... and the text stays on standard output" out "^still here$"

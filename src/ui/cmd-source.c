@@ -13,6 +13,10 @@ cmd_source_exec(struct session *s, const struct cmd_args *a)
     char **argv = a->argv;
     /* A file that cannot be opened, in the command's words (repl_run_file
      * also runs the program's own scripts, and said "cannot open" alone). */
+    if (argv[1][0] == '\0') {
+        sess_error(s, "source: the file name is empty");
+        return CMD_ERROR;
+    }
     if (strcmp(argv[1], "-") != 0) {
         FILE *f = fopen(argv[1], "r");
         if (f == NULL) {

@@ -496,9 +496,10 @@ opt_excluded(const struct cmd_entry *e, const struct cmd_opt *opts, const struct
 
 /* An option at the end of the line without its value. */
 static void
-opt_missing_value(const struct cmd_entry *e, const struct cmd_opt *o, char *cause, size_t n)
+opt_missing_value(const struct cmd_entry *e, const struct cmd_sub *sub, const struct cmd_opt *o,
+                  char *cause, size_t n)
 {
-    char what[200];
+    char what[200], title[64];
     switch (o->kind) {
     case OPT_INT: snprintf(what, sizeof what, "an integer"); break;
     case OPT_NUMBER: snprintf(what, sizeof what, "a number"); break;
@@ -507,7 +508,8 @@ opt_missing_value(const struct cmd_entry *e, const struct cmd_opt *o, char *caus
     case OPT_LIST: snprintf(what, sizeof what, "a comma-separated list"); break;
     default: snprintf(what, sizeof what, "%s", o->arg); break;
     }
-    snprintf(cause, n, "%s: %s needs %s", e->name, o->name, what);
+    /* The form's name ("sweep transitions: --refine needs ..."). */
+    snprintf(cause, n, "%s: %s needs %s", form_title(e, sub, title, sizeof title), o->name, what);
 }
 
 /* Option o's value v checked for its kind: an integer in range, a
@@ -633,10 +635,21 @@ parse_form(const struct cmd_entry *e, const struct cmd_sub *sub, int argc, char 
         }
         if (i + 1 >= argc) {
             if (cause != NULL)
-                opt_missing_value(e, o, cause, n);
+                opt_missing_value(e, sub, o, cause, n);
             goto fail;
         }
         const char *v = argv[++i];
+        /* Another option of the form where the value should be ("plot
+         * phase --title --size 900x700" took --size as the title and then
+         * blamed 900x700): the value is missing. */
+        if (v[0] == '-' && v[1] == '-' && form_opt(e, sub, v) != NULL) {
+            if (cause != NULL) {
+                char title[64];
+                snprintf(cause, n, "%s: %s needs a value before the option %s",
+                         form_title(e, sub, title, sizeof title), o->name, v);
+            }
+            goto fail;
+        }
         if (opt_value(e, o, v, a, k, &v, cause, n) != 0)
             goto fail;
         a->val[k] = v;

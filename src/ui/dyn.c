@@ -286,7 +286,17 @@ dyn_window_choose(struct session *s, int hist, int all, int64_t from, int64_t pe
     if (w->from >= have.from && w->to <= have.to && w->from <= w->to)
         return 0;
 outside:
-    if (hist)
+    /* In the user's terms: a window past the start ("periods -849..150"
+     * for --periods 1000) is the count asked; one past the end (--from
+     * 1000 with 60 run: "periods 1000..60") is the period asked. */
+    if (hist && from <= 0)
+        snprintf(msg, n, "--periods %lld: the kept history holds %lld periods (%lld..%lld; "
+                 "`set keep N` keeps more)", (long long)periods,
+                 (long long)(have.to - have.from + 1), (long long)have.from, (long long)have.to);
+    else if (w->from > have.to)
+        snprintf(msg, n, "--from %lld: the %s ends at period %lld", (long long)from,
+                 hist ? "kept history" : "trajectory", (long long)have.to);
+    else if (hist)
         snprintf(msg, n, "periods %lld..%lld are not in the kept history, which holds periods "
                  "%lld..%lld (`set keep N` keeps more)", (long long)w->from, (long long)w->to,
                  (long long)have.from, (long long)have.to);

@@ -100,6 +100,10 @@ gp_target_init(struct gp_target *t, const char *path, const char *size, char *ms
         t->term = GP_TERM_SCREEN;
         return 0;
     }
+    if (path[0] == '\0') {
+        snprintf(msg, n, "cannot write '': the file name is empty");
+        return -1;
+    }
     const char *ext = ext_of(path);
     if (strcmp(ext, "png") == 0)
         t->term = GP_TERM_PNG;
