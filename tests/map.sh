@@ -188,6 +188,10 @@ ok "a P2 that is no number is named so (it read 'FROM must be below TO, got 0 an
 "$S" -b --no-init -c "map omega 1.6 0.8 9 Fm 0.05 0.15 5" > /dev/null 2> ee
 ok "a reversed P1 range is refused, naming P1 and its values" \
    "[ $? = 1 ] && grep -q 'map: omega: FROM must be below TO, got 1.6 and 0.8\$' ee"
+sed 's/^param2 .*/param2 foo/' j1.map > p2.map
+"$S" -b --no-init -c "map load p2.map" > /dev/null 2> ee
+ok "a map file's unknown param2 names its line" \
+   "[ $? = 1 ] && grep -q \"map load: p2.map: line [0-9]*: unknown parameter 'foo'\" ee"
 "$S" -b --no-init -c "map show motion" > /dev/null 2> ee
 ok "map show without a map says what to run" "[ $? = 1 ] && grep -q 'no map yet' ee"
 

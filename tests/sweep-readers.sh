@@ -110,6 +110,8 @@ mut points-two 's/^points 3$/points 2/'
 # (The reason, not "points": the file's name has that word, and every
 # message names the file.)
 load "points 2 with 3 pt lines" points-two.sweep "line [0-9]*: the header's points count does not match"
+mut param-typo 's/^param omega$/param omgea/'
+load "an unknown parameter on the param line" param-typo.sweep "line [0-9]*: unknown parameter 'omgea'"
 mut dirs-word 's/^dirs up$/dirs sideways/'
 load "a direction that is no word of up, down, both" dirs-word.sweep "line [0-9]*: bad direction 'sideways' (up, down or both)"
 mut range-5e6 's/^range \([^ ]*\) \([^ ]*\) 3$/range \1 \2 5000000/; s/^dirs up$/dirs both/'

@@ -302,6 +302,12 @@ map_read_header(FILE *f, struct map_header *h, sd_err *err)
             got |= 1;
         } else if (sscanf(line, "param2 %39s", h->name) == 1) {
             got |= 2;
+            /* Named with its line (it was refused later, with none). */
+            if (sw_find_param(h->name, NULL) == NULL) {
+                sd_err_set(err, SD_EINVAL, "line %ld: unknown parameter '%s'", no, h->name);
+                free(line);
+                return -1;
+            }
         } else if (sscanf(line, "range2 %lf %lf %n", &h->from2, &h->to2, &used) == 2
                    && used > 0) {
             errno = 0;

@@ -259,6 +259,10 @@ read_header(lreader *r, sweep_spec *s, sd_params *base, char *key, int *shard_i,
             continue;         /* recomputed from the rest */
         } else if ((v = field(r, "param")) != NULL) {
             snprintf(s->param, sizeof s->param, "%s", v);
+            /* Named with its line (sweep_init refused it later, with none). */
+            if (sw_find_param(s->param, NULL) == NULL)
+                return sd_err_set(err, SD_EINVAL, "line %ld: unknown parameter '%.40s'", r->no,
+                                  v);
         } else if ((v = field(r, "range")) != NULL) {
             int used = 0;
             if (sscanf(v, "%lf %lf %n", &s->from, &s->to, &used) != 2 || used == 0
