@@ -86,7 +86,10 @@ cmd_timer_exec(struct session *s, const struct cmd_args *a)
     }
     const char *w = a->argv[1];
     if (strcmp(w, "on") != 0 && strcmp(w, "off") != 0) {
-        sess_error(s, "timer: unknown word '%s' (choose on or off)", w);
+        char near[16], hint[40] = "";
+        if (cmd_nearest("on|off", w, near, sizeof near) == 0)
+            snprintf(hint, sizeof hint, "; did you mean '%s'?", near);
+        sess_error(s, "timer: unknown word '%s'%s (choose on or off)", w, hint);
         return CMD_ERROR;
     }
     s->timer = strcmp(w, "on") == 0;

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include "session.h"
 #include "util.h"
 #include "core/params.h"
@@ -212,7 +213,29 @@ cmd_nearest(const char *list, const char *w, char *buf, size_t bufn)
         }
         c += n + (bar != NULL);
     }
-    return bestd <= limit ? 0 : -1;
+    if (bestd <= limit)
+        return 0;
+    /* No word within the edits: the one word w matches but for case
+     * ("timer ON"), or the one it begins ("spectrum fo": force). */
+    int ncase = 0, npre = 0;
+    char bycase[64] = "", bypre[64] = "";
+    for (const char *c = list; *c;) {
+        const char *bar = strchr(c, '|');
+        size_t n = bar != NULL ? (size_t)(bar - c) : strlen(c);
+        char one[64];
+        snprintf(one, sizeof one, "%.*s", (int)n, c);
+        const char *ob = one + strspn(one, "-");
+        if (strcasecmp(ob, bare) == 0 && ncase++ == 0)
+            snprintf(bycase, sizeof bycase, "%s", one);
+        if (strlen(ob) > len && strncmp(ob, bare, len) == 0 && npre++ == 0)
+            snprintf(bypre, sizeof bypre, "%s", one);
+        c += n + (bar != NULL);
+    }
+    if (ncase == 1 || npre == 1) {
+        snprintf(buf, bufn, "%s", ncase == 1 ? bycase : bypre);
+        return 0;
+    }
+    return -1;
 }
 
 /* Append word to the '|'-separated list buf unless it is there. */
