@@ -7,7 +7,7 @@ set -u
 man=${SD_SRCDIR:-.}/man/spurdyn.1.in
 readme=${SD_SRCDIR:-.}/README.md
 repl=${SD_SRCDIR:-.}/doc/REPL.md
-names=$("$SPURDYN" -b --no-init -c "help -names") || { echo "1..0 # cannot run help"; exit 1; }
+names=$("$SPURDYN" -b --no-init -c "help --names") || { echo "1..0 # cannot run help"; exit 1; }
 helpout=$("$SPURDYN" -b --no-init -c help)
 n=0; fail=0
 for c in $names; do

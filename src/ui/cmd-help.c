@@ -47,7 +47,7 @@ cmd_help_exec(struct session *s, const struct cmd_args *a)
 {
     int argc = a->argc;
     char **argv = a->argv;
-    if (cmd_flag(a, "-names")) {
+    if (cmd_flag(a, "--names") || cmd_flag(a, "-names")) {
         for (int i = 0; s->cmds[i] != NULL; i++)
             fprintf(s->out, "%s\n", s->cmds[i]->name);
         return CMD_OK;
@@ -101,7 +101,9 @@ cmd_help_exec(struct session *s, const struct cmd_args *a)
 }
 
 static const struct cmd_opt help_opts[] = {
-    {"-names", OPT_FLAG, NULL, "the command names only, one a line", 0, 0, 0},
+    {"--names", OPT_FLAG, NULL, "the command names only, one a line", 0, 0, 0},
+    /* The old spelling, one dash unlike every other option: still read. */
+    {"-names", OPT_FLAG, NULL, "the same as --names (the old spelling)", 0, 0, 0},
     {NULL, 0, NULL, NULL, 0, 0, 0}
 };
 
@@ -113,7 +115,7 @@ const struct cmd_entry cmd_help_entry = {
     .longhelp = "Without an argument lists the commands. `help NAME` prints the usage\n"
                 "and description of a command or the range, unit and default of a\n"
                 "parameter; any other word searches the help texts.\n"
-                "`help -names` prints the command names only.",
+                "`help --names` prints the command names only.",
     .min_args = 0, .max_args = 1,
     .flags = CMD_FREE_WORDS,
     .complete = CMPL_PARAM,
